@@ -1,0 +1,213 @@
+r"""Task-space controllers of the lesson, as pure functions returning a :class:`Trajectory`.
+
+Both controllers follow the lesson's loops exactly (same discretisation, same stopping rule,
+same sample layout) and never print, plot or sleep. Sample ``k`` of a trajectory holds the
+time :math:`k\tau`, the joint values *used* in step k, and the velocities of step k; the
+joint values after the last step are :attr:`Trajectory.final_theta`.
+
+Each step needs the FKM, the translation Jacobian and its pseudo-inverse. By default they
+come from the robot's compiled fast path (derived once by sympy); ``kinematics="dq"``
+computes them each step as the lesson does — DQ products, the Jacobian method and numpy's
+SVD ``pinv`` — which gives the same trajectory, only slower.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+import warnings
+
+import numpy as np
+
+from .dq import DQ, is_pure, vec3
+from .robots import check_finite_vector
+
+__all__ = ["Trajectory", "open_loop_velocity_control", "closed_loop_position_control",
+           "StabilityWarning"]
+
+#: Longest run a controller accepts, so that no input can make it loop for minutes.
+MAX_SAMPLES = 1_000_000
+
+
+class StabilityWarning(UserWarning):
+    """The gain and sampling time are beyond the discrete closed loop's stability limit."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Trajectory:
+    """A recorded controller run: numpy arrays with one row per sample (step).
+
+    Attributes
+    ----------
+    time : (N,) sample times k·tau [s]
+    theta : (N, n) joint values used in step k [rad]
+    theta_dot : (N, n) joint velocities commanded in step k [rad/s]
+    t : (N, 3) end-effector translation at theta[k] [m]
+    t_dot : (N, 3) achieved task velocity J(theta[k]) theta_dot[k] [m/s]
+    td_dot : (N, 3) desired task velocity (open loop), else None
+    td : (3,) desired translation (closed loop), else None
+    error : (N, 3) t[k] - td (closed loop), else None
+    converged : the stopping rule was met (closed loop; always True for the open loop)
+    iterations : number of steps N
+    tau, eta, threshold : the parameters of the run (eta, threshold None for the open loop)
+    """
+
+    time: np.ndarray
+    theta: np.ndarray
+    theta_dot: np.ndarray
+    t: np.ndarray
+    t_dot: np.ndarray
+    td_dot: np.ndarray | None = None
+    td: np.ndarray | None = None
+    error: np.ndarray | None = None
+    converged: bool = True
+    iterations: int = 0
+    tau: float = 0.001
+    eta: float | None = None
+    threshold: float | None = None
+
+    @property
+    def final_theta(self) -> np.ndarray:
+        """Joint values after the last step, theta[-1] + tau·theta_dot[-1]."""
+        return self.theta[-1] + self.tau * self.theta_dot[-1]
+
+    @property
+    def error_norm(self) -> np.ndarray:
+        """‖t[k] − td‖ per sample (closed loop)."""
+        return np.linalg.norm(self.error, axis=1)
+
+
+# ---------------------------------------------------------------------- input checks
+def _positive(value, name, meaning):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} ({meaning}) must be a positive, finite number (0 < {name} < inf), got {value!r}")
+    return float(value)
+
+
+def _vector3(value, name, unit):
+    """Three finite floats from a pure quaternion DQ or three numbers."""
+    if isinstance(value, DQ):
+        if value.is_symbolic:
+            raise TypeError(f"{name} must be numeric, got the symbolic {value!r}")
+        if not (is_pure(value) and value.D() == 0):
+            raise ValueError(f"{name} must be a pure quaternion (x i + y j + z k), got {value!r}")
+        value = vec3(value)
+    return check_finite_vector(value, 3, name, unit)
+
+
+def _stepper(robot, kinematics, td, td_dot, eta):
+    """``theta -> [t, t - td, theta_dot, t_dot, ...]`` for v = td_dot - eta (t - td)."""
+    if kinematics == "compiled":
+        return robot.kinematics.stepper(td, td_dot, eta)
+    if kinematics == "dq":
+        td, td_dot = DQ(list(td)), DQ(list(td_dot))
+
+        def evaluate(theta):
+            t = robot.fkm(list(theta))
+            J = np.asarray(robot.translation_jacobian(list(theta)), dtype=float)
+            error = t - td
+            theta_dot = np.linalg.pinv(J) @ vec3(td_dot - eta * error)
+            return [*vec3(t), *vec3(error), *theta_dot, *(J @ theta_dot)]
+
+        return evaluate
+    raise ValueError(f"kinematics must be 'compiled' or 'dq', got {kinematics!r}")
+
+
+def _run(evaluate, theta, tau, n_steps, dof, stop=None):
+    """Iterate theta += tau * theta_dot; returns the rows and whether ``stop`` ended the run."""
+    rows, thetas = [], []
+    for k in range(n_steps):
+        out = evaluate(theta)
+        rows.append(out)
+        thetas.append(theta)
+        theta = [a + tau * b for a, b in zip(theta, out[6:6 + dof])]
+        if stop is not None and k and stop(out, rows[-2]):
+            return rows, thetas, True
+        if not all(map(math.isfinite, theta)):
+            break
+    return rows, thetas, False
+
+
+def _columns(rows, thetas, dof):
+    data = np.array([r[:9 + dof] for r in rows], dtype=float)
+    return dict(theta=np.array(thetas, dtype=float), t=data[:, 0:3], error=data[:, 3:6],
+                theta_dot=data[:, 6:6 + dof], t_dot=data[:, 6 + dof:9 + dof])
+
+
+# ---------------------------------------------------------------------- controllers
+def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="compiled"):
+    r"""Open-loop task-space velocity control, discretised as in the lesson.
+
+    .. math::
+        \dot{\boldsymbol\theta}_k = J_t^{+}(\boldsymbol\theta_k)\operatorname{vec}_3\dot{\boldsymbol t}_d,
+        \qquad \boldsymbol\theta_{k+1} = \boldsymbol\theta_k + \tau\dot{\boldsymbol\theta}_k,
+
+    for the samples :math:`k\tau \in [0, t_{final}]` (251 samples for the lesson's 0.25 s and
+    τ = 1 ms). ``td_dot`` is a pure quaternion or three numbers [m/s].
+
+    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> run = open_loop_velocity_control(OneDofPlanarRobot(1), -3.58, [3.29, 3.7, 3.5])
+    >>> run.iterations, run.theta.shape
+    (251, 251, 1)
+    """
+    theta = list(robot._theta(theta0))
+    td_dot = _vector3(td_dot, "td_dot", " in m/s")
+    tau = _positive(tau, "tau", "sampling time in s")
+    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
+        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
+    n = math.floor(t_final / tau + 1e-9) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
+    evaluate = _stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0)
+    rows, thetas, _ = _run(evaluate, theta, tau, n, robot.dof)
+    cols = _columns(rows, thetas, robot.dof)
+    del cols["error"]
+    return Trajectory(time=np.arange(len(rows)) * tau, **cols, td_dot=np.tile(td_dot, (len(rows), 1)),
+                      iterations=len(rows), tau=tau)
+
+
+def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
+                                 max_iterations=10_000, *, kinematics="compiled"):
+    r"""Closed-loop task-space position control, discretised as in the lesson.
+
+    .. math::
+        \tilde{\boldsymbol t}_k = \boldsymbol t(\boldsymbol\theta_k) - \boldsymbol t_d,\qquad
+        \dot{\boldsymbol\theta}_k = -\eta J_t^{+}(\boldsymbol\theta_k)\operatorname{vec}_3\tilde{\boldsymbol t}_k,\qquad
+        \boldsymbol\theta_{k+1} = \boldsymbol\theta_k + \tau\dot{\boldsymbol\theta}_k.
+
+    The run stops after the first step k ≥ 1 in which the finite-difference error derivative
+    :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\|` is at most
+    ``threshold`` [m/s] (``converged=True``), or after ``max_iterations`` steps
+    (``converged=False``). ``td`` is a pure quaternion or three numbers [m].
+
+    The linearised error obeys :math:`\tilde{\boldsymbol t}_{k+1} = (1-\eta\tau)\tilde{\boldsymbol t}_k`
+    in the directions the robot can move, so the loop converges only for
+    :math:`0 < \eta\tau < 2`; beyond that a :class:`StabilityWarning` is issued. (For the
+    1-DoF robot the joint sees the effective gain :math:`\eta\|\boldsymbol t_d\|/l_1`, so a
+    target inside the circle tolerates a little more and one outside a little less.)
+    """
+    theta = list(robot._theta(theta0))
+    td = _vector3(td, "td", " in m")
+    eta = _positive(eta, "eta", "control gain in 1/s")
+    tau = _positive(tau, "tau", "sampling time in s")
+    threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) \
+            or not 1 <= max_iterations <= MAX_SAMPLES:
+        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {max_iterations!r}")
+    if eta * tau >= 2:
+        warnings.warn(f"eta * tau = {eta * tau:g} >= 2: the discrete closed loop is unstable "
+                      f"(it converges only for 0 < eta*tau < 2); expect converged=False",
+                      StabilityWarning, stacklevel=2)
+    evaluate = _stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta)
+
+    def settled(out, previous):
+        # the lesson's rule: norm of the finite-difference error derivative
+        speed = math.sqrt(((out[3] - previous[3]) / tau) ** 2 + ((out[4] - previous[4]) / tau) ** 2
+                          + ((out[5] - previous[5]) / tau) ** 2)
+        return speed <= threshold
+
+    rows, thetas, converged = _run(evaluate, theta, tau, int(max_iterations), robot.dof, settled)
+    cols = _columns(rows, thetas, robot.dof)
+    n = len(rows)
+    return Trajectory(time=np.arange(n) * tau, **cols, td=np.array(td), converged=converged,
+                      iterations=n, tau=tau, eta=eta, threshold=threshold)

@@ -1,0 +1,72 @@
+r"""Sympy helpers: the course's symbols, trigonometric simplification, Jacobians, lambdify.
+
+The kinematics of a planar chain are products of :math:`\cos(\theta_i/2)` and
+:math:`\sin(\theta_i/2)`; :func:`combine_angles` turns them back into functions of sums of
+angles, so that the translation of the lesson's pose reads
+:math:`l_1\cos\theta_1\,\hat{\imath} + l_1\sin\theta_1\,\hat{\jmath}`.
+"""
+from __future__ import annotations
+
+import sympy
+from sympy.simplify.fu import TR8, TR10i
+
+__all__ = ["joint_symbols", "length_symbols", "combine_angles", "simplify_dq", "jacobian",
+           "finite_difference_jacobian", "lambdify"]
+
+
+def joint_symbols(n: int):
+    r"""The joint symbols :math:`\theta_1, \dots, \theta_n` (real), as a tuple."""
+    return sympy.symbols(f"theta1:{n + 1}", real=True)
+
+
+def length_symbols(n: int):
+    r"""The link-length symbols :math:`l_1, \dots, l_n` (positive), as a tuple."""
+    return sympy.symbols(f"l1:{n + 1}", positive=True)
+
+
+def combine_angles(expr):
+    r"""Rewrite products of sines and cosines as functions of sums of angles.
+
+    ``cos(a/2)**2 - sin(a/2)**2`` becomes ``cos(a)``; ``cos(a)cos(b) - sin(a)sin(b)``
+    becomes ``cos(a + b)``. Numbers pass through unchanged.
+
+    >>> a = sympy.Symbol('a')
+    >>> combine_angles(sympy.cos(a/2)**2 - sympy.sin(a/2)**2)
+    cos(a)
+    """
+    if not isinstance(expr, sympy.Basic):
+        return expr
+    expr = TR10i(TR8(sympy.expand(expr)))
+    return sympy.expand(expr)
+
+
+def simplify_dq(x):
+    """A dual quaternion with :func:`combine_angles` applied to every coefficient."""
+    return x.applyfunc(combine_angles)
+
+
+def jacobian(vector, variables):
+    r"""The Jacobian :math:`\partial\,\mathrm{vector} / \partial\,\mathrm{variables}` (sympy's)."""
+    return sympy.Matrix(vector).jacobian(sympy.Matrix(list(variables)))
+
+
+def finite_difference_jacobian(f, theta, h=1e-6):
+    """Central finite differences of ``f`` (R^n -> R^m, numpy) at ``theta``: shape (m, n)."""
+    import numpy as np
+
+    theta = np.asarray(theta, dtype=float).ravel()
+    columns = []
+    for i in range(theta.size):
+        step = np.zeros_like(theta)
+        step[i] = h
+        columns.append((np.asarray(f(theta + step)) - np.asarray(f(theta - step))) / (2 * h))
+    return np.stack(columns, axis=-1)
+
+
+def lambdify(arguments, expressions, module="math"):
+    """Compile a list of expressions once into a fast function (sympy's ``lambdify`` with cse).
+
+    ``module="math"`` gives a function of Python floats returning a list of floats;
+    ``module="numpy"`` one that works elementwise on arrays.
+    """
+    return sympy.lambdify(arguments, list(expressions), modules=module, cse=True)
