@@ -1,0 +1,168 @@
+"""Proof of the browser harness on a tiny widget notebook written at test time.
+
+Each interface is driven like a student would: JupyterLab (run all, move the slider, click),
+Voilà (load the app, move, click), Notebook 7 (open, run all, the widget shows). A last test
+checks that the harness notices errors, including one swallowed by a button callback.
+"""
+
+from __future__ import annotations
+
+import time
+
+import nbformat
+import pytest
+from browser_harness import (
+    assert_no_error_outputs,
+    click_button,
+    kernel_tracebacks,
+    open_lab_notebook,
+    open_notebook7,
+    open_voila,
+    run_all_cells,
+    screenshot,
+    set_slider,
+    slider,
+    wait_for_img,
+    wait_for_img_change,
+)
+
+DEMO_CELL = """\
+import ipywidgets as widgets
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import clear_output, display
+
+theta1 = widgets.FloatSlider(value=0.0, min=-3.0, max=3.0, step=0.01, description="theta1")
+run = widgets.Button(description="Run controller")
+out = widgets.Output()
+runs = [0]
+
+def draw(*_):
+    with out:
+        clear_output(wait=True)
+        fig, ax = plt.subplots(figsize=(4, 3))
+        t = np.linspace(0, 2 * np.pi, 100)
+        ax.plot(t, np.sin(t + theta1.value))
+        ax.set_title(f"theta1 = {theta1.value:.2f}, runs = {runs[0]}")
+        plt.show()
+
+def on_run(_):
+    runs[0] += 1
+    draw()
+
+theta1.observe(draw, names="value")
+run.on_click(on_run)
+display(widgets.VBox([theta1, run, out]))
+draw()
+"""
+
+BROKEN_CELLS = [
+    'import ipywidgets as widgets\nboom = widgets.Button(description="Divide by zero")\n'
+    "boom.on_click(lambda _: 1 / 0)\nboom",
+    'raise ValueError("boom")',
+]
+
+
+def write_notebook(path, cells):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {
+        "name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python",
+    }  # fmt: skip
+    nb.cells = [nbformat.v4.new_code_cell(src) for src in cells]
+    nbformat.write(nb, path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def demo_root(tmp_path_factory):
+    root = tmp_path_factory.mktemp("demo_root")
+    (root / "demo").mkdir()
+    write_notebook(root / "demo" / "widget_demo.ipynb", [DEMO_CELL])
+    write_notebook(root / "demo" / "broken_demo.ipynb", BROKEN_CELLS)
+    return root
+
+
+@pytest.fixture(scope="module")
+def _demo_lab_server(jupyter_server, demo_root):
+    return jupyter_server("lab", demo_root)  # JupyterLab over the temp root, for this module
+
+
+@pytest.fixture
+def demo_lab(_demo_lab_server):
+    yield _demo_lab_server
+    _demo_lab_server.shutdown_kernels()  # each test starts without kernels
+
+
+def test_lab_server_serves_repository_root(lab_server):
+    names = {item["name"] for item in lab_server.api("GET", "api/contents")["content"]}
+    assert {"dqlesson", "tests"} <= names
+
+
+def test_lab_slider_and_button_redraw(demo_lab, demo_root, page, tmp_path):
+    nb_file = demo_root / "demo" / "widget_demo.ipynb"
+    saved = nb_file.read_bytes()
+
+    open_lab_notebook(page, demo_lab, "demo/widget_demo.ipynb")
+    run_all_cells(page)
+    img = page.locator(".widget-output img")
+    first = wait_for_img(img)
+    screenshot(page, tmp_path, "lab-1-after-run-all", show=img)
+
+    set_slider(page, "theta1", 1.5)
+    second = wait_for_img_change(img, first)
+    screenshot(page, tmp_path, "lab-2-after-slider", show=img)
+
+    click_button(page, "Run controller")
+    wait_for_img_change(img, second)
+    screenshot(page, tmp_path, "lab-3-after-click", show=img)
+
+    assert_no_error_outputs(page)
+    assert nb_file.read_bytes() == saved, "JupyterLab wrote into the notebook (autosave?)"
+
+
+def test_voila_slider_and_button_redraw(voila_server, demo_root, page, tmp_path):
+    server = voila_server(demo_root / "demo" / "widget_demo.ipynb")
+    open_voila(page, server)
+    img = page.locator(".widget-output img")
+    first = wait_for_img(img)
+    screenshot(page, tmp_path, "voila-1-loaded")
+
+    set_slider(page, "theta1", -2)
+    second = wait_for_img_change(img, first)
+    click_button(page, "Run controller")
+    wait_for_img_change(img, second)
+    screenshot(page, tmp_path, "voila-2-after-slider-and-click")
+    assert_no_error_outputs(page)
+
+
+def test_notebook7_opens_runs_and_shows_widget(jupyter_server, demo_root, page, tmp_path):
+    nb_file = demo_root / "demo" / "widget_demo.ipynb"
+    saved = nb_file.read_bytes()
+    server = jupyter_server("notebook", demo_root)
+    open_notebook7(page, server, "demo/widget_demo.ipynb")
+    run_all_cells(page)
+    slider(page, "theta1").wait_for(state="visible")
+    img = page.locator(".widget-output img")
+    wait_for_img(img)
+    screenshot(page, tmp_path, "nb7-after-run-all", show=img)
+    assert_no_error_outputs(page)  # accepts Notebook 7.6.5's known start-up error, see harness
+    assert nb_file.read_bytes() == saved, "Notebook 7 wrote into the notebook (autosave?)"
+
+
+def test_harness_reports_errors(demo_lab, page):
+    open_lab_notebook(page, demo_lab, "demo/broken_demo.ipynb")
+    with pytest.raises(AssertionError, match="ValueError: boom"):
+        run_all_cells(page)
+
+    click_button(page, "Divide by zero")  # JupyterLab swallows this one (log console only)
+    deadline = time.monotonic() + 10
+    while not any("ZeroDivisionError" in t for t in kernel_tracebacks(page)):
+        assert time.monotonic() < deadline, "the click's traceback was not recorded"
+        time.sleep(0.1)
+
+    with pytest.raises(AssertionError) as failure:
+        assert_no_error_outputs(page)
+    message = str(failure.value)
+    assert "stderr output" in message  # the ValueError cell, as the student sees it
+    assert "kernel traceback: ValueError: boom" in message
+    assert "kernel traceback: ZeroDivisionError" in message
