@@ -115,7 +115,7 @@ if _path and _ip is not None:
 
 def _prepare_dirs(base: Path) -> dict[str, str]:
     """Throwaway Jupyter/IPython dirs under base; returns the environment for the server."""
-    dirs = {k: base / k for k in ("config", "data", "runtime", "ipython")}
+    dirs = {k: base / k for k in ("config", "data", "runtime", "ipython", "tmp")}
     for d in dirs.values():
         d.mkdir(parents=True, exist_ok=True)
     # What `jupyter labextension disable --level=user @jupyterlab/apputils-extension:announcements`
@@ -148,6 +148,7 @@ def _prepare_dirs(base: Path) -> dict[str, str]:
         JUPYTER_DATA_DIR=str(dirs["data"]),
         JUPYTER_RUNTIME_DIR=str(dirs["runtime"]),
         IPYTHONDIR=str(dirs["ipython"]),
+        TMPDIR=str(dirs["tmp"]),  # e.g. Voilà's connection files
         DQLESSON_TRACEBACK_LOG=str(base / "tracebacks.jsonl"),
         PYTHONUNBUFFERED="1",
     )
