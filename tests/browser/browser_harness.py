@@ -426,7 +426,8 @@ _JS_MAX_COUNT = """() => {
 }"""
 
 # Done when the kernel is idle, no prompt shows [*], and every non-empty code cell has an
-# execution count newer than before the run -- or a cell run now produced an error.
+# execution count newer than before the run -- or a cell run now produced an error (then the
+# kernel skips the rest). Cells tagged raises-exception may raise (Lab then does not stop).
 _JS_RUN_DONE = """(before) => {
   const w = window.jupyterapp.shell.currentWidget;
   const k = w.sessionContext.session && w.sessionContext.session.kernel;
@@ -440,6 +441,7 @@ _JS_RUN_DONE = """(before) => {
     if (c.type !== 'code' || !c.sharedModel.getSource().trim()) continue;
     const n = c.executionCount;
     if (n === null || n <= before) { pending++; continue; }
+    if ((c.getMetadata('tags') || []).includes('raises-exception')) continue;
     for (let j = 0; j < c.outputs.length; j++) {
       const o = c.outputs.get(j).toJSON();
       if (o.output_type === 'error') errors.push(`cell ${i + 1}: ${o.ename}: ${o.evalue}`);
@@ -546,13 +548,18 @@ def wait_for_img_change(locator, old_src: str, timeout: float = 30) -> str:
 _JS_PAGE_ERRORS = """() => {
   const found = [];
   const show = el => (el.innerText || el.textContent || '').trim().slice(0, 500);
-  for (const el of document.querySelectorAll(
-      '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]'))
-    found.push('stderr output: ' + show(el));
-  for (const el of document.querySelectorAll(
-      '[data-mime-type="application/vnd.jupyter.error"], .jupyter-widgets-error-widget'))
-    found.push('error output: ' + show(el));
-  const text = document.body ? document.body.innerText : '';
+  const STDERR = '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]';
+  const ERROR = '[data-mime-type="application/vnd.jupyter.error"], .jupyter-widgets-error-widget';
+  for (const el of document.querySelectorAll(STDERR)) found.push('stderr output: ' + show(el));
+  for (const el of document.querySelectorAll(ERROR)) found.push('error output: ' + show(el));
+  // Visible text outside the outputs above (e.g. a traceback printed to stdout).
+  let text = '';
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  while (walker.nextNode()) {
+    const el = walker.currentNode.parentElement;
+    if (el && !el.closest(`script, style, ${STDERR}, ${ERROR}`) && el.checkVisibility())
+      text += walker.currentNode.nodeValue;
+  }
   for (const phrase of ['Traceback (most recent call last)', 'Error displaying widget',
                         'There was an error when executing cell'])
     if (text.includes(phrase)) found.push(`page text contains "${phrase}"`);

@@ -59,16 +59,20 @@ draw()
 BROKEN_CELLS = [
     'import ipywidgets as widgets\nboom = widgets.Button(description="Divide by zero")\n'
     "boom.on_click(lambda _: 1 / 0)\nboom",
+    ('raise KeyError("expected")', ["raises-exception"]),  # an error the lesson shows on purpose
     'raise ValueError("boom")',
 ]
 
 
 def write_notebook(path, cells):
+    """Write a notebook of code cells; a cell is its source or (source, tags)."""
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {
         "name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python",
     }  # fmt: skip
-    nb.cells = [nbformat.v4.new_code_cell(src) for src in cells]
+    for cell in cells:
+        src, tags = (cell, []) if isinstance(cell, str) else cell
+        nb.cells.append(nbformat.v4.new_code_cell(src, metadata={"tags": tags} if tags else {}))
     nbformat.write(nb, path)
     return path
 
@@ -151,8 +155,9 @@ def test_notebook7_opens_runs_and_shows_widget(jupyter_server, demo_root, page, 
 
 def test_harness_reports_errors(demo_lab, page):
     open_lab_notebook(page, demo_lab, "demo/broken_demo.ipynb")
-    with pytest.raises(AssertionError, match="ValueError: boom"):
-        run_all_cells(page)
+    with pytest.raises(AssertionError, match="ValueError: boom") as failure:
+        run_all_cells(page)  # runs past the raises-exception cell, stops at the ValueError
+    assert "KeyError" not in str(failure.value)
 
     click_button(page, "Divide by zero")  # JupyterLab swallows this one (log console only)
     deadline = time.monotonic() + 10
@@ -166,3 +171,7 @@ def test_harness_reports_errors(demo_lab, page):
     assert "stderr output" in message  # the ValueError cell, as the student sees it
     assert "kernel traceback: ValueError: boom" in message
     assert "kernel traceback: ZeroDivisionError" in message
+    # Tagged errors are the test's to accept, by pattern:
+    with pytest.raises(AssertionError, match="ZeroDivisionError") as failure:
+        assert_no_error_outputs(page, ignore=("KeyError", "ValueError"))
+    assert "KeyError" not in str(failure.value)
