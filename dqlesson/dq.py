@@ -304,7 +304,7 @@ class DQ:
         r"""LaTeX in the course's notation: :math:`\hat{\imath}, \hat{\jmath}, \hat{k}, \varepsilon`."""
         return _format(self._q, _latex_coefficient,
                        ("", r"\hat{\imath}", r"\hat{\jmath}", r"\hat{k}"),
-                       r"\varepsilon\left({}\right)", sep="")
+                       r"\varepsilon\left({}\right)")
 
     def _sympy_(self):
         raise sympy.SympifyError(self)
@@ -358,7 +358,7 @@ def _latex_coefficient(c):
     return _plain_coefficient(c)
 
 
-def _format_part(coefs, fmt, units, sep=""):
+def _format_part(coefs, fmt, units):
     terms = []
     for c, unit in zip(coefs, units):
         if _is_symbolic(c) and c == 0 or not _is_symbolic(c) and abs(c) < DQ_threshold:
@@ -371,7 +371,7 @@ def _format_part(coefs, fmt, units, sep=""):
             text = text[:-1]
         negative = text.startswith("-")
         body = text[1:] if negative else text
-        joiner = "*" if symbolic and fmt is _plain_coefficient else sep
+        joiner = "*" if symbolic and fmt is _plain_coefficient else ""
         terms.append((negative, body + (joiner + unit if unit and body else unit)))
     if not terms:
         return None
@@ -381,9 +381,9 @@ def _format_part(coefs, fmt, units, sep=""):
     return out
 
 
-def _format(q, fmt, units, dual_wrap, sep=""):
-    primary = _format_part(q[:4], fmt, units, sep)
-    dual = _format_part(q[4:], fmt, units, sep)
+def _format(q, fmt, units, dual_wrap):
+    primary = _format_part(q[:4], fmt, units)
+    dual = _format_part(q[4:], fmt, units)
     if primary is None and dual is None:
         return "0"
     parts = []
