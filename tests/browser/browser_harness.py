@@ -411,7 +411,9 @@ def open_notebook7(page, server: Server, path: str, timeout: float = DEFAULT_TIM
 def open_voila(page, server: Server, timeout: float = DEFAULT_TIMEOUT) -> None:
     """Load the Voilà app and wait until every cell ran and the outputs are shown."""
     _watch_kernel(page, server)
-    page.goto(server.url_for(""), timeout=_ms(timeout))
+    # Voila streams the page while the kernel runs the cells, so "load" can come late (or,
+    # with a slow sub-resource, not at all); the rendered cells are what a student waits for.
+    page.goto(server.url_for(""), timeout=_ms(timeout), wait_until="commit")
     page.locator("#rendered_cells").wait_for(state="visible", timeout=_ms(timeout))
 
 
