@@ -50,6 +50,7 @@ class Trajectory:
     converged : the stopping rule was met (closed loop; always True for the open loop)
     iterations : number of steps N
     tau, eta, threshold : the parameters of the run (eta, threshold None for the open loop)
+    damping : the damping λ of the pseudo-inverse (0 = Moore–Penrose) [m]
     """
 
     time: np.ndarray
@@ -65,6 +66,7 @@ class Trajectory:
     tau: float = 0.001
     eta: float | None = None
     threshold: float | None = None
+    damping: float = 0.0
 
     @property
     def final_theta(self) -> np.ndarray:
@@ -113,6 +115,50 @@ def _stepper(robot, kinematics, td, td_dot, eta):
     raise ValueError(f"kinematics must be 'compiled' or 'dq', got {kinematics!r}")
 
 
+def _damping(value):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value < 0:
+        raise ValueError(f"damping (λ of the damped pseudo-inverse, in m) must be a finite number >= 0, got {value!r}")
+    return float(value)
+
+
+def _damped_stepper(robot, kinematics, td, td_dot, eta, damping):
+    r"""Like :func:`_stepper`, with the damped pseudo-inverse :math:`J^T(JJ^T + \lambda^2 I)^{-1}`.
+
+    A planar Jacobian has a zero z row, so :math:`JJ^T + \lambda^2 I` is block diagonal and only
+    its 2×2 xy block needs inverting (closed form, plain floats); z contributes nothing.
+    """
+    n, lam2 = robot.dof, damping * damping
+    if kinematics == "compiled":
+        fkm_jacobian = robot.kinematics._fkm_jacobian
+        lengths = robot.kinematics.lengths
+
+        def kinematics_at(theta):
+            out = fkm_jacobian(*theta, *lengths)
+            return out[:3], out[3:3 + n], out[3 + n:3 + 2 * n]
+    elif kinematics == "dq":
+        def kinematics_at(theta):
+            t = vec3(robot.fkm(list(theta)))
+            J = np.asarray(robot.translation_jacobian(list(theta)), dtype=float)
+            return list(t), list(J[0]), list(J[1])
+    else:
+        raise ValueError(f"kinematics must be 'compiled' or 'dq', got {kinematics!r}")
+
+    def evaluate(theta):
+        t, jx, jy = kinematics_at(theta)
+        error = [t[0] - td[0], t[1] - td[1], t[2] - td[2]]
+        vx, vy = td_dot[0] - eta * error[0], td_dot[1] - eta * error[1]
+        a = sum(x * x for x in jx) + lam2          # M = A Aᵀ + λ² I (2×2, symmetric)
+        b = sum(x * y for x, y in zip(jx, jy))
+        d = sum(y * y for y in jy) + lam2
+        det = a * d - b * b
+        wx, wy = (d * vx - b * vy) / det, (a * vy - b * vx) / det   # M⁻¹ v
+        theta_dot = [x * wx + y * wy for x, y in zip(jx, jy)]       # Aᵀ M⁻¹ v
+        t_dot = [sum(x * q for x, q in zip(jx, theta_dot)), sum(y * q for y, q in zip(jy, theta_dot)), 0.0]
+        return [*t, *error, *theta_dot, *t_dot]
+
+    return evaluate
+
+
 def _run(evaluate, theta, tau, n_steps, dof, stop=None):
     """Iterate theta += tau * theta_dot; returns the rows and whether ``stop`` ended the run."""
     rows, thetas = [], []
@@ -135,7 +181,8 @@ def _columns(rows, thetas, dof):
 
 
 # ---------------------------------------------------------------------- controllers
-def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="compiled"):
+def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="compiled",
+                               damping=0.0):
     r"""Open-loop task-space velocity control, discretised as in the lesson.
 
     .. math::
@@ -143,7 +190,8 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *
         \qquad \boldsymbol\theta_{k+1} = \boldsymbol\theta_k + \tau\dot{\boldsymbol\theta}_k,
 
     for the samples :math:`k\tau \in [0, t_{final}]` (251 samples for the lesson's 0.25 s and
-    τ = 1 ms). ``td_dot`` is a pure quaternion or three numbers [m/s].
+    τ = 1 ms). ``td_dot`` is a pure quaternion or three numbers [m/s]. ``damping`` λ ≥ 0 [m]
+    replaces :math:`J_t^{+}` by the damped pseudo-inverse (see :func:`closed_loop_position_control`).
 
     >>> from dqlesson.robots import OneDofPlanarRobot
     >>> run = open_loop_velocity_control(OneDofPlanarRobot(1), -3.58, [3.29, 3.7, 3.5])
@@ -158,16 +206,18 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *
     n = math.floor(t_final / tau + 1e-9) + 1
     if n > MAX_SAMPLES:
         raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
-    evaluate = _stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0)
+    damping = _damping(damping)
+    evaluate = (_damped_stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0, damping) if damping
+                else _stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0))
     rows, thetas, _ = _run(evaluate, theta, tau, n, robot.dof)
     cols = _columns(rows, thetas, robot.dof)
     del cols["error"]
     return Trajectory(time=np.arange(len(rows)) * tau, **cols, td_dot=np.tile(td_dot, (len(rows), 1)),
-                      iterations=len(rows), tau=tau)
+                      iterations=len(rows), tau=tau, damping=damping)
 
 
 def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
-                                 max_iterations=10_000, *, kinematics="compiled"):
+                                 max_iterations=10_000, *, kinematics="compiled", damping=0.0):
     r"""Closed-loop task-space position control, discretised as in the lesson.
 
     .. math::
@@ -185,6 +235,11 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
     :math:`0 < \eta\tau < 2`; beyond that a :class:`StabilityWarning` is issued. (For the
     1-DoF robot the joint sees the effective gain :math:`\eta\|\boldsymbol t_d\|/l_1`, so a
     target inside the circle tolerates a little more and one outside a little less.)
+
+    ``damping`` λ ≥ 0 [m] replaces :math:`J_t^{+}` by the damped pseudo-inverse
+    :math:`J_t^T(J_tJ_t^T + \lambda^2 I)^{-1}`: λ = 0 is the Moore–Penrose path above, exactly;
+    λ > 0 keeps the joint speeds bounded (by :math:`\eta\|\tilde{\boldsymbol t}\|/(2\lambda)`) where
+    :math:`J_t` loses rank, at the price of a slower, slightly biased approach near it.
     """
     theta = list(robot._theta(theta0))
     td = _vector3(td, "td", " in m")
@@ -198,7 +253,9 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
         warnings.warn(f"eta * tau = {eta * tau:g} >= 2: the discrete closed loop is unstable "
                       f"(it converges only for 0 < eta*tau < 2); expect converged=False",
                       StabilityWarning, stacklevel=2)
-    evaluate = _stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta)
+    damping = _damping(damping)
+    evaluate = (_damped_stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta, damping) if damping
+                else _stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta))
 
     def settled(out, previous):
         # the lesson's rule: norm of the finite-difference error derivative
@@ -210,4 +267,4 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
     cols = _columns(rows, thetas, robot.dof)
     n = len(rows)
     return Trajectory(time=np.arange(n) * tau, **cols, td=np.array(td), converged=converged,
-                      iterations=n, tau=tau, eta=eta, threshold=threshold)
+                      iterations=n, tau=tau, eta=eta, threshold=threshold, damping=damping)

@@ -25,7 +25,7 @@ from . import symbolic
 from .dq import DQ, E_, i_, j_, k_, translation, vec3
 
 __all__ = ["rotation_z", "translation_x", "PlanarRobot", "OneDofPlanarRobot", "TwoDofPlanarRobot",
-           "check_finite_vector"]
+           "check_finite_vector", "manipulability"]
 
 
 def _fn(value):
@@ -71,6 +71,22 @@ def check_finite_vector(value, size, name, unit=""):
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite (no NaN or infinity), got {value!r}")
     return tuple(float(v) for v in array)
+
+
+def manipulability(J) -> float:
+    r"""Yoshikawa's manipulability of a planar translation Jacobian, :math:`\sqrt{\det(A A^T)}`.
+
+    ``J`` has shape (3, n) (rows x, y, z, as :meth:`PlanarRobot.translation_jacobian` gives) or
+    (2, n); :math:`A` is its xy rows. It is the area of the ellipse of end-effector velocities
+    reached with :math:`\|\dot{\boldsymbol\theta}\| \le 1`, divided by π, and zero exactly where
+    the robot cannot move in some direction of the plane (always for n = 1). For the 2-DoF
+    robot it is :math:`l_1 l_2 |\sin\theta_2|`.
+    """
+    J = np.asarray(J, dtype=float)
+    if J.ndim != 2 or J.shape[0] not in (2, 3):
+        raise ValueError(f"J must be a translation Jacobian of shape (3, n) or (2, n), got shape {J.shape}")
+    A = J[:2]
+    return math.sqrt(max(float(np.linalg.det(A @ A.T)), 0.0))
 
 
 class PlanarRobot:

@@ -141,3 +141,78 @@ def test_trajectory_is_frozen():
     run = open_loop_velocity_control(ROBOT, 0.3, [1, 0, 0])
     with pytest.raises(Exception):
         run.theta = None
+
+
+# ---------------------------------------------------------------------- damped pseudo-inverse
+SINGULAR = dict(robot=TwoDofPlanarRobot(1, 1), theta0=[0, math.pi / 2])
+
+
+def numpy_damped_loop(robot, theta, td, damping, eta=200.0, tau=0.001, steps=30):
+    """The damped closed loop written with numpy: J^T (J J^T + λ² I)^-1, the 3×3 identity."""
+    thetas, td = [], np.asarray(td, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    for _ in range(steps):
+        J = robot.translation_jacobian(list(theta))
+        damped = J.T @ np.linalg.inv(J @ J.T + damping ** 2 * np.eye(3))
+        thetas.append(theta)
+        theta = theta + tau * (-eta * damped @ (vec3(robot.fkm(list(theta))) - td))
+    return np.array(thetas)
+
+
+@pytest.mark.parametrize("td", [[0, 2, 0], [0.9, 0.6, 0], [0, 2.5, 0]])
+def test_zero_damping_is_the_moore_penrose_run_exactly(td):
+    plain = closed_loop_position_control(SINGULAR["robot"], SINGULAR["theta0"], td, max_iterations=3000)
+    zero = closed_loop_position_control(SINGULAR["robot"], SINGULAR["theta0"], td, max_iterations=3000, damping=0.0)
+    for field in ("theta", "theta_dot", "t", "t_dot", "error"):
+        np.testing.assert_array_equal(getattr(plain, field), getattr(zero, field))
+    assert zero.damping == 0.0 and plain.iterations == zero.iterations
+
+
+@pytest.mark.parametrize("robot,theta0,td,damping", [
+    (TwoDofPlanarRobot(1, 1), [0, math.pi / 2], [0, 2, 0], 0.1),
+    (TwoDofPlanarRobot(1, 0.5), [0.3, -1.2], [0.9, 0.6, 0.2], 0.05),
+    (PlanarRobot([0.5, 0.4, 0.3]), [0.1, 0.2, 0.3], [0.2, 0.7, 0], 0.3),
+    (OneDofPlanarRobot(1), 0.3, [-0.5, 0.2, 0.1], 0.2),
+])
+def test_damped_run_matches_the_numpy_formula(robot, theta0, td, damping):
+    expected = numpy_damped_loop(robot, theta0 if robot.dof > 1 else [theta0], td, damping)
+    for kinematics in ("compiled", "dq"):
+        run = closed_loop_position_control(robot, theta0, td, damping=damping, max_iterations=30,
+                                           threshold=1e-12, kinematics=kinematics)
+        np.testing.assert_allclose(run.theta, expected, atol=1e-12, err_msg=kinematics)
+        np.testing.assert_allclose(run.t_dot, np.einsum("kij,kj->ki", np.array(
+            [robot.translation_jacobian(list(np.atleast_1d(q))) for q in run.theta]), run.theta_dot), atol=1e-12)
+        assert run.damping == damping
+
+
+def test_damping_keeps_joint_speeds_bounded_where_the_arm_is_stretched():
+    # 0.5 m beyond the reach: the Moore–Penrose inverse blows up near the stretched arm
+    td, eta = [0, 2.5, 0], 200.0
+    plain = closed_loop_position_control(**SINGULAR, td=td)
+    assert not plain.converged and np.abs(plain.theta_dot).max() > 1e4
+    for damping in (0.2, 0.3, 0.5):
+        run = closed_loop_position_control(**SINGULAR, td=td, damping=damping)
+        speeds = np.linalg.norm(run.theta_dot, axis=1)
+        # |J^T (J J^T + λ² I)^-1| <= 1 / (2 λ): the joint speed is at most η |error| / (2 λ)
+        assert np.all(speeds <= eta * run.error_norm / (2 * damping) + 1e-9)
+        assert run.converged
+        # it settles at the nearest reachable point, the arm stretched towards the target
+        np.testing.assert_allclose(run.t[-1], [0, 2, 0], atol=1e-3)
+
+
+def test_damped_open_loop_matches_numpy():
+    robot, theta, v, lam = TwoDofPlanarRobot(1, 0.5), np.array([0.3, -1.2]), np.array([0.3, -0.2, 0.1]), 0.1
+    run = open_loop_velocity_control(robot, theta, v, t_final=0.02, damping=lam)
+    for k in range(run.iterations):
+        J = robot.translation_jacobian(list(theta))
+        np.testing.assert_allclose(run.theta[k], theta, atol=1e-12)
+        theta = theta + 0.001 * J.T @ np.linalg.solve(J @ J.T + lam ** 2 * np.eye(3), v)
+    np.testing.assert_allclose(run.final_theta, theta, atol=1e-12)
+
+
+@pytest.mark.parametrize("damping", [-0.1, float("nan"), float("inf"), "0.1", True])
+def test_bad_damping_is_refused(damping):
+    with pytest.raises(ValueError, match="damping .* must be a finite number >= 0"):
+        closed_loop_position_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)
+    with pytest.raises(ValueError, match="damping"):
+        open_loop_velocity_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)

@@ -108,3 +108,18 @@ def test_bad_theta():
         OneDofPlanarRobot(1).translation_jacobian(float("nan"))
     with pytest.raises(TypeError, match="positive real number"):
         OneDofPlanarRobot("1")
+
+
+def test_manipulability_is_l1_l2_sin_theta2_and_zero_when_stretched():
+    from dqlesson.robots import manipulability
+
+    for l1, l2 in [(1, 1), (1, 0.5), (0.7, 1.3)]:
+        robot = TwoDofPlanarRobot(l1, l2)
+        for a, b in ANGLES[:8, :2]:
+            J = robot.translation_jacobian([a, b])
+            assert manipulability(J) == pytest.approx(l1 * l2 * abs(math.sin(b)), abs=1e-12)
+            assert manipulability(J[:2]) == manipulability(J)
+        assert manipulability(robot.translation_jacobian([0.4, 0.0])) == pytest.approx(0, abs=1e-7)
+    assert manipulability(OneDofPlanarRobot(1).translation_jacobian(0.3)) == pytest.approx(0, abs=1e-7)
+    with pytest.raises(ValueError, match=r"shape \(3, n\) or \(2, n\), got shape \(4,\)"):
+        manipulability(np.ones(4))
