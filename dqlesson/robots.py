@@ -73,20 +73,23 @@ def check_finite_vector(value, size, name, unit=""):
     return tuple(float(v) for v in array)
 
 
-def manipulability(J) -> float:
+def manipulability(J):
     r"""Yoshikawa's manipulability of a planar translation Jacobian, :math:`\sqrt{\det(A A^T)}`.
 
     ``J`` has shape (3, n) (rows x, y, z, as :meth:`PlanarRobot.translation_jacobian` gives) or
-    (2, n); :math:`A` is its xy rows. It is the area of the ellipse of end-effector velocities
-    reached with :math:`\|\dot{\boldsymbol\theta}\| \le 1`, divided by π, and zero exactly where
-    the robot cannot move in some direction of the plane (always for n = 1). For the 2-DoF
-    robot it is :math:`l_1 l_2 |\sin\theta_2|`.
+    (2, n), or is a stack of those, shape (k, 3, n); :math:`A` is its xy rows. It is the area
+    of the ellipse of end-effector velocities reached with :math:`\|\dot{\boldsymbol\theta}\| \le 1`,
+    divided by π, and zero exactly where the robot cannot move in some direction of the plane
+    (always for n = 1). For the 2-DoF robot it is :math:`l_1 l_2 |\sin\theta_2|`.
+    Returns a float, or an array (k,) for a stack.
     """
     J = np.asarray(J, dtype=float)
-    if J.ndim != 2 or J.shape[0] not in (2, 3):
-        raise ValueError(f"J must be a translation Jacobian of shape (3, n) or (2, n), got shape {J.shape}")
-    A = J[:2]
-    return math.sqrt(max(float(np.linalg.det(A @ A.T)), 0.0))
+    if J.ndim not in (2, 3) or J.shape[-2] not in (2, 3):
+        raise ValueError(f"J must be a translation Jacobian of shape (3, n) or (2, n), or a stack (k, 3, n), "
+                         f"got shape {J.shape}")
+    A = J[..., :2, :]
+    w = np.sqrt(np.maximum(np.linalg.det(A @ np.swapaxes(A, -1, -2)), 0.0))
+    return float(w) if J.ndim == 2 else w
 
 
 class PlanarRobot:

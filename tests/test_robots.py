@@ -121,5 +121,8 @@ def test_manipulability_is_l1_l2_sin_theta2_and_zero_when_stretched():
             assert manipulability(J[:2]) == manipulability(J)
         assert manipulability(robot.translation_jacobian([0.4, 0.0])) == pytest.approx(0, abs=1e-7)
     assert manipulability(OneDofPlanarRobot(1).translation_jacobian(0.3)) == pytest.approx(0, abs=1e-7)
-    with pytest.raises(ValueError, match=r"shape \(3, n\) or \(2, n\), got shape \(4,\)"):
+    robot = TwoDofPlanarRobot(1, 0.5)
+    stack = np.array([robot.translation_jacobian(q) for q in ANGLES[:5, :2]])
+    np.testing.assert_allclose(manipulability(stack), 0.5 * np.abs(np.sin(ANGLES[:5, 1])), atol=1e-12)
+    with pytest.raises(ValueError, match=r"shape \(3, n\) or \(2, n\), or a stack \(k, 3, n\), got shape \(4,\)"):
         manipulability(np.ones(4))
