@@ -345,63 +345,50 @@ def _method(robot, name, report):
     return method
 
 
-def _check_fkm(robots, report):
+def _check_method(robots, report, name, reference, convert, show, mistakes, more_causes=None):
+    """Compare ``robot.<name>(theta)`` with ``reference(l1, l2, *theta)`` on every input.
+
+    ``convert(value, tolerance)`` turns what came back into an array or a problem text;
+    ``show(value, array)`` formats an answer as the student returned it. The first wrong answer
+    is reported, with the usual mistake (from ``mistakes``, then ``more_causes``) that explains
+    all of them, if one does.
+    """
     answers, first = [], None
     for (l1, l2), robot in robots.items():
-        fkm = _method(robot, "fkm", report)
-        if fkm is None:
+        method = _method(robot, name, report)
+        if method is None:
             return
         tolerance = RELATIVE_TOLERANCE * (l1 + l2)
         for theta in CONFIGURATIONS:
-            expected = _fkm(l1, l2, *theta)
-            ok, value = _call(fkm, list(theta))
-            where = f"fkm({_theta(theta)}) with {_lengths(l1, l2)}"
-            if not ok:
-                report.add("fkm", FAILED, f"{where} {value}")
-                return
-            t, problem = _translation_of(value, tolerance)
+            where = f"{name}({_theta(theta)}) with {_lengths(l1, l2)}"
+            ok, value = _call(method, list(theta))
+            answer, problem = convert(value, tolerance) if ok else (None, value)
             if problem:
-                report.add("fkm", FAILED, f"{where} {problem}")
+                report.add(name, FAILED, f"{where} {problem}")
                 return
-            answers.append(((l1, l2, *theta), t))
-            if first is None and not np.allclose(t, expected, rtol=0, atol=tolerance):
-                shown = (lambda v: repr(DQ(list(v)))) if _as_dq(value) is not None else _vector
-                first = f"{where} gave {shown(t)}, expected {shown(expected)}"
+            answers.append(((l1, l2, *theta), answer))
+            expected = reference(l1, l2, *theta)
+            if first is None and not np.allclose(answer, expected, rtol=0, atol=tolerance):
+                first = f"{where} gave {show(value, answer)}, expected {show(value, expected)}"
     if first is None:
-        report.add("fkm", PASSED, f"right for {len(answers)} inputs ({len(LENGTHS)} length pairs × "
-                                  f"{len(CONFIGURATIONS)} joint values)")
+        report.add(name, PASSED, f"right for {len(answers)} inputs ({len(LENGTHS)} length pairs × "
+                                 f"{len(CONFIGURATIONS)} joint values)")
         return
-    cause = _diagnose(_FKM_MISTAKES, answers, RELATIVE_TOLERANCE * 4)
-    report.add("fkm", FAILED, first + (f" — it looks as if {cause}" if cause else ""))
+    tolerance = RELATIVE_TOLERANCE * 4
+    cause = _diagnose(mistakes, answers, tolerance) or (more_causes(answers, tolerance) if more_causes else None)
+    report.add(name, FAILED, first + (f" — it looks as if {cause}" if cause else ""))
+
+
+def _check_fkm(robots, report):
+    def show(value, t):
+        return repr(DQ(list(t))) if _as_dq(value) is not None else _vector(t)
+
+    _check_method(robots, report, "fkm", _fkm, _translation_of, show, _FKM_MISTAKES)
 
 
 def _check_jacobian(robots, report):
-    answers, first = [], None
-    for (l1, l2), robot in robots.items():
-        jacobian = _method(robot, "translation_jacobian", report)
-        if jacobian is None:
-            return
-        tolerance = RELATIVE_TOLERANCE * (l1 + l2)
-        for theta in CONFIGURATIONS:
-            expected = _jacobian(l1, l2, *theta)
-            ok, value = _call(jacobian, list(theta))
-            where = f"translation_jacobian({_theta(theta)}) with {_lengths(l1, l2)}"
-            if not ok:
-                report.add("translation_jacobian", FAILED, f"{where} {value}")
-                return
-            J, problem = _jacobian_of(value)
-            if problem:
-                report.add("translation_jacobian", FAILED, f"{where} {problem}")
-                return
-            answers.append(((l1, l2, *theta), J))
-            if first is None and not np.allclose(J, expected, rtol=0, atol=tolerance):
-                first = f"{where} gave {_matrix(J)}, expected {_matrix(expected)}"
-    if first is None:
-        report.add("translation_jacobian", PASSED, f"right for {len(answers)} inputs")
-        return
-    tolerance = RELATIVE_TOLERANCE * 4
-    cause = _diagnose(_JACOBIAN_MISTAKES, answers, tolerance) or _sign_slip(answers, tolerance)
-    report.add("translation_jacobian", FAILED, first + (f" — it looks as if {cause}" if cause else ""))
+    _check_method(robots, report, "translation_jacobian", _jacobian, lambda value, tolerance: _jacobian_of(value),
+                  lambda value, J: _matrix(J), _JACOBIAN_MISTAKES, _sign_slip)
 
 
 def _jacobian_of(value):
