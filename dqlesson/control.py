@@ -13,6 +13,7 @@ SVD ``pinv`` — which gives the same trajectory, only slower.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 import warnings
@@ -23,7 +24,8 @@ from .dq import DQ, is_pure, vec3
 from .robots import check_finite_vector
 
 __all__ = ["Trajectory", "open_loop_velocity_control", "closed_loop_position_control",
-           "StabilityWarning"]
+           "StabilityWarning", "BatchTrajectory", "closed_loop_position_control_batch",
+           "open_loop_velocity_control_batch"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
 MAX_SAMPLES = 1_000_000
@@ -211,3 +213,228 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
     n = len(rows)
     return Trajectory(time=np.arange(n) * tau, **cols, td=np.array(td), converged=converged,
                       iterations=n, tau=tau, eta=eta, threshold=threshold)
+
+
+# ---------------------------------------------------------------------- batched runs
+@dataclasses.dataclass(frozen=True, eq=False)
+class BatchTrajectory:
+    """B controller runs stepped together; run b is what the one-at-a-time controller returns.
+
+    Per run (shape (B, ...)): ``iterations``, ``converged``, ``final_theta`` (B, n), the
+    inputs ``td`` (B, 3) (closed loop) or ``td_dot`` (B, 3) (open loop), ``tau``, ``eta``,
+    ``damping`` (B,). The histories ``time`` (K, B), ``theta`` (K, B, n), ``theta_dot``,
+    ``t``, ``t_dot``, ``error`` (K, B, 3) have K = max(iterations) samples and are built on
+    first use; after a run stops its rows repeat its last sample (the run is frozen).
+    :meth:`run` gives one run as a :class:`Trajectory`.
+    """
+
+    iterations: np.ndarray
+    converged: np.ndarray
+    final_theta: np.ndarray
+    tau: np.ndarray
+    damping: np.ndarray
+    td: np.ndarray | None = None
+    td_dot: np.ndarray | None = None
+    eta: np.ndarray | None = None
+    threshold: float | None = None
+    #: per step: (indices of the runs still going, their theta (b, n), their rows (b, 9 + n))
+    steps: tuple = dataclasses.field(default=(), repr=False)
+
+    @property
+    def size(self) -> int:
+        """The number of runs B."""
+        return len(self.iterations)
+
+    def run(self, b) -> Trajectory:
+        """Run ``b`` as the :class:`Trajectory` the one-at-a-time controller gives."""
+        b = int(b) if isinstance(b, numbers.Integral) and not isinstance(b, bool) else b
+        if not isinstance(b, int) or not -self.size <= b < self.size:
+            raise ValueError(f"run index must be a whole number in [0, {self.size}), got {b!r}")
+        b %= self.size
+        n = int(self.iterations[b])
+        thetas, rows = [], []
+        for index, theta, out in self.steps[:n]:
+            j = np.searchsorted(index, b)
+            thetas.append(theta[j])
+            rows.append(out[j])
+        cols = _columns(rows, thetas, self.final_theta.shape[1])
+        tau = float(self.tau[b])
+        if self.td is None:
+            del cols["error"]
+            return Trajectory(time=np.arange(n) * tau, **cols, td_dot=np.tile(self.td_dot[b], (n, 1)),
+                              iterations=n, tau=tau)
+        return Trajectory(time=np.arange(n) * tau, **cols, td=self.td[b].copy(), converged=bool(self.converged[b]),
+                          iterations=n, tau=tau, eta=float(self.eta[b]), threshold=self.threshold)
+
+    def _history(self, columns):
+        K, B = int(self.iterations.max()), self.size
+        width = columns.stop - columns.start if isinstance(columns, slice) else self.final_theta.shape[1]
+        out = np.empty((K, B, width))
+        for k, (index, theta, rows) in enumerate(self.steps):
+            out[k, index] = theta if columns is None else rows[:, columns]
+        # frozen runs: sample k of run b is sample min(k, iterations[b] - 1)
+        last = np.minimum(np.arange(K)[:, None], self.iterations[None, :] - 1)
+        return out[last, np.arange(B)[None, :]]
+
+    @functools.cached_property
+    def time(self) -> np.ndarray:
+        """(K, B) sample times k·tau [s] (frozen after each run stops)."""
+        k = np.minimum(np.arange(int(self.iterations.max()))[:, None], self.iterations[None, :] - 1)
+        return k * self.tau[None, :]
+
+    @functools.cached_property
+    def theta(self) -> np.ndarray:
+        """(K, B, n) joint values used in step k [rad]."""
+        return self._history(None)
+
+    @functools.cached_property
+    def t(self) -> np.ndarray:
+        """(K, B, 3) end-effector translation [m]."""
+        return self._history(slice(0, 3))
+
+    @functools.cached_property
+    def error(self) -> np.ndarray:
+        """(K, B, 3) t − td [m] (closed loop)."""
+        return self._history(slice(3, 6)) if self.td is not None else None
+
+    @functools.cached_property
+    def theta_dot(self) -> np.ndarray:
+        """(K, B, n) commanded joint velocities [rad/s]."""
+        n = self.final_theta.shape[1]
+        return self._history(slice(6, 6 + n))
+
+    @functools.cached_property
+    def t_dot(self) -> np.ndarray:
+        """(K, B, 3) achieved task velocities J theta_dot [m/s]."""
+        n = self.final_theta.shape[1]
+        return self._history(slice(6 + n, 9 + n))
+
+    @property
+    def error_norm(self) -> np.ndarray:
+        """(K, B) ‖t − td‖ [m] (closed loop)."""
+        return np.linalg.norm(self.error, axis=-1)
+
+
+def _batch(value, width, name, unit, batch_axis=True):
+    """``value`` as a float array (B, width) (or (B,) for width None), B = 1 for one value."""
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be real number(s){unit}, got {value!r}") from None
+    if width is None:
+        if array.ndim > 1:
+            raise ValueError(f"{name} must be one number or one per run (shape (B,)){unit}, got shape {array.shape}")
+        array = array.reshape(-1)
+    else:
+        if width == 1 and array.ndim <= 1:
+            array = array.reshape(-1, 1)
+        if array.ndim == 1:
+            array = array[None, :]
+        if array.ndim != 2 or array.shape[1] != width:
+            raise ValueError(f"{name} must have shape ({width},) or (B, {width}){unit}, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite (no NaN or infinity), got {value!r}")
+    return array
+
+
+def _broadcast_runs(**arrays):
+    """Broadcast the leading (batch) axis of every array to a common B; copies."""
+    sizes = {len(a) for a in arrays.values()} - {1}
+    if len(sizes) > 1:
+        raise ValueError("the batched inputs must have 1 or the same number B of runs, got "
+                         + ", ".join(f"{k}: {len(a)}" for k, a in arrays.items()))
+    B = sizes.pop() if sizes else 1
+    return B, {k: np.array(np.broadcast_to(a, (B, *a.shape[1:]))) for k, a in arrays.items()}
+
+
+def _positive_runs(value, name, meaning, allow_zero=False):
+    array = _batch(value, None, name, "")
+    if np.any(array < 0) or (not allow_zero and np.any(array == 0)):
+        bound = "0 <=" if allow_zero else "0 <"
+        raise ValueError(f"{name} ({meaning}) must be positive and finite ({bound} {name} < inf), got {value!r}")
+    return array
+
+
+def _run_batch(robot, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None):
+    """All runs of ``_run`` at once; each run stops by its own rule. Returns the BatchTrajectory fields."""
+    kin, n = robot.batch_kinematics, robot.dof
+    B = len(theta)
+    active = np.arange(B)
+    iterations, converged = np.full(B, n_steps), np.zeros(B, dtype=bool)
+    final_theta = np.empty_like(theta)
+    steps, previous = [], None
+    for k in range(n_steps):
+        rows = kin.step(theta, td, td_dot, eta, damping)
+        steps.append((active, theta, rows))
+        following = theta + tau[:, None] * rows[:, 6:6 + n]
+        stop = np.zeros(len(active), dtype=bool)
+        if threshold is not None and k:
+            # the single run's rule, with its order of operations
+            d = (rows[:, 3:6] - previous) / tau[:, None]
+            stop = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + d[:, 2] ** 2) <= threshold
+            converged[active[stop]] = True
+        stop |= ~np.isfinite(following).all(axis=1)
+        previous = rows[:, 3:6]
+        if stop.any():
+            iterations[active[stop]] = k + 1
+            final_theta[active[stop]] = following[stop]
+            keep = ~stop
+            active, following, previous = active[keep], following[keep], previous[keep]
+            td, td_dot, eta, tau, damping = td[keep], td_dot[keep], eta[keep], tau[keep], damping[keep]
+        theta = following
+        if not active.size:
+            break
+    final_theta[active] = theta
+    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(steps))
+
+
+def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
+                                       max_iterations=10_000, *, damping=0.0) -> BatchTrajectory:
+    r"""Many runs of :func:`closed_loop_position_control` at once, over a batch axis.
+
+    ``theta0`` (B, n) or (n,) [rad] (a 1-DoF robot also takes (B,)), ``td`` (B, 3) or (3,) [m],
+    ``eta`` [1/s], ``tau`` [s] and ``damping`` [m] one number or (B,): inputs of one run are
+    shared by all. Each run follows the one-at-a-time loop and its stopping rule exactly, and
+    stops on its own; ``.run(b)`` equals the single run with run b's inputs. With
+    ``damping`` λ > 0 the run uses the damped pseudo-inverse
+    :math:`J^T(JJ^T + \lambda^2 I)^{-1}` instead of :math:`J^+`.
+    One :class:`StabilityWarning` names the runs with ητ ≥ 2.
+    """
+    theta = _batch(theta0, robot.dof, "theta0", " in radians")
+    td = _batch(td, 3, "td", " in m")
+    eta = _positive_runs(eta, "eta", "control gain in 1/s")
+    tau = _positive_runs(tau, "tau", "sampling time in s")
+    damping = _positive_runs(damping, "damping", "damping of the pseudo-inverse in m", allow_zero=True)
+    threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) \
+            or not 1 <= max_iterations <= MAX_SAMPLES:
+        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {max_iterations!r}")
+    B, a = _broadcast_runs(theta=theta, td=td, eta=eta, tau=tau, damping=damping)
+    unstable = np.count_nonzero(a["eta"] * a["tau"] >= 2)
+    if unstable:
+        warnings.warn(f"{unstable} of {B} runs have eta * tau >= 2: the discrete closed loop is unstable "
+                      f"(it converges only for 0 < eta*tau < 2); expect converged=False",
+                      StabilityWarning, stacklevel=2)
+    fields = _run_batch(robot, a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"], a["damping"],
+                        int(max_iterations), threshold)
+    return BatchTrajectory(**fields, tau=a["tau"], damping=a["damping"], td=a["td"], eta=a["eta"],
+                           threshold=threshold)
+
+
+def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=0.001, t_final=0.25) -> BatchTrajectory:
+    """Many runs of :func:`open_loop_velocity_control` at once: ``theta0`` (B, n) or (n,) [rad],
+    ``td_dot`` (B, 3) or (3,) [m/s]; ``tau`` and ``t_final`` are shared. ``.run(b)`` equals
+    the single run (``converged`` is True for every run that stayed finite)."""
+    theta = _batch(theta0, robot.dof, "theta0", " in radians")
+    td_dot = _batch(td_dot, 3, "td_dot", " in m/s")
+    tau = _positive(tau, "tau", "sampling time in s")
+    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
+        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
+    n = math.floor(t_final / tau + 1e-9) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
+    B, a = _broadcast_runs(theta=theta, td_dot=td_dot)
+    fields = _run_batch(robot, a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B), np.full(B, tau),
+                        np.zeros(B), n)
+    fields["converged"] = fields["iterations"] == n
+    return BatchTrajectory(**fields, tau=np.full(B, tau), damping=np.zeros(B), td_dot=a["td_dot"])

@@ -25,7 +25,7 @@ from . import symbolic
 from .dq import DQ, E_, i_, j_, k_, translation, vec3
 
 __all__ = ["rotation_z", "translation_x", "PlanarRobot", "OneDofPlanarRobot", "TwoDofPlanarRobot",
-           "check_finite_vector"]
+           "check_finite_vector", "BatchKinematics"]
 
 
 def _fn(value):
@@ -174,6 +174,11 @@ class PlanarRobot:
         """The numeric fast path: FKM, Jacobian and its pseudo-inverse, compiled once per dof."""
         return CompiledKinematics(self.dof, self._numeric_lengths())
 
+    @functools.cached_property
+    def batch_kinematics(self):
+        """The same fast path over a batch axis (numpy arrays of many joint vectors at once)."""
+        return BatchKinematics(self.dof, self._numeric_lengths())
+
     def _numeric_lengths(self):
         if any(isinstance(l, sympy.Basic) for l in self._lengths):
             raise TypeError(f"{self!r} has symbolic lengths; give numbers to compute numerically")
@@ -264,7 +269,10 @@ class CompiledKinematics:
         td, v_ff = np.asarray(td, dtype=float), np.asarray(td_dot, dtype=float)
 
         def evaluate(theta):
-            out = step(*theta, *args)
+            try:
+                out = step(*theta, *args)
+            except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
+                out = [0.0]
             if abs(out[-1]) > singular:
                 return out
             J = self.jacobian(theta)
@@ -353,3 +361,74 @@ class TwoDofPlanarRobot(PlanarRobot):
 
     def __repr__(self):
         return f"TwoDofPlanarRobot({self.l1!r}, {self.l2!r})"
+
+
+class BatchKinematics:
+    r"""FKM, Jacobian and one control step of a planar chain for many joint vectors at once.
+
+    The expressions are those of :class:`CompiledKinematics`, compiled for numpy, so run b of
+    a batch gets the numbers a one-at-a-time evaluation gets (to the last bit or two). Joint
+    values are arrays of shape (B, n) [rad]; lengths are fixed.
+    """
+
+    def __init__(self, dof, lengths):
+        self.dof = dof
+        self.lengths = tuple(float(l) for l in lengths)
+        self._step, self._fkm_jacobian = _compiled(dof, "numpy")
+        self._singular = CompiledKinematics.SINGULAR * sum(l * l for l in self.lengths) ** 2
+
+    @staticmethod
+    def _stack(values, batch):
+        # lambdify returns constant entries (the zero z row) as bare numbers: give them the batch shape
+        return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (batch,)) for v in values], axis=-1)
+
+    def _flat(self, theta):
+        theta = np.asarray(theta, dtype=float)
+        if theta.shape[-1:] != (self.dof,):
+            raise ValueError(f"theta must have shape (..., {self.dof}) in radians, got {theta.shape}")
+        return theta.reshape(-1, self.dof)
+
+    def fkm_jacobian(self, theta):
+        """Translations (..., 3) [m] and Jacobians (..., 3, n) of joint values (..., n)."""
+        flat = self._flat(theta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = self._stack(self._fkm_jacobian(*flat.T, *self.lengths), len(flat))
+        shape = np.shape(theta)[:-1]
+        return out[:, :3].reshape(*shape, 3), out[:, 3:].reshape(*shape, 3, self.dof)
+
+    def fkm(self, theta):
+        """Translations of joint values (..., n): shape (..., 3) [m]."""
+        return self.fkm_jacobian(theta)[0]
+
+    def jacobian(self, theta):
+        """Translation Jacobians of joint values (..., n): shape (..., 3, n)."""
+        return self.fkm_jacobian(theta)[1]
+
+    def step(self, theta, td, td_dot, eta, damping=None):
+        r"""One step of :math:`\dot{\boldsymbol\theta} = J^{+}(\dot{\boldsymbol t}_d - \eta(\boldsymbol t - \boldsymbol t_d))` for B runs.
+
+        ``theta`` (B, n), ``td`` and ``td_dot`` (B, 3), ``eta`` and ``damping`` (B,). Returns
+        (B, 9 + n): ``[t, t - td, theta_dot, J theta_dot]``. Runs near a singularity use
+        numpy's SVD ``pinv`` (as the one-at-a-time path does); runs with ``damping`` λ > 0 use
+        the damped pseudo-inverse :math:`J^T(JJ^T + \lambda^2 I)^{-1}`.
+        """
+        n, batch = self.dof, len(theta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = self._stack(self._step(*theta.T, *self.lengths, *td.T, *td_dot.T, eta), batch)
+        # NaN determinants (0/0 at an exact singularity) fail the comparison and take the SVD path
+        exact = ~(np.abs(out[:, -1]) > self._singular)
+        if damping is not None:
+            exact |= damping > 0
+        rows = out[:, :9 + n]
+        if exact.any():
+            rows = rows.copy()
+            t, J = self.fkm_jacobian(theta[exact])
+            v = td_dot[exact] - eta[exact, None] * (t - td[exact])
+            lam = damping[exact] if damping is not None else np.zeros(len(J))
+            inverse, plain, Jt = np.empty((len(J), n, 3)), lam == 0, np.swapaxes(J, 1, 2)
+            inverse[plain] = np.linalg.pinv(J[plain])
+            lam2 = lam[~plain, None, None] ** 2
+            inverse[~plain] = Jt[~plain] @ np.linalg.inv(J[~plain] @ Jt[~plain] + lam2 * np.eye(3))
+            theta_dot = (inverse @ v[:, :, None])[:, :, 0]
+            rows[exact] = np.concatenate([t, t - td[exact], theta_dot, (J @ theta_dot[:, :, None])[:, :, 0]], axis=1)
+        return rows

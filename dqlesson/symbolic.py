@@ -8,6 +8,9 @@ angles, so that the translation of the lesson's pose reads
 from __future__ import annotations
 
 import sympy
+from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import precedence
+from sympy.printing.pycode import PythonCodePrinter
 from sympy.simplify.fu import TR8, TR10i
 
 __all__ = ["joint_symbols", "length_symbols", "combine_angles", "simplify_dq", "jacobian",
@@ -69,4 +72,35 @@ def lambdify(arguments, expressions, module="math"):
     ``module="math"`` gives a function of Python floats returning a list of floats;
     ``module="numpy"`` one that works elementwise on arrays.
     """
-    return sympy.lambdify(arguments, list(expressions), modules=module, cse=True)
+    printer = {"numpy": _NumPyPrinter, "math": _MathPrinter}.get(module)
+    if printer is not None:  # the settings lambdify gives its own printers
+        printer = printer({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True,
+                           "user_functions": {}})
+    return sympy.lambdify(arguments, list(expressions), modules=module, cse=True, printer=printer)
+
+
+class _SameRounding:
+    """Powers printed so that the math and the numpy function round alike, bit for bit.
+
+    Python's ``x**2`` goes through the C library's ``pow``, which now and then differs from
+    the correctly rounded ``x*x`` numpy computes; numpy's ``x**(-1.0)`` can differ from ``1/x``.
+    A batched run amplifies such a last bit until it leaves the one-at-a-time run, so both
+    printers write ``x*x`` and ``1/x``.
+    """
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.is_commutative and not rational:
+            if expr.exp == 2:
+                base = self.parenthesize(expr.base, precedence(expr), strict=False)
+                return f"{base}*{base}"
+            if expr.exp == -1:
+                return f"1/{self.parenthesize(expr.base, precedence(expr), strict=False)}"
+        return super()._print_Pow(expr, rational=rational)
+
+
+class _MathPrinter(_SameRounding, PythonCodePrinter):
+    pass
+
+
+class _NumPyPrinter(_SameRounding, NumPyPrinter):
+    pass
