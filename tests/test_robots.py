@@ -108,3 +108,55 @@ def test_bad_theta():
         OneDofPlanarRobot(1).translation_jacobian(float("nan"))
     with pytest.raises(TypeError, match="positive real number"):
         OneDofPlanarRobot("1")
+
+
+def test_seven_link_chain_symbolic_equals_numeric_and_finite_differences():
+    lengths = [0.5, 0.45, 0.4, 0.35, 0.3, 0.25, 0.2]
+    q, l = joint_symbols(7), length_symbols(7)
+    symbolic_robot, robot = PlanarRobot(l), PlanarRobot(lengths)
+    t, J = vec3(symbolic_robot.fkm(q)), symbolic_robot.translation_jacobian(q)
+    theta = np.random.default_rng(77).uniform(-math.pi, math.pi, 7)
+    values = {**dict(zip(q, theta)), **dict(zip(l, lengths))}
+    # against the joint positions summed by hand: the end effector is sum_i l_i (cos, sin)(theta_1 + ... + theta_i)
+    phi = np.cumsum(theta)
+    by_hand = [np.dot(lengths, np.cos(phi)), np.dot(lengths, np.sin(phi)), 0.0]
+    np.testing.assert_allclose(np.array(t.subs(values), dtype=float).ravel(), by_hand, atol=1e-12)
+    np.testing.assert_allclose(vec3(robot.fkm(theta)), by_hand, atol=1e-12)
+    np.testing.assert_allclose(np.array(J.subs(values), dtype=float), robot.translation_jacobian(theta), atol=1e-12)
+    fd = finite_difference_jacobian(lambda x: vec3(robot.fkm(list(x))), theta)
+    np.testing.assert_allclose(robot.translation_jacobian(theta), fd, atol=1e-8)
+
+
+def test_batch_kinematics_equal_the_one_at_a_time_path():
+    robot = PlanarRobot([0.5, 0.4, 0.3])
+    theta = np.random.default_rng(3).uniform(-4, 4, (2, 5, 3))
+    t, J = robot.batch_kinematics.fkm_jacobian(theta)
+    assert t.shape == (2, 5, 3) and J.shape == (2, 5, 3, 3)
+    for index in np.ndindex(2, 5):
+        np.testing.assert_array_equal(t[index], robot.kinematics.fkm(theta[index]))
+        np.testing.assert_array_equal(J[index], robot.kinematics.jacobian(theta[index]))
+    with pytest.raises(ValueError, match=r"theta must have shape \(\.\.\., 3\)"):
+        robot.batch_kinematics.fkm(np.zeros((4, 2)))
+
+
+@pytest.mark.parametrize("dof", [3, 5, 7])
+def test_plot_draws_every_joint_of_longer_chains(dof):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    robot = PlanarRobot([1.5 / dof] * dof)
+    theta = np.linspace(0.2, 0.8, dof)
+    ax = robot.plot(theta)
+    links = ax.lines[0]
+    np.testing.assert_allclose(np.c_[links.get_xdata(), links.get_ydata()], robot.joint_positions(theta)[:, :2])
+    assert len(ax.lines[1].get_xdata()) == dof - 1  # the joints between base and end effector
+    plt.close(ax.figure)
+
+
+def test_two_dof_compiled_step_at_the_exact_singularity():
+    step = TwoDofPlanarRobot(1.0, 1.0).kinematics.stepper((0.0, 1.0, 0.0), (0.0, 0.0, 0.0), 200.0)
+    out = step([0.0, 0.0])  # stretched along x: the closed form would divide by zero
+    J = np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 0.0]])
+    np.testing.assert_allclose(out[6:8], np.linalg.pinv(J) @ (-200 * np.array([2.0, -1.0, 0.0])), atol=1e-12)
