@@ -2,15 +2,21 @@
 in the same run (never used as a timed test).
 
 Baseline: the lesson's closed-loop controller for the 1-DoF robot written as a plain
-Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²).
+Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²). Also: batched
+runs against the same runs one at a time, the symbolic derivation for n = 1 … 7 links, and
+the time from a slider change to a re-rendered figure in a panel.
 """
 from __future__ import annotations
 
 import math
 import time
 
-from .control import closed_loop_position_control, open_loop_velocity_control
-from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
+import numpy as np
+from sympy.core.cache import clear_cache
+
+from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
+from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot, derive_kinematics
+from .symbolic import joint_symbols, length_symbols
 
 LESSON_CLOSED = dict(theta0=1.38841, td=(0.16, -0.78, 0.0))
 LESSON_OPEN = dict(theta0=-3.58, td_dot=(3.29, 3.7, 3.5))
@@ -69,11 +75,98 @@ def controller_rows():
     return rows
 
 
+def batch_row(runs=10_000, sample=500, seed=0):
+    """Seconds for ``runs`` 1-DoF closed-loop runs (η = 200, τ = 1 ms) batched, and one at a time.
+
+    Random θ0 in [−π, π], targets in [−2, 2]². The one-at-a-time time is measured on the first
+    ``sample`` runs and extrapolated by the number of steps (runs differ in length).
+    """
+    rng = np.random.default_rng(seed)
+    theta0 = rng.uniform(-math.pi, math.pi, runs)
+    td = np.c_[rng.uniform(-2, 2, (runs, 2)), np.zeros(runs)]
+    robot = OneDofPlanarRobot(1.0)
+    closed_loop_position_control_batch(robot, theta0[:2], td[:2])  # compile before timing
+    best = math.inf
+    for _ in range(3):
+        start = time.perf_counter()
+        batch = closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001)
+        best = min(best, time.perf_counter() - start)
+    start = time.perf_counter()
+    for b in range(sample):
+        closed_loop_position_control(robot, theta0[b], td[b], eta=200.0, tau=0.001)
+    single = (time.perf_counter() - start) * batch.iterations.sum() / batch.iterations[:sample].sum()
+    return best, single, batch
+
+
+def derivation_rows(max_dof=7):
+    """Seconds to derive FKM + Jacobian (+ pseudo-inverse) from scratch for n = 1 … max_dof."""
+    rows = []
+    for n in range(1, max_dof + 1):
+        clear_cache()  # sympy's expression cache would carry work over from n - 1 and from the first timing
+        start = time.perf_counter()
+        robot, q = PlanarRobot(length_symbols(n)), joint_symbols(n)
+        robot.fkm(q)
+        robot.translation_jacobian(q)
+        fkm_jacobian = time.perf_counter() - start
+        clear_cache()
+        start = time.perf_counter()
+        derive_kinematics.__wrapped__(n)  # bypass the lru_cache
+        rows.append((n, fkm_jacobian, time.perf_counter() - start))
+    return rows
+
+
+def slider_row(repeat=10):
+    """Seconds from ``slider.value = x`` to a re-rendered figure in the FKM panel, or None."""
+    try:
+        from . import widgets
+    except ImportError:
+        return None
+    if not hasattr(widgets, "fkm_panel"):
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    panel = widgets.fkm_panel()
+    slider = next(w for w in _walk(panel) if hasattr(w, "min") and hasattr(w, "max") and isinstance(w.value, float))
+    values = np.linspace(slider.min, slider.max, repeat + 1)
+    best = math.inf
+    for x in values[1:]:
+        start = time.perf_counter()
+        slider.value = float(x)  # the handler redraws synchronously
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def _walk(widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _walk(child)
+
+
 def main():
     print("Controller cost per step (ratio = time / baseline, same run)")
     print(f"{'case':58s} {'us/step':>9s} {'ratio':>7s}")
     for name, seconds, base in controller_rows():
         print(f"{name:58s} {seconds * 1e6:9.2f} {seconds / base:7.2f}")
+
+    batched, single, batch = batch_row()
+    print(f"\nBatched runs: {batch.size} closed-loop runs of the 1-DoF robot, eta = 200, tau = 1 ms,")
+    print("random theta0 in [-pi, pi] and targets in [-2, 2]^2 "
+          f"({batch.iterations.sum()} steps, {np.count_nonzero(batch.converged)} converged)")
+    print(f"  batched (one call)      {batched:8.3f} s   (target <= 1 s: {'met' if batched <= 1 else 'MISSED'})")
+    print(f"  one at a time           {single:8.3f} s   (500 runs timed, extrapolated by steps)")
+    print(f"  ratio one-at-a-time / batched {single / batched:6.1f}")
+    print(f"  batched cost per run-step {batched / batch.iterations.sum() * 1e6:.2f} us "
+          f"(plain-float loop per step: see the baseline row above)")
+
+    print("\nSymbolic derivation from scratch (n links)")
+    print(f"{'n':>3s} {'fkm + Jacobian [s]':>19s} {'derive_kinematics [s]':>22s}")
+    for n, fkm_jacobian, derive in derivation_rows():
+        print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
+
+    seconds = slider_row()
+    print("\nSlider change -> re-rendered figure (fkm_panel): "
+          + ("n/a (widgets not available)" if seconds is None else f"{seconds * 1e3:.1f} ms (best of 10)"))
 
 
 if __name__ == "__main__":
