@@ -1,0 +1,170 @@
+r"""Explorations beyond the lesson: maps and runs computed with the batched controllers.
+
+Every function returns numbers (numpy arrays, frozen dataclasses, :class:`BatchTrajectory`);
+the plots are in :mod:`dqlesson.drawing`, the panels in the widgets module. Each map is one
+call of a batched controller over all its grid points.
+
+* :func:`gain_sampling_map` — iterations to converge over the gain η and sampling time τ.
+* :func:`final_point_map` — where the 1-DoF robot ends for every initial angle and target direction.
+* :func:`manipulability` — :math:`w = \sigma_1\sigma_2` of the xy rows of the Jacobian.
+* :func:`damping_comparison` — pseudo-inverse against damped pseudo-inverse on one task.
+* :func:`null_space` — the joint motions of a redundant chain that leave the end effector in place.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+
+from .control import StabilityWarning, closed_loop_position_control_batch
+from .robots import OneDofPlanarRobot, TwoDofPlanarRobot, check_finite_vector
+
+__all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",
+           "manipulability", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD"]
+
+#: The lesson's closed-loop defaults: initial angle [rad] and target [m].
+LESSON_THETA0 = 1.38841
+LESSON_TD = (0.16, -0.78, 0.0)
+
+
+def _grid(values, name, low=-math.inf):
+    array = np.asarray(values, dtype=float).ravel()
+    if array.size < 1 or not np.all(np.isfinite(array)) or np.any(array <= low):
+        raise ValueError(f"{name} must be finite numbers above {low:g}, got {values!r}")
+    return array
+
+
+@dataclasses.dataclass(frozen=True)
+class GainSamplingMap:
+    """Closed-loop runs over a grid of gains and sampling times.
+
+    ``eta`` (E,) [1/s], ``tau`` (T,) [s]; ``iterations`` and ``converged`` have shape (T, E);
+    ``limit`` is the largest stable ητ of the linearised loop for this robot and target
+    (2 for a robot that can move in every task direction it is asked to, 2 l1/|t_d| for
+    the 1-DoF robot).
+    """
+
+    eta: np.ndarray
+    tau: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+    limit: float
+    max_iterations: int
+
+
+def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD, max_iterations=2000):
+    r"""Iterations to converge (or not) for every η in ``etas`` and τ in ``taus``.
+
+    The linearised error obeys :math:`\tilde t_{k+1} = (1 - g)\tilde t_k` with the discrete
+    gain :math:`g = \eta\tau` for a chain that moves freely in the plane; the 1-DoF robot
+    turns on a circle, where :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi_d)`
+    and :math:`g = \eta\tau|t_d|/l_1`. Both converge only for 0 < g < 2.
+    """
+    robot = OneDofPlanarRobot(1.0) if robot is None else robot
+    eta, tau = _grid(etas, "etas", 0), _grid(taus, "taus", 0)
+    E, T = np.meshgrid(eta, tau)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StabilityWarning)  # the unstable corner is the point of the map
+        runs = closed_loop_position_control_batch(robot, theta0, td, eta=E.ravel(), tau=T.ravel(),
+                                                  max_iterations=max_iterations)
+    td = np.asarray(td, dtype=float)
+    limit = 2 * robot.lengths[0] / np.linalg.norm(td[:2]) if robot.dof == 1 else 2.0
+    return GainSamplingMap(eta, tau, runs.iterations.reshape(E.shape), runs.converged.reshape(E.shape),
+                           float(limit), max_iterations)
+
+
+@dataclasses.dataclass(frozen=True)
+class FinalPointMap:
+    r"""Where the 1-DoF robot ends, for initial angles ``theta0`` (A,) and target directions ``phi`` (P,).
+
+    ``offset`` (P, A) is the final angle minus the target direction, wrapped to (−π, π]:
+    0 at the nearest point of the circle, ±π at the farthest. ``iterations`` and ``converged``
+    (P, A); ``distance`` is |t_d| [m].
+    """
+
+    theta0: np.ndarray
+    phi: np.ndarray
+    distance: float
+    offset: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+
+    @property
+    def stuck(self) -> np.ndarray:
+        """(P, A) runs that stopped nearer the farthest point than the nearest."""
+        return np.abs(self.offset) > math.pi / 2
+
+
+def _wrap(angle):
+    return np.angle(np.exp(1j * angle))
+
+
+def final_point_map(theta0s, phis, distance=0.8, l1=1.0, eta=200.0, tau=0.001, max_iterations=5000):
+    r"""Run the 1-DoF closed loop from every angle in ``theta0s`` to every target
+    :math:`|t_d|(\cos\varphi, \sin\varphi, 0)` with φ in ``phis``; one batch.
+
+    The loop is :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi)`: the nearest point
+    (θ = φ) is a stable equilibrium, the farthest (θ = φ + π) an unstable one, where
+    :math:`J^+\tilde t = 0` and the stopping rule — "the error no longer changes" — is met at once.
+    """
+    theta0, phi = _grid(theta0s, "theta0s"), _grid(phis, "phis")
+    if not (isinstance(distance, (int, float)) and math.isfinite(distance) and distance > 0):
+        raise ValueError(f"distance (|td| in m) must be a positive, finite number, got {distance!r}")
+    A, P = np.meshgrid(theta0, phi)
+    td = np.c_[distance * np.cos(P.ravel()), distance * np.sin(P.ravel()), np.zeros(P.size)]
+    runs = closed_loop_position_control_batch(OneDofPlanarRobot(l1), A.ravel(), td, eta=eta, tau=tau,
+                                              max_iterations=max_iterations)
+    offset = _wrap(runs.final_theta[:, 0] - P.ravel()).reshape(P.shape)
+    return FinalPointMap(theta0, phi, float(distance), offset, runs.iterations.reshape(P.shape),
+                         runs.converged.reshape(P.shape))
+
+
+def stuck_half_width(distance, eta=200.0, threshold=0.01):
+    r"""Half-width [rad] of the band of initial angles around the farthest point where the run stops at once.
+
+    The first error change is :math:`\tau l_1|\dot\theta_0| = \tau\eta|t_d||\sin\psi_0|` for the
+    angle ψ0 from the target direction, so the rule (change/τ ≤ threshold) holds at step 1 when
+    :math:`|\sin\psi_0| \le \text{threshold}/(\eta|t_d|)`; the link length does not enter.
+    """
+    return math.asin(min(1.0, threshold / (eta * distance)))
+
+
+def manipulability(robot, theta):
+    r"""Yoshikawa's manipulability of the planar translation task, :math:`w = \sqrt{\det(AA^T)}`.
+
+    ``theta`` (..., n) [rad]; A is the xy part (2 × n) of the translation Jacobian, so w is
+    the product of its two singular values (for n = 1, the only one). Shape (...,) [m²].
+    """
+    A = robot.batch_kinematics.jacobian(theta)[..., :2, :]
+    return np.prod(np.linalg.svd(A, compute_uv=False), axis=-1)
+
+
+def damping_comparison(damping=0.1, target_y=2.0, robot=None, theta0=(0.0, math.pi / 2), eta=200.0,
+                       tau=0.001, max_iterations=1000):
+    r"""The homework task with the pseudo-inverse (run 0) and the damped one :math:`J^T(JJ^T+\lambda^2I)^{-1}` (run 1).
+
+    The target is :math:`t_d = y\,\hat\jmath`; with l1 = l2 = 1 it is on the boundary of the
+    workspace for y = 2 (the homework) and beyond it for y > 2. Returns the BatchTrajectory.
+    """
+    robot = TwoDofPlanarRobot(1.0, 1.0) if robot is None else robot
+    if not isinstance(damping, (int, float)) or not math.isfinite(damping) or damping <= 0:
+        raise ValueError(f"damping (lambda in m) must be a positive, finite number, got {damping!r}")
+    (target_y,) = check_finite_vector(target_y, 1, "target_y", " in m")
+    return closed_loop_position_control_batch(robot, theta0, (0.0, target_y, 0.0), eta=eta, tau=tau,
+                                              damping=[0.0, float(damping)], max_iterations=max_iterations)
+
+
+def null_space(robot, theta):
+    r"""Unit joint velocities that do not move the end effector: the null space of the xy rows of J.
+
+    ``theta`` (n,) [rad]; returns (n − r, n), r the rank (2 away from singularities), each row
+    with :math:`J\,\dot{\boldsymbol\theta} = 0`. Sign: the first nonzero component positive.
+    """
+    A = robot.kinematics.jacobian(robot._theta(theta))[:2]
+    _, s, vt = np.linalg.svd(A)
+    rank = int(np.sum(s > 1e-10 * max(1.0, s.max(initial=0.0))))
+    basis = vt[rank:]
+    signs = np.sign([row[np.flatnonzero(np.abs(row) > 1e-12)[0]] for row in basis]) if len(basis) else []
+    return basis * np.asarray(signs)[:, None] if len(basis) else basis
