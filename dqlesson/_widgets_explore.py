@@ -138,7 +138,7 @@ def singularity_panel():
 def redundancy_panel(robot=None, td=(0.6, 1.2, 0.0)):
     """A 3-DoF chain from a chosen initial posture (and a reference one) to one target."""
     robot = PlanarRobot([1.0, 0.7, 0.5]) if robot is None else robot
-    reference = np.zeros(robot.dof)
+    reference = np.linspace(0.3, 0.9, robot.dof)  # a bent arm (stretched would start on a singularity)
     sliders = {f"theta{i + 1}": _slider(f"θ{i + 1}(0)", -math.pi, math.pi, 0.01, value, unit=" [rad]")
                for i, value in enumerate([1.5, -1.0, -1.0][:robot.dof])}
 
