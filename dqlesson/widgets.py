@@ -230,7 +230,7 @@ def fkm_panel(robot=None, theta=-2.28, *, theta_range=(-8.0, 8.0), limits=2.0):
                    f" &nbsp; (x, y, z) = {_vector(p[-1])} m")
 
     panel.draw = draw
-    panel.update()
+    panel._guard(panel.update)
     return panel
 
 
@@ -267,7 +267,7 @@ def ikm_panel(robot=None, tx=0.02, ty=-0.16, *, value_range=(-1.0, 1.0), limits=
         panel._say(side(view.axes[0], "tx", sliders["tx"].value), side(view.axes[1], "ty", sliders["ty"].value))
 
     panel.draw = draw
-    panel.update()
+    panel._guard(panel.update)
     return panel
 
 
@@ -301,7 +301,7 @@ def dkm_panel(robot=None, theta=-3.15, theta_dot=0.36, *, theta_range=(-8.0, 8.0
                    f"ṫ = J<sub>t</sub> θ̇ = {_vector(t_dot)} m/s, ‖ṫ‖ = {np.linalg.norm(t_dot):.4f} m/s")
 
     panel.draw = draw
-    panel.update()
+    panel._guard(panel.update)
     return panel
 
 
@@ -350,7 +350,7 @@ def idkm_panel(robot=None, theta=-1.06, velocity=(-0.19, 0.74, -0.71), *, theta_
             f" points along the link, and v<sub>z</sub> = {v[2]:g} m/s leaves the plane — no joint motion makes either")
 
     panel.draw = draw
-    panel.update()
+    panel._guard(panel.update)
     return panel
 
 
@@ -390,7 +390,7 @@ def open_loop_panel(robot=None, theta0=-3.58, td_dot=(3.29, 3.7, 3.5), *, tau=0.
 
     panel.simulate = simulate
     panel.static_png = lambda: drawing.plot_run_summary(robot, panel.trajectory, limits=limits).png()
-    panel.run()
+    panel._guard(panel.run)
     return panel
 
 
@@ -439,7 +439,7 @@ def closed_loop_panel(robot=None, theta0=1.38841, td=(0.16, -0.78), eta=200.0, t
 
     panel.simulate = simulate
     panel.static_png = lambda: drawing.plot_run_summary(robot, panel.trajectory, limits=limits).png()
-    panel.run()
+    panel._guard(panel.run)
     return panel
 
 
@@ -461,6 +461,6 @@ def closed_loop_report(robot, run, tolerance=1e-3):
     if gap > tolerance * max(1.0, float(robot.reach)):
         where = ("settled at the nearest reachable point" if run.converged and abs(distance - gap) <= tolerance
                  else "it is not at the nearest reachable point")
-        lines.append(f"Target {_vector(td[:2])} m is outside the reach: {where} {_vector(nearest[:2])} m, "
+        lines.append(f"Target {_vector(td[:2])} m is out of this robot's reach: {where} {_vector(nearest[:2])} m, "
                      f"distance {gap:.4f} m from the target.")
     return lines
