@@ -78,8 +78,8 @@ class Panel:
         self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width="100%")) for _ in views]
         self.output = self.images[0]
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
-        self.run_button = widgets.Button(description="Run controller", button_style="primary",
-                                         icon="play") if run else None
+        # no icon: its glyph would become part of the button's accessible name
+        self.run_button = widgets.Button(description="Run controller", button_style="primary") if run else None
         self.play = self.frame = None
         self.trajectory = None
         self.error = None
