@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 
-from dqlesson import _widgets_explore as panels
+from dqlesson import widgets as panels
 from dqlesson import explorations as ex
 from dqlesson.control import StabilityWarning, closed_loop_position_control
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
