@@ -38,26 +38,24 @@ def plain_float_closed_loop(theta1, td, l1=1.0, eta=200.0, tau=0.001, threshold=
     return max_iterations
 
 
-def per_step(function, steps_of, repeat=7, min_time=0.2):
-    """Best time per step in seconds of ``function()`` (which returns its own step count)."""
-    best = math.inf
-    for _ in range(repeat):
-        runs, start = 0, time.perf_counter()
-        while True:
-            steps = steps_of(function())
-            runs += 1
-            elapsed = time.perf_counter() - start
-            if elapsed > min_time / repeat:
-                break
-        best = min(best, elapsed / (runs * steps))
-    return best
+def _once(function, steps_of, min_time):
+    """Seconds per step of ``function()`` repeated for at least ``min_time`` seconds."""
+    runs, steps, start = 0, 0, time.perf_counter()
+    while True:
+        steps += steps_of(function())
+        runs += 1
+        elapsed = time.perf_counter() - start
+        if elapsed > min_time:
+            return elapsed / steps
 
 
-def controller_rows():
+def controller_rows(rounds=7, min_time=0.04):
+    """Per-step times of the controllers and of the baseline, measured in alternation (each
+    case right after the baseline, best of ``rounds``) so that a busy machine slows both."""
     robot = OneDofPlanarRobot(1.0)
-    robot.kinematics  # compile before timing
-    base = per_step(lambda: plain_float_closed_loop(1.38841, (0.16, -0.78, 0.0)), lambda n: n)
-    rows = [("plain-float closed-form loop, 1-DoF (baseline)", base, base)]
+    two = TwoDofPlanarRobot(1.0, 1.0)
+    robot.kinematics, two.kinematics  # compile before timing
+    baseline = (lambda: plain_float_closed_loop(1.38841, (0.16, -0.78, 0.0)), lambda n: n)
     cases = [
         ("closed loop, 1-DoF, compiled (default)",
          lambda: closed_loop_position_control(robot, **LESSON_CLOSED)),
@@ -65,14 +63,17 @@ def controller_rows():
          lambda: open_loop_velocity_control(robot, **LESSON_OPEN)),
         ("closed loop, 1-DoF, DQ products + numpy pinv per step",
          lambda: closed_loop_position_control(robot, **LESSON_CLOSED, kinematics="dq")),
+        ("closed loop, 2-DoF homework, compiled (vs the 1-DoF baseline)",
+         lambda: closed_loop_position_control(two, (0.0, math.pi / 2), (0.0, 2.0, 0.0))),
     ]
-    two = TwoDofPlanarRobot(1.0, 1.0)
-    two.kinematics
-    cases.append(("closed loop, 2-DoF homework, compiled",
-                  lambda: closed_loop_position_control(two, (0.0, math.pi / 2), (0.0, 2.0, 0.0))))
-    for name, f in cases:
-        rows.append((name, per_step(f, lambda run: run.iterations), base))
-    return rows
+    best = {name: math.inf for name, _ in cases}
+    base = math.inf
+    for _ in range(rounds):
+        for name, f in cases:
+            base = min(base, _once(*baseline, min_time))
+            best[name] = min(best[name], _once(f, lambda run: run.iterations, min_time))
+    return [("plain-float closed-form loop, 1-DoF (baseline)", base, base)] + \
+        [(name, best[name], base) for name, _ in cases]
 
 
 def batch_row(runs=10_000, sample=500, seed=0):
@@ -116,38 +117,40 @@ def derivation_rows(max_dof=7):
 
 
 def slider_row(repeat=10):
-    """Seconds from ``slider.value = x`` to a re-rendered figure in the FKM panel, or None."""
-    try:
-        from . import widgets
-    except ImportError:
-        return None
-    if not hasattr(widgets, "fkm_panel"):
-        return None
+    """Best seconds from a slider change to a re-rendered figure (FKM panel), and from a
+    **Run controller** click to the redrawn closed-loop panel (lesson defaults)."""
     import matplotlib
 
     matplotlib.use("Agg")
+    from . import widgets
+
     panel = widgets.fkm_panel()
-    slider = next(w for w in _walk(panel) if hasattr(w, "min") and hasattr(w, "max") and isinstance(w.value, float))
-    values = np.linspace(slider.min, slider.max, repeat + 1)
-    best = math.inf
-    for x in values[1:]:
+    slider = panel.sliders["theta1"]
+    best_slider = math.inf
+    for x in np.linspace(slider.min, slider.max, repeat + 1)[1:]:
+        before = panel.output.value
         start = time.perf_counter()
         slider.value = float(x)  # the handler redraws synchronously
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
-def _walk(widget):
-    yield widget
-    for child in getattr(widget, "children", ()):
-        yield from _walk(child)
+        elapsed = time.perf_counter() - start
+        if panel.output.value == before or panel.error:
+            raise RuntimeError(f"the FKM panel did not redraw: {panel.error}")
+        best_slider = min(best_slider, elapsed)
+    panel = widgets.closed_loop_panel()
+    best_run = math.inf
+    for _ in range(max(3, repeat // 3)):
+        start = time.perf_counter()
+        panel.run_button.click()
+        best_run = min(best_run, time.perf_counter() - start)
+    if panel.error:
+        raise RuntimeError(f"the closed-loop panel failed: {panel.error}")
+    return best_slider, best_run
 
 
 def main():
     print("Controller cost per step (ratio = time / baseline, same run)")
-    print(f"{'case':58s} {'us/step':>9s} {'ratio':>7s}")
+    print(f"{'case':64s} {'us/step':>9s} {'ratio':>7s}")
     for name, seconds, base in controller_rows():
-        print(f"{name:58s} {seconds * 1e6:9.2f} {seconds / base:7.2f}")
+        print(f"{name:64s} {seconds * 1e6:9.2f} {seconds / base:7.2f}")
 
     batched, single, batch = batch_row()
     print(f"\nBatched runs: {batch.size} closed-loop runs of the 1-DoF robot, eta = 200, tau = 1 ms,")
@@ -164,9 +167,10 @@ def main():
     for n, fkm_jacobian, derive in derivation_rows():
         print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
 
-    seconds = slider_row()
-    print("\nSlider change -> re-rendered figure (fkm_panel): "
-          + ("n/a (widgets not available)" if seconds is None else f"{seconds * 1e3:.1f} ms (best of 10)"))
+    slider, run = slider_row()
+    print(f"\nPanels (in-process, without the browser's round trip):")
+    print(f"  FKM slider change -> re-rendered figure     {slider * 1e3:7.1f} ms (best of 10)")
+    print(f"  Run controller click -> closed-loop panel   {run * 1e3:7.1f} ms (lesson defaults, best of 3)")
 
 
 if __name__ == "__main__":
