@@ -84,18 +84,18 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
         assert time.monotonic() < deadline, f"the animation stopped at frame {frame.inner_text()}"
         time.sleep(0.2)
     time.sleep(1.0)  # let the kernel draw the frames the Play widget asked for
-    open_loop.get_by_text("sample 251 of 251").count()  # noqa: B018 - title is in the PNG, not the DOM
     screenshot(page, tmp_path, "lab-3-open-loop-played", show=open_loop)
 
     # (c) closed loop: a target out of reach; the robot settles at the nearest point
     closed = page.locator(".dq-closed-loop-panel")
-    closed_img = closed.locator(".widget-image").nth(0)
-    closed_before = wait_for_img(closed_img)
+    closed_img, error_img = closed.locator(".widget-image").nth(0), closed.locator(".widget-image").nth(1)
+    closed_before, error_before = wait_for_img(closed_img), wait_for_img(error_img)
     set_slider(closed, "tx [m]", 2)
     set_slider(closed, "ty [m]", 2)
     _, seconds = timed(lambda: click_button(closed, "Run controller"), wait_for_img_change, closed_img,
                        closed_before)
     print(f"Lab: closed-loop Run click to new robot image {seconds * 1000:.0f} ms")
+    wait_for_img_change(error_img, error_before)
     closed.get_by_text("settled at the nearest reachable point (0.7071, 0.7071)", exact=False).wait_for()
     screenshot(page, tmp_path, "lab-4-closed-loop-unreachable", show=closed)
 
