@@ -32,7 +32,7 @@ from .control import closed_loop_position_control, open_loop_velocity_control
 from .robots import OneDofPlanarRobot
 
 __all__ = ["Panel", "fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
-           "closed_loop_panel"]
+           "closed_loop_panel", "closed_loop_report"]
 
 _LABEL = {"description_width": "70px"}
 _LAYOUT = widgets.Layout(width="420px")
