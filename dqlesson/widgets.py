@@ -35,8 +35,8 @@ from .control import (StabilityWarning, closed_loop_position_control, closed_loo
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["Panel", "fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
-           "closed_loop_panel", "gain_sampling_panel", "final_point_panel", "singularity_panel",
-           "redundancy_panel"]
+           "closed_loop_panel", "closed_loop_report", "gain_sampling_panel", "final_point_panel",
+           "singularity_panel", "redundancy_panel"]
 
 _LABEL = {"description_width": "70px"}
 _LAYOUT = widgets.Layout(width="420px")
