@@ -408,8 +408,11 @@ def open_notebook7(page, server: Server, path: str, timeout: float = DEFAULT_TIM
     _open_app_notebook(page, server, server.url_for(f"notebooks/{path}"), path, timeout)
 
 
-def open_voila(page, server: Server, timeout: float = DEFAULT_TIMEOUT) -> None:
-    """Load the Voilà app and wait until every cell ran and the outputs are shown."""
+def open_voila(page, server: Server, timeout: float = 150.0) -> None:
+    """Load the Voilà app and wait until every cell ran and the outputs are shown.
+
+    The bound is longer than the others: the first Voilà page of a fresh environment was seen
+    to stay at "Running ..." for over 60 s on a busy two-core machine."""
     _watch_kernel(page, server)
     # Voila streams the page while the kernel runs the cells, so "load" can come late (or,
     # with a slow sub-resource, not at all); the rendered cells are what a student waits for.
