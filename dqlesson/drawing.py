@@ -168,7 +168,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None):
         raise ValueError("plot_error needs a closed-loop run (a trajectory with an error)")
     time, norm = trajectory.time, trajectory.error_norm
     ax.plot(time, norm, "-", color=TARGET, lw=2, label=r"$\|\tilde{t}\|$ (error)")
-    start = norm[0]
+    start, measured = norm[0], [norm]
     if robot is not None:
         nearest = nearest_reachable_point(robot, trajectory.td)
         floor = float(np.linalg.norm(nearest - trajectory.td))
@@ -177,11 +177,18 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None):
             approach = np.linalg.norm(trajectory.t - nearest, axis=1)
             ax.plot(time, approach, "-", color=REALISED, lw=1.5, label="distance to nearest reachable point")
             start = approach[0]
+            measured.append(approach)
     if predicted and trajectory.eta is not None:
         ax.plot(time, start * np.exp(-trajectory.eta * time), "--", color="black", lw=1.2,
                 label=r"predicted $e^{-\eta t}$")
     if log:
         ax.set_yscale("log")
+        # the axis follows the measured curves: over a long run (a target out of reach) the
+        # prediction would otherwise stretch it down to 1e-300 and flatten everything else
+        positive = np.concatenate(measured)
+        positive = positive[np.isfinite(positive) & (positive > 0)]
+        if positive.size:
+            ax.set_ylim(positive.min() / 10, positive.max() * 3)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("[m]")
     ax.grid(True, alpha=0.3, which="both")

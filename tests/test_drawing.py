@@ -77,6 +77,20 @@ def test_error_plot_log_scale_prediction_and_floor():
     assert predicted == pytest.approx(approach[0] * np.exp(-200 * run.time))
 
 
+def test_error_plot_axis_follows_the_measured_curves_over_a_long_run():
+    # 10 s beyond the reach: the prediction e^(-200 t) falls to 1e-870 (0 in floats)
+    arm = TwoDofPlanarRobot(1.0, 1.0)
+    run = closed_loop_position_control(arm, [0, math.pi / 2], [0, 2.5, 0])
+    assert run.iterations == 10_000
+    ax = drawing.plot_error(run, robot=arm)
+    low, high = ax.get_ylim()
+    measured = np.concatenate([line.get_ydata() for line in ax.lines if "predicted" not in line.get_label()])
+    assert measured[measured > 0].min() / 100 < low < measured[measured > 0].min()  # not 1e-300
+    assert measured.max() < high < 100 * measured.max()
+    assert measured.max() == pytest.approx(4.5, abs=1e-3)  # the arm swung round to (0, -2) at least once
+    plt.close(ax.figure)
+
+
 def test_error_plot_without_floor_for_a_reachable_target():
     arm = TwoDofPlanarRobot(1.0, 1.0)
     run = closed_loop_position_control(arm, [0.3, 1.2], [1.0, 0.8, 0])

@@ -453,6 +453,19 @@ _JS_RUN_DONE = """(before) => {
 }"""
 
 
+def clear_all_outputs(page, timeout: float = DEFAULT_TIMEOUT) -> None:
+    """Edit > Clear Outputs of All Cells, and wait until no code cell keeps an execution count.
+
+    A committed notebook carries the counts of the run that saved it while a fresh kernel
+    counts from 1 again; run_all_cells' 'every cell ran anew' check needs them cleared first.
+    """
+    page.evaluate("() => { window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs'); }")
+    page.wait_for_function("""() => { const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
+        for (let i = 0; i < cells.length; i++) { const c = cells.get(i);
+          if (c.type === 'code' && c.executionCount) return false; }
+        return true; }""", polling=100, timeout=_ms(timeout))
+
+
 def run_all_cells(page, timeout: float = DEFAULT_TIMEOUT, allow_errors: bool = False) -> list:
     """Run all cells (Lab or Notebook 7) and wait until they finished; returns the error texts.
 
@@ -608,7 +621,7 @@ def screenshot(page, tmp_path: Path, name: str, show=None) -> Path:
 
 __all__ = [
     "CHROMIUM_ARGS", "DEFAULT_TIMEOUT", "Server", "assert_no_error_outputs", "browser_problem",
-    "browser_required", "chromium_path", "click_button", "free_port", "kernel_tracebacks",
+    "browser_required", "chromium_path", "clear_all_outputs", "click_button", "free_port", "kernel_tracebacks",
     "open_lab_notebook", "open_notebook7", "open_voila", "run_all_cells", "screenshot",
     "set_slider", "slider", "start_server", "wait_for_img", "wait_for_img_change", "watch_page",
 ]  # fmt: skip

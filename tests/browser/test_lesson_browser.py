@@ -11,6 +11,7 @@ import time
 
 from browser_harness import (
     assert_no_error_outputs,
+    clear_all_outputs,
     click_button,
     open_lab_notebook,
     open_notebook7,
@@ -29,14 +30,8 @@ SHOWN_ON_PURPOSE = (r"tx = 1\.2 m is out of reach", r"----> 1 robot\.ikm_tx\(1\.
 
 
 def run_lesson(page):
-    """Run all cells of the opened lesson. Its saved outputs carry execution counts from the
-    run that committed them, while a fresh kernel counts from 1 again, so the harness's
-    'every cell ran anew' check needs them cleared first (Edit > Clear Outputs of All Cells)."""
-    page.evaluate("() => { window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs'); }")
-    page.wait_for_function("""() => { const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
-        for (let i = 0; i < cells.length; i++) { const c = cells.get(i);
-          if (c.type === 'code' && c.executionCount) return false; }
-        return true; }""", polling=100)
+    """Run all cells of the opened lesson anew (its saved outputs cleared first)."""
+    clear_all_outputs(page)
     run_all_cells(page, timeout=120)
 
 
