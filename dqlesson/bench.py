@@ -168,7 +168,7 @@ def main():
         print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
 
     slider, run = slider_row()
-    print(f"\nPanels (in-process, without the browser's round trip):")
+    print("\nPanels (in-process, without the browser's round trip):")
     print(f"  FKM slider change -> re-rendered figure     {slider * 1e3:7.1f} ms (best of 10)")
     print(f"  Run controller click -> closed-loop panel   {run * 1e3:7.1f} ms (lesson defaults, best of 3)")
 

@@ -552,16 +552,6 @@ def _target(td):
     return np.append(td, 0.0) if td.size == 2 else td
 
 
-def _distance_to_workspace(td, l1, l2):
-    """Distance from ``td`` to the points the arm can reach (an annulus in z = 0) and the nearest one."""
-    rho = math.hypot(td[0], td[1])
-    outer, inner = l1 + l2, abs(l1 - l2)
-    radius = min(max(rho, inner), outer)
-    direction = td[:2] / rho if rho > 0 else np.array([1.0, 0.0])
-    nearest = np.array([*(radius * direction), 0.0])
-    return float(np.linalg.norm(td - nearest)), nearest
-
-
 def _angle_gap(a, b):
     """Largest joint difference, modulo 2π (θ and θ + 2π are the same posture)."""
     d = (np.asarray(a) - np.asarray(b) + math.pi) % (2 * math.pi) - math.pi
@@ -610,7 +600,8 @@ def position_control_report(robot, result, td=2 * j_, theta0=(0.0, math.pi / 2),
         report.add("start", PASSED, f"θ(0) = {_theta(history[0])}")
 
     # target
-    gap, nearest = _distance_to_workspace(td, l1, l2)
+    nearest = reference.nearest_reachable_point(td)
+    gap = float(np.linalg.norm(td - nearest))
     aimed = getattr(trajectory, "td", None) if trajectory is not None else None
     if aimed is not None and not np.allclose(aimed, td, rtol=0, atol=1e-9):
         report.add("target", FAILED, f"the run aimed at td = {_vector(aimed)}, but the task's target is t_d = {_vector(td)}")

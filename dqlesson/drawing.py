@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
-           "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary", "nearest_reachable_point",
+           "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
            "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
            "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "plot_manipulability_map",
            "plot_damping_comparison", "plot_posture_runs"]
@@ -135,25 +135,6 @@ def plot_velocities(trajectory, axes=None, *, limits=5.0):
     return axes
 
 
-def nearest_reachable_point(robot, point):
-    r"""The point of a planar chain's workspace nearest to ``point`` (3 numbers, m): array (3,).
-
-    With unlimited revolute joints the end effector reaches the annulus
-    :math:`r_{min} \le \|t\| \le r_{max}` of the plane z = 0, where :math:`r_{max} = \sum l_i`
-    and :math:`r_{min} = \max(0, 2\max_i l_i - \sum l_i)` (for one link both are :math:`l_1`:
-    a circle). For the centre of a circle every point is nearest; (r_min, 0, 0) is returned.
-    """
-    lengths = [float(l) for l in robot.lengths]
-    r_max = sum(lengths)
-    r_min = max(0.0, 2 * max(lengths) - r_max)
-    p = np.array(point, dtype=float).ravel()
-    xy = p[:2]
-    r = float(np.hypot(*xy))
-    radius = min(max(r, r_min), r_max)
-    direction = xy / r if r > 0 else np.array([1.0, 0.0])
-    return np.array([*(radius * direction), 0.0])
-
-
 def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None):
     r"""The error norm :math:`\|\tilde t_k\|` of a closed-loop run against time.
 
@@ -170,7 +151,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None):
     ax.plot(time, norm, "-", color=TARGET, lw=2, label=r"$\|\tilde{t}\|$ (error)")
     start, measured = norm[0], [norm]
     if robot is not None:
-        nearest = nearest_reachable_point(robot, trajectory.td)
+        nearest = robot.nearest_reachable_point(trajectory.td)
         floor = float(np.linalg.norm(nearest - trajectory.td))
         if floor > 1e-9 * max(1.0, start):
             ax.axhline(floor, color=DISCARDED, ls=":", lw=1.5, label="distance target-workspace")

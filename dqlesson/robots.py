@@ -132,6 +132,23 @@ class PlanarRobot:
     def __repr__(self):
         return f"{type(self).__name__}({', '.join(map(repr, self._lengths))})"
 
+    def nearest_reachable_point(self, point):
+        r"""The point of the workspace nearest to ``point`` (3 numbers, m): float array (3,).
+
+        With unlimited revolute joints the end effector reaches the annulus
+        :math:`r_{min} \le \|t\| \le r_{max}` of the plane z = 0, where :math:`r_{max} = \sum l_i`
+        and :math:`r_{min} = \max(0, 2\max_i l_i - \sum l_i)` (for one link both are :math:`l_1`:
+        a circle). For the centre of a circle every point is nearest; (r_min, 0, 0) is returned.
+        """
+        lengths = [float(l) for l in self._numeric_lengths()]
+        r_max = sum(lengths)
+        r_min = max(0.0, 2 * max(lengths) - r_max)
+        xy = np.array(point, dtype=float).ravel()[:2]
+        r = float(np.hypot(*xy))
+        radius = min(max(r, r_min), r_max)
+        direction = xy / r if r > 0 else np.array([1.0, 0.0])
+        return np.array([*(radius * direction), 0.0])
+
     # ------------------------------------------------------------------ input
     def _theta(self, theta):
         """The joint values as a tuple of floats or sympy expressions, checked."""
@@ -283,7 +300,7 @@ class CompiledKinematics:
 
     def stepper(self, td, td_dot, eta):
         """A function ``theta -> [t, t - td, theta_dot, t_dot, det]`` (flat list) for fixed task inputs."""
-        step, args, n = self._step, (*self.lengths, *td, *td_dot, eta), self.dof
+        step, args = self._step, (*self.lengths, *td, *td_dot, eta)
         singular = self.SINGULAR * self._scale
         td, v_ff = np.asarray(td, dtype=float), np.asarray(td_dot, dtype=float)
 

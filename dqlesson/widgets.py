@@ -450,7 +450,7 @@ def closed_loop_panel(robot=None, theta0=1.38841, td=(0.16, -0.78), eta=200.0, t
 def closed_loop_report(robot, run, tolerance=1e-3):
     """Sentences on a closed-loop run: converged or not, and where for a target out of reach."""
     td, t = np.asarray(run.td, dtype=float), run.t[-1]
-    nearest = drawing.nearest_reachable_point(robot, td)
+    nearest = robot.nearest_reachable_point(td)
     gap = float(np.linalg.norm(nearest - td))
     distance = float(np.linalg.norm(t - td))
     at = f"end effector at {_vector(t[:2])} m"

@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from dqlesson import DQ, i_, j_, k_, vec3
+from dqlesson import DQ, j_, vec3
 from dqlesson.control import StabilityWarning, closed_loop_position_control, open_loop_velocity_control
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 

@@ -110,7 +110,7 @@ def test_error_plot_without_floor_for_a_reachable_target():
 ])
 def test_nearest_reachable_point(lengths, point, expected):
     robot = TwoDofPlanarRobot(*lengths) if len(lengths) == 2 else OneDofPlanarRobot(*lengths)
-    assert drawing.nearest_reachable_point(robot, point) == pytest.approx(expected)
+    assert robot.nearest_reachable_point(point) == pytest.approx(expected)
 
 
 def test_frame_indices():

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import sympy
 
-from dqlesson import DQ, E_, i_, j_, k_, translation, vec3
+from dqlesson import E_, i_, j_, k_, translation, vec3
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot, derive_kinematics
 from dqlesson.symbolic import finite_difference_jacobian, joint_symbols, length_symbols
 
