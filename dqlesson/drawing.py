@@ -20,7 +20,7 @@ __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
            "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
            "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
            "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "plot_manipulability_map",
-           "plot_damping_comparison", "plot_posture_runs"]
+           "plot_damping_comparison", "plot_joint_motion", "plot_posture_runs"]
 
 #: Colours used throughout the course.
 REQUESTED, REALISED, DISCARDED, TARGET = "tab:gray", "tab:green", "tab:orange", "tab:blue"
@@ -484,6 +484,23 @@ def plot_damping_comparison(batch, axes=None):
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
+    return axes
+
+
+def plot_joint_motion(runs, labels, axes=None, *, joint=1, xlim=None):
+    """Joint-speed norm ‖θ̇‖ (log scale) and joint ``joint``'s angle wrapped to (−π, π] against
+    time, one curve per Trajectory in ``runs``. Returns the two axes."""
+    axes = _figure(axes, 2, 4.5, 3.5)
+    for run, label in zip(runs, labels):
+        axes[0].semilogy(run.time, np.maximum(np.linalg.norm(run.theta_dot, axis=1), 1e-16), label=label)
+        axes[1].plot(run.time, np.angle(np.exp(1j * run.theta[:, joint])), label=label)
+    axes[0].set(xlabel="time [s]", ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
+    axes[1].set(xlabel="time [s]", ylabel=rf"$\theta_{joint + 1}$ (wrapped) [rad]", title=f"joint {joint + 1}")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        if xlim is not None:
+            ax.set_xlim(*xlim)
     return axes
 
 

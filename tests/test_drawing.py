@@ -150,3 +150,16 @@ def test_figure_view_renders_the_same_png_for_the_same_state():
     drawing.plot_robot(OneDofPlanarRobot(1.0), 0.4, view.ax)
     first = view.png()
     assert first.startswith(b"\x89PNG") and view.png() == first
+
+
+def test_joint_motion_plots_speed_norm_and_wrapped_joint_angle():
+    robot = TwoDofPlanarRobot(1.0, 1.0)
+    plain = closed_loop_position_control(robot, [0, math.pi / 2], [0, 2.5, 0], max_iterations=300)
+    damped = closed_loop_position_control(robot, [0, math.pi / 2], [0, 2.5, 0], damping=0.3)
+    speed, angle = drawing.plot_joint_motion([plain, damped], ["plain", "damped"], xlim=(0, 0.2))
+    np.testing.assert_allclose(speed.lines[1].get_ydata(), np.linalg.norm(damped.theta_dot, axis=1))
+    wrapped = angle.lines[0].get_ydata()
+    assert np.all(np.abs(wrapped) <= math.pi)
+    np.testing.assert_allclose(np.cos(wrapped), np.cos(plain.theta[:, 1]), atol=1e-12)
+    assert speed.get_xlim() == (0, 0.2) and [t.get_text() for t in speed.get_legend().get_texts()] == ["plain", "damped"]
+    plt.close(speed.figure)
