@@ -297,14 +297,20 @@ class FigureView:
     """
 
     def __init__(self, figsize=(4.5, 4.5), dpi=80, nrows=1, ncols=1, *, freeze=True, **subplot_kw):
-        from matplotlib.figure import Figure
-
         # constrained layout costs as much as the drawing itself; a view whose artists only
         # move (freeze=True) keeps the layout of its first render
         self.freeze = freeze
-        self.figure = Figure(figsize=figsize, dpi=dpi, layout="constrained")
-        self.axes = self.figure.subplots(nrows, ncols, squeeze=False, **subplot_kw).ravel() if nrows else []
         self.dpi = dpi
+        self._layout = (figsize, nrows, ncols, subplot_kw)
+        self.reset()
+
+    def reset(self):
+        """A new, empty figure of the same layout (for drawings that add axes, e.g. colour bars)."""
+        from matplotlib.figure import Figure
+
+        figsize, nrows, ncols, subplot_kw = self._layout
+        self.figure = Figure(figsize=figsize, dpi=self.dpi, layout="constrained")
+        self.axes = self.figure.subplots(nrows, ncols, squeeze=False, **subplot_kw).ravel() if nrows else []
 
     @property
     def ax(self):

@@ -27,8 +27,6 @@ import warnings
 import ipywidgets as widgets
 import numpy as np
 
-from IPython.display import clear_output, display
-
 from . import drawing, explorations
 from .control import (StabilityWarning, closed_loop_position_control, closed_loop_position_control_batch,
                       open_loop_velocity_control)
@@ -134,7 +132,10 @@ class Panel:
 
     def summary(self):
         """Plain text of the panel's controls (what a page without widgets shows as text)."""
-        parts = [f"{n} = {s.value:g} in [{s.min:g}, {s.max:g}]" for n, s in self.sliders.items()]
+        def bounds(s):  # a log slider keeps its exponents in min/max
+            return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
+
+        parts = [f"{n} = {s.value:g} in [{bounds(s)[0]:g}, {bounds(s)[1]:g}]" for n, s in self.sliders.items()]
         run = "; press 'Run controller' to re-run" if self.run_button is not None else "; live"
         return f"{self.title}: {', '.join(parts)}{run}"
 
@@ -471,9 +472,8 @@ def closed_loop_report(robot, run, tolerance=1e-3):
 
 
 # ---------------------------------------------------------------------- explorations (notebook 03)
-# Each panel computes with dqlesson.explorations (batched runs), draws with dqlesson.drawing,
-# shows any exception of a callback in its message line, and keeps what it drew last as
-# ``panel.result`` and ``panel.figure``.
+# Panels like the lesson's (one guard, static PNG for pages without a kernel) whose Run
+# computes with dqlesson.explorations (batched runs) and keeps the result in ``panel.result``.
 
 
 def _explore_slider(description, low, high, step, value, log=False, unit=""):
@@ -485,39 +485,23 @@ def _explore_slider(description, low, high, step, value, log=False, unit=""):
     return widgets.FloatSlider(min=low, max=high, step=step, readout_format=".3f", **style)
 
 
-def _explore_panel(title, sliders, compute, draw):
-    """A VBox: title, sliders, 'Run' button, message line, figure. ``compute(**values)`` gives a
-    result and an optional note; ``draw(result)`` a matplotlib figure. Runs once on creation."""
-    import matplotlib.pyplot as plt
+def _explore_panel(name, title, sliders, compute, draw, *, figsize, ncols=1):
+    """A :class:`Panel` with a Run button whose run is ``compute(**values) -> (result, note)``
+    followed by ``draw(result, axes)`` into one off-screen figure; runs once on creation. The
+    last good result stays in ``panel.result`` when a run fails."""
+    view = drawing.FigureView(figsize=figsize, ncols=ncols, freeze=False)
+    panel = Panel(name, title, sliders, [view], run=True)
+    panel.result = None
 
-    button = widgets.Button(description="Run", button_style="primary", icon="play")
-    message = widgets.HTML()
-    out = widgets.Output()
-    panel = widgets.VBox([widgets.HTML(f"<b>{title}</b>"), *sliders.values(), button, message, out])
-    panel.sliders, panel.button, panel.message, panel.output = sliders, button, message, out
-    panel.result = panel.figure = None
+    def simulate():
+        result, note = compute(**panel.values())
+        view.reset()
+        draw(result, view.axes)
+        panel.result = result
+        panel._say(note)
 
-    def run(_=None):
-        try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                result, note = compute(**{name: s.value for name, s in sliders.items()})
-            figure = draw(result)
-        except Exception as error:  # shown in the panel, never lost in the log
-            message.value = f"<span style='color:#b00'><b>{type(error).__name__}:</b> {error}</span>"
-            return
-        notes = [note] if note else []
-        notes += [f"{w.category.__name__}: {w.message}" for w in caught if issubclass(w.category, StabilityWarning)]
-        message.value = "<br>".join(notes)
-        panel.result, panel.figure = result, figure
-        with out:
-            clear_output(wait=True)
-            display(figure)
-        plt.close(figure)
-
-    button.on_click(run)
-    panel.run = run
-    run()
+    panel.simulate = simulate
+    panel._guard(panel.run)
     return panel
 
 
@@ -534,15 +518,12 @@ def gain_sampling_panel(robot=None, theta0=explorations.LESSON_THETA0, td=explor
         state = "converged" if run.converged else "did not converge"
         return run, f"ητ = {eta * tau:.3g}: {state} after {run.iterations} steps"
 
-    def draw(run):
-        import matplotlib.pyplot as plt
-
-        figure, axes = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
+    def draw(run, axes):
         drawing.plot_gain_sampling_map(gain_map, axes[0], point=(run.eta, run.tau))
         drawing.plot_error_norm(run, axes[1], title=f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s")
-        return figure
 
-    panel = _explore_panel("Sampling time and gain", sliders, compute, draw)
+    panel = _explore_panel("gain-sampling", "Sampling time and gain", sliders, compute, draw,
+                           figsize=(10, 3.8), ncols=2)
     panel.gain_map = gain_map
     return panel
 
@@ -558,10 +539,11 @@ def final_point_panel():
                            f"the farthest point; the band of such starts is ±"
                            f"{explorations.stuck_half_width(distance):.2g} rad wide")
 
-    def draw(final_map):
-        return drawing.plot_final_point_map(final_map)[0].figure
+    def draw(final_map, axes):
+        drawing.plot_final_point_map(final_map, axes)
 
-    return _explore_panel("Where does the 1-DoF robot go?", sliders, compute, draw)
+    return _explore_panel("final-point", "Where does the 1-DoF robot go?", sliders, compute, draw,
+                          figsize=(9, 3.8), ncols=2)
 
 
 def singularity_panel():
@@ -578,16 +560,13 @@ def singularity_panel():
         return batch, (f"largest joint speed: {speeds[0]:.3g} rad/s with J⁺, {speeds[1]:.3g} rad/s damped; "
                        f"final error {batch.error_norm[-1, 0]:.3g} m and {batch.error_norm[-1, 1]:.3g} m")
 
-    def draw(batch):
-        import matplotlib.pyplot as plt
-
-        figure, axes = plt.subplots(1, 3, figsize=(13, 3.6), layout="constrained")
+    def draw(batch, axes):
         drawing.plot_manipulability_map(grid, grid, w, axes[0], paths=[batch.run(0).theta, batch.run(1).theta],
                                         labels=["pseudo-inverse", "damped"])
         drawing.plot_damping_comparison(batch, axes[1:])
-        return figure
 
-    return _explore_panel("Singularities of the 2-DoF robot", sliders, compute, draw)
+    return _explore_panel("singularity", "Singularities of the 2-DoF robot", sliders, compute, draw,
+                          figsize=(13, 3.6), ncols=3)
 
 
 def redundancy_panel(robot=None, td=(0.6, 1.2, 0.0)):
@@ -604,7 +583,8 @@ def redundancy_panel(robot=None, td=(0.6, 1.2, 0.0)):
         return batch, (f"final postures {np.round(batch.final_theta[0], 3)} and {np.round(batch.final_theta[1], 3)} rad; "
                        f"null-space directions there {np.round(n[0], 3)} and {np.round(n[1], 3)}")
 
-    def draw(batch):
-        return drawing.plot_posture_runs(robot, batch).figure
+    def draw(batch, axes):
+        drawing.plot_posture_runs(robot, batch, axes[0])
 
-    return _explore_panel("Redundancy: three joints for a two-dimensional task", sliders, compute, draw)
+    return _explore_panel("redundancy", "Redundancy: three joints for a two-dimensional task", sliders,
+                          compute, draw, figsize=(5, 5))
