@@ -88,6 +88,22 @@ def _positive(value, name, meaning):
     return float(value)
 
 
+def _sample_count(t_final, tau):
+    """Samples k tau in [0, t_final] (the lesson's 0:tau:t_final), bounded by MAX_SAMPLES."""
+    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
+        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
+    n = math.floor(t_final / tau + 1e-9) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
+    return n
+
+
+def _max_iterations(value):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 1 <= value <= MAX_SAMPLES:
+        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {value!r}")
+    return int(value)
+
+
 def _vector3(value, name, unit):
     """Three finite floats from a pure quaternion DQ or three numbers."""
     if isinstance(value, DQ):
@@ -203,11 +219,7 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *
     theta = list(robot._theta(theta0))
     td_dot = _vector3(td_dot, "td_dot", " in m/s")
     tau = _positive(tau, "tau", "sampling time in s")
-    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
-        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
-    n = math.floor(t_final / tau + 1e-9) + 1
-    if n > MAX_SAMPLES:
-        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
+    n = _sample_count(t_final, tau)
     damping = _damping(damping)
     evaluate = (_damped_stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0, damping) if damping
                 else _stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0))
@@ -248,9 +260,7 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
     eta = _positive(eta, "eta", "control gain in 1/s")
     tau = _positive(tau, "tau", "sampling time in s")
     threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) \
-            or not 1 <= max_iterations <= MAX_SAMPLES:
-        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {max_iterations!r}")
+    max_iterations = _max_iterations(max_iterations)
     if eta * tau >= 2:
         warnings.warn(f"eta * tau = {eta * tau:g} >= 2: the discrete closed loop is unstable "
                       f"(it converges only for 0 < eta*tau < 2); expect converged=False",
@@ -265,7 +275,7 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
                           + ((out[5] - previous[5]) / tau) ** 2)
         return speed <= threshold
 
-    rows, thetas, converged = _run(evaluate, theta, tau, int(max_iterations), robot.dof, settled)
+    rows, thetas, converged = _run(evaluate, theta, tau, max_iterations, robot.dof, settled)
     cols = _columns(rows, thetas, robot.dof)
     n = len(rows)
     return Trajectory(time=np.arange(n) * tau, **cols, td=np.array(td), converged=converged,
@@ -464,9 +474,7 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
     tau = _positive_runs(tau, "tau", "sampling time in s")
     damping = _positive_runs(damping, "damping", "damping of the pseudo-inverse in m", allow_zero=True)
     threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) \
-            or not 1 <= max_iterations <= MAX_SAMPLES:
-        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {max_iterations!r}")
+    max_iterations = _max_iterations(max_iterations)
     B, a = _broadcast_runs(theta=theta, td=td, eta=eta, tau=tau, damping=damping)
     unstable = np.count_nonzero(a["eta"] * a["tau"] >= 2)
     if unstable:
@@ -474,7 +482,7 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
                       f"(it converges only for 0 < eta*tau < 2); expect converged=False",
                       StabilityWarning, stacklevel=2)
     fields = _run_batch(robot, a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"], a["damping"],
-                        int(max_iterations), threshold)
+                        max_iterations, threshold)
     return BatchTrajectory(**fields, tau=a["tau"], damping=a["damping"], td=a["td"], eta=a["eta"],
                            threshold=threshold)
 
@@ -486,11 +494,7 @@ def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=0.001, t_final=0
     theta = _batch(theta0, robot.dof, "theta0", " in radians")
     td_dot = _batch(td_dot, 3, "td_dot", " in m/s")
     tau = _positive(tau, "tau", "sampling time in s")
-    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
-        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
-    n = math.floor(t_final / tau + 1e-9) + 1
-    if n > MAX_SAMPLES:
-        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
+    n = _sample_count(t_final, tau)
     B, a = _broadcast_runs(theta=theta, td_dot=td_dot)
     fields = _run_batch(robot, a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B), np.full(B, tau),
                         np.zeros(B), n)
