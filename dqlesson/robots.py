@@ -42,7 +42,7 @@ def rotation_z(theta) -> DQ:
 
 def translation_x(length) -> DQ:
     r"""Translation by ``length`` along x: :math:`1 + \tfrac{1}{2}\varepsilon\, l\,\hat{\imath}`."""
-    x = 1 + E_ * i_ * (length / 2) if isinstance(length, sympy.Basic) else 1 + 0.5 * E_ * i_ * length
+    x = 1 + E_ * i_ * (length / 2)  # l/2 is exact for floats and Rational for symbols
     x._unit = True
     return x
 

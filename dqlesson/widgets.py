@@ -30,7 +30,7 @@ import numpy as np
 from . import drawing, explorations
 from .control import (StabilityWarning, closed_loop_position_control, closed_loop_position_control_batch,
                       open_loop_velocity_control)
-from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot, check_finite_vector
 
 __all__ = ["Panel", "fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
            "closed_loop_panel", "closed_loop_report", "gain_sampling_panel", "final_point_panel",
@@ -58,11 +58,9 @@ def _robot(robot):
     return OneDofPlanarRobot(1.0) if robot is None else robot
 
 
-def _joint_values(robot, theta):
-    values = np.atleast_1d(np.asarray(theta, dtype=float)).ravel()
-    if values.size != robot.dof:
-        raise ValueError(f"theta must have {robot.dof} joint value(s) for {robot!r}, got {values.size}: {theta!r}")
-    return values
+def _joint_values(robot, values, name="theta"):
+    """One finite number per joint, as a float array (robots.check_finite_vector's errors)."""
+    return np.array(check_finite_vector(values, robot.dof, name))
 
 
 class Panel:
@@ -284,7 +282,7 @@ def dkm_panel(robot=None, theta=-3.15, theta_dot=0.36, *, theta_range=(-8.0, 8.0
     robot = _robot(robot)
     view = drawing.FigureView()
     sliders = _theta_sliders(robot, theta, *theta_range)
-    for i, v in enumerate(_joint_values(robot, theta_dot), start=1):
+    for i, v in enumerate(_joint_values(robot, theta_dot, "theta_dot"), start=1):
         sliders[f"theta{i}_dot"] = _slider(f"θ̇{i} [rad/s]", v, *theta_dot_range)
     panel = Panel("dkm", "Differential kinematics", sliders, [view])
     artist = drawing.RobotArtist(robot, _joint_values(robot, theta), view.ax, limits=limits,
