@@ -14,15 +14,19 @@ import time
 import numpy as np
 from sympy.core.cache import clear_cache
 
+from . import lesson
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
-from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot, derive_kinematics
+from .kinematics import derive
+from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
-LESSON_CLOSED = dict(theta0=1.38841, td=(0.16, -0.78, 0.0))
-LESSON_OPEN = dict(theta0=-3.58, td_dot=(3.29, 3.7, 3.5))
+LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0.value, td=(*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0))
+LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0.value, td_dot=tuple(s.value for s in lesson.OPEN_LOOP_TD_DOT))
+HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 
 
-def plain_float_closed_loop(theta1, td, l1=1.0, eta=200.0, tau=0.001, threshold=0.01, max_iterations=10_000):
+def plain_float_closed_loop(theta1, td, l1=lesson.L1, eta=lesson.ETA, tau=lesson.TAU, threshold=lesson.THRESHOLD,
+                            max_iterations=lesson.MAX_ITERATIONS):
     """The baseline: the same loop with floats and closed-form kinematics only. Returns steps."""
     tx, ty, tz = td
     old = None
@@ -52,19 +56,20 @@ def _once(function, steps_of, min_time):
 def controller_rows(rounds=7, min_time=0.04):
     """Per-step times of the controllers and of the baseline, measured in alternation (each
     case right after the baseline, best of ``rounds``) so that a busy machine slows both."""
-    robot = OneDofPlanarRobot(1.0)
-    two = TwoDofPlanarRobot(1.0, 1.0)
-    robot.kinematics, two.kinematics  # compile before timing
-    baseline = (lambda: plain_float_closed_loop(1.38841, (0.16, -0.78, 0.0)), lambda n: n)
+    robot = OneDofPlanarRobot(lesson.L1)
+    two = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
+    for r in (robot, two):  # compile before timing
+        closed_loop_position_control(r, [0.1] * r.dof, (0.5, 0.5, 0.0), max_iterations=2)
+    baseline = (lambda: plain_float_closed_loop(LESSON_CLOSED["theta0"], LESSON_CLOSED["td"]), lambda n: n)
     cases = [
         ("closed loop, 1-DoF, compiled (default)",
          lambda: closed_loop_position_control(robot, **LESSON_CLOSED)),
         ("open loop, 1-DoF, compiled (default)",
          lambda: open_loop_velocity_control(robot, **LESSON_OPEN)),
         ("closed loop, 1-DoF, DQ products + numpy pinv per step",
-         lambda: closed_loop_position_control(robot, **LESSON_CLOSED, kinematics="dq")),
+         lambda: closed_loop_position_control(robot, **LESSON_CLOSED, kinematics="methods")),
         ("closed loop, 2-DoF homework, compiled (vs the 1-DoF baseline)",
-         lambda: closed_loop_position_control(two, (0.0, math.pi / 2), (0.0, 2.0, 0.0))),
+         lambda: closed_loop_position_control(two, **HOMEWORK)),
     ]
     best = {name: math.inf for name, _ in cases}
     base = math.inf
@@ -85,16 +90,16 @@ def batch_row(runs=10_000, sample=500, seed=0):
     rng = np.random.default_rng(seed)
     theta0 = rng.uniform(-math.pi, math.pi, runs)
     td = np.c_[rng.uniform(-2, 2, (runs, 2)), np.zeros(runs)]
-    robot = OneDofPlanarRobot(1.0)
+    robot = OneDofPlanarRobot(lesson.L1)
     closed_loop_position_control_batch(robot, theta0[:2], td[:2])  # compile before timing
     best = math.inf
     for _ in range(3):
         start = time.perf_counter()
-        batch = closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001)
+        batch = closed_loop_position_control_batch(robot, theta0, td, eta=lesson.ETA, tau=lesson.TAU)
         best = min(best, time.perf_counter() - start)
     start = time.perf_counter()
     for b in range(sample):
-        closed_loop_position_control(robot, theta0[b], td[b], eta=200.0, tau=0.001)
+        closed_loop_position_control(robot, theta0[b], td[b], eta=lesson.ETA, tau=lesson.TAU)
     single = (time.perf_counter() - start) * batch.iterations.sum() / batch.iterations[:sample].sum()
     return best, single, batch
 
@@ -111,7 +116,7 @@ def derivation_rows(max_dof=7):
         fkm_jacobian = time.perf_counter() - start
         clear_cache()
         start = time.perf_counter()
-        derive_kinematics.__wrapped__(n)  # bypass the lru_cache
+        derive.__wrapped__(n)  # bypass the lru_cache
         rows.append((n, fkm_jacobian, time.perf_counter() - start))
     return rows
 
@@ -119,10 +124,7 @@ def derivation_rows(max_dof=7):
 def slider_row(repeat=10):
     """Best seconds from a slider change to a re-rendered figure (FKM panel), and from a
     **Run controller** click to the redrawn closed-loop panel (lesson defaults)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from . import widgets
+    from . import widgets  # the panels draw off-screen (no pyplot, no backend to choose)
 
     panel = widgets.fkm_panel()
     slider = panel.sliders["theta1"]

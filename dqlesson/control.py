@@ -1,38 +1,63 @@
 r"""Task-space controllers of the lesson, as pure functions returning a :class:`Trajectory`.
 
-Both controllers follow the lesson's loops exactly (same discretisation, same stopping rule,
-same sample layout) and never print, plot or sleep. Sample ``k`` of a trajectory holds the
-time :math:`k\tau`, the joint values *used* in step k, and the velocities of step k; the
-joint values after the last step are :attr:`Trajectory.final_theta`.
+The control law is written once, :func:`task_velocity` and
 
-Each step needs the FKM, the translation Jacobian and its pseudo-inverse. By default they
-come from the robot's compiled fast path (derived once by sympy); ``kinematics="dq"``
-computes them each step as the lesson does — DQ products, the Jacobian method and numpy's
-SVD ``pinv`` — which gives the same trajectory, only slower.
+.. math::
+    \dot{\boldsymbol\theta} = J_t^{+}(\boldsymbol\theta)\,\boldsymbol v, \qquad
+    \boldsymbol v = \dot{\boldsymbol t}_d - \eta(\boldsymbol t - \boldsymbol t_d),
+
+with :math:`J_t^{+}` the (damped) pseudo-inverse of :func:`dqlesson.kinematics.pseudo_inverse`:
+the open loop is η = 0, the closed loop :math:`\dot{\boldsymbol t}_d = 0`. Both controllers
+follow the lesson's loops exactly (same discretisation, same stopping rule, same sample
+layout) and never print, plot or sleep. Sample ``k`` of a trajectory holds the time
+:math:`k\tau`, the joint values *used* in step k and the velocities of step k; the joint
+values after the last step are :attr:`Trajectory.final_theta`.
+
+Where the FKM and the Jacobian come from:
+
+- dqlesson's own robot classes (exactly :class:`~dqlesson.robots.PlanarRobot`,
+  :class:`~dqlesson.robots.OneDofPlanarRobot`, :class:`~dqlesson.robots.TwoDofPlanarRobot`)
+  run the fast path: the law above with sympy's closed-form :math:`J^{+}` compiled once per
+  number of joints (near a singularity, where the closed form loses digits, the SVD);
+- any other robot — a subclass, or any object with ``fkm(theta)``,
+  ``translation_jacobian(theta)`` and a number of joints — is run through its own methods.
+  ``kinematics="methods"`` forces that path for dqlesson's robots too (the lesson's DQ
+  products each step); it gives the same trajectory, only slower.
+
+Many runs at once: :mod:`dqlesson.control_batch` (re-exported here).
 """
 from __future__ import annotations
 
 import dataclasses
 import functools
 import math
-import numbers
 import warnings
 
 import numpy as np
+import sympy
 
+from . import argcheck, symbolic
 from .dq import DQ, is_pure, vec3
-from .robots import check_finite_vector
+from .kinematics import SINGULAR, derive, pseudo_inverse, stack
+from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
-__all__ = ["Trajectory", "open_loop_velocity_control", "closed_loop_position_control",
-           "StabilityWarning", "BatchTrajectory", "closed_loop_position_control_batch",
-           "open_loop_velocity_control_batch"]
+__all__ = ["Trajectory", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
+           "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "MAX_SAMPLES",
+           "BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
 MAX_SAMPLES = 1_000_000
 
+#: The classes whose kinematics the compiled fast path reproduces exactly.
+_OWN_ROBOTS = (PlanarRobot, OneDofPlanarRobot, TwoDofPlanarRobot)
+
 
 class StabilityWarning(UserWarning):
-    """The gain and sampling time are beyond the discrete closed loop's stability limit."""
+    """The gain and the sampling time are beyond the stability limit of the linearised discrete loop."""
+
+
+class RobotMethodError(ValueError):
+    """A robot's own ``fkm`` or ``translation_jacobian`` raised or gave an unusable answer during a run."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,38 +97,179 @@ class Trajectory:
 
     @property
     def final_theta(self) -> np.ndarray:
-        """Joint values after the last step, theta[-1] + tau·theta_dot[-1]."""
+        """Joint values after the last step, theta[-1] + tau·theta_dot[-1]: (n,) [rad]."""
         return self.theta[-1] + self.tau * self.theta_dot[-1]
 
     @property
     def error_norm(self) -> np.ndarray:
-        """‖t[k] − td‖ per sample (closed loop)."""
+        """‖t[k] − td‖ per sample (closed loop): (N,) [m]."""
         return np.linalg.norm(self.error, axis=1)
 
-
-# ---------------------------------------------------------------------- input checks
-def _positive(value, name, meaning):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} ({meaning}) must be a positive, finite number (0 < {name} < inf), got {value!r}")
-    return float(value)
+    @property
+    def velocity_gap(self) -> np.ndarray:
+        """‖td_dot[k] − t_dot[k]‖ per sample (open loop): what the robot could not follow, (N,) [m/s]."""
+        return np.linalg.norm(self.td_dot - self.t_dot, axis=1)
 
 
-def _sample_count(t_final, tau):
-    """Samples k tau in [0, t_final] (the lesson's 0:tau:t_final), bounded by MAX_SAMPLES."""
-    if isinstance(t_final, bool) or not isinstance(t_final, numbers.Real) or not math.isfinite(t_final) or t_final < 0:
-        raise ValueError(f"t_final must be a finite time of at least 0 s, got {t_final!r}")
-    n = math.floor(t_final / tau + 1e-9) + 1
-    if n > MAX_SAMPLES:
-        raise ValueError(f"t_final / tau = {t_final / tau:.6g} steps; at most {MAX_SAMPLES} are allowed")
-    return n
+# ---------------------------------------------------------------------- the law, once
+def task_velocity(t, td, td_dot, eta):
+    r"""The task velocity the controller asks for, :math:`\dot{\boldsymbol t}_d - \eta(\boldsymbol t - \boldsymbol t_d)`.
+
+    Works on sympy matrices (the compiled path is derived from it) and on numpy arrays
+    (shape (..., 3); ``eta`` a number or (..., 1)) alike.
+
+    >>> task_velocity(np.array([1.0, 0.0, 0.5]), np.array([0.0, 1.0, 0.0]), np.zeros(3), 2.0)
+    array([-2.,  2., -1.])
+    """
+    return td_dot - eta * (t - td)
 
 
-def _max_iterations(value):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 1 <= value <= MAX_SAMPLES:
-        raise ValueError(f"max_iterations must be a whole number in [1, {MAX_SAMPLES}], got {value!r}")
-    return int(value)
+def _law(t, J, td, td_dot, eta, damping):
+    """One step for B runs from their FKM t (B, 3) and Jacobians J (B, 3, n): rows (B, 9 + n).
+
+    Each row is ``[t, t - td, theta_dot, J theta_dot]``, with the one pseudo-inverse.
+    """
+    v = task_velocity(t, td, td_dot, eta[:, None])
+    theta_dot = (pseudo_inverse(J, damping) @ v[:, :, None])[:, :, 0]
+    return np.concatenate([t, t - td, theta_dot, (J @ theta_dot[:, :, None])[:, :, 0]], axis=1)
 
 
+@functools.lru_cache(maxsize=None)
+def _compiled_step(dof: int, module: str):
+    """The law with the closed-form pseudo-inverse, compiled: ``[t, t - td, theta_dot, J theta_dot, det]``."""
+    d = derive(dof)
+    td = sympy.Matrix(sympy.symbols("td_x td_y td_z", real=True))
+    td_dot = sympy.Matrix(sympy.symbols("td_dot_x td_dot_y td_dot_z", real=True))
+    eta = sympy.Symbol("eta", nonnegative=True)
+    theta_dot = d.J_pinv * task_velocity(d.t, td, td_dot, eta)
+    arguments = [*d.theta, *d.lengths, *td, *td_dot, eta, d.damping]
+    return symbolic.lambdify(arguments, [*d.t, *(d.t - td), *theta_dot, *(d.J * theta_dot), d.gram_det], module)
+
+
+def _error_speed(error, previous, tau, sqrt):
+    r"""The stopping rule's quantity :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\|`.
+
+    ``error`` and ``previous`` are three components (floats, or arrays over runs); one
+    order of operations for single and batched runs, so that both stop at the same step.
+    """
+    dx, dy, dz = ((e - p) / tau for e, p in zip(error, previous))
+    return sqrt(dx * dx + dy * dy + dz * dz)
+
+
+# ---------------------------------------------------------------------- where the kinematics come from
+class _FastPath:
+    """The compiled law for one of dqlesson's own robots; SVD fallback near singularities."""
+
+    def __init__(self, robot):
+        self.chain = robot.chain
+        self.dof = robot.dof
+        self.singular = SINGULAR * sum(l * l for l in self.chain.lengths) ** 2
+
+    def stepper(self, td, td_dot, eta, damping):
+        """``(theta, k) -> row`` (a list ``[t, t - td, theta_dot, t_dot, ...]``) for one run."""
+        step, args = _compiled_step(self.dof, "math"), (*self.chain.lengths, *td, *td_dot, eta, damping)
+        inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
+
+        def evaluate(theta, k):
+            try:
+                out = step(*theta, *args)
+            except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
+                out = None
+            if out is not None and abs(out[-1]) > self.singular:
+                return out
+            return list(self.fallback(np.array([theta]), *inputs)[0])
+
+        return evaluate
+
+    def fallback(self, theta, td, td_dot, eta, damping):
+        """The law with the SVD pseudo-inverse for B runs: rows (B, 9 + n)."""
+        return _law(*self.chain.fkm_jacobian(theta), td, td_dot, eta, damping)
+
+    def batch_step(self, theta, td, td_dot, eta, damping, k=0):
+        """Step ``k`` of B runs (arrays (B, ...)): rows (B, 9 + n), as the single path computes them."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = stack(_compiled_step(self.dof, "numpy")(*theta.T, *self.chain.lengths, *td.T, *td_dot.T, eta,
+                                                           damping), len(theta))
+        # NaN determinants (0/0 at an exact singularity) fail the comparison and take the SVD path
+        exact = ~(np.abs(out[:, -1]) > self.singular)
+        rows = out[:, :-1]
+        if exact.any():
+            rows[exact] = self.fallback(theta[exact], td[exact], td_dot[exact], eta[exact], damping[exact])
+        return rows
+
+
+class _RobotMethods:
+    """The law with the robot's own ``fkm`` and ``translation_jacobian``, answers checked each step."""
+
+    def __init__(self, robot, dof):
+        self.robot, self.dof = robot, dof
+
+    def _call(self, name, theta, k):
+        method = getattr(self.robot, name)
+        theta = [float(v) for v in theta]
+        where = f"{type(self.robot).__name__}.{name}(theta) at step {k} (theta = {theta!r})"
+        try:
+            value = method(theta if self.dof > 1 else theta[0])
+        except Exception as exc:  # noqa: BLE001 - re-raised with the method, the step and the input named
+            raise RobotMethodError(f"{where} raised {type(exc).__name__}: {exc}") from exc
+        shape = (3,) if name == "fkm" else (3, self.dof)
+        if name == "fkm" and isinstance(value, DQ):
+            if value.is_symbolic or not (is_pure(value) and value.D() == 0):
+                raise RobotMethodError(f"{where} returned {value!r}: expected a pure quaternion x î + y ĵ + z k̂")
+            value = vec3(value)
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise RobotMethodError(f"{where} returned {value!r}: expected numbers of shape {shape}") from None
+        if array.size != math.prod(shape) or np.squeeze(array).shape != np.squeeze(np.zeros(shape)).shape:
+            raise RobotMethodError(f"{where} returned shape {array.shape}: expected {shape}")
+        if not np.all(np.isfinite(array)):
+            raise RobotMethodError(f"{where} returned {value!r}, which is not finite")
+        return array.reshape(shape)
+
+    def rows(self, theta, td, td_dot, eta, damping, k=0):
+        """One step of B runs (arrays (B, ...)) through the methods, at step ``k``."""
+        t = np.array([self._call("fkm", th, k) for th in theta])
+        J = np.array([self._call("translation_jacobian", th, k) for th in theta])
+        return _law(t, J, td, td_dot, eta, damping)
+
+    def stepper(self, td, td_dot, eta, damping):
+        inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
+        return lambda theta, k: list(self.rows(np.array([theta]), *inputs, k)[0])
+
+    batch_step = rows
+
+
+def _dof(robot, theta0):
+    """The number of joints of ``robot`` (its ``dof``, DQ Robotics' ``get_dim_configuration_space()``,
+    or the length of ``theta0`` for a robot that states neither)."""
+    for name in ("fkm", "translation_jacobian"):
+        if not callable(getattr(robot, name, None)):
+            raise TypeError(f"robot must have the methods fkm(theta) and translation_jacobian(theta); "
+                            f"{robot!r} has no {name}")
+    dof = getattr(robot, "dof", None)
+    if dof is None and callable(getattr(robot, "get_dim_configuration_space", None)):
+        dof = robot.get_dim_configuration_space()
+    if dof is None:
+        dof = np.size(theta0)
+    return argcheck.check_count(dof, "the robot's number of joints", 1, 64)
+
+
+def _source(robot, kinematics, dof):
+    """The fast path for dqlesson's own robots, the robot's methods otherwise (or as asked)."""
+    if kinematics == "auto":
+        own = type(robot) in _OWN_ROBOTS and not robot.is_symbolic
+        return _FastPath(robot) if own else _RobotMethods(robot, dof)
+    if kinematics == "compiled":
+        if not isinstance(robot, PlanarRobot) or robot.is_symbolic:
+            raise ValueError(f"kinematics='compiled' needs a numeric dqlesson PlanarRobot, got {robot!r}")
+        return _FastPath(robot)
+    if kinematics == "methods":
+        return _RobotMethods(robot, dof)
+    raise ValueError(f"kinematics must be 'auto', 'compiled' or 'methods', got {kinematics!r}")
+
+
+# ---------------------------------------------------------------------- input
 def _vector3(value, name, unit):
     """Three finite floats from a pure quaternion DQ or three numbers."""
     if isinstance(value, DQ):
@@ -112,80 +278,45 @@ def _vector3(value, name, unit):
         if not (is_pure(value) and value.D() == 0):
             raise ValueError(f"{name} must be a pure quaternion (x i + y j + z k), got {value!r}")
         value = vec3(value)
-    return check_finite_vector(value, 3, name, unit)
+    return argcheck.check_vector(value, 3, name, unit)
 
 
-def _stepper(robot, kinematics, td, td_dot, eta):
-    """``theta -> [t, t - td, theta_dot, t_dot, ...]`` for v = td_dot - eta (t - td)."""
-    if kinematics == "compiled":
-        return robot.kinematics.stepper(td, td_dot, eta)
-    if kinematics == "dq":
-        td, td_dot = DQ(list(td)), DQ(list(td_dot))
+def _sample_count(t_final, tau):
+    """Samples k tau in [0, t_final] (the lesson's 0:tau:t_final), bounded by MAX_SAMPLES."""
+    t_final = argcheck.check_nonnegative(t_final, "t_final", "final time in s")
+    steps = t_final / tau
+    if not steps < MAX_SAMPLES:
+        raise ValueError(f"t_final / tau = {steps:.6g} steps; at most {MAX_SAMPLES} are allowed "
+                         f"(t_final <= {MAX_SAMPLES * tau:g} s for tau = {tau:g} s)")
+    return math.floor(steps + 1e-9) + 1
 
-        def evaluate(theta):
-            t = robot.fkm(list(theta))
-            J = np.asarray(robot.translation_jacobian(list(theta)), dtype=float)
-            error = t - td
-            theta_dot = np.linalg.pinv(J) @ vec3(td_dot - eta * error)
-            return [*vec3(t), *vec3(error), *theta_dot, *(J @ theta_dot)]
 
-        return evaluate
-    raise ValueError(f"kinematics must be 'compiled' or 'dq', got {kinematics!r}")
+def _max_iterations(value):
+    return argcheck.check_count(value, "max_iterations", 1, MAX_SAMPLES)
 
 
 def _damping(value):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value < 0:
-        raise ValueError(f"damping (λ of the damped pseudo-inverse, in m) must be a finite number >= 0, got {value!r}")
-    return float(value)
+    return argcheck.check_nonnegative(value, "damping", "λ of the damped pseudo-inverse, in m")
 
 
-def _damped_stepper(robot, kinematics, td, td_dot, eta, damping):
-    r"""Like :func:`_stepper`, with the damped pseudo-inverse :math:`J^T(JJ^T + \lambda^2 I)^{-1}`.
-
-    A planar Jacobian has a zero z row, so :math:`JJ^T + \lambda^2 I` is block diagonal and only
-    its 2×2 xy block needs inverting (closed form, plain floats); z contributes nothing.
-    """
-    n, lam2 = robot.dof, damping * damping
-    if kinematics == "compiled":
-        fkm_jacobian = robot.kinematics._fkm_jacobian
-        lengths = robot.kinematics.lengths
-
-        def kinematics_at(theta):
-            out = fkm_jacobian(*theta, *lengths)
-            return out[:3], out[3:3 + n], out[3 + n:3 + 2 * n]
-    elif kinematics == "dq":
-        def kinematics_at(theta):
-            t = vec3(robot.fkm(list(theta)))
-            J = np.asarray(robot.translation_jacobian(list(theta)), dtype=float)
-            return list(t), list(J[0]), list(J[1])
-    else:
-        raise ValueError(f"kinematics must be 'compiled' or 'dq', got {kinematics!r}")
-
-    def evaluate(theta):
-        t, jx, jy = kinematics_at(theta)
-        error = [t[0] - td[0], t[1] - td[1], t[2] - td[2]]
-        vx, vy = td_dot[0] - eta * error[0], td_dot[1] - eta * error[1]
-        a = sum(x * x for x in jx) + lam2          # M = A Aᵀ + λ² I (2×2, symmetric)
-        b = sum(x * y for x, y in zip(jx, jy))
-        d = sum(y * y for y in jy) + lam2
-        det = a * d - b * b
-        wx, wy = (d * vx - b * vy) / det, (a * vy - b * vx) / det   # M⁻¹ v
-        theta_dot = [x * wx + y * wy for x, y in zip(jx, jy)]       # Aᵀ M⁻¹ v
-        t_dot = [sum(x * q for x, q in zip(jx, theta_dot)), sum(y * q for y, q in zip(jy, theta_dot)), 0.0]
-        return [*t, *error, *theta_dot, *t_dot]
-
-    return evaluate
+def _warn_if_unstable(eta_tau, count=None, total=None):
+    """A StabilityWarning for ητ ≥ 2 (one number, or ``count`` of ``total`` runs)."""
+    which = f"eta * tau = {eta_tau:g} >= 2" if count is None else f"{count} of {total} runs have eta * tau >= 2"
+    warnings.warn(f"{which}: the discrete closed loop may be unstable. The limit eta*tau < 2 holds where "
+                  f"J J+ = I; the 1-DoF robot turning towards a target at |t_d| sees eta |t_d| / l1 "
+                  f"instead of eta, so its limit is eta*tau < 2 l1 / |t_d|", StabilityWarning, stacklevel=3)
 
 
-def _run(evaluate, theta, tau, n_steps, dof, stop=None):
-    """Iterate theta += tau * theta_dot; returns the rows and whether ``stop`` ended the run."""
+# ---------------------------------------------------------------------- the loops
+def _run(evaluate, theta, tau, n_steps, dof, threshold=None):
+    """Iterate theta += tau * theta_dot; returns the rows, the thetas and whether the rule stopped it."""
     rows, thetas = [], []
     for k in range(n_steps):
-        out = evaluate(theta)
+        out = evaluate(theta, k)
         rows.append(out)
         thetas.append(theta)
         theta = [a + tau * b for a, b in zip(theta, out[6:6 + dof])]
-        if stop is not None and k and stop(out, rows[-2]):
+        if threshold is not None and k and _error_speed(out[3:6], rows[-2][3:6], tau, math.sqrt) <= threshold:
             return rows, thetas, True
         if not all(map(math.isfinite, theta)):
             break
@@ -199,7 +330,7 @@ def _columns(rows, thetas, dof):
 
 
 # ---------------------------------------------------------------------- controllers
-def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="compiled",
+def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="auto",
                                damping=0.0):
     r"""Open-loop task-space velocity control, discretised as in the lesson.
 
@@ -214,24 +345,24 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *
     >>> from dqlesson.robots import OneDofPlanarRobot
     >>> run = open_loop_velocity_control(OneDofPlanarRobot(1), -3.58, [3.29, 3.7, 3.5])
     >>> run.iterations, run.theta.shape
-    (251, 251, 1)
+    (251, (251, 1))
     """
-    theta = list(robot._theta(theta0))
+    dof = _dof(robot, theta0)
+    theta = list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
     td_dot = _vector3(td_dot, "td_dot", " in m/s")
-    tau = _positive(tau, "tau", "sampling time in s")
+    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
     n = _sample_count(t_final, tau)
     damping = _damping(damping)
-    evaluate = (_damped_stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0, damping) if damping
-                else _stepper(robot, kinematics, (0.0, 0.0, 0.0), td_dot, 0.0))
-    rows, thetas, _ = _run(evaluate, theta, tau, n, robot.dof)
-    cols = _columns(rows, thetas, robot.dof)
+    evaluate = _source(robot, kinematics, dof).stepper((0.0, 0.0, 0.0), td_dot, 0.0, damping)
+    rows, thetas, _ = _run(evaluate, theta, tau, n, dof)
+    cols = _columns(rows, thetas, dof)
     del cols["error"]
     return Trajectory(time=np.arange(len(rows)) * tau, **cols, td_dot=np.tile(td_dot, (len(rows), 1)),
                       iterations=len(rows), tau=tau, damping=damping)
 
 
 def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
-                                 max_iterations=10_000, *, kinematics="compiled", damping=0.0):
+                                 max_iterations=10_000, *, kinematics="auto", damping=0.0):
     r"""Closed-loop task-space position control, discretised as in the lesson.
 
     .. math::
@@ -241,262 +372,75 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
 
     The run stops after the first step k ≥ 1 in which the finite-difference error derivative
     :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\|` is at most
-    ``threshold`` [m/s] (``converged=True``), or after ``max_iterations`` steps
-    (``converged=False``). ``td`` is a pure quaternion or three numbers [m].
+    ``threshold`` [m/s] (``converged=True``: the error has stopped changing, which is not
+    always arrival), or after ``max_iterations`` steps (``converged=False``). ``td`` is a
+    pure quaternion or three numbers [m].
 
-    The linearised error obeys :math:`\tilde{\boldsymbol t}_{k+1} = (1-\eta\tau)\tilde{\boldsymbol t}_k`
-    in the directions the robot can move, so the loop converges only for
-    :math:`0 < \eta\tau < 2`; beyond that a :class:`StabilityWarning` is issued. (For the
-    1-DoF robot the joint sees the effective gain :math:`\eta\|\boldsymbol t_d\|/l_1`, so a
-    target inside the circle tolerates a little more and one outside a little less.)
+    In the directions the robot can move the error obeys, to first order,
+    :math:`\tilde{\boldsymbol t}_{k+1} \approx (1-\eta\tau)\tilde{\boldsymbol t}_k`, so the
+    loop may be unstable for :math:`\eta\tau \ge 2`; a :class:`StabilityWarning` says so.
+    (The 1-DoF robot sees the effective gain :math:`\eta\|\boldsymbol t_d\|/l_1`.)
 
     ``damping`` λ ≥ 0 [m] replaces :math:`J_t^{+}` by the damped pseudo-inverse
-    :math:`J_t^T(J_tJ_t^T + \lambda^2 I)^{-1}`: λ = 0 is the Moore–Penrose path above, exactly;
-    λ > 0 keeps the joint speeds bounded (by :math:`\eta\|\tilde{\boldsymbol t}\|/(2\lambda)`) where
-    :math:`J_t` loses rank, at the price of a slower, slightly biased approach near it.
+    :math:`J_t^T(J_tJ_t^T + \lambda^2 I)^{-1}`: λ = 0 is the Moore–Penrose path above, and
+    small λ tends to it; λ > 0 keeps the joint speeds bounded (by
+    :math:`\eta\|\tilde{\boldsymbol t}\|/(2\lambda)`) where :math:`J_t` loses rank, at the price
+    of a slower, slightly biased approach near it.
+
+    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> run = closed_loop_position_control(OneDofPlanarRobot(1), 1.38841, [0.16, -0.78, 0])
+    >>> run.converged, run.iterations, round(float(run.error_norm[-1]), 4)
+    (True, 73, 0.2038)
     """
-    theta = list(robot._theta(theta0))
+    dof = _dof(robot, theta0)
+    theta = list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
     td = _vector3(td, "td", " in m")
-    eta = _positive(eta, "eta", "control gain in 1/s")
-    tau = _positive(tau, "tau", "sampling time in s")
-    threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
+    eta = argcheck.check_positive(eta, "eta", "control gain in 1/s")
+    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
+    threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
     max_iterations = _max_iterations(max_iterations)
-    if eta * tau >= 2:
-        warnings.warn(f"eta * tau = {eta * tau:g} >= 2: the discrete closed loop is unstable "
-                      f"(it converges only for 0 < eta*tau < 2); expect converged=False",
-                      StabilityWarning, stacklevel=2)
     damping = _damping(damping)
-    evaluate = (_damped_stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta, damping) if damping
-                else _stepper(robot, kinematics, td, (0.0, 0.0, 0.0), eta))
-
-    def settled(out, previous):
-        # the lesson's rule: norm of the finite-difference error derivative
-        speed = math.sqrt(((out[3] - previous[3]) / tau) ** 2 + ((out[4] - previous[4]) / tau) ** 2
-                          + ((out[5] - previous[5]) / tau) ** 2)
-        return speed <= threshold
-
-    rows, thetas, converged = _run(evaluate, theta, tau, max_iterations, robot.dof, settled)
-    cols = _columns(rows, thetas, robot.dof)
+    if eta * tau >= 2:
+        _warn_if_unstable(eta * tau)
+    evaluate = _source(robot, kinematics, dof).stepper(td, (0.0, 0.0, 0.0), eta, damping)
+    rows, thetas, converged = _run(evaluate, theta, tau, max_iterations, dof, threshold)
     n = len(rows)
-    return Trajectory(time=np.arange(n) * tau, **cols, td=np.array(td), converged=converged,
+    return Trajectory(time=np.arange(n) * tau, **_columns(rows, thetas, dof), td=np.array(td), converged=converged,
                       iterations=n, tau=tau, eta=eta, threshold=threshold, damping=damping)
 
 
-# ---------------------------------------------------------------------- batched runs
-@dataclasses.dataclass(frozen=True, eq=False)
-class BatchTrajectory:
-    """B controller runs stepped together; run b is what the one-at-a-time controller returns.
+@dataclasses.dataclass(frozen=True)
+class RunOutcome:
+    """How a closed-loop run ended, in numbers (the panels turn it into sentences).
 
-    Per run (shape (B, ...)): ``iterations``, ``converged``, ``final_theta`` (B, n), the
-    inputs ``td`` (B, 3) (closed loop) or ``td_dot`` (B, 3) (open loop), ``tau``, ``eta``,
-    ``damping`` (B,). The histories ``time`` (K, B), ``theta`` (K, B, n), ``theta_dot``,
-    ``t``, ``t_dot``, ``error`` (K, B, 3) have K = max(iterations) samples and are built on
-    first use; after a run stops its rows repeat its last sample (the run is frozen).
-    :meth:`run` gives one run as a :class:`Trajectory`.
+    ``converged`` and ``iterations`` as in the run; ``duration`` = iterations·τ [s];
+    ``final_t`` (3,) the last end-effector translation [m]; ``distance`` = ‖final_t − td‖ [m];
+    ``nearest`` (3,) the reachable point nearest to td and ``gap`` its distance from td [m];
+    ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point.
     """
 
-    iterations: np.ndarray
-    converged: np.ndarray
-    final_theta: np.ndarray
-    tau: np.ndarray
-    damping: np.ndarray
-    td: np.ndarray | None = None
-    td_dot: np.ndarray | None = None
-    eta: np.ndarray | None = None
-    threshold: float | None = None
-    #: per step: (indices of the runs still going, their theta (b, n), their rows (b, 9 + n))
-    steps: tuple = dataclasses.field(default=(), repr=False)
-
-    @property
-    def size(self) -> int:
-        """The number of runs B."""
-        return len(self.iterations)
-
-    def run(self, b) -> Trajectory:
-        """Run ``b`` as the :class:`Trajectory` the one-at-a-time controller gives."""
-        b = int(b) if isinstance(b, numbers.Integral) and not isinstance(b, bool) else b
-        if not isinstance(b, int) or not -self.size <= b < self.size:
-            raise ValueError(f"run index must be a whole number in [0, {self.size}), got {b!r}")
-        b %= self.size
-        n = int(self.iterations[b])
-        thetas, rows = [], []
-        for index, theta, out in self.steps[:n]:
-            j = np.searchsorted(index, b)
-            thetas.append(theta[j])
-            rows.append(out[j])
-        cols = _columns(rows, thetas, self.final_theta.shape[1])
-        tau = float(self.tau[b])
-        if self.td is None:
-            del cols["error"]
-            return Trajectory(time=np.arange(n) * tau, **cols, td_dot=np.tile(self.td_dot[b], (n, 1)),
-                              iterations=n, tau=tau)
-        return Trajectory(time=np.arange(n) * tau, **cols, td=self.td[b].copy(), converged=bool(self.converged[b]),
-                          iterations=n, tau=tau, eta=float(self.eta[b]), threshold=self.threshold,
-                          damping=float(self.damping[b]))
-
-    def _history(self, columns):
-        K, B = int(self.iterations.max()), self.size
-        width = columns.stop - columns.start if isinstance(columns, slice) else self.final_theta.shape[1]
-        out = np.empty((K, B, width))
-        for k, (index, theta, rows) in enumerate(self.steps):
-            out[k, index] = theta if columns is None else rows[:, columns]
-        # frozen runs: sample k of run b is sample min(k, iterations[b] - 1)
-        last = np.minimum(np.arange(K)[:, None], self.iterations[None, :] - 1)
-        return out[last, np.arange(B)[None, :]]
-
-    @functools.cached_property
-    def time(self) -> np.ndarray:
-        """(K, B) sample times k·tau [s] (frozen after each run stops)."""
-        k = np.minimum(np.arange(int(self.iterations.max()))[:, None], self.iterations[None, :] - 1)
-        return k * self.tau[None, :]
-
-    @functools.cached_property
-    def theta(self) -> np.ndarray:
-        """(K, B, n) joint values used in step k [rad]."""
-        return self._history(None)
-
-    @functools.cached_property
-    def t(self) -> np.ndarray:
-        """(K, B, 3) end-effector translation [m]."""
-        return self._history(slice(0, 3))
-
-    @functools.cached_property
-    def error(self) -> np.ndarray:
-        """(K, B, 3) t − td [m] (closed loop)."""
-        return self._history(slice(3, 6)) if self.td is not None else None
-
-    @functools.cached_property
-    def theta_dot(self) -> np.ndarray:
-        """(K, B, n) commanded joint velocities [rad/s]."""
-        n = self.final_theta.shape[1]
-        return self._history(slice(6, 6 + n))
-
-    @functools.cached_property
-    def t_dot(self) -> np.ndarray:
-        """(K, B, 3) achieved task velocities J theta_dot [m/s]."""
-        n = self.final_theta.shape[1]
-        return self._history(slice(6 + n, 9 + n))
-
-    @property
-    def error_norm(self) -> np.ndarray:
-        """(K, B) ‖t − td‖ [m] (closed loop)."""
-        return np.linalg.norm(self.error, axis=-1)
+    converged: bool
+    iterations: int
+    duration: float
+    final_t: np.ndarray
+    distance: float
+    nearest: np.ndarray
+    gap: float
+    out_of_reach: bool
+    at_nearest: bool
 
 
-def _batch(value, width, name, unit, batch_axis=True):
-    """``value`` as a float array (B, width) (or (B,) for width None), B = 1 for one value."""
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be real number(s){unit}, got {value!r}") from None
-    if width is None:
-        if array.ndim > 1:
-            raise ValueError(f"{name} must be one number or one per run (shape (B,)){unit}, got shape {array.shape}")
-        array = array.reshape(-1)
-    else:
-        if width == 1 and array.ndim <= 1:
-            array = array.reshape(-1, 1)
-        if array.ndim == 1:
-            array = array[None, :]
-        if array.ndim != 2 or array.shape[1] != width:
-            raise ValueError(f"{name} must have shape ({width},) or (B, {width}){unit}, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be finite (no NaN or infinity), got {value!r}")
-    return array
+def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
+    """The :class:`RunOutcome` of a closed-loop :class:`Trajectory` of ``robot`` (``tolerance`` in m,
+    relative to the reach for robots longer than 1 m)."""
+    td, t = np.asarray(run.td, dtype=float), run.t[-1]
+    nearest = robot.nearest_reachable_point(td)
+    gap = float(np.linalg.norm(nearest - td))
+    distance = float(np.linalg.norm(t - td))
+    out_of_reach = gap > tolerance * max(1.0, float(robot.reach))
+    return RunOutcome(bool(run.converged), int(run.iterations), run.iterations * run.tau, t.copy(), distance,
+                      nearest, gap, out_of_reach, bool(run.converged and abs(distance - gap) <= tolerance))
 
 
-def _broadcast_runs(**arrays):
-    """Broadcast the leading (batch) axis of every array to a common B; copies."""
-    sizes = {len(a) for a in arrays.values()} - {1}
-    if len(sizes) > 1:
-        raise ValueError("the batched inputs must have 1 or the same number B of runs, got "
-                         + ", ".join(f"{k}: {len(a)}" for k, a in arrays.items()))
-    B = sizes.pop() if sizes else 1
-    return B, {k: np.array(np.broadcast_to(a, (B, *a.shape[1:]))) for k, a in arrays.items()}
-
-
-def _positive_runs(value, name, meaning, allow_zero=False):
-    array = _batch(value, None, name, "")
-    if np.any(array < 0) or (not allow_zero and np.any(array == 0)):
-        bound = "0 <=" if allow_zero else "0 <"
-        raise ValueError(f"{name} ({meaning}) must be positive and finite ({bound} {name} < inf), got {value!r}")
-    return array
-
-
-def _run_batch(robot, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None):
-    """All runs of ``_run`` at once; each run stops by its own rule. Returns the BatchTrajectory fields."""
-    kin, n = robot.batch_kinematics, robot.dof
-    B = len(theta)
-    active = np.arange(B)
-    iterations, converged = np.full(B, n_steps), np.zeros(B, dtype=bool)
-    final_theta = np.empty_like(theta)
-    steps, previous = [], None
-    for k in range(n_steps):
-        rows = kin.step(theta, td, td_dot, eta, damping)
-        steps.append((active, theta, rows))
-        following = theta + tau[:, None] * rows[:, 6:6 + n]
-        stop = np.zeros(len(active), dtype=bool)
-        if threshold is not None and k:
-            # the single run's rule, with its order of operations
-            d = (rows[:, 3:6] - previous) / tau[:, None]
-            stop = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + d[:, 2] ** 2) <= threshold
-            converged[active[stop]] = True
-        stop |= ~np.isfinite(following).all(axis=1)
-        previous = rows[:, 3:6]
-        if stop.any():
-            iterations[active[stop]] = k + 1
-            final_theta[active[stop]] = following[stop]
-            keep = ~stop
-            active, following, previous = active[keep], following[keep], previous[keep]
-            td, td_dot, eta, tau, damping = td[keep], td_dot[keep], eta[keep], tau[keep], damping[keep]
-        theta = following
-        if not active.size:
-            break
-    final_theta[active] = theta
-    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(steps))
-
-
-def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
-                                       max_iterations=10_000, *, damping=0.0) -> BatchTrajectory:
-    r"""Many runs of :func:`closed_loop_position_control` at once, over a batch axis.
-
-    ``theta0`` (B, n) or (n,) [rad] (a 1-DoF robot also takes (B,)), ``td`` (B, 3) or (3,) [m],
-    ``eta`` [1/s], ``tau`` [s] and ``damping`` [m] one number or (B,): inputs of one run are
-    shared by all. Each run follows the one-at-a-time loop and its stopping rule exactly, and
-    stops on its own; ``.run(b)`` equals the single run with run b's inputs. With
-    ``damping`` λ > 0 the run uses the damped pseudo-inverse
-    :math:`J^T(JJ^T + \lambda^2 I)^{-1}` instead of :math:`J^+`.
-    One :class:`StabilityWarning` names the runs with ητ ≥ 2.
-    """
-    theta = _batch(theta0, robot.dof, "theta0", " in radians")
-    td = _batch(td, 3, "td", " in m")
-    eta = _positive_runs(eta, "eta", "control gain in 1/s")
-    tau = _positive_runs(tau, "tau", "sampling time in s")
-    damping = _positive_runs(damping, "damping", "damping of the pseudo-inverse in m", allow_zero=True)
-    threshold = _positive(threshold, "threshold", "stopping threshold in m/s")
-    max_iterations = _max_iterations(max_iterations)
-    B, a = _broadcast_runs(theta=theta, td=td, eta=eta, tau=tau, damping=damping)
-    unstable = np.count_nonzero(a["eta"] * a["tau"] >= 2)
-    if unstable:
-        warnings.warn(f"{unstable} of {B} runs have eta * tau >= 2: the discrete closed loop is unstable "
-                      f"(it converges only for 0 < eta*tau < 2); expect converged=False",
-                      StabilityWarning, stacklevel=2)
-    fields = _run_batch(robot, a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"], a["damping"],
-                        max_iterations, threshold)
-    return BatchTrajectory(**fields, tau=a["tau"], damping=a["damping"], td=a["td"], eta=a["eta"],
-                           threshold=threshold)
-
-
-def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=0.001, t_final=0.25) -> BatchTrajectory:
-    """Many runs of :func:`open_loop_velocity_control` at once: ``theta0`` (B, n) or (n,) [rad],
-    ``td_dot`` (B, 3) or (3,) [m/s]; ``tau`` and ``t_final`` are shared. ``.run(b)`` equals
-    the single run (``converged`` is True for every run that stayed finite)."""
-    theta = _batch(theta0, robot.dof, "theta0", " in radians")
-    td_dot = _batch(td_dot, 3, "td_dot", " in m/s")
-    tau = _positive(tau, "tau", "sampling time in s")
-    n = _sample_count(t_final, tau)
-    B, a = _broadcast_runs(theta=theta, td_dot=td_dot)
-    fields = _run_batch(robot, a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B), np.full(B, tau),
-                        np.zeros(B), n)
-    fields["converged"] = fields["iterations"] == n
-    return BatchTrajectory(**fields, tau=np.full(B, tau), damping=np.zeros(B), td_dot=a["td_dot"])
+from .control_batch import (BatchTrajectory, closed_loop_position_control_batch,  # noqa: E402  (re-export)
+                            open_loop_velocity_control_batch)

@@ -6,7 +6,7 @@ call of a batched controller over all its grid points.
 
 * :func:`gain_sampling_map` — iterations to converge over the gain η and sampling time τ.
 * :func:`final_point_map` — where the 1-DoF robot ends for every initial angle and target direction.
-* :func:`manipulability` — :math:`w = \sigma_1\sigma_2` of the xy rows of the Jacobian.
+* :func:`manipulability_at` — :func:`dqlesson.kinematics.manipulability` over a grid of joint values.
 * :func:`damping_comparison` — pseudo-inverse against damped pseudo-inverse on one task.
 * :func:`null_space` — the joint motions of a redundant chain that leave the end effector in place.
 """
@@ -18,22 +18,21 @@ import warnings
 
 import numpy as np
 
+from . import argcheck, lesson
 from .control import StabilityWarning, closed_loop_position_control_batch
-from .robots import OneDofPlanarRobot, TwoDofPlanarRobot, check_finite_vector
+from .kinematics import manipulability, wrap_angle
+from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",
-           "manipulability", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD"]
+           "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD"]
 
-#: The lesson's closed-loop defaults: initial angle [rad] and target [m].
-LESSON_THETA0 = 1.38841
-LESSON_TD = (0.16, -0.78, 0.0)
+#: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lesson`).
+LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
+LESSON_TD = (*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0)
 
 
-def _grid(values, name, low=-math.inf):
-    array = np.asarray(values, dtype=float).ravel()
-    if array.size < 1 or not np.all(np.isfinite(array)) or np.any(array <= low):
-        raise ValueError(f"{name} must be finite numbers above {low:g}, got {values!r}")
-    return array
+def _grid(values, name, low=None):
+    return argcheck.check_batch(values, None, name, low=low)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,7 +61,7 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
     turns on a circle, where :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi_d)`
     and :math:`g = \eta\tau|t_d|/l_1`. Both converge only for 0 < g < 2.
     """
-    robot = OneDofPlanarRobot(1.0) if robot is None else robot
+    robot = OneDofPlanarRobot(lesson.L1) if robot is None else robot
     eta, tau = _grid(etas, "etas", 0), _grid(taus, "taus", 0)
     E, T = np.meshgrid(eta, tau)
     with warnings.catch_warnings():
@@ -97,11 +96,8 @@ class FinalPointMap:
         return np.abs(self.offset) > math.pi / 2
 
 
-def _wrap(angle):
-    return np.angle(np.exp(1j * angle))
-
-
-def final_point_map(theta0s, phis, distance=0.8, l1=1.0, eta=200.0, tau=0.001, max_iterations=5000):
+def final_point_map(theta0s, phis, distance=lesson.FINAL_POINT_DISTANCE.value, l1=lesson.L1, eta=lesson.ETA,
+                    tau=lesson.TAU, max_iterations=5000):
     r"""Run the 1-DoF closed loop from every angle in ``theta0s`` to every target
     :math:`|t_d|(\cos\varphi, \sin\varphi, 0)` with φ in ``phis``; one batch.
 
@@ -110,18 +106,17 @@ def final_point_map(theta0s, phis, distance=0.8, l1=1.0, eta=200.0, tau=0.001, m
     :math:`J^+\tilde t = 0` and the stopping rule — "the error no longer changes" — is met at once.
     """
     theta0, phi = _grid(theta0s, "theta0s"), _grid(phis, "phis")
-    if not (isinstance(distance, (int, float)) and math.isfinite(distance) and distance > 0):
-        raise ValueError(f"distance (|td| in m) must be a positive, finite number, got {distance!r}")
+    distance = argcheck.check_positive(distance, "distance", "|td| in m")
     A, P = np.meshgrid(theta0, phi)
     td = np.c_[distance * np.cos(P.ravel()), distance * np.sin(P.ravel()), np.zeros(P.size)]
     runs = closed_loop_position_control_batch(OneDofPlanarRobot(l1), A.ravel(), td, eta=eta, tau=tau,
                                               max_iterations=max_iterations)
-    offset = _wrap(runs.final_theta[:, 0] - P.ravel()).reshape(P.shape)
+    offset = wrap_angle(runs.final_theta[:, 0] - P.ravel()).reshape(P.shape)
     return FinalPointMap(theta0, phi, float(distance), offset, runs.iterations.reshape(P.shape),
                          runs.converged.reshape(P.shape))
 
 
-def stuck_half_width(distance, eta=200.0, threshold=0.01):
+def stuck_half_width(distance, eta=lesson.ETA, threshold=lesson.THRESHOLD):
     r"""Half-width [rad] of the band of initial angles around the farthest point where the run stops at once.
 
     The first error change is :math:`\tau l_1|\dot\theta_0| = \tau\eta|t_d||\sin\psi_0|` for the
@@ -131,29 +126,23 @@ def stuck_half_width(distance, eta=200.0, threshold=0.01):
     return math.asin(min(1.0, threshold / (eta * distance)))
 
 
-def manipulability(robot, theta):
-    r"""Yoshikawa's manipulability of the planar translation task, :math:`w = \sqrt{\det(AA^T)}`.
-
-    ``theta`` (..., n) [rad]; A is the xy part (2 × n) of the translation Jacobian, so w is
-    the product of its two singular values (for n = 1, the only one). Shape (...,) [m²].
-    """
-    A = robot.batch_kinematics.jacobian(theta)[..., :2, :]
-    return np.prod(np.linalg.svd(A, compute_uv=False), axis=-1)
+def manipulability_at(robot, theta):
+    r""":func:`~dqlesson.kinematics.manipulability` of ``robot`` at joint values ``theta`` (..., n) [rad]: (...,) [m²]."""
+    return manipulability(robot.chain.fkm_jacobian(theta)[1])
 
 
-def damping_comparison(damping=0.1, target_y=2.0, robot=None, theta0=(0.0, math.pi / 2), eta=200.0,
-                       tau=0.001, max_iterations=1000):
+def damping_comparison(damping=lesson.DAMPING_SLIDER.value, target_y=lesson.SINGULAR_TARGET_Y.value, robot=None,
+                       theta0=lesson.HOMEWORK_THETA0, eta=lesson.ETA, tau=lesson.TAU, max_iterations=1000):
     r"""The homework task with the pseudo-inverse (run 0) and the damped one :math:`J^T(JJ^T+\lambda^2I)^{-1}` (run 1).
 
     The target is :math:`t_d = y\,\hat\jmath`; with l1 = l2 = 1 it is on the boundary of the
     workspace for y = 2 (the homework) and beyond it for y > 2. Returns the BatchTrajectory.
     """
-    robot = TwoDofPlanarRobot(1.0, 1.0) if robot is None else robot
-    if not isinstance(damping, (int, float)) or not math.isfinite(damping) or damping <= 0:
-        raise ValueError(f"damping (lambda in m) must be a positive, finite number, got {damping!r}")
-    (target_y,) = check_finite_vector(target_y, 1, "target_y", " in m")
+    robot = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS) if robot is None else robot
+    damping = argcheck.check_positive(damping, "damping", "λ in m")
+    target_y = argcheck.check_real(target_y, "target_y", "in m")
     return closed_loop_position_control_batch(robot, theta0, (0.0, target_y, 0.0), eta=eta, tau=tau,
-                                              damping=[0.0, float(damping)], max_iterations=max_iterations)
+                                              damping=[0.0, damping], max_iterations=max_iterations)
 
 
 def null_space(robot, theta):
@@ -162,7 +151,7 @@ def null_space(robot, theta):
     ``theta`` (n,) [rad]; returns (n − r, n), r the rank (2 away from singularities), each row
     with :math:`J\,\dot{\boldsymbol\theta} = 0`. Sign: the first nonzero component positive.
     """
-    A = robot.kinematics.jacobian(robot._theta(theta))[:2]
+    A = robot.chain.jacobian(robot.check_theta(theta))[:2]
     _, s, vt = np.linalg.svd(A)
     rank = int(np.sum(s > 1e-10 * max(1.0, s.max(initial=0.0))))
     basis = vt[rank:]

@@ -13,8 +13,28 @@ from sympy.printing.precedence import precedence
 from sympy.printing.pycode import PythonCodePrinter
 from sympy.simplify.fu import TR8, TR10i
 
-__all__ = ["joint_symbols", "length_symbols", "combine_angles", "simplify_dq", "jacobian",
+__all__ = ["is_symbolic", "functions_for", "joint_symbols", "length_symbols", "combine_angles", "simplify_dq", "jacobian",
            "finite_difference_jacobian", "lambdify"]
+
+
+def is_symbolic(value) -> bool:
+    """True for a sympy expression or for an object (a DQ) whose coefficients are symbolic.
+
+    >>> is_symbolic(sympy.Symbol('theta1')), is_symbolic(0.3)
+    (True, False)
+    """
+    return isinstance(value, sympy.Basic) or getattr(value, "is_symbolic", False) is True
+
+
+def functions_for(*values):
+    """The module of functions that fits ``values``: ``sympy`` if any is symbolic, else ``math``.
+
+    >>> functions_for(0.3).__name__, functions_for(0.3, sympy.Symbol('l1')).__name__
+    ('math', 'sympy')
+    """
+    import math
+
+    return sympy if any(is_symbolic(v) for v in values) else math
 
 
 def joint_symbols(n: int):
