@@ -152,7 +152,7 @@ def _error_speed(error, previous, tau, sqrt):
     ``error`` and ``previous`` are three components (floats, or arrays over runs); one
     order of operations for single and batched runs, so that both stop at the same step.
     """
-    dx, dy, dz = ((e - p) / tau for e, p in zip(error, previous))
+    dx, dy, dz = (error[0] - previous[0]) / tau, (error[1] - previous[1]) / tau, (error[2] - previous[2]) / tau
     return sqrt(dx * dx + dy * dy + dz * dz)
 
 
@@ -169,13 +169,14 @@ class _FastPath:
         """``(theta, k) -> row`` (a list ``[t, t - td, theta_dot, t_dot, ...]``) for one run."""
         step, args = _compiled_step(self.dof, "math"), (*self.chain.lengths, *td, *td_dot, eta, damping)
         inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
+        singular = self.singular
 
         def evaluate(theta, k):
             try:
                 out = step(*theta, *args)
             except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
                 out = None
-            if out is not None and abs(out[-1]) > self.singular:
+            if out is not None and abs(out[-1]) > singular:
                 return out
             return list(self.fallback(np.array([theta]), *inputs)[0])
 

@@ -1,5 +1,12 @@
-"""Homework checks: accept a right answer, reject each usual mistake naming the faulty method."""
+"""Homework checks: accept a right answer, reject each usual mistake naming the faulty method.
+
+The numbers the messages quote are derived from the checks' own inputs
+(``robot_class.LENGTHS``, ``robot_class.CONFIGURATIONS``) and from the lesson's homework task
+(``lesson.HOMEWORK_*``), so that a change of those is one edit.
+"""
 import math
+import subprocess
+import sys
 
 import matplotlib
 
@@ -8,12 +15,23 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from dqlesson import DQ, E_, i_, j_, k_, translation, vec3  # noqa: E402
-from dqlesson import checks  # noqa: E402
-from dqlesson.checks import (check_position_control, check_two_dof_planar_robot,  # noqa: E402
-                             position_control_report, two_dof_planar_robot_report)
+from dqlesson import DQ, E_, i_, k_, lesson, translation, vec3  # noqa: E402
+from dqlesson import checks, homework  # noqa: E402
 from dqlesson.control import closed_loop_position_control  # noqa: E402
+from dqlesson.homework import (check_position_control, check_two_dof_planar_robot,  # noqa: E402
+                               position_control_report, robot_class, sandbox, two_dof_planar_robot_report)
 from dqlesson.robots import TwoDofPlanarRobot as Reference  # noqa: E402
+
+
+def text(values):
+    """Numbers as the reports write them (6 significant digits), joined by commas."""
+    return ", ".join(f"{float(v):g}" for v in values)
+
+
+#: The input the part-1 messages name first: the first length pair (l1 != l2), the first θ.
+L1, L2 = robot_class.LENGTHS[0]
+THETA = robot_class.CONFIGURATIONS[0]
+WITH = f"with l1={L1:g}, l2={L2:g}"
 
 
 # ---------------------------------------------------------------------- a student's right answer
@@ -167,10 +185,10 @@ ALSO = {SwappedLengths: ["fkm", "translation_jacobian", "plot"], FullAngleRotati
 
 
 @pytest.mark.parametrize("cls,part,words", [
-    (SwappedLengths, "constructor", ["stored l1=0.5, l2=1", "swapped"]),
-    (SwappedInFkm, "fkm", ["fkm([0.3, -1.2]) with l1=1, l2=0.5 gave", "expected", "l1 and l2 are swapped"]),
-    (AbsoluteTheta2, "fkm", ["fkm([0.3, -1.2])", "θ2 is used as an absolute angle"]),
-    (AbsoluteTheta2Jacobian, "translation_jacobian", ["translation_jacobian([0.3, -1.2])", "absolute angle"]),
+    (SwappedLengths, "constructor", [f"stored l1={L2:g}, l2={L1:g}", "swapped"]),
+    (SwappedInFkm, "fkm", [f"fkm([{text(THETA)}]) {WITH} gave", "expected", "l1 and l2 are swapped"]),
+    (AbsoluteTheta2, "fkm", [f"fkm([{text(THETA)}])", "θ2 is used as an absolute angle"]),
+    (AbsoluteTheta2Jacobian, "translation_jacobian", [f"translation_jacobian([{text(THETA)}])", "absolute angle"]),
     (SignSlip, "translation_jacobian", ["sign slip", "J[1, 1] (∂y/∂θ2)"]),
     (SwappedColumns, "translation_jacobian", ["columns are swapped"]),
     (Degrees, "fkm", ["degrees"]),
@@ -178,7 +196,7 @@ ALSO = {SwappedLengths: ["fkm", "translation_jacobian", "plot"], FullAngleRotati
     (ReturnsPose, "fkm", ["returned the pose", "not the translation"]),
     (IgnoresL2, "fkm", ["l2 is ignored"]),
     (IgnoresL2Jacobian, "translation_jacobian", ["l2 is ignored"]),
-    (PlotRaises, "plot", ["plot([0.3, -1.2]) with l1=1, l2=0.5 raised ZeroDivisionError: division by zero"]),
+    (PlotRaises, "plot", [f"plot([{text(THETA)}]) {WITH} raised ZeroDivisionError: division by zero"]),
     (FullAngleRotation, "fkm", ["2θ", "cos(θ/2)"]),
 ])
 def test_each_usual_mistake_is_named_in_its_method(cls, part, words):
@@ -195,8 +213,8 @@ def test_each_usual_mistake_is_named_in_its_method(cls, part, words):
 
 def test_fkm_message_shows_what_came_back_and_what_was_expected():
     _, r = rows(SwappedInFkm)
-    expected = Reference(1, 0.5).fkm([0.3, -1.2])
-    got = translation(rot(0.3) * link(0.5) * rot(-1.2) * link(1))
+    expected = Reference(L1, L2).fkm(list(THETA))
+    got = translation(rot(THETA[0]) * link(L2) * rot(THETA[1]) * link(L1))
     message = r["fkm"][1]
     assert f"gave {DQ(list(vec3(got)))!r}" in message and f"expected {expected!r}" in message
     _, r = rows(type("Numbers", (ReturnsNumbers, SwappedInFkm), {}))
@@ -206,7 +224,7 @@ def test_fkm_message_shows_what_came_back_and_what_was_expected():
 def test_unfilled_skeleton_says_what_is_missing():
     report, r = rows(Skeleton)
     assert not report.passed
-    assert r["constructor"][0] == "failed" and "keeps no attribute equal to l1 = 1" in r["constructor"][1]
+    assert r["constructor"][0] == "failed" and f"keeps no attribute equal to l1 = {L1:g}" in r["constructor"][1]
     for part in ("fkm", "translation_jacobian", "plot"):
         assert r[part][0] == "failed"
         assert f"raised NotImplementedError: {part} is not written yet" in r[part][1]
@@ -218,13 +236,17 @@ def test_broken_constructor_leaves_the_methods_untested():
             pass
 
     report, r = rows(NoArgs)
-    assert r["constructor"][0] == "failed" and "NoArgs(1, 0.5) raised TypeError" in r["constructor"][1]
+    assert r["constructor"][0] == "failed" and f"NoArgs({L1:g}, {L2:g}) raised TypeError" in r["constructor"][1]
     assert all(r[p][0] == "not tested" for p in ("fkm", "translation_jacobian", "plot"))
+
+
+TWO_NUMBERS = [1.0, 2.0]            # an xy pair where xyz is asked
+NOT_PURE = DQ([1, 2, 3, 4])          # a quaternion with a real part: no translation, no unit pose
 
 
 @pytest.mark.parametrize("result,words", [
     (None, "returned None"), ("abc", "expected a pure quaternion (DQ) or 3 numbers"),
-    ([1.0, 2.0], "returned 2 number(s)"), (DQ([1, 2, 3, 4]), "which is no translation"),
+    (TWO_NUMBERS, f"returned {len(TWO_NUMBERS)} number(s)"), (NOT_PURE, "which is no translation"),
 ])
 def test_wrong_types_from_fkm_are_described(result, words):
     cls = type("Odd", (Student,), {"fkm": lambda self, theta: result})
@@ -232,7 +254,13 @@ def test_wrong_types_from_fkm_are_described(result, words):
     assert r["fkm"][0] == "failed" and words in r["fkm"][1], r["fkm"][1]
 
 
-@pytest.mark.parametrize("shape,words", [((2, 3), "transposed"), ((2, 2), "keep the z row"), ((3,), "shape (3,)")])
+JACOBIAN_SHAPE = (3, 2)              # rows x, y, z; one column per joint
+
+
+@pytest.mark.parametrize("shape,words", [
+    (JACOBIAN_SHAPE[::-1], "transposed"), ((2, JACOBIAN_SHAPE[1]), "keep the z row"),
+    (JACOBIAN_SHAPE[:1], f"shape {JACOBIAN_SHAPE[:1]}"),
+])
 def test_wrong_jacobian_shapes_are_described(shape, words):
     cls = type("Odd", (Student,), {"translation_jacobian": lambda self, theta: np.ones(shape)})
     _, r = rows(cls)
@@ -253,9 +281,10 @@ def test_missing_plot_point_and_endless_loop_are_reported(monkeypatch):
             while True:
                 pass
 
-    monkeypatch.setattr(checks, "CALL_TIME_LIMIT", 0.2)
+    short = sandbox.CALL_TIME_LIMIT / 10
+    monkeypatch.setattr(sandbox, "CALL_TIME_LIMIT", short)
     _, r = rows(Endless)
-    assert r["fkm"][0] == "failed" and "did not return within 0.2 s" in r["fkm"][1]
+    assert r["fkm"][0] == "failed" and f"did not return within {short:g} s" in r["fkm"][1]
     assert r["translation_jacobian"][0] == "passed"
 
 
@@ -269,7 +298,26 @@ def test_check_function_shows_the_report_and_returns_bool(capsys):
 
 
 # ---------------------------------------------------------------------- the controller check
-def student_loop(td=(0, 2, 0), theta=(0.0, math.pi / 2), eta=200.0, tau=0.001, steps=2000, l1=1.0, l2=1.0):
+#: The homework's task, as the lesson states it.
+TD, THETA0, (HL1, HL2) = lesson.HOMEWORK_TD, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_LENGTHS
+REACH = HL1 + HL2
+#: Steps of the student's loop (η τ = 0.2 per step): settled, settled for a wrong target or a
+#: wrong start, and a few (enough to tell a start, far from settling).
+SETTLED, LONG, FEW = 200, 300, 10
+#: A gain too small to settle in SLOW_STEPS steps.
+SLOW_ETA, SLOW_STEPS = 5.0, 50
+#: Targets [m]: short of t_d on the same line; beyond the reach (the stretched arm's nearest
+#: point); inside the inner circle of an arm with l1 != l2 (given as xy).
+SHORT_TD = (TD[0], 0.75 * TD[1], TD[2])
+BEYOND_TD = (TD[0], 1.25 * TD[1], TD[2])
+INNER_TD, INNER_LENGTHS = (0.1, 0.0), (1.0, 0.5)
+#: Damping [m] that lets the loop settle at the stretched arm.
+DAMPING = 0.3
+#: A start other than the task's (θ2 short of π/2).
+WRONG_THETA0 = (THETA0[0], 1.0)
+
+
+def student_loop(td=TD, theta=THETA0, eta=lesson.ETA, tau=lesson.TAU, steps=SETTLED, l1=HL1, l2=HL2):
     """A student's control loop: fixed number of steps, history of theta."""
     robot = Student(l1, l2)
     theta = np.array(theta, dtype=float)
@@ -286,31 +334,36 @@ def control_rows(*args, **kwargs):
     return report, {part: (status, message) for part, status, message in report.rows}
 
 
+def homework_run(td=TD, **options):
+    """dqlesson's closed loop on the homework's robot, from the homework's start."""
+    return closed_loop_position_control(Reference(HL1, HL2), list(THETA0), td, **options)
+
+
 def test_a_good_run_passes_as_trajectory_history_or_final_theta():
-    run = closed_loop_position_control(Reference(1, 1), [0, math.pi / 2], 2 * j_)
-    for result in (run, student_loop(steps=200), [list(row) for row in student_loop(steps=200)]):
+    run = homework_run(DQ(list(TD)))          # a pure quaternion, as the lesson writes 2ĵ
+    for result in (run, student_loop(steps=SETTLED), [list(row) for row in student_loop(steps=SETTLED)]):
         report, r = control_rows(Student, result)
         assert report.passed, str(report)
         assert r["start"][0] == r["reached"][0] == r["target"][0] == "passed"
-    report, r = control_rows(Student, student_loop(steps=200)[-1])
+    report, r = control_rows(Student, student_loop(steps=SETTLED)[-1])
     assert report.passed and r["start"][0] == "note" and "not checked" in r["start"][1]
-    assert check_position_control(Student(1, 1), run) is True
+    assert check_position_control(Student(HL1, HL2), run) is True
 
 
 def test_wrong_target_is_named():
-    run = closed_loop_position_control(Reference(1, 1), [0, math.pi / 2], [0, 1.5, 0])
+    run = homework_run(list(SHORT_TD))
     report, r = control_rows(Student, run)
     assert not report.passed
-    assert r["target"][0] == "failed" and "aimed at td = (0, 1.5, 0)" in r["target"][1]
-    assert "t_d = (0, 2, 0)" in r["target"][1]
-    report, r = control_rows(Student, student_loop(td=(0, 1.5, 0), steps=300))
+    assert r["target"][0] == "failed" and f"aimed at td = ({text(SHORT_TD)})" in r["target"][1]
+    assert f"t_d = ({text(TD)})" in r["target"][1]
+    report, r = control_rows(Student, student_loop(td=SHORT_TD, steps=LONG))
     assert r["reached"][0] == "failed" and "stalled" in r["reached"][1] and "wrong point" in r["reached"][1]
 
 
 def test_run_that_never_converged_is_named():
-    report, r = control_rows(Student, student_loop(eta=5, steps=50))
+    report, r = control_rows(Student, student_loop(eta=SLOW_ETA, steps=SLOW_STEPS))
     assert not report.passed and r["reached"][0] == "failed" and "never converged" in r["reached"][1]
-    run = closed_loop_position_control(Reference(1, 1), [0, math.pi / 2], 2 * j_, eta=5, max_iterations=50)
+    run = homework_run(eta=SLOW_ETA, max_iterations=SLOW_STEPS)
     report, r = control_rows(Student, run)
     assert r["converged"][0] == "failed" and "converged=False" in r["converged"][1]
     report, r = control_rows(Student, student_loop(steps=0))
@@ -318,49 +371,66 @@ def test_run_that_never_converged_is_named():
 
 
 def test_wrong_start_is_named():
-    report, r = control_rows(Student, student_loop(theta=(0.0, 1.0), steps=300))
+    report, r = control_rows(Student, student_loop(theta=WRONG_THETA0, steps=LONG))
     assert not report.passed and r["start"][0] == "failed"
-    assert "started at θ = [0, 1], expected θ(0) = [0, 1.5708]" in r["start"][1]
+    assert f"started at θ = [{text(WRONG_THETA0)}], expected θ(0) = [{text(THETA0)}]" in r["start"][1]
     # the same posture one turn further is the same start
-    report, _ = control_rows(Student, student_loop(theta=(2 * math.pi, math.pi / 2), steps=300))
+    report, _ = control_rows(Student, student_loop(theta=(THETA0[0] + 2 * math.pi, THETA0[1]), steps=LONG))
     assert report.passed
 
 
 def test_unreachable_target_is_said_and_the_nearest_point_accepted():
-    run = closed_loop_position_control(Reference(1, 1), [0, math.pi / 2], [0, 2.5, 0], damping=0.3)
-    report, r = control_rows(Student, run, td=[0, 2.5, 0])
-    assert r["target"][0] == "note" and "out of reach (|t_d| = 2.5 m > l1 + l2 = 2 m)" in r["target"][1]
-    assert "nearest point (0, 2, 0), 0.5 m away" in r["target"][1]
+    run = homework_run(list(BEYOND_TD), damping=DAMPING)
+    report, r = control_rows(Student, run, td=list(BEYOND_TD))
+    rho = math.hypot(*BEYOND_TD)
+    assert r["target"][0] == "note" and f"out of reach (|t_d| = {rho:g} m > l1 + l2 = {REACH:g} m)" in r["target"][1]
+    assert f"nearest point ({text(np.array(BEYOND_TD) * REACH / rho)}), {rho - REACH:g} m away" in r["target"][1]
     assert report.passed, str(report)
     # the undamped pseudo-inverse chatters at the stretched arm: it never settles
-    run = closed_loop_position_control(Reference(1, 1), [0, math.pi / 2], [0, 2.5, 0])
-    report, r = control_rows(Student, run, td=[0, 2.5, 0])
+    run = homework_run(list(BEYOND_TD))
+    report, r = control_rows(Student, run, td=list(BEYOND_TD))
     assert not report.passed and r["converged"][0] == "failed"
     # inside the inner circle of an arm with l1 != l2
-    report, r = control_rows(Student, student_loop(td=(0.1, 0, 0), l2=0.5, steps=10), td=(0.1, 0), l1=1, l2=0.5)
-    assert "|t_d| = 0.1 m < |l1 - l2| = 0.5 m" in r["target"][1]
+    l1, l2 = INNER_LENGTHS
+    loop = student_loop(td=(*INNER_TD, 0.0), l1=l1, l2=l2, steps=FEW)
+    report, r = control_rows(Student, loop, td=INNER_TD, l1=l1, l2=l2)
+    assert f"|t_d| = {math.hypot(*INNER_TD):g} m < |l1 - l2| = {abs(l1 - l2):g} m" in r["target"][1]
 
 
 def test_diverged_runs_and_bad_histories_are_named():
-    history = student_loop(steps=20)
-    history[10:] = np.nan
+    diverges_at = FEW
+    history = student_loop(steps=2 * FEW)
+    history[diverges_at:] = np.nan
     report, r = control_rows(Student, history)
-    assert r["finite"][0] == "failed" and "not finite from step 10" in r["finite"][1]
-    history = student_loop(steps=100)
-    history[-1] = [0, 0]                  # ends farther away than it began
+    assert r["finite"][0] == "failed" and f"not finite from step {diverges_at}" in r["finite"][1]
+    history = student_loop(steps=SETTLED // 2)
+    history[-1] = [0, 0]                  # stretched along x: ends farther away than it began
     _, r = control_rows(Student, history)
     assert r["finite"][0] == "failed" and "diverged" in r["finite"][1]
-    for bad, words in [(np.zeros((2, 7)), "transposed"), ("x", "expected a Trajectory"), (np.zeros((4, 3)), "(N, 2)")]:
+    transposed, three_joints = np.zeros((2, 7)), np.zeros((4, 3))
+    for bad, words in [(transposed, "transposed"), ("x", "expected a Trajectory"), (three_joints, "(N, 2)")]:
         report, r = control_rows(Student, bad)
         assert not report.passed and words in r["run"][1]
-    report, r = control_rows(object(), student_loop(steps=10))
+    report, r = control_rows(object(), student_loop(steps=FEW))
     assert "cannot tell the link lengths" in r["run"][1]
 
 
 def test_lengths_come_from_the_robot_not_its_code():
     class Lies(Student):
         def fkm(self, theta):
-            return DQ([0, 2, 0])          # always claims to be at the target
+            return DQ(list(TD))          # always claims to be at the target
 
-    report, r = control_rows(Lies(1, 1), student_loop(steps=0))
+    report, r = control_rows(Lies(HL1, HL2), student_loop(steps=0))
     assert not report.passed and r["reached"][0] == "failed"
+
+
+# ---------------------------------------------------------------------- the package
+def test_old_module_name_gives_the_same_checks():
+    for name in homework.__all__:
+        assert getattr(checks, name) is getattr(homework, name)
+
+
+def test_importing_the_checks_loads_no_matplotlib():
+    code = "import sys, dqlesson.checks; print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
