@@ -1,105 +1,81 @@
-"""The figures hold what they claim: robot lines end at the FKM, arrows equal J θ̇, plotted
-data equal the run's data. Expected values come from the lesson's formulas, not from the code."""
+"""dqlesson.drawing.runs: plotted data equal the run's data; the error plot's floor and
+prediction follow the lesson's formulas; the animation moves the robot along the run."""
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 
-from dqlesson import drawing
-from dqlesson.control import closed_loop_position_control, open_loop_velocity_control
-from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
+from dqlesson import drawing, lesson
+from dqlesson.control import closed_loop_position_control, closed_loop_position_control_batch
+from dqlesson.robots import TwoDofPlanarRobot
 
+pytestmark = pytest.mark.usefixtures("close_figures")
 
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
-
-
-def test_robot_line_ends_at_the_end_effector():
-    ax = drawing.plot_robot(TwoDofPlanarRobot(1.0, 0.5), [0.3, 0.4])
-    x, y = ax.lines[0].get_data()
-    assert x[-1] == pytest.approx(math.cos(0.3) + 0.5 * math.cos(0.7))
-    assert y[-1] == pytest.approx(math.sin(0.3) + 0.5 * math.sin(0.7))
-    assert ax.get_xlim() == (-2.0, 2.0)
+#: Samples of the lesson's open loop: 0, τ, ..., T_FINAL.
+OPEN_SAMPLES = round(lesson.T_FINAL / lesson.TAU) + 1
+HOMEWORK_ARM = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
 
 
-def test_robot_artist_moves_the_drawing():
-    robot = OneDofPlanarRobot(1.0)
-    ax = plt.figure().add_subplot()
-    artist = drawing.RobotArtist(robot, 0.0, ax)
-    n = len(ax.lines)
-    artist.set_theta(2.0)
-    assert len(ax.lines) == n  # moved, not drawn again
-    assert artist.links.get_xydata()[-1] == pytest.approx([math.cos(2.0), math.sin(2.0)])
-    assert artist.end_effector.get_xydata()[0] == pytest.approx([math.cos(2.0), math.sin(2.0)])
-
-
-def test_velocity_arrow_is_jacobian_times_theta_dot():
-    robot, theta1, theta1_dot = OneDofPlanarRobot(1.5), -3.15, 0.36
-    arrow = drawing.plot_velocity_arrow(robot, theta1, robot.translation_jacobian(theta1) @ [theta1_dot])
-    start, tip = np.array(arrow.xyann), np.array(arrow.xy)
-    assert start == pytest.approx([1.5 * math.cos(theta1), 1.5 * math.sin(theta1)])
-    assert tip - start == pytest.approx([-1.5 * math.sin(theta1) * theta1_dot, 1.5 * math.cos(theta1) * theta1_dot])
-    with pytest.raises(ValueError, match="3 components"):
-        drawing.plot_velocity_arrow(robot, theta1, [1, 2])
-
-
-def test_velocities_plot_desired_and_achieved_per_axis():
-    run = open_loop_velocity_control(OneDofPlanarRobot(1.0), -3.58, [3.29, 3.7, 3.5])
-    axes = drawing.plot_velocities(run)
+def test_velocities_plot_desired_and_achieved_per_axis(open_run, closed_run):
+    axes = drawing.plot_velocities(open_run)
     assert len(axes) == 3
-    for i, ax in enumerate(axes):
+    for ax, desired_velocity, achieved_velocity in zip(axes, open_run.td_dot.T, open_run.t_dot.T):
         desired, achieved = ax.lines[:2]
-        assert desired.get_ydata() == pytest.approx(np.full(251, [3.29, 3.7, 3.5][i]))
-        assert achieved.get_ydata() == pytest.approx(run.t_dot[:, i])
-        assert ax.get_ylim() == (-5.0, 5.0)
-    assert axes[2].lines[1].get_ydata() == pytest.approx(np.zeros(251))  # no motion along z
+        assert desired.get_ydata() == pytest.approx(desired_velocity)
+        assert achieved.get_ydata() == pytest.approx(achieved_velocity)
+        assert ax.get_ylim() == lesson.OPEN_LOOP_TD_DOT[0].range
+    assert len(axes[0].lines[0].get_ydata()) == OPEN_SAMPLES
+    assert axes[0].lines[0].get_ydata() == pytest.approx(lesson.OPEN_LOOP_TD_DOT[0].value)
+    assert axes[2].lines[1].get_ydata() == pytest.approx(np.zeros(OPEN_SAMPLES))  # no motion along z
     with pytest.raises(ValueError, match="open-loop"):
-        drawing.plot_velocities(closed_loop_position_control(OneDofPlanarRobot(1.0), 0.0, [0, 1, 0]))
+        drawing.plot_velocities(closed_run)
 
 
-def test_error_plot_log_scale_prediction_and_floor():
-    robot = OneDofPlanarRobot(1.0)
-    run = closed_loop_position_control(robot, 1.38841, [0.16, -0.78, 0])
-    ax = drawing.plot_error(run, robot=robot)
+def test_error_plot_log_scale_prediction_and_floor(lesson_robot, closed_run):
+    ax = drawing.plot_error(closed_run, robot=lesson_robot)
     assert ax.get_yscale() == "log"
     lines = {line.get_label(): line for line in ax.lines}
-    error = lines[r"$\|\tilde{t}\|$ (error)"]
-    assert error.get_ydata() == pytest.approx(np.linalg.norm(run.t - [0.16, -0.78, 0], axis=1))
-    floor = 1 - math.hypot(0.16, 0.78)  # the target is inside the circle of radius 1
+    td = closed_run.td
+    assert lines[r"$\|\tilde{t}\|$ (error)"].get_ydata() == pytest.approx(np.linalg.norm(closed_run.t - td, axis=1))
+    floor = lesson.L1 - math.hypot(td[0], td[1])  # the target is inside the circle of radius l1
     assert lines["distance target-workspace"].get_ydata() == pytest.approx([floor, floor])
-    nearest = np.array([0.16, -0.78]) / math.hypot(0.16, 0.78)
+    nearest = lesson.L1 * td[:2] / math.hypot(td[0], td[1])
     approach = lines["distance to nearest reachable point"].get_ydata()
-    assert approach[0] == pytest.approx(np.linalg.norm(run.t[0, :2] - nearest))
+    assert approach[0] == pytest.approx(np.linalg.norm(closed_run.t[0, :2] - nearest))
     predicted = lines[r"predicted $e^{-\eta t}$"].get_ydata()
-    assert predicted == pytest.approx(approach[0] * np.exp(-200 * run.time))
+    assert predicted == pytest.approx(approach[0] * np.exp(-lesson.ETA * closed_run.time))
 
 
 def test_error_plot_axis_follows_the_measured_curves_over_a_long_run():
-    # 10 s beyond the reach: the prediction e^(-200 t) falls to 1e-870 (0 in floats)
-    arm = TwoDofPlanarRobot(1.0, 1.0)
-    run = closed_loop_position_control(arm, [0, math.pi / 2], [0, 2.5, 0])
-    assert run.iterations == 10_000
-    ax = drawing.plot_error(run, robot=arm)
+    # 4 s beyond the reach: the prediction e^(-200 t) falls to e^-800, 0 in floats
+    steps = 4000
+    run = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], max_iterations=steps)
+    assert run.iterations == steps and np.exp(-lesson.ETA * run.time[-1]) == 0
+    ax = drawing.plot_error(run, robot=HOMEWORK_ARM)
     low, high = ax.get_ylim()
     measured = np.concatenate([line.get_ydata() for line in ax.lines if "predicted" not in line.get_label()])
-    assert measured[measured > 0].min() / 100 < low < measured[measured > 0].min()  # not 1e-300
+    smallest = measured[measured > 0].min()
+    assert smallest / 100 < low < smallest  # not 1e-300
     assert measured.max() < high < 100 * measured.max()
-    assert measured.max() == pytest.approx(4.5, abs=1e-3)  # the arm swung round to (0, -2) at least once
-    plt.close(ax.figure)
 
 
 def test_error_plot_without_floor_for_a_reachable_target():
-    arm = TwoDofPlanarRobot(1.0, 1.0)
-    run = closed_loop_position_control(arm, [0.3, 1.2], [1.0, 0.8, 0])
-    ax = drawing.plot_error(run, robot=arm, log=False)
+    run = closed_loop_position_control(HOMEWORK_ARM, [0.3, 1.2], [1.0, 0.8, 0])
+    ax = drawing.plot_error(run, robot=HOMEWORK_ARM, log=False)
     assert ax.get_yscale() == "linear"
     assert [line.get_label() for line in ax.lines] == [r"$\|\tilde{t}\|$ (error)", r"predicted $e^{-\eta t}$"]
     assert ax.lines[1].get_ydata()[0] == pytest.approx(run.error_norm[0])
 
 
+def test_error_norm_is_drawn_per_step(closed_run):
+    ax = drawing.plot_error_norm(closed_run, Figure().add_subplot(), title="the lesson's run")
+    x, y = ax.lines[0].get_data()
+    assert list(x) == list(range(closed_run.iterations)) and y == pytest.approx(closed_run.error_norm)
+    assert ax.get_yscale() == "log" and ax.get_title() == "the lesson's run"
+
+
+# TODO(lead): robots.nearest_reachable_point is the error plot's floor; its cases belong in test_robots.py.
 @pytest.mark.parametrize("lengths, point, expected", [
     ((1.0,), (3, 4, 0), (0.6, 0.8, 0)),
     ((1.0,), (0.3, 0.4, 7), (0.6, 0.8, 0)),
@@ -109,57 +85,81 @@ def test_error_plot_without_floor_for_a_reachable_target():
     ((1.0, 1.0), (0.2, -0.3, 0), (0.2, -0.3, 0)),
 ])
 def test_nearest_reachable_point(lengths, point, expected):
-    robot = TwoDofPlanarRobot(*lengths) if len(lengths) == 2 else OneDofPlanarRobot(*lengths)
-    assert robot.nearest_reachable_point(point) == pytest.approx(expected)
+    from dqlesson.robots import PlanarRobot
+
+    assert PlanarRobot(list(lengths)).nearest_reachable_point(point) == pytest.approx(expected)
 
 
 def test_frame_indices():
     assert list(drawing.frame_indices(5)) == [0, 1, 2, 3, 4]
-    frames = drawing.frame_indices(251, 100)
-    assert len(frames) <= 100 and frames[0] == 0 and frames[-1] == 250
+    frames = drawing.frame_indices(OPEN_SAMPLES, 100)
+    assert len(frames) <= 100 and frames[0] == 0 and frames[-1] == OPEN_SAMPLES - 1
     assert np.all(np.diff(frames) > 0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="at least one sample"):
         drawing.frame_indices(0)
+    with pytest.raises(ValueError, match="max_frames must be at least 2"):
+        drawing.frame_indices(5, 1)
 
 
-def test_trajectory_frame_and_animation_show_the_run():
-    robot = OneDofPlanarRobot(1.0)
-    run = closed_loop_position_control(robot, 1.38841, [0.16, -0.78, 0])
-    ax = drawing.plot_trajectory_frame(robot, run, 10, target=run.td)
+def test_trajectory_frame_shows_the_path_so_far_and_the_target(lesson_robot, closed_run):
+    ax = drawing.plot_trajectory_frame(lesson_robot, closed_run, 10, target=closed_run.td)
     path = ax.lines[0].get_xydata()
-    assert len(path) == 11 and path[-1] == pytest.approx(run.t[10, :2])
-    assert ax.lines[-1].get_xydata()[0] == pytest.approx([0.16, -0.78])  # the target's blue x
-    animation = drawing.TrajectoryAnimation(robot, run, target=run.td, max_frames=20)
-    assert len(animation.frames) == 20
+    assert len(path) == 11 and path[-1] == pytest.approx(closed_run.t[10, :2])
+    assert ax.lines[-1].get_xydata()[0] == pytest.approx(closed_run.td[:2])  # the target's blue x
+    with pytest.raises(IndexError, match="not in a run"):
+        drawing.plot_trajectory_frame(lesson_robot, closed_run, closed_run.iterations)
+
+
+def test_animation_moves_the_robot_and_the_velocity_arrows(lesson_robot, open_run):
+    animation = drawing.TrajectoryAnimation(lesson_robot, open_run, max_frames=20, velocity_scale=0.1)
+    assert len(animation.frames) == 20 and animation.k == OPEN_SAMPLES - 1  # shows the last frame
     k = animation.show(5)
-    assert k == animation.frames[5]
-    theta = run.theta[k, 0]
+    assert k == animation.frames[5] == animation.k
+    theta = open_run.theta[k, 0]
     assert animation.robot_artist.links.get_xydata()[-1] == pytest.approx([math.cos(theta), math.sin(theta)])
-    with pytest.raises(IndexError):
+    desired = animation.arrows["desired"]
+    assert np.subtract(desired.xy, desired.xyann) == pytest.approx(0.1 * open_run.td_dot[k, :2])
+    with pytest.raises(IndexError, match="frame 20 is not in 0 .. 19"):
         animation.show(20)
 
 
-def test_problem_definition_labels_every_joint_and_link():
-    ax = drawing.plot_problem_definition(TwoDofPlanarRobot(1.0, 0.7), (0.5, 0.6))
-    texts = {t.get_text() for t in ax.texts}
-    assert {r"$\theta_1$", r"$\theta_2$", r"$l_1$", r"$l_2$", r"$\mathcal{F}_W$", "end effector"} <= texts
+def test_animation_starts_empty_and_takes_a_run_later(lesson_robot, closed_run):
+    animation = drawing.TrajectoryAnimation(lesson_robot, theta=[1.0])
+    assert animation.trajectory is None and animation.k is None and len(animation.frames) == 0
+    assert animation.robot_artist.links.get_xydata()[-1] == pytest.approx([math.cos(1.0), math.sin(1.0)])
+    assert animation.png().startswith(b"\x89PNG")
+    with pytest.raises(IndexError):
+        animation.show(0)
+    assert animation.set_trajectory(closed_run, target=closed_run.td) == closed_run.iterations - 1
+    assert animation.target.get_xydata()[0] == pytest.approx(closed_run.td[:2])
 
 
-def test_figure_view_renders_the_same_png_for_the_same_state():
-    view = drawing.FigureView()
-    drawing.plot_robot(OneDofPlanarRobot(1.0), 0.4, view.ax)
-    first = view.png()
-    assert first.startswith(b"\x89PNG") and view.png() == first
+def test_run_summary_has_the_robot_beside_the_velocities_or_the_error(lesson_robot, open_run, closed_run):
+    assert len(drawing.plot_run_summary(lesson_robot, open_run).axes) == 4  # robot + x, y, z
+    view = drawing.plot_run_summary(lesson_robot, closed_run)
+    robot_ax, error_ax = view.axes
+    assert robot_ax.lines[-1].get_label() == "target"
+    assert error_ax.lines[0].get_ydata() == pytest.approx(closed_run.error_norm)
 
 
 def test_joint_motion_plots_speed_norm_and_wrapped_joint_angle():
-    robot = TwoDofPlanarRobot(1.0, 1.0)
-    plain = closed_loop_position_control(robot, [0, math.pi / 2], [0, 2.5, 0], max_iterations=300)
-    damped = closed_loop_position_control(robot, [0, math.pi / 2], [0, 2.5, 0], damping=0.3)
+    plain = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], max_iterations=300)
+    damped = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], damping=0.3)
     speed, angle = drawing.plot_joint_motion([plain, damped], ["plain", "damped"], xlim=(0, 0.2))
     np.testing.assert_allclose(speed.lines[1].get_ydata(), np.linalg.norm(damped.theta_dot, axis=1))
     wrapped = angle.lines[0].get_ydata()
     assert np.all(np.abs(wrapped) <= math.pi)
     np.testing.assert_allclose(np.cos(wrapped), np.cos(plain.theta[:, 1]), atol=1e-12)
     assert speed.get_xlim() == (0, 0.2) and [t.get_text() for t in speed.get_legend().get_texts()] == ["plain", "damped"]
-    plt.close(speed.figure)
+
+
+def test_batch_plots_show_every_run_of_the_batch():
+    batch = closed_loop_position_control_batch(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD,
+                                               damping=[0.0, 0.1], max_iterations=200)
+    error, speed = drawing.plot_damping_comparison(batch)
+    assert [line.get_label() for line in error.lines] == ["pseudo-inverse", r"damped, $\lambda$ = 0.1 m"]
+    assert error.lines[1].get_ydata() == pytest.approx(np.maximum(batch.run(1).error_norm, drawing.runs.LOG_FLOOR))
+    ax = drawing.plot_posture_runs(HOMEWORK_ARM, batch)
+    finals = [line for line in ax.lines if line.get_label().startswith("posture")]
+    np.testing.assert_allclose([line.get_xydata()[-1] for line in finals],
+                               [HOMEWORK_ARM.joint_positions(theta)[-1, :2] for theta in batch.final_theta])

@@ -1,0 +1,29 @@
+r"""Drawing: robots, velocity arrows, runs, the explorations' maps, off-screen figure views.
+
+The only part of the package that imports matplotlib, and only when something is drawn
+(importing :mod:`dqlesson.drawing` imports no matplotlib). Every ``plot_*`` function takes
+``ax=None`` (a new pyplot figure then) and returns what it drew. Positions come from
+``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
+kinematics.
+
+* :mod:`~dqlesson.drawing.robot` — the robot, its velocity arrows, the problem definition, IK solutions;
+* :mod:`~dqlesson.drawing.runs` — a run's velocities, error, frames, animation, joint motion, batches;
+* :mod:`~dqlesson.drawing.maps` — the gain–sampling, final-point and manipulability maps;
+* :mod:`~dqlesson.drawing.views` — :class:`FigureView`, one off-screen figure rendered to PNG bytes.
+
+For the interactive panels, :class:`RobotArtist` and :class:`TrajectoryAnimation` move the
+artists of an existing drawing instead of drawing it again (a frame costs one PNG render).
+"""
+from .maps import plot_final_point_map, plot_gain_sampling_map, plot_manipulability_map
+from .robot import (DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_ikm,
+                    plot_problem_definition, plot_robot, plot_velocity_arrow)
+from .runs import (TrajectoryAnimation, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
+                   plot_joint_motion, plot_posture_runs, plot_run_summary, plot_trajectory_frame, plot_velocities)
+from .views import FigureView, new_axes
+
+__all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
+           "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
+           "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
+           "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "plot_manipulability_map",
+           "plot_damping_comparison", "plot_joint_motion", "plot_posture_runs",
+           "move_arrow", "new_axes", "REQUESTED", "REALISED", "DISCARDED", "TARGET"]
