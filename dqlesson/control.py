@@ -41,7 +41,7 @@ from .dq import DQ, is_pure, vec3
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
-__all__ = ["Trajectory", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
+__all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
            "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "MAX_SAMPLES",
            "BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
@@ -60,9 +60,32 @@ class RobotMethodError(ValueError):
     """A robot's own ``fkm`` or ``translation_jacobian`` raised or gave an unusable answer during a run."""
 
 
-@dataclasses.dataclass(frozen=True)
-class Trajectory:
-    """A recorded controller run: numpy arrays with one row per sample (step).
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class RunSettings:
+    """What a run was asked to do; shared by :class:`Trajectory` (numbers) and
+    :class:`~dqlesson.control_batch.BatchTrajectory` (one entry per run).
+
+    Attributes
+    ----------
+    tau : sampling time [s]
+    damping : the damping λ of the pseudo-inverse (0 = Moore–Penrose) [m]
+    td : desired translation (3,) [m] (closed loop), else None
+    td_dot : desired task velocity [m/s] (open loop), else None
+    eta : gain [1/s] (closed loop), else None
+    threshold : the stopping rule's bound [m/s] (closed loop), else None
+    """
+
+    tau: float = 0.001
+    damping: float = 0.0
+    td: np.ndarray | None = None
+    td_dot: np.ndarray | None = None
+    eta: float | None = None
+    threshold: float | None = None
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Trajectory(RunSettings):
+    """A recorded controller run: numpy arrays with one row per sample (step), and its :class:`RunSettings`.
 
     Attributes
     ----------
@@ -71,13 +94,10 @@ class Trajectory:
     theta_dot : (N, n) joint velocities commanded in step k [rad/s]
     t : (N, 3) end-effector translation at theta[k] [m]
     t_dot : (N, 3) achieved task velocity J(theta[k]) theta_dot[k] [m/s]
-    td_dot : (N, 3) desired task velocity (open loop), else None
-    td : (3,) desired translation (closed loop), else None
     error : (N, 3) t[k] - td (closed loop), else None
     converged : the stopping rule was met (closed loop; always True for the open loop)
     iterations : number of steps N
-    tau, eta, threshold : the parameters of the run (eta, threshold None for the open loop)
-    damping : the damping λ of the pseudo-inverse (0 = Moore–Penrose) [m]
+    td_dot : (N, 3) here, the desired task velocity per sample (open loop)
     """
 
     time: np.ndarray
@@ -85,15 +105,9 @@ class Trajectory:
     theta_dot: np.ndarray
     t: np.ndarray
     t_dot: np.ndarray
-    td_dot: np.ndarray | None = None
-    td: np.ndarray | None = None
     error: np.ndarray | None = None
     converged: bool = True
     iterations: int = 0
-    tau: float = 0.001
-    eta: float | None = None
-    threshold: float | None = None
-    damping: float = 0.0
 
     @property
     def final_theta(self) -> np.ndarray:

@@ -18,33 +18,28 @@ import numbers
 import numpy as np
 
 from . import argcheck
-from .control import (Trajectory, _columns, _damping, _dof, _error_speed, _max_iterations,
+from .control import (RunSettings, Trajectory, _columns, _damping, _dof, _error_speed, _max_iterations,
                       _sample_count, _source, _warn_if_unstable)
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
-class BatchTrajectory:
+@dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
+class BatchTrajectory(RunSettings):
     """B controller runs stepped together; run b is what the one-at-a-time controller returns.
 
-    Per run (shape (B, ...)): ``iterations``, ``converged``, ``final_theta`` (B, n), the
-    inputs ``td`` (B, 3) (closed loop) or ``td_dot`` (B, 3) (open loop), ``tau``, ``eta``,
-    ``damping`` (B,). The histories ``time`` (K, B), ``theta`` (K, B, n), ``theta_dot``,
-    ``t``, ``t_dot``, ``error`` (K, B, 3) have K = max(iterations) samples and are built on
-    first use; after a run stops its rows repeat its last sample (the run is frozen).
+    Per run (shape (B, ...)): ``iterations``, ``converged``, ``final_theta`` (B, n), and the
+    :class:`~dqlesson.control.RunSettings` with one entry per run: ``td`` (B, 3) (closed loop)
+    or ``td_dot`` (B, 3) (open loop), ``tau``, ``eta``, ``damping`` (B,); ``threshold`` is
+    shared. The histories ``time`` (K, B), ``theta`` (K, B, n), ``theta_dot``, ``t``,
+    ``t_dot``, ``error`` (K, B, 3) have K = max(iterations) samples and are built on first
+    use; after a run stops its rows repeat its last sample (the run is frozen).
     :meth:`run` gives one run as a :class:`~dqlesson.control.Trajectory`.
     """
 
     iterations: np.ndarray
     converged: np.ndarray
     final_theta: np.ndarray
-    tau: np.ndarray
-    damping: np.ndarray
-    td: np.ndarray | None = None
-    td_dot: np.ndarray | None = None
-    eta: np.ndarray | None = None
-    threshold: float | None = None
     #: per step: (indices of the runs still going, their theta (b, n), their rows (b, 9 + n))
     steps: tuple = dataclasses.field(default=(), repr=False)
 
