@@ -15,7 +15,7 @@ For the interactive panels, :class:`RobotArtist` and :class:`TrajectoryAnimation
 artists of an existing drawing instead of drawing it again (a frame costs one PNG render).
 """
 from .maps import plot_final_point_map, plot_gain_sampling_map, plot_manipulability_map
-from .robot import (DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_ikm,
+from .robot import (DISCARDED, IKM_FORMULA, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_ikm,
                     plot_problem_definition, plot_robot, plot_velocity_arrow)
 from .runs import (TrajectoryAnimation, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
                    plot_joint_motion, plot_posture_runs, plot_run_summary, plot_trajectory_frame, plot_velocities)
@@ -26,4 +26,4 @@ __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
            "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
            "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "plot_manipulability_map",
            "plot_damping_comparison", "plot_joint_motion", "plot_posture_runs",
-           "move_arrow", "new_axes", "REQUESTED", "REALISED", "DISCARDED", "TARGET"]
+           "move_arrow", "new_axes", "REQUESTED", "REALISED", "DISCARDED", "TARGET", "IKM_FORMULA"]

@@ -19,11 +19,13 @@ import numpy as np
 from .views import new_axes
 
 __all__ = ["REQUESTED", "REALISED", "DISCARDED", "TARGET", "plot_robot", "RobotArtist", "plot_velocity_arrow",
-           "move_arrow", "plot_problem_definition", "plot_ikm"]
+           "move_arrow", "plot_problem_definition", "plot_ikm", "IKM_FORMULA"]
 
 #: Colours used throughout the course: a requested velocity, what the robot realises, what
 #: the pseudo-inverse discards, a target.
 REQUESTED, REALISED, DISCARDED, TARGET = "tab:gray", "tab:green", "tab:orange", "tab:blue"
+#: The 1-DoF robot's inverse kinematics by x and by y, as the figures and panels write it.
+IKM_FORMULA = {"tx": "arccos(tx / l1)", "ty": "arcsin(ty / l1)"}
 
 
 def _plane(ax, limits):
@@ -155,7 +157,6 @@ def plot_ikm(robot, coordinate, value, theta, other, ax=None, *, limits=2.0):
     solution (faint), the chosen coordinate (``"tx"`` or ``"ty"`` = ``value``) as a dotted
     line; ``theta=None`` means out of reach (a note instead of a robot). Returns the axes."""
     (ax,) = new_axes(ax)
-    formula = "arccos(tx / l1)" if coordinate == "tx" else "arcsin(ty / l1)"
     (ax.axvline if coordinate == "tx" else ax.axhline)(value, color=TARGET, ls=":", lw=1.5,
                                                        label=f"{coordinate} = {value:g} m")
     if theta is None:
@@ -169,5 +170,5 @@ def plot_ikm(robot, coordinate, value, theta, other, ax=None, *, limits=2.0):
     plot_robot(robot, other, ax, limits=limits)
     for line in ax.lines[before:]:
         line.set_alpha(0.25)
-    plot_robot(robot, theta, ax, limits=limits, title=f"by {coordinate}: θ1 = {formula}")
+    plot_robot(robot, theta, ax, limits=limits, title=f"by {coordinate}: θ1 = {IKM_FORMULA[coordinate]}")
     return ax

@@ -1,0 +1,28 @@
+r"""Interactive panels of the lesson: sliders, a "Run controller" button, animations.
+
+The only part of the package that imports ipywidgets. One function per section of the
+lesson (:mod:`~dqlesson.widgets.lesson`) and of the explorations
+(:mod:`~dqlesson.widgets.explorations`) returns a :class:`Panel`
+(:mod:`~dqlesson.widgets.panel`); showing it in a notebook (the last expression of a cell)
+displays the live widgets and, for pages without a kernel (GitHub, a saved notebook), a
+static PNG of the state it was displayed in, plus a short plain-text summary.
+
+Every panel is driven like a student drives it, in a notebook and in tests alike::
+
+    panel = closed_loop_panel()
+    panel.sliders["tx"].value = 1.5
+    panel.run_button.click()
+    panel.trajectory.converged, panel.message.value
+
+A callback never loses an exception: whatever goes wrong (bad input, a warning, a bug) is
+shown in ``panel.message`` and kept in ``panel.error``. Figures are off-screen matplotlib
+figures rendered into ``ipywidgets.Image`` views (no Output widgets, no pyplot state).
+"""
+from .explorations import final_point_panel, gain_sampling_panel, redundancy_panel, singularity_panel
+from .lesson import (closed_loop_panel, closed_loop_report, dkm_panel, fkm_panel, idkm_panel, ikm_panel,
+                     open_loop_panel)
+from .panel import Panel, Readout, slider
+
+__all__ = ["Panel", "fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
+           "closed_loop_panel", "closed_loop_report", "gain_sampling_panel", "final_point_panel",
+           "singularity_panel", "redundancy_panel", "Readout", "slider"]

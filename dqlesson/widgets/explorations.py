@@ -1,0 +1,135 @@
+r"""The explorations' panels (notebook 03): like the lesson's (one guard, a static PNG for pages
+without a kernel), but **Run controller** computes with :mod:`dqlesson.explorations`
+(batched runs) and keeps what it computed in ``panel.result``.
+
+* :func:`gain_sampling_panel` — the η–τ map of the lesson's closed loop and the run at a chosen (η, τ);
+* :func:`final_point_panel` — where the 1-DoF robot ends, for a chosen |t_d|;
+* :func:`singularity_panel` — pseudo-inverse against damped pseudo-inverse on the homework robot;
+* :func:`redundancy_panel` — a 3-DoF chain from a chosen posture (and a reference one) to one target.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import drawing, explorations
+from ..argcheck import check_vector
+from ..control import closed_loop_position_control, closed_loop_position_control_batch
+from ..lesson import (ANGLE_GRID_POINTS, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE,
+                      GAIN_GRID, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE,
+                      REDUNDANT_START, REDUNDANT_TD, SAMPLING_GRID, SAMPLING_SLIDER, SINGULAR_TARGET_Y)
+from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .panel import Panel, Readout, slider
+
+__all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "redundancy_panel"]
+
+#: The joint-angle axes of the maps: one turn, (−π, π] [rad].
+ANGLES = np.linspace(-math.pi, math.pi, ANGLE_GRID_POINTS)
+
+
+def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1):
+    """A Run-button :class:`~dqlesson.widgets.Panel` drawing ``draw(result, axes)`` into one
+    off-screen figure, made anew for each run (the maps add colour bars)."""
+    view = drawing.FigureView(figsize=figsize, ncols=ncols, freeze=False)
+
+    def draw_anew(readout):
+        view.reset()
+        draw(readout.result, view.axes)
+
+    return Panel(name, title, sliders, [view], compute=compute, draw=draw_anew)
+
+
+def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.value for s in CLOSED_LOOP_TD), 0.0)):
+    """The η–τ map of the lesson's closed loop (computed once) and the run at the chosen (η, τ).
+
+    ``panel.result`` is the run (a Trajectory), ``panel.state["gain_map"]`` the map.
+    """
+    robot = OneDofPlanarRobot(L1) if robot is None else robot
+    gain_map = explorations.gain_sampling_map(np.geomspace(*GAIN_GRID), np.geomspace(*SAMPLING_GRID),
+                                              robot=robot, theta0=theta0, td=td)
+    sliders = {"eta": slider(GAIN_SLIDER, "gain η [1/s]", log=True, continuous=False),
+               "tau": slider(SAMPLING_SLIDER, "sampling τ [s]", log=True, continuous=False)}
+
+    def compute(values):
+        run = closed_loop_position_control(robot, theta0, td, eta=values["eta"], tau=values["tau"],
+                                           max_iterations=gain_map.max_iterations)
+        ending = "converged" if run.converged else "did not converge"
+        return Readout([f"ητ = {run.eta * run.tau:.3g}: {ending} after {run.iterations} steps"],
+                       state={"gain_map": gain_map}, result=run)
+
+    def draw(run, axes):
+        drawing.plot_gain_sampling_map(gain_map, axes[0], point=(run.eta, run.tau))
+        drawing.plot_error_norm(run, axes[1], title=f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s")
+
+    return _panel("gain-sampling", "Sampling time and gain", sliders, compute, draw, figsize=(10, 3.8), ncols=2)
+
+
+def final_point_panel():
+    """Where the 1-DoF robot ends, over initial angle and target direction, for a chosen |t_d|.
+
+    ``panel.result`` is the :class:`~dqlesson.explorations.FinalPointMap`.
+    """
+    sliders = {"distance": slider(FINAL_POINT_DISTANCE, "target |t_d| [m]", continuous=False)}
+
+    def compute(values):
+        final_map = explorations.final_point_map(ANGLES, ANGLES, distance=values["distance"])
+        half_width = explorations.stuck_half_width(final_map.distance)
+        return Readout([f"{np.count_nonzero(final_map.stuck)} of {final_map.stuck.size} runs stopped at the "
+                        f"farthest point; the band of such starts is ±{half_width:.2g} rad wide"], result=final_map)
+
+    return _panel("final-point", "Where does the 1-DoF robot go?", sliders, compute, drawing.plot_final_point_map,
+                  figsize=(9, 3.8), ncols=2)
+
+
+def singularity_panel():
+    """The homework robot: pseudo-inverse against damped pseudo-inverse, over the manipulability map.
+
+    ``panel.result`` is the BatchTrajectory (run 0 plain, run 1 damped).
+    """
+    robot = TwoDofPlanarRobot(*HOMEWORK_LENGTHS)
+    w = explorations.manipulability_at(robot, np.stack(np.meshgrid(ANGLES, ANGLES), axis=-1))
+    sliders = {"damping": slider(DAMPING_SLIDER, "damping λ [m]", continuous=False),
+               "target_y": slider(SINGULAR_TARGET_Y, "target y [m]", continuous=False)}
+
+    def compute(values):
+        batch = explorations.damping_comparison(values["damping"], values["target_y"], robot=robot)
+        fastest = np.abs(batch.theta_dot).max(axis=(0, 2))  # per run, over samples and joints
+        final = batch.error_norm[-1]
+        return Readout([f"largest joint speed: {fastest[0]:.3g} rad/s with J⁺, {fastest[1]:.3g} rad/s damped; "
+                        f"final error {final[0]:.3g} m and {final[1]:.3g} m"], result=batch)
+
+    def draw(batch, axes):
+        drawing.plot_manipulability_map(ANGLES, ANGLES, w, axes[0], paths=[batch.run(0).theta, batch.run(1).theta],
+                                        labels=["pseudo-inverse", "damped"])
+        drawing.plot_damping_comparison(batch, axes[1:])
+
+    return _panel("singularity", "Singularities of the 2-DoF robot", sliders, compute, draw, figsize=(13, 3.6),
+                  ncols=3)
+
+
+def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFERENCE, start=REDUNDANT_START):
+    """A redundant chain (default the 3-DoF one of :mod:`dqlesson.lesson`) from a chosen initial
+    posture (sliders over one turn, default ``start``) and from ``reference`` to one target ``td``.
+
+    ``panel.result`` is the BatchTrajectory (run 0 from ``reference``, run 1 from the sliders).
+    """
+    robot = PlanarRobot(REDUNDANT_LENGTHS) if robot is None else robot
+    reference = np.array(check_vector(reference, robot.dof, "reference", " in rad"))
+    start = check_vector(start, robot.dof, "start", " in rad")
+    sliders = {f"theta{i}": slider(CLOSED_LOOP_THETA0, f"θ{i}(0) [rad]", value, continuous=False)
+               for i, value in enumerate(start, start=1)}
+
+    def compute(values):
+        chosen = [values[f"theta{i}"] for i in range(1, robot.dof + 1)]
+        batch = closed_loop_position_control_batch(robot, np.stack([reference, chosen]), td)
+        finals = [np.round(theta, 3) for theta in batch.final_theta]
+        null = [np.round(explorations.null_space(robot, theta)[0], 3) for theta in batch.final_theta]
+        return Readout([f"final postures {finals[0]} and {finals[1]} rad; "
+                        f"null-space directions there {null[0]} and {null[1]}"], result=batch)
+
+    def draw(batch, axes):
+        drawing.plot_posture_runs(robot, batch, axes[0])
+
+    return _panel("redundancy", "Redundancy: three joints for a two-dimensional task", sliders, compute, draw,
+                  figsize=(5, 5))

@@ -1,0 +1,349 @@
+r"""The lesson's panels, one per section: forward, inverse, differential and inverse
+differential kinematics (live sliders), open- and closed-loop control (**Run controller**).
+
+Each factory reads its defaults from :mod:`dqlesson.lesson`, computes with the package
+(robots, kinematics, control) and only formats the numbers it gets back;
+:func:`closed_loop_report` turns a closed-loop run into sentences:
+
+>>> from dqlesson.control import closed_loop_position_control
+>>> from dqlesson.robots import OneDofPlanarRobot
+>>> robot = OneDofPlanarRobot(1.0)
+>>> closed_loop_report(robot, closed_loop_position_control(robot, 0.0, (0.0, 2.0, 0.0)))[1]
+"Target (0.0000, 2.0000) m is out of this robot's reach: settled at the nearest reachable point (0.0000, 1.0000) m, distance 1.0000 m from the target."
+"""
+from __future__ import annotations
+
+import dataclasses
+import html
+
+import numpy as np
+
+from .. import drawing
+from ..argcheck import check_vector
+from ..control import closed_loop_outcome, closed_loop_position_control, open_loop_velocity_control
+from ..kinematics import resolve_velocity
+from ..lesson import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
+                      IDKM_THETA, IDKM_VELOCITY, IKM_TX, IKM_TY, L1, MAX_ITERATIONS, OPEN_LOOP_TD_DOT,
+                      OPEN_LOOP_THETA0, PLOT_LIMITS, T_FINAL, TAU, THRESHOLD)
+from ..robots import OneDofPlanarRobot
+from .panel import Panel, Readout, slider
+
+__all__ = ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel", "closed_loop_panel",
+           "closed_loop_report"]
+
+#: Frames of a run's animation at the most (each is one PNG sent to the browser).
+MAX_FRAMES = 100
+#: Length of the open loop's velocity arrows [m per m/s].
+VELOCITY_ARROW_SCALE = 0.1
+#: For a robot longer than the lesson's, the target sliders span ± this many times its reach.
+TARGET_SPAN = 1.5
+
+
+# ---------------------------------------------------------------------- sliders and their values
+def _robot(robot):
+    return OneDofPlanarRobot(L1) if robot is None else robot
+
+
+def _joint_values(robot, values, name, spec):
+    """One value per joint (the spec's default for None), checked: a tuple of floats."""
+    return check_vector([spec.value] * robot.dof if values is None else values, robot.dof, name)
+
+
+def _joint_sliders(robot, spec, values, *, name="theta", symbol="θ", unit="rad", continuous=True):
+    """Sliders ``theta1 … thetan`` (``name``, with ``_dot`` names for velocities) labelled ``θ1 [rad] …``."""
+    values = _joint_values(robot, values, name, spec)
+    suffix = name.removeprefix("theta")
+    return {f"theta{i}{suffix}": slider(spec, f"{symbol}{i} [{unit}]", v, continuous=continuous)
+            for i, v in enumerate(values, start=1)}
+
+
+def _vector_sliders(prefix, specs, values, unit, continuous=True):
+    """Sliders ``<prefix>x``, ``<prefix>y`` (, ``<prefix>z``) from specs, labelled ``vx [m/s]`` …"""
+    values = [s.value for s in specs] if values is None else check_vector(values, len(specs), prefix, f" in {unit}")
+    return {f"{prefix}{axis}": slider(spec, f"{prefix}{axis} [{unit}]", v, continuous=continuous)
+            for axis, spec, v in zip("xyz", specs, values)}
+
+
+def _values(sliders):
+    """name -> value of sliders (before the panel that will own them exists)."""
+    return {name: s.value for name, s in sliders.items()}
+
+
+def _joints(values, robot, suffix=""):
+    """The joint values ``theta1{suffix} … thetan{suffix}`` of a panel's values, as a float array."""
+    return np.array([values[f"theta{i}{suffix}"] for i in range(1, robot.dof + 1)])
+
+
+def _vector(values):
+    return "(" + ", ".join(f"{v:.4f}" for v in values) + ")"
+
+
+def _run_summary(robot, limits):
+    """``static`` for the controller panels: the last run as one picture (the robot with its
+    path beside its plots), or the main figure before a run."""
+    def static(panel):
+        if panel.trajectory is None:
+            return panel.views[0].png()
+        return drawing.plot_run_summary(robot, panel.trajectory, limits=limits).png()
+
+    return static
+
+
+# ---------------------------------------------------------------------- live panels
+def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIMITS):
+    r"""Forward kinematics: a θ slider per joint (lesson: θ1 ∈ [−8, 8], −2.28 rad) redrawing
+    the robot live, and the translation :math:`t = \operatorname{translation}(\underline{x})`.
+
+    ``theta``: the sliders' start values (default the spec's). ``panel.state``:
+    ``theta`` (n,) [rad] and ``position`` (3,), the end effector [m].
+    """
+    robot = _robot(robot)
+    sliders = _joint_sliders(robot, theta_slider, theta)
+    view = drawing.FigureView()
+    artist = drawing.RobotArtist(robot, _joints(_values(sliders), robot), view.ax, limits=limits,
+                                 title="The robot at θ (forward kinematics)")
+
+    def compute(values):
+        theta_ = _joints(values, robot)
+        t = robot.fkm(theta_)
+        position = robot.joint_positions(theta_)[-1]
+        return Readout([f"t = fkm(θ) = {html.escape(str(t)) if t != 0 else '0'} m"
+                        f" &nbsp; (x, y, z) = {_vector(position)} m"], state={"theta": theta_, "position": position})
+
+    def draw(readout):
+        artist.set_theta(readout.state["theta"])
+
+    return Panel("fkm", "Forward kinematics", sliders, [view], compute=compute, draw=draw, live=True)
+
+
+def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_TY, limits=PLOT_LIMITS):
+    r"""Inverse kinematics of the 1-DoF robot: a tx slider (θ1 = arccos(tx/l1)) and a ty
+    slider (θ1 = arcsin(ty/l1)), each drawing the robot at its solution (solid) and at the
+    other solution (faint), with the chosen coordinate as a dotted line. Lesson: both in
+    [−1, 1] m, defaults 0.02 and −0.16. A value beyond the reach gives a message.
+
+    ``panel.state``: ``solutions``, ``{"tx": (theta, other) or None, "ty": ...}`` [rad] (None:
+    out of reach), and ``targets``, ``{"tx": value, "ty": value}`` [m].
+    """
+    robot = _robot(robot)
+    if not hasattr(robot, "ikm_branches"):
+        raise TypeError(f"ikm_panel needs a robot with ikm_tx/ikm_ty (a OneDofPlanarRobot), got {robot!r}")
+    sliders = {"tx": slider(tx_slider, "tx [m]", tx), "ty": slider(ty_slider, "ty [m]", ty)}
+    view = drawing.FigureView(figsize=(8, 4.2), ncols=2)
+
+    def solve(name, value):
+        try:
+            theta, other = robot.ikm_branches(name, value)
+        except ValueError as exc:
+            return None, (f"<span style='color:#b00020'>by {name} = {value:g} m: no solution — "
+                          f"{html.escape(str(exc))}</span>")
+        t = robot.joint_positions(theta)[-1]
+        return (theta, other), (f"by {name} = {value:g} m: θ1 = {drawing.IKM_FORMULA[name]} = {theta:.4f} rad → "
+                                f"t = {_vector(t)} m; the other solution, θ1 = {other:.4f} rad, gives the same {name}")
+
+    def compute(values):
+        solved = {name: solve(name, values[name]) for name in ("tx", "ty")}
+        return Readout([line for _, line in solved.values()],
+                       state={"solutions": {name: s for name, (s, _) in solved.items()},
+                              "targets": {name: values[name] for name in ("tx", "ty")}})
+
+    def draw(readout):
+        for ax, (name, solution) in zip(view.axes, readout.state["solutions"].items()):
+            ax.clear()
+            drawing.plot_ikm(robot, name, readout.state["targets"][name], *(solution or (None, None)), ax,
+                             limits=limits)
+
+    return Panel("ikm", "Inverse kinematics", sliders, [view], compute=compute, draw=draw, live=True)
+
+
+def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA, theta_dot_slider=DKM_THETA_DOT,
+              limits=PLOT_LIMITS):
+    r"""Differential kinematics: θ and θ̇ sliders per joint (lesson: θ1 = −3.15 rad in [−8, 8],
+    θ̇1 = 0.36 rad/s in [−1, 1]); shows :math:`\dot t = J_t(\theta)\dot\theta` as numbers and
+    as an arrow at the end effector (1 m per m/s).
+
+    ``panel.state``: ``theta``, ``theta_dot`` (n,), ``jacobian`` (3, n), ``t_dot`` (3,) [m/s] and
+    ``position`` (3,), the arrow's start [m].
+    """
+    robot = _robot(robot)
+    sliders = _joint_sliders(robot, theta_slider, theta)
+    sliders.update(_joint_sliders(robot, theta_dot_slider, theta_dot, name="theta_dot", symbol="θ̇", unit="rad/s"))
+    view = drawing.FigureView()
+    start = _joints(_values(sliders), robot)
+    artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="End-effector velocity ṫ = J θ̇")
+    arrow = drawing.plot_velocity_arrow(robot, start, np.zeros(3), view.ax, label="ṫ (1 m per m/s)")
+    view.ax.legend(loc="upper right", fontsize="small")
+
+    def compute(values):
+        theta_, theta_dot_ = _joints(values, robot), _joints(values, robot, "_dot")
+        J = np.asarray(robot.translation_jacobian(theta_), dtype=float)
+        t_dot = J @ theta_dot_  # the lesson's ṫ = J θ̇, shown as it is written
+        return Readout(
+            [f"J<sub>t</sub>(θ) = {html.escape(np.array2string(J.T, precision=4))}<sup>T</sup>",
+             f"ṫ = J<sub>t</sub> θ̇ = {_vector(t_dot)} m/s, ‖ṫ‖ = {np.linalg.norm(t_dot):.4f} m/s"],
+            state={"theta": theta_, "theta_dot": theta_dot_, "jacobian": J, "t_dot": t_dot,
+                   "position": robot.joint_positions(theta_)[-1]})
+
+    def draw(readout):
+        artist.set_theta(readout.state["theta"])
+        drawing.move_arrow(arrow, readout.state["position"], readout.state["t_dot"])
+
+    return Panel("dkm", "Differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
+
+
+def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA, velocity_sliders=IDKM_VELOCITY,
+               limits=PLOT_LIMITS):
+    r"""Inverse differential kinematics: θ and requested task velocity (vx, vy, vz) sliders
+    (lesson: θ1 = −1.06 rad, v = (−0.19, 0.74, −0.71) m/s in [−1, 1]); shows
+    :math:`\dot\theta = J_t^+ v`, the part the robot realises, :math:`J_t J_t^+ v`, and the
+    part the pseudo-inverse discards, :math:`(I - J_t J_t^+) v`, as numbers and arrows.
+
+    ``panel.state``: ``theta`` (n,), ``v`` (3,), ``theta_dot`` (n,) [rad/s], ``realised`` and
+    ``discarded`` (3,) [m/s] (:func:`dqlesson.kinematics.resolve_velocity`), ``position`` (3,) [m].
+    """
+    robot = _robot(robot)
+    sliders = _joint_sliders(robot, theta_slider, theta)
+    sliders.update(_vector_sliders("v", velocity_sliders, velocity, "m/s"))
+    view = drawing.FigureView()
+    start = _joints(_values(sliders), robot)
+    artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="What J⁺ makes of a requested v")
+    zero = np.zeros(3)
+    arrows = {
+        "v": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REQUESTED,
+                                         label="requested v (xy part)"),
+        "realised": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REALISED,
+                                                label="realised J J⁺ v"),
+        "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED,
+                                                 label="discarded (I − J J⁺) v", ls="--"),
+    }
+    view.ax.legend(loc="upper right", fontsize="small")
+
+    def compute(values):
+        theta_ = _joints(values, robot)
+        v = np.array([values[f"v{axis}"] for axis in "xyz"])
+        J = np.asarray(robot.translation_jacobian(theta_), dtype=float)
+        theta_dot, realised, discarded = resolve_velocity(J, v)
+        return Readout(
+            [f"θ̇ = J<sub>t</sub><sup>+</sup> v = {_vector(theta_dot)} rad/s",
+             f"realised J<sub>t</sub> θ̇ = {_vector(realised)} m/s (along the circle the end effector can move on)",
+             f"discarded (I − J<sub>t</sub>J<sub>t</sub><sup>+</sup>) v = {_vector(discarded)} m/s: its xy part"
+             f" points along the link, and v<sub>z</sub> = {v[2]:g} m/s leaves the plane — no joint motion makes"
+             " either"],
+            state={"theta": theta_, "v": v, "theta_dot": theta_dot, "realised": realised, "discarded": discarded,
+                   "position": robot.joint_positions(theta_)[-1]})
+
+    def draw(readout):
+        state = readout.state
+        artist.set_theta(state["theta"])
+        drawing.move_arrow(arrows["v"], state["position"], state["v"])
+        drawing.move_arrow(arrows["realised"], state["position"], state["realised"])
+        # the discarded part starts where the realised one ends: together they make v
+        drawing.move_arrow(arrows["discarded"], state["position"] + state["realised"], state["discarded"])
+
+    return Panel("idkm", "Inverse differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
+
+
+# ---------------------------------------------------------------------- controller panels
+def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_FINAL,
+                    theta_slider=OPEN_LOOP_THETA0, velocity_sliders=OPEN_LOOP_TD_DOT, max_frames=MAX_FRAMES,
+                    limits=PLOT_LIMITS):
+    r"""Open-loop task-space velocity control. Sliders θ (lesson: θ1 = −3.58 rad in [−8, 8])
+    and the desired velocity (vx, vy, vz) = (3.29, 3.7, 3.5) m/s in [−5, 5] take effect on
+    **Run controller**; shows the run as a scrub-able animation (≤ ``max_frames`` frames,
+    desired velocity gray and achieved green, 0.1 m per m/s) and the desired against the
+    achieved velocity for x, y and z. ``panel.trajectory`` is the last run."""
+    robot = _robot(robot)
+    sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
+    sliders.update(_vector_sliders("v", velocity_sliders, td_dot, "m/s", continuous=False))
+    animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
+                                            max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE)
+    velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, freeze=False, sharex=True)
+
+    def compute(values):
+        run = open_loop_velocity_control(robot, _joints(values, robot), [values[f"v{axis}"] for axis in "xyz"],
+                                         tau=tau, t_final=t_final)
+        gap = run.velocity_gap
+        return Readout([f"Ran {run.iterations} steps (t = 0 … {run.time[-1]:g} s, τ = {tau:g} s). "
+                        f"The achieved velocity misses the desired one by {gap.min():.3f} … {gap.max():.3f} m/s: "
+                        "the end effector can only move along its circle, never along the link or along z."],
+                       trajectory=run)
+
+    def draw(readout):
+        velocity_view.clear()
+        drawing.plot_velocities(readout.trajectory, velocity_view.axes)
+
+    return Panel("open-loop", "Open-loop task-space velocity control", sliders, [animation.view, velocity_view],
+                 compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
+
+
+def _target_slider(robot):
+    """The lesson's target slider (±2 m), widened to ±TARGET_SPAN·reach for a longer robot."""
+    spec = CLOSED_LOOP_TD[0]
+    span = max(spec.high, TARGET_SPAN * float(robot.reach))
+    return dataclasses.replace(spec, low=-span, high=span)
+
+
+def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, threshold=THRESHOLD,
+                      max_iterations=MAX_ITERATIONS, *, theta_slider=CLOSED_LOOP_THETA0, target_slider=None,
+                      eta_slider=CLOSED_LOOP_ETA, max_frames=MAX_FRAMES, limits=None):
+    r"""Closed-loop task-space position control for any planar robot.
+
+    Sliders: one θ per joint (lesson: θ1 = 1.38841 rad in [−π, π]), the target tx, ty
+    (lesson (0.16, −0.78) m in ±2 m, or ±1.5·reach for a longer robot; ``target_slider``
+    replaces that range) and the gain η (lesson 200 1/s in [10, 1000]); they take effect on
+    **Run controller**. Shows the run as a scrub-able animation with the target marked, the
+    error norm on a log scale against :math:`e^{-\eta t}`, and a message: the steps to
+    converge, or where the robot settled for a target out of its reach, or why it did not
+    settle within ``max_iterations`` steps.
+
+    ``panel.trajectory`` is the last run, ``panel.state["outcome"]`` its
+    :class:`~dqlesson.control.RunOutcome`.
+    """
+    robot = _robot(robot)
+    target_slider = _target_slider(robot) if target_slider is None else target_slider
+    limits = target_slider.high if limits is None else limits
+    target = [s.value for s in CLOSED_LOOP_TD] if td is None else check_vector(tuple(td)[:2], 2, "td", " in m")
+    sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
+    sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
+    sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
+    animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
+                                            max_frames=max_frames)
+    error_view = drawing.FigureView(figsize=(5.5, 4.5), freeze=False)
+
+    def compute(values):
+        run = closed_loop_position_control(robot, _joints(values, robot), (values["tx"], values["ty"], 0.0),
+                                           eta=values["eta"], tau=tau, threshold=threshold,
+                                           max_iterations=max_iterations)
+        outcome = closed_loop_outcome(robot, run)
+        return Readout(_report(outcome, run.td), state={"outcome": outcome}, trajectory=run)
+
+    def draw(readout):
+        error_view.clear()
+        drawing.plot_error(readout.trajectory, error_view.ax, robot=robot)
+
+    return Panel("closed-loop", "Closed-loop task-space position control", sliders, [animation.view, error_view],
+                 compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
+
+
+def _report(outcome, td):
+    """Sentences on a :class:`~dqlesson.control.RunOutcome` of a run towards ``td``."""
+    at = f"end effector at {_vector(outcome.final_t[:2])} m"
+    seconds = f"{outcome.iterations} steps ({outcome.duration:.3f} s)"
+    if outcome.converged:
+        lines = [f"Converged in {seconds}: {at}, error ‖t̃‖ = {outcome.distance:.4g} m."]
+    else:
+        lines = [f"Did not settle within {seconds}: {at}, error ‖t̃‖ = {outcome.distance:.4g} m. "
+                 "Try a smaller η, or a target inside the reach (near a fully stretched or folded "
+                 "arm the pseudo-inverse asks for very large joint velocities)."]
+    if outcome.out_of_reach:
+        where = ("settled at the nearest reachable point" if outcome.at_nearest
+                 else "it is not at the nearest reachable point")
+        lines.append(f"Target {_vector(td[:2])} m is out of this robot's reach: {where} "
+                     f"{_vector(outcome.nearest[:2])} m, distance {outcome.gap:.4f} m from the target.")
+    return lines
+
+
+def closed_loop_report(robot, run, tolerance=1e-3):
+    """Sentences on a closed-loop run of ``robot``: converged or not, and where for a target out
+    of reach (:func:`dqlesson.control.closed_loop_outcome` with ``tolerance`` [m], in words)."""
+    return _report(closed_loop_outcome(robot, run, tolerance), run.td)

@@ -1,0 +1,223 @@
+"""The lesson's panels driven as a student drives them: move a slider, press Run controller,
+look at what the panel shows. Expected values come from the lesson's formulas or from calling
+the controllers directly with the same numbers; defaults from dqlesson.lesson."""
+import base64
+import math
+
+import numpy as np
+import pytest
+
+from dqlesson import control, lesson, widgets
+from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
+
+HOMEWORK_ARM = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
+
+
+def png(image):
+    value = bytes(image.value)
+    assert value.startswith(b"\x89PNG")
+    return value
+
+
+def link_end(panel, ax_index=0):
+    return panel.views[0].axes[ax_index].lines[0].get_xydata()[-1]
+
+
+def slider_values(panel, *names):
+    return [panel.sliders[name].value for name in names]
+
+
+def test_fkm_panel_redraws_live(ok):
+    panel = ok(widgets.fkm_panel())
+    assert panel.sliders["theta1"].value == lesson.FKM_THETA.value
+    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == lesson.FKM_THETA.range
+    assert panel.run_button is None and panel.play is None
+    before = png(panel.output)
+    panel.sliders["theta1"].value = 0.5
+    ok(panel)
+    assert png(panel.output) != before
+    assert link_end(panel) == pytest.approx([math.cos(0.5), math.sin(0.5)])
+    assert panel.state["position"] == pytest.approx([math.cos(0.5), math.sin(0.5), 0])
+    assert "(0.8776, 0.4794, 0.0000)" in panel.message.value
+    print(f"fkm: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms")
+
+
+def test_fkm_panel_works_for_two_joints_and_rejects_bad_defaults(ok):
+    panel = ok(widgets.fkm_panel(HOMEWORK_ARM, theta=lesson.HOMEWORK_THETA0))
+    panel.sliders["theta2"].value = 0.0
+    assert link_end(panel) == pytest.approx([sum(lesson.HOMEWORK_LENGTHS), 0.0])
+    with pytest.raises(ValueError, match="outside its slider's range"):
+        widgets.fkm_panel(theta=lesson.FKM_THETA.high + 1)
+    with pytest.raises(ValueError, match="theta must have 2 value"):
+        widgets.fkm_panel(HOMEWORK_ARM, theta=0.0)
+
+
+def test_ikm_panel_both_branches(ok):
+    panel = ok(widgets.ikm_panel())
+    assert slider_values(panel, "tx", "ty") == [lesson.IKM_TX.value, lesson.IKM_TY.value]
+    panel.sliders["tx"].value = 0.5
+    panel.sliders["ty"].value = -0.5
+    ok(panel)
+    solutions = panel.state["solutions"]
+    assert solutions["tx"] == pytest.approx((math.pi / 3, -math.pi / 3))
+    assert solutions["ty"] == pytest.approx((-math.pi / 6, math.pi + math.pi / 6))
+    # the solid robot of each side ends at the chosen coordinate
+    tx_side, ty_side = panel.views[0].axes
+    assert tx_side.lines[-3].get_xydata()[-1] == pytest.approx([0.5, math.sqrt(0.75)])
+    assert ty_side.lines[-3].get_xydata()[-1] == pytest.approx([math.sqrt(0.75), -0.5])
+
+
+def test_ikm_panel_beyond_the_reach_says_so(ok):
+    panel = ok(widgets.ikm_panel(OneDofPlanarRobot(0.5)))
+    panel.sliders["tx"].value = 0.8
+    ok(panel)  # a message, not an error
+    assert panel.state["solutions"]["tx"] is None
+    assert "no solution" in panel.message.value and "out of reach" in panel.message.value
+    assert "nan" not in panel.message.value.lower()
+    assert panel.state["solutions"]["ty"] is not None  # the other side still works
+    with pytest.raises(TypeError, match="OneDofPlanarRobot"):
+        widgets.ikm_panel(HOMEWORK_ARM)
+
+
+def test_dkm_panel_arrow_is_the_end_effector_velocity(ok):
+    panel = ok(widgets.dkm_panel())
+    assert slider_values(panel, "theta1", "theta1_dot") == [lesson.DKM_THETA.value, lesson.DKM_THETA_DOT.value]
+    panel.sliders["theta1"].value = 0.3
+    panel.sliders["theta1_dot"].value = -0.7
+    ok(panel)
+    expected = [-math.sin(0.3) * -0.7, math.cos(0.3) * -0.7, 0.0]
+    assert panel.state["t_dot"] == pytest.approx(expected)
+    (arrow,) = panel.views[0].ax.texts
+    start, tip = np.array(arrow.xyann), np.array(arrow.xy)
+    assert start == pytest.approx([math.cos(0.3), math.sin(0.3)])
+    assert tip - start == pytest.approx(expected[:2])
+    assert f"{-math.sin(0.3) * -0.7:.4f}" in panel.message.value
+
+
+def test_idkm_panel_splits_the_requested_velocity(ok):
+    panel = ok(widgets.idkm_panel())
+    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.IDKM_THETA.value,
+                                                                 *(s.value for s in lesson.IDKM_VELOCITY)]
+    panel.sliders["theta1"].value = 0.4
+    for name, value in zip(("vx", "vy", "vz"), (0.5, -0.2, 0.9)):
+        panel.sliders[name].value = value
+    ok(panel)
+    v = np.array([0.5, -0.2, 0.9])
+    u = np.array([-math.sin(0.4), math.cos(0.4), 0.0])  # the tangent of the circle
+    state = panel.state
+    assert state["theta_dot"] == pytest.approx([u @ v])
+    assert state["realised"] == pytest.approx((u @ v) * u)
+    assert state["discarded"] == pytest.approx(v - (u @ v) * u)
+    assert state["discarded"][2] == pytest.approx(0.9)  # all of vz is discarded
+    requested, realised, discarded = panel.views[0].ax.texts
+    assert np.subtract(realised.xy, realised.xyann) == pytest.approx(((u @ v) * u)[:2])
+    assert np.array(requested.xy) == pytest.approx(np.array(discarded.xy))  # realised + discarded = v
+
+
+def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
+    panel = ok(widgets.open_loop_panel())
+    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.OPEN_LOOP_THETA0.value,
+                                                                 *(s.value for s in lesson.OPEN_LOOP_TD_DOT)]
+    assert (panel.sliders["vx"].min, panel.sliders["vx"].max) == lesson.OPEN_LOOP_TD_DOT[0].range
+    first = panel.trajectory
+    np.testing.assert_array_equal(first.theta, open_run.theta)
+    panel.sliders["theta1"].value = 1.0
+    panel.sliders["vx"].value = -2.0
+    panel.sliders["vz"].value = 0.0
+    assert panel.trajectory is first and "press <b>Run controller</b>" in panel.message.value
+    panel.run_button.click()
+    ok(panel)
+    expected = control.open_loop_velocity_control(lesson_robot, 1.0, [-2.0, lesson.OPEN_LOOP_TD_DOT[1].value, 0.0])
+    assert panel.trajectory.theta == pytest.approx(expected.theta)
+    for ax, achieved in zip(panel.views[1].axes, expected.t_dot.T):
+        assert ax.lines[1].get_ydata() == pytest.approx(achieved)
+    assert f"Ran {expected.iterations} steps" in panel.message.value
+    # the animation: at most MAX_FRAMES frames, scrubbing moves the robot
+    assert panel.frame.max == len(panel.animation.frames) - 1 == widgets.lesson.MAX_FRAMES - 1
+    assert panel.frame.value == panel.frame.max
+    panel.frame.value = 0
+    ok(panel)
+    assert link_end(panel) == pytest.approx([math.cos(1.0), math.sin(1.0)])
+    print(f"open loop: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms, "
+          f"frame {panel.timings['frame'] * 1000:.1f} ms")
+
+
+def test_closed_loop_panel_defaults_and_a_new_target(ok, lesson_robot, closed_run):
+    panel = ok(widgets.closed_loop_panel())
+    assert slider_values(panel, "theta1", "tx", "ty", "eta") == [
+        lesson.CLOSED_LOOP_THETA0.value, *(s.value for s in lesson.CLOSED_LOOP_TD), lesson.CLOSED_LOOP_ETA.value]
+    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == pytest.approx(lesson.CLOSED_LOOP_THETA0.range)
+    assert (panel.sliders["tx"].min, panel.sliders["tx"].max) == lesson.CLOSED_LOOP_TD[0].range
+    np.testing.assert_array_equal(panel.trajectory.theta, closed_run.theta)
+    assert panel.state["outcome"].converged and "Converged in" in panel.message.value
+    panel.sliders["theta1"].value = -1.0
+    panel.sliders["tx"].value = 0.0
+    panel.sliders["ty"].value = 1.0
+    panel.sliders["eta"].value = 100.0
+    panel.run_button.click()
+    ok(panel)
+    expected = control.closed_loop_position_control(lesson_robot, -1.0, [0.0, 1.0, 0.0], eta=100.0)
+    assert panel.trajectory.theta == pytest.approx(expected.theta)
+    assert f"Converged in {expected.iterations} steps" in panel.message.value
+    target = panel.animation.target.get_xydata()
+    assert target.tolist() == [[0.0, 1.0]]
+    assert panel.views[1].ax.lines[0].get_ydata() == pytest.approx(expected.error_norm)
+    print(f"closed loop: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms")
+
+
+def test_closed_loop_panel_target_outside_the_reach_and_a_run_that_does_not_settle(ok):
+    panel = ok(widgets.closed_loop_panel())
+    panel.sliders["tx"].value = 2.0
+    panel.sliders["ty"].value = 2.0
+    panel.run_button.click()
+    ok(panel)
+    assert panel.trajectory.t[-1][:2] == pytest.approx([math.sqrt(0.5)] * 2, abs=1e-3)
+    assert "out of this robot's reach" in panel.message.value
+    assert "settled at the nearest reachable point (0.7071, 0.7071)" in panel.message.value
+    assert f"distance {math.hypot(2, 2) - 1:.4f} m" in panel.message.value
+    panel.sliders["eta"].value = lesson.CLOSED_LOOP_ETA.high  # the joint sees eta*|td|/l1*tau = 2.8 > 2: unstable
+    panel.run_button.click()
+    ok(panel)
+    assert not panel.trajectory.converged and panel.trajectory.iterations == lesson.MAX_ITERATIONS
+    assert f"Did not settle within {lesson.MAX_ITERATIONS} steps" in panel.message.value
+    assert "not at the nearest reachable point" in panel.message.value
+
+
+def test_closed_loop_panel_shows_warnings_and_exceptions(monkeypatch):
+    panel = widgets.closed_loop_panel(tau=0.005, eta=500.0)  # eta*tau = 2.5: a StabilityWarning
+    assert panel.error is None
+    assert "Warning" in panel.message.value and "unstable" in panel.message.value
+    shown = panel.trajectory
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the controller broke")
+
+    monkeypatch.setattr(widgets.lesson, "closed_loop_position_control", broken)
+    panel.run_button.click()  # must not raise, must not vanish
+    assert panel.error == "RuntimeError: the controller broke"
+    assert "RuntimeError: the controller broke" in panel.message.value
+    assert panel.trajectory is shown  # nothing kept from a failed run
+    monkeypatch.undo()
+    panel.run_button.click()
+    assert panel.error is None
+
+
+def test_closed_loop_panel_for_the_homework_robot(ok):
+    panel = ok(widgets.closed_loop_panel(HOMEWORK_ARM, theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD))
+    assert set(panel.sliders) == {"theta1", "theta2", "tx", "ty", "eta"}
+    assert panel.sliders["tx"].max == widgets.lesson.TARGET_SPAN * sum(lesson.HOMEWORK_LENGTHS)
+    run = panel.trajectory
+    assert run.converged and "Converged in" in panel.message.value and "reach" not in panel.message.value
+    # the arm drawing has two links and ends at the final sample
+    assert panel.views[0].ax.lines[1].get_xydata()[-1] == pytest.approx(run.t[-1, :2])
+    # without a kernel: the run summary (robot beside the error plot, 10 in × 80 dpi wide) and the sliders as text
+    bundle = panel._repr_mimebundle_()
+    summary = base64.b64decode(bundle["image/png"])
+    assert summary.startswith(b"\x89PNG") and int.from_bytes(summary[16:20], "big") == 800
+    assert "theta2 = 1.5708 in [-3.14159, 3.14159]" in bundle["text/plain"]
+
+
+def test_closed_loop_report_in_words(lesson_robot, closed_run):
+    converged, where = widgets.closed_loop_report(lesson_robot, closed_run)  # the target is inside the circle
+    assert converged.startswith(f"Converged in {closed_run.iterations} steps ({closed_run.iterations * lesson.TAU:.3f} s)")
+    assert where.startswith("Target (0.1600, -0.7800) m is out of this robot's reach: settled at the nearest")

@@ -1,0 +1,107 @@
+"""dqlesson.widgets.panel: the one slider factory, and a Panel built from parts (compute, draw,
+static picture, animation) that keeps what a run produced in its documented attributes."""
+import base64
+import math
+
+import ipywidgets
+import numpy as np
+import pytest
+
+from dqlesson import drawing, lesson
+from dqlesson.widgets import Panel, Readout, slider
+
+
+def test_slider_from_a_lesson_spec():
+    theta = slider(lesson.FKM_THETA, "θ1 [rad]")
+    assert (theta.min, theta.max, theta.step, theta.value) == (*lesson.FKM_THETA.range, lesson.FKM_THETA.step,
+                                                               lesson.FKM_THETA.value)
+    assert theta.readout_format == ".2f" and theta.continuous_update
+    assert slider(lesson.CLOSED_LOOP_ETA, "η [1/s]", 50.0, continuous=False).value == 50.0
+    with pytest.raises(ValueError, match=r"θ1 \[rad\] = 9.0 is outside its slider's range \[-8, 8\]"):
+        slider(lesson.FKM_THETA, "θ1 [rad]", 9.0)
+    with pytest.raises(TypeError, match="real number"):
+        slider(lesson.FKM_THETA, "θ1 [rad]", "1")
+
+
+def test_log_slider_spans_the_spec_in_decades():
+    tau = slider(lesson.SAMPLING_SLIDER, "sampling τ [s]", log=True)
+    assert isinstance(tau, ipywidgets.FloatLogSlider)
+    assert (tau.base ** tau.min, tau.base ** tau.max) == pytest.approx(lesson.SAMPLING_SLIDER.range)
+    assert tau.value == lesson.SAMPLING_SLIDER.value
+
+
+def counting_panel(ok, **parts):
+    """A button panel whose compute doubles a gain and whose draw records what it drew."""
+    drawn = []
+    panel = Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
+                  compute=lambda values: Readout([f"gain {values['gain']:g}"], state={"twice": 2 * values["gain"]},
+                                                 result=values["gain"]),
+                  draw=drawn.append, **parts)
+    return ok(panel), drawn
+
+
+def test_button_panel_computes_on_construction_and_on_click_only(ok):
+    panel, drawn = counting_panel(ok)
+    assert len(drawn) == 1 and panel.state == {"twice": 2 * lesson.DAMPING_SLIDER.value}
+    assert panel.run_button.description == "Run controller" and "dq-demo-panel" in panel.widget._dom_classes
+    panel.sliders["gain"].value = 0.3
+    assert len(drawn) == 1 and "press <b>Run controller</b>" in panel.message.value
+    panel.run_button.click()
+    assert len(drawn) == 2 and panel.result == 0.3 and panel.state["twice"] == pytest.approx(0.6)
+    assert panel.message.value == "gain 0.3" and set(panel.timings) == {"compute", "draw"}
+    assert panel.summary() == "Demo: gain = 0.3 in [0.01, 0.5]; press 'Run controller' to re-run"
+
+
+def test_a_failing_draw_keeps_the_last_good_state(ok):
+    calls = []
+
+    def draw(readout):
+        calls.append(readout)
+        if len(calls) > 1:
+            raise ZeroDivisionError("no picture")
+
+    panel = ok(Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
+                     compute=lambda values: Readout(["fine"], result=values["gain"]), draw=draw))
+    panel.sliders["gain"].value = 0.3
+    panel.run_button.click()
+    assert panel.error == "ZeroDivisionError: no picture" and "Error" in panel.message.value
+    assert panel.result == lesson.DAMPING_SLIDER.value
+
+
+def test_static_picture_and_plain_text_for_pages_without_a_kernel(ok):
+    panel, _ = counting_panel(ok, static=lambda p: b"\x89PNG static " + str(p.result).encode())
+    bundle = panel._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert base64.b64decode(bundle["image/png"]) == f"\x89PNG static {lesson.DAMPING_SLIDER.value}".encode("latin1")
+    assert bundle["text/plain"] == panel.summary()
+    plain, _ = counting_panel(ok)
+    assert plain.static_png() == plain.views[0].png()  # the main figure by default
+
+
+def test_animated_panel_has_its_view_from_construction_and_scrubs(ok, lesson_robot, closed_run):
+    animation = drawing.TrajectoryAnimation(lesson_robot, theta=[0.0], max_frames=10)
+    view = animation.view
+    panel = ok(Panel("anim", "Anim", {}, [view], compute=lambda values: Readout(["ran"], trajectory=closed_run),
+                     draw=lambda readout: None, animation=animation))
+    assert panel.views[0] is view and panel.trajectory is closed_run
+    assert panel.frame.max == panel.play.max == 9 == panel.frame.value
+    panel.frame.value = 0
+    theta = closed_run.theta[0, 0]
+    assert animation.robot_artist.links.get_xydata()[-1] == pytest.approx([math.cos(theta), math.sin(theta)])
+    assert "frame" in panel.timings
+    with pytest.raises(ValueError, match="views\\[0\\]"):
+        Panel("anim", "Anim", {}, [drawing.FigureView()], compute=lambda values: Readout(),
+              draw=lambda readout: None, animation=animation)
+
+
+def test_a_failing_first_run_leaves_an_empty_animation_that_ignores_the_frame_slider(lesson_robot):
+    animation = drawing.TrajectoryAnimation(lesson_robot)
+
+    def compute(values):
+        raise ValueError("theta0 out of range")
+
+    panel = Panel("anim", "Anim", {}, [animation.view], compute=compute, draw=lambda readout: None,
+                  animation=animation)
+    assert panel.error == "ValueError: theta0 out of range" and panel.trajectory is None
+    panel.show_frame(0)  # no run yet: nothing to show, no IndexError
+    assert panel.error == "ValueError: theta0 out of range" and np.all(animation.frames == [])
