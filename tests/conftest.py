@@ -61,3 +61,115 @@ def _shows_no_error(panel):
 def ok():
     """``ok(panel)``: assert that the panel shows no error, return the panel."""
     return _shows_no_error
+
+
+def _drive(panel, **values):
+    """Move the panel's sliders to ``values`` (name=value), press Run controller if it has one,
+    and check that it shows no error; returns the panel."""
+    for name, value in values.items():
+        panel.sliders[name].value = value
+    if panel.run_button is not None:
+        panel.run_button.click()
+    return _shows_no_error(panel)
+
+
+@pytest.fixture
+def drive():
+    """``drive(panel, name=value, ...)``: what a student does: sliders, then Run controller."""
+    return _drive
+
+
+# ---------------------------------------------------------------------- controller runs
+import math  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+#: The arrays of a Trajectory that ``same_run`` compares (None where a loop has no such field).
+_RUN_ARRAYS = ("time", "theta", "theta_dot", "t", "t_dot", "td_dot", "td", "error", "final_theta")
+
+
+def _assert_same_run(run, expected, atol=0.0):
+    """``run`` is the run ``expected``: the same steps, stop and parameters, and every array
+    bitwise equal (``atol=0``) or within ``atol``."""
+    assert (run.iterations, run.converged) == (expected.iterations, expected.converged)
+    assert (run.tau, run.eta, run.threshold, run.damping) == (expected.tau, expected.eta, expected.threshold,
+                                                              expected.damping)
+    for field in _RUN_ARRAYS:
+        actual, wanted = getattr(run, field), getattr(expected, field)
+        if wanted is None:
+            assert actual is None, field
+        elif atol:
+            np.testing.assert_allclose(actual, wanted, rtol=0, atol=atol, err_msg=field)
+        else:
+            np.testing.assert_array_equal(actual, wanted, err_msg=field)
+
+
+@pytest.fixture
+def same_run():
+    """``same_run(run, expected, atol=0)``: assert that two Trajectory objects are the same run."""
+    return _assert_same_run
+
+
+class _UserTwoLink:
+    """A 2-link robot as a user writes it: no dqlesson base class and no ``dof``; ``fkm`` gives a
+    numpy array (3,), ``translation_jacobian`` a list of lists (3 × 2)."""
+
+    def __init__(self, l1, l2):
+        self.l1, self.l2 = l1, l2
+
+    def fkm(self, theta):
+        a, b = theta
+        return np.array([self.l1 * math.cos(a) + self.l2 * math.cos(a + b),
+                         self.l1 * math.sin(a) + self.l2 * math.sin(a + b), 0.0])
+
+    def translation_jacobian(self, theta):
+        a, b = theta
+        s, c = self.l2 * math.sin(a + b), self.l2 * math.cos(a + b)
+        return [[-self.l1 * math.sin(a) - s, -s], [self.l1 * math.cos(a) + c, c], [0.0, 0.0]]
+
+
+class _UserTwoLinkDQ(_UserTwoLink):
+    """The same robot with ``fkm`` giving the translation as a pure quaternion, as the lesson does."""
+
+    def fkm(self, theta):
+        from dqlesson import i_, j_, k_
+
+        x, y, z = super().fkm(theta)
+        return x * i_ + y * j_ + z * k_
+
+
+@pytest.fixture(params=[_UserTwoLink, _UserTwoLinkDQ], ids=["fkm-array", "fkm-DQ"])
+def user_robot(request):
+    """A duck-typed 2-link robot with the homework's lengths (its ``fkm`` an array, or a DQ)."""
+    return request.param(*lesson.HOMEWORK_LENGTHS)
+
+
+class _FaultyRobot:
+    """The homework's robot, except that ``method`` answers ``value`` from its call ``at`` on
+    (each method is called once per step, so from step ``at``)."""
+
+    def __init__(self, method, value, at):
+        from dqlesson.robots import TwoDofPlanarRobot
+
+        self.robot, self.method, self.value, self.at, self.calls = (
+            TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), method, value, at, 0)
+
+    def _answer(self, name, theta):
+        if name == self.method:
+            self.calls += 1
+            if self.calls > self.at:
+                return self.value
+        return getattr(self.robot, name)(theta)
+
+    def fkm(self, theta):
+        return self._answer("fkm", theta)
+
+    def translation_jacobian(self, theta):
+        return self._answer("translation_jacobian", theta)
+
+
+@pytest.fixture
+def faulty_robot():
+    """``faulty_robot(method, value, at)``: the homework's robot whose ``method`` returns ``value``
+    from step ``at`` on."""
+    return _FaultyRobot

@@ -27,14 +27,13 @@ def slider_values(panel, *names):
     return [panel.sliders[name].value for name in names]
 
 
-def test_fkm_panel_redraws_live(ok):
+def test_fkm_panel_redraws_live(ok, drive):
     panel = ok(widgets.fkm_panel())
     assert panel.sliders["theta1"].value == lesson.FKM_THETA.value
     assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == lesson.FKM_THETA.range
     assert panel.run_button is None and panel.play is None
     before = png(panel.output)
-    panel.sliders["theta1"].value = 0.5
-    ok(panel)
+    drive(panel, theta1=0.5)
     assert png(panel.output) != before
     assert link_end(panel) == pytest.approx([math.cos(0.5), math.sin(0.5)])
     assert panel.state["position"] == pytest.approx([math.cos(0.5), math.sin(0.5), 0])
@@ -42,9 +41,8 @@ def test_fkm_panel_redraws_live(ok):
     print(f"fkm: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms")
 
 
-def test_fkm_panel_works_for_two_joints_and_rejects_bad_defaults(ok):
-    panel = ok(widgets.fkm_panel(HOMEWORK_ARM, theta=lesson.HOMEWORK_THETA0))
-    panel.sliders["theta2"].value = 0.0
+def test_fkm_panel_works_for_two_joints_and_rejects_bad_defaults(drive):
+    panel = drive(widgets.fkm_panel(HOMEWORK_ARM, theta=lesson.HOMEWORK_THETA0), theta2=0.0)
     assert link_end(panel) == pytest.approx([sum(lesson.HOMEWORK_LENGTHS), 0.0])
     with pytest.raises(ValueError, match="outside its slider's range"):
         widgets.fkm_panel(theta=lesson.FKM_THETA.high + 1)
@@ -52,12 +50,10 @@ def test_fkm_panel_works_for_two_joints_and_rejects_bad_defaults(ok):
         widgets.fkm_panel(HOMEWORK_ARM, theta=0.0)
 
 
-def test_ikm_panel_both_branches(ok):
+def test_ikm_panel_both_branches(ok, drive):
     panel = ok(widgets.ikm_panel())
     assert slider_values(panel, "tx", "ty") == [lesson.IKM_TX.value, lesson.IKM_TY.value]
-    panel.sliders["tx"].value = 0.5
-    panel.sliders["ty"].value = -0.5
-    ok(panel)
+    drive(panel, tx=0.5, ty=-0.5)
     solutions = panel.state["solutions"]
     assert solutions["tx"] == pytest.approx((math.pi / 3, -math.pi / 3))
     assert solutions["ty"] == pytest.approx((-math.pi / 6, math.pi + math.pi / 6))
@@ -67,10 +63,8 @@ def test_ikm_panel_both_branches(ok):
     assert ty_side.lines[-3].get_xydata()[-1] == pytest.approx([math.sqrt(0.75), -0.5])
 
 
-def test_ikm_panel_beyond_the_reach_says_so(ok):
-    panel = ok(widgets.ikm_panel(OneDofPlanarRobot(0.5)))
-    panel.sliders["tx"].value = 0.8
-    ok(panel)  # a message, not an error
+def test_ikm_panel_beyond_the_reach_says_so(drive):
+    panel = drive(widgets.ikm_panel(OneDofPlanarRobot(0.5)), tx=0.8)  # a message, not an error
     assert panel.state["solutions"]["tx"] is None
     assert "no solution" in panel.message.value and "out of reach" in panel.message.value
     assert "nan" not in panel.message.value.lower()
@@ -79,12 +73,10 @@ def test_ikm_panel_beyond_the_reach_says_so(ok):
         widgets.ikm_panel(HOMEWORK_ARM)
 
 
-def test_dkm_panel_arrow_is_the_end_effector_velocity(ok):
+def test_dkm_panel_arrow_is_the_end_effector_velocity(ok, drive):
     panel = ok(widgets.dkm_panel())
     assert slider_values(panel, "theta1", "theta1_dot") == [lesson.DKM_THETA.value, lesson.DKM_THETA_DOT.value]
-    panel.sliders["theta1"].value = 0.3
-    panel.sliders["theta1_dot"].value = -0.7
-    ok(panel)
+    drive(panel, theta1=0.3, theta1_dot=-0.7)
     expected = [-math.sin(0.3) * -0.7, math.cos(0.3) * -0.7, 0.0]
     assert panel.state["t_dot"] == pytest.approx(expected)
     (arrow,) = panel.views[0].ax.texts
@@ -94,14 +86,11 @@ def test_dkm_panel_arrow_is_the_end_effector_velocity(ok):
     assert f"{-math.sin(0.3) * -0.7:.4f}" in panel.message.value
 
 
-def test_idkm_panel_splits_the_requested_velocity(ok):
+def test_idkm_panel_splits_the_requested_velocity(ok, drive):
     panel = ok(widgets.idkm_panel())
     assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.IDKM_THETA.value,
                                                                  *(s.value for s in lesson.IDKM_VELOCITY)]
-    panel.sliders["theta1"].value = 0.4
-    for name, value in zip(("vx", "vy", "vz"), (0.5, -0.2, 0.9)):
-        panel.sliders[name].value = value
-    ok(panel)
+    drive(panel, theta1=0.4, vx=0.5, vy=-0.2, vz=0.9)
     v = np.array([0.5, -0.2, 0.9])
     u = np.array([-math.sin(0.4), math.cos(0.4), 0.0])  # the tangent of the circle
     state = panel.state
@@ -142,7 +131,7 @@ def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
           f"frame {panel.timings['frame'] * 1000:.1f} ms")
 
 
-def test_closed_loop_panel_defaults_and_a_new_target(ok, lesson_robot, closed_run):
+def test_closed_loop_panel_defaults_and_a_new_target(ok, drive, lesson_robot, closed_run):
     panel = ok(widgets.closed_loop_panel())
     assert slider_values(panel, "theta1", "tx", "ty", "eta") == [
         lesson.CLOSED_LOOP_THETA0.value, *(s.value for s in lesson.CLOSED_LOOP_TD), lesson.CLOSED_LOOP_ETA.value]
@@ -150,12 +139,7 @@ def test_closed_loop_panel_defaults_and_a_new_target(ok, lesson_robot, closed_ru
     assert (panel.sliders["tx"].min, panel.sliders["tx"].max) == lesson.CLOSED_LOOP_TD[0].range
     np.testing.assert_array_equal(panel.trajectory.theta, closed_run.theta)
     assert panel.state["outcome"].converged and "Converged in" in panel.message.value
-    panel.sliders["theta1"].value = -1.0
-    panel.sliders["tx"].value = 0.0
-    panel.sliders["ty"].value = 1.0
-    panel.sliders["eta"].value = 100.0
-    panel.run_button.click()
-    ok(panel)
+    drive(panel, theta1=-1.0, tx=0.0, ty=1.0, eta=100.0)
     expected = control.closed_loop_position_control(lesson_robot, -1.0, [0.0, 1.0, 0.0], eta=100.0)
     assert panel.trajectory.theta == pytest.approx(expected.theta)
     assert f"Converged in {expected.iterations} steps" in panel.message.value
@@ -165,19 +149,13 @@ def test_closed_loop_panel_defaults_and_a_new_target(ok, lesson_robot, closed_ru
     print(f"closed loop: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms")
 
 
-def test_closed_loop_panel_target_outside_the_reach_and_a_run_that_does_not_settle(ok):
-    panel = ok(widgets.closed_loop_panel())
-    panel.sliders["tx"].value = 2.0
-    panel.sliders["ty"].value = 2.0
-    panel.run_button.click()
-    ok(panel)
+def test_closed_loop_panel_target_outside_the_reach_and_a_run_that_does_not_settle(drive):
+    panel = drive(widgets.closed_loop_panel(), tx=2.0, ty=2.0)
     assert panel.trajectory.t[-1][:2] == pytest.approx([math.sqrt(0.5)] * 2, abs=1e-3)
     assert "out of this robot's reach" in panel.message.value
     assert "settled at the nearest reachable point (0.7071, 0.7071)" in panel.message.value
     assert f"distance {math.hypot(2, 2) - 1:.4f} m" in panel.message.value
-    panel.sliders["eta"].value = lesson.CLOSED_LOOP_ETA.high  # the joint sees eta*|td|/l1*tau = 2.8 > 2: unstable
-    panel.run_button.click()
-    ok(panel)
+    drive(panel, eta=lesson.CLOSED_LOOP_ETA.high)  # the joint sees eta*|td|/l1*tau = 2.8 > 2: unstable
     assert not panel.trajectory.converged and panel.trajectory.iterations == lesson.MAX_ITERATIONS
     assert f"Did not settle within {lesson.MAX_ITERATIONS} steps" in panel.message.value
     assert "not at the nearest reachable point" in panel.message.value

@@ -2,6 +2,8 @@
 static picture, animation) that keeps what a run produced in its documented attributes."""
 import base64
 import math
+import subprocess
+import sys
 
 import ipywidgets
 import numpy as np
@@ -105,3 +107,10 @@ def test_a_failing_first_run_leaves_an_empty_animation_that_ignores_the_frame_sl
     assert panel.error == "ValueError: theta0 out of range" and panel.trajectory is None
     panel.show_frame(0)  # no run yet: nothing to show, no IndexError
     assert panel.error == "ValueError: theta0 out of range" and np.all(animation.frames == [])
+
+
+def test_panels_draw_without_pyplot_or_a_backend():
+    # the closed-loop panel draws the most: robot, animation, error plot and the static run summary
+    code = ("import sys; from dqlesson import widgets; p = widgets.closed_loop_panel(); p.static_png(); "
+            "print(p.error, 'matplotlib.pyplot' in sys.modules)")
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "None False\n"
