@@ -1,4 +1,5 @@
 """The algebra against the official DQ Robotics library, its laws, and its symbolic side."""
+import inspect
 import math
 
 import numpy as np
@@ -7,15 +8,18 @@ import sympy
 from hypothesis import given, settings, strategies as st
 
 import dqlesson as dl
-from dqlesson import DQ, E_, i_, j_, k_
+from dqlesson import DQ, DQ_threshold, E_, i_, j_, k_
+from dqlesson.symbolic import functions_for
 
 R = pytest.importorskip("dqrobotics", reason="the reference library dqrobotics is needed: pip install -r environment-test.txt")
 
 RNG = np.random.default_rng(20261212)
 SAMPLES = [RNG.normal(size=8) * RNG.choice([0.01, 1, 100]) for _ in range(300)]
+EPS = np.finfo(float).eps
+NAN, INF = float("nan"), float("inf")
 
 
-def close(ours, theirs, rtol=1e-12):
+def close(ours, theirs, rtol=DQ_threshold):
     """Equal to 1e-12 relative to the size of the result (DQ Robotics' rounding residues included)."""
     ours, theirs = np.asarray(ours, float), np.asarray(theirs, float)
     assert ours.shape == theirs.shape
@@ -27,9 +31,24 @@ def pair(v):
     return DQ(v), R.DQ(np.asarray(v, float))
 
 
+def rotation_z(phi):
+    """Rotation by phi about z, built by hand: cos(phi/2) + k sin(phi/2)."""
+    return math.cos(phi / 2) + k_ * math.sin(phi / 2)
+
+
+def translation_x(length):
+    """Translation by length along x, built by hand: 1 + E i length/2."""
+    return 1 + E_ * i_ * (length / 2)
+
+
+def rotation_about(axis, phi):
+    n = np.asarray(axis, float) / np.linalg.norm(axis)
+    return math.cos(phi / 2) + DQ(list(n)) * math.sin(phi / 2)
+
+
 UNARY = ["P", "D", "Re", "Im", "conj", "sharp", "norm", "inv", "normalize"]
 UNIT = ["translation", "rotation", "rotation_axis", "log"]
-MATRICES = ["hamiplus4", "haminus4", "hamiplus8", "haminus8"]
+MATRICES = ["hamiplus4", "haminus4", "hamiplus8", "haminus8", "generalized_jacobian", "crossmatrix4"]
 VECTORS = ["vec3", "vec4", "vec6", "vec8"]
 BINARY = ["dot", "cross", "Ad", "Adsharp"]
 
@@ -78,15 +97,56 @@ def test_arithmetic_and_exp_match_dqrobotics():
         assert dl.is_pure(dl.Im(a)) and not dl.is_pure(a)
 
 
-@pytest.mark.parametrize("v", [[1], [-1], [1, 0, 0, 0, 0, 0.5, 1, 1.5], [-1, 0, 0, 0, 0, -0.5, -1, -1.5],
-                               [math.cos(1e-9), 0, 0, math.sin(1e-9)], [0, 1, 0, 0]])
+@pytest.mark.parametrize("v", [[1], [1, 0, 0, 0, 0, 0.5, 1, 1.5], [0, 1, 0, 0], [0, 0, 0, -1, 0, 1, 2, 0],
+                               [math.cos(1.5), 0, math.sin(1.5), 0]])
 def test_branches_match_dqrobotics(v):
-    """Zero rotation (axis convention k), the 2*pi rotation of -1, half turns."""
+    """Zero rotation (axis convention k), half turns, a turn by 3 rad."""
     a, ra = pair(v)
     for name in UNIT:
         close(getattr(dl, name)(a).vec8(), getattr(R, name)(ra).vec8())
     close(dl.rotation_angle(a), R.rotation_angle(ra))
     close(dl.exp(dl.log(a)).vec8(), R.exp(R.log(ra)).vec8())
+
+
+# DQ Robotics' 2*acos(w) loses half the digits near w = +-1: it gives the angle 0 for a turn by
+# 2e-9 and, for DQ([-1]), the axis 0 and log 0 (so exp(log(-1)) = 1). Exact answers instead:
+@pytest.mark.parametrize("v, angle, axis, log", [
+    ([-1], 2 * math.pi, k_, math.pi * k_),
+    ([-1, 0, 0, 0, 0, -0.5, -1, -1.5], 2 * math.pi, k_, math.pi * k_ + E_ * (0.5 * i_ + j_ + 1.5 * k_)),
+    ([math.cos(1e-9), 0, 0, math.sin(1e-9)], 2e-9, k_, 1e-9 * k_),
+    ([math.cos(1e-9), 0, -math.sin(1e-9), 0], 2e-9, -j_, -1e-9 * j_),
+    ([-math.cos(1e-9), 0, 0, math.sin(1e-9)], 2 * math.pi - 2e-9, k_, (math.pi - 1e-9) * k_),
+])
+def test_branches_near_zero_and_two_pi_are_exact(v, angle, axis, log):
+    x = DQ(v)
+    assert abs(dl.rotation_angle(x) - angle) <= 4 * EPS * angle
+    assert dl.rotation_axis(x) == axis and dl.log(x) == log
+    assert dl.exp(dl.log(x)) == x
+
+
+def test_the_two_pi_example_has_axis_k_and_round_trips():
+    """rotation_z(a) rotation_z(2 pi - a): w = -1 up to rounding; Im P / sin(acos(w)/2) gave axes like -2.49k."""
+    for a in RNG.uniform(0, 2 * math.pi, 200):
+        x = rotation_z(a) * rotation_z(2 * math.pi - a) * translation_x(0.3)
+        axis = dl.rotation_axis(x)
+        assert axis == k_ or axis == -k_, (a, axis)
+        assert abs(np.linalg.norm(axis.vec3()) - 1) <= 2 * EPS
+        assert dl.exp(dl.log(x)) == x, a
+        close(dl.translation(x).vec8(), (0.3 * i_).vec8())
+
+
+def test_exp_log_round_trip_for_random_unit_dqs_including_near_zero_and_two_pi():
+    """Random axes and translations, angles spread over [0, 2 pi] and crowded at both ends."""
+    offsets = [0.0, 1e-300, 1e-15, 1e-12, 1e-9, 1e-6, 1e-3]
+    for k, v in enumerate(SAMPLES):
+        delta = offsets[k % len(offsets)]
+        phi = [delta, 2 * math.pi - delta, RNG.uniform(0, 2 * math.pi)][k % 3]
+        r = rotation_about(v[:3], phi)
+        x = r + 0.5 * E_ * DQ(list(v[3:6] / 100)) * r
+        y = dl.exp(dl.log(x))
+        assert y == x, (phi, x, y)
+        assert abs(dl.rotation_angle(x) - phi) <= 8 * EPS * max(1.0, phi), phi
+        assert abs(np.linalg.norm(dl.rotation_axis(x).vec3()) - 1) <= 4 * EPS
 
 
 def test_equality_uses_one_tolerance_like_dqrobotics():
@@ -119,7 +179,7 @@ def test_numpy_and_sympy_scalars_on_either_side_give_dqs():
     assert k_ / 2 == 0.5 * k_
     with pytest.raises(TypeError, match="divided by a scalar"):
         k_ / k_
-    with pytest.raises(ZeroDivisionError):
+    with pytest.raises(ZeroDivisionError, match="division of a dual quaternion by 0"):
         k_ / 0
 
 
@@ -151,16 +211,38 @@ def test_lesson_translation_simplifies_symbolically():
     assert dl.vec3(t) == sympy.Matrix([l1 * sympy.cos(theta1), l1 * sympy.sin(theta1), 0])
 
 
-def test_symbolic_equals_numeric_after_substitution():
+def _numbers(value):
+    """A DQ, a matrix or a number as a float array, after substitution."""
+    if isinstance(value, DQ):
+        assert not value.is_symbolic
+        return value.vec8()
+    return np.array(value, dtype=float)
+
+
+SYMBOLIC = {
+    "translation": dl.translation, "rotation": dl.rotation, "conj": dl.conj, "sharp": dl.sharp,
+    "inv": dl.inv, "square": lambda y: y * y, "norm": dl.norm, "normalize": dl.normalize,
+    "log": dl.log, "rotation_angle": dl.rotation_angle, "rotation_axis": dl.rotation_axis,
+    "tplus": dl.tplus, "pinv": dl.pinv, "pow": lambda y: dl.pow(y, 0.25),
+    "dec_mult": lambda y: dl.dec_mult(y, y), "Q4": lambda y: dl.Q4(dl.P(y)), "Q8": dl.Q8,
+    "generalized_jacobian": dl.generalized_jacobian, "crossmatrix4": dl.crossmatrix4,
+    "exp_log": lambda y: dl.exp(dl.log(y)),
+}
+
+
+@pytest.mark.parametrize("name", SYMBOLIC)
+def test_symbolic_equals_numeric_after_substitution(name):
+    """The same function on symbols then substituted, and on numbers: angles up to near 2*pi."""
+    f = SYMBOLIC[name]
     a, b = sympy.symbols("a b", real=True)
     x = (sympy.cos(a / 2) + k_ * sympy.sin(a / 2)) * (1 + E_ * (b / 2) * i_)
-    values = {a: 0.7, b: -1.3}
-    xn = (math.cos(0.35) + k_ * math.sin(0.35)) * (1 + E_ * (-0.65) * i_)
-    for f in (dl.translation, dl.rotation, dl.conj, dl.sharp, dl.inv, lambda y: y * y, dl.norm):
-        symbolic, numeric = f(x).subs(values), f(xn)
-        assert not symbolic.is_symbolic
-        close(symbolic.vec8(), numeric.vec8())
-    close(dl.log(x).subs(values).vec8(), dl.log(xn).vec8())
+    symbolic = f(x)
+    assert functions_for(x) is sympy and functions_for(x.subs({a: 0.5, b: 1})) is math
+    for angle in (0.7, -2.0, 5.0, 2 * math.pi - 1e-6):
+        values = {a: angle, b: -1.3}
+        xn = rotation_z(angle) * translation_x(-1.3)
+        substituted = symbolic.subs(values)
+        close(_numbers(substituted), _numbers(f(xn)))
 
 
 def test_unit_only_operations_reject_non_unit_with_the_norm():
@@ -174,6 +256,207 @@ def test_unit_only_operations_reject_non_unit_with_the_norm():
         dl.inv(E_)
     with pytest.raises(TypeError, match="must be a DQ"):
         dl.translation([1, 0, 0])
+
+
+# ---------------------------------------------------------------------- DQ Robotics' whole DQ API
+def _public(namespace):
+    return {n for n in dir(namespace) if not n.startswith("_") and not inspect.ismodule(getattr(namespace, n))}
+
+
+def test_every_dqrobotics_name_and_method_exists():
+    """``from dqrobotics import *`` code finds each of its names in dqlesson, and each DQ method."""
+    assert _public(R) - set(dl.__all__) == set()
+    assert set(dl.__all__) <= _public(dl)
+    assert _public(R.DQ) - _public(DQ) == set()
+    assert (DQ.i, DQ.j, DQ.k, DQ.E) == (i_, j_, k_, E_)
+
+
+def _unit_pairs():
+    for v, w in zip(SAMPLES, SAMPLES[1:]):
+        yield (dl.normalize(DQ(v)), R.normalize(R.DQ(v))), (dl.normalize(DQ(w)), R.normalize(R.DQ(w)))
+
+
+def _as_array(value):
+    return value.vec8() if isinstance(value, (DQ, R.DQ)) else value
+
+
+NEW_UNIT = {  # name: (ours, theirs), called on unit x, y and a number s
+    "tplus": (lambda x, y, s: dl.tplus(x), lambda x, y, s: R.tplus(x)),
+    "pinv": (lambda x, y, s: dl.pinv(x), lambda x, y, s: R.pinv(x)),
+    "dec_mult": (lambda x, y, s: dl.dec_mult(x, y), lambda x, y, s: R.dec_mult(x, y)),
+    "pow": (lambda x, y, s: dl.pow(x, s), lambda x, y, s: R.pow(x, s)),
+    "Q4": (lambda x, y, s: dl.Q4(dl.P(x)), lambda x, y, s: R.Q4(R.P(x))),
+    "Q8": (lambda x, y, s: dl.Q8(x), lambda x, y, s: R.Q8(x)),
+    "method T": (lambda x, y, s: x.T(), lambda x, y, s: x.T()),
+    "method pow": (lambda x, y, s: x.pow(a=s), lambda x, y, s: x.pow(a=s)),
+    "method Ad": (lambda x, y, s: x.Ad(y), lambda x, y, s: x.Ad(y)),
+    "method Adsharp": (lambda x, y, s: x.Adsharp(dq2=y), lambda x, y, s: x.Adsharp(dq2=y)),
+    "method Q8": (lambda x, y, s: x.Q8(), lambda x, y, s: x.Q8()),
+    "method generalized_jacobian": (lambda x, y, s: x.generalized_jacobian(), lambda x, y, s: x.generalized_jacobian()),
+}
+
+
+@pytest.mark.parametrize("name", NEW_UNIT)
+def test_new_unit_operations_match_dqrobotics(name):
+    ours, theirs = NEW_UNIT[name]
+    for ((x, rx), (y, ry)), s in zip(_unit_pairs(), RNG.uniform(-3, 3, len(SAMPLES))):
+        expected = theirs(rx, ry, s)
+        result = ours(x, y, s)
+        assert type(result) is (DQ if isinstance(expected, R.DQ) else np.ndarray)
+        close(_as_array(result), _as_array(expected))
+
+
+def test_conjugator_matrices_match_dqrobotics():
+    assert np.array_equal(dl.C4(), R.C4()) and np.array_equal(dl.C8(), R.C8())
+    for v in SAMPLES[:20]:
+        a = DQ(v)
+        close(dl.C8() @ a.vec8(), dl.conj(a).vec8())
+        close(dl.C4() @ a.vec4(), dl.conj(a).vec4())
+
+
+PREDICATES = ["is_unit", "is_pure", "is_real", "is_real_number", "is_quaternion", "is_pure_quaternion",
+              "is_line", "is_plane"]
+
+
+def _shapes(v):
+    """A general dual quaternion and the special kinds the predicates tell apart."""
+    a = DQ(v)
+    line = dl.normalize(dl.Im(a.P()))
+    plane = line + E_ * v[4]
+    return [a, dl.Im(a), a.P(), dl.Re(a), DQ([v[0]]), dl.Im(a.P()), dl.normalize(a), line,
+            line + E_ * dl.cross(line, dl.Im(a.D())), plane, plane + E_ * i_ * DQ_threshold / 2]
+
+
+@pytest.mark.parametrize("name", PREDICATES)
+def test_predicates_match_dqrobotics_and_return_bools(name):
+    seen = set()
+    for v in SAMPLES[:100]:
+        for x in _shapes(v):
+            ours, theirs = getattr(dl, name)(x), getattr(R, name)(R.DQ(x.vec8()))
+            assert type(ours) is bool and ours == theirs, (name, x)
+            seen.add(ours)
+    assert seen == {True, False}
+
+
+def test_unit_only_new_operations_reject_non_unit():
+    x = DQ([1, 2, 3, 4])
+    for f in (dl.tplus, dl.pinv, dl.Q8, lambda y: dl.pow(y, 0.5), lambda y: dl.dec_mult(k_, y)):
+        with pytest.raises(ValueError, match=r"needs a unit dual quaternion.*norm"):
+            f(x)
+    with pytest.raises(ValueError, match="Q4.. needs a unit quaternion"):
+        dl.Q4(translation_x(1.0))
+    with pytest.raises(TypeError, match="real exponent.*True"):
+        dl.pow(k_, True)
+
+
+# ---------------------------------------------------------------------- constructor and q
+def test_positional_arities_are_those_of_dqrobotics():
+    """0 or 8 coefficients by position (and, beyond DQ Robotics, one scalar); others TypeError."""
+    for n in (0, 2, 3, 4, 5, 6, 7, 8, 9):
+        args = [float(c) for c in range(1, n + 1)]
+        try:
+            expected = R.DQ(*args).vec8()
+        except TypeError:
+            with pytest.raises(TypeError, match=f"but {n} were given"):
+                DQ(*args)
+        else:
+            close(DQ(*args).vec8(), expected)
+    names = dict(q0=1, q1=2, q2=3, q3=4, e0=5, e1=6, e2=7, e3=8)
+    assert DQ(**names) == DQ(1, 2, 3, 4, e0=5, e1=6, e2=7, e3=8) == DQ(range(1, 9))
+    close(DQ(**names).vec8(), R.DQ(**names).vec8())
+    close(DQ(v=[1, 2, 3]).vec8(), R.DQ(v=[1, 2, 3]).vec8())
+    with pytest.raises(TypeError, match=r"\['e0'\] by name"):
+        DQ(1, e0=2)
+    assert DQ(2.5) == DQ([2.5]) and DQ(DQ([1, 2, 3])) == DQ([1, 2, 3])
+
+
+def test_vectors_of_shape_n_and_n_by_1_only():
+    for column in ([[1], [2], [3]], np.arange(1.0, 5.0).reshape(4, 1), sympy.Matrix([1, 2, 3, 4, 5, 6])):
+        close(np.ravel(DQ(column).vec8()), R.DQ(np.asarray(column, float)).vec8())
+    for array, shape in (([[1, 2], [3, 4]], r"\(2, 2\)"), (np.ones((1, 4)), r"\(1, 4\)"),
+                         (np.ones((2, 2, 2)), r"\(2, 2, 2\)"), (sympy.Matrix([[1, 2, 3]]), r"\(1, 3\)")):
+        with pytest.raises(ValueError, match=f"shape {shape}"):
+            DQ(array)
+    with pytest.raises(ValueError, match=r"one number, not the nested \[1, 2\]"):
+        DQ([[1, 2], [3]])
+
+
+def test_bools_strings_and_complex_numbers_are_refused_by_name():
+    for value, text in ((True, "bool True"), ([1, False, 0], "bool False"), (np.True_, "bool np.True_"),
+                        ("ab", "'ab' of type str"), (["a"], "'a' of type str"), ([1j], r"1j of type complex"),
+                        (None, "None of type NoneType")):
+        with pytest.raises(TypeError, match=text):
+            DQ(value)
+    with pytest.raises(TypeError, match="unsupported operand"):
+        k_ * True
+
+
+def test_q_is_read_only_and_assigning_it_takes_eight_coefficients():
+    x = DQ([1, 2, 3])
+    with pytest.raises(ValueError, match="read-only"):
+        x.q[0] = 5.0
+    x.q = range(8)
+    assert x == DQ(list(range(8)))
+    with pytest.raises(ValueError, match="exactly 8 coefficients, but 3"):
+        x.q = [1, 2, 3]
+    with pytest.raises(AttributeError, match="constants"):
+        i_.q = range(8)
+    assert i_ == DQ([1, 0, 0]) and x.to_string() == repr(x)
+    t = sympy.Symbol("t")
+    assert isinstance(DQ([t]).q, sympy.ImmutableMatrix)
+
+
+# ---------------------------------------------------------------------- numeric holes
+def test_huge_and_tiny_coefficients_scale_before_squaring():
+    assert dl.normalize(DQ([1e200, 0, 0, 0])) == 1 and dl.normalize(DQ([0, 0, 3e-200, 4e-200])) == 0.6 * j_ + 0.8 * k_
+    for v in SAMPLES[:50]:
+        x = DQ(v)
+        for scale in (1e200, 1e-200, 1e-13):
+            y = x * scale
+            close(dl.normalize(y).vec8(), dl.normalize(x).vec8())
+            assert dl.is_unit(dl.normalize(y))
+            close((dl.inv(y) * scale).vec8(), dl.inv(x).vec8())
+        close(dl.norm(x * 1e200).vec8() / 1e200, dl.norm(x).vec8())
+    # (DQ Robotics gives 0 for normalize(DQ([1e200])) and inv(DQ([1e200])): the squares overflow.)
+
+
+def test_translation_of_a_huge_displacement_is_inf_not_nan():
+    assert dl.translation(translation_x(1e300)) == 1e300 * i_
+    t = dl.translation(DQ([1, 0, 0, 0, 0, 1e308, 0, 0]))  # 2e308 is not a float
+    assert t.vec8()[1] == INF and not np.isnan(t.vec8()).any()
+
+
+def test_division_refuses_only_an_exact_zero():
+    close((DQ(1) / 1e-13).vec8() / 1e13, DQ(1).vec8())
+    close((k_ / 1e-300).vec8() / 1e300, k_.vec8())
+    assert dl.inv(DQ([1e-13])) == 1e13 and R.inv(R.DQ([1e-13])) == 1e13
+    for zero in (0, 0.0, -0.0, sympy.Integer(0)):
+        with pytest.raises(ZeroDivisionError, match="division of a dual quaternion by"):
+            k_ / zero
+    with pytest.raises(ValueError, match="non-zero primary part"):
+        dl.normalize(E_ * 3)
+
+
+def test_nan_is_never_zero_unit_or_equal():
+    nan_rotation = math.cos(NAN / 2) + k_ * math.sin(NAN / 2)
+    marked = DQ([NAN] * 8)
+    marked._unit = True  # as the robots mark their poses unit by construction
+    for x in (DQ([NAN] * 8), nan_rotation, marked, DQ([1, 0, 0, 0, NAN, 0, 0, 0])):
+        assert not dl.is_unit(x)
+        with pytest.raises(ValueError, match="needs a unit dual quaternion"):
+            dl.log(x)
+    assert DQ([NAN]) != DQ([NAN]) and DQ([NAN]) != 0 and DQ([NAN]) != 1 and not (DQ([NAN]) == 1)
+    assert not dl.is_pure(DQ([NAN, 1, 0, 0])) and not dl.is_real(DQ([1, NAN, 0, 0]))
+    # (DQ Robotics' comparison |a - b| > threshold lets NaN through: there DQ([nan]) == 1.)
+
+
+def test_infinite_coefficients_follow_ieee_and_are_refused_where_a_norm_divides():
+    assert DQ([INF]) == DQ([INF]) and DQ([INF]) != DQ([-INF]) and DQ([INF]) != 1
+    assert not dl.is_unit(DQ([INF])) and dl.norm(DQ([INF, 0, 0, 0])).vec8()[0] == INF
+    for f, x in ((dl.inv, DQ([INF])), (dl.normalize, DQ([1, 0, 0, INF])), (dl.exp, DQ([0, INF, 0, 0])),
+                 (dl.inv, DQ([1, 0, 0, 0, NAN, 0, 0, 0]))):
+        with pytest.raises(ValueError, match=r"needs finite coefficients, got (inf|nan)"):
+            f(x)
 
 
 finite = st.floats(-10, 10, allow_nan=False)
@@ -197,17 +480,18 @@ def test_products_of_unit_dual_quaternions_are_unit(x, y):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(finite, min_size=3, max_size=3), st.floats(-3, 3), st.lists(finite, min_size=3, max_size=3))
+@given(st.lists(finite, min_size=3, max_size=3), st.floats(-2 * math.pi, 2 * math.pi),
+       st.lists(finite, min_size=3, max_size=3))
 def test_translation_and_rotation_round_trip(tv, angle, axis):
     n = np.asarray(axis)
     n = n / np.linalg.norm(n) if np.linalg.norm(n) > 1e-3 else np.array([0, 0, 1.0])
     r = math.cos(angle / 2) + DQ(list(n)) * math.sin(angle / 2)
     t = DQ(tv)
     x = r + 0.5 * E_ * t * r
-    np.testing.assert_allclose(dl.translation(x).vec8(), t.vec8(), atol=1e-12 * 20)
-    np.testing.assert_allclose(dl.rotation(x).vec8(), r.vec8(), atol=1e-12)
-    # acos near 1 loses half the digits: DQ Robotics' log shares this branch, so ~sqrt(eps)
-    np.testing.assert_allclose(dl.exp(dl.log(x)).vec8(), x.vec8(), atol=1e-7)
+    np.testing.assert_allclose(dl.translation(x).vec8(), t.vec8(), atol=DQ_threshold * 20)
+    np.testing.assert_allclose(dl.rotation(x).vec8(), r.vec8(), atol=DQ_threshold)
+    # atan2 keeps every digit near 0 and 2*pi (DQ Robotics' acos keeps about half there)
+    np.testing.assert_allclose(dl.exp(dl.log(x)).vec8(), x.vec8(), atol=DQ_threshold * 20)
 
 
 @settings(max_examples=100, deadline=None)
