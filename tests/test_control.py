@@ -1,24 +1,47 @@
-"""Controllers: the lesson's loops, their numbers, the fast path = the DQ path, bad input."""
+"""Controllers: the lesson's loops and their numbers, the law, damping, robots users write, bad input."""
+import dataclasses
 import math
+import re
 import warnings
 
 import numpy as np
 import pytest
+import sympy
 
-from dqlesson import DQ, j_, vec3
-from dqlesson.control import StabilityWarning, closed_loop_position_control, open_loop_velocity_control
+from dqlesson import DQ, E_, i_, j_, lesson, vec3
+from dqlesson.control import (MAX_SAMPLES, RobotMethodError, StabilityWarning, closed_loop_outcome,
+                              closed_loop_position_control, open_loop_velocity_control, task_velocity)
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
-ROBOT = OneDofPlanarRobot(1)
+ROBOT = OneDofPlanarRobot(lesson.L1)
+HOMEWORK_ROBOT = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
+#: The lesson's runs (the slider defaults) and the homework's.
+OPEN_THETA0, TD_DOT = lesson.OPEN_LOOP_THETA0.value, tuple(s.value for s in lesson.OPEN_LOOP_TD_DOT)
+CLOSED_THETA0, TD = lesson.CLOSED_LOOP_THETA0.value, (*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0)
+HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
+#: The stretched homework arm, θ = (0, 0), asked to go to (0, 1, 0): J has rank 1 at the start.
+SINGULAR_START = dict(theta0=(0.0, 0.0), td=(0.0, 1.0, 0.0))
+#: Rounding of a few float operations on numbers of order one (and relative, against the lesson's loops).
+EXACT = 1e-12
+#: The compiled fast path against the robot's own methods (DQ products, SVD), over a whole run.
+PATHS = 1e-9
+#: A settled run is this close to its target or to the nearest reachable point [m] (closed_loop_outcome's default).
+REACHED = 1e-3
+#: The lesson's open loop has the samples 0, τ, ..., 0.25 s: 251 of them.
+LESSON_SAMPLES = 251
+#: Joint speeds [rad/s] that only a near-singular undamped pseudo-inverse commands.
+BLOWN_UP = 1e4
+#: A tiny damping λ against none, over a whole run.
+TINY_DAMPING = 1e-9
 
 
-def lesson_open_loop(theta1, td_dot, tau=0.001, time_final=0.25, l1=1.0):
+def lesson_open_loop(theta1, td_dot, tau=lesson.TAU, time_final=lesson.T_FINAL, l1=lesson.L1):
     """The lesson's open loop, transcribed line by line (DQ products, numpy pinv)."""
     robot = OneDofPlanarRobot(l1)
     n_iterations = len(np.arange(0, time_final + tau / 2, tau))
     td_dot = DQ(td_dot)
     stored = []
-    for i in range(n_iterations):
+    for _ in range(n_iterations):
         Jt = robot.translation_jacobian(theta1)
         theta1_dot = (np.linalg.pinv(Jt) @ vec3(td_dot))[0]
         stored.append((theta1, theta1_dot, (Jt * theta1_dot).ravel()))
@@ -26,7 +49,7 @@ def lesson_open_loop(theta1, td_dot, tau=0.001, time_final=0.25, l1=1.0):
     return stored, theta1
 
 
-def lesson_closed_loop(theta1, td, eta=200, tau=0.001, threshold=0.01, l1=1.0):
+def lesson_closed_loop(theta1, td, eta=lesson.ETA, tau=lesson.TAU, threshold=lesson.THRESHOLD, l1=lesson.L1):
     """The lesson's closed loop, transcribed (including its DQ(1) start for the error)."""
     robot = OneDofPlanarRobot(l1)
     td = DQ(td)
@@ -44,65 +67,130 @@ def lesson_closed_loop(theta1, td, eta=200, tau=0.001, threshold=0.01, l1=1.0):
     return thetas, theta1, t_error
 
 
-def test_open_loop_gives_the_lessons_numbers():
-    run = open_loop_velocity_control(ROBOT, -3.58, [3.29, 3.7, 3.5])
-    stored, final = lesson_open_loop(-3.58, [3.29, 3.7, 3.5])
-    assert run.iterations == len(stored) == 251
-    np.testing.assert_allclose(run.time, np.arange(251) * 0.001, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(run.theta[:, 0], [s[0] for s in stored], rtol=1e-12)
-    np.testing.assert_allclose(run.theta_dot[:, 0], [s[1] for s in stored], rtol=1e-12)
-    np.testing.assert_allclose(run.t_dot, [s[2] for s in stored], atol=1e-12)
-    np.testing.assert_allclose(run.final_theta, [final], rtol=1e-12)
-    assert np.all(run.td_dot == [3.29, 3.7, 3.5])
+# ---------------------------------------------------------------------- the lesson's numbers
+def test_open_loop_gives_the_lessons_numbers(open_run):
+    stored, final = lesson_open_loop(OPEN_THETA0, TD_DOT)
+    assert open_run.iterations == len(stored) == LESSON_SAMPLES
+    np.testing.assert_allclose(open_run.time, np.arange(LESSON_SAMPLES) * lesson.TAU, rtol=0, atol=EXACT)
+    np.testing.assert_allclose(open_run.theta[:, 0], [s[0] for s in stored], rtol=EXACT)
+    np.testing.assert_allclose(open_run.theta_dot[:, 0], [s[1] for s in stored], rtol=EXACT)
+    np.testing.assert_allclose(open_run.t_dot, [s[2] for s in stored], atol=EXACT)
+    np.testing.assert_allclose(open_run.final_theta, [final], rtol=EXACT)
+    assert np.all(open_run.td_dot == TD_DOT)
     # the robot cannot keep the desired velocity: z is never achieved, x/y only in part
-    assert np.all(run.t_dot[:, 2] == 0)
-    assert np.all(np.linalg.norm(run.t_dot, axis=1) < np.linalg.norm([3.29, 3.7, 3.5]))
+    assert np.all(open_run.t_dot[:, 2] == 0)
+    assert np.all(np.linalg.norm(open_run.t_dot, axis=1) < np.linalg.norm(TD_DOT))
 
 
-def test_closed_loop_gives_the_lessons_numbers():
-    run = closed_loop_position_control(ROBOT, 1.38841, [0.16, -0.78, 0])
-    thetas, final, error = lesson_closed_loop(1.38841, [0.16, -0.78, 0])
-    assert run.converged and run.iterations == len(thetas)
-    np.testing.assert_allclose(run.theta[:, 0], thetas, rtol=1e-12)
-    np.testing.assert_allclose(run.final_theta, [final], rtol=1e-12)
-    np.testing.assert_allclose(run.error[-1], vec3(error), atol=1e-12)
+def test_closed_loop_gives_the_lessons_numbers(closed_run):
+    thetas, final, error = lesson_closed_loop(CLOSED_THETA0, TD)
+    assert closed_run.converged and closed_run.iterations == len(thetas)
+    np.testing.assert_allclose(closed_run.theta[:, 0], thetas, rtol=EXACT)
+    np.testing.assert_allclose(closed_run.final_theta, [final], rtol=EXACT)
+    np.testing.assert_allclose(closed_run.error[-1], vec3(error), atol=EXACT)
+    np.testing.assert_allclose(closed_run.error, closed_run.t - np.array(TD), atol=EXACT)
+    np.testing.assert_allclose(closed_run.error_norm, np.linalg.norm(closed_run.error, axis=1), atol=EXACT)
     # td is inside the circle: the robot settles at the nearest point of its reach
-    nearest = np.array([0.16, -0.78]) / np.hypot(0.16, -0.78)
-    np.testing.assert_allclose(run.t[-1, :2], nearest, atol=1e-3)
+    nearest = np.array(TD[:2]) * lesson.L1 / math.hypot(*TD)
+    np.testing.assert_allclose(closed_run.t[-1, :2], nearest, atol=REACHED)
+
+
+def test_velocity_gap_is_what_the_robot_could_not_follow(open_run):
+    np.testing.assert_allclose(open_run.velocity_gap, np.linalg.norm(open_run.td_dot - open_run.t_dot, axis=1),
+                               atol=EXACT)
+    assert np.all(open_run.velocity_gap >= abs(TD_DOT[2]))  # z is never achieved
+    # a velocity along the tangent of the circle is followed exactly in the first step
+    tangent = open_loop_velocity_control(ROBOT, 0.0, (0.0, 0.5, 0.0), t_final=lesson.TAU)
+    assert tangent.velocity_gap[0] == pytest.approx(0, abs=EXACT)
 
 
 @pytest.mark.parametrize("robot,theta0,td", [
     (OneDofPlanarRobot(1), 0.3, [-0.5, 0.2, 0.1]),
-    (TwoDofPlanarRobot(1, 1), [0, math.pi / 2], [0, 2, 0]),
+    (TwoDofPlanarRobot(1, 1), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD),
     (TwoDofPlanarRobot(1, 0.5), [0.3, -1.2], [0.9, 0.6, 0]),
     (PlanarRobot([0.5, 0.4, 0.3]), [0.1, 0.2, 0.3], [0.2, 0.7, 0]),
 ])
-def test_fast_path_equals_dq_product_path(robot, theta0, td):
-    fast = closed_loop_position_control(robot, theta0, td)
-    slow = closed_loop_position_control(robot, theta0, td, kinematics="dq")
-    assert fast.iterations == slow.iterations and fast.converged == slow.converged
-    for field in ("theta", "theta_dot", "t", "t_dot", "error"):
-        np.testing.assert_allclose(getattr(fast, field), getattr(slow, field), atol=1e-9, err_msg=field)
-    fast = open_loop_velocity_control(robot, theta0, [0.3, -0.2, 0.1], t_final=0.1)
-    slow = open_loop_velocity_control(robot, theta0, [0.3, -0.2, 0.1], t_final=0.1, kinematics="dq")
-    for field in ("theta", "theta_dot", "t", "t_dot"):
-        np.testing.assert_allclose(getattr(fast, field), getattr(slow, field), atol=1e-9, err_msg=field)
+def test_fast_path_equals_the_robots_own_methods(robot, theta0, td, same_run):
+    same_run(closed_loop_position_control(robot, theta0, td),
+             closed_loop_position_control(robot, theta0, td, kinematics="methods"), atol=PATHS)
+    same_run(closed_loop_position_control(robot, theta0, td, kinematics="compiled"),
+             closed_loop_position_control(robot, theta0, td))
+    velocity, t_final = [0.3, -0.2, 0.1], 0.1
+    same_run(open_loop_velocity_control(robot, theta0, velocity, t_final=t_final),
+             open_loop_velocity_control(robot, theta0, velocity, t_final=t_final, kinematics="methods"), atol=PATHS)
 
 
-def test_targets_as_dq_or_numbers_and_homework_reaches_2j():
-    robot = TwoDofPlanarRobot(1, 1)
-    a = closed_loop_position_control(robot, [0, math.pi / 2], 2 * j_)
-    b = closed_loop_position_control(robot, [0, math.pi / 2], (0, 2, 0))
-    np.testing.assert_array_equal(a.theta, b.theta)
-    assert a.converged and a.error_norm[-1] < 1e-3
+def test_targets_as_dq_or_numbers_and_homework_reaches_2j(same_run):
+    a = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, 2 * j_)
+    same_run(a, closed_loop_position_control(HOMEWORK_ROBOT, **HOMEWORK))
+    assert a.converged
+    np.testing.assert_allclose(a.t[-1], lesson.HOMEWORK_TD, atol=REACHED)
     c = open_loop_velocity_control(ROBOT, 0.1, DQ([1, 2, 3]))
     np.testing.assert_array_equal(c.td_dot[0], [1, 2, 3])
 
 
+def test_the_exactly_singular_start_takes_the_moore_penrose_step():
+    # stretched along x, the closed-form pseudo-inverse would divide by zero; the SVD takes over
+    for kinematics in ("compiled", "methods"):
+        run = closed_loop_position_control(HOMEWORK_ROBOT, **SINGULAR_START, max_iterations=1, kinematics=kinematics)
+        J = np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 0.0]])
+        error = np.array([2.0, 0.0, 0.0]) - SINGULAR_START["td"]
+        np.testing.assert_allclose(run.theta_dot[0], np.linalg.pinv(J) @ (-lesson.ETA * error), atol=EXACT)
+
+
+# ---------------------------------------------------------------------- the law, the outcome
+def test_task_velocity_on_sympy_matrices_equals_numpy():
+    t, td, td_dot = (sympy.Matrix(sympy.symbols(f"{n}_x {n}_y {n}_z", real=True)) for n in ("t", "td", "v"))
+    eta = sympy.Symbol("eta", positive=True)
+    law = task_velocity(t, td, td_dot, eta)
+    assert law == td_dot - eta * (t - td)
+    rng = np.random.default_rng(5)
+    numbers = rng.uniform(-2, 2, (4, 3, 3))
+    gains = rng.uniform(1, 300, 4)
+    by_numpy = task_velocity(numbers[:, 0], numbers[:, 1], numbers[:, 2], gains[:, None])
+    for k in range(4):
+        values = {**dict(zip(t, numbers[k, 0])), **dict(zip(td, numbers[k, 1])), **dict(zip(td_dot, numbers[k, 2])),
+                  eta: gains[k]}
+        np.testing.assert_allclose(np.array(law.subs(values), dtype=float).ravel(), by_numpy[k], rtol=EXACT)
+
+
+def test_outcome_of_the_lessons_run_inside_the_circle(closed_run):
+    # |t_d| < l1: the one-link robot reaches only its circle, so t_d is out of reach by 1 - |t_d|
+    outcome = closed_loop_outcome(ROBOT, closed_run)
+    distance = math.hypot(*TD)
+    assert outcome.gap == pytest.approx(lesson.L1 - distance, rel=EXACT)
+    np.testing.assert_allclose(outcome.nearest, np.array(TD) * lesson.L1 / distance, atol=EXACT)
+    assert outcome.out_of_reach and outcome.at_nearest and outcome.converged
+    assert outcome.iterations == closed_run.iterations and outcome.duration == closed_run.iterations * lesson.TAU
+    np.testing.assert_array_equal(outcome.final_t, closed_run.t[-1])
+    assert outcome.distance == pytest.approx(np.linalg.norm(closed_run.t[-1] - TD), rel=EXACT)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        outcome.gap = 0.0
+
+
+@pytest.mark.parametrize("robot,theta0,td", [
+    (ROBOT, 0.3, (0.6, 0.8, 0.0)),  # on the circle
+    (HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD),  # on the boundary of the disc
+    (HOMEWORK_ROBOT, (0.3, 1.0), (0.5, 0.9, 0.0)),  # inside the disc
+])
+def test_outcome_of_a_reachable_target(robot, theta0, td):
+    outcome = closed_loop_outcome(robot, closed_loop_position_control(robot, theta0, td))
+    assert outcome.gap == pytest.approx(0, abs=EXACT)
+    assert not outcome.out_of_reach and outcome.at_nearest
+
+
+def test_outcome_of_a_run_that_did_not_settle():
+    run = closed_loop_position_control(ROBOT, 0.3, (-1.0, 0.0, 0.0), eta=1.0, max_iterations=50)
+    outcome = closed_loop_outcome(ROBOT, run)
+    assert not outcome.converged and not outcome.at_nearest and not outcome.out_of_reach
+
+
+# ---------------------------------------------------------------------- stopping, stability
 def test_unstable_gain_warns_and_never_hangs():
-    with pytest.warns(StabilityWarning, match=r"eta \* tau = 2.2 >= 2"):
-        run = closed_loop_position_control(ROBOT, 0.3, [-1, 0.3, 0], eta=2200, max_iterations=500)
-    assert not run.converged and run.iterations == 500
+    max_iterations = 500
+    with pytest.warns(StabilityWarning, match=r"eta \* tau = 2.2 >= 2: the discrete closed loop may be unstable"):
+        run = closed_loop_position_control(ROBOT, 0.3, [-1, 0.3, 0], eta=2200, max_iterations=max_iterations)
+    assert not run.converged and run.iterations == max_iterations
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         closed_loop_position_control(ROBOT, 0.3, [0.5, 0.5, 0], eta=1900)
@@ -113,44 +201,11 @@ def test_bounded_run_reports_not_converged():
     assert run.iterations == 50 and not run.converged
 
 
-@pytest.mark.parametrize("kwargs,match", [
-    (dict(tau=0), "tau .* must be a positive"), (dict(tau=-1e-3), "tau"), (dict(tau=float("nan")), "tau"),
-    (dict(eta=0), "eta .* must be a positive"), (dict(eta=-5), "eta"), (dict(eta=float("inf")), "eta"),
-    (dict(td=[float("nan"), 0, 0]), "td must be finite"), (dict(td=[1, 2]), "td must have 3 value"),
-    (dict(td=DQ([1, 0, 0, 0])), "pure quaternion"), (dict(theta0=[1, 2]), "theta must have 1 joint"),
-    (dict(theta0=float("inf")), "theta must be finite"), (dict(threshold=0), "threshold"),
-    (dict(max_iterations=0), "max_iterations"),
-])
-def test_closed_loop_bad_input(kwargs, match):
-    args = dict(theta0=0.3, td=[0.5, 0.5, 0]) | kwargs
-    with pytest.raises((ValueError, TypeError), match=match):
-        closed_loop_position_control(ROBOT, **args)
-
-
-@pytest.mark.parametrize("kwargs,match", [
-    (dict(tau=0), "tau"), (dict(t_final=-1), "t_final"), (dict(t_final=1e9), "at most"),
-    (dict(td_dot=[1, float("inf"), 0]), "td_dot must be finite"), (dict(theta0=[0, 0]), "theta must have 1"),
-])
-def test_open_loop_bad_input(kwargs, match):
-    args = dict(theta0=0.3, td_dot=[0.5, 0.5, 0]) | kwargs
-    with pytest.raises((ValueError, TypeError), match=match):
-        open_loop_velocity_control(ROBOT, **args)
-
-
-def test_trajectory_is_frozen():
-    run = open_loop_velocity_control(ROBOT, 0.3, [1, 0, 0])
-    with pytest.raises(Exception):
-        run.theta = None
-
-
 # ---------------------------------------------------------------------- damped pseudo-inverse
-SINGULAR = dict(robot=TwoDofPlanarRobot(1, 1), theta0=[0, math.pi / 2])
-
-
-def numpy_damped_loop(robot, theta, td, damping, eta=200.0, tau=0.001, steps=30):
+def numpy_damped_loop(robot, theta, td, damping, eta=lesson.ETA, tau=lesson.TAU, steps=30):
     """The damped closed loop written with numpy: J^T (J J^T + λ² I)^-1, the 3×3 identity."""
     thetas, td = [], np.asarray(td, dtype=float)
-    theta = np.asarray(theta, dtype=float)
+    theta = np.atleast_1d(np.asarray(theta, dtype=float))
     for _ in range(steps):
         J = robot.translation_jacobian(list(theta))
         damped = J.T @ np.linalg.inv(J @ J.T + damping ** 2 * np.eye(3))
@@ -159,60 +214,295 @@ def numpy_damped_loop(robot, theta, td, damping, eta=200.0, tau=0.001, steps=30)
     return np.array(thetas)
 
 
-@pytest.mark.parametrize("td", [[0, 2, 0], [0.9, 0.6, 0], [0, 2.5, 0]])
-def test_zero_damping_is_the_moore_penrose_run_exactly(td):
-    plain = closed_loop_position_control(SINGULAR["robot"], SINGULAR["theta0"], td, max_iterations=3000)
-    zero = closed_loop_position_control(SINGULAR["robot"], SINGULAR["theta0"], td, max_iterations=3000, damping=0.0)
-    for field in ("theta", "theta_dot", "t", "t_dot", "error"):
-        np.testing.assert_array_equal(getattr(plain, field), getattr(zero, field))
-    assert zero.damping == 0.0 and plain.iterations == zero.iterations
+@pytest.mark.parametrize("td", [lesson.HOMEWORK_TD, [0.9, 0.6, 0], [0, 2.5, 0]])
+def test_zero_damping_is_the_moore_penrose_run_exactly(td, same_run):
+    plain = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td, max_iterations=3000)
+    zero = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td, max_iterations=3000, damping=0.0)
+    same_run(zero, plain)
+    assert zero.damping == 0.0
+
+
+@pytest.mark.parametrize("robot,theta0,td", [(ROBOT, CLOSED_THETA0, TD), (HOMEWORK_ROBOT, *HOMEWORK.values())],
+                         ids=["lesson", "homework"])
+@pytest.mark.parametrize("damping", [1e-8, 1e-12])
+def test_tiny_damping_gives_the_undamped_run(robot, theta0, td, damping):
+    plain = closed_loop_position_control(robot, theta0, td)
+    run = closed_loop_position_control(robot, theta0, td, damping=damping)
+    assert run.iterations == plain.iterations and run.converged == plain.converged
+    for field in ("theta", "theta_dot", "t", "error"):
+        np.testing.assert_allclose(getattr(run, field), getattr(plain, field), rtol=0, atol=TINY_DAMPING,
+                                   err_msg=field)
 
 
 @pytest.mark.parametrize("robot,theta0,td,damping", [
-    (TwoDofPlanarRobot(1, 1), [0, math.pi / 2], [0, 2, 0], 0.1),
+    (TwoDofPlanarRobot(1, 1), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD, 0.1),
     (TwoDofPlanarRobot(1, 0.5), [0.3, -1.2], [0.9, 0.6, 0.2], 0.05),
     (PlanarRobot([0.5, 0.4, 0.3]), [0.1, 0.2, 0.3], [0.2, 0.7, 0], 0.3),
     (OneDofPlanarRobot(1), 0.3, [-0.5, 0.2, 0.1], 0.2),
 ])
 def test_damped_run_matches_the_numpy_formula(robot, theta0, td, damping):
-    expected = numpy_damped_loop(robot, theta0 if robot.dof > 1 else [theta0], td, damping)
-    for kinematics in ("compiled", "dq"):
-        run = closed_loop_position_control(robot, theta0, td, damping=damping, max_iterations=30,
-                                           threshold=1e-12, kinematics=kinematics)
-        np.testing.assert_allclose(run.theta, expected, atol=1e-12, err_msg=kinematics)
-        np.testing.assert_allclose(run.t_dot, np.einsum("kij,kj->ki", np.array(
-            [robot.translation_jacobian(list(np.atleast_1d(q))) for q in run.theta]), run.theta_dot), atol=1e-12)
+    steps, never = 30, 1e-12  # a threshold the first 30 steps do not meet
+    expected = numpy_damped_loop(robot, theta0, td, damping, steps=steps)
+    for kinematics in ("compiled", "methods"):
+        run = closed_loop_position_control(robot, theta0, td, damping=damping, max_iterations=steps,
+                                           threshold=never, kinematics=kinematics)
+        np.testing.assert_allclose(run.theta, expected, atol=EXACT, err_msg=kinematics)
+        jacobians = np.array([robot.translation_jacobian(list(q)) for q in run.theta])
+        np.testing.assert_allclose(run.t_dot, np.einsum("kij,kj->ki", jacobians, run.theta_dot), atol=EXACT)
         assert run.damping == damping
 
 
 def test_damping_keeps_joint_speeds_bounded_where_the_arm_is_stretched():
     # 0.5 m beyond the reach: the Moore–Penrose inverse blows up near the stretched arm
-    td, eta = [0, 2.5, 0], 200.0
-    plain = closed_loop_position_control(**SINGULAR, td=td)
-    assert not plain.converged and np.abs(plain.theta_dot).max() > 1e4
+    td = [0, 2.5, 0]
+    plain = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td)
+    assert not plain.converged and np.abs(plain.theta_dot).max() > BLOWN_UP
     for damping in (0.2, 0.3, 0.5):
-        run = closed_loop_position_control(**SINGULAR, td=td, damping=damping)
+        run = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td, damping=damping)
         speeds = np.linalg.norm(run.theta_dot, axis=1)
         # |J^T (J J^T + λ² I)^-1| <= 1 / (2 λ): the joint speed is at most η |error| / (2 λ)
-        assert np.all(speeds <= eta * run.error_norm / (2 * damping) + 1e-9)
+        assert np.all(speeds <= lesson.ETA * run.error_norm / (2 * damping) + EXACT)
         assert run.converged
         # it settles at the nearest reachable point, the arm stretched towards the target
-        np.testing.assert_allclose(run.t[-1], [0, 2, 0], atol=1e-3)
+        np.testing.assert_allclose(run.t[-1], lesson.HOMEWORK_TD, atol=REACHED)
 
 
 def test_damped_open_loop_matches_numpy():
-    robot, theta, v, lam = TwoDofPlanarRobot(1, 0.5), np.array([0.3, -1.2]), np.array([0.3, -0.2, 0.1]), 0.1
-    run = open_loop_velocity_control(robot, theta, v, t_final=0.02, damping=lam)
+    robot, theta, v, damping = TwoDofPlanarRobot(1, 0.5), np.array([0.3, -1.2]), np.array([0.3, -0.2, 0.1]), 0.1
+    run = open_loop_velocity_control(robot, theta, v, t_final=0.02, damping=damping)
     for k in range(run.iterations):
         J = robot.translation_jacobian(list(theta))
-        np.testing.assert_allclose(run.theta[k], theta, atol=1e-12)
-        theta = theta + 0.001 * J.T @ np.linalg.solve(J @ J.T + lam ** 2 * np.eye(3), v)
-    np.testing.assert_allclose(run.final_theta, theta, atol=1e-12)
+        np.testing.assert_allclose(run.theta[k], theta, atol=EXACT)
+        theta = theta + lesson.TAU * J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(3), v)
+    np.testing.assert_allclose(run.final_theta, theta, atol=EXACT)
 
 
-@pytest.mark.parametrize("damping", [-0.1, float("nan"), float("inf"), "0.1", True])
+#: Damping from none through the float's extremes: every finite λ >= 0 must give a finite run.
+EXTREME_DAMPINGS = [0.0, 1e-300, 1e-160, 1e-12, 1e-3, 1.0, 1e150, 1e154, 1e200, 1e308]
+#: (robot, theta0, td) of the closed loops: the lesson's, the homework's and the singular start.
+CLOSED_LOOPS = [(ROBOT, CLOSED_THETA0, TD), (HOMEWORK_ROBOT, *HOMEWORK.values()),
+                (HOMEWORK_ROBOT, *SINGULAR_START.values())]
+CLOSED_LOOP_IDS = ["lesson", "homework", "singular-start"]
+
+
+def assert_finite_run(run, damping):
+    """Every sample finite, and each joint speed within the damped bound |v| / (2 λ)."""
+    for field in ("theta", "theta_dot", "t", "t_dot", "final_theta"):
+        assert np.all(np.isfinite(getattr(run, field))), field
+    if damping:
+        requested = run.td_dot if run.error is None else -lesson.ETA * run.error
+        with np.errstate(over="ignore"):  # λ = 1e-300 bounds nothing (the bound may overflow to inf)
+            bound = np.linalg.norm(requested, axis=1) / (2 * damping)
+        assert np.all(np.linalg.norm(run.theta_dot, axis=1) <= bound * (1 + EXACT))
+
+
+@pytest.mark.parametrize("damping", EXTREME_DAMPINGS)
+@pytest.mark.parametrize("robot,theta0,td", CLOSED_LOOPS, ids=CLOSED_LOOP_IDS)
+def test_every_finite_damping_gives_a_finite_closed_loop(robot, theta0, td, damping):
+    assert_finite_run(closed_loop_position_control(robot, theta0, td, damping=damping, max_iterations=1000), damping)
+
+
+@pytest.mark.parametrize("damping", EXTREME_DAMPINGS)
+@pytest.mark.parametrize("robot,theta0", [(ROBOT, OPEN_THETA0), (HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0),
+                                          (HOMEWORK_ROBOT, SINGULAR_START["theta0"])], ids=CLOSED_LOOP_IDS)
+def test_every_finite_damping_gives_a_finite_open_loop(robot, theta0, damping):
+    assert_finite_run(open_loop_velocity_control(robot, theta0, TD_DOT, damping=damping), damping)
+
+
+@pytest.mark.parametrize("damping", [-0.1, math.nan, math.inf, -math.inf])
 def test_bad_damping_is_refused(damping):
-    with pytest.raises(ValueError, match="damping .* must be a finite number >= 0"):
+    match = re.escape("damping (λ of the damped pseudo-inverse, in m) must be a finite number of at least 0")
+    with pytest.raises(ValueError, match=match):
         closed_loop_position_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)
-    with pytest.raises(ValueError, match="damping"):
+    with pytest.raises(ValueError, match=match):
         open_loop_velocity_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)
+
+
+@pytest.mark.parametrize("damping", ["0.1", True, None])
+def test_damping_that_is_not_a_number_is_a_type_error(damping):
+    match = re.escape("damping (λ of the damped pseudo-inverse, in m) must be a real number")
+    with pytest.raises(TypeError, match=match):
+        closed_loop_position_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)
+    with pytest.raises(TypeError, match=match):
+        open_loop_velocity_control(ROBOT, 0.3, [0.5, 0.5, 0], damping=damping)
+
+
+# ---------------------------------------------------------------------- robots users write
+class RaisingFkm(OneDofPlanarRobot):
+    def fkm(self, theta):
+        raise RuntimeError("my fkm is broken")
+
+
+class DoubledKinematics(OneDofPlanarRobot):
+    """The lesson's robot with FKM and Jacobian scaled by 2: the kinematics of a 2l1 link."""
+
+    def fkm(self, theta):
+        return 2 * super().fkm(theta)
+
+    def translation_jacobian(self, theta):
+        return 2 * super().translation_jacobian(theta)
+
+
+class StatedDof:
+    """A 1-joint robot that states its joints as DQ Robotics does, get_dim_configuration_space()."""
+
+    def get_dim_configuration_space(self):
+        return 1
+
+    def fkm(self, theta):
+        return [math.cos(theta), math.sin(theta), 0.0]
+
+    def translation_jacobian(self, theta):
+        return [[-math.sin(theta)], [math.cos(theta)], [0.0]]
+
+
+def test_a_raising_method_is_named_with_the_step_and_theta():
+    message = f"RaisingFkm.fkm(theta) at step 0 (theta = [{CLOSED_THETA0!r}]) raised RuntimeError: my fkm is broken"
+    with pytest.raises(RobotMethodError, match=re.escape(message)) as info:
+        closed_loop_position_control(RaisingFkm(lesson.L1), CLOSED_THETA0, TD)
+    assert isinstance(info.value.__cause__, RuntimeError)
+
+
+def test_a_subclass_with_its_own_kinematics_runs_them(same_run):
+    robot = DoubledKinematics(lesson.L1)
+    run = closed_loop_position_control(robot, CLOSED_THETA0, TD)
+    same_run(run, closed_loop_position_control(robot, CLOSED_THETA0, TD, kinematics="methods"))
+    # its own answer: the run of a link twice as long, not the base class's run
+    same_run(run, closed_loop_position_control(OneDofPlanarRobot(2 * lesson.L1), CLOSED_THETA0, TD), atol=PATHS)
+    base = closed_loop_position_control(OneDofPlanarRobot(lesson.L1), CLOSED_THETA0, TD)
+    assert run.iterations != base.iterations
+    assert np.linalg.norm(run.t[-1] - base.t[-1]) > lesson.L1 / 2
+
+
+def test_a_subclass_that_changes_nothing_gives_the_fast_paths_run(same_run):
+    class Renamed(OneDofPlanarRobot):
+        pass
+
+    same_run(closed_loop_position_control(Renamed(lesson.L1), CLOSED_THETA0, TD),
+             closed_loop_position_control(ROBOT, CLOSED_THETA0, TD), atol=PATHS)
+
+
+def test_a_duck_typed_robot_runs_like_the_two_dof_robot(user_robot, same_run):
+    same_run(closed_loop_position_control(user_robot, **HOMEWORK),
+             closed_loop_position_control(HOMEWORK_ROBOT, **HOMEWORK), atol=PATHS)
+    velocity, t_final = [0.3, -0.2, 0.1], 0.05
+    same_run(open_loop_velocity_control(user_robot, lesson.HOMEWORK_THETA0, velocity, t_final=t_final),
+             open_loop_velocity_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, velocity, t_final=t_final), atol=PATHS)
+
+
+def test_a_robot_stating_its_joints_dq_robotics_style(same_run):
+    same_run(closed_loop_position_control(StatedDof(), 0.3, (0.5, 0.5, 0.0)),
+             closed_loop_position_control(ROBOT, 0.3, (0.5, 0.5, 0.0)), atol=PATHS)
+    with pytest.raises(ValueError, match=re.escape("theta0 must have 1 value(s) in radians, got 2")):
+        closed_loop_position_control(StatedDof(), [0.3, 0.2], (0.5, 0.5, 0.0))
+
+
+#: (method, what it returns from step AT on, what the error names about it).
+BAD_ANSWERS = [
+    ("fkm", np.array([math.nan, 0.0, 0.0]), "array([nan,  0.,  0.]), which is not finite"),
+    ("translation_jacobian", [[math.inf, 0.0], [0.0, 1.0], [0.0, 0.0]],
+     "[[inf, 0.0], [0.0, 1.0], [0.0, 0.0]], which is not finite"),
+    ("translation_jacobian", np.zeros((2, 3)), "shape (2, 3): expected (3, 2)"),
+    ("fkm", np.zeros(2), "shape (2,): expected (3,)"),
+    ("fkm", DQ([1, 1, 0, 0]), "1 + i: expected a pure quaternion"),
+    ("fkm", i_ + E_ * j_, "i + E*(j): expected a pure quaternion"),
+    ("fkm", "abc", "'abc': expected numbers of shape (3,)"),
+]
+AT = 2
+
+
+@pytest.mark.parametrize("method,value,named", BAD_ANSWERS)
+def test_an_unusable_answer_is_named_with_the_method_the_step_and_the_value(faulty_robot, method, value, named):
+    reference = closed_loop_position_control(HOMEWORK_ROBOT, **HOMEWORK, max_iterations=AT + 1, kinematics="methods")
+    theta = [float(v) for v in reference.theta[AT]]
+    where = f"_FaultyRobot.{method}(theta) at step {AT} (theta = {theta!r}) returned "
+    with pytest.raises(RobotMethodError, match=re.escape(where + named)):
+        closed_loop_position_control(faulty_robot(method, value, AT), **HOMEWORK)
+
+
+def test_an_object_without_fkm_is_a_type_error():
+    class JacobianOnly:
+        def translation_jacobian(self, theta):
+            return [[0.0], [1.0], [0.0]]
+
+    class FkmOnly:
+        fkm = StatedDof.fkm
+        translation_jacobian = "not a method"
+
+    methods = re.escape("robot must have the methods fkm(theta) and translation_jacobian(theta); ")
+    with pytest.raises(TypeError, match=methods + ".*JacobianOnly.* has no fkm$"):
+        closed_loop_position_control(JacobianOnly(), 0.3, TD)
+    with pytest.raises(TypeError, match="FkmOnly.* has no translation_jacobian$"):
+        open_loop_velocity_control(FkmOnly(), 0.3, TD_DOT)
+
+
+def test_kinematics_names_a_path():
+    with pytest.raises(ValueError, match=re.escape("kinematics must be 'auto', 'compiled' or 'methods', got 'dq'")):
+        closed_loop_position_control(ROBOT, 0.3, TD, kinematics="dq")
+    with pytest.raises(ValueError, match="kinematics='compiled' needs a numeric dqlesson PlanarRobot"):
+        closed_loop_position_control(StatedDof(), 0.3, TD, kinematics="compiled")
+    with pytest.raises(ValueError, match="kinematics='compiled' needs a numeric dqlesson PlanarRobot"):
+        closed_loop_position_control(OneDofPlanarRobot(sympy.Symbol("l", positive=True)), 0.3, TD,
+                                     kinematics="compiled")
+
+
+# ---------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(tau=0), "tau (sampling time in s) must be a positive"), (dict(tau=-1e-3), "tau (sampling time in s)"),
+    (dict(tau=math.nan), "tau (sampling time in s)"),
+    (dict(eta=0), "eta (control gain in 1/s) must be a positive"), (dict(eta=-5), "eta (control gain in 1/s)"),
+    (dict(eta=math.inf), "eta (control gain in 1/s)"),
+    (dict(td=[math.nan, 0, 0]), "td must be finite"), (dict(td=[1, 2]), "td must have 3 value(s) in m"),
+    (dict(td=DQ([1, 0, 0, 0])), "td must be a pure quaternion"),
+    (dict(theta0=[1, 2]), "theta0 must have 1 value(s) in radians"),
+    (dict(theta0=math.inf), "theta0 must be finite"), (dict(threshold=0), "threshold (stopping threshold in m/s)"),
+    (dict(max_iterations=0), f"max_iterations must be a whole number in [1, {MAX_SAMPLES}]"),
+    (dict(max_iterations=MAX_SAMPLES + 1), "max_iterations must be a whole number"),
+    (dict(max_iterations=2.0), "max_iterations must be a whole number"),
+])
+def test_closed_loop_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=re.escape(match)):
+        closed_loop_position_control(ROBOT, **(dict(theta0=0.3, td=[0.5, 0.5, 0]) | kwargs))
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(tau=0), "tau (sampling time in s) must be a positive"), (dict(t_final=-1), "t_final (final time in s)"),
+    (dict(t_final=math.inf), "t_final (final time in s)"),
+    (dict(t_final=1e9), f"at most {MAX_SAMPLES} are allowed"),
+    (dict(t_final=1e308), f"at most {MAX_SAMPLES} are allowed"),
+    (dict(t_final=1e308, tau=1e-300), f"at most {MAX_SAMPLES} are allowed"),
+    (dict(td_dot=[1, math.inf, 0]), "td_dot must be finite"), (dict(theta0=[0, 0]), "theta0 must have 1 value(s)"),
+])
+def test_open_loop_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=re.escape(match)):
+        open_loop_velocity_control(ROBOT, **(dict(theta0=0.3, td_dot=[0.5, 0.5, 0]) | kwargs))
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(theta0="1.0"), "theta0 must be real number(s) in radians, got the text '1.0'"),
+    (dict(theta0=True), "theta0 must be real number(s) in radians, got True"),
+    (dict(theta0=[True]), "theta0 must be real number(s) in radians"),
+    (dict(theta0=None), "theta0 must be a real number, got None"),
+    (dict(td="0, 1, 0"), "td must be real number(s) in m, got the text"),
+    (dict(td=DQ([0, sympy.Symbol("x"), 0, 0])), "td must be numeric"),
+    (dict(eta="200"), "eta (control gain in 1/s) must be a real number"),
+    (dict(tau=True), "tau (sampling time in s) must be a real number"),
+])
+def test_closed_loop_input_that_is_not_a_number(kwargs, match):
+    with pytest.raises(TypeError, match=re.escape(match)):
+        closed_loop_position_control(ROBOT, **(dict(theta0=0.3, td=[0.5, 0.5, 0]) | kwargs))
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(theta0="1.0"), "theta0 must be real number(s) in radians, got the text '1.0'"),
+    (dict(theta0=True), "theta0 must be real number(s) in radians, got True"),
+    (dict(t_final="0.25"), "t_final (final time in s) must be a real number"),
+])
+def test_open_loop_input_that_is_not_a_number(kwargs, match):
+    with pytest.raises(TypeError, match=re.escape(match)):
+        open_loop_velocity_control(ROBOT, **(dict(theta0=0.3, td_dot=[0.5, 0.5, 0]) | kwargs))
+
+
+def test_trajectory_is_frozen(open_run):
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        open_run.theta = None

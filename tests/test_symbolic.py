@@ -1,0 +1,99 @@
+"""Sympy helpers: what counts as symbolic, the course's symbols, angle sums, Jacobians, lambdify."""
+import inspect
+import math
+
+import numpy as np
+import pytest
+import sympy
+
+from dqlesson import DQ, i_, j_
+from dqlesson.symbolic import (combine_angles, finite_difference_jacobian, functions_for, is_symbolic, jacobian,
+                               joint_symbols, length_symbols, lambdify, simplify_dq)
+
+a, b, x, y = sympy.symbols("a b x y", real=True)
+#: Central differences with h = 1e-6 are exact to about h² and rounding: 1e-8 covers both.
+FD_TOLERANCE = 1e-8
+RNG = np.random.default_rng(11)
+
+
+@pytest.mark.parametrize("value,expected", [
+    (a, True), (sympy.sin(a) + 1, True), (sympy.Float(0.5), True), (DQ([0, a, 0, 0]), True),
+    (0.3, False), (np.float64(0.3), False), (DQ([0, 1.0, 0, 0]), False), (np.zeros(3), False), ("a", False),
+])
+def test_is_symbolic(value, expected):
+    assert is_symbolic(value) is expected
+
+
+def test_functions_for_picks_sympy_if_any_value_is_symbolic():
+    assert functions_for(0.3, 2) is math
+    assert functions_for(0.3, a) is sympy
+    assert functions_for(DQ([0, a, 0, 0])) is sympy
+
+
+def test_the_courses_symbols():
+    theta, lengths = joint_symbols(3), length_symbols(3)
+    assert [s.name for s in theta] == ["theta1", "theta2", "theta3"]
+    assert [s.name for s in lengths] == ["l1", "l2", "l3"]
+    assert all(s.is_real for s in theta) and all(s.is_positive for s in lengths)
+    assert joint_symbols(3) == theta  # the same symbols each time (sympy caches them)
+
+
+@pytest.mark.parametrize("expr,expected", [
+    (sympy.cos(a / 2) ** 2 - sympy.sin(a / 2) ** 2, sympy.cos(a)),
+    (2 * sympy.sin(a / 2) * sympy.cos(a / 2), sympy.sin(a)),
+    (sympy.cos(a) * sympy.cos(b) - sympy.sin(a) * sympy.sin(b), sympy.cos(a + b)),
+    (sympy.sin(a) * sympy.cos(b) + sympy.cos(a) * sympy.sin(b), sympy.sin(a + b)),
+    (x * (sympy.cos(a / 2) ** 2 - sympy.sin(a / 2) ** 2), x * sympy.cos(a)),
+])
+def test_combine_angles_writes_sums_of_angles(expr, expected):
+    assert combine_angles(expr) == expected
+
+
+def test_combine_angles_passes_numbers_through():
+    for value in (0.5, 3, np.float64(2.0)):
+        assert combine_angles(value) is value
+
+
+def test_simplify_dq_combines_every_coefficient():
+    half = sympy.cos(a / 2) ** 2 - sympy.sin(a / 2) ** 2
+    double = 2 * sympy.sin(a / 2) * sympy.cos(a / 2)
+    assert simplify_dq(DQ([0, half, double, 0])) == sympy.cos(a) * i_ + sympy.sin(a) * j_
+
+
+def test_jacobian_is_sympys():
+    J = jacobian([x * y, x + sympy.sin(y), 0], (x, y))
+    assert J == sympy.Matrix([[y, x], [1, sympy.cos(y)], [0, 0]])
+
+
+def test_finite_difference_jacobian_of_a_known_function():
+    def f(q):
+        return np.array([math.cos(q[0]) * q[1], math.sin(q[0] + q[1]), q[1] ** 3])
+
+    for q in RNG.uniform(-2, 2, (5, 2)):
+        expected = [[-math.sin(q[0]) * q[1], math.cos(q[0])],
+                    [math.cos(q[0] + q[1]), math.cos(q[0] + q[1])],
+                    [0.0, 3 * q[1] ** 2]]
+        fd = finite_difference_jacobian(f, q)
+        assert fd.shape == (3, 2)
+        np.testing.assert_allclose(fd, expected, atol=FD_TOLERANCE)
+
+
+def test_lambdify_math_gives_floats_and_numpy_works_elementwise():
+    expressions = [sympy.cos(a) * x, x + 1, sympy.Integer(0)]
+    single, batch = lambdify([a, x], expressions, "math"), lambdify([a, x], expressions, "numpy")
+    assert single(0.0, 2.0) == [2.0, 3.0, 0]
+    out = batch(np.array([0.0, math.pi]), np.array([2.0, 3.0]))
+    np.testing.assert_allclose(out[0], [2.0, -3.0])
+    np.testing.assert_array_equal(out[1], [3.0, 4.0])
+
+
+def test_lambdify_math_and_numpy_round_alike_bit_for_bit():
+    # squares and reciprocals are printed as x*x and 1/x in both (pow and x**-1.0 may round differently)
+    expressions = [x ** 2 + 1 / (y ** 2 + 1), (x - y) ** 2 / (x ** 2 + y ** 2 + 1), 1 / (x + 3)]
+    single, batch = lambdify([x, y], expressions, "math"), lambdify([x, y], expressions, "numpy")
+    for source in (inspect.getsource(single), inspect.getsource(batch)):
+        assert "**" not in source, source
+    xs, ys = RNG.uniform(-2, 2, (2, 200))
+    columns = batch(xs, ys)
+    for k in range(len(xs)):
+        assert single(xs[k], ys[k]) == [float(c[k]) for c in columns]
