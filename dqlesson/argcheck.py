@@ -32,7 +32,10 @@ def _real(value, name, meaning):
         raise TypeError(f"{name}{what} must be a real number, got {value!r} of type {type(value).__name__}")
     try:
         return float(value)
-    except (TypeError, ValueError, OverflowError):
+    except OverflowError:
+        what = f" ({meaning})" if meaning else ""
+        raise ValueError(f"{name}{what} must be a finite number (|{name}| < 1.8e308), got {value!r}") from None
+    except (TypeError, ValueError):
         raise TypeError(f"{name} must be a real number, got {value!r}") from None
 
 
@@ -73,8 +76,12 @@ def check_in_range(value, name, low, high, meaning=""):
 
 
 def check_count(value, name, low, high):
-    """A whole number in [low, high] (bools and floats refused), as an int."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not low <= value <= high:
+    """A whole number in [low, high], as an int: TypeError for what is no number (bools, strings,
+    None), ValueError for a number that is not whole or lies outside the range."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Number):
+        raise TypeError(f"{name} must be a whole number in [{low}, {high}], got {value!r} of type "
+                        f"{type(value).__name__}")
+    if not isinstance(value, numbers.Integral) or not low <= value <= high:
         raise ValueError(f"{name} must be a whole number in [{low}, {high}], got {value!r}")
     return int(value)
 
@@ -88,14 +95,16 @@ def _array(value, name, unit):
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be real number(s){unit}, got {value!r}") from None
     if raw.dtype.kind == "O":
-        flat = raw.ravel()
-        for v in flat:
-            _real(v, name, "")
+        for v in raw.ravel():
+            try:
+                _real(v, name, "")
+            except ValueError:
+                raise ValueError(f"{name} must be finite (|{name}| < 1.8e308){unit}, got {value!r}") from None
     elif raw.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be real number(s){unit}, got {value!r} (values of type {raw.dtype})")
     try:
         return raw.astype(float)
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError):
         raise TypeError(f"{name} must be real number(s){unit}, got {value!r}") from None
 
 

@@ -165,7 +165,7 @@ def main():
           f"(plain-float loop per step: see the baseline row above)")
 
     print("\nSymbolic derivation from scratch (n links)")
-    print(f"{'n':>3s} {'fkm + Jacobian [s]':>19s} {'derive_kinematics [s]':>22s}")
+    print(f"{'n':>3s} {'fkm + Jacobian [s]':>19s} {'derive [s]':>22s}")
     for n, fkm_jacobian, derive in derivation_rows():
         print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
 

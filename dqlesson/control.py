@@ -117,11 +117,15 @@ class Trajectory(RunSettings):
     @property
     def error_norm(self) -> np.ndarray:
         """‖t[k] − td‖ per sample (closed loop): (N,) [m]."""
+        if self.error is None:
+            raise ValueError("error_norm is defined for closed-loop runs (an open-loop run has no target)")
         return np.linalg.norm(self.error, axis=1)
 
     @property
     def velocity_gap(self) -> np.ndarray:
         """‖td_dot[k] − t_dot[k]‖ per sample (open loop): what the robot could not follow, (N,) [m/s]."""
+        if self.td_dot is None:
+            raise ValueError("velocity_gap is defined for open-loop runs (a closed-loop run has no desired velocity)")
         return np.linalg.norm(self.td_dot - self.t_dot, axis=1)
 
 
@@ -188,9 +192,9 @@ class _FastPath:
         def evaluate(theta, k):
             try:
                 out = step(*theta, *args)
-            except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
+            except (ZeroDivisionError, OverflowError):  # exactly singular, or λ so large that λ⁴ overflows
                 out = None
-            if out is not None and abs(out[-1]) > singular:
+            if out is not None and singular < abs(out[-1]) < math.inf:
                 return out
             return list(self.fallback(np.array([theta]), *inputs)[0])
 
@@ -202,11 +206,12 @@ class _FastPath:
 
     def batch_step(self, theta, td, td_dot, eta, damping, k=0):
         """Step ``k`` of B runs (arrays (B, ...)): rows (B, 9 + n), as the single path computes them."""
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             out = stack(_compiled_step(self.dof, "numpy")(*theta.T, *self.chain.lengths, *td.T, *td_dot.T, eta,
                                                            damping), len(theta))
-        # NaN determinants (0/0 at an exact singularity) fail the comparison and take the SVD path
-        exact = ~(np.abs(out[:, -1]) > self.singular)
+        # NaN determinants (0/0 at an exact singularity) and infinite ones (λ⁴ overflowing) take the SVD
+        det = np.abs(out[:, -1])
+        exact = ~((det > self.singular) & (det < np.inf))
         rows = out[:, :-1]
         if exact.any():
             rows[exact] = self.fallback(theta[exact], td[exact], td_dot[exact], eta[exact], damping[exact])
@@ -272,11 +277,12 @@ def _dof(robot, theta0):
 
 def _source(robot, kinematics, dof):
     """The fast path for dqlesson's own robots, the robot's methods otherwise (or as asked)."""
+    if isinstance(robot, PlanarRobot) and robot.is_symbolic:
+        raise TypeError(f"{robot!r} has symbolic lengths; a controller needs numbers")
     if kinematics == "auto":
-        own = type(robot) in _OWN_ROBOTS and not robot.is_symbolic
-        return _FastPath(robot) if own else _RobotMethods(robot, dof)
+        return _FastPath(robot) if type(robot) in _OWN_ROBOTS else _RobotMethods(robot, dof)
     if kinematics == "compiled":
-        if not isinstance(robot, PlanarRobot) or robot.is_symbolic:
+        if not isinstance(robot, PlanarRobot):
             raise ValueError(f"kinematics='compiled' needs a numeric dqlesson PlanarRobot, got {robot!r}")
         return _FastPath(robot)
     if kinematics == "methods":
@@ -448,6 +454,8 @@ class RunOutcome:
 def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
     """The :class:`RunOutcome` of a closed-loop :class:`Trajectory` of ``robot`` (``tolerance`` in m,
     relative to the reach for robots longer than 1 m)."""
+    if run.td is None:
+        raise ValueError("closed_loop_outcome needs a closed-loop run (a Trajectory with a target td)")
     td, t = np.asarray(run.td, dtype=float), run.t[-1]
     nearest = robot.nearest_reachable_point(td)
     gap = float(np.linalg.norm(nearest - td))

@@ -226,8 +226,9 @@ def pseudo_inverse(J, damping=0.0):
     damping = np.asarray(damping, dtype=float)
     U, s, Vt = np.linalg.svd(J, full_matrices=False)
     kept = s > RCOND * s.max(axis=-1, keepdims=True)
-    lam2 = (damping * damping)[..., None] if damping.ndim else damping * damping
-    gains = np.divide(s, s * s + lam2, out=np.zeros_like(s), where=kept)
+    with np.errstate(over="ignore"):  # λ² = inf for λ > 1e154: the gains are then 0, as they should
+        lam2 = (damping * damping)[..., None] if damping.ndim else damping * damping
+        gains = np.divide(s, s * s + lam2, out=np.zeros_like(s), where=kept)
     return np.swapaxes(Vt, -1, -2) @ (gains[..., :, None] * np.swapaxes(U, -1, -2))
 
 

@@ -78,6 +78,13 @@ class PlanarRobot:
         """True if a length is a sympy expression."""
         return any(symbolic.is_symbolic(l) for l in self._lengths)
 
+    @property
+    def numeric_lengths(self):
+        """The link lengths as floats [m] (TypeError for a robot with symbolic lengths)."""
+        if self.is_symbolic:
+            raise TypeError(f"{self!r} has symbolic lengths; give numbers to compute numerically")
+        return tuple(float(l) for l in self._lengths)
+
     def __repr__(self):
         return f"{type(self).__name__}({', '.join(map(repr, self._lengths))})"
 
@@ -92,7 +99,7 @@ class PlanarRobot:
         >>> OneDofPlanarRobot(1.0).nearest_reachable_point([0.0, -2.0, 0.5])
         array([ 0., -1.,  0.])
         """
-        lengths = [float(l) for l in self.chain.lengths]
+        lengths = self.numeric_lengths
         r_max = sum(lengths)
         r_min = max(0.0, 2 * max(lengths) - r_max)
         xy = np.array(argcheck.check_vector(point, 3, "point", " in m")[:2])
@@ -132,7 +139,7 @@ class PlanarRobot:
 
     def joint_positions(self, theta) -> np.ndarray:
         """Positions of the base, each joint and the end effector: float array, shape (n + 1, 3)."""
-        poses = link_poses(self.check_theta(theta), self.chain.lengths)
+        poses = link_poses(self.check_theta(theta), self.numeric_lengths)
         return np.array([vec3(translation(x)) for x in poses], dtype=float)
 
     def translation_jacobian(self, theta):
@@ -151,9 +158,7 @@ class PlanarRobot:
     @functools.cached_property
     def chain(self) -> Chain:
         """The numeric fast path: FKM and Jacobian compiled once per dof (see :class:`~dqlesson.kinematics.Chain`)."""
-        if self.is_symbolic:
-            raise TypeError(f"{self!r} has symbolic lengths; give numbers to compute numerically")
-        return Chain(self.dof, self._lengths)
+        return Chain(self.dof, self.numeric_lengths)
 
     def plot(self, theta, ax=None, **style):
         """Draw the robot in the xy-plane (see :func:`dqlesson.drawing.plot_robot`); returns the axes."""
@@ -184,7 +189,7 @@ class OneDofPlanarRobot(PlanarRobot):
         if symbolic.is_symbolic(value):
             return value / self.l1
         value = argcheck.check_real(value, name, "a coordinate in m")
-        l1 = self.chain.lengths[0]
+        l1 = self.numeric_lengths[0]
         if abs(value) > l1:
             raise ValueError(
                 f"{name} = {value!r} m is out of reach: the end effector of a link of length "

@@ -441,9 +441,10 @@ def test_kinematics_names_a_path():
         closed_loop_position_control(ROBOT, 0.3, TD, kinematics="dq")
     with pytest.raises(ValueError, match="kinematics='compiled' needs a numeric dqlesson PlanarRobot"):
         closed_loop_position_control(StatedDof(), 0.3, TD, kinematics="compiled")
-    with pytest.raises(ValueError, match="kinematics='compiled' needs a numeric dqlesson PlanarRobot"):
-        closed_loop_position_control(OneDofPlanarRobot(sympy.Symbol("l", positive=True)), 0.3, TD,
-                                     kinematics="compiled")
+    for kinematics in ("auto", "compiled", "methods"):
+        with pytest.raises(TypeError, match=re.escape("OneDofPlanarRobot(l) has symbolic lengths; a controller needs numbers")):
+            closed_loop_position_control(OneDofPlanarRobot(sympy.Symbol("l", positive=True)), 0.3, TD,
+                                         kinematics=kinematics)
 
 
 # ---------------------------------------------------------------------- bad input

@@ -81,9 +81,9 @@ def test_derive_is_cached_and_frozen():
         derive(2).J = None
 
 
-@pytest.mark.parametrize("dof", [0, 65, True, 2.0])
-def test_derive_refuses_a_bad_number_of_joints(dof):
-    with pytest.raises(ValueError, match=re.escape(f"dof must be a whole number in [1, 64], got {dof!r}")):
+@pytest.mark.parametrize("dof,error", [(0, ValueError), (65, ValueError), (2.0, ValueError), (True, TypeError)])
+def test_derive_refuses_a_bad_number_of_joints(dof, error):
+    with pytest.raises(error, match=re.escape(f"dof must be a whole number in [1, 64], got {dof!r}")):
         derive(dof)
 
 
