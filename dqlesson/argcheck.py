@@ -113,6 +113,9 @@ def check_vector(value, size, name, unit=""):
 
     Shape, type and finiteness are checked, in that order; the error names ``name``.
     """
+    if type(value) in (list, tuple) and len(value) == size and all(type(v) is float for v in value) \
+            and all(map(math.isfinite, value)):
+        return tuple(value)  # the common case of a controller's step, without numpy
     array = _array(value, name, unit)
     if array.size != size:
         raise ValueError(f"{name} must have {size} value(s){unit}, got {array.size}: {value!r}")

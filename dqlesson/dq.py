@@ -70,6 +70,8 @@ def _is_symbolic(c) -> bool:
 
 def _coerce(c):
     """One coefficient: a sympy expression, or a plain Python int/float."""
+    if type(c) is float or type(c) is int:  # the common case, before the slower ABC checks
+        return c
     if isinstance(c, sympy.Expr):
         return c
     if isinstance(c, (bool, np.bool_)):
@@ -304,6 +306,8 @@ class DQ:
     def _as_dq(other):
         if isinstance(other, DQ):
             return other
+        if type(other) is float or type(other) is int:  # the common case, before the slower ABC checks
+            return DQ._make((other, 0, 0, 0, 0, 0, 0, 0))
         if isinstance(other, (numbers.Real, sympy.Expr)) and not isinstance(other, (bool, np.bool_)):
             return DQ._make((_coerce(other), 0, 0, 0, 0, 0, 0, 0))
         return None
