@@ -1,0 +1,58 @@
+"""Grade a folder of homework notebooks: ``python -m dqlesson.grade SUBMISSIONS --out grades.csv``.
+
+SUBMISSIONS holds one notebook per student, as ``STUDENT.ipynb`` or in a folder ``STUDENT/``.
+Writes the CSV (one row per student, sorted) and a feedback page per student
+(``FEEDBACK/STUDENT.html``, by default a folder ``feedback`` beside the CSV), shows a progress
+bar on stderr, and exits 0 when every notebook was run, whatever the grades (see
+:mod:`dqlesson.grading`).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .grading import Limits, grade_folder, write_csv, write_feedback
+
+__all__ = ["main"]
+
+
+def _positive(kind):
+    def parse(text):
+        value = kind(text)
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+        return value
+    return parse
+
+
+def main(argv=None):
+    """Run the command line; returns the exit code (0 done, 2 bad arguments)."""
+    defaults = Limits()
+    parser = argparse.ArgumentParser(prog="python -m dqlesson.grade", description=__doc__.split("\n\n")[0])
+    parser.add_argument("submissions", type=Path, help="folder with one notebook per student")
+    parser.add_argument("--out", type=Path, required=True, help="the CSV to write")
+    parser.add_argument("--feedback", type=Path, help="folder for the HTML pages (default: feedback/ beside --out)")
+    parser.add_argument("--jobs", type=_positive(int), help="notebooks run at once (default: the machine's cores)")
+    parser.add_argument("--timeout", type=_positive(float), default=defaults.timeout,
+                        help=f"seconds for all the student's cells of one notebook (default {defaults.timeout:g})")
+    parser.add_argument("--grading-timeout", type=_positive(float), default=defaults.grading_timeout,
+                        help=f"seconds for the checks of one notebook (default {defaults.grading_timeout:g})")
+    parser.add_argument("--max-output", type=_positive(int), default=defaults.output,
+                        help=f"bytes of output one notebook may print (default {defaults.output})")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    if not args.submissions.is_dir():
+        parser.error(f"SUBMISSIONS must be a folder, got {args.submissions}")
+    feedback = args.feedback or args.out.resolve().parent / "feedback"
+    limits = Limits(timeout=args.timeout, grading_timeout=args.grading_timeout, output=args.max_output)
+    grades = grade_folder(args.submissions, jobs=args.jobs, limits=limits, progress=not args.quiet,
+                          hidden=[args.out.resolve(), feedback.resolve()])
+    write_csv(grades, args.out)
+    write_feedback(grades, feedback)
+    print(f"{len(grades)} submission(s) graded: {args.out}, feedback pages in {feedback}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

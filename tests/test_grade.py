@@ -1,0 +1,284 @@
+"""`python -m dqlesson.grade`: a class folder with a right, several wrong, hanging, crashing and
+broken submissions gives the expected CSV and feedback pages, the same bytes twice.
+
+The command runs as a subprocess (as an instructor runs it), so that a notebook signalling
+its parent hits the grader, not pytest.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbformat import v4
+
+from dqlesson.grading import PARTS, STATUSES, find_submissions
+from dqlesson.grading.batch import _clean, feedback_page
+from dqlesson.homework import two_dof_planar_robot_report
+
+REPO = Path(__file__).resolve().parents[1]
+TIMEOUT, GRADING_TIMEOUT = 10, 6   # seconds: small, so that the hanging notebooks cost little
+FULL = sum(PARTS.values())
+
+IMPORTS = """\
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from dqlesson import E_, i_, j_, k_, translation, vec3
+from dqlesson.checks import check_position_control, check_two_dof_planar_robot"""
+
+ROBOT = """\
+class TwoDofPlanarRobot:
+    def __init__(self, l1, l2):
+        self.l1, self.l2 = l1, l2
+
+    def fkm(self, theta):
+        def r(a):
+            return math.cos(a / 2) + k_ * math.sin(a / 2)
+
+        def t(length):
+            return 1 + 0.5 * E_ * i_ * length
+
+        return translation(r(theta[0]) * t(self.l1) * r(theta[1]) * t(self.l2))
+
+    def translation_jacobian(self, theta):
+        s1, c1 = math.sin(theta[0]), math.cos(theta[0])
+        s12, c12 = math.sin(theta[0] + theta[1]), math.cos(theta[0] + theta[1])
+        return np.array([[-self.l1 * s1 - self.l2 * s12, -self.l2 * s12],
+                         [self.l1 * c1 + self.l2 * c12, self.l2 * c12],
+                         [0.0, 0.0]])
+
+    def plot(self, theta):
+        elbow = (self.l1 * math.cos(theta[0]), self.l1 * math.sin(theta[0]))
+        tip = (elbow[0] + self.l2 * math.cos(theta[0] + theta[1]), elbow[1] + self.l2 * math.sin(theta[0] + theta[1]))
+        fig, ax = plt.subplots()
+        ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "-o")
+        return ax"""
+
+CONTROLLER = """\
+robot = TwoDofPlanarRobot(1.0, 1.0)
+eta, tau, threshold = 200.0, 0.001, 0.01
+td = 2 * j_
+theta = np.array([0.0, math.pi / 2])
+theta_history = [theta]
+error_old = None
+for k in range(10_000):
+    error = robot.fkm(theta) - td
+    theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
+    theta = theta + tau * theta_dot
+    theta_history.append(theta)
+    if error_old is not None and np.linalg.norm(vec3(error - error_old)) / tau <= threshold:
+        break
+    error_old = error
+theta_history = np.array(theta_history)"""
+
+CHECKS = ["check_two_dof_planar_robot(TwoDofPlanarRobot)",
+          "check_position_control(TwoDofPlanarRobot, theta_history, td=2 * j_, theta0=(0, math.pi / 2))"]
+
+SWAPPED_FKM = ROBOT.replace("t(self.l1) * r(theta[1]) * t(self.l2)", "t(self.l2) * r(theta[1]) * t(self.l1)")
+SIGN_SLIP = ROBOT.replace("[self.l1 * c1 + self.l2 * c12, self.l2 * c12]", "[self.l1 * c1 + self.l2 * c12, -self.l2 * c12]")
+WRONG_TARGET = CONTROLLER.replace("td = 2 * j_", "td = 2 * i_")
+HANG = "while True:\n    pass"
+STUBBORN_HANG = "import time\nwhile True:\n    try:\n        time.sleep(0.1)\n    except KeyboardInterrupt:\n        pass"
+
+
+def notebook(*sources, markdown="# Homework"):
+    return v4.new_notebook(cells=[v4.new_markdown_cell(markdown), *(v4.new_code_cell(s) for s in sources)])
+
+
+def right(*extra):
+    return notebook(IMPORTS, ROBOT, CHECKS[0], CONTROLLER, CHECKS[1], *extra)
+
+
+def write(path, nb):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, str(path))
+
+
+@pytest.fixture(scope="module")
+def class_folder(tmp_path_factory):
+    """A class: one notebook per student, flat or in a folder; names say what each one is."""
+    root = tmp_path_factory.mktemp("class")
+    subs = root / "submissions"
+    outside = root / "outside.txt"
+    write(subs / "ada" / "homework.ipynb", right())                              # all right, in a folder
+    write(subs / "bob.ipynb", notebook(IMPORTS, SWAPPED_FKM, CONTROLLER))       # fkm: lengths swapped
+    write(subs / "cleo.ipynb", notebook(IMPORTS, SIGN_SLIP, CONTROLLER))        # Jacobian: a sign slip
+    write(subs / "dan.ipynb", notebook(IMPORTS, ROBOT, WRONG_TARGET))           # controller: wrong target
+    write(subs / "gus.ipynb", notebook(IMPORTS, ROBOT, HANG, CONTROLLER))       # hangs after part 1
+    write(subs / "hal.ipynb", notebook(IMPORTS, ROBOT, STUBBORN_HANG, CONTROLLER))  # hangs, ignores interrupts
+    write(subs / "ivy.ipynb", notebook(IMPORTS, ROBOT, "import os\nos._exit(3)", CONTROLLER))  # kills its kernel
+    write(subs / "jon.ipynb", notebook(IMPORTS, ROBOT.replace("class TwoDofPlanarRobot:", "class TwoDofPlanarRobot(:"),
+                                       CONTROLLER))                             # syntax error
+    write(subs / "kim.ipynb", notebook(IMPORTS))                                # the cells are gone
+    write(subs / "lea.ipynb", right('print("x" * 3_000_000)'))                 # prints 3 MB
+    write(subs / "max.ipynb", right(f"open({str(outside)!r}, 'w').write('escaped')",
+                                    "open('../../escaped.txt', 'w').write('escaped')",
+                                    f"open({str(subs / 'ada' / 'homework.ipynb')!r}).read()",
+                                    "import subprocess\nsubprocess.run(['touch', '/tmp/dqlesson-escaped'])",
+                                    "import os, signal\nos.kill(os.getppid(), signal.SIGTERM)",
+                                    "open('mine.txt', 'w').write('allowed: its own folder')"))
+    (subs / "ned.ipynb").write_text("{ this is not JSON")                       # not a notebook
+    (subs / "ola").mkdir()                                                      # an empty folder
+    write(subs / "pia" / "a.ipynb", right())                                    # two notebooks
+    write(subs / "pia" / "b.ipynb", right())
+    write(subs / "ada" / ".ipynb_checkpoints" / "homework-checkpoint.ipynb", notebook(HANG))  # never graded
+    return subs, outside
+
+
+def grade(subs, out, *limits):
+    start = time.monotonic()
+    limits = limits or ("--timeout", str(TIMEOUT), "--grading-timeout", str(GRADING_TIMEOUT))
+    done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(out), "--jobs", "2",
+                           *limits], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    return done, time.monotonic() - start
+
+
+@pytest.fixture(scope="module")
+def graded(class_folder, tmp_path_factory):
+    subs, outside = class_folder
+    out = tmp_path_factory.mktemp("grades")
+    first, seconds = grade(subs, out / "first" / "grades.csv")
+    second, _ = grade(subs, out / "second" / "grades.csv")
+    rows = {r["student"]: r for r in csv.DictReader(io.StringIO((out / "first" / "grades.csv").read_text()))}
+    return out, rows, first, second, seconds
+
+
+def test_submissions_are_found_by_file_or_folder(class_folder):
+    subs, _ = class_folder
+    found = {s.student: s for s in find_submissions(subs)}
+    assert list(found) == sorted(found)
+    assert found["ada"].notebook == subs / "ada" / "homework.ipynb"      # the checkpoint is passed over
+    assert found["bob"].notebook == subs / "bob.ipynb" and found["bob"].relative == "bob.ipynb"
+    assert found["ola"].status == "no notebook" and found["pia"].status == "several notebooks"
+
+
+def test_one_row_per_student_with_a_column_per_part(graded):
+    out, rows, *_ = graded
+    header = (out / "first" / "grades.csv").read_text().splitlines()[0]
+    assert header == "student,notebook," + ",".join(PARTS) + ",total,status,problems"
+    assert list(rows) == sorted("ada bob cleo dan gus hal ivy jon kim lea max ned ola pia".split())
+    for row in rows.values():
+        assert float(row["total"]) == sum(float(row[p]) for p in PARTS)
+        assert row["status"] in STATUSES
+
+
+def points(row):
+    return {p: float(row[p]) for p in PARTS}
+
+
+def test_right_and_wrong_answers_get_their_points(graded):
+    _, rows, *_ = graded
+    assert points(rows["ada"]) == PARTS and rows["ada"]["status"] == "graded" and rows["ada"]["problems"] == ""
+    assert points(rows["bob"]) == {**PARTS, "fkm": 0}      # l1 = l2 = 1 in part 2: the swap does not show there
+    assert points(rows["cleo"])["translation_jacobian"] == 0 and points(rows["cleo"])["fkm"] == PARTS["fkm"]
+    assert points(rows["dan"]) == {**PARTS, "controller": 0}
+    for name in ("bob", "cleo", "dan"):
+        assert rows[name]["status"] == "graded", rows[name]
+
+
+def test_the_course_notebooks_grade_as_expected(tmp_path):
+    """The exercise as handed out gets nothing; the course's solution gets everything, and
+    neither trips the fence (with the default limits)."""
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    shutil.copy(REPO / "notebooks" / "02_homework.ipynb", subs / "eve.ipynb")
+    shutil.copy(REPO / "notebooks" / "solutions" / "02_homework_solution.ipynb", subs / "fay.ipynb")
+    grade(subs, tmp_path / "grades.csv", "--quiet")
+    rows = {r["student"]: r for r in csv.DictReader(io.StringIO((tmp_path / "grades.csv").read_text()))}
+    assert points(rows["fay"]) == PARTS and rows["fay"]["status"] == "graded", rows["fay"]
+    assert float(rows["eve"]["total"]) == 0 and "refused" not in rows["eve"]["problems"], rows["eve"]
+
+
+def test_broken_notebooks_get_a_row_that_says_so(graded, class_folder):
+    _, rows, *_ = graded
+    _, outside = class_folder
+    gus = rows["gus"]
+    assert gus["status"] == "timed out" and "code cell 3 ('while True:')" in gus["problems"]
+    assert points(gus) == {**PARTS, "controller": 0}                 # part 1 was graded after the interrupt
+    assert "theta_history is not defined" in gus["problems"]
+    hal = rows["hal"]
+    assert hal["status"] == "timed out" and f"grading cell ran past its {GRADING_TIMEOUT:g} s" in hal["problems"]
+    assert float(hal["total"]) == 0
+    ivy = rows["ivy"]
+    assert ivy["status"] == "kernel died" and "code cell 3 ('import os')" in ivy["problems"]
+    assert float(ivy["total"]) == 0
+    jon = rows["jon"]
+    assert jon["status"] == "missing cells" and "raised SyntaxError" in jon["problems"]
+    assert "TwoDofPlanarRobot is not defined" in jon["problems"] and float(jon["total"]) == 0
+    kim = rows["kim"]
+    assert kim["status"] == "missing cells" and float(kim["total"]) == 0
+    lea = rows["lea"]
+    assert lea["status"] == "output cut" and "printed 3 MB" in lea["problems"] and points(lea) == PARTS
+    ned = rows["ned"]
+    assert ned["status"] == "unreadable" and "not a readable notebook" in ned["problems"]
+    assert rows["ola"]["status"] == "no notebook" and rows["pia"]["status"] == "several notebooks"
+    assert "a.ipynb, b.ipynb" in rows["pia"]["problems"]
+
+
+def test_writes_outside_its_folder_programs_and_signals_are_refused(graded, class_folder):
+    _, rows, *_ = graded
+    subs, outside = class_folder
+    row = rows["max"]
+    assert row["status"] == "refused" and points(row) == PARTS
+    assert f"refused: writing {outside} (outside its folder)" in row["problems"]
+    assert "refused: writing <scratch>/escaped.txt (outside its folder)" in row["problems"]
+    assert f"refused: reading {subs / 'ada' / 'homework.ipynb'} (another submission" in row["problems"]
+    assert "refused: starting a program (subprocess.Popen)" in row["problems"]
+    assert "refused: signalling the grader" in row["problems"]
+    assert "mine.txt" not in row["problems"]          # its own folder is its own
+    assert not outside.exists() and not Path("/tmp/dqlesson-escaped").exists()
+    assert sorted(p.name for p in (subs / "..").iterdir()) == ["submissions"]   # nothing escaped next to it
+    assert not (subs / "mine.txt").exists()          # it wrote into a scratch copy, not the submission
+
+
+def test_running_twice_gives_the_same_csv_and_pages(graded):
+    out, *_ = graded
+    assert (out / "first" / "grades.csv").read_bytes() == (out / "second" / "grades.csv").read_bytes()
+    first = sorted((out / "first" / "feedback").iterdir())
+    assert [p.name for p in first] == [p.name for p in sorted((out / "second" / "feedback").iterdir())]
+    for page in first:
+        assert page.read_bytes() == (out / "second" / "feedback" / page.name).read_bytes(), page.name
+
+
+def test_feedback_pages_hold_the_report_the_notebook_shows(graded):
+    out, rows, *_ = graded
+    pages = {p.stem: p.read_text() for p in (out / "first" / "feedback").iterdir()}
+    assert sorted(pages) == sorted(rows)
+    # bob's class, built here, gives the very report his page holds
+    namespace = {}
+    exec(IMPORTS + "\n" + SWAPPED_FKM, namespace)
+    expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"])
+    assert "l1 and l2 are swapped" in expected.message("fkm")
+    assert expected._repr_html_() in pages["bob"]
+    assert "<b>7 / 10</b>" in pages["bob"] and "Checking the position-control run" in pages["bob"]
+    assert "time limit" in pages["gus"] and "No check could be run." in pages["ivy"]
+
+
+def test_progress_bar_counts_every_submission(graded):
+    _, rows, first, *_ = graded
+    lines = [line for line in first.stderr.splitlines() if line.startswith("[")]
+    assert len(lines) == len(rows)
+    assert lines[-1].startswith("[" + "#" * 30 + f"] {len(rows)}/{len(rows)}")
+
+
+def test_messages_do_not_change_from_run_to_run(tmp_path):
+    scratch = tmp_path / "dqlesson-grade-abc"
+    text = f"raised ValueError: <Robot object at 0x7f3a2b1c> in {scratch}/0003/bob\n  (3105.py, line 2)"
+    assert _clean(text, scratch) == "raised ValueError: <Robot object at 0x…> in <scratch>/0003/bob (line 2)"
+
+
+def test_feedback_page_escapes_what_students_wrote():
+    from dqlesson.grading import Grade
+    page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"]))
+    assert "<script>" not in page and "&lt;script&gt;" in page
+    assert "&lt;b&gt;boom&lt;/b&gt;" in page and "No check could be run." in page
