@@ -1,0 +1,112 @@
+"""nbgrader 0.9 round trip of the homework's release version (course/): generate_assignment ->
+two submitted notebooks, one right, one wrong -> autograde -> export.
+
+nbgrader runs from an overlay of this venv (tools/overlay_venv.py, environment-nbgrader.txt):
+installed into the course's venv, its JupyterLab extension breaks Voilà and Notebook 7.
+"""
+from __future__ import annotations
+
+import csv
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from dqlesson.grading import PARTS
+
+REPO = Path(__file__).resolve().parents[1]
+SOURCE = REPO / "course" / "source" / "homework" / "homework.ipynb"
+STEP_TIMEOUT = 300   # seconds for one nbgrader command
+
+
+def nbgrader_cells(nb, **wanted):
+    """The cells whose nbgrader metadata has all of ``wanted``, by grade_id."""
+    return {c.metadata["nbgrader"]["grade_id"]: c for c in nb.cells
+            if all(c.metadata.get("nbgrader", {}).get(k) == v for k, v in wanted.items())}
+
+
+def without_markers(source):
+    return "\n".join(line for line in source.splitlines() if "### BEGIN SOLUTION" not in line
+                     and "### END SOLUTION" not in line)
+
+
+def test_points_per_part_are_the_batch_graders():
+    tests = nbgrader_cells(nbformat.read(str(SOURCE), as_version=4), grade=True)
+    assert {grade_id.removeprefix("test_"): c.metadata["nbgrader"]["points"] for grade_id, c in tests.items()} == PARTS
+    for cell in tests.values():
+        assert cell.metadata["nbgrader"]["locked"] and "_report" in cell.source
+
+
+def test_source_solutions_pass_every_grading_cell():
+    """The instructor's version itself, run top to bottom here: every assert holds."""
+    nb = nbformat.read(str(SOURCE), as_version=4)
+    namespace = {}
+    for cell in nb.cells:
+        if cell.cell_type == "code" and not cell.source.startswith("check_"):
+            exec(compile(without_markers(cell.source), cell.metadata["nbgrader"]["grade_id"], "exec"), namespace)
+    assert namespace["robot_report"].passed and namespace["controller_report"].passed
+
+
+@pytest.fixture(scope="module")
+def nbgrader(tmp_path_factory):
+    """run(*args): ``python -m nbgrader ARGS`` in a copy of course/, from the overlay venv."""
+    base = tmp_path_factory.mktemp("nbgrader")
+    python = subprocess.run([sys.executable, str(REPO / "tools" / "overlay_venv.py"), str(base / "venv"),
+                             "-r", str(REPO / "environment-nbgrader.txt")],
+                            check=True, capture_output=True, text=True, timeout=STEP_TIMEOUT).stdout.strip()
+    course = base / "course"
+    shutil.copytree(REPO / "course", course, ignore=shutil.ignore_patterns("release", "submitted", "autograded",
+                                                                           "feedback", "gradebook.db", "*.csv"))
+    env = {**os.environ, "PATH": f"{Path(python).parent}{os.pathsep}{os.environ['PATH']}"}  # nbgrader runs `alembic`
+
+    def run(*args):
+        done = subprocess.run([python, "-m", "nbgrader", *args], cwd=course, env=env, capture_output=True, text=True,
+                              timeout=STEP_TIMEOUT)
+        assert done.returncode == 0, done.stdout + done.stderr
+        return done
+
+    run.course = course
+    return run
+
+
+def test_release_autograde_export(nbgrader):
+    course = nbgrader.course
+    nbgrader("generate_assignment", "homework", "--force")
+    release = nbformat.read(str(course / "release" / "homework" / "homework.ipynb"), as_version=4)
+    released = "\n".join(c.source for c in release.cells)
+    assert "BEGIN SOLUTION" not in released and "pinv" not in released and "YOUR CODE HERE" in released
+    assert nbgrader_cells(release, grade=True).keys() == {f"test_{p}" for p in PARTS}
+
+    # The students fill in the released notebook: one with the instructor's answers, one with
+    # the link lengths swapped in fkm (its plot draws the end effector where fkm puts it, so
+    # plot fails too; l1 = l2 = 1 in part 2, so the controller keeps its points).
+    source_solutions = {k: without_markers(c.source) for k, c in
+                        nbgrader_cells(nbformat.read(str(SOURCE), as_version=4), solution=True).items()}
+    swap = ("link(self.l1) * rotation(theta[1]) * link(self.l2)", "link(self.l2) * rotation(theta[1]) * link(self.l1)")
+    assert swap[0] in source_solutions["robot_class"]
+    for student, change in (("right", None), ("wrong", swap)):
+        nb = nbformat.read(str(course / "release" / "homework" / "homework.ipynb"), as_version=4)
+        for grade_id, cell in nbgrader_cells(nb, solution=True).items():
+            cell.source = source_solutions[grade_id].replace(*change) if change else source_solutions[grade_id]
+        folder = course / "submitted" / student / "homework"
+        folder.mkdir(parents=True)
+        nbformat.write(nb, str(folder / "homework.ipynb"))
+
+    nbgrader("autograde", "homework", "--create", "--force")
+    nbgrader("export")
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open())}
+    full = sum(PARTS.values())
+    assert set(rows) == {"right", "wrong"}
+    assert float(rows["right"]["score"]) == full and float(rows["right"]["max_score"]) == full
+    assert float(rows["wrong"]["score"]) == full - PARTS["fkm"] - PARTS["plot"]
+
+    # The wrong fkm's cell shows the check's diagnosis.
+    graded = nbformat.read(str(course / "autograded" / "wrong" / "homework" / "homework.ipynb"), as_version=4)
+    fkm = nbgrader_cells(graded, grade_id="test_fkm")["test_fkm"]
+    error = next(o for o in fkm.outputs if o.output_type == "error")
+    assert error.ename == "AssertionError" and re.search(r"l1 and l2 are swapped", error.evalue)
