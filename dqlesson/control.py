@@ -28,6 +28,7 @@ Many runs at once: :mod:`dqlesson.control_batch` (re-exported here).
 """
 from __future__ import annotations
 
+import array
 import dataclasses
 import functools
 import math
@@ -42,11 +43,16 @@ from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
-           "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "MAX_SAMPLES",
+           "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "approach_rate",
+           "MAX_SAMPLES", "MEMORY_LIMIT", "run_bytes", "check_memory",
            "BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
 MAX_SAMPLES = 1_000_000
+#: The most memory [bytes] a controller may use to record its runs; a run (or a batch of runs)
+#: that could need more is refused with a ValueError before it starts (or, for a batch whose
+#: runs stop at different steps, as soon as what it recorded would pass the limit).
+MEMORY_LIMIT = 512 * 2 ** 20
 
 #: The classes whose kinematics the compiled fast path reproduces exactly.
 _OWN_ROBOTS = (PlanarRobot, OneDofPlanarRobot, TwoDofPlanarRobot)
@@ -184,7 +190,7 @@ class _FastPath:
         self.singular = SINGULAR * sum(l * l for l in self.chain.lengths) ** 2
 
     def stepper(self, td, td_dot, eta, damping):
-        """``(theta, k) -> row`` (a list ``[t, t - td, theta_dot, t_dot, ...]``) for one run."""
+        """``(theta, k) -> row``, a list ``[t, t - td, theta_dot, t_dot, det]`` (10 + n numbers) for one run."""
         step, args = _compiled_step(self.dof, "math"), (*self.chain.lengths, *td, *td_dot, eta, damping)
         inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
         singular = self.singular
@@ -196,7 +202,7 @@ class _FastPath:
                 out = None
             if out is not None and singular < abs(out[-1]) < math.inf:
                 return out
-            return list(self.fallback(np.array([theta]), *inputs)[0])
+            return [*self.fallback(np.array([theta]), *inputs)[0], math.nan]
 
         return evaluate
 
@@ -255,7 +261,7 @@ class _RobotMethods:
 
     def stepper(self, td, td_dot, eta, damping):
         inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
-        return lambda theta, k: list(self.rows(np.array([theta]), *inputs, k)[0])
+        return lambda theta, k: [*self.rows(np.array([theta]), *inputs, k)[0], math.nan]
 
     batch_step = rows
 
@@ -329,24 +335,56 @@ def _warn_if_unstable(eta_tau, count=None, total=None):
 
 
 # ---------------------------------------------------------------------- the loops
+def run_bytes(steps, dof, runs=1):
+    """Memory [bytes] that recording ``runs`` runs of ``steps`` steps of an n-joint robot needs at most.
+
+    A step records 10 + 2n numbers (t, t̃, θ̇, ṫ, one spare, θ) of 8 bytes; while the record
+    grows, the old and the new buffer exist at once, hence twice that.
+
+    >>> run_bytes(10_000, 1)
+    1920000
+    """
+    return 2 * 8 * (10 + 2 * dof) * steps * runs
+
+
+def check_memory(steps, dof, runs=1, what="max_iterations"):
+    """A ValueError naming ``what`` if :func:`run_bytes` exceeds :data:`MEMORY_LIMIT` (nothing is allocated)."""
+    needed = run_bytes(steps, dof, runs)
+    if needed > MEMORY_LIMIT:
+        most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
+        runs_text = f" for each of {runs} runs" if runs > 1 else ""
+        raise ValueError(f"{what} = {steps} steps{runs_text} of a {dof}-joint robot could need {needed / 2 ** 20:.0f} MB "
+                         f"to record, more than dqlesson.control.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: "
+                         f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
+
+
 def _run(evaluate, theta, tau, n_steps, dof, threshold=None):
-    """Iterate theta += tau * theta_dot; returns the rows, the thetas and whether the rule stopped it."""
-    rows, thetas = [], []
+    """Iterate theta += tau * theta_dot; returns the rows and the thetas (flat ``array('d')``, rows
+    of 10 + n and n numbers: 8 bytes per number, where lists of floats take 32) and whether the
+    rule stopped it."""
+    rows, thetas = array.array("d"), array.array("d")
+    previous = None
     for k in range(n_steps):
         out = evaluate(theta, k)
-        rows.append(out)
-        thetas.append(theta)
+        rows.extend(out)
+        thetas.extend(theta)
         theta = [a + tau * b for a, b in zip(theta, out[6:6 + dof])]
-        if threshold is not None and k and _error_speed(out[3:6], rows[-2][3:6], tau, math.sqrt) <= threshold:
+        if threshold is not None and previous is not None and \
+                _error_speed(out[3:6], previous[3:6], tau, math.sqrt) <= threshold:
             return rows, thetas, True
+        previous = out
         if not all(map(math.isfinite, theta)):
             break
     return rows, thetas, False
 
 
 def _columns(rows, thetas, dof):
-    data = np.array([r[:9 + dof] for r in rows], dtype=float)
-    return dict(theta=np.array(thetas, dtype=float), t=data[:, 0:3], error=data[:, 3:6],
+    """The Trajectory arrays from rows (K, ≥ 9 + n) and thetas (K, n), or their flat buffers."""
+    data = np.asarray(rows, dtype=float)
+    theta = np.asarray(thetas, dtype=float)
+    if data.ndim == 1:  # the flat records of _run
+        data, theta = data.reshape(-1, 10 + dof), theta.reshape(-1, dof)
+    return dict(theta=theta, t=data[:, 0:3], error=data[:, 3:6],
                 theta_dot=data[:, 6:6 + dof], t_dot=data[:, 6 + dof:9 + dof])
 
 
@@ -373,13 +411,15 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=0.001, t_final=0.25, *
     td_dot = _vector3(td_dot, "td_dot", " in m/s")
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
     n = _sample_count(t_final, tau)
+    check_memory(n, dof, what="t_final / tau")
     damping = _damping(damping)
     evaluate = _source(robot, kinematics, dof).stepper((0.0, 0.0, 0.0), td_dot, 0.0, damping)
     rows, thetas, _ = _run(evaluate, theta, tau, n, dof)
     cols = _columns(rows, thetas, dof)
     del cols["error"]
-    return Trajectory(time=np.arange(len(rows)) * tau, **cols, td_dot=np.tile(td_dot, (len(rows), 1)),
-                      iterations=len(rows), tau=tau, damping=damping)
+    n = len(cols["theta"])
+    return Trajectory(time=np.arange(n) * tau, **cols, td_dot=np.tile(td_dot, (n, 1)),
+                      iterations=n, tau=tau, damping=damping)
 
 
 def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
@@ -420,12 +460,13 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
     threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
     max_iterations = _max_iterations(max_iterations)
+    check_memory(max_iterations, dof)
     damping = _damping(damping)
     if eta * tau >= 2:
         _warn_if_unstable(eta * tau)
     evaluate = _source(robot, kinematics, dof).stepper(td, (0.0, 0.0, 0.0), eta, damping)
     rows, thetas, converged = _run(evaluate, theta, tau, max_iterations, dof, threshold)
-    n = len(rows)
+    n = len(thetas) // dof
     return Trajectory(time=np.arange(n) * tau, **_columns(rows, thetas, dof), td=np.array(td), converged=converged,
                       iterations=n, tau=tau, eta=eta, threshold=threshold, damping=damping)
 
@@ -434,10 +475,18 @@ def closed_loop_position_control(robot, theta0, td, eta=200.0, tau=0.001, thresh
 class RunOutcome:
     """How a closed-loop run ended, in numbers (the panels turn it into sentences).
 
-    ``converged`` and ``iterations`` as in the run; ``duration`` = iterations·τ [s];
+    ``converged`` and ``iterations`` as in the run; ``duration`` = iterations·τ [s] (the run's
+    steps) and ``last_time`` the time of its last sample, (iterations − 1)·τ [s];
     ``final_t`` (3,) the last end-effector translation [m]; ``distance`` = ‖final_t − td‖ [m];
-    ``nearest`` (3,) the reachable point nearest to td and ``gap`` its distance from td [m];
-    ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point.
+    ``nearest`` (3,) the reachable point nearest to td and ``gap`` its distance from td [m]
+    (for the centre of a circular workspace every point of the circle is nearest: ``nearest``
+    is then the one the end effector is at, and ``equidistant`` is True);
+    ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point;
+    ``started_on_target``: the first sample was already within the tolerance of td;
+    ``moved``: some joint value changed during the run;
+    ``equilibrium``: the run stopped (converged) away from the nearest point because the
+    commanded motion vanished there, :math:`J^+\tilde t = 0` — an equilibrium of the loop that
+    is not the target (the error is perpendicular to every direction the end effector can move).
     """
 
     converged: bool
@@ -449,6 +498,11 @@ class RunOutcome:
     gap: float
     out_of_reach: bool
     at_nearest: bool
+    last_time: float = 0.0
+    equidistant: bool = False
+    started_on_target: bool = False
+    moved: bool = True
+    equilibrium: bool = False
 
 
 def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
@@ -457,12 +511,51 @@ def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
     if run.td is None:
         raise ValueError("closed_loop_outcome needs a closed-loop run (a Trajectory with a target td)")
     td, t = np.asarray(run.td, dtype=float), run.t[-1]
+    tolerance = tolerance * max(1.0, float(robot.reach))
     nearest = robot.nearest_reachable_point(td)
     gap = float(np.linalg.norm(nearest - td))
+    equidistant = bool(gap > tolerance and np.hypot(*td[:2]) == 0.0)
+    if equidistant:  # the centre of a circle: every point of it is as near as any other
+        radius = float(np.hypot(*nearest[:2]))
+        direction = t[:2] / np.hypot(*t[:2]) if np.hypot(*t[:2]) > 0 else np.array([1.0, 0.0])
+        nearest = np.array([*(radius * direction), 0.0])
     distance = float(np.linalg.norm(t - td))
-    out_of_reach = gap > tolerance * max(1.0, float(robot.reach))
+    at_nearest = bool(run.converged and abs(distance - gap) <= tolerance)
+    start = np.asarray(run.theta[0], dtype=float)
+    moved = bool(np.any(run.theta != start) or np.any(run.final_theta != start))
     return RunOutcome(bool(run.converged), int(run.iterations), run.iterations * run.tau, t.copy(), distance,
-                      nearest, gap, out_of_reach, bool(run.converged and abs(distance - gap) <= tolerance))
+                      nearest, gap, gap > tolerance, at_nearest, last_time=float(run.time[-1]),
+                      equidistant=equidistant,
+                      started_on_target=bool(np.linalg.norm(run.t[0] - td) <= tolerance), moved=moved,
+                      equilibrium=bool(run.converged and not at_nearest))
+
+
+def approach_rate(robot, td, eta):
+    r"""The first-order rate [1/s] at which a closed-loop run approaches the reachable point
+    nearest to ``td``, and the radius [m] of the workspace boundary it settles on (None inside).
+
+    Inside the workspace :math:`J J^+ = I` in the plane and the error obeys
+    :math:`\dot{	ilde t} = -\eta	ilde t`: the rate is η. On a circular boundary of radius r
+    (the 1-DoF robot's circle r = l1, a stretched or folded chain) the arm turns as one link
+    of length r, :math:`\dot	heta = (\eta\|t_d\|/r)\sin(arphi_d - 	heta)`, so near the end
+    the rate is :math:`\eta\|t_d\|/r` (``robot`` needs ``nearest_reachable_point``; for
+    any other robot the rate is η, which assumes :math:`JJ^+ = I`).
+
+    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> approach_rate(OneDofPlanarRobot(1.0), (0.6, 0.8, 0.0), 200.0)
+    (200.0, 1.0)
+    >>> approach_rate(OneDofPlanarRobot(2.0), (0.0, 1.0, 0.0), 200.0)
+    (100.0, 2.0)
+    """
+    eta = argcheck.check_positive(eta, "eta", "control gain in 1/s")
+    if not callable(getattr(robot, "nearest_reachable_point", None)):
+        return eta, None
+    td = _vector3(td, "td", " in m")
+    nearest = robot.nearest_reachable_point(td)
+    distance, radius = float(np.hypot(*td[:2])), float(np.hypot(*nearest[:2]))
+    if getattr(robot, "dof", None) != 1 and float(np.linalg.norm(nearest - np.asarray(td))) == 0.0:
+        return eta, None
+    return eta * distance / radius, radius
 
 
 from .control_batch import (BatchTrajectory, closed_loop_position_control_batch,  # noqa: E402  (re-export)

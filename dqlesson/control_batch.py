@@ -18,8 +18,9 @@ import numbers
 import numpy as np
 
 from . import argcheck
+from . import control
 from .control import (RunSettings, Trajectory, _columns, _damping, _dof, _error_speed, _max_iterations,
-                      _sample_count, _source, _warn_if_unstable)
+                      _sample_count, _source, _warn_if_unstable, check_memory, run_bytes)
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
@@ -34,7 +35,8 @@ class BatchTrajectory(RunSettings):
     shared. The histories ``time`` (K, B), ``theta`` (K, B, n), ``theta_dot``, ``t``,
     ``t_dot``, ``error`` (K, B, 3) have K = max(iterations) samples and are built on first
     use; after a run stops its rows repeat its last sample (the run is frozen).
-    :meth:`run` gives one run as a :class:`~dqlesson.control.Trajectory`.
+    :meth:`run` gives one run as a :class:`~dqlesson.control.Trajectory`. A batch run with
+    ``history=False`` keeps only the per-run results (no ``steps``, no histories).
     """
 
     iterations: np.ndarray
@@ -42,6 +44,8 @@ class BatchTrajectory(RunSettings):
     final_theta: np.ndarray
     #: per step: (indices of the runs still going, their theta (b, n), their rows (b, 9 + n))
     steps: tuple = dataclasses.field(default=(), repr=False)
+    #: False for a batch run with history=False (only the per-run results were kept)
+    history: bool = True
 
     @property
     def size(self) -> int:
@@ -58,6 +62,7 @@ class BatchTrajectory(RunSettings):
         if isinstance(b, bool) or not isinstance(b, numbers.Integral) or not -self.size <= b < self.size:
             raise ValueError(f"run index must be a whole number in [{-self.size}, {self.size}), got {b!r}")
         b = int(b) % self.size
+        self._needs_history(f"run({b})")
         n = int(self.iterations[b])
         thetas, rows = [], []
         for index, theta, out in self.steps[:n]:
@@ -78,9 +83,25 @@ class BatchTrajectory(RunSettings):
         K = int(self.iterations.max())
         return np.minimum(np.arange(K)[:, None], self.iterations[None, :] - 1), np.arange(self.size)[None, :]
 
-    def _history(self, columns):
+    def _needs_history(self, what):
+        if not self.history:
+            raise ValueError(f"{what} needs the runs' histories; this batch was run with history=False "
+                             "(it keeps iterations, converged and final_theta only)")
+
+    def _check_history(self, width, what):
+        """A ValueError before building a history (K, B, width) without steps or beyond the memory limit."""
+        self._needs_history(what)
         K = int(self.iterations.max())
+        needed = 8 * K * self.size * (width + 2)  # the array and the index arrays that freeze it
+        if needed > control.MEMORY_LIMIT:
+            raise ValueError(f"{what} of {self.size} runs over {K} samples would need {needed / 2 ** 20:.0f} MB, more "
+                             f"than dqlesson.control.MEMORY_LIMIT = {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: "
+                             "take the runs you need with .run(b)")
+
+    def _history(self, columns, what):
         width = self.dof if columns is None else columns.stop - columns.start
+        self._check_history(width, what)
+        K = int(self.iterations.max())
         out = np.empty((K, self.size, width))
         for k, (index, theta, rows) in enumerate(self.steps):
             out[k, index] = theta if columns is None else rows[:, columns]
@@ -89,32 +110,33 @@ class BatchTrajectory(RunSettings):
     @functools.cached_property
     def time(self) -> np.ndarray:
         """(K, B) sample times k·tau [s] (frozen after each run stops)."""
+        self._check_history(1, "time")
         return self._frozen()[0] * self.tau[None, :]
 
     @functools.cached_property
     def theta(self) -> np.ndarray:
         """(K, B, n) joint values used in step k [rad]."""
-        return self._history(None)
+        return self._history(None, "theta")
 
     @functools.cached_property
     def t(self) -> np.ndarray:
         """(K, B, 3) end-effector translation [m]."""
-        return self._history(slice(0, 3))
+        return self._history(slice(0, 3), "t")
 
     @functools.cached_property
     def error(self) -> np.ndarray:
         """(K, B, 3) t − td [m] (closed loop)."""
-        return self._history(slice(3, 6)) if self.td is not None else None
+        return self._history(slice(3, 6), "error") if self.td is not None else None
 
     @functools.cached_property
     def theta_dot(self) -> np.ndarray:
         """(K, B, n) commanded joint velocities [rad/s]."""
-        return self._history(slice(6, 6 + self.dof))
+        return self._history(slice(6, 6 + self.dof), "theta_dot")
 
     @functools.cached_property
     def t_dot(self) -> np.ndarray:
         """(K, B, 3) achieved task velocities J theta_dot [m/s]."""
-        return self._history(slice(6 + self.dof, 9 + self.dof))
+        return self._history(slice(6 + self.dof, 9 + self.dof), "t_dot")
 
     @property
     def error_norm(self) -> np.ndarray:
@@ -132,17 +154,28 @@ def _broadcast_runs(**arrays):
     return B, {k: np.array(np.broadcast_to(a, (B, *a.shape[1:]))) for k, a in arrays.items()}
 
 
-def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None):
-    """All runs of the single loop at once; each run stops by its own rule. Returns the BatchTrajectory fields."""
+def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None, history=True):
+    """All runs of the single loop at once; each run stops by its own rule. Returns the BatchTrajectory fields.
+
+    The recorded steps may not pass :data:`dqlesson.control.MEMORY_LIMIT`: a ValueError says
+    so before the step that would pass it is kept.
+    """
     n = theta.shape[1]
     B = len(theta)
     active = np.arange(B)
     iterations, converged = np.full(B, n_steps), np.zeros(B, dtype=bool)
     final_theta = np.empty_like(theta)
-    steps, previous = [], None
+    steps, previous, recorded = [], None, 0
     for k in range(n_steps):
         rows = source.batch_step(theta, td, td_dot, eta, damping, k)
-        steps.append((active, theta, rows))
+        if history:
+            recorded += run_bytes(1, n, len(active)) // 2
+            if recorded > control.MEMORY_LIMIT:
+                raise ValueError(
+                    f"{B} runs have recorded {k} steps ({len(active)} still going) and the next would pass "
+                    f"dqlesson.control.MEMORY_LIMIT = {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
+                    f"lower max_iterations = {n_steps}, or pass history=False (keeps the per-run results only)")
+            steps.append((active, theta, rows))
         following = theta + tau[:, None] * rows[:, 6:6 + n]
         stop = np.zeros(len(active), dtype=bool)
         if threshold is not None and k:
@@ -160,11 +193,13 @@ def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=
         if not active.size:
             break
     final_theta[active] = theta
-    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(steps))
+    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(steps),
+                history=history)
 
 
 def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
-                                       max_iterations=10_000, *, kinematics="auto", damping=0.0) -> BatchTrajectory:
+                                       max_iterations=10_000, *, kinematics="auto", damping=0.0,
+                                       history=True) -> BatchTrajectory:
     r"""Many runs of :func:`~dqlesson.control.closed_loop_position_control` at once, over a batch axis.
 
     ``theta0`` (B, n) or (n,) [rad] (a 1-DoF robot also takes (B,)), ``td`` (B, 3) or (3,) [m],
@@ -172,6 +207,11 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
     are shared by all. Each run follows the one-at-a-time loop and its stopping rule exactly,
     and stops on its own; ``.run(b)`` equals the single run with run b's inputs.
     One :class:`~dqlesson.control.StabilityWarning` names the runs with ητ ≥ 2.
+
+    Memory: the steps of the runs still going are recorded (``history=False``: only each run's
+    iterations, convergence and final θ); one step of all runs must fit in
+    :data:`dqlesson.control.MEMORY_LIMIT` (checked before anything runs), and the record stops
+    with a ValueError before it would pass it.
     """
     dof = _dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)
     theta = argcheck.check_batch(theta0, dof, "theta0", " in radians")
@@ -183,11 +223,12 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
     threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
     max_iterations = _max_iterations(max_iterations)
     B, a = _broadcast_runs(theta=theta, td=td, eta=eta, tau=tau, damping=damping)
+    check_memory(1, dof, B, what="one step")
     unstable = np.count_nonzero(a["eta"] * a["tau"] >= 2)
     if unstable:
         _warn_if_unstable(None, unstable, B)
     fields = _run_batch(_source(robot, kinematics, dof), a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"],
-                        a["damping"], max_iterations, threshold)
+                        a["damping"], max_iterations, threshold, history)
     return BatchTrajectory(**fields, tau=a["tau"], damping=a["damping"], td=a["td"], eta=a["eta"],
                            threshold=threshold)
 
@@ -206,6 +247,7 @@ def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=0.001, t_final=0
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
     n = _sample_count(t_final, tau)
     B, a = _broadcast_runs(theta=theta, td_dot=td_dot, damping=damping)
+    check_memory(1, dof, B, what="one step")
     fields = _run_batch(_source(robot, kinematics, dof), a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B),
                         np.full(B, tau), a["damping"], n)
     fields["converged"] = fields["iterations"] == n

@@ -25,6 +25,9 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import sys
+import time
+import warnings
 
 import numpy as np
 import sympy
@@ -32,7 +35,8 @@ import sympy
 from . import argcheck, symbolic
 from .dq import DQ, E_, i_, k_, translation, vec3
 
-__all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", "Chain", "pseudo_inverse",
+__all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", "SlowDerivationWarning",
+           "expected_derivation_seconds", "SLOW_DERIVATION_DOF", "Chain", "pseudo_inverse",
            "resolve_velocity", "manipulability", "wrap_angle", "SINGULAR", "RCOND"]
 
 #: Relative size of the Gram determinant below which the closed-form pseudo-inverse is not
@@ -40,6 +44,22 @@ __all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", 
 SINGULAR = 1e-8
 #: Singular values below RCOND times the largest count as zero (numpy's ``pinv`` default).
 RCOND = 1e-15
+#: From this many links on, :func:`derive` warns with the time it expects and shows its progress.
+SLOW_DERIVATION_DOF = 6
+
+
+class SlowDerivationWarning(UserWarning):
+    """The symbolic derivation of a chain with many links will take a while (it is done once)."""
+
+
+def expected_derivation_seconds(dof: int) -> float:
+    """Rough seconds :func:`derive` takes for ``dof`` links, measured on a 2-core machine: about
+    4 s at 6 links, then about 1.9 times as long per added link.
+
+    >>> round(expected_derivation_seconds(8))
+    14
+    """
+    return 3.9 * 1.9 ** (dof - 6)
 
 
 # ---------------------------------------------------------------------- the pose product
@@ -70,29 +90,44 @@ def translation_x(length) -> DQ:
     return x
 
 
-def link_poses(theta, lengths):
+def link_poses(theta, lengths, progress=None):
     """Poses of the base, of each link's end and of the end effector (the last), as DQs.
 
     ``theta`` and ``lengths`` are sequences of n numbers or sympy expressions; symbolic
     poses are simplified link by link (sums of angles), so the product stays small.
+    ``progress(i, n)``, if given, is called after link i of n.
     """
     symbolic_ = any(symbolic.is_symbolic(v) for v in (*theta, *lengths))
     x = DQ(1)
     x._unit = True
     poses = [x]
-    for angle, length in zip(theta, lengths):
+    for i, (angle, length) in enumerate(zip(theta, lengths), start=1):
         x = x * rotation_z(angle) * translation_x(length)
         if symbolic_:
             x = symbolic.simplify_dq(x)
             x._unit = True
         poses.append(x)
+        if progress is not None:
+            progress(i, len(lengths))
     return poses
 
 
-def translation_of(theta, lengths) -> DQ:
+def translation_of(theta, lengths, progress=None) -> DQ:
     """The end-effector translation, a pure quaternion (simplified for symbols)."""
-    t = translation(link_poses(theta, lengths)[-1])
+    t = translation(link_poses(theta, lengths, progress)[-1])
     return symbolic.simplify_dq(t) if t.is_symbolic else t
+
+
+def _progress_line(dof):
+    """``progress(stage)`` for a slow derivation: one line on stderr, rewritten in place."""
+    start = time.perf_counter()
+
+    def progress(stage):
+        end = "\n" if stage == "done" else ""
+        sys.stderr.write(f"\rderiving the {dof}-link chain: {stage} ({time.perf_counter() - start:.1f} s){end}")
+        sys.stderr.flush()
+
+    return progress
 
 
 # ---------------------------------------------------------------------- derived once per dof
@@ -127,9 +162,17 @@ def derive(dof: int) -> Derivation:
     inverse of a full-rank A (for n = 1 the 2×2 matrix :math:`AA^T` would be singular).
     """
     argcheck.check_count(dof, "dof", 1, 64)
+    progress = None
+    if dof >= SLOW_DERIVATION_DOF:
+        warnings.warn(f"deriving the kinematics of a {dof}-link chain symbolically takes roughly "
+                      f"{expected_derivation_seconds(dof):.0f} s (about 1.9 times as long per added link); it is "
+                      "done once per number of links and then kept", SlowDerivationWarning, stacklevel=2)
+        progress = _progress_line(dof)
     theta, lengths = symbolic.joint_symbols(dof), symbolic.length_symbols(dof)
     damping = sympy.Symbol("lambda", nonnegative=True)
-    t = vec3(translation_of(theta, lengths))
+    t = vec3(translation_of(theta, lengths, progress and (lambda i, n: progress(f"pose product, link {i} of {n}"))))
+    if progress:
+        progress("Jacobian and pseudo-inverse")
     J = symbolic.jacobian(t, theta)
     A = J[:2, :]
     small = dof <= 2
@@ -139,6 +182,8 @@ def derive(dof: int) -> Derivation:
     A_pinv = (adjugate * A.T if small else A.T * adjugate) / gram_det
     if small:
         A_pinv = A_pinv.applyfunc(lambda c: sympy.factor(symbolic.combine_angles(c)))
+    if progress:
+        progress("done")
     return Derivation(theta, lengths, damping, t, J, A_pinv.row_join(sympy.zeros(dof, 1)), gram_det)
 
 

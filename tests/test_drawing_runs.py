@@ -1,6 +1,7 @@
 """dqlesson.drawing.runs: plotted data equal the run's data; the error plot's floor and
 prediction follow the lesson's formulas; the animation moves the robot along the run."""
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -32,19 +33,53 @@ def test_velocities_plot_desired_and_achieved_per_axis(open_run, closed_run):
         drawing.plot_velocities(closed_run)
 
 
+ERROR = r"error $\|\tilde{t}\| = \|t - t_d\|$"
+
+
+def labelled(ax):
+    return {line.get_label(): line for line in ax.lines}
+
+
 def test_error_plot_log_scale_prediction_and_floor(lesson_robot, closed_run):
     ax = drawing.plot_error(closed_run, robot=lesson_robot)
     assert ax.get_yscale() == "log"
-    lines = {line.get_label(): line for line in ax.lines}
+    lines = labelled(ax)
     td = closed_run.td
-    assert lines[r"$\|\tilde{t}\|$ (error)"].get_ydata() == pytest.approx(np.linalg.norm(closed_run.t - td, axis=1))
+    assert lines[ERROR].get_ydata() == pytest.approx(np.linalg.norm(closed_run.t - td, axis=1))
     floor = lesson.L1 - math.hypot(td[0], td[1])  # the target is inside the circle of radius l1
-    assert lines["distance target-workspace"].get_ydata() == pytest.approx([floor, floor])
+    assert lines["distance target–workspace"].get_ydata() == pytest.approx([floor, floor])
     nearest = lesson.L1 * td[:2] / math.hypot(td[0], td[1])
-    approach = lines["distance to nearest reachable point"].get_ydata()
+    approach = lines["distance to the nearest reachable point"].get_ydata()
     assert approach[0] == pytest.approx(np.linalg.norm(closed_run.t[0, :2] - nearest))
-    predicted = lines[r"predicted $e^{-\eta t}$"].get_ydata()
-    assert predicted == pytest.approx(approach[0] * np.exp(-lesson.ETA * closed_run.time))
+    # the 1-DoF robot turns towards the target at the rate eta' = eta |t_d| / l1, not eta
+    rate = lesson.ETA * math.hypot(td[0], td[1]) / lesson.L1
+    predicted = lines[r"predicted $|1-\eta'\tau|^k$, $\eta' = \eta\|t_d\|/l_1$"].get_ydata()
+    factor = 1 - rate * lesson.TAU
+    assert predicted == pytest.approx(approach[0] * factor ** np.arange(closed_run.iterations))
+    # ... which the run follows: near the end the distance shrinks by that factor per step
+    assert approach[-1] / approach[-2] == pytest.approx(factor, rel=1e-3)
+    assert ax.get_ylabel() == "distance [m]"
+    low, high = ax.get_ylim()
+    assert math.log10(low) == round(math.log10(low)) and math.log10(high) == round(math.log10(high))
+
+
+def test_error_plot_legend_is_below_the_curves(lesson_robot, closed_run):
+    ax = drawing.plot_error(closed_run, robot=lesson_robot)
+    ax.figure.canvas.draw()
+    legend = ax.get_legend().get_window_extent()
+    assert legend.y1 < ax.get_window_extent().y0  # under the axes, so it covers no curve
+
+
+def test_error_plot_at_the_centre_and_from_the_target(lesson_robot):
+    centre = closed_loop_position_control(lesson_robot, 1.38841, [0, 0, 0])
+    ax = drawing.plot_error(centre, robot=lesson_robot)  # every point of the circle is nearest
+    assert set(labelled(ax)) == {ERROR, "distance target–workspace"}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "Data has no positive values" from matplotlib
+        on_target = closed_loop_position_control(lesson_robot, 0.5, [math.cos(0.5), math.sin(0.5), 0])
+        ax = drawing.plot_error(on_target, robot=lesson_robot)
+        ax.figure.canvas.draw()
+    assert "started on the target" in ax.texts[0].get_text()
 
 
 def test_error_plot_axis_follows_the_measured_curves_over_a_long_run():
@@ -64,8 +99,12 @@ def test_error_plot_without_floor_for_a_reachable_target():
     run = closed_loop_position_control(HOMEWORK_ARM, [0.3, 1.2], [1.0, 0.8, 0])
     ax = drawing.plot_error(run, robot=HOMEWORK_ARM, log=False)
     assert ax.get_yscale() == "linear"
-    assert [line.get_label() for line in ax.lines] == [r"$\|\tilde{t}\|$ (error)", r"predicted $e^{-\eta t}$"]
-    assert ax.lines[1].get_ydata()[0] == pytest.approx(run.error_norm[0])
+    assert [line.get_label() for line in ax.lines] == [ERROR, r"predicted $|1-\eta\tau|^k$"]
+    steps = np.arange(run.iterations)
+    assert ax.lines[1].get_ydata() == pytest.approx(run.error_norm[0] * (1 - lesson.ETA * lesson.TAU) ** steps)
+    assert ax.get_ylabel() == r"error $\|\tilde{t}\|$ [m]"
+    # without a robot the prediction says what it assumes
+    assert "if $JJ^+ = I$" in drawing.plot_error(run).lines[1].get_label()
 
 
 def test_error_norm_is_drawn_per_step(closed_run):
@@ -147,9 +186,12 @@ def test_joint_motion_plots_speed_norm_and_wrapped_joint_angle():
     damped = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], damping=0.3)
     speed, angle = drawing.plot_joint_motion([plain, damped], ["plain", "damped"], xlim=(0, 0.2))
     np.testing.assert_allclose(speed.lines[1].get_ydata(), np.linalg.norm(damped.theta_dot, axis=1))
-    wrapped = angle.lines[0].get_ydata()
-    assert np.all(np.abs(wrapped) <= math.pi)
-    np.testing.assert_allclose(np.cos(wrapped), np.cos(plain.theta[:, 1]), atol=1e-12)
+    x, wrapped = angle.lines[0].get_data()
+    breaks = np.isnan(wrapped)
+    assert np.all(np.abs(wrapped[~breaks]) <= math.pi) and np.array_equal(np.isnan(x), breaks)
+    np.testing.assert_allclose(np.cos(wrapped[~breaks]), np.cos(plain.theta[:, 1]), atol=1e-12)
+    # a break (not a vertical line across the plot) wherever the wrapped angle jumps by 2π
+    assert np.all(np.abs(np.diff(wrapped)[~np.isnan(np.diff(wrapped))]) < math.pi)
     assert speed.get_xlim() == (0, 0.2) and [t.get_text() for t in speed.get_legend().get_texts()] == ["plain", "damped"]
 
 

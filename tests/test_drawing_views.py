@@ -20,7 +20,7 @@ def test_figure_view_renders_the_same_png_for_the_same_state(lesson_robot):
 
 
 def test_figure_view_reset_gives_an_empty_figure_of_the_same_layout():
-    view = drawing.FigureView(figsize=(4, 2), ncols=2, freeze=False)
+    view = drawing.FigureView(figsize=(4, 2), ncols=2)
     old = view.figure
     view.figure.colorbar(view.ax.pcolormesh([[0, 1]]), ax=view.ax)
     assert len(view.figure.axes) == 3

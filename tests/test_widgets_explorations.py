@@ -7,10 +7,6 @@ from dqlesson import lesson, widgets
 from dqlesson.control import StabilityWarning, closed_loop_position_control
 
 
-def titles(figure):
-    return " ".join(ax.get_title() for ax in figure.axes)
-
-
 @pytest.fixture(scope="module")
 def gain_panel():
     """One gain–sampling panel for the module: its map alone is 2000 closed-loop runs."""
@@ -27,7 +23,8 @@ def test_gain_panel_runs_the_chosen_point(ok, drive, gain_panel, lesson_robot, c
                                                 tau=lesson.TAU, max_iterations=gain_map.max_iterations)
     assert (panel.result.iterations, panel.result.converged) == (expected.iterations, expected.converged)
     assert "Warning" in panel.message.value and "eta * tau = 2.4" in panel.message.value
-    assert "2.4e+03" in titles(panel.figure)
+    legend = panel.figure.axes[1].get_legend()
+    assert "η = 2.4e+03 1/s" in legend.get_texts()[0].get_text()
     assert panel.state["gain_map"] is gain_map  # the map is computed once
 
 

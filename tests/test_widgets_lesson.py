@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from dqlesson import control, lesson, widgets
+from dqlesson import control, drawing, lesson, widgets
 from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
 
 HOMEWORK_ARM = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
@@ -197,5 +197,8 @@ def test_closed_loop_panel_for_the_homework_robot(ok):
 
 def test_closed_loop_report_in_words(lesson_robot, closed_run):
     converged, where = widgets.closed_loop_report(lesson_robot, closed_run)  # the target is inside the circle
-    assert converged.startswith(f"Converged in {closed_run.iterations} steps ({closed_run.iterations * lesson.TAU:.3f} s)")
+    # one convention for time: the last sample's, as the animation's title gives it
+    last = f"{closed_run.time[-1]:.3f} s"
+    assert converged.startswith(f"Converged in {closed_run.iterations} steps (t = 0 … {last})")
+    assert drawing.sample_title(closed_run, -1) == f"t = {last} (sample {closed_run.iterations} of {closed_run.iterations})"
     assert where.startswith("Target (0.1600, -0.7800) m is out of this robot's reach: settled at the nearest")

@@ -1,12 +1,14 @@
 """dqlesson.widgets.panel: the one slider factory, and a Panel built from parts (compute, draw,
 static picture, animation) that keeps what a run produced in its documented attributes."""
 import base64
+import io
 import math
 import subprocess
 import sys
 
 import ipywidgets
 import numpy as np
+import PIL.Image
 import pytest
 
 from dqlesson import drawing, lesson
@@ -50,8 +52,8 @@ def test_button_panel_computes_on_construction_and_on_click_only(ok):
     assert len(drawn) == 1 and "press <b>Run controller</b>" in panel.message.value
     panel.run_button.click()
     assert len(drawn) == 2 and panel.result == 0.3 and panel.state["twice"] == pytest.approx(0.6)
-    assert panel.message.value == "gain 0.3" and set(panel.timings) == {"compute", "draw"}
-    assert panel.summary() == "Demo: gain = 0.3 in [0.01, 0.5]; press 'Run controller' to re-run"
+    assert panel.message.value == "gain 0.3" and set(panel.timings) == {"compute", "draw", "total"}
+    assert panel.summary() == "Demo: gain = 0.3 in [0.01, 0.5]; press 'Run controller' to re-run\ngain 0.3"
 
 
 def test_a_failing_draw_keeps_the_last_good_state(ok):
@@ -70,14 +72,33 @@ def test_a_failing_draw_keeps_the_last_good_state(ok):
     assert panel.result == lesson.DAMPING_SLIDER.value
 
 
+def pixels(png_bytes):
+    return np.asarray(PIL.Image.open(io.BytesIO(png_bytes)).convert("RGB"))
+
+
 def test_static_picture_and_plain_text_for_pages_without_a_kernel(ok):
     panel, _ = counting_panel(ok, static=lambda p: b"\x89PNG static " + str(p.result).encode())
     bundle = panel._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle
+    # what static gives (here no picture PIL can read, so it stays as it is)
     assert base64.b64decode(bundle["image/png"]) == f"\x89PNG static {lesson.DAMPING_SLIDER.value}".encode("latin1")
-    assert bundle["text/plain"] == panel.summary()
+    assert bundle["text/plain"] == panel.summary() and "gain 0.1" in bundle["text/plain"]
+    # by default: the main figure with the readouts written below it
     plain, _ = counting_panel(ok)
-    assert plain.static_png() == plain.views[0].png()  # the main figure by default
+    figure, static = pixels(plain.views[0].png()), pixels(plain.static_png())
+    assert static.shape[1] == figure.shape[1] and static.shape[0] > figure.shape[0]
+    np.testing.assert_array_equal(static[:figure.shape[0]], figure)
+    assert (static[figure.shape[0]:] < 128).any()  # the text "gain 0.1" under it
+
+
+def test_a_panel_always_displays_even_when_its_picture_cannot_be_drawn(ok):
+    def static(panel):
+        raise OverflowError("a robot too long to draw")
+
+    panel, _ = counting_panel(ok, static=static)
+    bundle = panel._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert pixels(base64.b64decode(bundle["image/png"])).shape[0] > 0  # the message alone
 
 
 def test_animated_panel_has_its_view_from_construction_and_scrubs(ok, lesson_robot, closed_run):

@@ -14,7 +14,7 @@ import numpy as np
 from ..kinematics import wrap_angle
 from .views import new_axes
 
-__all__ = ["plot_gain_sampling_map", "plot_final_point_map", "plot_manipulability_map"]
+__all__ = ["plot_gain_sampling_map", "plot_final_point_map", "plot_manipulability_map", "plot_joint_paths"]
 
 #: The manipulability contour is drawn at this fraction of its largest value.
 LOW_MANIPULABILITY = 0.02
@@ -75,19 +75,26 @@ def _wrapped_path(path):
 
 def plot_manipulability_map(theta1, theta2, w, ax=None, *, paths=(), labels=()):
     """Manipulability w over the joint space (θ1 along x, θ2 along y), where it is small dashed,
-    and joint paths (each (K, 2), wrapped to (−π, π]; start ■, end ○) on top. Returns the axes."""
+    and joint paths (:func:`plot_joint_paths`) on top. Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 4.0))
     mesh = ax.pcolormesh(theta1, theta2, w, cmap="cividis", shading="nearest")
     ax.figure.colorbar(mesh, ax=ax, label=r"manipulability $w$ [m$^2$]")
     ax.contour(theta1, theta2, w, levels=[LOW_MANIPULABILITY * w.max()], colors="white", linestyles="--",
                linewidths=1)
+    ax.set(xlabel=r"$\theta_1$ [rad]", ylabel=r"$\theta_2$ [rad]",
+           title=f"dashed: w < {LOW_MANIPULABILITY:.0%} of its maximum")
+    plot_joint_paths(ax, paths, labels)
+    return ax
+
+
+def plot_joint_paths(ax, paths, labels=()):
+    """Joint paths (each (K, 2), wrapped to (−π, π] and broken where they wrap; start ■, end ○)
+    over a map of the joint space, with a legend if labelled. Returns the axes."""
     for path, label in zip(paths, list(labels) + [None] * len(paths)):
         path = _wrapped_path(path)
         line, = ax.plot(path[:, 0], path[:, 1], "-", lw=1.5, label=label)
         ax.plot(path[0, 0], path[0, 1], "s", ms=6, color=line.get_color())
         ax.plot(path[-1, 0], path[-1, 1], "o", ms=7, mfc="white", color=line.get_color())
-    ax.set(xlabel=r"$\theta_1$ [rad]", ylabel=r"$\theta_2$ [rad]",
-           title=f"dashed: w < {LOW_MANIPULABILITY:.0%} of its maximum")
     if paths and any(labels):
         ax.legend(fontsize=8, loc="upper right")
     return ax

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .views import new_axes
+from .views import grid, new_axes
 
 __all__ = ["REQUESTED", "REALISED", "DISCARDED", "TARGET", "plot_robot", "RobotArtist", "plot_velocity_arrow",
            "move_arrow", "plot_problem_definition", "plot_ikm", "IKM_FORMULA"]
@@ -34,7 +34,7 @@ def _plane(ax, limits):
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.grid(True, alpha=0.3)
+    grid(ax)
 
 
 def plot_robot(robot, theta, ax=None, *, limits=2.0, color="tab:red", title=None, label=None):
@@ -58,7 +58,8 @@ class RobotArtist:
     """The lines of one :func:`plot_robot` drawing, movable to new joint values.
 
     ``set_theta(theta)`` moves the links, joints and end effector in place, which is about
-    twice as fast as drawing the robot again.
+    twice as fast as drawing the robot again; ``artists`` are all of its lines (the base
+    too, so that it stays drawn over the link), for :meth:`FigureView.animate`.
     """
 
     def __init__(self, robot, theta, ax, **style):
@@ -66,6 +67,7 @@ class RobotArtist:
         before = len(ax.lines)
         plot_robot(robot, theta, ax, **style)
         lines = ax.lines[before:]
+        self.artists = tuple(lines)
         self.links, self.end_effector = lines[0], lines[-1]
         self.joints = lines[1] if len(lines) == 4 else None
         self.positions = robot.joint_positions(theta)
@@ -80,13 +82,24 @@ class RobotArtist:
         return p
 
 
-def _arrow(ax, start, vector, color, label=None, style="-|>", ls="-"):
+#: Velocity arrows: line width [pt] and head size; drawn above the robot with a white
+#: outline, so that an arrow along a link stays visible on it.
+ARROW_WIDTH, ARROW_HEAD = 3.0, 22
+
+
+def _arrow(ax, start, vector, color, label=None, style="-|>", ls="-", lw=ARROW_WIDTH, outline=True):
     """An arrow from ``start`` (x, y) along ``vector`` (x, y) as an Annotation (``.xy`` is the tip)."""
+    from matplotlib import patheffects
+
     tip = (start[0] + vector[0], start[1] + vector[1])
-    arrow = ax.annotate("", xy=tip, xytext=(start[0], start[1]),
-                        arrowprops=dict(arrowstyle=style, color=color, lw=2.2, ls=ls, shrinkA=0, shrinkB=0))
+    effects = [patheffects.withStroke(linewidth=lw + 2.5, foreground="white")] if outline else None
+    # drawn even with its tip beyond the axes (annotation_clip), and cut at their edge
+    arrow = ax.annotate("", xy=tip, xytext=(start[0], start[1]), zorder=4, annotation_clip=False,
+                        arrowprops=dict(arrowstyle=style, color=color, lw=lw, ls=ls, shrinkA=0, shrinkB=0,
+                                        mutation_scale=ARROW_HEAD if outline else 10, path_effects=effects))
+    arrow.arrow_patch.set_clip_path(ax.patch)
     if label is not None:  # a proxy so that the arrow can appear in a legend
-        ax.plot([], [], color=color, lw=2.2, ls=ls, label=label)
+        ax.plot([], [], color=color, lw=lw, ls=ls, label=label)
     return arrow
 
 
@@ -126,7 +139,7 @@ def plot_problem_definition(robot, theta, ax=None, *, limits=None):
     # the world frame
     axis = 0.45 * reach
     for vector, name in (((axis, 0), "x_W"), ((0, axis), "y_W")):
-        _arrow(ax, (0, 0), vector, "black", style="->")
+        _arrow(ax, (0, 0), vector, "black", style="->", lw=2.2, outline=False)
         ax.text(1.08 * vector[0] - 0.04 * reach, 1.08 * vector[1] + 0.03 * reach, f"${name}$", fontsize=12)
     ax.text(-0.2 * reach, -0.14 * reach, r"$\mathcal{F}_W$", fontsize=13)
     # the joint angles, from the direction of the previous link, and the link lengths

@@ -14,15 +14,19 @@ included:
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from ..control import approach_rate
 from ..kinematics import wrap_angle
+from .maps import _wrapped_path
 from .robot import REALISED, REQUESTED, TARGET, DISCARDED, RobotArtist, move_arrow, plot_robot, plot_velocity_arrow
-from .views import FigureView, new_axes
+from .views import FigureView, grid, new_axes
 
-__all__ = ["plot_velocities", "plot_error", "plot_error_norm", "frame_indices", "plot_trajectory_frame",
-           "plot_run_summary", "TrajectoryAnimation", "plot_joint_motion", "plot_posture_runs",
-           "plot_damping_comparison"]
+__all__ = ["plot_velocities", "plot_error", "plot_error_norm", "plot_joint_offset", "frame_indices",
+           "plot_trajectory_frame", "plot_run_summary", "TrajectoryAnimation", "plot_joint_motion",
+           "plot_posture_runs", "plot_damping_comparison", "sample_title", "decades", "time_limit"]
 
 #: The least value a log axis shows [m or rad/s]: a run that reaches 0 exactly stays on the plot.
 LOG_FLOOR = 1e-16
@@ -36,6 +40,49 @@ def _on_log_axis(values):
     return np.maximum(values, LOG_FLOOR)
 
 
+def decades(*curves, empty=(1e-6, 1.0)):
+    """Limits of a log axis on whole decades around the positive values of ``curves``, with
+    room above the largest (``empty`` if there are none). Few distinct limits mean that a
+    panel's cached backgrounds serve many runs.
+
+    >>> decades([0.02, 0.3, 0.0])
+    (0.01, 1.0)
+    """
+    values = np.concatenate([np.ravel(c) for c in curves]) if curves else np.zeros(0)
+    values = values[np.isfinite(values) & (values > 0)]
+    if not values.size:
+        return empty
+    low = math.floor(math.log10(values.min()))
+    high = max(math.ceil(math.log10(1.5 * values.max())), low + 1)
+    return 10.0 ** low, 10.0 ** high
+
+
+def time_limit(last, at_least=0.0):
+    """The end of a time (or step) axis: the first of 1, 2, 5 × 10^k at or after ``last``.
+
+    >>> time_limit(0.072), time_limit(0.25), time_limit(0.0, 0.001)
+    (0.1, 0.5, 0.001)
+    """
+    last = max(float(last), float(at_least), 1e-12)
+    power = 10.0 ** math.floor(math.log10(last))
+    for mantissa in (1, 2, 5, 10):
+        end = mantissa * power
+        if end >= last * (1 - 1e-9):
+            return float(f"{end:.12g}")
+    return 10 * power
+
+
+def _time_axis(ax, end=None, label="time [s]"):
+    """A time axis from 0 (to ``end``) with at most six short tick labels ("0.05", not "0.05000")."""
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+
+    if end is not None:
+        ax.set_xlim(0, end)
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:.6g}"))
+    ax.set_xlabel(label)
+
+
 def _speed(run):
     """‖θ̇‖ per sample of a run, for a log axis [rad/s]."""
     return _on_log_axis(np.linalg.norm(run.theta_dot, axis=1))
@@ -44,8 +91,8 @@ def _speed(run):
 def plot_velocities(trajectory, axes=None, *, limits=5.0):
     """Desired (dashed) against achieved (solid) task velocity, one panel for each of x, y, z.
 
-    ``axes``: three axes, or None for a new figure. y-limits are [-limits, limits] m/s.
-    Returns the three axes.
+    ``axes``: three axes, or None for a new figure. y-limits are [-limits, limits] m/s, the
+    time axis spans the run; the legend sits below the plots. Returns the three axes.
     """
     if trajectory.td_dot is None:
         raise ValueError("plot_velocities needs an open-loop run (a trajectory with td_dot)")
@@ -55,62 +102,124 @@ def plot_velocities(trajectory, axes=None, *, limits=5.0):
         ax.plot(trajectory.time, trajectory.t_dot[:, i], "-", color=REALISED, lw=2, label="achieved")
         ax.set_ylim(-limits, limits)
         ax.set_ylabel(f"$\\dot t_{name}$ [m/s]")
-        ax.grid(True, alpha=0.3)
-    axes[-1].legend(loc="lower right", fontsize="small", ncols=2)
+        grid(ax)
     axes[0].set_title("Task-space velocity: desired vs achieved")
-    axes[-1].set_xlabel("time [s]")
+    _time_axis(axes[-1], trajectory.time[-1] if trajectory.time[-1] > 0 else trajectory.tau)
+    axes[-1].legend(loc="upper center", bbox_to_anchor=(0.5, -0.42), ncols=2, fontsize="small", frameon=False)
     return axes
 
 
-def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None):
-    r"""The error norm :math:`\|\tilde t_k\|` of a closed-loop run against time.
+def _prediction_label(robot, radius):
+    """The legend of the predicted curve: the rate it uses, in the lesson's symbols (no numbers,
+    so that a panel's legend, part of its cached background, serves every run of a kind)."""
+    if robot is None:
+        return r"predicted $|1-\eta\tau|^k$ (if $JJ^+ = I$)"
+    if radius is None:
+        return r"predicted $|1-\eta\tau|^k$"
+    if getattr(robot, "dof", None) == 1:
+        return r"predicted $|1-\eta'\tau|^k$, $\eta' = \eta\|t_d\|/l_1$"
+    return rf"predicted $|1-\eta'\tau|^k$, $\eta' = \eta\|t_d\|/r$, r = {radius:g} m"
 
-    ``predicted`` adds the lesson's prediction :math:`\|\tilde t_0\| e^{-\eta t}` (which
-    assumes :math:`J J^+ = I`). With ``robot`` given and the target out of its reach, the
-    error cannot fall below the distance of the target from the workspace: that floor is
-    drawn, and so is the distance to the nearest reachable point, the part that does shrink
-    (then the prediction starts from that curve). Returns the axes.
+
+def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, ylim=None):
+    r"""The error :math:`\|\tilde t_k\| = \|t_k - t_d\|` of a closed-loop run against time.
+
+    ``predicted`` adds the first-order prediction of the discrete loop,
+    :math:`|1 - \eta'\tau|^k \approx e^{-\eta' t}` at sample k, with the rate η' of
+    :func:`dqlesson.control.approach_rate`: η where :math:`JJ^+ = I` (without ``robot`` that
+    is assumed, and the legend says so), :math:`\eta\|t_d\|/l_1` for the 1-DoF robot. With
+    ``robot`` given and the target out of its reach, the error cannot fall below the
+    distance of the target from the workspace: that floor is drawn, and so is the distance to
+    the nearest reachable point, the part that does shrink (the prediction then starts from
+    that curve; for the centre of a circle, where every point is nearest, neither is drawn).
+    The log axis spans whole decades (or ``ylim``), the time axis 0 … :func:`time_limit`; the
+    legend sits below the plot. Returns the axes.
     """
     if trajectory.error is None:
         raise ValueError("plot_error needs a closed-loop run (a trajectory with an error)")
-    (ax,) = new_axes(ax, figsize=(5.5, 3.2))
+    (ax,) = new_axes(ax, figsize=(5.5, 3.8))
     time, norm = trajectory.time, trajectory.error_norm
-    ax.plot(time, norm, "-", color=TARGET, lw=2, label=r"$\|\tilde{t}\|$ (error)")
-    start, measured = norm[0], [norm]
+    shown = _on_log_axis if log else np.asarray
+    ax.plot(time, shown(norm), "-", color=TARGET, lw=2, label=r"error $\|\tilde{t}\| = \|t - t_d\|$")
+    start, measured, distances = norm[0], [norm], False
     if robot is not None:
         nearest = robot.nearest_reachable_point(trajectory.td)
         floor = float(np.linalg.norm(nearest - trajectory.td))
         if floor > 1e-9 * max(1.0, start):
-            ax.axhline(floor, color=DISCARDED, ls=":", lw=1.5, label="distance target-workspace")
-            approach = np.linalg.norm(trajectory.t - nearest, axis=1)
-            ax.plot(time, approach, "-", color=REALISED, lw=1.5, label="distance to nearest reachable point")
-            start = approach[0]
-            measured.append(approach)
-    if predicted and trajectory.eta is not None:
-        ax.plot(time, start * np.exp(-trajectory.eta * time), "--", color="black", lw=1.2,
-                label=r"predicted $e^{-\eta t}$")
+            distances = True
+            ax.axhline(floor, color=DISCARDED, ls=":", lw=1.5, label="distance target–workspace")
+            measured.append([floor])
+            if np.hypot(*trajectory.td[:2]) > 0:
+                approach = np.linalg.norm(trajectory.t - nearest, axis=1)
+                ax.plot(time, shown(approach), "-", color=REALISED, lw=1.5, label="distance to the nearest reachable point")
+                start = approach[0]
+                measured.append(approach)
+            else:  # every point of the circle is nearest: there is nothing to approach
+                predicted = False
+    if predicted and trajectory.eta is not None and start > 0:
+        rate, radius = approach_rate(robot, trajectory.td, trajectory.eta) if robot is not None \
+            else (trajectory.eta, None)
+        steps = np.arange(trajectory.iterations)
+        with np.errstate(under="ignore"):
+            prediction = start * np.abs(1 - rate * trajectory.tau) ** steps
+        ax.plot(time, shown(prediction), "--", color="black", lw=1.2,
+                label=_prediction_label(robot, radius))
+    if norm.max() == 0:
+        ax.text(0.5, 0.5, "started on the target: the error is 0", transform=ax.transAxes, ha="center",
+                color=TARGET)
     if log:
         ax.set_yscale("log")
-        # the axis follows the measured curves: over a long run (a target out of reach) the
-        # prediction would otherwise stretch it down to 1e-300 and flatten everything else
-        positive = np.concatenate(measured)
-        positive = positive[np.isfinite(positive) & (positive > 0)]
-        if positive.size:
-            ax.set_ylim(positive.min() / 10, positive.max() * 3)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("[m]")
-    ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize="small", loc="best")
-    ax.set_title(f"Error norm, eta = {trajectory.eta:g} 1/s" if trajectory.eta is not None else "Error norm")
+        # whole decades around the measured curves: a long run's prediction would otherwise
+        # stretch the axis down to 1e-300 and flatten everything else
+        ax.set_ylim(*(decades(*measured) if ylim is None else ylim))
+    _time_axis(ax, time_limit(time[-1], trajectory.tau))
+    ax.set_ylabel("distance [m]" if distances else r"error $\|\tilde{t}\|$ [m]")
+    grid(ax, "both")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(-0.02, -0.16), frameon=False, borderaxespad=0,
+              handlelength=2.5, labelspacing=0.3)
+    ax.set_title("Error of the closed loop")
     return ax
 
 
-def plot_error_norm(trajectory, ax=None, *, label=None, title=None):
-    """‖t − td‖ against the step k (log y). Returns the axes."""
+def plot_error_norm(trajectory, ax=None, *, label=None, title=None, ylim=None):
+    """‖t − td‖ against the step k (log y on whole decades, or ``ylim``), ``label`` in a legend.
+    Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 3.2))
-    ax.semilogy(np.arange(trajectory.iterations), _on_log_axis(trajectory.error_norm), label=label)
-    ax.set(xlabel="step k", ylabel=r"$\|\tilde t_k\|$ [m]", title=title or "error of the run")
-    ax.grid(True, which="both", alpha=0.3)
+    steps = np.arange(trajectory.iterations)
+    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), label=label)
+    ax.set_xlim(0, time_limit(max(trajectory.iterations - 1, 1)))
+    ax.set_ylim(*(decades(trajectory.error_norm) if ylim is None else ylim))
+    ax.set(xlabel="step k", ylabel=r"error $\|\tilde t_k\|$ [m]", title=title or "error of the run")
+    grid(ax, "both")
+    if label is not None:
+        ax.legend(fontsize="small", loc="upper right")
+    return ax
+
+
+def plot_joint_offset(trajectory, ax=None, *, joint=0, steps=None, title=None):
+    r"""How joint ``joint`` approaches where it ends: :math:`\theta_k - \theta_\infty` (signed, on a
+    symmetric-log axis) against the step k, for the first ``steps`` steps (default all).
+
+    A norm cannot show an overshoot; this can: a sign change from one step to the next is the
+    joint passing its final value (:math:`1 < \eta\tau < 2` in the directions it moves).
+    :math:`\theta_\infty` is the run's ``final_theta``. Returns the axes.
+    """
+    (ax,) = new_axes(ax, figsize=(5.0, 3.2))
+    offset = trajectory.theta[:, joint] - trajectory.final_theta[joint]
+    if steps is not None:
+        offset = offset[:steps]
+    k = np.arange(len(offset))
+    ax.plot(k, offset, "-", color="0.6", lw=1)
+    positive = offset >= 0
+    ax.plot(k[positive], offset[positive], "o", ms=3.5, color="tab:red", label=r"above $\theta_\infty$")
+    ax.plot(k[~positive], offset[~positive], "o", ms=3.5, color="tab:blue", label=r"below $\theta_\infty$")
+    ax.axhline(0, color="black", lw=0.8)
+    small = np.abs(offset[offset != 0])
+    ax.set_yscale("symlog", linthresh=float(max(small.min(), 1e-12)) if small.size else 1e-6)
+    ax.set(xlabel="step k", ylabel=rf"$\theta_{joint + 1} - \theta_{{{joint + 1},\infty}}$ [rad]",
+           title=title or f"joint {joint + 1} against its final value")
+    grid(ax)
+    ax.legend(fontsize="small", loc="upper right")
     return ax
 
 
@@ -123,7 +232,9 @@ def frame_indices(n_samples, max_frames=100):
     return np.unique(np.linspace(0, n_samples - 1, min(n_samples, max_frames)).round().astype(int))
 
 
-def _sample_title(trajectory, k):
+def sample_title(trajectory, k):
+    """The one way the course names a sample: its time kτ and its number, ``t = 0.072 s (sample 73 of 73)``."""
+    k = int(k) % trajectory.iterations
     return f"t = {trajectory.time[k]:.3f} s (sample {k + 1} of {trajectory.iterations})"
 
 
@@ -138,7 +249,7 @@ def plot_trajectory_frame(robot, trajectory, k, ax=None, *, target=None, limits=
     path = trajectory.t[: k + 1]
     ax.plot(path[:, 0], path[:, 1], "-", **PATH_STYLE)
     plot_robot(robot, trajectory.theta[k], ax, limits=limits,
-               title=title if title is not None else _sample_title(trajectory, k))
+               title=title if title is not None else sample_title(trajectory, k))
     if target is not None:
         ax.plot([target[0]], [target[1]], "x", **TARGET_STYLE)
     return ax
@@ -149,15 +260,15 @@ def plot_run_summary(robot, trajectory, *, limits=2.0, dpi=80):
     target, closed loop) beside the velocity plots (open loop) or the error plot (closed
     loop). Returns the :class:`FigureView`."""
     view = FigureView(figsize=(10, 4.5), dpi=dpi, nrows=0)
-    grid = view.figure.add_gridspec(3, 2)
-    robot_ax = view.figure.add_subplot(grid[:, 0])
+    layout = view.figure.add_gridspec(3, 2)
+    robot_ax = view.figure.add_subplot(layout[:, 0])
     plot_trajectory_frame(robot, trajectory, -1, robot_ax, target=trajectory.td, limits=limits)
     if trajectory.td_dot is not None:
-        first = view.figure.add_subplot(grid[0, 1])
-        axes = [first] + [view.figure.add_subplot(grid[i, 1], sharex=first) for i in (1, 2)]
+        first = view.figure.add_subplot(layout[0, 1])
+        axes = [first] + [view.figure.add_subplot(layout[i, 1], sharex=first) for i in (1, 2)]
         plot_velocities(trajectory, axes)
     else:
-        axes = [view.figure.add_subplot(grid[:, 1])]
+        axes = [view.figure.add_subplot(layout[:, 1])]
         plot_error(trajectory, axes[0], robot=robot)
     view.axes = [robot_ax, *axes]
     return view
@@ -192,6 +303,8 @@ class TrajectoryAnimation:
                                                         label=f"{name} velocity ({velocity_scale:g} m per m/s)")
             ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="lower left",
                       fontsize="x-small")
+        # everything that moves from frame to frame is drawn over a cached background
+        self.view.animate(self.path, *self.robot_artist.artists, self.target, *self.arrows.values(), ax.title)
         self.trajectory, self.frames, self.k = None, np.zeros(0, dtype=int), None
         if trajectory is not None:
             self.set_trajectory(trajectory, target=target)
@@ -214,7 +327,7 @@ class TrajectoryAnimation:
         velocities = {"desired": run.td_dot, "achieved": run.t_dot}
         for name, arrow in self.arrows.items():
             move_arrow(arrow, run.t[k], self.velocity_scale * velocities[name][k])
-        self.view.ax.set_title(_sample_title(run, k))
+        self.view.ax.set_title(sample_title(run, k))
         self.k = k
         return k
 
@@ -229,30 +342,44 @@ def plot_joint_motion(runs, labels, axes=None, *, joint=1, xlim=None):
     axes = new_axes(axes, ncols=2, figsize=(9.0, 3.5))
     for run, label in zip(runs, labels):
         axes[0].semilogy(run.time, _speed(run), label=label)
-        axes[1].plot(run.time, wrap_angle(run.theta[:, joint]), label=label)
-    axes[0].set(xlabel="time [s]", ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
-    axes[1].set(xlabel="time [s]", ylabel=rf"$\theta_{joint + 1}$ (wrapped) [rad]", title=f"joint {joint + 1}")
+        # wrapped angles jump by 2π where they pass ±π: a break there, not a line across the plot
+        wrapped = _wrapped_path(run.theta[:, [joint]])
+        axes[1].plot(_with_breaks(run.time, wrapped[:, 0]), wrapped[:, 0], label=label)
+    axes[0].set(ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
+    axes[1].set(ylabel=rf"$\theta_{joint + 1}$ (wrapped to $(-\pi, \pi]$) [rad]", title=f"joint {joint + 1}")
     for ax in axes:
-        ax.grid(True, alpha=0.3)
+        _time_axis(ax)
+        grid(ax)
         ax.legend(fontsize=8)
         if xlim is not None:
             ax.set_xlim(*xlim)
     return axes
 
 
-def plot_damping_comparison(batch, axes=None):
+def _with_breaks(x, broken):
+    """``x`` with a NaN inserted wherever ``broken`` (x's values with NaN rows added) has one."""
+    out = np.full(len(broken), np.nan)
+    out[~np.isnan(broken)] = x
+    return out
+
+
+def plot_damping_comparison(batch, axes=None, *, ylims=(None, None)):
     """Runs 0 (pseudo-inverse) and 1 (damped) of a BatchTrajectory: error norm and joint-speed
-    norm against time, both log scale. Returns the axes."""
+    norm against time, both log scale on whole decades (or ``ylims``, one per plot). Returns the axes."""
     axes = new_axes(axes, ncols=2, figsize=(8.8, 3.2))
     for b, style in [(0, "-"), (1, "--")]:
         run = batch.run(b)
         label = "pseudo-inverse" if batch.damping[b] == 0 else rf"damped, $\lambda$ = {batch.damping[b]:g} m"
         axes[0].semilogy(run.time, _on_log_axis(run.error_norm), style, label=label)
         axes[1].semilogy(run.time, _speed(run), style, label=label)
-    axes[0].set(xlabel="time [s]", ylabel=r"$\|\tilde t\|$ [m]", title="task error")
-    axes[1].set(xlabel="time [s]", ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
+    end = time_limit(batch.time.max(), batch.tau.max())
+    axes[0].set(ylabel=r"error $\|\tilde t\|$ [m]", title="task error",
+                ylim=ylims[0] or decades(batch.error_norm))
+    axes[1].set(ylabel=r"joint speed $\|\dot\theta\|$ [rad/s]", title="joint speed",
+                ylim=ylims[1] or decades(np.linalg.norm(batch.theta_dot, axis=-1)))
     for ax in axes:
-        ax.grid(True, which="both", alpha=0.3)
+        _time_axis(ax, end)
+        grid(ax, "both")
         ax.legend(fontsize=8)
     return axes
 

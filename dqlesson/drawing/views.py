@@ -1,4 +1,4 @@
-"""Where the drawings go: a new pyplot figure (``ax=None`` in a notebook) or an off-screen
+r"""Where the drawings go: a new pyplot figure (``ax=None`` in a notebook) or an off-screen
 :class:`FigureView` that renders itself to PNG bytes (the panels).
 
 A :class:`FigureView` is not managed by pyplot, so it needs no backend and opens no window:
@@ -6,15 +6,39 @@ A :class:`FigureView` is not managed by pyplot, so it needs no backend and opens
 >>> view = FigureView(figsize=(2, 2), dpi=50)
 >>> line, = view.ax.plot([0, 1], [0, 1])
 >>> view.png()[:4]
-b'\\x89PNG'
+b'\x89PNG'
 >>> view.png() == view.png()          # same state, same bytes
 True
+
+A panel redraws a view many times a second, so a view draws only what changed (blitting):
+everything that stays (axes, ticks, grid, labels, a map) is drawn once into a cached
+background, and each :meth:`~FigureView.png` pastes that background and draws on it only
+the *moving* artists — those given to :meth:`~FigureView.animate` (moved in place) and those
+made inside :meth:`~FigureView.update` (made anew each time, e.g. a run's curves):
+
+>>> with view.update():               # the previous update's artists go, these come
+...     curve, = view.ax.plot([0, 1], [1, 0])
+>>> curve.get_animated(), (view.renders, view.backgrounds_drawn)
+(True, (3, 1))
+>>> _ = view.png(); (view.renders, view.backgrounds_drawn)   # the background is reused
+(4, 1)
+
+The background is keyed by what it shows (each axes' limits, scales, title, labels and
+legend texts, the number of its artists), so a change of limits draws and caches a new one
+(at most ``max_backgrounds``, the least recently used goes first). A legend made in an update
+goes into the background (legends are costly to draw and rarely change), keyed by its texts.
 """
 from __future__ import annotations
 
+import collections
+import contextlib
 import io
 
-__all__ = ["FigureView", "new_axes"]
+__all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid"]
+
+#: zlib level of the panels' PNGs: 1 is several times faster than the default 6 and the
+#: files are about 10 % larger (line art compresses well at any level).
+PNG_COMPRESS_LEVEL = 1
 
 
 def new_axes(axes, nrows=1, ncols=1, figsize=(4.5, 4.5), **subplot_kw):
@@ -30,45 +54,211 @@ def new_axes(axes, nrows=1, ncols=1, figsize=(4.5, 4.5), **subplot_kw):
     return list(made.ravel())
 
 
-class FigureView:
-    """One off-screen matplotlib figure that renders itself to PNG bytes.
+def grid(ax, which="major"):
+    """A light grid (``ax.grid(True, alpha=0.3, which=which)``), skipped where it is on already:
+    switching it on touches every tick, which a panel redrawing its plot would pay each time."""
+    axes = (ax.xaxis, ax.yaxis)
+    kinds = ("_major_tick_kw",) if which == "major" else ("_major_tick_kw", "_minor_tick_kw")
+    if all(getattr(axis, kind, {}).get("gridOn") for axis in axes for kind in kinds):
+        return
+    ax.grid(True, alpha=0.3, which=which)
 
-    ``figure`` is the :class:`matplotlib.figure.Figure`, ``axes`` its axes (``nrows`` ×
-    ``ncols``, flattened; none for ``nrows=0``: the caller adds its own), ``ax`` the first.
-    Redrawing it thousands of times opens no windows and leaks no figures.
+
+def encode_png(canvas) -> bytes:
+    """The pixels of an Agg canvas as PNG bytes (RGB, no metadata: same pixels, same bytes).
+
+    The one encoder of the panels: the benchmark's floors time this same function.
+    """
+    from PIL import Image
+
+    width, height = canvas.get_width_height(physical=True)
+    image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).convert("RGB")
+    buffer = io.BytesIO()
+    image.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
+    return buffer.getvalue()
+
+
+def _text(artist):
+    return None if artist.get_animated() else artist.get_text()
+
+
+def _still(parent):
+    """How many of an axes' (or a figure's) artists are part of the background."""
+    return sum(1 for child in parent.get_children() if not child.get_animated())
+
+
+def _legend(legend):
+    """A legend as far as its picture goes: its texts and where it is anchored."""
+    if legend is None:
+        return None
+    return (tuple(t.get_text() for t in legend.get_texts()), legend._loc, str(legend.get_bbox_to_anchor()))
+
+
+class FigureView:
+    """One off-screen matplotlib figure that renders itself to PNG bytes, drawing only what moves.
+
+    ``figure`` is the :class:`matplotlib.figure.Figure` (with its own Agg canvas), ``axes``
+    its axes (``nrows`` × ``ncols``, flattened; none for ``nrows=0``: the caller adds its own),
+    ``ax`` the first. The layout (constrained) is computed at the first render and then kept,
+    so that the background of every later render lines up with the first; ``margins``
+    (``subplots_adjust``'s left, right, bottom, top, hspace, wspace) fixes it instead, for a
+    figure whose legends change from run to run.
+
+    ``renders`` counts the PNGs made, ``backgrounds_drawn`` the full draws among them.
+    Redrawing thousands of times opens no windows and leaks no figures; :meth:`close` frees
+    the figure and its backgrounds at once.
     """
 
-    def __init__(self, figsize=(4.5, 4.5), dpi=80, nrows=1, ncols=1, *, freeze=True, **subplot_kw):
-        # constrained layout costs as much as the drawing itself; a view whose artists only
-        # move (freeze=True) keeps the layout of its first render
-        self.freeze = freeze
+    def __init__(self, figsize=(4.5, 4.5), dpi=80, nrows=1, ncols=1, *, max_backgrounds=4, margins=None,
+                 **subplot_kw):
         self.dpi = dpi
+        self.max_backgrounds = max_backgrounds
+        self.margins = margins
         self._layout = (figsize, nrows, ncols, subplot_kw)
         self.figure = self.axes = None
+        self.renders = self.backgrounds_drawn = 0
         self.reset()
 
+    # ------------------------------------------------------------------ the figure
     def reset(self):
         """A new, empty figure of the same layout (for drawings that add axes, e.g. colour bars)."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
         figsize, nrows, ncols, subplot_kw = self._layout
-        self.figure = Figure(figsize=figsize, dpi=self.dpi, layout="constrained")
+        self.figure = Figure(figsize=figsize, dpi=self.dpi, layout=None if self.margins else "constrained")
+        if self.margins:
+            self.figure.subplots_adjust(**self.margins)
+        FigureCanvasAgg(self.figure)
         self.axes = list(self.figure.subplots(nrows, ncols, squeeze=False, **subplot_kw).ravel()) if nrows else []
+        self._moving = []       # artists moved in place (animate)
+        self._updated = []      # artists of the last update()
+        self._backgrounds = collections.OrderedDict()
 
     @property
     def ax(self):
         """The first (or only) axes."""
         return self.axes[0]
 
-    def clear(self):
-        """Clear every axes (the layout stays)."""
-        for ax in self.axes:
-            ax.clear()
+    def close(self):
+        """Free the figure and its cached backgrounds (the view cannot render afterwards)."""
+        if self.figure is not None:
+            self.figure.clear()
+        self.figure = self.axes = None
+        self._moving, self._updated = [], []
+        self._backgrounds = collections.OrderedDict()
 
+    # ------------------------------------------------------------------ what moves
+    def animate(self, *artists):
+        """Mark artists that will be moved in place (``set_data``, ``set_text``, ...): they are
+        left out of the background and drawn on it at every render. Returns the artists."""
+        for artist in artists:
+            artist.set_animated(True)
+            self._moving.append(artist)
+        return artists
+
+    @contextlib.contextmanager
+    def update(self):
+        """Replace the artists of the previous update by those made inside the ``with`` block.
+
+        Anything drawn in the block is drawn on top of the background at each render; axes
+        settings made in it (limits, title, labels) and legends become part of the background
+        and of its key. Yields the axes.
+        """
+        for artist in self._updated:
+            artist.remove()
+        self._updated = []
+        before = {id(artist) for artist in self._children()}
+        try:
+            yield self.axes
+        finally:
+            from matplotlib.legend import Legend
+
+            made = [artist for artist in self._children() if id(artist) not in before]
+            for artist in made:
+                artist.set_animated(not isinstance(artist, Legend))
+            self._updated = made
+
+    def invalidate(self):
+        """Forget the cached backgrounds (after changing an artist that is part of them)."""
+        self._backgrounds.clear()
+
+    def _children(self):
+        return [child for ax in self.figure.axes for child in ax.get_children()] + list(self.figure.get_children())
+
+    def _key(self):
+        """What the background shows: per axes its box, limits, scales, texts, legend and artist count."""
+        key = [tuple(_text(t) for t in self.figure.texts), _still(self.figure),
+               tuple(_legend(legend) for legend in self.figure.legends)]
+        for ax in self.figure.axes:
+            key.append((tuple(ax.get_position().bounds), ax.get_xlim(), ax.get_ylim(), ax.get_xscale(),
+                        ax.get_yscale(), _text(ax.title), _text(ax._left_title), _text(ax._right_title),
+                        ax.get_xlabel(), ax.get_ylabel(), _still(ax), ax.get_visible(), _legend(ax.get_legend())))
+        return tuple(key)
+
+    # ------------------------------------------------------------------ rendering
     def png(self) -> bytes:
-        """The figure as PNG bytes (no timestamp or version in the metadata: same state, same bytes)."""
-        buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", dpi=self.dpi, metadata={"Software": None})
-        if self.freeze:
-            self.figure.set_layout_engine("none")
-        return buffer.getvalue()
+        """The figure as PNG bytes: the cached background for the current state (drawn if new)
+        with the moving artists drawn on it."""
+        canvas = self.figure.canvas
+        key = self._key()
+        background = self._backgrounds.get(key)
+        if background is None:
+            canvas.draw()  # animated artists are left out of it
+            if self.figure.get_layout_engine() is not None:
+                # the layout of the first render is kept (it costs as much as the drawing)
+                self.figure.set_layout_engine("none")
+                key = self._key()
+            background = canvas.copy_from_bbox(self.figure.bbox)
+            self._backgrounds[key] = background
+            while len(self._backgrounds) > self.max_backgrounds:
+                self._backgrounds.popitem(last=False)
+            self.backgrounds_drawn += 1
+        else:
+            self._backgrounds.move_to_end(key)
+            canvas.restore_region(background)
+        renderer = canvas.get_renderer()
+        for artist in sorted(self._moving + self._updated, key=lambda a: a.get_zorder()):
+            if artist.get_animated() and artist.get_visible() and artist.figure is not None:
+                artist.draw(renderer)
+        self.renders += 1
+        return encode_png(canvas)
+
+
+def with_caption(png, lines, *, dpi=80, fontsize=9, width=640) -> bytes:
+    """PNG bytes: the picture ``png`` (PNG bytes, or None for none) with ``lines`` of plain text
+    below it, wrapped to the picture's width (``width`` pixels without a picture).
+
+    What a page without a kernel shows of a panel: its figure and the readouts beside it.
+    """
+    import textwrap
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    if not lines:
+        return png
+    try:
+        picture = Image.open(io.BytesIO(png)).convert("RGB") if png else None
+    except OSError:  # not a picture PIL can read: leave it as it is
+        return png
+    width = picture.width if picture is not None else width
+    characters = max(20, int(width / (0.58 * fontsize * dpi / 72)))
+    wrapped = [part for line in lines for part in (textwrap.wrap(line, characters) or [""])]
+    height = int((len(wrapped) * 1.4 * fontsize + 10) * dpi / 72)
+    figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(figure)
+    figure.text(8 / width, 1 - 5 / height, "\n".join(wrapped), va="top", ha="left", fontsize=fontsize,
+                linespacing=1.3, parse_math=False)
+    canvas.draw()
+    caption = Image.open(io.BytesIO(encode_png(canvas)))
+    if picture is None:
+        combined = caption
+    else:
+        combined = Image.new("RGB", (width, picture.height + caption.height), "white")
+        combined.paste(picture, (0, 0))
+        combined.paste(caption, (0, picture.height))
+    buffer = io.BytesIO()
+    combined.save(buffer, format="png")
+    return buffer.getvalue()

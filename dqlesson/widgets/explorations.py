@@ -28,16 +28,25 @@ __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "red
 ANGLES = np.linspace(-math.pi, math.pi, ANGLE_GRID_POINTS)
 
 
-def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1):
-    """A Run-button :class:`~dqlesson.widgets.Panel` drawing ``draw(result, axes)`` into one
-    off-screen figure, made anew for each run (the maps add colour bars)."""
-    view = drawing.FigureView(figsize=figsize, ncols=ncols, freeze=False)
+def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=None):
+    """A Run-button :class:`~dqlesson.widgets.Panel` drawing into one off-screen figure.
 
-    def draw_anew(readout):
-        view.reset()
-        draw(readout.result, view.axes)
+    With ``background(view)`` (what stays: a map computed once) the figure is drawn once and
+    each run adds ``draw(result, axes)`` over it; without, the figure is made anew for each
+    run (maps that change add colour bars)."""
+    view = drawing.FigureView(figsize=figsize, ncols=ncols)
+    if background is not None:
+        background(view)
 
-    return Panel(name, title, sliders, [view], compute=compute, draw=draw_anew)
+    def draw_run(readout):
+        if background is None:
+            view.reset()
+            draw(readout.result, view.axes)
+            return
+        with view.update():
+            draw(readout.result, view.axes)
+
+    return Panel(name, title, sliders, [view], compute=compute, draw=draw_run)
 
 
 def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.value for s in CLOSED_LOOP_TD), 0.0)):
@@ -58,11 +67,20 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.val
         return Readout([f"ητ = {run.eta * run.tau:.3g}: {ending} after {run.iterations} steps"],
                        state={"gain_map": gain_map}, result=run)
 
-    def draw(run, axes):
-        drawing.plot_gain_sampling_map(gain_map, axes[0], point=(run.eta, run.tau))
-        drawing.plot_error_norm(run, axes[1], title=f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s")
+    point = []
 
-    return _panel("gain-sampling", "Sampling time and gain", sliders, compute, draw, figsize=(10, 3.8), ncols=2)
+    def background(view):
+        ax = drawing.plot_gain_sampling_map(gain_map, view.axes[0], point=(GAIN_SLIDER.value, SAMPLING_SLIDER.value))
+        point.extend(view.animate(*(line for line in ax.lines if line.get_label() == "chosen run")))
+
+    def draw(run, axes):
+        point[0].set_data([run.eta], [run.tau])
+        drawing.plot_error_norm(run, axes[1], label=f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s",
+                                title="error of the chosen run")
+
+    panel = _panel("gain-sampling", "Sampling time and gain", sliders, compute, draw, figsize=(10, 3.8), ncols=2,
+                   background=background)
+    return panel
 
 
 def final_point_panel():
@@ -99,13 +117,15 @@ def singularity_panel():
         return Readout([f"largest joint speed: {fastest[0]:.3g} rad/s with J⁺, {fastest[1]:.3g} rad/s damped; "
                         f"final error {final[0]:.3g} m and {final[1]:.3g} m"], result=batch)
 
+    def background(view):
+        drawing.plot_manipulability_map(ANGLES, ANGLES, w, view.axes[0])
+
     def draw(batch, axes):
-        drawing.plot_manipulability_map(ANGLES, ANGLES, w, axes[0], paths=[batch.run(0).theta, batch.run(1).theta],
-                                        labels=["pseudo-inverse", "damped"])
+        drawing.plot_joint_paths(axes[0], [batch.run(0).theta, batch.run(1).theta], ["pseudo-inverse", "damped"])
         drawing.plot_damping_comparison(batch, axes[1:])
 
     return _panel("singularity", "Singularities of the 2-DoF robot", sliders, compute, draw, figsize=(13, 3.6),
-                  ncols=3)
+                  ncols=3, background=background)
 
 
 def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFERENCE, start=REDUNDANT_START):
@@ -132,4 +152,4 @@ def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFEREN
         drawing.plot_posture_runs(robot, batch, axes[0])
 
     return _panel("redundancy", "Redundancy: three joints for a two-dimensional task", sliders, compute, draw,
-                  figsize=(5, 5))
+                  figsize=(5, 5), background=lambda view: None)

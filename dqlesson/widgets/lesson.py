@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import html
+import math
 
 import numpy as np
 
@@ -37,6 +38,17 @@ MAX_FRAMES = 100
 VELOCITY_ARROW_SCALE = 0.1
 #: For a robot longer than the lesson's, the target sliders span ± this many times its reach.
 TARGET_SPAN = 1.5
+#: The inverse differential kinematics panel shows ± this many times the reach [m]: close
+#: enough that a velocity of 0.2 m/s is a visible arrow (longer ones are cut at the edge).
+IDKM_ZOOM = 1.6
+#: The error plot's fixed layout: room below it for a legend of up to four lines.
+ERROR_MARGINS = dict(left=0.15, right=0.95, top=0.93, bottom=0.36)
+#: The error plot's log axis starts here [m]: the stopping rule ends a run near
+#: threshold / η ≥ 1e-5 m, so little of interest lies below, and one range for every run
+#: lets the cached backgrounds serve runs of any target (only the time axis varies).
+ERROR_FLOOR = 1e-6
+#: Backgrounds a controller panel's plot keeps (one per time range and kind of legend).
+PLOT_BACKGROUNDS = 8
 
 
 # ---------------------------------------------------------------------- sliders and their values
@@ -102,6 +114,7 @@ def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIM
     view = drawing.FigureView()
     artist = drawing.RobotArtist(robot, _joints(_values(sliders), robot), view.ax, limits=limits,
                                  title="The robot at θ (forward kinematics)")
+    view.animate(*artist.artists)
 
     def compute(values):
         theta_ = _joints(values, robot)
@@ -148,10 +161,10 @@ def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_T
                               "targets": {name: values[name] for name in ("tx", "ty")}})
 
     def draw(readout):
-        for ax, (name, solution) in zip(view.axes, readout.state["solutions"].items()):
-            ax.clear()
-            drawing.plot_ikm(robot, name, readout.state["targets"][name], *(solution or (None, None)), ax,
-                             limits=limits)
+        with view.update():
+            for ax, (name, solution) in zip(view.axes, readout.state["solutions"].items()):
+                drawing.plot_ikm(robot, name, readout.state["targets"][name], *(solution or (None, None)), ax,
+                                 limits=limits)
 
     return Panel("ikm", "Inverse kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 
@@ -173,6 +186,7 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="End-effector velocity ṫ = J θ̇")
     arrow = drawing.plot_velocity_arrow(robot, start, np.zeros(3), view.ax, label="ṫ (1 m per m/s)")
     view.ax.legend(loc="upper right", fontsize="small")
+    view.animate(*artist.artists, arrow)
 
     def compute(values):
         theta_, theta_dot_ = _joints(values, robot), _joints(values, robot, "_dot")
@@ -192,7 +206,7 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
 
 
 def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA, velocity_sliders=IDKM_VELOCITY,
-               limits=PLOT_LIMITS):
+               limits=None):
     r"""Inverse differential kinematics: θ and requested task velocity (vx, vy, vz) sliders
     (lesson: θ1 = −1.06 rad, v = (−0.19, 0.74, −0.71) m/s in [−1, 1]); shows
     :math:`\dot\theta = J_t^+ v`, the part the robot realises, :math:`J_t J_t^+ v`, and the
@@ -202,6 +216,7 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     ``discarded`` (3,) [m/s] (:func:`dqlesson.kinematics.resolve_velocity`), ``position`` (3,) [m].
     """
     robot = _robot(robot)
+    limits = IDKM_ZOOM * float(robot.reach) if limits is None else limits
     sliders = _joint_sliders(robot, theta_slider, theta)
     sliders.update(_vector_sliders("v", velocity_sliders, velocity, "m/s"))
     view = drawing.FigureView()
@@ -217,6 +232,7 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
                                                  label="discarded (I − J J⁺) v", ls="--"),
     }
     view.ax.legend(loc="upper right", fontsize="small")
+    view.animate(*artist.artists, *arrows.values())
 
     def compute(values):
         theta_ = _joints(values, robot)
@@ -227,8 +243,8 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
             [f"θ̇ = J<sub>t</sub><sup>+</sup> v = {_vector(theta_dot)} rad/s",
              f"realised J<sub>t</sub> θ̇ = {_vector(realised)} m/s (along the circle the end effector can move on)",
              f"discarded (I − J<sub>t</sub>J<sub>t</sub><sup>+</sup>) v = {_vector(discarded)} m/s: its xy part"
-             f" points along the link, and v<sub>z</sub> = {v[2]:g} m/s leaves the plane — no joint motion makes"
-             " either"],
+             f" points along the link, and v<sub>z</sub> = {v[2]:g} m/s is perpendicular to the plane the robot"
+             " moves in — no joint motion makes either"],
             state={"theta": theta_, "v": v, "theta_dot": theta_dot, "realised": realised, "discarded": discarded,
                    "position": robot.joint_positions(theta_)[-1]})
 
@@ -257,7 +273,7 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
     sliders.update(_vector_sliders("v", velocity_sliders, td_dot, "m/s", continuous=False))
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
                                             max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE)
-    velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, freeze=False, sharex=True)
+    velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, sharex=True)
 
     def compute(values):
         run = open_loop_velocity_control(robot, _joints(values, robot), [values[f"v{axis}"] for axis in "xyz"],
@@ -269,8 +285,8 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
                        trajectory=run)
 
     def draw(readout):
-        velocity_view.clear()
-        drawing.plot_velocities(readout.trajectory, velocity_view.axes)
+        with velocity_view.update() as axes:
+            drawing.plot_velocities(readout.trajectory, axes)
 
     return Panel("open-loop", "Open-loop task-space velocity control", sliders, [animation.view, velocity_view],
                  compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
@@ -308,7 +324,9 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
                                             max_frames=max_frames)
-    error_view = drawing.FigureView(figsize=(5.5, 4.5), freeze=False)
+    error_view = drawing.FigureView(figsize=(5.5, 4.5), margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
+    # the largest error: from the farthest start to the farthest target of the sliders
+    ylim = (ERROR_FLOOR, 10.0 ** math.ceil(math.log10(1.5 * (float(robot.reach) + math.sqrt(2) * target_slider.high))))
 
     def compute(values):
         run = closed_loop_position_control(robot, _joints(values, robot), (values["tx"], values["ty"], 0.0),
@@ -318,8 +336,8 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
         return Readout(_report(outcome, run.td), state={"outcome": outcome}, trajectory=run)
 
     def draw(readout):
-        error_view.clear()
-        drawing.plot_error(readout.trajectory, error_view.ax, robot=robot)
+        with error_view.update() as (ax,):
+            drawing.plot_error(readout.trajectory, ax, robot=robot, ylim=ylim)
 
     return Panel("closed-loop", "Closed-loop task-space position control", sliders, [animation.view, error_view],
                  compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
@@ -328,18 +346,39 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
 def _report(outcome, td):
     """Sentences on a :class:`~dqlesson.control.RunOutcome` of a run towards ``td``."""
     at = f"end effector at {_vector(outcome.final_t[:2])} m"
-    seconds = f"{outcome.iterations} steps ({outcome.duration:.3f} s)"
-    if outcome.converged:
-        lines = [f"Converged in {seconds}: {at}, error ‖t̃‖ = {outcome.distance:.4g} m."]
+    steps = f"{outcome.iterations} steps (t = 0 … {outcome.last_time:.3f} s)"
+    error = f"error ‖t̃‖ = {outcome.distance:.4g} m"
+    nearest = f"{_vector(outcome.nearest[:2])} m"
+    why_still = ("J<sup>+</sup>t̃ = 0 here: the error is perpendicular to every direction the end effector can "
+                 "move, so the controller commands no motion")
+    if outcome.started_on_target:
+        return [f"Started on the target: {error} at t = 0 s, so there was nothing to do "
+                f"(the stopping rule ended the run after {outcome.iterations} steps)."]
+    if outcome.equidistant:
+        lines = [f"{'Did not move' if not outcome.moved else 'Stopped'} after {steps}: {at}, {error}. "
+                 f"The target {_vector(td[:2])} m is the centre of the circle the end effector can reach: "
+                 f"every point of the circle is {outcome.gap:.4f} m from it, so no motion brings it nearer "
+                 "and the controller commands none."]
+        return lines
+    if not outcome.moved:
+        lines = [f"Did not move ({steps}): {at}, {error}. {why_still} — an equilibrium of the loop that is not "
+                 "the target (e.g. the arm pointing straight away from it). Start from a slightly different θ: "
+                 "any turn lets the controller move towards the target."]
+    elif outcome.equilibrium:
+        lines = [f"Stopped after {steps} at an equilibrium that is not the target: {at}, {error}. {why_still}."]
+    elif outcome.converged:
+        lines = [f"Converged in {steps}: {at}, {error}."]
     else:
-        lines = [f"Did not settle within {seconds}: {at}, error ‖t̃‖ = {outcome.distance:.4g} m. "
+        lines = [f"Did not settle within {steps}: {at}, {error}. "
                  "Try a smaller η, or a target inside the reach (near a fully stretched or folded "
                  "arm the pseudo-inverse asks for very large joint velocities)."]
     if outcome.out_of_reach:
         where = ("settled at the nearest reachable point" if outcome.at_nearest
                  else "it is not at the nearest reachable point")
         lines.append(f"Target {_vector(td[:2])} m is out of this robot's reach: {where} "
-                     f"{_vector(outcome.nearest[:2])} m, distance {outcome.gap:.4f} m from the target.")
+                     f"{nearest}, distance {outcome.gap:.4f} m from the target.")
+    elif not outcome.at_nearest and (outcome.equilibrium or not outcome.moved):
+        lines.append(f"The target {_vector(td[:2])} m is within reach.")
     return lines
 
 

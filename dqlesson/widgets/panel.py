@@ -16,6 +16,23 @@ Everything a run produces lands in the attributes documented on :class:`Panel`.
 >>> gain.value = 2.5                  # a student moves the slider: the panel computes anew
 >>> panel.message.value, panel.error
 ('2 × gain = 5', None)
+>>> panel.close()                     # widgets closed, figures freed
+
+How a panel keeps up with a student:
+
+* **Drawing only what changed.** Each view caches the background of its figure (axes,
+  ticks, maps) and draws only the moving artists on it (see
+  :class:`~dqlesson.drawing.FigureView`); a slider move costs about one PNG encoding.
+* **Clicks that don't pile up.** A click on **Run controller** *in the browser* starts the
+  run in a worker thread and returns at once, so the kernel keeps reading the sliders; a click
+  while a run is going only marks the panel as stale, and when the run ends one more run
+  starts with the latest settings (a run whose settings changed while it computed is not
+  drawn at all). The button says "Running…" meanwhile. ``run_button.click()`` from code
+  (tests, nbval, a notebook cell) runs synchronously, as does a browser click where no thread
+  can start (Pyodide).
+* **Bounded memory.** Re-executing the cell that made a panel closes the panel the cell made
+  before (JupyterLab and Notebook 7 name the cell in each request); :meth:`Panel.close` frees
+  a panel's widgets, figures and runs at once.
 """
 from __future__ import annotations
 
@@ -23,18 +40,27 @@ import base64
 import dataclasses
 import html
 import math
+import re
+import threading
 import time
 import warnings
+import weakref
 from typing import Any, Callable
 
 import ipywidgets as widgets
 
+from .. import drawing
 from ..argcheck import check_real
 
-__all__ = ["Panel", "Readout", "slider"]
+__all__ = ["Panel", "Readout", "slider", "RunButton"]
 
 #: Width of the sliders' labels and of a slider with its label.
 LABEL_WIDTH, SLIDER_WIDTH = "110px", "460px"
+#: The Run button's label, and what it says while a run is going.
+RUN, RUNNING = "Run controller", "Running…"
+#: The note added to the message when run-only sliders have moved since the last run.
+STALE = ("<i>Settings changed: press <b>Run controller</b> to run the controller with them "
+         "(the figures show the last run).</i>")
 
 
 def _decimals(step):
@@ -76,6 +102,65 @@ class Readout:
     result: Any = None
 
 
+class RunButton(widgets.Button):
+    """The **Run controller** button. A click that comes from the browser calls ``on_browser_click``
+    (the panel starts a worker there); :meth:`click` from code runs the click handlers synchronously."""
+
+    on_browser_click: Callable[[], None] | None = None
+
+    def _handle_button_msg(self, _, content, buffers):
+        if content.get("event", "") == "click":
+            (self.on_browser_click or self.click)()
+
+
+# ---------------------------------------------------------------------- one panel per cell execution
+#: cell id -> (the request that last made panels there, weak references to those panels)
+_PANELS_OF_CELL: dict = {}
+#: ``warnings.catch_warnings`` swaps process-wide state: one callback at a time may use it.
+_WARNINGS = threading.RLock()
+
+
+def _current_cell():
+    """``(cell id, request id)`` of the notebook cell being executed, or None outside one."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    shell = get_ipython()
+    kernel = getattr(shell, "kernel", None)
+    if kernel is None or not hasattr(kernel, "get_parent"):
+        return None
+    parent = kernel.get_parent("shell") or {}
+    if parent.get("header", {}).get("msg_type") != "execute_request":
+        return None
+    cell = (parent.get("metadata") or {}).get("cellId")
+    return None if cell is None else (cell, parent["header"].get("msg_id"))
+
+
+def _register(panel):
+    """Close the panels an earlier execution of the current cell made; remember this one."""
+    where = _current_cell()
+    if where is None:
+        return
+    cell, request = where
+    previous_request, previous = _PANELS_OF_CELL.get(cell, (None, []))
+    if previous_request != request:
+        for ref in previous:
+            old = ref()
+            if old is not None:
+                old.close()
+        previous = []
+    previous.append(weakref.ref(panel))
+    _PANELS_OF_CELL[cell] = (request, previous)
+
+
+def _plain(line):
+    """One message line without HTML: sub/superscripts as _x/^x, entities decoded."""
+    line = re.sub(r"<sub>(.*?)</sub>", r"_\1", line)
+    line = re.sub(r"<sup>(.*?)</sup>", r"^\1", line)
+    return html.unescape(re.sub(r"<[^>]+>", "", line))
+
+
 class Panel:
     r"""The widgets of one section, computing and drawing through the callables it is given.
 
@@ -90,11 +175,12 @@ class Panel:
     live : True: every slider change computes and draws (no button); False: the sliders take
         effect on **Run controller**
     static : ``static(panel) -> bytes``, the PNG for pages without a kernel (default: the
-        main figure)
+        main figure); the message is added below it as text
     animation : a :class:`~dqlesson.drawing.TrajectoryAnimation` whose ``view`` is
         ``views[0]``; each run is shown in it, with Play/frame widgets to scrub through it
 
-    The panel computes and draws once on construction.
+    The panel computes and draws once on construction; whatever that first run does (an
+    error included), the panel shows its controls and its message.
 
     Attributes
     ----------
@@ -102,12 +188,15 @@ class Panel:
     images : one ``ipywidgets.Image`` per view; ``output`` is ``images[0]``
     figure : the main matplotlib Figure (``views[0].figure``)
     message : ``ipywidgets.HTML``: the last Readout's lines, warnings, or the error
-    run_button : the **Run controller** button (None for a live panel)
+    run_button : the **Run controller** :class:`RunButton` (None for a live panel)
     play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation)
     trajectory, result, state : from the last Readout that was computed and drawn without an
-        error (None, None, {} before the first)
-    error : ``"Type: message"`` of the exception the last callback showed, or None
-    timings : seconds of the last ``"compute"``, ``"draw"`` (draw and render) and ``"frame"``
+        error (None, None, {} before the first); the images always show this Readout
+    error : ``"Type: message"`` of the error the message shows, or None (the two always agree)
+    timings : seconds of the last ``"compute"``, ``"draw"`` (drawing and PNG encoding),
+        ``"frame"`` and ``"total"`` (a whole run)
+    running : True while a run started from the browser is going
+    closed : True after :meth:`close`
     widget : the ``ipywidgets.VBox`` shown in the notebook
     """
 
@@ -123,30 +212,40 @@ class Panel:
         self.output = self.images[0]
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
-        self.run_button = None if live else widgets.Button(description="Run controller", button_style="primary")
-        self.play = self.frame = None
+        self.run_button = None if live else RunButton(description=RUN, button_style="primary")
+        self.play = self.frame = self._link = None
         if animation is not None:
             self.play = widgets.Play(min=0, max=0, value=0, interval=60, description="Play")
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
                                            style={"description_width": LABEL_WIDTH},
                                            layout=widgets.Layout(width=SLIDER_WIDTH))
-            widgets.jslink((self.play, "value"), (self.frame, "value"))
+            self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
         self.trajectory = self.result = None
         self.state = {}
         self.error = None
         self.timings = {}
-        self._quiet = False  # while the frame widgets are pointed at a new run
+        self.running = self.closed = False
+        self._shown = None          # the Readout the images show
+        self._lines = ""            # the message without the stale note
+        self._quiet = False         # while the frame widgets are pointed at a new run
+        self._lock = threading.RLock()          # held while the figures are drawn and shown
+        self._flags = threading.Lock()          # guards running and _pending
+        self._pending = False       # settings changed while a browser-started run was going
+        self._heading = widgets.HTML(f"<b>{html.escape(self.title)}</b>")
         self.widget = self._box()
         self._connect(live)
+        _register(self)
         self._guard(self.run)
 
     def _box(self):
-        controls = [widgets.HTML(f"<b>{html.escape(self.title)}</b>"), *self.sliders.values()]
+        controls = [self._heading, *self.sliders.values()]
         if self.run_button is not None:
             controls.append(self.run_button)
         if self.play is not None:
-            controls.append(widgets.HBox([self.play, self.frame]))
-        box = widgets.VBox([*controls, self.message, widgets.HBox(self.images)])
+            self._frame_box = widgets.HBox([self.play, self.frame])
+            controls.append(self._frame_box)
+        self._image_box = widgets.HBox(self.images)
+        box = widgets.VBox([*controls, self.message, self._image_box])
         box.add_class(f"dq-{self.name}-panel")
         return box
 
@@ -156,10 +255,12 @@ class Panel:
                 s.observe(lambda _: self._guard(self.run), names="value")
         else:
             self.run_button.on_click(lambda _: self._guard(self.run))
+            self.run_button.on_browser_click = self._browser_click
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale
-                s.observe(lambda _: self._guard(self._stale), names="value")
+                s.observe(lambda _: self._stale(), names="value")
         if self.frame is not None:
-            self.frame.observe(lambda change: self._guard(self.show_frame, change["new"]), names="value")
+            self.frame.observe(lambda change: self._guard(self.show_frame, change["new"], message=False),
+                               names="value")
 
     # ------------------------------------------------------------------ what a page shows
     @property
@@ -168,78 +269,190 @@ class Panel:
         return self.views[0].figure
 
     def values(self):
-        """The sliders' current values, name -> float."""
-        return {name: s.value for name, s in self.sliders.items()}
+        """The sliders' current values, name -> float; a value that is not a finite number (a NaN
+        set from code) is refused with a ValueError that names its slider."""
+        values = {}
+        for name, s in self.sliders.items():
+            value = s.value
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"{s.description} = {value!r}: a slider takes finite numbers in "
+                                 f"[{s.min:g}, {s.max:g}]")
+            values[name] = value
+        return values
 
     def _repr_mimebundle_(self, include=None, exclude=None, **kwargs):
-        bundle = self.widget._repr_mimebundle_(**kwargs)
+        bundle = self.widget._repr_mimebundle_(**kwargs) or {}
         bundle["text/plain"] = self.summary()
-        bundle["image/png"] = base64.b64encode(self.static_png()).decode("ascii")
+        try:
+            bundle["image/png"] = base64.b64encode(self.static_png()).decode("ascii")
+        except Exception:  # noqa: BLE001 - a picture that cannot be made never hides the panel
+            pass
         return bundle
 
     def summary(self):
-        """Plain text of the panel's controls (what a page without widgets shows as text)."""
+        """Plain text of the panel's controls and message (what a page without widgets shows as text)."""
         def bounds(s):  # a log slider keeps its exponents in min/max
             return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
 
         parts = [f"{n} = {s.value:g} in [{bounds(s)[0]:g}, {bounds(s)[1]:g}]" for n, s in self.sliders.items()]
         run = "; press 'Run controller' to re-run" if self.run_button is not None else "; live"
-        return f"{self.title}: {', '.join(parts)}{run}"
+        lines = [f"{self.title}: {', '.join(parts)}{run}"]
+        lines += [_plain(line) for line in self.message.value.split("<br>") if line]
+        return "\n".join(lines)
 
     def static_png(self) -> bytes:
-        """PNG of the current state for pages without a kernel (the main figure unless ``static`` was given)."""
-        return self._static(self) if self._static is not None else self.views[0].png()
+        """PNG of the current state for pages without a kernel: the main figure (or ``static``'s
+        picture) with the message below it as text."""
+        lines = [_plain(line) for line in self.message.value.split("<br>") if line]
+        try:
+            picture = self._static(self) if self._static is not None else self.views[0].png()
+        except Exception:  # noqa: BLE001 - e.g. a robot too long to draw: the message still shows
+            picture = None
+        return drawing.with_caption(picture, lines)
 
     # ------------------------------------------------------------------ callbacks
-    def run(self):
+    def run(self, superseded: Callable[[], bool] = lambda: False):
         """Compute with the sliders' values, draw, and show the result (the button's and, for a
-        live panel, every slider's callback). Nothing is kept from a run that fails."""
+        live panel, every slider's callback). Nothing is kept from a run that fails or is
+        interrupted: the images, ``trajectory`` and the message keep showing the last good run.
+        ``superseded()`` True after the computation drops its result (newer settings)."""
+        if self.closed:
+            return
         start = time.perf_counter()
         readout = self._compute(self.values())
         computed = time.perf_counter()
+        if superseded():
+            return
+        with self._lock:
+            try:
+                pictures = self._picture(readout)
+            except BaseException:
+                self._redraw_shown()
+                raise
+            for image, picture in zip(self.images, pictures):
+                image.value = picture
+            self._shown = readout
+            self.trajectory, self.result, self.state = readout.trajectory, readout.result, readout.state
+            self._set_message("<br>".join(readout.lines))
+            if self.animation is not None:
+                self._set_frames()
+        end = time.perf_counter()
+        self.timings.update(compute=computed - start, draw=end - computed, total=end - start)
+
+    def _picture(self, readout):
+        """Draw a Readout into the views and return their PNGs (no widget is touched)."""
         if self.animation is not None:
             self.animation.set_trajectory(readout.trajectory, target=readout.trajectory.td)
         self._draw(readout)
-        self._render()
-        self.trajectory, self.result, self.state = readout.trajectory, readout.result, readout.state
-        self.message.value = "<br>".join(readout.lines)
-        if self.animation is not None:
-            self._set_frames()
-        self.timings.update(compute=computed - start, draw=time.perf_counter() - computed)
+        return [view.png() for view in self.views]
+
+    def _redraw_shown(self):
+        """Point the figures back at the Readout the images show (after a failed or interrupted draw)."""
+        if self._shown is None:
+            return
+        try:
+            self._picture(self._shown)
+        except BaseException:  # noqa: BLE001 - the images still show the last good run
+            pass
 
     def show_frame(self, i):
-        """Show frame ``i`` of the animation (the Play/frame slider's callback)."""
-        if self._quiet or self.animation.trajectory is None:
+        """Show frame ``i`` of the animation (the Play/frame slider's callback). Ignored while a
+        run is being drawn (the frame belongs to the run that is about to be replaced)."""
+        if self._quiet or self.closed or self.animation.trajectory is None:
             return
-        start = time.perf_counter()
-        self.animation.show(int(i))
-        self._render(0)
-        self.timings["frame"] = time.perf_counter() - start
-
-    def _guard(self, action, *args):
-        """Run a callback; any exception or warning goes to the message, never to the log."""
+        if not self._lock.acquire(blocking=False):
+            return
         try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
+            start = time.perf_counter()
+            self.animation.show(int(i))
+            self.images[0].value = self.views[0].png()
+            self.timings["frame"] = time.perf_counter() - start
+        finally:
+            self._lock.release()
+
+    def _browser_click(self):
+        """A click on Run controller in the browser: run in a worker, or mark the running one stale."""
+        if self.closed:
+            return
+        with self._flags:
+            if self.running:
+                self._pending = True
+                return
+            self.running = True
+        try:
+            threading.Thread(target=self._work, name=f"dqlesson-{self.name}-run", daemon=True).start()
+        except RuntimeError:  # no threads here (Pyodide): run now
+            self._work()
+
+    def _work(self):
+        """Run until no newer settings are waiting; the button says Running… meanwhile."""
+        try:
+            self._busy(True)
+            while not self.closed:
+                self._pending = False
+                self._guard(self.run, lambda: self._pending)
+                if not self._pending:
+                    break
+        finally:
+            with self._flags:
+                self.running = False
+            self._busy(False)
+
+    def _busy(self, busy):
+        if self.run_button is not None and not self.closed:
+            self.run_button.description = RUNNING if busy else RUN
+            self.run_button.button_style = "warning" if busy else "primary"
+
+    def _guard(self, action, *args, message=True):
+        """Run a callback; any exception or warning goes to the message, never to the log.
+
+        ``message=False``: a callback that shows no message of its own (a frame) leaves the
+        message and ``error`` as they are when it succeeds. An interruption (Ctrl-C, the
+        kernel's stop button) is shown like an error; the panel keeps its last good run.
+        """
+        if self.closed:
+            return
+        busy = self.run_button is not None and action == self.run and not self.running
+        if busy:
+            self._busy(True)
+        caught = []
+        try:
+            if message:
+                with _WARNINGS, warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always")
+                    action(*args)
+            else:  # a frame: nothing in it warns, and it must never wait for another panel's run
                 action(*args)
-        except Exception as exc:  # noqa: BLE001 - shown to the student, kept in self.error
-            self.error = f"{type(exc).__name__}: {exc}"
-            self.message.value = (f"<span style='color:#b00020'><b>Error</b> — "
-                                  f"{html.escape(self.error)}</span>")
+        except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - shown to the student, kept in error
+            if isinstance(exc, KeyboardInterrupt):
+                exc = KeyboardInterrupt("interrupted; the figures show the last complete run")
+            self._show_error(exc)
+            return
+        finally:
+            if busy:
+                self._busy(False)
+        if not message:
             return
         self.error = None
         if caught:
             notes = "".join(f"<br><span style='color:#a15c00'><b>Warning</b> — {html.escape(str(w.message))}"
                             f"</span>" for w in caught)
-            self.message.value += notes
+            self._set_message(self._lines + notes)
 
-    def _render(self, *indices):
-        """Put the views' PNGs into their Image widgets (all, or those given)."""
-        for i in indices or range(len(self.views)):
-            self.images[i].value = self.views[i].png()
+    def _show_error(self, exc):
+        self.error = f"{type(exc).__name__}: {exc}"
+        self._set_message(f"<span style='color:#b00020'><b>Error</b> — {html.escape(self.error)}</span>")
+
+    def _set_message(self, lines):
+        self._lines = lines
+        self.message.value = lines
 
     def _stale(self):
-        self.message.value = "Settings changed: press <b>Run controller</b> to run the controller with them."
+        if self.closed:
+            return
+        if self.running:
+            self._pending = True
+        self.message.value = (self._lines + "<br>" if self._lines else "") + STALE
 
     def _set_frames(self):
         """Point the Play/frame widgets at the new run's last frame (drawn already)."""
@@ -250,3 +463,23 @@ class Panel:
             self.play.value = self.frame.value = last
         finally:
             self._quiet = False
+
+    # ------------------------------------------------------------------ the end
+    def close(self):
+        """Close the panel's widgets and free its figures and runs (it shows nothing afterwards).
+        Re-executing the cell that made a panel does this for the panel it made before."""
+        if self.closed:
+            return
+        self.closed = True
+        with self._lock:
+            parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
+                     self._link, self._heading, getattr(self, "_frame_box", None), self._image_box, self.widget]
+            for part in parts:
+                if part is not None:
+                    part.close()
+            for view in self.views:
+                view.close()
+            self.trajectory = self.result = self._shown = None
+            self.state = {}
+            self._compute = self._draw = self._static = None
+            self.animation = None
