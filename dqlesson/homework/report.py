@@ -112,8 +112,11 @@ def show(report):
         The report to show. IPython comes with ipywidgets, a dependency of dqlesson; outside a
         kernel its ``display`` prints the text.
     """
-    from IPython.display import display   # here, not at import: a check need not load IPython
-    display(report)
+    try:
+        from IPython.display import display   # here, not at import: a check need not load IPython
+        display(report)
+    except Exception:  # noqa: BLE001 — showing a report never raises
+        print(report)
 
 
 # ---------------------------------------------------------------------- numbers in messages

@@ -1,28 +1,34 @@
 r"""Part 1 of the homework: the student's 2-DoF planar robot class, method by method.
 
 :func:`two_dof_planar_robot_report` builds the student's class with each pair of
-:data:`LENGTHS`, checks that the constructor keeps the lengths, then compares ``fkm`` and
+:data:`LENGTHS`, checks that the robot keeps its lengths, compares ``fkm`` and
 ``translation_jacobian`` with dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot` on every
-joint value of :data:`CONFIGURATIONS`, and looks for the elbow and the end effector in what
-``plot`` draws. A wrong method is reported with the first input that exposed it, and with the
-usual mistake (:data:`FKM_MISTAKES`, :data:`JACOBIAN_MISTAKES`) that explains all its answers,
-if one does.
+joint value of :data:`CONFIGURATIONS`, and looks in what ``plot`` draws for the two links:
+base → elbow → end effector. Answers are compared as values (any container, shape or number
+type; see :mod:`~dqlesson.homework.values`) within :data:`FKM_TOLERANCE` and
+:data:`JACOBIAN_TOLERANCE`. A wrong method is reported with the first input that exposed it
+and, when one usual mistake of :mod:`~dqlesson.homework.mistakes` explains all its answers,
+that mistake. dqlesson's own robot class (or methods inherited from it) is refused: the check
+judges the student's work.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from .. import lesson
-from ..dq import DQ, translation
-from ..robots import TwoDofPlanarRobot
+from ..dq import DQ
+from . import mistakes
+from .figures import watch_drawing
 from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, matrix_text, number_text, show,
                      theta_text, vector_text)
-from .sandbox import call, drawn_points, new_figures
+from .sandbox import call, call_with_theta, dqlesson_origin, time_budget
+from .values import dq_coefficients, jacobian_of, number_of, stored_lengths, translation_of
 
-__all__ = ["LENGTHS", "CONFIGURATIONS", "RELATIVE_TOLERANCE", "FKM_MISTAKES", "JACOBIAN_MISTAKES",
-           "two_dof_planar_robot_report", "check_two_dof_planar_robot"]
+__all__ = ["LENGTHS", "CONFIGURATIONS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE", "two_dof_planar_robot_report",
+           "check_two_dof_planar_robot"]
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
 #: messages name first, so it is the most telling (l1 != l2).
@@ -34,220 +40,61 @@ CONFIGURATIONS = ((0.3, -1.2), lesson.HOMEWORK_THETA0,
                   *(tuple(round(float(v), 4) for v in row)
                     for row in np.random.default_rng(2024).uniform(-math.pi, math.pi, size=(4, 2))))
 
-#: Agreement asked of fkm and the Jacobian, relative to the robot's reach.
-RELATIVE_TOLERANCE = 1e-9
-#: The agreement [m] asked of a usual mistake to explain every answer (one for all lengths).
-DIAGNOSIS_TOLERANCE = RELATIVE_TOLERANCE * 4
-#: How near [m] a drawn point must be to the elbow and to the end effector.
+#: Agreement asked of fkm, relative to the robot's reach l1 + l2: rounding noise passes, any
+#: mistake of the catalogue is more than 1e-2 away.
+FKM_TOLERANCE = 1e-6
+#: Agreement asked of the Jacobian, relative to the reach: a numerical derivative passes —
+#: forward differences err by about h·reach/2, so any step h up to 2e-5 rad does.
+JACOBIAN_TOLERANCE = 1e-5
+#: Answers this close (relative to the reach) but outside the tolerance get the hint that
+#: they are nearly right (rounded numbers, too large a differentiation step).
+NEARLY = 1e-2
+#: How near [m, relative to the reach] a drawn point must be to the base, the elbow and the end effector.
 PLOT_TOLERANCE = 1e-6
-#: How near a stored attribute must be to a length (relative) to count as keeping it.
+#: How near a stored length must be to the given one (relative).
 LENGTH_MATCH = 1e-12
-#: How near a unit dual quaternion's norm and its real product must be to 1 and 0.
-UNIT_TOLERANCE = 1e-9
 
 #: The methods the class must have.
 METHODS = ("fkm", "translation_jacobian", "plot")
 
 
-# ---------------------------------------------------------------------- the reference
-def _planar(x, y):
-    return np.array([x, y, 0.0])
-
-
-def _fkm(l1, l2, a, b):
-    """The reference translation ``(x, y, z)`` from dqlesson's robot (DQ products)."""
-    return TwoDofPlanarRobot(l1, l2).fkm([a, b]).vec3()
-
-
-def _jacobian(l1, l2, a, b):
-    """The reference translation Jacobian (3, 2) from dqlesson's robot."""
-    return TwoDofPlanarRobot(l1, l2).translation_jacobian([a, b])
-
-
-#: The usual mistakes in fkm: ``(what it looks like, the function (l1, l2, θ1, θ2) -> xyz a
-#: faulty fkm computes instead)``, tried in this order.
-FKM_MISTAKES = (
-    ("l1 and l2 are swapped", lambda l1, l2, a, b: _fkm(l2, l1, a, b)),
-    ("θ2 is used as an absolute angle: it is measured from the first link, so the second link "
-     "points at θ1 + θ2", lambda l1, l2, a, b: _planar(l1 * math.cos(a) + l2 * math.cos(b),
-                                                        l1 * math.sin(a) + l2 * math.sin(b))),
-    ("the angles are taken as degrees: they are radians", lambda l1, l2, a, b: _fkm(l1, l2, math.radians(a), math.radians(b))),
-    ("l2 is ignored (only the first link counts)", lambda l1, l2, a, b: _planar(l1 * math.cos(a), l1 * math.sin(a))),
-    ("l1 is used for both links", lambda l1, l2, a, b: _fkm(l1, l1, a, b)),
-    ("each rotation turns by 2θ: the rotation by θ about z is cos(θ/2) + k̂ sin(θ/2)",
-     lambda l1, l2, a, b: _fkm(l1, l2, 2 * a, 2 * b)),
-    ("the translations lack their ½: a link of length l is 1 + ½ε l î",
-     lambda l1, l2, a, b: _fkm(2 * l1, 2 * l2, a, b)),
-    ("x and y are swapped", lambda l1, l2, a, b: _fkm(l1, l2, a, b)[[1, 0, 2]]),
-)
-
-#: The usual mistakes in translation_jacobian, as :data:`FKM_MISTAKES` (functions -> (3, 2)).
-JACOBIAN_MISTAKES = (
-    ("the columns are swapped: column i is ∂t/∂θi", lambda l1, l2, a, b: _jacobian(l1, l2, a, b)[:, ::-1]),
-    ("l1 and l2 are swapped", lambda l1, l2, a, b: _jacobian(l2, l1, a, b)),
-    ("θ2 is used as an absolute angle: the second link points at θ1 + θ2",
-     lambda l1, l2, a, b: np.array([[-l1 * math.sin(a), -l2 * math.sin(b)], [l1 * math.cos(a), l2 * math.cos(b)], [0, 0]])),
-    ("the angles are taken as degrees: they are radians",
-     lambda l1, l2, a, b: _jacobian(l1, l2, math.radians(a), math.radians(b))),
-    ("l2 is ignored", lambda l1, l2, a, b: np.array([[-l1 * math.sin(a), 0], [l1 * math.cos(a), 0], [0, 0]])),
-    ("the whole matrix has the wrong sign", lambda l1, l2, a, b: -_jacobian(l1, l2, a, b)),
-)
-
-
-def _diagnose(mistakes, answers, tolerance):
-    """The first mistake that explains every answer.
-
-    Parameters
-    ----------
-    mistakes : sequence of (str, callable)
-        :data:`FKM_MISTAKES` or :data:`JACOBIAN_MISTAKES`.
-    answers : list of ((l1, l2, θ1, θ2), numpy.ndarray)
-        The inputs and what the student's method gave for them.
-    tolerance : float
-        The agreement [m] asked.
-
-    Returns
-    -------
-    str or None
-        The name of the mistake, or None if none explains them all.
-    """
-    for name, model in mistakes:
-        if all(np.allclose(model(*inputs), answer, rtol=0, atol=tolerance) for inputs, answer in answers):
-            return name
-    return None
-
-
-def _sign_slip(answers, tolerance):
-    """Which Jacobian entries have the right size but the wrong sign on every input.
-
-    Parameters and tolerance as in :func:`_diagnose` (the answers are (3, 2) arrays).
-
-    Returns
-    -------
-    str or None
-        The entries, as text, or None if the sizes differ too or no sign is wrong.
-    """
-    wrong = np.zeros((3, 2), dtype=bool)
-    for (l1, l2, a, b), answer in answers:
-        expected = _jacobian(l1, l2, a, b)
-        if not np.allclose(np.abs(answer), np.abs(expected), rtol=0, atol=tolerance):
-            return None
-        wrong |= (np.abs(answer - expected) > tolerance) & (np.abs(expected) > tolerance)
-    if not wrong.any():
-        return None
-    entries = [f"J[{r}, {c}] (∂{'xyz'[r]}/∂θ{c + 1})" for r, c in zip(*np.nonzero(wrong))]
-    return f"{', '.join(entries)} {'has' if len(entries) == 1 else 'have'} the wrong sign (a sign slip)"
-
-
-# ---------------------------------------------------------------------- what came back
-def _as_dq(value):
-    """A dqlesson DQ from a dqlesson DQ or a DQ Robotics one (anything with ``vec8()``), else None."""
-    if isinstance(value, DQ):
-        return value
-    vec8 = getattr(value, "vec8", None)
-    if callable(vec8):
-        ok, q = call(vec8)
-        if ok:
-            try:
-                return DQ([float(c) for c in np.ravel(q)])
-            except (TypeError, ValueError):
-                return None
-    return None
-
-
-def _translation_of(value, tolerance):
-    """What a student's fkm returned, as a translation.
-
-    Parameters
-    ----------
-    value : object
-        The return value: a pure quaternion (dqlesson's or DQ Robotics') or 3 numbers.
-    tolerance : float
-        How near zero [m] the real and dual parts of a pure quaternion must be.
-
-    Returns
-    -------
-    (numpy.ndarray or None, str or None)
-        ``(xyz, None)``, or ``(None, what is wrong)``.
-    """
-    if value is None:
-        return None, "returned None (is the `return` still missing?)"
-    x = _as_dq(value)
-    if x is not None:
-        if x.is_symbolic:
-            return None, f"returned the symbolic {x!r}; expected numbers for numeric θ"
-        q = x.vec8()
-        if abs(q[0]) <= tolerance and np.all(np.abs(q[4:]) <= tolerance):
-            return np.array(q[1:4]), None
-        if abs(np.linalg.norm(q[:4]) - 1) <= UNIT_TOLERANCE and abs(q[:4] @ q[4:]) <= UNIT_TOLERANCE:
-            t = translation(DQ(list(q)))
-            return None, (f"returned the pose {x!r} (a unit dual quaternion), not the translation; "
-                          f"its translation would be {t!r}: return translation(x)")
-        return None, f"returned {x!r}, which is no translation: expected a pure quaternion x·î + y·ĵ + z·k̂"
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        return None, (f"returned {type(value).__name__} {value!r:.60}; expected a pure quaternion (DQ) "
-                      f"or 3 numbers (x, y, z)")
-    if array.size != 3:
-        return None, (f"returned {array.size} number(s) (shape {array.shape}); expected a pure quaternion "
-                      f"or 3 numbers (x, y, z)")
-    if not np.all(np.isfinite(array)):
-        return None, f"returned {vector_text(array)}, which is not finite"
-    return array.ravel(), None
-
-
-def _jacobian_of(value):
-    """What a student's translation_jacobian returned, as ``(J (3, 2), None)`` or ``(None, what is wrong)``."""
-    if value is None:
-        return None, "returned None (is the `return` still missing?)"
-    if _as_dq(value) is not None:
-        return None, "returned a dual quaternion; expected the 3×2 matrix of vec3 of ∂t/∂θ1, ∂t/∂θ2"
-    try:
-        J = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        return None, f"returned {type(value).__name__}; expected a 3×2 array (rows x, y, z; one column per joint)"
-    if J.shape == (2, 3):
-        return None, "returned shape (2, 3): transposed? Expected 3×2: rows x, y, z; one column per joint"
-    if J.shape == (2, 2):
-        return None, "returned shape (2, 2); expected 3×2 — keep the z row (zeros), as vec3 gives"
-    if J.shape != (3, 2):
-        return None, f"returned shape {J.shape}; expected (3, 2): rows x, y, z; one column per joint"
-    if not np.all(np.isfinite(J)):
-        return None, f"returned {matrix_text(J)}, which is not finite"
-    return J, None
-
-
-# ---------------------------------------------------------------------- the parts
 def _name(cls):
-    return getattr(cls, "__name__", type(cls).__name__)
+    name = getattr(cls, "__name__", None)
+    return name if isinstance(name, str) else type(cls).__name__
 
 
-def _numbers_in(obj):
-    """The real numbers among an object's attributes (one level into sequences)."""
+# ---------------------------------------------------------------------- the constructor
+def _numbers_in(robot):
+    """The real numbers kept by a robot anywhere a user would put them (one level into containers)."""
+    values = list(getattr(robot, "__dict__", {}).values()) if isinstance(getattr(robot, "__dict__", None), dict) else []
+    for klass in type(robot).__mro__:
+        for slot in getattr(klass, "__slots__", ()) if isinstance(getattr(klass, "__slots__", ()), (tuple, list)) else ():
+            ok, value = call(getattr, robot, slot)
+            if ok:
+                values.append(value)
+    if isinstance(robot, tuple):
+        values.extend(robot)
     found = []
-    for value in getattr(obj, "__dict__", {}).values():
-        for v in (value if isinstance(value, (list, tuple, np.ndarray)) else [value]):
-            if isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool):
-                found.append(float(v))
+    for value in values:
+        items = value.values() if isinstance(value, dict) else value if isinstance(value, (list, tuple, np.ndarray)) else [value]
+        for item in (np.ravel(items) if isinstance(items, np.ndarray) else items):
+            if not isinstance(item, bool) and number_of(item) is not None:
+                found.append(number_of(item))
     return found
 
 
+def _same(a, b):
+    return math.isclose(a, b, rel_tol=LENGTH_MATCH)
+
+
+@dataclasses.dataclass
+class _Built:
+    robots: dict            # {(l1, l2): robot}
+    pending: str | None     # the constructor's fault if the methods do not show that the lengths are kept
+
+
 def _construct(cls, report):
-    """Build the robots and check the constructor (the row ``constructor``).
-
-    Parameters
-    ----------
-    cls : type
-        The student's class.
-    report : CheckReport
-        Gets the row.
-
-    Returns
-    -------
-    dict or None
-        ``{(l1, l2): robot}`` for every pair of :data:`LENGTHS`, or None if a call failed.
-    """
+    """Build a robot for every pair of :data:`LENGTHS` and judge what they keep (the row ``constructor``)."""
     robots = {}
     for l1, l2 in LENGTHS:
         ok, robot = call(cls, l1, l2)
@@ -255,150 +102,254 @@ def _construct(cls, report):
             report.add("constructor", FAILED, f"{_name(cls)}({number_text(l1)}, {number_text(l2)}) {robot}")
             return None
         robots[l1, l2] = robot
-    missing = [m for m in METHODS if not callable(getattr(robot, m, None))]
+    pending, elsewhere = None, False
     for (l1, l2), robot in robots.items():
-        stored = getattr(robot, "l1", None), getattr(robot, "l2", None)
-        if stored == (l2, l1) and l1 != l2:
-            report.add("constructor", FAILED, f"{_name(cls)}({number_text(l1)}, {number_text(l2)}) stored "
-                                              f"l1={number_text(l2)}, l2={number_text(l1)}: the lengths are swapped")
-            return robots
+        made = f"{_name(cls)}({number_text(l1)}, {number_text(l2)})"
+        stored = stored_lengths(robot)
+        if stored is not None:
+            a, b, how = stored
+            if _same(a, l2) and _same(b, l1) and l1 != l2:
+                report.add("constructor", FAILED, f"{made} keeps {how} = {number_text(a)}, {number_text(b)}: "
+                                                  f"the lengths are swapped")
+                return _Built(robots, None)
+            if not (_same(a, l1) and _same(b, l2)):
+                report.add("constructor", FAILED, f"{made} keeps {how} = {number_text(a)}, {number_text(b)}; "
+                                                  f"expected {number_text(l1)}, {number_text(l2)}")
+                return _Built(robots, None)
+            continue
+        elsewhere = True
         values = _numbers_in(robot)
         for name, value in (("l1", l1), ("l2", l2)):
-            if not any(math.isclose(v, value, rel_tol=LENGTH_MATCH) for v in values):
-                report.add("constructor", FAILED,
-                           f"{_name(cls)}({number_text(l1)}, {number_text(l2)}) keeps no attribute equal to "
-                           f"{name} = {number_text(value)}: store the lengths, e.g. self.{name} = {name}")
-                return robots
-    if missing:
-        report.add("constructor", PASSED, f"stores l1 and l2 (but has no method {', '.join(missing)})")
+            if pending is None and not any(_same(v, value) for v in values):
+                pending = (f"{made} keeps no attribute equal to {name} = {number_text(value)}: store the lengths, "
+                           f"e.g. self.{name} = {name}")
+    if elsewhere:
+        report.add("constructor", PASSED, f"{_name(cls)}(l1, l2) keeps the lengths, though not as l1, l2 or lengths: "
+                                          f"check_position_control then needs l1=…, l2=…")
     else:
-        report.add("constructor", PASSED, f"{_name(cls)}(l1, l2) stores the lengths for {len(LENGTHS)} pairs (l1, l2)")
-    return robots
+        report.add("constructor", PASSED, f"{_name(cls)}(l1, l2) keeps the lengths for {len(LENGTHS)} pairs (l1, l2)")
+    return _Built(robots, pending)
 
 
+def _settle_constructor(report, built):
+    """A constructor whose lengths no attribute shows fails, unless fkm and the Jacobian prove them kept."""
+    if built.pending is None:
+        return
+    methods_right = report.status("fkm") == PASSED and report.status("translation_jacobian") == PASSED
+    index = next(i for i, row in enumerate(report.rows) if row[0] == "constructor")
+    if not methods_right:
+        report.rows[index] = ("constructor", FAILED, built.pending)
+
+
+# ---------------------------------------------------------------------- fkm and the Jacobian
 def _method(robot, name, report):
-    """``robot.<name>``, or None after a failed row ``name`` if it has no such method."""
-    method = getattr(robot, name, None)
-    if not callable(method):
+    """``robot.<name>``, or None after a failed row ``name`` (missing, or dqlesson's own)."""
+    ok, method = call(getattr, robot, name, None)
+    if not ok or not callable(method):
         report.add(name, FAILED, f"the class has no method {name}(theta)")
+        return None
+    origin = dqlesson_origin(method)
+    if origin:
+        report.add(name, FAILED, f"{name} is dqlesson's own (from {origin}), inherited, not written by you: "
+                                 f"write {name} in your class")
         return None
     return method
 
 
-def _check_method(robots, report, name, reference, convert, show_answer, mistakes, more_causes=None):
-    """Compare ``robot.<name>(theta)`` with ``reference(l1, l2, *theta)`` on every input (the row ``name``).
+def _worst_entry(answer, expected):
+    gap = np.abs(np.asarray(answer) - np.asarray(expected))
+    index = np.unravel_index(int(np.argmax(gap)), gap.shape)
+    where = f"J[{index[0]}, {index[1]}]" if gap.ndim == 2 else "xyz"[index[0]]
+    return float(gap[index]), where
 
-    Parameters
-    ----------
-    robots : dict
-        ``{(l1, l2): robot}`` from :func:`_construct`.
-    report : CheckReport
-        Gets the row.
-    name : str
-        The method.
-    reference : callable
-        ``(l1, l2, θ1, θ2) -> array``, the right answer.
-    convert : callable
-        ``(value, tolerance) -> (array, None) or (None, problem text)`` for what came back.
-    show_answer : callable
-        ``(value, array) -> str``: an answer written as the student returned it.
-    mistakes : sequence of (str, callable)
-        The usual mistakes, tried first when an answer is wrong.
-    more_causes : callable, optional
-        ``(answers, tolerance) -> str or None``, tried when no usual mistake explains the answers.
 
-    The first wrong answer is reported, with the mistake that explains all of them, if one does.
-    """
-    answers, first = [], None
+@dataclasses.dataclass(frozen=True)
+class _MethodSpec:
+    name: str
+    reference: object       # (l1, l2, θ1, θ2) -> the right answer
+    read: object            # (value, tolerance, expected) -> (array, None) or (None, problem)
+    show: object            # (value, array) -> text of an answer, written as the student returned it
+    mistakes: tuple
+    tolerance: float        # relative to the reach
+    nearly: str             # the hint for answers that are nearly right
+    more_causes: object = None
+
+
+def _check_method(robots, report, spec):
+    """Compare ``robot.<name>(theta)`` with the reference on every input (the row ``spec.name``)."""
+    answers, first, worst = [], None, 0.0
     for (l1, l2), robot in robots.items():
-        method = _method(robot, name, report)
+        method = _method(robot, spec.name, report)
         if method is None:
             return
-        tolerance = RELATIVE_TOLERANCE * (l1 + l2)
+        tolerance = spec.tolerance * (l1 + l2)
         for theta in CONFIGURATIONS:
-            where = f"{name}({theta_text(theta)}) with {lengths_text(l1, l2)}"
-            ok, value = call(method, list(theta))
-            answer, problem = convert(value, tolerance) if ok else (None, value)
+            where = f"{spec.name}({theta_text(theta)}) with {lengths_text(l1, l2)}"
+            expected = spec.reference(l1, l2, *theta)
+            ok, value = call_with_theta(method, theta)
+            answer, problem = spec.read(value, tolerance, expected) if ok else (None, value)
             if problem:
-                report.add(name, FAILED, f"{where} {problem}")
+                report.add(spec.name, FAILED, f"{where} {problem}")
                 return
             answers.append(((l1, l2, *theta), answer))
-            expected = reference(l1, l2, *theta)
-            if first is None and not np.allclose(answer, expected, rtol=0, atol=tolerance):
-                first = f"{where} gave {show_answer(value, answer)}, expected {show_answer(value, expected)}"
+            gap, entry = _worst_entry(answer, expected)
+            worst = max(worst, gap / (l1 + l2))
+            if first is None and gap > tolerance:
+                given, wanted = spec.show(value, answer), spec.show(value, expected)
+                first = f"{where} gave {given}, expected {wanted}"
+                if given == wanted or gap < 1e-3 * (l1 + l2):
+                    first += f" (they differ by {number_text(gap)} in {entry})"
     if first is None:
-        report.add(name, PASSED, f"right for {len(answers)} inputs ({len(LENGTHS)} length pairs × "
-                                 f"{len(CONFIGURATIONS)} joint values)")
+        report.add(spec.name, PASSED, f"right for {len(answers)} inputs ({len(LENGTHS)} length pairs × "
+                                      f"{len(CONFIGURATIONS)} joint values)")
         return
-    cause = (_diagnose(mistakes, answers, DIAGNOSIS_TOLERANCE)
-             or (more_causes(answers, DIAGNOSIS_TOLERANCE) if more_causes else None))
-    report.add(name, FAILED, first + (f" — it looks as if {cause}" if cause else ""))
+    def within(l1, l2):
+        return 10 * spec.tolerance * (l1 + l2)
+
+    cause = mistakes.diagnose(spec.mistakes, answers, within) or (spec.more_causes(answers, within)
+                                                                  if spec.more_causes else None)
+    if cause:
+        first += f" — it looks as if {cause}"
+    elif worst <= NEARLY:
+        first += (f" — nearly right: every answer agrees to {number_text(worst)} of the reach, but the check asks "
+                  f"{number_text(spec.tolerance)}: {spec.nearly}")
+    report.add(spec.name, FAILED, first)
 
 
-def _check_fkm(robots, report):
-    def show_answer(value, t):
-        return repr(DQ(list(t))) if _as_dq(value) is not None else vector_text(t)
-
-    _check_method(robots, report, "fkm", _fkm, _translation_of, show_answer, FKM_MISTAKES)
+def _show_translation(value, t):
+    q, _ = dq_coefficients(value)
+    return repr(DQ(list(t))) if q is not None else vector_text(t)
 
 
-def _check_jacobian(robots, report):
-    _check_method(robots, report, "translation_jacobian", _jacobian, lambda value, tolerance: _jacobian_of(value),
-                  lambda value, J: matrix_text(J), JACOBIAN_MISTAKES, _sign_slip)
+FKM = _MethodSpec("fkm", mistakes.fkm, lambda value, tolerance, expected: translation_of(value, tolerance),
+                  _show_translation, mistakes.FKM_MISTAKES, FKM_TOLERANCE,
+                  "rounded numbers somewhere (π written as 3.14, lengths rounded)?")
+JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
+                       lambda value, tolerance, expected: jacobian_of(value, expected),
+                       lambda value, J: matrix_text(J), mistakes.JACOBIAN_MISTAKES, JACOBIAN_TOLERANCE,
+                       "a numerical derivative with too large a step? Forward differences err by about h·reach/2: "
+                       "take h = 1e-6 rad, use central differences, or differentiate by hand",
+                       mistakes.sign_slip)
+
+
+# ---------------------------------------------------------------------- plot
+def _plot_problem(drawing, base, elbow, tip, tolerance):
+    """What is wrong with a drawing of the robot (base, elbow, tip as xy), or None."""
+    if drawing.empty:
+        return ("drew nothing: no line or marker in a figure, in your open figures or in what it returned "
+                "(drawing without pyplot? return the figure or the axes)")
+    for name, point in (("base", base), ("elbow (joint 2)", elbow), ("end effector", tip)):
+        if not drawing.has_point(point, tolerance):
+            return f"drew no point at the {name} {vector_text(point)}"
+    if not drawing.paths:
+        return "drew points but no lines: draw the links as lines, base → elbow → end effector"
+    if not drawing.has_segment(base, elbow, tolerance):
+        return f"drew no line from the base to the elbow {vector_text(elbow)} (link 1)"
+    if not drawing.has_segment(elbow, tip, tolerance):
+        if drawing.has_segment(base, tip, tolerance):
+            return (f"drew link 2 from the base to the end effector: link 2 starts at the elbow "
+                    f"{vector_text(elbow)} (the end of link 1)")
+        return f"drew no line from the elbow {vector_text(elbow)} to the end effector {vector_text(tip)} (link 2)"
+    for name, point in (("elbow", elbow), ("end effector", tip)):
+        if not drawing.visible(point, tolerance):
+            (x0, x1), (y0, y1) = drawing.views[0]
+            return (f"puts the {name} {vector_text(point)} outside the axes' limits (x from {number_text(x0)} to "
+                    f"{number_text(x1)}, y from {number_text(y0)} to {number_text(y1)}): make them the reach "
+                    f"l1 + l2 plus a margin")
+    return None
+
+
+def _own_tip(robot, theta, tolerance):
+    """Where the student's own fkm puts the end effector (xy), or None if it gives nothing usable."""
+    method = getattr(robot, "fkm", None)
+    ok, value = call_with_theta(method, theta) if callable(method) else (False, None)
+    t, problem = translation_of(value, tolerance) if ok else (None, "failed")
+    return None if problem else t[:2]
 
 
 def _check_plot(robots, report):
-    """Look for the elbow and the end effector in what ``plot`` draws (the row ``plot``)."""
+    """Look for link 1 (base → elbow) and link 2 (elbow → end effector) in what ``plot`` draws."""
     l1, l2 = LENGTHS[0]
-    plot = _method(robots[l1, l2], "plot", report)
+    robot = robots[l1, l2]
+    plot = _method(robot, "plot", report)
     if plot is None:
         return
+    tolerance = PLOT_TOLERANCE * (l1 + l2)
     for theta in CONFIGURATIONS[:2]:
         where = f"plot({theta_text(theta)}) with {lengths_text(l1, l2)}"
-        with new_figures() as before:
-            ok, value = call(plot, list(theta))
-            points = drawn_points(value, before) if ok else None
-        if not ok:
-            report.add("plot", FAILED, f"{where} {value}")
-            return
-        if points is None:
-            report.add("plot", FAILED, f"{where} drew nothing: no matplotlib figure and no axes returned")
-            return
-        p = TwoDofPlanarRobot(l1, l2).joint_positions(list(theta))
-        for name, point in (("elbow (joint 2)", p[1, :2]), ("end effector", p[2, :2])):
-            if not len(points) or np.min(np.linalg.norm(points - point, axis=1)) > PLOT_TOLERANCE:
-                report.add("plot", FAILED, f"{where} drew no point at the {name} {vector_text(point)}")
-                return
-    report.add("plot", PASSED, "draws the base, the elbow and the end effector where fkm puts them")
+        with watch_drawing() as watch:
+            ok, value = call_with_theta(plot, theta)
+            if ok:
+                ok, value = call(watch.drawing, value)
+        base, elbow, tip = (p[:2] for p in mistakes.joint_positions(l1, l2, *theta))
+        problem = _plot_problem(value, base, elbow, tip, tolerance) if ok else value
+        if problem is None:
+            continue
+        if report.status("fkm") != FAILED or problem.startswith("raised NotImplementedError"):
+            report.add("plot", FAILED, f"{where} {problem}")
+        else:
+            own = _own_tip(robot, theta, tolerance) if ok else None
+            if own is not None and value.has_point(own, tolerance) and not value.has_point(tip, tolerance):
+                report.add("plot", NOT_TESTED, f"{where} draws the end effector at {vector_text(own)}, where your "
+                                               f"fkm puts it: plot uses your fkm — fix that first")
+            else:
+                report.add("plot", NOT_TESTED, f"{where} {problem}; fkm failed, and plot may use it — fix fkm first")
+        return
+    report.add("plot", PASSED, "draws link 1 from the base to the elbow and link 2 on to the end effector, "
+                               f"inside the axes, for {len(CONFIGURATIONS[:2])} postures")
 
 
 # ---------------------------------------------------------------------- the check
+def _refuse_dqlesson(cls, origin, report):
+    report.add("constructor", FAILED, f"{_name(cls)} here is dqlesson's own class (from {origin}), not the one you "
+                                      f"wrote: define class {_name(cls)} in a cell of your notebook (and do not import "
+                                      f"it from dqlesson), then run the check again")
+    for part in METHODS:
+        report.add(part, NOT_TESTED, "needs your own class")
+
+
+def _build_report(cls, report):
+    if not isinstance(cls, type):
+        cls = type(cls)
+    origin = dqlesson_origin(cls)
+    if origin:
+        _refuse_dqlesson(cls, origin, report)
+        return
+    built = _construct(cls, report)
+    if built is None:
+        for part in METHODS:
+            report.add(part, NOT_TESTED, "needs a constructor that runs")
+        return
+    _check_method(built.robots, report, FKM)
+    _check_method(built.robots, report, JACOBIAN)
+    _check_plot(built.robots, report)
+    _settle_constructor(report, built)
+
+
 def two_dof_planar_robot_report(cls) -> CheckReport:
     """Check a student's 2-DoF planar robot class against dqlesson's.
 
     Parameters
     ----------
     cls : type
-        The student's class, built as ``cls(l1, l2)`` (an instance is accepted too and its
-        class used).
+        The student's class, built as ``cls(l1, l2)``; an instance is accepted too, and its
+        class used.
 
     Returns
     -------
     CheckReport
         Rows ``constructor``, ``fkm``, ``translation_jacobian``, ``plot``; the methods are
-        ``"not tested"`` if the constructor cannot be called.
+        ``"not tested"`` if the constructor cannot be called. Never raises: a fault of the
+        check itself becomes a row ``check``. All calls together are bounded by
+        :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT`.
     """
-    report = CheckReport(f"Checking {_name(cls)}")
-    if not isinstance(cls, type):
-        cls = type(cls)
-    robots = _construct(cls, report)
-    if robots is None:
-        for part in METHODS:
-            report.add(part, NOT_TESTED, "needs a constructor that runs")
-        return report
-    _check_fkm(robots, report)
-    _check_jacobian(robots, report)
-    _check_plot(robots, report)
+    report = CheckReport(f"Checking {_name(cls if isinstance(cls, type) else type(cls))}")
+    try:
+        with time_budget():
+            _build_report(cls, report)
+    except Exception as e:  # noqa: BLE001 — a check never raises
+        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your code may be right — "
+                                    f"please tell your instructor")
     return report
 
 

@@ -1,0 +1,270 @@
+"""What a student's ``plot`` drew, found without depending on pyplot's state or disturbing it.
+
+:func:`watch_drawing` runs a plotting call on a fresh current figure of its own, so that the
+``plt.plot(...)`` style lands there and never in a figure the student has open. Afterwards
+:meth:`Watch.drawing` gathers everything the call added, wherever it went: the fresh figure,
+figures the call opened, a ``Figure``/``Axes``/artist (or a list or tuple of them) it returned
+— pyplot-managed or built without pyplot — and artists it added to the student's own open
+figures. On leaving, the check's figures are closed and whatever the call added to the
+student's figures is taken out again, their limits restored and their current figure current
+again.
+
+This module never imports matplotlib: it uses ``pyplot`` only if it is already loaded
+(``dqlesson.drawing`` is the only module that imports it); everything else is found on the
+objects themselves.
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+import warnings
+
+import numpy as np
+
+__all__ = ["Drawing", "Watch", "watch_drawing"]
+
+_NO_LINE = {"None", "none", "", " "}
+
+
+@dataclasses.dataclass
+class Drawing:
+    """The points and lines a plotting call drew, in data coordinates [m].
+
+    Attributes
+    ----------
+    marks : list of numpy.ndarray (k, 2)
+        Every point drawn: line vertices, markers, scatter offsets, circle centres.
+    paths : list of numpy.ndarray (k, 2)
+        The polylines drawn with a visible line, one array each (vertices in drawing order).
+    views : list of ((x0, x1), (y0, y1))
+        The limits of every axes something was drawn in.
+    """
+
+    marks: list = dataclasses.field(default_factory=list)
+    paths: list = dataclasses.field(default_factory=list)
+    views: list = dataclasses.field(default_factory=list)
+
+    @property
+    def empty(self):
+        """True if nothing with a position was drawn."""
+        return not any(len(m) for m in self.marks)
+
+    def has_point(self, p, tolerance):
+        """Whether a drawn point lies within ``tolerance`` of ``p`` (x, y)."""
+        return any(np.any(np.linalg.norm(m - p, axis=1) <= tolerance) for m in self.marks)
+
+    def has_segment(self, a, b, tolerance):
+        """Whether a drawn line runs straight from ``a`` to ``b`` (either way), within ``tolerance``.
+
+        The line must hold a vertex at each end, and every vertex between them (in drawing
+        order) must lie on the segment: a line that goes elsewhere first does not count.
+        """
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        for path in self.paths:
+            near_a = np.nonzero(np.linalg.norm(path - a, axis=1) <= tolerance)[0]
+            near_b = np.nonzero(np.linalg.norm(path - b, axis=1) <= tolerance)[0]
+            for i in near_a:
+                for j in near_b:
+                    lo, hi = sorted((i, j))
+                    if np.all(_distance_to_segment(path[lo:hi + 1], a, b) <= tolerance):
+                        return True
+        return False
+
+    def visible(self, p, tolerance):
+        """Whether ``p`` lies within the limits of some axes drawn in (True if none is known)."""
+        if not self.views:
+            return True
+        return any(x0 - tolerance <= p[0] <= x1 + tolerance and y0 - tolerance <= p[1] <= y1 + tolerance
+                   for (x0, x1), (y0, y1) in ((sorted(x), sorted(y)) for x, y in self.views))
+
+
+def _distance_to_segment(points, a, b):
+    ab = b - a
+    s = np.clip((points - a) @ ab / (ab @ ab), 0.0, 1.0) if ab @ ab > 0 else np.zeros(len(points))
+    return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
+
+
+def _xy(values):
+    array = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
+    return array.reshape(-1, 2) if array.size % 2 == 0 else np.zeros((0, 2))
+
+
+def _add_artist(artist, drawing):
+    """Put one artist's points (and its line, if it has one) into ``drawing``."""
+    if not getattr(artist, "get_visible", lambda: True)():
+        return
+    if hasattr(artist, "get_xydata"):                       # Line2D
+        points = _xy(artist.get_xydata())
+        drawing.marks.append(points)
+        if len(points) > 1 and str(artist.get_linestyle()) not in _NO_LINE:
+            drawing.paths.append(points)
+    elif hasattr(artist, "get_segments"):                   # LineCollection
+        for segment in artist.get_segments():
+            points = _xy(segment)
+            drawing.marks.append(points)
+            drawing.paths.append(points)
+    elif hasattr(artist, "get_offsets"):                    # scatter
+        drawing.marks.append(_xy(artist.get_offsets()))
+    elif hasattr(artist, "get_center"):                     # Circle, Ellipse
+        drawing.marks.append(_xy(artist.get_center()))
+    elif hasattr(artist, "get_xy") and hasattr(artist, "get_closed"):   # Polygon
+        points = _xy(artist.get_xy())
+        drawing.marks.append(points)
+        drawing.paths.append(points)
+
+
+def _artists_of(ax):
+    return [*ax.lines, *ax.collections, *ax.patches]
+
+
+def _is_axes(value):
+    return hasattr(value, "get_lines") and hasattr(value, "collections") and hasattr(value, "get_xlim")
+
+
+def _is_figure(value):
+    return isinstance(getattr(value, "axes", None), list) and hasattr(value, "add_subplot")
+
+
+def _returned(value, axes, artists, depth=0):
+    """The axes and artists inside what a plotting call returned (figures, axes, artists, nested)."""
+    if _is_axes(value):
+        axes.append(value)
+    elif _is_figure(value):
+        axes.extend(value.axes)
+    elif hasattr(value, "get_xydata") or hasattr(value, "get_offsets") or hasattr(value, "get_segments"):
+        artists.append(value)
+    elif depth < 2 and isinstance(value, (list, tuple, np.ndarray)):
+        for item in (value.flat if isinstance(value, np.ndarray) else value):
+            _returned(item, axes, artists, depth + 1)
+
+
+def _pyplot():
+    return sys.modules.get("matplotlib.pyplot")
+
+
+class Watch:
+    """The state of one watched plotting call; made by :func:`watch_drawing`."""
+
+    def __init__(self):
+        self.plt = _pyplot()
+        self.before = {}        # the student's figures: {number: (figure, {axes: (children, limits, autoscale)})}
+        self.active = None
+        self.fresh = None
+        self.added = []         # artists the call put into the student's axes
+        self.new_axes = []      # axes the call put into the student's figures
+        self._show = None
+
+    # ---------------------------------------------------------------- entering and leaving
+    def enter(self):
+        plt = self.plt
+        if plt is None:
+            return
+        manager = sys.modules["matplotlib._pylab_helpers"].Gcf.get_active()
+        self.active = manager.num if manager is not None else None
+        for number in plt.get_fignums():
+            figure = plt.figure(number)
+            self.before[number] = (figure, {ax: ({id(a) for a in _artists_of(ax)}, (ax.get_xlim(), ax.get_ylim()),
+                                                 (ax.get_autoscalex_on(), ax.get_autoscaley_on()))
+                                            for ax in figure.axes})
+        self.fresh = plt.figure()
+        self._show = plt.show
+        plt.show = lambda *args, **kwargs: None
+
+    def leave(self):
+        plt = self.plt
+        if plt is not None:
+            plt.show = self._show
+        self._restore_students_figures()
+        plt = _pyplot()                     # the call may have loaded pyplot itself
+        if plt is None:
+            return
+        for number in set(plt.get_fignums()) - set(self.before):
+            plt.close(number)
+        if self.active in plt.get_fignums():
+            plt.figure(self.active)
+
+    def _restore_students_figures(self):
+        self._find_additions()
+        for artist in self.added:
+            try:
+                artist.remove()
+            except (NotImplementedError, ValueError):
+                pass
+        for ax in self.new_axes:
+            ax.figure.delaxes(ax)
+        for figure, axes in self.before.values():
+            for ax, (_, (xlim, ylim), (auto_x, auto_y)) in axes.items():
+                if ax in figure.axes:
+                    ax.set_xlim(xlim)
+                    ax.set_ylim(ylim)
+                    ax.set_autoscalex_on(auto_x)
+                    ax.set_autoscaley_on(auto_y)
+        self.added, self.new_axes = [], []
+
+    def _find_additions(self):
+        if self.added or self.new_axes:
+            return
+        for figure, axes in self.before.values():
+            for ax in figure.axes:
+                if ax not in axes:
+                    self.new_axes.append(ax)
+                else:
+                    children = axes[ax][0]
+                    self.added.extend(a for a in _artists_of(ax) if id(a) not in children)
+
+    # ---------------------------------------------------------------- what was drawn
+    def drawing(self, returned=None) -> Drawing:
+        """Everything the call drew: what it returned, the check's figures, additions to the student's."""
+        axes, artists = [], []
+        _returned(returned, axes, artists)
+        plt = _pyplot()
+        if plt is not None:
+            for number in plt.get_fignums():
+                if number not in self.before:
+                    axes.extend(plt.figure(number).axes)
+        self._find_additions()
+        axes.extend(self.new_axes)
+        artists.extend(self.added)
+        drawing, seen = Drawing(), set()
+        for ax in axes:
+            if id(ax) in seen:
+                continue
+            seen.add(id(ax))
+            for artist in _artists_of(ax):
+                seen.add(id(artist))
+                _add_artist(artist, drawing)
+            if _artists_of(ax):
+                drawing.views.append((ax.get_xlim(), ax.get_ylim()))
+        for artist in artists:
+            if id(artist) not in seen:
+                seen.add(id(artist))
+                _add_artist(artist, drawing)
+                ax = getattr(artist, "axes", None)
+                if ax is not None and _is_axes(ax):
+                    drawing.views.append((ax.get_xlim(), ax.get_ylim()))
+        return drawing
+
+
+class watch_drawing:
+    """Context manager: a fresh current figure for a plotting call, the student's figures left as they were.
+
+    >>> with watch_drawing() as watch:
+    ...     pass                                      # call the student's plot here
+    >>> watch.drawing().empty
+    True
+    """
+
+    def __enter__(self) -> Watch:
+        self.watch = Watch()
+        self._warnings = warnings.catch_warnings()
+        self._warnings.__enter__()
+        warnings.simplefilter("ignore")               # "non-interactive backend" and the like, once per call
+        self.watch.enter()
+        return self.watch
+
+    def __exit__(self, *exc):
+        try:
+            self.watch.leave()
+        finally:
+            self._warnings.__exit__(*exc)
+        return False

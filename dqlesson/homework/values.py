@@ -1,0 +1,172 @@
+"""What a student's method returned, read as the numbers it is worth — never by its representation.
+
+A translation may come back as a dqlesson ``DQ``, a DQ Robotics ``DQ``, three numbers in a
+list, a numpy row or column, or a sympy matrix; numbers may be Python, numpy or sympy numbers
+(a sympy ``Float`` made by ``sympy.cos(0.3)`` is a number: only free symbols make a value
+symbolic). Singleton dimensions are squeezed. Each reader returns ``(value, None)`` or
+``(None, what is wrong)`` in words a student can act on, and never raises: conversions that
+could run the student's code (``__array__``, ``__float__``, ``vec8``) go through
+:func:`~dqlesson.homework.sandbox.call`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..dq import DQ, translation
+from .report import matrix_text, vector_text
+from .sandbox import call
+
+__all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "translation_of", "jacobian_of", "short_repr", "UNIT_TOLERANCE"]
+
+#: How near a unit dual quaternion's norm and its real product must be to 1 and 0.
+UNIT_TOLERANCE = 1e-9
+
+
+def short_repr(value, length=60):
+    """``repr(value)`` cut to ``length`` characters, or the type's name if repr fails."""
+    ok, text = call(repr, value)
+    text = text if ok and isinstance(text, str) else f"<{type(value).__name__}>"
+    return text if len(text) <= length else text[:length - 3] + "..."
+
+
+def _free_symbols(value):
+    items = np.asarray(value, dtype=object).ravel() if not hasattr(value, "free_symbols") else [value]
+    return set().union(*(getattr(v, "free_symbols", set()) for v in items)) if len(items) else set()
+
+
+def float_array(value):
+    """``value`` as a float array with singleton dimensions squeezed, or ``(None, problem)``.
+
+    >>> import sympy
+    >>> float_array([[sympy.cos(0.0)], [2], [3.5]])
+    (array([1. , 2. , 3.5]), None)
+    >>> float_array([sympy.Symbol("theta1"), 0, 0])[1]
+    'holds symbols (theta1) where numbers are expected: substitute the joint values'
+    """
+    ok, array = call(np.asarray, value, dtype=float)
+    if not ok:
+        ok_obj, objects = call(np.asarray, value, dtype=object)
+        symbols = _free_symbols(objects) if ok_obj else set()
+        if symbols:
+            names = ", ".join(sorted(map(str, symbols)))
+            return None, f"holds symbols ({names}) where numbers are expected: substitute the joint values"
+        return None, f"is {type(value).__name__} {short_repr(value)}, which is not numbers"
+    return np.squeeze(array) if array.ndim else array, None
+
+
+def dq_coefficients(value):
+    """The 8 float coefficients of a dqlesson or DQ Robotics dual quaternion, None for anything else.
+
+    Returns
+    -------
+    (numpy.ndarray or None, str or None)
+        ``(coefficients, None)``, ``(None, problem)`` for a dual quaternion that is not numbers
+        (the problem a noun phrase: "a dual quaternion that holds symbols …"), or ``(None, None)``
+        if ``value`` is no dual quaternion.
+    """
+    if isinstance(value, DQ):
+        coefficients = value.vec8()
+    elif callable(getattr(value, "vec8", None)) and "DQ" in type(value).__name__:
+        ok, coefficients = call(value.vec8)
+        if not ok:
+            return None, f"a dual quaternion whose vec8() {coefficients}"
+    else:
+        return None, None
+    array, problem = float_array(coefficients)
+    if problem:
+        return None, f"a dual quaternion that {problem}"
+    return array.reshape(8), None
+
+
+def translation_of(value, tolerance):
+    """What a student's fkm returned, as a translation (x, y, z).
+
+    Parameters
+    ----------
+    value : object
+        The return value: a pure quaternion (dqlesson's or DQ Robotics'), or 3 numbers in any
+        container or shape (a row, a column).
+    tolerance : float
+        How near zero [m] the real and dual parts of a pure quaternion must be.
+
+    Returns
+    -------
+    (numpy.ndarray or None, str or None)
+        ``(xyz, None)``, or ``(None, what is wrong)`` — starting with a verb, to follow
+        ``fkm([…]) with l1=…, l2=…``.
+    """
+    if value is None:
+        return None, "returned None (is the `return` still missing?)"
+    q, problem = dq_coefficients(value)
+    if problem:
+        return None, f"returned {problem}"
+    if q is not None:
+        if abs(q[0]) <= tolerance and np.all(np.abs(q[4:]) <= tolerance):
+            return q[1:4], None
+        if abs(np.linalg.norm(q[:4]) - 1) <= UNIT_TOLERANCE and abs(q[:4] @ q[4:]) <= UNIT_TOLERANCE:
+            return None, (f"returned the pose {DQ(list(q))!r} (a unit dual quaternion), not the translation; "
+                          f"its translation would be {translation(DQ(list(q)))!r}: return translation(x)")
+        return None, (f"returned {DQ(list(q))!r}, which is no translation: expected a pure quaternion "
+                      f"x·î + y·ĵ + z·k̂")
+    array, problem = float_array(value)
+    if problem:
+        return None, f"returned a value that {problem}; expected a pure quaternion (DQ) or 3 numbers (x, y, z)"
+    if array.size != 3:
+        return None, (f"returned {array.size} number(s) (shape {np.shape(array)}); expected a pure quaternion "
+                      f"or 3 numbers (x, y, z)")
+    array = array.reshape(3)
+    if not np.all(np.isfinite(array)):
+        return None, f"returned {vector_text(array)}, which is not finite"
+    return array, None
+
+
+def jacobian_of(value, expected=None):
+    """What a student's translation_jacobian returned, as ``(J (3, 2), None)`` or ``(None, what is wrong)``.
+
+    Parameters
+    ----------
+    value : object
+        The return value: a 3×2 array-like (list of lists, numpy, sympy Matrix; singleton
+        dimensions squeezed).
+    expected : numpy.ndarray (3, 2), optional
+        The right answer: a (2, 3) answer equal to its transpose is named as such.
+    """
+    if value is None:
+        return None, "returned None (is the `return` still missing?)"
+    q, problem = dq_coefficients(value)
+    if q is not None or problem:
+        return None, "returned a dual quaternion; expected the 3×2 matrix of vec3 of ∂t/∂θ1, ∂t/∂θ2"
+    J, problem = float_array(value)
+    if problem:
+        return None, f"returned a value that {problem}; expected a 3×2 array (rows x, y, z; one column per joint)"
+    if J.shape == (2, 3):
+        if expected is not None and np.allclose(J.T, expected, rtol=0, atol=1e-6 * (1 + np.abs(expected).max())):
+            return None, "returned the transpose (2×3) of the right matrix: return J.T — rows x, y, z; one column per joint"
+        return None, "returned shape (2, 3): transposed? Expected 3×2: rows x, y, z; one column per joint"
+    if J.shape == (2, 2):
+        return None, "returned shape (2, 2); expected 3×2 — keep the z row (zeros), as vec3 gives"
+    if J.shape != (3, 2):
+        return None, f"returned shape {J.shape}; expected (3, 2): rows x, y, z; one column per joint"
+    if not np.all(np.isfinite(J)):
+        return None, f"returned {matrix_text(J)}, which is not finite"
+    return J, None
+
+
+def number_of(value):
+    """``value`` as one finite float, or None (any number type, a one-element container)."""
+    array, problem = float_array(value)
+    return float(array) if problem is None and array.size == 1 and np.isfinite(array) else None
+
+
+def stored_lengths(robot):
+    """``(l1, l2, how)`` as the robot gives them (attributes ``l1``/``l2``, or ``lengths``), or None."""
+    ok1, a = call(getattr, robot, "l1")
+    ok2, b = call(getattr, robot, "l2")
+    if ok1 and ok2 and number_of(a) is not None and number_of(b) is not None:
+        return number_of(a), number_of(b), "l1, l2"
+    ok, lengths = call(getattr, robot, "lengths")
+    if ok:
+        array, problem = float_array(lengths)
+        if problem is None and array.shape == (2,):
+            return float(array[0]), float(array[1]), "lengths"
+    return None

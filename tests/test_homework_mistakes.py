@@ -1,0 +1,42 @@
+"""The catalogues of usual mistakes: every entry is a real mistake (far from the right answer),
+no two entries can be mistaken for each other on the checks' inputs, and a diagnosis is only
+ever shown when one entry explains every answer."""
+import itertools
+
+import numpy as np
+import pytest
+
+from dqlesson.homework import mistakes, robot_class
+
+INPUTS = [(l1, l2, *theta) for l1, l2 in robot_class.LENGTHS for theta in robot_class.CONFIGURATIONS]
+CATALOGUES = {"fkm": (mistakes.FKM_MISTAKES, mistakes.fkm, robot_class.FKM_TOLERANCE),
+              "translation_jacobian": (mistakes.JACOBIAN_MISTAKES, mistakes.jacobian, robot_class.JACOBIAN_TOLERANCE)}
+
+
+def largest_gap(f, g):
+    return max(np.abs(f(*x) - g(*x)).max() / (x[0] + x[1]) for x in INPUTS)
+
+
+@pytest.mark.parametrize("method", CATALOGUES)
+def test_every_mistake_is_far_outside_the_tolerance(method):
+    catalogue, right, tolerance = CATALOGUES[method]
+    for name, model in catalogue:
+        assert largest_gap(model, right) > 1000 * tolerance, name
+
+
+@pytest.mark.parametrize("method", CATALOGUES)
+def test_no_two_mistakes_look_alike(method):
+    catalogue, _, tolerance = CATALOGUES[method]
+    for (a, f), (b, g) in itertools.combinations(catalogue, 2):
+        assert largest_gap(f, g) > 1000 * tolerance, (a, b)
+
+
+def test_a_diagnosis_needs_every_answer_explained():
+    name, model = mistakes.FKM_MISTAKES[0]
+    answers = [(x, model(*x)) for x in INPUTS]
+    def within(l1, l2):
+        return 1e-9 * (l1 + l2)
+
+    assert mistakes.diagnose(mistakes.FKM_MISTAKES, answers, within) == name
+    answers[0] = (INPUTS[0], mistakes.fkm(*INPUTS[0]))          # one answer right (l1 != l2): no longer the swap
+    assert mistakes.diagnose(mistakes.FKM_MISTAKES, answers, within) is None

@@ -1,0 +1,766 @@
+"""Part 1 of the homework check, tried as a class of students would: many right styles, all
+accepted; many usual mistakes, each rejected in the method that has it and, where one known
+mistake explains it, named.
+
+The numbers the messages quote are derived from the check's own inputs
+(``robot_class.LENGTHS``, ``robot_class.CONFIGURATIONS``).
+"""
+import dataclasses
+import functools
+import math
+from typing import NamedTuple
+
+import matplotlib
+import matplotlib.figure
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+import sympy
+
+from dqlesson import D, DQ, E_, P, conj, i_, j_, k_, translation, vec3
+from dqlesson.homework import robot_class, sandbox, two_dof_planar_robot_report
+from dqlesson.robots import PlanarRobot
+from dqlesson.robots import TwoDofPlanarRobot as Reference
+
+matplotlib.use("Agg")
+
+#: The input the messages name first: the first length pair (l1 != l2), the first θ.
+L1, L2 = robot_class.LENGTHS[0]
+THETA = robot_class.CONFIGURATIONS[0]
+WITH = f"with l1={L1:g}, l2={L2:g}"
+AT = f"([{THETA[0]:g}, {THETA[1]:g}]) {WITH}"
+
+
+# ---------------------------------------------------------------------- the textbook answer
+def rot(theta):
+    return math.cos(theta / 2) + k_ * math.sin(theta / 2)
+
+
+def link(length):
+    return 1 + 0.5 * E_ * i_ * length
+
+
+def xyz(t):
+    """A translation as 3 floats, whichever form a student's fkm returns."""
+    return np.asarray(t.vec3() if hasattr(t, "vec3") else t, dtype=float).ravel()
+
+
+class Student:
+    """What the exercise asks: DQ products for fkm, a hand-derived Jacobian, plt.plot."""
+
+    def __init__(self, l1, l2):
+        self.l1 = l1
+        self.l2 = l2
+
+    def pose(self, theta):
+        return rot(theta[0]) * link(self.l1) * rot(theta[1]) * link(self.l2)
+
+    def elbow(self, theta):
+        return vec3(translation(rot(theta[0]) * link(self.l1)))
+
+    def fkm(self, theta):
+        return translation(self.pose(theta))
+
+    def translation_jacobian(self, theta):
+        a, b = theta
+        s1, c1, s12, c12 = math.sin(a), math.cos(a), math.sin(a + b), math.cos(a + b)
+        return np.array([[-self.l1 * s1 - self.l2 * s12, -self.l2 * s12],
+                         [self.l1 * c1 + self.l2 * c12, self.l2 * c12],
+                         [0.0, 0.0]])
+
+    def plot(self, theta):
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        reach = 1.2 * (self.l1 + self.l2)
+        plt.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "r-")
+        plt.plot(0, 0, "o")
+        plt.plot(tip[0], tip[1], "x")
+        plt.xlim(-reach, reach)
+        plt.ylim(-reach, reach)
+        plt.show()
+
+
+# ---------------------------------------------------------------------- right, in other styles
+class ReturnsNumbers(Student):
+    def fkm(self, theta):
+        return list(vec3(super().fkm(theta)))
+
+
+class ClosedForm:
+    """No dual quaternions: sines and cosines, a list of lists for J, an axes-based plot."""
+
+    def __init__(self, l1, l2):
+        self.l1, self.l2 = l1, l2
+
+    def fkm(self, theta):
+        t1, t2 = theta
+        return np.array([self.l1 * np.cos(t1) + self.l2 * np.cos(t1 + t2),
+                         self.l1 * np.sin(t1) + self.l2 * np.sin(t1 + t2), 0.0])
+
+    def translation_jacobian(self, theta):
+        t1, t2 = theta
+        return [[-self.l1 * np.sin(t1) - self.l2 * np.sin(t1 + t2), -self.l2 * np.sin(t1 + t2)],
+                [self.l1 * np.cos(t1) + self.l2 * np.cos(t1 + t2), self.l2 * np.cos(t1 + t2)],
+                [0, 0]]
+
+    def plot(self, theta, ax=None):
+        ax = ax or plt.gca()
+        elbow = [self.l1 * np.cos(theta[0]), self.l1 * np.sin(theta[0])]
+        tip = self.fkm(theta)
+        ax.plot([0, elbow[0]], [0, elbow[1]], "b-", lw=3)          # one line per link
+        ax.plot([elbow[0], tip[0]], [elbow[1], tip[1]], "g-", lw=3)
+        ax.scatter([0], [0], marker="o")
+        ax.scatter([tip[0]], [tip[1]], marker="x")
+        ax.set_aspect("equal")
+        return ax
+
+
+class ForwardDifferences(Student):
+    """The Jacobian by forward differences of fkm (h = 1e-6: error about 5e-7 of the reach)."""
+
+    def translation_jacobian(self, theta, h=1e-6):
+        t0 = xyz(self.fkm(theta))
+        columns = []
+        for i in range(2):
+            moved = np.array(theta, dtype=float)
+            moved[i] += h
+            columns.append((vec3(self.fkm(moved)) - t0) / h)
+        return np.column_stack(columns)
+
+
+class CentralDifferences(Student):
+    def translation_jacobian(self, theta, h=1e-4):
+        columns = []
+        for i in range(2):
+            step = np.zeros(2)
+            step[i] = h
+            columns.append((vec3(self.fkm(np.add(theta, step))) - vec3(self.fkm(np.subtract(theta, step)))) / (2 * h))
+        return np.array(columns).T
+
+
+class SympyOnFloats(Student):
+    """sympy.cos/sympy.sin on floats: sympy Float coefficients, a sympy Matrix for J."""
+
+    def pose(self, theta):
+        r = lambda a: sympy.cos(a / 2) + k_ * sympy.sin(a / 2)  # noqa: E731
+        return r(theta[0]) * link(self.l1) * r(theta[1]) * link(self.l2)
+
+    def translation_jacobian(self, theta):
+        return sympy.Matrix(super().translation_jacobian(theta))
+
+
+@functools.lru_cache(maxsize=None)
+def _lambdified():
+    t1, t2, l1, l2 = sympy.symbols("theta1 theta2 l1 l2")
+    r = lambda a: sympy.cos(a / 2) + k_ * sympy.sin(a / 2)  # noqa: E731
+    t = vec3(translation(r(t1) * (1 + 0.5 * E_ * i_ * l1) * r(t2) * (1 + 0.5 * E_ * i_ * l2)))
+    J = sympy.Matrix(t).jacobian([t1, t2])
+    return sympy.lambdify((t1, t2, l1, l2), list(t)), sympy.lambdify((t1, t2, l1, l2), J)
+
+
+class Lambdified(Student):
+    """Derived once by sympy, evaluated by lambdify."""
+
+    def fkm(self, theta):
+        return _lambdified()[0](*theta, self.l1, self.l2)
+
+    def translation_jacobian(self, theta):
+        return _lambdified()[1](*theta, self.l1, self.l2)
+
+
+class Properties(Student):
+    def __init__(self, l1, l2):
+        self._lengths = (l1, l2)
+
+    l1 = property(lambda self: self._lengths[0])
+    l2 = property(lambda self: self._lengths[1])
+
+
+@dataclasses.dataclass(slots=True)
+class Slotted:
+    l1: float
+    l2: float
+
+    fkm, translation_jacobian, plot, pose, elbow = (Student.fkm, Student.translation_jacobian, Student.plot,
+                                                     Student.pose, Student.elbow)
+
+
+class Tupled(NamedTuple):
+    l1: float
+    l2: float
+
+    fkm, translation_jacobian, plot, pose, elbow = (Student.fkm, Student.translation_jacobian, Student.plot,
+                                                     Student.pose, Student.elbow)
+
+
+class LengthsTuple(Student):
+    """Keeps only ``self.lengths``."""
+
+    def __init__(self, l1, l2):
+        self.lengths = (l1, l2)
+
+    l1 = property(lambda self: self.lengths[0])
+    l2 = property(lambda self: self.lengths[1])
+
+
+class OddNames(Student):
+    """Keeps the lengths as self.a and self.b: nothing the check could read as l1, l2."""
+
+    def __init__(self, l1, l2):
+        self.a, self.b = l1, l2
+
+    def pose(self, theta):
+        return rot(theta[0]) * link(self.a) * rot(theta[1]) * link(self.b)
+
+    def elbow(self, theta):
+        return vec3(translation(rot(theta[0]) * link(self.a)))
+
+    def translation_jacobian(self, theta):
+        return ClosedForm(self.a, self.b).translation_jacobian(theta)
+
+    def plot(self, theta):
+        return ClosedForm(self.a, self.b).plot(theta)
+
+
+class FigureWithoutPyplot(Student):
+    """Builds a Figure without pyplot (nothing in pyplot's list of figures) and returns it."""
+
+    def plot(self, theta):
+        fig = matplotlib.figure.Figure(figsize=(3, 3))
+        ax = fig.add_subplot()
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "k-o")
+        return fig
+
+
+class Subplots(Student):
+    def plot(self, theta):
+        fig, ax = plt.subplots()
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        lines = ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], linewidth=4)
+        ax.plot(tip[0], tip[1], "rx", markersize=12)
+        return fig, ax, lines
+
+
+class ManyPointsPerLink(Student):
+    """Each link drawn through 20 points along it (np.linspace)."""
+
+    def plot(self, theta):
+        elbow, tip = self.elbow(theta)[:2], xyz(self.fkm(theta))[:2]
+        s = np.linspace(0, 1, 20)[:, None]
+        path = np.vstack([s * elbow, elbow + s * (tip - elbow)])
+        return plt.plot(path[:, 0], path[:, 1], "-")
+
+
+class Columns(Student):
+    """θ made a column inside, results returned as columns: (3, 1) and (3, 2) built from them."""
+
+    def fkm(self, theta):
+        theta = np.asarray(theta, dtype=float).reshape(2, 1)
+        return vec3(super().fkm([theta[0, 0], theta[1, 0]])).reshape(3, 1)
+
+    def translation_jacobian(self, theta):
+        theta = np.asarray(theta, dtype=float).reshape(2, 1)
+        return super().translation_jacobian([theta[0, 0], theta[1, 0]]).reshape(1, 3, 2)
+
+
+class WithDQRobotics(Student):
+    """The official DQ Robotics library's DQ for the pose."""
+
+    def fkm(self, theta):
+        from dqrobotics import DQ as RDQ
+        from dqrobotics import translation as rtranslation
+
+        def r(a):
+            return RDQ([math.cos(a / 2), 0, 0, math.sin(a / 2)])
+
+        def t(length):
+            return RDQ([1, 0, 0, 0, 0, 0.5 * length, 0, 0])
+
+        return rtranslation(r(theta[0]) * t(self.l1) * r(theta[1]) * t(self.l2))
+
+
+RIGHT = [Student, ReturnsNumbers, ClosedForm, ForwardDifferences, CentralDifferences, SympyOnFloats, Lambdified,
+         Properties, Slotted, Tupled, LengthsTuple, OddNames, FigureWithoutPyplot, Subplots, ManyPointsPerLink,
+         Columns, WithDQRobotics]
+
+
+def parts(report):
+    """``{part: (status, message)}`` of a report."""
+    return {part: (status, message) for part, status, message in report.rows}
+
+
+@functools.lru_cache(maxsize=None)
+def rows(cls):
+    report = two_dof_planar_robot_report(cls)
+    return report, parts(report)
+
+
+@pytest.mark.parametrize("cls", RIGHT, ids=lambda c: c.__name__)
+def test_every_right_style_passes(cls):
+    report, r = rows(cls)
+    assert report.passed, str(report)
+    assert [p for p, _, _ in report.rows] == ["constructor", "fkm", "translation_jacobian", "plot"]
+    assert plt.get_fignums() == []          # the check closes the figures it made
+
+
+def test_lengths_kept_under_other_names_pass_with_a_word_on_them():
+    _, r = rows(OddNames)
+    assert r["constructor"][0] == "passed" and "not as l1, l2 or lengths" in r["constructor"][1]
+
+
+def test_an_instance_is_accepted_for_the_class():
+    report = two_dof_planar_robot_report(Student(3.0, 4.0))
+    assert report.passed and report.title == "Checking Student", str(report)
+
+
+def test_plot_leaves_the_students_open_figure_alone():
+    fig, ax = plt.subplots()
+    ax.plot([5, 6], [7, 8], label="mine")
+    ax.set_xlim(4, 9)
+    try:
+        report = two_dof_planar_robot_report(Student)
+        assert report.passed, str(report)
+        assert plt.get_fignums() == [fig.number] and plt.gcf() is fig      # still open, still current
+        assert [line.get_label() for line in ax.get_lines()] == ["mine"]  # the test robot was not drawn in it
+        assert ax.get_xlim() == (4, 9)
+    finally:
+        plt.close(fig)
+
+
+def test_plot_into_the_students_own_axes_is_found_and_taken_out_again():
+    fig, ax = plt.subplots()
+
+    class IntoMyAxes(Student):
+        def plot(self, theta):
+            elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+            ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]])
+
+    try:
+        report = two_dof_planar_robot_report(IntoMyAxes)
+        assert report.passed, str(report)
+        assert ax.get_lines() == [] and plt.get_fignums() == [fig.number]
+    finally:
+        plt.close(fig)
+
+
+# ---------------------------------------------------------------------- the usual mistakes
+class SwappedLengths(Student):
+    def __init__(self, l1, l2):
+        super().__init__(l2, l1)
+
+
+class SwappedInFkm(Student):
+    def fkm(self, theta):
+        return translation(rot(theta[0]) * link(self.l2) * rot(theta[1]) * link(self.l1))
+
+
+class AbsoluteTheta2(Student):
+    def fkm(self, theta):
+        a, b = theta
+        return DQ([self.l1 * math.cos(a) + self.l2 * math.cos(b), self.l1 * math.sin(a) + self.l2 * math.sin(b), 0])
+
+
+class AbsoluteTheta2Jacobian(Student):
+    def translation_jacobian(self, theta):
+        a, b = theta
+        return np.array([[-self.l1 * math.sin(a), -self.l2 * math.sin(b)],
+                         [self.l1 * math.cos(a), self.l2 * math.cos(b)], [0, 0]])
+
+
+class Degrees(Student):
+    def fkm(self, theta):
+        return super().fkm([math.radians(t) for t in theta])
+
+
+class DegreesJacobian(Student):
+    def translation_jacobian(self, theta):
+        return super().translation_jacobian([math.radians(t) for t in theta])
+
+
+class ReturnsPose(Student):
+    def fkm(self, theta):
+        return self.pose(theta)
+
+
+class IgnoresL2(Student):
+    def fkm(self, theta):
+        return translation(rot(theta[0]) * link(self.l1))
+
+
+class IgnoresL2Jacobian(Student):
+    def translation_jacobian(self, theta):
+        a = theta[0]
+        return np.array([[-self.l1 * math.sin(a), 0], [self.l1 * math.cos(a), 0], [0, 0]])
+
+
+class FullAngle(Student):
+    def pose(self, theta):
+        full = lambda a: math.cos(a) + k_ * math.sin(a)  # noqa: E731 — forgets the half angle
+        return full(theta[0]) * link(self.l1) * full(theta[1]) * link(self.l2)
+
+
+class NoHalfInLinks(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * (1 + E_ * i_ * self.l1) * rot(theta[1]) * (1 + E_ * i_ * self.l2)
+
+
+class DoubledTranslation(Student):
+    def fkm(self, theta):
+        return 2 * translation(self.pose(theta))
+
+
+class MissingTwo(Student):
+    def fkm(self, theta):
+        x = self.pose(theta)
+        return D(x) * conj(P(x))
+
+
+class WrongOrder(Student):
+    def fkm(self, theta):
+        x = self.pose(theta)
+        return 2 * conj(P(x)) * D(x)
+
+
+class SwappedXY(Student):
+    def fkm(self, theta):
+        x, y, z = vec3(super().fkm(theta))
+        return y * i_ + x * j_
+
+
+class TranslateThenRotate(Student):
+    def pose(self, theta):
+        return link(self.l1) * rot(theta[0]) * link(self.l2) * rot(theta[1])
+
+
+class ChangesTheta(Student):
+    def fkm(self, theta):
+        theta[1] = theta[0] + theta[1]             # "absolute angle of link 2", written into the argument
+        a, b = theta
+        return DQ([self.l1 * math.cos(a) + self.l2 * math.cos(b), self.l1 * math.sin(a) + self.l2 * math.sin(b), 0])
+
+
+class ChangesThetaJacobian(Student):
+    def translation_jacobian(self, theta):
+        theta += 0.0
+        theta *= 1.0
+        theta[0] -= 2 * math.pi                    # "wrap the angle"
+        return super().translation_jacobian(theta)
+
+
+class SignSlip(Student):
+    def translation_jacobian(self, theta):
+        J = super().translation_jacobian(theta)
+        J[1, 1] = -J[1, 1]
+        return J
+
+
+class SwappedColumns(Student):
+    def translation_jacobian(self, theta):
+        return super().translation_jacobian(theta)[:, ::-1]
+
+
+class SwappedRows(Student):
+    def translation_jacobian(self, theta):
+        return super().translation_jacobian(theta)[[1, 0, 2]]
+
+
+class Transposed(Student):
+    def translation_jacobian(self, theta):
+        return super().translation_jacobian(theta).T
+
+
+class L1ForBoth(Student):
+    def translation_jacobian(self, theta):
+        return Student(self.l1, self.l1).translation_jacobian(theta)
+
+
+class Column2WithL1(Student):
+    def translation_jacobian(self, theta):
+        J = super().translation_jacobian(theta)
+        J[:, 1] *= self.l1 / self.l2
+        return J
+
+
+class Column1WithoutLink2(Student):
+    def translation_jacobian(self, theta):
+        J = super().translation_jacobian(theta)
+        J[:, 0] -= J[:, 1]
+        return J
+
+
+class NegatedJacobian(Student):
+    def translation_jacobian(self, theta):
+        return -super().translation_jacobian(theta)
+
+
+class CoarseDifferences(ForwardDifferences):
+    def translation_jacobian(self, theta):
+        return super().translation_jacobian(theta, h=1e-3)
+
+
+class V(Student):
+    """Both links drawn from the base."""
+
+    def plot(self, theta):
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        plt.plot([elbow[0], 0, tip[0]], [elbow[1], 0, tip[1]], "r-")
+
+
+class OnlyMarkers(Student):
+    def plot(self, theta):
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        plt.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "o")
+
+
+class NoElbow(Student):
+    def plot(self, theta):
+        tip = xyz(self.fkm(theta))
+        plt.plot([0, tip[0]], [0, tip[1]])
+
+
+class TightLimits(Student):
+    def plot(self, theta):
+        super().plot(theta)
+        plt.xlim(-0.5, 0.5)
+        plt.ylim(-0.5, 0.5)
+
+
+class DrawsNothing(Student):
+    def plot(self, theta):
+        fig = matplotlib.figure.Figure()           # built without pyplot and not returned
+        fig.add_subplot().plot([0, 1], [0, 1])
+
+
+class PlotRaises(Student):
+    def plot(self, theta):
+        raise ZeroDivisionError("division by zero")
+
+
+class MissingReturn(Student):
+    def fkm(self, theta):
+        translation(self.pose(theta))
+
+
+class SymbolicFkm(SympyOnFloats):
+    def fkm(self, theta):
+        return super().fkm(sympy.symbols("theta1 theta2"))          # forgot to substitute theta
+
+
+class Skeleton:
+    """The exercise notebook's unfilled skeleton."""
+
+    def __init__(self, l1, l2):
+        pass
+
+    def fkm(self, theta):
+        raise NotImplementedError("fkm is not written yet")
+
+    def translation_jacobian(self, theta):
+        raise NotImplementedError("translation_jacobian is not written yet")
+
+    def plot(self, theta):
+        raise NotImplementedError("plot is not written yet")
+
+
+class Inherits(Reference):
+    """Subclasses dqlesson's robot and writes only the plot."""
+
+    def plot(self, theta):
+        p = self.joint_positions(theta)
+        plt.plot(p[:, 0], p[:, 1], "k-o")
+
+
+#: (class, the part that fails, words its message must hold). The method is named in every
+#: message (``fkm([θ1, θ2]) with l1=…, l2=…``), the mistake where one explains it.
+MISTAKES = [
+    (SwappedLengths, "constructor", ["keeps l1, l2 = 0.5, 1", "swapped"]),
+    (SwappedInFkm, "fkm", [f"fkm{AT} gave", "expected", "l1 and l2 are swapped"]),
+    (AbsoluteTheta2, "fkm", [f"fkm{AT}", "θ2 is used as an absolute angle"]),
+    (AbsoluteTheta2Jacobian, "translation_jacobian", [f"translation_jacobian{AT}", "absolute angle"]),
+    (Degrees, "fkm", [f"fkm{AT}", "degrees"]),
+    (DegreesJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "degrees"]),
+    (ReturnsPose, "fkm", [f"fkm{AT}", "returned the pose", "return translation(x)"]),
+    (IgnoresL2, "fkm", [f"fkm{AT}", "l2 is ignored"]),
+    (IgnoresL2Jacobian, "translation_jacobian", [f"translation_jacobian{AT}", "l2 is ignored"]),
+    (FullAngle, "fkm", [f"fkm{AT}", "2θ", "cos(θ/2)"]),
+    (NoHalfInLinks, "fkm", [f"fkm{AT}", "twice as far", "lack their ½", "doubled"]),
+    (DoubledTranslation, "fkm", [f"fkm{AT}", "twice as far", "already is 2·D(x)·P(x)*"]),
+    (MissingTwo, "fkm", [f"fkm{AT}", "half as far", "factor 2 is missing"]),
+    (WrongOrder, "fkm", [f"fkm{AT}", "2·P(x)*·D(x)"]),
+    (SwappedXY, "fkm", [f"fkm{AT}", "x and y are swapped"]),
+    (TranslateThenRotate, "fkm", [f"fkm{AT}", "turn, then walk"]),
+    (ChangesTheta, "fkm", [f"fkm{AT} changed its argument in place", "controller"]),
+    (ChangesThetaJacobian, "translation_jacobian", [f"translation_jacobian{AT} changed its argument in place"]),
+    (SignSlip, "translation_jacobian", [f"translation_jacobian{AT}", "sign slip", "J[1, 1] (∂y/∂θ2)"]),
+    (SwappedColumns, "translation_jacobian", [f"translation_jacobian{AT}", "columns are swapped"]),
+    (SwappedRows, "translation_jacobian", [f"translation_jacobian{AT}", "x and y rows are swapped"]),
+    (Transposed, "translation_jacobian", [f"translation_jacobian{AT}", "the transpose", "return J.T"]),
+    (L1ForBoth, "translation_jacobian", [f"translation_jacobian{AT}", "l1 is used for both links"]),
+    (Column2WithL1, "translation_jacobian", [f"translation_jacobian{AT}", "column 2 (∂t/∂θ2) has l1"]),
+    (Column1WithoutLink2, "translation_jacobian", [f"translation_jacobian{AT}", "column 1 lacks link 2"]),
+    (NegatedJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "wrong sign"]),
+    (CoarseDifferences, "translation_jacobian", [f"translation_jacobian{AT}", "nearly right", "too large a step"]),
+    (V, "plot", [f"plot{AT}", "link 2 from the base", "starts at the elbow"]),
+    (OnlyMarkers, "plot", [f"plot{AT}", "no lines"]),
+    (NoElbow, "plot", [f"plot{AT}", "no point at the elbow"]),
+    (TightLimits, "plot", [f"plot{AT}", "outside the axes' limits", "reach"]),
+    (DrawsNothing, "plot", [f"plot{AT} drew nothing", "return the figure"]),
+    (PlotRaises, "plot", [f"plot{AT} raised ZeroDivisionError: division by zero"]),
+    (MissingReturn, "fkm", [f"fkm{AT} returned None", "return"]),
+    (SymbolicFkm, "fkm", [f"fkm{AT}", "symbols (theta1, theta2)"]),
+    (Inherits, "fkm", ["fkm is dqlesson's own (from dqlesson.robots)", "write fkm"]),
+]
+
+# a mistake shows in the method that has it; a plot drawn with a wrong fkm waits for it (not tested)
+ALSO = {SwappedLengths: ["fkm", "translation_jacobian"], Inherits: ["translation_jacobian"]}
+
+
+@pytest.mark.parametrize("cls,part,words", MISTAKES, ids=[m[0].__name__ for m in MISTAKES])
+def test_each_usual_mistake_is_named_in_its_method(cls, part, words):
+    report, r = rows(cls)
+    assert not report.passed
+    status, message = r[part]
+    assert status == "failed", str(report)
+    for word in words:
+        assert word in message, message
+    failed = [p for p, (s, _) in r.items() if s == "failed"]
+    assert failed == [part] + ALSO.get(cls, []), str(report)
+    if r["fkm"][0] == "failed" and part != "plot":
+        assert r["plot"][0] in ("passed", "not tested"), str(report)
+
+
+def test_a_plot_drawn_with_a_wrong_fkm_waits_for_fkm():
+    _, r = rows(SwappedInFkm)
+    assert r["plot"] == ("not tested", r["plot"][1]) and "uses your fkm — fix that first" in r["plot"][1]
+
+
+def test_numbers_that_print_alike_get_their_difference():
+    _, r = rows(CoarseDifferences)
+    message = r["translation_jacobian"][1]
+    gave, expected = message.split(" gave ")[1].split(", expected ")
+    assert "(they differ by" in message and " in J[" in message
+
+
+def test_fkm_message_shows_what_came_back_and_what_was_expected():
+    _, r = rows(SwappedInFkm)
+    expected = Reference(L1, L2).fkm(list(THETA))
+    got = translation(rot(THETA[0]) * link(L2) * rot(THETA[1]) * link(L1))
+    message = r["fkm"][1]
+    assert f"gave {DQ(list(vec3(got)))!r}" in message and f"expected {expected!r}" in message
+    _, r = rows(type("Numbers", (ReturnsNumbers, SwappedInFkm), {}))
+    assert "gave (" in r["fkm"][1]
+
+
+def test_dqlesson_own_class_is_refused_kindly():
+    for given in (Reference, Reference(1, 1), PlanarRobot):
+        report = two_dof_planar_robot_report(given)
+        r = parts(report)
+        assert not report.passed
+        assert r["constructor"][0] == "failed" and "dqlesson's own class (from dqlesson.robots)" in r["constructor"][1]
+        assert "define class" in r["constructor"][1]
+        assert all(r[p] == ("not tested", "needs your own class") for p in ("fkm", "translation_jacobian", "plot"))
+
+
+def test_unfilled_skeleton_says_what_is_missing():
+    report, r = rows(Skeleton)
+    assert not report.passed
+    assert r["constructor"][0] == "failed" and f"keeps no attribute equal to l1 = {L1:g}" in r["constructor"][1]
+    for part in ("fkm", "translation_jacobian", "plot"):
+        assert r[part][0] == "failed"
+        assert f"raised NotImplementedError: {part} is not written yet" in r[part][1]
+
+
+def test_broken_constructor_leaves_the_methods_untested():
+    class NoArgs(Student):
+        def __init__(self):
+            pass
+
+    report, r = rows(NoArgs)
+    assert r["constructor"][0] == "failed" and f"NoArgs({L1:g}, {L2:g}) raised TypeError" in r["constructor"][1]
+    assert all(r[p][0] == "not tested" for p in ("fkm", "translation_jacobian", "plot"))
+
+
+def test_a_wrong_stored_length_is_named():
+    class Rounded(Student):
+        def __init__(self, l1, l2):
+            super().__init__(round(l1 + 0.2, 1), l2)
+
+    _, r = rows(Rounded)
+    assert r["constructor"][0] == "failed" and f"expected {L1:g}, {L2:g}" in r["constructor"][1]
+
+
+TWO_NUMBERS = [1.0, 2.0]            # an xy pair where xyz is asked
+NOT_PURE = DQ([1, 2, 3, 4])          # a quaternion with a real part: no translation, no unit pose
+
+
+@pytest.mark.parametrize("result,words", [
+    (None, "returned None"), ("abc", "expected a pure quaternion (DQ) or 3 numbers"),
+    (TWO_NUMBERS, f"returned {len(TWO_NUMBERS)} number(s)"), (NOT_PURE, "which is no translation"),
+    ([np.nan, 0, 0], "not finite"),
+])
+def test_wrong_types_from_fkm_are_described(result, words):
+    cls = type("Odd", (Student,), {"fkm": lambda self, theta: result})
+    _, r = rows(cls)
+    assert r["fkm"][0] == "failed" and words in r["fkm"][1], r["fkm"][1]
+
+
+JACOBIAN_SHAPE = (3, 2)              # rows x, y, z; one column per joint
+
+
+@pytest.mark.parametrize("shape,words", [
+    (JACOBIAN_SHAPE[::-1], "transposed?"), ((2, JACOBIAN_SHAPE[1]), "keep the z row"),
+    (JACOBIAN_SHAPE[:1], f"shape {JACOBIAN_SHAPE[:1]}"),
+])
+def test_wrong_jacobian_shapes_are_described(shape, words):
+    cls = type("Odd", (Student,), {"translation_jacobian": lambda self, theta: np.ones(shape)})
+    _, r = rows(cls)
+    assert r["translation_jacobian"][0] == "failed" and words in r["translation_jacobian"][1]
+
+
+def test_an_endless_method_is_stopped_and_the_others_judged(monkeypatch):
+    class Endless(Student):
+        def fkm(self, theta):
+            while True:
+                pass
+
+    short = sandbox.CALL_TIME_LIMIT / 20
+    monkeypatch.setattr(sandbox, "CALL_TIME_LIMIT", short)
+    r = parts(two_dof_planar_robot_report(Endless))
+    assert r["fkm"][0] == "failed" and f"did not return within {short:g} s" in r["fkm"][1]
+    assert r["translation_jacobian"][0] == "passed"
+
+
+def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
+    class Slow(Student):
+        def fkm(self, theta):
+            import time
+            time.sleep(0.02)
+            return super().fkm(theta)
+
+    monkeypatch.setattr(sandbox, "CHECK_TIME_LIMIT", 0.1)
+    r = parts(two_dof_planar_robot_report(Slow))
+    assert r["fkm"][0] == "failed" and "the check's time for all calls ran out" in r["fkm"][1]
+
+
+def test_a_check_never_raises_even_on_hostile_answers():
+    class Hostile:
+        def __array__(self, *args, **kwargs):
+            raise RuntimeError("no arrays here")
+
+        def __repr__(self):
+            raise RuntimeError("no repr either")
+
+    class Weird(Student):
+        def fkm(self, theta):
+            return Hostile()
+
+        def translation_jacobian(self, theta):
+            return Hostile()
+
+        @property
+        def plot(self):
+            raise RuntimeError("a property that fails")
+
+    report, r = rows(Weird)
+    assert [r[p][0] for p in ("fkm", "translation_jacobian", "plot")] == ["failed"] * 3, str(report)
+    assert "not numbers" in r["fkm"][1] and "has no method plot" in r["plot"][1]
