@@ -165,8 +165,6 @@ def _judge(submission, run, limits, scratch):
             for name in result["missing"]:
                 problems.append(f"{name} is not defined: the cell that makes it is missing or failed")
                 statuses.add("missing cells")
-            for name in result["borrowed"]:
-                problems.append(f"{name} is dqlesson's own robot class, not the student's: part 1 gets no points")
             robot = result["reports"].get("robot")
             if robot:
                 report = CheckReport(robot["title"], [tuple(r) for r in robot["rows"]])

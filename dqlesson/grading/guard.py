@@ -151,26 +151,22 @@ def collect(namespace, robot_name="TwoDofPlanarRobot", history_name="theta_histo
 
     The checks are the homework's own (:func:`~dqlesson.homework.two_dof_planar_robot_report`,
     :func:`~dqlesson.homework.position_control_report`) with the task's numbers, whatever the
-    student passed to them in the notebook. Shown: ``{"reports": [...], "missing": [...],
-    "violations": [...]}``.
+    student passed to them in the notebook (they refuse dqlesson's own robot class). Shown:
+    ``{"reports": {"robot": ..., "controller": ...}, "missing": [...], "violations": [...]}``.
     """
     from IPython.display import display
 
     from ..homework import position_control_report, two_dof_planar_robot_report
-    from ..robots import PlanarRobot
 
-    result = {"reports": {}, "missing": [], "borrowed": [], "violations": violations()}
+    result = {"reports": {}, "missing": []}
     cls = namespace.get(robot_name)
     if cls is None:
         result["missing"].append(robot_name)
-    elif isinstance(cls, type) and issubclass(cls, PlanarRobot) or isinstance(cls, PlanarRobot):
-        result["borrowed"].append(robot_name)
     else:
         result["reports"]["robot"] = _report_data(two_dof_planar_robot_report(cls))
     if history_name not in namespace:
         result["missing"].append(history_name)
     else:
-        robot = cls if cls is not None and not result["borrowed"] else None
-        result["reports"]["controller"] = _report_data(position_control_report(robot, namespace[history_name]))
+        result["reports"]["controller"] = _report_data(position_control_report(cls, namespace[history_name]))
     result["violations"] = violations()
     display({MEDIA_TYPE: result}, raw=True)
