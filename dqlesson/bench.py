@@ -4,12 +4,17 @@ in the same run (never used as a timed test).
 Baseline: the lesson's closed-loop controller for the 1-DoF robot written as a plain
 Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²). Also: batched
 runs against the same runs one at a time, the symbolic derivation for n = 1 … 7 links, and
-the time from a slider change to a re-rendered figure in a panel.
+every panel's response to a drag or a click against its floor (the PNG encoding of what it
+shows, plus the computation for a run), measured right after each action.
 """
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
+import statistics
 import time
+import warnings
 
 import numpy as np
 from sympy.core.cache import clear_cache
@@ -121,31 +126,142 @@ def derivation_rows(max_dof=7):
     return rows
 
 
-def slider_row(repeat=10):
-    """Best seconds from a slider change to a re-rendered figure (FKM panel), and from a
-    **Run controller** click to the redrawn closed-loop panel (lesson defaults)."""
+@dataclasses.dataclass(frozen=True)
+class PanelRow:
+    """One panel action measured n times: medians of its latency and of its floor [s], the
+    median and the largest of their ratios (each action against its own floor), the target
+    ratio, and how many of the n renders had to draw a new background (a time range or a
+    kind of plot the panel had not shown before)."""
+
+    panel: str
+    action: str
+    latency: float
+    floor: float
+    ratio: float
+    worst: float
+    target: float
+    new_backgrounds: int
+    n: int
+
+
+def _encode_seconds(views):
+    """The floor of showing these views: PNG-encoding their pixels, as the panel does."""
+    from .drawing import encode_png
+
+    start = time.perf_counter()
+    for view in views:
+        encode_png(view.figure.canvas)
+    return time.perf_counter() - start
+
+
+def _measure(name, action, panel, steps, *, run, target, views=None):
+    """Latency of each step (a callable that moves sliders and clicks or drags), against its
+    floor measured right after it: encoding the PNGs it showed, plus the computation for a Run."""
+    views = panel.views if views is None else views
+    drawn = sum(view.backgrounds_drawn for view in views)
+    latencies, floors = [], []
+    for step in steps:
+        start = time.perf_counter()
+        step()
+        latencies.append(time.perf_counter() - start)
+        if panel.error:
+            raise RuntimeError(f"the {name} panel failed: {panel.error}")
+        floors.append(_encode_seconds(views) + (panel.timings["compute"] if run else 0.0))
+    ratios = [latency / floor for latency, floor in zip(latencies, floors)]
+    return PanelRow(name, action, statistics.median(latencies), statistics.median(floors), statistics.median(ratios),
+                    max(ratios), target, sum(view.backgrounds_drawn for view in views) - drawn, len(steps))
+
+
+def _slide(panel, name, values):
+    slider = panel.sliders[name]
+    return [functools.partial(setattr, slider, "value", float(v)) for v in values]
+
+
+def _runs(panel, settings):
+    def step(values):
+        for name, value in values.items():
+            panel.sliders[name].value = value
+        panel.run_button.click()
+    return [functools.partial(step, values) for values in settings]
+
+
+#: A student's closed-loop session: new targets (in reach, beyond it, on the circle), new gains
+#: and starts, and back to the lesson's settings; every click is a different run.
+CLOSED_LOOP_SESSION = [dict(tx=0.5), dict(eta=100.0), dict(tx=2.0, ty=2.0), dict(eta=400.0), dict(theta1=-1.0),
+                       dict(tx=0.6, ty=0.8), dict(eta=50.0), dict(tx=-1.5, ty=0.3), dict(eta=200.0, theta1=0.5),
+                       dict(tx=0.16, ty=-0.78, theta1=1.38841), dict(eta=800.0), dict(eta=200.0, tx=0.0, ty=1.2)]
+
+
+def panel_rows(repeat=20):
+    """Every panel's response, measured in-process (the kernel side of a click or a drag):
+    slider → new image for the live panels (target: 4 × the PNG encoding), Run controller →
+    new images for the controller and exploration panels (target: 3 × their computation plus
+    the PNG encoding), frame slider → new frame."""
     from . import widgets  # the panels draw off-screen (no pyplot, no backend to choose)
 
-    panel = widgets.fkm_panel()
-    slider = panel.sliders["theta1"]
-    best_slider = math.inf
-    for x in np.linspace(slider.min, slider.max, repeat + 1)[1:]:
-        before = panel.output.value
-        start = time.perf_counter()
-        slider.value = float(x)  # the handler redraws synchronously
-        elapsed = time.perf_counter() - start
-        if panel.output.value == before or panel.error:
-            raise RuntimeError(f"the FKM panel did not redraw: {panel.error}")
-        best_slider = min(best_slider, elapsed)
+    sweep = np.linspace(0.05, 0.95, repeat)
+    rows = []
+    for name, make, slider_name, spec in [("FKM", widgets.fkm_panel, "theta1", lesson.FKM_THETA),
+                                          ("IKM", widgets.ikm_panel, "tx", lesson.IKM_TX),
+                                          ("DKM", widgets.dkm_panel, "theta1", lesson.DKM_THETA),
+                                          ("IDKM", widgets.idkm_panel, "theta1", lesson.IDKM_THETA)]:
+        panel = make()
+        values = spec.low + sweep * (spec.high - spec.low)
+        rows.append(_measure(name, f"slider {slider_name}", panel, _slide(panel, slider_name, values), run=False,
+                             target=4))
+        panel.close()
+
+    panel = widgets.open_loop_panel()
+    session = [dict(theta1=0.5), dict(vx=-2.0), dict(vz=0.0), dict(theta1=-3.58, vx=3.29, vz=3.5), dict(vy=-4.0),
+               dict(theta1=2.0), dict(vy=3.7), dict(theta1=-3.58)]
+    rows.append(_measure("open loop", "Run controller", panel, _runs(panel, session), run=True, target=3))
+    frames = np.linspace(0, panel.frame.max, repeat).round().astype(int)[::-1]
+    rows.append(_measure("open loop", "frame slider", panel,
+                         [functools.partial(setattr, panel.frame, "value", int(i)) for i in frames], run=False,
+                         target=4, views=panel.views[:1]))
+    panel.close()
+
     panel = widgets.closed_loop_panel()
-    best_run = math.inf
-    for _ in range(max(3, repeat // 3)):
-        start = time.perf_counter()
-        panel.run_button.click()
-        best_run = min(best_run, time.perf_counter() - start)
-    if panel.error:
-        raise RuntimeError(f"the closed-loop panel failed: {panel.error}")
-    return best_slider, best_run
+    rows.append(_measure("closed loop", "Run controller", panel, _runs(panel, CLOSED_LOOP_SESSION), run=True,
+                         target=3))
+    panel.close()
+
+    panel = widgets.closed_loop_panel(TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), theta0=lesson.HOMEWORK_THETA0,
+                                      td=lesson.HOMEWORK_TD[:2])
+    session = [dict(ty=1.5), dict(theta1=0.3), dict(tx=1.0, ty=1.0), dict(eta=100.0), dict(theta2=-1.0),
+               dict(ty=2.5), dict(ty=2.0, tx=0.0, theta1=0.0, theta2=math.pi / 2, eta=200.0), dict(tx=-1.2)]
+    rows.append(_measure("homework closed loop", "Run controller", panel, _runs(panel, session), run=True, target=3))
+    panel.close()
+
+    for name, make, session in [
+            ("gain-sampling map", widgets.gain_sampling_panel,
+             [dict(eta=400.0), dict(tau=0.002), dict(eta=1000.0), dict(tau=0.0005), dict(eta=2400.0, tau=0.001),
+              dict(eta=200.0)]),
+            ("final-point map", widgets.final_point_panel, [dict(distance=1.5), dict(distance=0.3)]),
+            ("singularity", widgets.singularity_panel,
+             [dict(damping=0.2), dict(target_y=2.05), dict(damping=0.05), dict(target_y=1.8), dict(damping=0.1),
+              dict(target_y=2.0)]),
+            ("redundancy", widgets.redundancy_panel,
+             [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the gain map's own runs beyond the stability limit
+            panel = make()
+        rows.append(_measure(name, "Run controller", panel, _runs(panel, session), run=True, target=3))
+        panel.close()
+    return rows
+
+
+def print_panel_rows(rows):
+    print("\nPanels: latency in-process (what the kernel spends on a drag or a click) against its floor, measured")
+    print("right after each action: encoding the PNGs it shows (+ the run's own computation for Run controller).")
+    print("ratio = median over the actions of latency / floor; worst = the largest; new bg = renders that drew a")
+    print("new background (a time range or plot the panel had not shown yet).")
+    print(f"{'panel':22s} {'action':16s} {'latency ms':>10s} {'floor ms':>9s} {'ratio':>6s} {'worst':>6s} "
+          f"{'target':>6s} {'new bg':>7s}")
+    for r in rows:
+        status = "" if r.ratio <= r.target else "  MISSED"
+        print(f"{r.panel:22s} {r.action:16s} {r.latency * 1e3:10.1f} {r.floor * 1e3:9.1f} {r.ratio:6.2f} {r.worst:6.2f} "
+              f"{r.target:6.0f} {r.new_backgrounds:4d}/{r.n:<2d}{status}")
 
 
 def main():
@@ -169,10 +285,7 @@ def main():
     for n, fkm_jacobian, derive in derivation_rows():
         print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
 
-    slider, run = slider_row()
-    print("\nPanels (in-process, without the browser's round trip):")
-    print(f"  FKM slider change -> re-rendered figure     {slider * 1e3:7.1f} ms (best of 10)")
-    print(f"  Run controller click -> closed-loop panel   {run * 1e3:7.1f} ms (lesson defaults, best of 3)")
+    print_panel_rows(panel_rows())
 
 
 if __name__ == "__main__":

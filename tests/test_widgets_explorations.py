@@ -23,8 +23,9 @@ def test_gain_panel_runs_the_chosen_point(ok, drive, gain_panel, lesson_robot, c
                                                 tau=lesson.TAU, max_iterations=gain_map.max_iterations)
     assert (panel.result.iterations, panel.result.converged) == (expected.iterations, expected.converged)
     assert "Warning" in panel.message.value and "eta * tau = 2.4" in panel.message.value
-    legend = panel.figure.axes[1].get_legend()
-    assert "η = 2.4e+03 1/s" in legend.get_texts()[0].get_text()
+    assert "η = 2.4e+03 1/s, τ = 0.001 s, ητ = 2.4" in panel.message.value
+    star = [line for line in panel.figure.axes[0].lines if line.get_label() == "chosen run"][0]
+    assert star.get_xydata().tolist() == [[2400.0, lesson.TAU]]
     assert panel.state["gain_map"] is gain_map  # the map is computed once
 
 

@@ -14,7 +14,8 @@ kinematics.
 For the interactive panels, :class:`RobotArtist` and :class:`TrajectoryAnimation` move the
 artists of an existing drawing instead of drawing it again (a frame costs one PNG render).
 """
-from .maps import plot_final_point_map, plot_gain_sampling_map, plot_joint_paths, plot_manipulability_map
+from .maps import (plot_final_point_map, plot_gain_sampling_map, plot_joint_paths, plot_manipulability_map,
+                   update_final_point_map)
 from .robot import (DISCARDED, IKM_FORMULA, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_ikm,
                     plot_problem_definition, plot_robot, plot_velocity_arrow)
 from .runs import (TrajectoryAnimation, decades, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
@@ -25,7 +26,7 @@ from .views import FigureView, encode_png, new_axes, with_caption
 __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
            "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
            "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
-           "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "plot_manipulability_map",
+           "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
            "plot_damping_comparison", "plot_joint_motion", "plot_joint_paths", "plot_joint_offset", "plot_posture_runs",
            "move_arrow", "new_axes", "encode_png", "with_caption", "sample_title", "decades", "time_limit",
            "REQUESTED", "REALISED", "DISCARDED", "TARGET", "IKM_FORMULA"]

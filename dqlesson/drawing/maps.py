@@ -14,7 +14,8 @@ import numpy as np
 from ..kinematics import wrap_angle
 from .views import new_axes
 
-__all__ = ["plot_gain_sampling_map", "plot_final_point_map", "plot_manipulability_map", "plot_joint_paths"]
+__all__ = ["plot_gain_sampling_map", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
+           "plot_joint_paths"]
 
 #: The manipulability contour is drawn at this fraction of its largest value.
 LOW_MANIPULABILITY = 0.02
@@ -62,6 +63,19 @@ def plot_final_point_map(final_map, axes=None):
     for ax, title in zip(axes, ["where it ends (red: farthest point)", "steps until the rule stops it"]):
         ax.set(xlabel=r"initial angle $\theta_0$ [rad]", ylabel=r"target direction $\varphi_d$ [rad]",
                title=title, aspect="equal")
+    axes[0].figure.suptitle(f"1-DoF robot, $|t_d|$ = {final_map.distance:g} m")
+    return axes
+
+
+def update_final_point_map(axes, final_map):
+    """Show another map of the same grid in the axes of :func:`plot_final_point_map` (its colour
+    meshes, the steps' colour scale and the title change; no axes are made). Returns the axes."""
+    offset, steps = (ax.collections[0] for ax in axes[:2])
+    if offset.get_array().shape != final_map.offset.shape:
+        raise ValueError(f"the map's grid {final_map.offset.shape} is not the one drawn, {offset.get_array().shape}")
+    offset.set_array(np.abs(final_map.offset))
+    steps.set_array(final_map.iterations)
+    steps.norm.vmin, steps.norm.vmax = final_map.iterations.min(), final_map.iterations.max()
     axes[0].figure.suptitle(f"1-DoF robot, $|t_d|$ = {final_map.distance:g} m")
     return axes
 

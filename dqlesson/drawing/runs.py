@@ -283,17 +283,20 @@ class TrajectoryAnimation:
     ``theta[frames[i]]``, the path so far, the target and, with ``velocity_scale`` [m per m/s],
     the desired (open loop) and achieved velocities as arrows. ``frames`` are at most
     ``max_frames`` sample indices (:func:`frame_indices`); ``k`` is the sample shown (None
-    before the first run).
+    before the first run). The title names the sample shown (:func:`sample_title`), or is the
+    fixed ``title`` if one is given (a panel then shows the sample beside its frame slider:
+    a text drawn anew costs more than the rest of a frame).
     """
 
     def __init__(self, robot, trajectory=None, *, theta=None, target=None, limits=2.0, max_frames=100,
-                 velocity_scale=None, figsize=(4.5, 4.5), dpi=80):
+                 velocity_scale=None, figsize=(4.5, 4.5), dpi=80, title=None):
         self.robot, self.limits, self.max_frames = robot, limits, max_frames
         self.view = FigureView(figsize=figsize, dpi=dpi)
         ax = self.view.ax
         start = trajectory.theta[0] if trajectory is not None else (np.zeros(robot.dof) if theta is None else theta)
         self.path, = ax.plot([], [], "-", **PATH_STYLE)
-        self.robot_artist = RobotArtist(robot, start, ax, limits=limits, title="no run yet")
+        self.title = title
+        self.robot_artist = RobotArtist(robot, start, ax, limits=limits, title="no run yet" if title is None else title)
         self.target, = ax.plot([], [], "x", **TARGET_STYLE)
         self.velocity_scale = velocity_scale
         self.arrows = {}
@@ -304,7 +307,8 @@ class TrajectoryAnimation:
             ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="lower left",
                       fontsize="x-small")
         # everything that moves from frame to frame is drawn over a cached background
-        self.view.animate(self.path, *self.robot_artist.artists, self.target, *self.arrows.values(), ax.title)
+        self.view.animate(self.path, *self.robot_artist.artists, self.target, *self.arrows.values(),
+                          *([ax.title] if title is None else []))
         self.trajectory, self.frames, self.k = None, np.zeros(0, dtype=int), None
         if trajectory is not None:
             self.set_trajectory(trajectory, target=target)
@@ -327,7 +331,8 @@ class TrajectoryAnimation:
         velocities = {"desired": run.td_dot, "achieved": run.t_dot}
         for name, arrow in self.arrows.items():
             move_arrow(arrow, run.t[k], self.velocity_scale * velocities[name][k])
-        self.view.ax.set_title(sample_title(run, k))
+        if self.title is None:
+            self.view.ax.set_title(sample_title(run, k))
         self.k = k
         return k
 

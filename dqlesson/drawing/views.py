@@ -27,12 +27,18 @@ The background is keyed by what it shows (each axes' limits, scales, title, labe
 legend texts, the number of its artists), so a change of limits draws and caches a new one
 (at most ``max_backgrounds``, the least recently used goes first). A legend made in an update
 goes into the background (legends are costly to draw and rarely change), keyed by its texts.
+
+An axis whose limits follow the data (the time axis of a run) would make every run a new
+background; :meth:`~FigureView.tile` draws such an axis — ticks, labels, grid lines — into a
+transparent tile of its own, cached by the axis's limits, and pastes it at every render.
 """
 from __future__ import annotations
 
 import collections
 import contextlib
 import io
+
+import numpy as np
 
 __all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid"]
 
@@ -104,7 +110,8 @@ class FigureView:
     (``subplots_adjust``'s left, right, bottom, top, hspace, wspace) fixes it instead, for a
     figure whose legends change from run to run.
 
-    ``renders`` counts the PNGs made, ``backgrounds_drawn`` the full draws among them.
+    ``renders`` counts the PNGs made, ``backgrounds_drawn`` the full draws among them and
+    ``tiles_drawn`` the axis tiles drawn.
     Redrawing thousands of times opens no windows and leaks no figures; :meth:`close` frees
     the figure and its backgrounds at once.
     """
@@ -116,7 +123,7 @@ class FigureView:
         self.margins = margins
         self._layout = (figsize, nrows, ncols, subplot_kw)
         self.figure = self.axes = None
-        self.renders = self.backgrounds_drawn = 0
+        self.renders = self.backgrounds_drawn = self.tiles_drawn = 0
         self.reset()
 
     # ------------------------------------------------------------------ the figure
@@ -133,7 +140,9 @@ class FigureView:
         self.axes = list(self.figure.subplots(nrows, ncols, squeeze=False, **subplot_kw).ravel()) if nrows else []
         self._moving = []       # artists moved in place (animate)
         self._updated = []      # artists of the last update()
+        self._tiled = []        # axes' axes drawn into tiles of their own (tile)
         self._backgrounds = collections.OrderedDict()
+        self._tiles = collections.OrderedDict()
 
     @property
     def ax(self):
@@ -145,8 +154,9 @@ class FigureView:
         if self.figure is not None:
             self.figure.clear()
         self.figure = self.axes = None
-        self._moving, self._updated = [], []
+        self._moving, self._updated, self._tiled = [], [], []
         self._backgrounds = collections.OrderedDict()
+        self._tiles = collections.OrderedDict()
 
     # ------------------------------------------------------------------ what moves
     def animate(self, *artists):
@@ -179,9 +189,19 @@ class FigureView:
                 artist.set_animated(not isinstance(artist, Legend))
             self._updated = made
 
+    def tile(self, *axes):
+        """Draw these axes' axes (``ax.xaxis``, ``ax.yaxis``) into tiles of their own, cached by
+        their limits, scale and label: their limits then leave the background as it is.
+        Returns the axes."""
+        for axis in axes:
+            axis.set_animated(True)
+            self._tiled.append(axis)
+        return axes
+
     def invalidate(self):
-        """Forget the cached backgrounds (after changing an artist that is part of them)."""
+        """Forget the cached backgrounds and tiles (after changing an artist that is part of them)."""
         self._backgrounds.clear()
+        self._tiles.clear()
 
     def _children(self):
         return [child for ax in self.figure.axes for child in ax.get_children()] + list(self.figure.get_children())
@@ -191,10 +211,41 @@ class FigureView:
         key = [tuple(_text(t) for t in self.figure.texts), _still(self.figure),
                tuple(_legend(legend) for legend in self.figure.legends)]
         for ax in self.figure.axes:
-            key.append((tuple(ax.get_position().bounds), ax.get_xlim(), ax.get_ylim(), ax.get_xscale(),
-                        ax.get_yscale(), _text(ax.title), _text(ax._left_title), _text(ax._right_title),
-                        ax.get_xlabel(), ax.get_ylabel(), _still(ax), ax.get_visible(), _legend(ax.get_legend())))
+            x = None if ax.xaxis.get_animated() else (ax.get_xlim(), ax.get_xscale(), ax.get_xlabel())
+            y = None if ax.yaxis.get_animated() else (ax.get_ylim(), ax.get_yscale(), ax.get_ylabel())
+            key.append((tuple(ax.get_position().bounds), x, y, _text(ax.title), _text(ax._left_title),
+                        _text(ax._right_title), _still(ax), ax.get_visible(), _legend(ax.get_legend())))
         return tuple(key)
+
+    def _paste_tile(self, axis, renderer):
+        """Paste the tile of ``axis`` in its current state (drawn and cached if new)."""
+        key = (id(axis), tuple(axis.get_view_interval()), axis.get_scale(), axis.label.get_text())
+        tile = self._tiles.get(key)
+        if tile is None:
+            from matplotlib.backends.backend_agg import RendererAgg
+
+            width, height = self.figure.canvas.get_width_height(physical=True)
+            own = RendererAgg(width, height, self.figure.dpi)
+            own.clear()
+            axis.draw(own)
+            pixels = np.asarray(own.buffer_rgba())
+            rows, columns = np.nonzero(pixels[..., 3])
+            if rows.size:
+                top, bottom, left, right = rows.min(), rows.max() + 1, columns.min(), columns.max() + 1
+                tile = (int(left), int(height - bottom), pixels[top:bottom, left:right][::-1].copy())
+            else:
+                tile = (0, 0, None)
+            self._tiles[key] = tile
+            while len(self._tiles) > 2 * self.max_backgrounds:
+                self._tiles.popitem(last=False)
+            self.tiles_drawn += 1
+        else:
+            self._tiles.move_to_end(key)
+        left, bottom, image = tile
+        if image is not None:
+            gc = renderer.new_gc()
+            renderer.draw_image(gc, left, bottom, image)
+            gc.restore()
 
     # ------------------------------------------------------------------ rendering
     def png(self) -> bytes:
@@ -218,8 +269,11 @@ class FigureView:
             self._backgrounds.move_to_end(key)
             canvas.restore_region(background)
         renderer = canvas.get_renderer()
-        for artist in sorted(self._moving + self._updated, key=lambda a: a.get_zorder()):
-            if artist.get_animated() and artist.get_visible() and artist.figure is not None:
+        tiled = {id(axis) for axis in self._tiled}
+        for artist in sorted(self._tiled + self._moving + self._updated, key=lambda a: a.get_zorder()):
+            if id(artist) in tiled:
+                self._paste_tile(artist, renderer)
+            elif artist.get_animated() and artist.get_visible() and artist.figure is not None:
                 artist.draw(renderer)
         self.renders += 1
         return encode_png(canvas)

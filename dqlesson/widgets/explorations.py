@@ -26,15 +26,20 @@ __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "red
 
 #: The joint-angle axes of the maps: one turn, (−π, π] [rad].
 ANGLES = np.linspace(-math.pi, math.pi, ANGLE_GRID_POINTS)
+#: Fixed ranges of the runs' log axes (every run fits, so that a new run redraws no axes):
+#: error [m] and joint speed [rad/s].
+ERROR_RANGE, SPEED_RANGE = (1e-6, 10.0), (1e-3, 1e7)
 
 
-def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=None):
+def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=None, tiled=()):
     """A Run-button :class:`~dqlesson.widgets.Panel` drawing into one off-screen figure.
 
     With ``background(view)`` (what stays: a map computed once) the figure is drawn once and
     each run adds ``draw(result, axes)`` over it; without, the figure is made anew for each
-    run (maps that change add colour bars)."""
-    view = drawing.FigureView(figsize=figsize, ncols=ncols)
+    run (maps that change add colour bars). ``tiled``: indices of the axes whose x-axis (the
+    run's time or steps) is drawn as a tile of its own (:meth:`~dqlesson.drawing.FigureView.tile`)."""
+    view = drawing.FigureView(figsize=figsize, ncols=ncols, max_backgrounds=4)
+    view.tile(*(view.axes[i].xaxis for i in tiled))
     if background is not None:
         background(view)
 
@@ -64,7 +69,8 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.val
         run = closed_loop_position_control(robot, theta0, td, eta=values["eta"], tau=values["tau"],
                                            max_iterations=gain_map.max_iterations)
         ending = "converged" if run.converged else "did not converge"
-        return Readout([f"ητ = {run.eta * run.tau:.3g}: {ending} after {run.iterations} steps"],
+        return Readout([f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s, ητ = {run.eta * run.tau:.3g}: {ending} after "
+                        f"{run.iterations} steps (★ on the map)"],
                        state={"gain_map": gain_map}, result=run)
 
     point = []
@@ -75,12 +81,10 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.val
 
     def draw(run, axes):
         point[0].set_data([run.eta], [run.tau])
-        drawing.plot_error_norm(run, axes[1], label=f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s",
-                                title="error of the chosen run")
+        drawing.plot_error_norm(run, axes[1], title="error of the chosen run (★)", ylim=ERROR_RANGE)
 
-    panel = _panel("gain-sampling", "Sampling time and gain", sliders, compute, draw, figsize=(10, 3.8), ncols=2,
-                   background=background)
-    return panel
+    return _panel("gain-sampling", "Sampling time and gain", sliders, compute, draw, figsize=(10, 3.8), ncols=2,
+                  background=background, tiled=[1])
 
 
 def final_point_panel():
@@ -96,8 +100,16 @@ def final_point_panel():
         return Readout([f"{np.count_nonzero(final_map.stuck)} of {final_map.stuck.size} runs stopped at the "
                         f"farthest point; the band of such starts is ±{half_width:.2g} rad wide"], result=final_map)
 
-    return _panel("final-point", "Where does the 1-DoF robot go?", sliders, compute, drawing.plot_final_point_map,
-                  figsize=(9, 3.8), ncols=2)
+    view = drawing.FigureView(figsize=(9, 3.8), ncols=2)
+
+    def draw(readout):
+        if len(view.figure.axes) == 2:  # the first map: its colour bars come with it
+            drawing.plot_final_point_map(readout.result, view.axes)
+        else:  # the same grid, new colours: no axes made, the layout stays
+            drawing.update_final_point_map(view.axes, readout.result)
+            view.invalidate()
+
+    return Panel("final-point", "Where does the 1-DoF robot go?", sliders, [view], compute=compute, draw=draw)
 
 
 def singularity_panel():
@@ -122,10 +134,10 @@ def singularity_panel():
 
     def draw(batch, axes):
         drawing.plot_joint_paths(axes[0], [batch.run(0).theta, batch.run(1).theta], ["pseudo-inverse", "damped"])
-        drawing.plot_damping_comparison(batch, axes[1:])
+        drawing.plot_damping_comparison(batch, axes[1:], ylims=(ERROR_RANGE, SPEED_RANGE))
 
     return _panel("singularity", "Singularities of the 2-DoF robot", sliders, compute, draw, figsize=(13, 3.6),
-                  ncols=3, background=background)
+                  ncols=3, background=background, tiled=[1, 2])
 
 
 def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFERENCE, start=REDUNDANT_START):

@@ -36,6 +36,9 @@ __all__ = ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel
 MAX_FRAMES = 100
 #: Length of the open loop's velocity arrows [m per m/s].
 VELOCITY_ARROW_SCALE = 0.1
+#: The controller panels' robot figure: its title stays, the sample shown is named beside
+#: the frame slider (and in the picture for pages without a kernel).
+RUN_TITLE = "The run (frame slider: the sample shown)"
 #: For a robot longer than the lesson's, the target sliders span ± this many times its reach.
 TARGET_SPAN = 1.5
 #: The inverse differential kinematics panel shows ± this many times the reach [m]: close
@@ -272,7 +275,8 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
     sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
     sliders.update(_vector_sliders("v", velocity_sliders, td_dot, "m/s", continuous=False))
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
-                                            max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE)
+                                            max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE,
+                                            title=RUN_TITLE)
     velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, sharex=True)
 
     def compute(values):
@@ -323,8 +327,9 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
-                                            max_frames=max_frames)
+                                            max_frames=max_frames, title=RUN_TITLE)
     error_view = drawing.FigureView(figsize=(5.5, 4.5), margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
+    error_view.tile(error_view.ax.xaxis)  # the time axis follows each run
     # the largest error: from the farthest start to the farthest target of the sliders
     ylim = (ERROR_FLOOR, 10.0 ** math.ceil(math.log10(1.5 * (float(robot.reach) + math.sqrt(2) * target_slider.high))))
 

@@ -189,7 +189,8 @@ class Panel:
     figure : the main matplotlib Figure (``views[0].figure``)
     message : ``ipywidgets.HTML``: the last Readout's lines, warnings, or the error
     run_button : the **Run controller** :class:`RunButton` (None for a live panel)
-    play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation)
+    play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation);
+        ``frame_label`` says which sample the frame shows
     trajectory, result, state : from the last Readout that was computed and drawn without an
         error (None, None, {} before the first); the images always show this Readout
     error : ``"Type: message"`` of the error the message shows, or None (the two always agree)
@@ -220,6 +221,7 @@ class Panel:
                                            style={"description_width": LABEL_WIDTH},
                                            layout=widgets.Layout(width=SLIDER_WIDTH))
             self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
+            self.frame_label = widgets.HTML()  # the sample shown: t = kτ (sample k + 1 of N)
         self.trajectory = self.result = None
         self.state = {}
         self.error = None
@@ -242,7 +244,7 @@ class Panel:
         if self.run_button is not None:
             controls.append(self.run_button)
         if self.play is not None:
-            self._frame_box = widgets.HBox([self.play, self.frame])
+            self._frame_box = widgets.HBox([self.play, self.frame, self.frame_label])
             controls.append(self._frame_box)
         self._image_box = widgets.HBox(self.images)
         box = widgets.VBox([*controls, self.message, self._image_box])
@@ -366,6 +368,7 @@ class Panel:
             start = time.perf_counter()
             self.animation.show(int(i))
             self.images[0].value = self.views[0].png()
+            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
             self.timings["frame"] = time.perf_counter() - start
         finally:
             self._lock.release()
@@ -461,6 +464,7 @@ class Panel:
         try:
             self.play.max = self.frame.max = last
             self.play.value = self.frame.value = last
+            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
         finally:
             self._quiet = False
 
@@ -473,7 +477,7 @@ class Panel:
         self.closed = True
         with self._lock:
             parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
-                     self._link, self._heading, getattr(self, "_frame_box", None), self._image_box, self.widget]
+                     getattr(self, "frame_label", None), self._link, self._heading, getattr(self, "_frame_box", None), self._image_box, self.widget]
             for part in parts:
                 if part is not None:
                     part.close()
