@@ -41,7 +41,8 @@ The modules:
 - :mod:`~dqlesson.homework.robot_class` — part 1, the class: constructor, ``fkm``,
   ``translation_jacobian``, ``plot``;
 - :mod:`~dqlesson.homework.history` — a run read from its θ history, and the law its steps follow;
-- :mod:`~dqlesson.homework.controller` — part 2, the run judged row by row.
+- :mod:`~dqlesson.homework.controller` — part 2, the run judged row by row;
+- :mod:`~dqlesson.homework.checkpoints` — the lesson's short exercises (notebook 01), checked alike.
 
 The task's numbers (start, target, link lengths, η, τ, the stopping threshold) are
 :mod:`dqlesson.lesson`'s.
