@@ -9,6 +9,7 @@ bytes (rows sorted by student, no times, scratch paths and memory addresses mask
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import csv
 import dataclasses
 import html
@@ -287,7 +288,14 @@ def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()
         scratch = Path(scratch).resolve()
         bar = Progress(len(submissions)) if progress else None
         hidden = [folder, *(Path(h).resolve() for h in hidden)]
-        return asyncio.run(_grade_all(submissions, scratch, hidden, limits, jobs, bar))
+        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar)
+        try:
+            asyncio.get_running_loop()
+        except RuntimeError:
+            return asyncio.run(work)
+        # called from a notebook, whose event loop is running: grade in a thread of its own
+        with concurrent.futures.ThreadPoolExecutor(1) as thread:
+            return thread.submit(asyncio.run, work).result()
 
 
 def write_csv(grades, path):
