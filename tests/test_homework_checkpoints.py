@@ -38,7 +38,7 @@ def test_other_branch_names_the_mistake(answer, named):
 def test_unanswered_and_unreadable_answers():
     assert row(cp.checkpoint_report("ikm", "t", None, cp._other_branch_judge(TX, L1)))[1] == NOT_TESTED
     part, status, message = row(cp.checkpoint_report("ikm", "t", "1.5", cp._other_branch_judge(TX, L1)))
-    assert status == FAILED and "not a number" in message
+    assert status == FAILED and "is the text '1.5'" in message
     assert row(cp.checkpoint_report("ikm", "t", sympy.Symbol("x"), cp._other_branch_judge(TX, L1)))[1] == FAILED
     assert not cp.check_stable_range(None, 2, show_report=False)
 

@@ -22,6 +22,7 @@ import numpy as np
 from .. import lesson
 from ..kinematics import wrap_angle
 from .report import FAILED, NOT_TESTED, PASSED, CheckReport, matrix_text, number_text, show
+from .values import float_array
 
 __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_final_error",
            "checkpoint_report"]
@@ -31,26 +32,17 @@ __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range",
 TOLERANCE = 1e-5
 
 
-def _value(answer):
-    """A float array from a number, a list, numpy or sympy (no free symbols), or None if it is none."""
-    if isinstance(answer, (str, bytes)) or getattr(answer, "free_symbols", None):
-        return None
-    try:
-        array = np.asarray(answer.evalf() if hasattr(answer, "evalf") else answer, dtype=float)
-    except (TypeError, ValueError, AttributeError):
-        return None
-    return array if np.all(np.isfinite(array)) else None
-
-
 def checkpoint_report(part, title, answer, judge) -> CheckReport:
     """The report of one exercise: ``judge(value) -> (ok, message)`` decides on the answer's value."""
     report = CheckReport(f"Checkpoint: {title}")
     if answer is None:
         report.add(part, NOT_TESTED, "not answered yet: replace None by your answer")
         return report
-    value = _value(answer)
+    value, problem = (None, f"is the text {answer!r}") if isinstance(answer, (str, bytes)) else float_array(answer)
+    if value is not None and not np.all(np.isfinite(value)):
+        value, problem = None, "is not finite"
     if value is None:
-        report.add(part, FAILED, f"{answer!r} is not a number (or numbers) that can be checked")
+        report.add(part, FAILED, f"your answer {problem}: give a number (or numbers) to check")
         return report
     ok, message = judge(value)
     report.add(part, PASSED if ok else FAILED, message)
