@@ -1,6 +1,7 @@
 """The exercise notebook, filled in as a student fills it — once right, once wrong — and run from
 a clean kernel: the report each check cell shows is the one the student should read."""
 import asyncio
+import concurrent.futures
 from pathlib import Path
 
 import nbformat
@@ -91,7 +92,10 @@ def students():
                                               resources={"metadata": {"path": str(EXERCISE.parent)}}).async_execute()
                                for nb in notebooks.values()))
 
-    asyncio.run(run_all())
+    # in a thread of its own: a browser test earlier in the session may keep an event loop
+    # running in this one, where asyncio.run refuses to start
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        pool.submit(asyncio.run, run_all()).result()
     return {who: shown(nb) for who, nb in notebooks.items()}
 
 
