@@ -38,7 +38,7 @@ import numpy as np
 import sympy
 
 from . import argcheck, symbolic
-from .dq import DQ, is_pure, vec3
+from .dq import DQ, DQ_threshold, is_pure, vec3
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
@@ -53,6 +53,9 @@ MAX_SAMPLES = 1_000_000
 #: that could need more is refused with a ValueError before it starts (or, for a batch whose
 #: runs stop at different steps, as soon as what it recorded would pass the limit).
 MEMORY_LIMIT = 512 * 2 ** 20
+
+#: Damping λ [m] above which the closed form's λ⁴ may overflow: larger λ always take the SVD.
+_LARGEST_CLOSED_FORM_DAMPING = 1e60
 
 #: The classes whose kinematics the compiled fast path reproduces exactly.
 _OWN_ROBOTS = (PlanarRobot, OneDofPlanarRobot, TwoDofPlanarRobot)
@@ -159,24 +162,30 @@ def _law(t, J, td, td_dot, eta, damping):
 
 
 @functools.lru_cache(maxsize=None)
-def _compiled_step(dof: int, module: str):
-    """The law with the closed-form pseudo-inverse, compiled: ``[t, t - td, theta_dot, J theta_dot, det]``."""
+def _compiled_step(dof: int, module: str, damped: bool):
+    """The law with the closed-form pseudo-inverse, compiled: ``[t, t - td, theta_dot, J theta_dot, det]``.
+
+    ``damped=False`` is the same expression with λ = 0 substituted before compiling (fewer
+    operations per step for the common undamped run); its λ argument is then unused.
+    """
     d = derive(dof)
     td = sympy.Matrix(sympy.symbols("td_x td_y td_z", real=True))
     td_dot = sympy.Matrix(sympy.symbols("td_dot_x td_dot_y td_dot_z", real=True))
     eta = sympy.Symbol("eta", nonnegative=True)
-    theta_dot = d.J_pinv * task_velocity(d.t, td, td_dot, eta)
+    J_pinv, gram_det = (d.J_pinv, d.gram_det) if damped else (d.J_pinv.subs(d.damping, 0), d.gram_det.subs(d.damping, 0))
+    theta_dot = J_pinv * task_velocity(d.t, td, td_dot, eta)
     arguments = [*d.theta, *d.lengths, *td, *td_dot, eta, d.damping]
-    return symbolic.lambdify(arguments, [*d.t, *(d.t - td), *theta_dot, *(d.J * theta_dot), d.gram_det], module)
+    return symbolic.lambdify(arguments, [*d.t, *(d.t - td), *theta_dot, *(d.J * theta_dot), gram_det], module)
 
 
-def _error_speed(error, previous, tau, sqrt):
+def _error_speed(row, previous, tau, sqrt):
     r"""The stopping rule's quantity :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\|`.
 
-    ``error`` and ``previous`` are three components (floats, or arrays over runs); one
-    order of operations for single and batched runs, so that both stop at the same step.
+    ``row`` and ``previous`` are step rows ``[t, t - td, ...]``: lists of floats, or, for B runs,
+    arrays indexed by column first (``rows.T``); the error is entries 3 to 5. One order of
+    operations for single and batched runs, so that both stop at the same step.
     """
-    dx, dy, dz = (error[0] - previous[0]) / tau, (error[1] - previous[1]) / tau, (error[2] - previous[2]) / tau
+    dx, dy, dz = (row[3] - previous[3]) / tau, (row[4] - previous[4]) / tau, (row[5] - previous[5]) / tau
     return sqrt(dx * dx + dy * dy + dz * dz)
 
 
@@ -191,18 +200,20 @@ class _FastPath:
 
     def stepper(self, td, td_dot, eta, damping):
         """``(theta, k) -> row``, a list ``[t, t - td, theta_dot, t_dot, det]`` (10 + n numbers) for one run."""
-        step, args = _compiled_step(self.dof, "math"), (*self.chain.lengths, *td, *td_dot, eta, damping)
+        step, args = _compiled_step(self.dof, "math", damping > 0), (*self.chain.lengths, *td, *td_dot, eta, damping)
         inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
-        singular = self.singular
+        singular, fallback = self.singular, self.fallback
+        if damping >= _LARGEST_CLOSED_FORM_DAMPING:  # λ⁴ in the closed form would overflow: the SVD, always
+            return lambda theta, k: [*fallback(np.array([theta]), *inputs)[0], math.nan]
 
         def evaluate(theta, k):
             try:
                 out = step(*theta, *args)
-            except (ZeroDivisionError, OverflowError):  # exactly singular, or λ so large that λ⁴ overflows
-                out = None
-            if out is not None and singular < abs(out[-1]) < math.inf:
-                return out
-            return [*self.fallback(np.array([theta]), *inputs)[0], math.nan]
+                if abs(out[-1]) > singular:
+                    return out
+            except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
+                pass
+            return [*fallback(np.array([theta]), *inputs)[0], math.nan]
 
         return evaluate
 
@@ -212,12 +223,16 @@ class _FastPath:
 
     def batch_step(self, theta, td, td_dot, eta, damping, k=0):
         """Step ``k`` of B runs (arrays (B, ...)): rows (B, 9 + n), as the single path computes them."""
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            out = stack(_compiled_step(self.dof, "numpy")(*theta.T, *self.chain.lengths, *td.T, *td_dot.T, eta,
-                                                           damping), len(theta))
-        # NaN determinants (0/0 at an exact singularity) and infinite ones (λ⁴ overflowing) take the SVD
-        det = np.abs(out[:, -1])
-        exact = ~((det > self.singular) & (det < np.inf))
+        out = np.empty((len(theta), 10 + self.dof))
+        for damped in (False, True):  # each run with the expression its single run uses
+            runs = damping > 0 if damped else damping == 0
+            if runs.any():
+                with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                    step = _compiled_step(self.dof, "numpy", damped)
+                    out[runs] = stack(step(*theta[runs].T, *self.chain.lengths, *td[runs].T, *td_dot[runs].T,
+                                           eta[runs], damping[runs]), np.count_nonzero(runs))
+        # NaN determinants (0/0 at an exact singularity) and huge damping take the SVD
+        exact = ~((np.abs(out[:, -1]) > self.singular) & (damping < _LARGEST_CLOSED_FORM_DAMPING))
         rows = out[:, :-1]
         if exact.any():
             rows[exact] = self.fallback(theta[exact], td[exact], td_dot[exact], eta[exact], damping[exact])
@@ -229,29 +244,35 @@ class _RobotMethods:
 
     def __init__(self, robot, dof):
         self.robot, self.dof = robot, dof
+        self.shapes = {"fkm": (3,), "translation_jacobian": (3, dof)}
+        self.squeezed = {name: np.zeros(shape).squeeze().shape for name, shape in self.shapes.items()}
 
     def _call(self, name, theta, k):
-        method = getattr(self.robot, name)
         theta = [float(v) for v in theta]
-        where = f"{type(self.robot).__name__}.{name}(theta) at step {k} (theta = {theta!r})"
         try:
-            value = method(theta if self.dof > 1 else theta[0])
+            value = getattr(self.robot, name)(theta if self.dof > 1 else theta[0])
         except Exception as exc:  # noqa: BLE001 - re-raised with the method, the step and the input named
-            raise RobotMethodError(f"{where} raised {type(exc).__name__}: {exc}") from exc
-        shape = (3,) if name == "fkm" else (3, self.dof)
-        if name == "fkm" and isinstance(value, DQ):
-            if value.is_symbolic or not (is_pure(value) and value.D() == 0):
-                raise RobotMethodError(f"{where} returned {value!r}: expected a pure quaternion x î + y ĵ + z k̂")
-            value = vec3(value)
+            raise RobotMethodError(f"{self._where(name, theta, k)} raised {type(exc).__name__}: {exc}") from exc
+        shape = self.shapes[name]
+        if isinstance(value, DQ) and name == "fkm":
+            q = value.vec8() if not value.is_symbolic else None
+            if q is None or abs(q[0]) >= DQ_threshold or np.any(np.abs(q[4:]) >= DQ_threshold):
+                raise RobotMethodError(f"{self._where(name, theta, k)} returned {value!r}: expected a pure "
+                                       f"quaternion x î + y ĵ + z k̂")
+            value = q[1:4]
         try:
             array = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
-            raise RobotMethodError(f"{where} returned {value!r}: expected numbers of shape {shape}") from None
-        if array.size != math.prod(shape) or np.squeeze(array).shape != np.squeeze(np.zeros(shape)).shape:
-            raise RobotMethodError(f"{where} returned shape {array.shape}: expected {shape}")
-        if not np.all(np.isfinite(array)):
-            raise RobotMethodError(f"{where} returned {value!r}, which is not finite")
+            raise RobotMethodError(f"{self._where(name, theta, k)} returned {value!r}: expected numbers of "
+                                   f"shape {shape}") from None
+        if array.shape != shape and (array.size != math.prod(shape) or array.squeeze().shape != self.squeezed[name]):
+            raise RobotMethodError(f"{self._where(name, theta, k)} returned shape {array.shape}: expected {shape}")
+        if not np.isfinite(array).all():
+            raise RobotMethodError(f"{self._where(name, theta, k)} returned {value!r}, which is not finite")
         return array.reshape(shape)
+
+    def _where(self, name, theta, k):
+        return f"{type(self.robot).__name__}.{name}(theta) at step {k} (theta = {theta!r})"
 
     def rows(self, theta, td, td_dot, eta, damping, k=0):
         """One step of B runs (arrays (B, ...)) through the methods, at step ``k``."""
@@ -363,17 +384,16 @@ def _run(evaluate, theta, tau, n_steps, dof, threshold=None):
     of 10 + n and n numbers: 8 bytes per number, where lists of floats take 32) and whether the
     rule stopped it."""
     rows, thetas = array.array("d"), array.array("d")
-    previous = None
+    previous, sqrt, isfinite = None, math.sqrt, math.isfinite
     for k in range(n_steps):
         out = evaluate(theta, k)
         rows.extend(out)
         thetas.extend(theta)
         theta = [a + tau * b for a, b in zip(theta, out[6:6 + dof])]
-        if threshold is not None and previous is not None and \
-                _error_speed(out[3:6], previous[3:6], tau, math.sqrt) <= threshold:
+        if threshold is not None and previous is not None and _error_speed(out, previous, tau, sqrt) <= threshold:
             return rows, thetas, True
         previous = out
-        if not all(map(math.isfinite, theta)):
+        if not all(map(isfinite, theta)):
             break
     return rows, thetas, False
 

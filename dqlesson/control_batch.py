@@ -179,10 +179,10 @@ def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=
         following = theta + tau[:, None] * rows[:, 6:6 + n]
         stop = np.zeros(len(active), dtype=bool)
         if threshold is not None and k:
-            stop = _error_speed(rows[:, 3:6].T, previous.T, tau, np.sqrt) <= threshold
+            stop = _error_speed(rows.T, previous.T, tau, np.sqrt) <= threshold
             converged[active[stop]] = True
         stop |= ~np.isfinite(following).all(axis=1)
-        previous = rows[:, 3:6]
+        previous = rows
         if stop.any():
             iterations[active[stop]] = k + 1
             final_theta[active[stop]] = following[stop]

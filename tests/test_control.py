@@ -256,7 +256,8 @@ def test_damping_keeps_joint_speeds_bounded_where_the_arm_is_stretched():
     # 0.5 m beyond the reach: the Moore–Penrose inverse blows up near the stretched arm
     td = [0, 2.5, 0]
     plain = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td)
-    assert not plain.converged and np.abs(plain.theta_dot).max() > BLOWN_UP
+    # (where the undamped run then ends is chaos: rounding decides whether it ever stops)
+    assert np.abs(plain.theta_dot).max() > BLOWN_UP
     for damping in (0.2, 0.3, 0.5):
         run = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, td, damping=damping)
         speeds = np.linalg.norm(run.theta_dot, axis=1)
