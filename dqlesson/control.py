@@ -256,7 +256,7 @@ class _RobotMethods:
         shape = self.shapes[name]
         if isinstance(value, DQ) and name == "fkm":
             q = value.vec8() if not value.is_symbolic else None
-            if q is None or abs(q[0]) >= DQ_threshold or np.any(np.abs(q[4:]) >= DQ_threshold):
+            if q is None or abs(q[0]) >= DQ_threshold or (np.abs(q[4:]) >= DQ_threshold).any():
                 raise RobotMethodError(f"{self._where(name, theta, k)} returned {value!r}: expected a pure "
                                        f"quaternion x î + y ĵ + z k̂")
             value = q[1:4]
