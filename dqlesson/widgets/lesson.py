@@ -41,6 +41,9 @@ VELOCITY_ARROW_SCALE = 0.1
 RUN_TITLE = "The run (frame slider: the sample shown)"
 #: For a robot longer than the lesson's, the target sliders span ± this many times its reach.
 TARGET_SPAN = 1.5
+#: The closed-loop robot figure shows the target sliders' range times this (a target at the
+#: end of a slider is not cut by the axes).
+TARGET_MARGIN = 1.1
 #: The inverse differential kinematics panel shows ± this many times the reach [m]: close
 #: enough that a velocity of 0.2 m/s is a visible arrow (longer ones are cut at the edge).
 IDKM_ZOOM = 1.6
@@ -99,7 +102,11 @@ def _run_summary(robot, limits):
     def static(panel):
         if panel.trajectory is None:
             return panel.views[0].png()
-        return drawing.plot_run_summary(robot, panel.trajectory, limits=limits).png()
+        view = drawing.plot_run_summary(robot, panel.trajectory, limits=limits)
+        try:
+            return view.png()
+        finally:
+            view.close()
 
     return static
 
@@ -321,7 +328,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     """
     robot = _robot(robot)
     target_slider = _target_slider(robot) if target_slider is None else target_slider
-    limits = target_slider.high if limits is None else limits
+    limits = TARGET_MARGIN * target_slider.high if limits is None else limits  # a target at the edge stays in view
     target = [s.value for s in CLOSED_LOOP_TD] if td is None else check_vector(tuple(td)[:2], 2, "td", " in m")
     sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))

@@ -214,7 +214,7 @@ class Panel:
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
         self.run_button = None if live else RunButton(description=RUN, button_style="primary")
-        self.play = self.frame = self._link = None
+        self.play = self.frame = self._link = self.frame_label = self._frame_box = None
         if animation is not None:
             self.play = widgets.Play(min=0, max=0, value=0, interval=60, description="Play")
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
@@ -267,8 +267,8 @@ class Panel:
     # ------------------------------------------------------------------ what a page shows
     @property
     def figure(self):
-        """The main matplotlib Figure."""
-        return self.views[0].figure
+        """The main matplotlib Figure (None once closed)."""
+        return self.views[0].figure if self.views else None
 
     def values(self):
         """The sliders' current values, name -> float; a value that is not a finite number (a NaN
@@ -470,20 +470,29 @@ class Panel:
 
     # ------------------------------------------------------------------ the end
     def close(self):
-        """Close the panel's widgets and free its figures and runs (it shows nothing afterwards).
-        Re-executing the cell that made a panel does this for the panel it made before."""
+        """Close the panel's widgets (with their layouts and styles) and free its figures and
+        runs: the panel shows nothing afterwards, and what still refers to it (IPython's ``Out``)
+        holds only this empty shell. Re-executing the cell that made a panel does this for the
+        panel it made before."""
         if self.closed:
             return
         self.closed = True
         with self._lock:
             parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
-                     getattr(self, "frame_label", None), self._link, self._heading, getattr(self, "_frame_box", None), self._image_box, self.widget]
+                     self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget]
             for part in parts:
-                if part is not None:
-                    part.close()
+                if part is None:
+                    continue
+                for own in (getattr(part, "layout", None), getattr(part, "style", None)):
+                    if isinstance(own, widgets.Widget):
+                        own.close()
+                part.close()
             for view in self.views:
                 view.close()
+            self.sliders, self.views, self.images = {}, [], []
+            self.output = self.message = self.run_button = self.play = self.frame = self.frame_label = None
+            self._link = self._heading = self._frame_box = self._image_box = self.widget = None
             self.trajectory = self.result = self._shown = None
-            self.state = {}
+            self.state, self._lines = {}, ""
             self._compute = self._draw = self._static = None
             self.animation = None

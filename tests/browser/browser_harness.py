@@ -563,6 +563,79 @@ def wait_for_img_change(locator, old_src: str, timeout: float = 30) -> str:
     raise AssertionError(f"image src did not change within {timeout:.0f} s ({str(old_src)[:60]}…)")
 
 
+# Times from an action to the new image, taken in the page (performance.now()), so that
+# Playwright's own round trips are not in them: the kernel's work, the comm messages, the
+# browser decoding the PNG.
+_JS_CLICK_TO_IMAGE = """async ([button, image, timeout]) => {
+  const before = image.getAttribute('src');
+  const start = performance.now();
+  return await new Promise((resolve, reject) => {
+    const observer = new MutationObserver(() => {
+      if (image.getAttribute('src') !== before) { observer.disconnect(); resolve(performance.now() - start); }
+    });
+    observer.observe(image, {attributes: true, attributeFilter: ['src']});
+    setTimeout(() => { observer.disconnect(); reject(new Error('no new image after the click')); }, timeout);
+    button.click();
+  });
+}"""
+
+_JS_WATCH_IMAGE = """([image]) => {
+  const before = image.getAttribute('src');
+  window.__dqNewImage = new Promise(resolve => {
+    const observer = new MutationObserver(() => {
+      if (image.getAttribute('src') !== before) { observer.disconnect(); resolve(performance.now()); }
+    });
+    observer.observe(image, {attributes: true, attributeFilter: ['src']});
+  });
+  return performance.now();
+}"""
+
+_JS_CLICKS = """async ([button, clicks, gap]) => {
+  // `clicks` clicks, `gap` ms apart; resolves when the button says Run controller again, with the
+  // ms from the first click and whether it said Running… meanwhile
+  let sawRunning = false;
+  const label = () => button.innerText.trim();
+  const start = performance.now();
+  for (let i = 0; i < clicks; i++) {
+    button.click();
+    await new Promise(r => setTimeout(r, gap));
+    if (label() !== 'Run controller') sawRunning = true;
+  }
+  while (label() !== 'Run controller') {
+    sawRunning = true;
+    await new Promise(r => setTimeout(r, 10));
+  }
+  return [performance.now() - start, sawRunning];
+}"""
+
+
+def click_to_image_ms(scope, name: str, image, timeout: float = 30) -> float:
+    """Click the button `name` (in the page) and return the ms until `image` shows a new src."""
+    button = scope.get_by_role("button", name=name, exact=True).element_handle(timeout=_ms(timeout))
+    return _page_of(scope).evaluate(_JS_CLICK_TO_IMAGE, [button, image.element_handle(), _ms(timeout)])
+
+
+def slider_to_image_ms(scope, description: str, value: float, image, timeout: float = 30) -> float:
+    """Type `value` into a slider's readout and return the ms from pressing Enter until `image`
+    shows a new src."""
+    page = _page_of(scope)
+    readout = slider(scope, description).locator(".widget-readout")
+    readout.click(timeout=_ms(timeout))
+    page.keyboard.press("ControlOrMeta+a")
+    page.keyboard.type(str(value))
+    start = page.evaluate(_JS_WATCH_IMAGE, [image.element_handle(timeout=_ms(timeout))])
+    page.keyboard.press("Enter")
+    return page.evaluate("() => window.__dqNewImage") - start
+
+
+def rapid_clicks(scope, name: str, clicks: int = 10, gap_ms: float = 20) -> tuple[float, bool]:
+    """Click the button `name` `clicks` times, `gap_ms` apart; returns (ms until it says
+    `name` again, whether it said something else meanwhile)."""
+    button = scope.get_by_role("button", name=name, exact=True).element_handle()
+    elapsed, saw_running = _page_of(scope).evaluate(_JS_CLICKS, [button, clicks, gap_ms])
+    return elapsed, saw_running
+
+
 _JS_PAGE_ERRORS = """() => {
   const found = [];
   const show = el => (el.innerText || el.textContent || '').trim().slice(0, 500);
@@ -624,7 +697,8 @@ def screenshot(page, tmp_path: Path, name: str, show=None) -> Path:
 
 __all__ = [
     "CHROMIUM_ARGS", "DEFAULT_TIMEOUT", "Server", "assert_no_error_outputs", "browser_problem",
-    "browser_required", "chromium_path", "clear_all_outputs", "click_button", "free_port", "kernel_tracebacks",
-    "open_lab_notebook", "open_notebook7", "open_voila", "run_all_cells", "screenshot",
-    "set_slider", "slider", "start_server", "wait_for_img", "wait_for_img_change", "watch_page",
+    "browser_required", "chromium_path", "clear_all_outputs", "click_button", "click_to_image_ms", "free_port",
+    "kernel_tracebacks", "open_lab_notebook", "open_notebook7", "open_voila", "rapid_clicks", "run_all_cells",
+    "screenshot", "set_slider", "slider", "slider_to_image_ms", "start_server", "wait_for_img",
+    "wait_for_img_change", "watch_page",
 ]  # fmt: skip

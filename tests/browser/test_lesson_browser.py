@@ -2,24 +2,29 @@
 press Run controller, play), Voilà (the notebook as an app) and Notebook 7 (widgets render).
 
 Screenshots of every state land in the test's tmp_path. Times from an action to the new
-figure are printed (run with -s to see them); they are measurements, not assertions.
+figure, taken in the page, are printed as medians over several actions (run with -s to see
+them); they are measurements, not assertions.
 """
 
 from __future__ import annotations
 
+import statistics
 import time
 
 from browser_harness import (
     assert_no_error_outputs,
     clear_all_outputs,
     click_button,
+    click_to_image_ms,
     open_lab_notebook,
     open_notebook7,
     open_voila,
+    rapid_clicks,
     run_all_cells,
     screenshot,
     set_slider,
     slider,
+    slider_to_image_ms,
     wait_for_img,
     wait_for_img_change,
 )
@@ -35,11 +40,19 @@ def run_lesson(page):
     run_all_cells(page, timeout=120)
 
 
-def timed(action, wait, *args):
-    start = time.monotonic()
-    action()
-    result = wait(*args)
-    return result, time.monotonic() - start
+def report(where, what, times_ms):
+    """Print the median (and the range) of in-page times from an action to its new image."""
+    print(f"{where}: {what}: median {statistics.median(times_ms):.0f} ms over {len(times_ms)} "
+          f"(min {min(times_ms):.0f}, max {max(times_ms):.0f})")
+
+
+def runs_to_image(panel, image, slider_name, values):
+    """For each value: move the (run-only) slider, then time Run controller → new image."""
+    times = []
+    for value in values:
+        set_slider(panel, slider_name, value)
+        times.append(click_to_image_ms(panel, "Run controller", image))
+    return times
 
 
 def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
@@ -50,9 +63,10 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     # (a) FKM: a new theta1 redraws the robot
     fkm = page.locator(".dq-fkm-panel")
     img = fkm.locator(".widget-image")
-    before = wait_for_img(img)
-    _, seconds = timed(lambda: set_slider(fkm, "θ1 [rad]", 1.0), wait_for_img_change, img, before)
-    print(f"\nLab: FKM slider to new image {seconds * 1000:.0f} ms (incl. typing)")
+    wait_for_img(img)
+    print()
+    report("Lab", "FKM slider → new image", [slider_to_image_ms(fkm, "θ1 [rad]", v, img)
+                                             for v in (0.5, -1.5, 2.5, -3.0, 4.0, -6.0, 1.0)])
     fkm.get_by_text("(0.5403, 0.8415, 0.0000)").wait_for()
     screenshot(page, tmp_path, "lab-1-fkm-theta1", show=fkm)
 
@@ -66,10 +80,11 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     set_slider(open_loop, "vz [m/s]", 0)
     open_loop.get_by_text("press Run controller").wait_for()
     assert velocity_img.get_attribute("src") == velocity_before
-    _, seconds = timed(lambda: click_button(open_loop, "Run controller"), wait_for_img_change, velocity_img,
-                       velocity_before)
-    print(f"Lab: open-loop Run click to new velocity plot {seconds * 1000:.0f} ms")
+    click_button(open_loop, "Run controller")
+    wait_for_img_change(velocity_img, velocity_before)
     wait_for_img_change(robot_img, robot_before)
+    report("Lab", "open-loop Run controller → new velocity plot",
+           runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 2, -1, 4, 0, 3.7)))
     screenshot(page, tmp_path, "lab-2-open-loop-run", show=open_loop)
     frame = slider(open_loop, "frame").locator(".widget-readout")
     set_slider(open_loop, "frame", 0)
@@ -84,12 +99,21 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     # (c) closed loop: a target out of reach; the robot settles at the nearest point
     closed = page.locator(".dq-closed-loop-panel")
     closed_img, error_img = closed.locator(".widget-image").nth(0), closed.locator(".widget-image").nth(1)
-    closed_before, error_before = wait_for_img(closed_img), wait_for_img(error_img)
+    wait_for_img(closed_img), wait_for_img(error_img)
+    report("Lab", "closed-loop Run controller → new robot image",
+           runs_to_image(closed, closed_img, "η [1/s]", (100, 400, 50, 800, 150, 300, 200)))
+    # clicks while a run is going do not pile up: 10 clicks on a run that never settles
     set_slider(closed, "tx [m]", 2)
     set_slider(closed, "ty [m]", 2)
-    _, seconds = timed(lambda: click_button(closed, "Run controller"), wait_for_img_change, closed_img,
-                       closed_before)
-    print(f"Lab: closed-loop Run click to new robot image {seconds * 1000:.0f} ms")
+    set_slider(closed, "η [1/s]", 1000)
+    elapsed, saw_running = rapid_clicks(closed, "Run controller", clicks=10, gap_ms=20)
+    print(f"Lab: 10 clicks on a run that never settles (10000 steps): idle again after {elapsed:.0f} ms")
+    assert saw_running  # the button said Running… meanwhile
+    closed.get_by_text("Did not settle within 10000 steps", exact=False).wait_for()
+    set_slider(closed, "η [1/s]", 200)
+    closed_before, error_before = wait_for_img(closed_img), wait_for_img(error_img)
+    click_button(closed, "Run controller")
+    wait_for_img_change(closed_img, closed_before)
     wait_for_img_change(error_img, error_before)
     closed.get_by_text("settled at the nearest reachable point (0.7071, 0.7071)", exact=False).wait_for()
     screenshot(page, tmp_path, "lab-4-closed-loop-unreachable", show=closed)
@@ -109,11 +133,10 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     wait_for_img_change(img, before)
     closed = page.locator(".dq-closed-loop-panel")
     closed_img = closed.locator(".widget-image").nth(1)  # the error plot
-    closed_before = wait_for_img(closed_img)
-    set_slider(closed, "η [1/s]", 50)
-    _, seconds = timed(lambda: click_button(closed, "Run controller"), wait_for_img_change, closed_img,
-                       closed_before)
-    print(f"\nVoilà: closed-loop Run click to new error plot {seconds * 1000:.0f} ms")
+    wait_for_img(closed_img)
+    print()
+    report("Voilà", "closed-loop Run controller → new error plot",
+           runs_to_image(closed, closed_img, "η [1/s]", (50, 400, 100, 800, 150, 300, 60)))
     closed.get_by_text("Converged in").wait_for()
     screenshot(page, tmp_path, "voila-2-after-slider-and-run", show=closed)
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
