@@ -192,63 +192,65 @@ CLOSED_LOOP_SESSION = [dict(tx=0.5), dict(eta=100.0), dict(tx=2.0, ty=2.0), dict
                        dict(tx=0.16, ty=-0.78, theta1=1.38841), dict(eta=800.0), dict(eta=200.0, tx=0.0, ty=1.2)]
 
 
-def panel_rows(repeat=20):
+def panel_rows(repeat=20, only=None):
     """Every panel's response, measured in-process (the kernel side of a click or a drag):
     slider → new image for the live panels (target: 4 × the PNG encoding), Run controller →
     new images for the controller and exploration panels (target: 3 × their computation plus
-    the PNG encoding), frame slider → new frame."""
+    the PNG encoding), frame slider → new frame. ``only``: the panel names to measure (all)."""
     from . import widgets  # the panels draw off-screen (no pyplot, no backend to choose)
 
     sweep = np.linspace(0.05, 0.95, repeat)
-    rows = []
-    for name, make, slider_name, spec in [("FKM", widgets.fkm_panel, "theta1", lesson.FKM_THETA),
-                                          ("IKM", widgets.ikm_panel, "tx", lesson.IKM_TX),
-                                          ("DKM", widgets.dkm_panel, "theta1", lesson.DKM_THETA),
-                                          ("IDKM", widgets.idkm_panel, "theta1", lesson.IDKM_THETA)]:
+    homework = dict(robot=TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), theta0=lesson.HOMEWORK_THETA0,
+                    td=lesson.HOMEWORK_TD[:2])
+
+    def live(name, make, slider_name, spec):
         panel = make()
         values = spec.low + sweep * (spec.high - spec.low)
-        rows.append(_measure(name, f"slider {slider_name}", panel, _slide(panel, slider_name, values), run=False,
-                             target=4))
+        yield _measure(name, f"slider {slider_name}", panel, _slide(panel, slider_name, values), run=False, target=4)
         panel.close()
 
-    panel = widgets.open_loop_panel()
-    session = [dict(theta1=0.5), dict(vx=-2.0), dict(vz=0.0), dict(theta1=-3.58, vx=3.29, vz=3.5), dict(vy=-4.0),
-               dict(theta1=2.0), dict(vy=3.7), dict(theta1=-3.58)]
-    rows.append(_measure("open loop", "Run controller", panel, _runs(panel, session), run=True, target=3))
-    frames = np.linspace(0, panel.frame.max, repeat).round().astype(int)[::-1]
-    rows.append(_measure("open loop", "frame slider", panel,
-                         [functools.partial(setattr, panel.frame, "value", int(i)) for i in frames], run=False,
-                         target=4, views=panel.views[:1]))
-    panel.close()
-
-    panel = widgets.closed_loop_panel()
-    rows.append(_measure("closed loop", "Run controller", panel, _runs(panel, CLOSED_LOOP_SESSION), run=True,
-                         target=3))
-    panel.close()
-
-    panel = widgets.closed_loop_panel(TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), theta0=lesson.HOMEWORK_THETA0,
-                                      td=lesson.HOMEWORK_TD[:2])
-    session = [dict(ty=1.5), dict(theta1=0.3), dict(tx=1.0, ty=1.0), dict(eta=100.0), dict(theta2=-1.0),
-               dict(ty=2.5), dict(ty=2.0, tx=0.0, theta1=0.0, theta2=math.pi / 2, eta=200.0), dict(tx=-1.2)]
-    rows.append(_measure("homework closed loop", "Run controller", panel, _runs(panel, session), run=True, target=3))
-    panel.close()
-
-    for name, make, session in [
-            ("gain-sampling map", widgets.gain_sampling_panel,
-             [dict(eta=400.0), dict(tau=0.002), dict(eta=1000.0), dict(tau=0.0005), dict(eta=2400.0, tau=0.001),
-              dict(eta=200.0)]),
-            ("final-point map", widgets.final_point_panel, [dict(distance=1.5), dict(distance=0.3)]),
-            ("singularity", widgets.singularity_panel,
-             [dict(damping=0.2), dict(target_y=2.05), dict(damping=0.05), dict(target_y=1.8), dict(damping=0.1),
-              dict(target_y=2.0)]),
-            ("redundancy", widgets.redundancy_panel,
-             [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])]:
+    def run(name, make, session, frames=False):
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # the gain map's own runs beyond the stability limit
+            warnings.simplefilter("ignore")  # e.g. the gain map's own runs beyond the stability limit
             panel = make()
-        rows.append(_measure(name, "Run controller", panel, _runs(panel, session), run=True, target=3))
+        yield _measure(name, "Run controller", panel, _runs(panel, session), run=True, target=3)
+        if frames:
+            shown = np.linspace(0, panel.frame.max, repeat).round().astype(int)[::-1]
+            yield _measure(name, "frame slider", panel, [functools.partial(setattr, panel.frame, "value", int(i))
+                                                         for i in shown], run=False, target=4, views=panel.views[:1])
         panel.close()
-    return rows
+
+    cases = [
+        ("FKM", lambda: live("FKM", widgets.fkm_panel, "theta1", lesson.FKM_THETA)),
+        ("IKM", lambda: live("IKM", widgets.ikm_panel, "tx", lesson.IKM_TX)),
+        ("DKM", lambda: live("DKM", widgets.dkm_panel, "theta1", lesson.DKM_THETA)),
+        ("IDKM", lambda: live("IDKM", widgets.idkm_panel, "theta1", lesson.IDKM_THETA)),
+        ("open loop", lambda: run("open loop", widgets.open_loop_panel,
+                                  [dict(theta1=0.5), dict(vx=-2.0), dict(vz=0.0), dict(theta1=-3.58, vx=3.29, vz=3.5),
+                                   dict(vy=-4.0), dict(theta1=2.0), dict(vy=3.7), dict(theta1=-3.58)], frames=True)),
+        ("closed loop", lambda: run("closed loop", widgets.closed_loop_panel, CLOSED_LOOP_SESSION)),
+        ("homework closed loop", lambda: run(
+            "homework closed loop", lambda: widgets.closed_loop_panel(**homework),
+            [dict(ty=1.5), dict(theta1=0.3), dict(tx=1.0, ty=1.0), dict(eta=100.0), dict(theta2=-1.0), dict(ty=2.5),
+             dict(ty=2.0, tx=0.0, theta1=0.0, theta2=math.pi / 2, eta=200.0), dict(tx=-1.2)])),
+        ("gain-sampling map", lambda: run(
+            "gain-sampling map", widgets.gain_sampling_panel,
+            [dict(eta=400.0), dict(tau=0.002), dict(eta=1000.0), dict(tau=0.0005), dict(eta=2400.0, tau=0.001),
+             dict(eta=200.0)])),
+        ("final-point map", lambda: run("final-point map", widgets.final_point_panel,
+                                        [dict(distance=1.5), dict(distance=0.3)])),
+        ("singularity", lambda: run(
+            "singularity", widgets.singularity_panel,
+            [dict(damping=0.2), dict(target_y=2.05), dict(damping=0.05), dict(target_y=1.8), dict(damping=0.1),
+             dict(target_y=2.0)])),
+        ("redundancy", lambda: run(
+            "redundancy", widgets.redundancy_panel,
+            [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])),
+    ]
+    unknown = set(only or ()) - {name for name, _ in cases}
+    if unknown:
+        raise ValueError(f"no such panel: {sorted(unknown)}; the panels are {[name for name, _ in cases]}")
+    return [row for name, case in cases if only is None or name in only for row in case()]
 
 
 def print_panel_rows(rows):

@@ -57,6 +57,10 @@ MEMORY_LIMIT = 512 * 2 ** 20
 #: Damping λ [m] above which the closed form's λ⁴ may overflow: larger λ always take the SVD.
 _LARGEST_CLOSED_FORM_DAMPING = 1e60
 
+#: A joint that changed by at most this much [rad] during a run did not move (rounding can
+#: leave a pseudo-inverse of an exactly singular Jacobian at 1e-17 instead of 0).
+STILL = 1e-9
+
 #: The classes whose kinematics the compiled fast path reproduces exactly.
 _OWN_ROBOTS = (PlanarRobot, OneDofPlanarRobot, TwoDofPlanarRobot)
 
@@ -503,7 +507,7 @@ class RunOutcome:
     is then the one the end effector is at, and ``equidistant`` is True);
     ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point;
     ``started_on_target``: the first sample was already within the tolerance of td;
-    ``moved``: some joint value changed during the run;
+    ``moved``: some joint value changed by more than :data:`STILL` during the run;
     ``equilibrium``: the run stopped (converged) away from the nearest point because the
     commanded motion vanished there, :math:`J^+\tilde t = 0` — an equilibrium of the loop that
     is not the target (the error is perpendicular to every direction the end effector can move).
@@ -542,7 +546,7 @@ def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
     distance = float(np.linalg.norm(t - td))
     at_nearest = bool(run.converged and abs(distance - gap) <= tolerance)
     start = np.asarray(run.theta[0], dtype=float)
-    moved = bool(np.any(run.theta != start) or np.any(run.final_theta != start))
+    moved = bool(max(np.abs(run.theta - start).max(), np.abs(run.final_theta - start).max()) > STILL)
     return RunOutcome(bool(run.converged), int(run.iterations), run.iterations * run.tau, t.copy(), distance,
                       nearest, gap, gap > tolerance, at_nearest, last_time=float(run.time[-1]),
                       equidistant=equidistant,

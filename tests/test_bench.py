@@ -1,6 +1,7 @@
 """The benchmark's baseline is the same algorithm as the controller (else its ratio means nothing),
 and its parts run (small sizes: the timings themselves are never tested)."""
 import numpy as np
+import pytest
 
 from dqlesson import bench, lesson
 from dqlesson.control import closed_loop_position_control
@@ -38,3 +39,15 @@ def test_batch_row_times_the_batch_and_the_runs_one_at_a_time():
 def test_derivation_rows_run():
     ((n, fkm_jacobian, derive),) = bench.derivation_rows(max_dof=1)
     assert n == 1 and fkm_jacobian > 0 and derive > 0
+
+
+def test_panel_rows_measure_each_action_against_its_floor():
+    rows = bench.panel_rows(repeat=3, only={"FKM", "open loop"})
+    assert [(r.panel, r.action) for r in rows] == [("FKM", "slider theta1"), ("open loop", "Run controller"),
+                                                    ("open loop", "frame slider")]
+    for row in rows:
+        assert 0 < row.floor and 0 < row.latency and row.ratio <= row.worst and row.target in (3, 4)
+        assert row.new_backgrounds <= row.n
+    bench.print_panel_rows(rows)  # the table prints
+    with pytest.raises(ValueError, match="no such panel"):
+        bench.panel_rows(only={"nope"})

@@ -508,3 +508,75 @@ def test_open_loop_input_that_is_not_a_number(kwargs, match):
 def test_trajectory_is_frozen(open_run):
     with pytest.raises(dataclasses.FrozenInstanceError):
         open_run.theta = None
+
+
+# ---------------------------------------------------------------------- memory, before anything runs
+def test_runs_that_could_not_be_recorded_are_refused_before_they_start(monkeypatch):
+    from dqlesson import control
+
+    many = PlanarRobot([0.1] * 64)  # its kinematics are never derived: the refusal comes first
+    with pytest.raises(ValueError, match=r"max_iterations = 1000000 steps of a 64-joint robot could need \d+ MB"):
+        closed_loop_position_control(many, [0.1] * 64, (0.5, 0.5, 0), max_iterations=MAX_SAMPLES)
+    monkeypatch.setattr(control, "MEMORY_LIMIT", control.run_bytes(1000, 1))
+    closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), eta=1.0, max_iterations=1000)  # just fits
+    with pytest.raises(ValueError, match=r"use at most 1000 steps"):
+        closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), max_iterations=1001)
+    with pytest.raises(ValueError, match=r"t_final / tau = 1001 steps"):
+        open_loop_velocity_control(ROBOT, 0.3, TD_DOT, t_final=1.0)
+
+
+@pytest.mark.parametrize("robot, theta0", [(ROBOT, 0.3), (PlanarRobot([1.0, 0.7, 0.5]), [0.3, 0.6, 0.9])],
+                         ids=["1-dof", "3-dof"])
+def test_the_memory_estimate_bounds_what_a_run_takes(robot, theta0):
+    import tracemalloc
+
+    from dqlesson.control import run_bytes
+
+    steps = 20_000
+    closed_loop_position_control(robot, theta0, (5, 5, 0), max_iterations=2)  # compiled before measuring
+    tracemalloc.start()
+    try:
+        with pytest.warns(StabilityWarning):
+            run = closed_loop_position_control(robot, theta0, (5, 5, 0), eta=2200.0, max_iterations=steps)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert run.iterations == steps  # unstable: it never settles, every step is recorded
+    assert peak <= run_bytes(steps, robot.dof)
+
+
+# ---------------------------------------------------------------------- how a run ended, in numbers
+def test_approach_rate_is_the_rate_that_applies():
+    from dqlesson.control import approach_rate
+
+    assert approach_rate(ROBOT, TD, 200.0) == pytest.approx((200.0 * math.hypot(*TD[:2]) / lesson.L1, lesson.L1))
+    assert approach_rate(HOMEWORK_ROBOT, (0.5, 0.9, 0), 200.0) == (200.0, None)  # inside: J J+ = I
+    assert approach_rate(HOMEWORK_ROBOT, (0, 3, 0), 200.0) == pytest.approx((300.0, 2.0))  # stretched: turns as one
+    assert approach_rate(object(), TD, 200.0) == (200.0, None)  # a robot of one's own: J J+ = I assumed
+    with pytest.raises(ValueError, match="eta"):
+        approach_rate(ROBOT, TD, -1.0)
+
+
+@pytest.mark.parametrize("robot, theta0, td, moved, equilibrium, equidistant", [
+    (ROBOT, CLOSED_THETA0, (0, 0, 0), False, True, True),
+    (ROBOT, math.pi, (1, 0, 0), False, True, False),
+    (HOMEWORK_ROBOT, (0.0, 0.0), (-2, 0, 0), False, True, False),
+    (HOMEWORK_ROBOT, (0.0, math.pi), (1, 0, 0), False, True, False),
+    (ROBOT, CLOSED_THETA0, TD, True, False, False),
+], ids=["centre", "1-dof-away", "stretched-away", "folded", "lesson"])
+def test_outcome_says_whether_the_robot_moved_and_where_it_stopped(robot, theta0, td, moved, equilibrium,
+                                                                   equidistant):
+    outcome = closed_loop_outcome(robot, closed_loop_position_control(robot, theta0, td))
+    assert (outcome.moved, outcome.equidistant, outcome.converged) == (moved, equidistant, True)
+    assert outcome.equilibrium == (equilibrium and not equidistant)
+    assert not outcome.started_on_target
+    if equidistant:  # every point of the circle is nearest: the one it is at
+        assert outcome.at_nearest and np.allclose(outcome.nearest, outcome.final_t)
+
+
+def test_outcome_of_a_start_on_the_target_and_its_times():
+    on = (math.cos(0.5), math.sin(0.5), 0.0)
+    run = closed_loop_position_control(ROBOT, 0.5, on)
+    outcome = closed_loop_outcome(ROBOT, run)
+    assert outcome.started_on_target and outcome.distance == pytest.approx(0, abs=EXACT)
+    assert outcome.last_time == run.time[-1] == (run.iterations - 1) * lesson.TAU

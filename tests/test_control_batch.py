@@ -252,3 +252,37 @@ def test_run_index_checked():
         with pytest.raises(ValueError, match=re.escape(f"run index must be a whole number in [-2, 2), got {b!r}")):
             batch.run(b)
     assert batch.run(-1).iterations == batch.iterations[1]
+
+
+# ---------------------------------------------------------------------- memory
+def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
+    from dqlesson import control
+
+    theta0 = np.linspace(-1, 1, 100)
+    monkeypatch.setattr(control, "MEMORY_LIMIT", control.run_bytes(500, 1, 100) // 2)  # 500 steps of 100 runs
+    unstable = pytest.warns(StabilityWarning)  # so that the runs never settle
+    with unstable, pytest.raises(ValueError, match=r"100 runs have recorded 500 steps .* history=False"):
+        closed_loop_position_control_batch(ROBOT, theta0, (3, 3, 0), eta=2200.0, max_iterations=2000)
+    with pytest.warns(StabilityWarning):
+        batch = closed_loop_position_control_batch(ROBOT, theta0, (3, 3, 0), eta=2200.0, max_iterations=2000,
+                                                   history=False)
+    assert (batch.iterations == 2000).all() and batch.final_theta.shape == (100, 1)
+    with pytest.raises(ValueError, match=r"run\(0\) needs the runs' histories"):
+        batch.run(0)
+    with pytest.raises(ValueError, match="history=False"):
+        batch.t
+    monkeypatch.setattr(control, "MEMORY_LIMIT", 2 ** 10)
+    with pytest.raises(ValueError, match="one step = 1 steps for each of 100 runs"):
+        closed_loop_position_control_batch(ROBOT, theta0, TD)
+
+
+def test_histories_are_refused_before_they_would_pass_the_memory_limit(monkeypatch):
+    from dqlesson import control
+
+    batch = closed_loop_position_control_batch(ROBOT, np.linspace(-1, 1, 50), TD)
+    run = batch.run(3)  # one run at a time is always possible
+    monkeypatch.setattr(control, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
+    assert batch.theta.shape == (batch.iterations.max(), 50, 1)  # (K, B, 1): fits
+    with pytest.raises(ValueError, match=r"t of 50 runs over \d+ samples would need .* \.run\(b\)"):
+        batch.t
+    np.testing.assert_array_equal(batch.run(3).theta, run.theta)

@@ -7,7 +7,7 @@ import matplotlib.pyplot as plt
 import pytest
 from matplotlib.figure import Figure
 
-from dqlesson import drawing
+from dqlesson import drawing, widgets
 
 
 def test_figure_view_renders_the_same_png_for_the_same_state(lesson_robot):
@@ -40,3 +40,95 @@ def test_new_axes_keeps_given_axes_and_makes_a_figure_for_none(close_figures):
 def test_importing_drawing_imports_no_matplotlib():
     code = "import sys, dqlesson.drawing; print(sorted(m for m in sys.modules if m.startswith('matplotlib')))"
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "[]\n"
+
+
+# ---------------------------------------------------------------------- drawing only what moves
+import io  # noqa: E402
+
+import numpy as np  # noqa: E402
+import PIL.Image  # noqa: E402
+
+
+def pixels(png):
+    return np.asarray(PIL.Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+
+
+def from_scratch(view):
+    """The view's figure drawn whole, as if nothing were cached (every artist in one draw)."""
+    moving = [a for a in view.figure.findobj() if a.get_animated()]
+    for artist in moving:
+        artist.set_animated(False)
+    try:
+        view.figure.canvas.draw()
+        return drawing.encode_png(view.figure.canvas)
+    finally:
+        for artist in moving:
+            artist.set_animated(True)
+
+
+def assert_same_picture(shown, drawn):
+    difference = np.abs(pixels(shown) - pixels(drawn))
+    assert difference.shape[-1] == 3 and difference.mean() < 0.2, difference.mean()
+    assert (difference > 48).mean() < 5e-4, (difference > 48).mean()  # antialiasing order at a few edges
+
+
+def test_moving_and_updated_artists_are_drawn_over_a_background_drawn_once(lesson_robot):
+    view = drawing.FigureView(figsize=(3, 3))
+    artist = drawing.RobotArtist(lesson_robot, 0.0, view.ax)
+    view.animate(*artist.artists)
+    first = view.png()
+    for theta in (0.5, 1.0, 2.0):
+        artist.set_theta(theta)
+        with view.update() as (ax,):
+            ax.plot([0, np.cos(theta)], [1, 1], "g-")
+        assert_same_picture(view.png(), from_scratch(view))
+    assert view.backgrounds_drawn == 1 and view.renders == 4 and first != view.png()
+    with view.update():  # the previous update's artists are gone
+        pass
+    assert [line for line in view.ax.lines if line.get_color() == "g"] == []
+
+
+def test_a_new_limit_draws_a_new_background_and_the_cache_is_bounded():
+    view = drawing.FigureView(figsize=(2, 2), max_backgrounds=2)
+    for top in (1, 2, 3, 1):
+        view.ax.set_ylim(0, top)
+        view.png()
+    assert view.backgrounds_drawn == 4 and len(view._backgrounds) == 2  # 1 was evicted before it came back
+    view.ax.set_ylim(0, 3)
+    view.png()
+    assert view.backgrounds_drawn == 4  # still cached
+
+
+def test_a_tiled_axis_follows_its_limits_without_new_backgrounds(closed_run, lesson_robot):
+    view = drawing.FigureView(figsize=(5.5, 4.5), margins=dict(left=0.15, right=0.95, top=0.93, bottom=0.36))
+    view.tile(view.ax.xaxis)
+    for eta in (200.0, 50.0, 200.0, 20.0):
+        from dqlesson.control import closed_loop_position_control
+
+        run = closed_loop_position_control(lesson_robot, 1.38841, closed_run.td, eta=eta)
+        with view.update() as (ax,):
+            drawing.plot_error(run, ax, robot=lesson_robot, ylim=(1e-6, 10))
+        assert_same_picture(view.png(), from_scratch(view))
+    assert view.backgrounds_drawn == 1  # one background; the time axis came from its tiles
+    assert view.tiles_drawn == 3  # 0 … 0.1 s, 0 … 0.5 s (cached when it came back), 0 … 2 s
+
+
+def test_the_panels_show_what_their_figures_hold(drive):
+    """Every cached background and tile is the one for what the figure now shows."""
+    panels = [(widgets.closed_loop_panel(), [dict(eta=50.0), dict(tx=2.0, ty=2.0), dict(eta=800.0)]),
+              (widgets.open_loop_panel(), [dict(vx=-2.0), dict(theta1=1.0)]),
+              (widgets.ikm_panel(), [dict(tx=0.5), dict(ty=-0.9)]),
+              (widgets.idkm_panel(), [dict(theta1=0.3), dict(vx=0.9)]),
+              (widgets.redundancy_panel(), [dict(theta1=-0.5)])]
+    for panel, steps in panels:
+        for values in steps:
+            drive(panel, **values)
+            for image, view in zip(panel.images, panel.views):
+                assert_same_picture(bytes(image.value), from_scratch(view))
+
+
+def test_close_frees_the_figure():
+    view = drawing.FigureView()
+    view.png()
+    view.close()
+    assert view.figure is None and not view._backgrounds and not view._tiles

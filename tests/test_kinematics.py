@@ -232,3 +232,22 @@ def test_wrap_angle_is_in_minus_pi_to_pi():
     assert np.all((-math.pi < wrapped) & (wrapped <= math.pi))
     turns = (angles - wrapped) / (2 * math.pi)
     np.testing.assert_allclose(turns, np.round(turns), atol=EXACT)
+
+
+def test_a_derivation_for_many_links_warns_with_its_time_and_shows_progress(monkeypatch, capsys):
+    from dqlesson import kinematics
+
+    assert kinematics.expected_derivation_seconds(9) == pytest.approx(1.9 * kinematics.expected_derivation_seconds(8))
+    monkeypatch.setattr(kinematics, "SLOW_DERIVATION_DOF", 2)
+    with pytest.warns(kinematics.SlowDerivationWarning, match=r"2-link chain symbolically takes roughly \d+ s"):
+        d = derive.__wrapped__(2)  # the cache left out: a derivation from scratch
+    assert d.J.shape == (3, 2)
+    progress = capsys.readouterr().err
+    assert "pose product, link 1 of 2" in progress and "link 2 of 2" in progress and "done" in progress
+    monkeypatch.setattr(kinematics, "SLOW_DERIVATION_DOF", 6)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        derive.__wrapped__(1)  # few links: quiet
+    assert capsys.readouterr().err == ""

@@ -2,9 +2,11 @@
 look at what the panel shows. Expected values come from the lesson's formulas or from calling
 the controllers directly with the same numbers; defaults from dqlesson.lesson."""
 import base64
+import io
 import math
 
 import numpy as np
+import PIL.Image
 import pytest
 
 from dqlesson import control, drawing, lesson, widgets
@@ -202,3 +204,114 @@ def test_closed_loop_report_in_words(lesson_robot, closed_run):
     assert converged.startswith(f"Converged in {closed_run.iterations} steps (t = 0 … {last})")
     assert drawing.sample_title(closed_run, -1) == f"t = {last} (sample {closed_run.iterations} of {closed_run.iterations})"
     assert where.startswith("Target (0.1600, -0.7800) m is out of this robot's reach: settled at the nearest")
+
+
+# ---------------------------------------------------------------------- messages that are so
+CENTRE, AWAY = "centre of the circle", "Did not move"
+
+
+@pytest.mark.parametrize("robot, theta0, td, words", [
+    (OneDofPlanarRobot(lesson.L1), lesson.CLOSED_LOOP_THETA0.value, (0.0, 0.0), CENTRE),  # every point is nearest
+    (OneDofPlanarRobot(lesson.L1), math.pi, (1.0, 0.0), AWAY),  # the arm points away from the target
+    (HOMEWORK_ARM, (0.0, 0.0), (-2.0, 0.0), AWAY),  # stretched, pointing away
+    (HOMEWORK_ARM, (0.0, math.pi), (1.0, 0.0), AWAY),  # folded onto itself
+], ids=["centre", "1-dof-away", "2-dof-stretched-away", "2-dof-folded"])
+def test_a_run_that_never_moves_says_so_and_why(ok, robot, theta0, td, words):
+    panel = ok(widgets.closed_loop_panel(robot, theta0=theta0, td=td))
+    message, outcome = panel.message.value, panel.state["outcome"]
+    assert words in message and not outcome.moved
+    assert "Converged" not in message and "settled at the nearest reachable point" not in message
+    assert np.abs(panel.trajectory.theta - panel.trajectory.theta[0]).max() <= 1e-12  # indeed
+    if words == AWAY:
+        assert "J<sup>+</sup>t̃ = 0" in message and "equilibrium" in message and "within reach" in message
+    else:  # no "nearest point (1, 0)" while the arm sits elsewhere on the circle
+        assert outcome.equidistant and np.allclose(outcome.nearest, outcome.final_t)
+        assert "(1.0000, 0.0000)" not in message and "1.0000 m from it" in message
+
+
+def test_a_start_on_the_target_is_a_clean_result(ok):
+    theta = 0.5
+    panel = ok(widgets.closed_loop_panel(theta0=theta, td=(math.cos(theta), math.sin(theta))))
+    message = panel.message.value
+    assert message.startswith("Started on the target") and "Warning" not in message
+    assert "started on the target" in panel.views[1].ax.texts[0].get_text()
+
+
+def test_the_idkm_message_calls_vz_perpendicular_whatever_its_sign(drive):
+    for vz in (-0.71, 0.5):
+        panel = drive(widgets.idkm_panel(), vz=vz)
+        assert f"v<sub>z</sub> = {vz:g} m/s is perpendicular to the plane" in panel.message.value
+
+
+def test_the_static_picture_carries_the_readouts(ok):
+    panel = ok(widgets.dkm_panel())
+    static = PIL.Image.open(io.BytesIO(panel.static_png()))
+    figure = PIL.Image.open(io.BytesIO(panel.views[0].png()))
+    assert static.width == figure.width and static.height > figure.height  # the message under the figure
+    assert "ṫ = J_t θ̇ = " in panel.summary() and "<sub>" not in panel.summary()
+
+
+@pytest.mark.parametrize("make, name", [
+    (widgets.fkm_panel, "theta1"), (widgets.ikm_panel, "tx"), (widgets.dkm_panel, "theta1_dot"),
+    (widgets.idkm_panel, "vz"), (widgets.open_loop_panel, "vx"), (widgets.closed_loop_panel, "eta"),
+])
+def test_nan_from_code_is_refused_like_any_bad_value(ok, make, name):
+    panel = ok(make())
+    shown, images = panel.trajectory, [bytes(image.value) for image in panel.images]
+    panel.sliders[name].value = float("nan")
+    if panel.run_button is not None:
+        panel.run_button.click()
+    assert panel.error.startswith("ValueError") and "nan" in panel.error and "finite" in panel.error
+    assert "Error" in panel.message.value and "nan, nan" not in panel.message.value
+    assert panel.trajectory is shown and [bytes(image.value) for image in panel.images] == images
+
+
+def test_after_a_failed_run_scrubbing_keeps_the_error_and_its_message(ok, monkeypatch):
+    panel = ok(widgets.closed_loop_panel())
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the controller broke")
+
+    monkeypatch.setattr(widgets.lesson, "closed_loop_position_control", broken)
+    panel.sliders["eta"].value = 300.0
+    panel.run_button.click()
+    assert panel.error == "RuntimeError: the controller broke" and "Error" in panel.message.value
+    panel.frame.value = 0  # scrub the last good run
+    assert panel.error == "RuntimeError: the controller broke" and "Error" in panel.message.value
+    panel.sliders["eta"].value = 400.0  # the stale note keeps the error in view
+    assert panel.error is not None and "Error" in panel.message.value and "press <b>Run controller</b>" in panel.message.value
+    monkeypatch.undo()
+    panel.run_button.click()
+    ok(panel)
+
+
+def test_an_interrupted_run_leaves_figures_and_trajectory_on_the_last_good_run(ok, monkeypatch):
+    panel = ok(widgets.closed_loop_panel())
+    shown, images = panel.trajectory, [bytes(image.value) for image in panel.images]
+    plot_error = drawing.plot_error
+
+    def interrupted(*args, **kwargs):
+        plot_error(*args, **kwargs)  # the new run is half drawn ...
+        raise KeyboardInterrupt  # ... when the student presses stop
+
+    monkeypatch.setattr(widgets.lesson.drawing, "plot_error", interrupted)
+    panel.sliders["eta"].value = 500.0
+    panel.run_button.click()
+    assert panel.error.startswith("KeyboardInterrupt") and "last complete run" in panel.message.value
+    assert panel.trajectory is shown and [bytes(image.value) for image in panel.images] == images
+    # the figures point at the run the images show: scrubbing shows that run, not the interrupted one
+    assert panel.animation.trajectory is shown
+    monkeypatch.undo()
+    panel.frame.value = 0
+    assert link_end(panel) == pytest.approx([math.cos(shown.theta[0, 0]), math.sin(shown.theta[0, 0])])
+
+
+@pytest.mark.parametrize("settings", [dict(tau=-1.0), dict(threshold=0.0), dict(max_iterations=0),
+                                      dict(robot=OneDofPlanarRobot(1e308))], ids=["tau", "threshold", "max-it", "huge"])
+def test_a_panel_always_displays_its_controls_and_its_error(settings):
+    panel = widgets.closed_loop_panel(**settings)
+    assert panel.error is not None and "Error" in panel.message.value
+    bundle = panel._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle and panel.summary() == bundle["text/plain"]
+    assert "Error" in bundle["text/plain"] and base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
+    assert panel.run_button in panel.widget.children and panel.message in panel.widget.children

@@ -5,6 +5,8 @@ import io
 import math
 import subprocess
 import sys
+import threading
+import time
 
 import ipywidgets
 import numpy as np
@@ -135,3 +137,85 @@ def test_panels_draw_without_pyplot_or_a_backend():
     code = ("import sys; from dqlesson import widgets; p = widgets.closed_loop_panel(); p.static_png(); "
             "print(p.error, 'matplotlib.pyplot' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "None False\n"
+
+
+# ---------------------------------------------------------------------- clicks from the browser
+def browser_click(panel):
+    """What a click in the browser does: the comm message of the button, not button.click()."""
+    panel.run_button._handle_button_msg(None, {"event": "click"}, [])
+
+
+def gated_panel(ok):
+    """A button panel whose computation waits at ``gate`` (open at first) and records its input."""
+    gate, computed, drawn = threading.Event(), [], []
+    gate.set()
+
+    def compute(values):
+        assert gate.wait(10), "the test never opened the gate"
+        computed.append(values["gain"])
+        return Readout([f"gain {values['gain']:g}"], result=values["gain"])
+
+    panel = ok(Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
+                     compute=compute, draw=lambda readout: drawn.append(readout.result)))
+    computed.clear(), drawn.clear()
+    return panel, gate, computed, drawn
+
+
+def wait_until(condition, timeout=10):
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.005)
+
+
+def test_browser_clicks_during_a_run_do_not_pile_up_and_the_latest_settings_win(ok):
+    panel, gate, computed, drawn = gated_panel(ok)
+    gate.clear()
+    browser_click(panel)  # returns at once: the run waits in its worker
+    wait_until(lambda: panel.running)
+    assert panel.run_button.description == "Running…" and computed == []
+    for gain in (0.2, 0.3, 0.4):  # the student moves the slider and clicks again, three times
+        panel.sliders["gain"].value = gain
+        browser_click(panel)
+    gate.set()
+    wait_until(lambda: not panel.running)
+    # the first run's settings were replaced while it computed: it is not drawn; one more run
+    # with the latest settings follows, not three
+    assert computed == [lesson.DAMPING_SLIDER.value, 0.4] and drawn == [0.4]
+    assert panel.result == 0.4 and panel.message.value == "gain 0.4"
+    assert panel.run_button.description == "Run controller"
+
+
+def test_code_clicks_stay_synchronous(ok):
+    panel, gate, computed, drawn = gated_panel(ok)
+    panel.sliders["gain"].value = 0.3
+    panel.run_button.click()  # tests, nbval, a notebook cell: done when click() returns
+    assert computed == [0.3] and drawn == [0.3] and panel.result == 0.3 and not panel.running
+
+
+def test_where_no_thread_can_start_a_browser_click_runs_at_once(ok, monkeypatch):
+    panel, gate, computed, drawn = gated_panel(ok)
+
+    def no_threads(self):
+        raise RuntimeError("can't start new thread")  # Pyodide
+
+    monkeypatch.setattr(threading.Thread, "start", no_threads)
+    panel.sliders["gain"].value = 0.2
+    browser_click(panel)
+    assert drawn == [0.2] and not panel.running and panel.run_button.description == "Run controller"
+
+
+def test_an_error_in_a_browser_started_run_is_shown_not_lost(ok):
+    calls = []
+
+    def compute(values):
+        calls.append(values)
+        if len(calls) > 1:
+            raise ZeroDivisionError("in the worker")
+        return Readout(["fine"])
+
+    panel = ok(Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
+                     compute=compute, draw=lambda readout: None))
+    browser_click(panel)
+    wait_until(lambda: not panel.running and len(calls) == 2)
+    assert panel.error == "ZeroDivisionError: in the worker" and "Error" in panel.message.value

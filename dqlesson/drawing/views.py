@@ -255,7 +255,13 @@ class FigureView:
         key = self._key()
         background = self._backgrounds.get(key)
         if background is None:
-            canvas.draw()  # animated artists are left out of it
+            try:
+                canvas.draw()  # animated artists are left out of it
+            except (ValueError, OverflowError) as exc:  # e.g. limits of ±1e308 m: say which, not just "NaN"
+                spans = ", ".join(f"x {ax.get_xlim()[0]:.3g} … {ax.get_xlim()[1]:.3g}, "
+                                  f"y {ax.get_ylim()[0]:.3g} … {ax.get_ylim()[1]:.3g}" for ax in self.figure.axes)
+                raise ValueError(f"this figure cannot be drawn ({exc}): its axes span {spans}, beyond what "
+                                 "matplotlib can draw (keep lengths and targets below about 1e100)") from exc
             if self.figure.get_layout_engine() is not None:
                 # the layout of the first render is kept (it costs as much as the drawing)
                 self.figure.set_layout_engine("none")

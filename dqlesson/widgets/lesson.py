@@ -338,7 +338,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     error_view = drawing.FigureView(figsize=(5.5, 4.5), margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
     error_view.tile(error_view.ax.xaxis)  # the time axis follows each run
     # the largest error: from the farthest start to the farthest target of the sliders
-    ylim = (ERROR_FLOOR, 10.0 ** math.ceil(math.log10(1.5 * (float(robot.reach) + math.sqrt(2) * target_slider.high))))
+    ylim = (ERROR_FLOOR, drawing.decades([float(robot.reach) + math.sqrt(2) * target_slider.high])[1])
 
     def compute(values):
         run = closed_loop_position_control(robot, _joints(values, robot), (values["tx"], values["ty"], 0.0),
@@ -367,15 +367,15 @@ def _report(outcome, td):
         return [f"Started on the target: {error} at t = 0 s, so there was nothing to do "
                 f"(the stopping rule ended the run after {outcome.iterations} steps)."]
     if outcome.equidistant:
-        lines = [f"{'Did not move' if not outcome.moved else 'Stopped'} after {steps}: {at}, {error}. "
+        lines = [f"{'Did not move in' if not outcome.moved else 'Stopped after'} {steps}: {at}, {error}. "
                  f"The target {_vector(td[:2])} m is the centre of the circle the end effector can reach: "
                  f"every point of the circle is {outcome.gap:.4f} m from it, so no motion brings it nearer "
                  "and the controller commands none."]
         return lines
     if not outcome.moved:
-        lines = [f"Did not move ({steps}): {at}, {error}. {why_still} — an equilibrium of the loop that is not "
-                 "the target (e.g. the arm pointing straight away from it). Start from a slightly different θ: "
-                 "any turn lets the controller move towards the target."]
+        lines = [f"Did not move in {steps}: {at}, {error}. {why_still} — an equilibrium of the loop that is not "
+                 "the target (as when the arm points straight away from the target, or is folded onto itself). "
+                 "Start from a slightly different θ: then the controller can turn the arm towards the target."]
     elif outcome.equilibrium:
         lines = [f"Stopped after {steps} at an equilibrium that is not the target: {at}, {error}. {why_still}."]
     elif outcome.converged:

@@ -307,7 +307,9 @@ class Panel:
         picture) with the message below it as text."""
         lines = [_plain(line) for line in self.message.value.split("<br>") if line]
         try:
-            picture = self._static(self) if self._static is not None else self.views[0].png()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # what a picture of a failed run warns is in the message
+                picture = self._static(self) if self._static is not None else self.views[0].png()
         except Exception:  # noqa: BLE001 - e.g. a robot too long to draw: the message still shows
             picture = None
         return drawing.with_caption(picture, lines)

@@ -6,10 +6,13 @@ Screenshots land in the test's tmp_path.
 
 from __future__ import annotations
 
+import statistics
+
 from browser_harness import (
     assert_no_error_outputs,
     clear_all_outputs,
     click_button,
+    click_to_image_ms,
     open_lab_notebook,
     run_all_cells,
     screenshot,
@@ -41,4 +44,11 @@ def test_lab_solution_closed_loop_panel_target_out_of_reach(lab_server, page, tm
     message.wait_for()
     assert "nearest reachable point (0.0000, 2.0000) m" in message.inner_text()
     screenshot(page, tmp_path, "lab-2-solution-panel-out-of-reach", show=closed)
+
+    times = []
+    for eta in (100, 400, 50, 800, 150, 300, 200):
+        set_slider(closed, "η [1/s]", eta)
+        times.append(click_to_image_ms(closed, "Run controller", error_img))
+    print(f"\nLab (solution): homework closed-loop Run controller → new error plot: median "
+          f"{statistics.median(times):.0f} ms over {len(times)} (min {min(times):.0f}, max {max(times):.0f})")
     assert_no_error_outputs(page)
