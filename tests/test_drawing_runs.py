@@ -205,3 +205,21 @@ def test_batch_plots_show_every_run_of_the_batch():
     finals = [line for line in ax.lines if line.get_label().startswith("posture")]
     np.testing.assert_allclose([line.get_xydata()[-1] for line in finals],
                                [HOMEWORK_ARM.joint_positions(theta)[-1, :2] for theta in batch.final_theta])
+
+
+def test_joint_offset_shows_an_overshoot_that_a_norm_cannot(lesson_robot, closed_run):
+    from dqlesson.control import StabilityWarning
+
+    with pytest.warns(StabilityWarning):  # eta tau = 2.2, but the 1-DoF robot sees 2.2 |t_d| / l1 = 1.75 < 2
+        run = closed_loop_position_control(lesson_robot, closed_run.theta[0], closed_run.td, eta=2200.0)
+    assert run.converged
+    ax = drawing.plot_joint_offset(run, Figure().add_subplot(), steps=30)
+    offset = run.theta[:30, 0] - run.final_theta[0]
+    line, above, below = ax.lines[:3]
+    assert line.get_ydata() == pytest.approx(offset)
+    assert np.all(above.get_ydata() >= 0) and np.all(below.get_ydata() < 0)
+    signs = np.sign(offset[3:])
+    assert np.all(signs[1:] == -signs[:-1])  # the joint passes its final value every step
+    assert ax.get_yscale() == "symlog" and "overshoot" not in ax.get_title()
+    # the norm of the error never changes sign: it cannot show this
+    assert np.all(run.error_norm >= 0)

@@ -214,8 +214,15 @@ def plot_joint_offset(trajectory, ax=None, *, joint=0, steps=None, title=None):
     ax.plot(k[positive], offset[positive], "o", ms=3.5, color="tab:red", label=r"above $\theta_\infty$")
     ax.plot(k[~positive], offset[~positive], "o", ms=3.5, color="tab:blue", label=r"below $\theta_\infty$")
     ax.axhline(0, color="black", lw=0.8)
-    small = np.abs(offset[offset != 0])
-    ax.set_yscale("symlog", linthresh=float(max(small.min(), 1e-12)) if small.size else 1e-6)
+    # a log scale on either side of 0, down to a millionth of the largest offset (then linear),
+    # labelled every second decade and at 0
+    from matplotlib.ticker import FixedLocator
+
+    top = math.ceil(math.log10(max(float(np.abs(offset).max()), 1e-12)))
+    linthresh = 10.0 ** (top - 6)
+    ax.set_yscale("symlog", linthresh=linthresh)
+    decades_shown = [10.0 ** e for e in range(top, top - 6, -2)]
+    ax.yaxis.set_major_locator(FixedLocator([*decades_shown, 0.0, *(-d for d in decades_shown)]))
     ax.set(xlabel="step k", ylabel=rf"$\theta_{joint + 1} - \theta_{{{joint + 1},\infty}}$ [rad]",
            title=title or f"joint {joint + 1} against its final value")
     grid(ax)
