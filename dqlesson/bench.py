@@ -19,7 +19,7 @@ import warnings
 import numpy as np
 from sympy.core.cache import clear_cache
 
-from . import lesson
+from . import kinematics, lesson
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
 from .kinematics import derive
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
@@ -110,7 +110,16 @@ def batch_row(runs=10_000, sample=500, seed=0):
 
 
 def derivation_rows(max_dof=7):
-    """Seconds to derive FKM + Jacobian (+ pseudo-inverse) from scratch for n = 1 … max_dof."""
+    """Seconds to derive FKM + Jacobian (+ pseudo-inverse) from scratch for n = 1 … max_dof
+    (without the warning and the progress line a slow derivation shows a student)."""
+    slow, kinematics.SLOW_DERIVATION_DOF = kinematics.SLOW_DERIVATION_DOF, math.inf
+    try:
+        return _derivation_rows(max_dof)
+    finally:
+        kinematics.SLOW_DERIVATION_DOF = slow
+
+
+def _derivation_rows(max_dof):
     rows = []
     for n in range(1, max_dof + 1):
         clear_cache()  # sympy's expression cache would carry work over from n - 1 and from the first timing
