@@ -58,14 +58,22 @@ def test_button_panel_computes_on_construction_and_on_click_only(ok):
     assert panel.summary() == "Demo: gain = 0.3 in [0.01, 0.5]; press 'Run controller' to re-run\ngain 0.3"
 
 
-def test_a_failing_draw_keeps_the_last_good_state(ok):
+def fails_from_the_second_call(error, answer=None):
+    """A callable that records its argument, answers ``answer(argument)`` once, then raises ``error``."""
     calls = []
 
-    def draw(readout):
-        calls.append(readout)
+    def call(argument):
+        calls.append(argument)
         if len(calls) > 1:
-            raise ZeroDivisionError("no picture")
+            raise error
+        return answer(argument) if answer else None
 
+    call.calls = calls
+    return call
+
+
+def test_a_failing_draw_keeps_the_last_good_state(ok):
+    draw = fails_from_the_second_call(ZeroDivisionError("no picture"))
     panel = ok(Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
                      compute=lambda values: Readout(["fine"], result=values["gain"]), draw=draw))
     panel.sliders["gain"].value = 0.3
@@ -206,16 +214,9 @@ def test_where_no_thread_can_start_a_browser_click_runs_at_once(ok, monkeypatch)
 
 
 def test_an_error_in_a_browser_started_run_is_shown_not_lost(ok):
-    calls = []
-
-    def compute(values):
-        calls.append(values)
-        if len(calls) > 1:
-            raise ZeroDivisionError("in the worker")
-        return Readout(["fine"])
-
+    compute = fails_from_the_second_call(ZeroDivisionError("in the worker"), lambda values: Readout(["fine"]))
     panel = ok(Panel("demo", "Demo", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()],
                      compute=compute, draw=lambda readout: None))
     browser_click(panel)
-    wait_until(lambda: not panel.running and len(calls) == 2)
+    wait_until(lambda: not panel.running and len(compute.calls) == 2)
     assert panel.error == "ZeroDivisionError: in the worker" and "Error" in panel.message.value

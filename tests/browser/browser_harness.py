@@ -507,6 +507,16 @@ def slider(scope, description: str):
     )
 
 
+def _type_into_slider(scope, description, value, timeout):
+    """Click a slider's readout, select all and type `value` (Enter not yet pressed); returns the readout."""
+    page = _page_of(scope)
+    readout = slider(scope, description).locator(".widget-readout")
+    readout.click(timeout=_ms(timeout))
+    page.keyboard.press("ControlOrMeta+a")
+    page.keyboard.type(str(value))
+    return readout
+
+
 def set_slider(scope, description: str, value: float, timeout: float = 30) -> str:
     """Type `value` into the slider's readout (click it, select all, type, Enter).
 
@@ -514,10 +524,7 @@ def set_slider(scope, description: str, value: float, timeout: float = 30) -> st
     readout text afterwards; fails if it does not show `value` (e.g. clamped to min/max).
     """
     page = _page_of(scope)
-    readout = slider(scope, description).locator(".widget-readout")
-    readout.click(timeout=_ms(timeout))
-    page.keyboard.press("ControlOrMeta+a")
-    page.keyboard.type(str(value))
+    readout = _type_into_slider(scope, description, value, timeout)
     page.keyboard.press("Enter")
     deadline = time.monotonic() + timeout
     while True:
@@ -619,10 +626,7 @@ def slider_to_image_ms(scope, description: str, value: float, image, timeout: fl
     """Type `value` into a slider's readout and return the ms from pressing Enter until `image`
     shows a new src."""
     page = _page_of(scope)
-    readout = slider(scope, description).locator(".widget-readout")
-    readout.click(timeout=_ms(timeout))
-    page.keyboard.press("ControlOrMeta+a")
-    page.keyboard.type(str(value))
+    _type_into_slider(scope, description, value, timeout)
     start = page.evaluate(_JS_WATCH_IMAGE, [image.element_handle(timeout=_ms(timeout))])
     page.keyboard.press("Enter")
     return page.evaluate("() => window.__dqNewImage") - start
