@@ -19,8 +19,8 @@ import numpy as np
 
 from . import argcheck
 from . import control
-from .control import (RunSettings, Trajectory, _columns, _damping, _dof, _error_speed, _max_iterations,
-                      _sample_count, _source, _warn_if_unstable, check_memory, run_bytes)
+from .control import (RunSettings, Trajectory, _columns, _dof, _error_speed, _max_iterations, _sample_count,
+                      _source, _warn_if_unstable, check_memory, run_bytes)
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 

@@ -12,7 +12,9 @@ kinematics.
 * :mod:`~dqlesson.drawing.views` — :class:`FigureView`, one off-screen figure rendered to PNG bytes.
 
 For the interactive panels, :class:`RobotArtist` and :class:`TrajectoryAnimation` move the
-artists of an existing drawing instead of drawing it again (a frame costs one PNG render).
+artists of an existing drawing instead of drawing it again, and a :class:`FigureView` draws
+only what moves over a cached background (axis tiles for a time axis that follows each run):
+a new frame or a new run costs little more than encoding its PNG (:func:`encode_png`).
 """
 from .maps import (plot_final_point_map, plot_gain_sampling_map, plot_joint_paths, plot_manipulability_map,
                    update_final_point_map)

@@ -19,7 +19,6 @@ import math
 import numpy as np
 
 from ..control import approach_rate
-from ..kinematics import wrap_angle
 from .maps import _wrapped_path
 from .robot import REALISED, REQUESTED, TARGET, DISCARDED, RobotArtist, move_arrow, plot_robot, plot_velocity_arrow
 from .views import FigureView, grid, new_axes
