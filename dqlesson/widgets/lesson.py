@@ -36,9 +36,9 @@ __all__ = ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel
 MAX_FRAMES = 100
 #: Length of the open loop's velocity arrows [m per m/s].
 VELOCITY_ARROW_SCALE = 0.1
-#: The controller panels' robot figure: its title stays, the sample shown is named beside
+#: The controller panels' robot figures: their titles stay, the sample shown is named beside
 #: the frame slider (and in the picture for pages without a kernel).
-RUN_TITLE = "The run (frame slider: the sample shown)"
+OPEN_LOOP_TITLE, CLOSED_LOOP_TITLE = "The run: robot, path, velocities", "The run: robot, path, target"
 #: For a robot longer than the lesson's, the target sliders span ± this many times its reach.
 TARGET_SPAN = 1.5
 #: The closed-loop robot figure shows the target sliders' range times this (a target at the
@@ -283,7 +283,7 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
     sliders.update(_vector_sliders("v", velocity_sliders, td_dot, "m/s", continuous=False))
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
                                             max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE,
-                                            title=RUN_TITLE)
+                                            title=OPEN_LOOP_TITLE)
     velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, sharex=True)
 
     def compute(values):
@@ -319,9 +319,11 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     (lesson (0.16, −0.78) m in ±2 m, or ±1.5·reach for a longer robot; ``target_slider``
     replaces that range) and the gain η (lesson 200 1/s in [10, 1000]); they take effect on
     **Run controller**. Shows the run as a scrub-able animation with the target marked, the
-    error norm on a log scale against :math:`e^{-\eta t}`, and a message: the steps to
-    converge, or where the robot settled for a target out of its reach, or why it did not
-    settle within ``max_iterations`` steps.
+    error on a log scale against its first-order prediction at the rate that applies
+    (:func:`dqlesson.drawing.plot_error`), and a message: the steps to converge, where the
+    robot settled for a target out of its reach, why it did not settle within
+    ``max_iterations`` steps, or why it did not move (an equilibrium that is not the target,
+    the centre of a circular workspace) — a start on the target is said as such.
 
     ``panel.trajectory`` is the last run, ``panel.state["outcome"]`` its
     :class:`~dqlesson.control.RunOutcome`.
@@ -334,7 +336,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
-                                            max_frames=max_frames, title=RUN_TITLE)
+                                            max_frames=max_frames, title=CLOSED_LOOP_TITLE)
     error_view = drawing.FigureView(figsize=(5.5, 4.5), margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
     error_view.tile(error_view.ax.xaxis)  # the time axis follows each run
     # the largest error: from the farthest start to the farthest target of the sliders
