@@ -25,8 +25,8 @@ from .kinematics import derive
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
-LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0.value, td=(*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0))
-LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0.value, td_dot=tuple(s.value for s in lesson.OPEN_LOOP_TD_DOT))
+LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0.value, td=lesson.CLOSED_LOOP_TARGET)
+LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0.value, td_dot=lesson.OPEN_LOOP_VELOCITY)
 HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 
 

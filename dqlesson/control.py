@@ -38,7 +38,7 @@ import numpy as np
 import sympy
 
 from . import argcheck, symbolic
-from .dq import DQ, DQ_threshold, is_pure, vec3
+from .dq import DQ, DQ_threshold
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
@@ -259,11 +259,11 @@ class _RobotMethods:
             raise RobotMethodError(f"{self._where(name, theta, k)} raised {type(exc).__name__}: {exc}") from exc
         shape = self.shapes[name]
         if isinstance(value, DQ) and name == "fkm":
-            q = value.vec8() if not value.is_symbolic else None
-            if q is None or abs(q[0]) >= DQ_threshold or (np.abs(q[4:]) >= DQ_threshold).any():
+            xyz = None if value.is_symbolic else _pure_xyz(value)
+            if xyz is None:
                 raise RobotMethodError(f"{self._where(name, theta, k)} returned {value!r}: expected a pure "
                                        f"quaternion x î + y ĵ + z k̂")
-            value = q[1:4]
+            value = xyz
         try:
             array = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
@@ -322,14 +322,22 @@ def _source(robot, kinematics, dof):
 
 
 # ---------------------------------------------------------------------- input
+def _pure_xyz(x):
+    """The î, ĵ, k̂ coefficients (3,) of a numeric DQ that is a pure quaternion (zero real and dual
+    parts within :data:`~dqlesson.dq.DQ_threshold`), else None."""
+    q = x.vec8()
+    return q[1:4] if abs(q[0]) < DQ_threshold and (np.abs(q[4:]) < DQ_threshold).all() else None
+
+
 def _vector3(value, name, unit):
     """Three finite floats from a pure quaternion DQ or three numbers."""
     if isinstance(value, DQ):
         if value.is_symbolic:
             raise TypeError(f"{name} must be numeric, got the symbolic {value!r}")
-        if not (is_pure(value) and value.D() == 0):
+        xyz = _pure_xyz(value)
+        if xyz is None:
             raise ValueError(f"{name} must be a pure quaternion (x i + y j + z k), got {value!r}")
-        value = vec3(value)
+        value = xyz
     return argcheck.check_vector(value, 3, name, unit)
 
 

@@ -28,7 +28,7 @@ __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point
 
 #: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lesson`).
 LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
-LESSON_TD = (*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0)
+LESSON_TD = lesson.CLOSED_LOOP_TARGET
 
 
 def _grid(values, name, low=None):

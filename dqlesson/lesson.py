@@ -17,6 +17,7 @@ import math
 __all__ = ["Slider", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD", "MAX_ITERATIONS", "PLOT_LIMITS",
            "FKM_THETA", "IKM_TX", "IKM_TY", "DKM_THETA", "DKM_THETA_DOT", "IDKM_THETA", "IDKM_VELOCITY",
            "OPEN_LOOP_THETA0", "OPEN_LOOP_TD_DOT", "CLOSED_LOOP_THETA0", "CLOSED_LOOP_TD", "CLOSED_LOOP_ETA",
+           "CLOSED_LOOP_TARGET", "OPEN_LOOP_VELOCITY",
            "HOMEWORK_LENGTHS", "HOMEWORK_THETA0", "HOMEWORK_TD",
            "GAIN_GRID", "SAMPLING_GRID", "GAIN_SLIDER", "SAMPLING_SLIDER", "ANGLE_GRID_POINTS",
            "FINAL_POINT_DISTANCE", "DAMPING_SLIDER", "SINGULAR_TARGET_Y", "REDUNDANT_LENGTHS",
@@ -69,6 +70,10 @@ OPEN_LOOP_THETA0 = Slider(-8.0, 8.0, 0.01, -3.58)              # [rad], on "Run 
 OPEN_LOOP_TD_DOT = tuple(Slider(-5.0, 5.0, 0.01, v) for v in (3.29, 3.7, 3.5))     # [m/s]
 CLOSED_LOOP_THETA0 = Slider(-math.pi, math.pi, 0.01, 1.38841)  # [rad], on "Run controller"
 CLOSED_LOOP_TD = tuple(Slider(-2.0, 2.0, 0.01, v) for v in (0.16, -0.78))          # tx, ty [m]
+#: The defaults above as the controllers take them: the closed loop's target (tx, ty, 0) [m]
+#: and the open loop's desired velocity (vx, vy, vz) [m/s].
+CLOSED_LOOP_TARGET = (*(s.value for s in CLOSED_LOOP_TD), 0.0)
+OPEN_LOOP_VELOCITY = tuple(s.value for s in OPEN_LOOP_TD_DOT)
 #: The gain as a slider (not in the original lesson, which fixed η = 200 1/s).
 CLOSED_LOOP_ETA = Slider(10.0, 1000.0, 1.0, ETA)
 

@@ -16,7 +16,7 @@ import numpy as np
 from .. import drawing, explorations
 from ..argcheck import check_vector
 from ..control import closed_loop_position_control, closed_loop_position_control_batch
-from ..lesson import (ANGLE_GRID_POINTS, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE,
+from ..lesson import (ANGLE_GRID_POINTS, CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE,
                       GAIN_GRID, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE,
                       REDUNDANT_START, REDUNDANT_TD, SAMPLING_GRID, SAMPLING_SLIDER, SINGULAR_TARGET_Y)
 from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
@@ -54,7 +54,7 @@ def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=
     return Panel(name, title, sliders, [view], compute=compute, draw=draw_run)
 
 
-def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=(*(s.value for s in CLOSED_LOOP_TD), 0.0)):
+def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_LOOP_TARGET):
     """The η–τ map of the lesson's closed loop (computed once) and the run at the chosen (η, τ).
 
     ``panel.result`` is the run (a Trajectory), ``panel.state["gain_map"]`` the map.
