@@ -1,24 +1,35 @@
-r"""Part 2 of the homework: a position-control run of the 2-DoF robot, judged by the joint values it visited.
+r"""Part 2 of the homework: a position-control run of the 2-DoF robot, judged by the law it claims to follow.
 
-:func:`position_control_report` takes the θ history of the student's loop (or only its final
-θ) and judges it with dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot` of the student's
-link lengths — the student's own fkm is never used. It judges the whole run, not only its two
-ends:
+:func:`position_control_report` takes the θ history of the student's loop and judges it with
+dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot` of the student's link lengths — the
+student's own code is never used for the verdict (only, where it can be called, to say why a
+run went wrong). It judges the whole run, not only its two ends; the rows, after ``run`` (what
+was given, and the numbers it is judged with):
 
+- ``history`` (only when it fails): a final θ alone, θ(0) alone, every row the same array, rows
+  a preallocated array kept unused, rows appended twice — the rows below then judge the
+  history with those rows left out, so that the student sees what else is wrong;
 - ``start``: θ(0) is the task's (modulo 2π);
-- ``target``: the task's t_d is reachable, or what the best run can do;
+- ``target`` (a note): the task's t_d is reachable, or what the best run can do;
+- ``law``: every step is :math:`\boldsymbol\theta_{k+1} - \boldsymbol\theta_k = -\tau\eta J_t^{+}(\boldsymbol\theta_k)\tilde{\boldsymbol t}_k`
+  with the task's η and τ, to :data:`~dqlesson.homework.history.LAW_RTOL` of the step's size;
+  when it is not, the law the steps do follow (:func:`~dqlesson.homework.history.fit_law`)
+  names what differs: η, τ, the sign, the target, Jᵀ, J⁺ of θ(0) reused, damping, one θ̇
+  for both joints, a usual mistake of fkm or the Jacobian;
 - ``path``: θ stays finite, the error never grows far above its start, the joint speeds do
   not blow up;
 - ``stop``: the run ends at the first step that meets the lesson's stopping rule
-  :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\| \le` threshold;
+  :math:`\|(\tilde{\boldsymbol t}_k - \tilde{\boldsymbol t}_{k-1})/\tau\| \le` threshold (the row
+  after the test, as the lesson's loop appends it, or not); an early stop is named (the test
+  reversed or joined with ``or``, η for τ, no ``/τ``, the error itself, another threshold, a
+  fixed number of steps);
 - ``reached``: the end effector ends within the tolerance of t_d (or of the nearest
-  reachable point).
+  reachable point) and at rest (the error changing by at most the threshold).
 
-When a row fails, the law the steps follow (:func:`~dqlesson.homework.history.fit_law`) names
-what differs from the lesson's loop: the sign, τ, ητ, the target, Jᵀ for J⁺. A history whose
-rows are all one array gets the aliasing hint. dqlesson's own runs (a
-:class:`~dqlesson.control.Trajectory`) and robot class are refused as the student's work. The
-task's numbers are the lesson's: :data:`~dqlesson.lesson.HOMEWORK_THETA0`,
+Every row must pass for the run to pass (``report.passed``); a row ``NOT TESTED`` fails it too,
+so a final θ typed by hand, a jump, or a history too short to follow the law never passes.
+dqlesson's own runs (a :class:`~dqlesson.control.Trajectory`) and robot class are refused as
+the student's work. The task's numbers are the lesson's: :data:`~dqlesson.lesson.HOMEWORK_THETA0`,
 :data:`~dqlesson.lesson.HOMEWORK_TD`, :data:`~dqlesson.lesson.HOMEWORK_LENGTHS`,
 :data:`~dqlesson.lesson.ETA`, :data:`~dqlesson.lesson.TAU`, :data:`~dqlesson.lesson.THRESHOLD`.
 """
@@ -31,14 +42,14 @@ import numpy as np
 from .. import lesson
 from ..dq import DQ
 from ..kinematics import pseudo_inverse
-from .history import Run, describe_law, fit_law, read_history
+from .history import LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
-from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text, vector_text
-from .robot_class import CONFIGURATIONS, FKM_TOLERANCE
+from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, show, theta_text, vector_text
+from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 from .sandbox import call, call_with_theta, dqlesson_origin
-from .values import float_array, stored_lengths, translation_of
+from .values import float_array, jacobian_of, stored_lengths, translation_of
 
-__all__ = ["position_control_report", "check_position_control", "TOLERANCE"]
+__all__ = ["position_control_report", "check_position_control", "TOLERANCE", "PARTS"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -49,8 +60,9 @@ START_TOLERANCE = 1e-6
 GROWTH = 0.1
 #: Joint speeds this many times those of the first step count as blowing up.
 SPEED_GROWTH = 10.0
-#: The parts after ``run``, in order.
-PARTS = ("start", "target", "path", "stop", "reached")
+#: The rows after ``run`` (and the optional ``robot`` and ``history``), in order: all of them
+#: must pass for the controller's points.
+PARTS = ("start", "target", "law", "path", "stop", "reached")
 
 
 def _angle_gap(a, b):
@@ -84,95 +96,142 @@ def _lengths(robot, l1, l2):
     return stored[0], stored[1], None
 
 
-class _Judge:
-    """The rows of one report, with the law fitted once, when a row first needs it."""
-
-    def __init__(self, report, run, td, eta, tau, threshold, tolerance):
-        self.report, self.run, self.td = report, run, td
-        self.eta, self.tau, self.threshold, self.tolerance = eta, tau, threshold, tolerance
-        self._law = None
-        self._diagnosed = False
-
-    def fail(self, part, message):
-        """A failed row; the first one (of path, stop, reached) gets what the fitted law says."""
-        if not self._diagnosed and self.run is not None:
-            self._diagnosed = True
-            law = describe_law(fit_law(self.run), self.td, self.eta, self.tau, self.tolerance)
-            if law:
-                message += f" — {law}"
-        self.report.add(part, FAILED, message)
+def _not_tested(report, why, parts=PARTS):
+    for part in parts:
+        if part != "target":                  # a note on the task, not on the run: left out
+            report.add(part, NOT_TESTED, why)
 
 
-def _robot_note(report, robot, l1, l2, theta0):
-    """A note ``robot`` when the student's own robot disagrees with dqlesson's at θ(0): the run follows it."""
-    if robot is None:
-        return
-    made = call(robot, l1, l2) if isinstance(robot, type) else (True, robot)
-    method = getattr(made[1], "fkm", None) if made[0] else None
+# ---------------------------------------------------------------------- the student's robot, for the why only
+def _student(robot, l1, l2):
+    """An instance of the student's robot with these lengths, or None (never used for the verdict)."""
+    if robot is None or dqlesson_origin(robot):
+        return None
+    ok, made = call(robot, l1, l2) if isinstance(robot, type) else (True, robot)
+    return made if ok else None
+
+
+def _own(student, name, theta, l1, l2):
+    """The student's ``fkm`` (3,) or ``translation_jacobian`` (3, 2) at θ as numbers, or ``(None, problem)``."""
+    method = getattr(student, name, None)
     if not callable(method):
-        return
-    for theta in (theta0, CONFIGURATIONS[0]):
-        ok, value = call_with_theta(method, theta)
-        t, problem = translation_of(value, 1e-9 * (l1 + l2)) if ok else (None, value)
-        expected = reference(l1, l2).fkm(list(theta)).vec3()
-        if problem or not np.allclose(t, expected, rtol=0, atol=FKM_TOLERANCE * (l1 + l2)):
-            gave = problem or f"gives {vector_text(t)}"
-            report.add("robot", NOTE, f"your robot's fkm {gave} at θ = {theta_text(theta)}, where dqlesson's gives "
-                                      f"{vector_text(expected)}: the loop follows your fkm — fix part 1 first")
-            return
+        return None, f"has no method {name}"
+    ok, value = call_with_theta(method, theta)
+    if not ok:
+        return None, value
+    if name == "fkm":
+        return translation_of(value, 1e-9 * (l1 + l2))
+    return jacobian_of(value, reference(l1, l2).translation_jacobian(list(theta)))
 
 
+def _robot_note(report, student, l1, l2, theta0):
+    """A note ``robot`` when the student's robot disagrees with dqlesson's: the run follows it. True if added."""
+    if student is None:
+        return False
+    judge = reference(l1, l2)
+    for name, right, tolerance in (("fkm", lambda th: judge.fkm(list(th)).vec3(), FKM_TOLERANCE),
+                                   ("translation_jacobian", lambda th: judge.translation_jacobian(list(th)),
+                                    JACOBIAN_TOLERANCE)):
+        for theta in (theta0, CONFIGURATIONS[0]):
+            value, problem = _own(student, name, theta, l1, l2)
+            expected = right(theta)
+            if problem or not np.allclose(value, expected, rtol=0, atol=tolerance * (l1 + l2)):
+                report.add("robot", NOTE, f"your {name} at θ = {theta_text(theta)} "
+                                          f"{problem or 'is ' + vector_text(value)}, dqlesson's "
+                                          f"{vector_text(expected)}: your loop follows yours — fix part 1 first")
+                return True
+    return False
+
+
+# ---------------------------------------------------------------------- the history's rows
 def _refuse_trajectory(report, result):
     report.add("run", FAILED, f"this is a {type(result).__name__} from dqlesson's controller "
                               f"({dqlesson_origin(result)}), not a run of your loop: pass the theta_history your "
                               f"own loop filled")
-    for part in PARTS:
-        report.add(part, NOT_TESTED, "needs a run of your loop")
+    _not_tested(report, "needs a run of your loop")
 
 
-def _same_rows(report, history, theta0):
-    """The aliasing check: True (after a failed row ``history``) if every row of the history is the same θ."""
-    if len(history) < 2 or not np.all(history == history[0]):
-        return False
-    if _angle_gap(history[0], theta0) <= START_TOLERANCE:
-        report.add("history", FAILED, f"θ never changes: all {len(history)} rows of theta_history are θ(0) = "
-                                      f"{theta_text(history[0])} — does the loop update theta "
-                                      f"(theta = theta + tau * theta_dot)?")
-    else:
-        report.add("history", FAILED, f"all {len(history)} rows of theta_history are the same θ = "
-                                      f"{theta_text(history[0])}: the loop appended one array and then changed it in "
-                                      f"place (theta += … or theta[:] = …). Write theta = theta + tau * theta_dot, "
-                                      f"which makes a new array each step (or append theta.copy())")
-    for part in PARTS:
-        report.add(part, NOT_TESTED, "needs the θ of every step")
-    return True
-
-
-def _start(report, history, theta0, l1, l2, td, eta, tau):
-    if history is None:
-        report.add("start", NOTE, "not checked: pass the whole θ history (θ(0) first) to check the start")
+def _never_changes(report, history, theta0, student, l1, l2, td):
+    """The history row for a history whose rows are all one θ."""
+    count, theta = len(history), history[0]
+    if _angle_gap(theta, theta0) > START_TOLERANCE:
+        report.add("history", FAILED, f"all {count} rows are the same θ = {theta_text(theta)}: one array, appended "
+                                      f"and changed in place (theta += …); write theta = theta + tau * theta_dot")
         return
-    first = history[0]
+    J, _ = _own(student, "translation_jacobian", theta0, l1, l2) if student is not None else (None, None)
+    error = reference(l1, l2).fkm(list(theta0)).vec3() - td
+    if J is not None and np.linalg.norm(pseudo_inverse(J) @ error) <= 1e-12 * (1 + np.linalg.norm(error)):
+        report.add("history", FAILED, f"θ never changes: your translation_jacobian at θ(0) is {matrix_text(J)}, "
+                                      f"and its J⁺ t̃ is 0 — fix part 1 (rows x, y, z of ∂t/∂θ)")
+    else:
+        report.add("history", FAILED, f"θ never changes: all {count} rows are θ(0) — does the loop update theta "
+                                      f"(theta = theta + tau * theta_dot)?")
+
+
+def _repeated_text(rows, count):
+    """The history row's message for rows that repeat the row before them."""
+    if len(rows) == 1 and rows[0] == count - 1:
+        return "the last row repeats the one before: θ is appended once more after the loop — append each θ once"
+    if len(rows) == 1 and rows[0] == 1:
+        return "θ(0) is in the history twice: append θ after each step only, as theta_history = [theta] holds θ(0)"
+    if len(rows) >= (count - 1) // 2 - 1 and np.all(np.diff(rows) == 2):
+        return "each θ is in the history twice in a row: the loop appends θ twice per pass — append it once, after the step"
+    shown = ", ".join(map(str, rows[:5])) + (", …" if len(rows) > 5 else "")
+    return f"rows {shown} repeat the row before them ({len(rows)} in all): append each θ once"
+
+
+def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, student):
+    """The history with unused and repeated rows left out, each named in a row ``history``; None if nothing to judge."""
+    if len(history) == 1:
+        report.add("history", FAILED, "only θ(0): the loop made no steps — is the skeleton's `break` still the first "
+                                      "line of the loop?")
+        _not_tested(report, "the loop made no steps")
+        return None
+    if np.all(history == history[0]):
+        _never_changes(report, history, theta0, student, l1, l2, td)
+        _not_tested(report, "needs the θ of every step")
+        return None
+    unused = unused_rows(history)
+    problems = []
+    if unused:
+        first, kind = unused
+        problems.append(f"rows {first}–{len(history) - 1} are all {kind}, never filled: trim the history to the steps "
+                        f"the loop ran")
+        history = history[:first]
+    repeated = repeated_rows(history, Run(history, td, tau, l1, l2).law_steps(eta, damping))
+    if repeated.size:
+        problems.append(_repeated_text(repeated, len(history)))
+        history = np.delete(history, repeated, axis=0)
+    if problems:
+        report.add("history", FAILED, "; ".join(problems) + " (the rows below judge it without them)")
+    if len(history) == 1:
+        _not_tested(report, "the loop made no steps")
+        return None
+    return history
+
+
+# ---------------------------------------------------------------------- the rows of a run
+def _start(report, run, theta0, eta, damping):
+    first = run.theta[0]
     if np.all(np.isfinite(first)) and _angle_gap(first, theta0) <= START_TOLERANCE:
         report.add("start", PASSED, f"θ(0) = {theta_text(first)}")
         return
     message = f"started at θ = {theta_text(first)}, expected θ(0) = {theta_text(theta0)}"
     if np.allclose(first, np.degrees(theta0), rtol=0, atol=1e-6):
         message += " — in degrees? Joint values are radians (π/2 rad is 90°)"
-    robot = reference(l1, l2)
-    step = -eta * tau * pseudo_inverse(robot.translation_jacobian(list(theta0))) @ (robot.fkm(list(theta0)).vec3() - td)
-    if np.all(np.isfinite(first)) and _angle_gap(first, theta0 + step) <= START_TOLERANCE:
-        message += (" — that is θ after the first step: θ(0) is missing from the history; start it with "
-                    "theta_history = [theta] before the loop")
+    t, J = reference(run.l1, run.l2).chain.fkm_jacobian(theta0)
+    if np.all(np.isfinite(first)) and _angle_gap(first, theta0 + law_step(J, t - run.td, eta * run.tau,
+                                                                           damping)) <= START_TOLERANCE:
+        message += " — that is θ after the first step: start the history with θ(0), theta_history = [theta]"
     report.add("start", FAILED, message)
 
 
 def _target_row(report, robot, td, tolerance, l1, l2):
-    """The row ``target``; returns the nearest reachable point's distance from t_d [m]."""
+    """The note ``target``; returns the nearest reachable point's distance from t_d [m]."""
     nearest = robot.nearest_reachable_point(td)
     gap = float(np.linalg.norm(td - nearest))
     if gap <= tolerance:
-        report.add("target", PASSED, f"t_d = {vector_text(td)} is reachable")
+        report.add("target", NOTE, f"t_d = {vector_text(td)} is reachable")
         return gap
     rho = math.hypot(td[0], td[1])
     why = (f"|t_d| = {number_text(rho)} m > l1 + l2 = {number_text(l1 + l2)} m" if rho > l1 + l2 else
@@ -183,85 +242,124 @@ def _target_row(report, robot, td, tolerance, l1, l2):
     return gap
 
 
-def _path(judge, run, reach, out_of_reach):
+def _law(report, run, eta, damping, tolerance, robot_differs):
+    """The row ``law``: every step is −τ η J⁺ t̃ of the row before."""
+    gaps = run.law_gaps(eta, damping)
+    wrong = np.nonzero(~(gaps <= LAW_RTOL))[0]                     # NaN is wrong too
+    if not wrong.size:
+        report.add("law", PASSED, f"all {run.steps} steps are −τ η J⁺ t̃ (to {LAW_RTOL:g} of their size)")
+        return
+    k = int(wrong[0])
+    step, law = run.theta[k + 1] - run.theta[k], run.law_steps(eta, damping)[k]
+    message = f"step {k} is Δθ = {theta_text(step)}, not −τ η J⁺ t̃ = {theta_text(law)}"
+    said = describe_law(fit_law(run, eta, tolerance, damping), run.td, eta, run.tau, tolerance)
+    if said:
+        message = f"from step {k}: {said}"
+    elif robot_differs:
+        message += ": your loop follows your robot (row robot)"
+    elif run.steps < 3:
+        message += ": a jump, not one step of the loop" if gaps[k] > 1 else ""
+    report.add("law", FAILED, message)
+
+
+def _path(report, run, reach, out_of_reach):
     """The row ``path``: finite, no growing error, no exploding joint speeds. False if θ is not finite."""
     finite = np.all(np.isfinite(run.theta), axis=1)
     if not finite.all():
         k = int(np.argmin(finite))
-        judge.fail("path", f"θ is not finite from step {k} on ({theta_text(run.theta[k])}): the run diverged")
+        report.add("path", FAILED, f"θ is not finite from row {k} on ({theta_text(run.theta[k])}): the run diverged")
         return False
     distance, speeds, seen = run.distance, run.speeds, []
     peak = int(np.argmax(distance))
     if distance[peak] > distance[0] + GROWTH * reach:
-        seen.append(f"the error grew from {number_text(distance[0])} m at the start to "
-                    f"{number_text(distance[peak])} m at step {peak}: the arm moved away from t_d")
+        seen.append(f"the error grew from {number_text(distance[0])} m to {number_text(distance[peak])} m at "
+                    f"step {peak}: the arm moved away from t_d")
     fastest = int(np.argmax(speeds))
     if speeds[0] > 0 and speeds[fastest] > SPEED_GROWTH * speeds[0]:
-        why = ("at the stretched arm the pseudo-inverse divides by a vanishing singular value; for a target beyond "
-               "the reach the damped pseudo-inverse Jᵀ(JJᵀ + λ²I)⁻¹ keeps them bounded" if out_of_reach else
-               "near a singular posture (arm stretched or folded) the pseudo-inverse divides by a vanishing "
-               "singular value")
+        why = ("beyond the reach J⁺ divides by a vanishing singular value: the damped pseudo-inverse keeps them "
+               "bounded" if out_of_reach else "near a singular posture J⁺ divides by a vanishing singular value")
         seen.append(f"the joint speeds reach {number_text(speeds[fastest])} rad/s (about "
-                    f"{number_text(speeds[fastest] * 60 / (2 * math.pi))} rpm) at step {fastest}, "
-                    f"{number_text(speeds[fastest] / speeds[0])} times those of the first step: {why}")
+                    f"{number_text(speeds[fastest] * 60 / (2 * math.pi))} rpm) at step {fastest}: {why}")
     if seen:                   # the first symptom is the one to fix, unless the target is out of reach:
-        judge.fail("path", "; ".join(seen[::-1]) if out_of_reach else seen[0])   # then the speeds say why
+        report.add("path", FAILED, seen[-1] if out_of_reach else seen[0])   # then the speeds say why
     else:
-        judge.report.add("path", PASSED, f"θ stays finite, the error falls from {number_text(distance[0])} m without "
-                                         f"growing, and the joint speeds peak at {number_text(speeds.max())} rad/s")
+        report.add("path", PASSED, f"θ stays finite, the error falls from {number_text(distance[0])} m without "
+                                   f"growing, the joint speeds peak at {number_text(speeds.max())} rad/s")
     return True
 
 
-def _stop(judge, run, threshold, max_iterations, arrived):
-    """The row ``stop``: the run ends at the first step that meets the stopping rule."""
-    rule = (f"‖(t̃_k − t̃_(k−1))/τ‖ ≤ {number_text(threshold)} m/s (τ = {number_text(run.tau)} s; "
-            f"pass tau=… if your loop uses another)")
-    last = run.steps
-    met = run.rule_met(threshold)
+def _first(holds):
+    """The first k ≥ 1 at which a test on steps k = 1 … N holds (``holds`` (N,)), or None."""
+    found = np.nonzero(holds)[0]
+    return int(found[0]) + 1 if found.size else None
+
+
+def _early_stop(run, threshold, eta, then):
+    """Why a loop ended at step N before the stopping rule held: which test held first at step N − 1 or N."""
+    last, rates = run.steps, run.error_rates
+    changes, sizes = rates * run.tau, run.distance[1:]
+    if last <= 2 and rates[0] > threshold:
+        return (f"the loop stopped at step {last}, at its first test of the rule at the latest, where "
+                f"‖(t̃_1 − t̃_0)/τ‖ = {number_text(rates[0])} m/s: write <= not >=, and not or, / tau not / eta")
+    rule = f"‖(t̃_k − t̃_(k−1))/τ‖ ≤ {number_text(threshold)} m/s"
+    tests = [(changes <= threshold, f"it stopped once ‖t̃_k − t̃_(k−1)‖ ≤ {number_text(threshold)}: divide by "
+                                    f"tau, the rule is {rule}"),
+             (changes / eta <= threshold, f"it divides by η where τ belongs (η and τ swapped?): the rule is {rule}"),
+             (sizes <= threshold, f"it stopped once ‖t̃_k‖ ≤ {number_text(threshold)} m, the error itself: the rule "
+                                  f"is on its change, {rule}")]
+    tests += [(rates <= threshold * 10 ** m, f"it stopped once ‖(t̃_k − t̃_(k−1))/τ‖ ≤ "
+                                             f"{number_text(threshold * 10 ** m)} m/s: the threshold is "
+                                             f"{number_text(threshold)} m/s") for m in (1, 2, 3)]
+    for holds, text in tests:
+        if _first(holds) in (last - 1, last):
+            return text
+    then = f" (at step {then})" if then else ""
+    if last % 10 == 0:
+        return f"it ran a fixed {last} steps? Stop when the rule {rule} holds{then}, the bound on the steps aside"
+    return (f"the loop ended at step {last}, before the rule {rule} held{then}; the error still changed by "
+            f"{number_text(rates[-1])} m/s: check the break")
+
+
+def _stop(report, run, threshold, max_iterations, eta, damping, law_ok):
+    """The row ``stop``: the run ends at the first step that meets the stopping rule. True if it passed."""
+    last, met = run.steps, run.rule_met(threshold)
     if met is not None:
         earliest, latest = met
         if last <= latest + 1:
-            judge.report.add("stop", PASSED, f"ended at step {last}, as soon as the stopping rule held "
-                                             f"(‖(t̃_k − t̃_(k−1))/τ‖ ≤ {number_text(threshold)} m/s at step {earliest})")
-        else:
-            endless = " (it ran all its steps: is the break missing, or its condition never true?)" \
-                if last >= max_iterations else ""
-            judge.fail("stop", f"the stopping rule {rule} held at step {earliest}, but the loop went on to step "
-                               f"{last}{endless}: break out of the loop as soon as it holds")
-        return
-    still = number_text(run.error_rates[-1])
-    if arrived:
-        judge.report.add("stop", NOTE, f"ended at step {last} near t_d, before the lesson's stopping rule held (the "
-                                       f"error still changed by {still} m/s): the lesson's loop runs until the error "
-                                       f"stops changing")
-    elif last >= max_iterations:
-        judge.fail("stop", f"the stopping rule {rule} never held in {last} steps: the run did not settle (the error "
-                           f"still changed by {still} m/s at the end)")
-    else:
-        judge.fail("stop", f"the loop ended after {last} steps, though the stopping rule {rule} had not held (the "
-                           f"error still changed by {still} m/s): does it stop too early, after a fixed number of "
-                           f"steps?")
+            report.add("stop", PASSED, f"ended at step {last}, as soon as ‖(t̃_k − t̃_(k−1))/τ‖ ≤ "
+                                       f"{number_text(threshold)} m/s held (at step {earliest})")
+            return True
+        endless = " (all its steps: is the break missing?)" if last >= max_iterations else ""
+        report.add("stop", FAILED, f"the stopping rule held at step {earliest}, but the loop went on to step "
+                                   f"{last}{endless}: break as soon as it holds")
+        return False
+    if last >= max_iterations:
+        report.add("stop", FAILED, f"the stopping rule never held in {last} steps: the run did not settle (the error "
+                                   f"still changed by {number_text(run.error_rates[-1])} m/s at the end)")
+        return False
+    then = run.rule_after_end(eta, threshold, max_iterations, damping) if law_ok else None
+    report.add("stop", FAILED, _early_stop(run, threshold, eta, then))
+    return False
 
 
-def _reached(judge, run, final_t, td, gap, tolerance):
-    distance = float(np.linalg.norm(final_t - td))
-    where = f"ended at t = {vector_text(final_t)}, {number_text(distance)} m from t_d"
-    if distance <= gap + tolerance:
+def _reached(report, run, gap, tolerance, threshold, at_rest):
+    distance = float(run.distance[-1])
+    where = f"ended at t = {vector_text(run.t[-1])}, {number_text(distance)} m from t_d"
+    if distance <= gap + tolerance and at_rest:
         nearest = ": the nearest reachable point" if gap > tolerance else ""
-        judge.report.add("reached", PASSED, f"{where} (tolerance {number_text(tolerance)} m){nearest}")
-    elif run is None:
-        judge.report.add("reached", FAILED, f"{where} (tolerance {number_text(tolerance)} m)")
-    elif run.steps == 0:
-        judge.fail("reached", f"the loop made no steps: the history holds only θ(0), so the end effector stays at "
-                              f"{vector_text(final_t)}, {number_text(distance)} m from t_d")
-    elif run.rule_met(judge.threshold) is not None:
-        judge.fail("reached", f"{where}, where it stopped moving: the error stopped changing before the end "
-                              f"effector arrived")
+        report.add("reached", PASSED, f"{where} (tolerance {number_text(tolerance)} m){nearest}, at rest")
+    elif distance <= gap + tolerance:
+        report.add("reached", FAILED, f"{where}, but still moving ({number_text(run.error_rates[-1])} m/s): it passed "
+                                      f"t_d without settling there")
+    elif run.rule_met(threshold) is not None:
+        report.add("reached", FAILED, f"{where}, where the error stopped changing before the end effector arrived")
     else:
-        judge.fail("reached", f"{where}, still moving ({number_text(run.error_rates[-1])} m/s) when the run ended")
+        report.add("reached", FAILED, f"{where}, still moving ({number_text(run.error_rates[-1])} m/s) when the run "
+                                      f"ended")
 
 
-def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, threshold, max_iterations):
+def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
+                  max_iterations):
     origin = dqlesson_origin(result)
     if origin:
         _refuse_trajectory(report, result)
@@ -274,7 +372,9 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     if problem:
         report.add("run", FAILED, problem)
         return
-    steps = f"{len(history) - 1} step(s) from θ(0)" if history is not None else "only the final θ given"
+    steps = f"{len(history) - 1} step(s) from θ(0)" if history is not None else "only the final θ"
+    law = (f"θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = {number_text(eta)} 1/s, τ = {number_text(tau)} s"
+           + (f", λ = {number_text(damping)} m" if damping else ""))
     robot_origin = dqlesson_origin(robot) if robot is not None else None
     if robot_origin:
         report.add("run", FAILED, f"{steps}; but {getattr(robot, '__name__', type(robot).__name__)} is dqlesson's own "
@@ -282,71 +382,71 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
                                   f"pass that")
     else:
         report.add("run", NOTE, f"{steps}; judged with dqlesson's TwoDofPlanarRobot({number_text(l1)}, "
-                                f"{number_text(l2)}), τ = {number_text(tau)} s")
+                                f"{number_text(l2)}) and the law {law}")
     theta0 = np.asarray(theta0, dtype=float)
-    if not robot_origin:
-        _robot_note(report, robot, l1, l2, theta0)
-    if history is not None and _same_rows(report, history, theta0):
-        return
-    _start(report, history, theta0, l1, l2, target, eta, tau)
+    student = _student(robot, l1, l2)
+    robot_differs = _robot_note(report, student, l1, l2, theta0)
     judge_robot = reference(l1, l2)
+    if history is None:
+        report.add("history", FAILED, "only the final θ was given: pass theta_history, every θ the loop visited with "
+                                      "θ(0) first, so that the run can be judged")
+        t = judge_robot.fkm(list(final)).vec3() if np.all(np.isfinite(final)) else final
+        _not_tested(report, "needs the θ history", PARTS[:-1])
+        report.add("reached", NOT_TESTED, f"the final θ alone ends {number_text(np.linalg.norm(t - target))} m from "
+                                          f"t_d; the run is judged from its history")
+        return
+    history = _clean_history(report, history, theta0, target, tau, l1, l2, eta, damping, student)
+    if history is None:
+        return
+    run = Run(history, target, tau, l1, l2)
+    _start(report, run, theta0, eta, damping)
     gap = _target_row(report, judge_robot, target, tolerance, l1, l2)
-    run = Run(history, target, tau, l1, l2) if history is not None else None
-    judge = _Judge(report, run, target, eta, tau, threshold, tolerance)
-    if run is None:
-        if not np.all(np.isfinite(final)):
-            judge.fail("path", f"the final θ {theta_text(final)} is not finite: the run diverged")
-            report.add("reached", NOT_TESTED, "needs finite joint values")
-            return
-        report.add("path", NOTE, "not checked: pass the whole θ history to check the way there")
-        report.add("stop", NOTE, "not checked: pass the whole θ history to check the stopping rule")
-        _reached(judge, None, judge_robot.fkm(list(final)).vec3(), target, gap, tolerance)
+    _law(report, run, eta, damping, tolerance, robot_differs)
+    if not _path(report, run, l1 + l2, gap > tolerance):
+        _not_tested(report, "needs finite joint values", ("stop", "reached"))
         return
-    if run.steps == 0:
-        report.add("path", NOT_TESTED, "the loop made no steps")
-        report.add("stop", NOT_TESTED, "the loop made no steps")
-    elif not _path(judge, run, l1 + l2, gap > tolerance):
-        report.add("stop", NOT_TESTED, "needs finite joint values")
-        report.add("reached", NOT_TESTED, "needs finite joint values")
-        return
-    else:
-        arrived = float(np.linalg.norm(run.t[-1] - target)) <= gap + tolerance
-        _stop(judge, run, threshold, max_iterations, arrived)
-    _reached(judge, run, run.t[-1], target, gap, tolerance)
+    law_ok = report.status("law") == PASSED
+    stopped = _stop(report, run, threshold, max_iterations, eta, damping, law_ok)
+    at_rest = stopped or run.error_rates[-1] <= threshold * (1 + RULE_SLACK)
+    _reached(report, run, gap, tolerance, threshold, at_rest)
 
 
 def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
-                            tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU,
+                            tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
                             threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
     r"""Check a position-control run of the 2-DoF robot from the joint values the student's loop visited.
 
     Parameters
     ----------
-    robot : the student's class or robot — only its lengths are used (``l1``/``l2``, or
-        ``lengths``; a class means the homework's :data:`~dqlesson.lesson.HOMEWORK_LENGTHS`,
-        l1 = l2 = 1 m). ``l1=``, ``l2=`` override them. The judge is dqlesson's FKM, never the
-        student's.
+    robot : the student's class or robot — only its lengths are used for the verdict
+        (``l1``/``l2``, or ``lengths``; a class means the homework's
+        :data:`~dqlesson.lesson.HOMEWORK_LENGTHS`, l1 = l2 = 1 m). ``l1=``, ``l2=`` override them.
+        The judge is dqlesson's FKM, never the student's; the student's methods, where they can
+        be called, only say why a run went wrong (a note ``robot``). May be None.
     result : the joint values the loop visited, θ(0) first and the final θ last: shape (N, 2)
-        in any container (a list of arrays, rows as columns (N, 2, 1)), or just the final θ
-        (2,) or (2, 1) — then only where it ended is checked.
+        in any container (a list of arrays, rows as columns (N, 2, 1)). Only the final θ, (2,)
+        or (2, 1), is read but not judged: a final θ proves no run.
     td : the task's target, a pure quaternion or 3 (or 2) numbers [m]; the homework's 2ĵ.
     theta0 : the task's start [rad]; the homework's (0, π/2).
     tolerance : how close [m] the end effector must end to t_d (or, for a target out of
         reach, to the nearest point the arm can reach).
-    eta, tau, threshold, max_iterations : the loop's gain [1/s], sampling time [s], stopping
-        threshold [m/s] and bound on the steps, the lesson's by default. τ and the threshold
-        decide where the stopping rule holds; η τ is what the steps are compared with.
+    eta, tau, damping : the law the steps must follow: gain η [1/s], sampling time τ [s] and the
+        damped pseudo-inverse's λ [m] (0: the plain J⁺ the homework asks for), the lesson's by default.
+    threshold, max_iterations : the stopping threshold [m/s] and the bound on the steps.
 
     Returns
     -------
     CheckReport
-        Rows ``run`` (what was given), then ``start``, ``target``, ``path``, ``stop`` and
-        ``reached`` (or ``history`` for a history whose rows are all one array). Never
-        raises: a fault of the check itself becomes a row ``check``.
+        Rows ``run`` (what was given, and the law it is judged by), then ``start``, ``target``
+        (a note), ``law``, ``path``, ``stop`` and ``reached`` — with a note ``robot`` when the
+        student's robot differs from dqlesson's and a failed ``history`` when rows are missing,
+        unused or repeated. It passes when every row does. Never raises: a fault of the check
+        itself becomes a row ``check``.
     """
     report = CheckReport("Checking the position-control run")
     try:
-        _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, threshold, max_iterations)
+        _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
+                      max_iterations)
     except Exception as e:  # noqa: BLE001 — a check never raises
         report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your run may be right — "
                                     f"please tell your instructor")
@@ -354,32 +454,24 @@ def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.
 
 
 def check_position_control(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
-                           tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU,
+                           tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
                            threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> bool:
     """Show the report of :func:`position_control_report` and return whether all passed.
 
     Parameters
     ----------
-    robot, result, td, theta0, tolerance, l1, l2, eta, tau, threshold, max_iterations
+    robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold, max_iterations
         As for :func:`position_control_report`.
 
     Returns
     -------
     bool
-        True when no row failed. The report is shown as a table in a notebook and printed
+        True when every row passed. The report is shown as a table in a notebook and printed
         elsewhere:
 
     >>> check_position_control(None, [[0, 1.5707963267948966]])
-    Checking the position-control run: some checks failed
-      run      NOTE        0 step(s) from θ(0); judged with dqlesson's TwoDofPlanarRobot(1, 1), τ = 0.001 s
-      start    PASSED      θ(0) = [0, 1.5708]
-      target   PASSED      t_d = (0, 2, 0) is reachable
-      path     NOT TESTED  the loop made no steps
-      stop     NOT TESTED  the loop made no steps
-      reached  FAILED      the loop made no steps: the history holds only θ(0), so the end effector stays at (1, 1, 0), 1.41421 m from t_d
-    False
     """
     report = position_control_report(robot, result, td, theta0, tolerance=tolerance, l1=l1, l2=l2, eta=eta, tau=tau,
-                                     threshold=threshold, max_iterations=max_iterations)
+                                     damping=damping, threshold=threshold, max_iterations=max_iterations)
     show(report)
     return report.passed

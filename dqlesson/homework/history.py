@@ -1,18 +1,23 @@
-r"""A position-control run, read from the joint values a student's loop visited.
+r"""A position-control run, read from the joint values a student's loop visited, and the law its steps follow.
 
 :func:`read_history` turns what the student passes — a θ history (N, 2) in any container,
-rows or columns, or only the final θ — into numbers. :class:`Run` recomputes, with dqlesson's
-robot of the student's lengths, where the end effector was at every row, the error, the step
-sizes and the lesson's stopping rule. :func:`fit_law` finds out which law the steps follow:
-written as
+rows or columns, or only the final θ — into numbers; :func:`unused_rows` and
+:func:`repeated_rows` find rows the loop never filled or appended twice. :class:`Run`
+recomputes, with dqlesson's robot of the student's lengths, where the end effector was at every
+row, the error, the step the lesson's law gives at every row,
 
 .. math::
-    \Delta\boldsymbol\theta_k = -g\,M(\boldsymbol\theta_k)\,(\boldsymbol t_k - \boldsymbol t_d'),
+    \Delta\boldsymbol\theta_k = \boldsymbol\theta_{k+1} - \boldsymbol\theta_k
+    = -\eta\tau\, J_t^{+}(\boldsymbol\theta_k)\,(\boldsymbol t_k - \boldsymbol t_d),
 
-with :math:`M = J_t^{+}` or :math:`M = J_t^T`, the unknowns :math:`g` and :math:`g\boldsymbol t_d'`
-enter linearly, so one least-squares fit over the first steps gives the gain per step
-:math:`g = \eta\tau`, the target :math:`\boldsymbol t_d'` the loop aims at, and whether the law
-fits at all. :func:`describe_law` says in words what differs from the lesson's loop.
+and the lesson's stopping rule. :func:`fit_law` finds out which other law the steps follow when
+they do not follow this one: written as :math:`\Delta\boldsymbol\theta_k = -g\,M_k(\boldsymbol t_k - \boldsymbol t_d')`
+the unknowns :math:`g` and :math:`g\boldsymbol t_d'` enter linearly, so one least-squares fit over
+the first steps gives the gain per step :math:`g` (ητ in the lesson), the target
+:math:`\boldsymbol t_d'` the loop aims at and the residual, for each candidate :math:`M_k`: J⁺ at
+θ_k, Jᵀ, J⁺ of θ(0) reused, J⁺ of a usual Jacobian mistake, J⁺ with the error of a usual fkm
+mistake; the damped pseudo-inverse gets its λ from the same steps. :func:`describe_law` says in
+words what differs from the lesson's loop.
 """
 from __future__ import annotations
 
@@ -22,19 +27,29 @@ import math
 import numpy as np
 
 from ..kinematics import pseudo_inverse
-from .mistakes import reference
+from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
 from .values import float_array
 
-__all__ = ["read_history", "Run", "LawFit", "fit_law", "describe_law", "MAX_ROWS"]
+__all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "fit_law", "describe_law",
+           "MAX_ROWS", "LAW_RTOL", "LAW_ATOL"]
 
 #: The longest history judged (the controllers' own bound, MAX_SAMPLES, is 1e6).
 MAX_ROWS = 2_000_000
+#: A step follows the law when it differs from the law's step by at most this fraction of the
+#: law's step size (plus :data:`LAW_ATOL`). Rounding gives 1e-12, a Jacobian by forward
+#: differences with a step of 1e-6 rad about 1e-6; the damped pseudo-inverse passes below
+#: λ ≈ 1e-4 on the homework's run, whose end is near the stretched arm.
+LAW_RTOL = 1e-3
+#: Absolute slack on a step [rad]: the rounding of θ itself.
+LAW_ATOL = 1e-12
 #: Steps fitted by :func:`fit_law` (the first ones, where the law shows most clearly).
-FIT_STEPS = 200
-#: A law fits when it explains the steps to this fraction of their size.
-FIT_RESIDUAL = 1e-6
+FIT_STEPS = 100
+#: Steps fitted with the laws of the usual mistakes of part 1 (each costs an fkm or a Jacobian per step).
+CATALOGUE_STEPS = 20
+#: A candidate law explains the steps when it does so to this fraction of their size.
+FIT_RESIDUAL = 1e-3
 #: Relative slack on the stopping rule's threshold (the student's fkm rounds differently).
 RULE_SLACK = 1e-6
 
@@ -88,6 +103,26 @@ def _as_rows(result):
                   f"given {problem}")
 
 
+def unused_rows(history):
+    """Where the trailing rows that a preallocated array kept start, and what they hold: ``(m, "0" or "NaN")`` or None.
+
+    Rows ``m`` to the end are all exactly zero, or all NaN, after a row that is neither (a loop
+    that stops on its rule fills only the first rows of ``np.zeros((max_iterations + 1, 2))``).
+    """
+    for kind, unused in (("0", np.all(history == 0, axis=1)), ("NaN", np.all(np.isnan(history), axis=1))):
+        used = np.nonzero(~unused)[0]
+        if used.size and used[-1] < len(history) - 1 and np.all(np.isfinite(history[used[-1]])):
+            return int(used[-1]) + 1, kind
+    return None
+
+
+def repeated_rows(history, law_steps):
+    """Rows ``k`` that repeat row ``k − 1`` exactly where the law moves θ (``law_steps`` (N − 1, 2)): an array of k."""
+    same = np.all(history[1:] == history[:-1], axis=1)
+    moving = np.linalg.norm(law_steps, axis=1) > LAW_ATOL
+    return np.nonzero(same & moving)[0] + 1
+
+
 @dataclasses.dataclass
 class Run:
     """A θ history judged with dqlesson's robot of lengths ``l1``, ``l2``.
@@ -128,6 +163,17 @@ class Run:
         """The stopping rule's quantity ‖(t̃_k − t̃_{k−1})/τ‖ for k = 1 … N − 1 [m/s]."""
         return np.linalg.norm(np.diff(self.error, axis=0), axis=1) / self.tau
 
+    def law_steps(self, eta, damping=0.0):
+        """The steps −ητ J⁺_λ(θ_k) t̃_k the law gives at rows 0 … N − 2, (N − 1, 2) [rad]."""
+        return law_step(self.J[:-1], self.error[:-1], eta * self.tau, damping)
+
+    def law_gaps(self, eta, damping=0.0):
+        """Per step, how far the step is from the law's, relative to the law's step size (N − 1,)."""
+        law = self.law_steps(eta, damping)
+        with np.errstate(invalid="ignore"):
+            gap = np.linalg.norm(np.diff(self.theta, axis=0) - law, axis=1)
+            return gap / (np.linalg.norm(law, axis=1) + LAW_ATOL / LAW_RTOL)
+
     def rule_met(self, threshold):
         """The first k at which the stopping rule holds, as ``(earliest, latest)`` within :data:`RULE_SLACK`, or None."""
         rates = self.error_rates
@@ -137,49 +183,161 @@ class Run:
         strict = np.nonzero(rates <= threshold * (1 - RULE_SLACK))[0]
         return int(loose[0]) + 1, int(strict[0]) + 1 if strict.size else int(loose[0]) + 1
 
+    def rule_after_end(self, eta, threshold, limit, damping=0.0):
+        """The step at which the stopping rule would first hold had the law run on from the last row, or None.
+
+        At most ``limit`` steps in all (the loop's bound on the steps).
+        """
+        chain = reference(self.l1, self.l2).chain
+        theta, previous = self.theta[-1], self.error[-1]
+        for k in range(self.steps + 1, limit + 1):
+            t, J = chain.fkm_jacobian(theta)
+            theta = theta + law_step(J, t - self.td, eta * self.tau, damping)
+            error = chain.fkm_jacobian(theta)[0] - self.td
+            if np.linalg.norm(error - previous) / self.tau <= threshold:
+                return k
+            previous = error
+        return None
+
+
+def law_step(J, error, gain, damping=0.0):
+    """−gain · J⁺_λ · error for one Jacobian (3, 2) or a stack (…, 3, 2), errors (…, 3)."""
+    with np.errstate(invalid="ignore"):
+        return -gain * (pseudo_inverse(np.nan_to_num(J), damping) @ error[..., None])[..., 0]
+
 
 @dataclasses.dataclass(frozen=True)
 class LawFit:
-    """Which law a run's steps follow: ``kind`` ("pseudo-inverse" or "transpose"), the gain per step
-    ``gain`` (ητ for the pseudo-inverse), the ``target`` (3,) it aims at [m] and the relative ``residual``."""
+    """Which law a run's steps follow.
+
+    ``kind`` is "pseudo-inverse", "transpose" (Jᵀ for J⁺), "frozen" (J⁺ of θ(0) at every step),
+    "damped", "same joints" (θ̇ one number, both joints alike), "jacobian" or "fkm" (the law with
+    a usual mistake of part 1, named in ``detail``); ``gain`` is the gain per step (ητ in the
+    lesson), ``target`` (3,) the target it aims at [m], ``residual`` how well it fits (relative),
+    ``detail`` λ for "damped", the mistake's description for "jacobian" and "fkm".
+    """
 
     kind: str
     gain: float
     target: np.ndarray
     residual: float
+    detail: object = None
 
 
-def fit_law(run):
-    """The law of :mod:`this module <dqlesson.homework.history>` that explains the run's first steps, or None.
+def _linear_fit(M, t, delta):
+    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None."""
+    M = M[:, :, :2]                                              # the arm moves in the plane: z drops out
+    A = np.concatenate([-(M @ t[:, :2, None]), M], axis=2).reshape(-1, 3)
+    b = delta.reshape(-1)
+    if not (np.all(np.isfinite(A)) and np.linalg.norm(b) > 0):
+        return None
+    x, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
+    if rank < 3 or x[0] == 0:
+        return None
+    residual = float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))
+    return float(x[0]), np.array([x[1] / x[0], x[2] / x[0], 0.0]), residual
 
-    Steps with a non-finite value or a near-singular Jacobian are left out; at least three
-    steps must remain.
+
+def _damped_fit(J, error, delta, td):
+    """The damped pseudo-inverse's LawFit, its gain and λ read from the steps, or None.
+
+    In J's singular directions the damped law scales each component by g σ²/(σ² + λ²), so
+    1/ratio = 1/g + (λ²/g)/σ² is a straight line in 1/σ².
+    """
+    U, s, Vt = np.linalg.svd(J[:, :2], full_matrices=False)
+    along = -np.einsum("kij,kj->ki", Vt, delta)                  # V^T Δθ, per direction
+    law = np.einsum("kji,kj->ki", U, error[:, :2]) / s           # V^T J⁺ t̃, per direction
+    usable = np.abs(law) > 1e-9 * np.abs(law).max()
+    if usable.sum() < 3:
+        return None
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y, x = law[usable] / along[usable], 1 / s[usable] ** 2
+    keep = np.isfinite(y)
+    if keep.sum() < 3 or np.ptp(x[keep]) == 0:
+        return None
+    slope, intercept = np.polyfit(x[keep], y[keep], 1)
+    if not (intercept > 0 and slope > 0):
+        return None
+    gain, damping = 1 / intercept, math.sqrt(slope / intercept)
+    residual = np.linalg.norm(delta - law_step(J, error, gain, damping)) / np.linalg.norm(delta)
+    return LawFit("damped", gain, np.asarray(td, dtype=float), float(residual), damping)
+
+
+def _catalogue(run, rows, mistakes):
+    """Per mistake ``(name, values at rows)``; a model that fails on these rows is left out."""
+    for name, model in mistakes:
+        try:
+            yield name, np.array([model(run.l1, run.l2, a, b) for a, b in run.theta[rows]], dtype=float)
+        except Exception:  # noqa: BLE001 — a model that cannot say is no candidate
+            continue
+
+
+def fit_law(run, eta, tolerance, damping=0.0):
+    """The candidate law (see :mod:`this module <dqlesson.homework.history>`) that explains the first steps, or None.
+
+    Of the candidates that fit (to :data:`FIT_RESIDUAL`), the one that differs from the
+    lesson's law ``eta``, ``damping`` (and the run's τ and target, within ``tolerance`` [m]) in
+    the fewest ways. Steps with a non-finite value or a near-singular Jacobian are left out; at
+    least three steps must remain.
     """
     count = min(run.steps, FIT_STEPS)
     if count < 3:
         return None
-    theta, J, t = run.theta[:count + 1], run.J[:count], run.t[:count]
-    delta = np.diff(theta, axis=0)
+    delta = np.diff(run.theta[:count + 1], axis=0)
+    J, t = run.J[:count], run.t[:count]
     usable = np.all(np.isfinite(delta), axis=1) & np.all(np.isfinite(J), axis=(1, 2))
-    if usable.sum() < 3:
+    if usable.sum() >= 3:
+        s = np.linalg.svd(J[usable], compute_uv=False)
+        usable[usable] = s[:, -1] > 1e-6 * s[:, 0]
+    if usable.sum() < 3 or not np.linalg.norm(delta[usable]) > 0:
         return None
-    J, t, delta = J[usable], t[usable], delta[usable]
-    s = np.linalg.svd(J, compute_uv=False)
-    regular = s[:, -1] > 1e-6 * s[:, 0]
-    if regular.sum() < 3 or not np.linalg.norm(delta[regular]) > 0:
-        return None
-    J, t, delta = J[regular], t[regular], delta[regular]
-    for kind, M in (("pseudo-inverse", pseudo_inverse(J)), ("transpose", np.swapaxes(J, 1, 2))):
-        M = M[:, :, :2]                                              # the arm moves in the plane: z drops out
-        A = np.concatenate([-(M @ t[:, :2, None]), M], axis=2).reshape(-1, 3)
-        b = delta.reshape(-1)
-        x, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
-        if rank < 3 or x[0] == 0:
-            continue
-        residual = float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))
-        if residual <= FIT_RESIDUAL:
-            return LawFit(kind, float(x[0]), np.array([x[1] / x[0], x[2] / x[0], 0.0]), residual)
-    return None
+    rows = np.nonzero(usable)[0]
+    J, t, delta = J[rows], t[rows], delta[rows]
+    if np.allclose(delta[:, 0], delta[:, 1], rtol=1e-9, atol=LAW_ATOL):
+        return LawFit("same joints", math.nan, run.td, 0.0)
+    fits = [LawFit(kind, *fit, None) for kind, M in
+            (("pseudo-inverse", pseudo_inverse(J, damping)), ("transpose", np.swapaxes(J, 1, 2)),
+             ("frozen", np.broadcast_to(pseudo_inverse(run.J[0], damping), (len(J), 2, 3))))
+            for fit in [_linear_fit(M, t, delta)] if fit]
+    fits.append(_damped_fit(J, t - run.td, delta, run.td))
+
+    def best():
+        fitting = [fit for fit in fits if fit is not None and fit.residual <= FIT_RESIDUAL]
+        return min(fitting, key=lambda fit: _differences(fit, run.td, eta, run.tau, tolerance), default=None)
+
+    found = best()
+    if found and _differences(found, run.td, eta, run.tau, tolerance) <= 1:
+        return found                          # a mistake of part 1 is one difference too: it cannot do better
+    few = slice(0, CATALOGUE_STEPS)
+    fits += [LawFit("jacobian", *fit, name) for name, wrong in _catalogue(run, rows[few], JACOBIAN_MISTAKES)
+             for fit in [_linear_fit(pseudo_inverse(wrong, damping), t[few], delta[few])] if fit]
+    fits += [LawFit("fkm", *fit, name) for name, wrong in _catalogue(run, rows[few], FKM_MISTAKES)
+             for fit in [_linear_fit(pseudo_inverse(J[few], damping), wrong, delta[few])] if fit]
+    return best()
+
+
+def _differences(fit, td, eta, tau, tolerance):
+    """How many things a fitted law changes from the lesson's (the kind, the gain, the target): the fewest explain best."""
+    gain_off = fit.kind != "transpose" and not math.isclose(fit.gain, eta * tau, rel_tol=1e-2)
+    target_off = np.linalg.norm(fit.target[:2] - np.asarray(td, dtype=float)[:2]) > tolerance
+    return (fit.kind != "pseudo-inverse") + gain_off + target_off
+
+
+def _gain_text(gain, eta, tau):
+    """What a gain per step other than ητ means, or None if it is ητ (within 1 %)."""
+    lesson = eta * tau
+    if gain < 0:
+        return "the steps go along +J⁺ t̃, away from t_d: a sign is flipped (θ̇ = −η J⁺ t̃)"
+    named = ((eta * tau, None), (eta, "τ is missing: θ_(k+1) = θ_k + τ θ̇_k"),
+             (eta * tau * tau, "τ is applied twice"), (tau, "η is missing: θ̇ = −η J⁺ t̃"),
+             (tau * tau, "τ stands where η belongs: θ̇ = −η J⁺ t̃ (η and τ swapped?)"),
+             (eta * eta * tau, "η is applied twice"), (1.0, "each step is J⁺ t̃: θ_(k+1) = θ_k − τ η J⁺ t̃"))
+    for value, text in named:
+        if math.isclose(gain, value, rel_tol=1e-2):
+            return text
+    text = (f"your steps use η ≈ {gain / tau:.3g} 1/s (ητ ≈ {gain:.3g}); the task asks η = {number_text(eta)} "
+            f"(ητ = {number_text(lesson)})")
+    return text + ": from ητ ≈ 2 on the loop cannot settle" if gain > 1.9 else text
 
 
 def describe_law(fit, td, eta, tau, tolerance):
@@ -194,24 +352,19 @@ def describe_law(fit, td, eta, tau, tolerance):
     """
     if fit is None:
         return None
-    said = []
-    if fit.kind == "transpose":
-        said.append("the steps follow −ητ Jᵀ t̃ (the transpose of J), not the pseudo-inverse: use "
-                    "np.linalg.pinv(J) for J⁺")
-    if fit.gain < 0:
-        said.append("the steps go along +J⁺ t̃, away from t_d: a sign is flipped — θ̇ = −η J⁺ (t − t_d)")
-    gain, lesson = abs(fit.gain), eta * tau
-    if fit.kind == "pseudo-inverse" and not math.isclose(gain, lesson, rel_tol=1e-2):
-        if math.isclose(gain, eta, rel_tol=1e-2):
-            said.append(f"each step moves θ by η J⁺ t̃ with η = {number_text(eta)}: the step misses its τ — "
-                        f"θ_(k+1) = θ_k + τ θ̇_k")
-        elif gain > 1.9:
-            said.append(f"each step applies ητ ≈ {number_text(gain)}: the error is multiplied by about "
-                        f"1 − ητ = {number_text(1 - gain)} per step, and from ητ near 2 on the discrete loop cannot settle "
-                        f"(η = {number_text(eta)} 1/s and τ = {number_text(tau)} s give ητ = {number_text(lesson)})")
-        else:
-            said.append(f"each step applies ητ ≈ {number_text(gain)}, where η = {number_text(eta)} 1/s and "
-                        f"τ = {number_text(tau)} s give {number_text(lesson)}: check η and τ")
-    if np.linalg.norm(fit.target[:2] - np.asarray(td, dtype=float)[:2]) > tolerance:
-        said.append(f"the loop aims at t_d = {vector_text(fit.target)} instead of {vector_text(td)}: check the target")
+    if fit.kind == "same joints":
+        return ("both joints move by the same amount at every step: θ̇ is one number (the 1-DoF loop's [0]?) — "
+                "θ̇ = −η J⁺ t̃ has one entry per joint")
+    said = {"transpose": lambda: "the steps follow Jᵀ t̃, not J⁺ t̃: use np.linalg.pinv(J)",
+            "frozen": lambda: "J⁺ of θ(0) is used at every step: compute J and J⁺ inside the loop, at the current θ",
+            "damped": lambda: (f"the steps follow the damped pseudo-inverse with λ ≈ {fit.detail:.2g}: the task asks "
+                               f"J⁺ (np.linalg.pinv); pass damping={fit.detail:.2g} if yours asks for it"),
+            "jacobian": lambda: f"the steps follow J⁺ of a wrong Jacobian ({fit.detail}): fix translation_jacobian",
+            "fkm": lambda: f"the error uses a wrong fkm ({fit.detail}): fix fkm"}
+    said = [said[fit.kind]()] if fit.kind in said else []
+    if fit.kind != "transpose":
+        gain = _gain_text(fit.gain, eta, tau)
+        said += [gain] if gain else []
+    if fit.kind != "damped" and np.linalg.norm(fit.target[:2] - np.asarray(td, dtype=float)[:2]) > tolerance:
+        said.append(f"the loop aims at t_d = {vector_text(fit.target)}, not {vector_text(td)}")
     return "; ".join(said) or None
