@@ -267,9 +267,20 @@ def _catalogue(run, rows, mistakes):
     """Per mistake ``(name, values at rows)``; a model that fails on these rows is left out."""
     for name, model in mistakes:
         try:
-            yield name, np.array([model(run.l1, run.l2, a, b) for a, b in run.theta[rows]], dtype=float)
+            yield name.split(":")[0], np.array([model(run.l1, run.l2, a, b) for a, b in run.theta[rows]], dtype=float)
         except Exception:  # noqa: BLE001 — a model that cannot say is no candidate
             continue
+
+
+def _gain_fit(run, eta, damping):
+    """For a run too short to fit a law: the gain, if every step is the law's step scaled by one factor, or None."""
+    delta, law = np.diff(run.theta, axis=0), run.law_steps(eta, damping)
+    size = np.vdot(law, law)
+    if not (np.all(np.isfinite(delta)) and size > 0):
+        return None
+    factor = np.vdot(delta, law) / size
+    residual = np.linalg.norm(delta - factor * law) / (np.linalg.norm(delta) or 1)
+    return LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, float(residual))
 
 
 def fit_law(run, eta, tolerance, damping=0.0):
@@ -282,7 +293,8 @@ def fit_law(run, eta, tolerance, damping=0.0):
     """
     count = min(run.steps, FIT_STEPS)
     if count < 3:
-        return None
+        fit = _gain_fit(run, eta, damping)
+        return fit if fit and fit.residual <= FIT_RESIDUAL else None
     delta = np.diff(run.theta[:count + 1], axis=0)
     J, t = run.J[:count], run.t[:count]
     usable = np.all(np.isfinite(delta), axis=1) & np.all(np.isfinite(J), axis=(1, 2))
@@ -323,6 +335,11 @@ def _differences(fit, td, eta, tau, tolerance):
     return (fit.kind != "pseudo-inverse") + gain_off + target_off
 
 
+def _rounded(x):
+    """``x`` to 3 significant digits, as a message writes it."""
+    return number_text(float(f"{x:.3g}"))
+
+
 def _gain_text(gain, eta, tau):
     """What a gain per step other than ητ means, or None if it is ητ (within 1 %)."""
     lesson = eta * tau
@@ -331,12 +348,12 @@ def _gain_text(gain, eta, tau):
     named = ((eta * tau, None), (eta, "τ is missing: θ_(k+1) = θ_k + τ θ̇_k"),
              (eta * tau * tau, "τ is applied twice"), (tau, "η is missing: θ̇ = −η J⁺ t̃"),
              (tau * tau, "τ stands where η belongs: θ̇ = −η J⁺ t̃ (η and τ swapped?)"),
-             (eta * eta * tau, "η is applied twice"), (1.0, "each step is J⁺ t̃: θ_(k+1) = θ_k − τ η J⁺ t̃"))
+             (eta * eta * tau, "η is applied twice"))
     for value, text in named:
         if math.isclose(gain, value, rel_tol=1e-2):
             return text
-    text = (f"your steps use η ≈ {gain / tau:.3g} 1/s (ητ ≈ {gain:.3g}); the task asks η = {number_text(eta)} "
-            f"(ητ = {number_text(lesson)})")
+    text = (f"your steps use η ≈ {_rounded(gain / tau)} 1/s (ητ ≈ {_rounded(gain)}); the task asks "
+            f"η = {number_text(eta)} (ητ = {number_text(lesson)})")
     return text + ": from ητ ≈ 2 on the loop cannot settle" if gain > 1.9 else text
 
 
