@@ -604,6 +604,7 @@ MISTAKES = [
     ("the plain pseudo-inverse beyond the reach", lambda: lesson_loop(td=BEYOND), {"td": BEYOND}, "path",
      ["joint speeds reach", "rpm", "beyond the reach", "damped pseudo-inverse"]),
     ("NaN in the middle", nan_in_the_middle, {}, "path", ["not finite from row 10", "diverged"]),
+    ("NaN in the middle, the law's row", nan_in_the_middle, {}, "law", ["step 9 leads to θ = [nan, nan]"]),
     ("dqlesson's Trajectory", dqlesson_run, {}, "run", ["Trajectory from dqlesson's controller", "your own loop"]),
     ("dqlesson's robot class", lesson_loop, {"robot": Reference}, "run",
      ["dqlesson's own class", "the class you wrote in part 1"]),
@@ -653,6 +654,13 @@ def test_no_run_earns_no_controller_row(name):
     report, r = mistake_report(name)
     for part in ("law", "stop", "reached"):
         assert r[part][0] in ("failed", "not tested"), str(report)
+
+
+def test_the_issues_two_cheats_fail_as_the_notebook_calls_the_check():
+    """A final θ typed by hand, and a two-row history (one jump at about 2200 rad/s), with the notebook's arguments."""
+    for result in ([math.pi / 2, 0.0], [[0, math.pi / 2], [math.pi / 2, 0]]):
+        report = position_control_report(Robot, result, td=2 * j_, theta0=(0, math.pi / 2))
+        assert not report.passed, str(report)
 
 
 def test_reached_is_never_passed_while_the_arm_moves():

@@ -136,9 +136,10 @@ def _robot_note(report, student, l1, l2, theta0):
             value, problem = _own(student, name, theta, l1, l2)
             expected = right(theta)
             if problem or not np.allclose(value, expected, rtol=0, atol=tolerance * (l1 + l2)):
-                report.add("robot", NOTE, f"your {name} at θ = {theta_text(theta)} "
-                                          f"{problem or 'is ' + vector_text(value)}, dqlesson's "
-                                          f"{vector_text(expected)}: your loop follows yours — fix part 1 first")
+                text = vector_text if name == "fkm" else matrix_text
+                report.add("robot", NOTE, f"your robot's {name} {problem or 'gives ' + text(value)} at θ = "
+                                          f"{theta_text(theta)}, dqlesson's {text(expected)}: the loop follows "
+                                          f"yours — fix part 1 first")
                 return True
     return False
 
@@ -252,6 +253,9 @@ def _law(report, run, eta, damping, tolerance, robot_differs):
     k = int(wrong[0])
     step, law = run.theta[k + 1] - run.theta[k], run.law_steps(eta, damping)[k]
     message = f"step {k} is Δθ = {theta_text(step)}, not −τ η J⁺ t̃ = {theta_text(law)}"
+    if not np.all(np.isfinite(step)):
+        report.add("law", FAILED, f"step {k} leads to θ = {theta_text(run.theta[k + 1])}, which is not finite")
+        return
     said = describe_law(fit_law(run, eta, tolerance, damping), run.td, eta, run.tau, tolerance)
     if said:
         message = f"from step {k}: {said}"
@@ -300,7 +304,8 @@ def _early_stop(run, threshold, eta, then):
     changes, sizes = rates * run.tau, run.distance[1:]
     if last <= 2 and rates[0] > threshold:
         return (f"the loop stopped at step {last}, at its first test of the rule at the latest, where "
-                f"‖(t̃_1 − t̃_0)/τ‖ = {number_text(rates[0])} m/s: write <= not >=, and not or, / tau not / eta")
+                f"‖(t̃_1 − t̃_0)/τ‖ = {number_text(rates[0])} m/s: check the test — <= (not >=), and (not or), / tau "
+                f"(not / eta)")
     rule = f"‖(t̃_k − t̃_(k−1))/τ‖ ≤ {number_text(threshold)} m/s"
     tests = [(changes <= threshold, f"it stopped once ‖t̃_k − t̃_(k−1)‖ ≤ {number_text(threshold)}: divide by "
                                     f"tau, the rule is {rule}"),
@@ -326,8 +331,8 @@ def _stop(report, run, threshold, max_iterations, eta, damping, law_ok):
     if met is not None:
         earliest, latest = met
         if last <= latest + 1:
-            report.add("stop", PASSED, f"ended at step {last}, as soon as ‖(t̃_k − t̃_(k−1))/τ‖ ≤ "
-                                       f"{number_text(threshold)} m/s held (at step {earliest})")
+            report.add("stop", PASSED, f"ended at step {last}, as soon as the stopping rule held (‖(t̃_k − "
+                                       f"t̃_(k−1))/τ‖ ≤ {number_text(threshold)} m/s at step {earliest})")
             return True
         endless = " (all its steps: is the break missing?)" if last >= max_iterations else ""
         report.add("stop", FAILED, f"the stopping rule held at step {earliest}, but the loop went on to step "
@@ -469,7 +474,16 @@ def check_position_control(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.H
         True when every row passed. The report is shown as a table in a notebook and printed
         elsewhere:
 
-    >>> check_position_control(None, [[0, 1.5707963267948966]])
+    >>> check_position_control(None, [[0, 1.5707963267948966]])     # the skeleton's history: θ(0) alone
+    Checking the position-control run: some checks failed
+      run      NOTE        0 step(s) from θ(0); judged with dqlesson's TwoDofPlanarRobot(1, 1) and the law θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = 200 1/s, τ = 0.001 s
+      history  FAILED      only θ(0): the loop made no steps — is the skeleton's `break` still the first line of the loop?
+      start    NOT TESTED  the loop made no steps
+      law      NOT TESTED  the loop made no steps
+      path     NOT TESTED  the loop made no steps
+      stop     NOT TESTED  the loop made no steps
+      reached  NOT TESTED  the loop made no steps
+    False
     """
     report = position_control_report(robot, result, td, theta0, tolerance=tolerance, l1=l1, l2=l2, eta=eta, tau=tau,
                                      damping=damping, threshold=threshold, max_iterations=max_iterations)
