@@ -587,6 +587,8 @@ MISTAKES = [
      "history", ["all NaN", "trim the history"]),
     ("theta += … appended", aliased, {}, "history", ["same θ", "in place", "theta = theta + tau * theta_dot"]),
     ("θ never updated", never_updates, {}, "history", ["θ never changes", "does the loop update theta"]),
+    ("θ never updated, no robot to ask", never_updates, {"robot": None}, "history",
+     ["does the loop update theta", "check translation_jacobian"]),
     (">= for <=", lambda: stop_test(rule(reverse=True)), {}, "stop", ["first test", ">="]),
     ("or for and", joined_with_or, {}, "stop", ["first test", "or"]),
     ("η and τ swapped", lambda: stop_test(rule(), eta=TAU, tau=ETA), {}, "stop", ["first test", "/ eta"]),
@@ -719,6 +721,8 @@ def test_a_replay_that_answers_nothing_is_judged_by_the_numbers():
         translation_jacobian = fkm
 
     assert judged(lesson_loop(), robot=Replay())[0].passed
+    report, r = judged(lesson_loop(robot=RotationJacobian(HL1, HL2)), robot=Replay())
+    assert "does the loop update theta" in r["history"][1] and "check translation_jacobian" in r["history"][1]
     report, r = judged(lesson_loop(eta=20.0), robot=Replay())
     assert r["law"][0] == "failed" and "η ≈ 20" in r["law"][1], str(report)
 

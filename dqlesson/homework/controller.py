@@ -165,8 +165,9 @@ def _never_changes(report, history, theta0, student, l1, l2, td):
         report.add("history", FAILED, f"θ never changes: your translation_jacobian at θ(0) is {matrix_text(J)}, "
                                       f"and its J⁺ t̃ is 0 — fix part 1 (rows x, y, z of ∂t/∂θ)")
     else:
+        unknown = "" if J is not None else ", and is J⁺ t̃ not zero (check translation_jacobian)"
         report.add("history", FAILED, f"θ never changes: all {count} rows are θ(0) — does the loop update theta "
-                                      f"(theta = theta + tau * theta_dot)?")
+                                      f"(theta = theta + tau * theta_dot){unknown}?")
 
 
 def _repeated_text(rows, count):
