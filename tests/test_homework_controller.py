@@ -9,7 +9,9 @@ written by hand); no expected history is typed in. The task's numbers come from
 """
 import functools
 import math
+from pathlib import Path
 
+import nbformat
 import numpy as np
 import pytest
 
@@ -339,6 +341,8 @@ RIGHT = {
                                                       "td": (0.2, 1.6), "eta": 100.0, "tau": 0.002}),
     "damped beyond the reach, told to the check": (lambda: lesson_loop(td=BEYOND, inverse=damped_inverse(DAMPING)),
                                                    {"td": BEYOND, "damping": DAMPING}),
+    "the history stored as float32": (lambda: lesson_loop(theta0=np.array(THETA0, dtype=np.float32),
+                                                          td=np.array(TD, dtype=np.float32)).astype(np.float32), {}),
     "one turn further": (lambda: lesson_loop(theta0=(THETA0[0] + 2 * math.pi, THETA0[1])), {}),
 }
 
@@ -644,9 +648,23 @@ def test_each_failing_row_is_short(name):
         assert status != "failed" or len(message) <= 200, f"{part}: {len(message)} characters: {message}"
 
 
+def notebook_cells(*starts):
+    """The sources of notebook 02's code cells that start with (or hold) each of ``starts``, in order."""
+    notebook = nbformat.read(Path(__file__).parent.parent / "notebooks" / "02_homework.ipynb", as_version=4)
+    code = [cell.source for cell in notebook.cells if cell.cell_type == "code"]
+    return [next(source for source in code if start in source) for start in starts]
+
+
 def test_the_untouched_skeleton_gets_no_green_row():
-    report, _ = mistake_report("the untouched skeleton")
+    """The notebook's own cells, run as they come: imports, the class skeleton, the loop skeleton."""
+    namespace = {}
+    for source in notebook_cells("import numpy", "class TwoDofPlanarRobot", "theta_history = [theta]"):
+        exec(source, namespace)                                     # noqa: S102 — the course's own cells
+    assert np.asarray(namespace["theta_history"]).shape == (1, 2)
+    report = position_control_report(namespace["TwoDofPlanarRobot"], namespace["theta_history"], td=2 * j_,
+                                     theta0=(0, math.pi / 2))
     assert all(status != "passed" for _, status, _ in report.rows), str(report)
+    assert "`break`" in parts(report)["history"][1]
 
 
 @pytest.mark.parametrize("name", ["the final θ typed by hand", "a jump typed by hand", "the untouched skeleton",
