@@ -42,9 +42,11 @@ import numpy as np
 from .. import lesson
 from ..dq import DQ
 from ..kinematics import pseudo_inverse
-from .history import LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows, unused_rows
+from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
+                      unused_rows)
 from .mistakes import reference
-from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, show, theta_text, vector_text
+from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, show, theta_text,
+                     vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 from .sandbox import call, call_with_theta, dqlesson_origin
 from .values import float_array, jacobian_of, stored_lengths, translation_of
@@ -185,8 +187,9 @@ def _repeated_text(rows, count):
 def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, student):
     """The history with unused and repeated rows left out, each named in a row ``history``; None if nothing to judge."""
     if len(history) == 1:
-        report.add("history", FAILED, "only θ(0): the loop made no steps — is the skeleton's `break` still the first "
-                                      "line of the loop?")
+        only = "θ(0)" if _angle_gap(history[0], theta0) <= START_TOLERANCE else f"one row, θ = {theta_text(history[0])}"
+        report.add("history", FAILED, f"only {only}: the loop made no steps — is the skeleton's `break` still the "
+                                      f"first line of the loop?")
         _not_tested(report, "the loop made no steps")
         return None
     if np.all(history == history[0]):
@@ -249,7 +252,8 @@ def _law(report, run, eta, damping, tolerance, robot_differs):
     gaps = run.law_gaps(eta, damping)
     wrong = np.nonzero(~(gaps <= LAW_RTOL))[0]                     # NaN is wrong too
     if not wrong.size:
-        report.add("law", PASSED, f"all {run.steps} steps are −τ η J⁺ t̃ (to {LAW_RTOL:g} of their size)")
+        damped = f", J⁺ damped by λ = {number_text(damping)} m" if damping else ""
+        report.add("law", PASSED, f"all {run.steps} steps are −τ η J⁺ t̃{damped} (to {LAW_RTOL:g} of their size)")
         return
     k = int(wrong[0])
     step, law = run.theta[k + 1] - run.theta[k], run.law_steps(eta, damping)[k]
