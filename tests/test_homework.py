@@ -77,7 +77,7 @@ def test_call_with_theta_passes_a_fresh_array_and_sees_changes():
     assert sandbox.call_with_theta(lambda theta: seen.append(type(theta)) or theta.sum(), [1.0, 2.0]) == (True, 3.0)
     assert seen == [np.ndarray]
     ok, text = sandbox.call_with_theta(lambda theta: theta.sort(), [2.0, 1.0])
-    assert not ok and "changed its argument in place: theta became [1, 2]" in text
+    assert not ok and "changed its argument in place (theta became [1, 2])" in text
 
 
 def test_dqlesson_objects_are_told_apart():

@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 L1, L2 = robot_class.LENGTHS[0]
 THETA = robot_class.CONFIGURATIONS[0]
 WITH = f"with l1={L1:g}, l2={L2:g}"
+THETA0 = "[0, 1.5708]"              # the homework's start (0, π/2), as a message writes it
 AT = f"([{THETA[0]:g}, {THETA[1]:g}]) {WITH}"
 
 
@@ -111,6 +112,9 @@ class ClosedForm:
         ax.scatter([0], [0], marker="o")
         ax.scatter([tip[0]], [tip[1]], marker="x")
         ax.set_aspect("equal")
+        reach = 1.1 * (self.l1 + self.l2)
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(-reach, reach)
         return ax
 
 
@@ -229,6 +233,7 @@ class FigureWithoutPyplot(Student):
         ax = fig.add_subplot()
         elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
         ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "k-o")
+        ax.axis([-2 * self.l1 - 2 * self.l2, 2 * (self.l1 + self.l2), -2 * (self.l1 + self.l2), 2 * (self.l1 + self.l2)])
         return fig
 
 
@@ -238,6 +243,7 @@ class Subplots(Student):
         elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
         lines = ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], linewidth=4)
         ax.plot(tip[0], tip[1], "rx", markersize=12)
+        ax.set(xlim=(-2.5, 2.5), ylim=(-2.5, 2.5), aspect="equal")      # hard-coded, wide enough for every test robot
         return fig, ax, lines
 
 
@@ -248,7 +254,11 @@ class ManyPointsPerLink(Student):
         elbow, tip = self.elbow(theta)[:2], xyz(self.fkm(theta))[:2]
         s = np.linspace(0, 1, 20)[:, None]
         path = np.vstack([s * elbow, elbow + s * (tip - elbow)])
-        return plt.plot(path[:, 0], path[:, 1], "-")
+        lines = plt.plot(path[:, 0], path[:, 1], "-")
+        plt.axis("equal")
+        plt.xlim(-(self.l1 + self.l2), self.l1 + self.l2)                # exactly the reach: no margin, still whole
+        plt.ylim(-(self.l1 + self.l2), self.l1 + self.l2)
+        return lines
 
 
 class Columns(Student):
@@ -279,9 +289,119 @@ class WithDQRobotics(Student):
         return rtranslation(r(theta[0]) * t(self.l1) * r(theta[1]) * t(self.l2))
 
 
+class ShowThenClose(Student):
+    """Ends with plt.show(); plt.close() — in a notebook the figure shows, then is freed."""
+
+    def plot(self, theta):
+        super().plot(theta)
+        plt.close()
+
+
+class DisplayThenClose(Student):
+    """Builds its own figure, displays it (IPython's display) and closes it."""
+
+    def plot(self, theta):
+        from IPython.display import display
+
+        fig, ax = plt.subplots()
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "-o")
+        ax.set_xlim(-1.5 * (self.l1 + self.l2), 1.5 * (self.l1 + self.l2))
+        ax.set_ylim(-1.5 * (self.l1 + self.l2), 1.5 * (self.l1 + self.l2))
+        display(fig)
+        plt.close(fig)
+
+
+class ClosesAllFirst(Student):
+    """Starts with plt.close('all') and a figure of its own, drawn with plt.axis."""
+
+    def plot(self, theta):
+        plt.close("all")
+        plt.figure(figsize=(4, 4))
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        plt.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "b-o")
+        reach = 1.2 * (self.l1 + self.l2)
+        plt.axis([-reach, reach, -reach, reach])
+
+
+class Float32Lengths(Student):
+    """Keeps the lengths as numpy float32 (7 digits): as exact as its fkm."""
+
+    def __init__(self, l1, l2):
+        super().__init__(np.float32(l1), np.float32(l2))
+
+
+class A1A2(ClosedForm):
+    """Keeps the lengths as self.a1, self.a2 (the names of a textbook): its fkm tells them."""
+
+    def __init__(self, a1, a2):
+        self.a1, self.a2 = a1, a2
+
+    def fkm(self, theta):
+        return ClosedForm(self.a1, self.a2).fkm(theta)
+
+    def translation_jacobian(self, theta):
+        return ClosedForm(self.a1, self.a2).translation_jacobian(theta)
+
+    def plot(self, theta):
+        return ClosedForm(self.a1, self.a2).plot(theta)
+
+
+def make_robot(l1, l2):
+    """A function instead of a class: closures in a namespace."""
+    from types import SimpleNamespace
+
+    textbook = Student(l1, l2)
+    return SimpleNamespace(fkm=lambda theta: textbook.fkm(theta),
+                           translation_jacobian=lambda theta: textbook.translation_jacobian(theta),
+                           plot=lambda theta: textbook.plot(theta))
+
+
+class DictLengths(Student):
+    """Keeps the lengths in a dict: no attribute named l1, l2 or lengths."""
+
+    def __init__(self, l1, l2):
+        self.links = {"first": l1, "second": l2}
+
+    l1 = property(lambda self: self.links["first"])
+    l2 = property(lambda self: self.links["second"])
+
+
+class SympyMatrixFkm(Student):
+    """fkm returns a sympy column Matrix, J built with np.column_stack of two hand-derived columns."""
+
+    def fkm(self, theta):
+        return sympy.Matrix(list(vec3(super().fkm(theta))))
+
+    def translation_jacobian(self, theta):
+        a, b = theta
+        d1 = [-self.l1 * math.sin(a) - self.l2 * math.sin(a + b), self.l1 * math.cos(a) + self.l2 * math.cos(a + b), 0]
+        d2 = [-self.l2 * math.sin(a + b), self.l2 * math.cos(a + b), 0]
+        return np.column_stack([d1, d2])
+
+
+class TupleFkm(Student):
+    """fkm returns a plain tuple (x, y, 0.0); plot uses scatter for the joints and a LineCollection."""
+
+    def fkm(self, theta):
+        x, y, _ = vec3(super().fkm(theta))
+        return (float(x), float(y), 0.0)
+
+    def plot(self, theta):
+        from matplotlib.collections import LineCollection
+
+        elbow, tip = self.elbow(theta)[:2], np.asarray(self.fkm(theta))[:2]
+        ax = plt.gca()
+        ax.add_collection(LineCollection([[(0, 0), elbow], [elbow, tip]], linewidths=3))
+        ax.scatter([0, tip[0]], [0, tip[1]], marker="o")
+        ax.set_xlim(-2.5, 2.5)
+        ax.set_ylim(-2.5, 2.5)
+
+
 RIGHT = [Student, ReturnsNumbers, ClosedForm, ForwardDifferences, CentralDifferences, SympyOnFloats, Lambdified,
          Properties, Slotted, Tupled, LengthsTuple, OddNames, FigureWithoutPyplot, Subplots, ManyPointsPerLink,
-         Columns, WithDQRobotics]
+         Columns, WithDQRobotics, ShowThenClose, DisplayThenClose, ClosesAllFirst, Float32Lengths, A1A2, make_robot,
+         DictLengths, SympyMatrixFkm, TupleFkm, lambda l1, l2: Student(l1, l2)]
 
 
 def parts(report):
@@ -297,15 +417,16 @@ def rows(cls):
 
 @pytest.mark.parametrize("cls", RIGHT, ids=lambda c: c.__name__)
 def test_every_right_style_passes(cls):
+    """27 styles here, and two more below (drawing into the student's own axes; an instance)."""
     report, r = rows(cls)
     assert report.passed, str(report)
     assert [p for p, _, _ in report.rows] == ["constructor", "fkm", "translation_jacobian", "plot"]
     assert plt.get_fignums() == []          # the check closes the figures it made
 
 
-def test_lengths_kept_under_other_names_pass_with_a_word_on_them():
+def test_lengths_kept_under_other_names_are_read_from_the_fkm():
     _, r = rows(OddNames)
-    assert r["constructor"][0] == "passed" and "not as l1, l2 or lengths" in r["constructor"][1]
+    assert r["constructor"][0] == "passed" and "as your fkm tells" in r["constructor"][1]
 
 
 def test_an_instance_is_accepted_for_the_class():
@@ -334,6 +455,8 @@ def test_plot_into_the_students_own_axes_is_found_and_taken_out_again():
         def plot(self, theta):
             elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
             ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]])
+            ax.set_xlim(-3, 3)
+            ax.set_ylim(-3, 3)
 
     try:
         report = two_dof_planar_robot_report(IntoMyAxes)
@@ -518,11 +641,109 @@ class NoElbow(Student):
         plt.plot([0, tip[0]], [0, tip[1]])
 
 
-class TightLimits(Student):
+class LimitsFromL1(Student):
+    """Limits from link 1 alone: right while l1 >= l2, the arm cut off once l2 > l1."""
+
     def plot(self, theta):
-        super().plot(theta)
-        plt.xlim(-0.5, 0.5)
-        plt.ylim(-0.5, 0.5)
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        plt.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "r-o")
+        plt.xlim(-1.5 * self.l1, 1.5 * self.l1)
+        plt.ylim(-1.5 * self.l1, 1.5 * self.l1)
+        plt.show()
+
+
+class NoLimits(Student):
+    """Draws the arm and leaves the view to matplotlib: it follows the arm, not the reach."""
+
+    def plot(self, theta):
+        elbow, tip = self.elbow(theta), xyz(self.fkm(theta))
+        plt.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "r-o")
+        plt.axis("equal")
+
+
+def rotation(theta, full=False):
+    return math.cos(theta) + k_ * math.sin(theta) if full else rot(theta)
+
+
+class FullAngleJoint1(Student):
+    def pose(self, theta):
+        return rotation(theta[0], full=True) * link(self.l1) * rot(theta[1]) * link(self.l2)
+
+
+class FullAngleJoint2(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * link(self.l1) * rotation(theta[1], full=True) * link(self.l2)
+
+
+class NoHalfInLink1(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * (1 + E_ * i_ * self.l1) * rot(theta[1]) * link(self.l2)
+
+
+class NoHalfInLink2(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * link(self.l1) * rot(theta[1]) * (1 + E_ * i_ * self.l2)
+
+
+class DualPartDoubled(Student):
+    """4·D(x)·P(x)*: the 2 of the translation written twice."""
+
+    def fkm(self, theta):
+        x = self.pose(theta)
+        return 4 * D(x) * conj(P(x))
+
+
+class RotationsFirst(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * rot(theta[1]) * link(self.l1) * link(self.l2)
+
+
+class RotationLast(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * link(self.l1) * link(self.l2) * rot(theta[1])
+
+
+class TipToBase(Student):
+    def pose(self, theta):
+        return link(self.l2) * rot(theta[1]) * link(self.l1) * rot(theta[0])
+
+
+class UnitLinks(Student):
+    def pose(self, theta):
+        return rot(theta[0]) * link(1) * rot(theta[1]) * link(1)
+
+
+class UnitLinksJacobian(Student):
+    def translation_jacobian(self, theta):
+        return Student(1.0, 1.0).translation_jacobian(theta)
+
+
+class ReshapedJacobian(Student):
+    """The two columns written as rows, then reshape(3, 2) where .T was meant."""
+
+    def translation_jacobian(self, theta):
+        J = super().translation_jacobian(theta)
+        return np.array([J[:, 0], J[:, 1]]).reshape(3, 2)
+
+
+class RotationJacobian(Student):
+    """Differentiates the rotation r = P(x) (4 rows) instead of the translation."""
+
+    def translation_jacobian(self, theta):
+        column = (0.5 * k_ * P(self.pose(theta))).vec4()
+        return np.column_stack([column, column])
+
+
+class RotationJacobian3(Student):
+    """The rotation's derivative, its vec3."""
+
+    def translation_jacobian(self, theta):
+        column = vec3(0.5 * k_ * P(self.pose(theta)))
+        return np.column_stack([column, column])
+
+
+class FactoryOfNothing:
+    """Not a mistake of a class: see test_a_factory_that_returns_nothing_is_told_so."""
 
 
 class DrawsNothing(Student):
@@ -574,18 +795,34 @@ class Inherits(Reference):
 #: message (``fkm([θ1, θ2]) with l1=…, l2=…``), the mistake where one explains it.
 MISTAKES = [
     (SwappedLengths, "constructor", ["keeps l1, l2 = 0.5, 1", "swapped"]),
-    (SwappedInFkm, "fkm", [f"fkm{AT} gave", "expected", "l1 and l2 are swapped"]),
+    (SwappedInFkm, "fkm", [f"fkm{AT} gave", "expected", "l1 and l2 are swapped", "link 1, from the base, is l1"]),
     (AbsoluteTheta2, "fkm", [f"fkm{AT}", "θ2 is used as an absolute angle"]),
     (AbsoluteTheta2Jacobian, "translation_jacobian", [f"translation_jacobian{AT}", "absolute angle"]),
-    (Degrees, "fkm", [f"fkm{AT}", "degrees"]),
-    (DegreesJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "degrees"]),
+    (Degrees, "fkm", [f"fkm{AT}", "degrees", "radians"]),
+    (DegreesJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "degrees", "radians"]),
     (ReturnsPose, "fkm", [f"fkm{AT}", "returned the pose", "return translation(x)"]),
-    (IgnoresL2, "fkm", [f"fkm{AT}", "l2 is ignored"]),
-    (IgnoresL2Jacobian, "translation_jacobian", [f"translation_jacobian{AT}", "l2 is ignored"]),
-    (FullAngle, "fkm", [f"fkm{AT}", "2θ", "cos(θ/2)"]),
-    (NoHalfInLinks, "fkm", [f"fkm{AT}", "twice as far", "lack their ½", "doubled"]),
-    (DoubledTranslation, "fkm", [f"fkm{AT}", "twice as far", "already is 2·D(x)·P(x)*"]),
-    (MissingTwo, "fkm", [f"fkm{AT}", "half as far", "factor 2 is missing"]),
+    (IgnoresL2, "fkm", [f"fkm{AT}", "link 2 is missing", "r(θ1) t(l1) r(θ2) t(l2)"]),
+    (IgnoresL2Jacobian, "translation_jacobian", [f"translation_jacobian{AT}", "link 2 is missing"]),
+    (FullAngle, "fkm", [f"fkm{AT}", "each joint turns by 2θ", "half angle", "cos(θ/2)"]),
+    (FullAngleJoint1, "fkm", [f"fkm{AT}", "joint 1 turns by 2θ1", "half angle", "cos(θ1/2)"]),
+    (FullAngleJoint2, "fkm", [f"fkm{AT}", "joint 2 turns by 2θ2", "half angle", "cos(θ2/2)"]),
+    (NoHalfInLinks, "fkm", [f"fkm{AT}", "twice as far", "dual part is doubled", "1 + ½ε l î"]),
+    (NoHalfInLink1, "fkm", [f"fkm{AT}", "link 1 is twice as long", "½ is missing", "t(l1) = 1 + ½ε l1 î"]),
+    (NoHalfInLink2, "fkm", [f"fkm{AT}", "link 2 is twice as long", "½ is missing", "t(l2) = 1 + ½ε l2 î"]),
+    (DoubledTranslation, "fkm", [f"fkm{AT}", "twice as far", "translation(x) has the 2"]),
+    (DualPartDoubled, "fkm", [f"fkm{AT}", "twice as far", "dual part is doubled"]),
+    (MissingTwo, "fkm", [f"fkm{AT}", "half as far", "the 2 is missing"]),
+    (RotationsFirst, "fkm", [f"fkm{AT}", "both rotations come before the links", "r(θ1) t(l1) r(θ2) t(l2)"]),
+    (RotationLast, "fkm", [f"fkm{AT}", "r(θ2) comes after link 2", "r(θ1) t(l1) r(θ2) t(l2)"]),
+    (TipToBase, "fkm", [f"fkm{AT}", "from the tip back to the base", "r(θ1) t(l1) r(θ2) t(l2)"]),
+    (UnitLinks, "fkm", [f"fkm{AT}", "lengths are left out", "1 + ½ε l î"]),
+    (UnitLinksJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "lengths are left out",
+                                                 "−l2 sin(θ1 + θ2)"]),
+    (ReshapedJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "reshape(3, 2)", "use .T"]),
+    (RotationJacobian, "translation_jacobian", [f"translation_jacobian{AT} returned shape (4, 2)",
+                                                "Jacobian of the rotation", "translation's, 3×2"]),
+    (RotationJacobian3, "translation_jacobian", [f"translation_jacobian{AT}", "rotation's Jacobian",
+                                                 "differentiate the translation"]),
     (WrongOrder, "fkm", [f"fkm{AT}", "2·P(x)*·D(x)"]),
     (SwappedXY, "fkm", [f"fkm{AT}", "x and y are swapped"]),
     (TranslateThenRotate, "fkm", [f"fkm{AT}", "turn, then walk"]),
@@ -599,11 +836,13 @@ MISTAKES = [
     (Column2WithL1, "translation_jacobian", [f"translation_jacobian{AT}", "column 2 (∂t/∂θ2) has l1"]),
     (Column1WithoutLink2, "translation_jacobian", [f"translation_jacobian{AT}", "column 1 lacks link 2"]),
     (NegatedJacobian, "translation_jacobian", [f"translation_jacobian{AT}", "wrong sign"]),
-    (CoarseDifferences, "translation_jacobian", [f"translation_jacobian{AT}", "nearly right", "too large a step"]),
+    (CoarseDifferences, "translation_jacobian", [f"translation_jacobian{AT}", "nearly right", "h = 1e-6 rad"]),
     (V, "plot", [f"plot{AT}", "link 2 from the base", "starts at the elbow"]),
     (OnlyMarkers, "plot", [f"plot{AT}", "no lines"]),
     (NoElbow, "plot", [f"plot{AT}", "no point at the elbow"]),
-    (TightLimits, "plot", [f"plot{AT}", "outside the axes' limits", "reach"]),
+    (LimitsFromL1, "plot", [f"plot({THETA0}) with l1=0.7, l2=1.3 cuts the end effector (0.7, 1.3) off",
+                            "plt.xlim(-1.2*(l1+l2), 1.2*(l1+l2))"]),
+    (NoLimits, "plot", [f"plot{AT} shows x", "not the whole reach l1 + l2 = 1.5", "plt.xlim(-1.2*(l1+l2)"]),
     (DrawsNothing, "plot", [f"plot{AT} drew nothing", "return the figure"]),
     (PlotRaises, "plot", [f"plot{AT} raised ZeroDivisionError: division by zero"]),
     (MissingReturn, "fkm", [f"fkm{AT} returned None", "return"]),
@@ -631,14 +870,20 @@ def test_each_usual_mistake_is_named_in_its_method(cls, part, words):
 
 def test_a_plot_drawn_with_a_wrong_fkm_waits_for_fkm():
     _, r = rows(SwappedInFkm)
-    assert r["plot"] == ("not tested", r["plot"][1]) and "uses your fkm — fix that first" in r["plot"][1]
+    assert r["plot"] == ("not tested", r["plot"][1]) and "where your fkm puts it: fix fkm first" in r["plot"][1]
 
 
 def test_numbers_that_print_alike_get_their_difference():
     _, r = rows(CoarseDifferences)
     message = r["translation_jacobian"][1]
-    gave, expected = message.split(" gave ")[1].split(", expected ")
-    assert "(they differ by" in message and " in J[" in message
+    assert " gave J[" in message and "nearly right" in message and "h = 1e-6 rad" in message
+
+    class Offset(Student):                 # 3 µm off in x: prints as the right number, fails the 1e-6 tolerance
+        def fkm(self, theta):
+            return super().fkm(theta) + 3e-6 * i_
+
+    _, r = rows(Offset)
+    assert "(they differ by 3.00e-06 in x)" in r["fkm"][1] and "nearly right" in r["fkm"][1]
 
 
 def test_fkm_message_shows_what_came_back_and_what_was_expected():
@@ -646,9 +891,10 @@ def test_fkm_message_shows_what_came_back_and_what_was_expected():
     expected = Reference(L1, L2).fkm(list(THETA))
     got = translation(rot(THETA[0]) * link(L2) * rot(THETA[1]) * link(L1))
     message = r["fkm"][1]
-    assert f"gave {DQ(list(vec3(got)))!r}" in message and f"expected {expected!r}" in message
-    _, r = rows(type("Numbers", (ReturnsNumbers, SwappedInFkm), {}))
-    assert "gave (" in r["fkm"][1]
+    def written(t):
+        return "(" + ", ".join(f"{v:.6g}" if abs(v) > 1e-12 else "0" for v in vec3(t)) + ")"
+
+    assert f"gave {written(got)}, expected {written(expected)}" in message
 
 
 def test_dqlesson_own_class_is_refused_kindly():
@@ -764,3 +1010,125 @@ def test_a_check_never_raises_even_on_hostile_answers():
     report, r = rows(Weird)
     assert [r[p][0] for p in ("fkm", "translation_jacobian", "plot")] == ["failed"] * 3, str(report)
     assert "not numbers" in r["fkm"][1] and "has no method plot" in r["plot"][1]
+
+
+# ---------------------------------------------------------------------- messages a student can act on
+#: About 200 characters: a row says what is wrong and what to do, in one reading.
+MESSAGE_LENGTH = 200
+
+
+@pytest.mark.parametrize("cls", [m[0] for m in MISTAKES], ids=[m[0].__name__ for m in MISTAKES])
+def test_every_failing_row_is_short(cls):
+    report, _ = rows(cls)
+    for part, status, message in report.rows:
+        if status == "failed":
+            assert len(message) <= MESSAGE_LENGTH, (part, len(message), message)
+
+
+def test_float32_lengths_are_as_exact_as_fkm():
+    _, r = rows(Float32Lengths)
+    assert r["constructor"][0] == "passed", r["constructor"]
+
+
+# ---------------------------------------------------------------------- a function or an instance for the class
+def test_a_factory_that_returns_nothing_is_told_so():
+    def build(l1, l2):
+        Student(l1, l2)                      # the return forgotten
+
+    report, r = rows(build)
+    assert report.title == "Checking build"
+    assert r["constructor"] == ("failed", "build(1, 0.5) returned None: return the robot it builds")
+    assert "check" not in r
+
+
+def test_an_instance_of_an_unbuildable_type_is_told_what_to_pass():
+    robot = make_robot(1.0, 1.0)             # a SimpleNamespace: SimpleNamespace(l1, l2) builds no robot
+    report = two_dof_planar_robot_report(robot)
+    r = parts(report)
+    message = r["constructor"][1]
+    assert r["constructor"][0] == "failed" and "check" not in r, str(report)
+    assert message.startswith("your robot is a SimpleNamespace and SimpleNamespace(1, 0.5) raised TypeError")
+    assert "pass the class (or the function) that builds your robot" in message
+    assert all(r[p][0] == "not tested" for p in ("fkm", "translation_jacobian", "plot"))
+
+
+def test_lengths_named_otherwise_with_a_wrong_fkm_blame_the_fkm():
+    class A1A2Swapped(A1A2):
+        def fkm(self, theta):
+            return ClosedForm(self.a2, self.a1).fkm(theta)
+
+    _, r = rows(A1A2Swapped)
+    assert r["fkm"][0] == "failed" and "l1 and l2 are swapped" in r["fkm"][1]
+    assert r["constructor"] == ("passed", "A1A2Swapped(l1, l2) keeps the lengths (as its attributes) for 3 pairs (l1, l2)")
+
+
+def test_lengths_nowhere_to_be_seen_fail_the_constructor_once_fkm_fails():
+    class Forgets(Student):
+        def __init__(self, l1, l2):
+            self.sizes = "l1, l2"
+
+        def fkm(self, theta):
+            return DQ([1.0, 0.0, 0.0])
+
+    _, r = rows(Forgets)
+    assert r["constructor"] == ("failed", "Forgets(1, 0.5) keeps no attribute equal to l1 = 1: store the lengths, "
+                                          "e.g. self.l1 = l1")
+
+
+def test_closing_all_figures_inside_plot_leaves_the_students_figures_open():
+    fig, ax = plt.subplots()
+    ax.plot([5, 6], [7, 8])
+    try:
+        report = two_dof_planar_robot_report(ClosesAllFirst)
+        assert report.passed, str(report)
+        assert plt.get_fignums() == [fig.number] and len(ax.get_lines()) == 1
+    finally:
+        plt.close(fig)
+
+
+# ---------------------------------------------------------------------- fresh joint values for a grader
+class Spy(Student):
+    """Right, and notes every joint value its fkm is asked at."""
+
+    asked = []
+
+    def fkm(self, theta):
+        Spy.asked.append(tuple(float(v) for v in theta))
+        return super().fkm(theta)
+
+
+def asked_with(seed):
+    Spy.asked = []
+    report = two_dof_planar_robot_report(Spy, seed=seed)
+    assert report.passed, str(report)
+    return sorted(set(Spy.asked)), str(report)
+
+
+def test_a_seed_draws_fresh_joint_values_and_keeps_the_fixed_postures():
+    fixed, _ = asked_with(None)
+    assert set(fixed) == set(robot_class.CONFIGURATIONS)
+    one, text_one = asked_with(11)
+    again, text_again = asked_with(11)
+    other, _ = asked_with(12)
+    assert one == again and text_one == text_again            # a function of the seed (and the answers)
+    assert one != other and one != fixed
+    assert set(robot_class.FIXED_CONFIGURATIONS) <= set(one) & set(other)
+    assert robot_class.inputs(11).configurations == robot_class.inputs(11).configurations
+
+
+def test_a_seeded_check_still_names_the_mistake():
+    report = two_dof_planar_robot_report(SwappedInFkm, seed=3)
+    assert "l1 and l2 are swapped" in parts(report)["fkm"][1]
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "7", True])
+def test_a_bad_seed_is_the_callers_error(seed):
+    with pytest.raises(ValueError, match=r"seed must be None \(the fixed inputs\) or an integer >= 0, got"):
+        two_dof_planar_robot_report(Student, seed=seed)
+
+
+def test_the_target_posture_reaches_the_homeworks_target():
+    from dqlesson import lesson
+
+    reached = Reference(*lesson.HOMEWORK_LENGTHS).fkm(list(robot_class.TARGET_POSTURE)).vec3()
+    assert np.allclose(reached, lesson.HOMEWORK_TD, atol=1e-12)

@@ -5,9 +5,12 @@
 :meth:`Watch.drawing` gathers everything the call added, wherever it went: the fresh figure,
 figures the call opened, a ``Figure``/``Axes``/artist (or a list or tuple of them) it returned
 — pyplot-managed or built without pyplot — and artists it added to the student's own open
-figures. On leaving, the check's figures are closed and whatever the call added to the
-student's figures is taken out again, their limits restored and their current figure current
-again.
+figures. A figure shown and then closed counts as drawn, as it does in a notebook: while the
+call runs, ``plt.show`` takes a copy of what is drawn instead of showing it, and ``plt.close``
+takes one of the figures it closes (``plt.show(); plt.close()`` and ``display(fig);
+plt.close(fig)`` both count); it never closes a figure the student had open. On leaving, the
+check's figures are closed and whatever the call added to the student's figures is taken out
+again, their limits restored and their current figure current again.
 
 This module never imports matplotlib: it uses ``pyplot`` only if it is already loaded
 (``dqlesson.drawing`` is the only module that imports it); everything else is found on the
@@ -70,12 +73,26 @@ class Drawing:
                         return True
         return False
 
+    def merge(self, other):
+        """Add what ``other`` drew to this drawing (a copy taken when a figure was shown or closed)."""
+        self.marks += other.marks
+        self.paths += other.paths
+        self.views += other.views
+
+    def covers(self, reach, tolerance):
+        """Whether some axes drawn in holds the square ``[-reach, reach]²`` around the base."""
+        return any(x0 <= tolerance - reach and x1 >= reach - tolerance and y0 <= tolerance - reach
+                   and y1 >= reach - tolerance for (x0, x1), (y0, y1) in self._sorted_views())
+
+    def _sorted_views(self):
+        return [(sorted(x), sorted(y)) for x, y in self.views]
+
     def visible(self, p, tolerance):
         """Whether ``p`` lies within the limits of some axes drawn in (True if none is known)."""
         if not self.views:
             return True
         return any(x0 - tolerance <= p[0] <= x1 + tolerance and y0 - tolerance <= p[1] <= y1 + tolerance
-                   for (x0, x1), (y0, y1) in ((sorted(x), sorted(y)) for x, y in self.views))
+                   for (x0, x1), (y0, y1) in self._sorted_views())
 
 
 def _distance_to_segment(points, a, b):
@@ -142,6 +159,11 @@ def _pyplot():
     return sys.modules.get("matplotlib.pyplot")
 
 
+def _figure(number):
+    """pyplot's figure ``number``, without making it the current one (as ``plt.figure(number)`` would)."""
+    return sys.modules["matplotlib._pylab_helpers"].Gcf.figs[number].canvas.figure
+
+
 class Watch:
     """The state of one watched plotting call; made by :func:`watch_drawing`."""
 
@@ -152,7 +174,8 @@ class Watch:
         self.fresh = None
         self.added = []         # artists the call put into the student's axes
         self.new_axes = []      # axes the call put into the student's figures
-        self._show = None
+        self._show = self._close = None
+        self.shown = []         # copies of what was drawn when the call showed or closed a figure
 
     # ---------------------------------------------------------------- entering and leaving
     def enter(self):
@@ -162,18 +185,43 @@ class Watch:
         manager = sys.modules["matplotlib._pylab_helpers"].Gcf.get_active()
         self.active = manager.num if manager is not None else None
         for number in plt.get_fignums():
-            figure = plt.figure(number)
+            figure = _figure(number)
             self.before[number] = (figure, {ax: ({id(a) for a in _artists_of(ax)}, (ax.get_xlim(), ax.get_ylim()),
                                                  (ax.get_autoscalex_on(), ax.get_autoscaley_on()))
                                             for ax in figure.axes})
         self.fresh = plt.figure()
-        self._show = plt.show
-        plt.show = lambda *args, **kwargs: None
+        self._show, self._close = plt.show, plt.close
+        plt.show, plt.close = self._shown, self._closed
+
+    def _shown(self, *args, **kwargs):
+        """``plt.show`` while the call runs: a copy of what is drawn so far, nothing shown."""
+        self.shown.append(self._current())
+
+    def _closed(self, fig=None):
+        """``plt.close`` while the call runs: a copy of the figures it closes; the student's stay open."""
+        plt, gcf = self.plt, sys.modules["matplotlib._pylab_helpers"].Gcf
+        if _is_figure(fig) and getattr(fig, "number", None) not in plt.get_fignums():
+            self.shown.append(self._collect(fig.axes, []))         # a figure built without pyplot
+            return
+        if fig is None:
+            active = gcf.get_active()
+            numbers = [] if active is None else [active.num]
+        elif isinstance(fig, str) and fig == "all":
+            numbers = plt.get_fignums()
+        elif isinstance(fig, str):
+            numbers = [n for n, label in zip(plt.get_fignums(), plt.get_figlabels()) if label == fig]
+        else:
+            numbers = [getattr(fig, "number", fig)]
+        for number in numbers:
+            if number in self.before or number not in plt.get_fignums():
+                continue
+            self.shown.append(self._collect(_figure(number).axes, []))
+            self._close(number)
 
     def leave(self):
         plt = self.plt
         if plt is not None:
-            plt.show = self._show
+            plt.show, plt.close = self._show, self._close
         self._restore_students_figures()
         plt = _pyplot()                     # the call may have loaded pyplot itself
         if plt is None:
@@ -202,8 +250,7 @@ class Watch:
         self.added, self.new_axes = [], []
 
     def _find_additions(self):
-        if self.added or self.new_axes:
-            return
+        self.added, self.new_axes = [], []
         for figure, axes in self.before.values():
             for ax in figure.axes:
                 if ax not in axes:
@@ -214,17 +261,29 @@ class Watch:
 
     # ---------------------------------------------------------------- what was drawn
     def drawing(self, returned=None) -> Drawing:
-        """Everything the call drew: what it returned, the check's figures, additions to the student's."""
+        """Everything the call drew: what it returned, the check's figures, additions to the student's,
+        and the figures it showed or closed."""
+        drawing = self._current(returned)
+        for copy in self.shown:
+            drawing.merge(copy)
+        return drawing
+
+    def _current(self, returned=None):
         axes, artists = [], []
         _returned(returned, axes, artists)
         plt = _pyplot()
         if plt is not None:
             for number in plt.get_fignums():
                 if number not in self.before:
-                    axes.extend(plt.figure(number).axes)
+                    axes.extend(_figure(number).axes)
         self._find_additions()
         axes.extend(self.new_axes)
         artists.extend(self.added)
+        return self._collect(axes, artists)
+
+    @staticmethod
+    def _collect(axes, artists):
+        """The points, lines and limits of these axes and artists (each counted once)."""
         drawing, seen = Drawing(), set()
         for ax in axes:
             if id(ax) in seen:

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from ..dq import D, vec4
+from ..dq import D, P, k_, vec4
 from ..robots import TwoDofPlanarRobot
 
 __all__ = ["reference", "fkm", "jacobian", "joint_positions", "FKM_MISTAKES", "JACOBIAN_MISTAKES", "diagnose",
@@ -58,35 +58,59 @@ def _absolute_theta2(l1, l2, a, b):
     return _columns(J[:, 0] - J[:, 1], J[:, 1])
 
 
-#: The usual mistakes in fkm, tried in this order.
+def _rotation_jacobian_vec3(l1, l2, a, b):
+    """vec3 of ∂r/∂θi, the rotation's Jacobian cut to 3 rows: ∂r/∂θi = ½ k̂ r for both joints (r = P(x))."""
+    column = np.asarray((0.5 * k_ * P(reference(l1, l2).pose([a, b]))).vec3(), dtype=float)
+    return _columns(column, column)
+
+
+def _reshaped(l1, l2, a, b):
+    """The columns ∂t/∂θ1, ∂t/∂θ2 written as rows and reshaped to (3, 2) instead of transposed."""
+    return jacobian(l1, l2, a, b).T.reshape(3, 2)
+
+
+#: The pose, as a message writes it.
+_POSE = "x = r(θ1) t(l1) r(θ2) t(l2)"
+
+#: The usual mistakes in fkm, tried in this order: (what is wrong — what to do, model).
 FKM_MISTAKES = (
-    ("l1 and l2 are swapped", lambda l1, l2, a, b: fkm(l2, l1, a, b)),
+    ("l1 and l2 are swapped: link 1, from the base, is l1 long", lambda l1, l2, a, b: fkm(l2, l1, a, b)),
     ("θ2 is used as an absolute angle: it is measured from link 1, so link 2 points at θ1 + θ2",
      lambda l1, l2, a, b: fkm(l1, l2, a, b - a)),
-    ("the angles are taken as degrees: they are radians",
+    ("the angles are taken as degrees: θ is in radians, use it as it is",
      lambda l1, l2, a, b: fkm(l1, l2, math.radians(a), math.radians(b))),
-    ("l2 is ignored (only link 1 counts)", lambda l1, l2, a, b: joint_positions(l1, l2, a, b)[1]),
-    ("link 1 is left out: the end effector is at the elbow plus link 2",
+    (f"link 2 is missing: {_POSE}", lambda l1, l2, a, b: joint_positions(l1, l2, a, b)[1]),
+    (f"link 1 is missing: {_POSE}",
      lambda l1, l2, a, b: joint_positions(l1, l2, a, b)[2] - joint_positions(l1, l2, a, b)[1]),
-    ("l1 is used for both links", lambda l1, l2, a, b: fkm(l1, l1, a, b)),
-    ("l2 is used for both links", lambda l1, l2, a, b: fkm(l2, l2, a, b)),
-    ("each rotation turns by 2θ: the rotation by θ about z is cos(θ/2) + k̂ sin(θ/2)",
+    ("l1 is used for both links: link 2 is l2 long", lambda l1, l2, a, b: fkm(l1, l1, a, b)),
+    ("l2 is used for both links: link 1 is l1 long", lambda l1, l2, a, b: fkm(l2, l2, a, b)),
+    ("the lengths are left out (each link 1 m): a link of length l is 1 + ½ε l î",
+     lambda l1, l2, a, b: fkm(1.0, 1.0, a, b)),
+    ("each joint turns by 2θ: the half angle is missing, r(θ) = cos(θ/2) + k̂ sin(θ/2)",
      lambda l1, l2, a, b: fkm(l1, l2, 2 * a, 2 * b)),
-    ("everything is twice as far as it should be: the translations lack their ½ (a link of length l is "
-     "1 + ½ε l î), or the translation is doubled (translation(x) already is 2·D(x)·P(x)*)",
+    ("joint 1 turns by 2θ1: its half angle is missing, r(θ1) = cos(θ1/2) + k̂ sin(θ1/2)",
+     lambda l1, l2, a, b: fkm(l1, l2, 2 * a, b)),
+    ("joint 2 turns by 2θ2: its half angle is missing, r(θ2) = cos(θ2/2) + k̂ sin(θ2/2)",
+     lambda l1, l2, a, b: fkm(l1, l2, a, 2 * b)),
+    ("twice as far: the dual part is doubled — t(l) = 1 + ½ε l î, and translation(x) has the 2",
      lambda l1, l2, a, b: 2 * fkm(l1, l2, a, b)),
-    ("everything is half as far as it should be: the translation is 2·D(x)·P(x)*, the factor 2 is missing",
+    ("link 1 is twice as long: its ½ is missing, t(l1) = 1 + ½ε l1 î", lambda l1, l2, a, b: fkm(2 * l1, l2, a, b)),
+    ("link 2 is twice as long: its ½ is missing, t(l2) = 1 + ½ε l2 î", lambda l1, l2, a, b: fkm(l1, 2 * l2, a, b)),
+    ("everything is half as far: the translation is 2·D(x)·P(x)*, the 2 is missing",
      lambda l1, l2, a, b: 0.5 * fkm(l1, l2, a, b)),
-    ("x and y are swapped", lambda l1, l2, a, b: fkm(l1, l2, a, b)[[1, 0, 2]]),
-    ("the rotations turn the wrong way: the rotation by θ about z is cos(θ/2) + k̂ sin(θ/2), with a plus",
+    ("x and y are swapped: vec3 is (x, y, z)", lambda l1, l2, a, b: fkm(l1, l2, a, b)[[1, 0, 2]]),
+    ("the joints turn the wrong way: r(θ) = cos(θ/2) + k̂ sin(θ/2), with a plus",
      lambda l1, l2, a, b: fkm(l1, l2, -a, -b)),
-    ("each link comes before its joint's rotation: the pose is r(θ1) t(l1) r(θ2) t(l2) — turn, then walk",
+    (f"each link comes before its joint's rotation: turn, then walk — {_POSE}",
      lambda l1, l2, a, b: fkm(l1, l2, 0.0, a)),
-    ("the links point along ĵ: a link of length l is a translation along x, 1 + ½ε l î",
+    (f"both rotations come before the links: {_POSE}", lambda l1, l2, a, b: fkm(l1, l2, a + b, 0.0)),
+    (f"r(θ2) comes after link 2, where it turns nothing: {_POSE}", lambda l1, l2, a, b: fkm(l1, l2, a, 0.0)),
+    (f"the product is written from the tip back to the base: {_POSE}", lambda l1, l2, a, b: fkm(l2, l1, 0.0, b)),
+    ("the links point along ĵ: a link of length l is 1 + ½ε l î, along x",
      lambda l1, l2, a, b: fkm(l1, l2, a + math.pi / 2, b)),
     ("the translation is taken as 2·P(x)*·D(x): the order is 2·D(x)·P(x)*",
      lambda l1, l2, a, b: _turned(fkm(l1, l2, a, b), -(a + b))),
-    ("it returns the dual part D(x), not the translation 2·D(x)·P(x)*",
+    ("it returns the dual part D(x): return translation(x) = 2·D(x)·P(x)*",
      lambda l1, l2, a, b: np.asarray(vec4(D(reference(l1, l2).pose([a, b]))), dtype=float)[1:]),
 )
 
@@ -94,23 +118,28 @@ FKM_MISTAKES = (
 JACOBIAN_MISTAKES = (
     ("the columns are swapped: column i is ∂t/∂θi", lambda l1, l2, a, b: jacobian(l1, l2, a, b)[:, ::-1]),
     ("the x and y rows are swapped: the rows are x, y, z", lambda l1, l2, a, b: jacobian(l1, l2, a, b)[[1, 0, 2]]),
-    ("l1 and l2 are swapped", lambda l1, l2, a, b: jacobian(l2, l1, a, b)),
-    ("l1 is used for both links", lambda l1, l2, a, b: jacobian(l1, l1, a, b)),
+    ("reshape(3, 2) of the rows ∂t/∂θ1, ∂t/∂θ2 keeps their order: use .T or np.column_stack", _reshaped),
+    ("l1 and l2 are swapped: link 1 is l1 long", lambda l1, l2, a, b: jacobian(l2, l1, a, b)),
+    ("l1 is used for both links: link 2's terms have l2", lambda l1, l2, a, b: jacobian(l1, l1, a, b)),
+    ("the lengths are left out: each term has its link's length, e.g. ∂x/∂θ2 = −l2 sin(θ1 + θ2)",
+     lambda l1, l2, a, b: jacobian(1.0, 1.0, a, b)),
     ("in column 1 (∂t/∂θ1) l1 and l2 are swapped",
      lambda l1, l2, a, b: _columns(jacobian(l2, l1, a, b)[:, 0], jacobian(l1, l2, a, b)[:, 1])),
     ("column 2 (∂t/∂θ2) has l1 where l2 belongs",
      lambda l1, l2, a, b: _columns(jacobian(l1, l2, a, b)[:, 0], jacobian(l2, l1, a, b)[:, 1])),
     ("θ2 is used as an absolute angle: link 2 points at θ1 + θ2", _absolute_theta2),
-    ("the angles are taken as degrees: they are radians",
+    ("the angles are taken as degrees: θ is in radians",
      lambda l1, l2, a, b: jacobian(l1, l2, math.radians(a), math.radians(b))),
-    ("l2 is ignored (only link 1 counts)", lambda l1, l2, a, b: _columns(
+    ("link 2 is missing: its terms belong in both columns", lambda l1, l2, a, b: _columns(
         jacobian(l1, l2, a, b)[:, 0] - jacobian(l1, l2, a, b)[:, 1], np.zeros(3))),
     ("column 1 lacks link 2's terms: turning θ1 moves link 2 too",
      lambda l1, l2, a, b: _columns(jacobian(l1, l2, a, b)[:, 0] - jacobian(l1, l2, a, b)[:, 1],
                                    jacobian(l1, l2, a, b)[:, 1])),
-    ("column 2 repeats column 1: turning θ2 moves link 2 only, ∂t/∂θ2 = l2·(−sin(θ1+θ2), cos(θ1+θ2), 0)",
+    ("column 2 repeats column 1: ∂t/∂θ2 = l2·(−sin(θ1+θ2), cos(θ1+θ2), 0)",
      lambda l1, l2, a, b: _columns(jacobian(l1, l2, a, b)[:, 0], jacobian(l1, l2, a, b)[:, 0])),
-    ("the whole matrix has the wrong sign", lambda l1, l2, a, b: -jacobian(l1, l2, a, b)),
+    ("this is the rotation's Jacobian (∂r/∂θ): differentiate the translation t", _rotation_jacobian_vec3),
+    ("the whole matrix has the wrong sign: ∂x/∂θ1 = −l1 sin θ1 − l2 sin(θ1 + θ2)",
+     lambda l1, l2, a, b: -jacobian(l1, l2, a, b)),
 )
 
 

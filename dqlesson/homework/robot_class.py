@@ -1,44 +1,56 @@
 r"""Part 1 of the homework: the student's 2-DoF planar robot class, method by method.
 
-:func:`two_dof_planar_robot_report` builds the student's class with each pair of
-:data:`LENGTHS`, checks that the robot keeps its lengths, compares ``fkm`` and
-``translation_jacobian`` with dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot` on every
-joint value of :data:`CONFIGURATIONS`, and looks in what ``plot`` draws for the two links:
-base → elbow → end effector. Answers are compared as values (any container, shape or number
-type; see :mod:`~dqlesson.homework.values`) within :data:`FKM_TOLERANCE` and
-:data:`JACOBIAN_TOLERANCE`. A wrong method is reported with the first input that exposed it
-and, when one usual mistake of :mod:`~dqlesson.homework.mistakes` explains all its answers,
-that mistake. dqlesson's own robot class (or methods inherited from it) is refused: the check
-judges the student's work.
+:func:`two_dof_planar_robot_report` builds the student's robot with each pair of
+:data:`LENGTHS` (from a class, a function that returns a robot, or an instance's class),
+checks that the robot keeps its lengths (as attributes, or as its own fkm tells them), compares
+``fkm`` and ``translation_jacobian`` with dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot`
+on every joint value of :func:`inputs`, and looks in what ``plot`` draws for the two links —
+base → elbow → end effector — inside axes that hold the whole reach. Answers are compared as
+values (any container, shape or number type; see :mod:`~dqlesson.homework.values`) within
+:data:`FKM_TOLERANCE` and :data:`JACOBIAN_TOLERANCE`. A wrong method is reported with the first
+input that exposed it and, when one usual mistake of :mod:`~dqlesson.homework.mistakes`
+explains all its answers, that mistake and its fix. dqlesson's own robot class (or methods
+inherited from it) is refused: the check judges the student's work.
+
+Every question the check asks is in :func:`inputs` (``seed=None``: the fixed inputs a
+notebook shows; an integer: the random joint values drawn from it), so a grader can ask the
+same questions elsewhere and judge the recorded answers: the report is a function of the seed
+and of the answers alone.
 """
 from __future__ import annotations
 
 import dataclasses
+import functools
+import inspect
 import math
 
 import numpy as np
 
 from .. import lesson
-from ..dq import DQ
 from . import mistakes
 from .figures import watch_drawing
-from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, matrix_text, number_text, show,
-                     theta_text, vector_text)
+from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, show, theta_text,
+                     vector_text)
 from .sandbox import call, call_with_theta, dqlesson_origin, time_budget
-from .values import dq_coefficients, jacobian_of, number_of, stored_lengths, translation_of
+from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, stored_lengths,
+                     translation_of)
 
-__all__ = ["LENGTHS", "CONFIGURATIONS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE", "two_dof_planar_robot_report",
-           "check_two_dof_planar_robot"]
+__all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
+           "Inputs", "inputs", "two_dof_planar_robot_report", "check_two_dof_planar_robot"]
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
-#: messages name first, so it is the most telling (l1 != l2).
+#: messages name first, so it is the most telling (l1 != l2); the second has l2 > l1.
 LENGTHS = ((1.0, 0.5), (0.7, 1.3), (1.0, 1.0))
 
-#: Joint values (rad): the lesson's example, the homework's start, and seeded random ones.
-#: The first two are the ones ``plot`` is tried with.
-CONFIGURATIONS = ((0.3, -1.2), lesson.HOMEWORK_THETA0,
-                  *(tuple(round(float(v), 4) for v in row)
-                    for row in np.random.default_rng(2024).uniform(-math.pi, math.pi, size=(4, 2))))
+#: The posture that reaches the homework's target 2ĵ: at full stretch (l1 + l2 = 2), so straight
+#: (θ2 = 0), pointing along ĵ.
+TARGET_POSTURE = (math.atan2(lesson.HOMEWORK_TD[1], lesson.HOMEWORK_TD[0]), 0.0)
+#: The joint values the check always asks (rad): the lesson's example, the homework's start, its
+#: target posture and the two straight postures that, with the start, tell the lengths
+#: (:data:`~dqlesson.homework.values.LENGTH_POSTURES`).
+FIXED_CONFIGURATIONS = ((0.3, -1.2), lesson.HOMEWORK_THETA0, TARGET_POSTURE, *LENGTH_POSTURES[1:])
+#: How many random joint values are asked besides the fixed ones; ``seed=None`` draws them from this seed.
+RANDOM_CONFIGURATIONS, DEFAULT_SEED = 4, 2024
 
 #: Agreement asked of fkm, relative to the robot's reach l1 + l2: rounding noise passes, any
 #: mistake of the catalogue is more than 1e-2 away.
@@ -51,16 +63,100 @@ JACOBIAN_TOLERANCE = 1e-5
 NEARLY = 1e-2
 #: How near [m, relative to the reach] a drawn point must be to the base, the elbow and the end effector.
 PLOT_TOLERANCE = 1e-6
-#: How near a stored length must be to the given one (relative).
-LENGTH_MATCH = 1e-12
+#: How near a stored length must be to the given one (relative): as near as fkm's answers, so that
+#: lengths kept as float32 pass.
+LENGTH_MATCH = FKM_TOLERANCE
 
 #: The methods the class must have.
 METHODS = ("fkm", "translation_jacobian", "plot")
 
 
-def _name(cls):
-    name = getattr(cls, "__name__", None)
-    return name if isinstance(name, str) else type(cls).__name__
+def _configurations(seed):
+    rng = np.random.default_rng(DEFAULT_SEED if seed is None else seed)
+    drawn = rng.uniform(-math.pi, math.pi, size=(RANDOM_CONFIGURATIONS, 2))
+    return (*FIXED_CONFIGURATIONS[:2], *(tuple(round(float(v), 4) for v in row) for row in drawn),
+            *FIXED_CONFIGURATIONS[2:])
+
+
+#: The joint values of ``seed=None`` (rad): the lesson's example and the homework's start first,
+#: then the random ones, then the target posture and the straight postures.
+CONFIGURATIONS = _configurations(None)
+#: Where ``plot`` is tried: ((l1, l2), θ) — the lesson's example, then the homework's start and its
+#: target posture with l2 > l1, so that limits taken from l1 alone cut the arm off.
+PLOTS = ((LENGTHS[0], CONFIGURATIONS[0]), (LENGTHS[1], lesson.HOMEWORK_THETA0), (LENGTHS[1], TARGET_POSTURE))
+
+
+@dataclasses.dataclass(frozen=True)
+class Inputs:
+    """Every question the check asks the student's robot.
+
+    Attributes
+    ----------
+    lengths : tuple of (l1, l2)
+        The robot is built as ``cls(l1, l2)`` with each pair.
+    configurations : tuple of (θ1, θ2)
+        ``fkm`` and ``translation_jacobian`` are asked at each, for every pair of lengths.
+    plots : tuple of ((l1, l2), (θ1, θ2))
+        ``plot(θ)`` is asked of the robot with these lengths.
+    """
+
+    lengths: tuple
+    configurations: tuple
+    plots: tuple
+
+
+def _check_seed(seed):
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise ValueError(f"seed must be None (the fixed inputs) or an integer >= 0, got {seed!r}")
+
+
+def inputs(seed=None) -> Inputs:
+    """The questions :func:`two_dof_planar_robot_report` asks for ``seed``.
+
+    Parameters
+    ----------
+    seed : int >= 0 or None
+        None: the fixed inputs (:data:`CONFIGURATIONS`). An integer: the random joint values are
+        drawn from ``numpy.random.default_rng(seed)``; the fixed postures stay.
+
+    Returns
+    -------
+    Inputs
+
+    >>> inputs().configurations == CONFIGURATIONS, inputs(7).configurations[:2] == CONFIGURATIONS[:2]
+    (True, True)
+    >>> inputs(7) == inputs(7), inputs(7) == inputs(8)
+    (True, False)
+    """
+    _check_seed(seed)
+    return Inputs(LENGTHS, _configurations(seed), PLOTS)
+
+
+def _name(given):
+    name = getattr(given, "__name__", None)
+    return name if isinstance(name, str) else type(given).__name__
+
+
+def _is_factory(given):
+    return inspect.isfunction(given) or inspect.ismethod(given) or isinstance(given, functools.partial)
+
+
+# ---------------------------------------------------------------------- calling the robot
+class _Answers:
+    """Each method's answer at each input, asked once and read at once (``(answer, problem)``)."""
+
+    def __init__(self, robots):
+        self.robots, self._memo = robots, {}
+
+    def get(self, spec, lengths, theta):
+        key = (spec.name, lengths, theta)
+        if key not in self._memo:
+            ok, method = call(getattr, self.robots[lengths], spec.name, None)
+            ok, value = call_with_theta(method, theta) if ok and callable(method) else (False, "is missing")
+            expected = spec.reference(*lengths, *theta)
+            answer, problem = spec.read(value, spec.tolerance * sum(lengths), expected) if ok else (None, value)
+            self._memo[key] = (None if answer is None else np.array(answer, dtype=float), problem)   # a copy: a
+        return self._memo[key]                                          # method may fill one array each call
 
 
 # ---------------------------------------------------------------------- the constructor
@@ -93,46 +189,76 @@ class _Built:
     pending: str | None     # the constructor's fault if the methods do not show that the lengths are kept
 
 
-def _construct(cls, report):
-    """Build a robot for every pair of :data:`LENGTHS` and judge what they keep (the row ``constructor``)."""
+def _build(make, name, report, instance):
+    """``{(l1, l2): robot}`` for every pair of :data:`LENGTHS`, or None after a failed row ``constructor``."""
     robots = {}
     for l1, l2 in LENGTHS:
-        ok, robot = call(cls, l1, l2)
+        ok, robot = call(make, l1, l2)
+        made = f"{name}({number_text(l1)}, {number_text(l2)})"
+        if ok and robot is None and _is_factory(make):
+            ok, robot = False, "returned None: return the robot it builds"
         if not ok:
-            report.add("constructor", FAILED, f"{_name(cls)}({number_text(l1)}, {number_text(l2)}) {robot}")
+            hint = (f": pass the class (or the function) that builds your robot, e.g. "
+                    f"check_two_dof_planar_robot(TwoDofPlanarRobot)") if instance else ""
+            report.add("constructor", FAILED, f"{'your robot is a ' + name + ' and ' if instance else ''}"
+                                              f"{made} {robot}{hint}")
             return None
         robots[l1, l2] = robot
-    pending, elsewhere = None, False
+    return robots
+
+
+def _lengths_of(robot, lengths, answers):
+    """``(a, b, how)``: the lengths a robot keeps as attributes, or that its own fkm tells; or None."""
+    stored = stored_lengths(robot)
+    if stored is not None:
+        return stored
+    told = [answers.get(FKM, lengths, theta)[0] for theta in LENGTH_POSTURES]
+    if any(t is None for t in told):
+        return None
+    found = lengths_from_translations(*told, tolerance=FKM_TOLERANCE)
+    return None if found is None else (*found, "(as your fkm tells)")
+
+
+def _construct(make, name, report, instance):
+    """Build the robots and judge the lengths they keep (the row ``constructor``)."""
+    robots = _build(make, name, report, instance)
+    if robots is None:
+        return None, None
+    answers = _Answers(robots)
+    pending, sources = None, set()
     for (l1, l2), robot in robots.items():
-        made = f"{_name(cls)}({number_text(l1)}, {number_text(l2)})"
-        stored = stored_lengths(robot)
-        if stored is not None:
-            a, b, how = stored
-            if _same(a, l2) and _same(b, l1) and l1 != l2:
+        made = f"{name}({number_text(l1)}, {number_text(l2)})"
+        kept = _lengths_of(robot, (l1, l2), answers)
+        if kept is not None:
+            a, b, how = kept
+            if how.startswith("("):                 # told by fkm: proof when right, the fkm row's fault when not
+                if _same(a, l1) and _same(b, l2):
+                    sources.add("fkm")
+                    continue
+            elif _same(a, l2) and _same(b, l1) and l1 != l2:
                 report.add("constructor", FAILED, f"{made} keeps {how} = {number_text(a)}, {number_text(b)}: "
-                                                  f"the lengths are swapped")
-                return _Built(robots, None)
-            if not (_same(a, l1) and _same(b, l2)):
+                                                  f"swapped — store self.l1 = l1, self.l2 = l2")
+                return _Built(robots, None), answers
+            elif not (_same(a, l1) and _same(b, l2)):
                 report.add("constructor", FAILED, f"{made} keeps {how} = {number_text(a)}, {number_text(b)}; "
                                                   f"expected {number_text(l1)}, {number_text(l2)}")
-                return _Built(robots, None)
-            continue
-        elsewhere = True
+                return _Built(robots, None), answers
+            else:
+                sources.add("attributes")
+                continue
+        sources.add("attributes")
         values = _numbers_in(robot)
-        for name, value in (("l1", l1), ("l2", l2)):
+        for label, value in (("l1", l1), ("l2", l2)):
             if pending is None and not any(_same(v, value) for v in values):
-                pending = (f"{made} keeps no attribute equal to {name} = {number_text(value)}: store the lengths, "
-                           f"e.g. self.{name} = {name}")
-    if elsewhere:
-        report.add("constructor", PASSED, f"{_name(cls)}(l1, l2) keeps the lengths, though not as l1, l2 or lengths: "
-                                          f"check_position_control then needs l1=…, l2=…")
-    else:
-        report.add("constructor", PASSED, f"{_name(cls)}(l1, l2) keeps the lengths for {len(LENGTHS)} pairs (l1, l2)")
-    return _Built(robots, pending)
+                pending = (f"{made} keeps no attribute equal to {label} = {number_text(value)}: store the lengths, "
+                           f"e.g. self.{label} = {label}")
+    how = "as your fkm tells" if sources == {"fkm"} else "as its attributes"
+    report.add("constructor", PASSED, f"{name}(l1, l2) keeps the lengths ({how}) for {len(LENGTHS)} pairs (l1, l2)")
+    return _Built(robots, pending), answers
 
 
 def _settle_constructor(report, built):
-    """A constructor whose lengths no attribute shows fails, unless fkm and the Jacobian prove them kept."""
+    """A constructor whose lengths nothing shows fails, unless fkm and the Jacobian prove them kept."""
     if built.pending is None:
         return
     methods_right = report.status("fkm") == PASSED and report.status("translation_jacobian") == PASSED
@@ -160,7 +286,7 @@ def _worst_entry(answer, expected):
     gap = np.abs(np.asarray(answer) - np.asarray(expected))
     index = np.unravel_index(int(np.argmax(gap)), gap.shape)
     where = f"J[{index[0]}, {index[1]}]" if gap.ndim == 2 else "xyz"[index[0]]
-    return float(gap[index]), where
+    return float(gap[index]), where, index
 
 
 @dataclasses.dataclass(frozen=True)
@@ -168,72 +294,71 @@ class _MethodSpec:
     name: str
     reference: object       # (l1, l2, θ1, θ2) -> the right answer
     read: object            # (value, tolerance, expected) -> (array, None) or (None, problem)
-    show: object            # (value, array) -> text of an answer, written as the student returned it
     mistakes: tuple
     tolerance: float        # relative to the reach
     nearly: str             # the hint for answers that are nearly right
     more_causes: object = None
 
 
-def _check_method(robots, report, spec):
+def _gave(answer, expected, gap, entry, index, reach):
+    """``gave …, expected …``: the vector for fkm, the worst entry for a Jacobian."""
+    if np.ndim(answer) == 2:
+        given, wanted = number_text(answer[index]), number_text(expected[index])
+        text = f"gave {entry} = {given}, expected {wanted}"
+    else:
+        given, wanted = vector_text(answer), vector_text(expected)
+        text = f"gave {given}, expected {wanted}"
+    if given == wanted:
+        text += f" (they differ by {number_text(gap)}{'' if np.ndim(answer) == 2 else ' in ' + entry})"
+    return text
+
+
+def _check_method(built, answers, report, spec, configurations):
     """Compare ``robot.<name>(theta)`` with the reference on every input (the row ``spec.name``)."""
-    answers, first, worst = [], None, 0.0
-    for (l1, l2), robot in robots.items():
-        method = _method(robot, spec.name, report)
-        if method is None:
+    seen, first, worst = [], None, 0.0
+    for (l1, l2), robot in built.robots.items():
+        if _method(robot, spec.name, report) is None:
             return
-        tolerance = spec.tolerance * (l1 + l2)
-        for theta in CONFIGURATIONS:
+        for theta in configurations:
             where = f"{spec.name}({theta_text(theta)}) with {lengths_text(l1, l2)}"
-            expected = spec.reference(l1, l2, *theta)
-            ok, value = call_with_theta(method, theta)
-            answer, problem = spec.read(value, tolerance, expected) if ok else (None, value)
+            answer, problem = answers.get(spec, (l1, l2), theta)
             if problem:
                 report.add(spec.name, FAILED, f"{where} {problem}")
                 return
-            answers.append(((l1, l2, *theta), answer))
-            gap, entry = _worst_entry(answer, expected)
+            expected = spec.reference(l1, l2, *theta)
+            seen.append(((l1, l2, *theta), answer))
+            gap, entry, index = _worst_entry(answer, expected)
             worst = max(worst, gap / (l1 + l2))
-            if first is None and gap > tolerance:
-                given, wanted = spec.show(value, answer), spec.show(value, expected)
-                first = f"{where} gave {given}, expected {wanted}"
-                if given == wanted or gap < 1e-3 * (l1 + l2):
-                    first += f" (they differ by {number_text(gap)} in {entry})"
+            if first is None and gap > spec.tolerance * (l1 + l2):
+                first = f"{where} {_gave(answer, expected, gap, entry, index, l1 + l2)}"
     if first is None:
-        report.add(spec.name, PASSED, f"right for {len(answers)} inputs ({len(LENGTHS)} length pairs × "
-                                      f"{len(CONFIGURATIONS)} joint values)")
+        report.add(spec.name, PASSED, f"right for {len(seen)} inputs ({len(LENGTHS)} length pairs × "
+                                      f"{len(configurations)} joint values)")
         return
+
     def within(l1, l2):
         return 10 * spec.tolerance * (l1 + l2)
 
-    cause = mistakes.diagnose(spec.mistakes, answers, within) or (spec.more_causes(answers, within)
-                                                                  if spec.more_causes else None)
+    cause = mistakes.diagnose(spec.mistakes, seen, within) or (spec.more_causes(seen, within)
+                                                                if spec.more_causes else None)
     if cause:
-        first += f" — it looks as if {cause}"
+        first += f" — {cause}"
     elif worst <= NEARLY:
-        first += (f" — nearly right: every answer agrees to {number_text(worst)} of the reach, but the check asks "
-                  f"{number_text(spec.tolerance)}: {spec.nearly}")
+        first += f" — nearly right: {spec.nearly}"
     report.add(spec.name, FAILED, first)
 
 
-def _show_translation(value, t):
-    q, _ = dq_coefficients(value)
-    return repr(DQ(list(t))) if q is not None else vector_text(t)
-
-
 FKM = _MethodSpec("fkm", mistakes.fkm, lambda value, tolerance, expected: translation_of(value, tolerance),
-                  _show_translation, mistakes.FKM_MISTAKES, FKM_TOLERANCE,
-                  "rounded numbers somewhere (π written as 3.14, lengths rounded)?")
+                  mistakes.FKM_MISTAKES, FKM_TOLERANCE, "π as 3.14? rounded lengths?")
 JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
                        lambda value, tolerance, expected: jacobian_of(value, expected),
-                       lambda value, J: matrix_text(J), mistakes.JACOBIAN_MISTAKES, JACOBIAN_TOLERANCE,
-                       "a numerical derivative with too large a step? Forward differences err by about h·reach/2: "
-                       "take h = 1e-6 rad, use central differences, or differentiate by hand",
+                       mistakes.JACOBIAN_MISTAKES, JACOBIAN_TOLERANCE,
+                       "a numerical derivative? take h = 1e-6 rad or central differences",
                        mistakes.sign_slip)
 
 
 # ---------------------------------------------------------------------- plot
-def _plot_problem(drawing, base, elbow, tip, tolerance):
+def _plot_problem(drawing, base, elbow, tip, reach, tolerance):
     """What is wrong with a drawing of the robot (base, elbow, tip as xy), or None."""
     if drawing.empty:
         return ("drew nothing: no line or marker in a figure, in your open figures or in what it returned "
@@ -247,119 +372,130 @@ def _plot_problem(drawing, base, elbow, tip, tolerance):
         return f"drew no line from the base to the elbow {vector_text(elbow)} (link 1)"
     if not drawing.has_segment(elbow, tip, tolerance):
         if drawing.has_segment(base, tip, tolerance):
-            return (f"drew link 2 from the base to the end effector: link 2 starts at the elbow "
-                    f"{vector_text(elbow)} (the end of link 1)")
+            return f"drew link 2 from the base: it starts at the elbow {vector_text(elbow)}, the end of link 1"
         return f"drew no line from the elbow {vector_text(elbow)} to the end effector {vector_text(tip)} (link 2)"
+    advice = "set both axes to the reach plus a margin, e.g. plt.xlim(-1.2*(l1+l2), 1.2*(l1+l2))"
     for name, point in (("elbow", elbow), ("end effector", tip)):
         if not drawing.visible(point, tolerance):
-            (x0, x1), (y0, y1) = drawing.views[0]
-            return (f"puts the {name} {vector_text(point)} outside the axes' limits (x from {number_text(x0)} to "
-                    f"{number_text(x1)}, y from {number_text(y0)} to {number_text(y1)}): make them the reach "
-                    f"l1 + l2 plus a margin")
+            return f"cuts the {name} {vector_text(point)} off: {advice}"
+    if not drawing.covers(reach, tolerance):
+        (x0, x1), (y0, y1) = drawing.views[0]
+        return (f"shows x {x0:.3g}…{x1:.3g}, y {y0:.3g}…{y1:.3g}, not the whole reach l1 + l2 = "
+                f"{number_text(reach)}: {advice}")
     return None
 
 
-def _own_tip(robot, theta, tolerance):
-    """Where the student's own fkm puts the end effector (xy), or None if it gives nothing usable."""
-    method = getattr(robot, "fkm", None)
-    ok, value = call_with_theta(method, theta) if callable(method) else (False, None)
-    t, problem = translation_of(value, tolerance) if ok else (None, "failed")
-    return None if problem else t[:2]
-
-
-def _check_plot(robots, report):
-    """Look for link 1 (base → elbow) and link 2 (elbow → end effector) in what ``plot`` draws."""
-    l1, l2 = LENGTHS[0]
-    robot = robots[l1, l2]
-    plot = _method(robot, "plot", report)
-    if plot is None:
-        return
-    tolerance = PLOT_TOLERANCE * (l1 + l2)
-    for theta in CONFIGURATIONS[:2]:
+def _check_plot(built, answers, report):
+    """Look for link 1 (base → elbow) and link 2 (elbow → end effector), inside the reach, at :data:`PLOTS`."""
+    for (l1, l2), theta in PLOTS:
+        robot = built.robots[l1, l2]
+        plot = _method(robot, "plot", report)
+        if plot is None:
+            return
         where = f"plot({theta_text(theta)}) with {lengths_text(l1, l2)}"
+        tolerance = PLOT_TOLERANCE * (l1 + l2)
         with watch_drawing() as watch:
             ok, value = call_with_theta(plot, theta)
             if ok:
                 ok, value = call(watch.drawing, value)
         base, elbow, tip = (p[:2] for p in mistakes.joint_positions(l1, l2, *theta))
-        problem = _plot_problem(value, base, elbow, tip, tolerance) if ok else value
+        problem = _plot_problem(value, base, elbow, tip, l1 + l2, tolerance) if ok else value
         if problem is None:
             continue
         if report.status("fkm") != FAILED or problem.startswith("raised NotImplementedError"):
             report.add("plot", FAILED, f"{where} {problem}")
         else:
-            own = _own_tip(robot, theta, tolerance) if ok else None
-            if own is not None and value.has_point(own, tolerance) and not value.has_point(tip, tolerance):
+            own, _ = answers.get(FKM, (l1, l2), theta)
+            own = None if own is None else own[:2]
+            if own is not None and ok and value.has_point(own, tolerance) and not value.has_point(tip, tolerance):
                 report.add("plot", NOT_TESTED, f"{where} draws the end effector at {vector_text(own)}, where your "
-                                               f"fkm puts it: plot uses your fkm — fix that first")
+                                               f"fkm puts it: fix fkm first")
             else:
                 report.add("plot", NOT_TESTED, f"{where} {problem}; fkm failed, and plot may use it — fix fkm first")
         return
-    report.add("plot", PASSED, "draws link 1 from the base to the elbow and link 2 on to the end effector, "
-                               f"inside the axes, for {len(CONFIGURATIONS[:2])} postures")
+    report.add("plot", PASSED, f"draws link 1 from the base to the elbow and link 2 on to the end effector, "
+                               f"with the whole reach in view, for {len(PLOTS)} postures")
 
 
 # ---------------------------------------------------------------------- the check
-def _refuse_dqlesson(cls, origin, report):
-    report.add("constructor", FAILED, f"{_name(cls)} here is dqlesson's own class (from {origin}), not the one you "
-                                      f"wrote: define class {_name(cls)} in a cell of your notebook (and do not import "
-                                      f"it from dqlesson), then run the check again")
+def _refuse_dqlesson(given, origin, report):
+    report.add("constructor", FAILED, f"{_name(given)} here is dqlesson's own class (from {origin}), not the one "
+                                      f"you wrote: define class {_name(given)} in a cell of your notebook (and do not "
+                                      f"import it from dqlesson), then run the check again")
     for part in METHODS:
         report.add(part, NOT_TESTED, "needs your own class")
 
 
-def _build_report(cls, report):
-    if not isinstance(cls, type):
-        cls = type(cls)
-    origin = dqlesson_origin(cls)
+def _maker(given):
+    """``(make, name, instance)``: what builds a robot from (l1, l2), its name, and whether an instance was given."""
+    if isinstance(given, type) or _is_factory(given):
+        return given, _name(given), False
+    return type(given), type(given).__name__, True
+
+
+def _build_report(given, report, configurations):
+    make, name, instance = _maker(given)
+    origin = dqlesson_origin(make)
     if origin:
-        _refuse_dqlesson(cls, origin, report)
+        _refuse_dqlesson(make, origin, report)
         return
-    built = _construct(cls, report)
+    built, answers = _construct(make, name, report, instance)
     if built is None:
         for part in METHODS:
             report.add(part, NOT_TESTED, "needs a constructor that runs")
         return
-    _check_method(built.robots, report, FKM)
-    _check_method(built.robots, report, JACOBIAN)
-    _check_plot(built.robots, report)
+    _check_method(built, answers, report, FKM, configurations)
+    _check_method(built, answers, report, JACOBIAN, configurations)
+    _check_plot(built, answers, report)
     _settle_constructor(report, built)
 
 
-def two_dof_planar_robot_report(cls) -> CheckReport:
+def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
     """Check a student's 2-DoF planar robot class against dqlesson's.
 
     Parameters
     ----------
-    cls : type
-        The student's class, built as ``cls(l1, l2)``; an instance is accepted too, and its
-        class used.
+    cls : type or callable
+        The student's class, built as ``cls(l1, l2)``; a function that returns a robot
+        (``make_robot(l1, l2)``) is judged alike, and an instance stands for its class.
+    seed : int >= 0 or None, optional
+        None (the default): the fixed inputs. An integer: the random joint values are drawn
+        from ``numpy.random.default_rng(seed)`` (see :func:`inputs`) — a grader's fresh draw.
 
     Returns
     -------
     CheckReport
         Rows ``constructor``, ``fkm``, ``translation_jacobian``, ``plot``; the methods are
-        ``"not tested"`` if the constructor cannot be called. Never raises: a fault of the
-        check itself becomes a row ``check``. All calls together are bounded by
-        :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT`.
+        ``"not tested"`` if the constructor cannot be called. Never raises for the student's
+        code: a fault of the check itself becomes a row ``check``. All calls together are
+        bounded by :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT`.
+
+    Raises
+    ------
+    ValueError
+        If ``seed`` is neither None nor an integer >= 0 (the caller's mistake, not the student's).
     """
-    report = CheckReport(f"Checking {_name(cls if isinstance(cls, type) else type(cls))}")
+    configurations = inputs(seed).configurations
+    make, name, _ = _maker(cls)
+    report = CheckReport(f"Checking {name}")
     try:
         with time_budget():
-            _build_report(cls, report)
+            _build_report(cls, report, configurations)
     except Exception as e:  # noqa: BLE001 — a check never raises
         report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your code may be right — "
                                     f"please tell your instructor")
     return report
 
 
-def check_two_dof_planar_robot(cls) -> bool:
+def check_two_dof_planar_robot(cls, seed=None) -> bool:
     """Show the report of :func:`two_dof_planar_robot_report` and return whether all passed.
 
     Parameters
     ----------
-    cls : type
-        The student's class (or an instance of it).
+    cls : type or callable
+        The student's class (a function that builds the robot, or an instance, will do).
+    seed : int >= 0 or None, optional
+        As in :func:`two_dof_planar_robot_report`.
 
     Returns
     -------
@@ -377,6 +513,6 @@ def check_two_dof_planar_robot(cls) -> bool:
       plot                  NOT TESTED  needs a constructor that runs
     False
     """
-    report = two_dof_planar_robot_report(cls)
+    report = two_dof_planar_robot_report(cls, seed)
     show(report)
     return report.passed

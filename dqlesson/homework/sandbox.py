@@ -20,6 +20,7 @@ import signal
 import sys
 import threading
 import time
+import types
 
 import numpy as np
 
@@ -151,14 +152,14 @@ def call_with_theta(method, theta):
     >>> def doubles(theta):
     ...     theta *= 2
     >>> call_with_theta(doubles, [0.5, 1.0])[1]
-    'changed its argument in place: theta became [1, 2] (a controller would see its own θ change); compute with new values instead of assigning into theta'
+    "changed its argument in place (theta became [1, 2]): a controller's θ would change with it — compute new values, never assign into theta"
     """
     argument = np.array(theta, dtype=float)
     ok, value = call(method, argument)
     if not np.array_equal(argument, np.asarray(theta, dtype=float)):
         after = ", ".join(f"{v:g}" for v in argument)
-        return False, (f"changed its argument in place: theta became [{after}] (a controller would see its own "
-                       f"θ change); compute with new values instead of assigning into theta")
+        return False, (f"changed its argument in place (theta became [{after}]): a controller's θ would change "
+                       f"with it — compute new values, never assign into theta")
     return ok, value
 
 
@@ -182,7 +183,7 @@ def dqlesson_origin(obj):
     if isinstance(target, property):
         target = target.fget
     code = getattr(target, "__code__", None)
-    if code is not None:
+    if isinstance(code, types.CodeType):        # not the descriptor that the class of functions holds
         inside = os.path.abspath(code.co_filename).startswith(_PACKAGE + os.sep)
         return getattr(target, "__module__", None) if inside else None
     klass = target if isinstance(target, type) else type(target)

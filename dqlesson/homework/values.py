@@ -10,16 +10,25 @@ could run the student's code (``__array__``, ``__float__``, ``vec8``) go through
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..dq import DQ, translation
 from .report import matrix_text, vector_text
-from .sandbox import call
+from .sandbox import call, call_with_theta
 
-__all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "translation_of", "jacobian_of", "short_repr", "UNIT_TOLERANCE"]
+__all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "translation_of", "jacobian_of",
+           "short_repr", "as_translation", "as_jacobian", "lengths_from_translations", "lengths_from_fkm",
+           "UNIT_TOLERANCE", "LENGTH_POSTURES"]
 
 #: How near a unit dual quaternion's norm and its real product must be to 1 and 0.
 UNIT_TOLERANCE = 1e-9
+#: How near zero [m] the real and dual parts of fkm's pure quaternion must be in :func:`as_translation`.
+PURE_TOLERANCE = 1e-9
+#: Joint values at which a 2-DoF planar arm's fkm tells its lengths: (0, π/2) puts the end
+#: effector at (l1, l2, 0); (0, 0) at (l1 + l2, 0, 0) and (0, π) at (l1 − l2, 0, 0) confirm them.
+LENGTH_POSTURES = ((0.0, math.pi / 2), (0.0, 0.0), (0.0, math.pi))
 
 
 def short_repr(value, length=60):
@@ -104,8 +113,8 @@ def translation_of(value, tolerance):
         if abs(q[0]) <= tolerance and np.all(np.abs(q[4:]) <= tolerance):
             return q[1:4], None
         if abs(np.linalg.norm(q[:4]) - 1) <= UNIT_TOLERANCE and abs(q[:4] @ q[4:]) <= UNIT_TOLERANCE:
-            return None, (f"returned the pose {DQ(list(q))!r} (a unit dual quaternion), not the translation; "
-                          f"its translation would be {translation(DQ(list(q)))!r}: return translation(x)")
+            return None, (f"returned the pose (a unit dual quaternion), not the translation "
+                          f"{translation(DQ(list(q)))!r}: return translation(x)")
         return None, (f"returned {DQ(list(q))!r}, which is no translation: expected a pure quaternion "
                       f"x·î + y·ĵ + z·k̂")
     array, problem = float_array(value)
@@ -145,6 +154,10 @@ def jacobian_of(value, expected=None):
         return None, "returned shape (2, 3): transposed? Expected 3×2: rows x, y, z; one column per joint"
     if J.shape == (2, 2):
         return None, "returned shape (2, 2); expected 3×2 — keep the z row (zeros), as vec3 gives"
+    if J.shape in ((4, 2), (8, 2)):
+        of = "the rotation (vec4 of r)" if J.shape[0] == 4 else "the whole pose (vec8 of x)"
+        return None, (f"returned shape {J.shape}, the Jacobian of {of}? Expected the translation's, 3×2: "
+                      f"∂vec3(t)/∂θ, rows x, y, z")
     if J.shape != (3, 2):
         return None, f"returned shape {J.shape}; expected (3, 2): rows x, y, z; one column per joint"
     if not np.all(np.isfinite(J)):
@@ -170,3 +183,124 @@ def stored_lengths(robot):
         if problem is None and array.shape == (2,):
             return float(array[0]), float(array[1]), "lengths"
     return None
+
+
+def as_translation(value) -> DQ:
+    """What an fkm returned — in any form the homework's check accepts — as a pure quaternion ``DQ``.
+
+    The homework's part 1 accepts an fkm that returns a pure quaternion (dqlesson's or DQ
+    Robotics') or three numbers in any container or shape; the part 2 loop reads it through
+    this function, so that ``as_translation(robot.fkm(theta)) - td`` works for every one of them.
+
+    Parameters
+    ----------
+    value : object
+        What ``fkm(theta)`` returned.
+
+    Returns
+    -------
+    DQ
+        ``x î + y ĵ + z k̂``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is no translation, with the words part 1's check uses.
+
+    >>> as_translation([1.0, 2.0, 0.0]), as_translation(np.array([[1.0], [2.0], [0.0]]))
+    (i + 2j, i + 2j)
+    >>> as_translation([1.0, 2.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: fkm returned 2 number(s) (shape (2,)); expected a pure quaternion or 3 numbers (x, y, z)
+    """
+    t, problem = translation_of(value, PURE_TOLERANCE)
+    if problem:
+        raise ValueError(f"fkm {problem}")
+    return DQ(list(t))
+
+
+def as_jacobian(value) -> np.ndarray:
+    """What a translation_jacobian returned — in any form part 1's check accepts — as a float array (3, 2).
+
+    Parameters
+    ----------
+    value : object
+        A 3×2 array-like: list of lists, numpy array (singleton dimensions squeezed), sympy Matrix.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (3, 2): rows x, y, z; one column per joint.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is no 3×2 matrix of finite numbers.
+
+    >>> as_jacobian([[[1, 2], [3, 4], [0, 0]]]).shape
+    (3, 2)
+    """
+    J, problem = jacobian_of(value)
+    if problem:
+        raise ValueError(f"translation_jacobian {problem}")
+    return J
+
+
+def lengths_from_translations(elbow_up, straight, folded, tolerance=1e-6):
+    """The lengths ``(l1, l2)`` that an fkm's answers at :data:`LENGTH_POSTURES` tell, or None.
+
+    Parameters
+    ----------
+    elbow_up, straight, folded : array-like (3,)
+        The translations [m] at θ = (0, π/2), (0, 0) and (0, π).
+    tolerance : float
+        Agreement asked, relative to the reach l1 + l2.
+
+    Returns
+    -------
+    (float, float) or None
+        ``(l1, l2)``, or None when the three answers are not those of a planar arm with
+        positive lengths (a wrong fkm tells no lengths).
+
+    >>> lengths_from_translations((0.7, 1.3, 0), (2.0, 0, 0), (-0.6, 0, 0))
+    (0.7, 1.3)
+    >>> lengths_from_translations((1.3, 0.7, 0), (2.0, 0, 0), (-0.6, 0, 0)) is None
+    True
+    """
+    l1, l2 = float(elbow_up[0]), float(elbow_up[1])
+    if not (l1 > 0 and l2 > 0):
+        return None
+    atol = tolerance * (l1 + l2)
+    fits = all(np.allclose(np.ravel(answer), expected, rtol=0, atol=atol)
+               for answer, expected in ((elbow_up, (l1, l2, 0)), (straight, (l1 + l2, 0, 0)), (folded, (l1 - l2, 0, 0))))
+    return (l1, l2) if fits else None
+
+
+def lengths_from_fkm(robot, tolerance=1e-6):
+    """The lengths ``(l1, l2)`` a robot's own fkm tells, whatever its attributes are called, or None.
+
+    Parameters
+    ----------
+    robot : object
+        Anything with ``fkm(theta)``; it is called at :data:`LENGTH_POSTURES` (within the
+        sandbox's time limits).
+    tolerance : float
+        As in :func:`lengths_from_translations`.
+
+    Returns
+    -------
+    (float, float) or None
+        See :func:`lengths_from_translations`; None too if fkm is missing, raises or returns no translation.
+    """
+    ok, method = call(getattr, robot, "fkm", None)
+    if not ok or not callable(method):
+        return None
+    answers = []
+    for theta in LENGTH_POSTURES:
+        ok, value = call_with_theta(method, theta)
+        t, problem = translation_of(value, 1e-6) if ok else (None, value)
+        if problem:
+            return None
+        answers.append(t)
+    return lengths_from_translations(*answers, tolerance=tolerance)
