@@ -3,6 +3,7 @@ plot, the package's names. The checks tried on students' answers are in
 ``test_homework_robot_class.py`` (part 1), ``test_homework_controller.py`` (part 2) and
 ``test_homework_notebook.py`` (through the exercise notebook)."""
 import signal
+from pathlib import Path
 import subprocess
 import sys
 
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 import sympy
 
-from dqlesson import DQ, i_, j_
+from dqlesson import DQ, i_, j_, vec3
 from dqlesson import checks, homework
 from dqlesson.homework import figures, report, sandbox, values
 
@@ -164,3 +165,81 @@ def test_importing_the_checks_loads_no_matplotlib():
     code = "import sys, dqlesson.checks; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+# ---------------------------------------------------------------------- one contract between part 1 and part 2
+EXERCISE = Path(__file__).resolve().parents[1] / "notebooks" / "02_homework.ipynb"
+
+#: The skeleton's TODOs, filled as the exercise asks (in terms of the lines written for the student).
+FILLED = {"error = ...": "error = t - td",
+          "theta_dot = ...": "theta_dot = -eta * np.linalg.pinv(J) @ vec3(error)",
+          "# TODO 3": "if previous_error is not None and np.linalg.norm(vec3(error - previous_error)) / tau <= threshold:\n"
+                      "        break"}
+
+
+def skeleton_filled():
+    """The exercise's part 2 cell with its TODOs written and its `break` removed."""
+    import nbformat
+
+    cell = next(c for c in nbformat.read(EXERCISE, as_version=4).cells
+                if c.cell_type == "code" and "theta_history = [theta]" in c.source)
+    lines = []
+    for line in cell.source.splitlines():
+        body = line.strip()
+        if body.startswith("break"):
+            continue
+        start = next((todo for todo in FILLED if body.startswith(todo)), None)
+        lines.append(line if start is None else line[:len(line) - len(line.lstrip())] + FILLED[start])
+    return "\n".join(lines)
+
+
+def translation_forms():
+    """What fkm may return, as part 1 accepts it: ``name -> (t as a DQ) -> the student's form``."""
+    forms = {"DQ": lambda t: t, "list": lambda t: list(vec3(t)), "tuple": lambda t: tuple(vec3(t)),
+             "numpy row": lambda t: vec3(t), "numpy column": lambda t: vec3(t).reshape(3, 1),
+             "numpy (1, 3)": lambda t: vec3(t).reshape(1, 3), "sympy column": lambda t: sympy.Matrix(vec3(t)),
+             "sympy row": lambda t: sympy.Matrix(vec3(t)).T}
+    try:
+        from dqrobotics import DQ as RoboticsDQ
+        forms["DQ Robotics"] = lambda t: RoboticsDQ(list(t.vec8()))
+    except ImportError:
+        pass
+    return forms
+
+
+JACOBIAN_FORMS = {"numpy": lambda J: J, "lists": lambda J: J.tolist(), "(1, 3, 2)": lambda J: J.reshape(1, 3, 2),
+                  "sympy": lambda J: sympy.Matrix(J)}
+
+
+@pytest.mark.parametrize("jacobian_form", JACOBIAN_FORMS)
+@pytest.mark.parametrize("fkm_form", translation_forms())
+def test_every_form_part_1_accepts_runs_in_the_part_2_skeleton(fkm_form, jacobian_form):
+    from dqlesson import lesson
+    from dqlesson.homework import two_dof_planar_robot_report
+
+    from .test_homework_robot_class import Student
+
+    class Robot(Student):
+        def fkm(self, theta):
+            return translation_forms()[fkm_form](super().fkm(theta))
+
+        def translation_jacobian(self, theta):
+            return JACOBIAN_FORMS[jacobian_form](super().translation_jacobian(theta))
+
+    if jacobian_form == "numpy" or fkm_form == "DQ":       # part 1 once for each form of either method
+        report = two_dof_planar_robot_report(Robot)
+        assert report.status("fkm") == report.status("translation_jacobian") == "passed", str(report)
+    namespace = {"TwoDofPlanarRobot": Robot}
+    exec("import math\nimport numpy as np\nfrom dqlesson import DQ, E_, i_, j_, k_, translation, vec3\n"
+         "from dqlesson.homework.values import as_jacobian, as_translation", namespace)
+    exec(skeleton_filled(), namespace)
+    history = namespace["theta_history"]
+    reached = Student(*lesson.HOMEWORK_LENGTHS).fkm(history[-1]).vec3()
+    assert 10 < len(history) < 10_000 and np.linalg.norm(reached - np.array(lesson.HOMEWORK_TD)) < 1e-3
+
+
+def test_the_readers_say_what_is_wrong_as_part_1_does():
+    with pytest.raises(ValueError, match=r"fkm returned None \(is the `return` still missing\?\)"):
+        values.as_translation(None)
+    with pytest.raises(ValueError, match=r"translation_jacobian returned shape \(2, 3\): transposed\?"):
+        values.as_jacobian(np.zeros((2, 3)))
