@@ -1021,7 +1021,7 @@ MESSAGE_LENGTH = 200
 def test_every_failing_row_is_short(cls):
     report, _ = rows(cls)
     for part, status, message in report.rows:
-        if status == "failed":
+        if status != "passed":
             assert len(message) <= MESSAGE_LENGTH, (part, len(message), message)
 
 

@@ -411,7 +411,7 @@ def _check_plot(built, answers, report):
                 report.add("plot", NOT_TESTED, f"{where} draws the end effector at {vector_text(own)}, where your "
                                                f"fkm puts it: fix fkm first")
             else:
-                report.add("plot", NOT_TESTED, f"{where} {problem}; fkm failed, and plot may use it — fix fkm first")
+                report.add("plot", NOT_TESTED, f"{where} is judged once fkm is right (plot may use it): fix fkm first")
         return
     report.add("plot", PASSED, f"draws link 1 from the base to the elbow and link 2 on to the end effector, "
                                f"with the whole reach in view, for {len(PLOTS)} postures")
