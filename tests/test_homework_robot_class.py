@@ -1132,3 +1132,53 @@ def test_the_target_posture_reaches_the_homeworks_target():
 
     reached = Reference(*lesson.HOMEWORK_LENGTHS).fkm(list(robot_class.TARGET_POSTURE)).vec3()
     assert np.allclose(reached, lesson.HOMEWORK_TD, atol=1e-12)
+
+
+# ---------------------------------------------------------------------- judged from recorded answers
+def recorded(cls, seed):
+    """Everything the check asks, answered by ``cls`` and kept as plain numbers, as a grader records them."""
+    from dqlesson.homework.figures import watch_drawing
+
+    asked = robot_class.inputs(seed)
+    answers = {}
+    for lengths in asked.lengths:
+        robot = cls(*lengths)
+        plots = {}
+        for plot_lengths, theta in asked.plots:
+            if plot_lengths == lengths:
+                with watch_drawing() as watch:
+                    drawn = watch.drawing(robot.plot(np.array(theta)))
+                plots[theta] = ([p.tolist() for p in drawn.paths], [m.tolist() for m in drawn.marks], drawn.views[0])
+        answers[lengths] = dict(l1=float(robot.l1), l2=float(robot.l2), plot=plots,
+                                fkm={th: xyz(robot.fkm(np.array(th))).tolist() for th in asked.configurations},
+                                J={th: np.asarray(robot.translation_jacobian(np.array(th)), dtype=float).tolist()
+                                   for th in asked.configurations})
+    return answers
+
+
+def replay_of(name, answers):
+    """A class that answers only from the record (a question not in it raises KeyError)."""
+    def __init__(self, l1, l2):
+        self.record = answers[l1, l2]
+        self.l1, self.l2 = self.record["l1"], self.record["l2"]
+
+    def plot(self, theta):
+        paths, marks, (xlim, ylim) = self.record["plot"][tuple(theta)]
+        for path in paths:
+            plt.plot(*np.transpose(path), "-")
+        for mark in marks:
+            plt.plot(*np.transpose(mark), "o")
+        plt.xlim(xlim)
+        plt.ylim(ylim)
+
+    return type(name, (), {"__init__": __init__, "plot": plot,
+                           "fkm": lambda self, theta: self.record["fkm"][tuple(theta)],
+                           "translation_jacobian": lambda self, theta: self.record["J"][tuple(theta)]})
+
+
+@pytest.mark.parametrize("cls", [Student, SwappedInFkm, NoLimits, SignSlip], ids=lambda c: c.__name__)
+def test_the_report_is_a_function_of_the_seed_and_the_answers(cls):
+    seed = 5
+    live = two_dof_planar_robot_report(cls, seed=seed)
+    replayed = two_dof_planar_robot_report(replay_of(cls.__name__, recorded(cls, seed)), seed=seed)
+    assert str(replayed) == str(live)

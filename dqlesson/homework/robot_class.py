@@ -90,6 +90,11 @@ PLOTS = ((LENGTHS[0], CONFIGURATIONS[0]), (LENGTHS[1], lesson.HOMEWORK_THETA0), 
 class Inputs:
     """Every question the check asks the student's robot.
 
+    Besides these calls the check reads each robot's attributes ``l1``, ``l2`` (or ``lengths``),
+    else the numbers it keeps; the plot is read as its lines, markers and axes limits
+    (``tests/test_homework_robot_class.py`` replays a class from such a record and gets the
+    same report).
+
     Attributes
     ----------
     lengths : tuple of (l1, l2)
