@@ -243,3 +243,38 @@ def test_the_readers_say_what_is_wrong_as_part_1_does():
         values.as_translation(None)
     with pytest.raises(ValueError, match=r"translation_jacobian returned shape \(2, 3\): transposed\?"):
         values.as_jacobian(np.zeros((2, 3)))
+
+
+def test_while_a_plot_is_watched_a_kernel_displays_nothing(monkeypatch):
+    import IPython
+
+    class Publisher:
+        shown = []
+
+        def publish(self, data, **kwargs):
+            self.shown.append(data)
+
+    shell = type("Shell", (), {"display_pub": Publisher()})()
+    monkeypatch.setattr(IPython, "get_ipython", lambda: shell)
+    with figures.watch_drawing():
+        shell.display_pub.publish({"image/png": "the check's robot"})
+    shell.display_pub.publish({"text/plain": "the student's own output"})
+    assert Publisher.shown == [{"text/plain": "the student's own output"}]
+
+
+def test_a_figure_shown_then_closed_counts_and_the_students_figure_stays():
+    mine = plt.figure()
+    try:
+        with figures.watch_drawing() as watch:
+            plt.plot([0, 1], [0, 2])
+            plt.show()
+            plt.close()
+            plt.close(mine.number)                     # the student's own figure: left open
+            fig, ax = plt.subplots()
+            ax.plot([3], [4], "o")
+            plt.close(fig)
+            drawing = watch.drawing()
+        assert drawing.has_segment((0, 0), (1, 2), 1e-9) and drawing.has_point((3, 4), 1e-9)
+        assert plt.get_fignums() == [mine.number]
+    finally:
+        plt.close(mine)

@@ -8,7 +8,9 @@ figures the call opened, a ``Figure``/``Axes``/artist (or a list or tuple of the
 figures. A figure shown and then closed counts as drawn, as it does in a notebook: while the
 call runs, ``plt.show`` takes a copy of what is drawn instead of showing it, and ``plt.close``
 takes one of the figures it closes (``plt.show(); plt.close()`` and ``display(fig);
-plt.close(fig)`` both count); it never closes a figure the student had open. On leaving, the
+plt.close(fig)`` both count); it never closes a figure the student had open. In an IPython
+kernel, ``display`` shows nothing while the call runs either: the check's robots stay out of the
+notebook. On leaving, the
 check's figures are closed and whatever the call added to the student's figures is taken out
 again, their limits restored and their current figure current again.
 
@@ -159,6 +161,13 @@ def _pyplot():
     return sys.modules.get("matplotlib.pyplot")
 
 
+def _display_publisher():
+    """The running IPython kernel's display publisher, or None (no kernel, or IPython not loaded)."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None and hasattr(ipython, "get_ipython") else None
+    return getattr(shell, "display_pub", None)
+
+
 def _figure(number):
     """pyplot's figure ``number``, without making it the current one (as ``plt.figure(number)`` would)."""
     return sys.modules["matplotlib._pylab_helpers"].Gcf.figs[number].canvas.figure
@@ -174,11 +183,14 @@ class Watch:
         self.fresh = None
         self.added = []         # artists the call put into the student's axes
         self.new_axes = []      # axes the call put into the student's figures
-        self._show = self._close = None
+        self._show = self._close = self._publisher = None
         self.shown = []         # copies of what was drawn when the call showed or closed a figure
 
     # ---------------------------------------------------------------- entering and leaving
     def enter(self):
+        self._publisher = _display_publisher()
+        if self._publisher is not None:
+            self._publisher.publish = lambda *args, **kwargs: None      # display(fig) shows nothing meanwhile
         plt = self.plt
         if plt is None:
             return
@@ -219,6 +231,8 @@ class Watch:
             self._close(number)
 
     def leave(self):
+        if self._publisher is not None:
+            del self._publisher.publish                                 # the class's own method again
         plt = self.plt
         if plt is not None:
             plt.show, plt.close = self._show, self._close
