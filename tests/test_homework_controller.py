@@ -728,6 +728,20 @@ def test_lengths_come_from_the_robot_not_its_code():
     assert "cannot tell the link lengths" in r["run"][1]
 
 
+def test_lengths_with_other_names_are_read_from_the_robots_fkm():
+    class OtherNames:
+        def __init__(self, a1, a2):
+            self.a1, self.a2 = a1, a2
+
+        def fkm(self, theta):
+            return Reference(self.a1, self.a2).fkm(list(np.ravel(theta)))
+
+    report, r = judged(lesson_loop(), robot=OtherNames(HL1, HL2))
+    assert report.passed, str(report)
+    report, r = judged(lesson_loop(), robot=OtherNames(0.7, 1.3))   # other lengths: the run does not follow their law
+    assert r["law"][0] == "failed", str(report)
+
+
 def test_a_replay_that_answers_nothing_is_judged_by_the_numbers():
     """The grader judges outside the student's process with a stand-in robot whose methods cannot be called."""
     class Replay:

@@ -49,7 +49,7 @@ from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 from .sandbox import call, call_with_theta, dqlesson_origin
-from .values import float_array, jacobian_of, stored_lengths, translation_of
+from .values import float_array, jacobian_of, lengths_from_fkm, stored_lengths, translation_of
 
 __all__ = ["position_control_report", "check_position_control", "TOLERANCE", "PARTS"]
 
@@ -91,9 +91,9 @@ def _lengths(robot, l1, l2):
         return (l1 if l1 is not None else homework_l1), (l2 if l2 is not None else homework_l2), None
     if isinstance(robot, type) or robot is None:
         return homework_l1, homework_l2, None
-    stored = stored_lengths(robot)
+    stored = stored_lengths(robot) or lengths_from_fkm(robot)
     if stored is None:
-        return None, None, (f"cannot tell the link lengths of {type(robot).__name__}: it has no numeric l1 and l2; "
+        return None, None, (f"cannot tell the link lengths of {type(robot).__name__}: no numeric l1 and l2, and its fkm does not tell them; "
                             f"pass them, e.g. check_position_control(robot, theta_history, l1=1, l2=1)")
     return stored[0], stored[1], None
 
