@@ -44,7 +44,7 @@ from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
            "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "approach_rate",
-           "MAX_SAMPLES", "MEMORY_LIMIT", "run_bytes", "check_memory",
+           "speed_blow_up", "SPEED_GROWTH", "MAX_SAMPLES", "MEMORY_LIMIT", "run_bytes", "check_memory",
            "BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
@@ -60,6 +60,10 @@ _LARGEST_CLOSED_FORM_DAMPING = 1e60
 #: A joint that changed by at most this much [rad] during a run did not move (rounding can
 #: leave a pseudo-inverse of an exactly singular Jacobian at 1e-17 instead of 0).
 STILL = 1e-9
+
+#: Joint speeds more than this many times those of the first step count as blowing up: the one
+#: criterion of :func:`speed_blow_up`, for the homework check and the closed-loop panel alike.
+SPEED_GROWTH = 10.0
 
 #: The classes whose kinematics the compiled fast path reproduces exactly.
 _OWN_ROBOTS = (PlanarRobot, OneDofPlanarRobot, TwoDofPlanarRobot)
@@ -513,12 +517,16 @@ class RunOutcome:
     ``nearest`` (3,) the reachable point nearest to td and ``gap`` its distance from td [m]
     (for the centre of a circular workspace every point of the circle is nearest: ``nearest``
     is then the one the end effector is at, and ``equidistant`` is True);
-    ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point;
+    ``out_of_reach``: the gap exceeds the tolerance; ``at_nearest``: converged at the nearest point
+    without the joint speeds blowing up;
     ``started_on_target``: the first sample was already within the tolerance of td;
     ``moved``: some joint value changed by more than :data:`STILL` during the run;
     ``equilibrium``: the run stopped (converged) away from the nearest point because the
     commanded motion vanished there, :math:`J^+\tilde t = 0` — an equilibrium of the loop that
-    is not the target (the error is perpendicular to every direction the end effector can move).
+    is not the target (the error is perpendicular to every direction the end effector can move);
+    ``peak_speed`` the largest joint speed ‖θ̇_k‖ [rad/s]; ``blew_up``: the joint speeds blew up
+    (:func:`speed_blow_up`) — after that a run is chaotic, where it ends and whether the stopping
+    rule ever holds depend on rounding, so it is neither ``at_nearest`` nor an ``equilibrium``.
     """
 
     converged: bool
@@ -535,11 +543,25 @@ class RunOutcome:
     started_on_target: bool = False
     moved: bool = True
     equilibrium: bool = False
+    peak_speed: float = 0.0
+    blew_up: bool = False
 
 
 def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
-    """The :class:`RunOutcome` of a closed-loop :class:`Trajectory` of ``robot`` (``tolerance`` in m,
-    relative to the reach for robots longer than 1 m)."""
+    """How a closed-loop run of ``robot`` ended.
+
+    Parameters
+    ----------
+    robot : the robot of the run (its ``reach`` and ``nearest_reachable_point``).
+    run : a closed-loop :class:`Trajectory` (one with a target ``td``).
+    tolerance : how near [m] counts as at a point, relative to the reach for robots longer than 1 m.
+
+    Returns
+    -------
+    RunOutcome
+        Its joint speeds count as blown up by :func:`speed_blow_up` with the floor
+        η‖t̃_0‖/reach (the speed the first command would need with the whole reach as lever).
+    """
     if run.td is None:
         raise ValueError("closed_loop_outcome needs a closed-loop run (a Trajectory with a target td)")
     td, t = np.asarray(run.td, dtype=float), run.t[-1]
@@ -552,14 +574,62 @@ def closed_loop_outcome(robot, run, tolerance=1e-3) -> RunOutcome:
         direction = t[:2] / np.hypot(*t[:2]) if np.hypot(*t[:2]) > 0 else np.array([1.0, 0.0])
         nearest = np.array([*(radius * direction), 0.0])
     distance = float(np.linalg.norm(t - td))
-    at_nearest = bool(run.converged and abs(distance - gap) <= tolerance)
+    speeds = np.linalg.norm(run.theta_dot, axis=1)
+    # a slow first step (a start near an equilibrium) is no yardstick: at least the joint speed
+    # the first command η‖t̃_0‖ would need with the whole reach as its lever
+    blew_up = speed_blow_up(speeds, floor=run.eta * float(np.linalg.norm(run.error[0])) / float(robot.reach)) \
+        is not None
+    settled = bool(run.converged and not blew_up)
+    at_nearest = settled and abs(distance - gap) <= tolerance
     start = np.asarray(run.theta[0], dtype=float)
     moved = bool(max(np.abs(run.theta - start).max(), np.abs(run.final_theta - start).max()) > STILL)
     return RunOutcome(bool(run.converged), int(run.iterations), run.iterations * run.tau, t.copy(), distance,
                       nearest, gap, gap > tolerance, at_nearest, last_time=float(run.time[-1]),
                       equidistant=equidistant,
                       started_on_target=bool(np.linalg.norm(run.t[0] - td) <= tolerance), moved=moved,
-                      equilibrium=bool(run.converged and not at_nearest))
+                      equilibrium=settled and not at_nearest, peak_speed=float(np.max(speeds)), blew_up=blew_up)
+
+
+def speed_blow_up(speeds, floor=0.0):
+    r"""Where a run's joint speeds blew up: the step of the fastest, if it is more than
+    :data:`SPEED_GROWTH` times the first step's speed (or ``floor``, if that is larger); the
+    first step with a speed that is not finite; else None.
+
+    The criterion of the homework check and of :func:`closed_loop_outcome`. Near a stretched
+    or folded arm the pseudo-inverse divides by a vanishing singular value; a run whose speeds
+    blew up is chaotic from there on (its later steps depend on the last bits of the arithmetic).
+
+    Parameters
+    ----------
+    speeds : the joint-speed norms ‖θ̇_k‖ of the run's steps, the first step first, (N,) [rad/s]
+        (N ≥ 1; NaN and infinity mean that the run diverged).
+    floor : the least speed [rad/s] to compare with, ≥ 0: a run that starts slowly (near an
+        equilibrium) and then speeds up has not blown up. 0 compares with the first step alone.
+
+    Returns
+    -------
+    int or None
+        The index of the step, or None (also when the first speed and ``floor`` are both 0).
+
+    >>> speed_blow_up([200.0, 150.0, 2500.0, 40.0])
+    2
+    >>> speed_blow_up([200.0, 1900.0]) is None, speed_blow_up([10.0, 1900.0], floor=200.0) is None
+    (True, True)
+    """
+    floor = argcheck.check_nonnegative(floor, "floor", "least reference speed in rad/s")
+    try:
+        speeds = np.asarray(speeds, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"speeds must be numbers (joint-speed norms in rad/s), got {speeds!r}") from None
+    if speeds.ndim != 1 or speeds.size == 0 or np.any(speeds < 0):
+        raise ValueError(f"speeds must be one non-negative joint-speed norm [rad/s] per step, shape (N,) with N >= 1; "
+                         f"got shape {speeds.shape}" + (" with negative values" if np.any(speeds < 0) else ""))
+    diverged = ~np.isfinite(speeds)
+    if diverged.any():
+        return int(np.argmax(diverged))
+    reference = max(float(speeds[0]), floor)
+    fastest = int(np.argmax(speeds))
+    return fastest if reference > 0 and speeds[fastest] > SPEED_GROWTH * reference else None
 
 
 def approach_rate(robot, td, eta):

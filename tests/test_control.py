@@ -9,8 +9,8 @@ import pytest
 import sympy
 
 from dqlesson import DQ, E_, i_, j_, lesson, vec3
-from dqlesson.control import (MAX_SAMPLES, RobotMethodError, StabilityWarning, closed_loop_outcome,
-                              closed_loop_position_control, open_loop_velocity_control, task_velocity)
+from dqlesson.control import (MAX_SAMPLES, SPEED_GROWTH, RobotMethodError, StabilityWarning, closed_loop_outcome,
+                              closed_loop_position_control, open_loop_velocity_control, speed_blow_up, task_velocity)
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 ROBOT = OneDofPlanarRobot(lesson.L1)
@@ -183,6 +183,68 @@ def test_outcome_of_a_run_that_did_not_settle():
     run = closed_loop_position_control(ROBOT, 0.3, (-1.0, 0.0, 0.0), eta=1.0, max_iterations=50)
     outcome = closed_loop_outcome(ROBOT, run)
     assert not outcome.converged and not outcome.at_nearest and not outcome.out_of_reach
+
+
+@pytest.mark.parametrize("speeds, floor, expected", [
+    ([100.0, 90.0, 1000.5, 20.0], 0.0, 2),   # just beyond 10 times the first step's
+    ([100.0, 999.0, 1000.0], 0.0, None),     # 10 times exactly is not beyond
+    ([0.0, 0.0, 5.0], 0.0, None),            # no first speed to compare with
+    ([0.0, 0.0, 5.0], 0.4, 2),               # ... but a floor
+    ([1.0, 50.0], 0.0, 1),                   # a slow start, against itself
+    ([1.0, 50.0], 10.0, None),               # ... and against a floor of 10 rad/s
+    ([100.0, 120.0, math.inf, math.nan], 0.0, 2),  # the run diverged at step 2
+    ([300.0], 0.0, None),
+])
+def test_speed_blow_up(speeds, floor, expected):
+    assert SPEED_GROWTH == 10.0
+    assert speed_blow_up(speeds, floor=floor) == expected
+    assert speed_blow_up(np.array(speeds), floor) == expected
+
+
+@pytest.mark.parametrize("speeds, floor, error, words", [
+    ([1.0, 2.0], -1.0, ValueError, "floor"),
+    ([1.0, 2.0], math.nan, ValueError, "floor"),
+    ([[1.0, 2.0]], 0.0, ValueError, "shape (1, 2)"),
+    ([], 0.0, ValueError, "N >= 1"),
+    ([1.0, -2.0], 0.0, ValueError, "negative"),
+    (["fast"], 0.0, TypeError, "speeds must be numbers"),
+    ([1.0, 2.0], "0", TypeError, "floor"),
+])
+def test_speed_blow_up_refuses_bad_input(speeds, floor, error, words):
+    with pytest.raises(error, match=re.escape(words)):
+        speed_blow_up(speeds, floor)
+
+
+def test_outcome_of_a_run_whose_joint_speeds_blew_up():
+    # 0.5 m beyond the reach, the plain pseudo-inverse: the speeds pass 10 times the first step's
+    # some 35 steps in, on every machine; what follows is chaos (rounding decides whether and
+    # where it stops), so the outcome must not call it settled, whatever it ends like
+    beyond = (0.0, 2.5, 0.0)
+    for steps in (100, 300):
+        run = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, beyond, max_iterations=steps)
+        outcome = closed_loop_outcome(HOMEWORK_ROBOT, run)
+        first = np.linalg.norm(run.theta_dot[0])
+        assert outcome.blew_up and outcome.peak_speed > SPEED_GROWTH * first
+        assert outcome.peak_speed == np.linalg.norm(run.theta_dot, axis=1).max()
+        assert outcome.out_of_reach and not outcome.at_nearest and not outcome.equilibrium
+    # a run that met the stopping rule but blew up on the way: converged, not settled anywhere
+    stopped = dataclasses.replace(run, converged=True)
+    outcome = closed_loop_outcome(HOMEWORK_ROBOT, stopped)
+    assert outcome.converged and outcome.blew_up and not outcome.at_nearest and not outcome.equilibrium
+    damped = closed_loop_position_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, beyond, damping=0.3)
+    outcome = closed_loop_outcome(HOMEWORK_ROBOT, damped)
+    assert not outcome.blew_up and outcome.at_nearest and outcome.converged
+
+
+def test_a_slow_start_that_speeds_up_has_not_blown_up():
+    # 0.05 rad from the farthest point the first step is slow (|sin 0.05| of the speed to come):
+    # against the first step alone it would count as blowing up, against η|t̃_0|/reach it does not
+    td = (0.8, 0.0, 0.0)
+    run = closed_loop_position_control(ROBOT, math.pi - 0.05, td)
+    speeds = np.linalg.norm(run.theta_dot, axis=1)
+    assert speed_blow_up(speeds) is not None
+    outcome = closed_loop_outcome(ROBOT, run)
+    assert not outcome.blew_up and outcome.at_nearest and outcome.peak_speed <= lesson.ETA * 0.8 / lesson.L1
 
 
 # ---------------------------------------------------------------------- stopping, stability

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from dqlesson import widgets
-from dqlesson.control import closed_loop_position_control
+from dqlesson.control import SPEED_GROWTH, closed_loop_position_control
 from dqlesson.robots import TwoDofPlanarRobot
 
 SOLUTION = Path(__file__).resolve().parents[1] / "notebooks" / "solutions" / "02_homework_solution.ipynb"
@@ -70,6 +70,14 @@ def test_a_target_beyond_the_reach_names_the_nearest_point(panel):
     nearest = 2.0 * np.array([0.0, 2.5]) / 2.5  # reach l1 + l2 = 2 along the direction of the target
     assert f"nearest reachable point ({nearest[0]:.4f}, {nearest[1]:.4f}) m" in message
     assert_same_run(trajectory, (0, math.pi / 2), [0, 2.5, 0])
+    # the plain pseudo-inverse there: the joint speeds blow up and the rest is chaos — whether the
+    # stopping rule then holds depends on rounding, so the panel calls the run neither converged
+    # nor settled, and its outcome says so too
+    speeds = np.linalg.norm(trajectory.theta_dot, axis=1)
+    assert speeds.max() > SPEED_GROWTH * speeds[0] and panel.state["outcome"].blew_up
+    assert "joint speeds blew up" in message and "chaotic" in message
+    assert "Converged" not in message and "settled" not in message
+    assert not panel.state["outcome"].at_nearest
 
 
 def test_eta_stays_in_its_range_and_theta_moves_the_start(panel):

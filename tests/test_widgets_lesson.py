@@ -2,6 +2,7 @@
 look at what the panel shows. Expected values come from the lesson's formulas or from calling
 the controllers directly with the same numbers; defaults from dqlesson.lesson."""
 import base64
+import dataclasses
 import io
 import math
 
@@ -227,6 +228,23 @@ def test_a_run_that_never_moves_says_so_and_why(ok, robot, theta0, td, words):
     else:  # no "nearest point (1, 0)" while the arm sits elsewhere on the circle
         assert outcome.equidistant and np.allclose(outcome.nearest, outcome.final_t)
         assert "(1.0000, 0.0000)" not in message and "1.0000 m from it" in message
+
+
+@pytest.mark.parametrize("converged", [True, False], ids=["rule-met-by-accident", "steps-used-up"])
+def test_a_run_whose_joint_speeds_blew_up_is_never_called_settled(converged):
+    # the plain pseudo-inverse 0.5 m beyond the reach: chaos after the blow-up, so whether the
+    # stopping rule ever holds depends on rounding — the report must read right either way
+    run = control.closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, (0.0, 2.5, 0.0), max_iterations=300)
+    run = dataclasses.replace(run, converged=converged)
+    peak = np.linalg.norm(run.theta_dot, axis=1).max()
+    message = " ".join(widgets.closed_loop_report(HOMEWORK_ARM, run))
+    assert message.startswith(f"The joint speeds blew up (up to {peak:.3g} rad/s, more than 10 times those of the "
+                              f"first step)")
+    assert "chaotic" in message and "depend on rounding" in message and "damped pseudo-inverse" in message
+    assert ("happened to hold after 300 steps" if converged else "did not settle within 300 steps") in message
+    assert "Converged" not in message and "settled at" not in message
+    assert "out of this robot's reach: where this run ended says nothing about the nearest reachable point " \
+           "(0.0000, 2.0000) m" in message
 
 
 def test_a_start_on_the_target_is_a_clean_result(ok):

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import drawing
 from ..argcheck import check_vector
-from ..control import closed_loop_outcome, closed_loop_position_control, open_loop_velocity_control
+from ..control import SPEED_GROWTH, closed_loop_outcome, closed_loop_position_control, open_loop_velocity_control
 from ..kinematics import resolve_velocity
 from ..lesson import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
                       IDKM_THETA, IDKM_VELOCITY, IKM_TX, IKM_TY, L1, MAX_ITERATIONS, OPEN_LOOP_TD_DOT,
@@ -322,8 +322,10 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     error on a log scale against its first-order prediction at the rate that applies
     (:func:`dqlesson.drawing.plot_error`), and a message: the steps to converge, where the
     robot settled for a target out of its reach, why it did not settle within
-    ``max_iterations`` steps, or why it did not move (an equilibrium that is not the target,
-    the centre of a circular workspace) — a start on the target is said as such.
+    ``max_iterations`` steps, that its joint speeds blew up (then the run is chaotic and is
+    never called settled, :attr:`~dqlesson.control.RunOutcome.blew_up`), or why it did not move
+    (an equilibrium that is not the target, the centre of a circular workspace) — a start on
+    the target is said as such.
 
     ``panel.trajectory`` is the last run, ``panel.state["outcome"]`` its
     :class:`~dqlesson.control.RunOutcome`.
@@ -378,6 +380,13 @@ def _report(outcome, td):
         lines = [f"Did not move in {steps}: {at}, {error}. {why_still} — an equilibrium of the loop that is not "
                  "the target (as when the arm points straight away from the target, or is folded onto itself). "
                  "Start from a slightly different θ: then the controller can turn the arm towards the target."]
+    elif outcome.blew_up:
+        ended = "the stopping rule happened to hold after" if outcome.converged else "it did not settle within"
+        lines = [f"The joint speeds blew up (up to {outcome.peak_speed:.3g} rad/s, more than {SPEED_GROWTH:g} times "
+                 "those of the first step): near a fully stretched or folded arm the pseudo-inverse divides by a "
+                 "vanishing singular value. From there on the run is chaotic — where it ends, and whether the "
+                 f"stopping rule ever holds, depend on rounding: here {ended} {steps}, {at}, {error}. "
+                 "The damped pseudo-inverse keeps them bounded; so does a target well inside the reach."]
     elif outcome.equilibrium:
         lines = [f"Stopped after {steps} at an equilibrium that is not the target: {at}, {error}. {why_still}."]
     elif outcome.converged:
@@ -388,6 +397,7 @@ def _report(outcome, td):
                  "arm the pseudo-inverse asks for very large joint velocities)."]
     if outcome.out_of_reach:
         where = ("settled at the nearest reachable point" if outcome.at_nearest
+                 else "where this run ended says nothing about the nearest reachable point" if outcome.blew_up
                  else "it is not at the nearest reachable point")
         lines.append(f"Target {_vector(td[:2])} m is out of this robot's reach: {where} "
                      f"{nearest}, distance {outcome.gap:.4f} m from the target.")
