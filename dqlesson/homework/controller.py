@@ -41,6 +41,7 @@ import numpy as np
 
 from .. import lesson
 from ..dq import DQ
+from ..control import speed_blow_up
 from ..kinematics import pseudo_inverse
 from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
                       unused_rows)
@@ -60,8 +61,6 @@ START_TOLERANCE = 1e-6
 #: How far [m] the error may rise above its start before the run counts as moving away
 #: (a fraction of the reach l1 + l2).
 GROWTH = 0.1
-#: Joint speeds this many times those of the first step count as blowing up.
-SPEED_GROWTH = 10.0
 #: The rows after ``run`` (and the optional ``robot`` and ``history``), in order: all of them
 #: must pass for the controller's points.
 PARTS = ("start", "target", "law", "path", "stop", "reached")
@@ -283,8 +282,8 @@ def _path(report, run, reach, out_of_reach):
     if distance[peak] > distance[0] + GROWTH * reach:
         seen.append(f"the error grew from {number_text(distance[0])} m to {number_text(distance[peak])} m at "
                     f"step {peak}: the arm moved away from t_d")
-    fastest = int(np.argmax(speeds))
-    if speeds[0] > 0 and speeds[fastest] > SPEED_GROWTH * speeds[0]:
+    fastest = speed_blow_up(speeds)
+    if fastest is not None:
         why = ("beyond the reach J⁺ divides by a vanishing singular value: the damped pseudo-inverse keeps them "
                "bounded" if out_of_reach else "near a singular posture J⁺ divides by a vanishing singular value")
         seen.append(f"the joint speeds reach {number_text(speeds[fastest])} rad/s (about "
