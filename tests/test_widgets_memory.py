@@ -2,9 +2,13 @@
 the way a notebook holds on to it (IPython's ``Out`` keeps every value a cell showed) — in this
 process, and in a real kernel that gets the cell id from the request as JupyterLab sends it.
 
-The leak per re-run is measured with tracemalloc (Python and numpy memory) and with the
-resident set size (matplotlib's Agg buffers are C++ memory that tracemalloc does not see),
-after warm-up runs that fill the caches that are meant to stay (compiled steps, fonts).
+A leaked panel is megabytes (the closed-loop one about 3.5 MB of Python and numpy memory, 10 MB
+resident; the IK one 0.9 and 3 MB), so a few re-runs after a warm-up show one: the warm-up fills
+the caches that are meant to stay (compiled steps, fonts, the allocator's first arenas). The
+leak is measured with tracemalloc (Python and numpy memory: deterministic, the sharp bound) and
+with the resident set size (matplotlib's Agg buffers are C++ memory that tracemalloc does not
+see; the resident size moves with the allocator, so its bound is generous). Leaked widgets and
+figures are counted exactly.
 """
 import ctypes
 import gc
@@ -20,10 +24,18 @@ from ipywidgets.widgets.widget import _instances
 from dqlesson import widgets
 from dqlesson.widgets import panel as panel_module
 
-#: The most a re-run may leave behind [bytes].
-LEAK_PER_RERUN = 0.5 * 2 ** 20
-#: Warm-up runs (the resident size settles after the allocator's first arenas) and measured runs.
-WARM_UP, RERUNS = 8, 12
+MIB = 2 ** 20
+#: The most a re-run may leave behind in Python and numpy memory (tracemalloc) [bytes].
+LEAK_PER_RERUN = 0.5 * MIB
+#: The most a re-run may add to the resident set size [bytes]: seen here 0–0.1 MB per re-run
+#: without a leak (one new arena now and then), 3–10 MB with a leaked panel.
+RESIDENT_PER_RERUN = 2 * MIB
+#: Re-runs before measuring (after the first one), and measured re-runs.
+WARM_UP, RERUNS = 2, 3
+#: Measured re-runs under tracemalloc (each one about ten times slower there), after one traced
+#: warm-up re-run that makes the panel alive at the start a traced one (what tracemalloc counts
+#: is the same in every re-run, give or take some 30 KB: two re-runs are enough).
+TRACED_RERUNS = 2
 
 
 def rss():
@@ -76,17 +88,17 @@ def test_outside_a_notebook_cell_nothing_is_closed_for_you():
     a.close()  # twice is fine
 
 
-def per_rerun(rerun, measure, warm_up=WARM_UP):
-    """Growth of ``measure()`` per call of ``rerun()``, over RERUNS calls after ``warm_up`` ones;
-    one panel is alive at both ends (the cell's latest)."""
+def per_rerun(rerun, measure, reruns, warm_up):
+    """Growth of ``measure()`` per call of ``rerun()``, over ``reruns`` calls after ``warm_up``
+    ones; one panel is alive at both ends (the cell's latest)."""
     for _ in range(warm_up):
         rerun()
     gc.collect()
     before = measure()
-    for _ in range(RERUNS):
+    for _ in range(reruns):
         rerun()
     gc.collect()
-    return (measure() - before) / RERUNS
+    return (measure() - before) / reruns
 
 
 @pytest.mark.parametrize("make", [widgets.closed_loop_panel, widgets.idkm_panel], ids=["closed-loop", "idkm"])
@@ -103,15 +115,15 @@ def test_leak_per_re_run_of_a_panels_cell(one_cell, make):
     rerun()
     gc.collect()
     widgets_before, figures_before = len(_instances), live_figures()
-    resident = per_rerun(rerun, rss)
-    tracemalloc.start()  # from before the warm-up: what the first panels hold is traced too
+    resident = per_rerun(rerun, rss, RERUNS, WARM_UP)
+    tracemalloc.start()
     try:
-        traced = per_rerun(rerun, lambda: tracemalloc.get_traced_memory()[0], warm_up=2)
+        traced = per_rerun(rerun, lambda: tracemalloc.get_traced_memory()[0], TRACED_RERUNS, warm_up=1)
     finally:
         tracemalloc.stop()
     print(f"\n{make.__name__}: per re-run {traced / 1024:.1f} KiB traced, {resident / 1024:.1f} KiB resident")
     assert traced <= LEAK_PER_RERUN
-    assert resident <= LEAK_PER_RERUN
+    assert resident <= RESIDENT_PER_RERUN
     assert len(_instances) == widgets_before  # each re-run closed as many widgets as it made
     assert live_figures() == figures_before
     assert all(p.closed for p in shown[:-1]) and not shown[-1].closed
@@ -164,17 +176,17 @@ def test_re_executing_the_cell_in_a_real_kernel(tmp_path):
         def probe():
             return json.loads(execute(KERNEL_PROBE, "probe").strip().splitlines()[-1])
 
-        for _ in range(WARM_UP):
+        for _ in range(1 + WARM_UP):  # as in this process: the first execution, then the warm-up
             execute(KERNEL_CELL, "panel-cell")
         before = probe()
-        for _ in range(2 * RERUNS):
+        for _ in range(RERUNS):
             execute(KERNEL_CELL, "panel-cell")
         after = probe()
     finally:
         client.stop_channels()
         manager.shutdown_kernel(now=True)
-    growth = (after["rss"] - before["rss"]) / (2 * RERUNS)
-    print(f"\nkernel: {after['widgets']} live widgets after {WARM_UP + 2 * RERUNS} executions, "
+    growth = (after["rss"] - before["rss"]) / RERUNS
+    print(f"\nkernel: {after['widgets']} live widgets after {1 + WARM_UP + RERUNS} executions, "
           f"{growth / 1024:.1f} KiB resident per re-run")
-    assert after["widgets"] == before["widgets"]
-    assert growth <= LEAK_PER_RERUN
+    assert before["widgets"] > 0 and after["widgets"] == before["widgets"]  # one panel's, alive
+    assert growth <= RESIDENT_PER_RERUN
