@@ -154,21 +154,12 @@ def assert_finite_batch(batch):
 
 @pytest.mark.parametrize("damping", EXTREME_DAMPINGS)
 @pytest.mark.parametrize("robot,theta0,td", CLOSED_LOOPS, ids=CLOSED_LOOP_IDS)
-def test_every_finite_damping_gives_finite_batched_runs(robot, theta0, td, damping):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # leaked warnings: the next test
-        assert_finite_batch(closed_loop_position_control_batch(robot, theta0, td, damping=damping, max_iterations=1000))
-        assert_finite_batch(open_loop_velocity_control_batch(robot, theta0, TD_DOT, damping=damping))
-
-
-@pytest.mark.parametrize("damping", EXTREME_DAMPINGS)
-@pytest.mark.parametrize("robot,theta0,td", CLOSED_LOOPS, ids=CLOSED_LOOP_IDS)
-def test_extreme_damping_leaks_no_runtime_warning(robot, theta0, td, damping):
+def test_every_finite_damping_gives_finite_batched_runs_and_no_runtime_warning(robot, theta0, td, damping):
     # the batched law computes with numpy under errstate: overflow or 0/0 must not reach the student
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
-        closed_loop_position_control_batch(robot, theta0, td, damping=damping, max_iterations=1000)
-        open_loop_velocity_control_batch(robot, theta0, TD_DOT, damping=damping)
+        assert_finite_batch(closed_loop_position_control_batch(robot, theta0, td, damping=damping, max_iterations=1000))
+        assert_finite_batch(open_loop_velocity_control_batch(robot, theta0, TD_DOT, damping=damping))
 
 
 # ---------------------------------------------------------------------- robots users write
