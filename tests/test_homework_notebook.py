@@ -1,5 +1,11 @@
-"""The exercise notebook, filled in as a student fills it — once right, once wrong — and run from
-a clean kernel: the report each check cell shows is the one the student should read."""
+"""The exercise notebook, filled in as a student fills it — right, then with fkm broken and the
+cells run again — in one clean kernel: the report each check cell shows is the one the student
+should read.
+
+What is not here because other tests run it: the exercise as handed out and the solution
+notebook (nbval compares every output; tests/test_grade.py grades both), and the points a right
+and a wrong notebook get (tests/test_grade.py, tests/test_nbgrader.py). What only this test
+runs: the exercise's own cells with their TODOs filled in, and its check cells' display."""
 import asyncio
 import concurrent.futures
 from pathlib import Path
@@ -52,8 +58,9 @@ LOOP_BODY = ('''
 ''')
 
 
-def filled(class_source):
-    """The exercise notebook with the student's class and the loop's TODOs written."""
+def filled(class_source, then=None):
+    """The exercise notebook with the student's class and the loop's TODOs written; with
+    ``then`` (a class), followed by that class and the check, loop and check cells again."""
     nb = nbformat.read(EXERCISE, as_version=4)
     for cell in nb.cells:
         if cell.cell_type != "code":
@@ -67,36 +74,39 @@ def filled(class_source):
             source = source.replace("    theta = theta + tau", LOOP_BODY[0].strip("\n") + "\n    theta = theta + tau")
             source = source.replace("    # TODO 3", LOOP_BODY[1].strip("\n") + "\n    # TODO 3")
             cell.source = source
+    if then is not None:
+        code = [cell for cell in nb.cells if cell.cell_type == "code"]
+        start = next(i for i, cell in enumerate(code) if cell.source.startswith("class TwoDofPlanarRobot"))
+        again = [nbformat.v4.new_code_cell(then.strip())]
+        again += [nbformat.v4.new_code_cell(cell.source) for cell in code[start + 1:]]
+        nb.cells += again
     return nb
 
 
 def shown(nb):
-    """The text each check cell of an executed notebook shows, keyed by the check's name."""
-    texts = {}
+    """The text each check cell of an executed notebook shows, in order, per check's name."""
+    texts = {"check_two_dof_planar_robot": [], "check_position_control": []}
     for cell in nb.cells:
-        for name in ("check_two_dof_planar_robot", "check_position_control"):
+        for name, found in texts.items():
             if cell.cell_type == "code" and cell.source.startswith(name):
                 assert not [o for o in cell.outputs if o.output_type == "error"], cell.outputs
-                texts[name] = "\n".join(o.data["text/plain"] for o in cell.outputs if "text/plain" in o.get("data", {}))
+                found.append("\n".join(o.data["text/plain"] for o in cell.outputs if "text/plain" in o.get("data", {})))
                 assert any("text/html" in o.get("data", {}) for o in cell.outputs)      # the table a student sees
     return texts
 
 
 @pytest.fixture(scope="module")
 def students():
-    """Both notebooks run at once, each from a clean kernel of its own."""
-    notebooks = {"right": filled(RIGHT_CLASS), "wrong": filled(WRONG_CLASS)}
-
-    async def run_all():
-        await asyncio.gather(*(NotebookClient(nb, timeout=120, kernel_name="python3",
-                                              resources={"metadata": {"path": str(EXERCISE.parent)}}).async_execute()
-                               for nb in notebooks.values()))
-
+    """The right notebook, then the wrong class and the cells after it run again, in one clean kernel."""
+    nb = filled(RIGHT_CLASS, then=WRONG_CLASS)
+    client = NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(EXERCISE.parent)}})
     # in a thread of its own: a browser test earlier in the session may keep an event loop
     # running in this one, where asyncio.run refuses to start
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
-        pool.submit(asyncio.run, run_all()).result()
-    return {who: shown(nb) for who, nb in notebooks.items()}
+        pool.submit(asyncio.run, client.async_execute()).result()
+    texts = shown(nb)
+    assert [len(t) for t in texts.values()] == [2, 2]
+    return {who: {name: t[i] for name, t in texts.items()} for i, who in enumerate(("right", "wrong"))}
 
 
 @pytest.fixture
