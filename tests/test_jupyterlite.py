@@ -3,8 +3,9 @@ bundles the wheels of dqlesson, ipywidgets and comm (and ipywidgets' own two).
 
 Not checked here: a kernel. The Pyodide kernel loads its runtime (and numpy, sympy,
 matplotlib) from a CDN in the browser, which this machine cannot reach. What can be checked
-without it is below: the site's files, and that dqlesson imports and checks homework where
-Pyodide's limits hold (no ``signal.setitimer``, no Jupyter server packages).
+without it is below: the site's files (every page checks that it can fetch that runtime:
+tests/browser/test_jupyterlite_browser.py shows its banner), and that dqlesson imports and
+checks homework where Pyodide's limits hold (no ``signal.setitimer``, no Jupyter server packages).
 """
 from __future__ import annotations
 
@@ -67,10 +68,25 @@ def test_site_has_the_kernel_and_the_widgets_extension(site):
     names = {e["name"] for e in config["federated_extensions"]}
     assert names == {"@jupyter-widgets/jupyterlab-manager", "@jupyterlite/pyodide-kernel-extension"}
     # The runtime is not in the site: the kernel fetches it from its CDN (so no kernel here).
+    assert runtime_urls(site) and not list(site.rglob("pyodide.asm.wasm"))
+
+
+def runtime_urls(site):
+    """The Pyodide runtime URLs written in the site's kernel extension."""
     kernel_js = "".join(p.read_text(errors="ignore") for p in
                         (site / "extensions" / "@jupyterlite" / "pyodide-kernel-extension" / "static").glob("*.js"))
-    assert re.search(r"https://[^\"' ]+/pyodide\.m?js", kernel_js)
-    assert not list(site.rglob("pyodide.asm.wasm"))
+    return set(re.findall(r"https://[^\"' ]+/pyodide\.m?js", kernel_js))
+
+
+def test_every_page_checks_that_it_can_fetch_the_runtime(site):
+    (url,) = runtime_urls(site)
+    pages = {p.parent.relative_to(site).as_posix(): p.read_text() for p in site.rglob("index.html")}
+    apps = {name: html for name, html in pages.items() if "</body>" in html and 'id="jupyter-config-data"' in html}
+    assert {"lab", "notebooks", "tree", "repl", "consoles", "edit"} <= set(apps)
+    for name, html in apps.items():
+        assert html.count('id="dqlesson-runtime-check"') == 1, name
+        assert f"const url = {json.dumps(url)};" in html, name
+        assert "This page needs internet to load its Python runtime (Pyodide from " in html, name
 
 
 def test_dqlesson_works_within_pyodides_limits():

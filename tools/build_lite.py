@@ -17,12 +17,16 @@ Run it with the course's venv (the one ``pip install -r environment.txt`` made).
    from the venv.
 
 The Pyodide runtime itself is not in the site: the kernel loads it from its CDN when a notebook
-starts, so the site needs that network access in the student's browser.
+starts, so the site needs that network access in the student's browser. Each page of the site
+checks that it can fetch the runtime and, if it cannot, says so in a banner at the top (else
+every cell would wait at ``[*]`` with nothing to say why).
 """
 from __future__ import annotations
 
 import argparse
 import importlib.metadata
+import json
+import re
 import shutil
 import subprocess
 import sys
@@ -45,6 +49,37 @@ INSTALL_CELL = "%pip install -q dqlesson ipywidgets"
 STEP_TIMEOUT = 600
 #: A fixed time for the files the build writes (reproducible output).
 SOURCE_DATE_EPOCH = 1_700_000_000
+#: The Pyodide kernel's settings in jupyter-lite.json, and its extension's files in the site.
+KERNEL_PLUGIN = "@jupyterlite/pyodide-kernel-extension:kernel"
+KERNEL_EXTENSION = Path("extensions") / "@jupyterlite" / "pyodide-kernel-extension" / "static"
+#: Seconds a page waits for the runtime's answer before it says that it cannot load it.
+RUNTIME_CHECK_SECONDS = 20
+#: Put into every page of the site: fetch the runtime's first file; on no answer, a banner.
+#: ``data-dqlesson-runtime`` on <html> says the outcome ("reachable" or "unreachable").
+RUNTIME_CHECK = """<script id="dqlesson-runtime-check">
+(function () {
+  const url = __URL__;
+  const seconds = __SECONDS__;
+  const done = (outcome) => { document.documentElement.dataset.dqlessonRuntime = outcome; };
+  const banner = () => {
+    const div = document.createElement("div");
+    div.id = "dqlesson-runtime-banner";
+    div.setAttribute("role", "alert");
+    div.textContent = "This page needs internet to load its Python runtime (Pyodide from " + url + "), " +
+      "and it could not be fetched: no notebook cell can run here. Connect to the internet and reload the page.";
+    div.style.cssText = "position:fixed;top:0;left:0;right:0;z-index:100000;padding:10px 16px;" +
+      "background:#fde2e1;color:#611a15;border-bottom:2px solid #c62828;font:15px/1.4 sans-serif";
+    document.body.prepend(div);
+    done("unreachable");
+  };
+  const controller = new AbortController();
+  const timer = setTimeout(() => controller.abort(), seconds * 1000);
+  fetch(url, {method: "HEAD", cache: "no-store", signal: controller.signal})
+    .then((response) => (response.ok ? done("reachable") : banner()), banner)
+    .finally(() => clearTimeout(timer));
+})();
+</script>
+"""
 
 
 def build_wheels(folder):
@@ -89,6 +124,38 @@ def widgets_extension():
     raise FileNotFoundError(f"{WIDGETS_EXTENSION} is not installed here: pip install -r environment.txt")
 
 
+def pyodide_url(site):
+    """The URL the site's Pyodide kernel loads its runtime from: the kernel's ``pyodideUrl``
+    setting in jupyter-lite.json, else the default written in the kernel extension."""
+    site = Path(site)
+    config = json.loads((site / "jupyter-lite.json").read_text())["jupyter-config-data"]
+    url = config.get("litePluginSettings", {}).get(KERNEL_PLUGIN, {}).get("pyodideUrl")
+    if url:
+        return url
+    found = {m for js in (site / KERNEL_EXTENSION).glob("*.js")
+             for m in re.findall(r"https://[^\"' ]+/pyodide\.m?js", js.read_text(errors="ignore"))}
+    if len(found) != 1:
+        raise RuntimeError(f"expected one Pyodide URL in {site / KERNEL_EXTENSION}, found {sorted(found) or 'none'}")
+    return found.pop()
+
+
+def add_runtime_check(site):
+    """Put :data:`RUNTIME_CHECK` (with the runtime's URL) into every page of ``site`` (the
+    ``index.html`` files that load a JupyterLite app; the root one only redirects to one of
+    them); returns those pages."""
+    site = Path(site)
+    script = (RUNTIME_CHECK.replace("__URL__", json.dumps(pyodide_url(site)))
+              .replace("__SECONDS__", str(RUNTIME_CHECK_SECONDS)))
+    pages = []
+    for page in sorted(site.rglob("index.html")):
+        html = page.read_text()
+        if 'id="jupyter-config-data"' not in html or "</body>" not in html or 'id="dqlesson-runtime-check"' in html:
+            continue
+        page.write_text(html.replace("</body>", script + "</body>", 1))
+        pages.append(page)
+    return pages
+
+
 def build(output, work, notebooks=REPO / "notebooks"):
     """Build the site into ``output``, with ``work`` for the build's own files; returns ``output``."""
     output, work = Path(output).resolve(), Path(work).resolve()
@@ -104,6 +171,7 @@ def build(output, work, notebooks=REPO / "notebooks"):
     for wheel in wheels:
         command.append(f"--piplite-wheels={wheel}")
     subprocess.run(command, check=True, timeout=STEP_TIMEOUT, cwd=lite_dir)
+    add_runtime_check(output)
     return output
 
 
