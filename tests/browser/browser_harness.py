@@ -507,67 +507,80 @@ def slider(scope, description: str):
     )
 
 
+_JS_FOCUSED = "(el) => document.activeElement === el || el.contains(document.activeElement)"
+
+# The readout shows `want` (to its own number of decimals); returns its text, or false.
+_JS_READOUT_SHOWS = """([el, want]) => {
+  const text = el.innerText.trim().replace('\u2212', '-');
+  const decimals = text.includes('.') ? text.split('.')[1].length : 0;
+  const value = Number(text);
+  return text !== '' && !Number.isNaN(value) && Math.abs(value - want) <= 0.5 * 10 ** -decimals + 1e-12
+    ? text : false;
+}"""
+
+
 def _type_into_slider(scope, description, value, timeout):
-    """Click a slider's readout, select all and type `value` (Enter not yet pressed); returns the readout."""
+    """Click a slider's readout, wait until it has the focus, select all and type `value`
+    (Enter not yet pressed); returns the readout's element handle."""
     page = _page_of(scope)
-    readout = slider(scope, description).locator(".widget-readout")
+    readout = slider(scope, description).locator(".widget-readout").element_handle(timeout=_ms(timeout))
     readout.click(timeout=_ms(timeout))
+    # keys typed before the click has focused the readout would go elsewhere (seen under load)
+    page.wait_for_function(_JS_FOCUSED, arg=readout, timeout=_ms(timeout), polling=50)
     page.keyboard.press("ControlOrMeta+a")
     page.keyboard.type(str(value))
     return readout
 
 
-def set_slider(scope, description: str, value: float, timeout: float = 30) -> str:
+def set_slider(scope, description: str, value: float, timeout: float = DEFAULT_TIMEOUT) -> str:
     """Type `value` into the slider's readout (click it, select all, type, Enter).
 
     scope: the page, or a locator to pick one of several same-named sliders. Returns the
     readout text afterwards; fails if it does not show `value` (e.g. clamped to min/max).
     """
+    from playwright.sync_api import TimeoutError as PWTimeout
+
     page = _page_of(scope)
     readout = _type_into_slider(scope, description, value, timeout)
     page.keyboard.press("Enter")
-    deadline = time.monotonic() + timeout
-    while True:
-        text = readout.inner_text(timeout=_ms(timeout)).strip().replace("\u2212", "-")  # U+2212 minus
-        decimals = len(text.split(".")[1]) if "." in text else 0
-        try:
-            if abs(float(text) - float(value)) <= 0.5 * 10**-decimals + 1e-12:
-                return text
-        except ValueError:
-            pass
-        if time.monotonic() > deadline:
-            raise AssertionError(f"slider {description!r} shows {text!r}, wanted {value!r}")
-        time.sleep(0.1)
+    try:
+        return page.wait_for_function(_JS_READOUT_SHOWS, arg=[readout, float(value)], timeout=_ms(timeout),
+                                      polling=100).json_value()
+    except PWTimeout:
+        raise AssertionError(f"slider {description!r} shows {readout.inner_text()!r}, wanted {value!r}") from None
 
 
-def click_button(scope, name: str, timeout: float = 30) -> None:
+def click_button(scope, name: str, timeout: float = DEFAULT_TIMEOUT) -> None:
     """Click the button whose accessible name (its text) is exactly `name`."""
     scope.get_by_role("button", name=name, exact=True).click(timeout=_ms(timeout))
 
 
 def wait_for_img(locator, timeout: float = DEFAULT_TIMEOUT) -> str:
-    """Wait until `locator` (an <img>) is visible; return its src."""
-    locator.wait_for(state="visible", timeout=_ms(timeout))
-    return locator.get_attribute("src", timeout=_ms(timeout))
+    """Wait until `locator` (an <img>) is visible; return its src. While an Output widget
+    swaps its picture the locator may match the old and the new one: the last one counts."""
+    locator.last.wait_for(state="visible", timeout=_ms(timeout))
+    return locator.last.get_attribute("src", timeout=_ms(timeout))
 
 
-def wait_for_img_change(locator, old_src: str, timeout: float = 30) -> str:
-    """Wait until the <img> at `locator` shows a src other than old_src; return the new src.
+def wait_for_img_change(locator, old_src: str, timeout: float = DEFAULT_TIMEOUT) -> str:
+    """Wait until every <img> at `locator` shows a src other than old_src (at least one is
+    there); return the new src.
 
-    Tolerates the image being briefly absent (clear_output(wait=True) swaps the output).
+    Tolerates the image being briefly absent or doubled (clear_output(wait=True) swaps the output).
     """
-    from playwright.sync_api import TimeoutError as PWTimeout
-
     deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            src = locator.get_attribute("src", timeout=500)
-        except PWTimeout:
-            src = None
-        if src and src != old_src:
-            return src
+    while True:
+        sources = locator.evaluate_all("els => els.map(e => e.getAttribute('src'))")
+        if sources and all(src and src != old_src for src in sources):
+            return sources[-1]
+        if time.monotonic() > deadline:
+            raise AssertionError(f"image src did not change within {timeout:.0f} s ({str(old_src)[:60]}…)")
         time.sleep(0.1)
-    raise AssertionError(f"image src did not change within {timeout:.0f} s ({str(old_src)[:60]}…)")
+
+
+def wait_for_kernel_idle(page, path: str, timeout: float = DEFAULT_TIMEOUT) -> None:
+    """Wait until the kernel of the open notebook `path` (JupyterLab or Notebook 7) is idle."""
+    page.wait_for_function(_JS_KERNEL_IDLE, arg=path, timeout=_ms(timeout), polling=100)
 
 
 # Times from an action to the new image, taken in the page (performance.now()), so that
@@ -597,7 +610,7 @@ _JS_WATCH_IMAGE = """([image]) => {
   return performance.now();
 }"""
 
-_JS_CLICKS = """async ([button, clicks, gap]) => {
+_JS_CLICKS = """async ([button, clicks, gap, timeout]) => {
   // `clicks` clicks, `gap` ms apart; resolves when the button says Run controller again, with the
   // ms from the first click and whether it said Running… meanwhile
   let sawRunning = false;
@@ -610,33 +623,36 @@ _JS_CLICKS = """async ([button, clicks, gap]) => {
   }
   while (label() !== 'Run controller') {
     sawRunning = true;
+    if (performance.now() - start > timeout) throw new Error(`the button still says ${label()}`);
     await new Promise(r => setTimeout(r, 10));
   }
   return [performance.now() - start, sawRunning];
 }"""
 
 
-def click_to_image_ms(scope, name: str, image, timeout: float = 30) -> float:
+def click_to_image_ms(scope, name: str, image, timeout: float = DEFAULT_TIMEOUT) -> float:
     """Click the button `name` (in the page) and return the ms until `image` shows a new src."""
     button = scope.get_by_role("button", name=name, exact=True).element_handle(timeout=_ms(timeout))
     return _page_of(scope).evaluate(_JS_CLICK_TO_IMAGE, [button, image.element_handle(), _ms(timeout)])
 
 
-def slider_to_image_ms(scope, description: str, value: float, image, timeout: float = 30) -> float:
+def slider_to_image_ms(scope, description: str, value: float, image, timeout: float = DEFAULT_TIMEOUT) -> float:
     """Type `value` into a slider's readout and return the ms from pressing Enter until `image`
     shows a new src."""
     page = _page_of(scope)
     _type_into_slider(scope, description, value, timeout)
     start = page.evaluate(_JS_WATCH_IMAGE, [image.element_handle(timeout=_ms(timeout))])
     page.keyboard.press("Enter")
-    return page.evaluate("() => window.__dqNewImage") - start
+    return page.evaluate("""(timeout) => Promise.race([window.__dqNewImage, new Promise((_, reject) =>
+        setTimeout(() => reject(new Error('no new image after the slider')), timeout))])""", _ms(timeout)) - start
 
 
-def rapid_clicks(scope, name: str, clicks: int = 10, gap_ms: float = 20) -> tuple[float, bool]:
+def rapid_clicks(scope, name: str, clicks: int = 10, gap_ms: float = 20,
+                 timeout: float = DEFAULT_TIMEOUT) -> tuple[float, bool]:
     """Click the button `name` `clicks` times, `gap_ms` apart; returns (ms until it says
     `name` again, whether it said something else meanwhile)."""
     button = scope.get_by_role("button", name=name, exact=True).element_handle()
-    elapsed, saw_running = _page_of(scope).evaluate(_JS_CLICKS, [button, clicks, gap_ms])
+    elapsed, saw_running = _page_of(scope).evaluate(_JS_CLICKS, [button, clicks, gap_ms, _ms(timeout)])
     return elapsed, saw_running
 
 
@@ -704,5 +720,5 @@ __all__ = [
     "browser_required", "chromium_path", "clear_all_outputs", "click_button", "click_to_image_ms", "free_port",
     "kernel_tracebacks", "open_lab_notebook", "open_notebook7", "open_voila", "rapid_clicks", "run_all_cells",
     "screenshot", "set_slider", "slider", "slider_to_image_ms", "start_server", "wait_for_img",
-    "wait_for_img_change", "watch_page",
+    "wait_for_img_change", "wait_for_kernel_idle", "watch_page",
 ]  # fmt: skip

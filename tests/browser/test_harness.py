@@ -12,6 +12,7 @@ import time
 import nbformat
 import pytest
 from browser_harness import (
+    DEFAULT_TIMEOUT,
     assert_no_error_outputs,
     click_button,
     kernel_tracebacks,
@@ -160,7 +161,7 @@ def test_harness_reports_errors(demo_lab, page):
     assert "KeyError" not in str(failure.value)
 
     click_button(page, "Divide by zero")  # JupyterLab swallows this one (log console only)
-    deadline = time.monotonic() + 10
+    deadline = time.monotonic() + DEFAULT_TIMEOUT  # the kernel writes it to its log file
     while not any("ZeroDivisionError" in t for t in kernel_tracebacks(page)):
         assert time.monotonic() < deadline, "the click's traceback was not recorded"
         time.sleep(0.1)

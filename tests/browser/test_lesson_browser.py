@@ -9,7 +9,6 @@ them); they are measurements, not assertions.
 from __future__ import annotations
 
 import statistics
-import time
 
 from browser_harness import (
     assert_no_error_outputs,
@@ -27,7 +26,9 @@ from browser_harness import (
     slider_to_image_ms,
     wait_for_img,
     wait_for_img_change,
+    wait_for_kernel_idle,
 )
+from playwright.sync_api import TimeoutError as PWTimeout
 
 LESSON = "notebooks/01_robot_control_basics.ipynb"
 # The one error the lesson shows on purpose (a cell tagged raises-exception).
@@ -86,14 +87,14 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     report("Lab", "open-loop Run controller → new velocity plot",
            runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 2, -1, 4, 0, 3.7)))
     screenshot(page, tmp_path, "lab-2-open-loop-run", show=open_loop)
-    frame = slider(open_loop, "frame").locator(".widget-readout")
+    frame = slider(open_loop, "frame").locator(".widget-readout").element_handle()
     set_slider(open_loop, "frame", 0)
     open_loop.locator(".widget-play button").first.click()  # the play button
-    deadline = time.monotonic() + 60
-    while frame.inner_text().strip() != "99":
-        assert time.monotonic() < deadline, f"the animation stopped at frame {frame.inner_text()}"
-        time.sleep(0.2)
-    time.sleep(1.0)  # let the kernel draw the frames the Play widget asked for
+    try:
+        page.wait_for_function("(el) => el.innerText.trim() === '99'", arg=frame, timeout=120_000, polling=100)
+    except PWTimeout:
+        raise AssertionError(f"the animation stopped at frame {frame.inner_text()}") from None
+    wait_for_kernel_idle(page, LESSON)  # it drew the frames the Play widget asked for
     screenshot(page, tmp_path, "lab-3-open-loop-played", show=open_loop)
 
     # (c) closed loop: a target out of reach; the robot settles at the nearest point
