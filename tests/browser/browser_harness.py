@@ -408,16 +408,34 @@ def open_notebook7(page, server: Server, path: str, timeout: float = DEFAULT_TIM
     _open_app_notebook(page, server, server.url_for(f"notebooks/{path}"), path, timeout)
 
 
+#: Seconds Voilà may show no cell before its page is loaded once more: here Voilà 0.5.13 was seen,
+#: about one page load in five under load, to start the kernel and then run no cell at all (the
+#: page blank, the log ending at "Kernel started", for 150 s), as in voila-dashboards/voila#1395
+#: and #1428; a student reloads the page, and so does open_voila, once.
+VOILA_HANG = 90.0
+
+
 def open_voila(page, server: Server, timeout: float = 150.0) -> None:
     """Load the Voilà app and wait until every cell ran and the outputs are shown.
 
     The bound is longer than the others: the first Voilà page of a fresh environment was seen
-    to stay at "Running ..." for over 60 s on a busy two-core machine."""
+    to stay at "Running ..." for over 60 s on a busy two-core machine. A page that shows no cell
+    within VOILA_HANG s is loaded once more (a new kernel), and then gets `timeout` s."""
+    from playwright.sync_api import TimeoutError as PWTimeout
+
     _watch_kernel(page, server)
-    # Voila streams the page while the kernel runs the cells, so "load" can come late (or,
-    # with a slow sub-resource, not at all); the rendered cells are what a student waits for.
-    page.goto(server.url_for(""), timeout=_ms(timeout), wait_until="commit")
-    page.locator("#rendered_cells").wait_for(state="visible", timeout=_ms(timeout))
+    cells = page.locator("#rendered_cells")
+    for wait in (VOILA_HANG, timeout):
+        # Voila streams the page while the kernel runs the cells, so "load" can come late (or,
+        # with a slow sub-resource, not at all); the rendered cells are what a student waits for.
+        page.goto(server.url_for(""), timeout=_ms(timeout), wait_until="commit")
+        try:
+            cells.wait_for(state="visible", timeout=_ms(wait))
+            return
+        except PWTimeout:
+            print(f"\nVoilà showed no cell within {wait:.0f} s; server log tail:\n{server.log_tail(10)}")
+    raise AssertionError(f"Voilà showed no cell within {VOILA_HANG:.0f} s, nor after a reload within "
+                         f"{timeout:.0f} s; server log tail:\n{server.log_tail()}")
 
 
 _JS_MAX_COUNT = """() => {

@@ -46,7 +46,7 @@ def test_lab_solution_closed_loop_panel_target_out_of_reach(lab_server, page, tm
     screenshot(page, tmp_path, "lab-2-solution-panel-out-of-reach", show=closed)
 
     times = []
-    for eta in (100, 400, 50, 800, 150, 300, 200):
+    for eta in (100, 800, 200):  # times printed, not asserted
         set_slider(closed, "η [1/s]", eta)
         times.append(click_to_image_ms(closed, "Run controller", error_img))
     print(f"\nLab (solution): homework closed-loop Run controller → new error plot: median "

@@ -2,8 +2,9 @@
 press Run controller, play), Voilà (the notebook as an app) and Notebook 7 (widgets render).
 
 Screenshots of every state land in the test's tmp_path. Times from an action to the new
-figure, taken in the page, are printed as medians over several actions (run with -s to see
-them); they are measurements, not assertions.
+figure, taken in the page, are printed as medians over three or four actions (run with -s to
+see them); they are measurements, not assertions (python -m dqlesson.bench measures the
+panels' response times more closely).
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     wait_for_img(img)
     print()
     report("Lab", "FKM slider → new image", [slider_to_image_ms(fkm, "θ1 [rad]", v, img)
-                                             for v in (0.5, -1.5, 2.5, -3.0, 4.0, -6.0, 1.0)])
+                                             for v in (0.5, -3.0, 4.0, 1.0)])
     fkm.get_by_text("(0.5403, 0.8415, 0.0000)").wait_for()
     screenshot(page, tmp_path, "lab-1-fkm-theta1", show=fkm)
 
@@ -85,7 +86,7 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     wait_for_img_change(velocity_img, velocity_before)
     wait_for_img_change(robot_img, robot_before)
     report("Lab", "open-loop Run controller → new velocity plot",
-           runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 2, -1, 4, 0, 3.7)))
+           runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 4, 3.7)))
     screenshot(page, tmp_path, "lab-2-open-loop-run", show=open_loop)
     frame = slider(open_loop, "frame").locator(".widget-readout").element_handle()
     set_slider(open_loop, "frame", 0)
@@ -102,7 +103,7 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     closed_img, error_img = closed.locator(".widget-image").nth(0), closed.locator(".widget-image").nth(1)
     wait_for_img(closed_img), wait_for_img(error_img)
     report("Lab", "closed-loop Run controller → new robot image",
-           runs_to_image(closed, closed_img, "η [1/s]", (100, 400, 50, 800, 150, 300, 200)))
+           runs_to_image(closed, closed_img, "η [1/s]", (100, 800, 200)))
     # clicks while a run is going do not pile up: 10 clicks on a run that never settles
     set_slider(closed, "tx [m]", 2)
     set_slider(closed, "ty [m]", 2)
@@ -137,7 +138,7 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     wait_for_img(closed_img)
     print()
     report("Voilà", "closed-loop Run controller → new error plot",
-           runs_to_image(closed, closed_img, "η [1/s]", (50, 400, 100, 800, 150, 300, 60)))
+           runs_to_image(closed, closed_img, "η [1/s]", (50, 800, 60)))
     closed.get_by_text("Converged in").wait_for()
     screenshot(page, tmp_path, "voila-2-after-slider-and-run", show=closed)
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
