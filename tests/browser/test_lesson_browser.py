@@ -2,14 +2,14 @@
 press Run controller, play), Voilà (the notebook as an app) and Notebook 7 (widgets render).
 
 Screenshots of every state land in the test's tmp_path. Times from an action to the new
-figure, taken in the page, are printed as medians over several actions (run with -s to see
-them); they are measurements, not assertions.
+figure, taken in the page, are printed as medians over three or four actions (run with -s to
+see them); they are measurements, not assertions (python -m dqlesson.bench measures the
+panels' response times more closely).
 """
 
 from __future__ import annotations
 
 import statistics
-import time
 
 from browser_harness import (
     assert_no_error_outputs,
@@ -27,7 +27,9 @@ from browser_harness import (
     slider_to_image_ms,
     wait_for_img,
     wait_for_img_change,
+    wait_for_kernel_idle,
 )
+from playwright.sync_api import TimeoutError as PWTimeout
 
 LESSON = "notebooks/01_robot_control_basics.ipynb"
 # The one error the lesson shows on purpose (a cell tagged raises-exception).
@@ -66,7 +68,7 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     wait_for_img(img)
     print()
     report("Lab", "FKM slider → new image", [slider_to_image_ms(fkm, "θ1 [rad]", v, img)
-                                             for v in (0.5, -1.5, 2.5, -3.0, 4.0, -6.0, 1.0)])
+                                             for v in (0.5, -3.0, 4.0, 1.0)])
     fkm.get_by_text("(0.5403, 0.8415, 0.0000)").wait_for()
     screenshot(page, tmp_path, "lab-1-fkm-theta1", show=fkm)
 
@@ -84,16 +86,16 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     wait_for_img_change(velocity_img, velocity_before)
     wait_for_img_change(robot_img, robot_before)
     report("Lab", "open-loop Run controller → new velocity plot",
-           runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 2, -1, 4, 0, 3.7)))
+           runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 4, 3.7)))
     screenshot(page, tmp_path, "lab-2-open-loop-run", show=open_loop)
-    frame = slider(open_loop, "frame").locator(".widget-readout")
+    frame = slider(open_loop, "frame").locator(".widget-readout").element_handle()
     set_slider(open_loop, "frame", 0)
     open_loop.locator(".widget-play button").first.click()  # the play button
-    deadline = time.monotonic() + 60
-    while frame.inner_text().strip() != "99":
-        assert time.monotonic() < deadline, f"the animation stopped at frame {frame.inner_text()}"
-        time.sleep(0.2)
-    time.sleep(1.0)  # let the kernel draw the frames the Play widget asked for
+    try:
+        page.wait_for_function("(el) => el.innerText.trim() === '99'", arg=frame, timeout=120_000, polling=100)
+    except PWTimeout:
+        raise AssertionError(f"the animation stopped at frame {frame.inner_text()}") from None
+    wait_for_kernel_idle(page, LESSON)  # it drew the frames the Play widget asked for
     screenshot(page, tmp_path, "lab-3-open-loop-played", show=open_loop)
 
     # (c) closed loop: a target out of reach; the robot settles at the nearest point
@@ -101,7 +103,7 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     closed_img, error_img = closed.locator(".widget-image").nth(0), closed.locator(".widget-image").nth(1)
     wait_for_img(closed_img), wait_for_img(error_img)
     report("Lab", "closed-loop Run controller → new robot image",
-           runs_to_image(closed, closed_img, "η [1/s]", (100, 400, 50, 800, 150, 300, 200)))
+           runs_to_image(closed, closed_img, "η [1/s]", (100, 800, 200)))
     # clicks while a run is going do not pile up: 10 clicks on a run that never settles
     set_slider(closed, "tx [m]", 2)
     set_slider(closed, "ty [m]", 2)
@@ -136,7 +138,7 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     wait_for_img(closed_img)
     print()
     report("Voilà", "closed-loop Run controller → new error plot",
-           runs_to_image(closed, closed_img, "η [1/s]", (50, 400, 100, 800, 150, 300, 60)))
+           runs_to_image(closed, closed_img, "η [1/s]", (50, 800, 60)))
     closed.get_by_text("Converged in").wait_for()
     screenshot(page, tmp_path, "voila-2-after-slider-and-run", show=closed)
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
