@@ -4,7 +4,8 @@ SUBMISSIONS holds one notebook per student, as ``STUDENT.ipynb`` or in a folder 
 Writes the CSV (one row per student, sorted) and a feedback page per student
 (``FEEDBACK/STUDENT.html``, by default a folder ``feedback`` beside the CSV), shows a progress
 bar on stderr, and exits 0 when every notebook was run, whatever the grades (see
-:mod:`dqlesson.grading`).
+:mod:`dqlesson.grading`). Each notebook runs in a bubblewrap sandbox; where none can be made
+(no Debian package ``bubblewrap``), it refuses and exits 3, unless ``--no-sandbox`` is given.
 """
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import sys
 from pathlib import Path
 
 from .grading import Limits, grade_folder, write_csv, write_feedback
+from .grading.sandbox import available
 
 __all__ = ["main"]
 
@@ -27,7 +29,7 @@ def _positive(kind):
 
 
 def main(argv=None):
-    """Run the command line; returns the exit code (0 done, 2 bad arguments)."""
+    """Run the command line; returns the exit code (0 done, 2 bad arguments, 3 no sandbox)."""
     defaults = Limits()
     parser = argparse.ArgumentParser(prog="python -m dqlesson.grade", description=__doc__.split("\n\n")[0])
     parser.add_argument("submissions", type=Path, help="folder with one notebook per student")
@@ -41,13 +43,20 @@ def main(argv=None):
     parser.add_argument("--max-output", type=_positive(int), default=defaults.output,
                         help=f"bytes of output one notebook may print (default {defaults.output})")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--no-sandbox", action="store_true",
+                        help="grade trusted work without bubblewrap (each kernel then runs as you, fenced only by "
+                             "an audit hook)")
     args = parser.parse_args(argv)
     if not args.submissions.is_dir():
         parser.error(f"SUBMISSIONS must be a folder, got {args.submissions}")
+    if not args.no_sandbox and available():
+        print(f"python -m dqlesson.grade: refusing to grade: {available()}. Each submission runs in a bubblewrap "
+              f"sandbox; to grade trusted work without one, pass --no-sandbox.", file=sys.stderr)
+        return 3
     feedback = args.feedback or args.out.resolve().parent / "feedback"
     limits = Limits(timeout=args.timeout, grading_timeout=args.grading_timeout, output=args.max_output)
     grades = grade_folder(args.submissions, jobs=args.jobs, limits=limits, progress=not args.quiet,
-                          hidden=[args.out.resolve(), feedback.resolve()])
+                          hidden=[args.out.resolve().parent, feedback.resolve()], sandboxed=not args.no_sandbox)
     write_csv(grades, args.out)
     write_feedback(grades, feedback)
     print(f"{len(grades)} submission(s) graded: {args.out}, feedback pages in {feedback}", file=sys.stderr)

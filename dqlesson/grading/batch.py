@@ -12,18 +12,23 @@ import asyncio
 import concurrent.futures
 import csv
 import dataclasses
+import hashlib
 import html
 import io
 import os
 import re
 import shutil
+import stat
 import sys
 import tempfile
+import unicodedata
 from pathlib import Path
 
 import nbformat
 
-from ..homework.report import FAILED, PASSED, CheckReport
+from ..homework.report import FAILED, PASSED
+from . import record, sandbox
+from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["PARTS", "STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
@@ -35,7 +40,13 @@ PARTS = {"constructor": 1, "fkm": 3, "translation_jacobian": 3, "plot": 1, "cont
 
 #: The statuses a row can have, the most serious first; a row takes the first that applies.
 STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "timed out", "not graded",
-            "refused", "output cut", "missing cells", "cell errors", "graded")
+            "needs review", "refused", "output cut", "missing cells", "cell errors", "graded")
+
+#: Bytes a notebook may have, and all the files of one submission together.
+MAX_NOTEBOOK = 20_000_000
+MAX_FOLDER = 100_000_000
+#: Entries of a submission's folder looked at.
+MAX_ENTRIES = 2000
 
 #: The report rows that give each part's points (the class check), and the report of each.
 _ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
@@ -77,6 +88,27 @@ class Grade:
         return sum(self.points.values())
 
 
+def _kind(mode):
+    """What a file that is not a regular file or folder is, in words."""
+    return ("a symbolic link" if stat.S_ISLNK(mode) else "a FIFO" if stat.S_ISFIFO(mode) else
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else
+            "not a regular file")
+
+
+def _walk(folder):
+    """``(relative path, lstat mode)`` of the entries under ``folder``, links never followed,
+    hidden entries passed over, at most :data:`MAX_ENTRIES`."""
+    found = []
+    for top, dirs, files in os.walk(folder, followlinks=False):
+        for name in sorted(n for n in [*dirs, *files] if not n.startswith(".")):
+            path = os.path.join(top, name)
+            found.append((os.path.relpath(path, folder), os.lstat(path).st_mode))
+        dirs[:] = sorted(d for d in dirs if not d.startswith(".") and not os.path.islink(os.path.join(top, d)))
+        if len(found) > MAX_ENTRIES:
+            break
+    return found[:MAX_ENTRIES]
+
+
 def find_submissions(folder):
     """The submissions in ``folder``, sorted by student.
 
@@ -84,7 +116,8 @@ def find_submissions(folder):
     ----------
     folder : path
         Holds ``STUDENT.ipynb`` files, or ``STUDENT/`` folders with one notebook each (at any
-        depth; ``.ipynb_checkpoints`` and hidden entries are passed over).
+        depth; ``.ipynb_checkpoints`` and hidden entries are passed over). Nothing is followed
+        or opened here: symbolic links, FIFOs and devices are named and refused.
 
     Returns
     -------
@@ -95,25 +128,67 @@ def find_submissions(folder):
     for entry in sorted(folder.iterdir()):
         if entry.name.startswith("."):
             continue
-        if entry.is_file() and entry.suffix == ".ipynb":
-            found.append(Submission(entry.stem, entry, None, entry.name))
-        elif entry.is_dir():
-            notebooks = sorted(p for p in entry.rglob("*.ipynb")
-                               if not any(part.startswith(".") for part in p.relative_to(entry).parts))
+        mode = os.lstat(entry).st_mode
+        if stat.S_ISDIR(mode):
+            entries = _walk(entry)
+            notebooks = [relative for relative, m in entries if relative.endswith(".ipynb") and not stat.S_ISDIR(m)]
             relative = entry.name + "/"
             if not notebooks:
                 found.append(Submission(entry.name, None, entry, relative, "the folder holds no notebook",
                                         "no notebook"))
             elif len(notebooks) > 1:
-                names = ", ".join(str(p.relative_to(entry)) for p in notebooks)
                 found.append(Submission(entry.name, None, entry, relative,
-                                        f"the folder holds several notebooks, so none was graded: {names}",
+                                        f"the folder holds several notebooks, so none was graded: {', '.join(notebooks)}",
                                         "several notebooks"))
             else:
-                found.append(Submission(entry.name, notebooks[0], entry, str(notebooks[0].relative_to(folder))))
+                found.append(Submission(entry.name, entry / notebooks[0], entry, f"{entry.name}/{notebooks[0]}"))
+        elif entry.suffix == ".ipynb" or stat.S_ISLNK(mode):
+            found.append(Submission(entry.stem if entry.suffix == ".ipynb" else entry.name, entry, None, entry.name))
     names = [s.student for s in found]
     return sorted((dataclasses.replace(s, student=s.relative) if names.count(s.student) > 1 else s for s in found),
                   key=lambda s: (s.student, s.relative))
+
+
+def _read_bytes(path, limit):
+    """The bytes of the regular file ``path`` (opened without following a link or blocking), or
+    ``(None, why not)`` for anything else or a file larger than ``limit``."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError as e:
+        mode = os.lstat(path).st_mode if os.path.lexists(path) else None
+        return None, (f"is {_kind(mode)}, not a file: not followed" if mode is not None and not stat.S_ISREG(mode)
+                      else f"cannot be opened ({e.strerror})")
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            return None, f"is {_kind(info.st_mode)}, not a file: not read"
+        if info.st_size > limit:
+            return None, f"holds {info.st_size / 1e6:.3g} MB, more than the {limit / 1e6:.3g} MB allowed"
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+        if size > limit:
+            return None, f"holds more than the {limit / 1e6:.3g} MB allowed"
+        return b"".join(chunks), None
+    finally:
+        os.close(fd)
+
+
+def safe_text(text, length=None):
+    """``text`` with no control characters (ANSI escapes, newlines, bidirectional marks) and at
+    most ``length`` characters: safe to print on a terminal and to put into a CSV cell."""
+    text = "".join(c if unicodedata.category(c)[0] != "C" else "?" for c in str(text))
+    return text if length is None or len(text) <= length else text[:length - 1] + "…"
+
+
+def _cell(text):
+    """A CSV cell a spreadsheet shows as text: a leading = + - @ gets a ' (no formula)."""
+    text = safe_text(text)
+    return "'" + text if text[:1] in ("=", "+", "-", "@") else text
 
 
 def _clean(text, scratch):
@@ -127,8 +202,9 @@ def _megabytes(size):
     return f"{size / 1e6:.3g} MB"
 
 
-def _judge(submission, run, limits, scratch):
-    """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run)."""
+def _judge(submission, run, limits, scratch, seed=0):
+    """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run),
+    its answers judged here with the joint values of ``seed``."""
     points = dict.fromkeys(PARTS, 0)
     problems = [] if submission.problem is None else [submission.problem]
     statuses = set() if submission.status is None else {submission.status}
@@ -156,58 +232,105 @@ def _judge(submission, run, limits, scratch):
             statuses.add("output cut")
         if run.grading_problem:
             problems.append(run.grading_problem)
+        if run.malformed:
+            problems.append(f"its kernel sent {run.malformed} malformed output message(s), ignored")
         result = run.result
-        if result is None:
+        judged = None
+        if result is not None:
+            try:
+                judged = record.judge(result, seed)
+            except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
+                problems.append(f"its answers could not be read ({type(e).__name__}): nothing was graded")
+        if judged is None:
             statuses.add("not graded")
         else:
-            for what in result["violations"]:
-                problems.append(f"refused: {what}")
+            violations = result.get("violations", [])
+            for what in violations[:10] if isinstance(violations, list) else []:
+                problems.append(f"refused: {str(what)[:200]}")
                 statuses.add("refused")
-            for name in result["missing"]:
+            for name in judged["missing"]:
                 problems.append(f"{name} is not defined: the cell that makes it is missing or failed")
                 statuses.add("missing cells")
-            robot = result["reports"].get("robot")
+            robot = judged["reports"].get("robot")
             if robot:
-                report = CheckReport(robot["title"], [tuple(r) for r in robot["rows"]])
-                reports.append(report)
+                reports.append(robot)
                 for part in _ROBOT_PARTS:
-                    status = next((s for p, s, _ in report.rows if p == part), FAILED)
+                    status = next((s for p, s, _ in robot.rows if p == part), FAILED)
                     points[part] = PARTS[part] if status == PASSED else 0
-            controller = result["reports"].get("controller")
+            controller = judged["reports"].get("controller")
             if controller:
-                report = CheckReport(controller["title"], [tuple(r) for r in controller["rows"]])
-                reports.append(report)
-                points["controller"] = PARTS["controller"] if report.passed else 0
+                reports.append(controller)
+                points["controller"] = PARTS["controller"] if controller.passed else 0
+        if run.skipped:
+            problems.append(f"not copied into its scratch folder: {', '.join(run.skipped[:5])}")
+        for line in run.review:
+            problems.append(f"needs review: {line}")
+            statuses.add("needs review")
     for report in reports:
         report.rows[:] = [(p, s, _clean(m, scratch)) for p, s, m in report.rows]
     status = next(s for s in STATUSES if s in statuses or s == "graded")
-    return Grade(submission.student, submission.relative, points, status,
-                 [_clean(p, scratch) for p in problems], reports)
+    return Grade(safe_text(submission.student, 120), safe_text(submission.relative, 200), points, status,
+                 [safe_text(_clean(p, scratch)) for p in problems], reports)
 
 
-def _prepare(submission, index, scratch):
-    """The scratch copy a submission runs in: ``(fence root, working folder)``."""
+def _prepare(submission, index, scratch, nb_bytes):
+    """The scratch copy a submission runs in: ``(root, working folder, what was not copied)``.
+
+    Only folders and regular files are copied (opened without following links or blocking,
+    :data:`MAX_FOLDER` bytes in all); links, FIFOs and devices are named and left out."""
     root = scratch / f"{index:04d}"
-    if submission.folder is not None:
-        workdir = root / submission.folder.name
-        shutil.copytree(submission.folder, workdir, symlinks=True)
-    else:
-        workdir = root / submission.notebook.stem
+    skipped = []
+    if submission.folder is None:
+        workdir = root / "work"
         workdir.mkdir(parents=True)
-        shutil.copy2(submission.notebook, workdir / submission.notebook.name)
-    return root, workdir
+        (workdir / "homework.ipynb").write_bytes(nb_bytes)
+        return root, workdir, skipped
+    workdir = root / "work"
+    workdir.mkdir(parents=True)
+    budget = MAX_FOLDER
+    for relative, mode in _walk(submission.folder):
+        target = workdir / relative
+        if stat.S_ISDIR(mode):
+            target.mkdir(parents=True, exist_ok=True)
+            continue
+        data, problem = (None, f"is {_kind(mode)}") if not stat.S_ISREG(mode) else _read_bytes(
+            submission.folder / relative, budget)
+        if data is None:
+            skipped.append(f"{relative} {problem.split(':')[0]}")
+            continue
+        budget -= len(data)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(data)
+    notebook = workdir / submission.notebook.relative_to(submission.folder)
+    notebook.parent.mkdir(parents=True, exist_ok=True)
+    notebook.write_bytes(nb_bytes)
+    return root, notebook.parent, skipped
 
 
 def _read(path):
-    """The notebook at ``path`` (version 4), or ``(None, why not)``."""
+    """``(notebook (version 4), its bytes, None)``, or ``(None, None, why not)``."""
+    data, problem = _read_bytes(path, MAX_NOTEBOOK)
+    if data is None:
+        return None, None, f"not a readable notebook: it {problem}"
     try:
-        nb = nbformat.read(str(path), as_version=4)
+        nb = nbformat.reads(data.decode("utf-8"), as_version=4)
     except Exception as e:  # noqa: BLE001 - anything wrong with the file is the row's problem
-        return None, f"not a readable notebook: {type(e).__name__}: {e}"
+        return None, None, f"not a readable notebook: {type(e).__name__}: {e}"
     cells = nb.get("cells") if isinstance(nb, dict) else None
     if not isinstance(cells, list) or not all(isinstance(c, dict) for c in cells):
-        return None, "not a readable notebook: it has no list of cells"
-    return nb, None
+        return None, None, "not a readable notebook: it has no list of cells"
+    return nb, data, None
+
+
+def seed_of(data):
+    """The seed of the joint values a submission's methods are asked about: drawn from its bytes,
+    so that each submission gets its own and the same folder gives the same grades."""
+    return int.from_bytes(hashlib.sha256(b"dqlesson-grade\0" + data).digest()[:4], "big")
+
+
+def _sources(nb):
+    return [c["source"] for c in nb.get("cells", []) if c.get("cell_type") == "code" and isinstance(c.get("source"), str)
+            and c["source"].strip()]
 
 
 class Progress:
@@ -229,30 +352,32 @@ class Progress:
         self.stream.flush()
 
 
-async def _grade_all(submissions, scratch, hidden, limits, jobs, progress):
-    kernels = Kernels(scratch)
+async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed):
+    kernels = Kernels(scratch, sandboxed, hidden)
     slots = asyncio.Semaphore(jobs)
 
     async def one(index, submission):
         async with slots:
-            run = None
+            run, seed = None, 0
             if submission.notebook is not None and submission.problem is None:
-                nb, problem = _read(submission.notebook)
+                nb, data, problem = _read(submission.notebook)
                 if nb is None:
                     submission = dataclasses.replace(submission, problem=problem, status="unreadable")
                 else:
-                    root, workdir = _prepare(submission, index, scratch)
+                    seed = seed_of(data)
+                    root, workdir, skipped = _prepare(submission, index, scratch, data)
                     try:
                         run = await asyncio.wait_for(
-                            run_submission(nb, workdir, root, hidden, kernels, limits),
+                            run_submission(nb, workdir, root, hidden, kernels, limits, seed),
                             limits.startup + limits.timeout + limits.grading_timeout + 60)
+                        run.review, run.skipped = flags(_sources(nb)), skipped
                     except asyncio.TimeoutError:
                         submission = dataclasses.replace(
                             submission, problem="the notebook could not be stopped within its time limit",
                             status="timed out")
                     finally:
                         shutil.rmtree(root, ignore_errors=True)
-            grade = _judge(submission, run, limits, scratch)
+            grade = _judge(submission, run, limits, scratch, seed)
             if progress:
                 progress.step(grade)
             return grade
@@ -260,7 +385,13 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress):
     return await asyncio.gather(*(one(i, s) for i, s in enumerate(submissions)))
 
 
-def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()):
+def _course_files():
+    """The repository's solutions and nbgrader course, if dqlesson runs from a checkout: hidden from kernels."""
+    repository = Path(__file__).resolve().parents[2]
+    return [p for p in (repository / "notebooks" / "solutions", repository / "course") if p.is_dir()]
+
+
+def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=(), sandboxed=True):
     """Grade every submission in ``folder``.
 
     Parameters
@@ -272,23 +403,35 @@ def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()
     limits : Limits
         Time, output and resource limits per notebook.
     progress : bool
-        Show a progress bar on stderr.
+        Show a progress bar on stderr (once every kernel is gone).
     hidden : sequence of path
-        More folders the notebooks may not read (``folder`` always is one).
+        More folders the notebooks may not read (``folder``, the repository's solutions and
+        course always are).
+    sandboxed : bool
+        Run each kernel in bubblewrap (:mod:`~dqlesson.grading.sandbox`). False grades trusted
+        work without it.
 
     Returns
     -------
     list of Grade
         One per submission, sorted by student.
+
+    Raises
+    ------
+    RuntimeError
+        If ``sandboxed`` and no bubblewrap sandbox can be made here (the message names the
+        Debian package).
     """
+    if sandboxed and sandbox.available():
+        raise RuntimeError(sandbox.available())
     folder = Path(folder).resolve()
     submissions = find_submissions(folder)
     jobs = jobs or os.cpu_count() or 1
     with tempfile.TemporaryDirectory(prefix="dqlesson-grade-") as scratch:
         scratch = Path(scratch).resolve()
         bar = Progress(len(submissions)) if progress else None
-        hidden = [folder, *(Path(h).resolve() for h in hidden)]
-        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar)
+        hidden = [folder, *(Path(h).resolve() for h in hidden), *_course_files()]
+        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar, sandboxed)
         try:
             asyncio.get_running_loop()
         except RuntimeError:
@@ -307,8 +450,8 @@ def write_csv(grades, path):
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["student", "notebook", *PARTS, "total", "status", "problems"])
     for g in grades:
-        writer.writerow([g.student, g.notebook, *(f"{g.points[p]:g}" for p in PARTS), f"{g.total:g}", g.status,
-                         "; ".join(g.problems)])
+        writer.writerow([_cell(g.student), _cell(g.notebook), *(f"{g.points[p]:g}" for p in PARTS), f"{g.total:g}",
+                         g.status, _cell("; ".join(g.problems))])
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(path.name + ".part")
@@ -336,7 +479,12 @@ def feedback_page(grade):
 
 
 def _file_name(student):
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", student).strip("._") or "student"
+    """The page's file name: the student's name in plain letters, digits and ._-, with a short
+    hash of the whole name when that changed it (so that two names never share a page)."""
+    plain = re.sub(r"[^A-Za-z0-9._-]+", "_", unicodedata.normalize("NFKD", student)).strip("._")[:80] or "student"
+    if plain != student:
+        plain += "-" + hashlib.sha256(student.encode("utf-8", "surrogatepass")).hexdigest()[:8]
+    return plain
 
 
 def write_feedback(grades, folder):
@@ -346,10 +494,12 @@ def write_feedback(grades, folder):
     paths, used = [], set()
     for grade in grades:
         name = _file_name(grade.student)
-        while name in used:
+        while name.lower() in used:
             name += "_"
-        used.add(name)
+        used.add(name.lower())
         path = folder / f"{name}.html"
-        path.write_text(feedback_page(grade), encoding="utf-8")
+        temporary = path.with_name(path.name + ".part")
+        temporary.write_text(feedback_page(grade), encoding="utf-8")
+        os.replace(temporary, path)
         paths.append(path)
     return paths

@@ -344,6 +344,8 @@ def record(namespace, seed, path):
     if stand_in is not None and not data["class"]["origin"]:
         _run_reports(stand_in, namespace.get(HISTORY_NAME), data["history"] is not None, seed, [])
     data["calls"] = recorder.calls
+    from . import guard
+    data["violations"] = guard.violations()[:10]
     temporary = path + ".part"
     with open(temporary, "w", encoding="utf-8") as file:
         json.dump(data, file)

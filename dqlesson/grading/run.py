@@ -25,7 +25,8 @@ from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 from nbformat import v4
 
-from .guard import MEDIA_TYPE
+from . import sandbox
+from .record import load
 
 __all__ = ["Limits", "Run", "Kernels", "run_submission"]
 
@@ -51,6 +52,8 @@ class Limits:
         output is dropped and the row says so.
     file_size, memory : int
         Bytes: the largest file the kernel may write, and its address space.
+    processes : int
+        Processes and threads the kernel's user may have (in the sandbox).
     startup : float
         Seconds for the kernel to start.
     """
@@ -60,6 +63,7 @@ class Limits:
     output: int = 1_000_000
     file_size: int = 50_000_000
     memory: int = 4 * 2**30
+    processes: int = 256
     startup: float = 60.0
 
 
@@ -70,8 +74,8 @@ class Run:
     Attributes
     ----------
     result : dict or None
-        What :func:`~dqlesson.grading.guard.collect` showed (reports, missing names,
-        violations), or None if the grading cell never finished.
+        The student's answers (:func:`~dqlesson.grading.record.load`), or None if the grading
+        cell never finished or left none that could be read.
     errors : list of (int, str, str)
         ``(code cell number, exception name, message)`` of each student cell that raised.
     output_bytes : int
@@ -83,6 +87,12 @@ class Run:
         -1: in the grading cell).
     grading_problem : str or None
         Why the grading cell gave no result, if it did not.
+    malformed : int
+        Output messages that were not what a kernel sends (ignored).
+    review : list of str
+        Lines of the student's source that need an instructor's review (:mod:`~dqlesson.grading.review`).
+    skipped : list of str
+        Entries of the student's folder not copied (links, FIFOs, devices, too large).
     sources : dict
         ``{code cell number: its first line}``, to name the cells in messages.
     """
@@ -94,6 +104,9 @@ class Run:
     died: int | None = None
     grading_problem: str | None = None
     sources: dict = dataclasses.field(default_factory=dict)
+    malformed: int = 0
+    review: list = dataclasses.field(default_factory=list)
+    skipped: list = dataclasses.field(default_factory=list)
 
 
 def _size(content):
@@ -121,59 +134,86 @@ class _Client(NotebookClient):
         return await super()._async_poll_output_msg(parent_msg_id, cell, cell_index)
 
     def output(self, outs, msg, display_id, cell_index):
-        content = msg["content"]
-        if cell_index == self.grading_index:
-            if msg["msg_type"] == "display_data" and MEDIA_TYPE in content.get("data", {}):
-                self.record.result = content["data"][MEDIA_TYPE]
-            elif msg["msg_type"] == "error":
-                self.record.grading_problem = f"the grading cell raised {content.get('ename')}: {content.get('evalue')}"
-            return None
-        if cell_index == 0:   # the fence
-            if msg["msg_type"] == "error":
-                self.record.grading_problem = f"the fence failed: {content.get('ename')}: {content.get('evalue')}"
-            return None
-        self.record.output_bytes += _size(content)
-        if msg["msg_type"] == "error" and cell_index != self.record.timed_out:   # cell i: student's code cell i
-            self.record.errors.append((cell_index, content.get("ename", ""), content.get("evalue", "")))
+        try:
+            self._count(msg["msg_type"], msg["content"], cell_index)
+        except Exception:  # noqa: BLE001 - a malformed message (sent raw by the student's code)
+            self.record.malformed += 1
         return None
+
+    def _count(self, kind, content, cell_index):
+        def text(key):
+            return str(content.get(key, ""))[:300]
+
+        if cell_index == self.grading_index:
+            if kind == "error":
+                self.record.grading_problem = f"the grading cell raised {text('ename')}: {text('evalue')}"
+            return
+        if cell_index == 0:   # the fence
+            if kind == "error":
+                self.record.grading_problem = f"the fence failed: {text('ename')}: {text('evalue')}"
+            return
+        self.record.output_bytes += _size(content)
+        if kind == "error" and cell_index != self.record.timed_out and len(self.record.errors) < 50:
+            self.record.errors.append((cell_index, text("ename"), text("evalue")))
 
 
 class Kernels:
-    """A kernel spec for this interpreter in a folder of its own, and the kernels' environment.
+    """How the batch's kernels start: this interpreter's ipykernel, in a sandbox or not.
 
     Parameters
     ----------
     folder : pathlib.Path
-        Where the spec is written (the batch's scratch folder).
+        The batch's scratch folder (the matplotlib font list is made there once).
+    sandboxed : bool
+        Run each kernel in bubblewrap (:mod:`~dqlesson.grading.sandbox`); False grades trusted
+        work without it (the audit hook of :mod:`~dqlesson.grading.guard` then names what it refuses).
+    hidden : sequence of pathlib.Path
+        Folders a kernel may not see (the submissions, the grader's output, the solutions).
     """
 
-    def __init__(self, folder):
+    def __init__(self, folder, sandboxed=True, hidden=()):
         self.matplotlib = Path(folder) / "matplotlib"
+        self.sandboxed, self.hidden = sandboxed, [Path(h) for h in hidden]
         # matplotlib's font list, made once: each kernel gets a copy in its own home.
         subprocess.run([sys.executable, "-c", "import matplotlib.font_manager"], check=True, timeout=120,
                        env={**os.environ, "MPLCONFIGDIR": str(self.matplotlib)}, stdout=subprocess.DEVNULL)
-        spec = Path(folder) / "kernels" / KERNEL_NAME
+
+    def manager(self, root, limits):
+        """A new kernel manager for one submission whose scratch folder is ``root``: its kernel
+        spec, connection file and IPC sockets all in ``root``."""
+        root = Path(root)
+        home = root / "home"
+        env = self.environment(home)
+        argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+        cpu = limits.startup + limits.timeout + limits.grading_timeout + 30
+        if self.sandboxed:
+            argv = sandbox.command(argv, root, env, self.hidden, cpu=cpu, memory=limits.memory,
+                                   file_size=limits.file_size, processes=limits.processes)
+        spec = root / "kernels" / KERNEL_NAME
         spec.mkdir(parents=True, exist_ok=True)
         (spec / "kernel.json").write_text(json.dumps({
-            "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-            "display_name": "dqlesson grader", "language": "python"}))
-        self.spec_manager = KernelSpecManager(kernel_dirs=[str(spec.parent)])
-
-    def manager(self):
-        """A new kernel manager for one submission."""
-        return AsyncKernelManager(kernel_name=KERNEL_NAME, kernel_spec_manager=self.spec_manager)
+            "argv": argv, "display_name": "dqlesson grader", "language": "python", "interrupt_mode": "message"}))
+        manager = AsyncKernelManager(kernel_name=KERNEL_NAME,
+                                     kernel_spec_manager=KernelSpecManager(kernel_dirs=[str(spec.parent)]),
+                                     transport="ipc", ip=str(root / "ipc"), connection_file=str(root / "kernel.json"))
+        return manager, env
 
     def environment(self, home):
-        """The kernel's environment: this one, one thread for numpy, no bytecode written,
-        IPython's, matplotlib's and the temporary files in ``home`` (inside the fence)."""
+        """The kernel's environment: PATH, PYTHONPATH and the locale of this one (the whole of it
+        without a sandbox), one thread for numpy, no bytecode written, IPython's, matplotlib's
+        and the temporary files in ``home``."""
         home = Path(home)
         (home / "tmp").mkdir(parents=True, exist_ok=True)
         shutil.copytree(self.matplotlib, home / "matplotlib")
-        env = dict(os.environ)
-        env.update(PYTHONDONTWRITEBYTECODE="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+        if self.sandboxed:
+            env = {name: os.environ[name] for name in ("PATH", "PYTHONPATH", "LANG") if name in os.environ}
+        else:
+            env = dict(os.environ)
+            env.pop("JPY_PARENT_PID", None)
+        env.update(HOME=str(home), PYTHONDONTWRITEBYTECODE="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
                    MKL_NUM_THREADS="1", IPYTHONDIR=str(home / "ipython"), TMPDIR=str(home / "tmp"),
-                   MPLCONFIGDIR=str(home / "matplotlib"), PYDEVD_DISABLE_FILE_VALIDATION="1")
-        env.pop("JPY_PARENT_PID", None)
+                   MPLCONFIGDIR=str(home / "matplotlib"), PYDEVD_DISABLE_FILE_VALIDATION="1",
+                   JUPYTER_RUNTIME_DIR=str(home / "runtime"))
         return env
 
 
@@ -181,8 +221,8 @@ def _code(source):
     return v4.new_code_cell(source)
 
 
-async def run_submission(nb, workdir, fence_root, hidden, kernels, limits):
-    """Run a student's notebook in a fresh kernel and grade it.
+async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
+    """Run a student's notebook in a fresh kernel and record its answers.
 
     Parameters
     ----------
@@ -190,29 +230,35 @@ async def run_submission(nb, workdir, fence_root, hidden, kernels, limits):
         The notebook (version 4).
     workdir : pathlib.Path
         The kernel's working folder (a scratch copy of the student's folder).
-    fence_root : pathlib.Path
-        The folder the kernel may change files in (holds ``workdir`` and its home).
+    root : pathlib.Path
+        The submission's scratch folder (holds ``workdir``, the kernel's home, its connection
+        file and sockets, and the answers); the only folder the kernel may change.
     hidden : sequence of pathlib.Path
-        Folders the kernel may not read.
+        Folders the kernel may not read (told by the audit hook; hidden by the sandbox).
     kernels : Kernels
-        The kernel spec and environment.
+        How kernels start.
     limits : Limits
         The time, output and resource limits.
+    seed : int
+        The seed of the joint values the student's methods are asked about.
 
     Returns
     -------
     Run
     """
-    home = Path(fence_root) / "home"
+    root = Path(root)
+    answers = root / "answers.json"
     code = [cell for cell in nb.get("cells", []) if cell.get("cell_type") == "code"
             and isinstance(cell.get("source"), str) and cell["source"].strip()]
     fence = _code(f"import dqlesson.grading.guard as _dqlesson_guard\n"
-                  f"_dqlesson_guard.install({str(fence_root)!r}, {[str(h) for h in hidden]!r}, "
+                  f"_dqlesson_guard.install({str(root)!r}, {[str(h) for h in hidden]!r}, "
                   f"file_size={limits.file_size}, memory={limits.memory})\ndel _dqlesson_guard")
-    grading = _code("import dqlesson.grading.guard\ndqlesson.grading.guard.collect(globals())")
+    grading = _code(f"import dqlesson.grading.record\ndqlesson.grading.record.record(globals(), {int(seed)}, "
+                    f"{str(answers)!r})")
     cells = [fence, *(_code(cell["source"]) for cell in code), grading]
     run_nb = v4.new_notebook(cells=cells)
-    client = _Client(run_nb, kernels.manager(), grading_index=len(cells) - 1, allow_errors=True,
+    manager, env = kernels.manager(root, limits)
+    client = _Client(run_nb, manager, grading_index=len(cells) - 1, allow_errors=True,
                      interrupt_on_timeout=False, shutdown_kernel="immediate", startup_timeout=int(limits.startup),
                      iopub_timeout=4, record_timing=False, kernel_name=KERNEL_NAME)
     record = client.record
@@ -222,9 +268,10 @@ async def run_submission(nb, workdir, fence_root, hidden, kernels, limits):
         client.timeout = max(1, math.ceil(seconds))
         await client.async_execute_cell(cells[index], index, store_history=index not in (0, len(cells) - 1))
 
+    graded = False
     try:
-        await client.async_start_new_kernel(cwd=str(workdir), env=kernels.environment(home),
-                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        await client.async_start_new_kernel(cwd=str(workdir), env=env, stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.DEVNULL)
         await client.async_start_new_kernel_client()
         try:
             await execute(0, limits.startup)
@@ -252,18 +299,22 @@ async def run_submission(nb, workdir, fence_root, hidden, kernels, limits):
                 return record
         try:
             await execute(len(cells) - 1, limits.grading_timeout)
+            graded = True
         except CellTimeoutError:
             record.grading_problem = f"the grading cell ran past its {limits.grading_timeout:g} s"
         except DeadKernelError:
             record.died = -1
-        if record.result is None and record.grading_problem is None and record.died is None:
-            record.grading_problem = "the grading cell showed no result"
         return record
     except (RuntimeError, TimeoutError, asyncio.TimeoutError) as e:   # the kernel did not start
         record.grading_problem = f"the kernel did not start: {type(e).__name__}: {e}"
+        return record
+    except Exception as e:  # noqa: BLE001 - whatever the kernel sent, it costs only this row
+        record.grading_problem = f"the kernel's messages could not be read ({type(e).__name__})"
         return record
     finally:
         try:
             await client._async_cleanup_kernel()
         except Exception:  # noqa: BLE001 - the kernel is gone already
             pass
+        if graded and record.grading_problem is None:   # read only once the kernel is gone
+            record.result, record.grading_problem = load(str(answers))

@@ -1,0 +1,66 @@
+"""What the grader reads in a student's source, outside the kernel: delegation to dqlesson's own
+robot or controller, and code that runs other code, flagged for an instructor to review.
+
+>>> flags(["from dqlesson.robots import TwoDofPlanarRobot as R", "x = 1"])
+["code cell 1, line 1: 'from dqlesson.robots import TwoDofPlanarRobot as R' (dqlesson's own robot)"]
+>>> flags(["from dqlesson import i_, j_, translation, vec3", "from dqlesson.checks import check_position_control"])
+[]
+"""
+from __future__ import annotations
+
+import re
+
+__all__ = ["PATTERNS", "flags"]
+
+#: What needs review, and why: (regular expression on one line, the reason).
+PATTERNS = (
+    (r"\bdqlesson\s*\.\s*robots\b|\bfrom\s+dqlesson\s+import\s+[^#]*\brobots\b", "dqlesson's own robot"),
+    (r"\b(One|Two)DofPlanarRobot\b.*\bimport\b|\bimport\b.*\b(One|Two)DofPlanarRobot\b|\bPlanarRobot\b",
+     "dqlesson's own robot"),
+    (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch)\b",
+     "dqlesson's own controller"),
+    (r"\bdqlesson\s*\.\s*(homework|grading|kinematics|control|control_batch|checks)\b"
+     r"|\bfrom\s+dqlesson\s+import\s+[^#]*\b(homework|grading|kinematics|control|checks)\b",
+     "dqlesson's checks or internals"),
+    (r"\b(exec|eval|compile|__import__)\s*\(|\bimportlib\b|\brunpy\b|\bctypes\b|\bmarshal\b|\bpickle\b"
+     r"|\bget_ipython\s*\(\s*\)\s*\.\s*(run_cell|run_line_magic|run_code|ex|ev)\b|^\s*[%!]",
+     "code that runs other code"),
+)
+_COMPILED = tuple((re.compile(pattern), why) for pattern, why in PATTERNS)
+#: The checks the homework tells students to call: importing them is no delegation.
+_CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework)\s+import\s+([\w\s,()]*)$")
+
+
+def _imports_checks_only(code):
+    match = _CHECK_IMPORT.match(code)
+    names = match and match.group(2).replace("(", " ").replace(")", " ").replace(",", " ").split()
+    return bool(names) and all(n.startswith("check_") or n.endswith("_report") for n in names)
+#: At most this many lines are quoted.
+MAX_FLAGS = 5
+
+
+def flags(sources):
+    """The lines of ``sources`` (the code cells, in order) that need review, quoted.
+
+    Parameters
+    ----------
+    sources : sequence of str
+        The student's code cells.
+
+    Returns
+    -------
+    list of str
+        ``"code cell N, line M: '…' (why)"``, at most :data:`MAX_FLAGS`.
+    """
+    found = []
+    for number, source in enumerate(sources, start=1):
+        for line_number, line in enumerate(source.splitlines(), start=1):
+            code = line.split("#", 1)[0]
+            if not code.strip() or _imports_checks_only(code):
+                continue
+            why = next((why for pattern, why in _COMPILED if pattern.search(code)), None)
+            if why:
+                found.append(f"code cell {number}, line {line_number}: {line.strip()[:80]!r} ({why})")
+                if len(found) == MAX_FLAGS:
+                    return found
+    return found
