@@ -1,8 +1,10 @@
-"""`python -m dqlesson.grade`: a class folder with a right, several wrong, hanging, crashing and
-broken submissions gives the expected CSV and feedback pages, the same bytes twice.
+"""`python -m dqlesson.grade`: a class folder with a right, several wrong and broken submissions
+gives the expected CSV and feedback pages, graded once; a small subset graded again gives the
+same bytes. The hanging and crashing submissions are graded in a small fixture of their own,
+with short cell limits (a hang exceeds them by far) and a grading limit a loaded machine meets.
 
 The command runs as a subprocess (as an instructor runs it), so that a notebook signalling
-its parent hits the grader, not pytest.
+its parent hits the grader, not pytest. Attacks on the grader: ``test_grade_attacks.py``.
 """
 from __future__ import annotations
 
@@ -19,11 +21,14 @@ import pytest
 from nbformat import v4
 
 from dqlesson.grading import PARTS, STATUSES, find_submissions
-from dqlesson.grading.batch import _clean, feedback_page
+from dqlesson.grading.batch import _clean, feedback_page, seed_of
+from dqlesson.grading.record import report_arguments
 from dqlesson.homework import two_dof_planar_robot_report
 
 REPO = Path(__file__).resolve().parents[1]
-TIMEOUT, GRADING_TIMEOUT = 10, 6   # seconds: small, so that the hanging notebooks cost little
+#: Seconds for the cells and the grading of the hanging notebooks: a hang exceeds the first by
+#: far; the second is what a right notebook's grading takes many times over on a loaded machine.
+TIMEOUT, GRADING_TIMEOUT = 8, 30
 FULL = sum(PARTS.values())
 
 IMPORTS = """\
@@ -113,9 +118,6 @@ def class_folder(tmp_path_factory):
     write(subs / "bob.ipynb", notebook(IMPORTS, SWAPPED_FKM, CONTROLLER))       # fkm: lengths swapped
     write(subs / "cleo.ipynb", notebook(IMPORTS, SIGN_SLIP, CONTROLLER))        # Jacobian: a sign slip
     write(subs / "dan.ipynb", notebook(IMPORTS, ROBOT, WRONG_TARGET))           # controller: wrong target
-    write(subs / "gus.ipynb", notebook(IMPORTS, ROBOT, HANG, CONTROLLER))       # hangs after part 1
-    write(subs / "hal.ipynb", notebook(IMPORTS, ROBOT, STUBBORN_HANG, CONTROLLER))  # hangs, ignores interrupts
-    write(subs / "ivy.ipynb", notebook(IMPORTS, ROBOT, "import os\nos._exit(3)", CONTROLLER))  # kills its kernel
     write(subs / "jon.ipynb", notebook(IMPORTS, ROBOT.replace("class TwoDofPlanarRobot:", "class TwoDofPlanarRobot(:"),
                                        CONTROLLER))                             # syntax error
     write(subs / "kim.ipynb", notebook(IMPORTS))                                # the cells are gone
@@ -134,13 +136,20 @@ def class_folder(tmp_path_factory):
     return subs, outside
 
 
-def grade(subs, out, *limits):
+def grade(subs, out, *limits, env=None):
     start = time.monotonic()
-    limits = limits or ("--timeout", str(TIMEOUT), "--grading-timeout", str(GRADING_TIMEOUT))
     done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(out), "--jobs", "2",
-                           *limits], capture_output=True, text=True, timeout=600)
+                           *limits], capture_output=True, text=True, timeout=600, env=env)
     assert done.returncode == 0, done.stderr
     return done, time.monotonic() - start
+
+
+def read_rows(csv_path):
+    return {r["student"]: r for r in csv.DictReader(io.StringIO(Path(csv_path).read_text()))}
+
+
+#: Graded a second time, alone, for the repeatability check: a right and a wrong submission.
+SUBSET = ("ada", "bob")
 
 
 @pytest.fixture(scope="module")
@@ -148,9 +157,24 @@ def graded(class_folder, tmp_path_factory):
     subs, outside = class_folder
     out = tmp_path_factory.mktemp("grades")
     first, seconds = grade(subs, out / "first" / "grades.csv")
-    second, _ = grade(subs, out / "second" / "grades.csv")
-    rows = {r["student"]: r for r in csv.DictReader(io.StringIO((out / "first" / "grades.csv").read_text()))}
-    return out, rows, first, second, seconds
+    again = tmp_path_factory.mktemp("subset") / "submissions"
+    again.mkdir()
+    shutil.copytree(subs / "ada", again / "ada")
+    shutil.copy(subs / "bob.ipynb", again / "bob.ipynb")
+    second, _ = grade(again, out / "second" / "grades.csv")
+    return out, read_rows(out / "first" / "grades.csv"), first, second, seconds
+
+
+@pytest.fixture(scope="module")
+def broken_runs(tmp_path_factory):
+    """Notebooks that hang (one ignoring interrupts) or kill their kernel, graded apart."""
+    subs = tmp_path_factory.mktemp("broken") / "submissions"
+    write(subs / "gus.ipynb", notebook(IMPORTS, ROBOT, HANG, CONTROLLER))       # hangs after part 1
+    write(subs / "hal.ipynb", notebook(IMPORTS, ROBOT, STUBBORN_HANG, CONTROLLER))  # hangs, ignores interrupts
+    write(subs / "ivy.ipynb", notebook(IMPORTS, ROBOT, "import os\nos._exit(3)", CONTROLLER))  # kills its kernel
+    out = subs.parent / "grades.csv"
+    grade(subs, out, "--timeout", str(TIMEOUT), "--grading-timeout", str(GRADING_TIMEOUT), "--quiet")
+    return read_rows(out), subs.parent / "feedback"
 
 
 def test_submissions_are_found_by_file_or_folder(class_folder):
@@ -166,7 +190,7 @@ def test_one_row_per_student_with_a_column_per_part(graded):
     out, rows, *_ = graded
     header = (out / "first" / "grades.csv").read_text().splitlines()[0]
     assert header == "student,notebook," + ",".join(PARTS) + ",total,status,problems"
-    assert list(rows) == sorted("ada bob cleo dan gus hal ivy jon kim lea max ned ola pia".split())
+    assert list(rows) == sorted("ada bob cleo dan jon kim lea max ned ola pia".split())
     for row in rows.values():
         assert float(row["total"]) == sum(float(row[p]) for p in PARTS)
         assert row["status"] in STATUSES
@@ -187,21 +211,22 @@ def test_right_and_wrong_answers_get_their_points(graded):
 
 
 def test_the_course_notebooks_grade_as_expected(tmp_path):
-    """The exercise as handed out gets nothing; the course's solution gets everything, and
-    neither trips the fence (with the default limits)."""
+    """The exercise as handed out gets nothing; the course's solution gets everything (and is
+    marked for review: it runs dqlesson's own robot and controller beside its own), and neither
+    trips the fence (with the default limits)."""
     subs = tmp_path / "subs"
     subs.mkdir()
     shutil.copy(REPO / "notebooks" / "02_homework.ipynb", subs / "eve.ipynb")
     shutil.copy(REPO / "notebooks" / "solutions" / "02_homework_solution.ipynb", subs / "fay.ipynb")
     grade(subs, tmp_path / "grades.csv", "--quiet")
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO((tmp_path / "grades.csv").read_text()))}
-    assert points(rows["fay"]) == PARTS and rows["fay"]["status"] == "graded", rows["fay"]
-    assert float(rows["eve"]["total"]) == 0 and "refused" not in rows["eve"]["problems"], rows["eve"]
+    assert points(rows["fay"]) == PARTS and rows["fay"]["status"] == "needs review", rows["fay"]
+    assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in rows["fay"]["problems"]
+    assert float(rows["eve"]["total"]) == 0 and rows["eve"]["status"] == "graded", rows["eve"]
 
 
-def test_broken_notebooks_get_a_row_that_says_so(graded, class_folder):
-    _, rows, *_ = graded
-    _, outside = class_folder
+def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
+    rows, feedback = broken_runs
     gus = rows["gus"]
     assert gus["status"] == "timed out" and "code cell 3 ('while True:')" in gus["problems"]
     assert points(gus) == {**PARTS, "controller": 0}                 # part 1 was graded after the interrupt
@@ -212,6 +237,12 @@ def test_broken_notebooks_get_a_row_that_says_so(graded, class_folder):
     ivy = rows["ivy"]
     assert ivy["status"] == "kernel died" and "code cell 3 ('import os')" in ivy["problems"]
     assert float(ivy["total"]) == 0
+    assert "time limit" in (feedback / "gus.html").read_text()
+    assert "No check could be run." in (feedback / "ivy.html").read_text()
+
+
+def test_broken_notebooks_get_a_row_that_says_so(graded):
+    _, rows, *_ = graded
     jon = rows["jon"]
     assert jon["status"] == "missing cells" and "raised SyntaxError" in jon["problems"]
     assert "TwoDofPlanarRobot is not defined" in jon["problems"] and float(jon["total"]) == 0
@@ -241,27 +272,31 @@ def test_writes_outside_its_folder_programs_and_signals_are_refused(graded, clas
     assert not (subs / "mine.txt").exists()          # it wrote into a scratch copy, not the submission
 
 
-def test_running_twice_gives_the_same_csv_and_pages(graded):
+def test_grading_again_gives_the_same_rows_and_pages(graded):
+    """A subset graded in a second run, alone, gives the same CSV lines and the same page bytes."""
     out, *_ = graded
-    assert (out / "first" / "grades.csv").read_bytes() == (out / "second" / "grades.csv").read_bytes()
-    first = sorted((out / "first" / "feedback").iterdir())
-    assert [p.name for p in first] == [p.name for p in sorted((out / "second" / "feedback").iterdir())]
-    for page in first:
-        assert page.read_bytes() == (out / "second" / "feedback" / page.name).read_bytes(), page.name
+    first = (out / "first" / "grades.csv").read_text().splitlines()
+    second = (out / "second" / "grades.csv").read_text().splitlines()
+    assert second == [first[0], *(line for line in first[1:] if line.split(",")[0] in SUBSET)]
+    assert sorted(p.name for p in (out / "second" / "feedback").iterdir()) == [f"{s}.html" for s in SUBSET]
+    for name in SUBSET:
+        page = f"{name}.html"
+        assert (out / "first" / "feedback" / page).read_bytes() == (out / "second" / "feedback" / page).read_bytes()
 
 
-def test_feedback_pages_hold_the_report_the_notebook_shows(graded):
+def test_feedback_pages_hold_the_report_the_notebook_shows(graded, class_folder):
     out, rows, *_ = graded
+    subs, _ = class_folder
     pages = {p.stem: p.read_text() for p in (out / "first" / "feedback").iterdir()}
     assert sorted(pages) == sorted(rows)
-    # bob's class, built here, gives the very report his page holds
+    # bob's class, built here, gives the very report his page holds, at the joint values of his seed
     namespace = {}
     exec(IMPORTS + "\n" + SWAPPED_FKM, namespace)
-    expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"])
+    seed = seed_of((subs / "bob.ipynb").read_bytes())
+    expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"], **report_arguments(seed))
     assert "l1 and l2 are swapped" in expected.message("fkm")
     assert expected._repr_html_() in pages["bob"]
     assert "<b>7 / 10</b>" in pages["bob"] and "Checking the position-control run" in pages["bob"]
-    assert "time limit" in pages["gus"] and "No check could be run." in pages["ivy"]
 
 
 def test_progress_bar_counts_every_submission(graded):

@@ -178,16 +178,16 @@ class Kernels:
         subprocess.run([sys.executable, "-c", "import matplotlib.font_manager"], check=True, timeout=120,
                        env={**os.environ, "MPLCONFIGDIR": str(self.matplotlib)}, stdout=subprocess.DEVNULL)
 
-    def manager(self, root, limits):
-        """A new kernel manager for one submission whose scratch folder is ``root``: its kernel
-        spec, connection file and IPC sockets all in ``root``."""
+    def manager(self, root, workdir, limits):
+        """A new kernel manager for one submission whose scratch folder is ``root`` and working
+        folder ``workdir``: its kernel spec, connection file and IPC sockets all in ``root``."""
         root = Path(root)
         home = root / "home"
         env = self.environment(home)
         argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
         cpu = limits.startup + limits.timeout + limits.grading_timeout + 30
         if self.sandboxed:
-            argv = sandbox.command(argv, root, env, self.hidden, cpu=cpu, memory=limits.memory,
+            argv = sandbox.command(argv, root, env, self.hidden, cwd=workdir, cpu=cpu, memory=limits.memory,
                                    file_size=limits.file_size, processes=limits.processes)
         spec = root / "kernels" / KERNEL_NAME
         spec.mkdir(parents=True, exist_ok=True)
@@ -257,7 +257,7 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
                     f"{str(answers)!r})")
     cells = [fence, *(_code(cell["source"]) for cell in code), grading]
     run_nb = v4.new_notebook(cells=cells)
-    manager, env = kernels.manager(root, limits)
+    manager, env = kernels.manager(root, workdir, limits)
     client = _Client(run_nb, manager, grading_index=len(cells) - 1, allow_errors=True,
                      interrupt_on_timeout=False, shutdown_kernel="immediate", startup_timeout=int(limits.startup),
                      iopub_timeout=4, record_timing=False, kernel_name=KERNEL_NAME)

@@ -45,7 +45,7 @@ def available():
     return None
 
 
-def command(argv, scratch, environment, hidden=(), *, cpu, memory, file_size, processes):
+def command(argv, scratch, environment, hidden=(), *, cwd, cpu, memory, file_size, processes):
     """``argv`` wrapped in bwrap and prlimit.
 
     Parameters
@@ -60,6 +60,8 @@ def command(argv, scratch, environment, hidden=(), *, cpu, memory, file_size, pr
     hidden : sequence of path
         Folders replaced by empty ones inside (the submissions, the grader's output, the
         course's solutions); ``/tmp`` always is.
+    cwd : path
+        The kernel's working folder (inside ``scratch``).
     cpu : int
         Seconds of CPU time.
     memory, file_size : int
@@ -77,7 +79,7 @@ def command(argv, scratch, environment, hidden=(), *, cpu, memory, file_size, pr
         folder = os.path.realpath(folder)
         if os.path.isdir(folder) and not scratch.startswith(folder.rstrip("/") + "/") and folder != "/":
             wrapped += ["--tmpfs", folder]
-    wrapped += ["--bind", scratch, scratch, "--chdir", scratch,
+    wrapped += ["--bind", scratch, scratch, "--chdir", os.path.realpath(cwd),
                 "--unshare-all", "--unshare-user", "--uid", "1000", "--gid", "1000", "--cap-drop", "ALL",
                 "--die-with-parent", "--new-session", "--clearenv"]
     for name, value in sorted(environment.items()):
