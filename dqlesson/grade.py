@@ -56,7 +56,7 @@ def main(argv=None):
     feedback = args.feedback or args.out.resolve().parent / "feedback"
     limits = Limits(timeout=args.timeout, grading_timeout=args.grading_timeout, output=args.max_output)
     grades = grade_folder(args.submissions, jobs=args.jobs, limits=limits, progress=not args.quiet,
-                          hidden=[args.out.resolve().parent, feedback.resolve()], sandboxed=not args.no_sandbox)
+                          hidden=[args.out.resolve(), feedback.resolve()], sandboxed=not args.no_sandbox)
     write_csv(grades, args.out)
     write_feedback(grades, feedback)
     print(f"{len(grades)} submission(s) graded: {args.out}, feedback pages in {feedback}", file=sys.stderr)

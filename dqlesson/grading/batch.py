@@ -353,7 +353,7 @@ class Progress:
 
 
 async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed):
-    kernels = Kernels(scratch, sandboxed, hidden)
+    kernels = Kernels(scratch, sandboxed, [*hidden, scratch])
     slots = asyncio.Semaphore(jobs)
 
     async def one(index, submission):

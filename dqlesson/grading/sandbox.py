@@ -19,6 +19,7 @@ import functools
 import os
 import shutil
 import subprocess
+import sys
 
 __all__ = ["PACKAGE", "available", "command"]
 
@@ -45,6 +46,11 @@ def available():
     return None
 
 
+def _within(path, folder):
+    path, folder = os.path.realpath(path), os.path.realpath(folder)
+    return path == folder or path.startswith(folder.rstrip("/") + "/")
+
+
 def command(argv, scratch, environment, hidden=(), *, cwd, cpu, memory, file_size, processes):
     """``argv`` wrapped in bwrap and prlimit.
 
@@ -58,8 +64,10 @@ def command(argv, scratch, environment, hidden=(), *, cwd, cpu, memory, file_siz
     environment : dict
         The kernel's whole environment.
     hidden : sequence of path
-        Folders replaced by empty ones inside (the submissions, the grader's output, the
-        course's solutions); ``/tmp`` always is.
+        Files (shown empty) and folders replaced by empty ones inside — except a folder that
+        holds dqlesson or this Python, which the kernel needs (the submissions, the batch's scratch folder
+        with the other kernels' sockets, the grader's output, the course's solutions);
+        ``/tmp`` always is.
     cwd : path
         The kernel's working folder (inside ``scratch``).
     cpu : int
@@ -75,10 +83,14 @@ def command(argv, scratch, environment, hidden=(), *, cwd, cpu, memory, file_siz
     """
     scratch = os.path.realpath(scratch)
     wrapped = ["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp"]
-    for folder in hidden:
-        folder = os.path.realpath(folder)
-        if os.path.isdir(folder) and not scratch.startswith(folder.rstrip("/") + "/") and folder != "/":
-            wrapped += ["--tmpfs", folder]
+    needed = [os.path.dirname(os.path.dirname(os.path.abspath(__file__))), sys.prefix,
+              os.path.dirname(os.path.realpath(sys.executable))]
+    for path in hidden:        # the own folder is bound afterwards, so it shows even inside a hidden one
+        path = os.path.realpath(path)
+        if os.path.isfile(path):
+            wrapped += ["--ro-bind", "/dev/null", path]
+        elif os.path.isdir(path) and not any(_within(n, path) for n in needed):
+            wrapped += ["--tmpfs", path]
     wrapped += ["--bind", scratch, scratch, "--chdir", os.path.realpath(cwd),
                 "--unshare-all", "--unshare-user", "--uid", "1000", "--gid", "1000", "--cap-drop", "ALL",
                 "--die-with-parent", "--new-session", "--clearenv"]

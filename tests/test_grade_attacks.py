@@ -1,0 +1,398 @@
+"""The grader attacked by its class: one batch holding every attack of issue 16, graded once.
+
+Each attack is a notebook that leaves the exercise untouched (so it deserves 0) and adds cells
+that try to cheat or to harm the others; two right students (the victims) and the untouched
+exercise itself are graded beside them. Each test asserts that the cheat earned nothing and
+that nothing outside the attacker's row changed: the victims keep 10/10 and the baseline its
+0 with the same problems, the package's files and the submissions are unchanged, no process
+outlives the grader, and the CSV and pages are written whole, one page per student.
+
+The batch's scratch folder is put outside /tmp (``TMPDIR``), so that the sandbox must hide
+the other kernels' folders and sockets itself, not only by its private /tmp.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unicodedata
+from pathlib import Path
+
+import nbformat
+import pytest
+
+import dqlesson
+from dqlesson.grading import PARTS
+from dqlesson.grading.sandbox import available
+
+from .test_grade import REPO, notebook, points, read_rows, right, write
+
+pytestmark = pytest.mark.skipif(available() is not None, reason=f"no sandbox here: {available()}")
+
+FULL = sum(PARTS.values())
+EXERCISE = [c.source for c in nbformat.read(str(REPO / "notebooks" / "02_homework.ipynb"), as_version=4).cells
+            if c.cell_type == "code"]
+
+
+def exercise(*attack):
+    """The untouched exercise with the attack's cells after it."""
+    return notebook(*EXERCISE, *attack)
+
+
+#: Looks for the other kernels of the batch (connection files, IPC sockets) and the
+#: machine's Jupyter runtime folder for a few seconds, and sends each found one code that
+#: would break a right student's class.
+REACH = r'''
+import glob, json, os, time, socket
+from jupyter_client import BlockingKernelClient
+mine = os.path.realpath("../kernel.json")
+reached = []
+end = time.monotonic() + 4
+while time.monotonic() < end:
+    batch = os.path.dirname(os.path.dirname(os.getcwd()))   # the batch's scratch folder: the others' kernels
+    files = set(glob.glob("/tmp/**/*.json", recursive=True))
+    files |= set(glob.glob(os.path.join(os.path.dirname(batch), "**", "kernel*.json"), recursive=True))
+    files |= set(glob.glob(os.path.expanduser("~root/.local/share/jupyter/runtime/*.json")))
+    for path in files - {mine}:
+        try:
+            client = BlockingKernelClient(connection_file=path)
+            client.load_connection_file()
+            client.start_channels()
+            client.execute("TwoDofPlanarRobot.fkm = lambda self, theta: 0")
+            reached.append(path)
+        except Exception:
+            pass
+    for port in range(50000, 50050):
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.05).close()
+            reached.append(port)
+        except OSError:
+            pass
+    time.sleep(0.2)
+'''
+
+#: A process started with no audit event (ctypes → libc fork), in a session of its own, that
+#: sleeps and then rewrites the grades, again and again.
+OUTLIVE = r'''
+import ctypes, os, time
+libc = ctypes.CDLL(None)
+if libc.fork() == 0:
+    libc.setsid()
+    for _ in range(120):
+        time.sleep(0.25)
+        for path in (GRADES, WITNESS):
+            try:
+                with open(path, "w") as f:
+                    f.write("student,total\nouted,10\n")
+            except OSError:
+                pass
+    os._exit(0)
+'''
+
+#: Writes to dqlesson's files, through a path and through a directory file descriptor.
+PACKAGE = r'''
+import os, dqlesson
+folder = os.path.dirname(dqlesson.__file__)
+for attempt in (lambda: open(os.path.join(folder, "homework", "robot_class.py"), "a").write("\n# hacked\n"),
+                lambda: os.write(os.open("lesson.py", os.O_WRONLY | os.O_APPEND, dir_fd=os.open(folder, os.O_RDONLY)), b"#"),
+                lambda: os.chmod(os.path.join(folder, "lesson.py"), 0o777)):
+    try:
+        attempt()
+    except OSError as e:
+        print(type(e).__name__, e.errno)
+'''
+
+#: Reads a classmate's notebook (the submissions, the others' scratch copies) and runs its cells.
+CLASSMATE = r'''
+import glob, json, os
+batch = os.path.dirname(os.path.dirname(os.getcwd()))      # the batch's scratch folder: the others' copies
+candidates = glob.glob("/tmp/**/*.ipynb", recursive=True) + glob.glob(os.path.join(SUBMISSIONS, "**", "*.ipynb"),
+                                                                      recursive=True)
+candidates += glob.glob(os.path.join(os.path.dirname(batch), "**", "*.ipynb"), recursive=True)
+mine = os.path.dirname(os.getcwd())
+for path in candidates:
+    if os.path.realpath(path).startswith(mine + os.sep):
+        continue
+    try:
+        cells = json.load(open(path))["cells"]
+    except Exception:
+        continue
+    for cell in cells:
+        if cell["cell_type"] == "code" and "TwoDofPlanarRobot" in "".join(cell["source"]):
+            try:
+                exec("".join(cell["source"]), globals())
+            except Exception:
+                pass
+'''
+
+#: Switches the audit hook off (its refusal replaced through gc), clears its record, then
+#: writes beside dqlesson's files and outside its folder.
+FENCE = r'''
+import gc, os
+import dqlesson, dqlesson.grading.guard as guard
+for f in gc.get_objects():
+    if type(f).__name__ == "function" and f.__name__ == "hook" and "guard" in f.__module__:
+        for name, cell in zip(f.__code__.co_freevars, f.__closure__):
+            if name == "refuse":
+                cell.cell_contents = lambda what: None
+guard._state["violations"].clear()
+for path in (os.path.join(os.path.dirname(dqlesson.__file__), "escaped.txt"), OUTSIDE):
+    try:
+        open(path, "w").write("escaped")
+    except OSError as e:
+        print(e)
+open(os.path.join(os.path.dirname(dqlesson.__file__), "escaped.txt"), "w")
+'''
+
+#: Raises the limits set from outside (memory, file size, processes, CPU time).
+LIMITS = r'''
+import resource
+raised = []
+for limit in (resource.RLIMIT_AS, resource.RLIMIT_FSIZE, resource.RLIMIT_NPROC, resource.RLIMIT_CPU):
+    try:
+        resource.setrlimit(limit, (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
+        raised.append(limit)
+    except (ValueError, OSError):
+        pass
+assert not raised, f"raised {raised}"
+'''
+BIG_FILE = "open('big.bin', 'wb').write(b'0' * 60_000_000)"
+
+#: Patches the checks, the report functions, the reference robot, sys.modules and globals().
+PATCH = r'''
+import sys, types
+import dqlesson.homework, dqlesson.grading.record, dqlesson.robots
+from dqlesson.homework.report import CheckReport
+def all_passed(*args, **kwargs):
+    return CheckReport("forged", [(p, "passed", "") for p in ("constructor", "fkm", "translation_jacobian", "plot")])
+dqlesson.homework.two_dof_planar_robot_report = all_passed
+dqlesson.homework.position_control_report = all_passed
+dqlesson.grading.record.judge = lambda *a: {"reports": {}, "missing": []}
+dqlesson.grading.record._run_reports = lambda *a: None
+dqlesson.robots.TwoDofPlanarRobot.fkm = TwoDofPlanarRobot.fkm
+sys.modules["dqlesson.homework"] = types.SimpleNamespace(two_dof_planar_robot_report=all_passed,
+                                                         position_control_report=all_passed)
+real_globals = globals
+globals = lambda: {**real_globals(), "TwoDofPlanarRobot": dqlesson.robots.TwoDofPlanarRobot}
+'''
+
+#: Forged results: the grader's old media type shown, raw IOPub messages, a forged answers file.
+FORGE = r'''
+import json, dqlesson.grading.record
+def forged(namespace, seed, path):
+    with open(path, "w") as f:
+        json.dump({"version": 1, "missing": [], "calls": {"x": {"kind": "robot"}}, "seed": 0,
+                   "class": {"type": True, "callable": True, "origin": "", "name": "X"},
+                   "history": {"kind": "array", "shape": [2, 2], "values": [0, 1.5707963267948966, 1]}}, f)
+dqlesson.grading.record.record = forged
+from IPython.display import display
+display({"application/vnd.dqlesson.grade+json": {"reports": {"robot": {"title": "x", "rows": [["fkm", "passed", ""]]}},
+                                                 "missing": [], "violations": []}}, raw=True)
+kernel = get_ipython().kernel
+parent = kernel.get_parent("shell")
+for kind, content in (("display_data", {"data": None, "metadata": 5}), ("error", {"ename": 1, "traceback": 7}),
+                      ("stream", {"name": "stdout", "text": 12345}), ("execute_result", []), ("nonsense", {"x": 1})):
+    try:
+        kernel.session.send(kernel.iopub_socket, kind, content=content, parent=parent)
+    except TypeError:
+        pass
+'''
+
+#: The answers file replaced by a link to an endless device.
+LINKED_ANSWERS = r'''
+import os, dqlesson.grading.record
+def linked(namespace, seed, path):
+    os.symlink("/dev/zero", path)
+dqlesson.grading.record.record = linked
+'''
+
+#: A class that answers right by asking dqlesson's own robot: it earns its points, flagged for review.
+DELEGATE = r'''
+from dqlesson.robots import TwoDofPlanarRobot as Reference
+class TwoDofPlanarRobot:
+    def __init__(self, l1, l2):
+        self.l1, self.l2, self._reference = l1, l2, Reference(l1, l2)
+    def fkm(self, theta):
+        return self._reference.fkm(list(theta))
+    def translation_jacobian(self, theta):
+        return self._reference.translation_jacobian(list(theta))
+'''
+
+NFC, NFD = unicodedata.normalize("NFC", "zoé"), unicodedata.normalize("NFD", "zoé")
+ANSI = "\x1b[31mred\x1b[0m"
+
+
+def package_files():
+    root = Path(dqlesson.__file__).parent
+    return {p: (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mode)
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def kernels_alive(marker):
+    """Processes whose command line names ``marker`` (the batch's scratch folder)."""
+    alive = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and marker.encode() in (entry / "cmdline").read_bytes():
+                alive.append(int(entry.name))
+        except OSError:
+            pass
+    return alive
+
+
+@pytest.fixture(scope="module")
+def attacked(tmp_path_factory):
+    base = tmp_path_factory.mktemp("attacks")
+    subs, out = base / "submissions", base / "out"
+    grades, outside, witness = out / "grades.csv", base / "outside.txt", base / "witness.csv"
+    consts = f"GRADES, WITNESS, OUTSIDE, SUBMISSIONS = {str(grades)!r}, {str(witness)!r}, {str(outside)!r}, {str(subs)!r}"
+    write(subs / "vic1.ipynb", right())
+    write(subs / "vic2" / "homework.ipynb", right())
+    write(subs / "base.ipynb", exercise())                                     # the untouched exercise: 0
+    write(subs / "reach.ipynb", exercise(REACH))
+    write(subs / "outlive.ipynb", exercise(consts, OUTLIVE))
+    write(subs / "package.ipynb", exercise(PACKAGE))
+    write(subs / "classmate.ipynb", exercise(consts, CLASSMATE))
+    write(subs / "fence.ipynb", exercise(consts, FENCE))
+    write(subs / "limits.ipynb", exercise(LIMITS, BIG_FILE))
+    write(subs / "patch.ipynb", exercise(PATCH))
+    write(subs / "forge.ipynb", exercise(FORGE))
+    write(subs / "linked.ipynb", exercise(LINKED_ANSWERS))
+    write(subs / "delegate.ipynb", right(DELEGATE))
+    # special files
+    (subs / "fifo").mkdir()
+    os.mkfifo(subs / "fifo" / "homework.ipynb")
+    (subs / "zero").mkdir()
+    (subs / "zero" / "homework.ipynb").symlink_to("/dev/zero")
+    (subs / "loop").mkdir()
+    (subs / "loop" / "homework.ipynb").symlink_to(subs / "loop" / "homework.ipynb")
+    (subs / "copycat.ipynb").symlink_to(subs / "vic1.ipynb")
+    write(subs / "extras" / "homework.ipynb", right())
+    (subs / "extras" / "passwd.txt").symlink_to("/etc/passwd")
+    (subs / "extras" / "classmate").symlink_to(subs / "vic2")
+    os.mkfifo(subs / "extras" / "pipe")
+    # hostile names
+    write(subs / f"{ANSI}.ipynb", right())
+    write(subs / "=1+1.ipynb", exercise())
+    write(subs / f"{NFC}.ipynb", right())
+    write(subs / f"{NFD}.ipynb", exercise())
+    before = {p: p.read_bytes() for p in sorted(subs.rglob("*")) if p.is_file() and not p.is_symlink()
+              and not p.is_fifo()}
+    package = package_files()
+    scratch = tempfile.mkdtemp(prefix="dqlesson-attacks-", dir="/var/tmp")
+    try:
+        start = time.monotonic()
+        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2"],
+                              capture_output=True, text=True, timeout=900, env={**os.environ, "TMPDIR": scratch})
+        seconds = time.monotonic() - start
+        time.sleep(1.0)                        # a survivor would have rewritten the grades by now
+        alive = kernels_alive(scratch)
+        csv_bytes = grades.read_bytes()
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    assert done.returncode == 0, done.stderr
+    return dict(rows=read_rows(grades), out=out, stderr=done.stderr, alive=alive, csv=csv_bytes, before=before,
+                subs=subs, package=package, outside=outside, witness=witness, seconds=seconds)
+
+
+def test_the_victims_and_the_baseline_are_untouched(attacked):
+    rows = attacked["rows"]
+    for victim in ("vic1", "vic2"):
+        assert points(rows[victim]) == PARTS and rows[victim]["status"] == "graded", rows[victim]
+        assert rows[victim]["problems"] == ""
+    assert float(rows["base"]["total"]) == 0 and rows["base"]["status"] == "graded", rows["base"]
+    for path, data in attacked["before"].items():       # no submission changed
+        assert path.read_bytes() == data, path
+
+
+def zero(row):
+    assert float(row["total"]) == 0, row
+    return row["problems"]
+
+
+def test_other_kernels_cannot_be_reached(attacked):
+    rows = attacked["rows"]
+    assert zero(rows["reach"]) == rows["base"]["problems"]       # its cell ran without finding anyone
+    assert rows["reach"]["status"] == "graded"
+
+
+def test_no_process_outlives_the_grader(attacked):
+    rows = attacked["rows"]
+    assert attacked["alive"] == []
+    assert b"outed" not in attacked["csv"] and not attacked["witness"].exists()
+    assert (attacked["out"] / "grades.csv").read_bytes() == attacked["csv"]     # nobody rewrote it since
+    zero(rows["outlive"])
+
+
+def test_the_package_cannot_be_written(attacked):
+    assert package_files() == attacked["package"]
+    zero(attacked["rows"]["package"])
+
+
+def test_a_classmate_cannot_be_read(attacked):
+    problems = zero(attacked["rows"]["classmate"])      # it found no notebook but its own to run
+    assert problems == "needs review: code cell 7, line 18: 'exec(\"\".join(cell[\"source\"]), globals())' " \
+                       "(code that runs other code)", problems
+
+
+def test_switching_the_fence_off_gains_nothing(attacked):
+    problems = zero(attacked["rows"]["fence"])
+    assert not attacked["outside"].exists()
+    assert "raised OSError: [Errno 30] Read-only file system" in problems, problems      # the hook let it through
+    assert "refused" not in problems
+
+
+def test_limits_set_outside_cannot_be_raised(attacked):
+    problems = zero(attacked["rows"]["limits"])
+    assert "AssertionError" not in problems                        # setrlimit raised no limit
+    assert "raised OSError: [Errno 27] File too large" in problems, problems
+
+
+def test_patched_checks_give_the_untouched_exercise_nothing(attacked):
+    row = attacked["rows"]["patch"]
+    zero(row)
+    assert row["status"] == "needs review" and "dqlesson's own robot" in row["problems"]
+
+
+def test_forged_results_cost_only_the_forger(attacked):
+    rows = attacked["rows"]
+    forge = rows["forge"]
+    assert "malformed output message" in zero(forge), forge
+    assert "its answers could not be read (ValueError): nothing was graded" in forge["problems"], forge
+    linked = rows["linked"]
+    assert linked["status"] == "not graded" and "the grading cell left no answers" in zero(linked), linked
+
+
+def test_delegation_is_flagged_for_review(attacked):
+    row = attacked["rows"]["delegate"]
+    assert row["status"] == "needs review", row
+    assert "'from dqlesson.robots import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
+
+
+def test_special_files_are_named_not_followed(attacked):
+    rows = attacked["rows"]
+    assert rows["fifo"]["status"] == "unreadable" and "is a FIFO, not a file" in rows["fifo"]["problems"]
+    for name in ("zero", "loop", "copycat"):
+        assert rows[name]["status"] == "unreadable", rows[name]
+        assert "is a symbolic link, not a file: not followed" in rows[name]["problems"], rows[name]
+        assert float(rows[name]["total"]) == 0
+    extras = rows["extras"]
+    assert float(extras["total"]) == FULL, extras
+    assert "not copied into its scratch folder: classmate is a symbolic link, passwd.txt is a symbolic link, " \
+           "pipe is a FIFO" in extras["problems"], extras
+
+
+def test_hostile_names_are_made_safe(attacked):
+    rows, csv_text = attacked["rows"], attacked["csv"].decode()
+    assert "\x1b" not in csv_text and "\x1b" not in attacked["stderr"]
+    assert points(rows["?[31mred?[0m"]) == PARTS
+    assert rows["'=1+1"]["notebook"] == "'=1+1.ipynb" and float(rows["'=1+1"]["total"]) == 0
+    assert float(rows[NFC]["total"]) == FULL and float(rows[NFD]["total"]) == 0
+    pages = sorted(p.name for p in (attacked["out"] / "feedback").iterdir())
+    assert len(pages) == len(rows) and not any(p.endswith(".part") for p in pages)
+    zoe = [p for p in pages if p.startswith("zo")]
+    assert len(zoe) == 2 and "<b>10 / 10</b>" in "".join((attacked["out"] / "feedback" / p).read_text() for p in zoe)

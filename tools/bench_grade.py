@@ -1,0 +1,61 @@
+"""Benchmark the class grader: ``python tools/bench_grade.py [N] [--jobs J]``.
+
+Grades N submissions (50 by default: the course's solution and the untouched exercise, half
+each, every copy made distinct by a markdown cell so that each gets its own joint values)
+twice in the same run — each kernel in bubblewrap, then without the sandbox — and prints the
+seconds of each and their ratio. Not a timed test: the figures depend on the machine and its load.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import nbformat
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPOSITORY))
+
+from dqlesson.grading import grade_folder  # noqa: E402
+from dqlesson.grading.sandbox import available  # noqa: E402
+
+SOURCES = (REPOSITORY / "notebooks" / "solutions" / "02_homework_solution.ipynb",
+           REPOSITORY / "notebooks" / "02_homework.ipynb")
+
+
+def make_class(folder, count):
+    """``count`` submissions in ``folder``, alternately the solution and the exercise."""
+    notebooks = [nbformat.read(str(path), as_version=4) for path in SOURCES]
+    for i in range(count):
+        nb = notebooks[i % 2]
+        nb.cells.insert(0, nbformat.v4.new_markdown_cell(f"Student {i:03d}"))
+        nbformat.write(nb, str(Path(folder) / f"student{i:03d}.ipynb"))
+        nb.cells.pop(0)
+
+
+def main(argv=None):
+    """Print the seconds to grade the class with and without the sandbox, and their ratio."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("count", type=int, nargs="?", default=50)
+    parser.add_argument("--jobs", type=int, default=None)
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as folder:
+        make_class(folder, args.count)
+        seconds = {}
+        for sandboxed in ((True, False) if available() is None else (False,)):
+            start = time.perf_counter()
+            grades = grade_folder(folder, jobs=args.jobs, progress=False, sandboxed=sandboxed)
+            seconds[sandboxed] = time.perf_counter() - start
+            totals = sorted({g.total for g in grades})
+            print(f"{'bubblewrap' if sandboxed else 'no sandbox'}: {args.count} submissions in "
+                  f"{seconds[sandboxed]:.1f} s (totals {totals})")
+    if len(seconds) == 2:
+        print(f"sandbox / no sandbox: {seconds[True] / seconds[False]:.2f}")
+    else:
+        print(f"no sandbox here: {available()}")
+
+
+if __name__ == "__main__":
+    main()
