@@ -9,6 +9,7 @@ its parent hits the grader, not pytest. Attacks on the grader: ``test_grade_atta
 from __future__ import annotations
 
 import csv
+import os
 import io
 import shutil
 import subprocess
@@ -317,3 +318,16 @@ def test_feedback_page_escapes_what_students_wrote():
     page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"]))
     assert "<script>" not in page and "&lt;script&gt;" in page
     assert "&lt;b&gt;boom&lt;/b&gt;" in page and "No check could be run." in page
+
+
+def test_refuses_without_a_sandbox_unless_told(tmp_path):
+    """With no bwrap on PATH the grader names the package and writes nothing; --no-sandbox grades."""
+    subs = tmp_path / "subs"
+    write(subs / "ada.ipynb", right())
+    env = {**os.environ, "PATH": str(tmp_path / "no-programs")}
+    refused = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(tmp_path / "g.csv")],
+                             capture_output=True, text=True, timeout=120, env=env)
+    assert refused.returncode == 3 and "Debian package bubblewrap" in refused.stderr, refused.stderr
+    assert "--no-sandbox" in refused.stderr and not (tmp_path / "g.csv").exists()
+    grade(subs, tmp_path / "g.csv", "--no-sandbox", "--quiet", env=env)
+    assert points(read_rows(tmp_path / "g.csv")["ada"]) == PARTS

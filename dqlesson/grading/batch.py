@@ -1,10 +1,14 @@
 r"""Grading a folder of submissions: one row per student, one feedback page per student.
 
-:func:`grade_folder` finds the submissions (:func:`find_submissions`), runs each in a fresh
-kernel (:func:`~dqlesson.grading.run.run_submission`), a few at a time, and turns what came
-back into a :class:`Grade`: points per part (:data:`PARTS`), a status and the problems found.
-:func:`write_csv` and :func:`feedback_page` write them out; the same input gives the same
-bytes (rows sorted by student, no times, scratch paths and memory addresses masked).
+:func:`grade_folder` finds the submissions (:func:`find_submissions`; links, FIFOs and devices
+are named, never followed or read), runs each in a fresh kernel
+(:func:`~dqlesson.grading.run.run_submission`), a few at a time, judges the answers it
+recorded here (:func:`~dqlesson.grading.record.judge`) and turns them into a :class:`Grade`:
+points per part (:data:`PARTS`), a status and the problems found. :func:`write_csv` and
+:func:`feedback_page` write them out once every kernel is gone; the same input gives the same
+bytes (rows sorted by student, no times, scratch paths and memory addresses masked; each
+submission's joint values drawn from its own bytes, :func:`seed_of`). Names are made safe for
+a terminal and a spreadsheet (:func:`safe_text`; a leading ``= + - @`` gets a ``'``).
 """
 from __future__ import annotations
 
@@ -32,7 +36,7 @@ from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["PARTS", "STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback"]
+           "feedback_page", "write_feedback", "seed_of", "safe_text"]
 
 #: The parts graded and their points: the rows of the class check, and the controller run
 #: (all rows of its check passed). nbgrader's release notebook gives the same points.

@@ -1,9 +1,12 @@
-"""What runs inside a submission's kernel: the fence around the student's code, and the grading.
+"""The audit hook in a submission's kernel: friendly messages for writes, reads, programs and
+signals the grader does not allow. It is no fence: the fence is the sandbox
+(:mod:`~dqlesson.grading.sandbox`), and the verdict is computed outside the kernel
+(:mod:`~dqlesson.grading.record`).
 
-The batch grader (:mod:`dqlesson.grading.batch`) sends two short cells of its own to each
-kernel: one before the student's cells, :func:`install`, and one after them, :func:`collect`.
-This module imports only the standard library at import time, so that installing the fence
-costs nothing and loads nothing of the student's.
+The batch grader (:mod:`dqlesson.grading.batch`) sends :func:`install` as a cell before the
+student's cells; what it refused is recorded with the answers and shown in the student's row
+("refused: …"). This module imports only the standard library, so that installing it costs
+nothing and loads nothing of the student's.
 
 The fence (:func:`install`) is an audit hook (:func:`sys.addaudithook`, which code cannot
 remove once it is added) and resource limits:
@@ -18,18 +21,16 @@ remove once it is added) and resource limits:
   the disk or the machine.
 
 An audit hook is no sandbox against code written to escape it (``ctypes`` can call the C
-library directly): it catches the mistakes and the naive attempts. Grade untrusted work in a
-container, or as a user who may write only the scratch folder.
+library directly, ``gc`` reaches its closure): it catches the mistakes and the naive attempts,
+with a message that says what is not allowed. Without the sandbox (``--no-sandbox``) it is all
+there is: grade only trusted work that way.
 """
 from __future__ import annotations
 
 import os
 import sys
 
-__all__ = ["install", "violations", "collect", "MEDIA_TYPE"]
-
-#: The MIME type of the output :func:`collect` shows: the grader reads the result from it.
-MEDIA_TYPE = "application/vnd.dqlesson.grade+json"
+__all__ = ["install", "violations"]
 
 #: Flags of an ``open`` that may change a file.
 _WRITE_FLAGS = os.O_WRONLY | os.O_RDWR | os.O_APPEND | os.O_CREAT | os.O_TRUNC
@@ -133,40 +134,3 @@ def install(root, hidden=(), file_size=None, memory=None):
             soft, hard = resource.getrlimit(limit)
             value = value if hard == resource.RLIM_INFINITY else min(value, hard)
             resource.setrlimit(limit, (value, hard))
-
-
-def _report_data(report):
-    return {"title": report.title, "rows": [list(row) for row in report.rows]}
-
-
-def collect(namespace, robot_name="TwoDofPlanarRobot", history_name="theta_history"):
-    """Grade what the student's cells left in ``namespace`` and show it as :data:`MEDIA_TYPE`.
-
-    Parameters
-    ----------
-    namespace : dict
-        The kernel's user namespace after the student's cells.
-    robot_name, history_name : str
-        The names the homework asks for: the class, and the joint values of the controller run.
-
-    The checks are the homework's own (:func:`~dqlesson.homework.two_dof_planar_robot_report`,
-    :func:`~dqlesson.homework.position_control_report`) with the task's numbers, whatever the
-    student passed to them in the notebook (they refuse dqlesson's own robot class). Shown:
-    ``{"reports": {"robot": ..., "controller": ...}, "missing": [...], "violations": [...]}``.
-    """
-    from IPython.display import display
-
-    from ..homework import position_control_report, two_dof_planar_robot_report
-
-    result = {"reports": {}, "missing": []}
-    cls = namespace.get(robot_name)
-    if cls is None:
-        result["missing"].append(robot_name)
-    else:
-        result["reports"]["robot"] = _report_data(two_dof_planar_robot_report(cls))
-    if history_name not in namespace:
-        result["missing"].append(history_name)
-    else:
-        result["reports"]["controller"] = _report_data(position_control_report(cls, namespace[history_name]))
-    result["violations"] = violations()
-    display({MEDIA_TYPE: result}, raw=True)

@@ -63,21 +63,22 @@ def encode(value):
     try:
         if value is None:
             return {"kind": "none"}
-        if isinstance(value, DQ) or (callable(getattr(value, "vec8", None)) and "DQ" in type(value).__name__):
-            coefficients = np.asarray(value.vec8(), dtype=float).reshape(8)
-            return {"kind": "dq", "values": _floats(coefficients)}
+        is_dq = isinstance(value, DQ) or (callable(getattr(value, "vec8", None)) and "DQ" in type(value).__name__)
+        numbers = value.vec8() if is_dq else value
         try:
-            array = np.asarray(value, dtype=float)
+            array = np.asarray(numbers, dtype=float)
         except Exception:  # noqa: BLE001 - not numbers: symbols, or something else
             array = None
+        if array is not None and is_dq:
+            return {"kind": "dq", "values": _floats(array.reshape(8))}
         if array is not None:
             if array.size > MAX_VALUES:
                 return {"kind": "other", "type": "ndarray", "text": f"an array of shape {array.shape}"}
             return {"kind": "array", "shape": list(array.shape), "values": _floats(array)}
-        objects = np.asarray(value, dtype=object)
-        symbols = sorted({str(s) for v in objects.ravel() for s in getattr(v, "free_symbols", ())})[:10]
+        objects = np.asarray(numbers, dtype=object)
+        symbols = sorted({str(s) for v in objects.ravel() for s in getattr(v, "free_symbols", ())})[:8]
         if symbols:
-            return {"kind": "symbols", "names": symbols}
+            return {"kind": "symbols", "names": symbols, "dq": is_dq}
     except Exception:  # noqa: BLE001 - fall through: described by its type
         pass
     try:
@@ -114,7 +115,10 @@ def decode(data):
         return values.reshape(shape)
     if kind == "symbols":
         import sympy
-        return np.array([sympy.Symbol(str(n)) for n in data["names"]] + [0] * 3, dtype=object)[:3]
+        symbols = [sympy.Symbol(str(n)) for n in data["names"][:8]]
+        if data.get("dq"):
+            return DQ(symbols + [0] * (8 - len(symbols)))
+        return np.array(symbols + [0] * max(0, 3 - len(symbols)), dtype=object)
     return _Opaque(str(data["type"]), str(data["text"]))
 
 

@@ -1,10 +1,14 @@
-"""Running one submission: a fresh kernel, the fence, the student's cells, the grading cell.
+"""Running one submission: a fresh kernel in its sandbox, the student's cells, the recording cell.
 
 :func:`run_submission` executes a notebook with nbclient the way the student would (cell by
 cell, errors allowed, so that a broken cell costs only what depends on it), between two cells
-of the grader's own (:mod:`dqlesson.grading.guard`): the fence first, the grading last. It
-keeps no output of the student's, only its size and the errors; what it returns
-(:class:`Run`) says what happened, never raises for anything the notebook does.
+of the grader's own: the audit hook first (:mod:`dqlesson.grading.guard`, for friendly
+messages), the recording of the answers last (:func:`dqlesson.grading.record.record`). The
+kernel (:class:`Kernels`) runs in bubblewrap (:mod:`~dqlesson.grading.sandbox`), reached
+through IPC sockets in the submission's scratch folder. Its answers are read from that folder,
+bounded in size, only once the kernel is gone. It keeps no output of the student's, only its
+size and the errors, ignores malformed messages; what it returns (:class:`Run`) says what
+happened, never raises for anything the notebook does.
 """
 from __future__ import annotations
 
