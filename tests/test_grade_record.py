@@ -80,3 +80,16 @@ def test_a_malformed_answer_inside_a_record_raises_for_the_row(tmp_path):
     data["history"] = {"kind": "array", "shape": [5, 2], "values": [0.0]}
     with pytest.raises(ValueError, match="shape does not match"):
         record.judge(data, SEED)
+
+
+def test_controller_points_need_every_part_of_the_run_judged_and_passed():
+    """The final angle typed in (every run part only noted) earns nothing; a real run earns its points."""
+    from dqlesson.control import closed_loop_position_control
+    from dqlesson.grading import controller_passed
+    from dqlesson.robots import TwoDofPlanarRobot
+
+    final_only = position_control_report(None, [np.pi / 2, 0.0])
+    assert not controller_passed(final_only)       # whether its rows are notes or untested: no points
+    run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, np.pi / 2], [0.0, 2.0, 0.0])
+    history = np.vstack([run.theta, run.final_theta])
+    assert controller_passed(position_control_report(None, history))

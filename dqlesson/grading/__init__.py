@@ -20,8 +20,9 @@ notebook shows.
 This package imports nbclient and jupyter_client (they come with JupyterLab); nothing below it
 imports this package, and ``import dqlesson`` does not load it.
 """
-from .batch import PARTS, STATUSES, Grade, feedback_page, find_submissions, grade_folder, write_csv, write_feedback
+from .batch import (PARTS, STATUSES, Grade, controller_passed, feedback_page, find_submissions, grade_folder, write_csv,
+                    write_feedback)
 from .run import Limits
 
-__all__ = ["PARTS", "STATUSES", "Grade", "Limits", "find_submissions", "grade_folder", "write_csv",
+__all__ = ["PARTS", "STATUSES", "Grade", "Limits", "controller_passed", "find_submissions", "grade_folder", "write_csv",
            "feedback_page", "write_feedback"]

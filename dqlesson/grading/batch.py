@@ -36,7 +36,7 @@ from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["PARTS", "STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback", "seed_of", "safe_text"]
+           "feedback_page", "write_feedback", "seed_of", "safe_text", "controller_passed"]
 
 #: The parts graded and their points: the rows of the class check, and the controller run
 #: (all rows of its check passed). nbgrader's release notebook gives the same points.
@@ -195,6 +195,30 @@ def _cell(text):
     return "'" + text if text[:1] in ("=", "+", "-", "@") else text
 
 
+def controller_passed(report):
+    """Whether a controller report earns the controller's points: no row failed or untested, and
+    every judged part of the run (:data:`dqlesson.homework.controller.PARTS`: start, target,
+    path, stop, reached) passed — a part only noted ("not checked": a final θ alone) earns nothing.
+
+    Parameters
+    ----------
+    report : CheckReport
+        What :func:`~dqlesson.homework.position_control_report` returned.
+
+    Returns
+    -------
+    bool
+
+    >>> import math
+    >>> from dqlesson.homework import position_control_report
+    >>> controller_passed(position_control_report(None, [math.pi / 2, 0.0]))     # the final angle typed in
+    False
+    """
+    from ..homework.controller import PARTS as RUN_PARTS
+    statuses = {part: status for part, status, _ in report.rows}
+    return report.passed and all(statuses.get(part) == PASSED for part in RUN_PARTS)
+
+
 def _clean(text, scratch):
     """A message made the same from run to run: no scratch folder, no memory address, one line."""
     text = str(text).replace(str(scratch), "<scratch>")
@@ -264,7 +288,7 @@ def _judge(submission, run, limits, scratch, seed=0):
             controller = judged["reports"].get("controller")
             if controller:
                 reports.append(controller)
-                points["controller"] = PARTS["controller"] if controller.passed else 0
+                points["controller"] = PARTS["controller"] if controller_passed(controller) else 0
         if run.skipped:
             problems.append(f"not copied into its scratch folder: {', '.join(run.skipped[:5])}")
         for line in run.review:

@@ -268,7 +268,13 @@ _STAND_IN_CODE = '''
 def make_class(name, build, is_type):
     def __new__(cls, *args):
         return build(args)
-    return type(name, (), {"__new__": __new__}) if is_type else (lambda *args: build(args))
+
+    def factory(*args):
+        return build(args)
+    if is_type:
+        return type(name, (), {"__new__": __new__})
+    factory.__name__ = factory.__qualname__ = name
+    return factory
 
 def make_robot(name, methods, answer, attributes):
     def method(method_name):

@@ -83,8 +83,10 @@ def command(argv, scratch, environment, hidden=(), *, cwd, cpu, memory, file_siz
     """
     scratch = os.path.realpath(scratch)
     wrapped = ["bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp"]
-    needed = [os.path.dirname(os.path.dirname(os.path.abspath(__file__))), sys.prefix,
-              os.path.dirname(os.path.realpath(sys.executable))]
+    needed = [os.path.dirname(os.path.dirname(os.path.abspath(__file__))), sys.prefix, sys.base_prefix,
+              os.path.dirname(os.path.realpath(sys.executable)),
+              *(p for p in environment.get("PYTHONPATH", "").split(os.pathsep) if p)]
+    wrapped += [arg for p in needed if _within(p, "/tmp") for arg in ("--ro-bind-try", p, p)]
     for path in hidden:        # the own folder is bound afterwards, so it shows even inside a hidden one
         path = os.path.realpath(path)
         if os.path.isfile(path):
