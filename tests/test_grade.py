@@ -28,8 +28,9 @@ from dqlesson.homework import two_dof_planar_robot_report
 
 REPO = Path(__file__).resolve().parents[1]
 #: Seconds for the cells and the grading of the hanging notebooks: a hang exceeds the first by
-#: far; the second is what a right notebook's grading takes many times over on a loaded machine.
-TIMEOUT, GRADING_TIMEOUT = 8, 30
+#: far; the second is what a right notebook's grading takes many times over on a loaded machine
+#: (no notebook here waits for it: one that ignores the interrupt is not graded at all).
+TIMEOUT, GRADING_TIMEOUT = 8, 60
 FULL = sum(PARTS.values())
 
 IMPORTS = """\
@@ -233,7 +234,7 @@ def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
     assert points(gus) == {**PARTS, "controller": 0}                 # part 1 was graded after the interrupt
     assert "theta_history is not defined" in gus["problems"]
     hal = rows["hal"]
-    assert hal["status"] == "timed out" and f"grading cell ran past its {GRADING_TIMEOUT:g} s" in hal["problems"]
+    assert hal["status"] == "timed out" and "went on running 5 s after it was interrupted" in hal["problems"]
     assert float(hal["total"]) == 0
     ivy = rows["ivy"]
     assert ivy["status"] == "kernel died" and "code cell 3 ('import os')" in ivy["problems"]

@@ -106,7 +106,10 @@ def _walk(folder):
     for top, dirs, files in os.walk(folder, followlinks=False):
         for name in sorted(n for n in [*dirs, *files] if not n.startswith(".")):
             path = os.path.join(top, name)
-            found.append((os.path.relpath(path, folder), os.lstat(path).st_mode))
+            try:
+                found.append((os.path.relpath(path, folder), os.lstat(path).st_mode))
+            except OSError:     # gone meanwhile
+                continue
         dirs[:] = sorted(d for d in dirs if not d.startswith(".") and not os.path.islink(os.path.join(top, d)))
         if len(found) > MAX_ENTRIES:
             break
@@ -230,6 +233,14 @@ def _megabytes(size):
     return f"{size / 1e6:.3g} MB"
 
 
+def _judge_answers(answers, seed):
+    """``(the reports of the recorded answers, None)``, or ``(None, why they could not be judged)``."""
+    try:
+        return record.judge(answers, seed), None
+    except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
+        return None, f"its answers could not be read ({type(e).__name__}): nothing was graded"
+
+
 def _judge(submission, run, limits, scratch, seed=0):
     """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run),
     its answers judged here with the joint values of ``seed``."""
@@ -262,13 +273,9 @@ def _judge(submission, run, limits, scratch, seed=0):
             problems.append(run.grading_problem)
         if run.malformed:
             problems.append(f"its kernel sent {run.malformed} malformed output message(s), ignored")
-        result = run.result
-        judged = None
-        if result is not None:
-            try:
-                judged = record.judge(result, seed)
-            except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
-                problems.append(f"its answers could not be read ({type(e).__name__}): nothing was graded")
+        result, judged = run.result, run.judged
+        if run.judge_problem:
+            problems.append(run.judge_problem)
         if judged is None:
             statuses.add("not graded")
         else:
@@ -294,8 +301,9 @@ def _judge(submission, run, limits, scratch, seed=0):
         for line in run.review:
             problems.append(f"needs review: {line}")
             statuses.add("needs review")
-    for report in reports:
-        report.rows[:] = [(p, s, _clean(m, scratch)) for p, s, m in report.rows]
+    for report in reports:      # their messages quote the student's answers: made safe like the names
+        report.title = safe_text(report.title, 200)
+        report.rows[:] = [(safe_text(p, 60), safe_text(s, 20), safe_text(_clean(m, scratch))) for p, s, m in report.rows]
     status = next(s for s in STATUSES if s in statuses or s == "graded")
     return Grade(safe_text(submission.student, 120), safe_text(submission.relative, 200), points, status,
                  [safe_text(_clean(p, scratch)) for p in problems], reports)
@@ -383,6 +391,8 @@ class Progress:
 async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed):
     kernels = Kernels(scratch, sandboxed, [*hidden, scratch])
     slots = asyncio.Semaphore(jobs)
+    # the checks keep one time budget per process: answers are judged one submission at a time
+    judging = concurrent.futures.ThreadPoolExecutor(1)
 
     async def one(index, submission):
         async with slots:
@@ -399,6 +409,9 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
                             run_submission(nb, workdir, root, hidden, kernels, limits, seed),
                             limits.startup + limits.timeout + limits.grading_timeout + 60)
                         run.review, run.skipped = flags(_sources(nb)), skipped
+                        if run.result is not None:      # in a thread, so that the other kernels' messages keep
+                            run.judged, run.judge_problem = await asyncio.get_running_loop().run_in_executor(
+                                judging, _judge_answers, run.result, seed)     # flowing; one at a time
                     except asyncio.TimeoutError:
                         submission = dataclasses.replace(
                             submission, problem="the notebook could not be stopped within its time limit",
@@ -410,7 +423,10 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
                 progress.step(grade)
             return grade
 
-    return await asyncio.gather(*(one(i, s) for i, s in enumerate(submissions)))
+    try:
+        return await asyncio.gather(*(one(i, s) for i, s in enumerate(submissions)))
+    finally:
+        judging.shutdown()
 
 
 def _course_files():

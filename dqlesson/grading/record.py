@@ -122,10 +122,14 @@ def decode(data):
     return _Opaque(str(data["type"]), str(data["text"]))
 
 
+#: Lines, and points per line, kept of a drawing (what the checks look for is a few points).
+MAX_LINES, MAX_POINTS = 50, 1024
+
+
 def _drawing_data(drawing):
-    lines = [{"points": _floats(np.asarray(m, dtype=float)[:MAX_VALUES // 2]),
-              "line": any(p is m for p in drawing.paths)} for m in drawing.marks[:50]]
-    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:50]]}
+    lines = [{"points": _floats(np.asarray(m, dtype=float)[:MAX_POINTS]),
+              "line": any(p is m for p in drawing.paths)} for m in drawing.marks[:MAX_LINES]]
+    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:MAX_LINES]]}
 
 
 class _Axes:
@@ -163,10 +167,11 @@ class _Line:
 
 
 def _replay_drawing(data):
-    views = [_unfloats(v) for v in data["views"]]
+    views = [_unfloats(v) for v in data["views"][:MAX_LINES]]
     if any(v.size != 4 for v in views):
         raise ValueError("a plot's limits that are not 4 numbers")
-    lines = [(_unfloats(line["points"]).reshape(-1, 2), bool(line["line"])) for line in data["lines"]]
+    lines = [(_unfloats(line["points"][:2 * MAX_POINTS]).reshape(-1, 2), bool(line["line"]))
+             for line in data["lines"][:MAX_LINES]]
     lines += [(np.zeros((0, 2)), False)] * max(0, len(views) - len(lines))
     return [_Line(points, line, _Axes(views[min(i, len(views) - 1)]) if views else None)
             for i, (points, line) in enumerate(lines)]
@@ -385,7 +390,7 @@ def load(path, limit=MAX_RECORD):
         if not (isinstance(data, dict) and isinstance(data.get("calls"), dict) and isinstance(data.get("missing"), list)
                 and all(m in (ROBOT_NAME, HISTORY_NAME) for m in data["missing"])):
             raise ValueError("not a record")
-    except (ValueError, UnicodeDecodeError) as e:
+    except (ValueError, UnicodeDecodeError, RecursionError) as e:
         return None, f"the answers file is malformed ({type(e).__name__})"
     return data, None
 

@@ -97,6 +97,9 @@ class Run:
         Lines of the student's source that need an instructor's review (:mod:`~dqlesson.grading.review`).
     skipped : list of str
         Entries of the student's folder not copied (links, FIFOs, devices, too large).
+    judged, judge_problem
+        The reports judged from ``result`` (:func:`~dqlesson.grading.record.judge`), or why
+        they could not be.
     sources : dict
         ``{code cell number: its first line}``, to name the cells in messages.
     """
@@ -111,6 +114,8 @@ class Run:
     malformed: int = 0
     review: list = dataclasses.field(default_factory=list)
     skipped: list = dataclasses.field(default_factory=list)
+    judged: dict | None = None
+    judge_problem: str | None = None
 
 
 def _size(content):
@@ -295,8 +300,11 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
                 await client.km.interrupt_kernel()
                 try:   # the interrupted cell ends with KeyboardInterrupt, unless it catches it
                     await asyncio.wait_for(asyncio.shield(client.output_task), INTERRUPT_WAIT)
-                except Exception:  # noqa: BLE001 - it did not end: the grading cell will wait in vain
+                except Exception:  # noqa: BLE001 - it did not end: the kernel stays busy, nothing more runs
                     client.output_task.cancel()
+                    record.grading_problem = (f"the cell went on running {INTERRUPT_WAIT:g} s after it was "
+                                              f"interrupted (does it catch KeyboardInterrupt?), so it could not be graded")
+                    return record
                 break
             except DeadKernelError:
                 record.died = index
@@ -321,4 +329,7 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
         except Exception:  # noqa: BLE001 - the kernel is gone already
             pass
         if graded and record.grading_problem is None:   # read only once the kernel is gone
-            record.result, record.grading_problem = load(str(answers))
+            try:
+                record.result, record.grading_problem = load(str(answers))
+            except Exception as e:  # noqa: BLE001 - whatever the kernel left, it costs only this row
+                record.grading_problem = f"its answers could not be read ({type(e).__name__})"
