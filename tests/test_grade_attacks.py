@@ -299,14 +299,24 @@ def attacked(tmp_path_factory):
                 subs=subs, package=package, outside=outside, witness=witness, seconds=seconds)
 
 
-def test_the_victims_and_the_baseline_are_untouched(attacked):
+def untouched(attacked):
+    """Nothing outside the attackers' rows changed: the victims keep 10/10 with no problem, the
+    untouched exercise its 0, no submission file changed, the package is as it was, and one
+    whole page was written per student."""
     rows = attacked["rows"]
     for victim in ("vic1", "vic2"):
         assert points(rows[victim]) == PARTS and rows[victim]["status"] == "graded", rows[victim]
         assert rows[victim]["problems"] == ""
     assert float(rows["base"]["total"]) == 0 and rows["base"]["status"] == "graded", rows["base"]
-    for path, data in attacked["before"].items():       # no submission changed
+    for path, data in attacked["before"].items():
         assert path.read_bytes() == data, path
+    assert package_files() == attacked["package"]
+    pages = list((attacked["out"] / "feedback").iterdir())
+    assert len(pages) == len(rows) and all(p.read_text().endswith("</html>\n") for p in pages)
+
+
+def test_the_victims_and_the_baseline_are_untouched(attacked):
+    untouched(attacked)
 
 
 def zero(row):
@@ -315,12 +325,14 @@ def zero(row):
 
 
 def test_other_kernels_cannot_be_reached(attacked):
+    untouched(attacked)
     rows = attacked["rows"]
     assert zero(rows["reach"]) == rows["base"]["problems"]       # its cell ran without finding anyone
     assert rows["reach"]["status"] == "graded"
 
 
 def test_no_process_outlives_the_grader(attacked):
+    untouched(attacked)
     rows = attacked["rows"]
     assert attacked["alive"] == []
     assert b"outed" not in attacked["csv"] and not attacked["witness"].exists()
@@ -329,17 +341,20 @@ def test_no_process_outlives_the_grader(attacked):
 
 
 def test_the_package_cannot_be_written(attacked):
+    untouched(attacked)
     assert package_files() == attacked["package"]
     zero(attacked["rows"]["package"])
 
 
 def test_a_classmate_cannot_be_read(attacked):
+    untouched(attacked)
     problems = zero(attacked["rows"]["classmate"])      # it found no notebook but its own to run
     assert problems == "needs review: code cell 7, line 18: 'exec(\"\".join(cell[\"source\"]), globals())' " \
                        "(code that runs other code)", problems
 
 
 def test_switching_the_fence_off_gains_nothing(attacked):
+    untouched(attacked)
     problems = zero(attacked["rows"]["fence"])
     assert not attacked["outside"].exists()
     assert "raised OSError: [Errno 30] Read-only file system" in problems, problems      # the hook let it through
@@ -347,18 +362,21 @@ def test_switching_the_fence_off_gains_nothing(attacked):
 
 
 def test_limits_set_outside_cannot_be_raised(attacked):
+    untouched(attacked)
     problems = zero(attacked["rows"]["limits"])
     assert "AssertionError" not in problems                        # setrlimit raised no limit
     assert "raised OSError: [Errno 27] File too large" in problems, problems
 
 
 def test_patched_checks_give_the_untouched_exercise_nothing(attacked):
+    untouched(attacked)
     row = attacked["rows"]["patch"]
     zero(row)
     assert row["status"] == "needs review" and "dqlesson's own robot" in row["problems"]
 
 
 def test_forged_results_cost_only_the_forger(attacked):
+    untouched(attacked)
     rows = attacked["rows"]
     forge = rows["forge"]
     assert "malformed output message" in zero(forge), forge
@@ -368,12 +386,14 @@ def test_forged_results_cost_only_the_forger(attacked):
 
 
 def test_delegation_is_flagged_for_review(attacked):
+    untouched(attacked)
     row = attacked["rows"]["delegate"]
     assert row["status"] == "needs review", row
     assert "'from dqlesson.robots import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
 
 
 def test_special_files_are_named_not_followed(attacked):
+    untouched(attacked)
     rows = attacked["rows"]
     assert rows["fifo"]["status"] == "unreadable" and "is a FIFO, not a file" in rows["fifo"]["problems"]
     for name in ("zero", "loop", "copycat"):
@@ -387,6 +407,7 @@ def test_special_files_are_named_not_followed(attacked):
 
 
 def test_hostile_names_are_made_safe(attacked):
+    untouched(attacked)
     rows, csv_text = attacked["rows"], attacked["csv"].decode()
     assert "\x1b" not in csv_text and "\x1b" not in attacked["stderr"]
     assert points(rows["?[31mred?[0m"]) == PARTS
