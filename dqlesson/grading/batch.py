@@ -200,8 +200,9 @@ def _cell(text):
 
 def controller_passed(report):
     """Whether a controller report earns the controller's points: no row failed or untested, and
-    every judged part of the run (:data:`dqlesson.homework.controller.PARTS`: start, target,
-    path, stop, reached) passed — a part only noted ("not checked": a final θ alone) earns nothing.
+    every part that judges the run (:data:`dqlesson.homework.controller.PARTS` but ``target``,
+    which describes the task) passed — a part only noted ("not checked": a final θ alone) earns
+    nothing.
 
     Parameters
     ----------
@@ -219,7 +220,7 @@ def controller_passed(report):
     """
     from ..homework.controller import PARTS as RUN_PARTS
     statuses = {part: status for part, status, _ in report.rows}
-    return report.passed and all(statuses.get(part) == PASSED for part in RUN_PARTS)
+    return report.passed and all(statuses.get(part) == PASSED for part in RUN_PARTS if part != "target")
 
 
 def _clean(text, scratch):
