@@ -68,6 +68,9 @@ class TwoDofPlanarRobot:
         tip = (elbow[0] + self.l2 * math.cos(theta[0] + theta[1]), elbow[1] + self.l2 * math.sin(theta[0] + theta[1]))
         fig, ax = plt.subplots()
         ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "-o")
+        reach = 1.2 * (self.l1 + self.l2)
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(-reach, reach)
         return ax"""
 
 CONTROLLER = """\

@@ -17,6 +17,7 @@ malformed or too large is a problem of that student's row.
 """
 from __future__ import annotations
 
+import contextlib
 import inspect
 import json
 import math
@@ -222,6 +223,7 @@ class _Recorder:
         self.calls = {}
         self.robots = []
         self.key = _Keys()
+        self.pending = None
 
     def keep(self, key, answer):
         if len(self.calls) < MAX_CALLS:
@@ -249,22 +251,40 @@ class _Recorder:
         return _stand_in(self, index, methods, attributes)
 
     def method(self, index, name, theta):
-        from ..homework.figures import watch_drawing
+        """Call the student's method; ``(the answer as data, what it returned)``. A plot's drawing
+        is recorded when the check reads it (:meth:`drew`), from the check's own watch."""
         key = self.key("call", index, name, np.asarray(theta, dtype=float))
         method = getattr(self.robots[index], name)
         try:
-            if name == "plot":
-                with watch_drawing() as watch:
-                    value = method(theta)
-                    answer = _drawing_data(watch.drawing(value))
-            else:
-                answer = encode(method(theta))
+            value = method(theta)
+            answer = ({"kind": "error", "type": "LookupError", "text": "drew nothing the check could read"}
+                      if name == "plot" else encode(value))
         except BaseException as e:
             self.keep(key, _error(e))
             raise
         answer["after"] = _floats(np.asarray(theta, dtype=float)) if isinstance(theta, np.ndarray) else None
         self.keep(key, answer)
-        return answer
+        self.pending = answer if name == "plot" else None
+        return answer, value
+
+    def drew(self, drawing):
+        """The drawing the check found for the plot call just made: kept as its answer."""
+        if self.pending is not None:
+            self.pending.update(_drawing_data(drawing))
+            self.pending = None
+
+    @contextlib.contextmanager
+    def watching(self, watch_drawing):
+        """``watch_drawing`` whose drawings are recorded as the plot's answers."""
+        with watch_drawing() as watch:
+            found = watch.drawing
+
+            def drawing(returned=None):
+                result = found(returned)
+                self.drew(result)
+                return result
+            watch.drawing = drawing
+            yield watch
 
 
 # The stand-ins' code is compiled here under a name outside dqlesson's files, so that the
@@ -298,7 +318,8 @@ exec(compile(_STAND_IN_CODE, "<the student's code>", "exec"), _stand_ins)  # noq
 
 def _stand_in(recorder, index, methods, attributes):
     def answer(name, theta):
-        return _replay_answer(name, recorder.method(index, name, theta), None)
+        data, value = recorder.method(index, name, theta)
+        return value if name == "plot" else _replay_answer(name, data, None)
     return _stand_ins["make_robot"]("Robot", list(methods), answer, {n: decode(v) for n, v in attributes.items()})
 
 
@@ -357,7 +378,13 @@ def record(namespace, seed, path):
             data["history"] = encode(history) if rows is None else {
                 "kind": "array", "shape": list(rows.shape), "values": _floats(rows)}
     if stand_in is not None and not data["class"]["origin"]:
-        _run_reports(stand_in, namespace.get(HISTORY_NAME), data["history"] is not None, seed, [])
+        from ..homework import robot_class
+        watch_drawing = robot_class.watch_drawing    # the plot is judged by what the check's watch sees
+        robot_class.watch_drawing = lambda: recorder.watching(watch_drawing)
+        try:
+            _run_reports(stand_in, namespace.get(HISTORY_NAME), data["history"] is not None, seed, [])
+        finally:
+            robot_class.watch_drawing = watch_drawing
     data["calls"] = recorder.calls
     from . import guard
     data["violations"] = guard.violations()[:10]
@@ -410,10 +437,10 @@ def _raise(answer):
 def _replay_answer(name, answer, theta):
     """What a method answered, from its record: its value, or its exception raised; ``theta``
     (the argument, None inside the kernel) changed as the method changed it."""
-    if answer["kind"] == "error":
-        _raise(answer)
     if answer.get("after") is not None and isinstance(theta, np.ndarray):
         theta[...] = _unfloats(answer["after"]).reshape(theta.shape)
+    if answer["kind"] == "error":
+        _raise(answer)
     return _replay_drawing(answer) if name == "plot" else decode(answer)
 
 
