@@ -3,8 +3,11 @@ robot or controller, and code that runs other code, flagged for an instructor to
 
 >>> flags(["from dqlesson.robots import TwoDofPlanarRobot as R", "x = 1"])
 ["code cell 1, line 1: 'from dqlesson.robots import TwoDofPlanarRobot as R' (dqlesson's own robot)"]
->>> flags(["from dqlesson import i_, j_, translation, vec3", "from dqlesson.checks import check_position_control"])
+>>> flags(["from dqlesson import i_, j_, translation, vec3", "from dqlesson.checks import check_position_control",
+...        "from dqlesson.homework.values import as_jacobian, as_translation"])
 []
+>>> flags(["from dqlesson.homework.values import stored_lengths"])
+["code cell 1, line 1: 'from dqlesson.homework.values import stored_lengths' (dqlesson's checks or internals)"]
 """
 from __future__ import annotations
 
@@ -27,14 +30,15 @@ PATTERNS = (
      "code that runs other code"),
 )
 _COMPILED = tuple((re.compile(pattern), why) for pattern, why in PATTERNS)
-#: The checks the homework tells students to call: importing them is no delegation.
-_CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework)\s+import\s+([\w\s,()]*)$")
+#: The checks the homework tells students to call, and the readers it hands them
+#: (``as_translation``, ``as_jacobian``): importing them is no delegation.
+_CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework|homework\.values)\s+import\s+([\w\s,()]*)$")
 
 
 def _imports_checks_only(code):
     match = _CHECK_IMPORT.match(code)
     names = match and match.group(2).replace("(", " ").replace(")", " ").replace(",", " ").split()
-    return bool(names) and all(n.startswith("check_") or n.endswith("_report") for n in names)
+    return bool(names) and all(n.startswith(("check_", "as_")) or n.endswith("_report") for n in names)
 #: At most this many lines are quoted.
 MAX_FLAGS = 5
 
