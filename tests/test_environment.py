@@ -32,7 +32,7 @@ OLDEST_PYTHON = {
     "numpy==2.4.6": (3, 11), "sympy==1.14.0": (3, 10), "mpmath==1.3.0": (3, 10), "matplotlib==3.11.2": (3, 11),
     "ipywidgets==8.1.9": (3, 10), "widgetsnbextension==4.0.16": (3, 10), "jupyterlab-widgets==3.0.17": (3, 10),
     "jupyterlab==4.6.7": (3, 10), "notebook==7.6.5": (3, 10), "ipykernel==7.4.0": (3, 11),
-    "matplotlib-inline==0.2.2": (3, 10), "voila==0.5.13": (3, 10), "pytest==9.2.0": (3, 10),
+    "matplotlib-inline==0.2.2": (3, 10), "voila==0.5.13": (3, 10), "pytest==9.2.0": (3, 10), "pytest-xdist==3.9.0": (3, 10), "execnet==2.1.2": (3, 8),
     "nbval==0.11.0": (3, 10), "hypothesis==6.170.40": (3, 11), "playwright==1.65.3": (3, 10),
     "dqrobotics==26.4.0a7": (3, 10), "jupyter-repo2docker==2026.4.0": (3, 10),
 }
