@@ -173,3 +173,18 @@ def faulty_robot():
     """``faulty_robot(method, value, at)``: the homework's robot whose ``method`` returns ``value``
     from step ``at`` on."""
     return _FaultyRobot
+
+
+#: The files that take longest, longest first (measured with ``--durations``): handed to the two
+#: xdist workers first, alternately, so that neither ends the run with a long file of its own.
+SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/browser/test_lesson_browser.py",
+              "tests/test_nbgrader.py", "tests/browser/test_harness.py", "tests/test_widgets_memory.py",
+              "notebooks/01_robot_control_basics.ipynb", "tests/browser/test_homework_browser.py",
+              "notebooks/03_explorations.ipynb", "notebooks/solutions/02_homework_solution.ipynb",
+              "tests/test_grade_record.py", "tests/test_jupyterlite.py", "tests/browser/test_jupyterlite_browser.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Slow files first (a stable sort: the order inside each file, which nbval needs, stays)."""
+    rank = {path: i for i, path in enumerate(SLOW_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(SLOW_FIRST)))
