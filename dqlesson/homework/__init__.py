@@ -18,8 +18,12 @@ Rules the checks keep:
 - The judge is dqlesson's own :class:`~dqlesson.robots.TwoDofPlanarRobot`; the student's code
   is only ever the thing judged, never the reference. dqlesson's own robot class and its
   controller's ``Trajectory`` are refused as the student's work, with a message saying so.
-- Inputs are seeded and fixed: several link lengths (always some with :math:`l_1 \ne l_2`, so that
-  swapped lengths show) and several joint values, the same every run.
+- Inputs are seeded: several link lengths (always some with :math:`l_1 \ne l_2`, so that
+  swapped lengths show) and several joint values — the same every run by default, drawn afresh
+  from ``seed=n`` (the class grader draws one per submission); ``robot_class.inputs(seed)``
+  lists them.
+- Part 2 is judged by the law it follows: every step of the θ history against
+  :math:`-\tau\eta J^+ \tilde t`, the stop at the first step that meets the rule, the arm at rest.
 - A check never raises: every call into the student's code is wrapped and an exception
   becomes a line of the report ("fkm raised ZeroDivisionError: …"); a fault of the check
   itself becomes a row ``check``.
