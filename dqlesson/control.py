@@ -637,9 +637,9 @@ def approach_rate(robot, td, eta):
     nearest to ``td``, and the radius [m] of the workspace boundary it settles on (None inside).
 
     Inside the workspace :math:`J J^+ = I` in the plane and the error obeys
-    :math:`\dot{	ilde t} = -\eta	ilde t`: the rate is η. On a circular boundary of radius r
+    :math:`\dot{\tilde t} = -\eta\tilde t`: the rate is η. On a circular boundary of radius r
     (the 1-DoF robot's circle r = l1, a stretched or folded chain) the arm turns as one link
-    of length r, :math:`\dot	heta = (\eta\|t_d\|/r)\sin(arphi_d - 	heta)`, so near the end
+    of length r, :math:`\dot\theta = (\eta\|t_d\|/r)\sin(\varphi_d - \theta)`, so near the end
     the rate is :math:`\eta\|t_d\|/r` (``robot`` needs ``nearest_reachable_point``; for
     any other robot the rate is η, which assumes :math:`JJ^+ = I`).
 
