@@ -23,7 +23,6 @@ from nbformat import v4
 
 from dqlesson.grading import PARTS, STATUSES, find_submissions
 from dqlesson.grading.batch import _clean, feedback_page, seed_of
-from dqlesson.grading.record import report_arguments
 from dqlesson.homework import two_dof_planar_robot_report
 
 REPO = Path(__file__).resolve().parents[1]
@@ -298,7 +297,7 @@ def test_feedback_pages_hold_the_report_the_notebook_shows(graded, class_folder)
     namespace = {}
     exec(IMPORTS + "\n" + SWAPPED_FKM, namespace)
     seed = seed_of((subs / "bob.ipynb").read_bytes())
-    expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"], **report_arguments(seed))
+    expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"], seed=seed)
     assert "l1 and l2 are swapped" in expected.message("fkm")
     assert expected._repr_html_() in pages["bob"]
     assert "<b>7 / 10</b>" in pages["bob"] and "Checking the position-control run" in pages["bob"]

@@ -30,7 +30,7 @@ def replayed(namespace, tmp_path):
 @pytest.mark.parametrize("cls", RIGHT + [m[0] for m in MISTAKES], ids=lambda c: c.__name__)
 def test_the_replayed_class_gets_the_report_of_the_class_itself(cls, tmp_path):
     judged = replayed({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, tmp_path)
-    direct = two_dof_planar_robot_report(cls, **record.report_arguments(SEED))
+    direct = two_dof_planar_robot_report(cls, seed=SEED)
     assert judged["reports"]["robot"].rows == direct.rows
     assert judged["reports"]["controller"].rows == position_control_report(cls, HISTORY).rows
     assert judged["missing"] == []

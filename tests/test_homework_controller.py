@@ -440,32 +440,13 @@ def never_updates():
 
 def frozen_pseudo_inverse():
     """J⁺ computed once, at θ(0), before the loop."""
-    theta = np.array(THETA0)
-    J_pinv = np.linalg.pinv(ROBOT.translation_jacobian(theta))
-    theta_history, previous = [theta], None
-    for _ in range(MAX):
-        error = ROBOT.fkm(theta) - np.array(TD)
-        theta = theta - TAU * ETA * J_pinv @ error
-        theta_history.append(theta)
-        if previous is not None and np.linalg.norm(error - previous) / TAU <= THRESHOLD:
-            break
-        previous = error
-    return np.array(theta_history)
+    J_pinv = np.linalg.pinv(ROBOT.translation_jacobian(np.array(THETA0)))
+    return lesson_loop(inverse=lambda J: J_pinv)
 
 
 def one_dof_index_copied():
-    """The 1-DoF loop's ``[0]`` left in: θ̇ is one number, added to both joints."""
-    theta = np.array(THETA0)
-    theta_history, previous = [theta], None
-    for _ in range(MAX):
-        error = ROBOT.fkm(theta) - np.array(TD)
-        theta_dot = -ETA * (np.linalg.pinv(ROBOT.translation_jacobian(theta)) @ error)[0]
-        theta = theta + TAU * theta_dot
-        theta_history.append(theta)
-        if previous is not None and np.linalg.norm(error - previous) / TAU <= THRESHOLD:
-            break
-        previous = error
-    return np.array(theta_history)
+    """The 1-DoF loop's ``[0]`` left in: θ̇ is one number (row 0 of J⁺ t̃), added to both joints."""
+    return lesson_loop(inverse=lambda J: np.linalg.pinv(J)[:1])
 
 
 def appended_twice():

@@ -199,10 +199,10 @@ def _cell(text):
 
 
 def controller_passed(report):
-    """Whether a controller report earns the controller's points: no row failed or untested, and
-    every part that judges the run (:data:`dqlesson.homework.controller.PARTS` but ``target``,
-    which describes the task) passed — a part only noted ("not checked": a final θ alone) earns
-    nothing.
+    """Whether a controller report earns the controller's points: the report passed. The check
+    itself judges every part of the run and never passes one it could not judge (a final θ alone,
+    θ(0) alone: those parts are NOT TESTED), so its verdict is the points rule, here and in the
+    nbgrader cells.
 
     Parameters
     ----------
@@ -218,9 +218,7 @@ def controller_passed(report):
     >>> controller_passed(position_control_report(None, [math.pi / 2, 0.0]))     # the final angle typed in
     False
     """
-    from ..homework.controller import PARTS as RUN_PARTS
-    statuses = {part: status for part, status, _ in report.rows}
-    return report.passed and all(statuses.get(part) == PASSED for part in RUN_PARTS if part != "target")
+    return report.passed
 
 
 def _clean(text, scratch):

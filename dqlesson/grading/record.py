@@ -18,14 +18,13 @@ malformed or too large is a problem of that student's row.
 from __future__ import annotations
 
 import contextlib
-import inspect
 import json
 import math
 import os
 
 import numpy as np
 
-__all__ = ["MAX_RECORD", "MAX_VALUES", "MAX_HISTORY", "record", "load", "judge", "report_arguments"]
+__all__ = ["MAX_RECORD", "MAX_VALUES", "MAX_HISTORY", "record", "load", "judge"]
 
 #: Bytes the record file may have; a larger one is not read.
 MAX_RECORD = 8_000_000
@@ -40,13 +39,6 @@ ROBOT_NAME, HISTORY_NAME = "TwoDofPlanarRobot", "theta_history"
 #: Attribute names read from a robot (properties included), besides its ``__dict__`` and slots.
 _LENGTH_NAMES = ("l1", "l2", "lengths")
 _METHODS = ("fkm", "translation_jacobian", "plot")
-
-
-def report_arguments(seed):
-    """Keyword arguments for :func:`~dqlesson.homework.two_dof_planar_robot_report`: ``seed``
-    where it accepts one (the joint values it tries then come from it), none otherwise."""
-    from ..homework import two_dof_planar_robot_report
-    return {"seed": seed} if "seed" in inspect.signature(two_dof_planar_robot_report).parameters else {}
 
 
 # ---------------------------------------------------------------------- values as plain data
@@ -328,7 +320,7 @@ def _run_reports(cls, history, has_history, seed, missing):
     from ..homework import position_control_report, two_dof_planar_robot_report
     reports = {}
     if cls is not None:
-        reports["robot"] = two_dof_planar_robot_report(cls, **report_arguments(seed))
+        reports["robot"] = two_dof_planar_robot_report(cls, seed=seed)
     if has_history:
         reports["controller"] = position_control_report(cls, history)
     return {"reports": reports, "missing": missing}
