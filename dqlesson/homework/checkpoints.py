@@ -3,18 +3,24 @@ r"""Checks of the lesson's short exercises (notebook 01), one call each, like th
 Each ``check_*`` takes the student's answer, shows a one-row report (HTML in a notebook) and
 returns ``True`` or ``False``. Answers are compared as values, never as representations: a
 Python or numpy float, a sympy number or expression without free symbols, a list, a row or a
-column all count as what they are worth. An unanswered exercise (``None``) says what to do;
-a wrong answer gets the known mistake that explains it, when one does.
+column all count as what they are worth.
+
+Every exercise uses the same rule: an answer within :data:`RELATIVE_TOLERANCE` (0.5 %) of the
+right value passes, so a value rounded to three digits does; one within :data:`CLOSE` (5 %) is
+told that it is close and asked for more digits or the expression itself; a wrong answer gets
+the known mistake that explains it, when one does (an angle in degrees is recognised for every
+solution and either sign). An unanswered exercise (``None``) is neither right nor wrong: its
+report says "not answered yet", in a neutral colour.
 
 >>> import math
->>> check_other_ikm_branch(-math.acos(0.02), show_report=False)
+>>> check_other_ikm_branch(-math.acos(0.5), show_report=False)
 True
->>> print(checkpoint_report("ikm", "the other branch", None, _other_branch_judge(0.02, 1.0)))
-Checkpoint: the other branch: some checks failed
-  ikm  NOT TESTED  not answered yet: replace None by your answer
+>>> print(checkpoint_report("ikm", "the other branch", None, _other_branch_judge(0.5, 1.0)))
+Checkpoint: the other branch: not answered yet (replace None by your answer and run the cell)
 """
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -24,21 +30,79 @@ from ..kinematics import wrap_angle
 from .report import FAILED, NOT_TESTED, PASSED, CheckReport, matrix_text, number_text, show
 from .values import float_array
 
-__all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_final_error",
-           "checkpoint_report"]
+__all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_gain_limit",
+           "check_final_error", "checkpoint_report", "CheckpointReport", "RELATIVE_TOLERANCE", "CLOSE",
+           "EXERCISE_TX", "EXERCISE_TD"]
 
-#: How close a numeric answer must be [rad, m, or no unit]: loose enough for an answer
-#: typed with six digits, far tighter than any of the mistakes the checks name.
-TOLERANCE = 1e-5
+#: An answer passes within this fraction of the right value's size (0.5 %): three digits are
+#: enough, and every mistake the checks name lies far outside.
+RELATIVE_TOLERANCE = 0.005
+#: Within this fraction (and outside :data:`RELATIVE_TOLERANCE`) an answer is "close": the idea is
+#: right, the number too coarsely rounded.
+CLOSE = 0.05
+#: The coordinate of Exercise 3.1 [m] (not the lesson's 0.02 m, whose other branch the IKM panel prints).
+EXERCISE_TX = 0.5
+#: The target of Exercise 7.1 [m] (outside the closed-loop panel's sliders, so it cannot be read off a run).
+EXERCISE_TD = (2.4, -1.8, 0.0)
+
+_UNANSWERED = "not answered yet (replace None by your answer and run the cell)"
 
 
-def checkpoint_report(part, title, answer, judge) -> CheckReport:
-    """The report of one exercise: ``judge(value) -> (ok, message)`` decides on the answer's value."""
-    report = CheckReport(f"Checkpoint: {title}")
+class CheckpointReport(CheckReport):
+    """The report of one exercise; unanswered, it reads "not answered yet" in gray, not as a failure.
+
+    Parameters
+    ----------
+    title : str
+        The first line of the report.
+    rows : list of (str, str, str), optional
+        As for :class:`~dqlesson.homework.report.CheckReport`.
+    """
+
+    @property
+    def answered(self) -> bool:
+        """False while the exercise's answer is still ``None`` (its row is "not tested")."""
+        return not any(status == NOT_TESTED for _, status, _ in self.rows)
+
+    def __str__(self):
+        return super().__str__() if self.answered else f"{self.title}: {_UNANSWERED}"
+
+    __repr__ = __str__
+
+    def _repr_html_(self):
+        if self.answered:
+            return super()._repr_html_()
+        return (f"<div><b>{html.escape(self.title)}</b>: "
+                f"<span style='color:#57606a'>{html.escape(_UNANSWERED)}</span></div>")
+
+
+def checkpoint_report(part, title, answer, judge, *, infinite=None) -> CheckpointReport:
+    """The report of one exercise: ``judge(value) -> (ok, message)`` decides on the answer's value.
+
+    Parameters
+    ----------
+    part, title : str
+        The row's name and the report's title (after "Checkpoint: ").
+    answer : object
+        The student's answer: ``None`` (not answered yet), a number, numbers, or a sympy value.
+    judge : callable
+        ``judge(value)`` with ``value`` a float array; returns ``(ok, message)``.
+    infinite : str, optional
+        The message for an answer holding ±inf (by default: "is not finite"), for an exercise
+        where infinity is a wrong idea rather than a typing slip.
+
+    Returns
+    -------
+    CheckpointReport
+    """
+    report = CheckpointReport(f"Checkpoint: {title}")
     if answer is None:
         report.add(part, NOT_TESTED, "not answered yet: replace None by your answer")
         return report
     value, problem = (None, f"is the text {answer!r}") if isinstance(answer, (str, bytes)) else float_array(answer)
+    if value is not None and np.any(np.isinf(value)) and infinite is not None:
+        report.add(part, FAILED, infinite)
+        return report
     if value is not None and not np.all(np.isfinite(value)):
         value, problem = None, "is not finite"
     if value is None:
@@ -49,13 +113,29 @@ def checkpoint_report(part, title, answer, judge) -> CheckReport:
     return report
 
 
-def _close(a, b):
-    return bool(np.shape(a) == np.shape(b) and np.allclose(a, b, rtol=0, atol=TOLERANCE))
+def _off(value, expected, *, angle=False):
+    """How far ``value`` is from ``expected``, as a fraction of the size of ``expected``
+    (its largest entry; 1 for zero). Angles are compared modulo 2π; ``inf`` for another shape."""
+    value, expected = np.asarray(value, dtype=float), np.asarray(expected, dtype=float)
+    if value.shape != expected.shape:
+        return math.inf
+    difference = wrap_angle(value - expected) if angle else value - expected
+    scale = float(np.max(np.abs(expected))) if np.any(expected) else 1.0
+    return float(np.max(np.abs(difference))) / scale
 
 
-def _first(mistakes, value):
-    """The message of the first known mistake whose wrong answer equals ``value``, else None."""
-    return next((message for wrong, message in mistakes if _close(value, wrong)), None)
+def _verdict(value, expected, right, mistakes=(), *, angle=False, expression="the expression"):
+    """``(ok, message)`` by the rule every exercise uses: right within :data:`RELATIVE_TOLERANCE`,
+    close within :data:`CLOSE`, else the first known mistake within the tolerance, else None."""
+    off = _off(value, expected, angle=angle)
+    if off <= RELATIVE_TOLERANCE:
+        return True, right
+    if off <= CLOSE:
+        return False, (f"close ({100 * off:.2g} % off): give more digits, or type {expression} "
+                       f"and let Python compute it")
+    hint = next((message for wrong, message in mistakes
+                 if _off(value, wrong, angle=angle) <= RELATIVE_TOLERANCE), None)
+    return False, hint
 
 
 def _finish(report, show_report):
@@ -68,29 +148,54 @@ def _finish(report, show_report):
 def _other_branch_judge(tx, l1):
     principal = math.acos(tx / l1)
     other = -principal
+    mirror = math.pi - principal                  # the mirror across the y axis: t_x flips
+    radians = [(other, "the right joint value"), (principal, "the branch robot.ikm_tx already gives"),
+               (mirror, "the mirror across the y axis"), (-mirror, "the mirror across the y axis")]
 
     def judge(value):
         if value.size != 1:
             return False, f"expected one joint value θ1 [rad], got {value.size} numbers"
         theta = float(value.ravel()[0])
-        if abs(wrap_angle(theta - other)) <= TOLERANCE:
-            return True, f"θ1 = {number_text(theta)} rad: l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, the other branch"
+        text = f"θ1 = {number_text(theta)} rad"
         mistakes = [(principal, "that is the branch robot.ikm_tx already gives (in [0, π]); the other one "
                                 "is its mirror image across the x axis"),
-                    (math.pi - principal, "that is the mirror across the y axis: it keeps t_y and flips t_x"),
-                    (math.degrees(other), "that is the right angle in degrees: the robot works in radians")]
-        hint = next((m for wrong, m in mistakes if abs(wrap_angle(theta - wrong)) <= TOLERANCE), None)
-        if hint is None:
-            hint = f"with it the tip is at t_x = l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, not {number_text(tx)} m"
-        return False, f"θ1 = {number_text(theta)} rad: {hint}"
+                    (mirror, "that is the mirror across the y axis: it keeps t_y and flips t_x"),
+                    (-mirror, "that is the mirror across the y axis, turned: it flips t_x (and t_y)")]
+        ok, hint = _verdict(theta, other, f"{text}: l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, "
+                                          f"the other branch", mistakes, angle=True,
+                            expression="the expression (e.g. with math.acos)")
+        if ok or hint is not None:
+            return ok, hint if ok else f"{text}: {hint}"
+        degrees = next((name for angle, name in radians
+                        if _off(math.radians(theta), angle, angle=True) <= RELATIVE_TOLERANCE), None)
+        if degrees is not None:
+            return False, (f"θ1 = {number_text(theta)}: read in degrees, that is {degrees}; the robot "
+                           f"works in radians (math.radians converts)")
+        return False, f"{text}: with it the tip is at t_x = l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, " \
+                      f"not {number_text(tx)} m"
 
     return judge
 
 
-def check_other_ikm_branch(theta1, tx=lesson.IKM_TX.value, l1=lesson.L1, *, show_report=True) -> bool:
+def check_other_ikm_branch(theta1, tx=EXERCISE_TX, l1=lesson.L1, *, show_report=True) -> bool:
     r"""The joint value other than ``robot.ikm_tx(tx)`` that puts the tip at :math:`t_x` = ``tx`` [m].
 
-    Any angle of the same pose counts (θ and θ + 2πk are one posture)."""
+    Any angle of the same pose counts (θ and θ + 2πk are one posture).
+
+    Parameters
+    ----------
+    theta1 : float or None
+        The student's answer [rad]; ``None`` while not answered.
+    tx, l1 : float
+        The coordinate [m] and the link length [m].
+    show_report : bool
+        Show the report (HTML in a notebook).
+
+    Returns
+    -------
+    bool
+        True for a right answer.
+    """
     report = checkpoint_report("ikm", f"the other joint value with t_x = {number_text(tx)} m", theta1,
                                _other_branch_judge(tx, l1))
     return _finish(report, show_report)
@@ -101,7 +206,22 @@ def check_pinv_by_hand(J_pinv, theta1=math.pi / 2, l1=2.0, *, show_report=True) 
     r"""The pseudo-inverse :math:`J_t^+ = J_t^T/(J_t^TJ_t) = J_t^T/l_1^2` of the 1-DoF robot at ``theta1``.
 
     A row (1×3), a flat list of three numbers or a column count alike (the values decide);
-    the z entry must be there (0)."""
+    the z entry must be there (0).
+
+    Parameters
+    ----------
+    J_pinv : array-like or None
+        The student's three entries; ``None`` while not answered.
+    theta1, l1 : float
+        The joint value [rad] and the link length [m] of the exercise.
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+        True for a right answer.
+    """
     J = np.array([[-l1 * math.sin(theta1)], [l1 * math.cos(theta1)], [0.0]])
     expected = (J.T / l1 ** 2).ravel()
 
@@ -109,13 +229,15 @@ def check_pinv_by_hand(J_pinv, theta1=math.pi / 2, l1=2.0, *, show_report=True) 
         flat = value.ravel()
         if flat.size != 3:
             return False, f"expected the three entries of J⁺ (a 1×3 row), got {flat.size} number(s)"
-        if _close(flat, expected):
-            return True, f"J⁺ = {matrix_text(expected[None, :])}: Jᵀ divided by JᵀJ = l1² = {number_text(l1 ** 2)}"
         mistakes = [(J.ravel(), "that is Jᵀ itself: divide it by JᵀJ = l1²"),
                     (J.ravel() / l1, "divided by l1 once: JᵀJ = l1², so divide by l1²"),
                     (-expected, "the sign is flipped: J⁺ = Jᵀ / l1², and Jᵀ = l1(−sin θ1, cos θ1, 0)")]
-        hint = _first(mistakes, flat) or f"expected {matrix_text(expected[None, :])}"
-        return False, f"gave {matrix_text(flat[None, :])}: {hint}"
+        ok, hint = _verdict(flat, expected, f"J⁺ = {matrix_text(expected[None, :])}: Jᵀ divided by JᵀJ = l1² = "
+                                            f"{number_text(l1 ** 2)}", mistakes,
+                            expression="the entries as fractions")
+        if ok:
+            return True, hint
+        return False, f"gave {matrix_text(flat[None, :])}: {hint or 'J⁺ = Jᵀ/(JᵀJ): compute Jᵀ at this θ1 first'}"
 
     report = checkpoint_report("J_pinv", f"J⁺ by hand at θ1 = {number_text(theta1)} rad, l1 = {number_text(l1)} m",
                                J_pinv, judge)
@@ -124,26 +246,107 @@ def check_pinv_by_hand(J_pinv, theta1=math.pi / 2, l1=2.0, *, show_report=True) 
 
 # ---------------------------------------------------------------------- section 8: the stable range of ητ
 def check_stable_range(low, high, *, show_report=True) -> bool:
-    r"""The open interval of :math:`\eta\tau` for which :math:`\tilde t_{k+1} = (1 - \eta\tau)\tilde t_k` converges."""
+    r"""The open interval of :math:`\eta\tau` for which :math:`\tilde t_{k+1} = (1 - \eta\tau)\tilde t_k` converges.
+
+    Parameters
+    ----------
+    low, high : float or None
+        The student's interval ``(low, high)``; ``None`` while not answered.
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+        True for ``(0, 2)``.
+    """
     def judge(value):
+        if value.size != 2:
+            return False, f"expected two numbers (low, high), got {value.size}"
         lo, hi = (float(v) for v in value.ravel())
-        if _close(np.array([lo, hi]), np.array([0.0, 2.0])):
-            return True, "0 < ητ < 2: then |1 − ητ| < 1 and the error shrinks every step"
-        if _close(np.array([lo, hi]), np.array([0.0, 1.0])):
-            return False, ("(0, 1) is where the error shrinks without changing sign; for 1 < ητ < 2 it "
-                           "still shrinks, alternating its sign: |1 − ητ| < 1 is the condition")
+        mistakes = [((0.0, 1.0), "(0, 1) is where the error shrinks without changing sign; for 1 < ητ < 2 it "
+                                 "still shrinks, alternating its sign: |1 − ητ| < 1 is the condition")]
+        ok, hint = _verdict([lo, hi], [0.0, 2.0], "0 < ητ < 2: then |1 − ητ| < 1 and the error shrinks every step",
+                            mistakes, expression="the bounds exactly")
+        if ok or hint is not None:
+            return ok, hint
         if lo < 0:
             return False, f"ητ = {number_text(lo)} cannot be: η > 0 and τ > 0, and ητ ≤ 0 never shrinks the error"
         return False, f"({number_text(lo)}, {number_text(hi)}): the error shrinks exactly when |1 − ητ| < 1"
 
     answer = None if low is None or high is None else [low, high]
-    return _finish(checkpoint_report("eta_tau", "the stable range of ητ", answer, judge), show_report)
+    infinite = ("a larger gain is not always better: once ητ > 2 the factor 1 − ητ is below −1, so each step "
+                "overshoots the target by more than the error it corrects and the error grows, changing its "
+                "sign every step. Find the ητ where |1 − ητ| < 1 stops holding")
+    return _finish(checkpoint_report("eta_tau", "the stable range of ητ", answer, judge, infinite=infinite),
+                   show_report)
+
+
+def check_gain_limit(eta_tau, td=lesson.CLOSED_LOOP_TARGET, l1=lesson.L1, *, show_report=True) -> bool:
+    r"""The largest :math:`\eta\tau` for which the one-link robot's run towards ``td`` still converges:
+    its angle error shrinks by :math:`1 - \eta\tau\lVert t_d\rVert/l_1` per step, so the limit is
+    :math:`2 l_1/\lVert t_d\rVert`.
+
+    Parameters
+    ----------
+    eta_tau : float or None
+        The student's limit of ητ (no unit); ``None`` while not answered.
+    td : sequence of 3 floats
+        The target [m] (the lesson's by default).
+    l1 : float
+        The link length [m].
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+        True for a right answer.
+    """
+    rho = math.hypot(td[0], td[1])
+    expected = 2 * l1 / rho
+
+    def judge(value):
+        if value.size != 1:
+            return False, f"expected one number, the largest ητ, got {value.size} numbers"
+        x = float(value.ravel()[0])
+        mistakes = [(2.0, "2 is the limit when J J⁺ = I; this robot's angle error shrinks by "
+                          "1 − ητ‖t_d‖/l1 per step, not by 1 − ητ"),
+                    (2 * rho / l1, "the ratio is upside down: the factor is 1 − ητ‖t_d‖/l1"),
+                    (l1 / rho, "that is where the factor 1 − ητ‖t_d‖/l1 is 0 (the fastest run); it still "
+                               "converges up to where the factor reaches −1")]
+        ok, hint = _verdict(x, expected, f"ητ < 2 l1/‖t_d‖ = {number_text(expected)}: with τ = 1 ms, η up to "
+                                         f"{number_text(expected / lesson.TAU)} 1/s", mistakes,
+                            expression="the expression (e.g. 2 * l1 / math.hypot(tx, ty))")
+        return ok, hint if ok else f"ητ = {number_text(x)}: {hint or 'where is |1 − ητ‖t_d‖/l1| < 1?'}"
+
+    report = checkpoint_report("eta_tau", f"the largest ητ for t_d = ({', '.join(number_text(v) for v in td)}) m",
+                               eta_tau, judge, infinite="the one-link robot has a limit too: its angle error "
+                               "shrinks by 1 − ητ‖t_d‖/l1 per step, and that factor must stay above −1")
+    return _finish(report, show_report)
 
 
 # ---------------------------------------------------------------------- section 7: the final error off the circle
-def check_final_error(distance, td=(1.5, 1.5, 0.0), l1=lesson.L1, *, show_report=True) -> bool:
+def check_final_error(distance, td=EXERCISE_TD, l1=lesson.L1, *, show_report=True) -> bool:
     r"""The error ‖t̃‖ [m] the closed loop ends with for a target off the 1-DoF robot's circle:
-    the distance from ``td`` to the nearest point of the circle, :math:`|\,\lVert t_d\rVert - l_1|`."""
+    the distance from ``td`` to the nearest point of the circle, :math:`|\,\lVert t_d\rVert - l_1|`.
+
+    Parameters
+    ----------
+    distance : float or None
+        The student's answer [m]; ``None`` while not answered.
+    td : sequence of 3 floats
+        The target [m].
+    l1 : float
+        The link length [m].
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+        True for a right answer.
+    """
     rho = math.hypot(td[0], td[1])
     expected = math.hypot(rho - l1, td[2])
 
@@ -151,14 +354,14 @@ def check_final_error(distance, td=(1.5, 1.5, 0.0), l1=lesson.L1, *, show_report
         if value.size != 1:
             return False, f"expected one distance in m, got {value.size} numbers"
         d = float(value.ravel()[0])
-        if abs(d - expected) <= TOLERANCE * max(1.0, expected) or abs(d - expected) <= 1e-3:
-            return True, f"‖t̃‖ = {number_text(expected)} m: the tip stops at the point of its circle nearest to t_d"
         mistakes = [(rho, "that is the target's distance from the base; the tip is on the circle of radius l1"),
-                    (rho + l1, "that is the farthest point of the circle; the loop settles at the nearest"),
-                    (0.0, "the target is off the circle, so the error cannot reach 0")]
-        hint = next((m for wrong, m in mistakes if abs(d - wrong) <= 1e-3), None) or \
-            f"expected the distance from t_d to the circle of radius l1 = {number_text(l1)} m"
-        return False, f"{number_text(d)} m: {hint}"
+                    (rho + l1, "that is the farthest point of the circle; the loop settles at the nearest")]
+        if abs(d) <= RELATIVE_TOLERANCE * expected:
+            return False, f"{number_text(d)} m: the target is off the circle, so the error cannot reach 0"
+        ok, hint = _verdict(d, expected, f"‖t̃‖ = {number_text(expected)} m: the tip stops at the point of its "
+                                         f"circle nearest to t_d", mistakes,
+                            expression="the expression (e.g. with math.hypot)")
+        return ok, hint if ok else f"{number_text(d)} m: {hint or 'where on its circle does the tip stop?'}"
 
     return _finish(checkpoint_report("error", f"the final error for t_d = ({', '.join(number_text(v) for v in td)}) m",
                                      distance, judge), show_report)
