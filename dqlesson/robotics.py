@@ -1,0 +1,739 @@
+r"""Serial manipulators from a DH table and their pseudo-inverse controller, with DQ Robotics' names.
+
+Code written for DQ Robotics' Python lessons 6 and 7 ("Robot Control Basics", parts 2 and 3)
+runs on this module by changing only its imports: ``from dqlesson.robotics import *`` gives
+``DQ_SerialManipulatorDH``, ``DQ_PseudoinverseController``, ``ControlObjective`` and the
+algebra (``DQ``, ``i_``, ``vec4``, ``vec8``, ...).
+
+One link in the standard (distal) DH convention is
+
+.. math::
+    \underline{x}^{i-1}_i = \underbrace{\left(\cos\tfrac{\theta_i}{2} + \hat{k}\sin\tfrac{\theta_i}{2}\right)}_{\text{rot}_z(\theta_i)}
+    \underbrace{\left(1 + \tfrac12\varepsilon\hat{k}d_i\right)}_{\text{trans}_z(d_i)}
+    \underbrace{\left(1 + \tfrac12\varepsilon\hat{\imath}a_i\right)}_{\text{trans}_x(a_i)}
+    \underbrace{\left(\cos\tfrac{\alpha_i}{2} + \hat{\imath}\sin\tfrac{\alpha_i}{2}\right)}_{\text{rot}_x(\alpha_i)},
+
+with :math:`\theta_i = \theta_{\mathrm{DH},i} + q_i` for a revolute joint and
+:math:`d_i = d_{\mathrm{DH},i} + q_i` for a prismatic one. The pose is the product of the links,
+:math:`\underline{x} = \prod_{i=1}^n \underline{x}^{i-1}_i`, and column i of the pose Jacobian is
+:math:`\mathrm{vec}_8\big(\tfrac12\,\underline{x}^0_{i-1}\,\underline{w}\,(\underline{x}^0_{i-1})^*\,\underline{x}\big)`
+with :math:`\underline{w} = \hat{k}` (revolute) or :math:`\varepsilon\hat{k}` (prismatic).
+
+The lesson 6 robot at the lesson's joint values:
+
+>>> robot = planar_robot_dh([1, 1, 1])
+>>> x = robot.fkm([-0.1, 0.55, -1.02])
+>>> translation(x)
+2.73735i - 0.2045j
+>>> J = robot.pose_jacobian([-0.1, 0.55, -1.02])
+>>> robot.translation_jacobian(J, x).round(4)
+array([[0.    , 0.    , 0.    ],
+       [0.2045, 0.1047, 0.5396],
+       [2.7374, 1.7423, 0.8419],
+       [0.    , 0.    , 0.    ]])
+
+Floats give numpy arrays; sympy symbols give sympy matrices (see :class:`DQ_SerialManipulatorDH`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import enum
+import functools
+import numbers
+
+import numpy as np
+import sympy
+
+from . import argcheck, symbolic
+from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
+from .dq import __all__ as _dq_all
+from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation, vec4, vec8
+from .kinematics import pseudo_inverse
+
+__all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
+           "translation_jacobian", "rotation_jacobian", "frame_translations", "ControlObjective",
+           "DQ_PseudoinverseController", "PseudoinverseRun", "pseudoinverse_control_run"]
+
+#: The joint types of a DH table's fifth row (DQ Robotics' Python takes the numbers 0 and 1).
+JOINT_ROTATIONAL = 0
+JOINT_PRISMATIC = 1
+_JOINT_NAMES = {JOINT_ROTATIONAL: "revolute", JOINT_PRISMATIC: "prismatic"}
+_DH_ROWS = ("theta", "d", "a", "alpha", "type")
+_Q_UNIT = " (rad for a revolute joint, m for a prismatic one)"
+
+
+# ---------------------------------------------------------------------- one DH link
+def _exact(value):
+    """A number as sympy sees it best: whole floats become Integers (1.0 -> 1), the rest stays."""
+    if isinstance(value, sympy.Basic):
+        return value
+    value = float(value)
+    return sympy.Integer(int(value)) if value.is_integer() else sympy.Float(value)
+
+
+def dh_link(theta, d, a, alpha) -> DQ:
+    r"""The pose of one standard DH link, rot_z(θ) · trans_z(d) · trans_x(a) · rot_x(α), as a unit DQ.
+
+    Parameters
+    ----------
+    theta, alpha : float or sympy expression
+        Rotations about z and about the new x [rad].
+    d, a : float or sympy expression
+        Translations along z and along the new x [m].
+
+    Returns
+    -------
+    DQ
+        Float coefficients for numbers, sympy ones when any argument is symbolic.
+
+    >>> dh_link(0.0, 0.0, 1.0, 0.0)                 # a link of length 1 along x
+    1 + E*(0.5i)
+    >>> t = sympy.Symbol('theta1', real=True)
+    >>> dh_link(t, 0, 1, 0)
+    cos(theta1/2) + sin(theta1/2)*k + E*(cos(theta1/2)/2*i + sin(theta1/2)/2*j)
+    """
+    values = (theta, d, a, alpha)
+    if any(symbolic.is_symbolic(v) for v in values):
+        theta, d, a, alpha = (_exact(v) for v in values)
+    else:
+        theta, d, a, alpha = (argcheck.check_real(v, name, meaning) for v, name, meaning in
+                              zip(values, _DH_ROWS, ("rad", "m", "m", "rad")))
+    f = symbolic.functions_for(theta, alpha)
+    rot_z = f.cos(theta / 2) + k_ * f.sin(theta / 2)
+    rot_x = f.cos(alpha / 2) + i_ * f.sin(alpha / 2)
+    x = rot_z * (1 + E_ * k_ * (d / 2)) * (1 + E_ * i_ * (a / 2)) * rot_x
+    x._unit = True
+    return x
+
+
+# ---------------------------------------------------------------------- the serial manipulator
+def _check_dh(dh):
+    """The DH table as an array (5, n): float, or object (sympy entries) when any entry is symbolic."""
+    if isinstance(dh, (str, bytes)) or dh is None:
+        raise TypeError(f"dh must be a 5×n table (rows theta, d, a, alpha, type), got {dh!r}")
+    table = np.array(sympy.Matrix(dh).tolist() if isinstance(dh, sympy.MatrixBase) else dh, dtype=object)
+    if table.ndim != 2 or table.shape[0] != 5 or table.shape[1] < 1:
+        raise ValueError(f"dh must be a 5×n table with n >= 1 joints (rows theta [rad], d [m], a [m], alpha [rad], "
+                         f"type 0 = revolute or 1 = prismatic), got shape {np.shape(table)}")
+    for j, kind in enumerate(table[4]):
+        if symbolic.is_symbolic(kind) or isinstance(kind, (bool, np.bool_)) or not isinstance(kind, numbers.Real) \
+                or kind not in _JOINT_NAMES:
+            raise ValueError(f"dh[4, {j}] (the type of joint {j + 1}) must be {JOINT_ROTATIONAL} (revolute) or "
+                             f"{JOINT_PRISMATIC} (prismatic), got {kind!r}")
+    geometry = table[:4]
+    if any(symbolic.is_symbolic(v) for v in geometry.ravel()):
+        return np.vstack([geometry, table[4:].astype(int)]), True
+    for row, name in enumerate(_DH_ROWS[:4]):
+        for j, v in enumerate(geometry[row]):
+            argcheck.check_real(v, f"dh[{row}, {j}]", f"{name} of joint {j + 1}")
+    return table.astype(float), False
+
+
+class DQ_SerialManipulatorDH:
+    r"""A serial manipulator from a standard DH table (DQ Robotics' class of the same name).
+
+    Parameters
+    ----------
+    dh : array (5, n)
+        Rows θ [rad], d [m], a [m], α [rad] and the joint type (0 = :data:`JOINT_ROTATIONAL`,
+        1 = :data:`JOINT_PRISMATIC`); one column per joint. Numbers or sympy expressions.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For a table of another shape, a joint type other than 0 or 1, or a non-finite entry.
+
+    Joint values ``q`` (n,) may be floats (results are floats: :meth:`fkm` a DQ,
+    :meth:`pose_jacobian` a numpy array) or sympy expressions (a symbolic DQ and a sympy Matrix).
+
+    >>> robot = DQ_SerialManipulatorDH([[0, 0], [0, 0.2], [1, 0], [0, 0], [0, 1]])   # revolute, then prismatic
+    >>> robot.get_dim_configuration_space()
+    2
+    >>> robot.fkm([0.0, 0.5])
+    1 + E*(0.5i + 0.35k)
+    >>> robot.pose_jacobian([0.0, 0.5]).round(3)
+    array([[ 0.   ,  0.   ],
+           [ 0.   ,  0.   ],
+           [ 0.   ,  0.   ],
+           [ 0.5  ,  0.   ],
+           [-0.175,  0.   ],
+           [ 0.   ,  0.   ],
+           [ 0.25 ,  0.   ],
+           [ 0.   ,  0.5  ]])
+    """
+
+    def __init__(self, dh):
+        self._dh, self._symbolic = _check_dh(dh)
+
+    # DQ Robotics' accessors
+    def get_dim_configuration_space(self) -> int:
+        """The number of joints n."""
+        return self._dh.shape[1]
+
+    def get_thetas(self):
+        """The θ row of the DH table (n,) [rad]."""
+        return self._dh[0].copy()
+
+    def get_ds(self):
+        """The d row of the DH table (n,) [m]."""
+        return self._dh[1].copy()
+
+    def get_as(self):
+        """The a row of the DH table (n,) [m]."""
+        return self._dh[2].copy()
+
+    def get_alphas(self):
+        """The α row of the DH table (n,) [rad]."""
+        return self._dh[3].copy()
+
+    def get_types(self):
+        """The joint types (n,): 0 revolute, 1 prismatic."""
+        return self._dh[4].astype(int)
+
+    @property
+    def dh(self):
+        """A copy of the DH table (5, n)."""
+        return self._dh.copy()
+
+    def __repr__(self):
+        kinds = ", ".join(_JOINT_NAMES[int(k)] for k in self._dh[4])
+        return f"DQ_SerialManipulatorDH({self.get_dim_configuration_space()} joints: {kinds})"
+
+    # ------------------------------------------------------------------ kinematics
+    def _joint_values(self, q):
+        n = self.get_dim_configuration_space()
+        if isinstance(q, sympy.MatrixBase) or (np.ndim(q) > 0 and any(symbolic.is_symbolic(v) for v in
+                                                                        np.asarray(q, dtype=object).ravel())):
+            values = list(sympy.Matrix(q)) if isinstance(q, sympy.MatrixBase) else list(np.asarray(q, dtype=object).ravel())
+            if len(values) != n:
+                raise ValueError(f"q must have {n} value(s){_Q_UNIT}, got {len(values)}: {q!r}")
+            return values
+        return list(argcheck.check_vector(q, n, "q", _Q_UNIT))
+
+    def _check_ith(self, ith):
+        n = self.get_dim_configuration_space()
+        return n - 1 if ith is None else argcheck.check_count(ith, "ith (the last link, counted from 0)", 0, n - 1)
+
+    def _links(self, q, count):
+        """The poses of links 1 .. count (DQs) at joint values ``q``."""
+        poses = []
+        for j in range(count):
+            theta, d, a, alpha, kind = self._dh[:, j]
+            if kind == JOINT_PRISMATIC:
+                d = d + q[j]
+            else:
+                theta = theta + q[j]
+            poses.append(dh_link(theta, d, a, alpha))
+        return poses
+
+    def _frames(self, q, count):
+        """x^0_0 = 1, x^0_1, ..., x^0_count (simplified link by link for symbols)."""
+        x = DQ(1)
+        frames = [x]
+        for link in self._links(q, count):
+            x = x * link
+            if x.is_symbolic:
+                x = symbolic.simplify_dq(x)
+            x._unit = True
+            frames.append(x)
+        return frames
+
+    def fkm(self, q, ith=None) -> DQ:
+        r"""The pose :math:`\underline{x}^0_n` (or, with ``ith``, the pose of link ``ith + 1``, counted
+        from 0 as DQ Robotics does: ``fkm(q, 0)`` is the first link's pose).
+
+        Parameters
+        ----------
+        q : sequence of n floats or sympy expressions
+            Joint values, in the order of the table's columns [rad or m].
+        ith : int, optional
+            The last link included, 0 … n−1 (default n−1: the whole chain).
+
+        Returns
+        -------
+        DQ
+        """
+        q = self._joint_values(q)
+        return self._frames(q, self._check_ith(ith) + 1)[-1]
+
+    def pose_jacobian(self, q, ith=None):
+        r"""The pose Jacobian :math:`\partial\,\mathrm{vec}_8(\underline{x})/\partial q`, shape (8, ith + 1).
+
+        Column i is :math:`\mathrm{vec}_8\big(\tfrac12\,\underline{x}^0_{i-1}\,\underline{w}_i\,
+        (\underline{x}^0_{i-1})^*\,\underline{x}\big)`, :math:`\underline{w}_i = \hat{k}` for a
+        revolute joint and :math:`\varepsilon\hat{k}` for a prismatic one. Rows follow ``vec8``
+        (1, î, ĵ, k̂, ε, εî, εĵ, εk̂), columns the joints. A numpy array for floats, a sympy
+        Matrix for symbols.
+        """
+        q = self._joint_values(q)
+        count = self._check_ith(ith) + 1
+        frames = self._frames(q, count)
+        x = frames[-1]
+        columns = []
+        for j in range(count):
+            w = E_ * k_ if self._dh[4, j] == JOINT_PRISMATIC else k_
+            column = frames[j] * w * conj(frames[j]) * x / 2
+            columns.append(symbolic.simplify_dq(column).vec8() if column.is_symbolic else column.vec8())
+        if any(isinstance(c, sympy.MatrixBase) for c in columns):
+            return sympy.Matrix.hstack(*(sympy.Matrix(c) for c in columns))
+        return np.column_stack(columns)
+
+    @staticmethod
+    def translation_jacobian(pose_jacobian, x):
+        """:func:`translation_jacobian` (DQ Robotics has it as a method too)."""
+        return translation_jacobian(pose_jacobian, x)
+
+    @staticmethod
+    def rotation_jacobian(pose_jacobian):
+        """:func:`rotation_jacobian` (DQ Robotics has it as a method too)."""
+        return rotation_jacobian(pose_jacobian)
+
+
+def _check_pose_jacobian(J):
+    if isinstance(J, sympy.MatrixBase):
+        shape = J.shape
+    else:
+        J = argcheck._array(J, "pose_jacobian", "")
+        shape = J.shape
+    if len(shape) != 2 or shape[0] != 8:
+        raise ValueError(f"pose_jacobian must be an 8×n pose Jacobian (rows vec8: 1, i, j, k, E, Ei, Ej, Ek), "
+                         f"got shape {shape}")
+    return J
+
+
+def rotation_jacobian(pose_jacobian):
+    r"""The rotation Jacobian :math:`J_r`, the top four rows of the pose Jacobian (4, n).
+
+    :math:`\mathrm{vec}_4(\dot{r}) = J_r\dot q`, rows 1, î, ĵ, k̂.
+
+    >>> J = planar_robot_dh([1, 1]).pose_jacobian([0.0, 0.0])
+    >>> rotation_jacobian(J)
+    array([[0. , 0. ],
+           [0. , 0. ],
+           [0. , 0. ],
+           [0.5, 0.5]])
+    """
+    return _check_pose_jacobian(pose_jacobian)[:4, :]
+
+
+def translation_jacobian(pose_jacobian, x):
+    r"""The translation Jacobian :math:`J_t = 2\big[\overset{-}{H}_4(P(\underline x)^*)J_D + \overset{+}{H}_4(D(\underline x))C_4J_P\big]`, shape (4, n).
+
+    From :math:`t = 2D(\underline x)P(\underline x)^*`, with :math:`J_P`, :math:`J_D` the top and
+    bottom four rows of the pose Jacobian. Rows 1, î, ĵ, k̂ (the first is always zero).
+
+    Parameters
+    ----------
+    pose_jacobian : array (8, n)
+        :meth:`DQ_SerialManipulatorDH.pose_jacobian` at the same joint values.
+    x : DQ
+        The pose there (:meth:`DQ_SerialManipulatorDH.fkm`).
+
+    Returns
+    -------
+    array (4, n)
+        A sympy Matrix when either argument is symbolic.
+    """
+    J = _check_pose_jacobian(pose_jacobian)
+    if not isinstance(x, DQ):
+        raise TypeError(f"x must be the pose (a DQ) at which pose_jacobian was computed, got {x!r}")
+    H_minus, H_plus, C = haminus4(conj(x.P())), hamiplus4(x.D()), C4()
+    if isinstance(J, sympy.MatrixBase) or x.is_symbolic:
+        J, H_minus, H_plus, C = (sympy.Matrix(m) for m in (J, H_minus, H_plus, C))
+        return (2 * (H_minus * J[4:, :] + H_plus * C * J[:4, :])).applyfunc(symbolic.combine_angles)
+    return 2 * (H_minus @ J[4:, :] + H_plus @ C @ J[:4, :])
+
+
+def planar_robot_dh(lengths) -> DQ_SerialManipulatorDH:
+    """A planar arm of revolute joints about z with links of the given lengths (θ = d = α = 0, a = l_i).
+
+    ``planar_robot_dh([1, 1, 1])`` is lesson 6's robot, ``planar_robot_dh([1] * 7)`` lesson 7's.
+
+    Parameters
+    ----------
+    lengths : sequence of n positive floats (or sympy symbols) [m]
+
+    >>> planar_robot_dh([1, 1, 1]).dh
+    array([[0., 0., 0.],
+           [0., 0., 0.],
+           [1., 1., 1.],
+           [0., 0., 0.],
+           [0., 0., 0.]])
+    """
+    if isinstance(lengths, (str, bytes)) or np.ndim(lengths) != 1 or len(lengths) == 0:
+        raise ValueError(f"lengths must be a sequence of n >= 1 link lengths in m, got {lengths!r}")
+    lengths = [l if symbolic.is_symbolic(l) else argcheck.check_positive(l, f"lengths[{j}]", "a link length in m")
+               for j, l in enumerate(lengths)]
+    n = len(lengths)
+    return DQ_SerialManipulatorDH([[0] * n, [0] * n, lengths, [0] * n, [JOINT_ROTATIONAL] * n])
+
+
+def frame_translations(robot, q) -> np.ndarray:
+    """The translations (x, y, z) [m] of the base and of each link's frame, shape (n + 1, 3), for drawing.
+
+    >>> frame_translations(planar_robot_dh([1, 1]), [0.0, np.pi / 2]).round(12)
+    array([[0., 0., 0.],
+           [1., 0., 0.],
+           [1., 1., 0.]])
+    """
+    _check_robot(robot)
+    q = robot._joint_values(q)
+    frames = robot._frames(q, robot.get_dim_configuration_space())
+    return np.array([translation(x).vec3() for x in frames], dtype=float)
+
+
+def _check_robot(robot):
+    if not isinstance(robot, DQ_SerialManipulatorDH):
+        raise TypeError(f"robot must be a DQ_SerialManipulatorDH, got {robot!r}")
+    if robot._symbolic:
+        raise ValueError("robot must have a numeric DH table here (its table holds sympy symbols)")
+    return robot
+
+
+# ---------------------------------------------------------------------- the controller
+class ControlObjective(enum.Enum):
+    """What the controller steers: the translation (vec4 t), the rotation (vec4 r) or the pose (vec8 x)."""
+
+    Translation = "Translation"
+    Rotation = "Rotation"
+    Pose = "Pose"
+
+
+_REFERENCE_SIZE = {ControlObjective.Translation: 4, ControlObjective.Rotation: 4, ControlObjective.Pose: 8}
+_REFERENCE_FORM = {ControlObjective.Translation: "vec4(t_d) of a pure quaternion t_d (real part 0)",
+                   ControlObjective.Rotation: "vec4(r_d) of a unit quaternion r_d",
+                   ControlObjective.Pose: "vec8(x_d) of a unit dual quaternion x_d"}
+#: How far a task reference may be from its kind (a pure or unit (dual) quaternion).
+REFERENCE_TOLERANCE = 1e-6
+
+
+def _check_objective(objective):
+    if not isinstance(objective, ControlObjective):
+        raise TypeError(f"objective must be ControlObjective.Translation, ControlObjective.Rotation or "
+                        f"ControlObjective.Pose, got {objective!r}")
+    return objective
+
+
+def _check_reference(objective, reference):
+    """The task reference as a float array (4,) or (8,), checked to be of the objective's kind."""
+    size = _REFERENCE_SIZE[objective]
+    if isinstance(reference, DQ):
+        reference = reference.vec8() if size == 8 else reference.vec4()
+    array = argcheck._array(reference, "task_reference", "")
+    if array.size != size:
+        raise ValueError(f"task_reference for ControlObjective.{objective.name} must be "
+                         f"{_REFERENCE_FORM[objective]}, {size} numbers; got {array.size}: {reference!r}")
+    y = np.array(argcheck.check_vector(array, size, "task_reference"))
+    tol = REFERENCE_TOLERANCE
+    if objective is ControlObjective.Translation and abs(y[0]) > tol:
+        raise ValueError(f"task_reference for ControlObjective.Translation must be {_REFERENCE_FORM[objective]}; "
+                         f"its real part (first entry) is {y[0]!r}, not 0")
+    if objective is not ControlObjective.Translation:
+        norm = float(np.linalg.norm(y[:4]))
+        if abs(norm - 1) > tol:
+            raise ValueError(f"task_reference for ControlObjective.{objective.name} must be "
+                             f"{_REFERENCE_FORM[objective]}; its primary part has norm {norm!r}, not 1")
+    if objective is ControlObjective.Pose and abs(float(y[:4] @ y[4:])) > tol:
+        raise ValueError(f"task_reference for ControlObjective.Pose must be {_REFERENCE_FORM[objective]}; "
+                         f"vec4(P)·vec4(D) is {float(y[:4] @ y[4:])!r}, not 0")
+    return y
+
+
+class DQ_PseudoinverseController:
+    r"""DQ Robotics' pseudo-inverse task-space controller: :math:`u = -\eta J^{+}_\lambda\,(y(q) - y_d)`.
+
+    The pairs (task variable y, Jacobian J) are: translation (vec4 t, :math:`J_t`), rotation
+    (vec4 r, :math:`J_r`), pose (vec8 x, :math:`J_{\underline x}`). :math:`J^{+}_\lambda` is
+    :func:`dqlesson.kinematics.pseudo_inverse`: the Moore–Penrose inverse for λ = 0, else
+    :math:`(J^TJ + \lambda^2 I)^{-1}J^T`.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        With a numeric DH table.
+
+    >>> robot = planar_robot_dh([1, 1, 1])
+    >>> controller = DQ_PseudoinverseController(robot)
+    >>> controller.set_control_objective(ControlObjective.Translation)
+    >>> controller.set_gain(5.0)
+    >>> controller.set_damping(0.0)
+    >>> u = controller.compute_setpoint_control_signal([-0.4, 1.71, 0.85], vec4(1.25 * i_ + 1.25 * j_))
+    >>> u.round(4)
+    array([-1.458 , -0.6689,  0.1464])
+    >>> controller.get_last_error_signal().round(4)
+    array([ 0.    , -0.6268,  0.1582,  0.    ])
+    """
+
+    def __init__(self, robot):
+        self._robot = _check_robot(robot)
+        self._objective = None
+        self._gain = None
+        self._damping = 0.0
+        self._last_error = None
+
+    def set_control_objective(self, objective):
+        """``ControlObjective.Translation``, ``.Rotation`` or ``.Pose``."""
+        self._objective = _check_objective(objective)
+
+    def get_control_objective(self):
+        return self._objective
+
+    def set_gain(self, gain):
+        """The gain η > 0 [1/s]."""
+        self._gain = argcheck.check_positive(gain, "gain", "the controller gain eta in 1/s")
+
+    def get_gain(self):
+        return self._gain
+
+    def set_damping(self, damping):
+        """The damping λ ≥ 0 of the pseudo-inverse (0: the plain Moore–Penrose inverse)."""
+        self._damping = argcheck.check_nonnegative(damping, "damping", "lambda of the damped pseudo-inverse")
+
+    def get_damping(self):
+        return self._damping
+
+    def is_set(self) -> bool:
+        """True once an objective and a gain are set."""
+        return self._objective is not None and self._gain is not None
+
+    def _require_set(self):
+        if self._objective is None:
+            raise RuntimeError("set the control objective first: set_control_objective(ControlObjective.Translation "
+                               "| Rotation | Pose)")
+        if self._gain is None:
+            raise RuntimeError("set the gain first: set_gain(eta) with eta > 0")
+
+    def get_task_variable(self, q):
+        """y(q): vec4(t), vec4(r) or vec8(x), as the objective asks, shape (4,) or (8,)."""
+        self._require_set()
+        return _task(self._objective, self._robot.fkm(q))
+
+    def get_jacobian(self, q):
+        """The objective's Jacobian at ``q``: J_t (4, n), J_r (4, n) or the pose Jacobian (8, n)."""
+        self._require_set()
+        return _task_jacobian(self._objective, self._robot.pose_jacobian(q), self._robot.fkm(q))
+
+    def compute_setpoint_control_signal(self, q, task_reference):
+        r"""The joint velocities :math:`u = -\eta J^{+}_\lambda\,\tilde y` (n,) [rad/s or m/s].
+
+        Parameters
+        ----------
+        q : sequence of n floats
+            Joint values [rad or m].
+        task_reference : array (4,) or (8,), or a DQ
+            ``vec4(t_d)`` (translation), ``vec4(r_d)`` (rotation) or ``vec8(x_d)`` (pose).
+
+        Raises
+        ------
+        RuntimeError
+            Before the objective or the gain is set.
+        ValueError
+            For a reference of the wrong size or kind (the error names the form expected).
+        """
+        self._require_set()
+        y_d = _check_reference(self._objective, task_reference)
+        x, J = self._robot.fkm(q), self._robot.pose_jacobian(q)
+        error = _task(self._objective, x) - y_d
+        u = -self._gain * (pseudo_inverse(_task_jacobian(self._objective, J, x), self._damping) @ error)
+        self._last_error = error
+        return u
+
+    def get_last_error_signal(self):
+        """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
+        if self._last_error is None:
+            raise RuntimeError("no control signal computed yet: call compute_setpoint_control_signal first")
+        return self._last_error.copy()
+
+
+def _task(objective, x):
+    if objective is ControlObjective.Translation:
+        return vec4(translation(x))
+    if objective is ControlObjective.Rotation:
+        return vec4(x.P())
+    return vec8(x)
+
+
+def _task_jacobian(objective, J, x):
+    if objective is ControlObjective.Translation:
+        return translation_jacobian(J, x)
+    if objective is ControlObjective.Rotation:
+        return rotation_jacobian(J)
+    return J
+
+
+# ---------------------------------------------------------------------- whole runs, batched
+@functools.lru_cache(maxsize=None)
+def _product_tensors():
+    """T8 (8, 8, 8) with vec8(a b) = Σ_k a_k T8[k] vec8(b), and T4± (4, 4, 4) for H±4: the DQ algebra's
+    own matrices (``hamiplus8``, ``hamiplus4``, ``haminus4``) of the basis elements, so that
+    arrays of coefficients multiply exactly as DQs do."""
+    basis8 = np.eye(8)
+    T8 = np.stack([hamiplus8(DQ(e)) for e in basis8])
+    T4p = np.stack([hamiplus4(DQ(e)) for e in basis8[:4, :4]])
+    T4m = np.stack([haminus4(DQ(e)) for e in basis8[:4, :4]])
+    return T8, T4p, T4m
+
+
+def _mul(a, b):
+    """The product of dual quaternions given as coefficient arrays (..., 8)."""
+    return np.einsum("...k,kij,...j->...i", a, _product_tensors()[0], b)
+
+
+_CONJ8 = np.array([1.0, -1, -1, -1, 1, -1, -1, -1])
+
+
+def _factor(shape, entries):
+    out = np.zeros((*shape, 8))
+    for index, value in entries.items():
+        out[..., index] = value
+    return out
+
+
+def _batch_kinematics(dh, Q):
+    """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only."""
+    theta, d, a, alpha, kind = dh
+    prismatic = kind == JOINT_PRISMATIC
+    theta = theta + np.where(prismatic, 0.0, Q)
+    d = d + np.where(prismatic, Q, 0.0)
+    shape = Q.shape
+    links = _mul(_mul(_mul(_factor(shape, {0: np.cos(theta / 2), 3: np.sin(theta / 2)}),
+                           _factor(shape, {0: 1.0, 7: d / 2})),
+                      _factor(shape, {0: 1.0, 5: a / 2})),
+                 _factor(shape, {0: np.cos(alpha / 2), 1: np.sin(alpha / 2)}))
+    frames = [_factor(shape[:1], {0: 1.0})]
+    for j in range(shape[1]):
+        frames.append(_mul(frames[-1], links[:, j]))
+    before = np.stack(frames[:-1], axis=1)                      # x^0_{i-1}: (B, n, 8)
+    x = frames[-1]
+    w = np.zeros((shape[1], 8))
+    w[np.arange(shape[1]), np.where(prismatic, 7, 3)] = 1.0      # k or E k
+    columns = _mul(_mul(_mul(before, w), before * _CONJ8), x[:, None, :]) / 2
+    return x, np.swapaxes(columns, 1, 2)
+
+
+def _batch_task(objective, x, J):
+    """Task variables (B, m) and their Jacobians (B, m, n) from poses (B, 8) and pose Jacobians (B, 8, n)."""
+    if objective is ControlObjective.Pose:
+        return x, J
+    if objective is ControlObjective.Rotation:
+        return x[:, :4], J[:, :4, :]
+    _, T4p, T4m = _product_tensors()
+    H_minus = np.einsum("...k,kij->...ij", x[:, :4] * _CONJ8[:4], T4m)   # H-4(P*)
+    H_plus = np.einsum("...k,kij->...ij", x[:, 4:], T4p)                 # H+4(D)
+    t = 2 * np.einsum("...ij,...j->...i", H_minus, x[:, 4:])           # vec4(2 D P*)
+    Jt = 2 * (H_minus @ J[:, 4:, :] + H_plus @ (_CONJ8[:4, None] * J[:, :4, :]))
+    return t, Jt
+
+
+@dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
+class PseudoinverseRun:
+    """A run (or B runs) of the pseudo-inverse controller over a fixed horizon.
+
+    For one damping: ``time`` (N,) [s]; ``q`` (N, n) the joint values each step used; ``u`` (N, n)
+    the control signals; ``error`` (N, m) the task errors ỹ = y(q) − y_d (m = 4, or 8 for the
+    pose); ``error_norm`` and ``control_norm`` (N,) their Euclidean norms; ``q_final`` (n,) the
+    joint values after the last step (q + τu). For B dampings every array but ``time`` has a
+    leading axis B, and :meth:`run` gives run b alone.
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    u: np.ndarray
+    error: np.ndarray
+    error_norm: np.ndarray
+    control_norm: np.ndarray
+    q_final: np.ndarray
+    objective: ControlObjective
+    task_reference: np.ndarray
+    gain: float
+    damping: float | np.ndarray
+    tau: float
+
+    @property
+    def batched(self) -> bool:
+        """True for B runs (dampings of shape (B,))."""
+        return np.ndim(self.damping) == 1
+
+    @property
+    def size(self) -> int:
+        """The number of runs B (1 for a single run)."""
+        return len(self.damping) if self.batched else 1
+
+    def run(self, b) -> "PseudoinverseRun":
+        """Run ``b`` of a batch, as the single run with its damping returns it."""
+        b = argcheck.check_count(b, "run index", -self.size, self.size - 1) % self.size
+        if not self.batched:
+            return self
+        pick = {name: getattr(self, name)[b] for name in ("q", "u", "error", "error_norm", "control_norm",
+                                                           "q_final")}
+        return dataclasses.replace(self, **pick, damping=float(self.damping[b]))
+
+
+def _steps(tau, horizon):
+    """The number of steps of the lessons' loop ``for time in 0, tau, ..., horizon``."""
+    return int(np.floor(horizon / tau + 1e-9)) + 1
+
+
+def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=0.01, horizon=1.0):
+    r"""The lessons' control loop: for each time 0, τ, …, T: u = −η J⁺_λ ỹ(q); q ← q + τu.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        With a numeric DH table (n joints).
+    q0 : sequence of n floats
+        The initial joint values [rad or m].
+    task_reference : array (4,) or (8,), or a DQ
+        ``vec4(t_d)``, ``vec4(r_d)`` or ``vec8(x_d)``, as the objective asks.
+    objective : ControlObjective
+    gain : float
+        η > 0 [1/s].
+    damping : float or array (B,)
+        λ ≥ 0; an array runs B controllers at once (one per damping).
+    tau : float
+        The time step τ > 0 [s].
+    horizon : float
+        T ≥ 0 [s]; there are N = ⌊T/τ⌋ + 1 steps (101 for τ = 0.01 s, T = 1 s).
+
+    Returns
+    -------
+    PseudoinverseRun
+
+    Raises
+    ------
+    TypeError, ValueError
+        For an argument of the wrong type, shape or range (the message names it).
+
+    >>> run = pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), [-0.4, 1.71, 0.85],
+    ...                                 vec4(1.25 * i_ + 1.25 * j_), ControlObjective.Translation, gain=5.0)
+    >>> len(run.time), translation(planar_robot_dh([1, 1, 1]).fkm(run.q_final)).vec3().round(4)
+    (101, array([1.2465, 1.2509, 0.    ]))
+    """
+    _check_robot(robot)
+    objective = _check_objective(objective)
+    n = robot.get_dim_configuration_space()
+    q0 = np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT))
+    y_d = _check_reference(objective, task_reference)
+    gain = argcheck.check_positive(gain, "gain", "the controller gain eta in 1/s")
+    tau = argcheck.check_positive(tau, "tau", "the time step in s")
+    horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
+    batched = np.ndim(damping) == 1
+    dampings = argcheck.check_batch(damping, None, "damping", " (lambda of the damped pseudo-inverse)", low=0.0,
+                                    allow_equal=True)
+    steps = _steps(tau, horizon)
+    B = len(dampings)
+    q = np.tile(q0, (B, 1))
+    qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
+    for k in range(steps):
+        x, J = _batch_kinematics(robot._dh, q)
+        y, Jy = _batch_task(objective, x, J)
+        error = y - y_d
+        u = -gain * np.einsum("bij,bj->bi", pseudo_inverse(Jy, dampings), error)
+        qs[:, k], us[:, k], errors[:, k] = q, u, error
+        q = q + tau * u
+    result = dict(q=qs, u=us, error=errors, error_norm=np.linalg.norm(errors, axis=-1),
+                  control_norm=np.linalg.norm(us, axis=-1), q_final=q)
+    if not batched:
+        result = {name: value[0] for name, value in result.items()}
+    return PseudoinverseRun(time=np.arange(steps) * tau, **result, objective=objective, task_reference=y_d,
+                            gain=gain, damping=dampings if batched else float(dampings[0]), tau=tau)
