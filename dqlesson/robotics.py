@@ -427,7 +427,7 @@ def _check_reference(objective, reference):
     tol = REFERENCE_TOLERANCE
     if objective is ControlObjective.Translation and abs(y[0]) > tol:
         raise ValueError(f"task_reference for ControlObjective.Translation must be {_REFERENCE_FORM[objective]}; "
-                         f"its real part (first entry) is {y[0]!r}, not 0")
+                         f"its real part (first entry) is {float(y[0])!r}, not 0")
     if objective is not ControlObjective.Translation:
         norm = float(np.linalg.norm(y[:4]))
         if abs(norm - 1) > tol:

@@ -71,6 +71,41 @@ def exact_damped_control(J, error, gain, damping):
         return np.array(u.tolist(), dtype=float).ravel()
 
 
+def kept_singular_values(J):
+    s = np.linalg.svd(J, compute_uv=False)
+    return s[s > max(J.shape) * s[0] * np.finfo(float).eps]
+
+
+def svd_rounding(J, error, gain):
+    """4x the first-order rounding of u = -gain J^+ e that any backward-stable method has (the problem's own):
+    eps sigma_1 / sigma_r^2 ||e|| gain over the singular values above max(m, n) eps sigma_1 [rad/s]."""
+    kept = kept_singular_values(J)
+    return 4 * np.finfo(float).eps * kept[0] / kept[-1] ** 2 * np.linalg.norm(error) * gain if kept.size else 0.0
+
+
+def inverse_rounding(J, error, gain, damping):
+    """4x the first-order rounding of the wheel's damped law, which inverts A = J^T J + lambda^2 I:
+    eps cond(A) ||A^-1|| ||J^T e|| gain, with ||A^-1|| <= 1/lambda^2 [rad/s]."""
+    A = J.T @ J + damping ** 2 * np.eye(J.shape[1])
+    return 4 * np.finfo(float).eps * np.linalg.cond(A) * np.linalg.norm(J.T @ error) * gain / damping ** 2
+
+
+def assert_equals_the_wheel(u, wheel_u, J, error, wheel_error, gain, damping, exact=False):
+    """u equals the wheel's to 1e-12 of max(1, max|u|), or, where that is larger, to what the rounding of the
+    wheel's method gives: the problem's own (svd_rounding), its inverse's (inverse_rounding, damped), and the last
+    bits by which the two errors differ (e is y - y_d, e.g. 1e-4 = 7.0001 - 7), through gain ||J^+|| <= gain /
+    sigma_r. With ``exact`` (damped only) u also equals the law evaluated in 50 digits to 1e-12 of max(1, max|u|)
+    or to the problem's own rounding."""
+    floor = TOL * max(1.0, np.abs(wheel_u).max())
+    own = svd_rounding(J, error, gain)
+    kept = kept_singular_values(J)
+    through_error = 4 * gain * np.linalg.norm(error - wheel_error) / kept[-1] if kept.size else 0.0
+    wheel = own + through_error + (inverse_rounding(J, error, gain, damping) if damping > 0 else 0.0)
+    np.testing.assert_allclose(u, wheel_u, atol=max(floor, wheel), rtol=0)
+    if exact and damping > 0:
+        np.testing.assert_allclose(u, exact_damped_control(J, error, gain, damping), atol=max(floor, own), rtol=0)
+
+
 @pytest.mark.parametrize("damping", [0.0, 0.05, 1.0])
 @pytest.mark.parametrize("objective,wheel_objective", OBJECTIVES)
 @pytest.mark.parametrize("seed,n", CASES[::3])
@@ -89,17 +124,8 @@ def test_controller_equals_the_wheel(seed, n, objective, wheel_objective, dampin
         c.set_damping(damping)
     u, wu = ours.compute_setpoint_control_signal(q, reference), wheel.compute_setpoint_control_signal(q, reference)
     np.testing.assert_allclose(ours.get_last_error_signal(), wheel.get_last_error_signal(), atol=TOL, rtol=0)
-    scale = max(1.0, np.abs(wu).max())
-    J = ours.get_jacobian(q)
-    if damping > 0:
-        wheel_rounding = 4 * np.finfo(float).eps * np.linalg.cond(J.T @ J + damping ** 2 * np.eye(n))
-        np.testing.assert_allclose(u, exact_damped_control(J, ours.get_last_error_signal(), 3.0, damping),
-                                   atol=TOL * scale, rtol=0)
-    else:
-        s = np.linalg.svd(J, compute_uv=False)
-        kept = s[s > max(J.shape) * s[0] * np.finfo(float).eps]
-        wheel_rounding = 4 * np.finfo(float).eps * kept[0] / kept[-1] if kept.size else 0.0  # J = 0: u = 0
-    np.testing.assert_allclose(u, wu, atol=max(TOL, wheel_rounding) * scale, rtol=0)
+    assert_equals_the_wheel(u, wu, ours.get_jacobian(q), ours.get_last_error_signal(), wheel.get_last_error_signal(),
+                            3.0, damping, exact=True)
 
 
 def wheel_run(dh, q0, reference, wheel_objective, gain, damping, steps=101, tau=0.01):
@@ -168,7 +194,7 @@ def test_lesson7_runs(damping, max_u, final_error):
                                     damping=damping)
     if damping == 0:
         np.testing.assert_allclose(run.u[0], [3.5, 3, 2.5, 2, 1.5, 1, 0.5], atol=1e-12)
-    assert round(run.control_norm.max(), -1 if max_u > 100 else 0) == max_u
+    assert round(run.control_norm.max()) == max_u
     if final_error is not None:
         assert round(run.error_norm[-1], 2) == final_error
     wq, wu, we, _ = wheel_run(robot.dh, [0.0] * 7, LESSON7_TD, WheelObjective.Translation, 10.0, damping)
@@ -192,3 +218,246 @@ def test_symbolic_planar_arm_equals_numeric():
         np.testing.assert_allclose(np.array(J.subs(values), dtype=float), wJ, atol=TOL)
         np.testing.assert_allclose(np.array(Jt.subs(values), dtype=float), wheel.translation_jacobian(wJ, wx),
                                    atol=TOL)
+
+
+HOMEWORK_TABLE = {  # lesson 7's homework, re-run with the wheel (facts): max ||u|| per damping, ||e(0)||
+    0.0: dict(e0=9.90, max_u=[440, 440, 438, 293, 146, 80, 49, 35, 22]),
+    math.pi / 12: dict(e0=3.50, max_u=[5.04, None, None, None, None, None, None, None, 4.33]),
+}
+
+
+def assert_same_steps_as_the_wheel(robot, wq, wu, we, damping):
+    """At every joint vector of the wheel's run, dqlesson's controller gives the wheel's error (to 1e-12) and u (see
+    assert_equals_the_wheel; at every tenth step also the law in 50 digits). For lambda = 0.001 the wheel's rounding
+    reaches 1e-5 of u at q = 0 (cond(J^T J + lambda^2 I) = 1.4e8), and the two trajectories part by as much."""
+    controller = DQ_PseudoinverseController(robot)
+    controller.set_control_objective(ControlObjective.Translation)
+    controller.set_gain(10.0)
+    controller.set_damping(damping)
+    for k, (q, u_wheel, e_wheel) in enumerate(zip(wq, wu, we)):
+        u = controller.compute_setpoint_control_signal(q, LESSON7_TD)
+        np.testing.assert_allclose(controller.get_last_error_signal(), e_wheel, atol=TOL, rtol=0)
+        assert_equals_the_wheel(u, u_wheel, controller.get_jacobian(q), controller.get_last_error_signal(), e_wheel,
+                                10.0, damping, exact=k % 10 == 0)
+
+
+@pytest.mark.parametrize("theta0,final_first,final_last", [(0.0, 4e-4, 0.091), (math.pi / 12, 1e-4, 0.076)])
+def test_lesson7_homework_table(theta0, final_first, final_last):
+    """The nine controllers at once equal the nine one at a time and the wheel's loops; the facts' table holds."""
+    robot = planar_robot_dh([1] * 7)
+    batch = pseudoinverse_control_run(robot, [theta0] * 7, LESSON7_TD, ControlObjective.Translation, gain=10.0,
+                                      damping=DAMPINGS)
+    assert batch.batched and batch.size == 9 and batch.u.shape == (9, 101, 7) and batch.error.shape == (9, 101, 4)
+    table = HOMEWORK_TABLE[theta0]
+    np.testing.assert_allclose(batch.error_norm[:, 0], table["e0"], atol=5e-3)
+    for b, (damping, expected) in enumerate(zip(DAMPINGS, table["max_u"])):
+        single = pseudoinverse_control_run(robot, [theta0] * 7, LESSON7_TD, ControlObjective.Translation, gain=10.0,
+                                           damping=damping)
+        run = batch.run(b)
+        assert run.damping == damping and not run.batched
+        for name in ("q", "u", "error", "error_norm", "control_norm", "q_final"):
+            np.testing.assert_allclose(getattr(run, name), getattr(single, name), rtol=1e-12, atol=1e-12)
+        wq, wu, we, _ = wheel_run(robot.dh, [theta0] * 7, LESSON7_TD, WheelObjective.Translation, 10.0, damping)
+        assert_same_steps_as_the_wheel(robot, wq, wu, we, damping)
+        if expected is not None:
+            digits = 2 if expected < 10 else 0
+            assert round(run.control_norm.max(), digits) == expected
+    assert round(batch.error_norm[0, -1], 4) == final_first
+    assert round(batch.error_norm[-1, -1], 3) == final_last
+    assert np.all(np.diff(batch.error_norm[:, -1]) > 0)  # more damping, further from t_d after 1 s
+
+
+@pytest.mark.parametrize("theta,max_u,max_abs_u", [(math.pi / 2, 15, 25), (1e-5, 3.82e5, None), (1e-9, 3.82e9, None)])
+def test_lesson7_one_step(theta, max_u, max_abs_u):
+    """One step toward 7j at a uniform posture: max(u) (the lesson's signed maximum) grows as 1/theta."""
+    controller = DQ_PseudoinverseController(planar_robot_dh([1] * 7))
+    controller.set_control_objective(ControlObjective.Translation)
+    controller.set_gain(10.0)
+    u = controller.compute_setpoint_control_signal([theta] * 7, LESSON7_TD)
+    assert float(f"{u.max():.3g}") == max_u
+    if max_abs_u is not None:
+        assert round(np.abs(u).max(), 6) == max_abs_u
+    J = controller.get_jacobian([theta] * 7)
+    s = np.linalg.svd(J, compute_uv=False)
+    assert np.linalg.matrix_rank(J) == 2 and round(s[0], 2) == round(math.sqrt(140), 2) if theta < 1e-3 else True
+
+
+def test_singular_posture_ranks():
+    robot = planar_robot_dh([1] * 7)
+    J0 = robot.translation_jacobian(robot.pose_jacobian([0.0] * 7), robot.fkm([0.0] * 7))
+    assert np.linalg.matrix_rank(J0) == 1
+    q = np.random.default_rng(7).uniform(0, 1, 7)
+    assert np.linalg.matrix_rank(robot.translation_jacobian(robot.pose_jacobian(q), robot.fkm(q))) == 2
+
+
+def test_pinv_cut_offs_differ_only_in_a_narrow_band():
+    """dqrobotics' pinv drops singular values below max(m, n) eps sigma_1 (7 eps = 1.55e-15 for J_t, 4x7), numpy's
+    (and dqlesson's) below 1e-15 sigma_1. At the uniform posture theta_i = theta, sigma_2/sigma_1 = 0.714 theta, so
+    the two decide differently only for theta in about (1.4e-15, 2.2e-15): there dqlesson keeps sigma_2 and u is
+    ~1e15, the wheel drops it and u is the rank-1 step of q = 0. Outside that band they agree."""
+    robot = planar_robot_dh([1] * 7)
+
+    def max_u(controller, theta):
+        return np.abs(controller.compute_setpoint_control_signal(np.full(7, theta), LESSON7_TD)).max()
+
+    ours, wheel = DQ_PseudoinverseController(robot), WheelController(WheelDH(robot.dh))
+    for c, o in ((ours, ControlObjective.Translation), (wheel, WheelObjective.Translation)):
+        c.set_control_objective(o)
+        c.set_gain(10.0)
+    for theta in (0.0, 1e-15, 3e-15, 1e-9):
+        assert max_u(ours, theta) == pytest.approx(max_u(wheel, theta), rel=1e-9)
+    assert max_u(ours, 1.8e-15) > 1e15 and max_u(wheel, 1.8e-15) == pytest.approx(3.5, rel=1e-12)
+
+
+@pytest.mark.parametrize("objective,wheel_objective", OBJECTIVES)
+@pytest.mark.parametrize("seed", range(6))
+def test_run_equals_the_wheel_loop_on_random_robots(seed, objective, wheel_objective):
+    """The batched kinematics of the run (revolute and prismatic joints) equal the wheel's step by step."""
+    rng = np.random.default_rng(200 + seed)
+    n = int(rng.integers(1, 8))
+    dh = random_dh(rng, n)
+    q0 = rng.uniform(-np.pi, np.pi, n)
+    reference = random_reference(rng, objective)
+    damping = [0.0, 0.3][seed % 2]
+    run = pseudoinverse_control_run(DQ_SerialManipulatorDH(dh), q0, reference, objective, gain=2.0,
+                                    damping=damping, horizon=0.05)
+    wq, wu, we, wq_final = wheel_run(dh, q0, reference, wheel_objective, 2.0, damping, steps=6)
+    assert run.q.shape == (6, n)
+    np.testing.assert_allclose(run.q, wq, atol=1e-10, rtol=0)
+    np.testing.assert_allclose(run.error, we, atol=1e-10, rtol=0)
+    np.testing.assert_allclose(run.u, wu, atol=1e-10 * max(1, np.abs(wu).max()), rtol=0)
+
+
+def test_lesson6_homework_seven_dof():
+    """The n-DoF planar arm of the homework: start t = (0, 5.027), phi = 7 pi / 8; the three controllers, eta = 5."""
+    robot = planar_robot_dh([1] * 7)
+    q0 = [math.pi / 8] * 7
+    x0 = robot.fkm(q0)
+    np.testing.assert_allclose(translation(x0).vec3(), [0, 5.027, 0], atol=5e-4)
+    assert x0.rotation_angle() == pytest.approx(7 * math.pi / 8, abs=1e-12)
+    td = 5 * i_ + 2 * j_
+    rd = math.cos(-math.pi / 8) + k_ * math.sin(-math.pi / 8)
+    xd = rd + E_ * td * rd / 2
+    for objective, reference, final in [(ControlObjective.Translation, vec4(td), 0.035),
+                                        (ControlObjective.Rotation, vec4(rd), 0.015),
+                                        (ControlObjective.Pose, vec8(xd), 0.017)]:
+        assert round(pseudoinverse_control_run(robot, q0, reference, objective, gain=5.0).error_norm[-1], 3) == final
+        assert pseudoinverse_control_run(robot, q0, reference, objective, gain=10.0).error_norm[-1] < 2e-4
+
+
+def test_references_as_dqs_and_arrays_alike():
+    robot = planar_robot_dh([1, 1, 1])
+    for objective, as_dq, as_array in [(ControlObjective.Translation, TD, vec4(TD)),
+                                       (ControlObjective.Rotation, RD, vec4(RD)),
+                                       (ControlObjective.Pose, XD, vec8(XD).reshape(8, 1))]:
+        a = pseudoinverse_control_run(robot, LESSON6_Q0, as_dq, objective, gain=5.0, horizon=0.1)
+        b = pseudoinverse_control_run(robot, LESSON6_Q0, as_array, objective, gain=5.0, horizon=0.1)
+        np.testing.assert_array_equal(a.u, b.u)
+
+
+def test_horizon_and_time():
+    robot = planar_robot_dh([1, 1, 1])
+    run = pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=5.0, tau=0.1,
+                                    horizon=0.5)
+    np.testing.assert_allclose(run.time, [0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    np.testing.assert_allclose(run.q_final, run.q[-1] + 0.1 * run.u[-1])
+    np.testing.assert_allclose(run.q[1:], run.q[:-1] + 0.1 * run.u[:-1])
+    np.testing.assert_allclose(run.control_norm, np.linalg.norm(run.u, axis=1))
+    assert len(pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=5.0,
+                                         horizon=0.0).time) == 1
+
+
+# ---------------------------------------------------------------------- input checks
+@pytest.mark.parametrize("dh,error,match", [
+    (np.zeros((4, 3)), ValueError, r"5×n table .* got shape \(4, 3\)"),
+    (np.zeros((5, 0)), ValueError, r"n >= 1"),
+    ([[0], [0], [1], [0], [2]], ValueError, r"dh\[4, 0\] .* must be 0 \(revolute\) or 1 \(prismatic\), got 2"),
+    ([[0], [0], [1], [0], [0.5]], ValueError, r"got 0.5"),
+    ([[0], [0], [np.nan], [0], [0]], ValueError, r"dh\[2, 0\] \(a of joint 1\)"),
+    ([[0], [0], ["1"], [0], [0]], TypeError, r"dh\[2, 0\]"),
+    ("table", TypeError, r"5×n table"),
+])
+def test_bad_dh_tables(dh, error, match):
+    with pytest.raises(error, match=match):
+        DQ_SerialManipulatorDH(dh)
+
+
+def test_bad_joint_values():
+    robot = planar_robot_dh([1, 1, 1])
+    with pytest.raises(ValueError, match=r"q must have 3 value\(s\) \(rad for a revolute joint"):
+        robot.fkm([0.0, 0.0])
+    with pytest.raises(ValueError, match=r"q must be finite"):
+        robot.pose_jacobian([0.0, np.inf, 0.0])
+    with pytest.raises(ValueError, match=r"ith .* must be a whole number in \[0, 2\], got 3"):
+        robot.fkm([0.0] * 3, 3)
+    with pytest.raises(ValueError, match=r"pose_jacobian must be an 8×n"):
+        robotics.translation_jacobian(np.zeros((4, 3)), robot.fkm([0.0] * 3))
+    with pytest.raises(TypeError, match=r"x must be the pose"):
+        robotics.translation_jacobian(np.zeros((8, 3)), [1, 0, 0, 0, 0, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"lengths\[1\] \(a link length in m\) must be a positive"):
+        planar_robot_dh([1, 0])
+
+
+def test_bad_controller_settings():
+    controller = DQ_PseudoinverseController(planar_robot_dh([1, 1, 1]))
+    with pytest.raises(RuntimeError, match=r"set_control_objective"):
+        controller.compute_setpoint_control_signal(LESSON6_Q0, vec4(TD))
+    with pytest.raises(TypeError, match=r"objective must be ControlObjective.Translation"):
+        controller.set_control_objective(WheelObjective.Translation)
+    controller.set_control_objective(ControlObjective.Translation)
+    with pytest.raises(RuntimeError, match=r"set_gain"):
+        controller.compute_setpoint_control_signal(LESSON6_Q0, vec4(TD))
+    with pytest.raises(ValueError, match=r"gain \(the controller gain eta in 1/s\) must be a positive"):
+        controller.set_gain(0)
+    with pytest.raises(ValueError, match=r"damping .* at least 0"):
+        controller.set_damping(-0.1)
+    with pytest.raises(RuntimeError, match=r"no control signal computed yet"):
+        controller.get_last_error_signal()
+    with pytest.raises(TypeError, match=r"robot must be a DQ_SerialManipulatorDH"):
+        DQ_PseudoinverseController(WheelDH(planar_robot_dh([1]).dh))
+
+
+@pytest.mark.parametrize("objective,reference,match", [
+    (ControlObjective.Translation, vec8(XD), r"Translation must be vec4\(t_d\) .* 4 numbers; got 8"),
+    (ControlObjective.Translation, vec4(RD), r"real part \(first entry\) is 0.97"),
+    (ControlObjective.Rotation, vec4(TD), r"Rotation must be vec4\(r_d\) of a unit quaternion .* norm 1.76"),
+    (ControlObjective.Pose, vec4(RD), r"Pose must be vec8\(x_d\) .* 8 numbers; got 4"),
+    (ControlObjective.Pose, 2 * vec8(XD), r"norm 2.0"),
+    (ControlObjective.Pose, vec8(RD + E_ * (1 + TD)), r"vec4\(P\)·vec4\(D\) is 0.97"),
+    (ControlObjective.Translation, [0, np.nan, 0, 0], r"task_reference must be finite"),
+    (ControlObjective.Translation, "1.25i", r"task_reference must be real number"),
+])
+def test_bad_references(objective, reference, match):
+    controller = DQ_PseudoinverseController(planar_robot_dh([1, 1, 1]))
+    controller.set_control_objective(objective)
+    controller.set_gain(5.0)
+    with pytest.raises((ValueError, TypeError), match=match):
+        controller.compute_setpoint_control_signal(LESSON6_Q0, reference)
+    with pytest.raises((ValueError, TypeError), match=match):
+        pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), LESSON6_Q0, reference, objective, gain=5.0)
+
+
+def test_bad_run_arguments():
+    robot = planar_robot_dh([1, 1, 1])
+    run = lambda **kw: pseudoinverse_control_run(robot, **{**dict(q0=LESSON6_Q0, task_reference=vec4(TD),  # noqa: E731
+                                                                  objective=ControlObjective.Translation, gain=5.0),
+                                                           **kw})
+    with pytest.raises(ValueError, match=r"q0 must have 3 value"):
+        run(q0=[0.0])
+    with pytest.raises(TypeError, match=r"objective must be ControlObjective"):
+        run(objective="Translation")
+    with pytest.raises(ValueError, match=r"gain .* positive"):
+        run(gain=-5.0)
+    with pytest.raises(ValueError, match=r"tau .* positive"):
+        run(tau=0.0)
+    with pytest.raises(ValueError, match=r"horizon .* at least 0"):
+        run(horizon=-1.0)
+    with pytest.raises(ValueError, match=r"damping must be finite numbers with 0 <= damping"):
+        run(damping=[0.1, -0.1])
+    with pytest.raises(ValueError, match=r"damping must be one number or one per run"):
+        run(damping=np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"run index must be a whole number in \[-2, 1\]"):
+        run(damping=[0.0, 1.0]).run(2)
+    with pytest.raises(ValueError, match=r"numeric DH table"):
+        pseudoinverse_control_run(planar_robot_dh(sympy.symbols("l1:4", positive=True)), LESSON6_Q0, vec4(TD),
+                                  ControlObjective.Translation, gain=5.0)
