@@ -503,15 +503,18 @@ class DQ_PseudoinverseController:
         if self._gain is None:
             raise RuntimeError("set the gain first: set_gain(eta) with eta > 0")
 
+    def _q(self, q):
+        return np.array(argcheck.check_vector(q, self._robot.get_dim_configuration_space(), "q", _Q_UNIT))[None, :]
+
     def get_task_variable(self, q):
         """y(q): vec4(t), vec4(r) or vec8(x), as the objective asks, shape (4,) or (8,)."""
         self._require_set()
-        return _task(self._objective, self._robot.fkm(q))
+        return _batch_task(self._objective, *_batch_kinematics(self._robot._dh, self._q(q)))[0][0]
 
     def get_jacobian(self, q):
         """The objective's Jacobian at ``q``: J_t (4, n), J_r (4, n) or the pose Jacobian (8, n)."""
         self._require_set()
-        return _task_jacobian(self._objective, self._robot.pose_jacobian(q), self._robot.fkm(q))
+        return _batch_task(self._objective, *_batch_kinematics(self._robot._dh, self._q(q)))[1][0]
 
     def compute_setpoint_control_signal(self, q, task_reference):
         r"""The joint velocities :math:`u = -\eta J^{+}_\lambda\,\tilde y` (n,) [rad/s or m/s].
@@ -532,33 +535,15 @@ class DQ_PseudoinverseController:
         """
         self._require_set()
         y_d = _check_reference(self._objective, task_reference)
-        x, J = self._robot.fkm(q), self._robot.pose_jacobian(q)
-        error = _task(self._objective, x) - y_d
-        u = -self._gain * (pseudo_inverse(_task_jacobian(self._objective, J, x), self._damping) @ error)
-        self._last_error = error
-        return u
+        u, error = _control_signal(self._objective, self._robot._dh, self._q(q), y_d, self._gain, self._damping)
+        self._last_error = error[0]
+        return u[0]
 
     def get_last_error_signal(self):
         """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
         if self._last_error is None:
             raise RuntimeError("no control signal computed yet: call compute_setpoint_control_signal first")
         return self._last_error.copy()
-
-
-def _task(objective, x):
-    if objective is ControlObjective.Translation:
-        return vec4(translation(x))
-    if objective is ControlObjective.Rotation:
-        return vec4(x.P())
-    return vec8(x)
-
-
-def _task_jacobian(objective, J, x):
-    if objective is ControlObjective.Translation:
-        return translation_jacobian(J, x)
-    if objective is ControlObjective.Rotation:
-        return rotation_jacobian(J)
-    return J
 
 
 # ---------------------------------------------------------------------- whole runs, batched
@@ -576,7 +561,8 @@ def _product_tensors():
 
 def _mul(a, b):
     """The product of dual quaternions given as coefficient arrays (..., 8)."""
-    return np.einsum("...k,kij,...j->...i", a, _product_tensors()[0], b)
+    H = (a @ _product_tensors()[0].reshape(8, 64)).reshape(*a.shape[:-1], 8, 8)   # H+8(a)
+    return (H @ b[..., None])[..., 0]
 
 
 _CONJ8 = np.array([1.0, -1, -1, -1, 1, -1, -1, -1])
@@ -623,6 +609,13 @@ def _batch_task(objective, x, J):
     t = 2 * np.einsum("...ij,...j->...i", H_minus, x[:, 4:])           # vec4(2 D P*)
     Jt = 2 * (H_minus @ J[:, 4:, :] + H_plus @ (_CONJ8[:4, None] * J[:, :4, :]))
     return t, Jt
+
+
+def _control_signal(objective, dh, Q, y_d, gain, damping):
+    """The law at joint values Q (B, n): u = -gain J⁺_λ (y - y_d), (B, n), and the errors y - y_d, (B, m)."""
+    y, J = _batch_task(objective, *_batch_kinematics(dh, Q))
+    error = y - y_d
+    return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping), error), error
 
 
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
@@ -725,10 +718,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
-        x, J = _batch_kinematics(robot._dh, q)
-        y, Jy = _batch_task(objective, x, J)
-        error = y - y_d
-        u = -gain * np.einsum("bij,bj->bi", pseudo_inverse(Jy, dampings), error)
+        u, error = _control_signal(objective, robot._dh, q, y_d, gain, dampings)
         qs[:, k], us[:, k], errors[:, k] = q, u, error
         q = q + tau * u
     result = dict(q=qs, u=us, error=errors, error_norm=np.linalg.norm(errors, axis=-1),
