@@ -1,0 +1,152 @@
+r"""A serial DH manipulator seen from above: links, joints, the effector frame and a target frame.
+
+Positions come from :func:`dqlesson.robotics.frame_translations` and poses from the robot's
+``fkm``; a frame's axes are its rotation applied to î and ĵ. :func:`plot_serial_arm` returns
+a :class:`SerialArmArtist`, which moves the drawing to new joint values in place (for animations).
+
+>>> from matplotlib.figure import Figure
+>>> from dqlesson.robotics import planar_robot_dh, i_, j_
+>>> arm = plot_serial_arm(planar_robot_dh([1, 1, 1]), [0.0, 0.0, 0.0], Figure().add_subplot(), target=1.25 * i_ + 1.25 * j_)
+>>> arm.links.get_xydata().tolist()      # from the base to the end effector
+[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]
+>>> arm.target[0].get_xydata()[0].tolist()   # the target frame's x axis starts at t_d
+[1.25, 1.25]
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..dq import DQ, E_, Ad, i_, is_pure_quaternion, is_unit, j_, rotation, translation
+from .views import grid, new_axes
+
+__all__ = ["plot_serial_arm", "SerialArmArtist", "frame_axes", "AXIS_COLORS"]
+
+#: The colours of a frame's x and y axes.
+AXIS_COLORS = ("tab:red", "tab:green")
+
+
+def _as_pose(x, name):
+    """A unit DQ from a pose (a unit DQ or its vec8) or a translation (a pure quaternion or its vec4)."""
+    if not isinstance(x, DQ):
+        values = np.asarray(x, dtype=float).ravel()
+        if values.size not in (4, 8):
+            raise ValueError(f"{name} must be a pose (a unit DQ or vec8 of one) or a translation (a pure quaternion "
+                             f"or vec4 of one), got {x!r}")
+        x = DQ(values)
+    if is_pure_quaternion(x):
+        return 1 + E_ * x / 2
+    if not is_unit(x):
+        raise ValueError(f"{name} must be a unit dual quaternion (a pose) or a pure quaternion (a translation), "
+                         f"got {x!r}")
+    return x
+
+
+def frame_axes(x, length):
+    """The origin (2,) and the tips (2, 2) of a frame's x and y axes of ``length`` [m], seen from above.
+
+    >>> from dqlesson.dq import k_
+    >>> origin, tips = frame_axes(k_, 1.0)          # a half turn about z
+    >>> origin.tolist(), tips.round(12).tolist()
+    ([0.0, 0.0], [[-1.0, 0.0], [0.0, -1.0]])
+    """
+    r = rotation(x)
+    origin = translation(x).vec3()[:2]
+    tips = np.array([origin + length * Ad(r, axis).vec3()[:2] for axis in (i_, j_)])
+    return origin, tips
+
+
+def _reach(robot):
+    """An upper bound of how far the arm reaches from its base [m] (prismatic joints counted at their d)."""
+    return float(np.sum(np.abs(robot.get_as())) + np.sum(np.abs(robot.get_ds())))
+
+
+def _set_limits(ax, limits, reach):
+    if limits is None:
+        limits = 1.1 * reach if reach > 0 else 1.0
+    if np.ndim(limits) == 0:
+        (x0, x1), (y0, y1) = (-limits, limits), (-limits, limits)
+    else:
+        (x0, x1), (y0, y1) = limits
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    grid(ax)
+    return max(x1 - x0, y1 - y0)
+
+
+class SerialArmArtist:
+    """What :func:`plot_serial_arm` drew: ``ax``; ``links`` (one line through the base, every joint and the
+    end effector), ``joints`` (the joint markers), ``base``; ``effector`` and ``target`` (each the lines of a
+    frame's x and y axes; ``target`` is () without one); ``artists``, all of them; ``positions`` (n + 1, 3).
+    :meth:`set_q` moves the arm and its effector frame in place."""
+
+    def __init__(self, robot, ax, links, joints, base, effector, target, axis_length):
+        self.robot, self.ax, self.links, self.joints, self.base = robot, ax, links, joints, base
+        self.effector, self.target, self.axis_length = tuple(effector), tuple(target), axis_length
+        self.artists = (links, joints, base, *self.effector, *self.target)
+        self.positions = None
+
+    def set_q(self, q):
+        """Move the drawing to joint values ``q`` (n,); returns the frame positions (n + 1, 3) [m]."""
+        from ..robotics import frame_translations
+
+        p = self.positions = frame_translations(self.robot, q)
+        self.links.set_data(p[:, 0], p[:, 1])
+        self.joints.set_data(p[:-1, 0], p[:-1, 1])
+        origin, tips = frame_axes(self.robot.fkm(q), self.axis_length)
+        for line, tip in zip(self.effector, tips):
+            line.set_data([origin[0], tip[0]], [origin[1], tip[1]])
+        return p
+
+
+def _draw_frame(ax, x, length, **style):
+    origin, tips = frame_axes(x, length)
+    return [ax.plot([origin[0], tip[0]], [origin[1], tip[1]], color=color, solid_capstyle="round", **style)[0]
+            for tip, color in zip(tips, AXIS_COLORS)]
+
+
+def plot_serial_arm(robot, q, ax=None, *, target=None, limits=None, color="tab:gray", title=None):
+    """Draw a DH manipulator from above (its xy-plane): links, joints, the effector frame, a target frame.
+
+    Parameters
+    ----------
+    robot : dqlesson.robotics.DQ_SerialManipulatorDH
+        With a numeric DH table.
+    q : sequence of n floats
+        Joint values [rad or m].
+    ax : matplotlib Axes, optional
+        Where to draw (a new pyplot figure when None).
+    target : DQ or array, optional
+        A pose x_d (a unit DQ, or its vec8), drawn as a dashed frame; a translation t_d (a pure
+        quaternion, or its vec4) is drawn as the frame 1 + ½ε t_d.
+    limits : float or ((x0, x1), (y0, y1)), optional
+        The view [m]: [−limits, limits] on both axes, or the two ranges (default: 1.1 times the reach).
+    color : matplotlib colour
+        Of the links.
+
+    Returns
+    -------
+    SerialArmArtist
+        The lines drawn (links, joints, base, the frames' axes), movable with ``set_q``.
+
+    Raises
+    ------
+    ValueError
+        For a target that is neither a pose nor a translation (and the robot's own checks of ``q``).
+    """
+    (ax,) = new_axes(ax)
+    target_pose = None if target is None else _as_pose(target, "target")
+    span = _set_limits(ax, limits, _reach(robot))
+    axis_length = 0.08 * span
+    links = ax.plot([], [], "-", color=color, lw=4, solid_capstyle="round", zorder=2)[0]
+    joints = ax.plot([], [], "o", color="black", ms=6, mfc="white", zorder=3)[0]
+    base = ax.plot([0], [0], "s", color="black", ms=9, zorder=4)[0]
+    effector = _draw_frame(ax, DQ(1), axis_length, lw=2.5, zorder=5)
+    drawn_target = () if target_pose is None else _draw_frame(ax, target_pose, axis_length * 1.4, lw=1.5, ls="--",
+                                                               zorder=1)
+    artist = SerialArmArtist(robot, ax, links, joints, base, effector, drawn_target, axis_length)
+    artist.set_q(q)
+    ax.set_title(title if title is not None else f"{robot.get_dim_configuration_space()}-joint arm, top view")
+    return artist
