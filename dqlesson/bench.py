@@ -297,7 +297,71 @@ def main():
         print(f"{n:3d} {fkm_jacobian:19.2f} {derive:22.2f}")
 
     print_panel_rows(panel_rows())
+    robotics_bench()
 
 
 if __name__ == "__main__":
     main()
+
+
+def robotics_bench(rounds=3, out=print):
+    """Lessons 6–7 (:mod:`dqlesson.robotics`): the 7-DoF run of 101 steps, the student's loop over the controller
+    and the nine-controller comparison (both conditions), each against the dqrobotics wheel's loop for the same
+    runs in the same session (best of ``rounds``, alternated). Prints and returns rows (case, seconds, wheel s)."""
+    from .robotics import (ControlObjective, DQ_PseudoinverseController, j_, planar_robot_dh,
+                           pseudoinverse_control_run, vec4)
+    robot, td, dampings = planar_robot_dh([1] * 7), vec4(7 * j_), [0, 0.001, 0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 1]
+    try:
+        from dqrobotics.robot_control import ControlObjective as WheelObjective
+        from dqrobotics.robot_control import DQ_PseudoinverseController as WheelController
+        from dqrobotics.robot_modeling import DQ_SerialManipulatorDH as WheelDH
+    except ImportError:
+        WheelController = None
+
+    def loop(controller, objective, theta0, damping):  # the lessons' loop, 101 steps
+        controller.set_control_objective(objective)
+        controller.set_gain(10.0)
+        controller.set_damping(damping)
+        q = np.full(7, theta0)
+        for _ in range(101):
+            q = q + 0.01 * controller.compute_setpoint_control_signal(q, td)
+
+    def wheel(conditions):
+        for theta0, damping in conditions:
+            loop(WheelController(WheelDH(robot.dh)), WheelObjective.Translation, theta0, damping)
+
+    nine = [(theta0, d) for theta0 in (0.0, math.pi / 12) for d in dampings]
+    cases = [
+        ("7-DoF, 101 steps, lambda = 1: pseudoinverse_control_run", [(0.0, 1.0)],
+         lambda: pseudoinverse_control_run(robot, [0.0] * 7, td, ControlObjective.Translation, gain=10.0, damping=1.0)),
+        ("7-DoF, 101 steps, lambda = 1: the loop over DQ_PseudoinverseController", [(0.0, 1.0)],
+         lambda: loop(DQ_PseudoinverseController(robot), ControlObjective.Translation, 0.0, 1.0)),
+        ("9 dampings x 2 conditions, batched (2 calls)", nine,
+         lambda: [pseudoinverse_control_run(robot, [theta0] * 7, td, ControlObjective.Translation, gain=10.0,
+                                            damping=dampings) for theta0 in (0.0, math.pi / 12)]),
+        ("9 dampings x 2 conditions, one run at a time (18 calls; no target)", nine,
+         lambda: [pseudoinverse_control_run(robot, [theta0] * 7, td, ControlObjective.Translation, gain=10.0,
+                                            damping=d) for theta0, d in nine]),
+    ]
+    cases[0][2]()  # warm up
+    rows = []
+    for name, conditions, f in cases:
+        best, base = math.inf, math.inf
+        for _ in range(rounds):
+            start = time.perf_counter()
+            f()
+            best = min(best, time.perf_counter() - start)
+            if WheelController is not None:
+                start = time.perf_counter()
+                wheel(conditions)
+                base = min(base, time.perf_counter() - start)
+        rows.append((name, best, base))
+    out("\nLessons 6-7 (dqlesson.robotics): seconds, against the dqrobotics wheel's loop for the same runs "
+        "(same session, best of %d)" % rounds)
+    out(f"{'case':72s} {'s':>7s} {'wheel s':>8s} {'ratio':>6s} {'<= 1 s':>7s}")  # ratio = s / wheel s
+    for name, best, base in rows:
+        target = "-" if "no target" in name else "met" if best <= 1 else "MISSED"
+        out(f"{name:72s} {best:7.3f} {base:8.3f} {best / base:6.2f} {target:>7s}")
+    if WheelController is None:
+        out("(dqrobotics is not installed: no wheel baseline; pip install dqrobotics)")
+    return rows

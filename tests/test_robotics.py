@@ -461,3 +461,14 @@ def test_bad_run_arguments():
     with pytest.raises(ValueError, match=r"numeric DH table"):
         pseudoinverse_control_run(planar_robot_dh(sympy.symbols("l1:4", positive=True)), LESSON6_Q0, vec4(TD),
                                   ControlObjective.Translation, gain=5.0)
+
+
+def test_bench_rows_run():
+    """The benchmark's block for lessons 6-7 runs and times the same runs for dqlesson and the wheel (the times
+    themselves are never tested)."""
+    from dqlesson import bench
+
+    lines = []
+    rows = bench.robotics_bench(rounds=1, out=lines.append)
+    assert len(rows) == 4 and all(seconds > 0 and wheel > 0 for _, seconds, wheel in rows)
+    assert len(lines) == 2 + len(rows) and "wheel" in lines[0]
