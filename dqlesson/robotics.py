@@ -337,11 +337,12 @@ def translation_jacobian(pose_jacobian, x):
     J = _check_pose_jacobian(pose_jacobian)
     if not isinstance(x, DQ):
         raise TypeError(f"x must be the pose (a DQ) at which pose_jacobian was computed, got {x!r}")
-    H_minus, H_plus, C = haminus4(conj(x.P())), hamiplus4(x.D()), C4()
+    H_minus, H_plus = haminus4(conj(x.P())), hamiplus4(x.D())
     if isinstance(J, sympy.MatrixBase) or x.is_symbolic:
-        J, H_minus, H_plus, C = (sympy.Matrix(m) for m in (J, H_minus, H_plus, C))
+        J, H_minus, H_plus = (sympy.Matrix(m) for m in (J, H_minus, H_plus))
+        C = sympy.Matrix(C4().astype(int))  # exact: no 1.0 in the expressions
         return (2 * (H_minus * J[4:, :] + H_plus * C * J[:4, :])).applyfunc(symbolic.combine_angles)
-    return 2 * (H_minus @ J[4:, :] + H_plus @ C @ J[:4, :])
+    return 2 * (H_minus @ J[4:, :] + H_plus @ C4() @ J[:4, :])
 
 
 def planar_robot_dh(lengths) -> DQ_SerialManipulatorDH:

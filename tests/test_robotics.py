@@ -11,6 +11,7 @@ from dqrobotics.robot_control import DQ_PseudoinverseController as WheelControll
 from dqrobotics.robot_modeling import DQ_SerialManipulatorDH as WheelDH  # noqa: E402
 
 from dqlesson import robotics  # noqa: E402
+from dqlesson.symbolic import simplify_dq  # noqa: E402
 from dqlesson.robotics import (DQ, ControlObjective, DQ_PseudoinverseController, DQ_SerialManipulatorDH,  # noqa: E402
                                E_, i_, j_, k_, planar_robot_dh, pseudoinverse_control_run, translation, vec4, vec8)
 
@@ -472,3 +473,106 @@ def test_bench_rows_run():
     rows = bench.robotics_bench(rounds=1, out=lines.append)
     assert len(rows) == 4 and all(seconds > 0 and wheel > 0 for _, seconds, wheel in rows)
     assert len(lines) == 2 + len(rows) and "wheel" in lines[0]
+
+
+def test_symbolic_translation_jacobian_is_the_derivative_of_the_closed_form():
+    """With symbolic lengths: t is the planar closed form and J_t its sympy Jacobian, exactly (no floats)."""
+    theta = sympy.symbols("theta1:4", real=True)
+    lengths = sympy.symbols("l1:4", positive=True)
+    robot = planar_robot_dh(lengths)
+    x = robot.fkm(theta)
+    angles = [sum(theta[:i + 1]) for i in range(3)]
+    tx = sum(l * sympy.cos(a) for l, a in zip(lengths, angles))
+    ty = sum(l * sympy.sin(a) for l, a in zip(lengths, angles))
+    t = simplify_dq(translation(x)).vec3()
+    assert sympy.expand(t[0] - tx) == 0 and sympy.expand(t[1] - ty) == 0 and t[2] == 0
+    Jt = robot.translation_jacobian(robot.pose_jacobian(theta), x)
+    expected = sympy.Matrix([[0] * 3, [sympy.diff(tx, q) for q in theta], [sympy.diff(ty, q) for q in theta],
+                             [0] * 3])
+    assert (Jt - expected).applyfunc(sympy.expand) == sympy.zeros(4, 3)
+    assert not Jt.atoms(sympy.Float)
+
+
+def test_symbolic_general_dh_equals_the_wheel_after_substitution():
+    """A revolute joint with a symbolic offset d, length a and twist alpha, then a prismatic one: the wheel's
+    numbers after substitution (general symbolic tables work, but simplifying them takes seconds per entry)."""
+    q = sympy.symbols("q1:3", real=True)
+    a, d, alpha = sympy.symbols("a d alpha", real=True)
+    dh = [[0, 0], [d, 0], [a, 1], [alpha, 0], [0, 1]]
+    robot = DQ_SerialManipulatorDH(dh)
+    x, J = robot.fkm(q), robot.pose_jacobian(q)
+    Jt, Jr = robot.translation_jacobian(J, x), robotics.rotation_jacobian(J)
+    values = {a: 0.7, d: -0.3, alpha: 0.9, q[0]: 0.25, q[1]: -0.6}
+    numeric_dh = np.array([[0, 0], [-0.3, 0], [0.7, 1], [0.9, 0], [0, 1]])
+    wheel = WheelDH(numeric_dh)
+    wx, wJ = wheel.fkm(np.array([0.25, -0.6])), wheel.pose_jacobian(np.array([0.25, -0.6]))
+    np.testing.assert_allclose(np.array(x.subs(values).vec8(), dtype=float), wheel_vec8(wx), atol=TOL)
+    np.testing.assert_allclose(np.array(J.subs(values), dtype=float), wJ, atol=TOL)
+    np.testing.assert_allclose(np.array(Jt.subs(values), dtype=float), wheel.translation_jacobian(wJ, wx), atol=TOL)
+    np.testing.assert_allclose(np.array(Jr.subs(values), dtype=float), wheel.rotation_jacobian(wJ), atol=TOL)
+
+
+def test_dh_link_is_the_four_factor_product_in_closed_form():
+    """The facts' closed form of one link (P and D in half angles) equals dh_link, for numbers and symbols."""
+    theta, d, a, alpha = sympy.symbols("theta d a alpha", real=True)
+    ct, st, ca, sa = sympy.cos(theta / 2), sympy.sin(theta / 2), sympy.cos(alpha / 2), sympy.sin(alpha / 2)
+    P = [ca * ct, sa * ct, sa * st, ca * st]
+    D = [-(a * sa * ct + d * ca * st) / 2, (a * ca * ct - d * sa * st) / 2, (a * ca * st + d * sa * ct) / 2,
+         (d * ca * ct - a * sa * st) / 2]
+    link = robotics.dh_link(theta, d, a, alpha)
+    assert all(sympy.expand(c - e) == 0 for c, e in zip(link.vec8(), P + D))
+    values = dict(theta=0.4, d=-0.7, a=1.3, alpha=2.2)
+    numeric = robotics.dh_link(*values.values())
+    np.testing.assert_allclose(vec8(numeric), [float(e.subs({theta: 0.4, d: -0.7, a: 1.3, alpha: 2.2}))
+                                               for e in P + D], atol=1e-15)
+    with pytest.raises(ValueError, match=r"alpha \(rad\) must be a finite number"):
+        robotics.dh_link(0.0, 0.0, 1.0, math.inf)
+
+
+LESSON_STYLE_SCRIPT = '''
+import numpy as np
+dh = np.array([[0, 0, 0], [0, 0, 0], [1, 1, 1], [0, 0, 0], [0, 0, 0]], dtype=float)
+robot = DQ_SerialManipulatorDH(dh)
+q = np.array([-0.4, 1.71, 0.85])
+x = robot.fkm(q)
+J = robot.pose_jacobian(q)
+Jt = robot.translation_jacobian(J, x)
+Jr = robot.rotation_jacobian(J)
+td = 1.25 * i_ + 1.25 * j_
+rd = np.cos(0.49 / 2) + k_ * np.sin(0.49 / 2)
+xd = rd + 0.5 * E_ * td * rd
+results = [vec8(x), J, Jt, Jr, robot.get_dim_configuration_space()]
+for objective, reference in ((ControlObjective.Translation, vec4(td)), (ControlObjective.Rotation, vec4(rd)),
+                             (ControlObjective.Pose, vec8(xd))):
+    controller = DQ_PseudoinverseController(robot)
+    controller.set_control_objective(objective)
+    controller.set_gain(5)
+    controller.set_damping(0)
+    q = np.array([-0.4, 1.71, 0.85])
+    for time in np.arange(0, 1 + 0.01, 0.01):
+        u = controller.compute_setpoint_control_signal(q, reference)
+        q = q + 0.01 * u
+    results += [q, controller.get_last_error_signal(), vec3(translation(robot.fkm(q)))]
+'''
+
+
+def test_lesson_style_code_runs_by_changing_only_its_imports():
+    """The same source under DQ Robotics' imports and under dqlesson.robotics' gives the same numbers."""
+    wheel_header = ("from dqrobotics import *\nfrom dqrobotics.robot_modeling import DQ_SerialManipulatorDH\n"
+                    "from dqrobotics.robot_control import DQ_PseudoinverseController, ControlObjective\n")
+    ours_header = "from dqlesson.robotics import *\n"
+    wheel, ours = {}, {}
+    exec(wheel_header + LESSON_STYLE_SCRIPT, wheel)
+    exec(ours_header + LESSON_STYLE_SCRIPT, ours)
+    assert len(ours["results"]) == len(wheel["results"]) == 14
+    for a, b in zip(ours["results"], wheel["results"]):
+        np.testing.assert_allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float), atol=1e-11, rtol=0)
+
+
+def test_no_matplotlib_below_drawing():
+    import subprocess
+    import sys
+
+    code = "import sys, dqlesson.robotics; print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

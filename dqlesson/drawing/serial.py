@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dq import DQ, E_, Ad, i_, is_pure_quaternion, is_unit, j_, rotation, translation
+from ..robotics import frame_translations
 from .views import grid, new_axes
 
 __all__ = ["plot_serial_arm", "SerialArmArtist", "frame_axes", "AXIS_COLORS"]
@@ -90,8 +91,6 @@ class SerialArmArtist:
 
     def set_q(self, q):
         """Move the drawing to joint values ``q`` (n,); returns the frame positions (n + 1, 3) [m]."""
-        from ..robotics import frame_translations
-
         p = self.positions = frame_translations(self.robot, q)
         self.links.set_data(p[:, 0], p[:, 1])
         self.joints.set_data(p[:-1, 0], p[:-1, 1])
