@@ -40,11 +40,12 @@ import dataclasses
 import enum
 import functools
 import numbers
+import warnings
 
 import numpy as np
 import sympy
 
-from . import argcheck, symbolic
+from . import argcheck, control, symbolic
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
 from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation, vec4, vec8
@@ -696,7 +697,15 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     Raises
     ------
     TypeError, ValueError
-        For an argument of the wrong type, shape or range (the message names it).
+        For an argument of the wrong type, shape or range (the message names it), or a run whose record would
+        pass ``dqlesson.control.MEMORY_LIMIT``.
+    FloatingPointError
+        If the joint values overflow (a diverging loop).
+
+    Warns
+    -----
+    dqlesson.control.StabilityWarning
+        For gain · τ ≥ 2.
 
     >>> run = pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), [-0.4, 1.71, 0.85],
     ...                                 vec4(1.25 * i_ + 1.25 * j_), ControlObjective.Translation, gain=5.0)
@@ -716,12 +725,25 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
                                     allow_equal=True)
     steps = _steps(tau, horizon)
     B = len(dampings)
+    needed = 8 * steps * B * (2 * n + y_d.size + 2)
+    if needed > control.MEMORY_LIMIT:
+        raise ValueError(f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps; recording them for {B} run(s) of "
+                         f"a {n}-joint robot needs {needed / 2 ** 20:.0f} MB, more than dqlesson.control.MEMORY_LIMIT "
+                         f"= {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: use a shorter horizon, a longer tau or fewer runs")
+    if gain * tau >= 2:
+        warnings.warn(f"gain * tau = {gain * tau:g} >= 2: the discrete loop e <- (I - gain tau J J+) e may be unstable "
+                      f"(J J+ has eigenvalues in [0, 1], so gain * tau < 2 keeps every error component shrinking)",
+                      control.StabilityWarning, stacklevel=2)
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
         u, error = _control_signal(objective, robot._dh, q, y_d, gain, dampings)
         qs[:, k], us[:, k], errors[:, k] = q, u, error
-        q = q + tau * u
+        with np.errstate(over="ignore", invalid="ignore"):  # a diverging run is reported below
+            q = q + tau * u
+        if not np.all(np.isfinite(q)):
+            raise FloatingPointError(f"the run left the floats at step {k} (t = {k * tau:g} s): q is no longer "
+                                     f"finite (gain = {gain:g}, tau = {tau:g}, damping = {damping!r})")
     result = dict(q=qs, u=us, error=errors, error_norm=np.linalg.norm(errors, axis=-1),
                   control_norm=np.linalg.norm(us, axis=-1), q_final=q)
     if not batched:

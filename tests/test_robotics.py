@@ -576,3 +576,17 @@ def test_no_matplotlib_below_drawing():
     code = "import sys, dqlesson.robotics; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_memory_bound_and_stability_warning():
+    from dqlesson.control import StabilityWarning
+
+    robot = planar_robot_dh([1, 1, 1])
+    with pytest.raises(ValueError, match=r"horizon / tau = 1e\+06 / 0.01 gives 100000001 steps; .*MEMORY_LIMIT = 512 MB"):
+        pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=5.0, horizon=1e6)
+    with pytest.warns(StabilityWarning, match=r"gain \* tau = 2.5 >= 2"):
+        run = pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=250.0, horizon=0.1)
+    assert np.all(np.isfinite(run.q))
+    with pytest.warns(StabilityWarning), pytest.raises(FloatingPointError, match=r"q is no longer finite"):
+        pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=1e308, tau=10.0,
+                                  horizon=100.0)
