@@ -195,6 +195,7 @@ def test_lesson7_runs(damping, max_u, final_error):
                                     damping=damping)
     if damping == 0:
         np.testing.assert_allclose(run.u[0], [3.5, 3, 2.5, 2, 1.5, 1, 0.5], atol=1e-12)
+        assert np.argmax(run.control_norm) == 1 and round(run.u[1, 0]) == -281  # t = 0.01 s; the figure's j1 ~ -280
     assert round(run.control_norm.max()) == max_u
     if final_error is not None:
         assert round(run.error_norm[-1], 2) == final_error
