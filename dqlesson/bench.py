@@ -300,10 +300,6 @@ def main():
     robotics_bench()
 
 
-if __name__ == "__main__":
-    main()
-
-
 def robotics_bench(rounds=3, out=print):
     """Lessons 6–7 (:mod:`dqlesson.robotics`): the 7-DoF run of 101 steps, the student's loop over the controller
     and the nine-controller comparison (both conditions), each against the dqrobotics wheel's loop for the same
@@ -365,3 +361,7 @@ def robotics_bench(rounds=3, out=print):
     if WheelController is None:
         out("(dqrobotics is not installed: no wheel baseline; pip install dqrobotics)")
     return rows
+
+
+if __name__ == "__main__":
+    main()
