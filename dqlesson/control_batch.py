@@ -1,7 +1,8 @@
 r"""Many controller runs at once, over a batch axis: run b is what the single controller returns.
 
-The runs share the law, the pseudo-inverse and the stopping rule of :mod:`dqlesson.control`
-(the same functions, over arrays); each run stops on its own. Inputs of one run are shared
+The runs share the law, the pseudo-inverse and the stopping rule of the single controller of
+:mod:`dqlesson.control` (the same functions of :mod:`dqlesson.steps`, over arrays); each run
+stops on its own. Inputs of one run are shared
 by all; ``.run(b)`` of the result equals the one-at-a-time run with run b's inputs.
 
 >>> from dqlesson.robots import OneDofPlanarRobot
@@ -17,10 +18,9 @@ import numbers
 
 import numpy as np
 
-from . import argcheck
-from . import control
-from .control import (RunSettings, Trajectory, _columns, _dof, _error_speed, _max_iterations, _sample_count,
-                      _source, _warn_if_unstable, check_memory, run_bytes)
+from . import argcheck, lesson, steps
+from .steps import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
+                    robot_dof, row_layout, run_bytes, sample_count, trajectory_columns, warn_if_unstable)
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 
@@ -69,7 +69,7 @@ class BatchTrajectory(RunSettings):
             j = np.searchsorted(index, b)
             thetas.append(theta[j])
             rows.append(out[j])
-        cols = _columns(rows, thetas, self.dof)
+        cols = trajectory_columns(rows, thetas, self.dof)
         tau, damping = float(self.tau[b]), float(self.damping[b])
         if self.td is None:
             del cols["error"]
@@ -93,12 +93,13 @@ class BatchTrajectory(RunSettings):
         self._needs_history(what)
         K = int(self.iterations.max())
         needed = 8 * K * self.size * (width + 2)  # the array and the index arrays that freeze it
-        if needed > control.MEMORY_LIMIT:
+        if needed > steps.MEMORY_LIMIT:
             raise ValueError(f"{what} of {self.size} runs over {K} samples would need {needed / 2 ** 20:.0f} MB, more "
-                             f"than dqlesson.control.MEMORY_LIMIT = {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: "
+                             f"than dqlesson.steps.MEMORY_LIMIT = {steps.MEMORY_LIMIT / 2 ** 20:.0f} MB: "
                              "take the runs you need with .run(b)")
 
     def _history(self, columns, what):
+        """A history (K, B, width) of the rows' ``columns`` (a slice of :class:`~dqlesson.steps.RowLayout`), or of θ for None."""
         width = self.dof if columns is None else columns.stop - columns.start
         self._check_history(width, what)
         K = int(self.iterations.max())
@@ -121,22 +122,22 @@ class BatchTrajectory(RunSettings):
     @functools.cached_property
     def t(self) -> np.ndarray:
         """(K, B, 3) end-effector translation [m]."""
-        return self._history(slice(0, 3), "t")
+        return self._history(row_layout(self.dof).t, "t")
 
     @functools.cached_property
     def error(self) -> np.ndarray:
         """(K, B, 3) t − td [m] (closed loop)."""
-        return self._history(slice(3, 6), "error") if self.td is not None else None
+        return self._history(row_layout(self.dof).error, "error") if self.td is not None else None
 
     @functools.cached_property
     def theta_dot(self) -> np.ndarray:
         """(K, B, n) commanded joint velocities [rad/s]."""
-        return self._history(slice(6, 6 + self.dof), "theta_dot")
+        return self._history(row_layout(self.dof).theta_dot, "theta_dot")
 
     @functools.cached_property
     def t_dot(self) -> np.ndarray:
         """(K, B, 3) achieved task velocities J theta_dot [m/s]."""
-        return self._history(slice(6 + self.dof, 9 + self.dof), "t_dot")
+        return self._history(row_layout(self.dof).t_dot, "t_dot")
 
     @property
     def error_norm(self) -> np.ndarray:
@@ -154,32 +155,40 @@ def _broadcast_runs(**arrays):
     return B, {k: np.array(np.broadcast_to(a, (B, *a.shape[1:]))) for k, a in arrays.items()}
 
 
-def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None, history=True):
+def _run_batch(*args, **kwargs):
+    """:func:`_loop_batch` with numpy's floating-point warnings off: a diverging run overflows, and
+    shows it in its speeds (:func:`dqlesson.control.speed_blow_up`), not as a RuntimeWarning."""
+    with np.errstate(all="ignore"):
+        return _loop_batch(*args, **kwargs)
+
+
+def _loop_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None, history=True):
     """All runs of the single loop at once; each run stops by its own rule. Returns the BatchTrajectory fields.
 
-    The recorded steps may not pass :data:`dqlesson.control.MEMORY_LIMIT`: a ValueError says
+    The recorded steps may not pass :data:`dqlesson.steps.MEMORY_LIMIT`: a ValueError says
     so before the step that would pass it is kept.
     """
     n = theta.shape[1]
+    layout = row_layout(n)
     B = len(theta)
     active = np.arange(B)
     iterations, converged = np.full(B, n_steps), np.zeros(B, dtype=bool)
     final_theta = np.empty_like(theta)
-    steps, previous, recorded = [], None, 0
+    record, previous, recorded = [], None, 0
     for k in range(n_steps):
         rows = source.batch_step(theta, td, td_dot, eta, damping, k)
         if history:
             recorded += run_bytes(1, n, len(active)) // 2
-            if recorded > control.MEMORY_LIMIT:
+            if recorded > steps.MEMORY_LIMIT:
                 raise ValueError(
                     f"{B} runs have recorded {k} steps ({len(active)} still going) and the next would pass "
-                    f"dqlesson.control.MEMORY_LIMIT = {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
+                    f"dqlesson.steps.MEMORY_LIMIT = {steps.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
                     f"lower max_iterations = {n_steps}, or pass history=False (keeps the per-run results only)")
-            steps.append((active, theta, rows))
-        following = theta + tau[:, None] * rows[:, 6:6 + n]
+            record.append((active, theta, rows))
+        following = theta + tau[:, None] * rows[:, layout.theta_dot]
         stop = np.zeros(len(active), dtype=bool)
         if threshold is not None and k:
-            stop = _error_speed(rows.T, previous.T, tau, np.sqrt) <= threshold
+            stop = error_speed(rows.T, previous.T, tau, np.sqrt, layout.error.start) <= threshold
             converged[active[stop]] = True
         stop |= ~np.isfinite(following).all(axis=1)
         previous = rows
@@ -193,12 +202,12 @@ def _run_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=
         if not active.size:
             break
     final_theta[active] = theta
-    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(steps),
+    return dict(iterations=iterations, converged=converged, final_theta=final_theta, steps=tuple(record),
                 history=history)
 
 
-def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, threshold=0.01,
-                                       max_iterations=10_000, *, kinematics="auto", damping=0.0,
+def closed_loop_position_control_batch(robot, theta0, td, eta=lesson.ETA, tau=lesson.TAU, threshold=lesson.THRESHOLD,
+                                       max_iterations=lesson.MAX_ITERATIONS, *, kinematics="auto", damping=0.0,
                                        history=True) -> BatchTrajectory:
     r"""Many runs of :func:`~dqlesson.control.closed_loop_position_control` at once, over a batch axis.
 
@@ -206,14 +215,15 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
     ``eta`` [1/s], ``tau`` [s] and ``damping`` λ ≥ 0 [m] one number or (B,): inputs of one run
     are shared by all. Each run follows the one-at-a-time loop and its stopping rule exactly,
     and stops on its own; ``.run(b)`` equals the single run with run b's inputs.
-    One :class:`~dqlesson.control.StabilityWarning` names the runs with ητ ≥ 2.
+    One :class:`~dqlesson.control.StabilityWarning` names the runs with ητ at or beyond
+    :func:`~dqlesson.steps.stability_limit` (its robot- and target-aware limit).
 
     Memory: the steps of the runs still going are recorded (``history=False``: only each run's
     iterations, convergence and final θ); one step of all runs must fit in
-    :data:`dqlesson.control.MEMORY_LIMIT` (checked before anything runs), and the record stops
+    :data:`dqlesson.steps.MEMORY_LIMIT` (checked before anything runs), and the record stops
     with a ValueError before it would pass it.
     """
-    dof = _dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)
+    dof = robot_dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)
     theta = argcheck.check_batch(theta0, dof, "theta0", " in radians")
     td = argcheck.check_batch(td, 3, "td", " in m")
     eta = argcheck.check_batch(eta, None, "eta", " (control gain in 1/s)", low=0)
@@ -221,34 +231,33 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=200.0, tau=0.001, 
     damping = argcheck.check_batch(damping, None, "damping", " (λ of the damped pseudo-inverse, in m)", low=0,
                                    allow_equal=True)
     threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
-    max_iterations = _max_iterations(max_iterations)
+    max_iterations = check_max_iterations(max_iterations)
     B, a = _broadcast_runs(theta=theta, td=td, eta=eta, tau=tau, damping=damping)
     check_memory(1, dof, B, what="one step")
-    unstable = np.count_nonzero(a["eta"] * a["tau"] >= 2)
-    if unstable:
-        _warn_if_unstable(None, unstable, B)
-    fields = _run_batch(_source(robot, kinematics, dof), a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"],
+    source = kinematics_source(robot, kinematics, dof)
+    warn_if_unstable(robot, a["td"], a["eta"], a["tau"])
+    fields = _run_batch(source, a["theta"], a["td"], np.zeros((B, 3)), a["eta"], a["tau"],
                         a["damping"], max_iterations, threshold, history)
     return BatchTrajectory(**fields, tau=a["tau"], damping=a["damping"], td=a["td"], eta=a["eta"],
                            threshold=threshold)
 
 
-def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=0.001, t_final=0.25, *, kinematics="auto",
+def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=lesson.TAU, t_final=lesson.T_FINAL, *, kinematics="auto",
                                      damping=0.0) -> BatchTrajectory:
     """Many runs of :func:`~dqlesson.control.open_loop_velocity_control` at once: ``theta0`` (B, n)
     or (n,) [rad], ``td_dot`` (B, 3) or (3,) [m/s], ``damping`` one number or (B,); ``tau`` and
     ``t_final`` are shared. ``.run(b)`` equals the single run (``converged`` is True for every
     run that stayed finite)."""
-    dof = _dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)
+    dof = robot_dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)
     theta = argcheck.check_batch(theta0, dof, "theta0", " in radians")
     td_dot = argcheck.check_batch(td_dot, 3, "td_dot", " in m/s")
     damping = argcheck.check_batch(damping, None, "damping", " (λ of the damped pseudo-inverse, in m)", low=0,
                                    allow_equal=True)
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
-    n = _sample_count(t_final, tau)
+    n = sample_count(t_final, tau)
     B, a = _broadcast_runs(theta=theta, td_dot=td_dot, damping=damping)
     check_memory(1, dof, B, what="one step")
-    fields = _run_batch(_source(robot, kinematics, dof), a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B),
+    fields = _run_batch(kinematics_source(robot, kinematics, dof), a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B),
                         np.full(B, tau), a["damping"], n)
     fields["converged"] = fields["iterations"] == n
     return BatchTrajectory(**fields, tau=np.full(B, tau), damping=a["damping"], td_dot=a["td_dot"])

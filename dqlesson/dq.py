@@ -34,6 +34,10 @@ Where this module departs from DQ Robotics, it is to be right where DQ Robotics 
   ``ValueError`` by the operations that divide by a norm or take its sine (``inv``,
   ``normalize``, ``exp``); arithmetic and ``norm`` follow IEEE floats;
 * only an exact zero is refused as a divisor (``DQ(1)/1e-13`` is 1e13).
+
+A DQ Robotics ``DQ`` is accepted wherever a dual quaternion is (its ``vec8()`` is read:
+:func:`as_dq`); a translation is read from either by :func:`pure_quaternion_xyz`, the one
+reader of "a pure quaternion" in the package (the controllers and the homework checks use it).
 """
 from __future__ import annotations
 
@@ -52,7 +56,7 @@ __all__ = [
     "dec_mult", "vec3", "vec4", "vec6", "vec8", "hamiplus4", "haminus4", "hamiplus8",
     "haminus8", "crossmatrix4", "generalized_jacobian", "Q4", "Q8", "C4", "C8", "dot",
     "cross", "Ad", "Adsharp", "is_unit", "is_pure", "is_real", "is_real_number",
-    "is_quaternion", "is_pure_quaternion", "is_line", "is_plane",
+    "is_quaternion", "is_pure_quaternion", "is_line", "is_plane", "known_unit", "as_dq", "pure_quaternion_xyz",
 ]
 
 #: The single tolerance of the algebra: coefficients closer than this are equal.
@@ -187,6 +191,8 @@ class DQ:
         if len(args) == 1 and isinstance(args[0], DQ):
             self._q, self._unit = args[0]._q, args[0]._unit
             return
+        if len(args) == 1 and _is_foreign_dq(args[0]):
+            args = (_foreign_coefficients(args[0]),)
         if len(args) == 8:
             values = [_coerce(c) for c in args]
         elif len(args) <= 1:
@@ -494,7 +500,71 @@ DQ.i, DQ.j, DQ.k, DQ.E = i_, j_, k_, E_
 def _dq(x, name="dq") -> DQ:
     if isinstance(x, DQ):
         return x
+    if _is_foreign_dq(x):
+        return DQ(_foreign_coefficients(x))
     raise TypeError(f"{name} must be a DQ, not {type(x).__name__} {x!r}")
+
+
+def _is_foreign_dq(x) -> bool:
+    """True for another library's dual quaternion: DQ Robotics' ``DQ`` (a type named DQ with ``vec8()``)."""
+    return type(x).__name__ == "DQ" and not isinstance(x, DQ) and callable(getattr(x, "vec8", None))
+
+
+def _foreign_coefficients(x) -> list:
+    values = list(np.asarray(x.vec8(), dtype=object).ravel())
+    if len(values) != 8:
+        raise ValueError(f"{type(x).__name__}.vec8() gave {len(values)} coefficients, expected 8: {x!r}")
+    return values
+
+
+def as_dq(value):
+    """``value`` as a dqlesson :class:`DQ` if it is a dual quaternion — dqlesson's or DQ Robotics' —
+    else None (numbers and arrays are not read here: use ``DQ(...)`` for them).
+
+    >>> as_dq(i_) is i_, as_dq([0, 1, 0]) is None
+    (True, True)
+    """
+    if isinstance(value, DQ):
+        return value
+    return DQ(_foreign_coefficients(value)) if _is_foreign_dq(value) else None
+
+
+def pure_quaternion_xyz(value):
+    r"""The x, y, z [same unit as ``value``] of a numeric pure quaternion :math:`x\hat{\imath} + y\hat{\jmath} + z\hat{k}`.
+
+    The one reader of "a translation given as a dual quaternion": the controllers, the
+    homework checks and :func:`is_pure_quaternion` decide with it.
+
+    Parameters
+    ----------
+    value : DQ, a DQ Robotics DQ, or 8 coefficients (numbers)
+
+    Returns
+    -------
+    numpy.ndarray (3,) or None
+        The î, ĵ, k̂ coefficients of the primary part if the real part and the whole dual
+        part are zero within :data:`DQ_threshold` (absolute, the algebra's one tolerance), else
+        None (also for NaN).
+
+    Raises
+    ------
+    TypeError
+        For a dual quaternion with symbolic coefficients (substitute numbers first).
+
+    >>> pure_quaternion_xyz(i_ + 2 * j_), pure_quaternion_xyz(1 + i_)
+    (array([1., 2., 0.]), None)
+    """
+    x = as_dq(value)
+    if x is None:
+        if np.size(value) != 8:
+            raise ValueError(f"pure_quaternion_xyz takes a dual quaternion or 8 coefficients, got {value!r}")
+        x = DQ(value)
+    if x.is_symbolic:
+        raise TypeError(f"pure_quaternion_xyz needs numbers, got the symbolic {x!r}: substitute the joint values")
+    q = x._q
+    if abs(q[0]) < DQ_threshold and all(abs(c) < DQ_threshold for c in q[4:]):
+        return np.array(q[1:4], dtype=float)
+    return None
 
 
 def _require_unit(x: DQ, operation: str):
@@ -611,18 +681,44 @@ def norm(dq) -> DQ:
 def is_unit(dq) -> bool:
     """True if ``norm(dq) == 1`` (within the tolerance, or provably for symbols); never with NaN.
 
+    Numbers are always measured (a product of many unit dual quaternions that has drifted
+    past :data:`DQ_threshold` is not unit); for symbols, a dual quaternion made by
+    :func:`known_unit` (or a product of such) is unit without the proof by simplification.
+
     >>> is_unit(DQ([0.6, 0, 0, 0.8])), is_unit(DQ([2])), is_unit(DQ([float('nan')] * 8))
     (True, False, False)
     """
     x = _dq(dq)
-    if x._unit and all(_is_symbolic(c) or math.isfinite(c) for c in x._q):
-        return True
     if x.is_symbolic:
+        if x._unit:
+            return True
         q = x._q
         n0 = sympy.trigsimp(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
         n4 = sympy.trigsimp(q[0] * q[4] + q[1] * q[5] + q[2] * q[6] + q[3] * q[7])
         return _is_zero(n0 - 1) and _is_zero(n4)
     return norm(x) == 1
+
+
+def known_unit(dq) -> DQ:
+    r"""``dq`` declared a unit dual quaternion by construction (a rotation :math:`\cos\frac{\theta}{2} + \hat{k}\sin\frac{\theta}{2}`,
+    a translation :math:`1 + \frac{1}{2}\varepsilon\boldsymbol t`, their products).
+
+    For symbolic coefficients :func:`is_unit` (and every operation that requires a unit
+    argument) then trusts the declaration instead of proving :math:`\|\underline{x}\| = 1` by
+    simplification, which can be slow or fail; products of declared factors stay declared.
+    For numbers the declaration changes nothing: they are always measured.
+
+    Returns
+    -------
+    DQ
+        A new dual quaternion with the coefficients of ``dq``.
+
+    >>> theta = sympy.Symbol("theta", real=True)
+    >>> is_unit(known_unit(sympy.cos(theta / 2) + k_ * sympy.sin(theta / 2)))
+    True
+    """
+    x = _dq(dq)
+    return DQ._make(x._q, unit=True)
 
 
 def is_pure(dq) -> bool:
@@ -662,12 +758,16 @@ def is_quaternion(dq) -> bool:
 
 
 def is_pure_quaternion(dq) -> bool:
-    """True if pure and a quaternion: a vector :math:`x\\hat{\\imath} + y\\hat{\\jmath} + z\\hat{k}`.
+    """True if pure and a quaternion: a vector :math:`x\\hat{\\imath} + y\\hat{\\jmath} + z\\hat{k}`
+    (for numbers, exactly when :func:`pure_quaternion_xyz` reads one).
 
     >>> is_pure_quaternion(DQ([1, 2, 3])), is_pure_quaternion(DQ([1, 2, 3, 4, 5, 6]))
     (True, False)
     """
-    return is_pure(dq) and is_quaternion(dq)
+    x = _dq(dq)
+    if not x.is_symbolic:
+        return pure_quaternion_xyz(x) is not None
+    return is_pure(x) and is_quaternion(x)
 
 
 def is_line(dq) -> bool:

@@ -19,7 +19,7 @@ import warnings
 import numpy as np
 
 from . import argcheck, lesson
-from .control import StabilityWarning, closed_loop_position_control_batch
+from .control import StabilityWarning, closed_loop_position_control_batch, stability_limit
 from .kinematics import manipulability, wrap_angle
 from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
 
@@ -40,9 +40,9 @@ class GainSamplingMap:
     """Closed-loop runs over a grid of gains and sampling times.
 
     ``eta`` (E,) [1/s], ``tau`` (T,) [s]; ``iterations`` and ``converged`` have shape (T, E);
-    ``limit`` is the largest stable ητ of the linearised loop for this robot and target
-    (2 for a robot that can move in every task direction it is asked to, 2 l1/|t_d| for
-    the 1-DoF robot).
+    ``limit`` is the largest stable ητ of the linearised loop for this robot and target,
+    :func:`~dqlesson.steps.stability_limit` (2 inside a chain's workspace, 2 l1/|t_d| for
+    the 1-DoF robot, 2r/|t_d| for a chain of reach r sent beyond it).
     """
 
     eta: np.ndarray
@@ -60,6 +60,9 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
     gain :math:`g = \eta\tau` for a chain that moves freely in the plane; the 1-DoF robot
     turns on a circle, where :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi_d)`
     and :math:`g = \eta\tau|t_d|/l_1`. Both converge only for 0 < g < 2.
+
+    ``etas`` (E,) [1/s] and ``taus`` (T,) [s]: the grid (the lesson's is :func:`lesson_grids`);
+    ``theta0`` [rad] and ``td`` (3,) [m] the task. Returns a :class:`GainSamplingMap`.
     """
     robot = OneDofPlanarRobot(lesson.L1) if robot is None else robot
     eta, tau = _grid(etas, "etas", 0), _grid(taus, "taus", 0)
@@ -68,8 +71,7 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
         warnings.simplefilter("ignore", StabilityWarning)  # the unstable corner is the point of the map
         runs = closed_loop_position_control_batch(robot, theta0, td, eta=E.ravel(), tau=T.ravel(),
                                                   max_iterations=max_iterations)
-    td = np.asarray(td, dtype=float)
-    limit = 2 * robot.lengths[0] / np.linalg.norm(td[:2]) if robot.dof == 1 else 2.0
+    limit = stability_limit(robot, td)
     return GainSamplingMap(eta, tau, runs.iterations.reshape(E.shape), runs.converged.reshape(E.shape),
                            float(limit), max_iterations)
 

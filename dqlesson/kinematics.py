@@ -33,7 +33,7 @@ import numpy as np
 import sympy
 
 from . import argcheck, symbolic
-from .dq import DQ, E_, i_, k_, translation, vec3
+from .dq import DQ, E_, i_, k_, known_unit, translation, vec3
 
 __all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", "SlowDerivationWarning",
            "expected_derivation_seconds", "SLOW_DERIVATION_DOF", "Chain", "pseudo_inverse",
@@ -72,9 +72,7 @@ def rotation_z(theta) -> DQ:
     if not symbolic.is_symbolic(theta):
         theta = argcheck.check_real(theta, "theta", "a rotation angle in rad")
     f = symbolic.functions_for(theta)
-    x = f.cos(theta / 2) + k_ * f.sin(theta / 2)
-    x._unit = True
-    return x
+    return known_unit(f.cos(theta / 2) + k_ * f.sin(theta / 2))
 
 
 def translation_x(length) -> DQ:
@@ -85,9 +83,7 @@ def translation_x(length) -> DQ:
     """
     if not symbolic.is_symbolic(length):
         length = argcheck.check_real(length, "length", "a distance in m")
-    x = 1 + E_ * i_ * (length / 2)  # l/2 is exact for floats and Rational for symbols
-    x._unit = True
-    return x
+    return known_unit(1 + E_ * i_ * (length / 2))  # l/2 is exact for floats and Rational for symbols
 
 
 def link_poses(theta, lengths, progress=None):
@@ -98,14 +94,12 @@ def link_poses(theta, lengths, progress=None):
     ``progress(i, n)``, if given, is called after link i of n.
     """
     symbolic_ = any(symbolic.is_symbolic(v) for v in (*theta, *lengths))
-    x = DQ(1)
-    x._unit = True
+    x = known_unit(DQ(1))
     poses = [x]
     for i, (angle, length) in enumerate(zip(theta, lengths), start=1):
         x = x * rotation_z(angle) * translation_x(length)
         if symbolic_:
-            x = symbolic.simplify_dq(x)
-            x._unit = True
+            x = known_unit(symbolic.simplify_dq(x))
         poses.append(x)
         if progress is not None:
             progress(i, len(lengths))

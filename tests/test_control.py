@@ -250,7 +250,7 @@ def test_a_slow_start_that_speeds_up_has_not_blown_up():
 # ---------------------------------------------------------------------- stopping, stability
 def test_unstable_gain_warns_and_never_hangs():
     max_iterations = 500
-    with pytest.warns(StabilityWarning, match=r"eta \* tau = 2.2 >= 2: the discrete closed loop may be unstable"):
+    with pytest.warns(StabilityWarning, match=r"ητ‖t_d‖/l1 = 2.3 > 2: the discrete closed loop is unstable"):
         run = closed_loop_position_control(ROBOT, 0.3, [-1, 0.3, 0], eta=2200, max_iterations=max_iterations)
     assert not run.converged and run.iterations == max_iterations
     with warnings.catch_warnings():
@@ -407,16 +407,26 @@ class DoubledKinematics(OneDofPlanarRobot):
 
 
 class StatedDof:
-    """A 1-joint robot that states its joints as DQ Robotics does, get_dim_configuration_space()."""
-
-    def get_dim_configuration_space(self):
-        return 1
+    """A 1-joint robot that states no number of joints: the controller counts theta0."""
 
     def fkm(self, theta):
         return [math.cos(theta), math.sin(theta), 0.0]
 
     def translation_jacobian(self, theta):
         return [[-math.sin(theta)], [math.cos(theta)], [0.0]]
+
+
+class PoseRobot:
+    """A robot named as DQ Robotics names its robots: fkm is the pose, pose_jacobian 8×n."""
+
+    def get_dim_configuration_space(self):
+        return 1
+
+    def fkm(self, theta):
+        return DQ([1.0])
+
+    def pose_jacobian(self, theta):
+        return np.zeros((8, 1))
 
 
 def test_a_raising_method_is_named_with_the_step_and_theta():
@@ -453,11 +463,12 @@ def test_a_duck_typed_robot_runs_like_the_two_dof_robot(user_robot, same_run):
              open_loop_velocity_control(HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, velocity, t_final=t_final), atol=PATHS)
 
 
-def test_a_robot_stating_its_joints_dq_robotics_style(same_run):
+def test_a_robot_without_dof_is_counted_by_theta0_and_dq_robotics_robots_are_told_why(same_run):
     same_run(closed_loop_position_control(StatedDof(), 0.3, (0.5, 0.5, 0.0)),
              closed_loop_position_control(ROBOT, 0.3, (0.5, 0.5, 0.0)), atol=PATHS)
-    with pytest.raises(ValueError, match=re.escape("theta0 must have 1 value(s) in radians, got 2")):
-        closed_loop_position_control(StatedDof(), [0.3, 0.2], (0.5, 0.5, 0.0))
+    with pytest.raises(TypeError, match=re.escape("has no translation_jacobian (DQ Robotics' robots name the pose "
+                                                  "fkm and its 8×n Jacobian pose_jacobian")):
+        closed_loop_position_control(PoseRobot(), 0.3, (0.5, 0.5, 0.0))
 
 
 #: (method, what it returns from step AT on, what the error names about it).
@@ -574,12 +585,12 @@ def test_trajectory_is_frozen(open_run):
 
 # ---------------------------------------------------------------------- memory, before anything runs
 def test_runs_that_could_not_be_recorded_are_refused_before_they_start(monkeypatch):
-    from dqlesson import control
+    from dqlesson import control, steps
 
     many = PlanarRobot([0.1] * 64)  # its kinematics are never derived: the refusal comes first
     with pytest.raises(ValueError, match=r"max_iterations = 1000000 steps of a 64-joint robot could need \d+ MB"):
         closed_loop_position_control(many, [0.1] * 64, (0.5, 0.5, 0), max_iterations=MAX_SAMPLES)
-    monkeypatch.setattr(control, "MEMORY_LIMIT", control.run_bytes(1000, 1))
+    monkeypatch.setattr(steps, "MEMORY_LIMIT", control.run_bytes(1000, 1))
     closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), eta=1.0, max_iterations=1000)  # just fits
     with pytest.raises(ValueError, match=r"use at most 1000 steps"):
         closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), max_iterations=1001)

@@ -58,8 +58,9 @@ def test_batch_over_gains_and_sampling_times_including_unstable(same_run):
     eta = np.array([50.0, lesson.ETA, 1000.0, 2400.0, 3000.0])
     tau = np.array([lesson.TAU, lesson.TAU, 0.0015, lesson.TAU, lesson.TAU])
     max_iterations = 2000
-    with pytest.warns(StabilityWarning, match="2 of 5 runs have eta \\* tau >= 2: the discrete closed loop may be "
-                                              "unstable"):
+    # only η = 3000 passes this target's limit ητ|t_d|/l1 < 2 (|t_d| = 0.796 m): 3000·0.001·0.796 = 2.39
+    with pytest.warns(StabilityWarning, match=re.escape("1 of 5 runs are at or beyond the limit (the first: "
+                                                        "ητ‖t_d‖/l1 = 2.39 > 2)")):
         batch = closed_loop_position_control_batch(ROBOT, CLOSED_THETA0, TD, eta=eta, tau=tau,
                                                    max_iterations=max_iterations)
     for b in range(5):
@@ -247,10 +248,10 @@ def test_run_index_checked():
 
 # ---------------------------------------------------------------------- memory
 def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
-    from dqlesson import control
+    from dqlesson import control, steps
 
     theta0 = np.linspace(-1, 1, 100)
-    monkeypatch.setattr(control, "MEMORY_LIMIT", control.run_bytes(500, 1, 100) // 2)  # 500 steps of 100 runs
+    monkeypatch.setattr(steps, "MEMORY_LIMIT", control.run_bytes(500, 1, 100) // 2)  # 500 steps of 100 runs
     unstable = pytest.warns(StabilityWarning)  # so that the runs never settle
     with unstable, pytest.raises(ValueError, match=r"100 runs have recorded 500 steps .* history=False"):
         closed_loop_position_control_batch(ROBOT, theta0, (3, 3, 0), eta=2200.0, max_iterations=2000)
@@ -262,17 +263,17 @@ def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
         batch.run(0)
     with pytest.raises(ValueError, match="history=False"):
         batch.t
-    monkeypatch.setattr(control, "MEMORY_LIMIT", 2 ** 10)
+    monkeypatch.setattr(steps, "MEMORY_LIMIT", 2 ** 10)
     with pytest.raises(ValueError, match="one step = 1 steps for each of 100 runs"):
         closed_loop_position_control_batch(ROBOT, theta0, TD)
 
 
 def test_histories_are_refused_before_they_would_pass_the_memory_limit(monkeypatch):
-    from dqlesson import control
+    from dqlesson import control, steps
 
     batch = closed_loop_position_control_batch(ROBOT, np.linspace(-1, 1, 50), TD)
     run = batch.run(3)  # one run at a time is always possible
-    monkeypatch.setattr(control, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
+    monkeypatch.setattr(steps, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
     assert batch.theta.shape == (batch.iterations.max(), 50, 1)  # (K, B, 1): fits
     with pytest.raises(ValueError, match=r"t of 50 runs over \d+ samples would need .* \.run\(b\)"):
         batch.t

@@ -86,7 +86,7 @@ def test_dqlesson_objects_are_told_apart():
     from dqlesson.robots import TwoDofPlanarRobot
 
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, 1.5], [0, 1.9, 0], max_iterations=3)
-    assert sandbox.dqlesson_origin(run) == "dqlesson.control"
+    assert sandbox.dqlesson_origin(run) == "dqlesson.steps"   # Trajectory lives below both controllers
     assert sandbox.dqlesson_origin(TwoDofPlanarRobot.l1) == "dqlesson.robots"
     assert sandbox.dqlesson_origin(np.zeros(2)) is None and sandbox.dqlesson_origin(3) is None
 
@@ -96,21 +96,21 @@ def test_dqlesson_objects_are_told_apart():
                                    sympy.Matrix([1, 2, 0]), i_ + 2 * j_, [sympy.Float(1), sympy.Integer(2), 0],
                                    DQ([0, sympy.Float(1.0), 2, 0])])
 def test_a_translation_is_read_from_any_form(value):
-    t, problem = values.translation_of(value, 1e-9)
+    t, problem = values.read_translation(value)
     assert problem is None and np.array_equal(t, [1.0, 2.0, 0.0])
 
 
 def test_the_dq_robotics_dq_is_read_too():
     dqrobotics = pytest.importorskip("dqrobotics")
-    t, problem = values.translation_of(dqrobotics.DQ([0, 1, 2, 0]), 1e-9)
+    t, problem = values.read_translation(dqrobotics.DQ([0, 1, 2, 0]))
     assert problem is None and np.array_equal(t, [1, 2, 0])
 
 
 def test_symbols_are_named_not_taken_for_numbers():
     theta = sympy.Symbol("theta1")
-    _, problem = values.translation_of([sympy.cos(theta), 0, 0], 1e-9)
+    _, problem = values.read_translation([sympy.cos(theta), 0, 0])
     assert "holds symbols (theta1)" in problem
-    _, problem = values.translation_of(DQ([0, sympy.cos(theta), 0, 0]), 1e-9)
+    _, problem = values.read_translation(DQ([0, sympy.cos(theta), 0, 0]))
     assert problem.startswith("returned a dual quaternion that holds symbols (theta1)")
 
 

@@ -40,7 +40,6 @@ import math
 import numpy as np
 
 from .. import lesson
-from ..dq import DQ
 from ..control import speed_blow_up
 from ..kinematics import pseudo_inverse
 from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
@@ -50,7 +49,7 @@ from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 from .sandbox import call, call_with_theta, dqlesson_origin
-from .values import float_array, jacobian_of, lengths_from_fkm, stored_lengths, translation_of
+from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
 __all__ = ["position_control_report", "check_position_control", "TOLERANCE", "PARTS"]
 
@@ -73,9 +72,12 @@ def _angle_gap(a, b):
 
 
 def _target(td):
-    """The target as 3 floats [m] from a pure quaternion or 3 (or 2: z = 0) numbers, or None."""
-    if isinstance(td, DQ):
-        return np.asarray(td.vec3(), dtype=float)
+    """The target as 3 floats [m] from a pure quaternion (dqlesson's or DQ Robotics') or 3 (or 2: z = 0)
+    numbers, or None (also for a dual quaternion that is no pure quaternion)."""
+    q, problem = dq_coefficients(td)
+    if q is not None or problem:
+        xyz, problem = read_translation(td)
+        return None if problem else xyz
     array, problem = float_array(td)
     if problem or array.size not in (2, 3):
         return None
@@ -121,7 +123,7 @@ def _own(student, name, theta, l1, l2):
     if not ok:
         return None, value
     if name == "fkm":
-        return translation_of(value, 1e-9 * (l1 + l2))
+        return read_translation(value)
     return jacobian_of(value, reference(l1, l2).translation_jacobian(list(theta)))
 
 

@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..kinematics import pseudo_inverse
+from ..steps import error_speed
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
@@ -161,7 +162,7 @@ class Run:
     @property
     def error_rates(self):
         """The stopping rule's quantity ‖(t̃_k − t̃_{k−1})/τ‖ for k = 1 … N − 1 [m/s]."""
-        return np.linalg.norm(np.diff(self.error, axis=0), axis=1) / self.tau
+        return error_speed(self.error[1:].T, self.error[:-1].T, self.tau)
 
     def law_steps(self, eta, damping=0.0):
         """The steps −ητ J⁺_λ(θ_k) t̃_k the law gives at rows 0 … N − 2, (N − 1, 2) [rad]."""
@@ -194,7 +195,7 @@ class Run:
             t, J = chain.fkm_jacobian(theta)
             theta = theta + law_step(J, t - self.td, eta * self.tau, damping)
             error = chain.fkm_jacobian(theta)[0] - self.td
-            if np.linalg.norm(error - previous) / self.tau <= threshold:
+            if error_speed(error, previous, self.tau, math.sqrt) <= threshold:
                 return k
             previous = error
         return None

@@ -32,8 +32,8 @@ from .figures import watch_drawing
 from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, show, theta_text,
                      vector_text)
 from .sandbox import call, call_with_theta, dqlesson_origin, time_budget
-from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, stored_lengths,
-                     translation_of)
+from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
+                     stored_lengths)
 
 __all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
            "Inputs", "inputs", "two_dof_planar_robot_report", "check_two_dof_planar_robot"]
@@ -353,7 +353,7 @@ def _check_method(built, answers, report, spec, configurations):
     report.add(spec.name, FAILED, first)
 
 
-FKM = _MethodSpec("fkm", mistakes.fkm, lambda value, tolerance, expected: translation_of(value, tolerance),
+FKM = _MethodSpec("fkm", mistakes.fkm, lambda value, tolerance, expected: read_translation(value),
                   mistakes.FKM_MISTAKES, FKM_TOLERANCE, "π as 3.14? rounded lengths?")
 JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
                        lambda value, tolerance, expected: jacobian_of(value, expected),

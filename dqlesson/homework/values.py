@@ -14,18 +14,16 @@ import math
 
 import numpy as np
 
-from ..dq import DQ, translation
+from ..dq import DQ, pure_quaternion_xyz, translation
 from .report import matrix_text, vector_text
 from .sandbox import call, call_with_theta
 
-__all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "translation_of", "jacobian_of",
+__all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "read_translation", "jacobian_of",
            "short_repr", "as_translation", "as_jacobian", "lengths_from_translations", "lengths_from_fkm",
            "UNIT_TOLERANCE", "LENGTH_POSTURES"]
 
 #: How near a unit dual quaternion's norm and its real product must be to 1 and 0.
 UNIT_TOLERANCE = 1e-9
-#: How near zero [m] the real and dual parts of fkm's pure quaternion must be in :func:`as_translation`.
-PURE_TOLERANCE = 1e-9
 #: Joint values at which a 2-DoF planar arm's fkm tells its lengths: (0, π/2) puts the end
 #: effector at (l1, l2, 0); (0, 0) at (l1 + l2, 0, 0) and (0, π) at (l1 − l2, 0, 0) confirm them.
 LENGTH_POSTURES = ((0.0, math.pi / 2), (0.0, 0.0), (0.0, math.pi))
@@ -87,16 +85,18 @@ def dq_coefficients(value):
     return array.reshape(8), None
 
 
-def translation_of(value, tolerance):
+def read_translation(value):
     """What a student's fkm returned, as a translation (x, y, z).
+
+    A dual quaternion (dqlesson's or DQ Robotics') is read by :func:`dqlesson.dq.pure_quaternion_xyz`,
+    the reader the controllers use too (real and dual parts zero within
+    :data:`~dqlesson.dq.DQ_threshold`): what this check accepts, the controller runs.
 
     Parameters
     ----------
     value : object
         The return value: a pure quaternion (dqlesson's or DQ Robotics'), or 3 numbers in any
         container or shape (a row, a column).
-    tolerance : float
-        How near zero [m] the real and dual parts of a pure quaternion must be.
 
     Returns
     -------
@@ -110,8 +110,9 @@ def translation_of(value, tolerance):
     if problem:
         return None, f"returned {problem}"
     if q is not None:
-        if abs(q[0]) <= tolerance and np.all(np.abs(q[4:]) <= tolerance):
-            return q[1:4], None
+        xyz = pure_quaternion_xyz(q)
+        if xyz is not None:
+            return xyz, None
         if abs(np.linalg.norm(q[:4]) - 1) <= UNIT_TOLERANCE and abs(q[:4] @ q[4:]) <= UNIT_TOLERANCE:
             return None, (f"returned the pose (a unit dual quaternion), not the translation "
                           f"{translation(DQ(list(q)))!r}: return translation(x)")
@@ -214,7 +215,7 @@ def as_translation(value) -> DQ:
     ...
     ValueError: fkm returned 2 number(s) (shape (2,)); expected a pure quaternion or 3 numbers (x, y, z)
     """
-    t, problem = translation_of(value, PURE_TOLERANCE)
+    t, problem = read_translation(value)
     if problem:
         raise ValueError(f"fkm {problem}")
     return DQ(list(t))
@@ -299,7 +300,7 @@ def lengths_from_fkm(robot, tolerance=1e-6):
     answers = []
     for theta in LENGTH_POSTURES:
         ok, value = call_with_theta(method, theta)
-        t, problem = translation_of(value, 1e-6) if ok else (None, value)
+        t, problem = read_translation(value) if ok else (None, value)
         if problem:
             return None
         answers.append(t)
