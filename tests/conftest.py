@@ -138,9 +138,22 @@ class _UserTwoLinkDQ(_UserTwoLink):
         return x * i_ + y * j_ + z * k_
 
 
-@pytest.fixture(params=[_UserTwoLink, _UserTwoLinkDQ], ids=["fkm-array", "fkm-DQ"])
+class _UserTwoLinkDQRobotics(_UserTwoLink):
+    """The same robot with ``fkm`` giving the translation as a DQ Robotics ``DQ`` (pure quaternion)."""
+
+    def fkm(self, theta):
+        import dqrobotics
+
+        x, y, z = super().fkm(theta)
+        return dqrobotics.DQ([0.0, x, y, z])
+
+
+@pytest.fixture(params=[_UserTwoLink, _UserTwoLinkDQ, _UserTwoLinkDQRobotics],
+                ids=["fkm-array", "fkm-DQ", "fkm-dqrobotics-DQ"])
 def user_robot(request):
-    """A duck-typed 2-link robot with the homework's lengths (its ``fkm`` an array, or a DQ)."""
+    """A duck-typed 2-link robot with the homework's lengths (its ``fkm`` an array, a DQ or DQ Robotics' DQ)."""
+    if request.param is _UserTwoLinkDQRobotics:
+        pytest.importorskip("dqrobotics")
     return request.param(*lesson.HOMEWORK_LENGTHS)
 
 

@@ -439,8 +439,7 @@ def test_division_refuses_only_an_exact_zero():
 
 def test_nan_is_never_zero_unit_or_equal():
     nan_rotation = math.cos(NAN / 2) + k_ * math.sin(NAN / 2)
-    marked = DQ([NAN] * 8)
-    marked._unit = True  # as the robots mark their poses unit by construction
+    marked = dl.known_unit(DQ([NAN] * 8))  # as the robots declare their poses unit by construction
     for x in (DQ([NAN] * 8), nan_rotation, marked, DQ([1, 0, 0, 0, NAN, 0, 0, 0])):
         assert not dl.is_unit(x)
         with pytest.raises(ValueError, match="needs a unit dual quaternion"):
@@ -500,3 +499,37 @@ def test_hamilton_matrices_represent_the_product(a, b):
     scale = 1 + np.abs(a.vec8()).max() * np.abs(b.vec8()).max()
     np.testing.assert_allclose(dl.hamiplus8(a) @ b.vec8(), (a * b).vec8(), atol=1e-12 * scale)
     np.testing.assert_allclose(dl.haminus8(b) @ a.vec8(), (a * b).vec8(), atol=1e-12 * scale)
+
+
+def test_a_drifted_product_of_declared_unit_factors_is_measured_not_trusted():
+    """200 000 products of unit rotations drift past DQ_threshold: is_unit says so, as it does for an equal copy."""
+    from dqlesson.kinematics import rotation_z
+
+    step = rotation_z(0.1)
+    x = dl.known_unit(DQ(1))
+    for _ in range(200_000):
+        x = x * step
+    drift = abs(float(dl.norm(DQ(list(x.vec8()))).vec8()[0]) - 1)
+    primary = float(np.linalg.norm(x.vec4()))
+    assert abs(primary - 1) > DQ_threshold, f"the product did not drift ({primary!r}); the test needs more steps"
+    copy = DQ(list(x.vec8()))
+    assert copy == x and not dl.is_unit(copy) and not dl.is_unit(x), drift
+
+
+def test_known_unit_skips_the_symbolic_proof_only():
+    theta = sympy.Symbol("theta", real=True)
+    rotation = sympy.cos(theta / 2) + k_ * sympy.sin(theta / 2)
+    assert dl.is_unit(dl.known_unit(rotation)) and dl.is_unit(rotation)   # declared, and proved
+    assert not dl.is_unit(dl.known_unit(DQ([2.0])))                     # numbers are measured
+
+
+def test_a_dq_robotics_dq_is_read_wherever_a_dq_is():
+    x = R.DQ([0.0, 1.0, 2.0, 3.0])
+    assert dl.as_dq(x) == DQ([0, 1, 2, 3]) and dl.is_pure_quaternion(x) and dl.vec3(x).tolist() == [1, 2, 3]
+    assert DQ(x) == DQ([0, 1, 2, 3]) and dl.as_dq([0, 1, 2]) is None
+    np.testing.assert_array_equal(dl.pure_quaternion_xyz(x), [1, 2, 3])
+    assert dl.pure_quaternion_xyz(R.DQ([1e-11, 1, 0, 0])) is None          # a real part beyond the tolerance
+    assert dl.pure_quaternion_xyz(DQ([1e-13, 1, 0, 0])).tolist() == [1, 0, 0]
+    assert dl.pure_quaternion_xyz([0, 1, 2, 3, 0, 0, 0, 0]).tolist() == [1, 2, 3]
+    with pytest.raises(TypeError, match="needs numbers"):
+        dl.pure_quaternion_xyz(DQ([0, sympy.Symbol("x"), 0, 0]))

@@ -1182,3 +1182,28 @@ def test_the_report_is_a_function_of_the_seed_and_the_answers(cls):
     live = two_dof_planar_robot_report(cls, seed=seed)
     replayed = two_dof_planar_robot_report(replay_of(cls.__name__, recorded(cls, seed)), seed=seed)
     assert str(replayed) == str(live)
+
+
+def test_a_dq_robotics_fkm_is_judged_as_the_controller_runs_it(user_robot):
+    """One reader of a translation: what the class check accepts, the controller runs; what it refuses, too."""
+    import dqrobotics
+
+    from dqlesson import lesson
+    from dqlesson.control import RobotMethodError, closed_loop_position_control
+
+    cls = type(user_robot)
+    _, r = rows(cls)
+    assert r["fkm"][0] == "passed", r["fkm"]
+    run = closed_loop_position_control(cls(*lesson.HOMEWORK_LENGTHS), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD)
+    assert run.converged
+
+    class PoseFkm(cls):
+        """fkm returns a pose (DQ Robotics' fkm), not the translation: no pure quaternion."""
+
+        def fkm(self, theta):
+            return dqrobotics.DQ([1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0])
+
+    _, r = rows(PoseFkm)
+    assert r["fkm"][0] == "failed" and "not the translation" in r["fkm"][1], r["fkm"]
+    with pytest.raises(RobotMethodError, match="expected a pure quaternion"):
+        closed_loop_position_control(PoseFkm(*lesson.HOMEWORK_LENGTHS), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD)
