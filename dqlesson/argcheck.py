@@ -1,9 +1,13 @@
 r"""Every argument check of the package, one function per kind of input.
 
-Each ``check_*`` returns the value in the form the caller computes with (a float, an int, a
+One contract for every ``check_*`` argument check of the package (here, and the few in the
+controllers' :mod:`dqlesson.steps` and the robots' ``check_theta``): it returns the value in
+the form the caller computes with (a float, an int, a
 tuple of floats, a float array) or raises an error that names the argument, the value given
 and the valid range: ``TypeError`` for something that is not a number at all (a string, a
 bool, ``None``), ``ValueError`` for a number out of range (NaN and infinity included).
+(The homework's ``check_*`` in :mod:`dqlesson.checks` are the students' checks: they show a
+report and return whether it passed.)
 
 >>> check_positive(0.001, "tau", "sampling time in s")
 0.001
@@ -22,7 +26,7 @@ import numbers
 import numpy as np
 
 __all__ = ["check_real", "check_positive", "check_nonnegative", "check_count", "check_vector",
-           "check_batch", "check_in_range"]
+           "check_batch"]
 
 
 def _real(value, name, meaning):
@@ -63,15 +67,6 @@ def check_nonnegative(value, name, meaning=""):
     if not (math.isfinite(x) and x >= 0):
         what = f" ({meaning})" if meaning else ""
         raise ValueError(f"{name}{what} must be a finite number of at least 0 (0 <= {name} < inf), got {value!r}")
-    return x
-
-
-def check_in_range(value, name, low, high, meaning=""):
-    """A float in the closed interval [low, high], else an error naming the interval."""
-    x = _real(value, name, meaning)
-    if not (math.isfinite(x) and low <= x <= high):
-        what = f" ({meaning})" if meaning else ""
-        raise ValueError(f"{name}{what} must lie in [{low:g}, {high:g}], got {value!r}")
     return x
 
 

@@ -641,16 +641,54 @@ def _tplus(x: DQ) -> DQ:
 
 
 # ---------------------------------------------------------------------- free functions
-def P(dq): """Primary part."""; return _dq(dq).P()
-def D(dq): """Dual part."""; return _dq(dq).D()
-def Re(dq): """Real part."""; return _dq(dq).Re()
-def Im(dq): """Imaginary part."""; return _dq(dq).Im()
-def conj(dq): """Conjugate."""; return _dq(dq).conj()
-def sharp(dq): """Sharp conjugate."""; return _dq(dq).sharp()
-def vec3(dq): """Imaginary primary coefficients (3,)."""; return _dq(dq).vec3()
-def vec4(dq): """Primary coefficients (4,)."""; return _dq(dq).vec4()
-def vec6(dq): """Imaginary coefficients (6,)."""; return _dq(dq).vec6()
-def vec8(dq): """All coefficients (8,)."""; return _dq(dq).vec8()
+def P(dq):
+    """Primary part."""
+    return _dq(dq).P()
+
+
+def D(dq):
+    """Dual part."""
+    return _dq(dq).D()
+
+
+def Re(dq):
+    """Real part."""
+    return _dq(dq).Re()
+
+
+def Im(dq):
+    """Imaginary part."""
+    return _dq(dq).Im()
+
+
+def conj(dq):
+    """Conjugate."""
+    return _dq(dq).conj()
+
+
+def sharp(dq):
+    """Sharp conjugate."""
+    return _dq(dq).sharp()
+
+
+def vec3(dq):
+    """Imaginary primary coefficients (3,)."""
+    return _dq(dq).vec3()
+
+
+def vec4(dq):
+    """Primary coefficients (4,)."""
+    return _dq(dq).vec4()
+
+
+def vec6(dq):
+    """Imaginary coefficients (6,)."""
+    return _dq(dq).vec6()
+
+
+def vec8(dq):
+    """All coefficients (8,)."""
+    return _dq(dq).vec8()
 
 
 def norm(dq) -> DQ:
@@ -1003,13 +1041,23 @@ def _h4(a, plus):
 
 
 def hamiplus4(dq):
-    r"""Matrix :math:`\overset{+}{H}_4(h)` with :math:`\operatorname{vec}_4(hq) = \overset{+}{H}_4(h)\operatorname{vec}_4(q)`."""
+    r"""Matrix :math:`\overset{+}{H}_4(h)` with :math:`\operatorname{vec}_4(hq) = \overset{+}{H}_4(h)\operatorname{vec}_4(q)`.
+
+    ``dq`` is a quaternion (its primary part is used) or a dual quaternion; the matrix is a
+    float array (4, 4) for numbers, a sympy Matrix for symbols, rows and columns in the order
+    of ``vec4`` (1, î, ĵ, k̂).
+    """
     x = _dq(dq)
     return _matrix(_h4(x._q[:4], True), x)
 
 
 def haminus4(dq):
-    r"""Matrix :math:`\overset{-}{H}_4(h)` with :math:`\operatorname{vec}_4(qh) = \overset{-}{H}_4(h)\operatorname{vec}_4(q)`."""
+    r"""Matrix :math:`\overset{-}{H}_4(h)` with :math:`\operatorname{vec}_4(qh) = \overset{-}{H}_4(h)\operatorname{vec}_4(q)`.
+
+    ``dq`` is a quaternion (its primary part is used) or a dual quaternion; the matrix is a
+    float array (4, 4) for numbers, a sympy Matrix for symbols, rows and columns in the order
+    of ``vec4`` (1, î, ĵ, k̂).
+    """
     x = _dq(dq)
     return _matrix(_h4(x._q[:4], False), x)
 
@@ -1021,12 +1069,20 @@ def _h8(x: DQ, plus):
 
 
 def hamiplus8(dq):
-    r"""Matrix :math:`\overset{+}{H}_8(\underline{h})` with :math:`\operatorname{vec}_8(\underline{h}\,\underline{q}) = \overset{+}{H}_8(\underline{h})\operatorname{vec}_8(\underline{q})`."""
+    r"""Matrix :math:`\overset{+}{H}_8(\underline{h})` with :math:`\operatorname{vec}_8(\underline{h}\,\underline{q}) = \overset{+}{H}_8(\underline{h})\operatorname{vec}_8(\underline{q})`.
+
+    A float array (8, 8) for numbers, a sympy Matrix for symbols; rows and columns in the order
+    of ``vec8`` (primary 1, î, ĵ, k̂, then dual 1, î, ĵ, k̂).
+    """
     return _h8(_dq(dq), True)
 
 
 def haminus8(dq):
-    r"""Matrix :math:`\overset{-}{H}_8(\underline{h})` with :math:`\operatorname{vec}_8(\underline{q}\,\underline{h}) = \overset{-}{H}_8(\underline{h})\operatorname{vec}_8(\underline{q})`."""
+    r"""Matrix :math:`\overset{-}{H}_8(\underline{h})` with :math:`\operatorname{vec}_8(\underline{q}\,\underline{h}) = \overset{-}{H}_8(\underline{h})\operatorname{vec}_8(\underline{q})`.
+
+    A float array (8, 8) for numbers, a sympy Matrix for symbols; rows and columns in the order
+    of ``vec8`` (primary 1, î, ĵ, k̂, then dual 1, î, ĵ, k̂).
+    """
     return _h8(_dq(dq), False)
 
 

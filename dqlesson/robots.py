@@ -6,6 +6,12 @@ inputs and names its operations as the lesson does: ``fkm`` (the translation),
 ``translation_jacobian``, ``ikm_tx``/``ikm_ty`` where an inverse exists, ``plot``.
 ``OneDofPlanarRobot`` and ``TwoDofPlanarRobot`` are the n = 1, 2 cases of ``PlanarRobot``.
 
+``fkm`` and ``translation_jacobian`` are the *lesson's* names: ``fkm`` is the end-effector
+**translation** (a pure quaternion) and ``translation_jacobian`` its 3×n Jacobian. DQ Robotics
+uses the same word differently — its ``fkm`` is the **pose** (a unit dual quaternion) and its
+``pose_jacobian`` 8×n (``translation_jacobian`` there is 4×n, from the pose Jacobian); here
+:meth:`PlanarRobot.pose` is the pose. The DH robots in ``dqlesson.robotics`` follow DQ Robotics.
+
 >>> robot = PlanarRobot([1.0, 0.5])
 >>> robot.fkm([0.0, 0.0])
 1.5i
@@ -130,22 +136,30 @@ class PlanarRobot:
 
     # ------------------------------------------------------------------ kinematics
     def pose(self, theta):
-        r"""The end-effector pose :math:`\underline{x}(\boldsymbol{\theta})`, a unit dual quaternion."""
+        r"""The end-effector pose :math:`\underline{x}(\boldsymbol{\theta})`, a unit dual quaternion
+        (what DQ Robotics calls ``fkm``); ``theta`` n joint values [rad]."""
         return link_poses(self.check_theta(theta), self._lengths)[-1]
 
     def fkm(self, theta):
-        r"""Forward kinematics: the end-effector translation :math:`\boldsymbol{t} = \operatorname{translation}(\underline{x})`, a pure quaternion."""
+        r"""Forward kinematics as the lesson names it: the end-effector *translation*
+        :math:`\boldsymbol{t} = \operatorname{translation}(\underline{x})`, a pure quaternion
+        :math:`t_x\hat{\imath} + t_y\hat{\jmath} + t_z\hat{k}` [m] (DQ Robotics' ``fkm`` is the pose, :meth:`pose` here).
+
+        ``theta``: n joint values [rad] (a bare number for n = 1), floats or sympy expressions.
+        """
         return translation_of(self.check_theta(theta), self._lengths)
 
     def joint_positions(self, theta) -> np.ndarray:
-        """Positions of the base, each joint and the end effector: float array, shape (n + 1, 3)."""
+        """Positions [m] of the base, each joint and the end effector at ``theta`` (n values [rad]):
+        float array, shape (n + 1, 3), rows base first, columns x, y, z."""
         poses = link_poses(self.check_theta(theta), self.numeric_lengths)
         return np.array([vec3(translation(x)) for x in poses], dtype=float)
 
     def translation_jacobian(self, theta):
-        r"""Translation Jacobian :math:`J_t = \partial\operatorname{vec}_3(\boldsymbol{t})/\partial\boldsymbol{\theta}`.
+        r"""Translation Jacobian :math:`J_t = \partial\operatorname{vec}_3(\boldsymbol{t})/\partial\boldsymbol{\theta}` [m/rad]
+        of the lesson's :meth:`fkm` (DQ Robotics' Jacobians are of the pose: 8×n, or 4×n for its translation).
 
-        Shape (3, n), rows x, y, z: a float array for numbers (the compiled derivative), a
+        ``theta``: n joint values [rad]. Shape (3, n), rows x, y, z, columns the joints: a float array for numbers (the compiled derivative), a
         sympy Matrix for symbols (sympy's differentiation of the FKM).
         """
         theta = self.check_theta(theta)
@@ -229,9 +243,14 @@ class OneDofPlanarRobot(PlanarRobot):
             return theta, symbolic.functions_for(theta).pi - theta
         raise ValueError(f"coordinate must be 'tx' or 'ty', got {coordinate!r}")
 
-    def translation_jacobian(self, theta1):
-        r"""The lesson's hand-derived Jacobian :math:`\operatorname{vec}_3[l_1(-\hat{\imath}\sin\theta_1 + \hat{\jmath}\cos\theta_1)]`, shape (3, 1)."""
-        (theta1,) = self.check_theta(theta1)
+    def translation_jacobian(self, theta):
+        r"""The lesson's hand-derived Jacobian :math:`\operatorname{vec}_3[l_1(-\hat{\imath}\sin\theta_1 + \hat{\jmath}\cos\theta_1)]`
+        [m/rad], shape (3, 1); ``theta`` is θ1 [rad] (a number, or one value in a sequence), as for every robot.
+
+        >>> OneDofPlanarRobot(2.0).translation_jacobian(theta=0.0).ravel().tolist()
+        [-0.0, 2.0, 0.0]
+        """
+        (theta1,) = self.check_theta(theta)
         f = symbolic.functions_for(theta1, self.l1)
         v = vec3(self.l1 * (-i_ * f.sin(theta1) + j_ * f.cos(theta1)))
         return v if isinstance(v, sympy.MatrixBase) else v.reshape(3, 1)

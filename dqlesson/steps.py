@@ -571,7 +571,8 @@ def run_bytes(steps, dof, runs=1):
 
 
 def check_memory(steps, dof, runs=1, what="max_iterations"):
-    """A ValueError naming ``what`` if :func:`run_bytes` exceeds :data:`MEMORY_LIMIT` (nothing is allocated)."""
+    """``steps``, checked: a ValueError naming ``what`` if :func:`run_bytes` exceeds :data:`MEMORY_LIMIT`
+    (nothing is allocated). Like every ``check_*`` of the package, it returns the value it checked or raises."""
     needed = run_bytes(steps, dof, runs)
     if needed > MEMORY_LIMIT:
         most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
@@ -579,6 +580,7 @@ def check_memory(steps, dof, runs=1, what="max_iterations"):
         raise ValueError(f"{what} = {steps} steps{runs_text} of a {dof}-joint robot could need {needed / 2 ** 20:.0f} MB "
                          f"to record, more than dqlesson.steps.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: "
                          f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
+    return steps
 
 
 def trajectory_columns(rows, thetas, dof):

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 import sympy
 
-from dqlesson.argcheck import (check_batch, check_count, check_in_range, check_nonnegative, check_positive,
-                               check_real, check_vector)
+from dqlesson.argcheck import (check_batch, check_count, check_nonnegative, check_positive, check_real,
+                               check_vector)
 
 #: Real numbers of every kind the course meets, and the float each stands for.
 REALS = [(0.5, 0.5), (-3, -3.0), (np.float64(0.25), 0.25), (np.float32(0.5), 0.5), (np.int64(3), 3.0),
@@ -84,19 +84,6 @@ def test_positive_and_nonnegative_accept_their_range_and_name_it(check, accepted
             check(value, "tau", "sampling time in s")
 
 
-def test_check_in_range_is_the_closed_interval():
-    low, high = -1.0, 2.0
-    for value in (low, high, 0, np.float32(1.5), sympy.Rational(1, 2)):
-        assert check_in_range(value, "tx", low, high, "in m") == float(value)
-    for value in (math.nextafter(low, -math.inf), math.nextafter(high, math.inf), 1e300, *NOT_FINITE):
-        with pytest.raises(ValueError, match=named("tx (in m) must lie in [-1, 2], got", repr(value))):
-            check_in_range(value, "tx", low, high, "in m")
-    for value in NOT_NUMBERS:
-        with pytest.raises(TypeError, match=named("tx (in m) must be a real number")):
-            check_in_range(value, "tx", low, high, "in m")
-
-
-# ---------------------------------------------------------------------- check_count
 def test_check_count_accepts_whole_numbers_in_range_as_int():
     for value in (1, 64, np.int64(7), sympy.Integer(5)):
         result = check_count(value, "dof", 1, 64)

@@ -24,7 +24,7 @@ import types
 
 import numpy as np
 
-__all__ = ["CALL_TIME_LIMIT", "CHECK_TIME_LIMIT", "TooSlow", "time_limit", "time_budget", "call",
+__all__ = ["CALL_TIME_LIMIT", "CHECK_TIME_LIMIT", "TooSlow", "alarm_after", "time_budget", "call",
            "call_with_theta", "dqlesson_origin"]
 
 #: dqlesson's folder: code in it is dqlesson's own.
@@ -46,7 +46,7 @@ class TooSlow(Exception):
 
 
 @contextlib.contextmanager
-def time_limit(seconds):
+def alarm_after(seconds):
     """Raise :class:`TooSlow` in the block after ``seconds`` (main thread on Unix only).
 
     Parameters
@@ -125,7 +125,7 @@ def call(function, *args, **kwargs):
             return False, f"was not called: {out_of_budget}"
         seconds = min(seconds, left)
     try:
-        with time_limit(seconds):
+        with alarm_after(seconds):
             return True, function(*args, **kwargs)
     except TooSlow as e:
         return False, str(e) if seconds == CALL_TIME_LIMIT else f"was stopped: {out_of_budget}"
