@@ -248,7 +248,7 @@ class OneDofPlanarRobot(PlanarRobot):
         [m/rad], shape (3, 1); ``theta`` is θ1 [rad] (a number, or one value in a sequence), as for every robot.
 
         >>> OneDofPlanarRobot(2.0).translation_jacobian(theta=0.0).ravel().tolist()
-        [-0.0, 2.0, 0.0]
+        [0.0, 2.0, 0.0]
         """
         (theta1,) = self.check_theta(theta)
         f = symbolic.functions_for(theta1, self.l1)
