@@ -13,8 +13,8 @@ matplotlib.use("Agg")
 from dqlesson import lesson  # noqa: E402  (after the backend is chosen)
 
 #: The lesson's closed-loop target (tx, ty, 0) [m] and open-loop velocity (vx, vy, vz) [m/s].
-_TD = (*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0)
-_TD_DOT = tuple(s.value for s in lesson.OPEN_LOOP_TD_DOT)
+_TD = lesson.CLOSED_LOOP_TARGET
+_TD_DOT = lesson.OPEN_LOOP_VELOCITY
 
 
 @pytest.fixture(scope="session")

@@ -9,9 +9,9 @@ from dqlesson.control import closed_loop_position_control
 
 def test_the_benchmark_runs_the_lessons_inputs():
     assert bench.LESSON_CLOSED == dict(theta0=lesson.CLOSED_LOOP_THETA0.value,
-                                       td=(*(s.value for s in lesson.CLOSED_LOOP_TD), 0.0))
+                                       td=lesson.CLOSED_LOOP_TARGET)
     assert bench.LESSON_OPEN == dict(theta0=lesson.OPEN_LOOP_THETA0.value,
-                                     td_dot=tuple(s.value for s in lesson.OPEN_LOOP_TD_DOT))
+                                     td_dot=lesson.OPEN_LOOP_VELOCITY)
     assert bench.HOMEWORK == dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 
 

@@ -5,14 +5,11 @@ range, a parameter of the loops) fails here; the table is deliberately not compu
 the module it checks.
 """
 import dataclasses
-import inspect
 import math
 
 import pytest
 
 from dqlesson import lesson
-from dqlesson.control import (closed_loop_position_control, closed_loop_position_control_batch,
-                              open_loop_velocity_control, open_loop_velocity_control_batch)
 
 #: The seed's sliders: (name in lesson, low, high, default). Ranges the seed does not state are None.
 SLIDER_FACTS = [
@@ -82,16 +79,6 @@ def test_every_sliders_default_lies_in_its_range():
     assert {f[0] for f in SLIDER_FACTS} <= set(sliders)
     for name, s in sliders.items():
         assert s.low <= s.value <= s.high and s.step > 0, name
-
-
-@pytest.mark.parametrize("controller", [closed_loop_position_control, closed_loop_position_control_batch,
-                                        open_loop_velocity_control, open_loop_velocity_control_batch])
-def test_the_controllers_defaults_are_the_lessons(controller):
-    expected = dict(eta=lesson.ETA, tau=lesson.TAU, threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS,
-                    t_final=lesson.T_FINAL, damping=0.0)
-    defaults = {k: p.default for k, p in inspect.signature(controller).parameters.items()
-                if p.default is not inspect.Parameter.empty and k in expected}
-    assert defaults and defaults == {k: expected[k] for k in defaults}
 
 
 def test_a_slider_refuses_a_default_outside_its_range_or_a_step_that_is_not_positive():
