@@ -1,10 +1,14 @@
 """The benchmark's baseline is the same algorithm as the controller (else its ratio means nothing),
 and its parts run (small sizes: the timings themselves are never tested)."""
+import math
+import time
+
 import numpy as np
 import pytest
 
 from dqlesson import bench, lesson
 from dqlesson.control import closed_loop_position_control
+from dqlesson.robots import OneDofPlanarRobot
 
 
 def test_the_benchmark_runs_the_lessons_inputs():
@@ -24,21 +28,33 @@ def test_plain_float_baseline_takes_the_controllers_steps(lesson_robot, closed_r
         assert bench.plain_float_closed_loop(float(theta0), (tx, ty, 0.0)) == run.iterations
 
 
-def test_controller_rows_run():
+def test_a_timing_is_seconds_per_step():
+    """_once divides the time of whole calls by the steps they report: a call of 10 steps that sleeps 20 ms."""
+    per_step = bench._once(lambda: time.sleep(0.02), lambda _: 10, min_time=0.05)
+    assert 0.002 <= per_step < 0.02     # at least the sleep; on a loaded machine less than a whole call per step
+
+
+def test_controller_rows_time_each_case_against_the_same_baseline():
     rows = bench.controller_rows(rounds=1, min_time=0.001)
-    assert rows[0][0].startswith("plain-float") and len(rows) == 5
-    assert all(seconds > 0 and base == rows[0][1] for _, seconds, base in rows)
+    names = [name for name, _, _ in rows]
+    assert names[0].startswith("plain-float") and len(set(names)) == 5
+    assert {base for _, _, base in rows} == {rows[0][1]}
 
 
-def test_batch_row_times_the_batch_and_the_runs_one_at_a_time():
+def test_batch_row_times_the_runs_it_batched():
     runs, sample = 20, 5
-    batched, single, batch = bench.batch_row(runs=runs, sample=sample)
-    assert batched > 0 and single > 0 and batch.size == runs
+    _, _, batch = bench.batch_row(runs=runs, sample=sample)
+    rng = np.random.default_rng(0)           # the row's own draw (seed 0): run b is the one-at-a-time run b
+    theta0 = rng.uniform(-math.pi, math.pi, runs)
+    td = np.c_[rng.uniform(-2, 2, (runs, 2)), np.zeros(runs)]
+    robot = OneDofPlanarRobot(lesson.L1)
+    assert batch.size == runs
+    assert [closed_loop_position_control(robot, theta0[b], td[b]).iterations for b in range(runs)] == \
+        batch.iterations.tolist()
 
 
-def test_derivation_rows_run():
-    ((n, fkm_jacobian, derive),) = bench.derivation_rows(max_dof=1)
-    assert n == 1 and fkm_jacobian > 0 and derive > 0
+def test_derivation_rows_derive_each_size():
+    assert [n for n, _, _ in bench.derivation_rows(max_dof=2)] == [1, 2]
 
 
 def test_panel_rows_measure_each_action_against_its_floor():

@@ -17,7 +17,6 @@ from dqlesson import DQ, i_, j_, vec3
 from dqlesson import checks, homework
 from dqlesson.homework import figures, report, sandbox, values
 
-matplotlib.use("Agg")
 
 
 # ---------------------------------------------------------------------- the report
@@ -217,7 +216,7 @@ def test_every_form_part_1_accepts_runs_in_the_part_2_skeleton(fkm_form, jacobia
     from dqlesson import lesson
     from dqlesson.homework import two_dof_planar_robot_report
 
-    from .test_homework_robot_class import Student
+    from .students import Student
 
     class Robot(Student):
         def fkm(self, theta):
