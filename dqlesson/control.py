@@ -256,6 +256,11 @@ def closed_loop_outcome(robot, run, tolerance=REACH_TOLERANCE) -> RunOutcome:
     """
     if run.td is None:
         raise ValueError("closed_loop_outcome needs a closed-loop run (a Trajectory with a target td)")
+    with np.errstate(all="ignore"):  # the speeds of a run that diverged overflow: that is what blew_up reports
+        return _outcome(robot, run, tolerance)
+
+
+def _outcome(robot, run, tolerance):
     td, t = np.asarray(run.td, dtype=float), run.t[-1]
     beyond, nearest, gap = out_of_reach(robot, td, tolerance)
     tolerance = tolerance * max(1.0, float(robot.reach))

@@ -24,11 +24,17 @@ from .kinematics import manipulability, wrap_angle
 from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",
-           "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD"]
+           "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD", "GAINS",
+           "SAMPLING_TIMES", "ANGLES"]
 
 #: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lesson`).
 LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
 LESSON_TD = lesson.CLOSED_LOOP_TARGET
+#: The grids of notebook 03's maps, from :mod:`dqlesson.lesson`: gains η (E,) [1/s] and sampling
+#: times τ (T,) [s], log-spaced, and joint angles / target directions (A,) [rad] over [−π, π].
+GAINS = np.geomspace(*lesson.GAIN_GRID)
+SAMPLING_TIMES = np.geomspace(*lesson.SAMPLING_GRID)
+ANGLES = np.linspace(-math.pi, math.pi, lesson.ANGLE_GRID_POINTS)
 
 
 def _grid(values, name, low=None):
@@ -61,7 +67,7 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
     turns on a circle, where :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi_d)`
     and :math:`g = \eta\tau|t_d|/l_1`. Both converge only for 0 < g < 2.
 
-    ``etas`` (E,) [1/s] and ``taus`` (T,) [s]: the grid (the lesson's is :func:`lesson_grids`);
+    ``etas`` (E,) [1/s] and ``taus`` (T,) [s]: the grid (the notebook's: :data:`GAINS`, :data:`SAMPLING_TIMES`);
     ``theta0`` [rad] and ``td`` (3,) [m] the task. Returns a :class:`GainSamplingMap`.
     """
     robot = OneDofPlanarRobot(lesson.L1) if robot is None else robot

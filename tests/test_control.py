@@ -653,3 +653,72 @@ def test_outcome_of_a_start_on_the_target_and_its_times():
     outcome = closed_loop_outcome(ROBOT, run)
     assert outcome.started_on_target and outcome.distance == pytest.approx(0, abs=EXACT)
     assert outcome.last_time == run.time[-1] == (run.iterations - 1) * lesson.TAU
+
+
+# ---------------------------------------------------------------------- the stability limit, out of reach, the summary
+def test_the_1dof_limit_warns_for_the_lesson_panel_at_eta_1000_towards_2_2():
+    """Issue 18: η = 1000 1/s, τ = 1 ms, t_d = (2, 2): ητ = 1 < 2, yet ητ‖t_d‖/l1 = 2√2 ≈ 2.83 > 2 (section 8)."""
+    with pytest.warns(StabilityWarning, match=re.escape("ητ‖t_d‖/l1 = 2.83 > 2")):
+        closed_loop_position_control(OneDofPlanarRobot(1.0), CLOSED_THETA0, (2.0, 2.0, 0.0), eta=1000, tau=0.001,
+                                     max_iterations=50)
+
+
+def test_the_stability_limit_is_the_robots_and_the_targets():
+    from dqlesson.control import stability_limit
+
+    one, two = OneDofPlanarRobot(1.0), TwoDofPlanarRobot(1.0, 1.0)
+    assert stability_limit(one, (2.0, 2.0, 0.0)) == pytest.approx(2 / math.hypot(2, 2))   # 2 l1 / ‖t_d‖
+    assert stability_limit(one, (0.5, 0.0, 0.0)) == pytest.approx(4.0)                    # inside the circle
+    assert stability_limit(two, (0.5, 0.5, 0.0)) == 2.0                                   # J J⁺ = I
+    assert stability_limit(two, (0.0, 3.0, 0.0)) == pytest.approx(2 * 2 / 3)              # stretched: 2 r / ‖t_d‖
+    assert stability_limit(TwoDofPlanarRobot(1.0, 0.5), (0.1, 0.0, 0.0)) == 2.0            # in the hole: still 2
+    assert stability_limit(one, (0.0, 0.0, 0.0)) == math.inf                              # the centre: nothing moves
+
+
+@pytest.mark.parametrize("eta,warns", [(600.0, False), (700.0, True)])
+def test_a_2dof_target_beyond_reach_warns_on_its_own_limit(eta, warns):
+    """t_d = 3ĵ, reach 2 m: the limit is ητ < 2·2/3 ≈ 1.33, so η = 700 warns and η = 600 does not (ητ < 2 for both)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        closed_loop_position_control(TwoDofPlanarRobot(1.0, 1.0), (0.3, 0.5), (0.0, 3.0, 0.0), eta=eta, tau=0.002,
+                                     max_iterations=20, damping=0.1)
+    stability = [w for w in caught if issubclass(w.category, StabilityWarning)]
+    assert bool(stability) == warns
+    if warns:
+        assert "ητ‖t_d‖/r = 2.1 > 2" in str(stability[0].message)
+
+
+@pytest.mark.parametrize("kinematics", ["auto", "methods"])
+def test_a_diverging_run_emits_no_numpy_warning(kinematics):
+    """A gain so large that the first command overflows (numpy's matmul would warn on the methods path): the
+    run ends with speeds that are not finite, and the only warning is the StabilityWarning."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.simplefilter("ignore", StabilityWarning)
+        run = closed_loop_position_control(HOMEWORK_ROBOT, (0.3, 0.2), (0.0, 2.5, 0.0), eta=1e307, tau=1.0,
+                                           max_iterations=50, kinematics=kinematics)
+        assert closed_loop_outcome(HOMEWORK_ROBOT, run).blew_up
+    assert not np.isfinite(run.theta_dot).all()
+
+
+def test_out_of_reach_is_decided_once_with_one_tolerance():
+    from dqlesson.control import REACH_TOLERANCE, out_of_reach
+
+    two = TwoDofPlanarRobot(1.0, 1.0)                # reach 2 m: the tolerance is 2 mm
+    assert not out_of_reach(two, (0.0, 2.0 + 0.9 * 2 * REACH_TOLERANCE, 0.0))[0]
+    beyond, nearest, gap = out_of_reach(two, (0.0, 2.0 + 1.1 * 2 * REACH_TOLERANCE, 0.0))
+    assert beyond and np.allclose(nearest, (0.0, 2.0, 0.0)) and gap == pytest.approx(2.2 * REACH_TOLERANCE)
+
+
+def test_the_summary_says_stopped_and_what_happened_never_converged():
+    one = OneDofPlanarRobot(1.0)
+    ends = {}
+    for name, theta0, td in (("arrived", 0.3, (0.6, 0.8, 0.0)), ("out of reach", CLOSED_THETA0, TD),
+                             ("equilibrium", math.pi, (0.8, 0.0, 0.0))):
+        ends[name] = closed_loop_outcome(one, closed_loop_position_control(one, theta0, td)).summary
+    assert ends["arrived"].startswith("arrived: stopped at the target")
+    assert "stopped" in ends["out of reach"] and "nearest to the target, which is out of reach" in ends["out of reach"]
+    assert "stopped" in ends["equilibrium"] and "equilibrium" in ends["equilibrium"]
+    short = closed_loop_outcome(one, closed_loop_position_control(one, 0.3, TD, max_iterations=5)).summary
+    assert short.startswith("did not stop within 5 steps")
+    assert not any("converged" in text for text in [*ends.values(), short])
