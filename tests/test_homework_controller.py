@@ -777,3 +777,14 @@ def test_the_check_is_quick_on_the_longest_run():
     judged(theta_history)
     assert time.perf_counter() - start < 1.0
     assert controller.TOLERANCE == 1e-3
+
+
+def test_the_target_is_read_as_the_controller_reads_it():
+    """A target that is no pure quaternion is refused by name; DQ Robotics' pure quaternion is the target itself."""
+    dqrobotics = pytest.importorskip("dqrobotics")
+    history_ = lesson_loop()
+    same = parts(position_control_report(Reference(1, 1), history_, td=dqrobotics.DQ([0.0, 0.0, 2.0, 0.0])))
+    assert same == parts(position_control_report(Reference(1, 1), history_, td=2 * j_))
+    for not_pure in (1 + 2 * j_, 2 * j_ + E_ * i_, dqrobotics.DQ([1.0, 0.0, 2.0, 0.0])):
+        run_row = parts(position_control_report(Reference(1, 1), history_, td=not_pure))["run"]
+        assert run_row[0] == "failed" and "is not a pure quaternion" in run_row[1], run_row
