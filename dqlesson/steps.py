@@ -514,9 +514,8 @@ def stability_limit(robot, td):
     >>> stability_limit(TwoDofPlanarRobot(1.0, 1.0), (0.0, 4.0, 0.0))
     1.0
     """
-    targets = np.asarray(td, dtype=float)
-    if targets.ndim == 2:
-        unique, inverse = np.unique(targets, axis=0, return_inverse=True)
+    if as_dq(td) is None and np.ndim(td) == 2:
+        unique, inverse = np.unique(np.asarray(td, dtype=float), axis=0, return_inverse=True)
         return np.array([stability_limit(robot, row) for row in unique])[np.ravel(inverse)]
     factor, _ = _settling(robot, np.asarray(check_vector3(td, "td", " in m")))
     if getattr(robot, "dof", None) != 1:
@@ -539,8 +538,10 @@ def warn_if_unstable(robot, td, eta, tau, stacklevel=3):
         return 0
     first = int(unstable[0])
     gain = 2.0 * eta_tau[first] / limit[first]
-    targets = np.atleast_2d(np.asarray(td, dtype=float))
-    distance = float(np.hypot(*targets[min(first, len(targets) - 1), :2]))
+    targets = np.atleast_2d(np.asarray(check_vector3(td, "td", " in m")) if as_dq(td) is not None or np.ndim(td) < 2
+                            else np.asarray(td, dtype=float))
+    target = targets[min(first, len(targets) - 1)]
+    distance, radius = float(np.hypot(*target[:2])), _settling(robot, target)[1]
     if limit[first] == 2.0:
         name, where = "ητ", "where J J⁺ = I (the arm can move in every direction of the plane)"
     elif getattr(robot, "dof", None) == 1:
@@ -548,7 +549,7 @@ def warn_if_unstable(robot, td, eta, tau, stacklevel=3):
                                      f"(the lesson's section 8)")
     else:
         name, where = "ητ‖t_d‖/r", (f"for a chain stretched towards a target beyond its reach "
-                                    f"(‖t_d‖ = {distance:.3g} m, r = {float(robot.reach):.3g} m)")
+                                    f"(‖t_d‖ = {distance:.3g} m, r = {radius:.3g} m)")
     which = f"{name} = {gain:.3g} {'>' if gain > 2 else '='} 2"
     if eta_tau.size > 1:
         which = f"{unstable.size} of {eta_tau.size} runs are at or beyond the limit (the first: {which})"
