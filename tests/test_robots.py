@@ -273,3 +273,14 @@ def test_plot_draws_every_joint_of_longer_chains(dof, close_figures):
     links = ax.lines[0]
     np.testing.assert_allclose(np.c_[links.get_xdata(), links.get_ydata()], robot.joint_positions(theta)[:, :2])
     assert len(ax.lines[1].get_xdata()) == dof - 1  # the joints between base and end effector
+
+
+@pytest.mark.parametrize("robot", [OneDofPlanarRobot(2.0), TwoDofPlanarRobot(1.0, 0.5), PlanarRobot([1.0, 0.7, 0.5])],
+                         ids=lambda r: type(r).__name__)
+def test_every_robot_takes_theta_by_the_same_name(robot):
+    """The 1-DoF robot's own Jacobian keeps the name ``theta``: ``translation_jacobian(theta=…)`` works for all."""
+    theta = [0.3] * robot.dof
+    numbers = lambda value: value.vec8() if hasattr(value, "vec8") else np.asarray(value)   # noqa: E731
+    for name in ("fkm", "pose", "translation_jacobian", "joint_positions"):
+        method = getattr(robot, name)
+        np.testing.assert_array_equal(numbers(method(theta=theta)), numbers(method(theta)), err_msg=name)
