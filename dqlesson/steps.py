@@ -32,6 +32,7 @@ __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWar
            "check_max_iterations", "check_damping", "run_bytes", "check_memory", "trajectory_columns",
            "MAX_SAMPLES", "MEMORY_LIMIT"]
 
+#: Longest run a controller accepts, so that no input can make it loop for minutes.
 MAX_SAMPLES = 1_000_000
 #: The most memory [bytes] a controller may use to record its runs; a run (or a batch of runs)
 #: that could need more is refused with a ValueError before it starts (or, for a batch whose
