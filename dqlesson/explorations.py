@@ -19,16 +19,22 @@ import warnings
 import numpy as np
 
 from . import argcheck, lesson
-from .control import StabilityWarning, closed_loop_position_control_batch
+from .control import StabilityWarning, closed_loop_position_control_batch, stability_limit
 from .kinematics import manipulability, wrap_angle
 from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",
-           "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD"]
+           "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD", "GAINS",
+           "SAMPLING_TIMES", "ANGLES"]
 
 #: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lesson`).
 LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
 LESSON_TD = lesson.CLOSED_LOOP_TARGET
+#: The grids of notebook 03's maps, from :mod:`dqlesson.lesson`: gains η (E,) [1/s] and sampling
+#: times τ (T,) [s], log-spaced, and joint angles / target directions (A,) [rad] over [−π, π].
+GAINS = np.geomspace(*lesson.GAIN_GRID)
+SAMPLING_TIMES = np.geomspace(*lesson.SAMPLING_GRID)
+ANGLES = np.linspace(-math.pi, math.pi, lesson.ANGLE_GRID_POINTS)
 
 
 def _grid(values, name, low=None):
@@ -40,9 +46,9 @@ class GainSamplingMap:
     """Closed-loop runs over a grid of gains and sampling times.
 
     ``eta`` (E,) [1/s], ``tau`` (T,) [s]; ``iterations`` and ``converged`` have shape (T, E);
-    ``limit`` is the largest stable ητ of the linearised loop for this robot and target
-    (2 for a robot that can move in every task direction it is asked to, 2 l1/|t_d| for
-    the 1-DoF robot).
+    ``limit`` is the largest stable ητ of the linearised loop for this robot and target,
+    :func:`~dqlesson.steps.stability_limit` (2 inside a chain's workspace, 2 l1/|t_d| for
+    the 1-DoF robot, 2r/|t_d| for a chain of reach r sent beyond it).
     """
 
     eta: np.ndarray
@@ -60,6 +66,9 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
     gain :math:`g = \eta\tau` for a chain that moves freely in the plane; the 1-DoF robot
     turns on a circle, where :math:`\dot\theta = -\eta(|t_d|/l_1)\sin(\theta - \varphi_d)`
     and :math:`g = \eta\tau|t_d|/l_1`. Both converge only for 0 < g < 2.
+
+    ``etas`` (E,) [1/s] and ``taus`` (T,) [s]: the grid (the notebook's: :data:`GAINS`, :data:`SAMPLING_TIMES`);
+    ``theta0`` [rad] and ``td`` (3,) [m] the task. Returns a :class:`GainSamplingMap`.
     """
     robot = OneDofPlanarRobot(lesson.L1) if robot is None else robot
     eta, tau = _grid(etas, "etas", 0), _grid(taus, "taus", 0)
@@ -68,8 +77,7 @@ def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD
         warnings.simplefilter("ignore", StabilityWarning)  # the unstable corner is the point of the map
         runs = closed_loop_position_control_batch(robot, theta0, td, eta=E.ravel(), tau=T.ravel(),
                                                   max_iterations=max_iterations)
-    td = np.asarray(td, dtype=float)
-    limit = 2 * robot.lengths[0] / np.linalg.norm(td[:2]) if robot.dof == 1 else 2.0
+    limit = stability_limit(robot, td)
     return GainSamplingMap(eta, tau, runs.iterations.reshape(E.shape), runs.converged.reshape(E.shape),
                            float(limit), max_iterations)
 
