@@ -45,7 +45,8 @@ import warnings
 import numpy as np
 import sympy
 
-from . import argcheck, control, symbolic
+from . import argcheck, symbolic
+from . import steps as step_rules
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
 from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation, vec4, vec8
@@ -698,13 +699,13 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     ------
     TypeError, ValueError
         For an argument of the wrong type, shape or range (the message names it), or a run whose record would
-        pass ``dqlesson.control.MEMORY_LIMIT``.
+        pass ``dqlesson.steps.MEMORY_LIMIT``.
     FloatingPointError
         If the joint values overflow (a diverging loop).
 
     Warns
     -----
-    dqlesson.control.StabilityWarning
+    dqlesson.steps.StabilityWarning
         For gain · τ ≥ 2.
 
     >>> run = pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), [-0.4, 1.71, 0.85],
@@ -726,14 +727,14 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     steps = _steps(tau, horizon)
     B = len(dampings)
     needed = 8 * steps * B * (2 * n + y_d.size + 2)
-    if needed > control.MEMORY_LIMIT:
+    if needed > step_rules.MEMORY_LIMIT:
         raise ValueError(f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps; recording them for {B} run(s) of "
-                         f"a {n}-joint robot needs {needed / 2 ** 20:.0f} MB, more than dqlesson.control.MEMORY_LIMIT "
-                         f"= {control.MEMORY_LIMIT / 2 ** 20:.0f} MB: use a shorter horizon, a longer tau or fewer runs")
+                         f"a {n}-joint robot needs {needed / 2 ** 20:.0f} MB, more than dqlesson.steps.MEMORY_LIMIT "
+                         f"= {step_rules.MEMORY_LIMIT / 2 ** 20:.0f} MB: use a shorter horizon, a longer tau or fewer runs")
     if gain * tau >= 2:
         warnings.warn(f"gain * tau = {gain * tau:g} >= 2: the discrete loop e <- (I - gain tau J J+) e may be unstable "
                       f"(J J+ has eigenvalues in [0, 1], so gain * tau < 2 keeps every error component shrinking)",
-                      control.StabilityWarning, stacklevel=2)
+                      step_rules.StabilityWarning, stacklevel=2)
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
