@@ -1,0 +1,312 @@
+r"""The panels of Part 2 (notebook 04a): FKM and Jacobians of a DH robot (live), and the
+pseudo-inverse controller for the translation, rotation and pose objectives (**Run controller**).
+
+Both are :class:`~dqlesson.widgets.panel.Panel` s; the numbers come from
+:mod:`dqlesson.robotics` and the defaults from :mod:`dqlesson.lesson_part2`.
+
+>>> panel = dh_fkm_panel()
+>>> panel.state["t"].round(4).tolist(), panel.state["ranks"]
+([2.7374, -0.2045, 0.0], {'pose': 3, 'rotation': 1, 'translation': 2})
+>>> panel.close()
+"""
+from __future__ import annotations
+
+import dataclasses
+import html
+import math
+
+import numpy as np
+
+from .. import drawing
+from .. import lesson_part2 as task
+from ..argcheck import check_vector
+from ..dq import DQ, E_, P, translation, vec4, vec8
+from .panel import Panel, Readout, slider
+
+__all__ = ["dh_fkm_panel", "pose_control_panel", "DHRun", "dh_run"]
+
+#: The robot figures show [−PLOT_LIMITS, PLOT_LIMITS]² [m]: the 3 m reach and the target sliders' ±3 m.
+PLOT_LIMITS = 3.2
+#: Length of the drawn frame axes (the end effector's and the target's) [m].
+FRAME_LENGTH = 0.5
+#: Frames of a run's animation at the most.
+MAX_FRAMES = 101
+#: The plots' fixed layout (legends change from run to run).
+PLOT_MARGINS = dict(left=0.16, right=0.97, top=0.94, bottom=0.1, hspace=0.35)
+
+
+def _robotics():
+    from .. import robotics
+    return robotics
+
+
+class _Drawable:
+    """A DQ_SerialManipulatorDH as :mod:`dqlesson.drawing` draws robots: ``dof``, ``joint_positions``."""
+
+    def __init__(self, robot):
+        self.robot = robot
+        self.dof = robot.get_dim_configuration_space()
+
+    def joint_positions(self, q):
+        return _robotics().frame_translations(self.robot, q)
+
+
+@dataclasses.dataclass(frozen=True)
+class DHRun:
+    """A run of the pseudo-inverse controller as the drawing's animation reads it.
+
+    ``time`` (N,) [s], ``theta`` (N, n) the joint values, ``t`` (N, 3) the end effector [m],
+    ``phi`` (N,) its rotation angle about z [rad], ``td`` the target point drawn (or None),
+    ``iterations`` N, ``result`` the :class:`dqlesson.robotics.PseudoinverseRun`.
+    """
+
+    time: np.ndarray
+    theta: np.ndarray
+    t: np.ndarray
+    phi: np.ndarray
+    td: tuple | None
+    iterations: int
+    result: object
+    td_dot: None = None
+    t_dot: None = None
+
+
+def _angle(x):
+    """The rotation angle about z of a planar pose [rad], in (−π, π]."""
+    r = P(x)
+    return 2 * math.atan2(float(r.q[3]), float(r.q[0]))
+
+
+def dh_run(robot, result, td=None):
+    """A :class:`DHRun` of ``result`` (a PseudoinverseRun of ``robot``): poses at every sample.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+    result : dqlesson.robotics.PseudoinverseRun
+    td : (x, y) or None
+        The target point the animation marks.
+
+    Returns
+    -------
+    DHRun
+    """
+    poses = [robot.fkm(q) for q in result.q]
+    t = np.array([translation(x).vec3() for x in poses], dtype=float)
+    phi = np.array([_angle(x) for x in poses])
+    return DHRun(time=result.time, theta=result.q, t=t, phi=phi, td=td, iterations=len(result.time), result=result)
+
+
+def _frame_points(origin, angle, length=FRAME_LENGTH):
+    """x and y of a frame's two axes as one broken line: origin → x axis, gap, origin → y axis."""
+    ox, oy = origin[0], origin[1]
+    c, s = math.cos(angle), math.sin(angle)
+    return ([ox, ox + length * c, np.nan, ox, ox - length * s], [oy, oy + length * s, np.nan, oy, oy + length * c])
+
+
+class _FrameAnimation(drawing.TrajectoryAnimation):
+    """The drawing's animation, with the end effector's frame drawn at each frame."""
+
+    def __init__(self, robot, **kwargs):
+        super().__init__(robot, **kwargs)
+        self.effector, = self.view.ax.plot([], [], "-", color="tab:purple", lw=2, label="end-effector frame")
+        self.view.animate(self.effector)
+
+    def show(self, i):
+        k = super().show(i)
+        self.effector.set_data(*_frame_points(self.trajectory.t[k], self.trajectory.phi[k]))
+        return k
+
+
+def _vec(values, digits=4):
+    return "(" + ", ".join(f"{v:.{digits}f}" for v in np.ravel(values)) + ")"
+
+
+def _matrix(M):
+    return html.escape(np.array2string(np.asarray(M, float), precision=4, suppress_small=True,
+                                       floatmode="fixed")).replace("\n", "<br>")
+
+
+def _rank(M):
+    return int(np.linalg.matrix_rank(np.asarray(M, float)))
+
+
+# ---------------------------------------------------------------------- FKM and Jacobians
+def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
+    r"""FKM from DH, live: a θ slider per joint (lesson: [−π, π], step 0.01, demo q = (−0.1, 0.55, −1.02))
+    redrawing the arm with its end-effector frame, and the read-outs of x, t, J_x (8×n), J_r and
+    J_t (4×n) with their ranks.
+
+    Parameters
+    ----------
+    q : sequence of n floats, optional
+        The sliders' start values [rad] (default the lesson's demo).
+    lengths : sequence of n floats
+        The link lengths [m] of the planar DH arm.
+    sliders : sequence of n :class:`~dqlesson.lesson.Slider`
+        The sliders' specifications.
+
+    Returns
+    -------
+    Panel
+        ``panel.state``: ``q`` (n,), ``x`` (the DQ), ``t`` (3,) [m], ``jacobians`` (``pose``,
+        ``rotation``, ``translation``) and their ``ranks``.
+    """
+    robotics = _robotics()
+    robot = robotics.planar_robot_dh(list(lengths))
+    n = robot.get_dim_configuration_space()
+    if len(sliders) != n:
+        raise ValueError(f"sliders: {len(sliders)} specifications for a robot of {n} joints")
+    start = [s.value for s in sliders] if q is None else check_vector(q, n, "q", " in rad")
+    widgets_ = {f"theta{i}": slider(spec, f"θ{i} [rad]", v) for i, (spec, v) in enumerate(zip(sliders, start), 1)}
+    drawable = _Drawable(robot)
+    view = drawing.FigureView()
+    artist = drawing.RobotArtist(drawable, np.asarray(start, float), view.ax, limits=PLOT_LIMITS,
+                                 title="The arm at q (FKM from DH)")
+    effector, = view.ax.plot([], [], "-", color="tab:purple", lw=2)
+    view.animate(*artist.artists, effector)
+
+    def compute(values):
+        q_ = np.array([values[f"theta{i}"] for i in range(1, n + 1)])
+        x = robot.fkm(q_)
+        Jx = np.asarray(robot.pose_jacobian(q_), float)
+        jacobians = {"pose": Jx, "rotation": np.asarray(robotics.rotation_jacobian(Jx), float),
+                     "translation": np.asarray(robotics.translation_jacobian(Jx, x), float)}
+        ranks = {name: _rank(J) for name, J in jacobians.items()}
+        t = np.asarray(translation(x).vec3(), float)
+        lines = [f"x = fkm(q) = {html.escape(_dq_text(x))}",
+                 f"t = translation(x) = {t[0]:.4f}î {'+' if t[1] >= 0 else '−'} {abs(t[1]):.4f}ĵ m, "
+                 f"rotation angle φ = {_angle(x):.4f} rad",
+                 f"J<sub>x</sub> (8×{n}), rank {ranks['pose']}:<br><code>{_matrix(Jx)}</code>",
+                 f"J<sub>r</sub> (4×{n}), rank {ranks['rotation']}:<br><code>{_matrix(jacobians['rotation'])}</code>",
+                 f"J<sub>t</sub> (4×{n}), rank {ranks['translation']}:<br>"
+                 f"<code>{_matrix(jacobians['translation'])}</code>"]
+        return Readout(lines, state={"q": q_, "x": x, "t": t, "phi": _angle(x), "jacobians": jacobians,
+                                     "ranks": ranks})
+
+    def draw(readout):
+        artist.set_theta(readout.state["q"])
+        effector.set_data(*_frame_points(readout.state["t"], readout.state["phi"]))
+
+    return Panel("dh-fkm", "FKM and Jacobians from the DH table", widgets_, [view], compute=compute, draw=draw,
+                 live=True)
+
+
+def _dq_text(x):
+    """A pose written with 4 decimals (rounded: the same text on every CPU)."""
+    c = [0.0 if abs(v) < 5e-5 else round(float(v), 4) for v in vec8(x)]
+    return str(DQ(c))
+
+
+# ---------------------------------------------------------------------- the controllers
+def _reference(objective, td, gamma):
+    """``(task reference, target point or None, target angle or None)`` for the sliders' t_d, γ."""
+    r = DQ([math.cos(gamma / 2), 0.0, 0.0, math.sin(gamma / 2)])
+    t = DQ([0.0, td[0], td[1], 0.0])
+    if objective == "translation":
+        return np.asarray(vec4(t), float), td, None
+    if objective == "rotation":
+        return np.asarray(vec4(r), float), None, gamma
+    return np.asarray(vec8(r + 0.5 * E_ * t * r), float), td, gamma
+
+
+def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=None, tau=None, *,
+                       lengths=task.LENGTHS, horizon=task.HORIZON, damping=task.DAMPING, max_frames=MAX_FRAMES):
+    r"""The pseudo-inverse controller of lesson 6 for one objective, on **Run controller**.
+
+    Sliders: q_init per joint ([−π, π]; lesson (−0.4, 1.71, 0.85)), the target t_x, t_y ([−3, 3] m,
+    step 0.01; lesson (1.25, 1.25)) and γ ([−π, π]; lesson 0.49 rad), the gain η (lesson 5 1/s)
+    and the sampling time τ (lesson 0.01 s); the horizon T = 1 s and λ = 0 are fixed. Shows the
+    run as an animation with a frame slider (the arm, the end effector's path and frame, the
+    target point and, for rotation and pose, the target frame), the error norm ‖ỹ‖ and the
+    joint velocities u over time, and a message with where the run ended.
+
+    Parameters
+    ----------
+    objective : {"translation", "rotation", "pose"}
+    q_init, td, gamma, eta, tau : optional
+        The sliders' start values (default the lesson's).
+    lengths : sequence of n floats
+        The planar arm's link lengths [m].
+    horizon, damping : float
+        T [s] and λ.
+    max_frames : int
+        Frames of the animation at the most.
+
+    Returns
+    -------
+    Panel
+        ``panel.trajectory`` is the last :class:`DHRun` (``.result`` the PseudoinverseRun);
+        ``panel.state``: ``final_t`` (3,), ``final_phi``, ``max_u`` [rad/s], ``final_error``.
+    """
+    robotics = _robotics()
+    if objective not in task.OBJECTIVES:
+        raise ValueError(f"objective = {objective!r}: one of {', '.join(task.OBJECTIVES)}")
+    kind = {"translation": robotics.ControlObjective.Translation, "rotation": robotics.ControlObjective.Rotation,
+            "pose": robotics.ControlObjective.Pose}[objective]
+    robot = robotics.planar_robot_dh(list(lengths))
+    n = robot.get_dim_configuration_space()
+    start = task.Q_INIT if q_init is None else check_vector(q_init, n, "q_init", " in rad")
+    target = task.TD if td is None else check_vector(td, 2, "td", " in m")
+    widgets_ = {f"q{i}": slider(spec, f"q{i}(0) [rad]", v, continuous=False)
+                for i, (spec, v) in enumerate(zip(task.Q_INIT_SLIDER * (n // 3 + 1), start), 1)}
+    widgets_["tx"] = slider(task.TARGET_SLIDER[0], "t_x [m]", target[0], continuous=False)
+    widgets_["ty"] = slider(task.TARGET_SLIDER[1], "t_y [m]", target[1], continuous=False)
+    widgets_["gamma"] = slider(task.GAMMA_SLIDER, "γ [rad]", gamma, continuous=False)
+    widgets_["eta"] = slider(task.ETA_SLIDER, "η [1/s]", eta, continuous=False)
+    widgets_["tau"] = slider(task.TAU_SLIDER, "τ [s]", tau, continuous=False)
+    drawable = _Drawable(robot)
+    animation = _FrameAnimation(drawable, theta=np.asarray(start, float), limits=PLOT_LIMITS, max_frames=max_frames,
+                                title=f"{objective.capitalize()} control: arm, path, target")
+    goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET, lw=2, label="target frame")
+    animation.view.animate(goal)
+    plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)
+
+    def compute(values):
+        q0 = [values[f"q{i}"] for i in range(1, n + 1)]
+        reference, point, angle = _reference(objective, (values["tx"], values["ty"]), values["gamma"])
+        result = robotics.pseudoinverse_control_run(robot, q0, reference, kind, gain=values["eta"],
+                                                    damping=damping, tau=values["tau"], horizon=horizon)
+        run = dh_run(robot, result, point)
+        final = robot.fkm(result.q_final)
+        t, phi = np.asarray(translation(final).vec3(), float), _angle(final)
+        max_u = float(np.max(np.abs(result.u)))
+        lines = [f"After the loop over t = 0, τ, …, {result.time[-1]:.2f} s ({len(result.time)} steps of τ = "
+                 f"{result.tau:g} s, η = {result.gain:g} 1/s): t = ({t[0]:.4f}, {t[1]:.4f}) m, "
+                 f"rotation φ = {phi:.3f} rad; ‖ỹ‖ went from {result.error_norm[0]:.4f} to "
+                 f"{result.error_norm[-1]:.4f}; max |u| = {max_u:.2f} rad/s."]
+        aim = {"translation": f"target t_d = ({values['tx']:.2f}, {values['ty']:.2f}) m",
+               "rotation": f"target rotation γ = {values['gamma']:.2f} rad (the translation is free)",
+               "pose": f"target t_d = ({values['tx']:.2f}, {values['ty']:.2f}) m and γ = {values['gamma']:.2f} rad"}
+        lines.append(f"Objective: {objective} — {aim[objective]}. ỹ = y(q) − y_d is the difference of the "
+                     f"{'vec8' if objective == 'pose' else 'vec4'} coefficients.")
+        if result.gain * result.tau >= 2:
+            lines.append("ητ ≥ 2: each step overshoots by more than the error itself — the discrete loop is unstable.")
+        return Readout(lines, state={"final_t": t, "final_phi": phi, "max_u": max_u,
+                                     "final_error": float(result.error_norm[-1]), "angle": angle},
+                       trajectory=run)
+
+    def draw(readout):
+        run, angle = readout.trajectory, readout.state["angle"]
+        if angle is None:
+            goal.set_data([], [])
+        else:   # rotation: the target frame drawn where the run ends (only its orientation is asked)
+            origin = run.td if run.td is not None else run.t[-1]
+            goal.set_data(*_frame_points(origin, angle))
+        result = run.result
+        with plots.update() as (top, bottom):
+            top.plot(result.time, result.error_norm, color="tab:red")
+            top.set_ylabel("‖ỹ‖")
+            top.set_title("error norm", fontsize="small")
+            for j in range(n):
+                bottom.plot(result.time, result.u[:, j], color=f"C{j}", label=f"u{j + 1}")
+            bottom.set_ylabel("u [rad/s]")
+            bottom.set_xlabel("time [s]")
+            bottom.legend(loc="upper right", fontsize="x-small", ncol=n)
+            for ax in (top, bottom):
+                ax.relim()
+                ax.autoscale_view()
+                ax.grid(True, alpha=0.3)
+
+    return Panel(f"{objective}-control", f"{objective.capitalize()} control (pseudo-inverse)", widgets_,
+                 [animation.view, plots], compute=compute, draw=draw, animation=animation)
