@@ -45,13 +45,15 @@ import numpy as np
 from .. import lesson_part2 as task
 from ..dq import DQ, E_, P, k_, translation, vec4, vec8
 from .history import law_step
+from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
 from .sandbox import call, dqlesson_origin, time_budget
 from .spec import Homework, Verdict
 from .values import dq_coefficients, float_array, short_repr
 
 __all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "record", "judge", "robot_report", "control_report",
-           "check_n_dof_planar_robot_dh", "check_control", "reference_run", "HOMEWORK"]
+           "check_n_dof_planar_robot_dh", "check_control", "reference_run", "check_exercise", "EXERCISES",
+           "HOMEWORK"]
 
 #: Points per part, in the grades' column order.
 PARTS = {"robot_class": 3.0, "translation_control": 2.0, "rotation_control": 2.0, "pose_control": 2.0}
@@ -210,11 +212,7 @@ def _answer(robot, n, q):
         ok, dim = call(robot.get_dim_configuration_space)
         number, problem = float_array(dim) if ok else (None, dim)
         answer["dim"] = int(number) if number is not None and number.size == 1 else f"returned {short_repr(dim)}"
-    fkm = getattr(robot, "fkm", None)
-    if not callable(fkm):
-        answer["fkm"] = f"kinematics({n}) returned {short_repr(robot)}, which has no fkm method"
-        return answer
-    ok, x = call(fkm, np.array(q, dtype=float))
+    ok, x = call(robot.fkm, np.array(q, dtype=float))
     if not ok:
         answer["fkm"] = f"fkm {x}"
         return answer
@@ -244,6 +242,9 @@ def _record_robot(cls, seed):
     answers = []
     for n, q in inputs(seed):
         ok, robot = _kinematics(cls, n)
+        if ok and not callable(getattr(robot, "fkm", None)):
+            ok, robot = False, (f"returned {short_repr(robot)}, which has no fkm method: return the robot, "
+                                "DQ_SerialManipulatorDH(table)")
         if not ok:
             answers.append({"n": n, "q": list(q), "kinematics": robot})
             continue
@@ -464,6 +465,8 @@ def _rows(data):
     """The history as (N, 7) rows, or (None, problem)."""
     rows = np.asarray(data["rows"], float)
     dof = task.HOMEWORK_DOF
+    if rows.size == 0:
+        return None, "is empty: the loop stored no q (is the loop's break still there?)"
     if rows.ndim == 1:
         if rows.size == dof:
             return None, ("holds only one q (7 numbers), e.g. the final one: store every q the loop used, "
@@ -599,6 +602,10 @@ def control_report(objective, data, seed=0) -> CheckReport:
             cause = "a jump from q(0) to one other q, typed or copied: store the q of every step of the loop"
         line = (f"step {bad} (t = {number_text(bad * TAU)} s) is {theta_text(delta[bad])}, the law gives "
                 f"{theta_text(steps[bad])}")
+        rounded = next((d for d in range(1, 7) if np.allclose(rows, rows.round(d), rtol=0, atol=1e-12)), None)
+        if cause is None and rounded is not None:
+            cause = (f"every value has {rounded} decimals: numbers typed or copied from a printout are rounded — "
+                     "store the q's of the loop itself")
         report.add("law", FAILED, line + (f". What the steps follow: {cause}" if cause else
                                           " (no usual mistake explains the steps)"))
     if len(rows) in (SAMPLES, SAMPLES + 1):
@@ -692,6 +699,78 @@ def check_control(objective, history, *, show_report=True):
         raise ValueError(f"objective = {objective!r}: one of {', '.join(HISTORY_NAMES)}")
     data = record({HISTORY_NAMES[objective]: history}, 0)["histories"][objective]
     return _judge_here(data, lambda d: control_report(objective, d), show_report)
+
+
+# ---------------------------------------------------------------------- the lesson's exercises (notebook 04a)
+#: Relative tolerance of an exercise's answer (an answer read off a plot or typed with 3 digits passes).
+EXERCISE_TOLERANCE = 5e-3
+
+
+def _demo_angle():
+    return sum(task.FKM_Q)
+
+
+#: name -> (title, expected value, [(wrong value, the mistake behind it)]).
+EXERCISES = {
+    "phi": ("the rotation angle of the end effector at the demo q [rad]", _demo_angle(),
+            [(-_demo_angle(), "the sign: every joint turns about +z, so the angles add as they are, θ1 + θ2 + θ3"),
+             (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), so φ is twice "
+                                 "the half-angle you read")]),
+    "rank_jt": ("the rank of J_t (4×3) at the demo q", 2.0,
+                [(3.0, "J_t has 4 rows and 3 columns, but its real-part row and its z row are always zero: "
+                       "the end effector moves in the plane, 2 directions at most"),
+                 (4.0, "a 4×3 matrix has rank 3 at most, and two of J_t's rows are zero")]),
+    "rank_jr": ("the rank of J_r (4×3) at the demo q", 1.0,
+                [(3.0, "every joint turns about the same axis z: the three columns of J_r are equal"),
+                 (2.0, "all three columns of J_r are equal: one direction (the turn about z)")]),
+    "remaining": ("the fraction (1 − ητ)^100 of the initial error left after the 100 updates of the "
+                  "linearised loop, η = 5, τ = 0.01", (1 - task.ETA * task.TAU) ** 100,
+                  [(math.exp(-task.ETA * task.HORIZON), "that is e^(−ηT), the continuous-time loop's: the "
+                                                        "discrete loop multiplies the error by 1 − ητ per step"),
+                   ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 updates")]),
+}
+
+
+def _close_relative(a, b):
+    return abs(a - b) <= EXERCISE_TOLERANCE * max(abs(b), 1e-12)
+
+
+def check_exercise(name, answer, *, show_report=True):
+    """Check one of the lesson's exercises (notebook 04a): shows a one-row report, returns True or False.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`EXERCISES`.
+    answer : number or None
+        The student's answer (None: not answered yet).
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+
+    >>> check_exercise("rank_jt", 2, show_report=False), check_exercise("rank_jt", None, show_report=False)
+    (True, False)
+    """
+    if name not in EXERCISES:
+        raise ValueError(f"exercise {name!r}: one of {', '.join(EXERCISES)}")
+    title, expected, mistakes = EXERCISES[name]
+
+    def judge(value):
+        if value.size != 1:
+            return False, f"expected one number, got {value.size}"
+        v = float(value.ravel()[0])
+        if _close_relative(v, expected):
+            return True, f"{number_text(v)}: right (to {EXERCISE_TOLERANCE:.1%})"
+        hint = next((words for wrong, words in mistakes if _close_relative(v, wrong)), None)
+        return False, f"{number_text(v)}: " + (hint or "not this one — look again at the cells above")
+
+    report = checkpoint_report(name, title, answer, judge)
+    if show_report:
+        show(report)
+    return report.passed
 
 
 HOMEWORK = Homework(key="part2", notebook="04b_homework.ipynb", parts=PARTS, record=record, judge=judge)

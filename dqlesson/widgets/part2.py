@@ -123,8 +123,9 @@ def _vec(values, digits=4):
 
 
 def _matrix(M):
-    return html.escape(np.array2string(np.asarray(M, float), precision=4, suppress_small=True,
-                                       floatmode="fixed")).replace("\n", "<br>")
+    M = np.asarray(M, float)
+    M = np.where(np.abs(M) < 5e-5, 0.0, M)      # no "-0.0000" from rounding noise
+    return html.escape(np.array2string(M, precision=4, floatmode="fixed")).replace("\n", "<br>")
 
 
 def _rank(M):
