@@ -245,9 +245,8 @@ def _record_robot(cls, seed):
         if ok and not callable(getattr(robot, "fkm", None)):
             ok, robot = False, (f"returned {short_repr(robot)}, which has no fkm method: return the robot, "
                                 "DQ_SerialManipulatorDH(table)")
-        if not ok:
-            answers.append({"n": n, "q": list(q), "kinematics": robot})
-            continue
+        if not ok:      # the report names the first failure: nothing more is asked (a hang costs one limit)
+            return {"found": True, "answers": answers, "failed": {"n": n, "q": list(q), "kinematics": robot}}
         answers.append(_answer(robot, n, q))
     return {"found": True, "answers": answers}
 
@@ -403,10 +402,12 @@ def robot_report(data, seed=0) -> CheckReport:
         report.add("check", FAILED, f"the check failed ({data['check']}): tell your instructor")
         return report
     answers = data["answers"]
-    expected_inputs = inputs(seed)
-    if [(a["n"], tuple(a["q"])) for a in answers] != [(n, tuple(q)) for n, q in expected_inputs]:
+    asked = [(a["n"], tuple(a["q"])) for a in answers] + ([(data["failed"]["n"], tuple(data["failed"]["q"]))]
+                                                          if data.get("failed") else [])
+    if asked != [(n, tuple(q)) for n, q in inputs(seed)][:len(asked)] or (len(asked) < len(inputs(seed))
+                                                                          and not data.get("failed")):
         raise ValueError("the record's questions are not this seed's")
-    failed = next((a for a in answers if "kinematics" in a), None)
+    failed = data.get("failed")
     if failed is not None:
         hint = ""
         if "5xn" in failed["kinematics"] or "5 × n" in failed["kinematics"] or "rows" in failed["kinematics"]:
