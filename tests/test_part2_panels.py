@@ -1,0 +1,137 @@
+"""Notebook 04a's panels (dqlesson.widgets.part2) driven as a student drives them: move a slider,
+press Run controller, scrub the frames, read what the panel shows.
+
+Expected numbers are the lesson facts' re-run values (DQ Robotics 26.4.0a7, matching the MATLAB
+outputs) or closed forms of the planar arm, never values taken from the code under test.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from dqlesson.widgets import part2 as panels
+
+
+@pytest.fixture
+def fkm():
+    panel = panels.dh_fkm_panel()
+    yield panel
+    panel.close()
+
+
+def controller(objective, **kwargs):
+    return panels.pose_control_panel(objective, **kwargs)
+
+
+def test_the_fkm_panel_opens_on_the_lessons_demo(fkm):
+    """q = (−0.1, 0.55, −1.02): t = 2.7374î − 0.2045ĵ, J_t rows (0 | 0.2045 0.1047 0.5396 | 2.7374 1.7423 0.8419 | 0)."""
+    assert fkm.error is None
+    assert np.allclose(fkm.state["t"], [2.7374, -0.2045, 0.0], atol=5e-5)
+    assert np.allclose(fkm.state["jacobians"]["translation"],
+                       [[0, 0, 0], [0.2045, 0.1047, 0.5396], [2.7374, 1.7423, 0.8419], [0, 0, 0]], atol=5e-5)
+    assert "2.7374î − 0.2045ĵ" in fkm.message.value
+    assert fkm.state["ranks"] == {"pose": 3, "rotation": 1, "translation": 2}
+
+
+def test_dragging_the_sliders_follows_the_planar_closed_form(fkm):
+    before = fkm.output.value
+    q = (0.4, -1.1, 2.0)
+    for i, value in enumerate(q, start=1):
+        fkm.sliders[f"theta{i}"].value = value
+    c = np.cumsum(q)
+    expected = [np.cos(c).sum(), np.sin(c).sum(), 0.0]
+    assert np.allclose(fkm.state["t"], expected, atol=1e-12)
+    assert fkm.state["phi"] == pytest.approx(sum(q))
+    assert fkm.output.value != before and fkm.error is None
+
+
+def test_the_stretched_arm_loses_a_rank(fkm):
+    """All joints 0: the tip at (3, 0), x = 1 + 1.5εî, and J_t of rank 1 (it can only move along y)."""
+    for i in (1, 2, 3):
+        fkm.sliders[f"theta{i}"].value = 0.0
+    assert np.allclose(fkm.state["t"], [3, 0, 0])
+    assert "1 + E*(1.5i)" in fkm.message.value
+    assert fkm.state["ranks"]["translation"] == 1
+
+
+@pytest.mark.parametrize("objective, t, phi, max_u", [
+    ("translation", (1.2465, 1.2509), None, 1.46),
+    ("rotation", None, 0.500, 2.47),
+    ("pose", (1.2445, 1.2516), 0.500, 9.77),
+])
+def test_each_controller_reproduces_the_lessons_run(objective, t, phi, max_u):
+    panel = controller(objective)
+    try:
+        panel.run_button.click()
+        assert panel.error is None
+        if t is not None:
+            assert np.allclose(panel.state["final_t"][:2], t, atol=5e-5)
+        if phi is not None:
+            assert round(panel.state["final_phi"], 3) == phi
+        assert round(panel.state["max_u"], 2) == max_u
+        assert len(panel.trajectory.time) == 101 and panel.frame.max == 100
+        assert f"{objective}" in panel.message.value
+    finally:
+        panel.close()
+
+
+def test_sliders_take_effect_on_run_only():
+    panel = controller("translation")
+    try:
+        first = panel.state["final_t"].copy()
+        robot_image, plot_image = panel.images[0].value, panel.images[1].value
+        panel.sliders["tx"].value = -1.0
+        panel.sliders["ty"].value = 1.5
+        panel.sliders["eta"].value = 10.0
+        assert "press <b>Run controller</b>" in panel.message.value
+        assert np.array_equal(panel.state["final_t"], first)
+        panel.run_button.click()
+        assert np.allclose(panel.state["final_t"][:2], (-1.0, 1.5), atol=1e-3)    # η = 10: 0.9^100 of the error left
+        assert panel.images[0].value != robot_image and panel.images[1].value != plot_image
+        assert "Settings changed" not in panel.message.value
+    finally:
+        panel.close()
+
+
+def test_the_frame_slider_scrubs_the_run():
+    panel = controller("pose")
+    try:
+        last = panel.images[0].value
+        panel.frame.value = 0
+        assert panel.frame_label.value.startswith("t = 0.000 s (sample 1 of 101)")
+        assert panel.images[0].value != last
+        start = panel.animation.effector.get_xydata()[0]
+        assert np.allclose(start, [0.623, 1.408], atol=1e-3)          # the lesson's start t
+        panel.frame.value = 100
+        assert panel.frame_label.value.startswith("t = 1.000 s")
+    finally:
+        panel.close()
+
+
+def test_a_smaller_tau_makes_more_steps_and_the_initial_posture_is_used():
+    panel = controller("rotation")
+    try:
+        panel.sliders["tau"].value = 0.005
+        for i, v in enumerate((0.0, 0.0, 0.0), start=1):
+            panel.sliders[f"q{i}"].value = v
+        panel.run_button.click()
+        assert len(panel.trajectory.time) == 201
+        assert np.allclose(panel.trajectory.theta[0], 0.0)
+        assert round(panel.state["final_phi"], 2) == 0.49
+    finally:
+        panel.close()
+
+
+def test_a_bad_objective_or_start_is_refused_with_its_range():
+    with pytest.raises(ValueError, match="objective = 'posture'"):
+        controller("posture")
+    with pytest.raises(ValueError, match="q_init"):
+        controller("pose", q_init=(1.0, 2.0))
+    with pytest.raises(ValueError, match="outside its slider's range"):
+        controller("pose", td=(5.0, 0.0))
+
+
+def test_a_closed_panel_frees_its_figures():
+    panel = controller("pose")
+    panel.close()
+    assert panel.closed and panel.figure is None and panel.trajectory is None
