@@ -18,17 +18,20 @@ import math
 
 from .lesson import Slider
 
-__all__ = ["LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
-           "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER", "PLOT_X", "PLOT_Y",
+__all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
+           "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER",
            "HOMEWORK_DOF", "HOMEWORK_Q_INIT", "HOMEWORK_TD", "HOMEWORK_TURN", "HOMEWORK_RD", "HOMEWORK_ETA",
            "HOMEWORK_TAU", "HOMEWORK_HORIZON", "OBJECTIVES", "time_samples", "rotation_about_z"]
 
 # ---------------------------------------------------------------------- the 3-DoF arm of lesson 6
 #: Link lengths l1, l2, l3 [m]: the DH table has θ = d = α = 0, a = l_i, all joints revolute.
 LENGTHS = (1.0, 1.0, 1.0)
-#: The FKM demo's joint values [rad]; the live sliders span [−π, π] in steps of 0.01.
+#: The angle sliders span [−3.14, 3.14] rad, the lesson's [−π, π] rounded to its step 0.01: a slider
+#: only takes values min + k·step, so that with min = −π neither 0 nor any round angle could be set.
+ANGLE = 3.14
+#: The FKM demo's joint values [rad] and their live sliders (step 0.01).
 FKM_Q = (-0.1, 0.55, -1.02)
-FKM_THETA = tuple(Slider(-math.pi, math.pi, 0.01, v) for v in FKM_Q)
+FKM_THETA = tuple(Slider(-ANGLE, ANGLE, 0.01, v) for v in FKM_Q)
 
 #: The controllers: sampling time τ [s] and the fixed horizon T [s] (samples 0, τ, ..., T: 101).
 TAU = 0.01
@@ -42,14 +45,11 @@ ETA = 5.0
 DAMPING = 0.0
 
 #: The controllers' sliders (the original live controls, plus η and τ).
-Q_INIT_SLIDER = tuple(Slider(-math.pi, math.pi, 0.01, v) for v in Q_INIT)
+Q_INIT_SLIDER = tuple(Slider(-ANGLE, ANGLE, 0.01, v) for v in Q_INIT)
 TARGET_SLIDER = tuple(Slider(-3.0, 3.0, 0.01, v) for v in TD)
-GAMMA_SLIDER = Slider(-math.pi, math.pi, 0.01, GAMMA)
+GAMMA_SLIDER = Slider(-ANGLE, ANGLE, 0.01, GAMMA)
 ETA_SLIDER = Slider(0.5, 20.0, 0.5, ETA)
 TAU_SLIDER = Slider(0.001, 0.05, 0.001, TAU)
-#: The robot figures show x ∈ [−0.3, 2] (widened to the left for the sliders' targets) and y ∈ [−2, 2] [m].
-PLOT_X = (-3.2, 3.2)
-PLOT_Y = (-3.2, 3.2)
 
 #: The three control objectives, in the lesson's order.
 OBJECTIVES = ("translation", "rotation", "pose")

@@ -125,7 +125,7 @@ def _vec(values, digits=4):
 def _matrix(M):
     M = np.asarray(M, float)
     M = np.where(np.abs(M) < 5e-5, 0.0, M)      # no "-0.0000" from rounding noise
-    return html.escape(np.array2string(M, precision=4, floatmode="fixed")).replace("\n", "<br>")
+    return html.escape(np.array2string(M, formatter={"float_kind": lambda v: f"{v:.4f}"})).replace("\n", "<br>")
 
 
 def _rank(M):
@@ -134,8 +134,8 @@ def _rank(M):
 
 # ---------------------------------------------------------------------- FKM and Jacobians
 def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
-    r"""FKM from DH, live: a θ slider per joint (lesson: [−π, π], step 0.01, demo q = (−0.1, 0.55, −1.02))
-    redrawing the arm with its end-effector frame, and the read-outs of x, t, J_x (8×n), J_r and
+    r"""FKM from DH, live: a θ slider per joint (the lesson's [−π, π] as [−3.14, 3.14], so that 0 lies
+    on the step-0.01 grid; demo q = (−0.1, 0.55, −1.02)) redrawing the arm with its end-effector frame, and the read-outs of x, t, J_x (8×n), J_r and
     J_t (4×n) with their ranks.
 
     Parameters
@@ -175,9 +175,10 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
                      "translation": np.asarray(robotics.translation_jacobian(Jx, x), float)}
         ranks = {name: _rank(J) for name, J in jacobians.items()}
         t = np.asarray(translation(x).vec3(), float)
+        tx, ty, phi = (_shown(v) for v in (t[0], t[1], _angle(x)))
         lines = [f"x = fkm(q) = {html.escape(_dq_text(x))}",
-                 f"t = translation(x) = {t[0]:.4f}î {'+' if t[1] >= 0 else '−'} {abs(t[1]):.4f}ĵ m, "
-                 f"rotation angle φ = {_angle(x):.4f} rad",
+                 f"t = translation(x) = {tx:.4f}î {'+' if ty >= 0 else '−'} {abs(ty):.4f}ĵ m, "
+                 f"rotation angle φ = {phi:.4f} rad",
                  f"J<sub>x</sub> (8×{n}), rank {ranks['pose']}:<br><code>{_matrix(Jx)}</code>",
                  f"J<sub>r</sub> (4×{n}), rank {ranks['rotation']}:<br><code>{_matrix(jacobians['rotation'])}</code>",
                  f"J<sub>t</sub> (4×{n}), rank {ranks['translation']}:<br>"
@@ -193,10 +194,14 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
                  live=True)
 
 
+def _shown(v):
+    """``v`` rounded to 4 decimals, 0 for what rounds to zero (no "−0.0000")."""
+    return 0.0 if abs(v) < 5e-5 else round(float(v), 4)
+
+
 def _dq_text(x):
     """A pose written with 4 decimals (rounded: the same text on every CPU)."""
-    c = [0.0 if abs(v) < 5e-5 else round(float(v), 4) for v in vec8(x)]
-    return str(DQ(c))
+    return str(DQ([_shown(v) for v in vec8(x)]))
 
 
 # ---------------------------------------------------------------------- the controllers
@@ -215,8 +220,8 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
                        lengths=task.LENGTHS, horizon=task.HORIZON, damping=task.DAMPING, max_frames=MAX_FRAMES):
     r"""The pseudo-inverse controller of lesson 6 for one objective, on **Run controller**.
 
-    Sliders: q_init per joint ([−π, π]; lesson (−0.4, 1.71, 0.85)), the target t_x, t_y ([−3, 3] m,
-    step 0.01; lesson (1.25, 1.25)) and γ ([−π, π]; lesson 0.49 rad), the gain η (lesson 5 1/s)
+    Sliders: q_init per joint ([−3.14, 3.14], the lesson's ±π on the slider's grid; lesson
+    (−0.4, 1.71, 0.85)), the target t_x, t_y ([−3, 3] m, step 0.01; lesson (1.25, 1.25)) and γ ([−3.14, 3.14]; lesson 0.49 rad), the gain η (lesson 5 1/s)
     and the sampling time τ (lesson 0.01 s); the horizon T = 1 s and λ = 0 are fixed. Shows the
     run as an animation with a frame slider (the arm, the end effector's path and frame, the
     target point and, for rotation and pose, the target frame), the error norm ‖ỹ‖ and the
