@@ -135,3 +135,18 @@ def test_a_closed_panel_frees_its_figures():
     panel = controller("pose")
     panel.close()
     assert panel.closed and panel.figure is None and panel.trajectory is None
+
+
+def test_re_runs_keep_the_figures_bounded():
+    """Ten runs leave one set of plot lines and at most the view's background cache."""
+    panel = controller("translation")
+    try:
+        for eta in (2.0, 4.0, 6.0, 8.0, 10.0) * 2:
+            panel.sliders["eta"].value = eta
+            panel.run_button.click()
+        plots = panel.views[1]
+        assert len(plots.axes[0].lines) == 1 and len(plots.axes[1].lines) == 3
+        assert len(plots._backgrounds) <= plots.max_backgrounds
+        assert panel.error is None
+    finally:
+        panel.close()

@@ -515,9 +515,7 @@ def _diagnose(rows, delta, objective, signals):
     refs = references()
     if np.allclose(delta, 0.0, atol=1e-15):
         return "q never changes: the loop must update it, q ← q + τu"
-    zero_steps = np.array([law_step(signals[k][objective][1], signals[k][objective][0] - refs[objective], ETA * TAU)
-                           for k in range(len(rows) - 1)])
-    if _fits(rows[1:], zero_steps):
+    if _fits(rows[1:], _law_steps(rows, objective, refs[objective], signals)):
         return "q is replaced by τu each step (q ← τu): add it, q ← q + τu"
     candidates = [(None, objective, refs[objective])]
     candidates += [(name, objective, ref) for name, ref in _wrong_references(objective)]
