@@ -292,7 +292,22 @@ MISTAKES = {
     "a jump copied": ("pose", lambda: wheel_loop("pose")[[0, -1]], ["a jump"]),
     "a run copied from a printout": ("pose", lambda: np.round(wheel_loop("pose"), 4), ["decimals"]),
     "dual quaternions stored": ("pose", lambda: [dqrobotics.DQ([1])] * 101, ["dual quaternions"]),
+    "a loop on a wrong robot": ("translation", lambda: wrong_robot_loop(), ["fix it first"]),
 }
+
+
+def wrong_robot_loop():
+    """The right loop on the student's robot with links of 2 m."""
+    controller = WheelController(wrong_class(a=2.0).kinematics(N))
+    controller.set_control_objective(WheelObjective.Translation)
+    controller.set_gain(ETA)
+    controller.set_damping(0.0)
+    q, history = np.full(N, math.pi / 8), []
+    for _ in range(101):
+        u = controller.compute_setpoint_control_signal(q, dqrobotics.vec4(TD))
+        history.append(q)
+        q = q + TAU * u
+    return history
 
 
 def report_of(objective, history):

@@ -514,7 +514,8 @@ def _diagnose(rows, delta, objective, signals):
     """Words on the law the steps follow instead, or None."""
     refs = references()
     if np.allclose(delta, 0.0, atol=1e-15):
-        return "q never changes: the loop must update it, q ← q + τu"
+        return ("q never changes: the loop must update it, q ← q + τu (or the controller's robot cannot move: "
+                "check NDofPlanarRobotDH)")
     if _fits(rows[1:], _law_steps(rows, objective, refs[objective], signals)):
         return "q is replaced by τu each step (q ← τu): add it, q ← q + τu"
     candidates = [(None, objective, refs[objective])]
@@ -606,7 +607,8 @@ def control_report(objective, data, seed=0) -> CheckReport:
             cause = (f"every value has {rounded} decimals: numbers typed or copied from a printout are rounded — "
                      "store the q's of the loop itself")
         report.add("law", FAILED, line + (f". What the steps follow: {cause}" if cause else
-                                          " (no usual mistake explains the steps)"))
+                                          " (no usual mistake explains the steps; the law is judged with the "
+                                          "right 7-link arm — if NDofPlanarRobotDH fails its check, fix it first)"))
     if len(rows) in (SAMPLES, SAMPLES + 1):
         report.add("horizon", PASSED, f"t = 0, τ, …, {number_text(HORIZON)} s: {SAMPLES} steps")
     else:

@@ -267,6 +267,8 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET, lw=2, label="target frame")
     animation.view.animate(goal)
     plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)
+    for ax in plots.axes:       # the axes follow each run: drawn as tiles, the background stays
+        plots.tile(ax.xaxis, ax.yaxis)
 
     def compute(values):
         q0 = [values[f"q{i}"] for i in range(1, n + 1)]
