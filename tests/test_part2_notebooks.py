@@ -58,3 +58,48 @@ def test_each_exercise_comes_before_what_reveals_it_and_starts_unanswered(exerci
     shown = next(i for i, c in enumerate(code) if reveal in text_of(c))
     assert asked < shown
     assert "= None" in "".join(code[asked]["source"]) and "not answered yet" in text_of(code[asked])
+
+
+STUDENT_CLASS = '''
+class NDofPlanarRobotDH:
+    def kinematics(self, n):                       # an instance method, a table of joint rows transposed
+        joints = [[0, 0, 1, 0, 0] for _ in range(n)]
+        return DQ_SerialManipulatorDH(np.array(joints, dtype=float).T)
+'''
+STUDENT_LOOP = '''
+def run_controller(robot, objective, reference):
+    controller = DQ_PseudoinverseController(robot)
+    controller.set_control_objective(objective)
+    controller.set_gain(eta)
+    controller.set_damping(0.0)
+    q = q_init.copy()
+    stored_q, stored_error = [], []
+    for time in np.arange(0.0, T + tau / 2, tau):
+        u = controller.compute_setpoint_control_signal(q, reference)
+        stored_q.append(q)
+        stored_error.append(np.linalg.norm(controller.get_last_error_signal()))
+        q = q + tau * u
+    return np.array(stored_q), np.array(stored_error)
+'''
+
+
+def test_a_student_works_the_homework_in_the_exercise_notebook(tmp_path):
+    """The exercise's skeleton cells replaced as a student fills them in (the robot used as an
+    instance: the notebook's `kinematics(n)` call then goes through NDofPlanarRobotDH())."""
+    from nbclient import NotebookClient
+    import nbformat
+
+    nb = nbformat.read(NOTEBOOKS / "04b_homework.ipynb", as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        if cell.source.startswith("class NDofPlanarRobotDH"):
+            cell.source = STUDENT_CLASS.strip()
+        elif cell.source.startswith("def run_controller"):
+            cell.source = STUDENT_LOOP.strip() + "\n\n" + cell.source.split("\n\n\n", 1)[1]
+        elif "robot = NDofPlanarRobotDH.kinematics(n)" in cell.source:
+            cell.source = cell.source.replace("NDofPlanarRobotDH.kinematics(n)", "NDofPlanarRobotDH().kinematics(n)")
+    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    shown = "\n".join(text_of(c) for c in nb.cells if c.cell_type == "code")
+    assert shown.count("all checks passed") == 4, shown
+    assert "some checks failed" not in shown
