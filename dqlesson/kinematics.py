@@ -237,7 +237,7 @@ def stack(values, batch):
 
 
 # ---------------------------------------------------------------------- the pseudo-inverse
-def pseudo_inverse(J, damping=0.0):
+def pseudo_inverse(J, damping=0.0, rcond=None):
     r"""The (damped) pseudo-inverse of a Jacobian or of a stack of them.
 
     .. math::
@@ -256,6 +256,9 @@ def pseudo_inverse(J, damping=0.0):
         One matrix or a stack.
     damping : float or array (...,)
         λ ≥ 0, one for all or one per matrix [same unit as J].
+    rcond : float, optional
+        The cut-off relative to the largest singular value (default :data:`RCOND`, numpy's);
+        :mod:`dqlesson.robotics` passes DQ Robotics' ``max(m, n)·eps``.
 
     Returns
     -------
@@ -264,7 +267,7 @@ def pseudo_inverse(J, damping=0.0):
     J = np.asarray(J, dtype=float)
     damping = np.asarray(damping, dtype=float)
     U, s, Vt = np.linalg.svd(J, full_matrices=False)
-    kept = s > RCOND * s.max(axis=-1, keepdims=True)
+    kept = s > (RCOND if rcond is None else rcond) * s.max(axis=-1, keepdims=True)
     with np.errstate(over="ignore"):  # λ² = inf for λ > 1e154: the gains are then 0, as they should
         lam2 = (damping * damping)[..., None] if damping.ndim else damping * damping
         gains = np.divide(s, s * s + lam2, out=np.zeros_like(s), where=kept)

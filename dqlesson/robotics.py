@@ -618,7 +618,8 @@ def _control_signal(objective, dh, Q, y_d, gain, damping):
     """The law at joint values Q (B, n): u = -gain J⁺_λ (y - y_d), (B, n), and the errors y - y_d, (B, m)."""
     y, J = _batch_task(objective, *_batch_kinematics(dh, Q))
     error = y - y_d
-    return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping), error), error
+    rcond = max(J.shape[-2:]) * np.finfo(float).eps          # DQ Robotics' pinv cut-off, not numpy's 1e-15
+    return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), error), error
 
 
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)

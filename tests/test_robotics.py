@@ -292,11 +292,11 @@ def test_singular_posture_ranks():
     assert np.linalg.matrix_rank(robot.translation_jacobian(robot.pose_jacobian(q), robot.fkm(q))) == 2
 
 
-def test_pinv_cut_offs_differ_only_in_a_narrow_band():
+def test_pinv_cut_off_is_the_wheels():
     """dqrobotics' pinv drops singular values below max(m, n) eps sigma_1 (7 eps = 1.55e-15 for J_t, 4x7), numpy's
-    (and dqlesson's) below 1e-15 sigma_1. At the uniform posture theta_i = theta, sigma_2/sigma_1 = 0.714 theta, so
-    the two decide differently only for theta in about (1.4e-15, 2.2e-15): there dqlesson keeps sigma_2 and u is
-    ~1e15, the wheel drops it and u is the rank-1 step of q = 0. Outside that band they agree."""
+    below 1e-15 sigma_1; the controller uses the wheel's. At the uniform posture theta_i = theta,
+    sigma_2/sigma_1 = 0.714 theta, so the two cut-offs decide differently for theta in about (1.4e-15, 2.2e-15):
+    there numpy's keeps sigma_2 (u ~ 1e15) and the wheel's drops it (u is the rank-1 step of q = 0, max 3.5)."""
     robot = planar_robot_dh([1] * 7)
 
     def max_u(controller, theta):
@@ -306,9 +306,11 @@ def test_pinv_cut_offs_differ_only_in_a_narrow_band():
     for c, o in ((ours, ControlObjective.Translation), (wheel, WheelObjective.Translation)):
         c.set_control_objective(o)
         c.set_gain(10.0)
-    for theta in (0.0, 1e-15, 3e-15, 1e-9):
+    for theta in (0.0, 1e-15, 1.8e-15, 3e-15, 1e-9):
         assert max_u(ours, theta) == pytest.approx(max_u(wheel, theta), rel=1e-9)
-    assert max_u(ours, 1.8e-15) > 1e15 and max_u(wheel, 1.8e-15) == pytest.approx(3.5, rel=1e-12)
+    assert max_u(ours, 1.8e-15) == pytest.approx(3.5, rel=1e-12)
+    J = robot.translation_jacobian(robot.pose_jacobian(np.full(7, 1.8e-15)), robot.fkm(np.full(7, 1.8e-15)))
+    assert np.abs(np.linalg.pinv(J) @ np.ones(4)).max() > 1e12      # numpy's cut-off keeps sigma_2 there
 
 
 @pytest.mark.parametrize("objective,wheel_objective", OBJECTIVES)
