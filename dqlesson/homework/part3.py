@@ -1,0 +1,594 @@
+r"""The check of Part 3's homework: nine translation controllers of the 7-DoF planar arm
+(λ = 0, the plain pseudo-inverse, and λ = 0.001 … 1, damped) from two starts, compared by
+their task-error and control-signal norms, and the 1×2 figure that overlays them.
+
+The student's notebook (``05b_homework.ipynb``) keeps, per condition (``singular``: θᵢ(0) = 0;
+``regular``: θᵢ(0) = π/12):
+
+- ``error_norms_<condition>`` and ``control_norms_<condition>``: the norms ‖ỹ_k‖ and ‖u_k‖ at
+  every step k = 0 … 100 of each controller, in any common form — a dict {λ: norms}, a list of
+  nine lists or arrays, a 9×N or N×9 array (rows or columns), error vectors instead of norms;
+- optionally ``joint_values_<condition>``: the joint values q_k of every step (same forms, each
+  N×7); then each step is judged by the law, q_{k+1} = q_k + τ u(q_k), with dqlesson's
+  controller at the student's own q_k, and the norms at those q_k;
+- ``plot_damping_comparison(error_norms, control_norms)``: draws the 1×2 figure.
+
+Without joint values, the norms are compared with dqlesson's own runs. Either way a mismatch
+is explained by the usual mistake when one fits (λ for λ² in the damping, the other start, η or
+τ, norms of τu, a sample dropped or shifted, a controller missing).
+
+A direct call (:func:`check_damping_comparison`) and the class grader (:data:`HOMEWORK`) give the
+same verdict: both first :func:`record` the answers as plain data (in the student's kernel), then
+:func:`judge` them (in the grader, outside the kernel).
+
+>>> import numpy as np
+>>> from dqlesson.lesson_part3 import HOMEWORK_DAMPINGS
+>>> errors, controls = reference_norms("regular")
+>>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
+...                                    "regular")
+>>> report.status("error norms"), report.status("control norms")
+('passed', 'passed')
+>>> wrong = damping_comparison_report(errors[:, 1:], controls[:, 1:], "regular")
+>>> print(wrong.message("error norms"))
+every controller's norms have 100 samples, and they are dqlesson's from sample 2 on: the first sample (k = 0, t = 0, before any step) is missing — store the norms before each update, for k = 0 … 100
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from .. import lesson_part3 as part3
+from .figures import _figure, _pyplot, _returned, watch_drawing
+from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show
+from .sandbox import call, dqlesson_origin, time_budget
+from .spec import Homework, Verdict
+from .values import float_array
+
+__all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
+           "check_damping_comparison", "figure_report", "HOMEWORK"]
+
+#: The notebook's names, per condition.
+NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_norms_{condition}",
+                     "joints": f"joint_values_{condition}"} for condition in part3.CONDITIONS}
+#: The student's plotting function.
+PLOT_NAME = "plot_damping_comparison"
+#: Norms match when they differ by at most this share of the larger, plus ABSOLUTE.
+RELATIVE, ABSOLUTE = 1e-3, 1e-7
+#: Points per part of the class grader.
+PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
+#: The task's numbers, as a message writes them.
+TASK = (f"η = {part3.GAIN:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({part3.SAMPLES} samples), "
+        f"t_d = {part3.TARGET[1]:g}ĵ")
+
+
+# ---------------------------------------------------------------------- dqlesson's own runs
+def _robot():
+    from ..robotics import planar_robot_dh
+    return planar_robot_dh(part3.LENGTHS)
+
+
+@functools.lru_cache(maxsize=32)
+def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS):
+    """dqlesson's nine runs: (error norms, control norms), each (len(dampings), N)."""
+    from ..robotics import ControlObjective, pseudoinverse_control_run
+    batch = pseudoinverse_control_run(_robot(), [part3.CONDITIONS[condition]] * part3.DOF,
+                                      np.array([0.0, *part3.TARGET]), ControlObjective.Translation,
+                                      gain=gain, damping=np.array(dampings, dtype=float), tau=tau, horizon=horizon)
+    runs = [batch.run(b) for b in range(len(dampings))]
+    return (np.array([r.error_norm for r in runs]), np.array([r.control_norm for r in runs]))
+
+
+def reference_norms(condition):
+    """dqlesson's answer for one condition: (error norms, control norms), each 9×101, rows in the
+    order of :data:`~dqlesson.lesson_part3.HOMEWORK_DAMPINGS`.
+
+    Parameters
+    ----------
+    condition : str
+        ``"singular"`` (θᵢ(0) = 0) or ``"regular"`` (θᵢ(0) = π/12).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Copies (changing them changes no later check).
+    """
+    if condition not in part3.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
+    errors, controls = _runs(condition)
+    return errors.copy(), controls.copy()
+
+
+def _controller(damping):
+    from ..robotics import ControlObjective, DQ_PseudoinverseController
+    controller = DQ_PseudoinverseController(_robot())
+    controller.set_control_objective(ControlObjective.Translation)
+    controller.set_gain(part3.GAIN)
+    controller.set_damping(float(damping))
+    return controller
+
+
+# ---------------------------------------------------------------------- recording (in the student's kernel)
+def _number(key):
+    """A dict key as a damping: a number, or a text such as "0.1" or "lambda=0.1"; None otherwise."""
+    if isinstance(key, (bool, np.bool_)):
+        return None
+    if isinstance(key, str):
+        text = key.strip().split("=")[-1].strip()
+        try:
+            return float(text)
+        except ValueError:
+            return None
+    value, _ = float_array(key)
+    return float(value) if value is not None and value.size == 1 and np.isfinite(value).all() else None
+
+
+def _series(value, width):
+    """One controller's samples as a list: norms (width None) or rows of ``width`` numbers."""
+    array, problem = float_array(value)
+    if array is None:
+        return None, problem
+    if width is None:
+        if array.ndim == 2 and array.shape[1] in (3, 4, 8) and array.shape[0] > 8:
+            return np.linalg.norm(array, axis=1).tolist(), "vectors"      # error vectors: their norms
+        if array.ndim == 2 and 1 in array.shape:
+            array = array.ravel()
+        if array.ndim != 1:
+            return None, f"has shape {array.shape}, not one number a sample"
+        return array.tolist(), None
+    if array.ndim == 2 and array.shape[0] == width and array.shape[1] != width:
+        array = array.T
+    if array.ndim != 2 or array.shape[1] != width:
+        return None, f"has shape {array.shape}, not one row of {width} joint values a sample"
+    return array.tolist(), None
+
+
+def _read(value, width=None):
+    """The student's storage of nine controllers as plain data (never raises)."""
+    if value is None:
+        return {"problem": "is None"}
+    if isinstance(value, (str, bytes)):
+        return {"problem": f"is the text {value[:40]!r}"}
+    dampings = None
+    if isinstance(value, dict):
+        ok, items = call(lambda: list(value.items()))
+        if not ok:
+            return {"problem": items}
+        keys = [_number(k) for k, _ in items]
+        dampings = keys if all(k is not None for k in keys) else None
+        entries = [v for _, v in items]
+    else:
+        array, _ = float_array(value)
+        if array is not None and array.ndim == (2 if width is None else 3):
+            samples = array.shape[:2]
+            if width is None and array.shape[0] > 10 >= array.shape[1]:
+                array = array.T                                  # N×9: one column per controller
+            elif width is not None and samples[0] > 10 >= samples[1]:
+                array = array.transpose(1, 0, 2)
+            entries = list(array)
+        elif array is not None and array.ndim == (1 if width is None else 2):
+            entries = [array]                                    # one controller (or a few typed numbers)
+        elif array is not None and width is None and array.ndim == 3 and array.shape[2] in (3, 4, 8):
+            entries = list(array if array.shape[0] <= 10 else array.transpose(1, 0, 2))
+        else:
+            ok, entries = call(list, value)
+            if not ok:
+                return {"problem": f"cannot be read as a sequence ({entries})"}
+    series, vectors = [], False
+    for i, entry in enumerate(entries):
+        values, problem = _series(entry, width)
+        if values is None:
+            return {"problem": f"its entry {i + 1} {problem}"}
+        vectors |= problem == "vectors"
+        series.append(values)
+    return {"dampings": dampings, "series": series, "vectors": vectors}
+
+
+def _shares_dqlesson_run(namespace, value):
+    """The name of a dqlesson run in ``namespace`` whose arrays ``value`` holds (copied, not computed)."""
+    runs = [(name, v) for name, v in list(namespace.items())
+            if not name.startswith("_") and dqlesson_origin(v) == "dqlesson.robotics" and hasattr(v, "error_norm")]
+    entries = list(value.values()) if isinstance(value, dict) else [value]
+    entries += [e for e in entries if isinstance(e, (list, tuple))]
+    for name, run in runs:
+        arrays = [a for a in vars(run).values() if isinstance(a, np.ndarray)] if hasattr(run, "__dict__") else []
+        for entry in entries:
+            for item in (entry if isinstance(entry, (list, tuple)) else [entry]):
+                if isinstance(item, np.ndarray) and any(np.shares_memory(item, a) for a in arrays):
+                    return name
+    return None
+
+
+def _axes_lines(ax):
+    return [np.asarray(line.get_ydata(), dtype=float).ravel().tolist() for line in ax.get_lines()
+            if np.size(line.get_ydata()) > 1]
+
+
+def _record_plot(function, errors, controls):
+    """Call the student's plot on their own norms, on a figure of the check's own: per axes, the
+    y-data of its lines."""
+    with watch_drawing() as watch:
+        ok, returned = call(function, errors, controls)
+        axes, artists = [], []
+        _returned(returned if ok else None, axes, artists)
+        plt = _pyplot()
+        if plt is not None:
+            axes += [ax for number in plt.get_fignums() if number not in watch.before
+                     for ax in _figure(number).axes]
+        watch._find_additions()
+        axes += watch.new_axes
+        seen, found = set(), []
+        for ax in axes:
+            if id(ax) not in seen and ax.get_lines():
+                seen.add(id(ax))
+                found.append(_axes_lines(ax))
+        shown = [[path[:, 1].tolist() for path in copy.paths] for copy in watch.shown]
+    if not ok:
+        return {"problem": f"{PLOT_NAME}(error_norms_singular, control_norms_singular) {returned}"}
+    if not found and any(shown):        # the figure was closed in the call: its lines, axes unknown
+        return {"axes": None, "lines": [line for copy in shown for line in copy]}
+    return {"axes": found}
+
+
+def record(namespace, seed=0):
+    """The homework's answers in ``namespace`` as plain data (runs in the student's kernel).
+
+    Parameters
+    ----------
+    namespace : dict
+        The notebook's globals.
+    seed : int, optional
+        Unused: the task has no drawn inputs (the law is judged at every step the student stored).
+
+    Returns
+    -------
+    dict
+        Per condition the norms (and joint values) read as lists, and the figure's lines per axes.
+    """
+    data = {"missing": []}
+    with time_budget():
+        for condition, names in NAMES.items():
+            entry = {}
+            for kind, name in names.items():
+                if name not in namespace:
+                    entry[kind] = None
+                    if kind != "joints":
+                        data["missing"].append(name)
+                    continue
+                entry[kind] = _read(namespace[name], part3.DOF if kind == "joints" else None)
+                if kind != "joints":
+                    copied = call(_shares_dqlesson_run, namespace, namespace[name])
+                    if copied[0] and copied[1]:
+                        entry[kind] = {"problem": f"holds the arrays of {copied[1]}, a run of dqlesson's own "
+                                                  "pseudoinverse_control_run: the homework asks for your loop"}
+            data[condition] = entry
+        function = namespace.get(PLOT_NAME)
+        if not callable(function):
+            data["plot"] = None
+            data["missing"].append(PLOT_NAME)
+        else:
+            first = NAMES[part3.CONDITION_SINGULAR]
+            data["plot"] = _record_plot(function, namespace.get(first["error"]), namespace.get(first["control"]))
+    return data
+
+
+# ---------------------------------------------------------------------- judging (in the grader)
+def _close(a, b):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= RELATIVE * np.maximum(np.abs(a), np.abs(b)) + ABSOLUTE))
+
+
+def _label(damping):
+    return f"λ = {damping:g}" + (" (the plain pseudo-inverse)" if damping == 0 else "")
+
+
+def _mistakes(condition, kind):
+    """(description, reference rows 9×N) of the usual mistakes, for one condition and kind of norm."""
+    index = 0 if kind == "error" else 1
+    other = next(c for c in part3.CONDITIONS if c != condition)
+    roots = tuple(math.sqrt(d) for d in part3.HOMEWORK_DAMPINGS)
+    found = [
+        ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _runs(condition, dampings=roots)[index]),
+        (f"these are the runs from the other start, {part3.CONDITION_LABELS[other]}", _runs(other)[index]),
+        ("ητ = 0.05 instead of 0.1: η = 5 (lesson 6's gain) instead of 10"
+         + (", or τ = 0.005 s" if kind == "error" else ""), _runs(condition, gain=5.0)[index]),
+        ("ητ = 0.01 instead of 0.1: η = 1 (set_gain missing?) instead of 10"
+         + (", or τ = 0.001 s instead of 0.01 s (101 samples cover only 0.1 s)" if kind == "error" else ""),
+         _runs(condition, gain=1.0)[index]),
+        ("τ = 0.001 s instead of 0.01 s (and T = 1 s)", _runs(condition, tau=0.001)[index]),
+        ("τ = 0.001 s instead of 0.01 s (101 samples cover only 0.1 s)",
+         _runs(condition, tau=0.001, horizon=0.1)[index]),
+    ]
+    if kind == "control":
+        found.append(("these are the norms of τu, the joint step, not of the control signal u", part3.TAU * _runs(condition)[1]))
+    return found
+
+
+def _alignment(mine, reference):
+    """How a series lines up with a reference run of N samples: a description, or None if it does not."""
+    n, m = len(reference), len(mine)
+    if m == n and _close(mine, reference):
+        return "same"
+    if m == n - 1 and _close(mine, reference[1:]):
+        return "first"
+    if m == n - 1 and _close(mine, reference[:-1]):
+        return "last"
+    if m == n and _close(mine[:-1], reference[1:]):
+        return "shifted"
+    return None
+
+
+SAMPLE_MISTAKES = {
+    "first": "the first sample (k = 0, t = 0, before any step) is missing — store the norms before each update, "
+             "for k = 0 … 100",
+    "last": f"the last sample (t = {part3.HORIZON:g} s) is missing: the loop runs for t = 0, τ, …, T, "
+            f"{part3.SAMPLES} samples",
+    "shifted": "they are stored after each update (the norm of step k is step k + 1's): store them before "
+               "q ← q + τu",
+}
+
+
+def _intended(read, reference):
+    """The damping each of the student's series is meant for (None where it matches no controller)."""
+    series = read["series"]
+    if read["dampings"] is not None:
+        return list(read["dampings"])
+    if len(series) == len(part3.HOMEWORK_DAMPINGS):
+        return list(part3.HOMEWORK_DAMPINGS)
+    found = []
+    for s in series:
+        match = [d for d, r in zip(part3.HOMEWORK_DAMPINGS, reference) if _alignment(s, r)]
+        found.append(match[0] if match else None)
+    return found
+
+
+def _judge_norms(read, condition, kind):
+    """(status, message) for one kind of norms of one condition, compared with dqlesson's runs."""
+    what = "error norms ‖ỹ‖" if kind == "error" else "control norms ‖u‖"
+    if read is None:
+        return FAILED, f"{NAMES[condition][kind]} is not defined: store the {what} of every step of the nine controllers"
+    if "problem" in read:
+        return FAILED, f"{NAMES[condition][kind]} {read['problem']}"
+    reference = _runs(condition)[0 if kind == "error" else 1]
+    series, dampings = read["series"], _intended(read, reference)
+    lengths = sorted({len(s) for s in series})
+    if lengths[-1] < 3:
+        return FAILED, (f"holds {len(series)} × {lengths[-1]} numbers (typed?): it needs the norms at every step, "
+                        f"{part3.SAMPLES} samples for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers")
+    unknown = [d for d in dampings if d is not None and not any(math.isclose(d, h) for h in part3.HOMEWORK_DAMPINGS)]
+    if unknown:
+        return FAILED, f"has a controller with λ = {number_text(unknown[0])}, not one of {list(part3.HOMEWORK_DAMPINGS)}"
+    rows = {h: r for h, r in zip(part3.HOMEWORK_DAMPINGS, reference)}
+    index = {h: i for i, h in enumerate(part3.HOMEWORK_DAMPINGS)}
+    results = {}
+    for s, d in zip(series, dampings):
+        if d is not None:
+            d = min(part3.HOMEWORK_DAMPINGS, key=lambda h: abs(h - d))
+            results[d] = (s, _alignment(s, rows[d]))
+    present = set(results)
+    absent = [h for h in part3.HOMEWORK_DAMPINGS if h not in present]
+    wrong = {d: s for d, (s, how) in results.items() if how is None}
+    hows = {how for _, how in results.values() if how is not None}
+    if not wrong and hows == {"same"} and not absent and len(series) == len(part3.HOMEWORK_DAMPINGS):
+        extra = " (norms of your error vectors: vec3 and vec4 give the same)" if read.get("vectors") else ""
+        return PASSED, (f"all {len(series)} controllers match dqlesson's runs at all {part3.SAMPLES} samples "
+                        f"(within {RELATIVE:g} of each value){extra}")
+    if not wrong and hows and hows != {"same"} and len(hows) == 1:
+        how = hows.pop()
+        return FAILED, (f"every controller's norms have {len(series[0])} samples, and they are dqlesson's"
+                        f"{' from sample 2 on' if how in ('first', 'shifted') else ''}: {SAMPLE_MISTAKES[how]}")
+    if absent and not wrong:
+        names = ", ".join(_label(h) for h in absent)
+        return FAILED, (f"{len(series)} controllers, not {len(part3.HOMEWORK_DAMPINGS)}: {names} "
+                        f"{'is' if len(absent) == 1 else 'are'} missing (the rest match)")
+    if len(series) != len(part3.HOMEWORK_DAMPINGS) and read["dampings"] is None and None in dampings:
+        return FAILED, (f"{len(series)} controllers, not {len(part3.HOMEWORK_DAMPINGS)}, and some match none of "
+                        f"dqlesson's runs ({TASK})")
+    # which usual mistake explains every wrong controller?
+    for description, rows_of in _mistakes(condition, kind):
+        if all(_alignment(s, rows_of[index[d]]) is not None for d, s in wrong.items()):
+            fine = len(results) - len(wrong)
+            return FAILED, (f"{len(wrong)} of {len(results)} controllers differ from dqlesson's runs, as they "
+                            f"would with this mistake: {description}" + (f" ({fine} match anyway)" if fine else ""))
+    d, s = next(iter(wrong.items()))
+    r = rows[d]
+    if len(s) != len(r):
+        return FAILED, f"{_label(d)}: {len(s)} samples; a run of {TASK} has {len(r)}"
+    k = int(np.argmax(np.abs(np.asarray(s) - r) - RELATIVE * np.abs(r)))
+    return FAILED, (f"{_label(d)}: at sample {k + 1} (t = {k * part3.TAU:.2f} s) your {what.split()[0]} norm is "
+                    f"{number_text(s[k])}, dqlesson's run gives {number_text(r[k])} ({TASK}); "
+                    f"{len(wrong)} of {len(results)} controllers differ")
+
+
+def _law(read, condition, errors, controls):
+    """(status, message): each stored step against q_{k+1} = q_k + τ u(q_k), with dqlesson's controller
+    at the student's q_k, and the stored norms against the norms there."""
+    if read is None:
+        return NOTE, (f"{NAMES[condition]['joints']} not stored: the norms were compared with dqlesson's own "
+                      "runs (store q at every step, and each step is judged by the law at your own q)")
+    if "problem" in read:
+        return FAILED, f"{NAMES[condition]['joints']} {read['problem']}"
+    q0 = np.full(part3.DOF, part3.CONDITIONS[condition])
+    target = np.array([0.0, *part3.TARGET])
+    norms_known = all(x is not None and "series" in x and x.get("dampings") == read.get("dampings")
+                      and len(x["series"]) == len(read["series"]) for x in (errors, controls))
+    dampings = read["dampings"] or list(part3.HOMEWORK_DAMPINGS)[:len(read["series"])]
+    for i, (d, q) in enumerate(zip(dampings, read["series"])):
+        q = np.asarray(q, dtype=float)
+        if not np.allclose(q[0], q0, atol=1e-9):
+            return FAILED, (f"{_label(d)} starts from q = {np.round(q[0], 4).tolist()}; "
+                            f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
+        controller, roots = _controller(d), _controller(math.sqrt(d))
+        signals = []
+        for k in range(len(q)):
+            u = np.asarray(controller.compute_setpoint_control_signal(q[k], target), dtype=float)
+            signals.append((float(np.linalg.norm(controller.get_last_error_signal())), float(np.linalg.norm(u))))
+            if k + 1 == len(q):
+                break
+            step, expected = q[k + 1] - q[k], part3.TAU * u
+            if np.linalg.norm(step - expected) <= RELATIVE * np.linalg.norm(expected) + 1e-9:
+                continue
+            root = part3.TAU * np.asarray(roots.compute_setpoint_control_signal(q[k], target), dtype=float)
+            if np.linalg.norm(step - root) <= RELATIVE * np.linalg.norm(root) + 1e-9:
+                why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
+            else:
+                ratio = float(step @ expected / (expected @ expected)) if expected @ expected > 0 else float("nan")
+                why = (f"your step is {number_text(ratio)} × τu: ητ = {number_text(ratio * part3.GAIN * part3.TAU)} "
+                       f"instead of {part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = {part3.TAU:g} s)"
+                       if np.linalg.norm(step - ratio * expected) <= RELATIVE * np.linalg.norm(step) + 1e-9
+                       else "it is not q_k + τu(q_k)")
+            return FAILED, (f"{_label(d)}, step {k + 1}: q went from {np.round(q[k], 4).tolist()} to "
+                            f"{np.round(q[k + 1], 4).tolist()}; the law q + τu gives "
+                            f"{np.round(q[k] + expected, 4).tolist()}: {why}")
+        if not norms_known:
+            continue
+        for k, ((e, u), e_mine, u_mine) in enumerate(zip(signals, errors["series"][i], controls["series"][i])):
+            if not (_close(e_mine, e) and _close(u_mine, u)):
+                return FAILED, (f"{_label(d)}, sample {k + 1}: your steps follow the law, but at your q_k the error "
+                                f"norm is {number_text(e)} and ‖u‖ = {number_text(u)}; you stored "
+                                f"{number_text(e_mine)} and {number_text(u_mine)}")
+    checked = "and the stored norms are those at your q" if norms_known else "(norms not compared: stored apart)"
+    return PASSED, f"every step of the {len(read['series'])} controllers follows q ← q + τu(q) at your q {checked}"
+
+
+def _condition_report(data, condition):
+    report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
+    try:
+        for kind in ("error", "control"):
+            report.add(f"{kind} norms", *_judge_norms(data.get(kind), condition, kind))
+        report.add("steps", *_law(data.get("joints"), condition, data.get("error"), data.get("control")))
+    except Exception as e:  # noqa: BLE001 — a fault of the check is a row, never a traceback
+        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); please report this")
+    return report
+
+
+def figure_report(plot):
+    """The report on what ``plot_damping_comparison`` drew (a record's ``"plot"`` entry).
+
+    Parameters
+    ----------
+    plot : dict or None
+        ``{"axes": [lines of axes 1, lines of axes 2, ...]}`` (each line its y-data), or
+        ``{"axes": None, "lines": [...]}`` when the figure was closed inside the call.
+
+    Returns
+    -------
+    CheckReport
+    """
+    report = CheckReport("Checking the figure of the damping comparison")
+    if plot is None:
+        report.add("figure", FAILED, f"{PLOT_NAME} is not defined: write it, drawing a 1×2 figure")
+        return report
+    if "problem" in plot:
+        report.add("figure", FAILED, plot["problem"])
+        return report
+    errors, controls = _runs(part3.CONDITION_SINGULAR)
+    n = len(part3.HOMEWORK_DAMPINGS)
+    if plot["axes"] is None:
+        report.add("figure", FAILED, f"the figure was closed inside {PLOT_NAME} ({len(plot['lines'])} lines drawn): "
+                                     "return it, or leave it open (plt.show() is fine)")
+        return report
+    axes = plot["axes"]
+    if len(axes) != 2:
+        report.add("figure", FAILED, f"{len(axes)} axes with lines; the figure has two, side by side (1×2)")
+        return report
+
+    def matches(lines, rows):
+        return sum(any(_alignment(line, r) == "same" or _close(line, r) for r in rows) for line in lines)
+
+    left, right = matches(axes[0], errors), matches(axes[1], controls)
+    if len(axes[0]) < n or len(axes[1]) < n:
+        report.add("figure", FAILED, f"{len(axes[0])} and {len(axes[1])} lines; each side overlays all {n} controllers")
+    elif matches(axes[0], controls) >= n and matches(axes[1], errors) >= n:
+        report.add("figure", FAILED, "the sides are swapped: error norms on the left, control norms on the right")
+    elif left < n or right < n:
+        report.add("figure", FAILED, f"of {n} lines each, {left} (left) and {right} (right) are the norms of "
+                                     "dqlesson's runs of condition 1: draw error_norms_singular on the left and "
+                                     "control_norms_singular on the right")
+    else:
+        report.add("figure", PASSED, f"1×2: the {n} error norms on the left, the {n} control norms on the right")
+    return report
+
+
+def judge(data, seed=0):
+    """The verdict on a :func:`record` (runs in the grader).
+
+    Parameters
+    ----------
+    data : dict
+        What :func:`record` returned.
+    seed : int, optional
+        Unused (see :func:`record`).
+
+    Returns
+    -------
+    Verdict
+        4 points per condition when its three rows pass, 2 for the figure.
+    """
+    reports = [_condition_report(data.get(condition) or {}, condition) for condition in part3.CONDITIONS]
+    reports.append(figure_report(data.get("plot")))
+    points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
+    return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])))
+
+
+def damping_comparison_report(error_norms, control_norms, condition, *, joint_values=None) -> CheckReport:
+    """The report on one condition's norms (and joint values), as the grader judges them.
+
+    Parameters
+    ----------
+    error_norms, control_norms : dict, sequence or array
+        The nine controllers' norms at every step (see the module's forms).
+    condition : str
+        ``"singular"`` or ``"regular"``.
+    joint_values : dict, sequence or array, optional
+        The nine controllers' joint values at every step (each N×7): each step is then judged by the law.
+
+    Returns
+    -------
+    CheckReport
+    """
+    if condition not in part3.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
+    names = NAMES[condition]
+    namespace = {names["error"]: error_norms, names["control"]: control_norms}
+    if joint_values is not None:
+        namespace[names["joints"]] = joint_values
+    with time_budget():
+        data = {kind: (_read(namespace[name], part3.DOF if kind == "joints" else None) if name in namespace else None)
+                for kind, name in names.items()}
+    return _condition_report(data, condition)
+
+
+def check_damping_comparison(error_norms, control_norms, condition, *, joint_values=None, plot=None,
+                             show_report=True) -> bool:
+    """Check one condition of the homework (and, with ``plot``, the figure); show the report(s).
+
+    Parameters
+    ----------
+    error_norms, control_norms, condition, joint_values
+        As :func:`damping_comparison_report`.
+    plot : callable, optional
+        ``plot_damping_comparison``: called on ``error_norms, control_norms`` on a figure of the
+        check's own (only for condition ``"singular"``, whose figure the check knows).
+    show_report : bool, optional
+        Show the report(s) (default True).
+
+    Returns
+    -------
+    bool
+        True when every row passed.
+    """
+    reports = [damping_comparison_report(error_norms, control_norms, condition, joint_values=joint_values)]
+    if plot is not None:
+        with time_budget():
+            reports.append(figure_report(_record_plot(plot, error_norms, control_norms) if callable(plot)
+                                         else {"problem": f"plot = {plot!r} is not a function"}))
+    if show_report:
+        for report in reports:
+            show(report)
+    return all(report.passed for report in reports)
+
+
+#: Part 3's homework for the class grader (:mod:`dqlesson.homework.spec`).
+HOMEWORK = Homework(key="part3", notebook="05b_homework.ipynb", parts=PARTS, record=record, judge=judge)
