@@ -1,0 +1,177 @@
+r"""Lesson 7's figures: the norms of several controllers overlaid, the singular values of a
+uniform posture, the joint velocities of the first part of a run (the lesson's ``plot_u``), and
+the adapters that let :class:`~dqlesson.drawing.TrajectoryAnimation` play a run of a
+:class:`~dqlesson.robotics.DQ_SerialManipulatorDH`.
+
+Every ``plot_*`` takes its data first, ``ax=None``/``axes=None`` (a new pyplot figure then),
+and returns what it drew. Nothing here computes kinematics or runs a controller: positions come
+from :func:`dqlesson.robotics.frame_translations`, runs from
+:func:`dqlesson.robotics.pseudoinverse_control_run`.
+
+>>> plot_u_samples(101, 10), plot_u_samples(101, 100), plot_u_samples(101, 0.5)
+(10, 101, 1)
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .runs import _on_log_axis, decades
+from .views import grid, new_axes
+
+__all__ = ["SerialArm", "ArmRun", "arm_run", "plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
+
+
+class SerialArm:
+    """A serial manipulator as the planar drawings see it: ``dof``, ``reach`` and
+    ``joint_positions(q)`` (the base and every frame's translation, (n + 1, 3) [m]).
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+    reach : float
+        The distance the drawings must show [m] (for lesson 7's arm, 7).
+    """
+
+    def __init__(self, robot, reach):
+        from ..robotics import frame_translations
+        self.robot, self.reach, self._frames = robot, float(reach), frame_translations
+        self.dof = robot.get_dim_configuration_space()
+
+    def joint_positions(self, q):
+        """(n + 1, 3): the base and each link frame's translation at ``q`` [m]."""
+        return self._frames(self.robot, q)
+
+
+@dataclasses.dataclass(frozen=True)
+class ArmRun:
+    """A run of a serial arm in the form the course's animations read: ``theta`` (N, n) the
+    joint values, ``t`` (N, 3) the end effector, ``time`` (N,), ``td`` (3,) the target;
+    ``run`` the :class:`~dqlesson.robotics.PseudoinverseRun` it came from."""
+
+    theta: np.ndarray
+    t: np.ndarray
+    time: np.ndarray
+    td: np.ndarray
+    run: object
+    td_dot = None
+    t_dot = None
+
+    @property
+    def iterations(self):
+        """The number of samples N."""
+        return len(self.time)
+
+
+def arm_run(arm, run, td):
+    """An :class:`ArmRun` of a single (not batched) run of ``arm`` (a :class:`SerialArm`) towards ``td`` (x, y, z) [m]."""
+    t = np.array([arm.joint_positions(q)[-1] for q in run.q])
+    return ArmRun(theta=np.asarray(run.q), t=t, time=np.asarray(run.time), td=np.asarray(td, dtype=float), run=run)
+
+
+def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylims=(None, None), title=None):
+    """Error norms (left) and control-signal norms (right) of several controllers, overlaid on log axes.
+
+    Parameters
+    ----------
+    time : array (N,)
+        The samples' times [s].
+    error_norms, control_norms : array (B, N)
+        ‖ỹ_k‖ [m] and ‖u_k‖ [rad/s] of B controllers (or (N,) for one).
+    axes : two matplotlib Axes, optional
+        Where to draw (a new 1×2 pyplot figure when None).
+    labels : sequence of B str, optional
+        The legend's entries (e.g. "λ = 0.1").
+    ylims : pair of (low, high) or None
+        The log axes' limits (default: whole decades around the values).
+    title : str, optional
+        A title over the left plot (e.g. the condition).
+
+    Returns
+    -------
+    list of two Axes
+    """
+    axes = new_axes(axes, ncols=2, figsize=(10, 3.6))
+    errors, controls = np.atleast_2d(error_norms), np.atleast_2d(control_norms)
+    labels = [None] * len(errors) if labels is None else list(labels)
+    colors = [f"C{i % 10}" for i in range(len(errors))]
+    for ax, values, ylabel, ylim in ((axes[0], errors, r"task error $\|\tilde y\|$ [m]", ylims[0]),
+                                     (axes[1], controls, r"control signal $\|u\|$ [rad/s]", ylims[1])):
+        for row, label, color in zip(values, labels, colors):
+            ax.semilogy(time, _on_log_axis(row), color=color, lw=1.4, label=label)
+        ax.set(xlabel="time [s]", ylabel=ylabel, ylim=ylim or decades(values), xlim=(time[0], time[-1]))
+        grid(ax, "major")
+    if title:
+        axes[0].set_title(title, fontsize="medium")
+    if labels[0] is not None:
+        axes[1].legend(fontsize="x-small", ncol=2 if len(labels) > 4 else 1, loc="upper right")
+    return axes
+
+
+def plot_singular_values(thetas, sigmas, ax=None, *, mark=None):
+    """σ₁ and σ₂ of J_t at uniform postures θᵢ = θ, against θ, on log–log axes.
+
+    Parameters
+    ----------
+    thetas : array (M,)
+        The postures [rad] (positive).
+    sigmas : array (M, 2)
+        σ₁ and σ₂ at each.
+    ax : Axes, optional
+    mark : (θ, σ₁, σ₂), optional
+        A chosen posture, drawn as two dots.
+
+    Returns
+    -------
+    Axes
+    """
+    (ax,) = new_axes(ax, figsize=(5, 3.6))
+    sigmas = np.asarray(sigmas, dtype=float)
+    ax.loglog(thetas, sigmas[:, 0], color="C0", label=r"$\sigma_1$")
+    ax.loglog(thetas, _on_log_axis(sigmas[:, 1]), color="C3", label=r"$\sigma_2$")
+    if mark is not None:
+        ax.loglog([mark[0], mark[0]], _on_log_axis(np.array(mark[1:])), "o", color="black", ms=6, label="chosen θ")
+    ax.set(xlabel=r"uniform posture $\theta_i = \theta$ [rad]", ylabel="singular values of $J_t$",
+           xlim=(thetas[0], thetas[-1]), ylim=(1e-9, 1e2))
+    grid(ax, "major")
+    ax.legend(fontsize="small", loc="lower right")
+    return ax
+
+
+def plot_u_samples(samples, percentage):
+    """How many of ``samples`` the first ``percentage`` % are (the lesson's ``round(p/100 · N)``, at least 1)."""
+    if not 0 < percentage <= 100:
+        raise ValueError(f"percentage = {percentage!r}: it is a share of the run in (0, 100] %")
+    return max(1, min(samples, round(percentage / 100 * samples)))
+
+
+def plot_u(time, u, ax=None, *, percentage=10.0, ylim=None):
+    """The joint velocities u_i(t) of the first ``percentage`` % of a run, one line per joint
+    (the lesson's ``plot_u``, for any number of joints).
+
+    Parameters
+    ----------
+    time : array (N,)
+        The samples' times [s].
+    u : array (N, n)
+        The control signal of every sample [rad/s].
+    ax : Axes, optional
+    percentage : float
+        The share of the samples shown, in (0, 100] (default the lesson's 10: t = 0 … 0.09 s).
+    ylim : (low, high), optional
+
+    Returns
+    -------
+    Axes
+    """
+    (ax,) = new_axes(ax, figsize=(5.5, 3.6))
+    u = np.asarray(u, dtype=float)
+    k = plot_u_samples(len(time), percentage)
+    for j in range(u.shape[1]):
+        ax.plot(time[:k], u[:k, j], "o-" if k < 30 else "-", ms=3, lw=1.2, label=f"$u_{j + 1}$")
+    ax.set(xlabel="time [s]", ylabel="joint velocity [rad/s]", ylim=ylim,
+           title=f"joint velocities, first {percentage:g} % ({k} samples)")
+    grid(ax)
+    ax.legend(fontsize="x-small", ncol=2, loc="best")
+    return ax
