@@ -41,13 +41,14 @@ import numpy as np
 
 from .. import lesson_part3 as part3
 from .figures import _figure, _pyplot, _returned, watch_drawing
+from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show
 from .sandbox import call, dqlesson_origin, time_budget
 from .spec import Homework, Verdict
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
-           "check_damping_comparison", "figure_report", "HOMEWORK"]
+           "check_damping_comparison", "figure_report", "HOMEWORK", "EXERCISES", "check_exercise"]
 
 #: The notebook's names, per condition.
 NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_norms_{condition}",
@@ -588,6 +589,78 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
         for report in reports:
             show(report)
     return all(report.passed for report in reports)
+
+
+# ---------------------------------------------------------------------- the lesson's exercises (notebook 05a)
+#: An exercise's answer may differ from dqlesson's by this share (typed with three digits).
+EXERCISE_TOLERANCE = 5e-3
+
+
+def _rank_b():
+    return float(np.linalg.matrix_rank(np.array(part3.B_RANK_DEFICIENT)))
+
+
+def _rank_at_zero():
+    from ..robotics import translation_jacobian
+    robot, q = _robot(), np.zeros(part3.DOF)
+    return float(np.linalg.matrix_rank(np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)))))
+
+
+def _one_step_u():
+    controller, q = _controller(0.0), np.full(part3.DOF, math.pi / 2)
+    return np.asarray(controller.compute_setpoint_control_signal(q, np.array([0.0, *part3.TARGET])), dtype=float)
+
+
+#: name -> (title, dqlesson's answer, [(a wrong answer, the mistake it shows)]), each computed when asked.
+EXERCISES = {
+    "rank_B": ("the rank of B", _rank_b,
+               lambda: [(1.0, "1 is the rank of the Python port's B, typed as one 1×12 row; B is 3×4"),
+                        (3.0, "rows 1 and 3 of B are equal: only two are independent")]),
+    "rank_at_zero": ("the rank of J_t at q = 0", _rank_at_zero,
+                     lambda: [(2.0, "at q = 0 every column of J_t points along ĵ: they span one direction")]),
+    "max_abs_u": ("max|u| of one step at θᵢ = π/2", lambda: float(np.abs(_one_step_u()).max()),
+                  lambda: [(float(_one_step_u().max()), "that is max(u), the largest signed entry: the question "
+                                                         "asks for the largest magnitude, max|u|")]),
+    "final_error_damped": ("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_runs("singular")[0][-1, -1]),
+                           lambda: [(float(_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
+                                    (float(_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
+}
+
+
+def check_exercise(name, answer, *, show_report=True) -> bool:
+    """Check one of notebook 05a's exercises (see :data:`EXERCISES`); show a one-row report.
+
+    Parameters
+    ----------
+    name : str
+        The exercise, a key of :data:`EXERCISES`.
+    answer : number or None
+        The student's answer (None: not answered yet).
+    show_report : bool, optional
+
+    Returns
+    -------
+    bool
+        True when the answer is within 0.5 % of dqlesson's.
+    """
+    if name not in EXERCISES:
+        raise ValueError(f"exercise {name!r}: it is one of {sorted(EXERCISES)}")
+    title, expected, mistakes = EXERCISES[name]
+
+    def verdict(value):
+        value, right = np.ravel(value), expected()
+        if value.size != 1:
+            return False, f"give one number, not {value.size}"
+        x = float(value[0])
+        if abs(x - right) <= EXERCISE_TOLERANCE * abs(right):
+            return True, f"{number_text(x)}: right"
+        why = next((m for wrong, m in mistakes() if abs(x - wrong) <= EXERCISE_TOLERANCE * abs(wrong)), None)
+        return False, f"{number_text(x)} is not it" + (f": {why}" if why else "")
+
+    report = checkpoint_report(name, title, answer, verdict)
+    if show_report:
+        show(report)
+    return report.passed
 
 
 #: Part 3's homework for the class grader (:mod:`dqlesson.homework.spec`).
