@@ -130,7 +130,7 @@ def test_right_dicts_with_joint_values_pass_by_the_law(condition):
     report = check.damping_comparison_report(dict(zip(DAMPINGS, errors)), dict(zip(DAMPINGS, controls)), condition,
                                              joint_values=dict(zip(DAMPINGS, qs)))
     assert report.passed, report
-    assert "follows q ← q + τu(q) at your q and the stored norms" in report.message("steps")
+    assert "follows q ← q + τu(q) at your q, and the stored norms" in report.message("steps")
 
 
 def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():
@@ -228,6 +228,9 @@ def test_a_typed_answer_and_garbage_fail_with_their_reason():
     report = check.damping_comparison_report("see the figure", None, "singular")
     assert "is the text" in report.message("error norms") and "is None" in report.message("control norms")
     assert not check.check_damping_comparison(None, None, "regular", show_report=False)
+    report = check.damping_comparison_report({}, [], "regular", joint_values={})       # the skeleton, unfilled
+    assert [status for _, status, _ in report.rows] == [FAILED] * 3
+    assert "is empty" in report.message("error norms") and "is empty" in report.message("steps")
     with pytest.raises(ValueError, match="condition = 'both'"):
         check.damping_comparison_report([], [], "both")
 

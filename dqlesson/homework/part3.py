@@ -352,6 +352,8 @@ def _judge_norms(read, condition, kind):
     if "problem" in read:
         return FAILED, f"{NAMES[condition][kind]} {read['problem']}"
     reference = _runs(condition)[0 if kind == "error" else 1]
+    if not read["series"]:
+        return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"
     series, dampings = read["series"], _intended(read, reference)
     lengths = sorted({len(s) for s in series})
     if lengths[-1] < 3:
@@ -410,6 +412,8 @@ def _law(read, condition, errors, controls):
                       "runs (store q at every step, and each step is judged by the law at your own q)")
     if "problem" in read:
         return FAILED, f"{NAMES[condition]['joints']} {read['problem']}"
+    if not read["series"]:
+        return FAILED, f"{NAMES[condition]['joints']} is empty: store q at every step (or leave it out)"
     q0 = np.full(part3.DOF, part3.CONDITIONS[condition])
     target = np.array([0.0, *part3.TARGET])
     norms_known = all(x is not None and "series" in x and x.get("dampings") == read.get("dampings")
@@ -449,8 +453,8 @@ def _law(read, condition, errors, controls):
                 return FAILED, (f"{_label(d)}, sample {k + 1}: your steps follow the law, but at your q_k the error "
                                 f"norm is {number_text(e)} and ‖u‖ = {number_text(u)}; you stored "
                                 f"{number_text(e_mine)} and {number_text(u_mine)}")
-    checked = "and the stored norms are those at your q" if norms_known else "(norms not compared: stored apart)"
-    return PASSED, f"every step of the {len(read['series'])} controllers follows q ← q + τu(q) at your q {checked}"
+    checked = ", and the stored norms are those at your q" if norms_known else " (norms not compared: stored apart)"
+    return PASSED, f"every step of the {len(read['series'])} controllers follows q ← q + τu(q) at your q{checked}"
 
 
 def _condition_report(data, condition):
