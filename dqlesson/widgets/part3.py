@@ -11,8 +11,8 @@ r"""Lesson 7's panels (notebook 05a), built on :class:`~dqlesson.widgets.panel.P
 Each computes with :mod:`dqlesson.robotics` and reads its numbers from :mod:`dqlesson.lesson_part3`.
 
 >>> panel = posture_panel(theta=1e-5)
->>> panel.state["rank"], round(panel.state["max_abs_u"] / 1e5, 2)
-(2, 3.82)
+>>> panel.state["rank"], round(panel.state["max_u"] / 1e5, 2), round(panel.state["max_abs_u"] / 1e5, 2)
+(2, 3.82, 4.8)
 >>> panel.close()
 """
 from __future__ import annotations
@@ -186,6 +186,7 @@ def damping_panel(damping=None, start=None):
     sliders = {"damping": slider(part3.DAMPING_SLIDER, "damping λ", damping, log=True, continuous=False),
                "start": condition_choice(start)}
     animation = drawing.TrajectoryAnimation(arm, theta=np.zeros(part3.DOF), limits=LIMITS, figsize=(4.2, 4.2),
+                                            max_frames=part3.SAMPLES,  # every sample a frame
                                             title="the damped run")
     norms_view = drawing.FigureView(figsize=(8.4, 3.4), ncols=2)
 
