@@ -130,7 +130,7 @@ def test_right_dicts_with_joint_values_pass_by_the_law(condition):
     report = check.damping_comparison_report(dict(zip(DAMPINGS, errors)), dict(zip(DAMPINGS, controls)), condition,
                                              joint_values=dict(zip(DAMPINGS, qs)))
     assert report.passed, report
-    assert "follows q ← q + τu(q) at your q, and the stored norms" in report.message("steps")
+    assert "follow q ← q + τu(q) at your q, and the stored norms" in report.message("steps")
 
 
 def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():

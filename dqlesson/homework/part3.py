@@ -9,8 +9,9 @@ The student's notebook (``05b_homework.ipynb``) keeps, per condition (``singular
   every step k = 0 … 100 of each controller, in any common form — a dict {λ: norms}, a list of
   nine lists or arrays, a 9×N or N×9 array (rows or columns), error vectors instead of norms;
 - optionally ``joint_values_<condition>``: the joint values q_k of every step (same forms, each
-  N×7); then each step is judged by the law, q_{k+1} = q_k + τ u(q_k), with dqlesson's
-  controller at the student's own q_k, and the norms at those q_k;
+  N×7); then steps are judged by the law, q_{k+1} = q_k + τ u(q_k), with dqlesson's controller at
+  the student's own q_k, and the norms at those q_k (the first steps, the last, and some drawn
+  with the seed: a fixed cost);
 - ``plot_damping_comparison(error_norms, control_norms)``: draws the 1×2 figure.
 
 Without joint values, the norms are compared with dqlesson's own runs. Either way a mismatch
@@ -57,6 +58,9 @@ NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_n
 PLOT_NAME = "plot_damping_comparison"
 #: Norms match when they differ by at most this share of the larger, plus ABSOLUTE.
 RELATIVE, ABSOLUTE = 1e-3, 1e-7
+#: The law judges the first LAW_FIRST steps of each controller, its last and LAW_DRAWN drawn with the
+#: seed (the other samples' norms are compared with dqlesson's runs): a fixed cost a notebook.
+LAW_FIRST, LAW_DRAWN = 3, 12
 #: Points per part of the class grader.
 PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
 #: The task's numbers, as a message writes them.
@@ -240,7 +244,7 @@ def record(namespace, seed=0):
     namespace : dict
         The notebook's globals.
     seed : int, optional
-        Unused: the task has no drawn inputs (the law is judged at every step the student stored).
+        Unused here: the task has no drawn inputs (:func:`judge` draws the steps the law judges).
 
     Returns
     -------
@@ -404,9 +408,15 @@ def _judge_norms(read, condition, kind):
                     f"{len(wrong)} of {len(results)} controllers differ")
 
 
-def _law(read, condition, errors, controls):
-    """(status, message): each stored step against q_{k+1} = q_k + τ u(q_k), with dqlesson's controller
-    at the student's q_k, and the stored norms against the norms there."""
+def _checked_steps(samples, seed):
+    """The samples whose step the law judges: the first few, the last and some drawn with ``seed``."""
+    drawn = np.random.default_rng(seed).choice(samples, size=min(samples, LAW_DRAWN), replace=False)
+    return sorted({*range(min(samples, LAW_FIRST)), samples - 1, *drawn.tolist()})
+
+
+def _law(read, condition, errors, controls, seed=0):
+    """(status, message): stored steps against q_{k+1} = q_k + τ u(q_k), with dqlesson's controller
+    at the student's q_k, and the stored norms against the norms there (at :func:`_checked_steps`)."""
     if read is None:
         return NOTE, (f"{NAMES[condition]['joints']} not stored: the norms were compared with dqlesson's own "
                       "runs (store q at every step, and each step is judged by the law at your own q)")
@@ -425,12 +435,12 @@ def _law(read, condition, errors, controls):
             return FAILED, (f"{_label(d)} starts from q = {np.round(q[0], 4).tolist()}; "
                             f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
         controller, roots = _controller(d), _controller(math.sqrt(d))
-        signals = []
-        for k in range(len(q)):
+        signals = {}
+        for k in _checked_steps(len(q), seed):
             u = np.asarray(controller.compute_setpoint_control_signal(q[k], target), dtype=float)
-            signals.append((float(np.linalg.norm(controller.get_last_error_signal())), float(np.linalg.norm(u))))
+            signals[k] = (float(np.linalg.norm(controller.get_last_error_signal())), float(np.linalg.norm(u)))
             if k + 1 == len(q):
-                break
+                continue
             step, expected = q[k + 1] - q[k], part3.TAU * u
             if np.linalg.norm(step - expected) <= RELATIVE * np.linalg.norm(expected) + 1e-9:
                 continue
@@ -448,21 +458,25 @@ def _law(read, condition, errors, controls):
                             f"{np.round(q[k] + expected, 4).tolist()}: {why}")
         if not norms_known:
             continue
-        for k, ((e, u), e_mine, u_mine) in enumerate(zip(signals, errors["series"][i], controls["series"][i])):
+        for k, (e, u) in signals.items():
+            if k >= min(len(errors["series"][i]), len(controls["series"][i])):
+                break
+            e_mine, u_mine = errors["series"][i][k], controls["series"][i][k]
             if not (_close(e_mine, e) and _close(u_mine, u)):
                 return FAILED, (f"{_label(d)}, sample {k + 1}: your steps follow the law, but at your q_k the error "
                                 f"norm is {number_text(e)} and ‖u‖ = {number_text(u)}; you stored "
                                 f"{number_text(e_mine)} and {number_text(u_mine)}")
     checked = ", and the stored norms are those at your q" if norms_known else " (norms not compared: stored apart)"
-    return PASSED, f"every step of the {len(read['series'])} controllers follows q ← q + τu(q) at your q{checked}"
+    return PASSED, (f"the steps checked ({LAW_FIRST} first, the last, {LAW_DRAWN} drawn) of all "
+                    f"{len(read['series'])} controllers follow q ← q + τu(q) at your q{checked}")
 
 
-def _condition_report(data, condition):
+def _condition_report(data, condition, seed=0):
     report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
     try:
         for kind in ("error", "control"):
             report.add(f"{kind} norms", *_judge_norms(data.get(kind), condition, kind))
-        report.add("steps", *_law(data.get("joints"), condition, data.get("error"), data.get("control")))
+        report.add("steps", *_law(data.get("joints"), condition, data.get("error"), data.get("control"), seed))
     except Exception as e:  # noqa: BLE001 — a fault of the check is a row, never a traceback
         report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); please report this")
     return report
@@ -524,20 +538,20 @@ def judge(data, seed=0):
     data : dict
         What :func:`record` returned.
     seed : int, optional
-        Unused (see :func:`record`).
+        Draws the steps the law judges (:data:`LAW_DRAWN` of them, besides the first and the last).
 
     Returns
     -------
     Verdict
         4 points per condition when its three rows pass, 2 for the figure.
     """
-    reports = [_condition_report(data.get(condition) or {}, condition) for condition in part3.CONDITIONS]
+    reports = [_condition_report(data.get(condition) or {}, condition, seed) for condition in part3.CONDITIONS]
     reports.append(figure_report(data.get("plot")))
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
     return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])))
 
 
-def damping_comparison_report(error_norms, control_norms, condition, *, joint_values=None) -> CheckReport:
+def damping_comparison_report(error_norms, control_norms, condition, *, joint_values=None, seed=0) -> CheckReport:
     """The report on one condition's norms (and joint values), as the grader judges them.
 
     Parameters
@@ -547,7 +561,9 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
     condition : str
         ``"singular"`` or ``"regular"``.
     joint_values : dict, sequence or array, optional
-        The nine controllers' joint values at every step (each N×7): each step is then judged by the law.
+        The nine controllers' joint values at every step (each N×7): their steps are then judged by the law.
+    seed : int, optional
+        Draws the steps the law judges (besides the first ones and the last).
 
     Returns
     -------
@@ -562,7 +578,7 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
     with time_budget():
         data = {kind: (_read(namespace[name], part3.DOF if kind == "joints" else None) if name in namespace else None)
                 for kind, name in names.items()}
-    return _condition_report(data, condition)
+    return _condition_report(data, condition, seed)
 
 
 def check_damping_comparison(error_norms, control_norms, condition, *, joint_values=None, plot=None,
