@@ -334,6 +334,23 @@ def test_a_copied_run_of_dqlesson_is_refused():
     assert "dqlesson's own pseudoinverse_control_run" in verdict.reports[0].message("error norms")
 
 
+def test_record_never_raises_and_stays_small():
+    class Hostile:
+        def __iter__(self):
+            raise RuntimeError("no")
+
+        def __array__(self, *args, **kwargs):
+            raise RuntimeError("no")
+
+    data = check.record({"error_norms_singular": Hostile(), "control_norms_singular": np.zeros((9, 10**5)),
+                         "error_norms_regular": {0: "abc"}, "plot_damping_comparison": 1}, 0)
+    json.dumps(data)
+    assert "could not be read" in data["singular"]["error"]["problem"] or "cannot be read" in data["singular"]["error"]["problem"]
+    assert "100000 samples" in data["singular"]["control"]["problem"]
+    verdict = check.judge(data, 0)
+    assert sum(verdict.points.values()) == 0 and "plot_damping_comparison" in verdict.missing
+
+
 def test_missing_names_are_listed():
     verdict = check.judge(check.record({"error_norms_regular": []}, 0), 0)
     assert set(verdict.missing) == {"error_norms_singular", "control_norms_singular", "control_norms_regular",

@@ -61,6 +61,8 @@ RELATIVE, ABSOLUTE = 1e-3, 1e-7
 #: The law judges the first LAW_FIRST steps of each controller, its last and LAW_DRAWN drawn with the
 #: seed (the other samples' norms are compared with dqlesson's runs): a fixed cost a notebook.
 LAW_FIRST, LAW_DRAWN = 3, 12
+#: A record keeps at most this many controllers and samples each (a bounded file for the grader).
+MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * part3.SAMPLES
 #: Points per part of the class grader.
 PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
 #: The task's numbers, as a message writes them.
@@ -180,11 +182,15 @@ def _read(value, width=None):
             ok, entries = call(list, value)
             if not ok:
                 return {"problem": f"cannot be read as a sequence ({entries})"}
+    if len(entries) > MAX_CONTROLLERS:
+        return {"problem": f"holds {len(entries)} entries: one for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers"}
     series, vectors = [], False
     for i, entry in enumerate(entries):
         values, problem = _series(entry, width)
         if values is None:
             return {"problem": f"its entry {i + 1} {problem}"}
+        if len(values) > MAX_SAMPLES:
+            return {"problem": f"its entry {i + 1} has {len(values)} samples; a run has {part3.SAMPLES}"}
         vectors |= problem == "vectors"
         series.append(values)
     return {"dampings": dampings, "series": series, "vectors": vectors}
@@ -261,7 +267,8 @@ def record(namespace, seed=0):
                     if kind != "joints":
                         data["missing"].append(name)
                     continue
-                entry[kind] = _read(namespace[name], part3.DOF if kind == "joints" else None)
+                ok, read = call(_read, namespace[name], part3.DOF if kind == "joints" else None)
+                entry[kind] = read if ok else {"problem": f"could not be read: it {read}"}
                 if kind != "joints":
                     copied = call(_shares_dqlesson_run, namespace, namespace[name])
                     if copied[0] and copied[1]:
