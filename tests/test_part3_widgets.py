@@ -169,3 +169,37 @@ def test_plots_return_what_they_drew():
     with pytest.raises(ValueError, match="percentage = 0"):
         singular.plot_u_samples(101, 0)
     plt.close("all")
+
+
+def test_memory_is_bounded_over_runs_and_re_executions(damping, monkeypatch):
+    import gc
+    import tracemalloc
+
+    from ipywidgets.widgets.widget import _instances
+
+    from dqlesson.widgets import panel as panel_module
+
+    def click_all():
+        for lam in (0.1, 1.0):
+            damping.sliders["damping"].value = lam
+            damping.run_button.click()
+
+    click_all()                                   # warm-up: the backgrounds the panel keeps
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        for _ in range(2):
+            click_all()
+        gc.collect()
+        grown = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert grown < 2 * 0.5 * 2 ** 20, f"{grown / 2 ** 20:.2f} MiB after 4 runs"
+    executions = iter(range(10 ** 9))
+    monkeypatch.setattr(panel_module, "_current_cell", lambda: ("cell-5", f"request-{next(executions)}"))
+    first = panels.posture_panel()
+    widgets_after_first = len(_instances)
+    second = panels.posture_panel()              # the cell executed again
+    assert first.closed and not second.closed and len(_instances) <= widgets_after_first
+    second.close()
