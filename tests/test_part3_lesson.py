@@ -1,0 +1,43 @@
+"""Lesson 7's numbers (dqlesson.lesson_part3) against the lesson's facts, recomputed with numpy
+and the dqrobotics wheel; the rank demo is the 3×4 one the text describes."""
+import math
+
+import numpy as np
+import pytest
+
+from dqlesson import lesson_part3 as part3
+
+
+def test_the_matrices_have_the_lessons_ranks_and_singular_values():
+    assert np.linalg.matrix_rank(np.array(part3.IDENTITY)) == 3
+    assert np.linalg.matrix_rank(np.array(part3.A_RANK_DEFICIENT)) == 2
+    A = np.array(part3.A_FULL_ROW_RANK)
+    assert A.shape == (3, 4) and np.linalg.matrix_rank(A) == 3
+    np.testing.assert_allclose(np.linalg.svd(A, compute_uv=False), [6.8394, 2.0939, 0.9158], atol=1e-4)
+    B = np.array(part3.B_RANK_DEFICIENT)
+    assert B.shape == (3, 4) and np.linalg.matrix_rank(B) == 2
+    np.testing.assert_allclose(B @ np.linalg.pinv(B), [[0.5, 0, 0.5], [0, 1, 0], [0.5, 0, 0.5]], atol=1e-12)
+    row = B.reshape(1, 12)                      # the Python port's slip: one row of twelve
+    assert np.linalg.matrix_rank(row) == 1 and np.allclose(row @ np.linalg.pinv(row), [[1.0]])
+
+
+def test_the_task_and_the_controls():
+    assert part3.SAMPLES == 101 and part3.TARGET == (0.0, 7.0, 0.0) and sum(part3.LENGTHS) == 7.0
+    assert part3.HOMEWORK_DAMPINGS == (0, 0.001, 0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 1)
+    assert part3.CONDITIONS == {"singular": 0.0, "regular": pytest.approx(math.pi / 12)}
+    assert (part3.DAMPING_SLIDER.low, part3.DAMPING_SLIDER.high, part3.DAMPING_SLIDER.value) == (1e-6, 1.0, 1.0)
+    assert (part3.POSTURE_SLIDER.low, part3.POSTURE_SLIDER.high) == (1e-9, pytest.approx(math.pi / 2))
+    assert part3.PERCENTAGE_SLIDER.value == 10
+
+
+def test_ranks_of_the_lessons_postures_with_the_wheel():
+    dqrobotics = pytest.importorskip("dqrobotics")
+    from dqrobotics.robot_modeling import DQ_SerialManipulatorDH
+
+    robot = DQ_SerialManipulatorDH(np.array([[0.0] * 7, [0.0] * 7, [1.0] * 7, [0.0] * 7, [0.0] * 7]))
+
+    def rank(q):
+        return np.linalg.matrix_rank(robot.translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)))
+
+    assert rank(np.random.default_rng(part3.RANDOM_SEED).random(7)) == 2 and rank(np.zeros(7)) == 1
+    assert dqrobotics.vec3(dqrobotics.translation(robot.fkm(np.zeros(7)))).tolist() == [7.0, 0.0, 0.0]
