@@ -17,6 +17,7 @@ Each computes with :mod:`dqlesson.robotics` and reads its numbers from :mod:`dql
 """
 from __future__ import annotations
 
+import functools
 import html
 
 import ipywidgets as widgets
@@ -159,8 +160,10 @@ def posture_panel(theta=None):
                  [arm_view, sigma_view], compute=compute, draw=draw, live=True)
 
 
+@functools.lru_cache(maxsize=8)
 def _runs(start, damping):
-    """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched)."""
+    """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched; the last few kept, so that a
+    percentage or a frame costs no run)."""
     from ..robotics import ControlObjective, pseudoinverse_control_run
     return pseudoinverse_control_run(_robot(), [start] * part3.DOF, _target(), ControlObjective.Translation,
                                      gain=part3.GAIN, damping=np.array([0.0, damping]), tau=part3.TAU,
