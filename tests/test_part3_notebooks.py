@@ -95,3 +95,26 @@ def test_the_exercise_keeps_the_names_the_check_reads():
     for names in check.NAMES.values():
         assert all(name in code for name in names.values())
     assert f"def {check.PLOT_NAME}(" in code and math.isclose(check.HOMEWORK.parts["figure"], 2.0)
+
+
+def test_the_lessons_exercises_answered_in_the_notebook_pass(tmp_path):
+    answers = {
+        "rank_B = None": "rank_B = np.linalg.matrix_rank(B)",
+        "rank_at_zero = None": "rank_at_zero = 1",
+        "max_abs_u = None": "max_abs_u = np.abs(controller.compute_setpoint_control_signal(q_half_pi, vec4(td))).max()",
+        "final_error_damped = None": ("controller.set_damping(1.0)\n"
+                                      "final_error_damped = run_controller(controller, np.zeros(n))[2][-1]\n"
+                                      "controller.set_damping(0.0)"),
+    }
+    nb = nbformat.read(NOTEBOOKS / "05a_singularities.ipynb", 4)
+    answered = []
+    for cell in nb.cells:
+        for blank, answer in answers.items():
+            if cell.cell_type == "code" and blank in cell.source:
+                cell.source = cell.source.replace(blank, answer)
+                answered.append(cell)
+    assert len(answered) == 4
+    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    for cell in answered:
+        text = "".join(o.get("data", {}).get("text/plain", "") for o in cell.outputs)
+        assert "all checks passed" in text, text
