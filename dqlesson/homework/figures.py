@@ -282,7 +282,17 @@ class Watch:
             drawing.merge(copy)
         return drawing
 
-    def _current(self, returned=None):
+    def axes(self, returned=None):
+        """The axes the call drew on so far: those inside what it ``returned``, those of the
+        figures it opened, and those it added to the student's figures (each once, in that order).
+
+        Returns
+        -------
+        list of matplotlib Axes
+        """
+        return self._drawn(returned)[0]
+
+    def _drawn(self, returned):
         axes, artists = [], []
         _returned(returned, axes, artists)
         plt = _pyplot()
@@ -293,7 +303,11 @@ class Watch:
         self._find_additions()
         axes.extend(self.new_axes)
         artists.extend(self.added)
-        return self._collect(axes, artists)
+        unique = list({id(ax): ax for ax in axes}.values())
+        return unique, artists
+
+    def _current(self, returned=None):
+        return self._collect(*self._drawn(returned))
 
     @staticmethod
     def _collect(axes, artists):

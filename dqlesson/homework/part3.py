@@ -41,7 +41,7 @@ import math
 import numpy as np
 
 from .. import lesson_part3 as part3
-from .figures import _figure, _pyplot, _returned, watch_drawing
+from .figures import watch_drawing
 from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show
 from .sandbox import call, dqlesson_origin, time_budget
@@ -221,19 +221,7 @@ def _record_plot(function, errors, controls):
     y-data of its lines."""
     with watch_drawing() as watch:
         ok, returned = call(function, errors, controls)
-        axes, artists = [], []
-        _returned(returned if ok else None, axes, artists)
-        plt = _pyplot()
-        if plt is not None:
-            axes += [ax for number in plt.get_fignums() if number not in watch.before
-                     for ax in _figure(number).axes]
-        watch._find_additions()
-        axes += watch.new_axes
-        seen, found = set(), []
-        for ax in axes:
-            if id(ax) not in seen and ax.get_lines():
-                seen.add(id(ax))
-                found.append(_axes_lines(ax))
+        found = [_axes_lines(ax) for ax in watch.axes(returned if ok else None) if ax.get_lines()]
         shown = [[path[:, 1].tolist() for path in copy.paths] for copy in watch.shown]
     if not ok:
         return {"problem": f"{PLOT_NAME}(error_norms_singular, control_norms_singular) {returned}"}
