@@ -60,7 +60,7 @@ def live_figures():
 def one_cell(monkeypatch):
     """Every panel made from now on comes from one notebook cell, executed anew each time."""
     executions = iter(range(10 ** 9))
-    monkeypatch.setattr(panel_module, "_current_cell", lambda: ("cell-1", f"request-{next(executions)}"))
+    monkeypatch.setattr(panel_module._compat, "current_cell", lambda: ("cell-1", f"request-{next(executions)}"))
 
 
 def test_re_executing_a_cell_closes_the_panel_it_made_before(one_cell):
@@ -74,7 +74,7 @@ def test_re_executing_a_cell_closes_the_panel_it_made_before(one_cell):
 
 
 def test_two_panels_of_one_execution_both_stay(monkeypatch):
-    monkeypatch.setattr(panel_module, "_current_cell", lambda: ("cell-1", "request-1"))
+    monkeypatch.setattr(panel_module._compat, "current_cell", lambda: ("cell-1", "request-1"))
     a, b = widgets.fkm_panel(), widgets.dkm_panel()
     assert not a.closed and not b.closed
 

@@ -5,8 +5,12 @@ import io
 import math
 import subprocess
 import sys
+import contextlib
 import threading
 import time
+import types
+import warnings
+from unittest import mock
 
 import ipywidgets
 import numpy as np
@@ -148,9 +152,19 @@ def test_panels_draw_without_pyplot_or_a_backend():
 
 
 # ---------------------------------------------------------------------- clicks from the browser
+@contextlib.contextmanager
+def browser_message():
+    """The kernel handling a message from a widget in the browser (its parent message a comm_msg)."""
+    parent = {"header": {"msg_type": "comm_msg", "msg_id": "click-1"}, "metadata": {}}
+    kernel = types.SimpleNamespace(get_parent=lambda channel=None: parent)
+    with mock.patch("IPython.get_ipython", lambda: types.SimpleNamespace(kernel=kernel)):
+        yield
+
+
 def browser_click(panel):
-    """What a click in the browser does: the comm message of the button, not button.click()."""
-    panel.run_button._handle_button_msg(None, {"event": "click"}, [])
+    """What a click in the browser does: the button's click, while the kernel handles a comm message."""
+    with browser_message():
+        panel.run_button.click()
 
 
 def gated_panel(ok):
@@ -220,3 +234,99 @@ def test_an_error_in_a_browser_started_run_is_shown_not_lost(ok):
     browser_click(panel)
     wait_until(lambda: not panel.running and len(compute.calls) == 2)
     assert panel.error == "ZeroDivisionError: in the worker" and "Error" in panel.message.value
+
+
+@pytest.fixture
+def thread_errors(monkeypatch):
+    """Exceptions that escaped a thread (they would only reach the kernel's log)."""
+    caught = []
+    monkeypatch.setattr(threading, "excepthook", lambda args: caught.append(args.exc_value))
+    return caught
+
+
+def test_a_click_arriving_as_the_worker_finishes_is_not_lost(ok, monkeypatch):
+    panel, gate, computed, drawn = gated_panel(ok)
+    finishing, resume = threading.Event(), threading.Event()
+    flags = panel._flags
+
+    class Gate:  # the worker takes the flags lock to finish: a click arrives just before it does
+        def __enter__(self):
+            if threading.current_thread().name.startswith("dqlesson-") and not finishing.is_set():
+                finishing.set()
+                assert resume.wait(10)
+            return flags.__enter__()
+
+        def __exit__(self, *exc):
+            return flags.__exit__(*exc)
+
+    panel._flags = Gate()
+    browser_click(panel)
+    assert finishing.wait(10)
+    panel.sliders["gain"].value = 0.3
+    browser_click(panel)  # the worker has computed, and is about to stop
+    resume.set()
+    wait_until(lambda: not panel.running and drawn and drawn[-1] == 0.3)
+    assert computed == [lesson.DAMPING_SLIDER.value, 0.3]
+
+
+def test_re_executing_a_cell_during_a_browser_run_raises_nothing_in_the_worker(ok, thread_errors):
+    panel, gate, computed, drawn = gated_panel(ok)
+    gate.clear()
+    browser_click(panel)
+    wait_until(lambda: panel.running)
+    panel.close()  # what re-executing the cell does to the panel it made before
+    gate.set()
+    wait_until(lambda: not panel.running)
+    time.sleep(0.05)
+    assert thread_errors == [] and drawn == [] and panel.widget is None
+
+
+def test_live_sliders_do_not_wait_for_a_browser_run_and_warnings_stay_where_they_arise(ok):
+    panel, gate, computed, drawn = gated_panel(ok)
+    live = ok(Panel("live", "Live", {"gain": slider(lesson.DAMPING_SLIDER, "gain")}, [drawing.FigureView()], live=True,
+                    compute=lambda values: Readout([f"live {values['gain']:g}"]), draw=lambda readout: None))
+    gate.clear()
+    browser_click(panel)
+    wait_until(lambda: panel.running)
+    started = time.monotonic()
+    live.sliders["gain"].value = 0.3  # while the other panel's run is going
+    assert live.message.value == "live 0.3" and time.monotonic() - started < 2
+    with warnings.catch_warnings(record=True) as own:  # a student's cell warns meanwhile
+        warnings.simplefilter("always")
+        warnings.warn("the student's own warning")
+    gate.set()
+    wait_until(lambda: not panel.running)
+    assert [str(w.message) for w in own] == ["the student's own warning"]
+    assert "student" not in panel.message.value and "Warning" not in panel.message.value
+
+
+def test_a_panel_shows_its_own_warnings_only_not_raw_numpy_ones(ok):
+    from dqlesson.control import StabilityWarning
+
+    def compute(values):
+        with np.errstate(over="warn"):
+            np.float64(10.0) ** 400  # "overflow encountered in scalar power"
+        warnings.warn("eta * tau = 3 is beyond the limit", StabilityWarning)
+        return Readout(["ran"])
+
+    panel = ok(Panel("demo", "Demo", {}, [drawing.FigureView()], live=True, compute=compute, draw=lambda r: None))
+    assert "beyond the limit" in panel.message.value and "overflow" not in panel.message.value
+    panel.run()  # the same warning again: still shown (the filters would show it once)
+    panel._guard(panel.run)
+    assert panel.message.value.count("beyond the limit") == 1 and panel.error is None
+
+
+def test_a_robot_calling_sys_exit_is_shown_in_the_panel():
+    def compute(values):
+        raise SystemExit(3)
+
+    panel = Panel("demo", "Demo", {}, [drawing.FigureView()], live=True, compute=compute, draw=lambda r: None)
+    assert panel.error.startswith("SystemExit") and "SystemExit(3)" in panel.message.value
+
+
+def test_a_log_sliders_nan_message_gives_its_range_in_its_units():
+    tau = slider(lesson.SAMPLING_SLIDER, "sampling τ [s]", log=True)
+    panel = Panel("demo", "Demo", {"tau": tau}, [drawing.FigureView()], live=True,
+                  compute=lambda values: Readout(["ran"]), draw=lambda r: None)
+    tau.value = float("nan")
+    assert "in [0.0001, 0.01]" in panel.error, panel.error

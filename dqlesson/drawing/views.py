@@ -40,6 +40,8 @@ import io
 
 import numpy as np
 
+from ._compat import legend_location
+
 __all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid"]
 
 #: zlib level of the panels' PNGs: 1 is several times faster than the default 6 and the
@@ -63,9 +65,8 @@ def new_axes(axes, nrows=1, ncols=1, figsize=(4.5, 4.5), **subplot_kw):
 def grid(ax, which="major"):
     """A light grid (``ax.grid(True, alpha=0.3, which=which)``), skipped where it is on already:
     switching it on touches every tick, which a panel redrawing its plot would pay each time."""
-    axes = (ax.xaxis, ax.yaxis)
-    kinds = ("_major_tick_kw",) if which == "major" else ("_major_tick_kw", "_minor_tick_kw")
-    if all(getattr(axis, kind, {}).get("gridOn") for axis in axes for kind in kinds):
+    kinds = ("major",) if which == "major" else ("major", "minor")
+    if all(axis.get_tick_params(kind).get("gridOn") for axis in (ax.xaxis, ax.yaxis) for kind in kinds):
         return
     ax.grid(True, alpha=0.3, which=which)
 
@@ -97,7 +98,7 @@ def _legend(legend):
     """A legend as far as its picture goes: its texts and where it is anchored."""
     if legend is None:
         return None
-    return (tuple(t.get_text() for t in legend.get_texts()), legend._loc, str(legend.get_bbox_to_anchor()))
+    return (tuple(t.get_text() for t in legend.get_texts()), legend_location(legend), str(legend.get_bbox_to_anchor()))
 
 
 class FigureView:
@@ -213,8 +214,8 @@ class FigureView:
         for ax in self.figure.axes:
             x = None if ax.xaxis.get_animated() else (ax.get_xlim(), ax.get_xscale(), ax.get_xlabel())
             y = None if ax.yaxis.get_animated() else (ax.get_ylim(), ax.get_yscale(), ax.get_ylabel())
-            key.append((tuple(ax.get_position().bounds), x, y, _text(ax.title), _text(ax._left_title),
-                        _text(ax._right_title), _still(ax), ax.get_visible(), _legend(ax.get_legend())))
+            key.append((tuple(ax.get_position().bounds), x, y, _text(ax.title), ax.get_title("left"),
+                        ax.get_title("right"), _still(ax), ax.get_visible(), _legend(ax.get_legend())))
         return tuple(key)
 
     def _paste_tile(self, axis, renderer):

@@ -37,6 +37,7 @@ How a panel keeps up with a student:
 from __future__ import annotations
 
 import base64
+import contextlib
 import dataclasses
 import html
 import math
@@ -50,6 +51,7 @@ from typing import Any, Callable
 import ipywidgets as widgets
 
 from .. import drawing
+from . import _compat
 from ..argcheck import check_real
 
 __all__ = ["Panel", "Readout", "slider", "RunButton"]
@@ -103,43 +105,19 @@ class Readout:
 
 
 class RunButton(widgets.Button):
-    """The **Run controller** button. A click that comes from the browser calls ``on_browser_click``
-    (the panel starts a worker there); :meth:`click` from code runs the click handlers synchronously."""
-
-    on_browser_click: Callable[[], None] | None = None
-
-    def _handle_button_msg(self, _, content, buffers):
-        if content.get("event", "") == "click":
-            (self.on_browser_click or self.click)()
+    """The **Run controller** button: ``run_button.click()`` from code (a cell, a test, nbval)
+    runs the panel synchronously; a click in the browser (the kernel is then handling a widget
+    message, :func:`~dqlesson.widgets._compat.from_browser`) starts it in a worker thread."""
 
 
 # ---------------------------------------------------------------------- one panel per cell execution
 #: cell id -> (the request that last made panels there, weak references to those panels)
 _PANELS_OF_CELL: dict = {}
-#: ``warnings.catch_warnings`` swaps process-wide state: one callback at a time may use it.
-_WARNINGS = threading.RLock()
-
-
-def _current_cell():
-    """``(cell id, request id)`` of the notebook cell being executed, or None outside one."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
-        return None
-    shell = get_ipython()
-    kernel = getattr(shell, "kernel", None)
-    if kernel is None or not hasattr(kernel, "get_parent"):
-        return None
-    parent = kernel.get_parent("shell") or {}
-    if parent.get("header", {}).get("msg_type") != "execute_request":
-        return None
-    cell = (parent.get("metadata") or {}).get("cellId")
-    return None if cell is None else (cell, parent["header"].get("msg_id"))
 
 
 def _register(panel):
     """Close the panels an earlier execution of the current cell made; remember this one."""
-    where = _current_cell()
+    where = _compat.current_cell()
     if where is None:
         return
     cell, request = where
@@ -152,6 +130,72 @@ def _register(panel):
         previous = []
     previous.append(weakref.ref(panel))
     _PANELS_OF_CELL[cell] = (request, previous)
+
+
+# ---------------------------------------------------------------------- warnings, per thread
+class _WarningRouter:
+    """Warnings of a panel's run go to that panel's message, and only those.
+
+    While at least one panel run is going, ``warnings.showwarning`` (the documented hook) is this
+    router, and an ``"always"`` filter for the package's own warnings sits first in the filters
+    (a warning the student saw before still reaches the panel). A warning raised in the thread
+    of a run goes to that run's list; any other (a student's own cell, another thread) goes on
+    to the hook that was installed before. No lock is held during a run, so a live slider never
+    waits for another panel's run.
+    """
+
+    def __init__(self):
+        self._local = threading.local()
+        self._lock = threading.Lock()
+        self._active = 0
+        self._previous = None
+        self._filter = None
+
+    def __call__(self, message, category, filename, lineno, file=None, line=None):
+        sink = getattr(self._local, "sink", None)
+        if sink is not None:
+            sink.append(warnings.WarningMessage(message, category, filename, lineno, file, line))
+        elif self._previous is not None:
+            self._previous(message, category, filename, lineno, file, line)
+
+    @contextlib.contextmanager
+    def capture(self):
+        """Collect the warnings of the calling thread in the list it yields."""
+        sink, outer = [], getattr(self._local, "sink", None)
+        with self._lock:
+            if self._active == 0:
+                self._previous = warnings.showwarning
+                warnings.showwarning = self
+                warnings.filterwarnings("always", module=r"dqlesson(\.|$)")
+                self._filter = warnings.filters[0]
+            self._active += 1
+        self._local.sink = sink
+        try:
+            yield sink
+        finally:
+            self._local.sink = outer
+            with self._lock:
+                self._active -= 1
+                if self._active == 0:
+                    if warnings.showwarning is self:  # unless someone replaced it meanwhile
+                        warnings.showwarning = self._previous
+                    if self._filter in warnings.filters:
+                        warnings.filters.remove(self._filter)
+                    self._previous = self._filter = None
+
+
+_ROUTER = _WarningRouter()
+
+
+def _own(warning):
+    """True for a warning of the package's own (StabilityWarning, ...): a panel shows these and
+    leaves out raw ones ("overflow encountered in power"), whose cause its message explains."""
+    return (getattr(warning.category, "__module__", "") or "").split(".")[0] == "dqlesson"
+
+
+def _bounds(s):
+    """The range of a slider in its own units (a log slider keeps its exponents in min/max)."""
+    return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
 
 
 def _plain(line):
@@ -256,8 +300,7 @@ class Panel:
             for s in self.sliders.values():
                 s.observe(lambda _: self._guard(self.run), names="value")
         else:
-            self.run_button.on_click(lambda _: self._guard(self.run))
-            self.run_button.on_browser_click = self._browser_click
+            self.run_button.on_click(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run))
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale
                 s.observe(lambda _: self._stale(), names="value")
         if self.frame is not None:
@@ -277,8 +320,9 @@ class Panel:
         for name, s in self.sliders.items():
             value = s.value
             if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                low, high = _bounds(s)
                 raise ValueError(f"{s.description} = {value!r}: a slider takes finite numbers in "
-                                 f"[{s.min:g}, {s.max:g}]")
+                                 f"[{low:g}, {high:g}]")
             values[name] = value
         return values
 
@@ -293,10 +337,7 @@ class Panel:
 
     def summary(self):
         """Plain text of the panel's controls and message (what a page without widgets shows as text)."""
-        def bounds(s):  # a log slider keeps its exponents in min/max
-            return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
-
-        parts = [f"{n} = {s.value:g} in [{bounds(s)[0]:g}, {bounds(s)[1]:g}]" for n, s in self.sliders.items()]
+        parts = [f"{n} = {s.value:g} in [{_bounds(s)[0]:g}, {_bounds(s)[1]:g}]" for n, s in self.sliders.items()]
         run = "; press 'Run controller' to re-run" if self.run_button is not None else "; live"
         lines = [f"{self.title}: {', '.join(parts)}{run}"]
         lines += [_plain(line) for line in self.message.value.split("<br>") if line]
@@ -320,14 +361,17 @@ class Panel:
         live panel, every slider's callback). Nothing is kept from a run that fails or is
         interrupted: the images, ``trajectory`` and the message keep showing the last good run.
         ``superseded()`` True after the computation drops its result (newer settings)."""
-        if self.closed:
+        compute = self._compute
+        if self.closed or compute is None:
             return
         start = time.perf_counter()
-        readout = self._compute(self.values())
+        readout = compute(self.values())
         computed = time.perf_counter()
         if superseded():
             return
         with self._lock:
+            if self.closed:  # the cell was executed again while this run computed
+                return
             try:
                 pictures = self._picture(readout)
             except BaseException:
@@ -367,6 +411,8 @@ class Panel:
         if not self._lock.acquire(blocking=False):
             return
         try:
+            if self.closed:
+                return
             start = time.perf_counter()
             self.animation.show(int(i))
             self.images[0].value = self.views[0].png()
@@ -383,7 +429,7 @@ class Panel:
             if self.running:
                 self._pending = True
                 return
-            self.running = True
+            self.running, self._pending = True, False
         try:
             threading.Thread(target=self._work, name=f"dqlesson-{self.name}-run", daemon=True).start()
         except RuntimeError:  # no threads here (Pyodide): run now
@@ -393,20 +439,23 @@ class Panel:
         """Run until no newer settings are waiting; the button says Running… meanwhile."""
         try:
             self._busy(True)
-            while not self.closed:
-                self._pending = False
+            while True:
                 self._guard(self.run, lambda: self._pending)
-                if not self._pending:
-                    break
+                with self._flags:  # a click now either finds the run going, or starts its own
+                    if self.closed or not self._pending:
+                        self.running = False
+                        break
+                    self._pending = False
         finally:
             with self._flags:
                 self.running = False
             self._busy(False)
 
     def _busy(self, busy):
-        if self.run_button is not None and not self.closed:
-            self.run_button.description = RUNNING if busy else RUN
-            self.run_button.button_style = "warning" if busy else "primary"
+        button = self.run_button  # None once closed (close() may run in another thread)
+        if button is not None and not self.closed:
+            button.description = RUNNING if busy else RUN
+            button.button_style = "warning" if busy else "primary"
 
     def _guard(self, action, *args, message=True):
         """Run a callback; any exception or warning goes to the message, never to the log.
@@ -423,20 +472,23 @@ class Panel:
         caught = []
         try:
             if message:
-                with _WARNINGS, warnings.catch_warnings(record=True) as caught:
-                    warnings.simplefilter("always")
+                with _ROUTER.capture() as caught:
                     action(*args)
-            else:  # a frame: nothing in it warns, and it must never wait for another panel's run
+            else:  # a frame: nothing in it warns
                 action(*args)
-        except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - shown to the student, kept in error
+        except (Exception, KeyboardInterrupt, SystemExit) as exc:  # noqa: BLE001 - shown, kept in error
             if isinstance(exc, KeyboardInterrupt):
                 exc = KeyboardInterrupt("interrupted; the figures show the last complete run")
-            self._show_error(exc)
+            elif isinstance(exc, SystemExit):  # e.g. a student's robot calling sys.exit() or exit()
+                exc = SystemExit(f"SystemExit({exc.code!r}) raised during the run: the panel kept going")
+            if not self.closed:
+                self._show_error(exc)
             return
         finally:
             if busy:
                 self._busy(False)
-        if not message:
+        caught = [w for w in caught if _own(w)]
+        if not message or self.closed:
             return
         self.error = None
         if caught:
@@ -455,8 +507,9 @@ class Panel:
     def _stale(self):
         if self.closed:
             return
-        if self.running:
-            self._pending = True
+        with self._flags:
+            if self.running:
+                self._pending = True
         self.message.value = (self._lines + "<br>" if self._lines else "") + STALE
 
     def _set_frames(self):
