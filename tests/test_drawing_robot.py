@@ -50,7 +50,8 @@ def test_problem_definition_labels_every_joint_and_link():
 
 def test_ikm_picture_shows_the_solution_solid_and_the_other_faint(lesson_robot):
     ax = drawing.plot_ikm(lesson_robot, "tx", 0.5, math.pi / 3, -math.pi / 3, Figure().add_subplot())
-    faint, solid = ax.lines[1], ax.lines[-3]  # after the dotted tx line: the other robot, then this one
+    (faint,) = [line for line in ax.lines if line.get_label() == "other solution"]
+    (solid,) = [line for line in ax.lines if line.get_label() == "solution"]
     assert faint.get_alpha() == 0.25 and faint.get_xydata()[-1] == pytest.approx([0.5, -math.sqrt(0.75)])
     assert solid.get_alpha() is None and solid.get_xydata()[-1] == pytest.approx([0.5, math.sqrt(0.75)])
     assert ax.lines[0].get_xdata() == pytest.approx([0.5, 0.5])  # the chosen coordinate, a vertical line

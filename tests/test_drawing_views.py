@@ -69,7 +69,8 @@ def from_scratch(view):
 def assert_same_picture(shown, drawn):
     difference = np.abs(pixels(shown) - pixels(drawn))
     assert difference.shape[-1] == 3 and difference.mean() < 0.2, difference.mean()
-    assert (difference > 48).mean() < 5e-4, (difference > 48).mean()  # antialiasing order at a few edges
+    # antialiasing order at a few edges (of text, mostly: at least 11 pt, so about 0.1 % of the pixels)
+    assert (difference > 48).mean() < 2e-3, (difference > 48).mean()
 
 
 def test_moving_and_updated_artists_are_drawn_over_a_background_drawn_once(lesson_robot):

@@ -56,7 +56,7 @@ def test_defaults_then_run_controller(panel):
     assert trajectory.t[0] == pytest.approx([1.0, 1.0, 0.0])  # the elbow at (1, 0), link 2 up
     assert trajectory.converged
     assert np.linalg.norm(trajectory.t[-1] - [0.0, 2.0, 0.0]) < 1e-3
-    assert "Converged in" in panel.message.value and "reach" not in panel.message.value
+    assert "(the stopping rule held), at the target" in panel.message.value and "reach" not in panel.message.value
     assert_same_run(trajectory, (0, math.pi / 2), [0, 2, 0])
 
 

@@ -26,6 +26,19 @@ def link_end(panel, ax_index=0):
     return panel.views[0].axes[ax_index].lines[0].get_xydata()[-1]
 
 
+def labelled(ax, label):
+    """The one line of ``ax`` labelled ``label``."""
+    (line,) = [line for line in ax.lines if line.get_label() == label]
+    return line
+
+
+def descendants(widget):
+    """A widget and every widget inside it."""
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from descendants(child)
+
+
 def slider_values(panel, *names):
     return [panel.sliders[name].value for name in names]
 
@@ -62,8 +75,9 @@ def test_ikm_panel_both_branches(ok, drive):
     assert solutions["ty"] == pytest.approx((-math.pi / 6, math.pi + math.pi / 6))
     # the solid robot of each side ends at the chosen coordinate
     tx_side, ty_side = panel.views[0].axes
-    assert tx_side.lines[-3].get_xydata()[-1] == pytest.approx([0.5, math.sqrt(0.75)])
-    assert ty_side.lines[-3].get_xydata()[-1] == pytest.approx([math.sqrt(0.75), -0.5])
+    assert labelled(tx_side, "solution").get_xydata()[-1] == pytest.approx([0.5, math.sqrt(0.75)])
+    assert labelled(ty_side, "solution").get_xydata()[-1] == pytest.approx([math.sqrt(0.75), -0.5])
+    assert labelled(ty_side, "other solution").get_xydata()[-1] == pytest.approx([-math.sqrt(0.75), -0.5])
 
 
 def test_ikm_panel_beyond_the_reach_says_so(drive):
@@ -101,7 +115,9 @@ def test_idkm_panel_splits_the_requested_velocity(ok, drive):
     assert state["realised"] == pytest.approx((u @ v) * u)
     assert state["discarded"] == pytest.approx(v - (u @ v) * u)
     assert state["discarded"][2] == pytest.approx(0.9)  # all of vz is discarded
-    requested, realised, discarded = panel.views[0].ax.texts
+    requested, realised, discarded = [text for text in panel.views[0].ax.texts if hasattr(text, "arrow_patch")]
+    (vz,) = [text for text in panel.views[0].ax.texts if not hasattr(text, "arrow_patch")]
+    assert "+0.90 m/s: out of the plane" in vz.get_text()  # v_z, which no arrow in the plane can show
     assert np.subtract(realised.xy, realised.xyann) == pytest.approx(((u @ v) * u)[:2])
     assert np.array(requested.xy) == pytest.approx(np.array(discarded.xy))  # realised + discarded = v
 
@@ -122,7 +138,7 @@ def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
     expected = control.open_loop_velocity_control(lesson_robot, 1.0, [-2.0, lesson.OPEN_LOOP_TD_DOT[1].value, 0.0])
     assert panel.trajectory.theta == pytest.approx(expected.theta)
     for ax, achieved in zip(panel.views[1].axes, expected.t_dot.T):
-        assert ax.lines[1].get_ydata() == pytest.approx(achieved)
+        assert labelled(ax, "achieved").get_ydata() == pytest.approx(achieved)
     assert f"Ran {expected.iterations} steps" in panel.message.value
     # the animation: at most MAX_FRAMES frames, scrubbing moves the robot
     assert panel.frame.max == len(panel.animation.frames) - 1 == widgets.lesson.MAX_FRAMES - 1
@@ -141,14 +157,16 @@ def test_closed_loop_panel_defaults_and_a_new_target(ok, drive, lesson_robot, cl
     assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == pytest.approx(lesson.CLOSED_LOOP_THETA0.range)
     assert (panel.sliders["tx"].min, panel.sliders["tx"].max) == lesson.CLOSED_LOOP_TD[0].range
     np.testing.assert_array_equal(panel.trajectory.theta, closed_run.theta)
-    assert panel.state["outcome"].converged and "Converged in" in panel.message.value
+    assert panel.state["outcome"].converged and "Stopped after 73 steps" in panel.message.value
+    assert "(the stopping rule held), not at the target" in panel.message.value  # (0.16, -0.78) is inside l1
     drive(panel, theta1=-1.0, tx=0.0, ty=1.0, eta=100.0)
     expected = control.closed_loop_position_control(lesson_robot, -1.0, [0.0, 1.0, 0.0], eta=100.0)
     assert panel.trajectory.theta == pytest.approx(expected.theta)
-    assert f"Converged in {expected.iterations} steps" in panel.message.value
+    assert f"Stopped after {expected.iterations} steps" in panel.message.value and "at the target" in panel.message.value
     target = panel.animation.target.get_xydata()
     assert target.tolist() == [[0.0, 1.0]]
-    assert panel.views[1].ax.lines[0].get_ydata() == pytest.approx(expected.error_norm)
+    assert labelled(panel.views[1].ax, r"error $\|\tilde{t}\| = \|t - t_d\|$").get_ydata() == pytest.approx(
+        expected.error_norm)
     print(f"closed loop: compute {panel.timings['compute'] * 1000:.1f} ms, draw {panel.timings['draw'] * 1000:.1f} ms")
 
 
@@ -188,13 +206,13 @@ def test_closed_loop_panel_for_the_homework_robot(ok):
     assert set(panel.sliders) == {"theta1", "theta2", "tx", "ty", "eta"}
     assert panel.sliders["tx"].max == widgets.lesson.TARGET_SPAN * sum(lesson.HOMEWORK_LENGTHS)
     run = panel.trajectory
-    assert run.converged and "Converged in" in panel.message.value and "reach" not in panel.message.value
+    assert run.converged and "rule held), at the target" in panel.message.value and "reach" not in panel.message.value
     # the arm drawing has two links and ends at the final sample
-    assert panel.views[0].ax.lines[1].get_xydata()[-1] == pytest.approx(run.t[-1, :2])
-    # without a kernel: the run summary (robot beside the error plot, 10 in × 80 dpi wide) and the sliders as text
+    assert panel.animation.robot_artist.links.get_xydata()[-1] == pytest.approx(run.t[-1, :2])
+    # without a kernel: the run summary (robot beside the error plot, 10 in at the panels' dpi) and the sliders as text
     bundle = panel._repr_mimebundle_()
     summary = base64.b64decode(bundle["image/png"])
-    assert summary.startswith(b"\x89PNG") and int.from_bytes(summary[16:20], "big") == 800
+    assert summary.startswith(b"\x89PNG") and int.from_bytes(summary[16:20], "big") == 10 * drawing.views.BASE_DPI
     assert "theta2 = 1.5708 in [-3.14159, 3.14159]" in bundle["text/plain"]
 
 
@@ -202,7 +220,8 @@ def test_closed_loop_report_in_words(lesson_robot, closed_run):
     converged, where = widgets.closed_loop_report(lesson_robot, closed_run)  # the target is inside the circle
     # one convention for time: the last sample's, as the animation's title gives it
     last = f"{closed_run.time[-1]:.3f} s"
-    assert converged.startswith(f"Converged in {closed_run.iterations} steps (t = 0 … {last})")
+    assert converged.startswith(f"Stopped after {closed_run.iterations} steps (t = 0 … {last}) (the stopping rule "
+                                "held), not at the target")
     assert drawing.sample_title(closed_run, -1) == f"t = {last} (sample {closed_run.iterations} of {closed_run.iterations})"
     assert where.startswith("Target (0.1600, -0.7800) m is out of this robot's reach: settled at the nearest")
 
@@ -332,4 +351,4 @@ def test_a_panel_always_displays_its_controls_and_its_error(settings):
     bundle = panel._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle and panel.summary() == bundle["text/plain"]
     assert "Error" in bundle["text/plain"] and base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
-    assert panel.run_button in panel.widget.children and panel.message in panel.widget.children
+    assert panel.run_button in list(descendants(panel.widget)) and panel.message in panel.widget.children

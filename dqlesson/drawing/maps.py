@@ -1,7 +1,7 @@
 r"""Maps of the explorations (:mod:`dqlesson.explorations`): colour over a grid of two parameters.
 
-Every ``plot_*`` takes ``ax=None``/``axes=None`` (a new pyplot figure then), adds its colour
-bars to the axes' figure and returns the axes. Joint paths drawn over a map are wrapped to
+Every ``plot_*`` is ``plot_*(data, ax=None, *, options)`` (``ax`` one axes or a sequence of
+them; None: a new pyplot figure), adds its colour bars to the axes' figure and returns the axes. Joint paths drawn over a map are wrapped to
 (−π, π] and broken where they wrap, so that no line crosses the map:
 
 >>> _wrapped_path([[3.0, 0.0], [3.3, 0.0]]).round(3).tolist()
@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..kinematics import wrap_angle
+from .robot import run_color
 from .views import new_axes
 
 __all__ = ["plot_gain_sampling_map", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
@@ -44,32 +45,36 @@ def plot_gain_sampling_map(gain_map, ax=None, *, point=None):
     ax.set(xscale="log", yscale="log", xlim=(eta[0], eta[1]), ylim=(gain_map.tau.min(), gain_map.tau.max()),
            xlabel=r"gain $\eta$ [1/s]", ylabel=r"sampling time $\tau$ [s]",
            title="grey: not converged in %d steps" % gain_map.max_iterations)
-    ax.legend(loc="lower left", fontsize=8, framealpha=0.8)
+    ax.legend(loc="lower left", framealpha=0.8)
     return ax
 
 
-def plot_final_point_map(final_map, axes=None):
+def plot_final_point_map(final_map, ax=None):
     """Two maps over initial angle (x) and target direction (y): how far from the nearest point
     of the circle the run ends (0 there, π at the farthest point), and how many steps it took.
-    Returns the axes."""
+    ``ax``: two axes or None. Returns the axes."""
     from matplotlib.colors import LogNorm
 
-    axes = new_axes(axes, ncols=2, figsize=(9.6, 4.0))
+    axes = new_axes(ax, ncols=2, figsize=(9.6, 4.0))
     x, y = final_map.theta0, final_map.phi
     mesh = axes[0].pcolormesh(x, y, np.abs(final_map.offset), cmap="coolwarm", vmin=0, vmax=np.pi, shading="nearest")
-    axes[0].figure.colorbar(mesh, ax=axes[0], label=r"final $|\theta - \varphi_d|$ [rad]", ticks=[0, np.pi / 2, np.pi])
+    axes[0].figure.colorbar(mesh, ax=axes[0], label=r"final $|\theta - \varphi_d|$ [rad]", ticks=[0, np.pi / 2, np.pi],
+                            pad=0.02)
     mesh = axes[1].pcolormesh(x, y, final_map.iterations, cmap="magma", norm=LogNorm(), shading="nearest")
-    axes[1].figure.colorbar(mesh, ax=axes[1], label="iterations")
+    axes[1].figure.colorbar(mesh, ax=axes[1], label="iterations", pad=0.02)
     for ax, title in zip(axes, ["where it ends (red: farthest point)", "steps until the rule stops it"]):
-        ax.set(xlabel=r"initial angle $\theta_0$ [rad]", ylabel=r"target direction $\varphi_d$ [rad]",
-               title=title, aspect="equal")
+        ax.set(xlabel=r"initial angle $\theta_0$ [rad]", title=title, aspect="equal")
+    # one y-label for both maps (the right map's label would run into the left map's colour bar)
+    axes[0].set_ylabel(r"target direction $\varphi_d$ [rad]")
+    axes[1].tick_params(labelleft=False)
     axes[0].figure.suptitle(f"1-DoF robot, $|t_d|$ = {final_map.distance:g} m")
     return axes
 
 
-def update_final_point_map(axes, final_map):
-    """Show another map of the same grid in the axes of :func:`plot_final_point_map` (its colour
-    meshes, the steps' colour scale and the title change; no axes are made). Returns the axes."""
+def update_final_point_map(final_map, ax):
+    """Show another map of the same grid in the axes ``ax`` of :func:`plot_final_point_map` (its
+    colour meshes, the steps' colour scale and the title change; no axes are made). Returns the axes."""
+    axes = list(ax)
     offset, steps = (ax.collections[0] for ax in axes[:2])
     if offset.get_array().shape != final_map.offset.shape:
         raise ValueError(f"the map's grid {final_map.offset.shape} is not the one drawn, {offset.get_array().shape}")
@@ -97,18 +102,20 @@ def plot_manipulability_map(theta1, theta2, w, ax=None, *, paths=(), labels=()):
                linewidths=1)
     ax.set(xlabel=r"$\theta_1$ [rad]", ylabel=r"$\theta_2$ [rad]",
            title=f"dashed: w < {LOW_MANIPULABILITY:.0%} of its maximum")
-    plot_joint_paths(ax, paths, labels)
+    plot_joint_paths(paths, ax, labels=labels)
     return ax
 
 
-def plot_joint_paths(ax, paths, labels=()):
-    """Joint paths (each (K, 2), wrapped to (−π, π] and broken where they wrap; start ■, end ○)
-    over a map of the joint space, with a legend if labelled. Returns the axes."""
-    for path, label in zip(paths, list(labels) + [None] * len(paths)):
+def plot_joint_paths(paths, ax=None, *, labels=()):
+    """Joint paths (each (K, 2) [rad], wrapped to (−π, π] and broken where they wrap; start ■,
+    end ○) over a map of the joint space, path b in ``run_color(b)``, with a legend if labelled.
+    Returns the axes."""
+    (ax,) = new_axes(ax, figsize=(5.0, 4.0))
+    for b, (path, label) in enumerate(zip(paths, list(labels) + [None] * len(paths))):
         path = _wrapped_path(path)
-        line, = ax.plot(path[:, 0], path[:, 1], "-", lw=1.5, label=label)
-        ax.plot(path[0, 0], path[0, 1], "s", ms=6, color=line.get_color())
-        ax.plot(path[-1, 0], path[-1, 1], "o", ms=7, mfc="white", color=line.get_color())
-    if paths and any(labels):
-        ax.legend(fontsize=8, loc="upper right")
+        line, = ax.plot(path[:, 0], path[:, 1], "-", lw=2, color=run_color(b), label=label)
+        ax.plot(path[0, 0], path[0, 1], "s", ms=7, color=line.get_color())
+        ax.plot(path[-1, 0], path[-1, 1], "o", ms=8, mfc="white", color=line.get_color())
+    if len(paths) and any(labels):
+        ax.legend(loc="upper right")
     return ax

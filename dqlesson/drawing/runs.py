@@ -1,8 +1,10 @@
 r"""A recorded run (:class:`~dqlesson.control.Trajectory`, :class:`~dqlesson.control.BatchTrajectory`)
 as figures: velocities, error, the robot at a sample, an animation, joint motion, batches.
 
-Every ``plot_*`` takes ``ax=None``/``axes=None`` (a new pyplot figure then) and returns what it
-drew; the data are the run's own arrays, nothing is integrated or differentiated here.
+Every ``plot_*`` is ``plot_*(data, ax=None, *, options)``: ``ax`` one axes or, for a figure of
+several plots, a sequence of them (None: a new pyplot figure); each returns what it drew in
+(the axes). The data are the run's own arrays, nothing is integrated or differentiated here.
+Run b of a figure is drawn in :func:`~dqlesson.drawing.robot.run_color` ``(b)``.
 
 The animation of a panel shows at most ``max_frames`` samples, spread evenly, first and last
 included:
@@ -20,7 +22,8 @@ import numpy as np
 
 from ..control import approach_rate
 from .maps import _wrapped_path
-from .robot import REALISED, REQUESTED, TARGET, DISCARDED, RobotArtist, move_arrow, plot_robot, plot_velocity_arrow
+from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
+                    plot_velocity_arrow, run_color)
 from .views import FigureView, grid, new_axes
 
 __all__ = ["plot_velocities", "plot_error", "plot_error_norm", "plot_joint_offset", "frame_indices",
@@ -87,15 +90,15 @@ def _speed(run):
     return _on_log_axis(np.linalg.norm(run.theta_dot, axis=1))
 
 
-def plot_velocities(trajectory, axes=None, *, limits=5.0):
+def plot_velocities(trajectory, ax=None, *, limits=5.0):
     """Desired (dashed) against achieved (solid) task velocity, one panel for each of x, y, z.
 
-    ``axes``: three axes, or None for a new figure. y-limits are [-limits, limits] m/s, the
+    ``ax``: three axes, or None for a new figure. y-limits are [-limits, limits] m/s, the
     time axis spans the run; the legend sits below the plots. Returns the three axes.
     """
     if trajectory.td_dot is None:
         raise ValueError("plot_velocities needs an open-loop run (a trajectory with td_dot)")
-    axes = new_axes(axes, nrows=3, figsize=(5.5, 5.0), sharex=True)
+    axes = new_axes(ax, nrows=3, figsize=(5.5, 5.0), sharex=True)
     for i, (ax, name) in enumerate(zip(axes, "xyz")):
         ax.plot(trajectory.time, trajectory.td_dot[:, i], "--", color=REQUESTED, lw=2, label="desired")
         ax.plot(trajectory.time, trajectory.t_dot[:, i], "-", color=REALISED, lw=2, label="achieved")
@@ -104,7 +107,7 @@ def plot_velocities(trajectory, axes=None, *, limits=5.0):
         grid(ax)
     axes[0].set_title("Task-space velocity: desired vs achieved")
     _time_axis(axes[-1], trajectory.time[-1] if trajectory.time[-1] > 0 else trajectory.tau)
-    axes[-1].legend(loc="upper center", bbox_to_anchor=(0.5, -0.42), ncols=2, fontsize="small", frameon=False)
+    axes[-1].legend(loc="upper center", bbox_to_anchor=(0.5, -0.5), ncols=2, frameon=False)
     return axes
 
 
@@ -174,24 +177,25 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
     _time_axis(ax, time_limit(time[-1], trajectory.tau))
     ax.set_ylabel("distance [m]" if distances else r"error $\|\tilde{t}\|$ [m]")
     grid(ax, "both")
-    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(-0.02, -0.16), frameon=False, borderaxespad=0,
+    ax.legend(loc="upper left", bbox_to_anchor=(-0.02, -0.2), frameon=False, borderaxespad=0,
               handlelength=2.5, labelspacing=0.3)
     ax.set_title("Error of the closed loop")
     return ax
 
 
-def plot_error_norm(trajectory, ax=None, *, label=None, title=None, ylim=None):
-    """‖t − td‖ against the step k (log y on whole decades, or ``ylim``), ``label`` in a legend.
-    Returns the axes."""
+def plot_error_norm(trajectory, ax=None, *, label=None, title=None, ylim=None, color=None):
+    """‖t − td‖ against the step k (log y on whole decades, or ``ylim``), ``label`` in a legend,
+    in ``color`` (default ``run_color(0)``: the same colour for every run). Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 3.2))
     steps = np.arange(trajectory.iterations)
-    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), label=label)
+    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), color=run_color(0) if color is None else color,
+                label=label)
     ax.set_xlim(0, time_limit(max(trajectory.iterations - 1, 1)))
     ax.set_ylim(*(decades(trajectory.error_norm) if ylim is None else ylim))
     ax.set(xlabel="step k", ylabel=r"error $\|\tilde t_k\|$ [m]", title=title or "error of the run")
     grid(ax, "both")
     if label is not None:
-        ax.legend(fontsize="small", loc="upper right")
+        ax.legend(loc="upper right")
     return ax
 
 
@@ -225,7 +229,7 @@ def plot_joint_offset(trajectory, ax=None, *, joint=0, steps=None, title=None):
     ax.set(xlabel="step k", ylabel=rf"$\theta_{joint + 1} - \theta_{{{joint + 1},\infty}}$ [rad]",
            title=title or f"joint {joint + 1} against its final value")
     grid(ax)
-    ax.legend(fontsize="small", loc="upper right")
+    ax.legend(loc="upper right")
     return ax
 
 
@@ -261,21 +265,32 @@ def plot_trajectory_frame(robot, trajectory, k, ax=None, *, target=None, limits=
     return ax
 
 
-def plot_run_summary(robot, trajectory, *, limits=2.0, dpi=80):
+def plot_run_summary(robot, trajectory, ax=None, *, limits=2.0, dpi=None):
     """A static figure of a run: the robot at its last sample with the path (and the
     target, closed loop) beside the velocity plots (open loop) or the error plot (closed
-    loop). Returns the :class:`FigureView`."""
-    view = FigureView(figsize=(10, 4.5), dpi=dpi, nrows=0)
-    layout = view.figure.add_gridspec(3, 2)
-    robot_ax = view.figure.add_subplot(layout[:, 0])
+    loop).
+
+    ``ax``: None for a new off-screen :class:`FigureView` (10 in × 4.5 in at ``dpi``, default
+    :func:`~dqlesson.drawing.views.panel_dpi`), or a matplotlib Figure (or SubFigure) to draw
+    in. Returns the FigureView, or the figure's new axes (robot first).
+    """
+    view = None
+    if ax is None:
+        view = FigureView(figsize=(10, 4.5), dpi=dpi, nrows=0)
+        ax = view.figure
+    layout = ax.add_gridspec(3, 2)
+    figure = ax
+    robot_ax = figure.add_subplot(layout[:, 0])
     plot_trajectory_frame(robot, trajectory, -1, robot_ax, target=trajectory.td, limits=limits)
     if trajectory.td_dot is not None:
-        first = view.figure.add_subplot(layout[0, 1])
-        axes = [first] + [view.figure.add_subplot(layout[i, 1], sharex=first) for i in (1, 2)]
+        first = figure.add_subplot(layout[0, 1])
+        axes = [first] + [figure.add_subplot(layout[i, 1], sharex=first) for i in (1, 2)]
         plot_velocities(trajectory, axes)
     else:
-        axes = [view.figure.add_subplot(layout[:, 1])]
+        axes = [figure.add_subplot(layout[:, 1])]
         plot_error(trajectory, axes[0], robot=robot)
+    if view is None:
+        return [robot_ax, *axes]
     view.axes = [robot_ax, *axes]
     return view
 
@@ -295,7 +310,7 @@ class TrajectoryAnimation:
     """
 
     def __init__(self, robot, trajectory=None, *, theta=None, target=None, limits=2.0, max_frames=100,
-                 velocity_scale=None, figsize=(4.5, 4.5), dpi=80, title=None):
+                 velocity_scale=None, figsize=(4.5, 4.5), dpi=None, title=None):
         self.robot, self.limits, self.max_frames = robot, limits, max_frames
         self.view = FigureView(figsize=figsize, dpi=dpi)
         ax = self.view.ax
@@ -307,15 +322,17 @@ class TrajectoryAnimation:
         self.velocity_scale = velocity_scale
         self.arrows = {}
         if velocity_scale is not None:
-            for name, color in (("desired", REQUESTED), ("achieved", REALISED)):
-                self.arrows[name] = plot_velocity_arrow(robot, start, np.zeros(3), ax, color=color,
+            # the desired arrow wide and below, the achieved one narrow on top: both stay visible
+            for name, color, lw, z in (("desired", REQUESTED, 2.2 * ARROW_WIDTH, 4), ("achieved", REALISED, ARROW_WIDTH, 5)):
+                self.arrows[name] = plot_velocity_arrow(robot, start, np.zeros(3), ax, color=color, lw=lw, zorder=z,
                                                         label=f"{name} velocity ({velocity_scale:g} m per m/s)")
-            ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="lower left",
-                      fontsize="x-small")
+            ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="upper center",
+                      bbox_to_anchor=(0.5, -0.14), frameon=False)
         # everything that moves from frame to frame is drawn over a cached background
         self.view.animate(self.path, *self.robot_artist.artists, self.target, *self.arrows.values(),
                           *([ax.title] if title is None else []))
         self.trajectory, self.frames, self.k = None, np.zeros(0, dtype=int), None
+        self.cursors = []  # (view, line) pairs: where the frame is on a time plot
         if trajectory is not None:
             self.set_trajectory(trajectory, target=target)
 
@@ -337,6 +354,8 @@ class TrajectoryAnimation:
         velocities = {"desired": run.td_dot, "achieved": run.t_dot}
         for name, arrow in self.arrows.items():
             move_arrow(arrow, run.t[k], self.velocity_scale * velocities[name][k])
+        for _, line in self.cursors:
+            line.set_xdata([run.time[k], run.time[k]])
         if self.title is None:
             self.view.ax.set_title(sample_title(run, k))
         self.k = k
@@ -346,22 +365,52 @@ class TrajectoryAnimation:
         """The frame shown, as PNG bytes."""
         return self.view.png()
 
+    def add_time_cursor(self, view, *axes):
+        """Mark the time of the frame shown on time plots: a vertical line in each of ``axes``
+        (axes of ``view``, a :class:`FigureView` whose x-axis is time [s]), moved by :meth:`show`.
+        Returns the lines. ``cursor_views`` are the views that then change with each frame."""
+        lines = []
+        for ax in axes:
+            line = ax.axvline(0.0, color="black", lw=1.2, ls="-", alpha=0.6, zorder=6, label="_frame")
+            view.animate(line)
+            self.cursors.append((view, line))
+            lines.append(line)
+        return lines
 
-def plot_joint_motion(runs, labels, axes=None, *, joint=1, xlim=None):
+    @property
+    def cursor_views(self):
+        """The views other than :attr:`view` that :meth:`show` changes (time cursors), each once."""
+        views = []
+        for view, _ in self.cursors:
+            if view is not self.view and all(view is not v for v in views):
+                views.append(view)
+        return views
+
+    def frame_title(self):
+        """What the frame slider's label says: ``frame i of n`` and the sample it shows
+        (:func:`sample_title`), or "" before the first run."""
+        if self.trajectory is None or self.k is None:
+            return ""
+        i = int(np.searchsorted(self.frames, self.k))
+        return f"frame {i + 1} of {len(self.frames)}: {sample_title(self.trajectory, self.k)}"
+
+
+def plot_joint_motion(runs, labels, ax=None, *, joint=1, xlim=None):
     """Joint-speed norm ‖θ̇‖ (log scale) and joint ``joint``'s angle wrapped to (−π, π] against
-    time, one curve per Trajectory in ``runs``. Returns the two axes."""
-    axes = new_axes(axes, ncols=2, figsize=(9.0, 3.5))
-    for run, label in zip(runs, labels):
-        axes[0].semilogy(run.time, _speed(run), label=label)
+    time, one curve per Trajectory in ``runs`` (run b in ``run_color(b)``). ``ax``: two axes or
+    None. Returns the two axes."""
+    axes = new_axes(ax, ncols=2, figsize=(9.0, 3.5))
+    for b, (run, label) in enumerate(zip(runs, labels)):
+        axes[0].semilogy(run.time, _speed(run), color=run_color(b), label=label)
         # wrapped angles jump by 2π where they pass ±π: a break there, not a line across the plot
         wrapped = _wrapped_path(run.theta[:, [joint]])
-        axes[1].plot(_with_breaks(run.time, wrapped[:, 0]), wrapped[:, 0], label=label)
+        axes[1].plot(_with_breaks(run.time, wrapped[:, 0]), wrapped[:, 0], color=run_color(b), label=label)
     axes[0].set(ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
     axes[1].set(ylabel=rf"$\theta_{joint + 1}$ (wrapped to $(-\pi, \pi]$) [rad]", title=f"joint {joint + 1}")
     for ax in axes:
         _time_axis(ax)
         grid(ax)
-        ax.legend(fontsize=8)
+        ax.legend()
         if xlim is not None:
             ax.set_xlim(*xlim)
     return axes
@@ -374,15 +423,16 @@ def _with_breaks(x, broken):
     return out
 
 
-def plot_damping_comparison(batch, axes=None, *, ylims=(None, None)):
+def plot_damping_comparison(batch, ax=None, *, ylims=(None, None)):
     """Runs 0 (pseudo-inverse) and 1 (damped) of a BatchTrajectory: error norm and joint-speed
-    norm against time, both log scale on whole decades (or ``ylims``, one per plot). Returns the axes."""
-    axes = new_axes(axes, ncols=2, figsize=(8.8, 3.2))
+    norm against time, both log scale on whole decades (or ``ylims``, one per plot); run b in
+    ``run_color(b)``. ``ax``: two axes or None. Returns the axes."""
+    axes = new_axes(ax, ncols=2, figsize=(8.8, 3.2))
     for b, style in [(0, "-"), (1, "--")]:
         run = batch.run(b)
         label = "pseudo-inverse" if batch.damping[b] == 0 else rf"damped, $\lambda$ = {batch.damping[b]:g} m"
-        axes[0].semilogy(run.time, _on_log_axis(run.error_norm), style, label=label)
-        axes[1].semilogy(run.time, _speed(run), style, label=label)
+        axes[0].semilogy(run.time, _on_log_axis(run.error_norm), style, color=run_color(b), label=label)
+        axes[1].semilogy(run.time, _speed(run), style, color=run_color(b), label=label)
     end = time_limit(batch.time.max(), batch.tau.max())
     axes[0].set(ylabel=r"error $\|\tilde t\|$ [m]", title="task error",
                 ylim=ylims[0] or decades(batch.error_norm))
@@ -391,24 +441,29 @@ def plot_damping_comparison(batch, axes=None, *, ylims=(None, None)):
     for ax in axes:
         _time_axis(ax, end)
         grid(ax, "both")
-        ax.legend(fontsize=8)
+        ax.legend()
     return axes
 
 
-def plot_posture_runs(robot, batch, ax=None, *, limits=2.2):
+def plot_posture_runs(robot, batch, ax=None, *, limits=2.2, labels=None):
     """A redundant chain from several initial postures to one target: initial postures faint,
-    final postures solid, end-effector paths thin, the target a blue 'x'. Returns the axes."""
-    import matplotlib
+    final postures solid, end-effector paths dotted, run b in ``run_color(b)``, the target a blue
+    'x'. ``labels``: the legend's name of each run (default "posture b"). The legend says which
+    line is which and sits below the plot. Returns the axes."""
+    from matplotlib.lines import Line2D
 
     (ax,) = new_axes(ax, figsize=(4.8, 4.8))
-    colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    labels = [f"posture {b}" for b in range(batch.size)] if labels is None else list(labels)
     for b in range(batch.size):
-        run, color = batch.run(b), colors[b % len(colors)]
+        run, color = batch.run(b), run_color(b)
         p = robot.joint_positions(run.theta[0])
         ax.plot(p[:, 0], p[:, 1], "-", color=color, lw=1.5, alpha=0.35)
         ax.plot(run.t[:, 0], run.t[:, 1], ":", color=color, lw=1)
-        plot_robot(robot, batch.final_theta[b], ax=ax, limits=limits, color=color, label=f"posture {b}")
-    ax.plot(*batch.td[0, :2], "x", color=TARGET_STYLE["color"], ms=12, mew=3)
+        plot_robot(robot, batch.final_theta[b], ax=ax, limits=limits, color=color, label=f"{labels[b]}: final")
+    ax.plot(*batch.td[0, :2], "x", color=TARGET_STYLE["color"], ms=12, mew=3, label="target")
     ax.set_title(f"{robot.dof} joints, one target: different final postures")
-    ax.legend(fontsize=8, loc="lower left")
+    keys = [Line2D([], [], color="0.3", lw=1.5, alpha=0.35, label="faint: initial posture"),
+            Line2D([], [], color="0.3", ls=":", lw=1, label="dotted: end-effector path")]
+    ax.legend(handles=[*(line for line in ax.lines if line.get_label().endswith(": final")), *keys],
+              loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=2, frameon=False)
     return ax

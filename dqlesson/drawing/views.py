@@ -31,18 +31,109 @@ goes into the background (legends are costly to draw and rarely change), keyed b
 An axis whose limits follow the data (the time axis of a run) would make every run a new
 background; :meth:`~FigureView.tile` draws such an axis — ticks, labels, grid lines — into a
 transparent tile of its own, cached by the axis's limits, and pastes it at every render.
+
+**Readable when projected.** A view renders at :func:`panel_dpi` (``BASE_DPI`` times the
+lecture scale, :func:`set_scale`), and before its first render every text of its figure that
+is smaller than ``MIN_FONT_SIZE`` points is raised to it: at scale 1 that is at least
+``MIN_FONT_SIZE * BASE_DPI / 72`` ≈ 15 px, more than JupyterLab's 14 px text, and the scale
+multiplies pictures and text alike:
+
+>>> min_text_pixels() >= 14
+True
 """
 from __future__ import annotations
 
 import collections
 import contextlib
 import io
+import math
+import os
 
 import numpy as np
 
 from ._compat import legend_location
 
-__all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid"]
+__all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid", "set_scale", "get_scale", "panel_dpi",
+           "min_text_pixels", "readable"]
+
+#: Pixels per inch of the panels' figures at scale 1.
+BASE_DPI = 100
+#: The smallest text of a panel's figure [pt]: legends, ticks and labels alike.
+MIN_FONT_SIZE = 11.0
+#: The environment variable that sets the lecture scale when the package is imported.
+SCALE_VARIABLE = "DQLESSON_SCALE"
+
+
+def _checked_scale(scale, where="scale"):
+    try:
+        value = float(scale)
+    except (TypeError, ValueError):
+        value = math.nan
+    if not (math.isfinite(value) and 0.5 <= value <= 4):
+        raise ValueError(f"{where} = {scale!r}: the panels' scale is a number in [0.5, 4] (1: the default size, "
+                         "1.5: half as large again for a projector)")
+    return value
+
+
+_SCALE = _checked_scale(os.environ.get(SCALE_VARIABLE, "1"), SCALE_VARIABLE)
+
+
+def set_scale(scale):
+    """Scale every panel made from now on: its pictures, their text and its sliders.
+
+    One call before the panels' cells run (or ``DQLESSON_SCALE=1.5`` in the environment of
+    ``jupyter lab`` / ``voila``) sets the size for a lecture: 1 is the default (text at least
+    about 15 px), 1.5 half as large again. Panels made before keep their size: run the cells
+    again.
+
+    Parameters
+    ----------
+    scale : float in [0.5, 4]
+
+    Returns
+    -------
+    The previous scale (float).
+
+    >>> previous = set_scale(1.5); panel_dpi()
+    150.0
+    >>> set_scale(previous) == 1.5
+    True
+    """
+    global _SCALE
+    previous, _SCALE = _SCALE, _checked_scale(scale)
+    return previous
+
+
+def get_scale():
+    """The current lecture scale (:func:`set_scale`), a float."""
+    return _SCALE
+
+
+def panel_dpi():
+    """Pixels per inch of the panels' figures: ``BASE_DPI`` times :func:`get_scale`."""
+    return BASE_DPI * _SCALE
+
+
+def min_text_pixels(dpi=None):
+    """Height [px] of the smallest text of a figure rendered at ``dpi`` (default :func:`panel_dpi`)."""
+    return MIN_FONT_SIZE * (panel_dpi() if dpi is None else dpi) / 72
+
+
+def readable(figure, size=MIN_FONT_SIZE):
+    """Raise every text of ``figure`` smaller than ``size`` [pt] to ``size`` — titles, labels,
+    legends, tick labels (these also for ticks made later) and texts. Returns the figure."""
+    from matplotlib.text import Text
+
+    for text in figure.findobj(Text):
+        if text.get_fontsize() < size:
+            text.set_fontsize(size)
+    for ax in figure.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for which in ("major", "minor"):
+                labels = axis.get_tick_params(which).get("labelsize")
+                if labels is None or (isinstance(labels, (int, float)) and labels < size) or isinstance(labels, str):
+                    axis.set_tick_params(which=which, labelsize=size)
+    return figure
 
 #: zlib level of the panels' PNGs: 1 is several times faster than the default 6 and the
 #: files are about 10 % larger (line art compresses well at any level).
@@ -106,7 +197,8 @@ class FigureView:
 
     ``figure`` is the :class:`matplotlib.figure.Figure` (with its own Agg canvas), ``axes``
     its axes (``nrows`` × ``ncols``, flattened; none for ``nrows=0``: the caller adds its own),
-    ``ax`` the first. The layout (constrained) is computed at the first render and then kept,
+    ``ax`` the first. ``dpi``: default :func:`panel_dpi` (the lecture scale); every text is made
+    at least ``MIN_FONT_SIZE`` before a background is drawn (:func:`readable`). The layout (constrained) is computed at the first render and then kept,
     so that the background of every later render lines up with the first; ``margins``
     (``subplots_adjust``'s left, right, bottom, top, hspace, wspace) fixes it instead, for a
     figure whose legends change from run to run.
@@ -117,9 +209,9 @@ class FigureView:
     the figure and its backgrounds at once.
     """
 
-    def __init__(self, figsize=(4.5, 4.5), dpi=80, nrows=1, ncols=1, *, max_backgrounds=4, margins=None,
+    def __init__(self, figsize=(4.5, 4.5), dpi=None, nrows=1, ncols=1, *, max_backgrounds=4, margins=None,
                  **subplot_kw):
-        self.dpi = dpi
+        self.dpi = panel_dpi() if dpi is None else dpi
         self.max_backgrounds = max_backgrounds
         self.margins = margins
         self._layout = (figsize, nrows, ncols, subplot_kw)
@@ -189,6 +281,7 @@ class FigureView:
             for artist in made:
                 artist.set_animated(not isinstance(artist, Legend))
             self._updated = made
+            readable(self.figure)
 
     def tile(self, *axes):
         """Draw these axes' axes (``ax.xaxis``, ``ax.yaxis``) into tiles of their own, cached by
@@ -256,6 +349,8 @@ class FigureView:
         key = self._key()
         background = self._backgrounds.get(key)
         if background is None:
+            readable(self.figure)
+            key = self._key()
             try:
                 canvas.draw()  # animated artists are left out of it
             except (ValueError, OverflowError) as exc:  # e.g. limits of ±1e308 m: say which, not just "NaN"
@@ -286,7 +381,7 @@ class FigureView:
         return encode_png(canvas)
 
 
-def with_caption(png, lines, *, dpi=80, fontsize=9, width=640) -> bytes:
+def with_caption(png, lines, *, dpi=None, fontsize=MIN_FONT_SIZE, width=640) -> bytes:
     """PNG bytes: the picture ``png`` (PNG bytes, or None for none) with ``lines`` of plain text
     below it, wrapped to the picture's width (``width`` pixels without a picture).
 
@@ -294,6 +389,7 @@ def with_caption(png, lines, *, dpi=80, fontsize=9, width=640) -> bytes:
     """
     import textwrap
 
+    dpi = panel_dpi() if dpi is None else dpi
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from PIL import Image

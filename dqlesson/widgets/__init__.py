@@ -17,12 +17,18 @@ Every panel is driven like a student drives it, in a notebook and in tests alike
 A callback never loses an exception: whatever goes wrong (bad input, a warning, a bug) is
 shown in ``panel.message`` and kept in ``panel.error``. Figures are off-screen matplotlib
 figures rendered into ``ipywidgets.Image`` views (no Output widgets, no pyplot state).
+
+**For a lecture**, ``widgets.set_scale(1.5)`` before the panels' cells (or ``DQLESSON_SCALE=1.5``
+in the environment of ``jupyter lab`` or ``voila``) makes every panel's pictures and their text
+half as large again (:func:`~dqlesson.drawing.views.set_scale`); the sliders' text follows the
+browser's zoom (Ctrl +).
 """
 from .explorations import final_point_panel, gain_sampling_panel, redundancy_panel, singularity_panel
 from .lesson import (closed_loop_panel, closed_loop_report, dkm_panel, fkm_panel, idkm_panel, ikm_panel,
                      open_loop_panel)
-from .panel import Panel, Readout, slider
+from ..drawing.views import get_scale, set_scale
+from .panel import Panel, Readout, RunButton, slider
 
 __all__ = ["Panel", "fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
            "closed_loop_panel", "closed_loop_report", "gain_sampling_panel", "final_point_panel",
-           "singularity_panel", "redundancy_panel", "Readout", "slider"]
+           "singularity_panel", "redundancy_panel", "Readout", "slider", "RunButton", "set_scale", "get_scale"]

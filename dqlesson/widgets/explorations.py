@@ -9,6 +9,7 @@ without a kernel), but **Run controller** computes with :mod:`dqlesson.explorati
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -20,6 +21,7 @@ from ..lesson import (ANGLE_GRID_POINTS, CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0,
                       GAIN_GRID, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE,
                       REDUNDANT_START, REDUNDANT_TD, SAMPLING_GRID, SAMPLING_SLIDER, SINGULAR_TARGET_Y)
 from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .lesson import SLOW_STEP
 from .panel import Panel, Readout, slider
 
 __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "redundancy_panel"]
@@ -68,9 +70,15 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_L
     def compute(values):
         run = closed_loop_position_control(robot, theta0, td, eta=values["eta"], tau=values["tau"],
                                            max_iterations=gain_map.max_iterations)
-        ending = "converged" if run.converged else "did not converge"
-        return Readout([f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s, ητ = {run.eta * run.tau:.3g}: {ending} after "
-                        f"{run.iterations} steps (★ on the map)"],
+        eta_tau = run.eta * run.tau
+        if run.converged:
+            ending = f"stopped after {run.iterations} steps (the stopping rule held)"
+        elif eta_tau < SLOW_STEP:  # a tiny step: slow, neither the geometry nor η is to blame
+            ending = (f"did not stop within {run.iterations} steps: each step closes only about {100 * eta_tau:.2g} % "
+                      "of the error, too little for this many steps (a larger η or τ gets there sooner)")
+        else:
+            ending = f"did not stop within {run.iterations} steps"
+        return Readout([f"η = {run.eta:.3g} 1/s, τ = {run.tau:.3g} s, ητ = {eta_tau:.3g}: {ending} (★ on the map)"],
                        state={"gain_map": gain_map}, result=run)
 
     point = []
@@ -87,15 +95,30 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_L
                   background=background, tiled=[1])
 
 
+#: Target directions per batch of the final-point map: a near target makes slow runs, and one
+#: batch of the whole grid would record more than the controllers' memory limit.
+FINAL_POINT_ROWS = 20
+
+
+def _final_point_map(distance):
+    """:func:`dqlesson.explorations.final_point_map` over ANGLES × ANGLES, computed a few target
+    directions at a time (any |t_d| of the slider fits the memory limit), as one map."""
+    parts = [explorations.final_point_map(ANGLES, ANGLES[i:i + FINAL_POINT_ROWS], distance=distance)
+             for i in range(0, len(ANGLES), FINAL_POINT_ROWS)]
+    return dataclasses.replace(parts[0], phi=ANGLES, **{name: np.concatenate([getattr(p, name) for p in parts])
+                                                        for name in ("offset", "iterations", "converged")})
+
+
 def final_point_panel():
-    """Where the 1-DoF robot ends, over initial angle and target direction, for a chosen |t_d|.
+    """Where the 1-DoF robot ends, over initial angle and target direction, for a chosen |t_d|
+    (any value of its slider, 0.05 … 2.5 m).
 
     ``panel.result`` is the :class:`~dqlesson.explorations.FinalPointMap`.
     """
     sliders = {"distance": slider(FINAL_POINT_DISTANCE, "target |t_d| [m]", continuous=False)}
 
     def compute(values):
-        final_map = explorations.final_point_map(ANGLES, ANGLES, distance=values["distance"])
+        final_map = _final_point_map(values["distance"])
         half_width = explorations.stuck_half_width(final_map.distance)
         return Readout([f"{np.count_nonzero(final_map.stuck)} of {final_map.stuck.size} runs stopped at the "
                         f"farthest point; the band of such starts is ±{half_width:.2g} rad wide"], result=final_map)
@@ -106,7 +129,7 @@ def final_point_panel():
         if len(view.figure.axes) == 2:  # the first map: its colour bars come with it
             drawing.plot_final_point_map(readout.result, view.axes)
         else:  # the same grid, new colours: no axes made, the layout stays
-            drawing.update_final_point_map(view.axes, readout.result)
+            drawing.update_final_point_map(readout.result, view.axes)
             view.invalidate()
 
     return Panel("final-point", "Where does the 1-DoF robot go?", sliders, [view], compute=compute, draw=draw)
@@ -133,7 +156,7 @@ def singularity_panel():
         drawing.plot_manipulability_map(ANGLES, ANGLES, w, view.axes[0])
 
     def draw(batch, axes):
-        drawing.plot_joint_paths(axes[0], [batch.run(0).theta, batch.run(1).theta], ["pseudo-inverse", "damped"])
+        drawing.plot_joint_paths([batch.run(0).theta, batch.run(1).theta], axes[0], labels=["pseudo-inverse", "damped"])
         drawing.plot_damping_comparison(batch, axes[1:], ylims=(ERROR_RANGE, SPEED_RANGE))
 
     return _panel("singularity", "Singularities of the 2-DoF robot", sliders, compute, draw, figsize=(13, 3.6),
@@ -161,7 +184,7 @@ def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFEREN
                         f"null-space directions there {null[0]} and {null[1]}"], result=batch)
 
     def draw(batch, axes):
-        drawing.plot_posture_runs(robot, batch, axes[0])
+        drawing.plot_posture_runs(robot, batch, axes[0], labels=["reference posture", "your posture (sliders)"])
 
     return _panel("redundancy", "Redundancy: three joints for a two-dimensional task", sliders, compute, draw,
                   figsize=(5, 5), background=lambda view: None)

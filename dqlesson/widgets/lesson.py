@@ -21,7 +21,8 @@ import numpy as np
 
 from .. import drawing
 from ..argcheck import check_vector
-from ..control import SPEED_GROWTH, closed_loop_outcome, closed_loop_position_control, open_loop_velocity_control
+from ..control import (SPEED_GROWTH, approach_rate, closed_loop_outcome, closed_loop_position_control,
+                       open_loop_velocity_control)
 from ..kinematics import resolve_velocity
 from ..lesson import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
                       IDKM_THETA, IDKM_VELOCITY, IKM_TX, IKM_TY, L1, MAX_ITERATIONS, OPEN_LOOP_TD_DOT,
@@ -55,6 +56,10 @@ ERROR_MARGINS = dict(left=0.15, right=0.95, top=0.93, bottom=0.36)
 ERROR_FLOOR = 1e-6
 #: Backgrounds a controller panel's plot keeps (one per time range and kind of legend).
 PLOT_BACKGROUNDS = 8
+#: Sizes [in] of the panels' figures (at :func:`~dqlesson.drawing.views.panel_dpi`, 100 px per
+#: inch at scale 1): a robot beside a plot takes about 950 px of the notebook's width, and a
+#: controller panel with its controls fits a 768-px-tall screen.
+ROBOT_FIGSIZE, PLOT_FIGSIZE, PAIR_FIGSIZE = (3.9, 3.9), (5.6, 3.9), (9.4, 4.2)
 
 
 # ---------------------------------------------------------------------- sliders and their values
@@ -67,12 +72,18 @@ def _joint_values(robot, values, name, spec):
     return check_vector([spec.value] * robot.dof if values is None else values, robot.dof, name)
 
 
-def _joint_sliders(robot, spec, values, *, name="theta", symbol="θ", unit="rad", continuous=True):
-    """Sliders ``theta1 … thetan`` (``name``, with ``_dot`` names for velocities) labelled ``θ1 [rad] …``."""
+def _joint_sliders(robot, spec, values, *, name="theta", symbol="θ", unit="rad", continuous=True, per_second=False):
+    """Sliders ``theta1 … thetan`` (``name``, with ``_dot`` names for velocities) labelled ``θ1 [rad] …``
+    (``dθ1/dt [rad/s]`` with ``per_second``)."""
     values = _joint_values(robot, values, name, spec)
-    suffix = name.removeprefix("theta")
-    return {f"theta{i}{suffix}": slider(spec, f"{symbol}{i} [{unit}]", v, continuous=continuous)
+    suffix, rate = name.removeprefix("theta"), "/dt" if per_second else ""
+    return {f"theta{i}{suffix}": slider(spec, f"{symbol}{i}{rate} [{unit}]", v, continuous=continuous)
             for i, v in enumerate(values, start=1)}
+
+
+def _legend_below(ax, **kwargs):
+    """The legend of a robot figure below its axes: it never covers the robot or its arrows."""
+    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False, **kwargs)
 
 
 def _vector_sliders(prefix, specs, values, unit, continuous=True):
@@ -121,7 +132,7 @@ def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIM
     """
     robot = _robot(robot)
     sliders = _joint_sliders(robot, theta_slider, theta)
-    view = drawing.FigureView()
+    view = drawing.FigureView(figsize=ROBOT_FIGSIZE)
     artist = drawing.RobotArtist(robot, _joints(_values(sliders), robot), view.ax, limits=limits,
                                  title="The robot at θ (forward kinematics)")
     view.animate(*artist.artists)
@@ -152,7 +163,7 @@ def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_T
     if not hasattr(robot, "ikm_branches"):
         raise TypeError(f"ikm_panel needs a robot with ikm_tx/ikm_ty (a OneDofPlanarRobot), got {robot!r}")
     sliders = {"tx": slider(tx_slider, "tx [m]", tx), "ty": slider(ty_slider, "ty [m]", ty)}
-    view = drawing.FigureView(figsize=(8, 4.2), ncols=2)
+    view = drawing.FigureView(figsize=PAIR_FIGSIZE, ncols=2)
 
     def solve(name, value):
         try:
@@ -190,12 +201,14 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
     """
     robot = _robot(robot)
     sliders = _joint_sliders(robot, theta_slider, theta)
-    sliders.update(_joint_sliders(robot, theta_dot_slider, theta_dot, name="theta_dot", symbol="θ̇", unit="rad/s"))
-    view = drawing.FigureView()
+    # "dθ1/dt", not "θ̇1": on a projector the dot over θ is lost and θ̇1 reads as θ1
+    sliders.update(_joint_sliders(robot, theta_dot_slider, theta_dot, name="theta_dot", symbol="dθ", unit="rad/s",
+                                  per_second=True))
+    view = drawing.FigureView(figsize=ROBOT_FIGSIZE)
     start = _joints(_values(sliders), robot)
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="End-effector velocity ṫ = J θ̇")
     arrow = drawing.plot_velocity_arrow(robot, start, np.zeros(3), view.ax, label="ṫ (1 m per m/s)")
-    view.ax.legend(loc="upper right", fontsize="small")
+    _legend_below(view.ax)
     view.animate(*artist.artists, arrow)
 
     def compute(values):
@@ -229,7 +242,7 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     limits = IDKM_ZOOM * float(robot.reach) if limits is None else limits
     sliders = _joint_sliders(robot, theta_slider, theta)
     sliders.update(_vector_sliders("v", velocity_sliders, velocity, "m/s"))
-    view = drawing.FigureView()
+    view = drawing.FigureView(figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 0.9))
     start = _joints(_values(sliders), robot)
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="What J⁺ makes of a requested v")
     zero = np.zeros(3)
@@ -241,8 +254,11 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
         "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED,
                                                  label="discarded (I − J J⁺) v", ls="--"),
     }
-    view.ax.legend(loc="upper right", fontsize="small")
-    view.animate(*artist.artists, *arrows.values())
+    _legend_below(view.ax)
+    # v_z is perpendicular to the drawing: said in it, as a number that follows the slider
+    out_of_plane = view.ax.text(0.02, 0.97, "", transform=view.ax.transAxes, va="top", ha="left",
+                                color=drawing.REQUESTED, fontsize=drawing.views.MIN_FONT_SIZE)
+    view.animate(*artist.artists, *arrows.values(), out_of_plane)
 
     def compute(values):
         theta_ = _joints(values, robot)
@@ -265,6 +281,7 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
         drawing.move_arrow(arrows["realised"], state["position"], state["realised"])
         # the discarded part starts where the realised one ends: together they make v
         drawing.move_arrow(arrows["discarded"], state["position"] + state["realised"], state["discarded"])
+        out_of_plane.set_text(f"v$_z$ = {state['v'][2]:+.2f} m/s: out of the plane,\nnot drawn (discarded)")
 
     return Panel("idkm", "Inverse differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 
@@ -283,8 +300,9 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
     sliders.update(_vector_sliders("v", velocity_sliders, td_dot, "m/s", continuous=False))
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
                                             max_frames=max_frames, velocity_scale=VELOCITY_ARROW_SCALE,
-                                            title=OPEN_LOOP_TITLE)
-    velocity_view = drawing.FigureView(figsize=(5.5, 4.5), nrows=3, sharex=True)
+                                            title=OPEN_LOOP_TITLE, figsize=ROBOT_FIGSIZE)
+    velocity_view = drawing.FigureView(figsize=PLOT_FIGSIZE, nrows=3, sharex=True)
+    animation.add_time_cursor(velocity_view, *velocity_view.axes)
 
     def compute(values):
         run = open_loop_velocity_control(robot, _joints(values, robot), [values[f"v{axis}"] for axis in "xyz"],
@@ -301,6 +319,34 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
 
     return Panel("open-loop", "Open-loop task-space velocity control", sliders, [animation.view, velocity_view],
                  compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
+
+
+def _missing_for_closed_loop(robot):
+    """The exception that says what a robot lacks for the closed-loop panel, or None: the panel
+    draws it (``dof``, ``joint_positions``) and judges its runs (``reach`` [m],
+    ``nearest_reachable_point``), before any run starts."""
+    needed = {"dof": "its number of joints", "reach": "l1 + l2 + … in m",
+              "joint_positions": "joint_positions(theta): the base, joints and end effector, shape (n + 1, 3)",
+              "nearest_reachable_point": "nearest_reachable_point(point): the reachable point nearest to a target"}
+    try:
+        missing = [f"{name} ({what})" for name, what in needed.items() if not hasattr(robot, name)]
+        if not missing:
+            float(robot.reach), robot.joint_positions([0.0] * int(robot.dof))
+    except (Exception, SystemExit) as exc:  # noqa: BLE001 - the student's code: said, never raised
+        return TypeError(f"{type(robot).__name__} failed while the panel read it: {type(exc).__name__}: {exc}")
+    if missing:
+        return TypeError(f"{type(robot).__name__} has no {', no '.join(missing)}: the closed-loop panel needs them "
+                         "to draw the robot and to say where a run ended. Subclass "
+                         "dqlesson.robots.PlanarRobot (it has them all), or add them.")
+    return None
+
+
+def _failed_panel(name, title, error):
+    """A panel that shows only ``error`` (an exception): what a factory gives for a robot it cannot use."""
+    def compute(values):
+        raise error
+
+    return Panel(name, title, {}, [], compute=compute, draw=lambda readout: None, live=True)
 
 
 def _target_slider(robot):
@@ -331,6 +377,9 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     :class:`~dqlesson.control.RunOutcome`.
     """
     robot = _robot(robot)
+    problem = _missing_for_closed_loop(robot)
+    if problem is not None:  # shown in a panel, not raised from the cell: the student sees what to add
+        return _failed_panel("closed-loop", "Closed-loop task-space position control", problem)
     target_slider = _target_slider(robot) if target_slider is None else target_slider
     limits = TARGET_MARGIN * target_slider.high if limits is None else limits  # a target at the edge stays in view
     target = [s.value for s in CLOSED_LOOP_TD] if td is None else check_vector(tuple(td)[:2], 2, "td", " in m")
@@ -338,9 +387,10 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
-                                            max_frames=max_frames, title=CLOSED_LOOP_TITLE)
-    error_view = drawing.FigureView(figsize=(5.5, 4.5), margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
+                                            max_frames=max_frames, title=CLOSED_LOOP_TITLE, figsize=ROBOT_FIGSIZE)
+    error_view = drawing.FigureView(figsize=PLOT_FIGSIZE, margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
     error_view.tile(error_view.ax.xaxis)  # the time axis follows each run
+    animation.add_time_cursor(error_view, error_view.ax)
     # the largest error: from the farthest start to the farthest target of the sliders
     ylim = (ERROR_FLOOR, drawing.decades([float(robot.reach) + math.sqrt(2) * target_slider.high])[1])
 
@@ -349,7 +399,8 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
                                            eta=values["eta"], tau=tau, threshold=threshold,
                                            max_iterations=max_iterations)
         outcome = closed_loop_outcome(robot, run)
-        return Readout(_report(outcome, run.td), state={"outcome": outcome}, trajectory=run)
+        return Readout(_report(outcome, run.td, _slow_step(robot, run, outcome)), state={"outcome": outcome},
+                       trajectory=run)
 
     def draw(readout):
         with error_view.update() as (ax,):
@@ -359,8 +410,26 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
                  compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
 
 
-def _report(outcome, td):
-    """Sentences on a :class:`~dqlesson.control.RunOutcome` of a run towards ``td``."""
+#: A run that did not settle is "still approaching" (too few steps, not unstable) when its
+#: first-order step ητ' (:func:`dqlesson.control.approach_rate`) is below this.
+SLOW_STEP = 0.05
+
+
+def _slow_step(robot, run, outcome):
+    """ητ' of a run that did not settle because each step is tiny (None otherwise)."""
+    if outcome.converged or outcome.blew_up or not outcome.moved or run.eta is None:
+        return None
+    try:
+        rate, _ = approach_rate(robot, run.td, run.eta)
+    except Exception:  # noqa: BLE001 - a student's robot: no claim rather than a wrong one
+        return None
+    step = rate * run.tau
+    return step if step < SLOW_STEP and run.error_norm[-1] < run.error_norm[0] else None
+
+
+def _report(outcome, td, slow=None):
+    """Sentences on a :class:`~dqlesson.control.RunOutcome` of a run towards ``td`` (``slow``:
+    the ητ' of :func:`_slow_step`, for a run that was only too slow)."""
     at = f"end effector at {_vector(outcome.final_t[:2])} m"
     steps = f"{outcome.iterations} steps (t = 0 … {outcome.last_time:.3f} s)"
     error = f"error ‖t̃‖ = {outcome.distance:.4g} m"
@@ -390,7 +459,12 @@ def _report(outcome, td):
     elif outcome.equilibrium:
         lines = [f"Stopped after {steps} at an equilibrium that is not the target: {at}, {error}. {why_still}."]
     elif outcome.converged:
-        lines = [f"Converged in {steps}: {at}, {error}."]
+        where = "not at the target" if outcome.out_of_reach else "at the target"
+        lines = [f"Stopped after {steps} (the stopping rule held), {where}: {at}, {error}."]
+    elif slow is not None:
+        lines = [f"Did not settle within {steps}, still approaching: {at}, {error}. With ητ' = {slow:.3g} each "
+                 f"step closes only about {100 * slow:.2g} % of the error, too little for {outcome.iterations} "
+                 "steps: a larger η (or a longer sampling time τ) gets there in fewer steps."]
     else:
         lines = [f"Did not settle within {steps}: {at}, {error}. "
                  "Try a smaller η, or a target inside the reach (near a fully stretched or folded "
@@ -409,4 +483,5 @@ def _report(outcome, td):
 def closed_loop_report(robot, run, tolerance=1e-3):
     """Sentences on a closed-loop run of ``robot``: converged or not, and where for a target out
     of reach (:func:`dqlesson.control.closed_loop_outcome` with ``tolerance`` [m], in words)."""
-    return _report(closed_loop_outcome(robot, run, tolerance), run.td)
+    outcome = closed_loop_outcome(robot, run, tolerance)
+    return _report(outcome, run.td, _slow_step(robot, run, outcome))

@@ -57,7 +57,10 @@ from ..argcheck import check_real
 __all__ = ["Panel", "Readout", "slider", "RunButton"]
 
 #: Width of the sliders' labels and of a slider with its label.
-LABEL_WIDTH, SLIDER_WIDTH = "110px", "460px"
+LABEL_WIDTH, SLIDER_WIDTH = "110px", "440px"
+#: A panel with more sliders than this sets them in two columns (so that a closed-loop panel
+#: with its figures fits a 768-px-tall projector).
+ONE_COLUMN = 3
 #: The Run button's label, and what it says while a run is going.
 RUN, RUNNING = "Run controller", "Running…"
 #: The note added to the message when run-only sliders have moved since the last run.
@@ -234,7 +237,7 @@ class Panel:
     message : ``ipywidgets.HTML``: the last Readout's lines, warnings, or the error
     run_button : the **Run controller** :class:`RunButton` (None for a live panel)
     play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation);
-        ``frame_label`` says which sample the frame shows
+        ``frame_label`` says "frame i of n" and which sample it shows (the slider has no readout)
     trajectory, result, state : from the last Readout that was computed and drawn without an
         error (None, None, {} before the first); the images always show this Readout
     error : ``"Type: message"`` of the error the message shows, or None (the two always agree)
@@ -253,7 +256,10 @@ class Panel:
         self.name, self.title = name, title
         self.sliders, self.views, self.animation = sliders, list(views), animation
         self._compute, self._draw, self._static = compute, draw, static
-        self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width="100%")) for _ in self.views]
+        # side by side, each keeps its share of the notebook's width (never wrapped below)
+        widths = [view.figure.get_size_inches()[0] for view in self.views]
+        self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width=f"{100 * w / sum(widths):.2f}%"))
+                       for w in widths]
         self.output = self.images[0]
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
@@ -261,11 +267,13 @@ class Panel:
         self.play = self.frame = self._link = self.frame_label = self._frame_box = None
         if animation is not None:
             self.play = widgets.Play(min=0, max=0, value=0, interval=60, description="Play")
+            # no readout: the label beside it says "frame i of n" and the sample shown
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
+                                           readout=False,
                                            style={"description_width": LABEL_WIDTH},
                                            layout=widgets.Layout(width=SLIDER_WIDTH))
             self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
-            self.frame_label = widgets.HTML()  # the sample shown: t = kτ (sample k + 1 of N)
+            self.frame_label = widgets.HTML()  # frame i of n: t = kτ (sample k + 1 of N)
         self.trajectory = self.result = None
         self.state = {}
         self.error = None
@@ -284,11 +292,19 @@ class Panel:
         self._guard(self.run)
 
     def _box(self):
-        controls = [self._heading, *self.sliders.values()]
-        if self.run_button is not None:
-            controls.append(self.run_button)
-        if self.play is not None:
-            self._frame_box = widgets.HBox([self.play, self.frame, self.frame_label])
+        controls = [self._heading]
+        sliders = list(self.sliders.values())
+        self._columns = []
+        if len(sliders) > ONE_COLUMN:
+            half = (len(sliders) + 1) // 2
+            self._columns = [widgets.VBox(sliders[:half]), widgets.VBox(sliders[half:])]
+            controls.append(widgets.HBox(self._columns))
+            self._columns.append(controls[-1])
+        else:
+            controls += sliders
+        actions = [part for part in (self.run_button, self.play, self.frame, self.frame_label) if part is not None]
+        if actions:
+            self._frame_box = widgets.HBox(actions, layout=widgets.Layout(align_items="center"))
             controls.append(self._frame_box)
         self._image_box = widgets.HBox(self.images)
         box = widgets.VBox([*controls, self.message, self._image_box])
@@ -416,7 +432,9 @@ class Panel:
             start = time.perf_counter()
             self.animation.show(int(i))
             self.images[0].value = self.views[0].png()
-            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
+            for view in self.animation.cursor_views:  # the time plots mark the frame
+                self.images[self.views.index(view)].value = view.png()
+            self.frame_label.value = self.animation.frame_title()
             self.timings["frame"] = time.perf_counter() - start
         finally:
             self._lock.release()
@@ -519,7 +537,7 @@ class Panel:
         try:
             self.play.max = self.frame.max = last
             self.play.value = self.frame.value = last
-            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
+            self.frame_label.value = self.animation.frame_title()
         finally:
             self._quiet = False
 
@@ -534,7 +552,8 @@ class Panel:
         self.closed = True
         with self._lock:
             parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
-                     self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget]
+                     self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget,
+                     *self._columns]
             for part in parts:
                 if part is None:
                     continue
