@@ -115,9 +115,9 @@ def test_idkm_panel_splits_the_requested_velocity(ok, drive):
     assert state["realised"] == pytest.approx((u @ v) * u)
     assert state["discarded"] == pytest.approx(v - (u @ v) * u)
     assert state["discarded"][2] == pytest.approx(0.9)  # all of vz is discarded
-    requested, realised, discarded = [text for text in panel.views[0].ax.texts if hasattr(text, "arrow_patch")]
-    (vz,) = [text for text in panel.views[0].ax.texts if not hasattr(text, "arrow_patch")]
-    assert "+0.90 m/s: out of the plane" in vz.get_text()  # v_z, which no arrow in the plane can show
+    requested, realised, discarded = panel.views[0].ax.texts
+    legend = [text.get_text() for text in panel.views[0].ax.get_legend().get_texts()]
+    assert "⊥ the plane: not drawn" in legend[0]  # v_z, which no arrow in the plane can show
     assert np.subtract(realised.xy, realised.xyann) == pytest.approx(((u @ v) * u)[:2])
     assert np.array(requested.xy) == pytest.approx(np.array(discarded.xy))  # realised + discarded = v
 

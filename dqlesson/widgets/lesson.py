@@ -248,17 +248,14 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     zero = np.zeros(3)
     arrows = {
         "v": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REQUESTED,
-                                         label="requested v (xy part)"),
+                                         label="requested v (xy part; v$_z$ ⊥ the plane: not drawn)"),
         "realised": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REALISED,
                                                 label="realised J J⁺ v"),
         "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED,
                                                  label="discarded (I − J J⁺) v", ls="--"),
     }
-    _legend_below(view.ax)
-    # v_z is perpendicular to the drawing: said in it, as a number that follows the slider
-    out_of_plane = view.ax.text(0.02, 0.97, "", transform=view.ax.transAxes, va="top", ha="left",
-                                color=drawing.REQUESTED, fontsize=drawing.views.MIN_FONT_SIZE)
-    view.animate(*artist.artists, *arrows.values(), out_of_plane)
+    _legend_below(view.ax)  # it says that v_z, perpendicular to the drawing, is not drawn
+    view.animate(*artist.artists, *arrows.values())
 
     def compute(values):
         theta_ = _joints(values, robot)
@@ -281,7 +278,6 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
         drawing.move_arrow(arrows["realised"], state["position"], state["realised"])
         # the discarded part starts where the realised one ends: together they make v
         drawing.move_arrow(arrows["discarded"], state["position"] + state["realised"], state["discarded"])
-        out_of_plane.set_text(f"v$_z$ = {state['v'][2]:+.2f} m/s: out of the plane,\nnot drawn (discarded)")
 
     return Panel("idkm", "Inverse differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 

@@ -224,6 +224,10 @@ class Server:
             self._log_file = None
 
 
+#: The folder of the course's Voilà configuration (tools/voila/voila.py).
+VOILA_CONFIG = Path(__file__).resolve().parents[2] / "tools" / "voila"
+
+
 def _command(kind: str, port: int, token: str, root_dir: Path, base: Path) -> list[str]:
     py = sys.executable
     if kind == "voila":  # root_dir is the notebook file here
@@ -231,9 +235,9 @@ def _command(kind: str, port: int, token: str, root_dir: Path, base: Path) -> li
             py, "-m", "voila", str(root_dir), "--no-browser",
             f"--port={port}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
             f"--Voila.token={token}", "--show_tracebacks=True",
-            # Notebook 7's Lab extension fails to load inside Voilà 0.5.13 (console error
-            # RUNTIME-012, voila-dashboards/voila#1514); it adds nothing to a dashboard.
-            "--VoilaConfiguration.extension_denylist=@jupyter-notebook/lab-extension",
+            # the course's configuration, as the README's command uses it: cells tagged
+            # voila-hide left out; Notebook 7's Lab extension (fails inside Voilà 0.5.13) not loaded
+            f"--Voila.config_file_paths={VOILA_CONFIG}",
         ]  # fmt: skip
     app = {"lab": "LabApp", "notebook": "JupyterNotebookApp"}[kind]
     return [

@@ -65,15 +65,24 @@ BROKEN_CELLS = [
 ]
 
 
+#: A notebook with cells an app user cannot use, tagged voila-hide (markdown and code).
+VOILA_HIDE_CELLS = [
+    ("**Exercise** — replace None with your answer and run the cell.", ["voila-hide"], "markdown"),
+    ('print("HIDDEN-CODE-" + "OUTPUT")', ["voila-hide"]),
+    'print("SHOWN-" + "OUTPUT")',
+]
+
+
 def write_notebook(path, cells):
-    """Write a notebook of code cells; a cell is its source or (source, tags)."""
+    """Write a notebook; a cell is its source or (source, tags) (code) or (source, tags, "markdown")."""
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {
         "name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python",
     }  # fmt: skip
     for cell in cells:
-        src, tags = (cell, []) if isinstance(cell, str) else cell
-        nb.cells.append(nbformat.v4.new_code_cell(src, metadata={"tags": tags} if tags else {}))
+        src, tags, kind = (cell, [], "code") if isinstance(cell, str) else (*cell, "code")[:3]
+        new = nbformat.v4.new_markdown_cell if kind == "markdown" else nbformat.v4.new_code_cell
+        nb.cells.append(new(src, metadata={"tags": tags} if tags else {}))
     nbformat.write(nb, path)
     return path
 
@@ -84,6 +93,7 @@ def demo_root(tmp_path_factory):
     (root / "demo").mkdir()
     write_notebook(root / "demo" / "widget_demo.ipynb", [DEMO_CELL])
     write_notebook(root / "demo" / "broken_demo.ipynb", BROKEN_CELLS)
+    write_notebook(root / "demo" / "voila_hide_demo.ipynb", VOILA_HIDE_CELLS)
     return root
 
 
@@ -138,6 +148,17 @@ def test_voila_slider_and_button_redraw(voila_server, demo_root, page, tmp_path)
     wait_for_img_change(img, second)
     screenshot(page, tmp_path, "voila-2-after-slider-and-click")
     assert_no_error_outputs(page)
+
+
+def test_voila_leaves_out_cells_tagged_voila_hide(voila_server, demo_root, page, tmp_path):
+    """The course's Voilà configuration (tools/voila/voila.py, the README's command): a cell
+    tagged voila-hide is neither shown nor run; the others are."""
+    server = voila_server(demo_root / "demo" / "voila_hide_demo.ipynb")
+    open_voila(page, server)
+    page.get_by_text("SHOWN-OUTPUT").wait_for()
+    text = page.locator("body").inner_text()
+    screenshot(page, tmp_path, "voila-hide")
+    assert "replace None" not in text and "HIDDEN-CODE-OUTPUT" not in text
 
 
 def test_notebook7_opens_runs_and_shows_widget(jupyter_server, demo_root, page, tmp_path):

@@ -139,9 +139,12 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     print()
     report("Voilà", "closed-loop Run controller → new error plot",
            runs_to_image(closed, closed_img, "η [1/s]", (50, 800, 60)))
-    closed.get_by_text("Converged in").wait_for()
+    closed.get_by_text("Stopped after").first.wait_for()
     screenshot(page, tmp_path, "voila-2-after-slider-and-run", show=closed)
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
+    # the app shows what an app user can use: no exercise to type into (cells tagged voila-hide;
+    # the mechanism itself is tested on a fixture notebook in test_harness.py)
+    assert "replace None" not in page.locator("body").inner_text()
 
 
 def test_notebook7_lesson_renders_widgets(notebook7_server, page, tmp_path):
