@@ -133,3 +133,68 @@ def test_close_frees_the_figure():
     view.png()
     view.close()
     assert view.figure is None and not view._backgrounds and not view._tiles
+
+
+# ---------------------------------------------------------------------- readable when projected
+#: JupyterLab's text size [px] (--jp-content-font-size1): a panel's text is at least this.
+NOTEBOOK_TEXT_PX = 14
+
+
+def texts_in_pixels(view):
+    """(text, height in px) of every visible, non-empty text a view's figure draws, tick labels included."""
+    from matplotlib.text import Text
+
+    view.png()
+    dpi = view.figure.dpi
+    return [(t.get_text(), t.get_fontsize() * dpi / 72) for t in view.figure.findobj(Text)
+            if t.get_visible() and t.get_text().strip() and t.figure is not None]
+
+
+@pytest.mark.parametrize("make", ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel",
+                                  "closed_loop_panel", "singularity_panel", "redundancy_panel"])
+def test_every_text_of_a_panel_is_at_least_the_notebooks_size(make):
+    panel = getattr(widgets, make)()
+    for view in panel.views:
+        small = [(text, round(px, 1)) for text, px in texts_in_pixels(view) if px < NOTEBOOK_TEXT_PX]
+        assert small == [], small
+        ticks = [label for ax in view.figure.axes for label in ax.get_xticklabels() + ax.get_yticklabels()]
+        assert ticks and all(t.get_fontsize() * view.figure.dpi / 72 >= NOTEBOOK_TEXT_PX for t in ticks)
+
+
+def test_one_scale_makes_every_panel_larger_pictures_and_text_alike():
+    before = widgets.closed_loop_panel()
+    previous = widgets.set_scale(1.5)
+    try:
+        scaled = widgets.closed_loop_panel()
+    finally:
+        widgets.set_scale(previous)
+    for small, large in zip(before.images, scaled.images):
+        width = lambda image: PIL.Image.open(io.BytesIO(bytes(image.value))).width  # noqa: E731
+        assert width(large) == pytest.approx(1.5 * width(small), abs=2)
+    assert min(px for _, px in texts_in_pixels(scaled.views[1])) >= 1.5 * NOTEBOOK_TEXT_PX
+    with pytest.raises(ValueError, match=r"scale is a number in \[0.5, 4\]"):
+        widgets.set_scale(0)
+
+
+def test_the_scale_comes_from_the_environment_too():
+    code = "from dqlesson import widgets; print(widgets.get_scale(), widgets.closed_loop_panel().views[0].dpi)"
+    env = {**__import__("os").environ, "DQLESSON_SCALE": "1.5"}
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                          check=True).stdout == "1.5 150.0\n"
+    env["DQLESSON_SCALE"] = "huge"
+    failed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert failed.returncode != 0 and "DQLESSON_SCALE = 'huge'" in failed.stderr
+
+
+def test_every_plot_function_takes_its_data_then_ax_then_keywords():
+    import inspect
+
+    for name in drawing.__all__:
+        if not name.startswith("plot_"):
+            continue
+        parameters = list(inspect.signature(getattr(drawing, name)).parameters.values())
+        names = [p.name for p in parameters]
+        assert "ax" in names and "axes" not in names, name
+        ax = names.index("ax")
+        assert parameters[ax].default is None and ax > 0, name  # the data come first
+        assert all(p.kind is p.KEYWORD_ONLY for p in parameters[ax + 1:]), name

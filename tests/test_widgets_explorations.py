@@ -67,3 +67,66 @@ def test_redundancy_panel_uses_the_chosen_posture(ok, drive):
     assert panel.result.converged.all() and "null-space" in panel.message.value
     with pytest.raises(ValueError, match="start must have 3 value"):
         widgets.redundancy_panel(start=(0.1, 0.2))
+
+
+# ---------------------------------------------------------------------- the same settings, the same picture
+def legend_matches_lines(ax):
+    """Every entry of the axes' legend has the colour of the lines it names."""
+    from matplotlib.colors import to_rgba
+
+    legend = ax.get_legend()
+    if legend is None:
+        return
+    for handle, text in zip(legend.legend_handles, legend.get_texts()):
+        lines = [line for line in ax.lines if line.get_label() == text.get_text()]
+        if hasattr(handle, "get_color") and lines:
+            assert {to_rgba(line.get_color()) for line in lines} == {to_rgba(handle.get_color())}, text.get_text()
+
+
+def test_pressing_run_again_gives_the_same_picture_and_legends_name_the_lines_colours(ok):
+    from dqlesson import drawing
+
+    panel = ok(widgets.singularity_panel())
+    first = bytes(panel.output.value)
+    for _ in range(3):
+        panel.run_button.click()
+        assert bytes(panel.output.value) == first  # no colour cycle: run 0 red, run 1 blue, every time
+    for ax in panel.figure.axes:
+        legend_matches_lines(ax)
+    paths = [line for line in panel.figure.axes[0].lines if line.get_label() in ("pseudo-inverse", "damped")]
+    assert [line.get_color() for line in paths] == [drawing.run_color(0), drawing.run_color(1)]
+    errors = [line.get_color() for line in panel.figure.axes[1].lines if not line.get_label().startswith("_")]
+    assert errors == [drawing.run_color(0), drawing.run_color(1)]  # the same runs, the same colours in every plot
+
+
+def test_the_gain_panel_draws_its_curve_in_one_colour(ok, gain_panel):
+    gain_panel.sliders["eta"].value, gain_panel.sliders["tau"].value = 300.0, lesson.TAU
+    gain_panel.run_button.click()
+    first = bytes(gain_panel.output.value)
+    gain_panel.run_button.click()
+    gain_panel.run_button.click()
+    assert bytes(gain_panel.output.value) == first
+    for ax in gain_panel.figure.axes:
+        legend_matches_lines(ax)
+
+
+def test_a_tiny_sampling_time_is_called_slow_not_unstable(ok, drive, gain_panel):
+    drive(gain_panel, eta=10.0, tau=1e-4)  # ητ = 0.001: each step closes 0.1 % of the error
+    text = gain_panel.message.value
+    assert "did not stop within" in text and "each step closes only about 0.1 %" in text
+    assert "reach" not in text and "smaller η" not in text
+
+
+@pytest.mark.parametrize("distance", [0.05, 0.1])
+def test_final_point_panel_runs_at_the_low_end_of_its_slider(ok, drive, distance):
+    panel = drive(widgets.final_point_panel(), distance=distance)
+    assert panel.result.distance == distance and panel.result.offset.shape == (lesson.ANGLE_GRID_POINTS,) * 2
+
+
+def test_the_final_point_map_in_batches_is_the_map_in_one_batch():
+    from dqlesson import explorations
+    from dqlesson.widgets.explorations import ANGLES, _final_point_map
+
+    whole, parts = explorations.final_point_map(ANGLES, ANGLES, distance=0.8), _final_point_map(0.8)
+    for name in ("offset", "iterations", "converged", "phi", "theta0"):
+        np.testing.assert_array_equal(getattr(parts, name), getattr(whole, name), err_msg=name)

@@ -352,3 +352,68 @@ def test_a_panel_always_displays_its_controls_and_its_error(settings):
     assert "application/vnd.jupyter.widget-view+json" in bundle and panel.summary() == bundle["text/plain"]
     assert "Error" in bundle["text/plain"] and base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
     assert panel.run_button in list(descendants(panel.widget)) and panel.message in panel.widget.children
+
+
+# ---------------------------------------------------------------------- a student's robot
+class NoReach:
+    """A robot as a student may write it: fkm and Jacobian, no reach or nearest_reachable_point."""
+
+    dof = 2
+
+    def __init__(self):
+        self.robot = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
+
+    def fkm(self, theta):
+        return self.robot.fkm(theta)
+
+    def translation_jacobian(self, theta):
+        return self.robot.translation_jacobian(theta)
+
+    def joint_positions(self, theta):
+        return self.robot.joint_positions(theta)
+
+
+class Exits(TwoDofPlanarRobot):
+    """A student's robot whose fkm ends the program (exit() left in a method)."""
+
+    def fkm(self, theta):
+        raise SystemExit("bye")
+
+
+def test_a_student_robot_without_reach_gets_the_panel_to_say_what_is_missing():
+    panel = widgets.closed_loop_panel(NoReach())  # returns a panel, raises nothing
+    assert panel.error.startswith("TypeError: NoReach has no reach") and "nearest_reachable_point" in panel.error
+    assert "Subclass" in panel.message.value and panel.trajectory is None
+
+
+def test_a_student_robot_raising_system_exit_is_shown_in_the_panel():
+    panel = widgets.closed_loop_panel(Exits(*lesson.HOMEWORK_LENGTHS), theta0=lesson.HOMEWORK_THETA0,
+                                      td=lesson.HOMEWORK_TD)
+    assert panel.error is not None and "SystemExit" in panel.error and "bye" in panel.error
+    panel.run_button.click()  # again: still shown, nothing escapes
+    assert "SystemExit" in panel.message.value
+
+
+def test_a_run_too_slow_to_settle_is_not_blamed_on_eta_or_the_target(ok):
+    panel = ok(widgets.closed_loop_panel(tau=1e-4, max_iterations=200, eta=10.0))  # ητ = 0.001
+    text = panel.message.value
+    assert "still approaching" in text and "a larger η" in text and "smaller η" not in text
+
+
+# ---------------------------------------------------------------------- where the frame is
+def test_scrubbing_marks_the_frame_on_the_time_plots_and_the_label_counts_frames(ok):
+    panel = ok(widgets.closed_loop_panel())
+    run, (cursor,) = panel.trajectory, [line for view, line in panel.animation.cursors]
+    frames = panel.animation.frames
+    assert panel.frame.readout is False  # the label says which frame: no second count beside it
+    before = bytes(panel.images[1].value)
+    panel.frame.value = 10
+    ok(panel)
+    k = frames[10]
+    assert cursor.get_xdata()[0] == pytest.approx(run.time[k])
+    assert bytes(panel.images[1].value) != before  # the error plot was redrawn with its cursor
+    assert panel.frame_label.value == f"frame 11 of {len(frames)}: {drawing.sample_title(run, k)}"
+    open_loop = ok(widgets.open_loop_panel())
+    open_loop.frame.value = 0
+    assert [line.get_xdata()[0] for _, line in open_loop.animation.cursors] == [0.0, 0.0, 0.0]
+    assert open_loop.frame_label.value.startswith(f"frame 1 of {len(open_loop.animation.frames)}: t = 0.000 s")

@@ -260,7 +260,7 @@ class Panel:
         widths = [view.figure.get_size_inches()[0] for view in self.views]
         self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width=f"{100 * w / sum(widths):.2f}%"))
                        for w in widths]
-        self.output = self.images[0]
+        self.output = self.images[0] if self.images else None
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
         self.run_button = None if live else RunButton(description=RUN, button_style="primary")
