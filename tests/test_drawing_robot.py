@@ -63,3 +63,26 @@ def test_ikm_picture_beyond_the_reach_has_a_note_and_no_robot(lesson_robot):
     assert ax.get_title() == "by ty: no solution"
     assert "out of reach" in ax.texts[0].get_text()
     assert len(ax.lines) == 2  # the dotted ty line and the base
+
+
+def test_a_short_arrow_keeps_a_head_shorter_than_itself():
+    ax = Figure(dpi=100).add_subplot()
+    ax.set_xlim(-2, 2), ax.set_ylim(-2, 2)
+    robot = OneDofPlanarRobot(1.0)
+    long_arrow = drawing.plot_velocity_arrow(robot, 0.0, [0.0, 1.0, 0.0], ax)
+    short = drawing.plot_velocity_arrow(robot, 0.0, [0.0, 0.05, 0.0], ax)
+    start, tip = ax.transData.transform([short.xyann, short.xy])
+    length_pt = np.hypot(*(tip - start)) * 72 / ax.figure.dpi
+    assert short.arrow_patch.get_mutation_scale() <= length_pt / 1.5 + 1e-9  # the head a third of it at most
+    assert long_arrow.arrow_patch.get_mutation_scale() == drawing.robot.ARROW_HEAD  # a long one keeps its head
+    drawing.move_arrow(short, (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    assert short.arrow_patch.get_mutation_scale() == drawing.robot.ARROW_HEAD
+
+
+def test_robot_artist_owns_its_lines():
+    ax = Figure().add_subplot()
+    ax.plot([0, 1], [5, 5])  # something drawn before: the artist does not count lines
+    artist = drawing.RobotArtist(TwoDofPlanarRobot(1.0, 0.5), [0.0, 0.0], ax)
+    assert artist.links.get_xydata()[-1] == pytest.approx([1.5, 0.0])
+    assert artist.joints.get_xydata().tolist() == [[1.0, 0.0]] and artist.base.get_xydata().tolist() == [[0.0, 0.0]]
+    assert set(artist.artists) == {artist.links, artist.joints, artist.base, artist.end_effector}

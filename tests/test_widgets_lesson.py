@@ -417,3 +417,12 @@ def test_scrubbing_marks_the_frame_on_the_time_plots_and_the_label_counts_frames
     open_loop.frame.value = 0
     assert [line.get_xdata()[0] for _, line in open_loop.animation.cursors] == [0.0, 0.0, 0.0]
     assert open_loop.frame_label.value.startswith(f"frame 1 of {len(open_loop.animation.frames)}: t = 0.000 s")
+
+
+@pytest.mark.parametrize("make", ["dkm_panel", "idkm_panel", "open_loop_panel"])
+def test_robot_legends_sit_below_the_robot_never_over_its_arrows(ok, make):
+    panel = ok(getattr(widgets, make)())
+    ax = panel.views[0].ax
+    renderer = panel.figure.canvas.get_renderer()
+    legend, axes_box = ax.get_legend().get_window_extent(renderer), ax.get_window_extent(renderer)
+    assert legend.y1 <= axes_box.y0 + 1  # wherever the arm points, the legend is outside the plot

@@ -45,7 +45,9 @@ def plot_gain_sampling_map(gain_map, ax=None, *, point=None):
     ax.set(xscale="log", yscale="log", xlim=(eta[0], eta[1]), ylim=(gain_map.tau.min(), gain_map.tau.max()),
            xlabel=r"gain $\eta$ [1/s]", ylabel=r"sampling time $\tau$ [s]",
            title="grey: not converged in %d steps" % gain_map.max_iterations)
-    ax.legend(loc="lower left", framealpha=0.8)
+    # below the map (inside it the legend would hide cells), on the map's grey: the lines are white
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncols=3, facecolor="0.55", framealpha=1.0,
+              edgecolor="none", columnspacing=1.0, handlelength=1.6)
     return ax
 
 
@@ -116,6 +118,6 @@ def plot_joint_paths(paths, ax=None, *, labels=()):
         line, = ax.plot(path[:, 0], path[:, 1], "-", lw=2, color=run_color(b), label=label)
         ax.plot(path[0, 0], path[0, 1], "s", ms=7, color=line.get_color())
         ax.plot(path[-1, 0], path[-1, 1], "o", ms=8, mfc="white", color=line.get_color())
-    if len(paths) and any(labels):
-        ax.legend(loc="upper right")
+    if len(paths) and any(labels):  # below the map, which it would otherwise hide part of
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncols=len(paths), frameon=False)
     return ax

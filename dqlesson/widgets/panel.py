@@ -58,6 +58,8 @@ __all__ = ["Panel", "Readout", "slider", "RunButton"]
 
 #: Width of the sliders' labels and of a slider with its label.
 LABEL_WIDTH, SLIDER_WIDTH = "110px", "440px"
+#: Width of the frame slider, which shares a row with Run controller, ▶ and its label.
+FRAME_WIDTH = "260px"
 #: A panel with more sliders than this sets them in two columns (so that a closed-loop panel
 #: with its figures fits a 768-px-tall projector).
 ONE_COLUMN = 3
@@ -270,8 +272,8 @@ class Panel:
             # no readout: the label beside it says "frame i of n" and the sample shown
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
                                            readout=False,
-                                           style={"description_width": LABEL_WIDTH},
-                                           layout=widgets.Layout(width=SLIDER_WIDTH))
+                                           style={"description_width": "auto"},
+                                           layout=widgets.Layout(width=FRAME_WIDTH))
             self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
             self.frame_label = widgets.HTML()  # frame i of n: t = kτ (sample k + 1 of N)
         self.trajectory = self.result = None

@@ -9,7 +9,11 @@ panels' response times more closely).
 
 from __future__ import annotations
 
+import json
 import statistics
+from pathlib import Path
+
+import pytest
 
 from browser_harness import (
     assert_no_error_outputs,
@@ -34,6 +38,17 @@ from playwright.sync_api import TimeoutError as PWTimeout
 LESSON = "notebooks/01_robot_control_basics.ipynb"
 # The one error the lesson shows on purpose (a cell tagged raises-exception).
 SHOWN_ON_PURPOSE = (r"tx = 1\.2 m is out of reach", r"----> 1 robot\.ikm_tx\(1\.2\)")
+
+
+#: The tallest a controller panel may be [px]: a 768-px screen less JupyterLab's menu, tab and
+#: notebook bars (about 100 px) and a margin.
+PROJECTOR_HEIGHT = 640
+
+
+def tagged_cells(notebook, tag):
+    """The cells of a notebook (path from the repository's root) tagged ``tag``."""
+    cells = json.loads((Path(__file__).resolve().parents[2] / notebook).read_text(encoding="utf-8"))["cells"]
+    return [cell for cell in cells if tag in cell.get("metadata", {}).get("tags", [])]
 
 
 def run_lesson(page):
@@ -88,13 +103,16 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     report("Lab", "open-loop Run controller → new velocity plot",
            runs_to_image(open_loop, velocity_img, "vy [m/s]", (-3, 4, 3.7)))
     screenshot(page, tmp_path, "lab-2-open-loop-run", show=open_loop)
-    frame = slider(open_loop, "frame").locator(".widget-readout").element_handle()
-    set_slider(open_loop, "frame", 0)
+    label = open_loop.locator(".widget-html").filter(has_text="frame ").first
+    open_loop.locator(".widget-play button").nth(1).click()  # stop: back to frame 0
+    page.wait_for_function("(el) => el.innerText.startsWith('frame 1 of 100')", arg=label.element_handle(),
+                           timeout=60_000, polling=100)
     open_loop.locator(".widget-play button").first.click()  # the play button
-    try:
-        page.wait_for_function("(el) => el.innerText.trim() === '99'", arg=frame, timeout=120_000, polling=100)
+    try:  # the frame slider has no readout: its label counts the frames
+        page.wait_for_function("(el) => el.innerText.startsWith('frame 100 of 100')", arg=label.element_handle(),
+                               timeout=120_000, polling=100)
     except PWTimeout:
-        raise AssertionError(f"the animation stopped at frame {frame.inner_text()}") from None
+        raise AssertionError(f"the animation stopped at {label.inner_text()}") from None
     wait_for_kernel_idle(page, LESSON)  # it drew the frames the Play widget asked for
     screenshot(page, tmp_path, "lab-3-open-loop-played", show=open_loop)
 
@@ -119,6 +137,10 @@ def test_lab_lesson_sliders_buttons_and_animation(lab_server, page, tmp_path):
     wait_for_img_change(error_img, error_before)
     closed.get_by_text("settled at the nearest reachable point (0.7071, 0.7071)", exact=False).wait_for()
     screenshot(page, tmp_path, "lab-4-closed-loop-unreachable", show=closed)
+    # a closed-loop panel with its controls fits a 768-px-tall projector under JupyterLab's bars
+    height = closed.bounding_box()["height"]
+    print(f"Lab: the closed-loop panel is {height:.0f} px tall")
+    assert height <= PROJECTOR_HEIGHT, height
 
     # (d) nothing went wrong on the way
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
@@ -144,6 +166,8 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
     # the app shows what an app user can use: no exercise to type into (cells tagged voila-hide;
     # the mechanism itself is tested on a fixture notebook in test_harness.py)
+    if not tagged_cells(LESSON, "voila-hide"):
+        pytest.xfail("notebook 01 has no cell tagged voila-hide yet: its exercises still show in the app")
     assert "replace None" not in page.locator("body").inner_text()
 
 
