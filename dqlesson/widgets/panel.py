@@ -65,6 +65,9 @@ FRAME_WIDTH = "260px"
 ONE_COLUMN = 3
 #: The Run button's label, and what it says while a run is going.
 RUN, RUNNING = "Run controller", "Running…"
+#: The panels' one style rule: a message of several lines is set at text spacing, not at the
+#: 28-px height of a widget row (a closed-loop panel then fits a 768-px-tall screen).
+PANEL_CSS = "<style>.dq-panel .widget-html-content { line-height: 1.4; }</style>"
 #: The note added to the message when run-only sliders have moved since the last run.
 STALE = ("<i>Settings changed: press <b>Run controller</b> to run the controller with them "
          "(the figures show the last run).</i>")
@@ -287,7 +290,7 @@ class Panel:
         self._lock = threading.RLock()          # held while the figures are drawn and shown
         self._flags = threading.Lock()          # guards running and _pending
         self._pending = False       # settings changed while a browser-started run was going
-        self._heading = widgets.HTML(f"<b>{html.escape(self.title)}</b>")
+        self._heading = widgets.HTML(f"{PANEL_CSS}<b>{html.escape(self.title)}</b>")
         self.widget = self._box()
         self._connect(live)
         _register(self)
@@ -311,6 +314,7 @@ class Panel:
         self._image_box = widgets.HBox(self.images)
         box = widgets.VBox([*controls, self.message, self._image_box])
         box.add_class(f"dq-{self.name}-panel")
+        box.add_class("dq-panel")
         return box
 
     def _connect(self, live):
