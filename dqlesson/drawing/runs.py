@@ -34,6 +34,8 @@ __all__ = ["plot_velocities", "plot_error", "plot_error_norm", "plot_joint_offse
 LOG_FLOOR = 1e-16
 #: The end effector's path: a thin purple line.
 PATH_STYLE = dict(color="tab:purple", lw=1, alpha=0.8, label="end-effector path")
+#: The error of a run, in every figure and panel that draws one run's error.
+ERROR_COLOR = TARGET
 #: The target: a blue 'x'.
 TARGET_STYLE = dict(color=TARGET, ms=11, mew=2.5, label="target")
 
@@ -142,7 +144,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
     (ax,) = new_axes(ax, figsize=(5.5, 3.8))
     time, norm = trajectory.time, trajectory.error_norm
     shown = _on_log_axis if log else np.asarray
-    ax.plot(time, shown(norm), "-", color=TARGET, lw=2, label=r"error $\|\tilde{t}\| = \|t - t_d\|$")
+    ax.plot(time, shown(norm), "-", color=ERROR_COLOR, lw=2, label=r"error $\|\tilde{t}\| = \|t - t_d\|$")
     start, measured, distances = norm[0], [norm], False
     if robot is not None:
         nearest = robot.nearest_reachable_point(trajectory.td)
@@ -185,10 +187,11 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
 
 def plot_error_norm(trajectory, ax=None, *, label=None, title=None, ylim=None, color=None):
     """‖t − td‖ against the step k (log y on whole decades, or ``ylim``), ``label`` in a legend,
-    in ``color`` (default ``run_color(0)``: the same colour for every run). Returns the axes."""
+    in ``color`` (default ``ERROR_COLOR``, as :func:`plot_error`: the same colour for every run).
+    Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 3.2))
     steps = np.arange(trajectory.iterations)
-    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), color=run_color(0) if color is None else color,
+    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), color=ERROR_COLOR if color is None else color,
                 label=label)
     ax.set_xlim(0, time_limit(max(trajectory.iterations - 1, 1)))
     ax.set_ylim(*(decades(trajectory.error_norm) if ylim is None else ylim))

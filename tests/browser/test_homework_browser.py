@@ -32,7 +32,7 @@ def test_lab_solution_closed_loop_panel_target_out_of_reach(lab_server, page, tm
     assert closed.count() == 1
     robot_img, error_img = closed.locator(".widget-image").nth(0), closed.locator(".widget-image").nth(1)
     robot_before, error_before = wait_for_img(robot_img), wait_for_img(error_img)
-    closed.get_by_text("Converged in").wait_for()  # the default run, target (0, 2) at the reach
+    closed.get_by_text("(the stopping rule held), at the target", exact=False).wait_for()  # target (0, 2) at the reach
     screenshot(page, tmp_path, "lab-1-solution-panel-defaults", show=closed)
 
     set_slider(closed, "ty [m]", 2.5)
