@@ -1,8 +1,9 @@
 r"""Drawing: robots, velocity arrows, runs, the explorations' maps, off-screen figure views.
 
 The only part of the package that imports matplotlib, and only when something is drawn
-(importing :mod:`dqlesson.drawing` imports no matplotlib). Every ``plot_*`` function takes
-``ax=None`` (a new pyplot figure then) and returns what it drew. Positions come from
+(importing :mod:`dqlesson.drawing` imports no matplotlib). Every ``plot_*`` function is
+``plot_*(data, ax=None, *, options)`` — ``ax`` one axes or, for a figure of several plots, a
+sequence of them (None: a new pyplot figure) — and returns what it drew in (the axes). Positions come from
 ``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
 kinematics.
 

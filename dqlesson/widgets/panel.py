@@ -232,7 +232,11 @@ class Panel:
         ``views[0]``; each run is shown in it, with Play/frame widgets to scrub through it
 
     The panel computes and draws once on construction; whatever that first run does (an
-    error included), the panel shows its controls and its message.
+    error included), the panel shows its controls and its message. Layout: more than
+    ``ONE_COLUMN`` sliders go in two columns; Run controller, ▶ and the frame slider share one
+    row; the images sit side by side, each keeping its share of the notebook's width (so a
+    controller panel fits a 768-px-tall screen). Only the package's own warnings reach the
+    message (a raw numpy "overflow" does not; neither does a warning of another thread or cell).
 
     Attributes
     ----------
