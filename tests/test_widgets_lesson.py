@@ -426,3 +426,10 @@ def test_robot_legends_sit_below_the_robot_never_over_its_arrows(ok, make):
     renderer = panel.figure.canvas.get_renderer()
     legend, axes_box = ax.get_legend().get_window_extent(renderer), ax.get_window_extent(renderer)
     assert legend.y1 <= axes_box.y0 + 1  # wherever the arm points, the legend is outside the plot
+
+
+def test_no_raw_numpy_warning_reaches_the_message(drive):
+    """Notebook 01's run at η = 1000 towards (2, 2): ητ|t_d|/l1 = 2.8 > 2, the joint speeds overflow."""
+    panel = drive(widgets.closed_loop_panel(), tx=2.0, ty=2.0, eta=1000.0)
+    assert "encountered" not in panel.message.value and "overflow" not in panel.message.value
+    assert "Did not settle" in panel.message.value or "blew up" in panel.message.value

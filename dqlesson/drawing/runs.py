@@ -164,7 +164,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
         rate, radius = approach_rate(robot, trajectory.td, trajectory.eta) if robot is not None \
             else (trajectory.eta, None)
         steps = np.arange(trajectory.iterations)
-        with np.errstate(under="ignore"):
+        with np.errstate(under="ignore", over="ignore"):  # a diverging prediction leaves the axis at inf
             prediction = start * np.abs(1 - rate * trajectory.tau) ** steps
         ax.plot(time, shown(prediction), "--", color="black", lw=1.2,
                 label=_prediction_label(robot, radius))
