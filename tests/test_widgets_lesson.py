@@ -433,3 +433,15 @@ def test_no_raw_numpy_warning_reaches_the_message(drive):
     panel = drive(widgets.closed_loop_panel(), tx=2.0, ty=2.0, eta=1000.0)
     assert "encountered" not in panel.message.value and "overflow" not in panel.message.value
     assert "Did not settle" in panel.message.value or "blew up" in panel.message.value
+
+
+def test_readouts_print_numbers_not_numpy(drive):
+    dkm = drive(widgets.dkm_panel(), theta1=0.0)
+    assert "J<sub>t</sub>(θ) = (0.0000, 1.0000, 0.0000)<sup>T</sup> m/rad" in dkm.message.value
+    assert "[[" not in dkm.message.value
+    ikm = drive(widgets.ikm_panel(), tx=1.0, ty=0.0)  # at the reach by x both solutions are θ1 = 0
+    assert "θ1 = arccos(tx / l1) = 0.0000 rad" in ikm.message.value and "-0.0000" not in ikm.message.value
+    assert "the two solutions coincide here" in ikm.message.value
+    redundancy = drive(widgets.redundancy_panel())
+    assert "reference (0." in redundancy.message.value and "yours (" in redundancy.message.value
+    assert "[" not in redundancy.message.value

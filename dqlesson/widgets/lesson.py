@@ -103,8 +103,19 @@ def _joints(values, robot, suffix=""):
     return np.array([values[f"theta{i}{suffix}"] for i in range(1, robot.dof + 1)])
 
 
-def _vector(values):
-    return "(" + ", ".join(f"{v:.4f}" for v in values) + ")"
+def _number(value, decimals=4):
+    """A readout's number: ``decimals`` places, and never "-0.0000" (a negative that rounds to 0).
+
+    >>> _number(-1e-9), _number(-0.5)
+    ('0.0000', '-0.5000')
+    """
+    text = f"{value:.{decimals}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
+def _vector(values, decimals=4):
+    """Numbers as a tuple, ``(0.1600, -0.7800)`` (plain text: also what closed_loop_report prints)."""
+    return "(" + ", ".join(_number(v, decimals) for v in values) + ")"
 
 
 def _run_summary(robot, limits):
@@ -172,8 +183,11 @@ def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_T
             return None, (f"<span style='color:#b00020'>by {name} = {value:g} m: no solution — "
                           f"{html.escape(str(exc))}</span>")
         t = robot.joint_positions(theta)[-1]
-        return (theta, other), (f"by {name} = {value:g} m: θ1 = {drawing.IKM_FORMULA[name]} = {theta:.4f} rad → "
-                                f"t = {_vector(t)} m; the other solution, θ1 = {other:.4f} rad, gives the same {name}")
+        solution = (f"by {name} = {value:g} m: θ1 = {drawing.IKM_FORMULA[name]} = {_number(theta)} rad → "
+                    f"t = {_vector(t)} m; ")
+        if _number(theta) == _number(other):  # at the reach the two solutions are one
+            return (theta, other), solution + "the two solutions coincide here (the arm along that axis)"
+        return (theta, other), solution + f"the other solution, θ1 = {_number(other)} rad, gives the same {name}"
 
     def compute(values):
         solved = {name: solve(name, values[name]) for name in ("tx", "ty")}
@@ -216,7 +230,8 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
         J = np.asarray(robot.translation_jacobian(theta_), dtype=float)
         t_dot = J @ theta_dot_  # the lesson's ṫ = J θ̇, shown as it is written
         return Readout(
-            [f"J<sub>t</sub>(θ) = {html.escape(np.array2string(J.T, precision=4))}<sup>T</sup>",
+            ["J<sub>t</sub>(θ) = " + " ".join(f"{_vector(column)}<sup>T</sup>" for column in J.T)
+             + (" (one column per joint)" if J.shape[1] > 1 else "") + " m/rad",
              f"ṫ = J<sub>t</sub> θ̇ = {_vector(t_dot)} m/s, ‖ṫ‖ = {np.linalg.norm(t_dot):.4f} m/s"],
             state={"theta": theta_, "theta_dot": theta_dot_, "jacobian": J, "t_dot": t_dot,
                    "position": robot.joint_positions(theta_)[-1]})
