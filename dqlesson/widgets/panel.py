@@ -37,6 +37,7 @@ How a panel keeps up with a student:
 from __future__ import annotations
 
 import base64
+import contextlib
 import dataclasses
 import html
 import math
@@ -50,14 +51,23 @@ from typing import Any, Callable
 import ipywidgets as widgets
 
 from .. import drawing
+from . import _compat
 from ..argcheck import check_real
 
 __all__ = ["Panel", "Readout", "slider", "RunButton"]
 
 #: Width of the sliders' labels and of a slider with its label.
-LABEL_WIDTH, SLIDER_WIDTH = "110px", "460px"
+LABEL_WIDTH, SLIDER_WIDTH = "110px", "440px"
+#: Width of the frame slider, which shares a row with Run controller, ▶ and its label.
+FRAME_WIDTH = "260px"
+#: A panel with more sliders than this sets them in two columns (so that a closed-loop panel
+#: with its figures fits a 768-px-tall projector).
+ONE_COLUMN = 3
 #: The Run button's label, and what it says while a run is going.
 RUN, RUNNING = "Run controller", "Running…"
+#: The panels' one style rule: a message of several lines is set at text spacing, not at the
+#: 28-px height of a widget row (a closed-loop panel then fits a 768-px-tall screen).
+PANEL_CSS = "<style>.dq-panel .widget-html-content { line-height: 1.4; }</style>"
 #: The note added to the message when run-only sliders have moved since the last run.
 STALE = ("<i>Settings changed: press <b>Run controller</b> to run the controller with them "
          "(the figures show the last run).</i>")
@@ -103,43 +113,19 @@ class Readout:
 
 
 class RunButton(widgets.Button):
-    """The **Run controller** button. A click that comes from the browser calls ``on_browser_click``
-    (the panel starts a worker there); :meth:`click` from code runs the click handlers synchronously."""
-
-    on_browser_click: Callable[[], None] | None = None
-
-    def _handle_button_msg(self, _, content, buffers):
-        if content.get("event", "") == "click":
-            (self.on_browser_click or self.click)()
+    """The **Run controller** button: ``run_button.click()`` from code (a cell, a test, nbval)
+    runs the panel synchronously; a click in the browser (the kernel is then handling a widget
+    message, :func:`~dqlesson.widgets._compat.from_browser`) starts it in a worker thread."""
 
 
 # ---------------------------------------------------------------------- one panel per cell execution
 #: cell id -> (the request that last made panels there, weak references to those panels)
 _PANELS_OF_CELL: dict = {}
-#: ``warnings.catch_warnings`` swaps process-wide state: one callback at a time may use it.
-_WARNINGS = threading.RLock()
-
-
-def _current_cell():
-    """``(cell id, request id)`` of the notebook cell being executed, or None outside one."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
-        return None
-    shell = get_ipython()
-    kernel = getattr(shell, "kernel", None)
-    if kernel is None or not hasattr(kernel, "get_parent"):
-        return None
-    parent = kernel.get_parent("shell") or {}
-    if parent.get("header", {}).get("msg_type") != "execute_request":
-        return None
-    cell = (parent.get("metadata") or {}).get("cellId")
-    return None if cell is None else (cell, parent["header"].get("msg_id"))
 
 
 def _register(panel):
     """Close the panels an earlier execution of the current cell made; remember this one."""
-    where = _current_cell()
+    where = _compat.current_cell()
     if where is None:
         return
     cell, request = where
@@ -152,6 +138,72 @@ def _register(panel):
         previous = []
     previous.append(weakref.ref(panel))
     _PANELS_OF_CELL[cell] = (request, previous)
+
+
+# ---------------------------------------------------------------------- warnings, per thread
+class _WarningRouter:
+    """Warnings of a panel's run go to that panel's message, and only those.
+
+    While at least one panel run is going, ``warnings.showwarning`` (the documented hook) is this
+    router, and an ``"always"`` filter for the package's own warnings sits first in the filters
+    (a warning the student saw before still reaches the panel). A warning raised in the thread
+    of a run goes to that run's list; any other (a student's own cell, another thread) goes on
+    to the hook that was installed before. No lock is held during a run, so a live slider never
+    waits for another panel's run.
+    """
+
+    def __init__(self):
+        self._local = threading.local()
+        self._lock = threading.Lock()
+        self._active = 0
+        self._previous = None
+        self._filter = None
+
+    def __call__(self, message, category, filename, lineno, file=None, line=None):
+        sink = getattr(self._local, "sink", None)
+        if sink is not None:
+            sink.append(warnings.WarningMessage(message, category, filename, lineno, file, line))
+        elif self._previous is not None:
+            self._previous(message, category, filename, lineno, file, line)
+
+    @contextlib.contextmanager
+    def capture(self):
+        """Collect the warnings of the calling thread in the list it yields."""
+        sink, outer = [], getattr(self._local, "sink", None)
+        with self._lock:
+            if self._active == 0:
+                self._previous = warnings.showwarning
+                warnings.showwarning = self
+                warnings.filterwarnings("always", module=r"dqlesson(\.|$)")
+                self._filter = warnings.filters[0]
+            self._active += 1
+        self._local.sink = sink
+        try:
+            yield sink
+        finally:
+            self._local.sink = outer
+            with self._lock:
+                self._active -= 1
+                if self._active == 0:
+                    if warnings.showwarning is self:  # unless someone replaced it meanwhile
+                        warnings.showwarning = self._previous
+                    if self._filter in warnings.filters:
+                        warnings.filters.remove(self._filter)
+                    self._previous = self._filter = None
+
+
+_ROUTER = _WarningRouter()
+
+
+def _own(warning):
+    """True for a warning of the package's own (StabilityWarning, ...): a panel shows these and
+    leaves out raw ones ("overflow encountered in power"), whose cause its message explains."""
+    return (getattr(warning.category, "__module__", "") or "").split(".")[0] == "dqlesson"
+
+
+def _bounds(s):
+    """The range of a slider in its own units (a log slider keeps its exponents in min/max)."""
+    return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
 
 
 def _plain(line):
@@ -180,7 +232,11 @@ class Panel:
         ``views[0]``; each run is shown in it, with Play/frame widgets to scrub through it
 
     The panel computes and draws once on construction; whatever that first run does (an
-    error included), the panel shows its controls and its message.
+    error included), the panel shows its controls and its message. Layout: more than
+    ``ONE_COLUMN`` sliders go in two columns; Run controller, ▶ and the frame slider share one
+    row; the images sit side by side, each keeping its share of the notebook's width (so a
+    controller panel fits a 768-px-tall screen). Only the package's own warnings reach the
+    message (a raw numpy "overflow" does not; neither does a warning of another thread or cell).
 
     Attributes
     ----------
@@ -190,7 +246,7 @@ class Panel:
     message : ``ipywidgets.HTML``: the last Readout's lines, warnings, or the error
     run_button : the **Run controller** :class:`RunButton` (None for a live panel)
     play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation);
-        ``frame_label`` says which sample the frame shows
+        ``frame_label`` says "frame i of n" and which sample it shows (the slider has no readout)
     trajectory, result, state : from the last Readout that was computed and drawn without an
         error (None, None, {} before the first); the images always show this Readout
     error : ``"Type: message"`` of the error the message shows, or None (the two always agree)
@@ -209,19 +265,24 @@ class Panel:
         self.name, self.title = name, title
         self.sliders, self.views, self.animation = sliders, list(views), animation
         self._compute, self._draw, self._static = compute, draw, static
-        self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width="100%")) for _ in self.views]
-        self.output = self.images[0]
+        # side by side, each keeps its share of the notebook's width (never wrapped below)
+        widths = [view.figure.get_size_inches()[0] for view in self.views]
+        self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width=f"{100 * w / sum(widths):.2f}%"))
+                       for w in widths]
+        self.output = self.images[0] if self.images else None
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
         self.run_button = None if live else RunButton(description=RUN, button_style="primary")
         self.play = self.frame = self._link = self.frame_label = self._frame_box = None
         if animation is not None:
             self.play = widgets.Play(min=0, max=0, value=0, interval=60, description="Play")
+            # no readout: the label beside it says "frame i of n" and the sample shown
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
-                                           style={"description_width": LABEL_WIDTH},
-                                           layout=widgets.Layout(width=SLIDER_WIDTH))
+                                           readout=False,
+                                           style={"description_width": "auto"},
+                                           layout=widgets.Layout(width=FRAME_WIDTH))
             self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
-            self.frame_label = widgets.HTML()  # the sample shown: t = kτ (sample k + 1 of N)
+            self.frame_label = widgets.HTML()  # frame i of n: t = kτ (sample k + 1 of N)
         self.trajectory = self.result = None
         self.state = {}
         self.error = None
@@ -233,22 +294,31 @@ class Panel:
         self._lock = threading.RLock()          # held while the figures are drawn and shown
         self._flags = threading.Lock()          # guards running and _pending
         self._pending = False       # settings changed while a browser-started run was going
-        self._heading = widgets.HTML(f"<b>{html.escape(self.title)}</b>")
+        self._heading = widgets.HTML(f"{PANEL_CSS}<b>{html.escape(self.title)}</b>")
         self.widget = self._box()
         self._connect(live)
         _register(self)
         self._guard(self.run)
 
     def _box(self):
-        controls = [self._heading, *self.sliders.values()]
-        if self.run_button is not None:
-            controls.append(self.run_button)
-        if self.play is not None:
-            self._frame_box = widgets.HBox([self.play, self.frame, self.frame_label])
+        controls = [self._heading]
+        sliders = list(self.sliders.values())
+        self._columns = []
+        if len(sliders) > ONE_COLUMN:
+            half = (len(sliders) + 1) // 2
+            self._columns = [widgets.VBox(sliders[:half]), widgets.VBox(sliders[half:])]
+            controls.append(widgets.HBox(self._columns))
+            self._columns.append(controls[-1])
+        else:
+            controls += sliders
+        actions = [part for part in (self.run_button, self.play, self.frame, self.frame_label) if part is not None]
+        if actions:
+            self._frame_box = widgets.HBox(actions, layout=widgets.Layout(align_items="center"))
             controls.append(self._frame_box)
         self._image_box = widgets.HBox(self.images)
         box = widgets.VBox([*controls, self.message, self._image_box])
         box.add_class(f"dq-{self.name}-panel")
+        box.add_class("dq-panel")
         return box
 
     def _connect(self, live):
@@ -256,8 +326,7 @@ class Panel:
             for s in self.sliders.values():
                 s.observe(lambda _: self._guard(self.run), names="value")
         else:
-            self.run_button.on_click(lambda _: self._guard(self.run))
-            self.run_button.on_browser_click = self._browser_click
+            self.run_button.on_click(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run))
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale
                 s.observe(lambda _: self._stale(), names="value")
         if self.frame is not None:
@@ -277,8 +346,9 @@ class Panel:
         for name, s in self.sliders.items():
             value = s.value
             if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                low, high = _bounds(s)
                 raise ValueError(f"{s.description} = {value!r}: a slider takes finite numbers in "
-                                 f"[{s.min:g}, {s.max:g}]")
+                                 f"[{low:g}, {high:g}]")
             values[name] = value
         return values
 
@@ -293,10 +363,7 @@ class Panel:
 
     def summary(self):
         """Plain text of the panel's controls and message (what a page without widgets shows as text)."""
-        def bounds(s):  # a log slider keeps its exponents in min/max
-            return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
-
-        parts = [f"{n} = {s.value:g} in [{bounds(s)[0]:g}, {bounds(s)[1]:g}]" for n, s in self.sliders.items()]
+        parts = [f"{n} = {s.value:g} in [{_bounds(s)[0]:g}, {_bounds(s)[1]:g}]" for n, s in self.sliders.items()]
         run = "; press 'Run controller' to re-run" if self.run_button is not None else "; live"
         lines = [f"{self.title}: {', '.join(parts)}{run}"]
         lines += [_plain(line) for line in self.message.value.split("<br>") if line]
@@ -320,14 +387,17 @@ class Panel:
         live panel, every slider's callback). Nothing is kept from a run that fails or is
         interrupted: the images, ``trajectory`` and the message keep showing the last good run.
         ``superseded()`` True after the computation drops its result (newer settings)."""
-        if self.closed:
+        compute = self._compute
+        if self.closed or compute is None:
             return
         start = time.perf_counter()
-        readout = self._compute(self.values())
+        readout = compute(self.values())
         computed = time.perf_counter()
         if superseded():
             return
         with self._lock:
+            if self.closed:  # the cell was executed again while this run computed
+                return
             try:
                 pictures = self._picture(readout)
             except BaseException:
@@ -367,10 +437,14 @@ class Panel:
         if not self._lock.acquire(blocking=False):
             return
         try:
+            if self.closed:
+                return
             start = time.perf_counter()
             self.animation.show(int(i))
             self.images[0].value = self.views[0].png()
-            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
+            for view in self.animation.cursor_views:  # the time plots mark the frame
+                self.images[self.views.index(view)].value = view.png()
+            self.frame_label.value = self.animation.frame_title()
             self.timings["frame"] = time.perf_counter() - start
         finally:
             self._lock.release()
@@ -383,7 +457,7 @@ class Panel:
             if self.running:
                 self._pending = True
                 return
-            self.running = True
+            self.running, self._pending = True, False
         try:
             threading.Thread(target=self._work, name=f"dqlesson-{self.name}-run", daemon=True).start()
         except RuntimeError:  # no threads here (Pyodide): run now
@@ -393,20 +467,23 @@ class Panel:
         """Run until no newer settings are waiting; the button says Running… meanwhile."""
         try:
             self._busy(True)
-            while not self.closed:
-                self._pending = False
+            while True:
                 self._guard(self.run, lambda: self._pending)
-                if not self._pending:
-                    break
+                with self._flags:  # a click now either finds the run going, or starts its own
+                    if self.closed or not self._pending:
+                        self.running = False
+                        break
+                    self._pending = False
         finally:
             with self._flags:
                 self.running = False
             self._busy(False)
 
     def _busy(self, busy):
-        if self.run_button is not None and not self.closed:
-            self.run_button.description = RUNNING if busy else RUN
-            self.run_button.button_style = "warning" if busy else "primary"
+        button = self.run_button  # None once closed (close() may run in another thread)
+        if button is not None and not self.closed:
+            button.description = RUNNING if busy else RUN
+            button.button_style = "warning" if busy else "primary"
 
     def _guard(self, action, *args, message=True):
         """Run a callback; any exception or warning goes to the message, never to the log.
@@ -423,20 +500,23 @@ class Panel:
         caught = []
         try:
             if message:
-                with _WARNINGS, warnings.catch_warnings(record=True) as caught:
-                    warnings.simplefilter("always")
+                with _ROUTER.capture() as caught:
                     action(*args)
-            else:  # a frame: nothing in it warns, and it must never wait for another panel's run
+            else:  # a frame: nothing in it warns
                 action(*args)
-        except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - shown to the student, kept in error
+        except (Exception, KeyboardInterrupt, SystemExit) as exc:  # noqa: BLE001 - shown, kept in error
             if isinstance(exc, KeyboardInterrupt):
                 exc = KeyboardInterrupt("interrupted; the figures show the last complete run")
-            self._show_error(exc)
+            elif isinstance(exc, SystemExit):  # e.g. a student's robot calling sys.exit() or exit()
+                exc = SystemExit(f"SystemExit({exc.code!r}) raised during the run: the panel kept going")
+            if not self.closed:
+                self._show_error(exc)
             return
         finally:
             if busy:
                 self._busy(False)
-        if not message:
+        caught = [w for w in caught if _own(w)]
+        if not message or self.closed:
             return
         self.error = None
         if caught:
@@ -455,8 +535,9 @@ class Panel:
     def _stale(self):
         if self.closed:
             return
-        if self.running:
-            self._pending = True
+        with self._flags:
+            if self.running:
+                self._pending = True
         self.message.value = (self._lines + "<br>" if self._lines else "") + STALE
 
     def _set_frames(self):
@@ -466,7 +547,7 @@ class Panel:
         try:
             self.play.max = self.frame.max = last
             self.play.value = self.frame.value = last
-            self.frame_label.value = drawing.sample_title(self.animation.trajectory, self.animation.k)
+            self.frame_label.value = self.animation.frame_title()
         finally:
             self._quiet = False
 
@@ -481,7 +562,8 @@ class Panel:
         self.closed = True
         with self._lock:
             parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
-                     self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget]
+                     self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget,
+                     *self._columns]
             for part in parts:
                 if part is None:
                     continue
