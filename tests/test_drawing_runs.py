@@ -210,7 +210,8 @@ def test_batch_plots_show_every_run_of_the_batch():
 def test_joint_offset_shows_an_overshoot_that_a_norm_cannot(lesson_robot, closed_run):
     from dqlesson.control import StabilityWarning
 
-    with pytest.warns(StabilityWarning):  # eta tau = 2.2, but the 1-DoF robot sees 2.2 |t_d| / l1 = 1.75 < 2
+    with warnings.catch_warnings():  # eta tau = 2.2, but the 1-DoF robot sees 2.2 |t_d| / l1 = 1.75 < 2: stable
+        warnings.simplefilter("error", StabilityWarning)
         run = closed_loop_position_control(lesson_robot, closed_run.theta[0], closed_run.td, eta=2200.0)
     assert run.converged
     ax = drawing.plot_joint_offset(run, Figure().add_subplot(), steps=30)

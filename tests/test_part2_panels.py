@@ -98,12 +98,12 @@ def test_the_frame_slider_scrubs_the_run():
     try:
         last = panel.images[0].value
         panel.frame.value = 0
-        assert panel.frame_label.value.startswith("t = 0.000 s (sample 1 of 101)")
+        assert panel.frame_label.value == "frame 1 of 101: t = 0.000 s (sample 1 of 101)"
         assert panel.images[0].value != last
         start = panel.animation.effector.get_xydata()[0]
         assert np.allclose(start, [0.623, 1.408], atol=1e-3)          # the lesson's start t
         panel.frame.value = 100
-        assert panel.frame_label.value.startswith("t = 1.000 s")
+        assert panel.frame_label.value == "frame 101 of 101: t = 1.000 s (sample 101 of 101)"
     finally:
         panel.close()
 

@@ -88,7 +88,7 @@ def test_damping_panel_reproduces_the_lessons_runs(damping):
     assert run.error_norm[-1] == pytest.approx(final, rel=1e-6) and round(final, 2) == 0.09
     assert "λ = 1: max‖u‖ = 22 rad/s" in damping.message.value
     assert "λ = 0 (plain J<sup>+</sup>): max‖u‖ = 440 rad/s (at t = 0.01 s)" in damping.message.value
-    assert damping.frame.max == 100 and damping.frame_label.value == "t = 1.000 s (sample 101 of 101)"
+    assert damping.frame.max == 100 and damping.frame_label.value == "frame 101 of 101: t = 1.000 s (sample 101 of 101)"
 
 
 def test_damping_panel_run_controller_with_a_new_damping_and_start(damping):
@@ -106,7 +106,7 @@ def test_damping_panel_run_controller_with_a_new_damping_and_start(damping):
     axes = damping.views[1].axes
     assert len(axes[0].get_lines()) == len(axes[1].get_lines()) == 2
     damping.frame.value = 3
-    assert damping.frame_label.value == "t = 0.030 s (sample 4 of 101)"
+    assert damping.frame_label.value == "frame 4 of 101: t = 0.030 s (sample 4 of 101)"
     np.testing.assert_allclose(damping.animation.robot_artist.positions,
                                [np.zeros(3)] + [np.array(dqrobotics.translation(WHEEL.fkm(damping.trajectory.theta[3], i)).vec3())
                                                 for i in range(7)], atol=1e-12)
@@ -197,7 +197,7 @@ def test_memory_is_bounded_over_runs_and_re_executions(damping, monkeypatch):
         tracemalloc.stop()
     assert grown < 2 * 0.5 * 2 ** 20, f"{grown / 2 ** 20:.2f} MiB after 4 runs"
     executions = iter(range(10 ** 9))
-    monkeypatch.setattr(panel_module, "_current_cell", lambda: ("cell-5", f"request-{next(executions)}"))
+    monkeypatch.setattr(panel_module._compat, "current_cell", lambda: ("cell-5", f"request-{next(executions)}"))
     first = panels.posture_panel()
     widgets_after_first = len(_instances)
     second = panels.posture_panel()              # the cell executed again

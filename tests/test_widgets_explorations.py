@@ -17,22 +17,22 @@ def test_gain_panel_runs_the_chosen_point(ok, drive, gain_panel, lesson_robot, c
     panel = ok(gain_panel)
     gain_map = panel.state["gain_map"]
     assert (gain_map.eta.size, gain_map.tau.size) == (lesson.GAIN_GRID[2], lesson.SAMPLING_GRID[2])
-    drive(panel, eta=2400.0, tau=lesson.TAU)  # a warning, not an error
+    drive(panel, eta=3000.0, tau=lesson.TAU)  # a warning, not an error: ητ‖t_d‖/l1 = 2.39 > 2
     with pytest.warns(StabilityWarning):
-        expected = closed_loop_position_control(lesson_robot, closed_run.theta[0], closed_run.td, eta=2400.0,
+        expected = closed_loop_position_control(lesson_robot, closed_run.theta[0], closed_run.td, eta=3000.0,
                                                 tau=lesson.TAU, max_iterations=gain_map.max_iterations)
     assert (panel.result.iterations, panel.result.converged) == (expected.iterations, expected.converged)
-    assert "Warning" in panel.message.value and "eta * tau = 2.4" in panel.message.value
-    assert "η = 2.4e+03 1/s, τ = 0.001 s, ητ = 2.4" in panel.message.value
+    assert "Warning" in panel.message.value and "ητ‖t_d‖/l1 = 2.39 &gt; 2" in panel.message.value
+    assert "η = 3e+03 1/s, τ = 0.001 s, ητ = 3" in panel.message.value
     star = [line for line in panel.figure.axes[0].lines if line.get_label() == "chosen run"][0]
-    assert star.get_xydata().tolist() == [[2400.0, lesson.TAU]]
+    assert star.get_xydata().tolist() == [[3000.0, lesson.TAU]]
     assert panel.state["gain_map"] is gain_map  # the map is computed once
 
 
 def test_gain_panel_shows_its_log_ranges_without_a_kernel(gain_panel):
     bundle = gain_panel._repr_mimebundle_()
     assert bundle["image/png"]
-    assert "eta = 2400 in [10, 5000]" in bundle["text/plain"]
+    assert "eta = 3000 in [10, 5000]" in bundle["text/plain"]
     assert "tau = 0.001 in [0.0001, 0.01]" in bundle["text/plain"]
 
 

@@ -183,7 +183,7 @@ def test_closed_loop_panel_target_outside_the_reach_and_a_run_that_does_not_sett
 
 
 def test_closed_loop_panel_shows_warnings_and_exceptions(monkeypatch):
-    panel = widgets.closed_loop_panel(tau=0.005, eta=500.0)  # eta*tau = 2.5: a StabilityWarning
+    panel = widgets.closed_loop_panel(tau=0.005, eta=600.0)  # ητ‖t_d‖/l1 = 3 · 0.796 = 2.39 > 2: a StabilityWarning
     assert panel.error is None
     assert "Warning" in panel.message.value and "unstable" in panel.message.value
     shown = panel.trajectory

@@ -166,9 +166,9 @@ def test_voila_lesson_app(voila_server, page, tmp_path):
     assert_no_error_outputs(page, ignore=SHOWN_ON_PURPOSE)
     # the app shows what an app user can use: no exercise to type into (cells tagged voila-hide;
     # the mechanism itself is tested on a fixture notebook in test_harness.py)
-    if not tagged_cells(LESSON, "voila-hide"):
-        pytest.xfail("notebook 01 has no cell tagged voila-hide yet: its exercises still show in the app")
-    assert "replace None" not in page.locator("body").inner_text()
+    assert tagged_cells(LESSON, "voila-hide")
+    text = page.locator("body").inner_text()
+    assert "replace None" not in text and "Run All" not in text
 
 
 def test_notebook7_lesson_renders_widgets(notebook7_server, page, tmp_path):
