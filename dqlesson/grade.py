@@ -1,7 +1,9 @@
-"""Grade a folder of homework notebooks: ``python -m dqlesson.grade SUBMISSIONS --out grades.csv``.
+"""Grade a folder of homework notebooks: ``python -m dqlesson.grade SUBMISSIONS [--homework part2] --out grades.csv``.
 
-SUBMISSIONS holds one notebook per student, as ``STUDENT.ipynb`` or in a folder ``STUDENT/``.
-Writes the CSV (one row per student, sorted) and a feedback page per student
+SUBMISSIONS holds one notebook per student, as ``STUDENT.ipynb`` or in a folder ``STUDENT/``;
+``--homework`` says which homework (a key of :data:`dqlesson.grading.HOMEWORKS`, ``part1`` by
+default, or a module holding a ``HOMEWORK``). Writes the CSV (one row per student, sorted, a
+column per part of the homework) and a feedback page per student
 (``FEEDBACK/STUDENT.html``, by default a folder ``feedback`` beside the CSV), shows a progress
 bar on stderr, and exits 0 when every notebook was run, whatever the grades (see
 :mod:`dqlesson.grading`). Each notebook runs in a bubblewrap sandbox; where none can be made
@@ -13,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .grading import Limits, grade_folder, write_csv, write_feedback
+from .grading import HOMEWORKS, Limits, find_homework, grade_folder, write_csv, write_feedback
 from .grading.sandbox import available
 
 __all__ = ["main"]
@@ -29,11 +31,24 @@ def _positive(kind):
 
 
 def main(argv=None):
-    """Run the command line; returns the exit code (0 done, 2 bad arguments, 3 no sandbox)."""
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0 done, 2 bad arguments (argparse exits with it), 3 no sandbox.
+    """
     defaults = Limits()
     parser = argparse.ArgumentParser(prog="python -m dqlesson.grade", description=__doc__.split("\n\n")[0])
     parser.add_argument("submissions", type=Path, help="folder with one notebook per student")
     parser.add_argument("--out", type=Path, required=True, help="the CSV to write")
+    parser.add_argument("--homework", default="part1",
+                        help=f"which homework: {', '.join(HOMEWORKS)}, or a module holding a HOMEWORK (default part1)")
     parser.add_argument("--feedback", type=Path, help="folder for the HTML pages (default: feedback/ beside --out)")
     parser.add_argument("--jobs", type=_positive(int), help="notebooks run at once (default: the machine's cores)")
     parser.add_argument("--timeout", type=_positive(float), default=defaults.timeout,
@@ -49,15 +64,20 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not args.submissions.is_dir():
         parser.error(f"SUBMISSIONS must be a folder, got {args.submissions}")
+    try:
+        _, homework = find_homework(args.homework)
+    except (ValueError, TypeError) as e:
+        parser.error(f"--homework: {e}")
     if not args.no_sandbox and available():
         print(f"python -m dqlesson.grade: refusing to grade: {available()}. Each submission runs in a bubblewrap "
               f"sandbox; to grade trusted work without one, pass --no-sandbox.", file=sys.stderr)
         return 3
     feedback = args.feedback or args.out.resolve().parent / "feedback"
     limits = Limits(timeout=args.timeout, grading_timeout=args.grading_timeout, output=args.max_output)
-    grades = grade_folder(args.submissions, jobs=args.jobs, limits=limits, progress=not args.quiet,
-                          hidden=[args.out.resolve(), feedback.resolve()], sandboxed=not args.no_sandbox)
-    write_csv(grades, args.out)
+    grades = grade_folder(args.submissions, homework=args.homework, jobs=args.jobs, limits=limits,
+                          progress=not args.quiet, hidden=[args.out.resolve(), feedback.resolve()],
+                          sandboxed=not args.no_sandbox)
+    write_csv(grades, args.out, homework.parts)
     write_feedback(grades, feedback)
     print(f"{len(grades)} submission(s) graded: {args.out}, feedback pages in {feedback}", file=sys.stderr)
     return 0

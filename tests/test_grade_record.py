@@ -1,6 +1,8 @@
-"""The verdict computed outside the kernel equals the one computed inside: every right style and
-every usual mistake of the homework's class checks, recorded as plain data and replayed, gets
-the very report it gets when judged directly; a broken, oversized or linked record is refused.
+"""Part 1's record and judge (dqlesson.homework.part1): the verdict computed outside the kernel
+equals the one computed inside — every right style and every usual mistake of the homework's
+class checks, recorded as plain data, written and read back as the grader does, and replayed,
+gets the very report it gets when judged directly; a broken, oversized or linked record file is
+refused, and a malformed record raises for its row.
 """
 from __future__ import annotations
 
@@ -11,7 +13,7 @@ import numpy as np
 import pytest
 
 from dqlesson.grading import record
-from dqlesson.homework import position_control_report, two_dof_planar_robot_report
+from dqlesson.homework import part1, position_control_report, two_dof_planar_robot_report
 
 from .test_homework_robot_class import MISTAKES, RIGHT, Student
 
@@ -19,42 +21,59 @@ SEED = 7
 HISTORY = np.array([[0.0, np.pi / 2], [0.1, 1.4], [0.1, 1.4]])
 
 
-def replayed(namespace, tmp_path):
+def recorded(namespace, tmp_path):
+    """The answers as the grader reads them back from the file the grading cell wrote."""
     path = str(tmp_path / "answers.json")
-    record.record(namespace, SEED, path)
+    record.record(namespace, SEED, path, "dqlesson.homework.part1")
     data, problem = record.load(path)
-    assert problem is None
-    return record.judge(data, SEED)
+    assert problem is None and data["homework"] == "part1" and data["seed"] == SEED
+    return data["answers"]
+
+
+def replayed(namespace, tmp_path):
+    return part1.judge(recorded(namespace, tmp_path), SEED)
 
 
 @pytest.mark.parametrize("cls", RIGHT + [m[0] for m in MISTAKES], ids=lambda c: c.__name__)
 def test_the_replayed_class_gets_the_report_of_the_class_itself(cls, tmp_path):
-    judged = replayed({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, tmp_path)
+    verdict = replayed({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, tmp_path)
+    robot, controller = verdict.reports
     direct = two_dof_planar_robot_report(cls, seed=SEED)
-    assert judged["reports"]["robot"].rows == direct.rows
-    assert judged["reports"]["controller"].rows == position_control_report(cls, HISTORY).rows
-    assert judged["missing"] == []
+    assert robot.rows == direct.rows
+    assert controller.rows == position_control_report(cls, HISTORY).rows
+    assert verdict.missing == []
+    assert verdict.points == {part: (worth if direct.status(part) == "passed" else 0)
+                              for part, worth in part1.PARTS.items() if part != "controller"} | {"controller": 0}
 
 
 def test_missing_names_are_told_and_nothing_is_judged(tmp_path):
-    assert replayed({}, tmp_path) == {"reports": {}, "missing": ["TwoDofPlanarRobot", "theta_history"]}
+    verdict = replayed({}, tmp_path)
+    assert verdict.reports == [] and verdict.missing == ["TwoDofPlanarRobot", "theta_history"]
+    assert verdict.points == dict.fromkeys(part1.PARTS, 0)
 
 
 def test_a_method_that_changes_its_answers_after_the_record_gains_nothing(tmp_path):
     """The grader asks nothing new: a call the kernel did not answer fails its check."""
-    path = str(tmp_path / "answers.json")
-    record.record({"TwoDofPlanarRobot": Student}, SEED, path)
-    data, _ = record.load(path)
+    data = recorded({"TwoDofPlanarRobot": Student}, tmp_path)
     data["calls"] = {k: v for k, v in data["calls"].items() if '"fkm"' not in k}
-    report = record.judge(data, SEED)["reports"]["robot"]
+    verdict = part1.judge(data, SEED)
+    report, = verdict.reports
     assert report.status("fkm") == "failed" and "gave no answer in its kernel" in report.message("fkm")
     assert report.status("translation_jacobian") == "passed"
+    assert verdict.points["fkm"] == 0 and verdict.points["translation_jacobian"] == part1.PARTS["translation_jacobian"]
+
+
+@pytest.mark.parametrize("answers", [{"calls": []}, {"calls": {}, "missing": ["os"]}, []])
+def test_a_malformed_record_raises_for_its_row(answers):
+    with pytest.raises(ValueError, match="not a record of Part 1"):
+        part1.judge(answers, SEED)
 
 
 @pytest.mark.parametrize("content,words", [
     (b"{ not json", "malformed"),
-    (json.dumps({"calls": []}).encode(), "malformed"),
-    (json.dumps({"calls": {}, "missing": ["os"]}).encode(), "malformed"),
+    (json.dumps({"answers": [], "violations": []}).encode(), "malformed"),
+    (json.dumps({"answers": {}, "violations": "none"}).encode(), "malformed"),
+    (json.dumps({"calls": {}, "missing": []}).encode(), "malformed"),       # Part 1's answers with no envelope
     (b" " * (record.MAX_RECORD + 1), "more than the"),
 ])
 def test_a_bad_record_is_refused_with_a_reason(content, words, tmp_path):
@@ -74,18 +93,16 @@ def test_a_linked_or_special_record_is_not_followed(tmp_path):
 
 
 def test_a_malformed_answer_inside_a_record_raises_for_the_row(tmp_path):
-    path = str(tmp_path / "answers.json")
-    record.record({"TwoDofPlanarRobot": Student, "theta_history": HISTORY}, SEED, path)
-    data, _ = record.load(path)
+    data = recorded({"TwoDofPlanarRobot": Student, "theta_history": HISTORY}, tmp_path)
     data["history"] = {"kind": "array", "shape": [5, 2], "values": [0.0]}
     with pytest.raises(ValueError, match="shape does not match"):
-        record.judge(data, SEED)
+        part1.judge(data, SEED)
 
 
 def test_controller_points_need_every_part_of_the_run_judged_and_passed():
     """The final angle typed in (every run part only noted) earns nothing; a real run earns its points."""
     from dqlesson.control import closed_loop_position_control
-    from dqlesson.grading import controller_passed
+    from dqlesson.grading import PARTS, controller_passed
     from dqlesson.robots import TwoDofPlanarRobot
 
     final_only = position_control_report(None, [np.pi / 2, 0.0])
@@ -93,3 +110,4 @@ def test_controller_points_need_every_part_of_the_run_judged_and_passed():
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, np.pi / 2], [0.0, 2.0, 0.0])
     history = np.vstack([run.theta, run.final_theta])
     assert controller_passed(position_control_report(None, history))
+    assert controller_passed is part1.controller_passed and PARTS is part1.PARTS     # the aliases notebooks use

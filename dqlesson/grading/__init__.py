@@ -1,28 +1,34 @@
-"""Grading the homework for a whole class: ``python -m dqlesson.grade SUBMISSIONS --out grades.csv``.
+"""Grading a homework for a whole class: ``python -m dqlesson.grade SUBMISSIONS [--homework KEY] --out grades.csv``.
 
 Each student's notebook runs in a fresh kernel (nbclient), a few at a time, each in a
 bubblewrap sandbox with a scratch copy of its own folder, bounded in time, output, memory,
-file size and processes. The kernel only answers questions: its answers (fkm and Jacobian
-values at joint values drawn for this submission, what plot drew, the θ history) are recorded
-as plain data, and the homework's own checks judge them in the grader's process, with the
-task's numbers. The result is one CSV row per student (a column per part, the total, a status
-and the problems found) and one HTML feedback page per student holding the same reports the
-notebook shows.
+file size and processes. The kernel only answers questions: after the student's cells, the
+homework's ``record(namespace, seed)`` (:class:`~dqlesson.homework.spec.Homework`) turns the
+student's answers into plain data, and the homework's ``judge(data, seed)`` gives the verdict
+in the grader's process. The result is one CSV row per student (a column per part of the
+homework, the total, a status and the problems found) and one HTML feedback page per student
+holding the same reports the notebook shows.
 
+- :mod:`~dqlesson.grading.homeworks` — the homeworks it can judge (:data:`HOMEWORKS`, by key);
 - :mod:`~dqlesson.grading.sandbox` — bubblewrap and prlimit around each kernel;
-- :mod:`~dqlesson.grading.record` — the answers recorded in the kernel, replayed in the grader;
+- :mod:`~dqlesson.grading.record` — the homework's answers written in the kernel, read in the grader;
 - :mod:`~dqlesson.grading.review` — the student's source read for delegation to dqlesson;
 - :mod:`~dqlesson.grading.guard` — the audit hook in the kernel: friendly messages, no fence;
 - :mod:`~dqlesson.grading.run` — one submission in one kernel;
+- :mod:`~dqlesson.grading._compat` — the one reliance on nbclient beyond its documented options;
 - :mod:`~dqlesson.grading.batch` — the folder, the points, the CSV and the feedback pages;
 - :mod:`dqlesson.grade` — the command line.
+
+``PARTS`` and ``controller_passed`` are Part 1's (:mod:`dqlesson.homework.part1`), kept here for
+the notebooks and nbgrader cells that use them.
 
 This package imports nbclient and jupyter_client (they come with JupyterLab); nothing below it
 imports this package, and ``import dqlesson`` does not load it.
 """
-from .batch import (PARTS, STATUSES, Grade, controller_passed, feedback_page, find_submissions, grade_folder, write_csv,
-                    write_feedback)
+from ..homework.part1 import PARTS, controller_passed
+from .batch import STATUSES, Grade, feedback_page, find_submissions, grade_folder, write_csv, write_feedback
+from .homeworks import HOMEWORKS, find_homework
 from .run import Limits
 
-__all__ = ["PARTS", "STATUSES", "Grade", "Limits", "controller_passed", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback"]
+__all__ = ["HOMEWORKS", "PARTS", "STATUSES", "Grade", "Limits", "controller_passed", "find_homework",
+           "find_submissions", "grade_folder", "write_csv", "feedback_page", "write_feedback"]

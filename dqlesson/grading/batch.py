@@ -3,8 +3,8 @@ r"""Grading a folder of submissions: one row per student, one feedback page per 
 :func:`grade_folder` finds the submissions (:func:`find_submissions`; links, FIFOs and devices
 are named, never followed or read), runs each in a fresh kernel
 (:func:`~dqlesson.grading.run.run_submission`), a few at a time, judges the answers it
-recorded here (:func:`~dqlesson.grading.record.judge`) and turns them into a :class:`Grade`:
-points per part (:data:`PARTS`), a status and the problems found. :func:`write_csv` and
+recorded here with the homework's ``judge`` (:mod:`~dqlesson.grading.homeworks`) and turns them
+into a :class:`Grade`: points per part (the homework's ``parts``), a status and the problems found. :func:`write_csv` and
 :func:`feedback_page` write them out once every kernel is gone; the same input gives the same
 bytes (rows sorted by student, no times, scratch paths and memory addresses masked; each
 submission's joint values drawn from its own bytes, :func:`seed_of`). Names are made safe for
@@ -30,17 +30,13 @@ from pathlib import Path
 
 import nbformat
 
-from ..homework.report import FAILED, PASSED
-from . import record, sandbox
+from . import sandbox
+from .homeworks import find_homework
 from .review import flags
 from .run import Kernels, Limits, run_submission
 
-__all__ = ["PARTS", "STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback", "seed_of", "safe_text", "controller_passed"]
-
-#: The parts graded and their points: the rows of the class check, and the controller run
-#: (all rows of its check passed). nbgrader's release notebook gives the same points.
-PARTS = {"constructor": 1, "fkm": 3, "translation_jacobian": 3, "plot": 1, "controller": 2}
+__all__ = ["STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
+           "feedback_page", "write_feedback", "seed_of", "safe_text"]
 
 #: The statuses a row can have, the most serious first; a row takes the first that applies.
 STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "timed out", "not graded",
@@ -51,9 +47,6 @@ MAX_NOTEBOOK = 20_000_000
 MAX_FOLDER = 100_000_000
 #: Entries of a submission's folder looked at.
 MAX_ENTRIES = 2000
-
-#: The report rows that give each part's points (the class check), and the report of each.
-_ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
 
 #: A problem text is cut to this many characters.
 PROBLEM_LENGTH = 240
@@ -78,7 +71,8 @@ class Submission:
 
 @dataclasses.dataclass
 class Grade:
-    """One row of the grades: points per part, total, status, problems, and the reports."""
+    """One row of the grades: points per part, total, status, problems, the reports, and the
+    homework's parts (``{part: points it is worth}``, the keys of ``points``)."""
 
     student: str
     notebook: str
@@ -86,6 +80,11 @@ class Grade:
     status: str
     problems: list
     reports: list = dataclasses.field(default_factory=list)
+    parts: dict = dataclasses.field(default_factory=dict)
+
+    def __post_init__(self):
+        if set(self.parts) != set(self.points):
+            raise ValueError(f"the points {self.points} are not for the parts {self.parts}")
 
     @property
     def total(self):
@@ -198,29 +197,6 @@ def _cell(text):
     return "'" + text if text[:1] in ("=", "+", "-", "@") else text
 
 
-def controller_passed(report):
-    """Whether a controller report earns the controller's points: the report passed. The check
-    itself judges every part of the run and never passes one it could not judge (a final θ alone,
-    θ(0) alone: those parts are NOT TESTED), so its verdict is the points rule, here and in the
-    nbgrader cells.
-
-    Parameters
-    ----------
-    report : CheckReport
-        What :func:`~dqlesson.homework.position_control_report` returned.
-
-    Returns
-    -------
-    bool
-
-    >>> import math
-    >>> from dqlesson.homework import position_control_report
-    >>> controller_passed(position_control_report(None, [math.pi / 2, 0.0]))     # the final angle typed in
-    False
-    """
-    return report.passed
-
-
 def _clean(text, scratch):
     """A message made the same from run to run: no scratch folder, no memory address, one line."""
     text = str(text).replace(str(scratch), "<scratch>")
@@ -232,18 +208,26 @@ def _megabytes(size):
     return f"{size / 1e6:.3g} MB"
 
 
-def _judge_answers(answers, seed):
-    """``(the reports of the recorded answers, None)``, or ``(None, why they could not be judged)``."""
+def _judge_answers(homework, result, seed):
+    """``(the Verdict on the recorded answers, None)``, or ``(None, why they could not be judged)``.
+
+    Raises ValueError if the homework's judge gives points for other parts than its own, or
+    more than a part is worth (a fault of the homework, not of the student)."""
     try:
-        return record.judge(answers, seed), None
+        verdict = homework.judge(result["answers"], seed)
     except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
         return None, f"its answers could not be read ({type(e).__name__}): nothing was graded"
+    parts = homework.parts
+    if set(verdict.points) != set(parts) or not all(0 <= verdict.points[p] <= parts[p] for p in parts):
+        raise ValueError(f"homework {homework.key!r}: its judge gave the points {verdict.points}, "
+                         f"not 0 to the most of each part of {dict(parts)}")
+    return verdict, None
 
 
-def _judge(submission, run, limits, scratch, seed=0):
+def _judge(submission, run, limits, scratch, parts, seed=0):
     """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run),
-    its answers judged here with the joint values of ``seed``."""
-    points = dict.fromkeys(PARTS, 0)
+    its answers judged by the homework (whose ``parts`` these are) with ``seed``."""
+    points = dict.fromkeys(parts, 0)
     problems = [] if submission.problem is None else [submission.problem]
     statuses = set() if submission.status is None else {submission.status}
     reports = []
@@ -282,19 +266,11 @@ def _judge(submission, run, limits, scratch, seed=0):
             for what in violations[:10] if isinstance(violations, list) else []:
                 problems.append(f"refused: {str(what)[:200]}")
                 statuses.add("refused")
-            for name in judged["missing"]:
+            for name in judged.missing:
                 problems.append(f"{name} is not defined: the cell that makes it is missing or failed")
                 statuses.add("missing cells")
-            robot = judged["reports"].get("robot")
-            if robot:
-                reports.append(robot)
-                for part in _ROBOT_PARTS:
-                    status = next((s for p, s, _ in robot.rows if p == part), FAILED)
-                    points[part] = PARTS[part] if status == PASSED else 0
-            controller = judged["reports"].get("controller")
-            if controller:
-                reports.append(controller)
-                points["controller"] = PARTS["controller"] if controller_passed(controller) else 0
+            points.update(judged.points)
+            reports = list(judged.reports)
         if run.skipped:
             problems.append(f"not copied into its scratch folder: {', '.join(run.skipped[:5])}")
         for line in run.review:
@@ -305,7 +281,7 @@ def _judge(submission, run, limits, scratch, seed=0):
         report.rows[:] = [(safe_text(p, 60), safe_text(s, 20), safe_text(_clean(m, scratch))) for p, s, m in report.rows]
     status = next(s for s in STATUSES if s in statuses or s == "graded")
     return Grade(safe_text(submission.student, 120), safe_text(submission.relative, 200), points, status,
-                 [safe_text(_clean(p, scratch)) for p in problems], reports)
+                 [safe_text(_clean(p, scratch)) for p in problems], reports, dict(parts))
 
 
 def _prepare(submission, index, scratch, nb_bytes):
@@ -379,7 +355,7 @@ class Progress:
         self.done += 1
         filled = round(self.width * self.done / max(self.total, 1))
         bar = f"[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total}"
-        line = f"{bar} {grade.student}: {grade.status}, {grade.total:g}/{sum(PARTS.values())}"
+        line = f"{bar} {grade.student}: {grade.status}, {grade.total:g}/{sum(grade.parts.values()):g}"
         if self.tty:
             self.stream.write("\r" + line[:120].ljust(120) + ("\n" if self.done == self.total else ""))
         else:
@@ -387,7 +363,7 @@ class Progress:
         self.stream.flush()
 
 
-async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed):
+async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed, module, homework):
     kernels = Kernels(scratch, sandboxed, [*hidden, scratch])
     slots = asyncio.Semaphore(jobs)
     # the checks keep one time budget per process: answers are judged one submission at a time
@@ -405,19 +381,19 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
                     root, workdir, skipped = _prepare(submission, index, scratch, data)
                     try:
                         run = await asyncio.wait_for(
-                            run_submission(nb, workdir, root, hidden, kernels, limits, seed),
+                            run_submission(nb, workdir, root, hidden, kernels, limits, seed, module),
                             limits.startup + limits.timeout + limits.grading_timeout + 60)
                         run.review, run.skipped = flags(_sources(nb)), skipped
                         if run.result is not None:      # in a thread, so that the other kernels' messages keep
                             run.judged, run.judge_problem = await asyncio.get_running_loop().run_in_executor(
-                                judging, _judge_answers, run.result, seed)     # flowing; one at a time
+                                judging, _judge_answers, homework, run.result, seed)   # flowing; one at a time
                     except asyncio.TimeoutError:
                         submission = dataclasses.replace(
                             submission, problem="the notebook could not be stopped within its time limit",
                             status="timed out")
                     finally:
                         shutil.rmtree(root, ignore_errors=True)
-            grade = _judge(submission, run, limits, scratch, seed)
+            grade = _judge(submission, run, limits, scratch, homework.parts, seed)
             if progress:
                 progress.step(grade)
             return grade
@@ -434,13 +410,16 @@ def _course_files():
     return [p for p in (repository / "notebooks" / "solutions", repository / "course") if p.is_dir()]
 
 
-def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=(), sandboxed=True):
+def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progress=True, hidden=(), sandboxed=True):
     """Grade every submission in ``folder``.
 
     Parameters
     ----------
     folder : path
         The submissions (see :func:`find_submissions`).
+    homework : str
+        Which homework they are: a key of :data:`~dqlesson.grading.HOMEWORKS` or a module
+        holding a ``HOMEWORK`` (:func:`~dqlesson.grading.find_homework`).
     jobs : int, optional
         How many notebooks run at once; the machine's cores by default.
     limits : Limits
@@ -464,7 +443,10 @@ def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()
     RuntimeError
         If ``sandboxed`` and no bubblewrap sandbox can be made here (the message names the
         Debian package).
+    ValueError
+        If there is no such homework.
     """
+    module, plugged = find_homework(homework)
     if sandboxed and sandbox.available():
         raise RuntimeError(sandbox.available())
     folder = Path(folder).resolve()
@@ -474,7 +456,7 @@ def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()
         scratch = Path(scratch).resolve()
         bar = Progress(len(submissions)) if progress else None
         hidden = [folder, *(Path(h).resolve() for h in hidden), *_course_files()]
-        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar, sandboxed)
+        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar, sandboxed, module, plugged)
         try:
             asyncio.get_running_loop()
         except RuntimeError:
@@ -484,16 +466,32 @@ def grade_folder(folder, *, jobs=None, limits=Limits(), progress=True, hidden=()
             return thread.submit(asyncio.run, work).result()
 
 
-def write_csv(grades, path):
+def write_csv(grades, path, parts=None):
     """Write the grades to ``path``: student, notebook, a column per part, total, status, problems.
 
-    The file is written whole or not at all (a temporary file, then renamed).
+    Parameters
+    ----------
+    grades : list of Grade
+        The rows, all of one homework.
+    path : path
+        The CSV file; written whole or not at all (a temporary file, then renamed).
+    parts : mapping, optional
+        The homework's parts (the columns); by default those of the grades.
+
+    Raises
+    ------
+    ValueError
+        If a grade is for other parts.
     """
+    parts = list(parts if parts is not None else grades[0].parts if grades else ())
+    for g in grades:
+        if list(g.parts) != parts:
+            raise ValueError(f"the grade of {g.student} is for the parts {list(g.parts)}, not {parts}")
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["student", "notebook", *PARTS, "total", "status", "problems"])
+    writer.writerow(["student", "notebook", *parts, "total", "status", "problems"])
     for g in grades:
-        writer.writerow([_cell(g.student), _cell(g.notebook), *(f"{g.points[p]:g}" for p in PARTS), f"{g.total:g}",
+        writer.writerow([_cell(g.student), _cell(g.notebook), *(f"{g.points[p]:g}" for p in parts), f"{g.total:g}",
                          g.status, _cell("; ".join(g.problems))])
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -506,8 +504,8 @@ def feedback_page(grade):
     """The HTML page for one student: points per part, what went wrong, and the checks' reports
     exactly as the notebook shows them."""
     e = html.escape
-    parts = "".join(f"<tr><td><code>{e(p)}</code></td><td>{grade.points[p]:g} / {PARTS[p]:g}</td></tr>"
-                    for p in PARTS)
+    parts = "".join(f"<tr><td><code>{e(p)}</code></td><td>{grade.points[p]:g} / {worth:g}</td></tr>"
+                    for p, worth in grade.parts.items())
     problems = ("<h2>What went wrong running the notebook</h2><ul>"
                 + "".join(f"<li>{e(p)}</li>" for p in grade.problems) + "</ul>") if grade.problems else ""
     reports = "".join(report._repr_html_() for report in grade.reports) or "<p>No check could be run.</p>"
@@ -515,7 +513,7 @@ def feedback_page(grade):
             f"<title>Homework feedback: {e(grade.student)}</title>"
             "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}td,th{padding:.2em .6em}</style>"
             f"</head><body><h1>Homework feedback: {e(grade.student)}</h1>"
-            f"<p>Notebook <code>{e(grade.notebook)}</code>: <b>{grade.total:g} / {sum(PARTS.values()):g}</b> "
+            f"<p>Notebook <code>{e(grade.notebook)}</code>: <b>{grade.total:g} / {sum(grade.parts.values()):g}</b> "
             f"points ({e(grade.status)}).</p>"
             f"<table><thead><tr><th>part</th><th>points</th></tr></thead><tbody>{parts}</tbody></table>"
             f"{problems}<h2>The checks</h2>{reports}</body></html>\n")

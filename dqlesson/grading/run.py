@@ -3,7 +3,9 @@
 :func:`run_submission` executes a notebook with nbclient the way the student would (cell by
 cell, errors allowed, so that a broken cell costs only what depends on it), between two cells
 of the grader's own: the audit hook first (:mod:`dqlesson.grading.guard`, for friendly
-messages), the recording of the answers last (:func:`dqlesson.grading.record.record`). The
+messages), the recording of the answers last (:func:`dqlesson.grading.record.record`, which
+calls the homework's ``record``). A cell past its time limit is interrupted by nbclient
+(``interrupt_on_timeout``) and given INTERRUPT_WAIT seconds to end. The
 kernel (:class:`Kernels`) runs in bubblewrap (:mod:`~dqlesson.grading.sandbox`), reached
 through IPC sockets in the submission's scratch folder. Its answers are read from that folder,
 bounded in size, only once the kernel is gone. It keeps no output of the student's, only its
@@ -25,19 +27,21 @@ from pathlib import Path
 
 from jupyter_client.kernelspec import KernelSpecManager
 from jupyter_client.manager import AsyncKernelManager
-from nbclient import NotebookClient
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 from nbformat import v4
 
 from . import sandbox
+from ._compat import OutputCounter
 from .record import load
 
 __all__ = ["Limits", "Run", "Kernels", "run_submission"]
 
 #: The name of the kernel spec the grader writes: this interpreter, ipykernel.
 KERNEL_NAME = "dqlesson-grader"
-#: Seconds an interrupted cell gets to end.
-INTERRUPT_WAIT = 5.0
+#: Seconds an interrupted cell gets to end (and any cell, to send its last output after its reply).
+INTERRUPT_WAIT = 5
+#: The exception name of the reply nbclient gives for a cell interrupted at its time limit.
+TIMED_OUT = "dqlesson-grader: past its time limit"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,26 +132,28 @@ def _size(content):
     return sum(len(v) if isinstance(v, str) else len(json.dumps(v)) for v in data.values())
 
 
-class _Client(NotebookClient):
-    """nbclient that keeps no student output: it counts it and records the errors."""
+class _Client(OutputCounter):
+    """nbclient that keeps no student output: it counts it and records the errors, and notes
+    the cells nbclient interrupted at their time limit (:data:`TIMED_OUT` replies)."""
 
     def __init__(self, nb, km, grading_index, **kwargs):
-        super().__init__(nb, km=km, **kwargs)
+        super().__init__(nb, km=km, on_cell_executed=self._executed, interrupt_on_timeout=True,
+                         error_on_timeout={"ename": TIMED_OUT, "evalue": "", "traceback": []},
+                         raise_on_iopub_timeout=True, iopub_timeout=INTERRUPT_WAIT, **kwargs)
         self.grading_index = grading_index
         self.record = Run()
+        self.interrupted = set()
 
-    async def _async_poll_output_msg(self, parent_msg_id, cell, cell_index):
-        # Kept so that after a timeout this reader of the kernel's output can be awaited or
-        # stopped: left running, it would take the next cell's messages for itself.
-        self.output_task = asyncio.current_task()
-        return await super()._async_poll_output_msg(parent_msg_id, cell, cell_index)
+    def _executed(self, cell, cell_index, execute_reply):
+        if (execute_reply or {}).get("content", {}).get("ename") == TIMED_OUT:
+            self.interrupted.add(cell_index)      # its KeyboardInterrupt is no error of the student's
+            self.record.errors[:] = [e for e in self.record.errors if e[0] != cell_index]
 
-    def output(self, outs, msg, display_id, cell_index):
+    def count(self, msg, cell_index):
         try:
             self._count(msg["msg_type"], msg["content"], cell_index)
         except Exception:  # noqa: BLE001 - a malformed message (sent raw by the student's code)
             self.record.malformed += 1
-        return None
 
     def _count(self, kind, content, cell_index):
         def text(key):
@@ -162,7 +168,7 @@ class _Client(NotebookClient):
                 self.record.grading_problem = f"the fence failed: {text('ename')}: {text('evalue')}"
             return
         self.record.output_bytes += _size(content)
-        if kind == "error" and cell_index != self.record.timed_out and len(self.record.errors) < 50:
+        if kind == "error" and len(self.record.errors) < 50:
             self.record.errors.append((cell_index, text("ename"), text("evalue")))
 
 
@@ -230,7 +236,18 @@ def _code(source):
     return v4.new_code_cell(source)
 
 
-async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
+async def _shut_down(client, manager):
+    """Stop the client's channels and the kernel, with jupyter_client's public API."""
+    if client.kc is not None:
+        client.kc.stop_channels()
+    try:
+        if await manager.is_alive():
+            await manager.shutdown_kernel(now=True)
+    finally:
+        await manager.cleanup_resources()
+
+
+async def run_submission(nb, workdir, root, hidden, kernels, limits, seed, homework="dqlesson.homework.part1"):
     """Run a student's notebook in a fresh kernel and record its answers.
 
     Parameters
@@ -249,7 +266,9 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
     limits : Limits
         The time, output and resource limits.
     seed : int
-        The seed of the joint values the student's methods are asked about.
+        The seed of the questions the student's code is asked (joint values, say).
+    homework : str
+        The module whose ``HOMEWORK`` records the answers in the kernel.
 
     Returns
     -------
@@ -263,19 +282,27 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
                   f"_dqlesson_guard.install({str(root)!r}, {[str(h) for h in hidden]!r}, "
                   f"file_size={limits.file_size}, memory={limits.memory})\ndel _dqlesson_guard")
     grading = _code(f"import dqlesson.grading.record\ndqlesson.grading.record.record(globals(), {int(seed)}, "
-                    f"{str(answers)!r})")
+                    f"{str(answers)!r}, {str(homework)!r})")
     cells = [fence, *(_code(cell["source"]) for cell in code), grading]
     run_nb = v4.new_notebook(cells=cells)
     manager, env = kernels.manager(root, workdir, limits)
-    client = _Client(run_nb, manager, grading_index=len(cells) - 1, allow_errors=True,
-                     interrupt_on_timeout=False, shutdown_kernel="immediate", startup_timeout=int(limits.startup),
-                     iopub_timeout=4, record_timing=False, kernel_name=KERNEL_NAME)
+    client = _Client(run_nb, manager, grading_index=len(cells) - 1, allow_errors=True, shutdown_kernel="immediate",
+                     startup_timeout=int(limits.startup), record_timing=False, kernel_name=KERNEL_NAME)
     record = client.record
     record.sources = {i: cell["source"].strip().splitlines()[0][:60] for i, cell in enumerate(code, start=1)}
 
     async def execute(index, seconds):
+        """Run cell ``index`` within ``seconds``: False if nbclient interrupted it at that limit
+        (it then ended), CellTimeoutError if it did not end :data:`INTERRUPT_WAIT` s after that."""
         client.timeout = max(1, math.ceil(seconds))
-        await client.async_execute_cell(cells[index], index, store_history=index not in (0, len(cells) - 1))
+        start = time.monotonic()
+        try:
+            await client.async_execute_cell(cells[index], index, store_history=index not in (0, len(cells) - 1))
+        except CellTimeoutError:
+            if time.monotonic() - start >= client.timeout:
+                raise
+            return True          # its last output came late: it ended, its output count may be short
+        return index not in client.interrupted
 
     graded = False
     try:
@@ -283,7 +310,12 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
                                             stderr=subprocess.DEVNULL)
         await client.async_start_new_kernel_client()
         try:
-            await execute(0, limits.startup)
+            if not await execute(0, limits.startup):
+                record.grading_problem = f"the fence did not run within {limits.startup:g} s"
+                return record
+        except CellTimeoutError:
+            record.grading_problem = f"the fence did not run within {limits.startup:g} s"
+            return record
         except DeadKernelError:
             record.died = 0
             return record
@@ -294,28 +326,25 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
                 record.timed_out = index
                 break
             try:
-                await execute(index, remaining)
-            except CellTimeoutError:
+                if not await execute(index, remaining):   # interrupted at the limit; it ended with KeyboardInterrupt
+                    record.timed_out = index
+                    break
+            except CellTimeoutError:     # it caught the KeyboardInterrupt: the kernel stays busy, nothing more runs
                 record.timed_out = index
-                await client.km.interrupt_kernel()
-                try:   # the interrupted cell ends with KeyboardInterrupt, unless it catches it
-                    await asyncio.wait_for(asyncio.shield(client.output_task), INTERRUPT_WAIT)
-                except Exception:  # noqa: BLE001 - it did not end: the kernel stays busy, nothing more runs
-                    client.output_task.cancel()
-                    record.grading_problem = (f"the cell went on running {INTERRUPT_WAIT:g} s after it was "
-                                              f"interrupted (does it catch KeyboardInterrupt?), so it could not be graded")
-                    return record
-                break
+                record.grading_problem = (f"the cell went on running {INTERRUPT_WAIT:g} s after it was "
+                                          f"interrupted (does it catch KeyboardInterrupt?), so it could not be graded")
+                return record
             except DeadKernelError:
                 record.died = index
                 return record
         try:
-            await execute(len(cells) - 1, limits.grading_timeout)
-            graded = True
+            graded = await execute(len(cells) - 1, limits.grading_timeout)
         except CellTimeoutError:
-            record.grading_problem = f"the grading cell ran past its {limits.grading_timeout:g} s"
+            pass
         except DeadKernelError:
             record.died = -1
+        if not graded and record.died is None:
+            record.grading_problem = f"the grading cell ran past its {limits.grading_timeout:g} s"
         return record
     except (RuntimeError, TimeoutError, asyncio.TimeoutError) as e:   # the kernel did not start
         record.grading_problem = f"the kernel did not start: {type(e).__name__}: {e}"
@@ -325,7 +354,7 @@ async def run_submission(nb, workdir, root, hidden, kernels, limits, seed):
         return record
     finally:
         try:
-            await client._async_cleanup_kernel()
+            await _shut_down(client, manager)
         except Exception:  # noqa: BLE001 - the kernel is gone already
             pass
         if graded and record.grading_problem is None:   # read only once the kernel is gone
