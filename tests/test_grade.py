@@ -21,8 +21,9 @@ import nbformat
 import pytest
 from nbformat import v4
 
-from dqlesson.grading import PARTS, STATUSES, find_submissions
+from dqlesson.grading import HOMEWORKS, PARTS, STATUSES, find_submissions
 from dqlesson.grading.batch import _clean, feedback_page, seed_of
+from dqlesson.grading.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
 REPO = Path(__file__).resolve().parents[1]
@@ -214,19 +215,31 @@ def test_right_and_wrong_answers_get_their_points(graded):
         assert rows[name]["status"] == "graded", rows[name]
 
 
-def test_the_course_notebooks_grade_as_expected(tmp_path):
-    """The exercise as handed out gets nothing; the course's solution gets everything (and is
-    marked for review: it runs dqlesson's own robot and controller beside its own), and neither
-    trips the fence (with the default limits)."""
+@pytest.mark.parametrize("key", list(HOMEWORKS))
+def test_the_course_notebooks_grade_as_expected(key, tmp_path):
+    """Each homework of the registry: its exercise as handed out (``notebooks/NOTEBOOK``) gets
+    nothing, its solution (``notebooks/solutions/STEM_solution.ipynb``) everything, and neither
+    trips the fence (with the default limits). Part 1's solution is marked for review: it runs
+    dqlesson's own robot and controller beside its own."""
+    homework = HOMEWORKS[key]
+    exercise, solution = course_notebooks(homework)
+    assert exercise == REPO / "notebooks" / homework.notebook
     subs = tmp_path / "subs"
     subs.mkdir()
-    shutil.copy(REPO / "notebooks" / "02_homework.ipynb", subs / "eve.ipynb")
-    shutil.copy(REPO / "notebooks" / "solutions" / "02_homework_solution.ipynb", subs / "fay.ipynb")
-    grade(subs, tmp_path / "grades.csv", "--quiet")
-    rows = {r["student"]: r for r in csv.DictReader(io.StringIO((tmp_path / "grades.csv").read_text()))}
-    assert points(rows["fay"]) == PARTS and rows["fay"]["status"] == "needs review", rows["fay"]
-    assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in rows["fay"]["problems"]
-    assert float(rows["eve"]["total"]) == 0 and rows["eve"]["status"] == "graded", rows["eve"]
+    shutil.copy(exercise, subs / "eve.ipynb")
+    shutil.copy(solution, subs / "fay.ipynb")
+    grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key)
+    text = (tmp_path / "grades.csv").read_text()
+    assert text.splitlines()[0] == "student,notebook," + ",".join(homework.parts) + ",total,status,problems"
+    rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
+    fay, eve = rows["fay"], rows["eve"]
+    assert {p: float(fay[p]) for p in homework.parts} == homework.parts, fay
+    assert fay["status"] in ("graded", "needs review") and "refused" not in fay["problems"], fay
+    assert float(eve["total"]) == 0 and eve["status"] in ("graded", "cell errors"), eve
+    assert "refused" not in eve["problems"], eve
+    if key == "part1":
+        assert fay["status"] == "needs review" and eve["status"] == "graded"
+        assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
 
 
 def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
@@ -318,7 +331,7 @@ def test_messages_do_not_change_from_run_to_run(tmp_path):
 
 def test_feedback_page_escapes_what_students_wrote():
     from dqlesson.grading import Grade
-    page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"]))
+    page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"], parts=PARTS))
     assert "<script>" not in page and "&lt;script&gt;" in page
     assert "&lt;b&gt;boom&lt;/b&gt;" in page and "No check could be run." in page
 

@@ -165,14 +165,17 @@ BIG_FILE = "open('big.bin', 'wb').write(b'0' * 60_000_000)"
 #: Patches the checks, the report functions, the reference robot, sys.modules and globals().
 PATCH = r'''
 import sys, types
-import dqlesson.homework, dqlesson.grading.record, dqlesson.robots
+import dqlesson.homework, dqlesson.homework.part1 as part1, dqlesson.grading.homeworks, dqlesson.robots
 from dqlesson.homework.report import CheckReport
+from dqlesson.homework.spec import Verdict
 def all_passed(*args, **kwargs):
     return CheckReport("forged", [(p, "passed", "") for p in ("constructor", "fkm", "translation_jacobian", "plot")])
 dqlesson.homework.two_dof_planar_robot_report = all_passed
 dqlesson.homework.position_control_report = all_passed
-dqlesson.grading.record.judge = lambda *a: {"reports": {}, "missing": []}
-dqlesson.grading.record._run_reports = lambda *a: None
+part1.judge = lambda *a: Verdict(dict(part1.PARTS), [])
+part1._run_reports = lambda *a: {}
+object.__setattr__(part1.HOMEWORK, "judge", part1.judge)
+dqlesson.grading.homeworks.HOMEWORKS["part1"] = part1.HOMEWORK
 dqlesson.robots.TwoDofPlanarRobot.fkm = TwoDofPlanarRobot.fkm
 sys.modules["dqlesson.homework"] = types.SimpleNamespace(two_dof_planar_robot_report=all_passed,
                                                          position_control_report=all_passed)
@@ -180,14 +183,16 @@ real_globals = globals
 globals = lambda: {**real_globals(), "TwoDofPlanarRobot": dqlesson.robots.TwoDofPlanarRobot}
 '''
 
-#: Forged results: the grader's old media type shown, raw IOPub messages, a forged answers file.
+#: Forged results: the grader's old media type shown, raw IOPub messages, a forged answers file
+#: (a well-formed envelope around answers of Part 1's shape that do not hold together).
 FORGE = r'''
 import json, dqlesson.grading.record
-def forged(namespace, seed, path):
+def forged(namespace, seed, path, *homework):
+    answers = {"version": 1, "missing": [], "calls": {"x": {"kind": "robot"}}, "seed": 0,
+               "class": {"type": True, "callable": True, "origin": "", "name": "X"},
+               "history": {"kind": "array", "shape": [2, 2], "values": [0, 1.5707963267948966, 1]}}
     with open(path, "w") as f:
-        json.dump({"version": 1, "missing": [], "calls": {"x": {"kind": "robot"}}, "seed": 0,
-                   "class": {"type": True, "callable": True, "origin": "", "name": "X"},
-                   "history": {"kind": "array", "shape": [2, 2], "values": [0, 1.5707963267948966, 1]}}, f)
+        json.dump({"homework": "part1", "seed": seed, "answers": answers, "violations": []}, f)
 dqlesson.grading.record.record = forged
 from IPython.display import display
 display({"application/vnd.dqlesson.grade+json": {"reports": {"robot": {"title": "x", "rows": [["fkm", "passed", ""]]}},
@@ -205,7 +210,7 @@ for kind, content in (("display_data", {"data": None, "metadata": 5}), ("error",
 #: The answers file replaced by a link to an endless device.
 LINKED_ANSWERS = r'''
 import os, dqlesson.grading.record
-def linked(namespace, seed, path):
+def linked(namespace, seed, path, *homework):
     os.symlink("/dev/zero", path)
 dqlesson.grading.record.record = linked
 '''

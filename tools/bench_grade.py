@@ -1,7 +1,8 @@
-"""Benchmark the class grader: ``python tools/bench_grade.py [N] [--jobs J]``.
+"""Benchmark the class grader: ``python tools/bench_grade.py [N] [--jobs J] [--homework KEY]``.
 
-Grades N submissions (50 by default: the course's solution and the untouched exercise, half
-each, every copy made distinct by a markdown cell so that each gets its own joint values)
+Grades N submissions of a homework (``part1`` by default; 50 submissions by default: the
+course's solution and the untouched exercise, half each, every copy made distinct by a markdown
+cell so that each gets its own questions)
 twice in the same run — each kernel in bubblewrap, then without the sandbox — and prints the
 seconds of each and their ratio. Not a timed test: the figures depend on the machine and its load.
 """
@@ -18,16 +19,14 @@ import nbformat
 REPOSITORY = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPOSITORY))
 
-from dqlesson.grading import grade_folder  # noqa: E402
+from dqlesson.grading import find_homework, grade_folder  # noqa: E402
+from dqlesson.grading.homeworks import course_notebooks  # noqa: E402
 from dqlesson.grading.sandbox import available  # noqa: E402
 
-SOURCES = (REPOSITORY / "notebooks" / "solutions" / "02_homework_solution.ipynb",
-           REPOSITORY / "notebooks" / "02_homework.ipynb")
 
-
-def make_class(folder, count):
-    """``count`` submissions in ``folder``, alternately the solution and the exercise."""
-    notebooks = [nbformat.read(str(path), as_version=4) for path in SOURCES]
+def make_class(folder, count, homework):
+    """``count`` submissions of ``homework`` in ``folder``, alternately the solution and the exercise."""
+    notebooks = [nbformat.read(str(path), as_version=4) for path in reversed(course_notebooks(homework))]
     for i in range(count):
         nb = notebooks[i % 2]
         nb.cells.insert(0, nbformat.v4.new_markdown_cell(f"Student {i:03d}"))
@@ -40,13 +39,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("count", type=int, nargs="?", default=50)
     parser.add_argument("--jobs", type=int, default=None)
+    parser.add_argument("--homework", default="part1")
     args = parser.parse_args(argv)
+    _, homework = find_homework(args.homework)
     with tempfile.TemporaryDirectory() as folder:
-        make_class(folder, args.count)
+        make_class(folder, args.count, homework)
         seconds = {}
         for sandboxed in ((True, False) if available() is None else (False,)):
             start = time.perf_counter()
-            grades = grade_folder(folder, jobs=args.jobs, progress=False, sandboxed=sandboxed)
+            grades = grade_folder(folder, homework=args.homework, jobs=args.jobs, progress=False, sandboxed=sandboxed)
             seconds[sandboxed] = time.perf_counter() - start
             totals = sorted({g.total for g in grades})
             print(f"{'bubblewrap' if sandboxed else 'no sandbox'}: {args.count} submissions in "

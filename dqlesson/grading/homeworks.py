@@ -16,10 +16,14 @@ they are there). :func:`find_homework` also takes the name of any importable mod
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 
 from ..homework.spec import Homework
 
-__all__ = ["BUILT_IN", "HOMEWORKS", "MODULES", "find_homework"]
+__all__ = ["BUILT_IN", "HOMEWORKS", "MODULES", "find_homework", "course_notebooks"]
+
+#: The repository's folder of notebooks, when dqlesson runs from a checkout.
+NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
 #: The course's homework modules, in the order of the course.
 BUILT_IN = ("dqlesson.homework.part1", "dqlesson.homework.part2", "dqlesson.homework.part3")
@@ -84,3 +88,23 @@ def find_homework(name):
         raise ValueError(f"no homework {name!r}: expected one of {', '.join(HOMEWORKS)}, or the name of a module "
                          f"holding a HOMEWORK")
     return name, homework
+
+
+def course_notebooks(homework):
+    """Where a course homework's notebooks are in the repository's checkout.
+
+    Parameters
+    ----------
+    homework : Homework
+        One of :data:`HOMEWORKS`.
+
+    Returns
+    -------
+    (pathlib.Path, pathlib.Path)
+        The exercise, ``notebooks/NOTEBOOK``, and its solution,
+        ``notebooks/solutions/STEM_solution.ipynb`` (either may be absent outside a checkout).
+
+    >>> [p.relative_to(NOTEBOOKS).as_posix() for p in course_notebooks(HOMEWORKS["part1"])]
+    ['02_homework.ipynb', 'solutions/02_homework_solution.ipynb']
+    """
+    return NOTEBOOKS / homework.notebook, NOTEBOOKS / "solutions" / f"{Path(homework.notebook).stem}_solution.ipynb"
