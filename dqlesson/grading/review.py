@@ -8,6 +8,9 @@ robot or controller, and code that runs other code, flagged for an instructor to
 []
 >>> flags(["from dqlesson.homework.values import stored_lengths"])
 ["code cell 1, line 1: 'from dqlesson.homework.values import stored_lengths' (dqlesson's checks or internals)"]
+>>> flags(["from dqlesson.homework.part2 import check_n_dof_planar_robot_dh, check_control",
+...        "from dqlesson.homework.part2 import reference_run"])
+["code cell 2, line 1: 'from dqlesson.homework.part2 import reference_run' (dqlesson's checks or internals)"]
 """
 from __future__ import annotations
 
@@ -30,9 +33,10 @@ PATTERNS = (
      "code that runs other code"),
 )
 _COMPILED = tuple((re.compile(pattern), why) for pattern, why in PATTERNS)
-#: The checks the homework tells students to call, and the readers it hands them
+#: The checks the homeworks tell students to call (from ``dqlesson.checks``, ``dqlesson.homework``
+#: or one of its modules, e.g. ``dqlesson.homework.part2``), and the readers they hand them
 #: (``as_translation``, ``as_jacobian``): importing them is no delegation.
-_CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework|homework\.values)\s+import\s+([\w\s,()]*)$")
+_CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework|homework\.\w+)\s+import\s+([\w\s,()]*)$")
 
 
 def _imports_checks_only(code):
