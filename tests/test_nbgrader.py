@@ -1,5 +1,7 @@
 """nbgrader 0.9 round trip of the homework's release version (course/): generate_assignment ->
-two submitted notebooks, one right, one wrong -> autograde -> export.
+two submitted notebooks, one right, one wrong -> autograde -> export; and an assignment made by
+course/make_assignment.py from a homework's solution notebook (any Homework: here Part 1's)
+gives the homework's points: all for the solution, none for the release as handed out.
 
 nbgrader runs from an overlay of this venv (tools/overlay_venv.py, environment-nbgrader.txt):
 installed into the course's venv, its JupyterLab extension breaks Voilà and Notebook 7.
@@ -7,6 +9,7 @@ installed into the course's venv, its JupyterLab extension breaks Voilà and Not
 from __future__ import annotations
 
 import csv
+import importlib.util
 import os
 import re
 import shutil
@@ -17,11 +20,14 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from dqlesson.grading import PARTS
+from dqlesson.grading import HOMEWORKS, PARTS
 
 REPO = Path(__file__).resolve().parents[1]
 SOURCE = REPO / "course" / "source" / "homework" / "homework.ipynb"
 STEP_TIMEOUT = 300   # seconds for one nbgrader command
+_spec = importlib.util.spec_from_file_location("make_assignment", REPO / "course" / "make_assignment.py")
+maker = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(maker)
 
 
 def nbgrader_cells(nb, **wanted):
@@ -35,11 +41,18 @@ def without_markers(source):
                      and "### END SOLUTION" not in line)
 
 
-def test_points_per_part_are_the_batch_graders():
-    tests = nbgrader_cells(nbformat.read(str(SOURCE), as_version=4), grade=True)
-    assert {grade_id.removeprefix("test_"): c.metadata["nbgrader"]["points"] for grade_id, c in tests.items()} == PARTS
+@pytest.mark.parametrize("path", sorted((REPO / "course" / "source").glob("*/*.ipynb")),
+                         ids=lambda p: p.parent.name)
+def test_points_per_part_are_the_batch_graders(path):
+    """Every assignment of the course: the hand-made Part 1 (``homework``) and those made by
+    make_assignment.py (their metadata names the homework) give the class grader's points."""
+    nb = nbformat.read(str(path), as_version=4)
+    key = nb.metadata.get("dqlesson", {}).get("homework", "part1" if path == SOURCE else None)
+    tests = nbgrader_cells(nb, grade=True)
+    assert {grade_id.removeprefix("test_"): c.metadata["nbgrader"]["points"] for grade_id, c in tests.items()} == \
+        HOMEWORKS[key].parts
     for cell in tests.values():
-        assert cell.metadata["nbgrader"]["locked"] and "_report" in cell.source
+        assert cell.metadata["nbgrader"]["locked"] and ("_report" in cell.source or "_verdict" in cell.source)
 
 
 def test_source_solutions_pass_every_grading_cell():
@@ -110,3 +123,53 @@ def test_release_autograde_export(nbgrader):
     fkm = nbgrader_cells(graded, grade_id="test_fkm")["test_fkm"]
     error = next(o for o in fkm.outputs if o.output_type == "error")
     assert error.ename == "AssertionError" and re.search(r"l1 and l2 are swapped", error.evalue)
+
+
+def part1_as_solution():
+    """Part 1's source assignment as a homework's solution notebook: its cells, solution regions
+    marked, without nbgrader's metadata and without its grading cells."""
+    nb = nbformat.read(str(SOURCE), as_version=4)
+    nb.cells = [c for c in nb.cells if not c.metadata["nbgrader"]["grade"]]
+    for cell in nb.cells:
+        del cell.metadata["nbgrader"]
+    return nb
+
+
+def test_an_assignment_needs_a_homework_and_a_solution_region():
+    with pytest.raises(ValueError, match="no homework 'part9': expected one of part1"):
+        maker.make_assignment("part9", part1_as_solution())
+    unmarked = part1_as_solution()
+    for cell in unmarked.cells:
+        cell.source = without_markers(cell.source)
+    with pytest.raises(ValueError, match="no code cell holds a solution region"):
+        maker.make_assignment("part1", unmarked)
+    unmarked.cells[3].source = "### BEGIN SOLUTION\nx = 1"
+    with pytest.raises(ValueError, match="cell 3 opens 1 solution region"):
+        maker.make_assignment("part1", unmarked)
+
+
+def test_an_assignment_made_from_a_homework_gives_its_points(nbgrader):
+    """Made from Part 1's solution by make_assignment.py: the solution gets every point of the
+    homework, the release as handed out (its stubs raise NotImplementedError) none."""
+    course = nbgrader.course
+    made = maker.make_assignment("part1", part1_as_solution())
+    assert made.metadata["dqlesson"] == {"homework": "part1"}
+    (course / "source" / "made").mkdir()
+    nbformat.write(made, str(course / "source" / "made" / "made.ipynb"))
+    nbgrader("generate_assignment", "made", "--force")
+    release = nbformat.read(str(course / "release" / "made" / "made.ipynb"), as_version=4)
+    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in release.cells)
+    solutions = {k: without_markers(c.source) for k, c in nbgrader_cells(made, solution=True).items()}
+    for student, filled in (("made_right", True), ("made_stub", False)):
+        nb = nbformat.read(str(course / "release" / "made" / "made.ipynb"), as_version=4)
+        for grade_id, cell in nbgrader_cells(nb, solution=True).items():
+            cell.source = solutions[grade_id] if filled else cell.source
+        folder = course / "submitted" / student / "made"
+        folder.mkdir(parents=True)
+        nbformat.write(nb, str(folder / "made.ipynb"))
+    nbgrader("autograde", "made", "--create", "--force")
+    nbgrader("export")
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "made"}
+    full = sum(HOMEWORKS["part1"].parts.values())
+    assert float(rows["made_right"]["score"]) == full == float(rows["made_right"]["max_score"])
+    assert float(rows["made_stub"]["score"]) == 0
