@@ -112,7 +112,7 @@ def test_release_autograde_export(nbgrader):
 
     nbgrader("autograde", "homework", "--create", "--force")
     nbgrader("export")
-    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open())}
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "homework"}
     full = sum(PARTS.values())
     assert set(rows) == {"right", "wrong"}
     assert float(rows["right"]["score"]) == full and float(rows["right"]["max_score"]) == full
@@ -125,51 +125,77 @@ def test_release_autograde_export(nbgrader):
     assert error.ename == "AssertionError" and re.search(r"l1 and l2 are swapped", error.evalue)
 
 
-def part1_as_solution():
-    """Part 1's source assignment as a homework's solution notebook: its cells, solution regions
-    marked, without nbgrader's metadata and without its grading cells."""
+
+def part1_pair():
+    """Part 1's source assignment as an exercise and a solution notebook: the solution its
+    cells without markers, the exercise the same with each solution region a TODO."""
     nb = nbformat.read(str(SOURCE), as_version=4)
     nb.cells = [c for c in nb.cells if not c.metadata["nbgrader"]["grade"]]
     for cell in nb.cells:
         del cell.metadata["nbgrader"]
-    return nb
+    solution, exercise = nbformat.from_dict(nb), nbformat.from_dict(nb)
+    region = re.compile(r"( *)### BEGIN SOLUTION\n.*?### END SOLUTION", re.S)
+    for mine, theirs in zip(exercise.cells, solution.cells):
+        mine.source = region.sub(r"\1# TODO\n\1raise NotImplementedError()", mine.source)
+        theirs.source = without_markers(theirs.source)
+    return exercise, solution
 
 
-def test_an_assignment_needs_a_homework_and_a_solution_region():
+def test_marked_lines_are_those_the_solution_adds():
+    exercise = "def f(x):\n    y = 0\n    for k in range(3):\n        pass  # TODO\n    return y"
+    solution = "def f(x):\n    y = 0\n    for k in range(3):\n        y += k * x\n    return y"
+    assert maker.marked(exercise, solution).splitlines() == [
+        "def f(x):", "    y = 0", "    for k in range(3):", "        ### BEGIN SOLUTION", "        y += k * x",
+        "        ### END SOLUTION", "    return y"]
+
+
+def test_an_assignment_needs_a_homework_and_something_to_write():
+    exercise, solution = part1_pair()
     with pytest.raises(ValueError, match="no homework 'part9': expected one of part1"):
-        maker.make_assignment("part9", part1_as_solution())
-    unmarked = part1_as_solution()
-    for cell in unmarked.cells:
-        cell.source = without_markers(cell.source)
-    with pytest.raises(ValueError, match="no code cell holds a solution region"):
-        maker.make_assignment("part1", unmarked)
-    unmarked.cells[3].source = "### BEGIN SOLUTION\nx = 1"
-    with pytest.raises(ValueError, match="cell 3 opens 1 solution region"):
-        maker.make_assignment("part1", unmarked)
+        maker.make_assignment("part9", exercise, solution)
+    with pytest.raises(ValueError, match="no cell of the exercise differs from its solution"):
+        maker.make_assignment("part1", solution, solution)
 
 
 def test_an_assignment_made_from_a_homework_gives_its_points(nbgrader):
-    """Made from Part 1's solution by make_assignment.py: the solution gets every point of the
-    homework, the release as handed out (its stubs raise NotImplementedError) none."""
+    """Made by make_assignment.py from an exercise and its solution (Part 1's): the solution
+    gets every point of the homework, the release as handed out none."""
     course = nbgrader.course
-    made = maker.make_assignment("part1", part1_as_solution())
+    made = maker.make_assignment("part1", *part1_pair())
     assert made.metadata["dqlesson"] == {"homework": "part1"}
+    assert [c.metadata["nbgrader"]["grade_id"] for c in made.cells if c.metadata["nbgrader"]["solution"]] == \
+        ["solution_03", "solution_07"]          # the class and the controller loop
     (course / "source" / "made").mkdir()
     nbformat.write(made, str(course / "source" / "made" / "made.ipynb"))
-    nbgrader("generate_assignment", "made", "--force")
-    release = nbformat.read(str(course / "release" / "made" / "made.ipynb"), as_version=4)
-    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in release.cells)
-    solutions = {k: without_markers(c.source) for k, c in nbgrader_cells(made, solution=True).items()}
-    for student, filled in (("made_right", True), ("made_stub", False)):
-        nb = nbformat.read(str(course / "release" / "made" / "made.ipynb"), as_version=4)
+    assert round_trip(nbgrader, "made") == (sum(PARTS.values()), 0)
+
+
+def round_trip(nbgrader, name):
+    """``(score of the source's solution, score of the release as handed out)`` of assignment ``name``."""
+    course = nbgrader.course
+    nbgrader("generate_assignment", name, "--force")
+    source = nbformat.read(str(course / "source" / name / f"{name}.ipynb"), as_version=4)
+    release = course / "release" / name / f"{name}.ipynb"
+    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in nbformat.read(str(release), as_version=4).cells)
+    solutions = {k: without_markers(c.source) for k, c in nbgrader_cells(source, solution=True).items()}
+    for student in ("solution", "release"):
+        nb = nbformat.read(str(release), as_version=4)
         for grade_id, cell in nbgrader_cells(nb, solution=True).items():
-            cell.source = solutions[grade_id] if filled else cell.source
-        folder = course / "submitted" / student / "made"
+            cell.source = solutions[grade_id] if student == "solution" else cell.source
+        folder = course / "submitted" / f"{name}_{student}" / name
         folder.mkdir(parents=True)
-        nbformat.write(nb, str(folder / "made.ipynb"))
-    nbgrader("autograde", "made", "--create", "--force")
+        nbformat.write(nb, str(folder / f"{name}.ipynb"))
+    nbgrader("autograde", name, "--create", "--force")
     nbgrader("export")
-    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "made"}
-    full = sum(HOMEWORKS["part1"].parts.values())
-    assert float(rows["made_right"]["score"]) == full == float(rows["made_right"]["max_score"])
-    assert float(rows["made_stub"]["score"]) == 0
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == name}
+    assert float(rows[f"{name}_solution"]["max_score"]) == float(rows[f"{name}_release"]["max_score"])
+    return float(rows[f"{name}_solution"]["score"]), float(rows[f"{name}_release"]["score"])
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "course" / "source").iterdir() if p.is_dir()))
+def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbgrader, name):
+    """Each assignment of course/source (Part 1's hand-made one, and those made by
+    make_assignment.py): the source's solution gets the homework's points, the release none."""
+    nb = nbformat.read(str(REPO / "course" / "source" / name / f"{name}.ipynb"), as_version=4)
+    key = nb.metadata.get("dqlesson", {}).get("homework", "part1")
+    assert round_trip(nbgrader, name) == (sum(HOMEWORKS[key].parts.values()), 0)
