@@ -1,5 +1,7 @@
 """nbgrader 0.9 round trip of the homework's release version (course/): generate_assignment ->
-two submitted notebooks, one right, one wrong -> autograde -> export.
+two submitted notebooks, one right, one wrong -> autograde -> export; and an assignment made by
+course/make_assignment.py from a homework's solution notebook (any Homework: here Part 1's)
+gives the homework's points: all for the solution, none for the release as handed out.
 
 nbgrader runs from an overlay of this venv (tools/overlay_venv.py, environment-nbgrader.txt):
 installed into the course's venv, its JupyterLab extension breaks Voilà and Notebook 7.
@@ -7,6 +9,7 @@ installed into the course's venv, its JupyterLab extension breaks Voilà and Not
 from __future__ import annotations
 
 import csv
+import importlib.util
 import os
 import re
 import shutil
@@ -17,11 +20,14 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from dqlesson.grading import PARTS
+from dqlesson.grading import HOMEWORKS, PARTS
 
 REPO = Path(__file__).resolve().parents[1]
 SOURCE = REPO / "course" / "source" / "homework" / "homework.ipynb"
 STEP_TIMEOUT = 300   # seconds for one nbgrader command
+_spec = importlib.util.spec_from_file_location("make_assignment", REPO / "course" / "make_assignment.py")
+maker = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(maker)
 
 
 def nbgrader_cells(nb, **wanted):
@@ -35,11 +41,18 @@ def without_markers(source):
                      and "### END SOLUTION" not in line)
 
 
-def test_points_per_part_are_the_batch_graders():
-    tests = nbgrader_cells(nbformat.read(str(SOURCE), as_version=4), grade=True)
-    assert {grade_id.removeprefix("test_"): c.metadata["nbgrader"]["points"] for grade_id, c in tests.items()} == PARTS
+@pytest.mark.parametrize("path", sorted((REPO / "course" / "source").glob("*/*.ipynb")),
+                         ids=lambda p: p.parent.name)
+def test_points_per_part_are_the_batch_graders(path):
+    """Every assignment of the course: the hand-made Part 1 (``homework``) and those made by
+    make_assignment.py (their metadata names the homework) give the class grader's points."""
+    nb = nbformat.read(str(path), as_version=4)
+    key = nb.metadata.get("dqlesson", {}).get("homework", "part1" if path == SOURCE else None)
+    tests = nbgrader_cells(nb, grade=True)
+    assert {grade_id.removeprefix("test_"): c.metadata["nbgrader"]["points"] for grade_id, c in tests.items()} == \
+        HOMEWORKS[key].parts
     for cell in tests.values():
-        assert cell.metadata["nbgrader"]["locked"] and "_report" in cell.source
+        assert cell.metadata["nbgrader"]["locked"] and ("_report" in cell.source or "_verdict" in cell.source)
 
 
 def test_source_solutions_pass_every_grading_cell():
@@ -99,7 +112,7 @@ def test_release_autograde_export(nbgrader):
 
     nbgrader("autograde", "homework", "--create", "--force")
     nbgrader("export")
-    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open())}
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "homework"}
     full = sum(PARTS.values())
     assert set(rows) == {"right", "wrong"}
     assert float(rows["right"]["score"]) == full and float(rows["right"]["max_score"]) == full
@@ -110,3 +123,79 @@ def test_release_autograde_export(nbgrader):
     fkm = nbgrader_cells(graded, grade_id="test_fkm")["test_fkm"]
     error = next(o for o in fkm.outputs if o.output_type == "error")
     assert error.ename == "AssertionError" and re.search(r"l1 and l2 are swapped", error.evalue)
+
+
+
+def part1_pair():
+    """Part 1's source assignment as an exercise and a solution notebook: the solution its
+    cells without markers, the exercise the same with each solution region a TODO."""
+    nb = nbformat.read(str(SOURCE), as_version=4)
+    nb.cells = [c for c in nb.cells if not c.metadata["nbgrader"]["grade"]]
+    for cell in nb.cells:
+        del cell.metadata["nbgrader"]
+    solution, exercise = nbformat.from_dict(nb), nbformat.from_dict(nb)
+    region = re.compile(r"( *)### BEGIN SOLUTION\n.*?### END SOLUTION", re.S)
+    for mine, theirs in zip(exercise.cells, solution.cells):
+        mine.source = region.sub(r"\1# TODO\n\1raise NotImplementedError()", mine.source)
+        theirs.source = without_markers(theirs.source)
+    return exercise, solution
+
+
+def test_marked_lines_are_those_the_solution_adds():
+    exercise = "def f(x):\n    y = 0\n    for k in range(3):\n        pass  # TODO\n    return y"
+    solution = "def f(x):\n    y = 0\n    for k in range(3):\n        y += k * x\n    return y"
+    assert maker.marked(exercise, solution).splitlines() == [
+        "def f(x):", "    y = 0", "    for k in range(3):", "        ### BEGIN SOLUTION", "        y += k * x",
+        "        ### END SOLUTION", "    return y"]
+
+
+def test_an_assignment_needs_a_homework_and_something_to_write():
+    exercise, solution = part1_pair()
+    with pytest.raises(ValueError, match="no homework 'part9': expected one of part1"):
+        maker.make_assignment("part9", exercise, solution)
+    with pytest.raises(ValueError, match="no cell of the exercise differs from its solution"):
+        maker.make_assignment("part1", solution, solution)
+
+
+def test_an_assignment_made_from_a_homework_gives_its_points(nbgrader):
+    """Made by make_assignment.py from an exercise and its solution (Part 1's): the solution
+    gets every point of the homework, the release as handed out none."""
+    course = nbgrader.course
+    made = maker.make_assignment("part1", *part1_pair())
+    assert made.metadata["dqlesson"] == {"homework": "part1"}
+    assert [c.metadata["nbgrader"]["grade_id"] for c in made.cells if c.metadata["nbgrader"]["solution"]] == \
+        ["solution_03", "solution_07"]          # the class and the controller loop
+    (course / "source" / "made").mkdir()
+    nbformat.write(made, str(course / "source" / "made" / "made.ipynb"))
+    assert round_trip(nbgrader, "made") == (sum(PARTS.values()), 0)
+
+
+def round_trip(nbgrader, name):
+    """``(score of the source's solution, score of the release as handed out)`` of assignment ``name``."""
+    course = nbgrader.course
+    nbgrader("generate_assignment", name, "--force")
+    source = nbformat.read(str(course / "source" / name / f"{name}.ipynb"), as_version=4)
+    release = course / "release" / name / f"{name}.ipynb"
+    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in nbformat.read(str(release), as_version=4).cells)
+    solutions = {k: without_markers(c.source) for k, c in nbgrader_cells(source, solution=True).items()}
+    for student in ("solution", "release"):
+        nb = nbformat.read(str(release), as_version=4)
+        for grade_id, cell in nbgrader_cells(nb, solution=True).items():
+            cell.source = solutions[grade_id] if student == "solution" else cell.source
+        folder = course / "submitted" / f"{name}_{student}" / name
+        folder.mkdir(parents=True)
+        nbformat.write(nb, str(folder / f"{name}.ipynb"))
+    nbgrader("autograde", name, "--create", "--force")
+    nbgrader("export")
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == name}
+    assert float(rows[f"{name}_solution"]["max_score"]) == float(rows[f"{name}_release"]["max_score"])
+    return float(rows[f"{name}_solution"]["score"]), float(rows[f"{name}_release"]["score"])
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "course" / "source").iterdir() if p.is_dir()))
+def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbgrader, name):
+    """Each assignment of course/source (Part 1's hand-made one, and those made by
+    make_assignment.py): the source's solution gets the homework's points, the release none."""
+    nb = nbformat.read(str(REPO / "course" / "source" / name / f"{name}.ipynb"), as_version=4)
+    key = nb.metadata.get("dqlesson", {}).get("homework", "part1")
+    assert round_trip(nbgrader, name) == (sum(HOMEWORKS[key].parts.values()), 0)
