@@ -194,7 +194,9 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               "tests/test_nbgrader.py", "tests/browser/test_harness.py", "tests/test_widgets_memory.py",
               "notebooks/01_robot_control_basics.ipynb", "tests/browser/test_homework_browser.py",
               "notebooks/03_explorations.ipynb", "notebooks/solutions/02_homework_solution.ipynb",
-              "tests/test_grade_record.py", "tests/test_jupyterlite.py", "tests/browser/test_jupyterlite_browser.py")
+              "tests/test_grade_record.py", "tests/test_jupyterlite.py", "tests/browser/test_jupyterlite_browser.py",
+              "tests/browser/test_part3_browser.py", "tests/browser/test_part2_browser.py", "tests/test_grade_homework.py",
+              "tests/test_part3_notebooks.py", "tests/test_part2_notebooks.py")
 
 
 def pytest_collection_modifyitems(config, items):

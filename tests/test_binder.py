@@ -33,26 +33,12 @@ from pathlib import Path
 
 import pytest
 
+from .pins import canonical, pins
+
 REPO = Path(__file__).resolve().parents[1]
 INSTALL_TIMEOUT = 600   # seconds, for pip's dry run; measured here: about 5 s
 #: A process as Binder's environment starts it: nothing of this session's PYTHONPATH or virtual env.
 CLEAN_ENV = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
-
-
-def canonical(name):
-    """A distribution's name as pip compares it (PEP 503)."""
-    return re.sub(r"[-_.]+", "-", name).lower()
-
-
-def pins(path):
-    """``{name: version}`` of the ``name==version`` lines of a requirements file."""
-    found = {}
-    for line in Path(path).read_text().splitlines():
-        line = line.split("#")[0].strip()
-        if "==" in line:
-            name, version = line.split("==")
-            found[canonical(name)] = version
-    return found
 
 
 @pytest.fixture(scope="module")

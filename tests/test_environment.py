@@ -23,7 +23,7 @@ from pathlib import Path
 
 from packaging.specifiers import SpecifierSet
 
-from .test_binder import pins
+from .pins import pins
 
 REPO = Path(__file__).resolve().parents[1]
 #: The oldest Python (major, minor) each pin installs on, of 3.10 and 3.11 (older ones were not

@@ -17,100 +17,26 @@ import sys
 import time
 from pathlib import Path
 
-import nbformat
 import pytest
-from nbformat import v4
 
 from dqlesson.grading import HOMEWORKS, PARTS, STATUSES, find_submissions
 from dqlesson.grading.batch import _clean, feedback_page, seed_of
 from dqlesson.grading.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
-REPO = Path(__file__).resolve().parents[1]
+from .submissions import CONTROLLER, IMPORTS, REPO, ROBOT, SWAPPED_FKM, notebook, points, read_rows, right, write
+
 #: Seconds for the cells and the grading of the hanging notebooks: a hang exceeds the first by
 #: far; the second is what a right notebook's grading takes many times over on a loaded machine
 #: (no notebook here waits for it: one that ignores the interrupt is not graded at all).
 TIMEOUT, GRADING_TIMEOUT = 8, 60
 FULL = sum(PARTS.values())
 
-IMPORTS = """\
-import math
 
-import matplotlib.pyplot as plt
-import numpy as np
-
-from dqlesson import E_, i_, j_, k_, translation, vec3
-from dqlesson.checks import check_position_control, check_two_dof_planar_robot"""
-
-ROBOT = """\
-class TwoDofPlanarRobot:
-    def __init__(self, l1, l2):
-        self.l1, self.l2 = l1, l2
-
-    def fkm(self, theta):
-        def r(a):
-            return math.cos(a / 2) + k_ * math.sin(a / 2)
-
-        def t(length):
-            return 1 + 0.5 * E_ * i_ * length
-
-        return translation(r(theta[0]) * t(self.l1) * r(theta[1]) * t(self.l2))
-
-    def translation_jacobian(self, theta):
-        s1, c1 = math.sin(theta[0]), math.cos(theta[0])
-        s12, c12 = math.sin(theta[0] + theta[1]), math.cos(theta[0] + theta[1])
-        return np.array([[-self.l1 * s1 - self.l2 * s12, -self.l2 * s12],
-                         [self.l1 * c1 + self.l2 * c12, self.l2 * c12],
-                         [0.0, 0.0]])
-
-    def plot(self, theta):
-        elbow = (self.l1 * math.cos(theta[0]), self.l1 * math.sin(theta[0]))
-        tip = (elbow[0] + self.l2 * math.cos(theta[0] + theta[1]), elbow[1] + self.l2 * math.sin(theta[0] + theta[1]))
-        fig, ax = plt.subplots()
-        ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "-o")
-        reach = 1.2 * (self.l1 + self.l2)
-        ax.set_xlim(-reach, reach)
-        ax.set_ylim(-reach, reach)
-        return ax"""
-
-CONTROLLER = """\
-robot = TwoDofPlanarRobot(1.0, 1.0)
-eta, tau, threshold = 200.0, 0.001, 0.01
-td = 2 * j_
-theta = np.array([0.0, math.pi / 2])
-theta_history = [theta]
-error_old = None
-for k in range(10_000):
-    error = robot.fkm(theta) - td
-    theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
-    theta = theta + tau * theta_dot
-    theta_history.append(theta)
-    if error_old is not None and np.linalg.norm(vec3(error - error_old)) / tau <= threshold:
-        break
-    error_old = error
-theta_history = np.array(theta_history)"""
-
-CHECKS = ["check_two_dof_planar_robot(TwoDofPlanarRobot)",
-          "check_position_control(TwoDofPlanarRobot, theta_history, td=2 * j_, theta0=(0, math.pi / 2))"]
-
-SWAPPED_FKM = ROBOT.replace("t(self.l1) * r(theta[1]) * t(self.l2)", "t(self.l2) * r(theta[1]) * t(self.l1)")
 SIGN_SLIP = ROBOT.replace("[self.l1 * c1 + self.l2 * c12, self.l2 * c12]", "[self.l1 * c1 + self.l2 * c12, -self.l2 * c12]")
 WRONG_TARGET = CONTROLLER.replace("td = 2 * j_", "td = 2 * i_")
 HANG = "while True:\n    pass"
 STUBBORN_HANG = "import time\nwhile True:\n    try:\n        time.sleep(0.1)\n    except KeyboardInterrupt:\n        pass"
-
-
-def notebook(*sources, markdown="# Homework"):
-    return v4.new_notebook(cells=[v4.new_markdown_cell(markdown), *(v4.new_code_cell(s) for s in sources)])
-
-
-def right(*extra):
-    return notebook(IMPORTS, ROBOT, CHECKS[0], CONTROLLER, CHECKS[1], *extra)
-
-
-def write(path, nb):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, str(path))
 
 
 @pytest.fixture(scope="module")
@@ -147,10 +73,6 @@ def grade(subs, out, *limits, env=None):
                            *limits], capture_output=True, text=True, timeout=600, env=env)
     assert done.returncode == 0, done.stderr
     return done, time.monotonic() - start
-
-
-def read_rows(csv_path):
-    return {r["student"]: r for r in csv.DictReader(io.StringIO(Path(csv_path).read_text()))}
 
 
 #: Graded a second time, alone, for the repeatability check: a right and a wrong submission.
@@ -199,10 +121,6 @@ def test_one_row_per_student_with_a_column_per_part(graded):
     for row in rows.values():
         assert float(row["total"]) == sum(float(row[p]) for p in PARTS)
         assert row["status"] in STATUSES
-
-
-def points(row):
-    return {p: float(row[p]) for p in PARTS}
 
 
 def test_right_and_wrong_answers_get_their_points(graded):

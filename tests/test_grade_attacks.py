@@ -29,7 +29,7 @@ import dqlesson
 from dqlesson.grading import PARTS
 from dqlesson.grading.sandbox import available
 
-from .test_grade import REPO, notebook, points, read_rows, right, write
+from .submissions import REPO, notebook, points, read_rows, right, write
 
 pytestmark = pytest.mark.skipif(available() is not None, reason=f"no sandbox here: {available()}")
 

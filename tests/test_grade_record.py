@@ -15,7 +15,7 @@ import pytest
 from dqlesson.grading import record
 from dqlesson.homework import part1, position_control_report, two_dof_planar_robot_report
 
-from .test_homework_robot_class import MISTAKES, RIGHT, Student
+from .students import MISTAKES, RIGHT, Student
 
 SEED = 7
 HISTORY = np.array([[0.0, np.pi / 2], [0.1, 1.4], [0.1, 1.4]])

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from .lite_site import NOTEBOOKS, REPO, built_site
-from .test_grade import CONTROLLER, IMPORTS, ROBOT, SWAPPED_FKM
+from .submissions import CONTROLLER, IMPORTS, ROBOT, SWAPPED_FKM
 
 BUNDLED = {"dqlesson", "ipywidgets", "comm", "widgetsnbextension", "jupyterlab-widgets"}
 #: What Pyodide itself provides of dqlesson's requirements (its package lock).

@@ -4,7 +4,7 @@ Every ``plot_*`` is ``plot_*(data, ax=None, *, options)`` (``ax`` one axes or a 
 them; None: a new pyplot figure), adds its colour bars to the axes' figure and returns the axes. Joint paths drawn over a map are wrapped to
 (−π, π] and broken where they wrap, so that no line crosses the map:
 
->>> _wrapped_path([[3.0, 0.0], [3.3, 0.0]]).round(3).tolist()
+>>> wrapped_path([[3.0, 0.0], [3.3, 0.0]]).round(3).tolist()
 [[3.0, 0.0], [nan, nan], [-2.983, 0.0]]
 """
 from __future__ import annotations
@@ -87,7 +87,7 @@ def update_final_point_map(final_map, ax):
     return axes
 
 
-def _wrapped_path(path):
+def wrapped_path(path):
     """Joint angles (K, n) wrapped to (−π, π], with a NaN row wherever they jump by more than π."""
     wrapped = wrap_angle(np.asarray(path, dtype=float))
     jumps = np.any(np.abs(np.diff(wrapped, axis=0)) > np.pi, axis=1)
@@ -114,7 +114,7 @@ def plot_joint_paths(paths, ax=None, *, labels=()):
     Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 4.0))
     for b, (path, label) in enumerate(zip(paths, list(labels) + [None] * len(paths))):
-        path = _wrapped_path(path)
+        path = wrapped_path(path)
         line, = ax.plot(path[:, 0], path[:, 1], "-", lw=2, color=run_color(b), label=label)
         ax.plot(path[0, 0], path[0, 1], "s", ms=7, color=line.get_color())
         ax.plot(path[-1, 0], path[-1, 1], "o", ms=8, mfc="white", color=line.get_color())

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ..control import approach_rate
-from .maps import _wrapped_path
+from .maps import wrapped_path
 from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
                     plot_velocity_arrow, run_color)
 from .views import FigureView, grid, new_axes
@@ -40,7 +40,8 @@ ERROR_COLOR = TARGET
 TARGET_STYLE = dict(color=TARGET, ms=11, mew=2.5, label="target")
 
 
-def _on_log_axis(values):
+def on_log_axis(values):
+    """``values`` raised to :data:`LOG_FLOOR` where smaller, so that a log axis can show them (zeros included)."""
     return np.maximum(values, LOG_FLOOR)
 
 
@@ -89,7 +90,7 @@ def _time_axis(ax, end=None, label="time [s]"):
 
 def _speed(run):
     """‖θ̇‖ per sample of a run, for a log axis [rad/s]."""
-    return _on_log_axis(np.linalg.norm(run.theta_dot, axis=1))
+    return on_log_axis(np.linalg.norm(run.theta_dot, axis=1))
 
 
 def plot_velocities(trajectory, ax=None, *, limits=5.0):
@@ -143,7 +144,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
         raise ValueError("plot_error needs a closed-loop run (a trajectory with an error)")
     (ax,) = new_axes(ax, figsize=(5.5, 3.8))
     time, norm = trajectory.time, trajectory.error_norm
-    shown = _on_log_axis if log else np.asarray
+    shown = on_log_axis if log else np.asarray
     ax.plot(time, shown(norm), "-", color=ERROR_COLOR, lw=2, label=r"error $\|\tilde{t}\| = \|t - t_d\|$")
     start, measured, distances = norm[0], [norm], False
     if robot is not None:
@@ -191,7 +192,7 @@ def plot_error_norm(trajectory, ax=None, *, label=None, title=None, ylim=None, c
     Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 3.2))
     steps = np.arange(trajectory.iterations)
-    ax.semilogy(steps, _on_log_axis(trajectory.error_norm), color=ERROR_COLOR if color is None else color,
+    ax.semilogy(steps, on_log_axis(trajectory.error_norm), color=ERROR_COLOR if color is None else color,
                 label=label)
     ax.set_xlim(0, time_limit(max(trajectory.iterations - 1, 1)))
     ax.set_ylim(*(decades(trajectory.error_norm) if ylim is None else ylim))
@@ -406,7 +407,7 @@ def plot_joint_motion(runs, labels, ax=None, *, joint=1, xlim=None):
     for b, (run, label) in enumerate(zip(runs, labels)):
         axes[0].semilogy(run.time, _speed(run), color=run_color(b), label=label)
         # wrapped angles jump by 2π where they pass ±π: a break there, not a line across the plot
-        wrapped = _wrapped_path(run.theta[:, [joint]])
+        wrapped = wrapped_path(run.theta[:, [joint]])
         axes[1].plot(_with_breaks(run.time, wrapped[:, 0]), wrapped[:, 0], color=run_color(b), label=label)
     axes[0].set(ylabel=r"$\|\dot\theta\|$ [rad/s]", title="joint speed")
     axes[1].set(ylabel=rf"$\theta_{joint + 1}$ (wrapped to $(-\pi, \pi]$) [rad]", title=f"joint {joint + 1}")
@@ -434,7 +435,7 @@ def plot_damping_comparison(batch, ax=None, *, ylims=(None, None)):
     for b, style in [(0, "-"), (1, "--")]:
         run = batch.run(b)
         label = "pseudo-inverse" if batch.damping[b] == 0 else rf"damped, $\lambda$ = {batch.damping[b]:g} m"
-        axes[0].semilogy(run.time, _on_log_axis(run.error_norm), style, color=run_color(b), label=label)
+        axes[0].semilogy(run.time, on_log_axis(run.error_norm), style, color=run_color(b), label=label)
         axes[1].semilogy(run.time, _speed(run), style, color=run_color(b), label=label)
     end = time_limit(batch.time.max(), batch.tau.max())
     axes[0].set(ylabel=r"error $\|\tilde t\|$ [m]", title="task error",

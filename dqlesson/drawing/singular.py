@@ -17,7 +17,7 @@ import dataclasses
 
 import numpy as np
 
-from .runs import _on_log_axis, decades
+from .runs import on_log_axis, decades
 from .views import grid, new_axes
 
 __all__ = ["SerialArm", "ArmRun", "arm_run", "plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
@@ -99,7 +99,7 @@ def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylim
     for ax, values, ylabel, ylim in ((axes[0], errors, r"task error $\|\tilde y\|$ [m]", ylims[0]),
                                      (axes[1], controls, r"control signal $\|u\|$ [rad/s]", ylims[1])):
         for row, label, color in zip(values, labels, colors):
-            ax.semilogy(time, _on_log_axis(row), color=color, lw=1.4, label=label)
+            ax.semilogy(time, on_log_axis(row), color=color, lw=1.4, label=label)
         ax.set(xlabel="time [s]", ylabel=ylabel, ylim=ylim or decades(values), xlim=(time[0], time[-1]))
         grid(ax, "major")
     if title:
@@ -129,9 +129,9 @@ def plot_singular_values(thetas, sigmas, ax=None, *, mark=None):
     (ax,) = new_axes(ax, figsize=(5, 3.6))
     sigmas = np.asarray(sigmas, dtype=float)
     ax.loglog(thetas, sigmas[:, 0], color="C0", label=r"$\sigma_1$")
-    ax.loglog(thetas, _on_log_axis(sigmas[:, 1]), color="C3", label=r"$\sigma_2$")
+    ax.loglog(thetas, on_log_axis(sigmas[:, 1]), color="C3", label=r"$\sigma_2$")
     if mark is not None:
-        ax.loglog([mark[0], mark[0]], _on_log_axis(np.array(mark[1:])), "o", color="black", ms=6, label="chosen θ")
+        ax.loglog([mark[0], mark[0]], on_log_axis(np.array(mark[1:])), "o", color="black", ms=6, label="chosen θ")
     ax.set(xlabel=r"uniform posture $\theta_i = \theta$ [rad]", ylabel="singular values of $J_t$",
            xlim=(thetas[0], thetas[-1]), ylim=(1e-9, 1e2))
     grid(ax, "major")

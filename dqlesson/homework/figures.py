@@ -26,6 +26,8 @@ import warnings
 
 import numpy as np
 
+from . import _compat
+
 __all__ = ["Drawing", "Watch", "watch_drawing"]
 
 _NO_LINE = {"None", "none", "", " "}
@@ -170,7 +172,7 @@ def _display_publisher():
 
 def _figure(number):
     """pyplot's figure ``number``, without making it the current one (as ``plt.figure(number)`` would)."""
-    return sys.modules["matplotlib._pylab_helpers"].Gcf.figs[number].canvas.figure
+    return _compat.pyplot_figure(number)
 
 
 class Watch:
@@ -194,8 +196,7 @@ class Watch:
         plt = self.plt
         if plt is None:
             return
-        manager = sys.modules["matplotlib._pylab_helpers"].Gcf.get_active()
-        self.active = manager.num if manager is not None else None
+        self.active = _compat.active_figure_number()
         for number in plt.get_fignums():
             figure = _figure(number)
             self.before[number] = (figure, {ax: ({id(a) for a in _artists_of(ax)}, (ax.get_xlim(), ax.get_ylim()),
@@ -211,13 +212,13 @@ class Watch:
 
     def _closed(self, fig=None):
         """``plt.close`` while the call runs: a copy of the figures it closes; the student's stay open."""
-        plt, gcf = self.plt, sys.modules["matplotlib._pylab_helpers"].Gcf
+        plt = self.plt
         if _is_figure(fig) and getattr(fig, "number", None) not in plt.get_fignums():
             self.shown.append(self._collect(fig.axes, []))         # a figure built without pyplot
             return
         if fig is None:
-            active = gcf.get_active()
-            numbers = [] if active is None else [active.num]
+            active = _compat.active_figure_number()
+            numbers = [] if active is None else [active]
         elif isinstance(fig, str) and fig == "all":
             numbers = plt.get_fignums()
         elif isinstance(fig, str):

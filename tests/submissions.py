@@ -1,0 +1,93 @@
+"""Homework notebooks for the class grader's tests: Part 1's right answer in cells, the ways to
+assemble a notebook from cells, and reading the grades' CSV (shared by test_grade.py,
+test_grade_attacks.py and test_jupyterlite.py)."""
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import nbformat
+from nbformat import v4
+
+from dqlesson.grading import PARTS
+
+REPO = Path(__file__).resolve().parents[1]
+
+IMPORTS = """\
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from dqlesson import E_, i_, j_, k_, translation, vec3
+from dqlesson.checks import check_position_control, check_two_dof_planar_robot"""
+
+ROBOT = """\
+class TwoDofPlanarRobot:
+    def __init__(self, l1, l2):
+        self.l1, self.l2 = l1, l2
+
+    def fkm(self, theta):
+        def r(a):
+            return math.cos(a / 2) + k_ * math.sin(a / 2)
+
+        def t(length):
+            return 1 + 0.5 * E_ * i_ * length
+
+        return translation(r(theta[0]) * t(self.l1) * r(theta[1]) * t(self.l2))
+
+    def translation_jacobian(self, theta):
+        s1, c1 = math.sin(theta[0]), math.cos(theta[0])
+        s12, c12 = math.sin(theta[0] + theta[1]), math.cos(theta[0] + theta[1])
+        return np.array([[-self.l1 * s1 - self.l2 * s12, -self.l2 * s12],
+                         [self.l1 * c1 + self.l2 * c12, self.l2 * c12],
+                         [0.0, 0.0]])
+
+    def plot(self, theta):
+        elbow = (self.l1 * math.cos(theta[0]), self.l1 * math.sin(theta[0]))
+        tip = (elbow[0] + self.l2 * math.cos(theta[0] + theta[1]), elbow[1] + self.l2 * math.sin(theta[0] + theta[1]))
+        fig, ax = plt.subplots()
+        ax.plot([0, elbow[0], tip[0]], [0, elbow[1], tip[1]], "-o")
+        reach = 1.2 * (self.l1 + self.l2)
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(-reach, reach)
+        return ax"""
+
+CONTROLLER = """\
+robot = TwoDofPlanarRobot(1.0, 1.0)
+eta, tau, threshold = 200.0, 0.001, 0.01
+td = 2 * j_
+theta = np.array([0.0, math.pi / 2])
+theta_history = [theta]
+error_old = None
+for k in range(10_000):
+    error = robot.fkm(theta) - td
+    theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
+    theta = theta + tau * theta_dot
+    theta_history.append(theta)
+    if error_old is not None and np.linalg.norm(vec3(error - error_old)) / tau <= threshold:
+        break
+    error_old = error
+theta_history = np.array(theta_history)"""
+
+CHECKS = ["check_two_dof_planar_robot(TwoDofPlanarRobot)",
+          "check_position_control(TwoDofPlanarRobot, theta_history, td=2 * j_, theta0=(0, math.pi / 2))"]
+
+SWAPPED_FKM = ROBOT.replace("t(self.l1) * r(theta[1]) * t(self.l2)", "t(self.l2) * r(theta[1]) * t(self.l1)")
+
+def notebook(*sources, markdown="# Homework"):
+    return v4.new_notebook(cells=[v4.new_markdown_cell(markdown), *(v4.new_code_cell(s) for s in sources)])
+
+def right(*extra):
+    return notebook(IMPORTS, ROBOT, CHECKS[0], CONTROLLER, CHECKS[1], *extra)
+
+def write(path, nb):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, str(path))
+
+def read_rows(csv_path):
+    return {r["student"]: r for r in csv.DictReader(io.StringIO(Path(csv_path).read_text()))}
+
+def points(row):
+    return {p: float(row[p]) for p in PARTS}
