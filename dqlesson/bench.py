@@ -206,7 +206,8 @@ def panel_rows(repeat=20, only=None):
     slider → new image for the live panels (target: 4 × the PNG encoding), Run controller →
     new images for the controller and exploration panels (target: 3 × their computation plus
     the PNG encoding), frame slider → new frame. ``only``: the panel names to measure (all)."""
-    from . import widgets  # the panels draw off-screen (no pyplot, no backend to choose)
+    from . import lesson_part2, lesson_part3, widgets  # the panels draw off-screen (no pyplot, no backend to choose)
+    from .widgets import part2 as panels2, part3 as panels3
 
     sweep = np.linspace(0.05, 0.95, repeat)
     homework = dict(robot=TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), theta0=lesson.HOMEWORK_THETA0,
@@ -255,6 +256,15 @@ def panel_rows(repeat=20, only=None):
         ("redundancy", lambda: run(
             "redundancy", widgets.redundancy_panel,
             [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])),
+        ("Part 2 FKM", lambda: live("Part 2 FKM", panels2.dh_fkm_panel, "theta1", lesson_part2.FKM_THETA[0])),
+        ("Part 2 pose control", lambda: run(
+            "Part 2 pose control", panels2.pose_control_panel,
+            [dict(tx=1.0), dict(eta=10.0), dict(gamma=-0.5), dict(q1=0.3), dict(tau=0.02), dict(ty=-1.0)], frames=True)),
+        ("Part 3 posture", lambda: live("Part 3 posture", panels3.posture_panel, "theta", lesson_part3.POSTURE_SLIDER)),
+        ("Part 3 damping", lambda: run(
+            "Part 3 damping", panels3.damping_panel,
+            [dict(damping=0.1), dict(damping=0.01), dict(damping=0.5), dict(damping=1e-6), dict(damping=1.0)],
+            frames=True)),
     ]
     unknown = set(only or ()) - {name for name, _ in cases}
     if unknown:

@@ -181,6 +181,18 @@ def test_run_summary_has_the_robot_beside_the_velocities_or_the_error(lesson_rob
     assert error_ax.lines[0].get_ydata() == pytest.approx(closed_run.error_norm)
 
 
+def test_run_summary_of_the_open_loop_shows_both_velocity_arrows_at_the_last_sample(lesson_robot, open_run):
+    """The committed picture of the open-loop panel is this summary: its text promises the arrows."""
+    robot_ax = drawing.plot_run_summary(lesson_robot, open_run, velocity_scale=0.1).axes[0]
+    desired, achieved = [a for a in robot_ax.texts if hasattr(a, "xyann")]
+    tip = open_run.t[-1, :2]
+    for arrow, velocity in ((desired, open_run.td_dot[-1]), (achieved, open_run.t_dot[-1])):
+        assert arrow.xyann == pytest.approx(tip) and np.subtract(arrow.xy, arrow.xyann) == pytest.approx(0.1 * velocity[:2])
+    labels = [line.get_label() for line in robot_ax.get_legend().get_lines()]
+    assert labels == ["desired velocity (0.1 m per m/s)", "achieved velocity (0.1 m per m/s)"]
+    assert not any(hasattr(a, "xyann") for a in drawing.plot_run_summary(lesson_robot, open_run).axes[0].texts)
+
+
 def test_joint_motion_plots_speed_norm_and_wrapped_joint_angle():
     plain = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], max_iterations=300)
     damped = closed_loop_position_control(HOMEWORK_ARM, lesson.HOMEWORK_THETA0, [0, 2.5, 0], damping=0.3)

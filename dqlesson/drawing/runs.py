@@ -269,10 +269,31 @@ def plot_trajectory_frame(robot, trajectory, k, ax=None, *, target=None, limits=
     return ax
 
 
-def plot_run_summary(robot, trajectory, ax=None, *, limits=2.0, dpi=None):
+def _velocity_arrows(robot, theta, ax, scale):
+    """The open loop's desired and achieved velocity arrows at the end effector (not yet moved:
+    :func:`_move_velocity_arrows`), ``scale`` m per m/s, with their legend below the axes. The
+    desired arrow is wide and below, the achieved one narrow on top: both stay visible."""
+    arrows = {}
+    for name, color, lw, z in (("desired", REQUESTED, 2.2 * ARROW_WIDTH, 4), ("achieved", REALISED, ARROW_WIDTH, 5)):
+        arrows[name] = plot_velocity_arrow(robot, theta, np.zeros(3), ax, color=color, lw=lw, zorder=z,
+                                           label=f"{name} velocity ({scale:g} m per m/s)")
+    ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="upper center",
+              bbox_to_anchor=(0.5, -0.14), frameon=False)
+    return arrows
+
+
+def _move_velocity_arrows(arrows, run, k, scale):
+    """Put the arrows of :func:`_velocity_arrows` at sample ``k`` of an open-loop ``run``."""
+    velocities = {"desired": run.td_dot, "achieved": run.t_dot}
+    for name, arrow in arrows.items():
+        move_arrow(arrow, run.t[k], scale * velocities[name][k])
+
+
+def plot_run_summary(robot, trajectory, ax=None, *, limits=2.0, dpi=None, velocity_scale=None):
     """A static figure of a run: the robot at its last sample with the path (and the
     target, closed loop) beside the velocity plots (open loop) or the error plot (closed
-    loop).
+    loop). With ``velocity_scale`` [m per m/s], an open-loop run's desired and achieved
+    velocities at that sample are arrows at the end effector, as in the panel's animation.
 
     ``ax``: None for a new off-screen :class:`FigureView` (10 in × 4.5 in at ``dpi``, default
     :func:`~dqlesson.drawing.views.panel_dpi`), or a matplotlib Figure (or SubFigure) to draw
@@ -286,6 +307,10 @@ def plot_run_summary(robot, trajectory, ax=None, *, limits=2.0, dpi=None):
     figure = ax
     robot_ax = figure.add_subplot(layout[:, 0])
     plot_trajectory_frame(robot, trajectory, -1, robot_ax, target=trajectory.td, limits=limits)
+    if trajectory.td_dot is not None and velocity_scale is not None:
+        last = len(trajectory.time) - 1
+        _move_velocity_arrows(_velocity_arrows(robot, trajectory.theta[last], robot_ax, velocity_scale), trajectory,
+                              last, velocity_scale)
     if trajectory.td_dot is not None:
         first = figure.add_subplot(layout[0, 1])
         axes = [first] + [figure.add_subplot(layout[i, 1], sharex=first) for i in (1, 2)]
@@ -324,14 +349,7 @@ class TrajectoryAnimation:
         self.robot_artist = RobotArtist(robot, start, ax, limits=limits, title="no run yet" if title is None else title)
         self.target, = ax.plot([], [], "x", **TARGET_STYLE)
         self.velocity_scale = velocity_scale
-        self.arrows = {}
-        if velocity_scale is not None:
-            # the desired arrow wide and below, the achieved one narrow on top: both stay visible
-            for name, color, lw, z in (("desired", REQUESTED, 2.2 * ARROW_WIDTH, 4), ("achieved", REALISED, ARROW_WIDTH, 5)):
-                self.arrows[name] = plot_velocity_arrow(robot, start, np.zeros(3), ax, color=color, lw=lw, zorder=z,
-                                                        label=f"{name} velocity ({velocity_scale:g} m per m/s)")
-            ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="upper center",
-                      bbox_to_anchor=(0.5, -0.14), frameon=False)
+        self.arrows = {} if velocity_scale is None else _velocity_arrows(robot, start, ax, velocity_scale)
         # everything that moves from frame to frame is drawn over a cached background
         self.view.animate(self.path, *self.robot_artist.artists, self.target, *self.arrows.values(),
                           *([ax.title] if title is None else []))
@@ -355,9 +373,7 @@ class TrajectoryAnimation:
         run = self.trajectory
         self.robot_artist.set_theta(run.theta[k])
         self.path.set_data(run.t[: k + 1, 0], run.t[: k + 1, 1])
-        velocities = {"desired": run.td_dot, "achieved": run.t_dot}
-        for name, arrow in self.arrows.items():
-            move_arrow(arrow, run.t[k], self.velocity_scale * velocities[name][k])
+        _move_velocity_arrows(self.arrows, run, k, self.velocity_scale)
         for _, line in self.cursors:
             line.set_xdata([run.time[k], run.time[k]])
         if self.title is None:

@@ -118,13 +118,13 @@ def _vector(values, decimals=4):
     return "(" + ", ".join(_number(v, decimals) for v in values) + ")"
 
 
-def _run_summary(robot, limits):
+def _run_summary(robot, limits, velocity_scale=None):
     """``static`` for the controller panels: the last run as one picture (the robot with its
-    path beside its plots), or the main figure before a run."""
+    path, and the open loop's velocity arrows, beside its plots), or the main figure before a run."""
     def static(panel):
         if panel.trajectory is None:
             return panel.views[0].png()
-        view = drawing.plot_run_summary(robot, panel.trajectory, limits=limits)
+        view = drawing.plot_run_summary(robot, panel.trajectory, limits=limits, velocity_scale=velocity_scale)
         try:
             return view.png()
         finally:
@@ -329,7 +329,8 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
             drawing.plot_velocities(readout.trajectory, axes)
 
     return Panel("open-loop", "Open-loop task-space velocity control", sliders, [animation.view, velocity_view],
-                 compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
+                 compute=compute, draw=draw, static=_run_summary(robot, limits, VELOCITY_ARROW_SCALE),
+                 animation=animation)
 
 
 def _missing_for_closed_loop(robot):
