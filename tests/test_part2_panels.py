@@ -6,6 +6,8 @@ outputs) or closed forms of the planar arm, never values taken from the code und
 """
 import math
 
+import re
+
 import numpy as np
 import pytest
 
@@ -30,6 +32,10 @@ def test_the_fkm_panel_opens_on_the_lessons_demo(fkm):
     assert np.allclose(fkm.state["jacobians"]["translation"],
                        [[0, 0, 0], [0.2045, 0.1047, 0.5396], [2.7374, 1.7423, 0.8419], [0, 0, 0]], atol=5e-5)
     assert "2.7374î − 0.2045ĵ" in fkm.message.value
+    table = fkm.message.value.split("J<sub>t</sub> (4×3), rank 2:")[1]
+    cells = [float(c) for c in re.findall(r">(-?[0-9.]+)</td>", table)]
+    assert cells == [0, 0, 0, 0.2045, 0.1047, 0.5396, 2.7374, 1.7423, 0.8419, 0, 0, 0]     # no "-0.0000" either
+    assert "-0.0000" not in fkm.message.value and "[[" not in fkm.message.value
     assert fkm.state["ranks"] == {"pose": 3, "rotation": 1, "translation": 2}
 
 

@@ -105,7 +105,7 @@ def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylim
     if title:
         axes[0].set_title(title, fontsize="medium")
     if labels[0] is not None:
-        axes[1].legend(fontsize="x-small", ncol=2 if len(labels) > 4 else 1, loc="upper right")
+        axes[1].legend(ncol=2 if len(labels) > 4 else 1, loc="upper right")
     return axes
 
 
@@ -135,7 +135,7 @@ def plot_singular_values(thetas, sigmas, ax=None, *, mark=None):
     ax.set(xlabel=r"uniform posture $\theta_i = \theta$ [rad]", ylabel="singular values of $J_t$",
            xlim=(thetas[0], thetas[-1]), ylim=(1e-9, 1e2))
     grid(ax, "major")
-    ax.legend(fontsize="small", loc="lower right")
+    ax.legend(loc="lower right")
     return ax
 
 
@@ -173,5 +173,5 @@ def plot_u(time, u, ax=None, *, percentage=10.0, ylim=None):
     ax.set(xlabel="time [s]", ylabel="joint velocity [rad/s]", ylim=ylim,
            title=f"joint velocities, first {percentage:g} % ({k} samples)")
     grid(ax)
-    ax.legend(fontsize="x-small", ncol=2, loc="best")
+    ax.legend(ncol=2, loc="best")
     return ax

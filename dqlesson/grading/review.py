@@ -11,6 +11,9 @@ robot or controller, and code that runs other code, flagged for an instructor to
 >>> flags(["from dqlesson.homework.part2 import check_n_dof_planar_robot_dh, check_control",
 ...        "from dqlesson.homework.part2 import reference_run"])
 ["code cell 2, line 1: 'from dqlesson.homework.part2 import reference_run' (dqlesson's checks or internals)"]
+>>> flags(["from dqlesson.robotics import DQ_PseudoinverseController, planar_robot_dh",   # the lessons' own tools
+...        "runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)"])
+["code cell 2, line 1: 'runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)' (dqlesson's own controller)"]
 """
 from __future__ import annotations
 
@@ -23,7 +26,8 @@ PATTERNS = (
     (r"\bdqlesson\s*\.\s*robots\b|\bfrom\s+dqlesson\s+import\s+[^#]*\brobots\b", "dqlesson's own robot"),
     (r"\b(One|Two)DofPlanarRobot\b.*\bimport\b|\bimport\b.*\b(One|Two)DofPlanarRobot\b|\bPlanarRobot\b",
      "dqlesson's own robot"),
-    (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch)\b",
+    (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch"
+     r"|pseudoinverse_control_run)\b",
      "dqlesson's own controller"),
     (r"\bdqlesson\s*\.\s*(homework|grading|kinematics|control|control_batch|checks)\b"
      r"|\bfrom\s+dqlesson\s+import\s+[^#]*\b(homework|grading|kinematics|control|checks)\b",

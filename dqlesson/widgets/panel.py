@@ -206,10 +206,16 @@ def _bounds(s):
     return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
 
 
+def _lines(message):
+    """A message's lines as plain text: its ``<br>``-separated lines, each row of a table (a matrix) on its own."""
+    return [text for text in map(_plain, re.split(r"<br>|</tr>", message)) if text.strip()]
+
+
 def _plain(line):
     """One message line without HTML: sub/superscripts as _x/^x, entities decoded."""
     line = re.sub(r"<sub>(.*?)</sub>", r"_\1", line)
     line = re.sub(r"<sup>(.*?)</sup>", r"^\1", line)
+    line = line.replace("<table", " <table")
     return html.unescape(re.sub(r"<[^>]+>", "", line))
 
 
@@ -366,13 +372,13 @@ class Panel:
         parts = [f"{n} = {s.value:g} in [{_bounds(s)[0]:g}, {_bounds(s)[1]:g}]" for n, s in self.sliders.items()]
         run = "; press 'Run controller' to re-run" if self.run_button is not None else "; live"
         lines = [f"{self.title}: {', '.join(parts)}{run}"]
-        lines += [_plain(line) for line in self.message.value.split("<br>") if line]
+        lines += _lines(self.message.value)
         return "\n".join(lines)
 
     def static_png(self) -> bytes:
         """PNG of the current state for pages without a kernel: the main figure (or ``static``'s
         picture) with the message below it as text."""
-        lines = [_plain(line) for line in self.message.value.split("<br>") if line]
+        lines = _lines(self.message.value)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # what a picture of a failed run warns is in the message

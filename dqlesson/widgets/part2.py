@@ -123,9 +123,11 @@ def _vec(values, digits=4):
 
 
 def _matrix(M):
+    """A matrix as an HTML table of 4-decimal numbers, aligned on the point (no raw numpy, no "−0.0000")."""
     M = np.asarray(M, float)
-    M = np.where(np.abs(M) < 5e-5, 0.0, M)      # no "-0.0000" from rounding noise
-    return html.escape(np.array2string(M, formatter={"float_kind": lambda v: f"{v:.4f}"})).replace("\n", "<br>")
+    rows = "".join("<tr>" + "".join(f'<td style="text-align:right;padding:0 0.6em">{_shown(v):.4f}</td> ' for v in row)
+                   + "</tr>" for row in M)
+    return f'<table class="dq-matrix" style="font-family:monospace;border-collapse:collapse">{rows}</table>'
 
 
 def _rank(M):
@@ -179,10 +181,9 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
         lines = [f"x = fkm(q) = {html.escape(_dq_text(x))}",
                  f"t = translation(x) = {tx:.4f}î {'+' if ty >= 0 else '−'} {abs(ty):.4f}ĵ m, "
                  f"rotation angle φ = {phi:.4f} rad",
-                 f"J<sub>x</sub> (8×{n}), rank {ranks['pose']}:<br><code>{_matrix(Jx)}</code>",
-                 f"J<sub>r</sub> (4×{n}), rank {ranks['rotation']}:<br><code>{_matrix(jacobians['rotation'])}</code>",
-                 f"J<sub>t</sub> (4×{n}), rank {ranks['translation']}:<br>"
-                 f"<code>{_matrix(jacobians['translation'])}</code>"]
+                 f"J<sub>x</sub> (8×{n}), rank {ranks['pose']}:{_matrix(Jx)}",
+                 f"J<sub>r</sub> (4×{n}), rank {ranks['rotation']}:{_matrix(jacobians['rotation'])}",
+                 f"J<sub>t</sub> (4×{n}), rank {ranks['translation']}:{_matrix(jacobians['translation'])}"]
         return Readout(lines, state={"q": q_, "x": x, "t": t, "phi": _angle(x), "jacobians": jacobians,
                                      "ranks": ranks})
 
@@ -305,12 +306,12 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
         with plots.update() as (top, bottom):
             top.plot(result.time, result.error_norm, color="tab:red")
             top.set_ylabel("‖ỹ‖")
-            top.set_title("error norm", fontsize="small")
+            top.set_title("error norm")
             for j in range(n):
                 bottom.plot(result.time, result.u[:, j], color=f"C{j}", label=f"u{j + 1}")
             bottom.set_ylabel("u [rad/s]")
             bottom.set_xlabel("time [s]")
-            bottom.legend(loc="upper right", fontsize="x-small", ncol=n)
+            bottom.legend(loc="upper right", ncol=n)
             for ax in (top, bottom):
                 ax.relim()
                 ax.autoscale_view()

@@ -135,7 +135,7 @@ def posture_panel(theta=None):
     (dots,) = [line for line in sigma_view.ax.lines if line.get_label() == "chosen θ"] or [None]
     dots = dots or sigma_view.ax.loglog([np.nan, np.nan], [np.nan, np.nan], "o", color="black", ms=6,
                                         label="chosen θ")[0]
-    sigma_view.ax.legend(fontsize="small", loc="lower right")
+    sigma_view.ax.legend(loc="lower right")
     sigma_view.animate(dots)
 
     def compute(values):
@@ -215,7 +215,7 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
     """The joint velocities of the first ``percentage`` % of a run (the lesson's ``plot_u``; default
     10 %, the plain pseudo-inverse from q = 0), live: a percentage slider, the damping and the start.
 
-    ``panel.state``: ``samples`` (how many are shown), ``run`` (the PseudoinverseRun).
+    ``panel.state``: ``samples`` (how many are shown), ``percentage`` (the slider's), ``run`` (the PseudoinverseRun).
     """
     spec = part3.DAMPING_SLIDER
     sliders = {"percentage": slider(part3.PERCENTAGE_SLIDER, "shown [%]", percentage),
@@ -229,12 +229,12 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
         fastest = np.abs(run.u[:k]).max()
         return Readout([f"{k} samples (t = 0 … {run.time[k - 1]:.2f} s): the fastest joint reaches "
                         f"{fastest:.3g} rad/s; u(0) = {html.escape(str(np.round(run.u[0], 2).tolist()))} rad/s"],
-                       state={"samples": k, "run": run})
+                       state={"samples": k, "percentage": values["percentage"], "run": run})
 
     def draw(readout):
         run = readout.state["run"]
         with view.update() as (ax,):
-            singular.plot_u(run.time, run.u, ax, percentage=readout.state["samples"] * 100 / len(run.time))
+            singular.plot_u(run.time, run.u, ax, percentage=readout.state["percentage"])
 
     return Panel("plot-u", "plot_u: the joint velocities of the first part of a run", sliders, [view],
                  compute=compute, draw=draw, live=True)

@@ -52,10 +52,10 @@ def test_lab_part2_sliders_run_and_frames(lab_server, page, tmp_path):
     wait_for_img_change(plots, plots_before)
     arm_after = wait_for_img_change(arm, arm_before)
     pose.get_by_text("target t_d = (-1.00, 1.25) m and γ = 2.00 rad", exact=False).wait_for()
-    # the frame slider shows an earlier sample
-    set_slider(pose, "frame", 10)
+    # the frame slider (no readout of its own: its label counts) goes back to the first sample on ■
+    pose.locator(".widget-play button").nth(1).click()
     wait_for_img_change(arm, arm_after)
-    pose.get_by_text("sample 11 of 101", exact=False).wait_for()
+    pose.get_by_text("frame 1 of 101: t = 0.000 s (sample 1 of 101)", exact=False).wait_for()
     wait_for_kernel_idle(page, LESSON)
     screenshot(page, tmp_path, "lab-2-pose-run", show=pose)
     assert_no_error_outputs(page)

@@ -52,9 +52,9 @@ def test_lab_part3_posture_damping_and_frames(lab_server, page, tmp_path):
     print(f"Lab: damping Run controller → new norm plots in {ms:.0f} ms")
     damping.get_by_text("λ = 0.1: max‖u‖ = 5.03 rad/s", exact=False).wait_for()
     arm_before = wait_for_img(arm_img)
-    set_slider(damping, "frame", 3)
+    damping.locator(".widget-play button").nth(1).click()      # ■: back to the first frame
     wait_for_img_change(arm_img, arm_before)
-    damping.get_by_text("t = 0.030 s (sample 4 of 101)").wait_for()
+    damping.get_by_text("frame 1 of 101: t = 0.000 s (sample 1 of 101)", exact=False).wait_for()
     screenshot(page, tmp_path, "lab-2-damping-run", show=damping)
 
     # (c) plot_u: the percentage slider redraws live
