@@ -131,6 +131,8 @@ def make_assignment(key, exercise, solution):
         test = v4.new_code_cell(f"assert _verdict.points[{part!r}] == _homework.parts[{part!r}], _why")
         test.metadata.update(_metadata(f"test_{part}", points=points))
         cells.append(test)
+    for number, cell in enumerate(cells):       # ids from the position: the same notebooks make the same bytes
+        cell.id = f"{key}-{number:03d}"
     made = v4.new_notebook(cells=cells, metadata={k: v for k, v in exercise.metadata.items()
                                                   if k in ("kernelspec", "language_info")})
     made.metadata["dqlesson"] = {"homework": key}

@@ -55,6 +55,18 @@ def test_points_per_part_are_the_batch_graders(path):
         assert cell.metadata["nbgrader"]["locked"] and ("_report" in cell.source or "_verdict" in cell.source)
 
 
+@pytest.mark.parametrize("path", [p for p in sorted((REPO / "course" / "source").glob("*/*.ipynb")) if p != SOURCE],
+                         ids=lambda p: p.parent.name)
+def test_made_assignments_are_what_make_assignment_makes_from_the_notebooks_now(path):
+    """A committed assignment made by make_assignment.py is not stale: made again from today's exercise and
+    solution notebooks it is the same, byte for byte (so re-run it after changing either)."""
+    from dqlesson.grading.homeworks import course_notebooks
+    key = nbformat.read(str(path), as_version=4).metadata["dqlesson"]["homework"]
+    exercise, solution = (nbformat.read(str(p), as_version=4) for p in course_notebooks(HOMEWORKS[key]))
+    assert nbformat.writes(maker.make_assignment(key, exercise, solution)) + "\n" == path.read_text(encoding="utf-8"), \
+        f"{path.relative_to(REPO)} is stale: python course/make_assignment.py {key} {path.parent.name}"
+
+
 def test_source_solutions_pass_every_grading_cell():
     """The instructor's version itself, run top to bottom here: every assert holds."""
     nb = nbformat.read(str(SOURCE), as_version=4)
