@@ -151,8 +151,21 @@ def test_re_runs_keep_the_figures_bounded():
             panel.sliders["eta"].value = eta
             panel.run_button.click()
         plots = panel.views[1]
-        assert len(plots.axes[0].lines) == 1 and len(plots.axes[1].lines) == 3
+        runs = [[line for line in ax.lines if line.get_label() != "_frame"] for ax in plots.axes]  # not the cursor
+        assert len(runs[0]) == 1 and len(runs[1]) == 3
         assert len(plots._backgrounds) <= plots.max_backgrounds
         assert panel.error is None
+    finally:
+        panel.close()
+
+
+def test_the_time_plots_mark_the_frame_shown():
+    panel = controller("translation")
+    try:
+        panel.frame.value = 30
+        cursors = [line for _, line in panel.animation.cursors]
+        assert len(cursors) == 2 and all(line.get_xdata()[0] == pytest.approx(0.30) for line in cursors)
+        panel.frame.value = 0
+        assert all(line.get_xdata()[0] == 0.0 for line in cursors)
     finally:
         panel.close()

@@ -104,7 +104,8 @@ def test_damping_panel_run_controller_with_a_new_damping_and_start(damping):
     assert damping.trajectory.run.error_norm[-1] == pytest.approx(final, rel=1e-6)
     assert damping.images[1].value != before
     axes = damping.views[1].axes
-    assert len(axes[0].get_lines()) == len(axes[1].get_lines()) == 2
+    runs = [[line for line in ax.get_lines() if line.get_label() != "_frame"] for ax in axes]   # not the time cursor
+    assert len(runs[0]) == len(runs[1]) == 2
     damping.frame.value = 3
     assert damping.frame_label.value == "frame 4 of 101: t = 0.030 s (sample 4 of 101)"
     np.testing.assert_allclose(damping.animation.robot_artist.positions,
@@ -154,8 +155,6 @@ def test_plot_u_panel_percentage(damping):
 
 
 def test_plots_return_what_they_drew():
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     time = np.arange(5) * 0.01
@@ -203,3 +202,13 @@ def test_memory_is_bounded_over_runs_and_re_executions(damping, monkeypatch):
     second = panels.posture_panel()              # the cell executed again
     assert first.closed and not second.closed and len(_instances) <= widgets_after_first
     second.close()
+
+
+def test_the_norm_plots_mark_the_frame_shown():
+    panel = panels.damping_panel()
+    try:
+        panel.frame.value = 20
+        cursors = [line for _, line in panel.animation.cursors]
+        assert len(cursors) == 2 and all(line.get_xdata()[0] == pytest.approx(0.20) for line in cursors)
+    finally:
+        panel.close()

@@ -270,6 +270,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)
     for ax in plots.axes:       # the axes follow each run: drawn as tiles, the background stays
         plots.tile(ax.xaxis, ax.yaxis)
+    animation.add_time_cursor(plots, *plots.axes)      # the frame's time on both plots
 
     def compute(values):
         q0 = [values[f"q{i}"] for i in range(1, n + 1)]

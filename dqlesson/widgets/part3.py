@@ -192,6 +192,7 @@ def damping_panel(damping=None, start=None):
                                             max_frames=part3.SAMPLES,  # every sample a frame
                                             title="the damped run")
     norms_view = drawing.FigureView(figsize=(8.4, 3.4), ncols=2)
+    animation.add_time_cursor(norms_view, *norms_view.axes)      # the frame's time on both plots
 
     def compute(values):
         batch = _runs(values["start"], values["damping"])
