@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..lesson import PLOT_LIMITS
 from .views import grid, new_axes
 
 __all__ = ["REQUESTED", "REALISED", "DISCARDED", "TARGET", "RUN_COLORS", "run_color", "plot_robot", "RobotArtist", "plot_velocity_arrow",
@@ -51,7 +52,7 @@ def _plane(ax, limits):
     grid(ax)
 
 
-def plot_robot(robot, theta, ax=None, *, limits=2.0, color="tab:red", title=None, label=None, alpha=None):
+def plot_robot(robot, theta, ax=None, *, limits=PLOT_LIMITS, color="tab:red", title=None, label=None, alpha=None):
     """Draw a planar robot in the xy-plane: links as lines, joints 'o', base 'o', end effector 'x'.
 
     Parameters
@@ -59,7 +60,7 @@ def plot_robot(robot, theta, ax=None, *, limits=2.0, color="tab:red", title=None
     robot : a robot with ``joint_positions(theta)`` (shape (n + 1, 3) [m], base first)
     theta : its joint values, shape (n,) [rad] (a float for one joint)
     ax : the axes to draw in (None: a new pyplot figure)
-    limits : both axes span [-limits, limits] [m]
+    limits : both axes span [-limits, limits] [m] (default the lesson's, :data:`dqlesson.lesson.PLOT_LIMITS`)
     color, label, alpha : of the links (``label`` names them in a legend)
     title : the axes' title (default: the robot's class "in the xy-plane")
 
@@ -79,7 +80,7 @@ class RobotArtist:
     ``set_theta(theta)`` moves them in place, about twice as fast as drawing the robot again.
     """
 
-    def __init__(self, robot, theta, ax=None, *, limits=2.0, color="tab:red", title=None, label=None, alpha=None):
+    def __init__(self, robot, theta, ax=None, *, limits=PLOT_LIMITS, color="tab:red", title=None, label=None, alpha=None):
         (ax,) = new_axes(ax)
         self.robot, self.ax = robot, ax
         p = self.positions = robot.joint_positions(theta)
@@ -204,7 +205,7 @@ def plot_problem_definition(robot, theta, ax=None, *, limits=None):
     return ax
 
 
-def plot_ikm(robot, coordinate, value, theta, other, ax=None, *, limits=2.0):
+def plot_ikm(robot, coordinate, value, theta, other, ax=None, *, limits=PLOT_LIMITS):
     """One inverse-kinematics solution: the robot at ``theta`` [rad] (solid, its links labelled
     "solution"), at the ``other`` solution (faint, "other solution"), the chosen coordinate
     (``"tx"`` or ``"ty"`` = ``value`` [m]) as a dotted line; ``theta=None`` means out of reach

@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from ..control import approach_rate
+from ..lesson import PLOT_LIMITS
 from .maps import wrapped_path
 from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
                     plot_velocity_arrow, run_color)
@@ -252,7 +253,7 @@ def sample_title(trajectory, k):
     return f"t = {trajectory.time[k]:.3f} s (sample {k + 1} of {trajectory.iterations})"
 
 
-def plot_trajectory_frame(robot, trajectory, k, ax=None, *, target=None, limits=2.0, title=None):
+def plot_trajectory_frame(robot, trajectory, k, ax=None, *, target=None, limits=PLOT_LIMITS, title=None):
     """The robot at sample ``k`` of a run, with the end effector's path so far (thin) and,
     if given, the target (x, y[, z]) marked with a blue 'x'. Returns the axes."""
     k = int(k)
@@ -289,7 +290,7 @@ def _move_velocity_arrows(arrows, run, k, scale):
         move_arrow(arrow, run.t[k], scale * velocities[name][k])
 
 
-def plot_run_summary(robot, trajectory, ax=None, *, limits=2.0, dpi=None, velocity_scale=None):
+def plot_run_summary(robot, trajectory, ax=None, *, limits=PLOT_LIMITS, dpi=None, velocity_scale=None):
     """A static figure of a run: the robot at its last sample with the path (and the
     target, closed loop) beside the velocity plots (open loop) or the error plot (closed
     loop). With ``velocity_scale`` [m per m/s], an open-loop run's desired and achieved
@@ -338,7 +339,7 @@ class TrajectoryAnimation:
     a text drawn anew costs more than the rest of a frame).
     """
 
-    def __init__(self, robot, trajectory=None, *, theta=None, target=None, limits=2.0, max_frames=100,
+    def __init__(self, robot, trajectory=None, *, theta=None, target=None, limits=PLOT_LIMITS, max_frames=100,
                  velocity_scale=None, figsize=(4.5, 4.5), dpi=None, title=None):
         self.robot, self.limits, self.max_frames = robot, limits, max_frames
         self.view = FigureView(figsize=figsize, dpi=dpi)
