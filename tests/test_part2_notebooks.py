@@ -103,3 +103,16 @@ def test_a_student_works_the_homework_in_the_exercise_notebook(tmp_path):
     shown = "\n".join(text_of(c) for c in nb.cells if c.cell_type == "code")
     assert shown.count("all checks passed") == 4, shown
     assert "some checks failed" not in shown
+
+
+@pytest.mark.parametrize("name", ["04a_dh_pose_control.ipynb", "05a_singularities.ipynb"])
+def test_the_app_leaves_out_what_an_app_user_cannot_use(name):
+    """Voilà drops the cells tagged voila-hide (tools/voila/voila.py): every exercise, its check cell and
+    the Run-All how-to are tagged; the cells that only print or draw are not."""
+    for cell in cells(name):
+        source = "".join(cell["source"])
+        asks = "**Exercise" in source or "= None" in source or "Run All Cells" in source
+        tagged = "voila-hide" in cell.get("metadata", {}).get("tags", [])
+        assert tagged or not asks, f"{name}: shown in the app but asks for typing: {source[:80]!r}"
+        if tagged and cell["cell_type"] == "code":
+            assert "= None" in source, f"{name}: a hidden code cell that is no exercise: {source[:80]!r}"

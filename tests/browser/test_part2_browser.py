@@ -73,3 +73,5 @@ def test_voila_part2_app(voila_server, page, tmp_path):
     translation.get_by_text("η = 10 1/s", exact=False).wait_for()
     screenshot(page, tmp_path, "voila-2-translation-run", show=translation)
     assert_no_error_outputs(page)
+    text = page.locator("body").inner_text()       # the app shows no exercise to type into (voila-hide)
+    assert "Exercise" not in text and "Run All" not in text and "not answered yet" not in text

@@ -78,3 +78,5 @@ def test_voila_part3_app(voila_server, page, tmp_path):
     damping.get_by_text("λ = 1: max‖u‖ = 4.33 rad/s", exact=False).wait_for()
     screenshot(page, tmp_path, "voila-2-run", show=damping)
     assert_no_error_outputs(page)
+    text = page.locator("body").inner_text()       # the app shows no exercise to type into (voila-hide)
+    assert "Exercise" not in text and "Run All" not in text and "not answered yet" not in text
