@@ -49,7 +49,7 @@ from . import argcheck, symbolic
 from . import steps as step_rules
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
-from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation, vec4, vec8
+from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation
 from .kinematics import pseudo_inverse
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",

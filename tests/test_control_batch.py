@@ -269,7 +269,7 @@ def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
 
 
 def test_histories_are_refused_before_they_would_pass_the_memory_limit(monkeypatch):
-    from dqlesson import control, steps
+    from dqlesson import steps
 
     batch = closed_loop_position_control_batch(ROBOT, np.linspace(-1, 1, 50), TD)
     run = batch.run(3)  # one run at a time is always possible

@@ -4,7 +4,6 @@ press Run controller, scrub the frames, read what the panel shows.
 Expected numbers are the lesson facts' re-run values (DQ Robotics 26.4.0a7, matching the MATLAB
 outputs) or closed forms of the planar arm, never values taken from the code under test.
 """
-import math
 
 import re
 

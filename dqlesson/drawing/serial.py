@@ -14,13 +14,17 @@ a :class:`SerialArmArtist`, which moves the drawing to new joint values in place
 """
 from __future__ import annotations
 
+import dataclasses
+import math
+
 import numpy as np
 
 from ..dq import DQ, E_, Ad, i_, is_pure_quaternion, is_unit, j_, rotation, translation
 from ..robotics import frame_translations
 from .views import grid, new_axes
 
-__all__ = ["plot_serial_arm", "SerialArmArtist", "frame_axes", "AXIS_COLORS"]
+__all__ = ["plot_serial_arm", "SerialArmArtist", "frame_axes", "AXIS_COLORS", "SerialArm", "ArmRun", "arm_run",
+           "planar_angle"]
 
 #: The colours of a frame's x and y axes.
 AXIS_COLORS = ("tab:red", "tab:green")
@@ -149,3 +153,62 @@ def plot_serial_arm(robot, q, ax=None, *, target=None, limits=None, color="tab:g
     artist.set_q(q)
     ax.set_title(title if title is not None else f"{robot.get_dim_configuration_space()}-joint arm, top view")
     return artist
+
+
+# ---------------------------------------------------------------------- a DH arm in the planar drawings
+class SerialArm:
+    """A serial manipulator as the planar drawings see it: ``dof``, ``reach`` and
+    ``joint_positions(q)`` (the base and every frame's translation, (n + 1, 3) [m]).
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+    reach : float
+        The distance the drawings must show [m] (for lesson 7's arm, 7).
+    """
+
+    def __init__(self, robot, reach):
+        self.robot, self.reach = robot, float(reach)
+        self.dof = robot.get_dim_configuration_space()
+
+    def joint_positions(self, q):
+        """(n + 1, 3): the base and each link frame's translation at ``q`` [m]."""
+        return frame_translations(self.robot, q)
+
+
+@dataclasses.dataclass(frozen=True)
+class ArmRun:
+    """A run of a serial arm in the form the course's animations read: ``theta`` (N, n) the
+    joint values, ``t`` (N, 3) the end effector, ``time`` (N,), ``td`` (3,) the target (or None);
+    ``run`` the :class:`~dqlesson.robotics.PseudoinverseRun` it came from; ``phi`` (N,) the end
+    effector's rotation angle about z [rad] when asked for (:func:`arm_run`), else None."""
+
+    theta: np.ndarray
+    t: np.ndarray
+    time: np.ndarray
+    td: np.ndarray
+    run: object
+    phi: np.ndarray = None
+    td_dot = None
+    t_dot = None
+
+    @property
+    def iterations(self):
+        """The number of samples N."""
+        return len(self.time)
+
+
+def arm_run(arm, run, td=None, *, angles=False):
+    """An :class:`ArmRun` of a single (not batched) run of ``arm`` (a :class:`SerialArm`) towards
+    ``td`` (x, y[, z]) [m] or None; with ``angles``, the end effector's angle about z at every sample
+    (a planar arm's, from its pose)."""
+    t = np.array([arm.joint_positions(q)[-1] for q in run.q])
+    phi = np.array([planar_angle(arm.robot.fkm(q)) for q in run.q]) if angles else None
+    return ArmRun(theta=np.asarray(run.q), t=t, time=np.asarray(run.time),
+                  td=None if td is None else np.asarray(td, dtype=float), run=run, phi=phi)
+
+
+def planar_angle(x):
+    """The rotation angle about z [rad], in (−π, π], of a planar pose ``x`` (a unit DQ whose rotation is about z)."""
+    r = rotation(x)
+    return 2 * math.atan2(float(r.q[3]), float(r.q[0]))

@@ -1,7 +1,7 @@
 r"""Lesson 7's figures: the norms of several controllers overlaid, the singular values of a
-uniform posture, the joint velocities of the first part of a run (the lesson's ``plot_u``), and
-the adapters that let :class:`~dqlesson.drawing.TrajectoryAnimation` play a run of a
-:class:`~dqlesson.robotics.DQ_SerialManipulatorDH`.
+uniform posture, and the joint velocities of the first part of a run (the lesson's ``plot_u``).
+(The adapters that let :class:`~dqlesson.drawing.TrajectoryAnimation` play a run of a
+:class:`~dqlesson.robotics.DQ_SerialManipulatorDH` are :mod:`dqlesson.drawing.serial`'s.)
 
 Every ``plot_*`` takes its data first, ``ax=None``/``axes=None`` (a new pyplot figure then),
 and returns what it drew. Nothing here computes kinematics or runs a controller: positions come
@@ -13,61 +13,13 @@ from :func:`dqlesson.robotics.frame_translations`, runs from
 """
 from __future__ import annotations
 
-import dataclasses
 
 import numpy as np
 
 from .runs import on_log_axis, decades
 from .views import grid, new_axes
 
-__all__ = ["SerialArm", "ArmRun", "arm_run", "plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
-
-
-class SerialArm:
-    """A serial manipulator as the planar drawings see it: ``dof``, ``reach`` and
-    ``joint_positions(q)`` (the base and every frame's translation, (n + 1, 3) [m]).
-
-    Parameters
-    ----------
-    robot : DQ_SerialManipulatorDH
-    reach : float
-        The distance the drawings must show [m] (for lesson 7's arm, 7).
-    """
-
-    def __init__(self, robot, reach):
-        from ..robotics import frame_translations
-        self.robot, self.reach, self._frames = robot, float(reach), frame_translations
-        self.dof = robot.get_dim_configuration_space()
-
-    def joint_positions(self, q):
-        """(n + 1, 3): the base and each link frame's translation at ``q`` [m]."""
-        return self._frames(self.robot, q)
-
-
-@dataclasses.dataclass(frozen=True)
-class ArmRun:
-    """A run of a serial arm in the form the course's animations read: ``theta`` (N, n) the
-    joint values, ``t`` (N, 3) the end effector, ``time`` (N,), ``td`` (3,) the target;
-    ``run`` the :class:`~dqlesson.robotics.PseudoinverseRun` it came from."""
-
-    theta: np.ndarray
-    t: np.ndarray
-    time: np.ndarray
-    td: np.ndarray
-    run: object
-    td_dot = None
-    t_dot = None
-
-    @property
-    def iterations(self):
-        """The number of samples N."""
-        return len(self.time)
-
-
-def arm_run(arm, run, td):
-    """An :class:`ArmRun` of a single (not batched) run of ``arm`` (a :class:`SerialArm`) towards ``td`` (x, y, z) [m]."""
-    t = np.array([arm.joint_positions(q)[-1] for q in run.q])
-    return ArmRun(theta=np.asarray(run.q), t=t, time=np.asarray(run.time), td=np.asarray(td, dtype=float), run=run)
+__all__ = ["plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
 
 
 def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylims=(None, None), title=None):

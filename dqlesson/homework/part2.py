@@ -43,7 +43,7 @@ import math
 import numpy as np
 
 from .. import lesson_part2 as task
-from ..dq import DQ, E_, P, k_, translation, vec4, vec8
+from ..dq import DQ, E_, P, translation, vec4, vec8
 from .history import law_step
 from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
@@ -332,7 +332,7 @@ def _robot_mistakes(n, length):
              ("prismatic joints (type row 1): a revolute joint is type 0", of_table(_table(n, kind=1.0))),
              ("modified DH (DQ_SerialManipulatorMDH, translate then turn): the homework's robot is standard DH, "
               "DQ_SerialManipulatorDH", _modified_dh_pose),
-             (f"the lengths are 1, 2, …, n: every link is 1 m", of_table(_table(n) * np.array([[1], [1], [0], [1], [1]])
+             ("the lengths are 1, 2, …, n: every link is 1 m", of_table(_table(n) * np.array([[1], [1], [0], [1], [1]])
                                                                           + np.vstack([np.zeros((2, n)),
                                                                                        np.arange(1, n + 1),
                                                                                        np.zeros((2, n))])))]

@@ -43,7 +43,7 @@ import numpy as np
 from .. import lesson_part3 as part3
 from .figures import watch_drawing
 from .checkpoints import checkpoint_report
-from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show
+from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
 from .sandbox import call, dqlesson_origin, time_budget
 from .spec import Homework, Verdict
 from .values import float_array

@@ -203,8 +203,8 @@ def _build(make, name, report, instance):
         if ok and robot is None and _is_factory(make):
             ok, robot = False, "returned None: return the robot it builds"
         if not ok:
-            hint = (f": pass the class (or the function) that builds your robot, e.g. "
-                    f"check_two_dof_planar_robot(TwoDofPlanarRobot)") if instance else ""
+            hint = (": pass the class (or the function) that builds your robot, e.g. "
+                    "check_two_dof_planar_robot(TwoDofPlanarRobot)") if instance else ""
             report.add("constructor", FAILED, f"{'your robot is a ' + name + ' and ' if instance else ''}"
                                               f"{made} {robot}{hint}")
             return None

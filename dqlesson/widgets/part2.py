@@ -11,19 +11,19 @@ Both are :class:`~dqlesson.widgets.panel.Panel` s; the numbers come from
 """
 from __future__ import annotations
 
-import dataclasses
 import html
 import math
 
 import numpy as np
 
-from .. import drawing
+from .. import drawing, robotics
+from ..drawing import serial
 from .. import lesson_part2 as task
 from ..argcheck import check_vector
-from ..dq import DQ, E_, P, translation, vec4, vec8
+from ..dq import DQ, E_, translation, vec4, vec8
 from .panel import Panel, Readout, slider
 
-__all__ = ["dh_fkm_panel", "pose_control_panel", "DHRun", "dh_run"]
+__all__ = ["dh_fkm_panel", "pose_control_panel"]
 
 #: The robot figures show [−PLOT_LIMITS, PLOT_LIMITS]² [m]: the 3 m reach and the target sliders' ±3 m.
 PLOT_LIMITS = 3.2
@@ -33,68 +33,6 @@ FRAME_LENGTH = 0.5
 MAX_FRAMES = 101
 #: The plots' fixed layout (legends change from run to run).
 PLOT_MARGINS = dict(left=0.16, right=0.97, top=0.94, bottom=0.1, hspace=0.35)
-
-
-def _robotics():
-    from .. import robotics
-    return robotics
-
-
-class _Drawable:
-    """A DQ_SerialManipulatorDH as :mod:`dqlesson.drawing` draws robots: ``dof``, ``joint_positions``."""
-
-    def __init__(self, robot):
-        self.robot = robot
-        self.dof = robot.get_dim_configuration_space()
-
-    def joint_positions(self, q):
-        return _robotics().frame_translations(self.robot, q)
-
-
-@dataclasses.dataclass(frozen=True)
-class DHRun:
-    """A run of the pseudo-inverse controller as the drawing's animation reads it.
-
-    ``time`` (N,) [s], ``theta`` (N, n) the joint values, ``t`` (N, 3) the end effector [m],
-    ``phi`` (N,) its rotation angle about z [rad], ``td`` the target point drawn (or None),
-    ``iterations`` N, ``result`` the :class:`dqlesson.robotics.PseudoinverseRun`.
-    """
-
-    time: np.ndarray
-    theta: np.ndarray
-    t: np.ndarray
-    phi: np.ndarray
-    td: tuple | None
-    iterations: int
-    result: object
-    td_dot: None = None
-    t_dot: None = None
-
-
-def _angle(x):
-    """The rotation angle about z of a planar pose [rad], in (−π, π]."""
-    r = P(x)
-    return 2 * math.atan2(float(r.q[3]), float(r.q[0]))
-
-
-def dh_run(robot, result, td=None):
-    """A :class:`DHRun` of ``result`` (a PseudoinverseRun of ``robot``): poses at every sample.
-
-    Parameters
-    ----------
-    robot : DQ_SerialManipulatorDH
-    result : dqlesson.robotics.PseudoinverseRun
-    td : (x, y) or None
-        The target point the animation marks.
-
-    Returns
-    -------
-    DHRun
-    """
-    poses = [robot.fkm(q) for q in result.q]
-    t = np.array([translation(x).vec3() for x in poses], dtype=float)
-    phi = np.array([_angle(x) for x in poses])
-    return DHRun(time=result.time, theta=result.q, t=t, phi=phi, td=td, iterations=len(result.time), result=result)
 
 
 def _frame_points(origin, angle, length=FRAME_LENGTH):
@@ -155,14 +93,13 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
         ``panel.state``: ``q`` (n,), ``x`` (the DQ), ``t`` (3,) [m], ``jacobians`` (``pose``,
         ``rotation``, ``translation``) and their ``ranks``.
     """
-    robotics = _robotics()
     robot = robotics.planar_robot_dh(list(lengths))
     n = robot.get_dim_configuration_space()
     if len(sliders) != n:
         raise ValueError(f"sliders: {len(sliders)} specifications for a robot of {n} joints")
     start = [s.value for s in sliders] if q is None else check_vector(q, n, "q", " in rad")
     widgets_ = {f"theta{i}": slider(spec, f"θ{i} [rad]", v) for i, (spec, v) in enumerate(zip(sliders, start), 1)}
-    drawable = _Drawable(robot)
+    drawable = serial.SerialArm(robot, reach=sum(lengths))
     view = drawing.FigureView()
     artist = drawing.RobotArtist(drawable, np.asarray(start, float), view.ax, limits=PLOT_LIMITS,
                                  title="The arm at q (FKM from DH)")
@@ -177,14 +114,14 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
                      "translation": np.asarray(robotics.translation_jacobian(Jx, x), float)}
         ranks = {name: _rank(J) for name, J in jacobians.items()}
         t = np.asarray(translation(x).vec3(), float)
-        tx, ty, phi = (_shown(v) for v in (t[0], t[1], _angle(x)))
+        tx, ty, phi = (_shown(v) for v in (t[0], t[1], serial.planar_angle(x)))
         lines = [f"x = fkm(q) = {html.escape(_dq_text(x))}",
                  f"t = translation(x) = {tx:.4f}î {'+' if ty >= 0 else '−'} {abs(ty):.4f}ĵ m, "
                  f"rotation angle φ = {phi:.4f} rad",
                  f"J<sub>x</sub> (8×{n}), rank {ranks['pose']}:{_matrix(Jx)}",
                  f"J<sub>r</sub> (4×{n}), rank {ranks['rotation']}:{_matrix(jacobians['rotation'])}",
                  f"J<sub>t</sub> (4×{n}), rank {ranks['translation']}:{_matrix(jacobians['translation'])}"]
-        return Readout(lines, state={"q": q_, "x": x, "t": t, "phi": _angle(x), "jacobians": jacobians,
+        return Readout(lines, state={"q": q_, "x": x, "t": t, "phi": serial.planar_angle(x), "jacobians": jacobians,
                                      "ranks": ranks})
 
     def draw(readout):
@@ -243,10 +180,9 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     Returns
     -------
     Panel
-        ``panel.trajectory`` is the last :class:`DHRun` (``.result`` the PseudoinverseRun);
+        ``panel.trajectory`` is the last :class:`~dqlesson.drawing.serial.ArmRun` (``.run`` the PseudoinverseRun);
         ``panel.state``: ``final_t`` (3,), ``final_phi``, ``max_u`` [rad/s], ``final_error``.
     """
-    robotics = _robotics()
     if objective not in task.OBJECTIVES:
         raise ValueError(f"objective = {objective!r}: one of {', '.join(task.OBJECTIVES)}")
     kind = {"translation": robotics.ControlObjective.Translation, "rotation": robotics.ControlObjective.Rotation,
@@ -262,7 +198,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     widgets_["gamma"] = slider(task.GAMMA_SLIDER, "γ [rad]", gamma, continuous=False)
     widgets_["eta"] = slider(task.ETA_SLIDER, "η [1/s]", eta, continuous=False)
     widgets_["tau"] = slider(task.TAU_SLIDER, "τ [s]", tau, continuous=False)
-    drawable = _Drawable(robot)
+    drawable = serial.SerialArm(robot, reach=sum(lengths))
     animation = _FrameAnimation(drawable, theta=np.asarray(start, float), limits=PLOT_LIMITS, max_frames=max_frames,
                                 title=f"{objective.capitalize()} control: arm, path, target")
     goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET, lw=2, label="target frame")
@@ -277,9 +213,9 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
         reference, point, angle = _reference(objective, (values["tx"], values["ty"]), values["gamma"])
         result = robotics.pseudoinverse_control_run(robot, q0, reference, kind, gain=values["eta"],
                                                     damping=damping, tau=values["tau"], horizon=horizon)
-        run = dh_run(robot, result, point)
+        run = serial.arm_run(drawable, result, point, angles=True)
         final = robot.fkm(result.q_final)
-        t, phi = np.asarray(translation(final).vec3(), float), _angle(final)
+        t, phi = np.asarray(translation(final).vec3(), float), serial.planar_angle(final)
         max_u = float(np.max(np.abs(result.u)))
         lines = [f"After the loop over t = 0, τ, …, {result.time[-1]:.2f} s ({len(result.time)} steps of τ = "
                  f"{result.tau:g} s, η = {result.gain:g} 1/s): t = ({t[0]:.4f}, {t[1]:.4f}) m, "
@@ -303,7 +239,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
         else:   # rotation: the target frame drawn where the run ends (only its orientation is asked)
             origin = run.td if run.td is not None else run.t[-1]
             goal.set_data(*_frame_points(origin, angle))
-        result = run.result
+        result = run.run
         with plots.update() as (top, bottom):
             top.plot(result.time, result.error_norm, color="tab:red")
             top.set_ylabel("‖ỹ‖")

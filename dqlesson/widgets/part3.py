@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import drawing
 from .. import lesson_part3 as part3
-from ..drawing import singular
+from ..drawing import serial, singular
 from .panel import LABEL_WIDTH, Panel, Readout, slider
 
 __all__ = ["Choice", "condition_choice", "posture_panel", "damping_panel", "plot_u_panel", "one_step",
@@ -123,7 +123,7 @@ def posture_panel(theta=None):
     ``panel.state`` is :func:`one_step`'s dict.
     """
     robot = _robot()
-    arm = singular.SerialArm(robot, reach=part3.DOF)
+    arm = serial.SerialArm(robot, reach=part3.DOF)
     sliders = {"theta": slider(part3.POSTURE_SLIDER, "θ [rad]", theta, log=True)}
     arm_view = drawing.FigureView(figsize=(4.2, 4.2))
     artist = drawing.RobotArtist(arm, np.full(part3.DOF, sliders["theta"].value), arm_view.ax, limits=LIMITS,
@@ -182,10 +182,10 @@ def damping_panel(damping=None, start=None):
     animation (frame slider, ▶), and ‖e‖(t), ‖u‖(t) of the damped run over those of the plain
     pseudo-inverse (λ = 0).
 
-    ``panel.trajectory`` is the damped run (:class:`~dqlesson.drawing.singular.ArmRun`; its
+    ``panel.trajectory`` is the damped run (:class:`~dqlesson.drawing.serial.ArmRun`; its
     ``.run`` the :class:`~dqlesson.robotics.PseudoinverseRun`), ``panel.result`` the batch (λ = 0, λ).
     """
-    arm = singular.SerialArm(_robot(), reach=part3.DOF)
+    arm = serial.SerialArm(_robot(), reach=part3.DOF)
     sliders = {"damping": slider(part3.DAMPING_SLIDER, "damping λ", damping, log=True, continuous=False),
                "start": condition_choice(start)}
     animation = drawing.TrajectoryAnimation(arm, theta=np.zeros(part3.DOF), limits=LIMITS, figsize=(4.2, 4.2),
@@ -199,7 +199,7 @@ def damping_panel(damping=None, start=None):
         plain, damped = batch.run(0), batch.run(1)
         lam = values["damping"]
         return Readout([f"λ = {lam:.3g}: {_summary(damped)}", f"λ = 0 (plain J<sup>+</sup>): {_summary(plain)}"],
-                       trajectory=singular.arm_run(arm, damped, part3.TARGET), result=batch)
+                       trajectory=serial.arm_run(arm, damped, part3.TARGET), result=batch)
 
     def draw(readout):
         batch = readout.result

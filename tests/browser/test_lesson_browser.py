@@ -13,7 +13,6 @@ import json
 import statistics
 from pathlib import Path
 
-import pytest
 
 from browser_harness import (
     assert_no_error_outputs,
