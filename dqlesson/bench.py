@@ -314,9 +314,9 @@ def robotics_bench(rounds=3, out=print):
     """Lessons 6–7 (:mod:`dqlesson.robotics`): the 7-DoF run of 101 steps, the student's loop over the controller
     and the nine-controller comparison (both conditions), each against the dqrobotics wheel's loop for the same
     runs in the same session (best of ``rounds``, alternated). Prints and returns rows (case, seconds, wheel s)."""
-    from .robotics import (ControlObjective, DQ_PseudoinverseController, j_, planar_robot_dh,
-                           pseudoinverse_control_run, vec4)
-    robot, td, dampings = planar_robot_dh([1] * 7), vec4(7 * j_), [0, 0.001, 0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 1]
+    from .lesson_part3 import CONDITIONS, DOF, GAIN, HOMEWORK_DAMPINGS, LENGTHS, SAMPLES, TARGET, TAU
+    from .robotics import DQ, ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run, vec4
+    robot, td, dampings = planar_robot_dh(LENGTHS), vec4(DQ([0.0, *TARGET])), list(HOMEWORK_DAMPINGS)
     try:
         from dqrobotics.robot_control import ControlObjective as WheelObjective
         from dqrobotics.robot_control import DQ_PseudoinverseController as WheelController
@@ -326,27 +326,27 @@ def robotics_bench(rounds=3, out=print):
 
     def loop(controller, objective, theta0, damping):  # the lessons' loop, 101 steps
         controller.set_control_objective(objective)
-        controller.set_gain(10.0)
+        controller.set_gain(GAIN)
         controller.set_damping(damping)
-        q = np.full(7, theta0)
-        for _ in range(101):
-            q = q + 0.01 * controller.compute_setpoint_control_signal(q, td)
+        q = np.full(DOF, theta0)
+        for _ in range(SAMPLES):
+            q = q + TAU * controller.compute_setpoint_control_signal(q, td)
 
     def wheel(conditions):
         for theta0, damping in conditions:
             loop(WheelController(WheelDH(robot.dh)), WheelObjective.Translation, theta0, damping)
 
-    nine = [(theta0, d) for theta0 in (0.0, math.pi / 12) for d in dampings]
+    nine = [(theta0, d) for theta0 in CONDITIONS.values() for d in dampings]
     cases = [
         ("7-DoF, 101 steps, lambda = 1: pseudoinverse_control_run", [(0.0, 1.0)],
-         lambda: pseudoinverse_control_run(robot, [0.0] * 7, td, ControlObjective.Translation, gain=10.0, damping=1.0)),
+         lambda: pseudoinverse_control_run(robot, [0.0] * DOF, td, ControlObjective.Translation, gain=GAIN, damping=1.0)),
         ("7-DoF, 101 steps, lambda = 1: the loop over DQ_PseudoinverseController", [(0.0, 1.0)],
          lambda: loop(DQ_PseudoinverseController(robot), ControlObjective.Translation, 0.0, 1.0)),
         ("9 dampings x 2 conditions, batched (2 calls)", nine,
-         lambda: [pseudoinverse_control_run(robot, [theta0] * 7, td, ControlObjective.Translation, gain=10.0,
-                                            damping=dampings) for theta0 in (0.0, math.pi / 12)]),
+         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=GAIN,
+                                            damping=dampings) for theta0 in CONDITIONS.values()]),
         ("9 dampings x 2 conditions, one run at a time (18 calls; no target)", nine,
-         lambda: [pseudoinverse_control_run(robot, [theta0] * 7, td, ControlObjective.Translation, gain=10.0,
+         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=GAIN,
                                             damping=d) for theta0, d in nine]),
     ]
     cases[0][2]()  # warm up

@@ -498,11 +498,10 @@ DQ.i, DQ.j, DQ.k, DQ.E = i_, j_, k_, E_
 
 # ---------------------------------------------------------------------- helpers
 def _dq(x, name="dq") -> DQ:
-    if isinstance(x, DQ):
-        return x
-    if _is_foreign_dq(x):
-        return DQ(_foreign_coefficients(x))
-    raise TypeError(f"{name} must be a DQ, not {type(x).__name__} {x!r}")
+    value = as_dq(x)
+    if value is None:
+        raise TypeError(f"{name} must be a DQ, not {type(x).__name__} {x!r}")
+    return value
 
 
 def _is_foreign_dq(x) -> bool:

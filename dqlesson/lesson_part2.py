@@ -9,8 +9,6 @@ check and the tests read them from here.
 (-0.1, 0.55, -1.02)
 >>> len(time_samples(TAU, HORIZON))
 101
->>> [round(v, 6) for v in HOMEWORK_RD]
-[0.92388, 0.0, 0.0, -0.382683]
 """
 from __future__ import annotations
 
@@ -20,8 +18,8 @@ from .lesson import Slider
 
 __all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
            "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER",
-           "HOMEWORK_DOF", "HOMEWORK_Q_INIT", "HOMEWORK_TD", "HOMEWORK_TURN", "HOMEWORK_RD", "HOMEWORK_ETA",
-           "HOMEWORK_TAU", "HOMEWORK_HORIZON", "OBJECTIVES", "time_samples", "rotation_about_z"]
+           "HOMEWORK_DOF", "HOMEWORK_Q_INIT", "HOMEWORK_TD", "HOMEWORK_TURN", "HOMEWORK_ETA",
+           "HOMEWORK_TAU", "HOMEWORK_HORIZON", "OBJECTIVES", "time_samples"]
 
 # ---------------------------------------------------------------------- the 3-DoF arm of lesson 6
 #: Link lengths l1, l2, l3 [m]: the DH table has θ = d = α = 0, a = l_i, all joints revolute.
@@ -66,24 +64,6 @@ HOMEWORK_TURN = -math.pi / 4
 HOMEWORK_ETA = 5.0
 HOMEWORK_TAU = 0.01
 HOMEWORK_HORIZON = 1.0
-
-
-def rotation_about_z(angle):
-    """The coefficients (w, x, y, z) of the unit quaternion that turns by ``angle`` [rad] about z.
-
-    Parameters
-    ----------
-    angle : float
-        The turn [rad]; the quaternion holds its half, cos(angle/2) + k̂ sin(angle/2).
-
-    Returns
-    -------
-    tuple of 4 floats
-    """
-    return (math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2))
-
-
-HOMEWORK_RD = rotation_about_z(HOMEWORK_TURN)
 
 
 def time_samples(tau, horizon):

@@ -21,7 +21,7 @@ from .lesson import Slider
 __all__ = ["DOF", "LENGTHS", "GAIN", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",
            "DAMPINGS", "HOMEWORK_DAMPINGS", "CONDITIONS", "CONDITION_LABELS", "POSTURE_SLIDER",
-           "DAMPING_SLIDER", "PERCENTAGE_SLIDER", "CONDITION_SINGULAR", "CONDITION_REGULAR"]
+           "DAMPING_SLIDER", "PERCENTAGE_SLIDER", "PLOT_U_DAMPING_SLIDER", "CONDITION_SINGULAR", "CONDITION_REGULAR"]
 
 # ---------------------------------------------------------------------- the robot and its controller
 #: Joints of the planar arm; every link is 1 m long (DH: θ = d = α = 0, a = 1), reach 7 m.
@@ -68,3 +68,5 @@ POSTURE_SLIDER = Slider(1e-9, math.pi / 2, 0.01, math.pi / 2)
 DAMPING_SLIDER = Slider(1e-6, 1.0, 0.01, 1.0)
 #: plot_u's share of the run shown [%] (the lesson: the first 10 %).
 PERCENTAGE_SLIDER = Slider(1.0, 100.0, 1.0, 10.0)
+#: The plot_u panel's damping λ: linear over [0, 1] (0, the plain pseudo-inverse, included).
+PLOT_U_DAMPING_SLIDER = Slider(0.0, DAMPING_SLIDER.high, 0.01, 0.0)

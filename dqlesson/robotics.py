@@ -45,11 +45,11 @@ import warnings
 import numpy as np
 import sympy
 
-from . import argcheck, symbolic
+from . import argcheck, lesson_part2, symbolic
 from . import steps as step_rules
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
-from .dq import DQ, C4, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, translation
+from .dq import DQ, C4, C8, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, known_unit, translation
 from .kinematics import pseudo_inverse
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
@@ -103,9 +103,7 @@ def dh_link(theta, d, a, alpha) -> DQ:
     f = symbolic.functions_for(theta, alpha)
     rot_z = f.cos(theta / 2) + k_ * f.sin(theta / 2)
     rot_x = f.cos(alpha / 2) + i_ * f.sin(alpha / 2)
-    x = rot_z * (1 + E_ * k_ * (d / 2)) * (1 + E_ * i_ * (a / 2)) * rot_x
-    x._unit = True
-    return x
+    return known_unit(rot_z * (1 + E_ * k_ * (d / 2)) * (1 + E_ * i_ * (a / 2)) * rot_x)
 
 
 # ---------------------------------------------------------------------- the serial manipulator
@@ -230,13 +228,12 @@ class DQ_SerialManipulatorDH:
 
     def _frames(self, q, count):
         """x^0_0 = 1, x^0_1, ..., x^0_count (simplified link by link for symbols)."""
-        x = DQ(1)
+        x = known_unit(DQ(1))
         frames = [x]
         for link in self._links(q, count):
-            x = x * link
+            x = x * link                    # a product of declared unit links stays declared
             if x.is_symbolic:
-                x = symbolic.simplify_dq(x)
-            x._unit = True
+                x = known_unit(symbolic.simplify_dq(x))
             frames.append(x)
         return frames
 
@@ -568,7 +565,7 @@ def _mul(a, b):
     return (H @ b[..., None])[..., 0]
 
 
-_CONJ8 = np.array([1.0, -1, -1, -1, 1, -1, -1, -1])
+_CONJ8 = np.diag(C8())             # vec8(x*) = C8 vec8(x), as a row to multiply by
 
 
 def _factor(shape, entries):
@@ -671,7 +668,8 @@ def _steps(tau, horizon):
     return int(np.floor(horizon / tau + 1e-9)) + 1
 
 
-def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=0.01, horizon=1.0):
+def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=lesson_part2.TAU,
+                              horizon=lesson_part2.HORIZON):
     r"""The lessons' control loop: for each time 0, τ, …, T: u = −η J⁺_λ ỹ(q); q ← q + τu.
 
     Parameters

@@ -285,6 +285,8 @@ def _velocity_arrows(robot, theta, ax, scale):
 
 def _move_velocity_arrows(arrows, run, k, scale):
     """Put the arrows of :func:`_velocity_arrows` at sample ``k`` of an open-loop ``run``."""
+    if not arrows:                  # no arrows (a closed-loop run, a DH arm's run): nothing to read
+        return
     velocities = {"desired": run.td_dot, "achieved": run.t_dot}
     for name, arrow in arrows.items():
         move_arrow(arrow, run.t[k], scale * velocities[name][k])

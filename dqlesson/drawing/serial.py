@@ -189,8 +189,6 @@ class ArmRun:
     td: np.ndarray
     run: object
     phi: np.ndarray = None
-    td_dot = None
-    t_dot = None
 
     @property
     def iterations(self):

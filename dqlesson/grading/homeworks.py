@@ -1,8 +1,7 @@
 """The homeworks the class grader can judge: each a :class:`~dqlesson.homework.spec.Homework`.
 
 :data:`HOMEWORKS` holds the course's own, by key: the ``HOMEWORK`` of each module of
-:data:`BUILT_IN` that exists (``dqlesson.homework.part1`` today; ``part2`` and ``part3`` once
-they are there). :func:`find_homework` also takes the name of any importable module holding a
+:data:`BUILT_IN` (``dqlesson.homework.part1``, ``part2`` and ``part3``). :func:`find_homework` also takes the name of any importable module holding a
 ``HOMEWORK``, so that an instructor's own homework plugs in without changing dqlesson::
 
     python -m dqlesson.grade SUBMISSIONS --homework part2 --out grades.csv

@@ -102,8 +102,8 @@ class Run:
     skipped : list of str
         Entries of the student's folder not copied (links, FIFOs, devices, too large).
     judged, judge_problem
-        The reports judged from ``result`` (:func:`~dqlesson.grading.record.judge`), or why
-        they could not be.
+        The :class:`~dqlesson.homework.spec.Verdict` the homework's ``judge`` gave on ``result``
+        (in the grader), or why it could not be judged.
     sources : dict
         ``{code cell number: its first line}``, to name the cells in messages.
     """
@@ -118,7 +118,7 @@ class Run:
     malformed: int = 0
     review: list = dataclasses.field(default_factory=list)
     skipped: list = dataclasses.field(default_factory=list)
-    judged: dict | None = None
+    judged: object | None = None            # a Verdict
     judge_problem: str | None = None
 
 

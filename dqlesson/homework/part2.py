@@ -44,6 +44,7 @@ import numpy as np
 
 from .. import lesson_part2 as task
 from ..dq import DQ, E_, P, translation, vec4, vec8
+from ..kinematics import rotation_z
 from .history import law_step
 from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
@@ -83,7 +84,7 @@ def _robotics():
 
 
 def _turn(angle):
-    return DQ(list(task.rotation_about_z(angle)))
+    return rotation_z(angle)
 
 
 def _td():
@@ -307,9 +308,10 @@ def _planar(lengths, *, table=None):
 
 def _modified_dh_pose(q):
     """The planar arm's pose in modified DH order (translate along x, then turn about z, per link)."""
+    robotics = _robotics()
     x = DQ([1.0])
     for angle in q:
-        x = x * (1 + 0.5 * E_ * DQ([0.0, 1.0, 0.0, 0.0])) * DQ([math.cos(angle / 2), 0, 0, math.sin(angle / 2)])
+        x = x * robotics.dh_link(0.0, 0.0, 1.0, 0.0) * robotics.dh_link(angle, 0.0, 0.0, 0.0)
     return np.asarray(vec8(x), float)
 
 
@@ -332,10 +334,7 @@ def _robot_mistakes(n, length):
              ("prismatic joints (type row 1): a revolute joint is type 0", of_table(_table(n, kind=1.0))),
              ("modified DH (DQ_SerialManipulatorMDH, translate then turn): the homework's robot is standard DH, "
               "DQ_SerialManipulatorDH", _modified_dh_pose),
-             ("the lengths are 1, 2, …, n: every link is 1 m", of_table(_table(n) * np.array([[1], [1], [0], [1], [1]])
-                                                                          + np.vstack([np.zeros((2, n)),
-                                                                                       np.arange(1, n + 1),
-                                                                                       np.zeros((2, n))])))]
+             ("the lengths are 1, 2, …, n: every link is 1 m", of_table(_planar(range(1, n + 1)).dh))]
     if n == 5:
         found.append(("the table is transposed (joints in rows): DQ_SerialManipulatorDH takes 5 rows "
                       "θ, d, a, α, type and one column per joint", of_table(_table(5).T)))
@@ -502,12 +501,13 @@ def _gain_words(c):
     """A usual cause of steps c times the law's."""
     ratio = {100.0: "τ is left out of the update (q ← q + u): it is q ← q + τu",
              -1.0: "the sign is flipped: u = −ηJ⁺(y − y_d), with the minus",
-             2.0: "η = 10: the task's gain is η = 5", 0.2: "η = 1: the task's gain is η = 5",
-             0.1: "τ = 0.001: the task's sampling time is τ = 0.01 s", 10.0: "τ = 0.1: the task's is τ = 0.01 s"}
+             2.0: f"η = {2 * ETA:g}: the task's gain is η = {ETA:g}", 0.2: f"η = {ETA / 5:g}: the task's gain is η = {ETA:g}",
+             0.1: f"τ = {TAU / 10:g}: the task's sampling time is τ = {TAU:g} s",
+             10.0: f"τ = {10 * TAU:g}: the task's is τ = {TAU:g} s"}
     near = next((words for value, words in ratio.items() if abs(c - value) <= 1e-3 * abs(value)), None)
     return f"each step is {number_text(c)} times τu" + (f" — {near}" if near else
                                                           f": ητ = {number_text(c * ETA * TAU)}, the task's ητ = "
-                                                          f"{number_text(ETA * TAU)} (η = 5, τ = 0.01 s)")
+                                                          f"{number_text(ETA * TAU)} (η = {ETA:g}, τ = {TAU:g} s)")
 
 
 def _diagnose(rows, delta, objective, signals):

@@ -10,24 +10,22 @@ without a kernel), but **Run controller** computes with :mod:`dqlesson.explorati
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
 from .. import drawing, explorations
 from ..argcheck import check_vector
 from ..control import closed_loop_position_control, closed_loop_position_control_batch
-from ..lesson import (ANGLE_GRID_POINTS, CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE,
-                      GAIN_GRID, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE,
-                      REDUNDANT_START, REDUNDANT_TD, SAMPLING_GRID, SAMPLING_SLIDER, SINGULAR_TARGET_Y)
+from ..explorations import ANGLES
+from ..lesson import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE, GAIN_SLIDER,
+                      HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD,
+                      SAMPLING_SLIDER, SINGULAR_TARGET_Y)
 from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .lesson import SLOW_STEP, _vector
 from .panel import Panel, Readout, slider
 
 __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "redundancy_panel"]
 
-#: The joint-angle axes of the maps: one turn, (−π, π] [rad].
-ANGLES = np.linspace(-math.pi, math.pi, ANGLE_GRID_POINTS)
 #: Fixed ranges of the runs' log axes (every run fits, so that a new run redraws no axes):
 #: error [m] and joint speed [rad/s].
 ERROR_RANGE, SPEED_RANGE = (1e-6, 10.0), (1e-3, 1e7)
@@ -62,7 +60,7 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_L
     ``panel.result`` is the run (a Trajectory), ``panel.state["gain_map"]`` the map.
     """
     robot = OneDofPlanarRobot(L1) if robot is None else robot
-    gain_map = explorations.gain_sampling_map(np.geomspace(*GAIN_GRID), np.geomspace(*SAMPLING_GRID),
+    gain_map = explorations.gain_sampling_map(explorations.GAINS, explorations.SAMPLING_TIMES,
                                               robot=robot, theta0=theta0, td=td)
     sliders = {"eta": slider(GAIN_SLIDER, "gain η [1/s]", log=True, continuous=False),
                "tau": slider(SAMPLING_SLIDER, "sampling τ [s]", log=True, continuous=False)}

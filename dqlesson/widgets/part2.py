@@ -21,6 +21,7 @@ from ..drawing import serial
 from .. import lesson_part2 as task
 from ..argcheck import check_vector
 from ..dq import DQ, E_, translation, vec4, vec8
+from ..kinematics import rotation_z
 from .panel import Panel, Readout, slider
 
 __all__ = ["dh_fkm_panel", "pose_control_panel"]
@@ -54,10 +55,6 @@ class _FrameAnimation(drawing.TrajectoryAnimation):
         k = super().show(i)
         self.effector.set_data(*_frame_points(self.trajectory.t[k], self.trajectory.phi[k]))
         return k
-
-
-def _vec(values, digits=4):
-    return "(" + ", ".join(f"{v:.{digits}f}" for v in np.ravel(values)) + ")"
 
 
 def _matrix(M):
@@ -145,7 +142,7 @@ def _dq_text(x):
 # ---------------------------------------------------------------------- the controllers
 def _reference(objective, td, gamma):
     """``(task reference, target point or None, target angle or None)`` for the sliders' t_d, γ."""
-    r = DQ([math.cos(gamma / 2), 0.0, 0.0, math.sin(gamma / 2)])
+    r = rotation_z(gamma)
     t = DQ([0.0, td[0], td[1], 0.0])
     if objective == "translation":
         return np.asarray(vec4(t), float), td, None

@@ -24,6 +24,8 @@ import ipywidgets as widgets
 import numpy as np
 
 from .. import drawing
+from ..robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run,
+                        translation_jacobian)
 from .. import lesson_part3 as part3
 from ..drawing import serial, singular
 from .panel import LABEL_WIDTH, Panel, Readout, slider
@@ -64,7 +66,6 @@ def condition_choice(value=None):
 
 
 def _robot():
-    from ..robotics import planar_robot_dh
     return planar_robot_dh(part3.LENGTHS)
 
 
@@ -91,7 +92,6 @@ def one_step(robot, theta, damping=0.0):
         ``q`` (n,), ``jacobian`` (4, n), ``sigma`` (4,), ``rank`` (int, numpy's ``matrix_rank``),
         ``u`` (n,) [rad/s], ``max_abs_u``, ``max_u`` (signed) [rad/s].
     """
-    from ..robotics import ControlObjective, DQ_PseudoinverseController, translation_jacobian
     q = np.full(robot.get_dim_configuration_space(), float(theta))
     J = np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)), dtype=float)
     controller = DQ_PseudoinverseController(robot)
@@ -105,7 +105,6 @@ def one_step(robot, theta, damping=0.0):
 
 def singular_values_over(robot, thetas):
     """σ₁ and σ₂ of J_t at each uniform posture of ``thetas``: an array (len(thetas), 2)."""
-    from ..robotics import translation_jacobian
     n = robot.get_dim_configuration_space()
     out = []
     for theta in thetas:
@@ -164,7 +163,6 @@ def posture_panel(theta=None):
 def _runs(start, damping):
     """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched; the last few kept, so that a
     percentage or a frame costs no run)."""
-    from ..robotics import ControlObjective, pseudoinverse_control_run
     return pseudoinverse_control_run(_robot(), [start] * part3.DOF, _target(), ControlObjective.Translation,
                                      gain=part3.GAIN, damping=np.array([0.0, damping]), tau=part3.TAU,
                                      horizon=part3.HORIZON)
@@ -218,9 +216,8 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
 
     ``panel.state``: ``samples`` (how many are shown), ``percentage`` (the slider's), ``run`` (the PseudoinverseRun).
     """
-    spec = part3.DAMPING_SLIDER
     sliders = {"percentage": slider(part3.PERCENTAGE_SLIDER, "shown [%]", percentage),
-               "damping": slider(spec.__class__(0.0, spec.high, 0.01, 0.0), "damping λ", damping, continuous=False),
+               "damping": slider(part3.PLOT_U_DAMPING_SLIDER, "damping λ", damping, continuous=False),
                "start": condition_choice(start)}
     view = drawing.FigureView(figsize=(6.0, 3.8), max_backgrounds=8)
 
