@@ -11,7 +11,7 @@ writes between nbgrader's markers ``### BEGIN SOLUTION`` / ``### END SOLUTION`` 
 solution that differ from the exercise's: nbgrader cuts them out of the release version); every
 other cell is locked. The solution's extra cells (figures, comparisons with dqlesson) are left
 out. After them come the locked grading cells: one that judges the notebook with the homework's
-own checks (``HOMEWORK.judge(HOMEWORK.record(globals(), 0), 0)``,
+own checks (``HOMEWORK.check(globals())``,
 :class:`~dqlesson.homework.spec.Homework`) and one per part, worth that part's points, that
 asserts the part earned all of them, with the checks' reports as its message. nbgrader then
 gives the class grader's points (``python -m dqlesson.grade --homework KEY``) for honest
@@ -122,7 +122,7 @@ def make_assignment(key, exercise, solution):
     intro.metadata.update(_metadata("grading_intro"))
     verdict = v4.new_code_cell(
         f"from {MODULES[key]} import HOMEWORK as _homework\n\n"
-        f"_verdict = _homework.judge(_homework.record(globals(), 0), 0)\n"
+        f"_verdict = _homework.check(globals())\n"
         f"_why = \"\\n\\n\".join([*(f\"{{name}} is not defined\" for name in _verdict.missing), "
         f"*map(str, _verdict.reports)])")
     verdict.metadata.update(_metadata("grading_verdict"))

@@ -27,7 +27,7 @@ from dqlesson.grading.batch import seed_of
 from dqlesson.grading.homeworks import BUILT_IN, MODULES
 from dqlesson.grading.sandbox import available
 from dqlesson.homework.report import FAILED, NOTE, PASSED, CheckReport
-from dqlesson.homework.spec import Homework, Verdict
+from dqlesson.homework.spec import Verdict, from_record
 
 REPO = Path(__file__).resolve().parents[1]
 PARTS = {"square": 2, "answer": 1}
@@ -64,7 +64,8 @@ def _judge(data, seed):
 
 
 #: A homework for the tests only.
-HOMEWORK = Homework(key="fake", notebook="fake.ipynb", parts=PARTS, record=_record, judge=_judge)
+HOMEWORK = from_record("fake", "fake.ipynb", PARTS, __name__, _record, _judge)
+record = _record
 
 RIGHT = ("def square(x):\n    return x * x", "answer = 42")
 #: Patches the homework inside its kernel: a record that is no record, a judge that gives all.
@@ -133,9 +134,9 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
     assert {name: (r["square"], r["answer"], r["total"], r["status"]) for name, r in rows.items()} == {
         "ada": ("2", "1", "3", "graded"), "bob": ("0", "0", "0", "graded"), "cy": ("2", "0", "2", "missing cells"),
-        "eve": ("0", "0", "0", "not graded")}
+        "eve": ("0", "0", "0", "needs review")}
     assert rows["cy"]["problems"] == "answer is not defined: the cell that makes it is missing or failed"
-    assert rows["eve"]["problems"] == ("its answers could not be read (TypeError): nothing was graded; needs review: "
+    assert rows["eve"]["problems"] == ("answer is not defined: the cell that makes it is missing or failed; needs review: "
                                        "code cell 2, line 2: 'from dqlesson.homework.spec import Verdict' "
                                        "(dqlesson's checks or internals)")
     assert rows["ada"]["problems"] == rows["bob"]["problems"] == ""

@@ -369,8 +369,8 @@ def test_records_of_odd_values_never_raise(value):
 # ---------------------------------------------------------------------- the grader's contract
 def test_a_right_notebook_gets_every_point_through_json():
     namespace = {"NDofPlanarRobotDH": StaticWheel, **{part2.HISTORY_NAMES[o]: wheel_loop(o) for o in WHEEL}}
-    data = json.loads(json.dumps(part2.HOMEWORK.record(namespace, 11)))
-    verdict = part2.HOMEWORK.judge(data, 11)
+    data = json.loads(json.dumps(part2.record(namespace, 11)))
+    verdict = part2.judge(data, 11)
     assert verdict.points == dict(part2.PARTS) and verdict.missing == []
     assert all(r.passed for r in verdict.reports)
 
@@ -405,7 +405,7 @@ part2.robot_report = lambda *args, **kwargs: None
 robotics.planar_robot_dh = lambda lengths: None
 namespace = {"NDofPlanarRobotDH": NDofPlanarRobotDH, "translation_history": history,
              "rotation_history": history, "pose_history": history}
-print(json.dumps(part2.HOMEWORK.record(namespace, 5)))
+print(json.dumps(part2.record(namespace, 5)))
 """
 
 

@@ -290,7 +290,7 @@ def kernel_record(code):
     program = code + textwrap.dedent("""
         import json, sys
         from dqlesson.homework import part3 as _check
-        sys.stdout.write("RECORD" + json.dumps(_check.HOMEWORK.record(dict(globals()), 0)))
+        sys.stdout.write("RECORD" + json.dumps(_check.record(dict(globals()), 0)))
     """)
     done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
@@ -300,7 +300,7 @@ def kernel_record(code):
 def test_grader_records_in_the_kernel_and_judges_outside():
     data = kernel_record(STUDENT)
     json.dumps(data)                                   # plain data
-    verdict = check.HOMEWORK.judge(data, 0)
+    verdict = check.judge(data, 0)
     assert verdict.points == {"singular": 4.0, "regular": 4.0, "figure": 2.0}, verdict.reports
     assert verdict.missing == []
     assert check.HOMEWORK.notebook == "05b_homework.ipynb" and set(check.HOMEWORK.parts) == set(verdict.points)
@@ -312,7 +312,7 @@ def test_a_patched_checker_changes_nothing_outside_the_kernel():
         _mine._judge_norms = lambda *args: ("passed", "all good")
         _mine.judge = lambda data, seed=0: None
     """)
-    verdict = check.HOMEWORK.judge(kernel_record(cheat), 0)
+    verdict = check.judge(kernel_record(cheat), 0)
     assert verdict.points["singular"] == 0.0 and verdict.points["regular"] == 4.0
     assert "from the other start" in verdict.reports[0].message("error norms")
 

@@ -214,7 +214,7 @@ def _judge_answers(homework, result, seed):
     Raises ValueError if the homework's judge gives points for other parts than its own, or
     more than a part is worth (a fault of the homework, not of the student)."""
     try:
-        verdict = homework.judge(result["answers"], seed)
+        verdict = homework.judge({"main": result["answers"], "variations": []}, homework.questions(seed))
     except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
         return None, f"its answers could not be read ({type(e).__name__}): nothing was graded"
     parts = homework.parts

@@ -40,7 +40,9 @@ def record(namespace, seed, path, homework="dqlesson.homework.part1"):
     """
     from . import guard
     plugged = importlib.import_module(homework).HOMEWORK
-    data = {"homework": plugged.key, "seed": seed, "answers": plugged.record(namespace, seed),
+    module, function = plugged.answer.split(":")
+    answer = getattr(importlib.import_module(module), function)
+    data = {"homework": plugged.key, "seed": seed, "answers": answer(namespace, plugged.questions(seed)),
             "violations": guard.violations()[:10]}
     temporary = path + ".part"
     with open(temporary, "w", encoding="utf-8") as file:

@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .report import FAILED, PASSED
-from .spec import Homework, Verdict
+from .spec import Verdict, from_record
 
 __all__ = ["PARTS", "HOMEWORK", "record", "judge", "controller_passed", "encode", "decode",
            "MAX_VALUES", "MAX_HISTORY", "MAX_CALLS"]
@@ -531,4 +531,4 @@ def judge(data, seed):
 
 
 #: Part 1 for the class grader.
-HOMEWORK = Homework(key="part1", notebook="02_homework.ipynb", parts=PARTS, record=record, judge=judge)
+HOMEWORK = from_record("part1", "02_homework.ipynb", PARTS, __name__, record, judge)

@@ -49,7 +49,7 @@ from .history import law_step
 from .checkpoints import checkpoint_report
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
 from .sandbox import call, dqlesson_origin, time_budget
-from .spec import Homework, Verdict
+from .spec import Verdict, from_record
 from .values import dq_coefficients, float_array, short_repr
 
 __all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "record", "judge", "robot_report", "control_report",
@@ -774,4 +774,4 @@ def check_exercise(name, answer, *, show_report=True):
     return report.passed
 
 
-HOMEWORK = Homework(key="part2", notebook="04b_homework.ipynb", parts=PARTS, record=record, judge=judge)
+HOMEWORK = from_record("part2", "04b_homework.ipynb", PARTS, __name__, record, judge)

@@ -45,7 +45,7 @@ from .figures import watch_drawing
 from .checkpoints import checkpoint_report
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
 from .sandbox import call, dqlesson_origin, time_budget
-from .spec import Homework, Verdict
+from .spec import Verdict, from_record
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
@@ -679,4 +679,4 @@ def check_exercise(name, answer, *, show_report=True) -> bool:
 
 
 #: Part 3's homework for the class grader (:mod:`dqlesson.homework.spec`).
-HOMEWORK = Homework(key="part3", notebook="05b_homework.ipynb", parts=PARTS, record=record, judge=judge)
+HOMEWORK = from_record("part3", "05b_homework.ipynb", PARTS, __name__, record, judge)

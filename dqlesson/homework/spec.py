@@ -1,12 +1,29 @@
-"""What a homework gives the class grader and nbgrader: its parts, how its answers are recorded
-in the student's kernel, and how they are judged outside it.
+"""What a homework gives the class grader and nbgrader: its parts, the questions it asks, how
+the student's kernel answers them, and how the answers are judged outside it.
 
-Each homework module exposes one :class:`Homework`. The grader runs the student's notebook in
-a sandboxed kernel; the grading cell then calls ``homework.record(namespace, seed)``, which
-reads the student's answers (calling the student's code where it must) and returns them as
-plain JSON data. Once the kernel is gone, the grader calls ``homework.judge(data, seed)`` in
-its own process and gets a :class:`Verdict`. Nothing the student's code does inside the kernel
-reaches the verdict except the numbers it answered with.
+Each homework module exposes one :class:`Homework`. Grading one notebook goes:
+
+1. The grader draws ``questions = homework.questions(secret)`` from a secret of its own (never
+   derivable from the notebook): joint values to ask fkm and Jacobians at, and so on.
+2. It runs the student's cells in a sandboxed kernel; the modules in ``homework.withheld`` (the
+   ones that hold answers: reference robots, controllers, reference runs) are absent there.
+3. After the student's cells it sends the questions over the kernel channel and calls
+   ``homework.answer`` (a ``"module:function"`` path, imported in the kernel; it must import
+   nothing of ``withheld``): ``answer(namespace, questions)`` reads the student's answers,
+   calling the student's code where it must, and returns them as plain JSON data. The reply
+   travels back over the same channel, bounded in size.
+4. For each ``variation`` in ``homework.variations(secret)`` it runs the student's cells once
+   more, with the task's given values replaced (``variation["given"]``: ``{name: value}``, JSON
+   values the homework's given cell assigns), and asks ``answer(namespace, dict(questions,
+   variation=variation))``: a run the student's own cells produce follows the new start toward
+   the new target; pasted numbers do not change.
+5. Once the kernels are gone, it calls ``homework.judge(answers, questions)`` in a bounded
+   process of its own, with ``answers = {"main": …, "variations": [… one per variation …]}``,
+   and gets a :class:`Verdict`.
+
+In the notebook, the homework's ``check_*`` functions compute the same report from the same
+answers (questions drawn from a seed, no variations), so the notebook and the grader never
+disagree on the same notebook.
 """
 from __future__ import annotations
 
@@ -28,11 +45,19 @@ class Verdict:
         The check reports shown on the student's feedback page.
     missing : list of str
         Names the notebook should define and did not (status "missing cells").
+    review : list of str
+        Why the row needs the instructor's review (e.g. an answer whose origin is dqlesson's
+        reference code). A row with a review reason carries no points until accepted.
     """
 
     points: dict
     reports: list
     missing: list = dataclasses.field(default_factory=list)
+    review: list = dataclasses.field(default_factory=list)
+
+
+def _no_variations(secret):
+    return []
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,17 +72,62 @@ class Homework:
         The exercise notebook's file name, e.g. ``"02_homework.ipynb"``.
     parts : mapping of str to float
         The points per part, in the order of the grades' CSV columns.
-    record : callable ``(namespace: dict, seed: int) -> dict``
-        Runs in the student's kernel: the student's answers as JSON-able plain data (numbers,
-        lists, strings, dicts). It never raises: a failing call into the student's code is
-        recorded as its exception's name and message.
-    judge : callable ``(data: dict, seed: int) -> Verdict``
-        Runs in the grader: the verdict on a record. It may raise ``ValueError``, ``KeyError``
-        or ``TypeError`` for a malformed record (the grader then names that row's problem).
+    questions : callable ``(secret: int) -> dict``
+        Runs in the grader: what to ask, as JSON-able plain data, drawn from the grader's secret.
+    answer : str
+        ``"module:function"`` of ``answer(namespace: dict, questions: dict) -> dict``, run in the
+        student's kernel: the answers as JSON-able plain data. It never raises: a failing call
+        into the student's code is recorded as its exception's name and (cut) message.
+    judge : callable ``(answers: dict, questions: dict) -> Verdict``
+        Runs in the grader: the verdict. ``answers`` is ``{"main": answer, "variations": [answer,
+        …]}``. It may raise ``ValueError``, ``KeyError`` or ``TypeError`` for malformed answers
+        (the grader then names that row's problem).
+    variations : callable ``(secret: int) -> list of dict``
+        Runs in the grader: the re-runs of the student's cells, each ``{"given": {name: value}}``
+        (the task's given values to replace). Default: none.
+    withheld : tuple of str
+        Modules absent from the grading kernel's copy of the package (dotted names; a package
+        withholds its submodules).
     """
 
     key: str
     notebook: str
     parts: Mapping[str, float]
-    record: Callable[[dict, int], dict]
-    judge: Callable[[dict, int], Verdict]
+    questions: Callable[[int], dict]
+    answer: str
+    judge: Callable[[dict, dict], Verdict]
+    variations: Callable[[int], list] = _no_variations
+    withheld: tuple = ()
+
+    def answer_function(self):
+        """The callable that :attr:`answer` names (imported here)."""
+        import importlib
+        module, function = self.answer.split(":")
+        return getattr(importlib.import_module(module), function)
+
+    def check(self, namespace, secret=0):
+        """The verdict on a namespace judged in this process: no sandbox, no variations.
+
+        What nbgrader's grading cell and the tests use; the class grader asks the same
+        questions in the sandboxed kernel and judges outside it.
+        """
+        questions = self.questions(secret)
+        return self.judge({"main": self.answer_function()(namespace, questions), "variations": []}, questions)
+
+
+def from_record(key, notebook, parts, module, record, judge):
+    """A :class:`Homework` from a seeded ``record(namespace, seed)`` / ``judge(data, seed)`` pair.
+
+    A stop-gap for homeworks not yet written as questions and answers: the questions are only
+    the seed, ``answer`` calls ``module.record`` in the kernel. It asks no variations.
+    """
+    return Homework(key=key, notebook=notebook, parts=parts,
+                    questions=lambda secret: {"seed": int(secret), "module": module},
+                    answer="dqlesson.homework.spec:recorded_answer",
+                    judge=lambda answers, questions: judge(answers["main"], questions["seed"]))
+
+
+def recorded_answer(namespace, questions):
+    """The answer of a :func:`from_record` homework: its module's ``record`` at the seed."""
+    import importlib
+    return importlib.import_module(questions["module"]).record(namespace, questions["seed"])
