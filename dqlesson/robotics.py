@@ -41,6 +41,7 @@ import enum
 import functools
 import numbers
 import warnings
+import weakref
 
 import numpy as np
 import sympy
@@ -115,6 +116,9 @@ def _check_dh(dh):
     if table.ndim != 2 or table.shape[0] != 5 or table.shape[1] < 1:
         raise ValueError(f"dh must be a 5×n table with n >= 1 joints (rows theta [rad], d [m], a [m], alpha [rad], "
                          f"type 0 = revolute or 1 = prismatic), got shape {np.shape(table)}")
+    for index in np.ndindex(table.shape):     # sympy numbers (a sympy table of numbers) are numbers
+        if isinstance(table[index], sympy.Basic) and table[index].is_number and table[index].is_real:
+            table[index] = int(table[index]) if table[index].is_Integer else float(table[index])
     for j, kind in enumerate(table[4]):
         if symbolic.is_symbolic(kind) or isinstance(kind, (bool, np.bool_)) or not isinstance(kind, numbers.Real) \
                 or kind not in _JOINT_NAMES:
@@ -376,15 +380,20 @@ def frame_translations(robot, q) -> np.ndarray:
            [1., 0., 0.],
            [1., 1., 0.]])
     """
-    _check_robot(robot)
+    robot = _check_robot(robot)
     q = robot._joint_values(q)
     frames = robot._frames(q, robot.get_dim_configuration_space())
     return np.array([translation(x).vec3() for x in frames], dtype=float)
 
 
 def _check_robot(robot):
+    """The robot as dqlesson's DQ_SerialManipulatorDH: DQ Robotics' own (the wheel's) is read by its getters."""
+    getters = ("get_thetas", "get_ds", "get_as", "get_alphas", "get_types")
+    if not isinstance(robot, DQ_SerialManipulatorDH) and type(robot).__name__ == "DQ_SerialManipulatorDH" \
+            and all(callable(getattr(robot, g, None)) for g in getters):
+        robot = DQ_SerialManipulatorDH(np.array([np.ravel(getattr(robot, g)()) for g in getters], dtype=float))
     if not isinstance(robot, DQ_SerialManipulatorDH):
-        raise TypeError(f"robot must be a DQ_SerialManipulatorDH, got {robot!r}")
+        raise TypeError(f"robot must be a DQ_SerialManipulatorDH (dqlesson.robotics' or DQ Robotics'), got {robot!r}")
     if robot._symbolic:
         raise ValueError("robot must have a numeric DH table here (its table holds sympy symbols)")
     return robot
@@ -619,6 +628,26 @@ def _control_signal(objective, dh, Q, y_d, gain, damping):
     return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), error), error
 
 
+#: The arrays of the runs this module made, by id (held weakly): the homework checks refuse them as a
+#: student's own run by their origin (:func:`made_by_a_run`), never by their values.
+_RUN_ARRAYS = weakref.WeakValueDictionary()
+
+
+def made_by_a_run(array) -> bool:
+    """True when ``array`` is, or views, an array of a :class:`PseudoinverseRun` (dqlesson's own run).
+
+    >>> run = pseudoinverse_control_run(planar_robot_dh([1]), [0.1], vec4(0.5 * i_), ControlObjective.Translation,
+    ...                                 gain=1.0, horizon=0.02)
+    >>> made_by_a_run(run.q[1:]), made_by_a_run(run.q.copy())
+    (True, False)
+    """
+    while isinstance(array, np.ndarray):
+        if _RUN_ARRAYS.get(id(array)) is array:
+            return True
+        array = array.base
+    return False
+
+
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
 class PseudoinverseRun:
     """A run (or B runs) of the pseudo-inverse controller over a fixed horizon.
@@ -642,6 +671,11 @@ class PseudoinverseRun:
     gain: float
     damping: float | np.ndarray
     tau: float
+
+    def __post_init__(self):
+        for value in vars(self).values():
+            if isinstance(value, np.ndarray):
+                _RUN_ARRAYS[id(value)] = value
 
     @property
     def batched(self) -> bool:
@@ -712,7 +746,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     >>> len(run.time), translation(planar_robot_dh([1, 1, 1]).fkm(run.q_final)).vec3().round(4)
     (101, array([1.2465, 1.2509, 0.    ]))
     """
-    _check_robot(robot)
+    robot = _check_robot(robot)
     objective = _check_objective(objective)
     n = robot.get_dim_configuration_space()
     q0 = np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT))
