@@ -144,7 +144,7 @@ def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():
 
 
 def test_error_vectors_instead_of_norms_are_accepted_with_a_note():
-    _, controls = check.reference_norms("regular")
+    _, controls = (a.copy() for a in check.reference_norms("regular"))      # copies: not dqlesson's by origin
     vectors = []
     for lam in DAMPINGS:
         run = pseudoinverse_control_run(ROBOT, [math.pi / 12] * 7, TD, ControlObjective.Translation, gain=10.0,
@@ -208,7 +208,7 @@ def test_a_dropped_sample_is_named(cut, words):
 
 def test_norms_stored_after_the_update_are_named():
     _, errors, _ = runs("regular", after=True)
-    _, controls = check.reference_norms("regular")
+    _, controls = (a.copy() for a in check.reference_norms("regular"))
     report = check.damping_comparison_report(errors, controls, "regular")
     assert "stored after each update" in report.message("error norms")
     assert report.status("control norms") == PASSED
@@ -331,7 +331,7 @@ def test_a_copied_run_of_dqlesson_is_refused():
     data = check.record(namespace, 0)
     verdict = check.judge(data, 0)
     assert verdict.points["singular"] == 0.0
-    assert "dqlesson's own pseudoinverse_control_run" in verdict.reports[0].message("error norms")
+    assert "dqlesson's own run" in verdict.reports[0].message("error norms") and verdict.review
 
 
 def test_record_never_raises_and_stays_small():
