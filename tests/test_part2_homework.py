@@ -440,3 +440,87 @@ def test_an_unanswered_exercise_says_so(capsys):
     assert "not answered yet" in capsys.readouterr().out
     with pytest.raises(ValueError, match="exercise 'nope'"):
         part2.check_exercise("nope", 1)
+
+
+# ---------------------------------------------------------------------- the class of students (tests/students_part2.py)
+from tests import students_part2 as cohort  # noqa: E402
+
+
+def _both_ways(student, given=None):
+    """The verdict of HOMEWORK.check (its answer through JSON) and the notebook checks' booleans, per part."""
+    names = cohort.namespace(student, given)
+    asked = part2.HOMEWORK.questions(0)
+    answered = json.loads(json.dumps(part2.HOMEWORK.answer_function()(names, asked)))
+    verdict = part2.HOMEWORK.judge({"main": answered, "variations": []}, asked)
+    notebook = {"robot_class": part2.check_n_dof_planar_robot_dh(names.get("NDofPlanarRobotDH"), show_report=False)}
+    for objective in ("translation", "rotation", "pose"):
+        notebook[f"{objective}_control"] = part2.check_control(objective, names.get(f"{objective}_history"),
+                                                              names.get("robot"), show_report=False)
+    return verdict, notebook
+
+
+def _text(report):
+    return " ".join(message for _, _, message in report.rows)
+
+
+def test_the_cohort_is_large_enough():
+    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 40
+
+
+@pytest.mark.parametrize("student", cohort.RIGHT, ids=lambda s: s.name)
+def test_every_right_style_of_the_cohort_gets_every_point_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    failed = {part: _text(r) for part, r in zip(part2.PARTS, verdict.reports) if not r.passed}
+    assert not failed and verdict.points == part2.PARTS and not verdict.review
+    assert all(notebook.values()), notebook
+
+
+@pytest.mark.parametrize("student", cohort.MISTAKES, ids=lambda s: s.name)
+def test_every_mistake_of_the_cohort_fails_its_part_with_its_cause_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    index = list(part2.PARTS).index(student.part)
+    text = _text(verdict.reports[index])
+    assert verdict.points[student.part] == 0.0 and not notebook[student.part], text
+    assert all(word in text for word in student.words), text
+    assert all(len(message) <= 400 for _, _, message in verdict.reports[index].rows), text
+    for part in student.passes:
+        assert verdict.points[part] == part2.PARTS[part] and notebook[part], _text(verdict.reports[list(part2.PARTS).index(part)])
+    assert {part: points > 0 for part, points in verdict.points.items()} == notebook
+
+
+def test_copied_runs_are_held_for_review():
+    copied = next(s for s in cohort.MISTAKES if s.name == "dqlesson's reference run copied")
+    verdict, _ = _both_ways(copied)
+    assert verdict.review and "translation_history" in verdict.review[0]
+
+
+def _graded_with_a_variation(student):
+    asked = part2.HOMEWORK.questions(5)
+    answer = part2.HOMEWORK.answer_function()
+    main = answer(cohort.namespace(student), asked)
+    again = []
+    for variation in part2.HOMEWORK.variations(5):
+        names = cohort.namespace(student, variation["given"])
+        again.append(json.loads(json.dumps(answer(names, dict(asked, variation=variation)))))
+    return part2.HOMEWORK.judge({"main": json.loads(json.dumps(main)), "variations": again}, asked)
+
+
+def test_a_right_loop_follows_another_start_and_target():
+    verdict = _graded_with_a_variation(cohort.RIGHT[0])
+    assert verdict.points == part2.PARTS, [_text(r) for r in verdict.reports]
+    assert verdict.reports[1].status("other start") == "passed"
+
+
+def test_pasted_numbers_do_not_follow_another_start():
+    solution = cohort.namespace(cohort.RIGHT[0])
+    pasted = cohort.Student("pasted", loop=cohort.LOOP + "translation_history = np.array("
+                            + repr(np.asarray(solution["translation_history"]).tolist()) + ")\n")
+    verdict = _graded_with_a_variation(pasted)
+    assert verdict.points["translation_control"] == 0.0 and verdict.points["rotation_control"] == 2.0
+    assert "stayed the same" in verdict.reports[1].message("other start")
+
+
+def test_the_judge_is_bounded_in_rows():
+    long = {"found": True, "rows": [[0.39] * 7] * (part2.MAX_ROWS + 1)}
+    report = part2.control_report("translation", long)
+    assert report.status("history") == "failed" and "more than" in report.message("history")

@@ -239,6 +239,9 @@ def _record_robot(cls, questions):
     answers = []
     for n, q in questions["inputs"]:
         ok, robot = _kinematics(cls, n)
+        if ok and robot is None:
+            ok, robot = False, ("returned None: not answered yet — build the 5 × n DH table and return "
+                                "DQ_SerialManipulatorDH(table)")
         if ok and not callable(getattr(robot, "fkm", None)):
             ok, robot = False, (f"returned {short_repr(robot)}, which has no fkm method: return the robot, "
                                 "DQ_SerialManipulatorDH(table)")
@@ -370,6 +373,8 @@ def _robot_mistakes(n, length):
               of_table(_table(n, d=1.0, a=0.0))),
              ("the θ row holds π/8: that is the start posture, which goes into q; the θ row is the offset, 0",
               of_table(_table(n, theta=math.pi / 8))),
+             ("the α row holds π/8: α twists the next joint's axis about x (0 for a planar arm); the start "
+              "posture π/8 goes into q", of_table(_table(n, alpha=math.pi / 8))),
              ("prismatic joints (type row 1): a revolute joint is type 0", of_table(_table(n, kind=1.0))),
              ("modified DH (DQ_SerialManipulatorMDH, translate then turn): the homework's robot is standard DH, "
               "DQ_SerialManipulatorDH", _modified_dh_pose),
@@ -581,6 +586,9 @@ def _gain_words(c, rows):
         return "each step is u, not τu: τ is left out of the update (q ← q + u): it is q ← q + τu"
     tau_right = len(rows) in (SAMPLES, SAMPLES + 1)
     gain = c * ETA
+    if tau_right and abs(gain - TAU) <= 1e-3 * TAU:
+        return (f"each step is {number_text(c)} × τu: the gain is η = {number_text(gain)}, τ's value — are η and τ "
+                f"swapped? (η = {ETA:g} 1/s, τ = {TAU:g} s)")
     if tau_right and c > 0:
         return (f"each step is {number_text(c)} × τu: the gain is η = {number_text(gain)} (your {len(rows)} rows say "
                 f"τ = {TAU:g} s is right); the task's gain is η = {ETA:g}")
@@ -617,10 +625,18 @@ def _diagnose(law, rows, delta, objective, given):
         two = right[k] + then.steps(objective, refs[objective])[0] if then is not None else None
         if two is not None and np.linalg.norm(delta[k] - two) <= LAW_TOLERANCE * np.linalg.norm(two) + 1e-12:
             return f"a sample is missing after row {k + 1}: its step is two steps of the law — store q at every step"
-    for cause, other, reference, jacobian in _candidates(objective, given):
-        steps = law.steps(other, reference, jacobian=jacobian)
-        if _fits(delta, steps, rows):
-            return cause
+    candidates = [(cause, law.steps(other, reference, jacobian=jacobian))
+                  for cause, other, reference, jacobian in _candidates(objective, given)]
+    found = next((cause for cause, steps in candidates if cause is not None and _fits(delta, steps, rows)), None)
+    if found is not None:
+        return found
+    for damping in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0):
+        steps = law.steps(objective, refs[objective], damping=damping)
+        if _fits(delta, steps, rows) or _fits(delta, law.steps(objective, refs[objective], damping=damping ** 0.5),
+                                              rows):
+            return ("the steps follow a damped pseudo-inverse (λ > 0): the task's damping is λ = 0 — "
+                    "set_damping(0), or numpy's pinv(J)")
+    for cause, steps in candidates:
         c = _gain(delta, steps)
         if c != 0 and _fits(delta, c * steps, rows):
             return _gain_words(c, rows) + (f"; and {cause}" if cause else "")
@@ -630,12 +646,6 @@ def _diagnose(law, rows, delta, objective, given):
     frozen = law.steps(objective, refs[objective], frozen=True)
     if _fits(delta, frozen, rows):
         return "the Jacobian is computed once, at q(0): compute J(q) at every step's q"
-    for damping in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0):
-        steps = law.steps(objective, refs[objective], damping=damping)
-        if _fits(delta, steps, rows) or _fits(delta, law.steps(objective, refs[objective], damping=damping ** 0.5),
-                                              rows):
-            return ("the steps follow a damped pseudo-inverse (λ > 0): the task's damping is λ = 0 — "
-                    "set_damping(0), or numpy's pinv(J)")
     y, J = law.signals[objective]
     transpose = -np.einsum("bji,bj->bi", J[:-1], y[:-1] - refs[objective])
     c = _gain(delta, transpose)
@@ -732,6 +742,10 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         if data.get("aliased") or not np.allclose(rows[0], start, rtol=START_TOLERANCE):
             cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "
                      "store q.copy(), or write q = q + τu")
+        elif objective == "translation" and np.allclose(
+                Law_at(start).steps("translation", references(given)["translation"], jacobian="rotation"), 0.0):
+            cause = ("q never changes, as with the rotation Jacobian J_r and the translation error (J_r⁺ ỹ = 0): "
+                     "the translation objective's Jacobian is J_t — or τu is never added to q")
         else:
             cause = ("q never changes: u is 0 at every step (gain set? reference the target?) or τu is never added "
                      "to q (q = q + τu)")
