@@ -25,6 +25,7 @@ from dqrobotics.robot_modeling import DQ_SerialManipulatorMDH as WheelMDH  # noq
 
 from dqlesson import robotics  # noqa: E402
 from dqlesson.homework import part2  # noqa: E402
+from dqlesson.homework.references import reference_run  # noqa: E402
 from dqlesson.homework.sandbox import CALL_TIME_LIMIT  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -261,7 +262,7 @@ RIGHT_LOOPS = {
 
 MISTAKES = {
     "the translation objective for the pose": ("pose", lambda: wheel_loop("translation"), ["translation objective"]),
-    "η = 10": ("pose", lambda: wheel_loop("pose", eta=10.0), ["2 times", "η = 10"]),
+    "η = 10": ("pose", lambda: wheel_loop("pose", eta=10.0), ["2 × τu", "η = 10"]),
     "η = 1": ("translation", lambda: wheel_loop("translation", eta=1.0), ["η = 1"]),
     "τ left out of the update": ("rotation", lambda: wheel_loop("rotation", update=lambda q, u, tau: q + u),
                                  ["τ is left out"]),
@@ -269,10 +270,10 @@ MISTAKES = {
                      ["sign"]),
     "a −π/8 turn": ("rotation", lambda: wheel_loop("rotation", (WheelObjective.Rotation,
                                                                dqrobotics.vec4(turn(-math.pi / 8)))),
-                    ["−π/8 turn"]),
+                    ["a turn by -0.392699", "half the angle"]),
     "a −π/2 turn": ("rotation", lambda: wheel_loop("rotation", (WheelObjective.Rotation,
                                                                dqrobotics.vec4(turn(-math.pi / 2)))),
-                    ["−π/2 turn"]),
+                    ["a turn by -1.5708", "half the angle"]),
     "x_d without ½": ("pose", lambda: wheel_loop("pose", (WheelObjective.Pose,
                                                          dqrobotics.vec8(RD + dqrobotics.E_ * TD * RD))),
                       ["½ is missing"]),
@@ -340,7 +341,7 @@ def test_the_reports_final_errors_are_the_facts_reference_table():
 
 def test_the_package_run_equals_the_wheels_loop():
     for objective in part2.HISTORY_NAMES:
-        assert np.max(np.abs(part2.reference_run(objective).q - wheel_loop(objective))) < 1e-10
+        assert np.max(np.abs(reference_run(objective).q - wheel_loop(objective))) < 1e-10
 
 
 def test_a_law_check_of_a_run_is_quick():

@@ -240,8 +240,8 @@ def _record_robot(cls, questions):
     for n, q in questions["inputs"]:
         ok, robot = _kinematics(cls, n)
         if ok and robot is None:
-            ok, robot = False, ("returned None: not answered yet — build the 5 × n DH table and return "
-                                "DQ_SerialManipulatorDH(table)")
+            ok, robot = False, ("returned None, which has no fkm method (not answered yet?): build the DH table and "
+                                "return DQ_SerialManipulatorDH(table)")
         if ok and not callable(getattr(robot, "fkm", None)):
             ok, robot = False, (f"returned {short_repr(robot)}, which has no fkm method: return the robot, "
                                 "DQ_SerialManipulatorDH(table)")
@@ -791,8 +791,8 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             if u0 is not None and np.allclose(rows[0], u0, rtol=1e-6):
                 cause = "these are the control signals u, not the joint values q: store q (the u is q's rate)"
         report.add("law", FAILED, (f"{cause}. ({line})" if cause else
-                                   f"{line} (no usual mistake explains the steps: is each step q ← q + τu with the "
-                                   "controller's u at the stored q?)"))
+                                   f"{line} (no usual mistake explains the steps; the law is judged with the right "
+                                   "7-link arm — if NDofPlanarRobotDH fails its check, fix it first)"))
     if len(rows) in (SAMPLES, SAMPLES + 1):
         report.add("horizon", PASSED, f"t = 0, τ, …, {number_text(HORIZON)} s: {SAMPLES} steps")
     else:
@@ -884,7 +884,7 @@ def judge(answers, questions_=None) -> Verdict:
     """
     if isinstance(answers, dict) and "main" not in answers:
         answers = {"main": answers, "variations": []}
-    questions_ = questions(0) if questions_ is None else questions_
+    questions_ = questions(questions_ or 0) if not isinstance(questions_, dict) else questions_
     seed = int(questions_.get("seed", 0))
     started = time.process_time()
     reports = _parts_reports(answers, questions_, seed)
