@@ -215,16 +215,16 @@ def _record_plot(function, errors, controls):
         from matplotlib._pylab_helpers import Gcf
         show, close = plt.show, plt.close
 
-        def snap():
+        def snap(kind):
             for manager in Gcf.get_all_fig_managers():
-                snapshots.append(_axes_data(manager.canvas.figure.axes))
+                snapshots.append((kind, _axes_data(manager.canvas.figure.axes)))
 
         def shown(*args, **kwargs):
-            snap()
+            snap("shown")
             return show(*args, **kwargs)
 
         def closed(*args, **kwargs):
-            snap()
+            snap("closed")
             return close(*args, **kwargs)
 
         plt.show, plt.close = shown, closed
@@ -236,7 +236,10 @@ def _record_plot(function, errors, controls):
     if not ok:
         return {"problem": f"{PLOT_NAME}(error_norms_singular, control_norms_singular) {returned}"}
     if not found:
-        found = max(snapshots, key=len, default=[])
+        if snapshots and not any(kind == "shown" for kind, _ in snapshots):
+            return {"problem": f"{PLOT_NAME} closes its figure without showing it (plt.close before any plt.show): "
+                               "it never appears in your notebook — show it or return it"}
+        found = max((axes for kind, axes in snapshots if kind == "shown"), key=len, default=[])
     return {"axes": found}
 
 
@@ -301,6 +304,8 @@ def _mistakes(condition, kind):
     roots = tuple(math.sqrt(d) for d in part3.HOMEWORK_DAMPINGS)
     found = [
         ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _runs(condition, dampings=roots)[index]),
+        ("set_damping(λ²): the controller squares λ itself — pass λ, set_damping(λ)",
+         _runs(condition, dampings=tuple(d * d for d in part3.HOMEWORK_DAMPINGS))[index]),
         (f"these are the runs from the other start, {part3.CONDITION_LABELS[other]}", _runs(other)[index]),
         ("ητ = 0.05 instead of 0.1: η = 5 (lesson 6's gain) instead of 10"
          + (", or τ = 0.005 s" if kind == "error" else ""), _runs(condition, gain=5.0)[index]),
@@ -367,7 +372,7 @@ def _judge_norms(read, condition, kind):
         return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"
     series, dampings = read["series"], _intended(read, reference)
     lengths = sorted({len(s) for s in series})
-    if lengths[-1] < 3:
+    if lengths[-1] < 10:
         return FAILED, (f"holds {len(series)} × {lengths[-1]} numbers (typed?): it needs the norms at every step, "
                         f"{part3.SAMPLES} samples for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers")
     unknown = [d for d in dampings if d is not None and not any(math.isclose(d, h) for h in part3.HOMEWORK_DAMPINGS)]
@@ -421,6 +426,13 @@ def _checked_steps(samples, seed):
     return sorted({*range(min(samples, LAW_FIRST)), samples - 1, *drawn.tolist()})
 
 
+def _batched_law(Q, damping, target):
+    """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
+    from ..robotics import ControlObjective, _control_signal
+    return _control_signal(ControlObjective.Translation, _robot().dh, np.asarray(Q, dtype=float), target, part3.GAIN,
+                           np.full(len(Q), float(damping)))
+
+
 def _law(read, condition, errors, controls, seed=0):
     """(status, message): stored steps against q_{k+1} = q_k + τ u(q_k), with dqlesson's controller
     at the student's q_k, and the stored norms against the norms there (at :func:`_checked_steps`)."""
@@ -442,20 +454,25 @@ def _law(read, condition, errors, controls, seed=0):
         dampings = matched if None not in matched else dampings
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
         q = np.asarray(q, dtype=float)
+        if len(q) > 1 and np.allclose(q, q[:1], atol=0) and not np.allclose(q[0], q0, atol=1e-9):
+            return FAILED, (f"{_label(d)}: every stored q is the same array, the last one — q += τu changes the array "
+                            "the list already holds: store q.copy(), or write q = q + τu")
+        if np.allclose(q[0], np.degrees(q0), atol=1e-6) and not np.allclose(q[0], q0, atol=1e-9):
+            return FAILED, f"{_label(d)}: the joint values are in degrees (q(0) = {number_text(q[0][0])}): store radians"
         if not np.allclose(q[0], q0, atol=1e-9):
             return FAILED, (f"{_label(d)} starts from q = {np.round(q[0], 4).tolist()}; "
                             f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
-        controller, roots = _controller(d), _controller(math.sqrt(d))
+        checked = _checked_steps(len(q), seed)
+        laws, error_signals = _batched_law(q[checked], d, target)
         signals = {}
-        for k in _checked_steps(len(q), seed):
-            u = np.asarray(controller.compute_setpoint_control_signal(q[k], target), dtype=float)
-            signals[k] = (float(np.linalg.norm(controller.get_last_error_signal())), float(np.linalg.norm(u)))
+        for k, u, error in zip(checked, laws, error_signals):
+            signals[k] = (float(np.linalg.norm(error)), float(np.linalg.norm(u)))
             if k + 1 == len(q):
                 continue
             step, expected = q[k + 1] - q[k], part3.TAU * u
             if np.linalg.norm(step - expected) <= RELATIVE * np.linalg.norm(expected) + 1e-9:
                 continue
-            root = part3.TAU * np.asarray(roots.compute_setpoint_control_signal(q[k], target), dtype=float)
+            root = part3.TAU * _batched_law(q[k:k + 1], math.sqrt(d), target)[0][0]
             if np.linalg.norm(step - root) <= RELATIVE * np.linalg.norm(root) + 1e-9:
                 why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
             else:
