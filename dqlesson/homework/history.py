@@ -28,6 +28,7 @@ import numpy as np
 
 from ..kinematics import pseudo_inverse
 from ..steps import error_speed
+from .law import fit_factor, linear_fit
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
@@ -226,17 +227,14 @@ class LawFit:
 
 
 def _linear_fit(M, t, delta):
-    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None."""
+    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None
+    (the kernel's :func:`~dqlesson.homework.law.linear_fit` with the bases −M t, M x̂, M ŷ)."""
     M = M[:, :, :2]                                              # the arm moves in the plane: z drops out
-    A = np.concatenate([-(M @ t[:, :2, None]), M], axis=2).reshape(-1, 3)
-    b = delta.reshape(-1)
-    if not (np.all(np.isfinite(A)) and np.linalg.norm(b) > 0):
+    fit = linear_fit(delta, [-(M @ t[:, :2, None])[..., 0], M[:, :, 0], M[:, :, 1]])
+    if fit is None or fit[0][0] == 0:
         return None
-    x, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
-    if rank < 3 or x[0] == 0:
-        return None
-    residual = float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))
-    return float(x[0]), np.array([x[1] / x[0], x[2] / x[0], 0.0]), residual
+    (g, a, b), residual = fit
+    return float(g), np.array([a / g, b / g, 0.0]), residual
 
 
 def _damped_fit(J, error, delta, td):
@@ -276,12 +274,10 @@ def _catalogue(run, rows, mistakes):
 def _gain_fit(run, eta, damping):
     """For a run too short to fit a law: the gain, if every step is the law's step scaled by one factor, or None."""
     delta, law = np.diff(run.theta, axis=0), run.law_steps(eta, damping)
-    size = np.vdot(law, law)
-    if not (np.all(np.isfinite(delta)) and size > 0):
+    if not np.all(np.isfinite(delta)):
         return None
-    factor = np.vdot(delta, law) / size
-    residual = np.linalg.norm(delta - factor * law) / (np.linalg.norm(delta) or 1)
-    return LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, float(residual))
+    factor, residual = fit_factor(delta, law)
+    return None if math.isnan(factor) else LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, residual)
 
 
 def fit_law(run, eta, tolerance, damping=0.0):
