@@ -28,7 +28,7 @@ import numpy as np
 
 from ..kinematics import pseudo_inverse
 from ..steps import error_speed
-from .law import fit_factor, linear_fit
+from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
@@ -39,19 +39,12 @@ __all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "fit
 
 #: The longest history judged (the controllers' own bound, MAX_SAMPLES, is 1e6).
 MAX_ROWS = 2_000_000
-#: A step follows the law when it differs from the law's step by at most this fraction of the
-#: law's step size (plus :data:`LAW_ATOL`). Rounding gives 1e-12, a Jacobian by forward
-#: differences with a step of 1e-6 rad about 1e-6; the damped pseudo-inverse passes below
-#: λ ≈ 1e-4 on the homework's run, whose end is near the stretched arm.
-LAW_RTOL = 1e-3
 #: Absolute slack on a step [rad]: the rounding of θ itself.
 LAW_ATOL = 1e-12
 #: Steps fitted by :func:`fit_law` (the first ones, where the law shows most clearly).
 FIT_STEPS = 100
 #: Steps fitted with the laws of the usual mistakes of part 1 (each costs an fkm or a Jacobian per step).
 CATALOGUE_STEPS = 20
-#: A candidate law explains the steps when it does so to this fraction of their size.
-FIT_RESIDUAL = 1e-3
 #: Relative slack on the stopping rule's threshold (the student's fkm rounds differently).
 RULE_SLACK = 1e-6
 
@@ -140,9 +133,14 @@ class Run:
     tau: float
     l1: float
     l2: float
+    dtype: object = np.float64
+    kinematics: tuple = None
 
     def __post_init__(self):
-        self.t, self.J = reference(self.l1, self.l2).chain.fkm_jacobian(self.theta)
+        """``kinematics``: ``(t (N, 3), J (N, 3, 2))`` of the student's own robot at the rows, when the
+        run is judged with it; dqlesson's robot of lengths ``l1``, ``l2`` otherwise."""
+        self.t, self.J = (reference(self.l1, self.l2).chain.fkm_jacobian(self.theta) if self.kinematics is None
+                          else self.kinematics)
         self.error = self.t - self.td
 
     @property
@@ -170,11 +168,9 @@ class Run:
         return law_step(self.J[:-1], self.error[:-1], eta * self.tau, damping)
 
     def law_gaps(self, eta, damping=0.0):
-        """Per step, how far the step is from the law's, relative to the law's step size (N − 1,)."""
-        law = self.law_steps(eta, damping)
-        with np.errstate(invalid="ignore"):
-            gap = np.linalg.norm(np.diff(self.theta, axis=0) - law, axis=1)
-            return gap / (np.linalg.norm(law, axis=1) + LAW_ATOL / LAW_RTOL)
+        """Per step, how far the step is from the law's, relative to the law's step size (N − 1,); the
+        kernel's :func:`~dqlesson.homework.law.law_gaps` (slack from the rounding of the run's float type)."""
+        return law_gaps(self.theta, self.law_steps(eta, damping), self.dtype, LAW_RTOL) * LAW_RTOL
 
     def rule_met(self, threshold):
         """The first k at which the stopping rule holds, as ``(earliest, latest)`` within :data:`RULE_SLACK`, or None."""

@@ -33,12 +33,27 @@ import types
 
 import numpy as np
 
-__all__ = ["dqlesson_origin", "is_withheld", "reference_origin", "refusal", "MAX_SCANNED"]
+__all__ = ["ReferenceAnswer", "dqlesson_origin", "is_withheld", "reference_origin", "refusal", "MAX_SCANNED"]
 
 #: dqlesson's folder: code in it is dqlesson's own.
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: Rows of a list looked at one by one for their origin.
 MAX_SCANNED = 10_000
+
+
+class ReferenceAnswer:
+    """Stands, in the judge, for an answer the kernel found to come from dqlesson's reference code.
+
+    Attributes
+    ----------
+    origin : str
+        The module it came from.
+    type_name : str
+        Its type's name.
+    """
+
+    def __init__(self, origin, type_name):
+        self.origin, self.type_name = origin, type_name
 
 
 def dqlesson_origin(obj):
@@ -57,6 +72,8 @@ def dqlesson_origin(obj):
     str or None
         The module's dotted name.
     """
+    if isinstance(obj, ReferenceAnswer):
+        return obj.origin
     target = getattr(obj, "__func__", obj)
     if isinstance(target, property):
         target = target.fget

@@ -38,7 +38,7 @@ import numpy as np
 from .fault import call
 from .values import float_array
 
-__all__ = ["Series", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
+__all__ = ["Series", "AliasedRows", "aliased_rows", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
 
 #: The longest history or series judged; a longer one is a problem of that answer.
 MAX_ROWS = 200_000
@@ -83,7 +83,7 @@ def rounding(dtype):
         return float(np.finfo(float).eps) / 2
 
 
-def _float_type(value):
+def float_type(value):
     """float32 if ``value`` (or a row of it) holds float32 numbers, else float64."""
     rows = value if isinstance(value, (list, tuple)) else [value]
     for row in rows[:16]:
@@ -93,7 +93,17 @@ def _float_type(value):
     return np.dtype(float)
 
 
-def _aliased(value):
+class AliasedRows(np.ndarray):
+    """A history known to have been one array appended again and again (as a replayed record says)."""
+
+    def __new__(cls, value):
+        return np.asarray(value).view(cls)
+
+
+def aliased_rows(value):
+    """Whether a list holds the same array (or list) object at more than one place."""
+    if isinstance(value, AliasedRows):
+        return True
     if not isinstance(value, list):
         return False
     mutable = [id(row) for row in value[:MAX_ROWS] if isinstance(row, (np.ndarray, list))]
@@ -139,7 +149,7 @@ def read_rows(value, width, *, name="the history", attribute=None):
         return Series(None, problem=f"{name} is None: not answered yet")
     if isinstance(value, (list, tuple)) and len(value) > MAX_ROWS:
         return Series(None, problem=f"{name} has {len(value)} rows, more than the {MAX_ROWS} judged")
-    dtype, aliased = _float_type(value), _aliased(value)
+    dtype, aliased = float_type(value), aliased_rows(value)
     array, problem = _as_array(value)
     if problem:
         return Series(None, dtype, aliased, f"{name} {problem}: expected rows of {width} numbers, θ(0) first")
