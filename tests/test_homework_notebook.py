@@ -50,7 +50,7 @@ WRONG_CLASS = RIGHT_CLASS.replace(
     "return translation(r(theta[0]) * t(self.l1) * r(theta[1] - theta[0]) * t(self.l2))")
 
 LOOP_BODY = ('''
-    error = robot.fkm(theta) - td
+    error = robot.fkm(theta) - t_d
     theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
 ''', '''
     if previous_error is not None and np.linalg.norm(vec3(error - previous_error)) / tau <= threshold:
@@ -133,6 +133,6 @@ def test_a_wrong_fkm_is_named_and_the_run_it_drives_misses(wrong):
     assert "θ2 is used as an absolute angle" in part1
     assert "translation_jacobian  PASSED" in part1 and "plot                  NOT TESTED" in part1
     assert part1.endswith("False")
-    part2 = wrong["check_position_control"]
+    part2 = wrong["check_position_control"]     # one mistake costs once: the loop is right for that robot
     assert "robot    NOTE        your robot's fkm gives" in part2 and "fix part 1 first" in part2
-    assert "reached  FAILED" in part2 and part2.endswith("False")
+    assert "your loop is right for your robot; the robot is wrong" in part2

@@ -100,32 +100,50 @@ def is_withheld(module, withheld):
     return bool(module) and any(module == w or module.startswith(w + ".") for w in withheld)
 
 
-def _arrays_of(obj):
-    """The numpy arrays an object keeps in its ``__dict__`` or slots (one level)."""
-    values = list(vars(obj).values()) if hasattr(obj, "__dict__") else []
-    for klass in type(obj).__mro__:
-        for slot in getattr(klass, "__slots__", ()) or ():
-            values.append(getattr(obj, slot, None))
-    return [v for v in values if isinstance(v, np.ndarray)]
+def _holders(array):
+    """The objects that hold ``array`` as an attribute (through their ``__dict__``) or in a container."""
+    for referrer in gc.get_referrers(array):
+        if isinstance(referrer, dict):
+            yield from (o for o in gc.get_referrers(referrer) if getattr(o, "__dict__", None) is referrer)
+        elif not isinstance(referrer, (list, tuple)) or len(referrer) < 64:
+            yield referrer
 
 
-def _buffer(array):
+def _held_by_reference(array, withheld):
+    """The withheld module whose live object holds ``array`` itself (as an attribute), or None."""
+    for holder in _holders(array):
+        module = dqlesson_origin(holder) if not isinstance(holder, types.FrameType) else None
+        if module and is_withheld(module, withheld):
+            return module
+    return None
+
+
+def _span(array):
     """``(start, end)`` of the memory an array's elements span."""
     start = array.__array_interface__["data"][0]
-    low = sum(min(0, (n - 1) * s) for n, s in zip(array.shape, array.strides)) if array.size else 0
-    high = sum(max(0, (n - 1) * s) for n, s in zip(array.shape, array.strides)) if array.size else 0
+    low = sum(min(0, (n - 1) * s) for n, s in zip(array.shape, array.strides))
+    high = sum(max(0, (n - 1) * s) for n, s in zip(array.shape, array.strides))
     return start + low, start + high + array.itemsize
 
 
-def _reference_buffers(withheld):
-    """``[(start, end, module)]`` of the arrays held by live objects of the withheld modules."""
-    found = []
+def _viewed_reference(views, withheld):
+    """The withheld module whose live object holds an array that ``views`` share memory with, or None.
+
+    Looks through every live object (numpy views do not tell the collector what they view), so
+    it is asked only for arrays that are views.
+    """
+    spans = [_span(v) for v in views]
     for obj in gc.get_objects():
         klass = type(obj)
         module = klass.__dict__.get("__module__") if isinstance(klass.__dict__, types.MappingProxyType) else None
-        if isinstance(module, str) and module.startswith("dqlesson.") and is_withheld(module, withheld) and dqlesson_origin(obj):
-            found += [(*_buffer(a), module) for a in _arrays_of(obj) if a.size]
-    return found
+        if not (isinstance(module, str) and module.startswith("dqlesson.") and is_withheld(module, withheld)):
+            continue
+        held = [v for v in (vars(obj).values() if hasattr(obj, "__dict__") else ()) if isinstance(v, np.ndarray)]
+        for array in held:
+            start, end = _span(array) if array.size else (0, 0)
+            if any(s < end and start < e for s, e in spans) and dqlesson_origin(obj):
+                return module
+    return None
 
 
 def reference_origin(answer, withheld):
@@ -168,13 +186,12 @@ def reference_origin(answer, withheld):
             if module and is_withheld(module, withheld):
                 return module
     arrays = [a for a in arrays if a.size and a.dtype != object]
-    if not arrays:
-        return None
-    spans = [_buffer(a) for a in arrays]
-    for start, end, module in _reference_buffers(withheld):
-        if any(s < end and start < e for s, e in spans):
+    for array in {id(a): a for a in arrays if a.base is None}.values():
+        module = _held_by_reference(array, withheld)
+        if module:
             return module
-    return None
+    views = [a for a in arrays if a.base is not None]
+    return _viewed_reference(views, withheld) if views else None
 
 
 def refusal(what, module, instead):

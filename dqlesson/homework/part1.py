@@ -174,7 +174,8 @@ MAX_LINES, MAX_POINTS = 50, 1024
 def _drawing_data(drawing):
     lines = [{"points": _floats(np.asarray(m, dtype=float)[:MAX_POINTS]),
               "line": any(p is m for p in drawing.paths)} for m in drawing.marks[:MAX_LINES]]
-    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:MAX_LINES]]}
+    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:MAX_LINES]],
+            "hidden": int(getattr(drawing, "hidden", 0))}
 
 
 class _Axes:
@@ -218,8 +219,16 @@ def _replay_drawing(data):
     lines = [(_unfloats(line["points"][:2 * MAX_POINTS]).reshape(-1, 2), bool(line["line"]))
              for line in data["lines"][:MAX_LINES]]
     lines += [(np.zeros((0, 2)), False)] * max(0, len(views) - len(lines))
-    return [_Line(points, line, _Axes(views[min(i, len(views) - 1)]) if views else None)
-            for i, (points, line) in enumerate(lines)]
+    drawn = _Drawn(_Line(points, line, _Axes(views[min(i, len(views) - 1)]) if views else None)
+                   for i, (points, line) in enumerate(lines))
+    drawn.hidden_figures = int(data.get("hidden", 0))
+    return drawn
+
+
+class _Drawn(list):
+    """The lines a replayed plot drew, and how many figures it closed without showing them."""
+
+    hidden_figures = 0
 
 
 # The stand-ins' code is compiled here under a name outside dqlesson's files, so that the
@@ -311,7 +320,7 @@ def variations(secret):
     """
     from ..control import closed_loop_position_control
     from ..robots import TwoDofPlanarRobot
-    rng = np.random.default_rng([int(secret), 1])
+    rng = np.random.default_rng([0 if secret is None else int(secret), 1])
     robot = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
     for _ in range(20):
         radius, angle = rng.uniform(0.6, 1.7), rng.uniform(-math.pi, math.pi)
@@ -436,13 +445,8 @@ def _history_data(history, withheld=WITHHELD):
         if data["kind"] == "array" and data.get("shape") and math.prod(data["shape"]) > 2 * MAX_HISTORY:
             data = {"kind": "other", "type": "ndarray", "text": f"an array of shape {tuple(data['shape'])}"}
         return data
-    shape = list(np.shape(history)) if isinstance(history, np.ndarray) else list(series.rows.shape)
-    if isinstance(history, np.ndarray) and math.prod(shape) == series.rows.size:
-        values = np.asarray(history, dtype=float)
-    else:
-        values, shape = series.rows, list(series.rows.shape)
-    return {"kind": "array", "shape": shape, "values": _floats(values), "dtype": str(series.dtype),
-            "aliased": bool(series.aliased)}
+    return {"kind": "array", "shape": list(series.rows.shape), "values": _floats(series.rows),
+            "dtype": str(series.dtype), "aliased": bool(series.aliased), "transposed": bool(series.transposed)}
 
 
 def answer(namespace, questions):
@@ -488,7 +492,7 @@ def _answer(namespace, questions):
     if target is None or data["class"]["origin"] or not callable(target):
         return data
     asker = _Asker(target)
-    if variation is None:
+    if variation is None and questions.get("only") != "controller":
         every = questions["configurations"] + questions["postures"] + [given["theta0"]]
         for lengths in questions["lengths"]:
             for name in ("fkm", "translation_jacobian"):
@@ -501,7 +505,7 @@ def _answer(namespace, questions):
     if history and history.get("kind") == "array" and history.get("shape"):
         rows = np.array([float(v) for v in history["values"]]).reshape(-1, 2) if math.prod(
             history["shape"]) % 2 == 0 else np.zeros((0, 2))
-        for theta in [given["theta0"], *rows[:questions.get("own_rows", OWN_ROWS)]]:
+        for theta in [given["theta0"], questions["configurations"][0], *rows[:questions.get("own_rows", OWN_ROWS)]]:
             if not np.all(np.isfinite(theta)):
                 continue
             for name in ("fkm", "translation_jacobian"):
@@ -613,7 +617,7 @@ def _reports(data, questions):
                                     f"right — tell your instructor")
         return {"robot": report}
     cls = _replay_class(data)
-    if cls is not None:
+    if cls is not None and questions.get("only") != "controller":
         reports["robot"] = two_dof_planar_robot_report(cls, seed=questions.get("seed"))
     if data["history"] is not None:
         reports["controller"] = _controller(cls, data, questions, data.get("given") or questions["given"])
@@ -753,8 +757,8 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
         given = {"theta0": _plain(theta0), "td": _plain(td)}
         lengths = None if l1 is None and l2 is None else (l1 if l1 is not None else lesson.HOMEWORK_LENGTHS[0],
                                                           l2 if l2 is not None else lesson.HOMEWORK_LENGTHS[1])
-        asked = questions(None, given=given, lengths=lengths,
-                          law=_law(eta, tau, damping, threshold, max_iterations, tolerance))
+        asked = dict(questions(None, given=given, lengths=lengths,
+                               law=_law(eta, tau, damping, threshold, max_iterations, tolerance)), only="controller")
         namespace = {HISTORY_NAME: result} if robot is None else {ROBOT_NAME: robot, HISTORY_NAME: result}
         return _in_notebook(namespace, asked).reports[-1]
     except Exception as e:  # noqa: BLE001 — the check's own fault is a row

@@ -365,6 +365,9 @@ JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
 # ---------------------------------------------------------------------- plot
 def _plot_problem(drawing, base, elbow, tip, reach, tolerance):
     """What is wrong with a drawing of the robot (base, elbow, tip as xy), or None."""
+    if drawing.empty and drawing.hidden:
+        return ("closed its figure without showing it (saved to a file and closed, the notebook shows nothing): "
+                "call plt.show() before plt.close(), or leave the figure open")
     if drawing.empty:
         return ("drew nothing: no line or marker in a figure, in your open figures or in what it returned "
                 "(drawing without pyplot? return the figure or the axes)")
