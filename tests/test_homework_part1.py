@@ -53,7 +53,11 @@ def test_every_class_student_gets_one_verdict_in_the_notebook_and_the_grader(cls
     verdict = part1.HOMEWORK.check(namespace, None)
     assert [robot.rows, controller.rows] == rows(verdict)
     assert verdict.points == points_of(robot, controller)
-    notebook, grader = both_ways(namespace, part1.questions(7))
+
+
+@pytest.mark.parametrize("cls", CLASS_RIGHT[:3] + [m[0] for m in CLASS_MISTAKES[:3]], ids=lambda c: c.__name__)
+def test_the_answer_sent_through_json_is_judged_as_the_answer_itself(cls):
+    notebook, grader = both_ways({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, part1.questions(7))
     assert rows(notebook) == rows(grader) and notebook.points == grader.points
 
 
@@ -128,14 +132,20 @@ def test_the_answer_imports_nothing_of_the_withheld_modules():
             "from dqlesson.homework import part1\n"
             "from dqlesson.checks import check_two_dof_planar_robot\n"
             "from dqlesson.homework.values import as_translation\n"
-            "from tests.students import Student\n"
+            "import math\n"
+            "class Student:\n"
+            "    def __init__(self, l1, l2):\n"
+            "        self.l1, self.l2 = l1, l2\n"
+            "    def fkm(self, q):\n"
+            "        return [self.l1 * math.cos(q[0]) + self.l2 * math.cos(q[0] + q[1]), 0.0, 0.0]\n"
+            "    translation_jacobian = fkm\n"
             "asked = json.loads(sys.argv[1])\n"
             "data = part1.answer({'TwoDofPlanarRobot': Student, 'theta_history': [[0, 1.5], [0.1, 1.4]]}, asked)\n"
             "print(json.dumps(sorted(m for m in sys.modules if m.startswith('dqlesson'))), len(data['calls']))\n")
     import subprocess
     out = subprocess.run([sys.executable, "-c", code, json.dumps(part1.questions(3))], capture_output=True, text=True,
                          check=True, cwd=str(__import__("pathlib").Path(__file__).parents[1]))
-    loaded, calls = out.stdout.split()
+    loaded, calls = out.stdout.strip().rsplit(" ", 1)
     assert not [m for m in json.loads(loaded) if any(m == w or m.startswith(w + ".") for w in part1.WITHHELD)]
     assert int(calls) > 50
 

@@ -45,15 +45,15 @@ from ..kinematics import pseudo_inverse
 from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
                       unused_rows)
 from .mistakes import reference
-from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, show, theta_text,
+from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
-from .fault import call, call_with_theta
+from .fault import call, call_with_theta, check_fault
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
 from .series import aliased_rows, float_type
 from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
-__all__ = ["position_control_report", "check_position_control", "TOLERANCE", "PARTS"]
+__all__ = ["position_control_report", "TOLERANCE", "PARTS"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -491,43 +491,8 @@ def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.
         itself becomes a row ``check``.
     """
     report = CheckReport("Checking the position-control run")
-    try:
+    with check_fault(report):
         _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                       max_iterations)
-    except Exception as e:  # noqa: BLE001 — a check never raises
-        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your run may be right — "
-                                    f"please tell your instructor")
     return report
 
-
-def check_position_control(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
-                           tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
-                           threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> bool:
-    """Show the report of :func:`position_control_report` and return whether all passed.
-
-    Parameters
-    ----------
-    robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold, max_iterations
-        As for :func:`position_control_report`.
-
-    Returns
-    -------
-    bool
-        True when every row passed. The report is shown as a table in a notebook and printed
-        elsewhere:
-
-    >>> check_position_control(None, [[0, 1.5707963267948966]])     # the skeleton's history: θ(0) alone
-    Checking the position-control run: some checks failed
-      run      NOTE        0 step(s) from θ(0); judged with dqlesson's TwoDofPlanarRobot(1, 1) and the law θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = 200 1/s, τ = 0.001 s
-      history  FAILED      only θ(0): the loop made no steps — is the skeleton's `break` still the first line of the loop?
-      start    NOT TESTED  the loop made no steps
-      law      NOT TESTED  the loop made no steps
-      path     NOT TESTED  the loop made no steps
-      stop     NOT TESTED  the loop made no steps
-      reached  NOT TESTED  the loop made no steps
-    False
-    """
-    report = position_control_report(robot, result, td, theta0, tolerance=tolerance, l1=l1, l2=l2, eta=eta, tau=tau,
-                                     damping=damping, threshold=threshold, max_iterations=max_iterations)
-    show(report)
-    return report.passed

@@ -367,6 +367,7 @@ class _Asker:
 
     def __init__(self, target):
         self.target, self.calls, self.robots = target, {}, {}
+        self.slow = set()           # methods that ran out of time once: not asked again
 
     def keep(self, key, answer):
         if len(self.calls) < MAX_CALLS and key not in self.calls:
@@ -399,7 +400,7 @@ class _Asker:
         if robot is None or key in self.calls:
             return
         method = getattr(robot, name, None)
-        if not callable(method):
+        if not callable(method) or name in self.slow:
             return
         argument = np.array(theta, dtype=float)
         if watch_plot:
@@ -413,8 +414,10 @@ class _Asker:
             ok, value = call(method, argument)
             answer = encode(value) if ok else None
         if not ok:
-            answer = {"kind": "error", "type": "TooSlow" if "of CPU" in value or "did not return" in value
-                      else "Error", "text": value}
+            slow = value.startswith(("took more than", "did not return", "was not called", "was stopped"))
+            answer = {"kind": "error", "type": "TooSlow" if slow else "Error", "text": value}
+            if slow:
+                self.slow.add(name)
         answer["after"] = _floats(argument) if not np.array_equal(argument, np.asarray(theta, dtype=float)) else None
         self.keep(key, answer)
 
