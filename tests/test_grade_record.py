@@ -1,5 +1,5 @@
-"""Part 1's record and judge (dqlesson.homework.part1): the verdict computed outside the kernel
-equals the one computed inside — every right style and every usual mistake of the homework's
+"""Part 1's answer and judge (dqlesson.homework.part1, spec v2): the verdict computed outside the
+kernel equals the one computed inside — every right style and every usual mistake of the homework's
 class checks, recorded as plain data, written and read back as the grader does, and replayed,
 gets the very report it gets when judged directly; a broken, oversized or linked record file is
 refused, and a malformed record raises for its row.
@@ -30,8 +30,12 @@ def recorded(namespace, tmp_path):
     return data["answers"]
 
 
+def judged(answer):
+    return part1.judge({"main": answer, "variations": []}, part1.HOMEWORK.questions(SEED))
+
+
 def replayed(namespace, tmp_path):
-    return part1.judge(recorded(namespace, tmp_path), SEED)
+    return judged(recorded(namespace, tmp_path))
 
 
 @pytest.mark.parametrize("cls", RIGHT + [m[0] for m in MISTAKES], ids=lambda c: c.__name__)
@@ -56,7 +60,7 @@ def test_a_method_that_changes_its_answers_after_the_record_gains_nothing(tmp_pa
     """The grader asks nothing new: a call the kernel did not answer fails its check."""
     data = recorded({"TwoDofPlanarRobot": Student}, tmp_path)
     data["calls"] = {k: v for k, v in data["calls"].items() if '"fkm"' not in k}
-    verdict = part1.judge(data, SEED)
+    verdict = judged(data)
     report, = verdict.reports
     assert report.status("fkm") == "failed" and "gave no answer in its kernel" in report.message("fkm")
     assert report.status("translation_jacobian") == "passed"
@@ -66,7 +70,7 @@ def test_a_method_that_changes_its_answers_after_the_record_gains_nothing(tmp_pa
 @pytest.mark.parametrize("answers", [{"calls": []}, {"calls": {}, "missing": ["os"]}, []])
 def test_a_malformed_record_raises_for_its_row(answers):
     with pytest.raises(ValueError, match="not a record of Part 1"):
-        part1.judge(answers, SEED)
+        judged(answers)
 
 
 @pytest.mark.parametrize("content,words", [
@@ -96,7 +100,7 @@ def test_a_malformed_answer_inside_a_record_raises_for_the_row(tmp_path):
     data = recorded({"TwoDofPlanarRobot": Student, "theta_history": HISTORY}, tmp_path)
     data["history"] = {"kind": "array", "shape": [5, 2], "values": [0.0]}
     with pytest.raises(ValueError, match="shape does not match"):
-        part1.judge(data, SEED)
+        judged(data)
 
 
 def test_controller_points_need_every_part_of_the_run_judged_and_passed():

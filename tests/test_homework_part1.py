@@ -263,3 +263,20 @@ def test_none_is_not_answered_and_earns_nothing():
     verdict = part1.HOMEWORK.check({"TwoDofPlanarRobot": Student, "theta_history": None}, 0)
     assert verdict.points["controller"] == 0
     assert not check_position_control(Student, None)
+
+
+def test_a_wrong_product_order_is_named_as_such_not_as_a_flipped_sign():
+    """A loop run with an fkm of 2·P(x)*·D(x): the class names the order; the run is right for that robot."""
+    from .students import WrongOrder
+    from dqlesson import vec3
+
+    class Loop(WrongOrder):
+        def fkm(self, theta):
+            return vec3(super().fkm(theta))
+
+    history = loops.lesson_loop(robot=Loop(1.0, 1.0))
+    report = position_control_report(Loop, history)
+    assert "sign is flipped" not in str(report)
+    assert report.status("robot") == "note"
+    robot = two_dof_planar_robot_report(WrongOrder)
+    assert "2·P(x)*·D(x)" in robot.message("fkm")

@@ -311,25 +311,26 @@ def questions(secret=None, *, given=None, law=None, lengths=None):
 def variations(secret):
     """One re-run of the controller cells with another θ(0) and t_d, drawn from ``secret``.
 
-    The target lies well inside the reach of the homework's robot (0.6 m to 1.7 m from the
-    base), θ(0) away from the straight and folded postures; the pair is kept only if the
-    lesson's loop with dqlesson's robot reaches the target within its bound on the steps.
+    The target lies well inside the reach of the homework's robot (0.6 m to 1.7 m from the base),
+    θ(0) away from the straight and folded postures (|θ2| in [0.5, 2.5] rad), and the straight line
+    from the start's end effector to the target (the path of the lesson's loop, t̃ shrinking along
+    it) keeps 0.3 m from the base, where the arm would fold. Pure arithmetic: no reference robot.
 
     >>> variations(3) == variations(3), variations(3) != variations(4)
     (True, True)
     """
-    from ..control import closed_loop_position_control
-    from ..robots import TwoDofPlanarRobot
     rng = np.random.default_rng([0 if secret is None else int(secret), 1])
-    robot = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
-    for _ in range(20):
+    l1, l2 = lesson.HOMEWORK_LENGTHS
+    for _ in range(100):
         radius, angle = rng.uniform(0.6, 1.7), rng.uniform(-math.pi, math.pi)
-        td = [round(float(radius * math.cos(angle)), 3), round(float(radius * math.sin(angle)), 3), 0.0]
-        theta0 = [round(float(rng.uniform(-math.pi, math.pi)), 3),
-                  round(float(rng.choice([-1, 1]) * rng.uniform(0.5, 2.5)), 3)]
-        run = closed_loop_position_control(robot, theta0, td)
-        if run.converged and run.error_norm[-1] < 0.01:
-            return [{"given": {"theta0": theta0, "td": td}}]
+        td = np.array([round(float(radius * math.cos(angle)), 3), round(float(radius * math.sin(angle)), 3)])
+        a = round(float(rng.uniform(-math.pi, math.pi)), 3)
+        b = round(float(rng.choice([-1, 1]) * rng.uniform(0.5, 2.5)), 3)
+        start = np.array([l1 * math.cos(a) + l2 * math.cos(a + b), l1 * math.sin(a) + l2 * math.sin(a + b)])
+        line = td - start
+        along = float(np.clip(-start @ line / (line @ line), 0, 1)) if line @ line > 0 else 0.0
+        if np.linalg.norm(start + along * line) >= 0.3:
+            return [{"given": {"theta0": [a, b], "td": [float(td[0]), float(td[1]), 0.0]}}]
     return [{"given": {"theta0": [0.3, 1.2], "td": [1.0, 0.8, 0.0]}}]
 
 
@@ -693,9 +694,8 @@ def judge(answers, questions):
 
 
 def _questions_for_grader(secret):
-    asked = questions(secret)
-    asked["variations"] = variations(secret)
-    return asked
+    """:func:`questions` with the variations' given values (the judge judges each re-run by them)."""
+    return dict(questions(secret), variations=variations(secret))
 
 
 #: Part 1 for the class grader and nbgrader.
