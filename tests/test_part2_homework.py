@@ -164,10 +164,10 @@ def test_each_class_mistake_is_named(name, cls, words):
 
 
 def test_a_hanging_kinematics_is_stopped_once():
-    start = time.monotonic()
+    start = time.process_time()
     report = part2.robot_report(part2.record({"NDofPlanarRobotDH": Hangs}, 0)["robot"], 0)
-    assert "did not return" in str(report)
-    assert time.monotonic() - start < 3 * CALL_TIME_LIMIT     # one call limit (2 s), not one per question
+    assert "s of CPU" in str(report) and "endless loop" not in str(report)
+    assert time.process_time() - start < 3 * CALL_TIME_LIMIT     # one call's CPU limit, not one per question
 
 
 def test_dqlessons_own_robot_is_refused():

@@ -49,6 +49,7 @@ from .. import lesson_part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import checkpoint_report
+from .law import fit_factor, step_slack
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
 from .sandbox import call, dqlesson_origin, time_budget
 from .spec import Homework, Verdict
@@ -562,9 +563,10 @@ class _Law:
 
 
 def _gap(delta, steps, rows):
-    """Per step, how far the stored step is from the law's, against the tolerance (≤ 1 fits)."""
-    atol = 2 * FLOAT32_ROUNDING * (1.0 + np.max(np.abs(rows), axis=1)[:-1]) * np.sqrt(rows.shape[1])
-    return np.linalg.norm(delta - steps, axis=1) / (LAW_TOLERANCE * np.linalg.norm(steps, axis=1) + atol + 1e-15)
+    """Per step, how far ``delta`` is from the law's ``steps``, against the tolerance (≤ 1 fits), as the kernel's
+    :func:`~dqlesson.homework.law.law_gaps` measures it, with float32's rounding as the slack (a float32 history passes)."""
+    slack = step_slack(np.asarray(rows, dtype=float), np.float32)
+    return np.linalg.norm(delta - steps, axis=1) / (LAW_TOLERANCE * np.linalg.norm(steps, axis=1) + slack)
 
 
 def _fits(delta, steps, rows):
@@ -572,9 +574,9 @@ def _fits(delta, steps, rows):
 
 
 def _gain(delta, steps):
-    """The factor c of the least-squares fit delta ≈ c steps."""
-    denominator = float(np.sum(steps * steps))
-    return float(np.sum(delta * steps)) / denominator if denominator > 0 else 0.0
+    """The factor c of the least-squares fit delta ≈ c steps (0 when none)."""
+    c, _ = fit_factor(delta, steps)
+    return c if math.isfinite(c) else 0.0
 
 
 def _gain_words(c, rows):
