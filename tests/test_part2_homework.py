@@ -525,3 +525,18 @@ def test_the_judge_is_bounded_in_rows():
     long = {"found": True, "rows": [[0.39] * 7] * (part2.MAX_ROWS + 1)}
     report = part2.control_report("translation", long)
     assert report.status("history") == "failed" and "more than" in report.message("history")
+
+
+def test_the_answers_need_none_of_the_withheld_modules():
+    """answer runs in the grading kernel, where HOMEWORK.withheld is absent: Parts 2 and 3 answer without it."""
+    code = ("import sys, json\n"
+            "from dqlesson.homework import part2, part3\n"
+            "for m in set(part2.WITHHELD) | set(part3.WITHHELD):\n    sys.modules[m] = None\n"
+            "from tests import students_part2 as c2, students_part3 as c3\n"
+            "a = part2.HOMEWORK.answer_function()(c2.namespace(c2.RIGHT[0]), part2.HOMEWORK.questions(3))\n"
+            "b = part3.HOMEWORK.answer_function()(c3.namespace(c3.RIGHT[0]), part3.HOMEWORK.questions(3))\n"
+            "print(json.dumps([a['histories']['pose']['found'], 'series' in b['singular']['error']]))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=ROOT,
+                         env={"PYTHONPATH": str(ROOT), "PATH": "", "MPLBACKEND": "Agg"})
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == [True, True]
