@@ -674,8 +674,9 @@ class PseudoinverseRun:
 
     def __post_init__(self):
         for value in vars(self).values():
-            if isinstance(value, np.ndarray):
+            while isinstance(value, np.ndarray):        # the array and the array that owns its memory
                 _RUN_ARRAYS[id(value)] = value
+                value = value.base
 
     @property
     def batched(self) -> bool:

@@ -24,7 +24,7 @@ same verdict: both first :func:`record` the answers as plain data (in the studen
 
 >>> import numpy as np
 >>> from dqlesson.lesson_part3 import HOMEWORK_DAMPINGS
->>> errors, controls = reference_norms("regular")
+>>> errors, controls = (a.copy() for a in reference_norms("regular"))   # copies: not dqlesson's by origin
 >>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
 ...                                    "regular")
 >>> report.status("error norms"), report.status("control norms")
