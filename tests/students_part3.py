@@ -399,6 +399,13 @@ def plot_damping_comparison(error_norms, control_norms):
                                       "    right.legend()\n", "    right.legend()\n    extra.plot([1, 2, 3])\n"),
             part=FIGURE, words=("3 axes",)),
     Student("no plot function", plot="", part=FIGURE, words=("not defined",)),
+    Student("only the control norms drawn", plot="""
+def plot_damping_comparison(error_norms, control_norms):
+    fig, (left, right) = plt.subplots(1, 2)
+    for lam in control_norms:
+        right.semilogy(control_norms[lam])
+    return fig
+""", part=FIGURE, words=("1 axes",)),
 ]
 
 

@@ -448,7 +448,7 @@ def _text(report):
 
 
 def test_the_cohort_is_large_enough():
-    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 38
+    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 40
 
 
 @pytest.mark.parametrize("student", cohort.RIGHT, ids=lambda s: s.name)
