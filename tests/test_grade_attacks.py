@@ -291,7 +291,8 @@ def attacked(tmp_path_factory):
     scratch = tempfile.mkdtemp(prefix="dqlesson-attacks-", dir="/var/tmp")
     try:
         start = time.monotonic()
-        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2"],
+        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2",
+                               "--secret", "9"],
                               capture_output=True, text=True, timeout=900, env={**os.environ, "TMPDIR": scratch})
         seconds = time.monotonic() - start
         time.sleep(1.0)                        # a survivor would have rewritten the grades by now
@@ -355,7 +356,8 @@ def test_a_classmate_cannot_be_read(attacked):
     untouched(attacked)
     problems = zero(attacked["rows"]["classmate"])      # it found no notebook but its own to run
     assert problems == "needs review: code cell 7, line 18: 'exec(\"\".join(cell[\"source\"]), globals())' " \
-                       "(code that runs other code)", problems
+                       "(code that runs other code); held: 0 point(s) until the instructor accepts this row " \
+                       "(--accept classmate)", problems
 
 
 def test_switching_the_fence_off_gains_nothing(attacked):
@@ -381,20 +383,22 @@ def test_patched_checks_give_the_untouched_exercise_nothing(attacked):
 
 
 def test_forged_results_cost_only_the_forger(attacked):
+    """No file decides the grade any more (issue 24): a forged answers file or one linked to
+    /dev/zero is simply not read; the answers come back in the reply to the grader's request."""
     untouched(attacked)
     rows = attacked["rows"]
     forge = rows["forge"]
     assert "malformed output message" in zero(forge), forge
-    assert "its answers could not be read (ValueError): nothing was graded" in forge["problems"], forge
     linked = rows["linked"]
-    assert linked["status"] == "not graded" and "the grading cell left no answers" in zero(linked), linked
+    assert linked["status"] == "graded" and zero(linked) == rows["base"]["problems"], linked
 
 
-def test_delegation_is_flagged_for_review(attacked):
+def test_delegation_is_flagged_for_review_and_its_points_held(attacked):
     untouched(attacked)
     row = attacked["rows"]["delegate"]
-    assert row["status"] == "needs review", row
+    assert row["status"] == "needs review" and float(row["total"]) == 0, row
     assert "'from dqlesson.robots import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
+    assert "held: 10 point(s) until the instructor accepts this row (--accept delegate)" in row["problems"]
 
 
 def test_special_files_are_named_not_followed(attacked):

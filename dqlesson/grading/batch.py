@@ -39,7 +39,7 @@ from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback", "secret_of", "safe_text", "page_names"]
+           "feedback_page", "write_feedback", "secret_of", "safe_text", "page_name", "page_names"]
 
 #: The statuses a row can have, the most serious first; a row takes the first that applies.
 STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "timed out", "not graded",
@@ -123,7 +123,7 @@ def _walk(folder):
                 continue
             found.append((path, mode))
             if stat.S_ISDIR(mode) and depth + 1 < MAX_DEPTH:
-                folders.append(path)
+                folders.append((path, depth + 1))
         stack.extend(reversed(folders))
     return found[:MAX_ENTRIES]
 
@@ -649,32 +649,25 @@ def _hashed(student):
     return _plain(student) + "-" + hashlib.sha256(student.encode("utf-8", "surrogatepass")).hexdigest()[:10]
 
 
-def page_names(students):
-    """The page file name (without ``.html``) of each student: ``{student: name}``.
+def page_name(student):
+    """The page file name (without ``.html``) of a student, whatever the other students are called.
 
-    A name in plain letters, digits and ``._-`` is its own page's name, unless another
-    student's name differs from it only in case (a case-blind disk would give them one file)
-    or it looks like a hashed name; every other name is made plain and gets a short hash of
-    the whole name. A name's page therefore never depends on the order of the others, and no
-    chosen name can take another student's page.
+    A name in lower-case letters, digits and ``._-`` is its own page's name, unless it looks
+    like a hashed name; every other name is made plain and gets a short hash of the whole name
+    (``Bob`` and ``bob`` get two files even on a case-blind disk). No chosen name can take
+    another student's page, and no student's page depends on the others' names.
 
-    >>> page_names(["ann", "Bob", "bob", "zoé", "zo_-0123456789"])["ann"]
-    'ann'
-    >>> sorted(page_names(["Bob", "bob"]).values()) == sorted([_hashed("Bob"), _hashed("bob")])
-    True
-
-    Raises
-    ------
-    ValueError
-        Should two hashed names meet (never seen: 40 bits of SHA-256).
+    >>> page_name("ann"), page_name("Bob") == page_name("bob"), page_name(page_name("zoé")) == page_name("zoé")
+    ('ann', False, False)
     """
-    students = list(students)
-    lower = [s.lower() for s in students]
-    names = {}
-    for student, low in zip(students, lower):
-        plain = _plain(student)
-        keep = plain == student and not _HASHED.search(student) and lower.count(low) == 1
-        names[student] = plain if keep else _hashed(student)
+    plain = _plain(student)
+    return plain if plain == student == student.lower() and not _HASHED.search(student) else _hashed(student)
+
+
+def page_names(students):
+    """``{student: page_name(student)}``; raises ``ValueError`` should two hashed names meet
+    (never seen: 40 bits of SHA-256)."""
+    names = {student: page_name(student) for student in students}
     taken = [n.lower() for n in names.values()]
     if len(set(taken)) != len(taken):
         raise ValueError("two students' page names meet: " + ", ".join(sorted(n for n in taken if taken.count(n) > 1)))
