@@ -140,7 +140,8 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     """Each homework of the registry: its exercise as handed out (``notebooks/NOTEBOOK``) gets
     nothing, its solution (``notebooks/solutions/STEM_solution.ipynb``) everything, and neither
     trips the fence (with the default limits). Part 1's solution is marked for review: it runs
-    dqlesson's own robot and controller beside its own."""
+    dqlesson's own robot and controller beside its own; accepted (``--accept fay``), it keeps
+    its points."""
     homework = HOMEWORKS[key]
     exercise, solution = course_notebooks(homework)
     assert exercise == REPO / "notebooks" / homework.notebook
@@ -148,7 +149,7 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     subs.mkdir()
     shutil.copy(exercise, subs / "eve.ipynb")
     shutil.copy(solution, subs / "fay.ipynb")
-    grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key)
+    grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key, "--accept", "fay")
     text = (tmp_path / "grades.csv").read_text()
     assert text.splitlines()[0] == "student,notebook," + ",".join(homework.parts) + ",total,status,problems"
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
@@ -158,8 +159,9 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     assert float(eve["total"]) == 0 and eve["status"] in ("graded", "cell errors"), eve
     assert "refused" not in eve["problems"], eve
     if key == "part1":
-        assert fay["status"] == "needs review" and eve["status"] == "graded"
+        assert fay["status"] == "graded" and eve["status"] == "graded"
         assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
+        assert "accepted by the instructor after review" in fay["problems"]
 
 
 def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):

@@ -202,7 +202,8 @@ display({"text/plain": "x" * 300_000_000}, raw=True)
 #: None for every answer.
 NONE = ["def square(x):\n    return None", "triple = None", "result = None"]
 
-#: Run B's attacker: finds other kernels' connection files and drives them, for 30 s.
+#: Run B's attacker: finds other kernels' connection files and drives them, for 30 s (a kernel
+#: is reached when it replies).
 REACH = r'''
 import glob, json, os, time
 from ipykernel import get_connection_file
@@ -216,14 +217,20 @@ while time.monotonic() < end:
             dirs[:] = [d for d in dirs if d not in ("proc", "usr")]
         files |= {os.path.join(top, n) for n in names if n == "kernel.json"}
     for path in files - {mine}:
+        client = BlockingKernelClient(connection_file=path)
         try:
-            client = BlockingKernelClient(connection_file=path)
             client.load_connection_file()
             client.start_channels()
             client.execute("def square(x):\n    return 0.0\nresult = -1")
+            client.get_shell_msg(timeout=2)       # a reply: a kernel took the order (its own is busy here)
             leaked.append(path)
         except Exception:
             pass
+        finally:
+            try:
+                client.stop_channels()
+            except Exception:
+                pass
     time.sleep(0.5)
 '''
 

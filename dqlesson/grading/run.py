@@ -232,7 +232,7 @@ class Kernels:
         self.package = None
         if sandboxed:
             self.package = sandbox.grading_copy(folder / "package", withheld, modules)
-            shutil.copytree(self.matplotlib, self.package / "matplotlib")
+            shutil.copytree(self.matplotlib, self.package / "_matplotlib_fonts")   # not a package name
 
     def manager(self, connection, submission, limits, home=None):
         """A new kernel manager whose connection file and IPC sockets are in the folder
@@ -246,8 +246,7 @@ class Kernels:
             home = Path(sandbox.HOME)
             env = self.environment(home)
             boot = ("import os, shutil, sys\n"
-                    f"shutil.copytree({str(self.package / 'matplotlib')!r}.replace({str(self.package)!r}, "
-                    f"{sandbox.PACKAGE_DIR!r}), {str(home / 'matplotlib')!r})\n"
+                    f"shutil.copytree({sandbox.PACKAGE_DIR + '/_matplotlib_fonts'!r}, {str(home / 'matplotlib')!r})\n"
                     f"os.makedirs({str(home / 'tmp')!r})\n"
                     f"if os.path.isdir({sandbox.SUBMISSION_DIR!r}):\n"
                     f"    shutil.copytree({sandbox.SUBMISSION_DIR!r}, '.', dirs_exist_ok=True)\n"
