@@ -201,7 +201,7 @@ def test_writes_outside_its_folder_programs_and_signals_are_refused(graded, clas
     row = rows["max"]
     assert row["status"] == "refused" and points(row) == PARTS
     assert f"refused: writing {outside} (outside its folder)" in row["problems"]
-    assert "refused: writing /escaped.txt (outside its folder)" in row["problems"]     # ../../ of its home
+    assert "refused: writing /home/escaped.txt (outside its folder)" in row["problems"]   # ../../ of /home/student/work
     assert f"refused: reading {subs / 'ada' / 'homework.ipynb'} (another submission" in row["problems"]
     assert "refused: starting a program (subprocess.Popen)" in row["problems"]
     assert "refused: signalling the grader" in row["problems"]
