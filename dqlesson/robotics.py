@@ -47,9 +47,12 @@ import sympy
 
 from . import argcheck, lesson_part2, symbolic
 from . import steps as step_rules
+from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
+from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
-from .dq import DQ, C4, C8, E_, conj, haminus4, hamiplus4, hamiplus8, i_, k_, known_unit, translation
+from .dq import DQ, C8, E_, as_dq, conj, haminus4, haminus8, hamiplus4, hamiplus8, i_, is_unit, k_, known_unit
+from .dq import translation
 from .kinematics import pseudo_inverse
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
@@ -129,7 +132,7 @@ def _check_dh(dh):
     return table.astype(float), False
 
 
-class DQ_SerialManipulatorDH:
+class DQ_SerialManipulatorDH(DQ_Kinematics):
     r"""A serial manipulator from a standard DH table (DQ Robotics' class of the same name).
 
     Parameters
@@ -145,6 +148,17 @@ class DQ_SerialManipulatorDH:
 
     Joint values ``q`` (n,) may be floats (results are floats: :meth:`fkm` a DQ,
     :meth:`pose_jacobian` a numpy array) or sympy expressions (a symbolic DQ and a sympy Matrix).
+
+    DQ Robotics' names implemented here: ``fkm(q, ith)``, ``raw_fkm``, ``pose_jacobian(q, ith)``
+    (8 × (ith + 1)), ``raw_pose_jacobian``, ``set_effector``/``get_effector``,
+    ``set_reference_frame``/``get_reference_frame``, ``set_base_frame``/``get_base_frame``,
+    ``get_dim_configuration_space``, ``get_thetas``, ``get_ds``, ``get_as``, ``get_alphas``,
+    ``get_types``, and the static Jacobians of :class:`dqlesson.geometry.DQ_Kinematics`
+    (``translation_jacobian``, ``rotation_jacobian``, ``line_jacobian``, ``plane_jacobian`` and
+    the six distance Jacobians). Not here (the ``dqrobotics`` wheel has them):
+    ``pose_jacobian_derivative`` and the other ``*_derivative`` Jacobians, the joint and
+    joint-velocity limits (``set_lower_q_limit`` …), ``distance_jacobian``, the ``*_residual``
+    terms. Asking for one of those raises an AttributeError that says so.
 
     >>> robot = DQ_SerialManipulatorDH([[0, 0], [0, 0.2], [1, 0], [0, 0], [0, 1]])   # revolute, then prismatic
     >>> robot.get_dim_configuration_space()
@@ -164,6 +178,36 @@ class DQ_SerialManipulatorDH:
 
     def __init__(self, dh):
         self._dh, self._symbolic = _check_dh(dh)
+        self._effector = self._reference_frame = self._base_frame = None   # None: the identity 1
+
+    def __getattr__(self, name):
+        raise _missing_name(type(self).__name__, name, _ROBOT_NAMES, _WHEEL_ROBOT_NAMES,
+                            "from dqrobotics.robot_modeling import DQ_SerialManipulatorDH")
+
+    # ------------------------------------------------------------------ frames
+    def set_effector(self, effector):
+        r"""The effector's pose :math:`\underline{x}_e` in the last link's frame (a unit DQ): :meth:`fkm` of the
+        whole chain is then :math:`\underline{x}_{ref}\,\underline{x}_{raw}\,\underline{x}_e`."""
+        self._effector = _check_frame(effector, "effector")
+
+    def get_effector(self) -> DQ:
+        """The effector's pose in the last link's frame (1 unless :meth:`set_effector` set one)."""
+        return DQ(1) if self._effector is None else self._effector
+
+    def set_reference_frame(self, reference_frame):
+        """The pose of the robot's base in the world (a unit DQ): :meth:`fkm` starts from it (DQ Robotics' use)."""
+        self._reference_frame = _check_frame(reference_frame, "reference_frame")
+
+    def get_reference_frame(self) -> DQ:
+        return DQ(1) if self._reference_frame is None else self._reference_frame
+
+    def set_base_frame(self, base_frame):
+        """The base frame, kept for DQ Robotics' code; as in DQ Robotics it does not enter :meth:`fkm`
+        (:meth:`set_reference_frame` does)."""
+        self._base_frame = _check_frame(base_frame, "base_frame")
+
+    def get_base_frame(self) -> DQ:
+        return DQ(1) if self._base_frame is None else self._base_frame
 
     # DQ Robotics' accessors
     def get_dim_configuration_space(self) -> int:
@@ -237,26 +281,48 @@ class DQ_SerialManipulatorDH:
             frames.append(x)
         return frames
 
-    def fkm(self, q, ith=None) -> DQ:
-        r"""The pose :math:`\underline{x}^0_n` (or, with ``ith``, the pose of link ``ith + 1``, counted
-        from 0 as DQ Robotics does: ``fkm(q, 0)`` is the first link's pose).
+    def raw_fkm(self, q, ith=None) -> DQ:
+        r"""The pose of link ``ith + 1`` (default: the last) in the base's frame, without the reference frame
+        and the effector: :math:`\prod_{i \le ith + 1}\underline{x}^{i-1}_i`.
 
         Parameters
         ----------
         q : sequence of n floats or sympy expressions
             Joint values, in the order of the table's columns [rad or m].
         ith : int, optional
-            The last link included, 0 … n−1 (default n−1: the whole chain).
+            The last link included, 0 … n−1 (counted from 0 as DQ Robotics does).
+        """
+        q = self._joint_values(q)
+        return self._frames(q, self._check_ith(ith) + 1)[-1]
+
+    def fkm(self, q, ith=None) -> DQ:
+        r"""The pose :math:`\underline{x}_{ref}\,\underline{x}^0_n\,\underline{x}_e` (or, with ``ith``, the pose of link
+        ``ith + 1``, counted from 0 as DQ Robotics does: ``fkm(q, 0)`` is the first link's pose, in the
+        reference frame, without the effector).
+
+        Parameters
+        ----------
+        q : sequence of n floats or sympy expressions
+            Joint values, in the order of the table's columns [rad or m].
+        ith : int, optional
+            The last link included, 0 … n−1 (default n−1: the whole chain and the effector).
 
         Returns
         -------
         DQ
         """
-        q = self._joint_values(q)
-        return self._frames(q, self._check_ith(ith) + 1)[-1]
+        ith = self._check_ith(ith)
+        x = self.raw_fkm(q, ith)
+        if self._reference_frame is not None:
+            x = self._reference_frame * x
+        if self._effector is not None and ith == self.get_dim_configuration_space() - 1:
+            x = x * self._effector
+        if x.is_symbolic and (self._reference_frame is not None or self._effector is not None):
+            x = known_unit(symbolic.simplify_dq(x))
+        return x
 
-    def pose_jacobian(self, q, ith=None):
-        r"""The pose Jacobian :math:`\partial\,\mathrm{vec}_8(\underline{x})/\partial q`, shape (8, ith + 1).
+    def raw_pose_jacobian(self, q, ith=None):
+        r"""The pose Jacobian of :meth:`raw_fkm` (8, ith + 1): no reference frame, no effector.
 
         Column i is :math:`\mathrm{vec}_8\big(\tfrac12\,\underline{x}^0_{i-1}\,\underline{w}_i\,
         (\underline{x}^0_{i-1})^*\,\underline{x}\big)`, :math:`\underline{w}_i = \hat{k}` for a
@@ -277,71 +343,80 @@ class DQ_SerialManipulatorDH:
             return sympy.Matrix.hstack(*(sympy.Matrix(c) for c in columns))
         return np.column_stack(columns)
 
-    @staticmethod
-    def translation_jacobian(pose_jacobian, x):
-        """:func:`translation_jacobian` (DQ Robotics has it as a method too)."""
-        return translation_jacobian(pose_jacobian, x)
+    def pose_jacobian(self, q, ith=None):
+        r"""The pose Jacobian :math:`\partial\,\mathrm{vec}_8(\underline{x})/\partial q` of :meth:`fkm`, shape (8, ith + 1).
 
-    @staticmethod
-    def rotation_jacobian(pose_jacobian):
-        """:func:`rotation_jacobian` (DQ Robotics has it as a method too)."""
-        return rotation_jacobian(pose_jacobian)
-
-
-def _check_pose_jacobian(J):
-    if isinstance(J, sympy.MatrixBase):
-        shape = J.shape
-    else:
-        J = argcheck._array(J, "pose_jacobian", "")
-        shape = J.shape
-    if len(shape) != 2 or shape[0] != 8:
-        raise ValueError(f"pose_jacobian must be an 8×n pose Jacobian (rows vec8: 1, i, j, k, E, Ei, Ej, Ek), "
-                         f"got shape {shape}")
-    return J
-
-
-def rotation_jacobian(pose_jacobian):
-    r"""The rotation Jacobian :math:`J_r`, the top four rows of the pose Jacobian (4, n).
-
-    :math:`\mathrm{vec}_4(\dot{r}) = J_r\dot q`, rows 1, î, ĵ, k̂.
-
-    >>> J = planar_robot_dh([1, 1]).pose_jacobian([0.0, 0.0])
-    >>> rotation_jacobian(J)
-    array([[0. , 0. ],
-           [0. , 0. ],
-           [0. , 0. ],
-           [0.5, 0.5]])
-    """
-    return _check_pose_jacobian(pose_jacobian)[:4, :]
+        :math:`\overset{+}{H}_8(\underline{x}_{ref})\,\overset{-}{H}_8(\underline{x}_e)\,J_{raw}` (the effector's
+        factor only for the whole chain), :math:`J_{raw}` of :meth:`raw_pose_jacobian`.
+        A numpy array for floats, a sympy Matrix for symbols.
+        """
+        ith = self._check_ith(ith)
+        J = self.raw_pose_jacobian(q, ith)
+        factors = []
+        if self._effector is not None and ith == self.get_dim_configuration_space() - 1:
+            factors.append(haminus8(self._effector))
+        if self._reference_frame is not None:
+            factors.append(hamiplus8(self._reference_frame))
+        for H in factors:
+            if isinstance(J, sympy.MatrixBase) or isinstance(H, sympy.MatrixBase):
+                J = (sympy.Matrix(H) * sympy.Matrix(J)).applyfunc(symbolic.combine_angles)
+            else:
+                J = H @ J
+        return J
 
 
-def translation_jacobian(pose_jacobian, x):
-    r"""The translation Jacobian :math:`J_t = 2\big[\overset{-}{H}_4(P(\underline x)^*)J_D + \overset{+}{H}_4(D(\underline x))C_4J_P\big]`, shape (4, n).
+def _check_frame(frame, name) -> DQ:
+    """A frame (effector, reference, base) as a unit DQ, else an error naming it."""
+    x = as_dq(frame)
+    if x is None:
+        raise TypeError(f"{name} must be a unit dual quaternion (a DQ, e.g. 1 + 0.5*E_*(2*i_)), got {frame!r}")
+    if not x.is_symbolic and not all(np.isfinite(float(c)) for c in x.q):
+        raise ValueError(f"{name} must have finite coefficients (no NaN or infinity), got {x!r}")
+    if not is_unit(x):
+        raise ValueError(f"{name} must be a unit dual quaternion (norm 1: a pose), got {x!r}")
+    return x
 
-    From :math:`t = 2D(\underline x)P(\underline x)^*`, with :math:`J_P`, :math:`J_D` the top and
-    bottom four rows of the pose Jacobian. Rows 1, î, ĵ, k̂ (the first is always zero).
 
-    Parameters
-    ----------
-    pose_jacobian : array (8, n)
-        :meth:`DQ_SerialManipulatorDH.pose_jacobian` at the same joint values.
-    x : DQ
-        The pose there (:meth:`DQ_SerialManipulatorDH.fkm`).
+#: DQ Robotics' public names (``dqrobotics`` 26.4) of the classes this module mirrors, for the
+#: AttributeError of a name dqlesson does not implement.
+_WHEEL_ROBOT_NAMES = frozenset(
+    "distance_jacobian distance_jacobian_derivative fkm get_alphas get_as get_base_frame get_dim_configuration_space "
+    "get_ds get_effector get_lower_q_dot_limit get_lower_q_limit get_reference_frame get_thetas get_types "
+    "get_upper_q_dot_limit get_upper_q_limit line_jacobian line_jacobian_derivative "
+    "line_segment_to_line_segment_distance_jacobian line_to_line_angle_jacobian line_to_line_angle_residual "
+    "line_to_line_distance_jacobian line_to_line_residual line_to_point_distance_jacobian line_to_point_residual "
+    "plane_jacobian plane_jacobian_derivative plane_to_point_distance_jacobian plane_to_point_residual "
+    "point_to_line_distance_jacobian point_to_line_residual point_to_plane_distance_jacobian "
+    "point_to_plane_residual point_to_point_distance_jacobian point_to_point_residual pose_jacobian "
+    "pose_jacobian_derivative raw_fkm raw_pose_jacobian raw_pose_jacobian_derivative rotation_jacobian "
+    "rotation_jacobian_derivative set_base_frame set_effector set_lower_q_dot_limit set_lower_q_limit "
+    "set_reference_frame set_upper_q_dot_limit set_upper_q_limit translation_jacobian "
+    "translation_jacobian_derivative".split())
+_WHEEL_CONTROLLER_NAMES = frozenset(
+    "compute_setpoint_control_signal compute_tracking_control_signal get_control_objective get_damping get_gain "
+    "get_jacobian get_last_error_signal get_task_variable is_set reset_stability_counter set_control_objective "
+    "set_damping set_gain set_primitive_to_effector set_stability_counter_max set_stability_threshold "
+    "set_target_primitive system_reached_stable_region compute_objective_function_linear_component "
+    "compute_objective_function_symmetric_matrix set_equality_constraint set_inequality_constraint".split())
 
-    Returns
-    -------
-    array (4, n)
-        A sympy Matrix when either argument is symbolic.
-    """
-    J = _check_pose_jacobian(pose_jacobian)
-    if not isinstance(x, DQ):
-        raise TypeError(f"x must be the pose (a DQ) at which pose_jacobian was computed, got {x!r}")
-    H_minus, H_plus = haminus4(conj(x.P())), hamiplus4(x.D())
-    if isinstance(J, sympy.MatrixBase) or x.is_symbolic:
-        J, H_minus, H_plus = (sympy.Matrix(m) for m in (J, H_minus, H_plus))
-        C = sympy.Matrix(C4().astype(int))  # exact: no 1.0 in the expressions
-        return (2 * (H_minus * J[4:, :] + H_plus * C * J[:4, :])).applyfunc(symbolic.combine_angles)
-    return 2 * (H_minus @ J[4:, :] + H_plus @ C4() @ J[:4, :])
+
+def _public(cls):
+    return frozenset(n for n in dir(cls) if not n.startswith("_"))
+
+
+def _missing_name(class_name, name, implemented, wheel_names, wheel_import):
+    """The AttributeError for a name the class lacks: DQ Robotics' name or not, and the subset dqlesson has."""
+    if name.startswith("_"):
+        return AttributeError(f"{class_name!r} object has no attribute {name!r}")
+    subset = ", ".join(sorted(implemented & wheel_names))
+    if name in wheel_names:
+        return AttributeError(f"{class_name}.{name} is DQ Robotics' but not in dqlesson's subset of it ({subset}); "
+                              f"the dqrobotics wheel has it: {wheel_import}")
+    return AttributeError(f"{class_name!r} object has no attribute {name!r} (DQ Robotics has no such name either; "
+                          f"dqlesson implements {subset})")
+
+
+_ROBOT_NAMES = _public(DQ_SerialManipulatorDH)
 
 
 def planar_robot_dh(lengths) -> DQ_SerialManipulatorDH:
@@ -509,12 +584,12 @@ class DQ_PseudoinverseController:
     def get_task_variable(self, q):
         """y(q): vec4(t), vec4(r) or vec8(x), as the objective asks, shape (4,) or (8,)."""
         self._require_set()
-        return _batch_task(self._objective, *_batch_kinematics(self._robot._dh, self._q(q)))[0][0]
+        return _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))[0][0]
 
     def get_jacobian(self, q):
         """The objective's Jacobian at ``q``: J_t (4, n), J_r (4, n) or the pose Jacobian (8, n)."""
         self._require_set()
-        return _batch_task(self._objective, *_batch_kinematics(self._robot._dh, self._q(q)))[1][0]
+        return _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))[1][0]
 
     def compute_setpoint_control_signal(self, q, task_reference):
         r"""The joint velocities :math:`u = -\eta J^{+}_\lambda\,\tilde y` (n,) [rad/s or m/s].
@@ -535,7 +610,7 @@ class DQ_PseudoinverseController:
         """
         self._require_set()
         y_d = _check_reference(self._objective, task_reference)
-        u, error = _control_signal(self._objective, self._robot._dh, self._q(q), y_d, self._gain, self._damping)
+        u, error = _control_signal(self._objective, self._robot, self._q(q), y_d, self._gain, self._damping)
         self._last_error = error[0]
         return u[0]
 
@@ -611,9 +686,21 @@ def _batch_task(objective, x, J):
     return t, Jt
 
 
-def _control_signal(objective, dh, Q, y_d, gain, damping):
+def _robot_kinematics(robot, Q):
+    """:func:`_batch_kinematics` with the robot's reference frame and effector: poses (B, 8), Jacobians (B, 8, n)."""
+    x, J = _batch_kinematics(robot._dh, Q)
+    if robot._effector is not None:
+        e = np.asarray(robot._effector.vec8(), dtype=float)
+        x, J = _mul(x, e), haminus8(robot._effector) @ J
+    if robot._reference_frame is not None:
+        r = np.asarray(robot._reference_frame.vec8(), dtype=float)
+        x, J = _mul(r, x), hamiplus8(robot._reference_frame) @ J
+    return x, J
+
+
+def _control_signal(objective, robot, Q, y_d, gain, damping):
     """The law at joint values Q (B, n): u = -gain J⁺_λ (y - y_d), (B, n), and the errors y - y_d, (B, m)."""
-    y, J = _batch_task(objective, *_batch_kinematics(dh, Q))
+    y, J = _batch_task(objective, *_robot_kinematics(robot, Q))
     error = y - y_d
     rcond = max(J.shape[-2:]) * np.finfo(float).eps          # DQ Robotics' pinv cut-off, not numpy's 1e-15
     return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), error), error
@@ -737,7 +824,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
-        u, error = _control_signal(objective, robot._dh, q, y_d, gain, dampings)
+        u, error = _control_signal(objective, robot, q, y_d, gain, dampings)
         qs[:, k], us[:, k], errors[:, k] = q, u, error
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging run is reported below
             q = q + tau * u
