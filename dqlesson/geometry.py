@@ -43,7 +43,7 @@ import sympy
 
 from . import argcheck, symbolic
 from .dq import DQ, DQ_threshold, C4, as_dq, conj, cross, crossmatrix4, dot, haminus4, hamiplus4
-from .dq import is_pure_quaternion, norm, translation, vec4
+from .dq import translation, vec4, vec8
 
 __all__ = ["DQ_Kinematics", "DQ_Geometry", "translation_jacobian", "rotation_jacobian", "check_point", "check_line",
            "check_plane", "check_direction"]
@@ -76,47 +76,48 @@ def _matrix(m, rows, name, what, symbolic_=None):
 
 
 def _dq_argument(x, name, what):
+    """(the DQ, its eight coefficients as a float array — None when symbolic)."""
     value = as_dq(x)
     if value is None:
         raise TypeError(f"{name} must be {what} (a DQ), got {x!r}")
-    if not value.is_symbolic and not all(np.isfinite(float(c)) for c in value.q):
+    if value.is_symbolic:
+        return value, None
+    q = value.vec8()
+    if not np.all(np.isfinite(q)):
         raise ValueError(f"{name} must be {what} with finite coefficients (no NaN or infinity), got {value!r}")
-    return value
+    return value, q
+
+
+def _point(p, name):
+    p, q = _dq_argument(p, name, "a point, a pure quaternion x*i_ + y*j_ + z*k_")
+    if q is not None and (abs(q[0]) >= DQ_threshold or np.any(np.abs(q[4:]) >= DQ_threshold)):
+        raise ValueError(f"{name} must be a point, a pure quaternion x*i_ + y*j_ + z*k_ (real part and dual part 0), "
+                         f"got {p!r}")
+    return p, q
 
 
 def check_point(p, name="point") -> DQ:
     r"""``p`` as a point: a pure quaternion :math:`x\hat\imath + y\hat\jmath + z\hat k` (a DQ), else a clear error."""
-    p = _dq_argument(p, name, "a point, a pure quaternion x*i_ + y*j_ + z*k_")
-    if not p.is_symbolic and not is_pure_quaternion(p):
-        raise ValueError(f"{name} must be a point, a pure quaternion x*i_ + y*j_ + z*k_ (real part and dual part 0), "
-                         f"got {p!r}")
-    return p
+    return _point(p, name)[0]
 
 
 def check_direction(v, name="direction") -> DQ:
     r"""``v`` as a unit pure quaternion (a line's direction, a plane's normal), else a clear error."""
-    v = check_point(v, name)
-    if not v.is_symbolic and abs(float(norm(v).q[0]) - 1) >= DQ_threshold:
+    v, q = _point(v, name)
+    if q is not None and abs(np.linalg.norm(q[1:4]) - 1) >= DQ_threshold:
         raise ValueError(f"{name} must be a unit pure quaternion (norm 1 within {DQ_threshold:g}), got {v!r} of norm "
-                         f"{float(norm(v).q[0])!r}: normalize it")
+                         f"{np.linalg.norm(q[1:4])!r}: normalize it")
     return v
-
-
-def _unit_gap(x):
-    """|‖P‖ − 1| and |⟨P, D⟩| of a numeric DQ: how far it is from unit."""
-    q = np.array([float(c) for c in x.q])
-    return abs(np.linalg.norm(q[:4]) - 1), abs(q[:4] @ q[4:])
 
 
 def check_line(line, name="line") -> DQ:
     r"""``line`` as a Plücker line :math:`l + \varepsilon m` (pure, unit: ‖l‖ = 1, ⟨l, m⟩ = 0), else a clear error."""
-    line = _dq_argument(line, name, "a Plücker line l + E_*m")
-    if line.is_symbolic:
+    line, q = _dq_argument(line, name, "a Plücker line l + E_*m")
+    if q is None:
         return line
-    q = [float(c) for c in line.q]
     if abs(q[0]) >= DQ_threshold or abs(q[4]) >= DQ_threshold:
         raise ValueError(f"{name} must be a Plücker line l + E_*m (pure: real parts 0), got {line!r}")
-    gap_norm, gap_dot = _unit_gap(line)
+    gap_norm, gap_dot = abs(np.linalg.norm(q[:4]) - 1), abs(q[:4] @ q[4:])
     if gap_norm >= DQ_threshold or gap_dot >= DQ_threshold:
         raise ValueError(f"{name} must be a Plücker line l + E_*(p x l) with a unit direction l (|l| - 1 = {gap_norm:.3g}) "
                          f"and a moment m perpendicular to it (<l, m> = {gap_dot:.3g}), both within {DQ_threshold:g}; "
@@ -124,20 +125,23 @@ def check_line(line, name="line") -> DQ:
     return line
 
 
-def check_plane(plane, name="plane") -> DQ:
-    r"""``plane`` as a plane :math:`n_\pi + \varepsilon d_\pi` (unit pure normal, real dual part), else a clear error."""
-    plane = _dq_argument(plane, name, "a plane n + E_*d")
-    if plane.is_symbolic:
-        return plane
-    q = [float(c) for c in plane.q]
-    if abs(q[0]) >= DQ_threshold or any(abs(c) >= DQ_threshold for c in q[5:]):
+def _plane(plane, name):
+    plane, q = _dq_argument(plane, name, "a plane n + E_*d")
+    if q is None:
+        return plane, q
+    if abs(q[0]) >= DQ_threshold or np.any(np.abs(q[5:]) >= DQ_threshold):
         raise ValueError(f"{name} must be a plane n + E_*d: a pure unit normal n (real part 0) and a real number d "
                          f"(dual part without i, j, k), got {plane!r}")
     length = float(np.linalg.norm(q[1:4]))
     if abs(length - 1) >= DQ_threshold:
         raise ValueError(f"{name} must be a plane n + E_*d with a unit normal n; |n| = {length!r} (within "
                          f"{DQ_threshold:g} of 1 needed): divide n and d by |n|")
-    return plane
+    return plane, q
+
+
+def check_plane(plane, name="plane") -> DQ:
+    r"""``plane`` as a plane :math:`n_\pi + \varepsilon d_\pi` (unit pure normal, real dual part), else a clear error."""
+    return _plane(plane, name)[0]
 
 
 def _column(x, sym):
@@ -254,7 +258,7 @@ class DQ_Kinematics:
         array (8, n)
         """
         v = check_direction(line_direction, "line_direction")
-        x = _dq_argument(x, "x", "the pose")
+        x = _dq_argument(x, "x", "the pose")[0]
         Jx, sym = _matrix(pose_jacobian, 8, "pose_jacobian", "an 8×n pose Jacobian", _any_symbolic(x, v))
         r, t = x.P(), translation(x)
         Jt, Jr = translation_jacobian(Jx, x), Jx[:4, :]
@@ -284,7 +288,7 @@ class DQ_Kinematics:
         array (8, n)
         """
         v = check_direction(plane_normal, "plane_normal")
-        x = _dq_argument(x, "x", "the pose")
+        x = _dq_argument(x, "x", "the pose")[0]
         Jx, sym = _matrix(pose_jacobian, 8, "pose_jacobian", "an 8×n pose Jacobian", _any_symbolic(x, v))
         r, t = x.P(), translation(x)
         Jt, Jr = _m(translation_jacobian(Jx, x), sym), Jx[:4, :]
@@ -419,9 +423,10 @@ def _scalar(x):
 
 def _squared_norm(x):
     """‖vec4(x)‖² (of a quaternion): a float, or a sympy expression."""
-    if x.is_symbolic:
-        return sympy.expand(sum(c ** 2 for c in x.q[:4]))
-    return float(sum(float(c) ** 2 for c in x.q[:4]))
+    v = vec4(x)
+    if isinstance(v, sympy.MatrixBase):
+        return sympy.expand(sum(c ** 2 for c in v))
+    return float(v @ v)
 
 
 class DQ_Geometry:
@@ -453,9 +458,11 @@ class DQ_Geometry:
     @staticmethod
     def point_to_plane_distance(point, plane):
         r"""The signed :math:`\langle p, n_\pi\rangle - d_\pi` [m]: positive on the side the normal points to."""
-        p, plane = check_point(point, "point"), check_plane(plane, "plane")
-        value = sum(a * b for a, b in zip(p.q[1:4], plane.q[1:4])) - plane.q[4]
-        return value if isinstance(value, sympy.Basic) and value.free_symbols else float(value)
+        (p, qp), (plane, qplane) = _point(point, "point"), _plane(plane, "plane")
+        if qp is not None and qplane is not None:
+            return float(qp[1:4] @ qplane[1:4] - qplane[4])
+        p, plane = vec8(p), vec8(plane)
+        return sympy.expand(sum(p[i] * plane[i] for i in (1, 2, 3)) - plane[4])
 
     @staticmethod
     def line_to_line_squared_distance(line1, line2):
@@ -473,7 +480,8 @@ class DQ_Geometry:
         a, b = check_line(line1, "line1"), check_line(line2, "line2")
         c = cross(a.P(), b.P())
         c2 = _squared_norm(c)
-        s = -(sum(x * y for x, y in zip(a.q[1:4], b.q[5:8])) + sum(x * y for x, y in zip(a.q[5:8], b.q[1:4])))
+        qa, qb = vec8(a), vec8(b)
+        s = -(sum(qa[i] * qb[i + 4] + qa[i + 4] * qb[i] for i in (1, 2, 3)))
         if not (a.is_symbolic or b.is_symbolic) and np.sqrt(float(c2)) < DQ_threshold:
             sign = 1.0 if _scalar(dot(a.P(), b.P())) > 0 else -1.0
             return _squared_norm(a.D() - sign * b.D())

@@ -27,7 +27,7 @@ import numpy as np
 
 from . import argcheck
 
-__all__ = ["DQ_QuadprogSolver", "InfeasibleProblemError", "VIOLATION_TOLERANCE"]
+__all__ = ["DQ_QuadprogSolver", "InfeasibleProblemError", "VIOLATION_TOLERANCE", "check_constraints"]
 
 #: A row whose least violation exceeds this (in the row's own units) is named as one that cannot hold.
 VIOLATION_TOLERANCE = 1e-9
@@ -52,7 +52,7 @@ def _quadprog():
     return quadprog
 
 
-def _pair(A, b, n, names):
+def check_constraints(A, b, n, names=("A", "b")):
     """(A (p, n), b (p,)) as float arrays, p >= 0; None or no rows for none."""
     name_A, name_b = names
     empty_A = A is None or np.size(A) == 0
@@ -136,8 +136,8 @@ class DQ_QuadprogSolver:
             raise ValueError(f"f must have {n} values (one per decision variable, as H is {n}×{n}), got {f.size}")
         if not np.all(np.isfinite(f)):
             raise ValueError(f"f must be finite (no NaN or infinity), got {f!r}")
-        A, b = _pair(A, b, n, ("A", "b"))
-        Aeq, beq = _pair(Aeq, beq, n, ("Aeq", "beq"))
+        A, b = check_constraints(A, b, n, ("A", "b"))
+        Aeq, beq = check_constraints(Aeq, beq, n, ("Aeq", "beq"))
         delta = self._equality_tolerance
         if delta > 0 and Aeq.shape[0]:
             rows, bounds, meq = np.vstack([A, Aeq, -Aeq]), np.concatenate([b, beq + delta, -beq + delta]), 0

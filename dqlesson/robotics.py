@@ -1,9 +1,11 @@
 r"""Serial manipulators from a DH table and their pseudo-inverse controller, with DQ Robotics' names.
 
-Code written for DQ Robotics' Python lessons 6 and 7 ("Robot Control Basics", parts 2 and 3)
-runs on this module by changing only its imports: ``from dqlesson.robotics import *`` gives
-``DQ_SerialManipulatorDH``, ``DQ_PseudoinverseController``, ``ControlObjective`` and the
-algebra (``DQ``, ``i_``, ``vec4``, ``vec8``, ...).
+Code written for DQ Robotics' Python lessons 6, 7 and 8 ("Robot Control Basics", parts 2 and 3,
+and "Optimization-based Robot Control") runs on this module by changing only its imports:
+``from dqlesson.robotics import *`` gives ``DQ_SerialManipulatorDH``,
+``DQ_PseudoinverseController``, ``DQ_ClassicQPController``, ``DQ_QuadprogSolver``,
+``DQ_Kinematics``, ``DQ_Geometry``, ``ControlObjective`` and the algebra (``DQ``, ``i_``,
+``vec4``, ``vec8``, ...).
 
 One link in the standard (distal) DH convention is
 
@@ -49,6 +51,7 @@ from . import argcheck, lesson_part2, symbolic
 from . import steps as step_rules
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
+from .optimization import check_constraints
 from .dq import *  # noqa: F401,F403  (DQ Robotics' names, re-exported as `from dqrobotics import *` gives them)
 from .dq import __all__ as _dq_all
 from .dq import DQ, C8, E_, as_dq, conj, haminus4, haminus8, hamiplus4, hamiplus8, i_, is_unit, k_, known_unit
@@ -57,7 +60,10 @@ from .kinematics import pseudo_inverse
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
            "translation_jacobian", "rotation_jacobian", "frame_translations", "ControlObjective",
-           "DQ_PseudoinverseController", "PseudoinverseRun", "pseudoinverse_control_run"]
+           "DQ_PseudoinverseController", "PseudoinverseRun", "pseudoinverse_control_run",
+           # lesson 8
+           "DQ_Kinematics", "DQ_Geometry", "DQ_QuadprogSolver", "DQ_ClassicQPController", "InfeasibleProblemError",
+           "joint_limit_constraint", "QPRun", "qp_control_run"]
 
 #: The joint types of a DH table's fifth row (DQ Robotics' Python takes the numbers 0 and 1).
 JOINT_ROTATIONAL = 0
@@ -293,7 +299,14 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
             The last link included, 0 … n−1 (counted from 0 as DQ Robotics does).
         """
         q = self._joint_values(q)
-        return self._frames(q, self._check_ith(ith) + 1)[-1]
+        count = self._check_ith(ith) + 1
+        if self._numeric(q):
+            return DQ(_batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :], jacobian=False)[0][0])
+        return self._frames(q, count)[-1]
+
+    def _numeric(self, q):
+        """True for a numeric table and joint values: the fast (array) path, which equals the DQ products."""
+        return not self._symbolic and all(type(v) is float for v in q)
 
     def fkm(self, q, ith=None) -> DQ:
         r"""The pose :math:`\underline{x}_{ref}\,\underline{x}^0_n\,\underline{x}_e` (or, with ``ith``, the pose of link
@@ -332,6 +345,8 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         """
         q = self._joint_values(q)
         count = self._check_ith(ith) + 1
+        if self._numeric(q):
+            return _batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :])[1][0]
         frames = self._frames(q, count)
         x = frames[-1]
         columns = []
@@ -514,43 +529,32 @@ def _check_reference(objective, reference):
     return y
 
 
-class DQ_PseudoinverseController:
-    r"""DQ Robotics' pseudo-inverse task-space controller: :math:`u = -\eta J^{+}_\lambda\,(y(q) - y_d)`.
+class _KinematicController:
+    """What DQ Robotics' kinematic controllers share: the objective, gain, damping, task variable and
+    Jacobian, the last error, and the stability counter (``set_stability_threshold`` …)."""
 
-    The pairs (task variable y, Jacobian J) are: translation (vec4 t, :math:`J_t`), rotation
-    (vec4 r, :math:`J_r`), pose (vec8 x, :math:`J_{\underline x}`). :math:`J^{+}_\lambda` is
-    :func:`dqlesson.kinematics.pseudo_inverse`: the Moore–Penrose inverse for λ = 0, else
-    :math:`(J^TJ + \lambda^2 I)^{-1}J^T`.
-
-    Parameters
-    ----------
-    robot : DQ_SerialManipulatorDH
-        With a numeric DH table.
-
-    >>> robot = planar_robot_dh([1, 1, 1])
-    >>> controller = DQ_PseudoinverseController(robot)
-    >>> controller.set_control_objective(ControlObjective.Translation)
-    >>> controller.set_gain(5.0)
-    >>> controller.set_damping(0.0)
-    >>> u = controller.compute_setpoint_control_signal([-0.4, 1.71, 0.85], vec4(1.25 * i_ + 1.25 * j_))
-    >>> u.round(4)
-    array([-1.458 , -0.6689,  0.1464])
-    >>> controller.get_last_error_signal().round(4)
-    array([ 0.    , -0.6268,  0.1582,  0.    ])
-    """
+    _DEFAULT_DAMPING = 0.0
 
     def __init__(self, robot):
         self._robot = _check_robot(robot)
         self._objective = None
         self._gain = None
-        self._damping = 0.0
+        self._damping = self._DEFAULT_DAMPING
         self._last_error = None
+        self._stability_threshold = 0.0
+        self._stability_counter = 0
+        self._stability_counter_max = 10
+
+    def __getattr__(self, name):
+        raise _missing_name(type(self).__name__, name, _public(type(self)), _WHEEL_CONTROLLER_NAMES,
+                            f"from dqrobotics.robot_control import {type(self).__name__}")
 
     def set_control_objective(self, objective):
         """``ControlObjective.Translation``, ``.Rotation`` or ``.Pose``."""
         self._objective = _check_objective(objective)
 
     def get_control_objective(self):
+        """The objective set (None before :meth:`set_control_objective`)."""
         return self._objective
 
     def set_gain(self, gain):
@@ -558,13 +562,15 @@ class DQ_PseudoinverseController:
         self._gain = argcheck.check_positive(gain, "gain", "the controller gain eta in 1/s")
 
     def get_gain(self):
+        """The gain η [1/s] (None before :meth:`set_gain`)."""
         return self._gain
 
     def set_damping(self, damping):
-        """The damping λ ≥ 0 of the pseudo-inverse (0: the plain Moore–Penrose inverse)."""
-        self._damping = argcheck.check_nonnegative(damping, "damping", "lambda of the damped pseudo-inverse")
+        """The damping λ ≥ 0."""
+        self._damping = argcheck.check_nonnegative(damping, "damping", "lambda, the damping")
 
     def get_damping(self):
+        """The damping λ."""
         return self._damping
 
     def is_set(self) -> bool:
@@ -591,6 +597,75 @@ class DQ_PseudoinverseController:
         self._require_set()
         return _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))[1][0]
 
+    def get_last_error_signal(self):
+        """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
+        if self._last_error is None:
+            raise RuntimeError("no control signal computed yet: call compute_setpoint_control_signal first")
+        return self._last_error.copy()
+
+    # DQ Robotics' stability counter: "stable" after ``counter_max`` steps whose error changed by less
+    # than the threshold (the threshold is 0 until set: never stable).
+    def set_stability_threshold(self, threshold):
+        """The change ‖ỹ_k − ỹ_{k−1}‖ below which a step counts toward :meth:`system_reached_stable_region`."""
+        self._stability_threshold = argcheck.check_nonnegative(threshold, "threshold", "the stability threshold")
+
+    def set_stability_counter_max(self, counter_max):
+        """How many such steps in a row make the system stable (default 10)."""
+        self._stability_counter_max = argcheck.check_count(counter_max, "counter_max", 0, 2 ** 31 - 1)
+
+    def reset_stability_counter(self):
+        """Start counting again."""
+        self._stability_counter = 0
+
+    def system_reached_stable_region(self) -> bool:
+        """True once the last ``counter_max`` errors changed by less than the threshold."""
+        return self._stability_counter >= self._stability_counter_max
+
+    def _record(self, error):
+        if self._last_error is not None and np.linalg.norm(self._last_error - error) < self._stability_threshold:
+            self._stability_counter = min(self._stability_counter + 1, self._stability_counter_max)
+        else:
+            self._stability_counter = 0
+        self._last_error = error
+
+
+class DQ_PseudoinverseController(_KinematicController):
+    r"""DQ Robotics' pseudo-inverse task-space controller: :math:`u = -\eta J^{+}_\lambda\,(y(q) - y_d)`.
+
+    The pairs (task variable y, Jacobian J) are: translation (vec4 t, :math:`J_t`), rotation
+    (vec4 r, :math:`J_r`), pose (vec8 x, :math:`J_{\underline x}`). :math:`J^{+}_\lambda` is
+    :func:`dqlesson.kinematics.pseudo_inverse`: the Moore–Penrose inverse for λ = 0, else
+    :math:`(J^TJ + \lambda^2 I)^{-1}J^T`.
+
+    DQ Robotics' names implemented: ``set_control_objective``, ``set_gain``, ``set_damping``
+    (and their ``get_``), ``is_set``, ``get_task_variable``, ``get_jacobian``,
+    ``compute_setpoint_control_signal``, ``get_last_error_signal``, ``set_stability_threshold``,
+    ``set_stability_counter_max``, ``reset_stability_counter``, ``system_reached_stable_region``.
+    Not here (the ``dqrobotics`` wheel has them): ``compute_tracking_control_signal``,
+    ``set_primitive_to_effector``, ``set_target_primitive`` and the objectives other than
+    Translation, Rotation and Pose.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        With a numeric DH table.
+
+    >>> robot = planar_robot_dh([1, 1, 1])
+    >>> controller = DQ_PseudoinverseController(robot)
+    >>> controller.set_control_objective(ControlObjective.Translation)
+    >>> controller.set_gain(5.0)
+    >>> controller.set_damping(0.0)
+    >>> u = controller.compute_setpoint_control_signal([-0.4, 1.71, 0.85], vec4(1.25 * i_ + 1.25 * j_))
+    >>> u.round(4)
+    array([-1.458 , -0.6689,  0.1464])
+    >>> controller.get_last_error_signal().round(4)
+    array([ 0.    , -0.6268,  0.1582,  0.    ])
+    """
+
+    def set_damping(self, damping):
+        """The damping λ ≥ 0 of the pseudo-inverse (0: the plain Moore–Penrose inverse)."""
+        self._damping = argcheck.check_nonnegative(damping, "damping", "lambda of the damped pseudo-inverse")
+
     def compute_setpoint_control_signal(self, q, task_reference):
         r"""The joint velocities :math:`u = -\eta J^{+}_\lambda\,\tilde y` (n,) [rad/s or m/s].
 
@@ -611,14 +686,110 @@ class DQ_PseudoinverseController:
         self._require_set()
         y_d = _check_reference(self._objective, task_reference)
         u, error = _control_signal(self._objective, self._robot, self._q(q), y_d, self._gain, self._damping)
-        self._last_error = error[0]
+        self._record(error[0])
         return u[0]
 
-    def get_last_error_signal(self):
-        """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
-        if self._last_error is None:
-            raise RuntimeError("no control signal computed yet: call compute_setpoint_control_signal first")
-        return self._last_error.copy()
+
+class DQ_ClassicQPController(_KinematicController):
+    r"""DQ Robotics' QP task-space controller: :math:`u \in \arg\min_{\dot q}\ \|J\dot q + \eta\tilde y\|^2 + \lambda^2\|\dot q\|^2` s.t. :math:`W\dot q \preceq w`, :math:`A\dot q = b`.
+
+    In the solver's form :math:`\tfrac12 u^THu + f^Tu` with :math:`H = J^TJ + \lambda^2 I` and
+    :math:`f = \eta J^T\tilde y` (:meth:`compute_objective_function_symmetric_matrix`,
+    :meth:`compute_objective_function_linear_component`), :math:`\tilde y = y(q) - y_d` as for
+    :class:`DQ_PseudoinverseController`. With no active constraint u is
+    :math:`-\eta(J^TJ + \lambda^2I)^{-1}J^T\tilde y`, the damped pseudo-inverse controller's.
+
+    **The damping enters H as it is given**, as in DQ Robotics (``dqrobotics`` 26.4 and its C++
+    source): ``set_damping(d)`` makes :math:`H = J^TJ + d\,I`, so d plays the part of
+    :math:`\lambda^2`, while ``DQ_PseudoinverseController.set_damping(λ)`` squares its λ. The two
+    controllers agree without constraints when the QP's damping is the square of the
+    pseudo-inverse's (the lessons' λ = 1 hides the difference). dqlesson keeps DQ Robotics'
+    meaning, so that DQ Robotics' code gives DQ Robotics' numbers.
+
+    The constraints stay until they are set again (the lessons set them before every step,
+    since W and w depend on q). The damping must be > 0 when J has fewer rows than columns (H
+    must be positive definite); the default is DQ Robotics' 0.001.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        With a numeric DH table.
+    solver : DQ_QuadprogSolver
+        Or any object with ``solve_quadratic_program(H, f, A, b, Aeq, beq)`` (DQ Robotics' own
+        ``dqrobotics.solvers.DQ_QuadprogSolver`` works too: empty constraints are passed as None).
+        The controller keeps a reference to it; DQ Robotics' C++ controller holds only a raw
+        pointer, so there keep the solver in a variable (``DQ_ClassicQPController(robot,
+        DQ_QuadprogSolver())`` fails later with "pure virtual function" once Python frees the solver).
+
+    >>> robot = planar_robot_dh([1, 1, 1])
+    >>> solver = DQ_QuadprogSolver()
+    >>> controller = DQ_ClassicQPController(robot, solver)
+    >>> controller.set_control_objective(ControlObjective.Translation)
+    >>> controller.set_gain(10.0)
+    >>> controller.set_damping(1.0)
+    >>> q = [0.1, 0.2, 0.3]
+    >>> controller.set_inequality_constraint([[1.0, 0.0, 0.0]], [0.5])     # the first joint: u_1 <= 0.5 rad/s
+    >>> controller.compute_setpoint_control_signal(q, vec4(3 * j_)).round(4)
+    array([0.5   , 8.9757, 6.7712])
+    """
+
+    _DEFAULT_DAMPING = 1e-3
+
+    def __init__(self, robot, solver):
+        super().__init__(robot)
+        if not callable(getattr(solver, "solve_quadratic_program", None)):
+            raise TypeError(f"solver must be a QP solver with solve_quadratic_program(H, f, A, b, Aeq, beq), such as "
+                            f"DQ_QuadprogSolver(), got {solver!r}")
+        self._solver = solver
+        n = robot.get_dim_configuration_space()
+        self._W, self._w = np.zeros((0, n)), np.zeros(0)
+        self._A, self._b = np.zeros((0, n)), np.zeros(0)
+
+    def set_damping(self, damping):
+        """The damping d ≥ 0 of H = JᵀJ + d I (DQ Robotics' meaning: d is the lesson's λ²; d > 0 is needed
+        when J has fewer rows than columns)."""
+        self._damping = argcheck.check_nonnegative(damping, "damping", "d in H = J^T J + d I")
+
+    def set_inequality_constraint(self, W, w):
+        r"""The constraints :math:`W u \preceq w`: W (p, n), w (p,) (p = 0, or None, for none)."""
+        self._W, self._w = check_constraints(W, w, self._robot.get_dim_configuration_space(), ("W", "w"))
+
+    def set_equality_constraint(self, A, b):
+        r"""The constraints :math:`A u = b`: A (p, n), b (p,) (p = 0, or None, for none)."""
+        self._A, self._b = check_constraints(A, b, self._robot.get_dim_configuration_space(), ("A", "b"))
+
+    def compute_objective_function_symmetric_matrix(self, J, task_error):
+        r""":math:`H = J^TJ + d\,I` (n, n), d the damping set (DQ Robotics' form; d is the lesson's :math:`\lambda^2`)."""
+        J = np.asarray(J, dtype=float)
+        return J.T @ J + self._damping * np.eye(J.shape[1])
+
+    def compute_objective_function_linear_component(self, J, task_error):
+        r""":math:`f = \eta J^T\tilde y` (n,)."""
+        self._require_set()
+        return self._gain * np.asarray(J, dtype=float).T @ np.asarray(task_error, dtype=float)
+
+    def compute_setpoint_control_signal(self, q, task_reference):
+        r"""The QP's solution u (n,) [rad/s or m/s] at ``q`` for the reference and the constraints set.
+
+        Raises
+        ------
+        RuntimeError
+            Before the objective or the gain is set.
+        dqlesson.optimization.InfeasibleProblemError
+            (a ValueError) When the constraints cannot all hold at this q: the message names the rows.
+        ValueError
+            For a reference of the wrong kind, or an H that is not positive definite (damping 0).
+        """
+        self._require_set()
+        y_d = _check_reference(self._objective, task_reference)
+        y, J = _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))
+        error = y[0] - y_d
+        H = self.compute_objective_function_symmetric_matrix(J[0], error)
+        f = self.compute_objective_function_linear_component(J[0], error)
+        W, w, A, b = (m if m.size else None for m in (self._W, self._w, self._A, self._b))
+        u = np.asarray(self._solver.solve_quadratic_program(H, f, W, w, A, b), dtype=float)
+        self._record(error)
+        return u
 
 
 # ---------------------------------------------------------------------- whole runs, batched
@@ -650,8 +821,9 @@ def _factor(shape, entries):
     return out
 
 
-def _batch_kinematics(dh, Q):
-    """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only."""
+def _batch_kinematics(dh, Q, jacobian=True):
+    """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only
+    (with ``jacobian=False``, the poses and None)."""
     theta, d, a, alpha, kind = dh
     prismatic = kind == JOINT_PRISMATIC
     theta = theta + np.where(prismatic, 0.0, Q)
@@ -666,6 +838,8 @@ def _batch_kinematics(dh, Q):
         frames.append(_mul(frames[-1], links[:, j]))
     before = np.stack(frames[:-1], axis=1)                      # x^0_{i-1}: (B, n, 8)
     x = frames[-1]
+    if not jacobian:
+        return x, None
     w = np.zeros((shape[1], 8))
     w[np.arange(shape[1]), np.where(prismatic, 7, 3)] = 1.0      # k or E k
     columns = _mul(_mul(_mul(before, w), before * _CONJ8), x[:, None, :]) / 2
@@ -837,3 +1011,163 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
         result = {name: value[0] for name, value in result.items()}
     return PseudoinverseRun(time=np.arange(steps) * tau, **result, objective=objective, task_reference=y_d,
                             gain=gain, damping=dampings if batched else float(dampings[0]), tau=tau)
+
+
+# ---------------------------------------------------------------------- lesson 8: constrained runs
+def joint_limit_constraint(q, q_lower, q_upper, eta=1.0):
+    r"""Lesson 8's joint limits as velocity constraints :math:`W_{JL}\,u \preceq w_{JL}` at ``q``.
+
+    :math:`W_{JL} = [-I; I]` (2n, n) and :math:`w_{JL} = [-\eta_{JL}(q^- - q);\ \eta_{JL}(q^+ - q)]` (2n,):
+    each joint may approach a limit at most at the rate η_JL times its distance to it.
+
+    Parameters
+    ----------
+    q, q_lower, q_upper : sequence of n floats
+        The joint values and their limits [rad or m], q_lower < q_upper.
+    eta : float
+        η_JL > 0 [1/s] (the lesson's 1).
+
+    Returns
+    -------
+    W : array (2n, n)
+    w : array (2n,)
+
+    Raises
+    ------
+    ValueError
+        For limits with q_lower ≥ q_upper, or a q outside them (the QP would push it back at the rate η_JL,
+        but a run must start inside: the message names the joint and its range).
+
+    >>> W, w = joint_limit_constraint([0.0, 0.1], [-0.5, -0.5], [0.5, 0.5])
+    >>> W
+    array([[-1., -0.],
+           [-0., -1.],
+           [ 1.,  0.],
+           [ 0.,  1.]])
+    >>> w
+    array([0.5, 0.6, 0.5, 0.4])
+    """
+    q = np.array(argcheck.check_vector(q, np.size(q), "q", _Q_UNIT))
+    n = q.size
+    lower = np.array(argcheck.check_vector(q_lower, n, "q_lower", _Q_UNIT))
+    upper = np.array(argcheck.check_vector(q_upper, n, "q_upper", _Q_UNIT))
+    eta = argcheck.check_positive(eta, "eta", "eta_JL, the joint limits' gain in 1/s")
+    for i in range(n):
+        if not lower[i] < upper[i]:
+            raise ValueError(f"joint {i + 1}'s limits must satisfy q_lower < q_upper, got [{lower[i]:g}, {upper[i]:g}]")
+        if not lower[i] - 1e-12 <= q[i] <= upper[i] + 1e-12:
+            raise ValueError(f"q[{i}] = {q[i]:.6g} is outside joint {i + 1}'s limits [{lower[i]:.6g}, {upper[i]:.6g}]: "
+                             f"start inside them")
+    return np.vstack([-np.eye(n), np.eye(n)]), np.concatenate([-eta * (lower - q), eta * (upper - q)])
+
+
+@dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
+class QPRun:
+    """A run of :class:`DQ_ClassicQPController` under constraints that may change with q.
+
+    ``time`` (N,) [s]; ``q`` (N, n) the joint values each step used; ``u`` (N, n) the QP's solutions;
+    ``error`` (N, m) the task errors ỹ; ``error_norm`` (N,); ``margin`` (N, p) the constraints'
+    w − W u at each step (0 where a row is active, p = 0 without constraints); ``q_final`` (n,).
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    u: np.ndarray
+    error: np.ndarray
+    error_norm: np.ndarray
+    margin: np.ndarray
+    q_final: np.ndarray
+    objective: ControlObjective
+    task_reference: np.ndarray
+    gain: float
+    damping: float
+    tau: float
+
+    def active(self, k, tolerance=1e-8):
+        """The rows (0-based) active at step ``k``: margin w − W u within ``tolerance`` (scaled) of 0."""
+        k = argcheck.check_count(k, "k (the step)", -len(self.time), len(self.time) - 1)
+        return np.flatnonzero(self.margin[k] <= tolerance * np.maximum(1.0, np.abs(self.margin[k])))
+
+
+def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Translation, *, gain, damping,
+                   constraints=None, tau=0.01, horizon=4.0, solver=None):
+    r"""Lesson 8's loop: for each time 0, τ, …, T: (W, w) = constraints(q); u = the QP's solution; q ← q + τu.
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        Numeric, n joints (its effector and reference frame count).
+    q0 : sequence of n floats
+        The start [rad or m]; it must satisfy every constraint (w ≥ 0 at u = 0).
+    task_reference : array (4,) or (8,), or a DQ
+        As for :meth:`DQ_ClassicQPController.compute_setpoint_control_signal`.
+    objective : ControlObjective
+    gain, damping : float
+        η > 0 [1/s] and the damping d > 0 of H = JᵀJ + d I (:meth:`DQ_ClassicQPController.set_damping`:
+        DQ Robotics' meaning, the lesson's λ²).
+    constraints : callable, optional
+        ``constraints(q) -> (W (p, n), w (p,))``, called at every step (p fixed over the run); None: none.
+    tau, horizon : float
+        τ > 0 and T ≥ 0 [s]: N = ⌊T/τ⌋ + 1 steps (401 for the lesson's τ = 0.01 s, T = 4 s).
+    solver : optional
+        A QP solver (default a new :class:`DQ_QuadprogSolver`).
+
+    Returns
+    -------
+    QPRun
+
+    Raises
+    ------
+    ValueError
+        For a bad argument, a start outside a constraint (the rows named), or a step whose constraints
+        cannot all hold (:class:`dqlesson.optimization.InfeasibleProblemError`, with the step and time).
+
+    >>> robot = planar_robot_dh([1.0] * 7)
+    >>> limits = np.full(7, np.pi / 8)
+    >>> run = qp_control_run(robot, np.zeros(7), vec4(7 * j_), gain=10.0, damping=1.0,
+    ...                      constraints=lambda q: joint_limit_constraint(q, -limits, limits))
+    >>> len(run.time), bool(np.abs(run.q).max() < np.pi / 8)
+    (401, True)
+    """
+    _check_robot(robot)
+    objective = _check_objective(objective)
+    n = robot.get_dim_configuration_space()
+    q = np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT))
+    y_d = _check_reference(objective, task_reference)
+    tau = argcheck.check_positive(tau, "tau", "the time step in s")
+    horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
+    if constraints is not None and not callable(constraints):
+        raise TypeError(f"constraints must be a function q -> (W, w), or None, got {constraints!r}")
+    controller = DQ_ClassicQPController(robot, DQ_QuadprogSolver() if solver is None else solver)
+    controller.set_control_objective(objective)
+    controller.set_gain(gain)
+    controller.set_damping(argcheck.check_positive(damping, "damping", "d > 0 in H = J^T J + d I"))
+    steps = _steps(tau, horizon)
+    needed = 8 * steps * (3 * n + y_d.size + 2 * n + 1)
+    if needed > step_rules.MEMORY_LIMIT:
+        raise ValueError(f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps, more than "
+                         f"dqlesson.steps.MEMORY_LIMIT allows to record: use a shorter horizon or a longer tau")
+    qs, us, errors, margins = [], [], [], []
+    for k in range(steps):
+        W, w = (np.zeros((0, n)), np.zeros(0)) if constraints is None else \
+            check_constraints(*constraints(q), n, ("W", "w"))
+        if margins and w.size != margins[0].size:
+            raise ValueError(f"constraints(q) gave {w.size} rows at step {k}, {margins[0].size} at step 0: keep p fixed")
+        if k == 0 and np.any(w < -1e-12):
+            bad = ", ".join(f"{i} (w = {w[i]:.4g})" for i in np.flatnonzero(w < -1e-12)[:8])
+            raise ValueError(f"q0 is outside the constraints: row(s) {bad} have w < 0, so even u = 0 breaks them; "
+                             "start inside every constraint (within the joint limits, on the robot's side of every "
+                             "wall, inside every safe zone)")
+        controller.set_inequality_constraint(W, w)
+        try:
+            u = controller.compute_setpoint_control_signal(q, y_d)
+        except InfeasibleProblemError as error:
+            raise InfeasibleProblemError(f"step {k} (t = {k * tau:g} s, q = {np.round(q, 6).tolist()}): {error}",
+                                         error.rows, error.equality_rows) from None
+        qs.append(q), us.append(u), errors.append(controller.get_last_error_signal()), margins.append(w - W @ u)
+        q = q + tau * u
+    errors = np.array(errors)
+    return QPRun(time=np.arange(steps) * tau, q=np.array(qs), u=np.array(us), error=errors,
+                 error_norm=np.linalg.norm(errors, axis=1), margin=np.array(margins).reshape(steps, -1), q_final=q,
+                 objective=objective, task_reference=y_d, gain=controller.get_gain(), damping=controller.get_damping(),
+                 tau=tau)
