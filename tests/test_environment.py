@@ -35,6 +35,7 @@ OLDEST_PYTHON = {
     "matplotlib-inline==0.2.2": (3, 10), "voila==0.5.13": (3, 10), "pytest==9.2.0": (3, 10), "pytest-xdist==3.9.0": (3, 10), "execnet==2.1.2": (3, 8),
     "nbval==0.11.0": (3, 10), "hypothesis==6.170.40": (3, 11), "playwright==1.65.3": (3, 10),
     "dqrobotics==26.4.0a7": (3, 10), "jupyter-repo2docker==2026.4.0": (3, 10),
+    "quadprog==0.1.14": (3, 11),  # looked up 2026-12-23: no build for 3.10; wheels for 3.11 to 3.14
 }
 
 
