@@ -759,13 +759,20 @@ class DQ_ClassicQPController(_KinematicController):
         self._A, self._b = check_constraints(A, b, self._robot.get_dim_configuration_space(), ("A", "b"))
 
     def compute_objective_function_symmetric_matrix(self, J, task_error):
-        r""":math:`H = J^TJ + d\,I` (n, n), d the damping set (DQ Robotics' form; d is the lesson's :math:`\lambda^2`)."""
+        r""":math:`H = J^TJ + d\,I` (n, n), d the damping set (DQ Robotics' form; d is the lesson's :math:`\lambda^2`).
+
+        ``J`` (m, n) a float array, or a sympy Matrix (then H is one too).
+        """
+        if isinstance(J, sympy.MatrixBase):
+            return J.T * J + _exact(self._damping) * sympy.eye(J.shape[1])
         J = np.asarray(J, dtype=float)
         return J.T @ J + self._damping * np.eye(J.shape[1])
 
     def compute_objective_function_linear_component(self, J, task_error):
-        r""":math:`f = \eta J^T\tilde y` (n,)."""
+        r""":math:`f = \eta J^T\tilde y` (n,); a sympy Matrix (n, 1) when J or ỹ is one."""
         self._require_set()
+        if isinstance(J, sympy.MatrixBase) or isinstance(task_error, sympy.MatrixBase):
+            return _exact(self._gain) * sympy.Matrix(J).T * sympy.Matrix(task_error)
         return self._gain * np.asarray(J, dtype=float).T @ np.asarray(task_error, dtype=float)
 
     def compute_setpoint_control_signal(self, q, task_reference):

@@ -385,6 +385,28 @@ def test_controller_defaults_and_stability_counter_follow_the_wheel():
     assert s is not None and ws is not None
 
 
+def test_the_objective_terms_take_sympy_matrices():
+    """H and f for the symbolic planar arm: the QP's unconstrained minimiser -H⁻¹f is the damped pseudo-inverse."""
+    import sympy
+
+    theta = sympy.symbols("theta1:3", real=True)
+    robot = planar_robot_dh([1, 1])
+    controller = DQ_ClassicQPController(planar_robot_dh([1.0, 1.0]), DQ_QuadprogSolver())
+    controller.set_control_objective(ControlObjective.Translation)
+    controller.set_gain(2.0)
+    controller.set_damping(0.25)
+    x = robot.fkm(list(theta))
+    J = robot.translation_jacobian(robot.pose_jacobian(list(theta)), x)
+    e = sympy.Matrix(vec4(translation(x))) - sympy.Matrix([0, 1, 1, 0])
+    H = controller.compute_objective_function_symmetric_matrix(J, e)
+    f = controller.compute_objective_function_linear_component(J, e)
+    assert isinstance(H, sympy.MatrixBase) and H.shape == (2, 2) and f.shape == (2, 1)
+    values = {theta[0]: 0.3, theta[1]: 0.9}
+    u = -np.linalg.solve(np.array(H.subs(values), dtype=float), np.array(f.subs(values), dtype=float)[:, 0])
+    np.testing.assert_allclose(u, controller.compute_setpoint_control_signal([0.3, 0.9], [0.0, 1.0, 1.0, 0.0]),
+                               atol=1e-12)
+
+
 # ---------------------------------------------------------------------- frames and joint i
 @pytest.mark.parametrize("seed", range(10))
 def test_frames_and_every_joint_equal_the_wheel(seed):
