@@ -159,11 +159,11 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
     (8 × (ith + 1)), ``raw_pose_jacobian``, ``set_effector``/``get_effector``,
     ``set_reference_frame``/``get_reference_frame``, ``set_base_frame``/``get_base_frame``,
     ``get_dim_configuration_space``, ``get_thetas``, ``get_ds``, ``get_as``, ``get_alphas``,
-    ``get_types``, and the static Jacobians of :class:`dqlesson.geometry.DQ_Kinematics`
-    (``translation_jacobian``, ``rotation_jacobian``, ``line_jacobian``, ``plane_jacobian`` and
-    the six distance Jacobians). Not here (the ``dqrobotics`` wheel has them):
-    ``pose_jacobian_derivative`` and the other ``*_derivative`` Jacobians, the joint and
-    joint-velocity limits (``set_lower_q_limit`` …), ``distance_jacobian``, the ``*_residual``
+    ``get_types``, ``pose_jacobian_derivative``/``raw_pose_jacobian_derivative`` (floats), and the
+    static Jacobians of :class:`dqlesson.geometry.DQ_Kinematics` (``translation_jacobian``,
+    ``rotation_jacobian``, ``line_jacobian``, ``plane_jacobian`` and the six distance
+    Jacobians). Not here (the ``dqrobotics`` wheel has them): the other ``*_derivative``
+    Jacobians (``translation_jacobian_derivative`` …), the joint and joint-velocity limits (``set_lower_q_limit`` …), ``distance_jacobian``, the ``*_residual``
     terms. Asking for one of those raises an AttributeError that says so.
 
     >>> robot = DQ_SerialManipulatorDH([[0, 0], [0, 0.2], [1, 0], [0, 0], [0, 1]])   # revolute, then prismatic
@@ -357,6 +357,43 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         if any(isinstance(c, sympy.MatrixBase) for c in columns):
             return sympy.Matrix.hstack(*(sympy.Matrix(c) for c in columns))
         return np.column_stack(columns)
+
+    def raw_pose_jacobian_derivative(self, q, q_dot, ith=None):
+        r"""The time derivative of :meth:`raw_pose_jacobian` along the joint velocities ``q_dot``, shape (8, ith + 1).
+
+        With the joint axes :math:`\underline z_j = \underline x^0_{j-1}\,\underline w_j\,(\underline x^0_{j-1})^*`
+        (pure), column j of the Jacobian is :math:`\tfrac12\underline z_j\underline x`, and
+        :math:`\dot{\underline x} = \tfrac12\sum_k \dot q_k\underline z_k\underline x`,
+        :math:`\dot{\underline z}_j = \tfrac12\sum_{k<j}\dot q_k(\underline z_k\underline z_j - \underline z_j\underline z_k)`:
+        column j of the derivative is :math:`\tfrac12(\dot{\underline z}_j\underline x + \underline z_j\dot{\underline x})`.
+        Floats only.
+        """
+        q = self._joint_values(q)
+        count = self._check_ith(ith) + 1
+        if not self._numeric(q):
+            raise TypeError("pose_jacobian_derivative takes numbers (a numeric table and q); for symbols, "
+                            "differentiate pose_jacobian with sympy")
+        q_dot = argcheck.check_vector(q_dot, self.get_dim_configuration_space(), "q_dot", " (rad/s or m/s)")
+        frames = self._frames(q, count)
+        x = frames[-1]
+        axes = [frames[j] * (E_ * k_ if self._dh[4, j] == JOINT_PRISMATIC else k_) * conj(frames[j])
+                for j in range(count)]
+        x_dot = sum((axes[k] * x * (q_dot[k] / 2) for k in range(count)), DQ(0))
+        columns = []
+        for j in range(count):
+            z_dot = sum(((axes[k] * axes[j] - axes[j] * axes[k]) * (q_dot[k] / 2) for k in range(j)), DQ(0))
+            columns.append(((z_dot * x + axes[j] * x_dot) / 2).vec8())
+        return np.column_stack(columns)
+
+    def pose_jacobian_derivative(self, q, q_dot, ith=None):
+        r"""The time derivative of :meth:`pose_jacobian` along ``q_dot`` (8, ith + 1), frames as there. Floats only."""
+        ith = self._check_ith(ith)
+        J_dot = self.raw_pose_jacobian_derivative(q, q_dot, ith)
+        if self._effector is not None and ith == self.get_dim_configuration_space() - 1:
+            J_dot = haminus8(self._effector) @ J_dot
+        if self._reference_frame is not None:
+            J_dot = hamiplus8(self._reference_frame) @ J_dot
+        return J_dot
 
     def pose_jacobian(self, q, ith=None):
         r"""The pose Jacobian :math:`\partial\,\mathrm{vec}_8(\underline{x})/\partial q` of :meth:`fkm`, shape (8, ith + 1).

@@ -434,6 +434,12 @@ def test_frames_and_every_joint_equal_the_wheel(seed):
         assert J.shape == (8, n if ith is None else ith + 1)
         np.testing.assert_allclose(J, wheel.pose_jacobian(*args), atol=1e-12)
         np.testing.assert_allclose(ours.raw_pose_jacobian(*args), wheel.raw_pose_jacobian(*args), atol=1e-12)
+        q_dot = rng.normal(size=n)
+        J_dot = ours.pose_jacobian_derivative(q, q_dot, *args[1:])
+        np.testing.assert_allclose(J_dot, wheel.pose_jacobian_derivative(q, q_dot, *args[1:]), atol=1e-12)
+        h = 1e-6                                                  # and it is the derivative along q_dot
+        difference = (ours.pose_jacobian(q + h * q_dot, *args[1:]) - ours.pose_jacobian(q - h * q_dot, *args[1:])) / (2 * h)
+        np.testing.assert_allclose(J_dot, difference, atol=1e-6 * max(1.0, np.abs(J_dot).max()))
     # the controllers see the frames too
     reference_t = vec4(DQ(rng.uniform(-2, 2, 3)))
     c, wc = DQ_ClassicQPController(ours, s := DQ_QuadprogSolver()), WheelQP(wheel, ws := WheelSolver())
@@ -508,9 +514,9 @@ def test_qp_control_run_bad_input(kwargs, match):
 
 def test_missing_names_say_what_dqlesson_has():
     robot = planar_robot_dh([1.0])
-    with pytest.raises(AttributeError, match="pose_jacobian_derivative is DQ Robotics' but not in dqlesson's subset "
+    with pytest.raises(AttributeError, match="set_lower_q_limit is DQ Robotics' but not in dqlesson's subset "
                                              r".*set_effector.*the dqrobotics wheel has it"):
-        robot.pose_jacobian_derivative
+        robot.set_lower_q_limit
     with pytest.raises(AttributeError, match="no attribute 'fkn' .DQ Robotics has no such name either"):
         robot.fkn
     controller = DQ_ClassicQPController(robot, DQ_QuadprogSolver())
