@@ -532,3 +532,10 @@ def test_star_import_gives_the_lesson8_names():
     exec("from dqlesson.robotics import *", namespace)
     assert {"DQ_ClassicQPController", "DQ_QuadprogSolver", "DQ_Kinematics", "DQ_Geometry", "ControlObjective",
             "DQ_SerialManipulatorDH", "translation", "rotation", "Ad", "cross", "vec4"} <= set(namespace)
+
+
+def test_without_quadprog_only_the_solve_fails(monkeypatch):
+    """quadprog is imported when a problem is solved (the JupyterLite site has none): the message says what to do."""
+    monkeypatch.setitem(sys.modules, "quadprog", None)
+    with pytest.raises(ImportError, match="pip install quadprog"):
+        DQ_QuadprogSolver().solve_quadratic_program(np.eye(2), np.zeros(2), None, None, None, None)
