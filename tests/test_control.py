@@ -690,15 +690,21 @@ def test_a_2dof_target_beyond_reach_warns_on_its_own_limit(eta, warns):
 
 @pytest.mark.parametrize("kinematics", ["auto", "methods"])
 def test_a_diverging_run_emits_no_numpy_warning(kinematics):
-    """A gain so large that the first command overflows (numpy's matmul would warn on the methods path): the
-    run ends with speeds that are not finite, and the only warning is the StabilityWarning."""
+    """A first command that overflows on any CPU (numpy's matmul would warn on the methods path): the run
+    ends with speeds that are not finite, and the only warning is the StabilityWarning.
+
+    At θ = (0.3, 1e-9) the arm is stretched to within 1e-9 rad of its singularity (det J = sin θ₂), so
+    J⁺t̃ toward (0, 2.5, 0) is about 1e9 rad per m of gain, and with η = 1e307 the exact first speed is
+    (1.26e316, −2.52e316) rad/s: 1e8 times the largest float, whatever the order in which a BLAS or a CPU
+    sums the product (a speed near 1e308, as with a posture far from the singularity, stays finite on
+    some CPUs)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         warnings.simplefilter("ignore", StabilityWarning)
-        run = closed_loop_position_control(HOMEWORK_ROBOT, (0.3, 0.2), (0.0, 2.5, 0.0), eta=1e307, tau=1.0,
+        run = closed_loop_position_control(HOMEWORK_ROBOT, (0.3, 1e-9), (0.0, 2.5, 0.0), eta=1e307, tau=1.0,
                                            max_iterations=50, kinematics=kinematics)
         assert closed_loop_outcome(HOMEWORK_ROBOT, run).blew_up
-    assert not np.isfinite(run.theta_dot).all()
+    assert not np.isfinite(run.theta_dot[0]).any()
 
 
 def test_out_of_reach_is_decided_once_with_one_tolerance():
