@@ -188,6 +188,34 @@ def faulty_robot():
     return _FaultyRobot
 
 
+#: What starts a Jupyter kernel, a Jupyter server, a browser or a sandbox, or builds an environment (a venv,
+#: the JupyterLite site): marked ``integration``, so that ``pytest -m "not integration"`` runs the rest alone.
+#: A folder ("notebooks/": every notebook under nbval), a whole file, or one test of a file ("file::name",
+#: every parametrization of it).
+INTEGRATION = (
+    "notebooks/", "tests/browser/", "tests/test_grade.py", "tests/test_grade_attacks.py", "tests/test_nbgrader.py",
+    "tests/test_homework_notebook.py", "tests/test_jupyterlite.py", "tests/test_binder.py",
+    "tests/test_grade_homework.py::test_a_homework_plugs_in_end_to_end_in_the_sandbox",
+    "tests/test_part2_notebooks.py::test_a_student_works_the_homework_in_the_exercise_notebook",
+    "tests/test_part3_notebooks.py::test_the_exercise_worked_from_the_solution_earns_every_point",
+    "tests/test_part3_notebooks.py::test_the_unworked_exercise_earns_nothing_and_says_why",
+    "tests/test_part3_notebooks.py::test_the_lessons_exercises_answered_in_the_notebook_pass",
+    "tests/test_part3_homework.py::test_grader_records_in_the_kernel_and_judges_outside",
+    "tests/test_widgets_memory.py::test_re_executing_the_cell_in_a_real_kernel",
+)
+
+
+def _integration(nodeid):
+    """The entry of INTEGRATION that covers the test ``nodeid``, or None."""
+    path, _, name = nodeid.partition("::")
+    name = name.split("[")[0]
+    for entry in INTEGRATION:
+        file, _, test = entry.partition("::")
+        if (path.startswith(file) if file.endswith("/") else path == file) and test in ("", name):
+            return entry
+    return None
+
+
 #: The files that take longest, longest first (measured with ``--durations``): handed to the two
 #: xdist workers first, alternately, so that neither ends the run with a long file of its own.
 SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/browser/test_lesson_browser.py",
@@ -199,7 +227,19 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               "tests/test_part3_notebooks.py", "tests/test_part2_notebooks.py")
 
 
+@pytest.hookimpl(tryfirst=True)  # before -m and -k deselect: an entry naming no collected test is stale
 def pytest_collection_modifyitems(config, items):
-    """Slow files first (a stable sort: the order inside each file, which nbval needs, stays)."""
+    """Mark the tests INTEGRATION names; slow files first (a stable sort: the order inside each file,
+    which nbval needs, stays)."""
+    used = set()
+    for item in items:
+        entry = _integration(item.nodeid)
+        if entry is not None:
+            item.add_marker(pytest.mark.integration)
+            used.add(entry)
+    collected = {item.nodeid.split("::")[0] for item in items}
+    stale = [entry for entry in INTEGRATION if "::" in entry and entry.split("::")[0] in collected and entry not in used]
+    if stale:
+        raise pytest.UsageError(f"tests/conftest.py: INTEGRATION names tests that do not exist: {stale}")
     rank = {path: i for i, path in enumerate(SLOW_FIRST)}
     items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(SLOW_FIRST)))

@@ -33,7 +33,32 @@ import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
-DEFAULT_TIMEOUT = 60.0  # seconds; no single wait in this harness is longer
+DEFAULT_TIMEOUT = 60.0  # seconds on a quiet machine; no single wait in this harness is longer (before `patience`)
+#: Seconds on a quiet machine for a notebook to open with an idle kernel (a kernel was seen to take 47 s to
+#: start at load 25 on two cores).
+KERNEL_TIMEOUT = 120.0
+#: The most by which `patience` stretches a wait: a hang still ends, after at most this many times its bound.
+MAX_PATIENCE = 10.0
+
+
+def patience() -> float:
+    """How many times a wait's bound is stretched on this machine now: the load average of the last
+    minute per core this process may use, at least 1 and at most MAX_PATIENCE.
+
+    The bounds in this harness only end hangs, they never measure speed: a loaded machine (a CI
+    runner, a JupyterHub node, other tests beside these) gets proportionally longer, so a correct
+    page never fails for being slow, while a hang still fails with a readable message."""
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # no load average on this platform
+        return 1.0
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return min(MAX_PATIENCE, max(1.0, load / max(1, cores)))
+
+
+def bound(seconds: float) -> float:
+    """The bound in seconds for a wait of `seconds` on a quiet machine: `seconds` × `patience()`."""
+    return seconds * patience()
 
 CHROMIUM_ARGS = [
     "--no-sandbox",
@@ -284,7 +309,8 @@ def start_server(
             stderr=subprocess.STDOUT, start_new_session=True,
         )  # fmt: skip
         server = Server(kind, port, token, Path(root_dir), base, proc, log_path, log_file)
-        deadline = time.monotonic() + timeout
+        limit = bound(timeout)
+        deadline = time.monotonic() + limit
         while time.monotonic() < deadline and proc.poll() is None:
             if _is_up(server):
                 return server
@@ -294,7 +320,7 @@ def start_server(
         port_taken = "already in use" in server.log_tail(200).lower()
         if not alive and port_taken and attempt < attempts:
             continue  # lost the race for the port: try another one
-        why = f"did not answer within {timeout:.0f} s" if alive else f"exited ({proc.returncode})"
+        why = f"did not answer within {limit:.0f} s" if alive else f"exited ({proc.returncode})"
         raise RuntimeError(
             f"{kind} server on port {port} {why}. Log tail ({log_path}):\n{server.log_tail()}"
         )
@@ -360,7 +386,8 @@ def _watch_kernel(page, server: Server) -> None:
 
 
 def _ms(seconds: float) -> float:
-    return seconds * 1000
+    """Playwright's milliseconds for a wait of `seconds` on a quiet machine (stretched by `patience`)."""
+    return bound(seconds) * 1000
 
 
 _JS_KERNEL_IDLE = """(path) => {
@@ -397,17 +424,17 @@ def _open_app_notebook(page, server: Server, url: str, path: str, timeout: float
         page.wait_for_function(_JS_KERNEL_IDLE, arg=path, timeout=_ms(timeout), polling=200)
     except PWTimeout:
         raise AssertionError(
-            f"{path} did not open with an idle kernel within {timeout:.0f} s; state: "
+            f"{path} did not open with an idle kernel within {bound(timeout):.0f} s; state: "
             f"{_app_state(page)}\nserver log tail:\n{server.log_tail()}"
         ) from None
 
 
-def open_lab_notebook(page, server: Server, path: str, timeout: float = DEFAULT_TIMEOUT) -> None:
+def open_lab_notebook(page, server: Server, path: str, timeout: float = KERNEL_TIMEOUT) -> None:
     """Open `path` (relative to the server's root) in JupyterLab, wait for an idle kernel."""
     _open_app_notebook(page, server, server.url_for(f"lab/tree/{path}", "reset"), path, timeout)
 
 
-def open_notebook7(page, server: Server, path: str, timeout: float = DEFAULT_TIMEOUT) -> None:
+def open_notebook7(page, server: Server, path: str, timeout: float = KERNEL_TIMEOUT) -> None:
     """Open `path` in Notebook 7 (/notebooks/...), wait for an idle kernel."""
     _open_app_notebook(page, server, server.url_for(f"notebooks/{path}"), path, timeout)
 
@@ -437,9 +464,9 @@ def open_voila(page, server: Server, timeout: float = 150.0) -> None:
             cells.wait_for(state="visible", timeout=_ms(wait))
             return
         except PWTimeout:
-            print(f"\nVoilà showed no cell within {wait:.0f} s; server log tail:\n{server.log_tail(10)}")
-    raise AssertionError(f"Voilà showed no cell within {VOILA_HANG:.0f} s, nor after a reload within "
-                         f"{timeout:.0f} s; server log tail:\n{server.log_tail()}")
+            print(f"\nVoilà showed no cell within {bound(wait):.0f} s; server log tail:\n{server.log_tail(10)}")
+    raise AssertionError(f"Voilà showed no cell within {bound(VOILA_HANG):.0f} s, nor after a reload within "
+                         f"{bound(timeout):.0f} s; server log tail:\n{server.log_tail()}")
 
 
 _JS_MAX_COUNT = """() => {
@@ -505,7 +532,7 @@ def run_all_cells(page, timeout: float = DEFAULT_TIMEOUT, allow_errors: bool = F
         handle = page.wait_for_function(_JS_RUN_DONE, arg=before, timeout=_ms(timeout), polling=200)
     except PWTimeout:
         raise AssertionError(
-            f"run-all did not finish within {timeout:.0f} s; state: {_app_state(page)}"
+            f"run-all did not finish within {bound(timeout):.0f} s; state: {_app_state(page)}"
         ) from None
     result = handle.json_value()
     if result["errors"] and not allow_errors:
@@ -590,13 +617,14 @@ def wait_for_img_change(locator, old_src: str, timeout: float = DEFAULT_TIMEOUT)
 
     Tolerates the image being briefly absent or doubled (clear_output(wait=True) swaps the output).
     """
-    deadline = time.monotonic() + timeout
+    limit = bound(timeout)
+    deadline = time.monotonic() + limit
     while True:
         sources = locator.evaluate_all("els => els.map(e => e.getAttribute('src'))")
         if sources and all(src and src != old_src for src in sources):
             return sources[-1]
         if time.monotonic() > deadline:
-            raise AssertionError(f"image src did not change within {timeout:.0f} s ({str(old_src)[:60]}…)")
+            raise AssertionError(f"image src did not change within {limit:.0f} s ({str(old_src)[:60]}…)")
         time.sleep(0.1)
 
 
@@ -738,9 +766,9 @@ def screenshot(page, tmp_path: Path, name: str, show=None) -> Path:
 
 
 __all__ = [
-    "CHROMIUM_ARGS", "DEFAULT_TIMEOUT", "Server", "assert_no_error_outputs", "browser_problem",
-    "browser_required", "chromium_path", "clear_all_outputs", "click_button", "click_to_image_ms", "free_port",
-    "kernel_tracebacks", "open_lab_notebook", "open_notebook7", "open_voila", "rapid_clicks", "run_all_cells",
+    "CHROMIUM_ARGS", "DEFAULT_TIMEOUT", "KERNEL_TIMEOUT", "MAX_PATIENCE", "Server", "assert_no_error_outputs", "browser_problem",
+    "bound", "browser_required", "chromium_path", "clear_all_outputs", "click_button", "click_to_image_ms", "free_port",
+    "kernel_tracebacks", "open_lab_notebook", "open_notebook7", "open_voila", "patience", "rapid_clicks", "run_all_cells",
     "screenshot", "set_slider", "slider", "slider_to_image_ms", "start_server", "wait_for_img",
     "wait_for_img_change", "wait_for_kernel_idle", "watch_page",
 ]  # fmt: skip

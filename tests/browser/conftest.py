@@ -140,7 +140,7 @@ def page(browser, request, tmp_path):
     """A fresh page (own context) whose console errors and page errors are recorded for
     assert_no_error_outputs. On failure a screenshot lands in tmp_path/failure.png."""
     context = browser.new_context(viewport={"width": 1280, "height": 900})
-    context.set_default_timeout(bh.DEFAULT_TIMEOUT * 1000)  # every wait: a loaded machine meets it
+    context.set_default_timeout(bh.bound(bh.DEFAULT_TIMEOUT) * 1000)  # every wait, stretched on a loaded machine
     offline = bh.offline_routes(context)
     pg = context.new_page()
     bh.watch_page(pg)

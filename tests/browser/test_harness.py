@@ -14,6 +14,7 @@ import pytest
 from browser_harness import (
     DEFAULT_TIMEOUT,
     assert_no_error_outputs,
+    bound,
     click_button,
     kernel_tracebacks,
     open_lab_notebook,
@@ -182,7 +183,7 @@ def test_harness_reports_errors(demo_lab, page):
     assert "KeyError" not in str(failure.value)
 
     click_button(page, "Divide by zero")  # JupyterLab swallows this one (log console only)
-    deadline = time.monotonic() + DEFAULT_TIMEOUT  # the kernel writes it to its log file
+    deadline = time.monotonic() + bound(DEFAULT_TIMEOUT)  # the kernel writes it to its log file
     while not any("ZeroDivisionError" in t for t in kernel_tracebacks(page)):
         assert time.monotonic() < deadline, "the click's traceback was not recorded"
         time.sleep(0.1)

@@ -34,16 +34,16 @@ RUNTIME_STATE = "() => document.documentElement.dataset.dqlessonRuntime"
 
 
 def test_lite_site_lists_the_notebooks(page, lite_url, tmp_path):
-    page.goto(f"{lite_url}/lab/index.html", timeout=60_000)
+    page.goto(f"{lite_url}/lab/index.html", timeout=bh.bound(60) * 1000)
     listing = page.locator(".jp-DirListing-content")
     for name in ("01_robot_control_basics.ipynb", "02_homework.ipynb", "03_explorations.ipynb", "solutions"):
-        listing.get_by_text(name, exact=True).wait_for(timeout=60_000)
-    page.locator(".jp-LauncherCard", has_text="Python (Pyodide)").first.wait_for(timeout=60_000)
+        listing.get_by_text(name, exact=True).wait_for(timeout=bh.bound(60) * 1000)
+    page.locator(".jp-LauncherCard", has_text="Python (Pyodide)").first.wait_for(timeout=bh.bound(60) * 1000)
     bh.screenshot(page, tmp_path, "jupyterlite-lab")
     listing.get_by_text("solutions", exact=True).dblclick()
-    listing.get_by_text("02_homework_solution.ipynb", exact=True).wait_for(timeout=30_000)
+    listing.get_by_text("02_homework_solution.ipynb", exact=True).wait_for(timeout=bh.bound(30) * 1000)
     # the runtime answered (here by the test's stand-in for the internet): no banner
-    assert page.wait_for_function(RUNTIME_STATE, timeout=60_000).json_value() == "reachable"
+    assert page.wait_for_function(RUNTIME_STATE, timeout=bh.bound(60) * 1000).json_value() == "reachable"
     assert page.locator("#dqlesson-runtime-banner").count() == 0
     assert any(PYODIDE.match(url) for url in page.dq_offline)
     bh.assert_no_error_outputs(page)
@@ -51,13 +51,13 @@ def test_lite_site_lists_the_notebooks(page, lite_url, tmp_path):
 
 def test_lite_page_says_when_it_cannot_fetch_its_python_runtime(page, lite_url, tmp_path):
     page.route(PYODIDE, lambda route: route.abort("internetdisconnected"))  # a browser with no internet
-    page.goto(f"{lite_url}/notebooks/index.html?path=01_robot_control_basics.ipynb", timeout=60_000)
+    page.goto(f"{lite_url}/notebooks/index.html?path=01_robot_control_basics.ipynb", timeout=bh.bound(60) * 1000)
     banner = page.locator("#dqlesson-runtime-banner")
-    banner.wait_for(state="visible", timeout=60_000)
+    banner.wait_for(state="visible", timeout=bh.bound(60) * 1000)
     assert page.evaluate(RUNTIME_STATE) == "unreachable"
     text = banner.inner_text()
     assert text.startswith("This page needs internet to load its Python runtime (Pyodide from https://"), text
     assert "no notebook cell can run here" in text
-    page.locator(".jp-Notebook").first.wait_for(timeout=60_000)  # the notebook opens below it
+    page.locator(".jp-Notebook").first.wait_for(timeout=bh.bound(60) * 1000)  # the notebook opens below it
     assert banner.is_visible()
     bh.screenshot(page, tmp_path, "jupyterlite-no-runtime")
