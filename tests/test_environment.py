@@ -82,3 +82,17 @@ def test_readme_and_binder_say_that_version():
     assert stated and set(stated) == {f"{major}.{minor}"}, stated
     runtime = (REPO / "binder" / "runtime.txt").read_text().strip()
     assert tuple(map(int, runtime.removeprefix("python-").split("."))) >= (major, minor), runtime
+
+
+def readme_test_command():
+    """The one line of the code block under the README's "Set up and run all tests" heading."""
+    section = (REPO / "README.md").read_text().split("\n## Set up and run all tests\n", 1)[1]
+    block = section.split("```\n", 2)[1]
+    return block.splitlines()
+
+
+def test_ci_runs_the_readmes_test_command_character_for_character():
+    (command,) = readme_test_command()
+    lines = (REPO / ".ci" / "run").read_text().splitlines()
+    assert lines.count(command) == 1, f".ci/run does not run the README's test command {command!r} once"
+    assert command.endswith("-m pytest"), command   # the configuration in pyproject.toml, nothing added
