@@ -76,19 +76,31 @@ def jupyter_server(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def _lab_session(jupyter_server):
-    return jupyter_server("lab", REPO_ROOT)
+def served_root(tmp_path_factory):
+    """The folder the session's JupyterLab and Notebook 7 serve: a link to each entry of the
+    repository's root (so "notebooks/x.ipynb" is the course's own file) beside real folders in which
+    a test may write notebooks of its own (e.g. "demo/"), so that it needs no server of its own."""
+    root = tmp_path_factory.mktemp("served")
+    for entry in REPO_ROOT.iterdir():
+        if entry.name not in (".git", ".venv"):
+            (root / entry.name).symlink_to(entry)
+    return root
 
 
 @pytest.fixture(scope="session")
-def _notebook7_session(jupyter_server):
-    return jupyter_server("notebook", REPO_ROOT)
+def _lab_session(jupyter_server, served_root):
+    return jupyter_server("lab", served_root)
+
+
+@pytest.fixture(scope="session")
+def _notebook7_session(jupyter_server, served_root):
+    return jupyter_server("notebook", served_root)
 
 
 @pytest.fixture
 def lab_server(_lab_session):
-    """JupyterLab serving the repository root (open "notebooks/x.ipynb"); kernels are shut
-    down after each test, the server is shared by the session."""
+    """JupyterLab serving the repository root (open "notebooks/x.ipynb"; see served_root); kernels are
+    shut down after each test, the server is shared by the session (one per xdist worker)."""
     yield _lab_session
     _lab_session.shutdown_kernels()
 

@@ -89,24 +89,18 @@ def write_notebook(path, cells):
 
 
 @pytest.fixture(scope="module")
-def demo_root(tmp_path_factory):
-    root = tmp_path_factory.mktemp("demo_root")
-    (root / "demo").mkdir()
-    write_notebook(root / "demo" / "widget_demo.ipynb", [DEMO_CELL])
-    write_notebook(root / "demo" / "broken_demo.ipynb", BROKEN_CELLS)
-    write_notebook(root / "demo" / "voila_hide_demo.ipynb", VOILA_HIDE_CELLS)
-    return root
-
-
-@pytest.fixture(scope="module")
-def _demo_lab_server(jupyter_server, demo_root):
-    return jupyter_server("lab", demo_root)  # JupyterLab over the temp root, for this module
+def demo_root(served_root):
+    """The session servers' root, its folder demo/ holding the demo notebooks (no server of its own)."""
+    (served_root / "demo").mkdir(exist_ok=True)
+    write_notebook(served_root / "demo" / "widget_demo.ipynb", [DEMO_CELL])
+    write_notebook(served_root / "demo" / "broken_demo.ipynb", BROKEN_CELLS)
+    write_notebook(served_root / "demo" / "voila_demo.ipynb", [*VOILA_HIDE_CELLS, DEMO_CELL])
+    return served_root
 
 
 @pytest.fixture
-def demo_lab(_demo_lab_server):
-    yield _demo_lab_server
-    _demo_lab_server.shutdown_kernels()  # each test starts without kernels
+def demo_lab(lab_server, demo_root):
+    return lab_server  # each test starts without kernels (lab_server shuts them down)
 
 
 def test_lab_server_serves_repository_root(lab_server):
@@ -136,9 +130,14 @@ def test_lab_slider_and_button_redraw(demo_lab, demo_root, page, tmp_path):
     assert nb_file.read_bytes() == saved, "JupyterLab wrote into the notebook (autosave?)"
 
 
-def test_voila_slider_and_button_redraw(voila_server, demo_root, page, tmp_path):
-    server = voila_server(demo_root / "demo" / "widget_demo.ipynb")
+def test_voila_hides_tagged_cells_and_redraws_on_slider_and_button(voila_server, demo_root, page, tmp_path):
+    """One app, two behaviours: the course's Voilà configuration (tools/voila/voila.py, the README's
+    command) neither shows nor runs a cell tagged voila-hide, and runs the others; the widgets redraw."""
+    server = voila_server(demo_root / "demo" / "voila_demo.ipynb")
     open_voila(page, server)
+    page.get_by_text("SHOWN-OUTPUT").wait_for()
+    text = page.locator("body").inner_text()
+    assert "replace None" not in text and "HIDDEN-CODE-OUTPUT" not in text
     img = page.locator(".widget-output img")
     first = wait_for_img(img)
     screenshot(page, tmp_path, "voila-1-loaded")
@@ -151,22 +150,10 @@ def test_voila_slider_and_button_redraw(voila_server, demo_root, page, tmp_path)
     assert_no_error_outputs(page)
 
 
-def test_voila_leaves_out_cells_tagged_voila_hide(voila_server, demo_root, page, tmp_path):
-    """The course's Voilà configuration (tools/voila/voila.py, the README's command): a cell
-    tagged voila-hide is neither shown nor run; the others are."""
-    server = voila_server(demo_root / "demo" / "voila_hide_demo.ipynb")
-    open_voila(page, server)
-    page.get_by_text("SHOWN-OUTPUT").wait_for()
-    text = page.locator("body").inner_text()
-    screenshot(page, tmp_path, "voila-hide")
-    assert "replace None" not in text and "HIDDEN-CODE-OUTPUT" not in text
-
-
-def test_notebook7_opens_runs_and_shows_widget(jupyter_server, demo_root, page, tmp_path):
+def test_notebook7_opens_runs_and_shows_widget(notebook7_server, demo_root, page, tmp_path):
     nb_file = demo_root / "demo" / "widget_demo.ipynb"
     saved = nb_file.read_bytes()
-    server = jupyter_server("notebook", demo_root)
-    open_notebook7(page, server, "demo/widget_demo.ipynb")
+    open_notebook7(page, notebook7_server, "demo/widget_demo.ipynb")
     run_all_cells(page)
     slider(page, "theta1").wait_for(state="visible")
     img = page.locator(".widget-output img")
