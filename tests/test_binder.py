@@ -37,6 +37,9 @@ from .pins import canonical, pins
 
 REPO = Path(__file__).resolve().parents[1]
 INSTALL_TIMEOUT = 600   # seconds, for pip's dry run; measured here: about 5 s
+#: Seconds a helper process may take before it counts as hung: a bound for a hang only, far above the
+#: few seconds each takes here, so that a loaded machine (load 25 on two cores) never meets it.
+HANG = 600
 #: A process as Binder's environment starts it: nothing of this session's PYTHONPATH or virtual env.
 CLEAN_ENV = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
 
@@ -46,7 +49,7 @@ def repository(tmp_path_factory):
     """The repository as Binder clones it: the files git tracks (and new ones not ignored)."""
     copy = tmp_path_factory.mktemp("binder") / "repo"
     files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"], cwd=REPO,
-                           check=True, capture_output=True, text=True, timeout=60).stdout.split("\0")
+                           check=True, capture_output=True, text=True, timeout=HANG).stdout.split("\0")
     for name in filter(None, files):
         source = REPO / name
         if source.is_file():
@@ -58,7 +61,7 @@ def repository(tmp_path_factory):
 @pytest.fixture(scope="module")
 def dockerfile(repository):
     done = subprocess.run([sys.executable, "-m", "repo2docker", "--no-build", "--no-run", "--debug", str(repository)],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=HANG)
     assert done.returncode == 0, done.stderr[-3000:]
     return done.stdout + done.stderr
 
@@ -134,7 +137,7 @@ def test_refusing_a_package_outside_binder_works():
     allowed = binder_distributions()
     assert "hypothesis" not in allowed and {"numpy", "ipykernel", "jupyterlab-widgets", "traitlets"} <= allowed
     done = subprocess.run([sys.executable, "-c", ONLY_BINDERS_PACKAGES + "import hypothesis", ",".join(allowed)],
-                          capture_output=True, text=True, timeout=120, env=CLEAN_ENV)
+                          capture_output=True, text=True, timeout=HANG, env=CLEAN_ENV)
     assert done.returncode != 0 and "No module named 'hypothesis' on Binder" in done.stderr, done.stderr
 
 
@@ -159,7 +162,7 @@ def test_environment_built_like_repo2docker_runs_the_course(dockerfile, reposito
 
     # the editable install puts the repository on the path: here, PYTHONPATH does
     course = subprocess.run([sys.executable, "-c", ONLY_BINDERS_PACKAGES + COURSE, ",".join(binder_distributions())],
-                            cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                            cwd=tmp_path, capture_output=True, text=True, timeout=HANG,
                             env={**CLEAN_ENV, "PYTHONPATH": str(repository), "MPLBACKEND": "Agg"})
     assert course.returncode == 0, course.stderr[-3000:]
     assert course.stdout.split() == [str(repository / "dqlesson" / "__init__.py"), "True", "None", "True"]

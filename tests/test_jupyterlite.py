@@ -21,6 +21,8 @@ from .lite_site import NOTEBOOKS, REPO, built_site
 from .submissions import CONTROLLER, IMPORTS, ROBOT, SWAPPED_FKM
 
 BUNDLED = {"dqlesson", "ipywidgets", "comm", "widgetsnbextension", "jupyterlab-widgets"}
+#: Seconds the helper process may take before it counts as hung (it takes a few here): a bound for a hang only.
+HANG = 600
 #: What Pyodide itself provides of dqlesson's requirements (its package lock).
 IN_PYODIDE = {"numpy", "sympy", "matplotlib"}
 
@@ -101,7 +103,7 @@ def test_dqlesson_works_within_pyodides_limits():
         "right = check_two_dof_planar_robot(TwoDofPlanarRobot), check_position_control(TwoDofPlanarRobot, theta_history)",
         SWAPPED_FKM,
         "print(*right, check_two_dof_planar_robot(TwoDofPlanarRobot))"])
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=REPO)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=HANG, cwd=REPO)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().splitlines()[-1] == "True True False"
     assert "swapped" in done.stdout

@@ -129,6 +129,9 @@ def test_leak_per_re_run_of_a_panels_cell(one_cell, make):
     assert all(p.closed for p in shown[:-1]) and not shown[-1].closed
 
 
+#: Seconds the kernel may take to start or to answer before it counts as hung: a bound for a hang only (a
+#: kernel was seen to take 47 s to start at load 25 on two cores).
+HANG = 600
 KERNEL_CELL = textwrap.dedent("""
     from dqlesson import widgets
     widgets.closed_loop_panel()
@@ -154,7 +157,7 @@ def test_re_executing_the_cell_in_a_real_kernel(tmp_path):
     client = manager.client()
     client.start_channels()
     try:
-        client.wait_for_ready(timeout=60)
+        client.wait_for_ready(timeout=HANG)
 
         def execute(code, cell_id):
             message = client.session.msg("execute_request", {"code": code, "silent": False, "store_history": True,
@@ -163,7 +166,7 @@ def test_re_executing_the_cell_in_a_real_kernel(tmp_path):
             client.shell_channel.send(message)
             out = []
             while True:
-                reply = client.get_iopub_msg(timeout=60)
+                reply = client.get_iopub_msg(timeout=HANG)
                 if reply["parent_header"].get("msg_id") != message["header"]["msg_id"]:
                     continue
                 if reply["msg_type"] == "stream":
