@@ -251,7 +251,7 @@ def test_unit_only_operations_reject_non_unit_with_the_norm():
         with pytest.raises(ValueError, match=r"needs a unit dual quaternion.*norm"):
             f(x)
     with pytest.raises(ValueError, match="pure"):
-        dl.exp(DQ([1, 2]) if False else DQ([1, 2, 3, 4]))
+        dl.exp(DQ([1, 2, 3, 4]))
     with pytest.raises(ValueError, match="non-zero primary"):
         dl.inv(E_)
     with pytest.raises(TypeError, match="must be a DQ"):

@@ -121,9 +121,8 @@ def test_leak_per_re_run_of_a_panels_cell(one_cell, make):
         traced = per_rerun(rerun, lambda: tracemalloc.get_traced_memory()[0], TRACED_RERUNS, warm_up=1)
     finally:
         tracemalloc.stop()
-    print(f"\n{make.__name__}: per re-run {traced / 1024:.1f} KiB traced, {resident / 1024:.1f} KiB resident")
-    assert traced <= LEAK_PER_RERUN
-    assert resident <= RESIDENT_PER_RERUN
+    assert traced <= LEAK_PER_RERUN, f"{make.__name__}: {traced / 1024:.1f} KiB traced per re-run"
+    assert resident <= RESIDENT_PER_RERUN, f"{make.__name__}: {resident / 1024:.1f} KiB resident per re-run"
     assert len(_instances) == widgets_before  # each re-run closed as many widgets as it made
     assert live_figures() == figures_before
     assert all(p.closed for p in shown[:-1]) and not shown[-1].closed
@@ -189,7 +188,5 @@ def test_re_executing_the_cell_in_a_real_kernel(tmp_path):
         client.stop_channels()
         manager.shutdown_kernel(now=True)
     growth = (after["rss"] - before["rss"]) / RERUNS
-    print(f"\nkernel: {after['widgets']} live widgets after {1 + WARM_UP + RERUNS} executions, "
-          f"{growth / 1024:.1f} KiB resident per re-run")
-    assert before["widgets"] > 0 and after["widgets"] == before["widgets"]  # one panel's, alive
-    assert growth <= RESIDENT_PER_RERUN
+    assert before["widgets"] > 0 and after["widgets"] == before["widgets"], (before, after)  # one panel's, alive
+    assert growth <= RESIDENT_PER_RERUN, f"{growth / 1024:.1f} KiB resident per re-run"

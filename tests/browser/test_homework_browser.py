@@ -6,13 +6,10 @@ Screenshots land in the test's tmp_path.
 
 from __future__ import annotations
 
-import statistics
-
 from browser_harness import (
     assert_no_error_outputs,
     clear_all_outputs,
     click_button,
-    click_to_image_ms,
     open_lab_notebook,
     run_all_cells,
     screenshot,
@@ -45,10 +42,9 @@ def test_lab_solution_closed_loop_panel_target_out_of_reach(lab_server, page, tm
     assert "nearest reachable point (0.0000, 2.0000) m" in message.inner_text()
     screenshot(page, tmp_path, "lab-2-solution-panel-out-of-reach", show=closed)
 
-    times = []
-    for eta in (100, 800, 200):  # times printed, not asserted
-        set_slider(closed, "η [1/s]", eta)
-        times.append(click_to_image_ms(closed, "Run controller", error_img))
-    print(f"\nLab (solution): homework closed-loop Run controller → new error plot: median "
-          f"{statistics.median(times):.0f} ms over {len(times)} (min {min(times):.0f}, max {max(times):.0f})")
+    set_slider(closed, "η [1/s]", 800)  # another gain: Run controller draws the run anew
+    closed.get_by_text("press Run controller").wait_for()
+    error_after = wait_for_img(error_img)
+    click_button(closed, "Run controller")
+    wait_for_img_change(error_img, error_after)
     assert_no_error_outputs(page)
