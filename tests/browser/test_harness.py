@@ -185,3 +185,13 @@ def test_harness_reports_errors(demo_lab, page):
     with pytest.raises(AssertionError, match="ZeroDivisionError") as failure:
         assert_no_error_outputs(page, ignore=("KeyError", "ValueError"))
     assert "KeyError" not in str(failure.value)
+
+
+@pytest.mark.parametrize("load, cores, stretch", [(0.3, 2, 1.0), (6.0, 2, 3.0), (25.0, 2, 10.0), (6.0, 8, 1.0)])
+def test_waits_stretch_with_the_load_per_core_and_stay_bounded(monkeypatch, load, cores, stretch):
+    import browser_harness as bh
+
+    monkeypatch.setattr(bh.os, "getloadavg", lambda: (load, 0.0, 0.0))
+    monkeypatch.setattr(bh.os, "sched_getaffinity", lambda pid: set(range(cores)), raising=False)
+    assert bh.patience() == stretch
+    assert bh.bound(60) == 60 * stretch
