@@ -227,18 +227,18 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               "tests/test_part3_notebooks.py", "tests/test_part2_notebooks.py")
 
 
-@pytest.hookimpl(tryfirst=True)  # before -m and -k deselect: an entry naming no collected test is stale
+@pytest.hookimpl(tryfirst=True)  # before -m and -k deselect
 def pytest_collection_modifyitems(config, items):
-    """Mark the tests INTEGRATION names; slow files first (a stable sort: the order inside each file,
-    which nbval needs, stays)."""
-    used = set()
+    """Mark the tests INTEGRATION names (an entry naming a test its module does not define stops the
+    run); slow files first (a stable sort: the order inside each file, which nbval needs, stays)."""
+    modules = {}
     for item in items:
-        entry = _integration(item.nodeid)
-        if entry is not None:
+        if _integration(item.nodeid) is not None:
             item.add_marker(pytest.mark.integration)
-            used.add(entry)
-    collected = {item.nodeid.split("::")[0] for item in items}
-    stale = [entry for entry in INTEGRATION if "::" in entry and entry.split("::")[0] in collected and entry not in used]
+        if getattr(item, "module", None) is not None:
+            modules[item.nodeid.split("::")[0]] = item.module
+    stale = [entry for entry in INTEGRATION if "::" in entry and entry.split("::")[0] in modules
+             and not hasattr(modules[entry.split("::")[0]], entry.split("::")[1])]
     if stale:
         raise pytest.UsageError(f"tests/conftest.py: INTEGRATION names tests that do not exist: {stale}")
     rank = {path: i for i, path in enumerate(SLOW_FIRST)}
