@@ -14,10 +14,17 @@ function, e.g. by a public getter if one comes).
 """
 from __future__ import annotations
 
-__all__ = ["legend_location"]
+__all__ = ["legend_location", "legend_handles"]
 
 
 def legend_location(legend):
     """Where ``legend`` (a :class:`matplotlib.legend.Legend`) is placed: matplotlib's location
     code (0 best, 1 upper right, 2 upper left, ...) or the (x, y) it was given."""
     return legend._loc
+
+
+def legend_handles(legend):
+    """The handles ``legend`` draws beside its texts (``legend_handles``; ``legendHandles`` before
+    matplotlib 3.7)."""
+    handles = getattr(legend, "legend_handles", None)
+    return list(handles if handles is not None else getattr(legend, "legendHandles", []))

@@ -120,10 +120,25 @@ def plot_u(time, u, ax=None, *, percentage=10.0, ylim=None):
     (ax,) = new_axes(ax, figsize=(5.5, 3.6))
     u = np.asarray(u, dtype=float)
     k = plot_u_samples(len(time), percentage)
-    for j in range(u.shape[1]):
-        ax.plot(time[:k], u[:k, j], "o-" if k < 30 else "-", ms=3, lw=1.2, label=f"$u_{j + 1}$")
-    ax.set(xlabel="time [s]", ylabel="joint velocity [rad/s]", ylim=ylim,
+    for j in range(u.shape[1]):  # joint j in colour Cj at every redraw: the legend's palette
+        ax.plot(time[:k], u[:k, j], "o-" if k < 30 else "-", color=f"C{j % 10}", ms=3, lw=1.2,
+                label=f"$u_{j + 1}$")
+    if ylim is None:  # the limits of the data shown (not of an earlier run drawn on these axes)
+        ylim = _padded(u[:k])
+    ax.set(xlabel="time [s]", ylabel="joint velocity [rad/s]", ylim=ylim, xlim=_padded(time[:k], 0.02),
            title=f"joint velocities, first {percentage:g} % ({k} samples)")
     grid(ax)
-    ax.legend(ncol=2, loc="best")
+    # beside the plot, not on the curves: "best" would move it from redraw to redraw
+    ax.legend(ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return ax
+
+
+def _padded(values, margin=0.05):
+    """(low, high) around the finite ``values`` with ``margin`` of their span each side (±1 for none)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return (-1.0, 1.0)
+    low, high = float(values.min()), float(values.max())
+    pad = margin * (high - low) if high > low else max(abs(high), 1.0) * margin
+    return (low - pad, high + pad)

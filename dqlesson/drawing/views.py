@@ -51,7 +51,7 @@ import os
 
 import numpy as np
 
-from ._compat import legend_location
+from ._compat import legend_handles, legend_location
 
 __all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid", "set_scale", "get_scale", "panel_dpi",
            "min_text_pixels", "readable"]
@@ -186,10 +186,12 @@ def _still(parent):
 
 
 def _legend(legend):
-    """A legend as far as its picture goes: its texts and where it is anchored."""
+    """A legend as far as its picture goes: its texts, its handles' colours and where it is anchored."""
     if legend is None:
         return None
-    return (tuple(t.get_text() for t in legend.get_texts()), legend_location(legend), str(legend.get_bbox_to_anchor()))
+    colours = tuple(str(getattr(handle, "get_color", lambda: None)()) for handle in legend_handles(legend))
+    return (tuple(t.get_text() for t in legend.get_texts()), colours, legend_location(legend),
+            str(legend.get_bbox_to_anchor()))
 
 
 class FigureView:

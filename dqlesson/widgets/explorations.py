@@ -10,6 +10,7 @@ without a kernel), but **Run controller** computes with :mod:`dqlesson.explorati
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -98,11 +99,23 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_L
 FINAL_POINT_ROWS = 20
 
 
-def _final_point_map(distance):
+@functools.lru_cache(maxsize=64)
+def _final_point_rows(distance, first):
+    """The map's target directions ANGLES[first : first + FINAL_POINT_ROWS] for |t_d| = ``distance``
+    (the last few kept: a distance run before costs nothing)."""
+    return explorations.final_point_map(ANGLES, ANGLES[first:first + FINAL_POINT_ROWS], distance=distance)
+
+
+def _final_point_map(distance, progress=None):
     """:func:`dqlesson.explorations.final_point_map` over ANGLES × ANGLES, computed a few target
-    directions at a time (any |t_d| of the slider fits the memory limit), as one map."""
-    parts = [explorations.final_point_map(ANGLES, ANGLES[i:i + FINAL_POINT_ROWS], distance=distance)
-             for i in range(0, len(ANGLES), FINAL_POINT_ROWS)]
+    directions at a time (any |t_d| of the slider fits the memory limit), as one map.
+    ``progress(fraction, text)`` hears after each part."""
+    starts = range(0, len(ANGLES), FINAL_POINT_ROWS)
+    parts = []
+    for n, i in enumerate(starts, 1):
+        parts.append(_final_point_rows(float(distance), i))
+        if progress is not None:
+            progress(n / len(starts), f"{n} of {len(starts)} rows of {len(ANGLES)}×{FINAL_POINT_ROWS} runs")
     return dataclasses.replace(parts[0], phi=ANGLES, **{name: np.concatenate([getattr(p, name) for p in parts])
                                                         for name in ("offset", "iterations", "converged")})
 
@@ -115,8 +128,8 @@ def final_point_panel():
     """
     sliders = {"distance": slider(FINAL_POINT_DISTANCE, "target |t_d| [m]", continuous=False)}
 
-    def compute(values):
-        final_map = _final_point_map(values["distance"])
+    def compute(values, progress):
+        final_map = _final_point_map(values["distance"], progress)
         half_width = explorations.stuck_half_width(final_map.distance)
         return Readout([f"{np.count_nonzero(final_map.stuck)} of {final_map.stuck.size} runs stopped at the "
                         f"farthest point; the band of such starts is ±{half_width:.2g} rad wide"], result=final_map)

@@ -81,9 +81,19 @@ def _joint_sliders(robot, spec, values, *, name="theta", symbol="θ", unit="rad"
             for i, v in enumerate(values, start=1)}
 
 
-def _legend_below(ax, **kwargs):
-    """The legend of a robot figure below its axes: it never covers the robot or its arrows."""
-    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False, **kwargs)
+def _legend_below(ax, below=0.14, **kwargs):
+    """The legend of a robot figure below its axes (``below`` axes heights under them, clear of
+    the x label): it never covers the robot or its arrows."""
+    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -below), frameon=False, **kwargs)
+
+
+#: How the v_z mark at the tip reads: out of the page (⊙) for v_z > 0, into it (⊗) for v_z < 0.
+OUT_OF_PAGE, INTO_PAGE = r"$\odot$", r"$\otimes$"
+
+
+def _vz_size(vz):
+    """The v_z mark's size [pt]: 0 for v_z = 0, growing with |v_z| (24 pt at 1 m/s)."""
+    return 24.0 * min(abs(float(vz)), 2.0)
 
 
 def _vector_sliders(prefix, specs, values, unit, continuous=True):
@@ -257,20 +267,23 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     limits = IDKM_ZOOM * float(robot.reach) if limits is None else limits
     sliders = _joint_sliders(robot, theta_slider, theta)
     sliders.update(_vector_sliders("v", velocity_sliders, velocity, "m/s"))
-    view = drawing.FigureView(figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 0.9))
+    view = drawing.FigureView(figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 1.3))
     start = _joints(_values(sliders), robot)
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="What J⁺ makes of a requested v")
     zero = np.zeros(3)
     arrows = {
         "v": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REQUESTED,
-                                         label="requested v (xy part; v$_z$ ⊥ the plane: not drawn)"),
+                                         label="requested v (its xy part)"),
         "realised": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REALISED,
                                                 label="realised J J⁺ v"),
         "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED,
                                                  label="discarded (I − J J⁺) v", ls="--"),
     }
-    _legend_below(view.ax)  # it says that v_z, perpendicular to the drawing, is not drawn
-    view.animate(*artist.artists, *arrows.values())
+    # v_z, perpendicular to the drawing: a mark at the tip, ⊙ out of the page or ⊗ into it, sized by |v_z|
+    vz_mark, = view.ax.plot([np.nan], [np.nan], linestyle="none", marker=OUT_OF_PAGE, color=drawing.REQUESTED,
+                            markersize=12, label="requested v$_z$: ⊙ out of, ⊗ into the page")
+    _legend_below(view.ax, below=0.2)
+    view.animate(*artist.artists, *arrows.values(), vz_mark)
 
     def compute(values):
         theta_ = _joints(values, robot)
@@ -293,6 +306,11 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
         drawing.move_arrow(arrows["realised"], state["position"], state["realised"])
         # the discarded part starts where the realised one ends: together they make v
         drawing.move_arrow(arrows["discarded"], state["position"] + state["realised"], state["discarded"])
+        vz = state["v"][2]
+        vz_mark.set_data([state["position"][0]], [state["position"][1]])
+        vz_mark.set_marker(OUT_OF_PAGE if vz >= 0 else INTO_PAGE)
+        vz_mark.set_markersize(_vz_size(vz))
+        vz_mark.set_visible(vz != 0)
 
     return Panel("idkm", "Inverse differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 

@@ -56,18 +56,55 @@ from ..argcheck import check_real
 
 __all__ = ["Panel", "Readout", "slider", "RunButton"]
 
-#: Width of the sliders' labels and of a slider with its label.
-LABEL_WIDTH, SLIDER_WIDTH = "110px", "440px"
-#: Width of the frame slider, which shares a row with Run controller, ▶ and its label.
-FRAME_WIDTH = "260px"
+#: Width [px at scale 1] of the sliders' labels and of a slider with its label.
+LABEL_PX, SLIDER_PX = 110, 440
+#: Width [px at scale 1] of the frame slider, which shares a row with Run controller, ▶ and its label.
+FRAME_PX = 260
+#: The panels' text [px at scale 1]: JupyterLab's own 14 px (its widgets' default is 13 px).
+TEXT_PX = 14
+
+
+def _px(pixels):
+    """A CSS width of ``pixels`` at scale 1, at the lecture scale (:func:`~dqlesson.drawing.set_scale`)."""
+    return f"{round(pixels * drawing.get_scale())}px"
+
+
+def label_width():
+    """The sliders' label width at the current lecture scale (a CSS length)."""
+    return _px(LABEL_PX)
+
+
+#: The label width at scale 1 (what :func:`label_width` gives then).
+LABEL_WIDTH = f"{LABEL_PX}px"
 #: A panel with more sliders than this sets them in two columns (so that a closed-loop panel
 #: with its figures fits a 768-px-tall projector).
 ONE_COLUMN = 3
 #: The Run button's label, and what it says while a run is going.
 RUN, RUNNING = "Run controller", "Running…"
-#: The panels' one style rule: a message of several lines is set at text spacing, not at the
-#: 28-px height of a widget row (a closed-loop panel then fits a 768-px-tall screen).
-PANEL_CSS = "<style>.dq-panel .widget-html-content { line-height: 1.4; }</style>"
+
+
+def panel_css(scale):
+    """The style of a panel made at lecture ``scale``: a message of several lines set at text
+    spacing, not at the height of a widget row (a closed-loop panel fits a 768-px-tall screen);
+    its text at ``TEXT_PX × scale`` px (the widgets' labels, readouts, buttons and messages all
+    read ``--jp-widgets-font-size``), rows as much taller, and rows of controls and of pictures
+    that wrap rather than clip when the page is narrow (browser zoom).
+
+    >>> "--jp-widgets-font-size: 21px" in panel_css(1.5)
+    True
+    """
+    key = _scale_class(scale)
+    return (f"<style>.dq-panel .widget-html-content {{ line-height: 1.4; }}"
+            f".dq-panel.{key} {{ --jp-widgets-font-size: {TEXT_PX * scale:g}px; font-size: {TEXT_PX * scale:g}px;"
+            f" --jp-widgets-inline-height: {28 * scale:g}px; --jp-widgets-inline-width: {300 * scale:g}px;"
+            f" --jp-widgets-inline-width-short: {150 * scale:g}px; --jp-widgets-slider-handle-size: {16 * scale:g}px;"
+            f" --jp-widgets-readout-width: {64 * scale:g}px; }}"
+            f".dq-panel.{key} .widget-readout {{ min-width: {64 * scale:g}px; overflow: visible; }}"
+            f".dq-panel .dq-wrap {{ flex-wrap: wrap; }}</style>")
+
+
+def _scale_class(scale):
+    return f"dq-scale-{round(100 * scale)}"
 #: The note added to the message when run-only sliders have moved since the last run.
 STALE = ("<i>Settings changed: press <b>Run controller</b> to run the controller with them "
          "(the figures show the last run).</i>")
@@ -89,11 +126,26 @@ def slider(spec, description, value=None, *, log=False, continuous=True):
     if not spec.low <= value <= spec.high:
         raise ValueError(f"{description} = {value!r} is outside its slider's range [{spec.low:g}, {spec.high:g}]")
     common = dict(value=value, step=spec.step, description=description, continuous_update=continuous,
-                  style={"description_width": LABEL_WIDTH}, layout=widgets.Layout(width=SLIDER_WIDTH))
+                  style={"description_width": label_width()}, layout=widgets.Layout(width=_px(SLIDER_PX)))
     if log:
         return widgets.FloatLogSlider(min=math.log10(spec.low), max=math.log10(spec.high), base=10,
                                       readout_format=".3g", **common)
-    return widgets.FloatSlider(min=spec.low, max=spec.high, readout_format=f".{_decimals(spec.step)}f", **common)
+    made = widgets.FloatSlider(min=spec.low, max=spec.high, readout_format=f".{_decimals(spec.step)}f", **common)
+    made.observe(lambda change: _snap(made, spec), names="value")  # first observer: before any run
+    return made
+
+
+def _snap(control, spec):
+    """Put a value typed into the readout (13.88 for a step of 0.1) on the slider's grid (13.9),
+    so that the panel computes with the number it shows."""
+    decimals = _decimals(spec.step) + 2
+    value = control.value
+    if not (isinstance(value, (int, float)) and math.isfinite(value)):
+        return  # refused with its name by Panel.values
+    snapped = round(spec.low + round((value - spec.low) / spec.step) * spec.step, decimals)
+    snapped = min(max(snapped, spec.low), spec.high)
+    if abs(snapped - value) > 1e-9 * max(1.0, abs(value)):
+        control.value = snapped
 
 
 @dataclasses.dataclass(frozen=True)
@@ -201,6 +253,18 @@ def _own(warning):
     return (getattr(warning.category, "__module__", "") or "").split(".")[0] == "dqlesson"
 
 
+def _accepts_progress(compute):
+    """True when ``compute`` takes a second argument (the panel's :meth:`Panel.report_progress`)."""
+    import inspect
+
+    try:
+        parameters = list(inspect.signature(compute).parameters.values())
+    except (TypeError, ValueError):
+        return False
+    positional = [p for p in parameters if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    return len(positional) >= 2 or any(p.kind is p.VAR_POSITIONAL for p in parameters)
+
+
 def _bounds(s):
     """The range of a slider in its own units (a log slider keeps its exponents in min/max)."""
     return (s.base ** s.min, s.base ** s.max) if isinstance(s, widgets.FloatLogSlider) else (s.min, s.max)
@@ -229,6 +293,7 @@ class Panel:
     sliders : dict name -> ipywidgets slider (see :func:`slider`)
     views : list of :class:`~dqlesson.drawing.FigureView`; ``views[0]`` is the main figure
     compute : ``compute(values) -> Readout``, values = :meth:`values`; numbers only, no drawing
+        (``compute(values, progress)`` for a long one: it calls ``progress(fraction, text)``)
     draw : ``draw(readout)``: draws a Readout into the views; no numbers computed
     live : True: every slider change computes and draws (no button); False: the sliders take
         effect on **Run controller**
@@ -236,12 +301,16 @@ class Panel:
         main figure); the message is added below it as text
     animation : a :class:`~dqlesson.drawing.TrajectoryAnimation` whose ``view`` is
         ``views[0]``; each run is shown in it, with Play/frame widgets to scrub through it
+    message_beside : True: the message sits to the right of the pictures (a read-out of
+        matrices beside the arm, so the arm and its sliders share one screen), else above them
 
     The panel computes and draws once on construction; whatever that first run does (an
     error included), the panel shows its controls and its message. Layout: more than
     ``ONE_COLUMN`` sliders go in two columns; Run controller, ▶ and the frame slider share one
-    row; the images sit side by side, each keeping its share of the notebook's width (so a
-    controller panel fits a 768-px-tall screen). Only the package's own warnings reach the
+    row (both rows wrap rather than clip on a narrow page); the images sit side by side at scale
+    1, each keeping its share of the notebook's width (so a controller panel fits a
+    768-px-tall screen), and at their own, larger size at a larger lecture scale (wrapping
+    below each other). The panel's text is ``TEXT_PX`` px times the scale. Only the package's own warnings reach the
     message (a raw numpy "overflow" does not; neither does a warning of another thread or cell).
 
     Attributes
@@ -251,6 +320,8 @@ class Panel:
     figure : the main matplotlib Figure (``views[0].figure``)
     message : ``ipywidgets.HTML``: the last Readout's lines, warnings, or the error
     run_button : the **Run controller** :class:`RunButton` (None for a live panel)
+    progress, progress_label : the bar and text beside it that show how far a run got, shown
+        only while one goes (None for a live panel); see :meth:`report_progress`
     play, frame : ``ipywidgets.Play`` and the frame slider (None without an animation);
         ``frame_label`` says "frame i of n" and which sample it shows (the slider has no readout)
     trajectory, result, state : from the last Readout that was computed and drawn without an
@@ -265,20 +336,24 @@ class Panel:
 
     def __init__(self, name: str, title: str, sliders: dict, views: list, *, compute: Callable[[dict], Readout],
                  draw: Callable[[Readout], None], live: bool = False, static: Callable[[Panel], bytes] | None = None,
-                 animation=None):
+                 animation=None, message_beside: bool = False):
         if animation is not None and (not views or views[0] is not animation.view):
             raise ValueError("the animation's view must be the panel's main view, views[0]")
         self.name, self.title = name, title
         self.sliders, self.views, self.animation = sliders, list(views), animation
         self._compute, self._draw, self._static = compute, draw, static
-        # side by side, each keeps its share of the notebook's width (never wrapped below)
-        widths = [view.figure.get_size_inches()[0] for view in self.views]
-        self.images = [widgets.Image(format="png", layout=widgets.Layout(max_width=f"{100 * w / sum(widths):.2f}%"))
-                       for w in widths]
+        self._beside = message_beside
+        self.scale = drawing.get_scale()
+        self.images = [widgets.Image(format="png", layout=self._image_layout(view)) for view in self.views]
         self.output = self.images[0] if self.images else None
         self.message = widgets.HTML(layout=widgets.Layout(min_height="2em"))
         # no icon: its glyph would become part of the button's accessible name
         self.run_button = None if live else RunButton(description=RUN, button_style="primary")
+        # a run that takes a while shows how far it got (hidden between runs)
+        self.progress = None if live else widgets.FloatProgress(value=0.0, min=0.0, max=1.0, description="",
+                                                                 layout=widgets.Layout(display="none", width="160px"))
+        self.progress_label = None if live else widgets.HTML(layout=widgets.Layout(display="none"))
+        self._reports = _accepts_progress(compute)
         self.play = self.frame = self._link = self.frame_label = self._frame_box = None
         if animation is not None:
             self.play = widgets.Play(min=0, max=0, value=0, interval=60, description="Play")
@@ -286,7 +361,7 @@ class Panel:
             self.frame = widgets.IntSlider(min=0, max=0, value=0, description="frame", continuous_update=True,
                                            readout=False,
                                            style={"description_width": "auto"},
-                                           layout=widgets.Layout(width=FRAME_WIDTH))
+                                           layout=widgets.Layout(width=_px(FRAME_PX)))
             self._link = widgets.jslink((self.play, "value"), (self.frame, "value"))
             self.frame_label = widgets.HTML()  # frame i of n: t = kτ (sample k + 1 of N)
         self.trajectory = self.result = None
@@ -300,11 +375,25 @@ class Panel:
         self._lock = threading.RLock()          # held while the figures are drawn and shown
         self._flags = threading.Lock()          # guards running and _pending
         self._pending = False       # settings changed while a browser-started run was going
-        self._heading = widgets.HTML(f"{PANEL_CSS}<b>{html.escape(self.title)}</b>")
+        self._last_values = None    # the settings of the last run shown, and how often they repeated
+        self._repeats = 0
+        self._heading = widgets.HTML(f"{panel_css(self.scale)}<b>{html.escape(self.title)}</b>")
         self.widget = self._box()
         self._connect(live)
         _register(self)
         self._guard(self.run)
+
+    def _image_layout(self, view):
+        """Each picture at its own size in CSS pixels (the figure's inches × its dpi: larger at a
+        larger lecture scale). At scale 1 the pictures stay side by side, each shrunk to its share
+        of the notebook's width if need be (a controller panel fits a 768-px-tall screen); at a
+        larger scale they keep their size and wrap below each other when the row is full."""
+        widths = [v.figure.get_size_inches()[0] for v in self.views]
+        inches, _ = view.figure.get_size_inches()
+        pixels = f"{round(inches * view.dpi)}px"
+        if self.scale <= 1:
+            return widgets.Layout(width=pixels, max_width=f"{100 * inches / sum(widths):.2f}%", height="auto")
+        return widgets.Layout(width=pixels, max_width="100%", height="auto")
 
     def _box(self):
         controls = [self._heading]
@@ -314,23 +403,38 @@ class Panel:
             half = (len(sliders) + 1) // 2
             self._columns = [widgets.VBox(sliders[:half]), widgets.VBox(sliders[half:])]
             controls.append(widgets.HBox(self._columns))
+            controls[-1].add_class("dq-wrap")  # one column when two do not fit (zoom)
             self._columns.append(controls[-1])
         else:
             controls += sliders
-        actions = [part for part in (self.run_button, self.play, self.frame, self.frame_label) if part is not None]
+        actions = [part for part in (self.run_button, self.progress, self.progress_label, self.play, self.frame,
+                                     self.frame_label) if part is not None]
         if actions:
             self._frame_box = widgets.HBox(actions, layout=widgets.Layout(align_items="center"))
+            self._frame_box.add_class("dq-wrap")
             controls.append(self._frame_box)
-        self._image_box = widgets.HBox(self.images)
-        box = widgets.VBox([*controls, self.message, self._image_box])
+        if self._beside:  # a long read-out (matrices) to the right of the pictures, not above them
+            self.message.layout.flex = "1 1 320px"
+            self.message.layout.margin = "0 0 0 1em"
+            self._image_box = widgets.HBox([*self.images, self.message])
+            parts = [*controls, self._image_box]
+        else:
+            self._image_box = widgets.HBox(self.images)
+            parts = [*controls, self.message, self._image_box]
+        if self.scale > 1 or self._beside:
+            self._image_box.add_class("dq-wrap")
+        box = widgets.VBox(parts)
         box.add_class(f"dq-{self.name}-panel")
         box.add_class("dq-panel")
+        box.add_class(_scale_class(self.scale))
         return box
 
     def _connect(self, live):
         if live:
             for s in self.sliders.values():
-                s.observe(lambda _: self._guard(self.run), names="value")
+                # a value snapped to the grid (see _snap) has run already: skip the unsnapped one
+                s.observe(lambda change: None if change["new"] != change["owner"].value else self._guard(self.run),
+                          names="value")
         else:
             self.run_button.on_click(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run))
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale
@@ -397,8 +501,10 @@ class Panel:
         if self.closed or compute is None:
             return
         start = time.perf_counter()
-        readout = compute(self.values())
+        values = self.values()
+        readout = compute(values, self.report_progress) if self._reports else compute(values)
         computed = time.perf_counter()
+        self.report_progress(1.0, "drawing…")
         if superseded():
             return
         with self._lock:
@@ -413,7 +519,16 @@ class Panel:
                 image.value = picture
             self._shown = readout
             self.trajectory, self.result, self.state = readout.trajectory, readout.result, readout.state
-            self._set_message("<br>".join(readout.lines))
+            lines = list(readout.lines)
+            if self.run_button is not None:
+                if values == self._last_values:  # a click that changes nothing still answers
+                    self._repeats += 1
+                    lines.append(f"<i>Run again with the same settings ({self._repeats + 1} runs): the same "
+                                 "result — move a slider to see another.</i>")
+                else:
+                    self._repeats = 0
+                self._last_values = values
+            self._set_message("<br>".join(lines))
             if self.animation is not None:
                 self._set_frames()
         end = time.perf_counter()
@@ -490,6 +605,22 @@ class Panel:
         if button is not None and not self.closed:
             button.description = RUNNING if busy else RUN
             button.button_style = "warning" if busy else "primary"
+            bar, label = self.progress, self.progress_label
+            if bar is not None:
+                bar.value = 0.0
+                label.value = "computing…" if busy else ""
+                bar.layout.display = label.layout.display = "" if busy else "none"
+
+    def report_progress(self, fraction, text=None):
+        """Show how far a run got: ``fraction`` in [0, 1] on the bar beside Run controller, and
+        ``text`` ("3 of 8 rows of runs") beside it. A computation that takes a second argument gets
+        this method as it (``compute(values, progress)``); a live panel has no bar."""
+        bar, label = self.progress, self.progress_label
+        if bar is None or self.closed:
+            return
+        bar.value = min(max(float(fraction), 0.0), 1.0)
+        if text is not None:
+            label.value = html.escape(text)
 
     def _guard(self, action, *args, message=True):
         """Run a callback; any exception or warning goes to the message, never to the log.
@@ -567,7 +698,8 @@ class Panel:
             return
         self.closed = True
         with self._lock:
-            parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.play, self.frame,
+            parts = [*self.sliders.values(), *self.images, self.message, self.run_button, self.progress,
+                     self.progress_label, self.play, self.frame,
                      self.frame_label, self._link, self._heading, self._frame_box, self._image_box, self.widget,
                      *self._columns]
             for part in parts:
@@ -581,6 +713,7 @@ class Panel:
                 view.close()
             self.sliders, self.views, self.images = {}, [], []
             self.output = self.message = self.run_button = self.play = self.frame = self.frame_label = None
+            self.progress = self.progress_label = None
             self._link = self._heading = self._frame_box = self._image_box = self.widget = None
             self.trajectory = self.result = self._shown = None
             self.state, self._lines = {}, ""

@@ -32,8 +32,16 @@ PLOT_LIMITS = 3.2
 FRAME_LENGTH = 0.5
 #: Frames of a run's animation at the most.
 MAX_FRAMES = 101
-#: The plots' fixed layout (legends change from run to run).
-PLOT_MARGINS = dict(left=0.16, right=0.97, top=0.94, bottom=0.1, hspace=0.35)
+#: The plots' fixed layout (legends change from run to run): room on the right for the u legend
+#: beside the curves, and for the last tick label.
+PLOT_MARGINS = dict(left=0.15, right=0.84, top=0.93, bottom=0.11, hspace=0.38)
+#: Joint speeds above this [rad/s] are called blown up in the message (a real arm's joints turn
+#: at a few rad/s; the lesson's run peaks below 3 rad/s).
+SPEED_LIMIT = 20.0
+#: σ₂/σ₁ of the start's translation Jacobian below this: a start at (or next to) a singular posture.
+SINGULAR_RATIO = 0.05
+#: A final ‖ỹ‖ above this is called not converged.
+CONVERGED = 1e-3
 
 
 def _frame_points(origin, angle, length=FRAME_LENGTH):
@@ -126,7 +134,7 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
         effector.set_data(*_frame_points(readout.state["t"], readout.state["phi"]))
 
     return Panel("dh-fkm", "FKM and Jacobians from the DH table", widgets_, [view], compute=compute, draw=draw,
-                 live=True)
+                 live=True, message_beside=True)
 
 
 def _shown(v):
@@ -140,6 +148,55 @@ def _dq_text(x):
 
 
 # ---------------------------------------------------------------------- the controllers
+def _arm_legend(ax, objective):
+    """The arm figure's legend below it: what each mark is (the target point, the target frame
+    against the end effector's frame, its path); only what this objective draws."""
+    wanted = {"end-effector frame", "end-effector path"}
+    wanted |= {"target"} if objective != "rotation" else set()
+    wanted |= {"target frame"} if objective != "translation" else set()
+    handles = [line for line in ax.get_lines() if line.get_label() in wanted]
+    return ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncols=2, frameon=False,
+                     fontsize="small")
+
+
+def _diagnosis(robot, objective, result, td, gamma, max_u, reach):
+    """Lines saying what went wrong in a run, and what to change (nothing for a good run):
+    an unstable loop, a target out of reach, a singular start, speeds blown up, the long way round."""
+    lines, warn = [], "<span style='color:#a15c00'><b>{}</b> — {}</span>".format
+    if result.gain * result.tau >= 2:
+        lines.append(warn("Unstable loop", f"ητ = {result.gain * result.tau:.3g} ≥ 2: each step overshoots by more "
+                          "than the error itself. Lower η or τ until ητ < 2."))
+    distance = math.hypot(*td)
+    if objective != "rotation" and distance > reach:
+        lines.append(warn("Out of reach", f"|t<sub>d</sub>| = {distance:.2f} m is beyond the arm's reach of "
+                          f"{reach:g} m: the arm stretches out straight toward it — a singular posture, where "
+                          "J<sup>+</sup> asks for huge speeds. Move t_x, t_y inside the circle of radius "
+                          f"{reach:g} m."))
+    q0 = result.q[0]
+    if objective != "rotation":
+        J = np.asarray(robotics.translation_jacobian(robot.pose_jacobian(q0), robot.fkm(q0)), float)
+        sigma = np.linalg.svd(J, compute_uv=False)
+        if sigma[1] < SINGULAR_RATIO * sigma[0]:
+            lines.append(warn("Singular start", f"at q(0) the links are (nearly) aligned: σ₂/σ₁ of J<sub>t</sub> is "
+                              f"{sigma[1] / sigma[0]:.2g}, so the first steps divide by almost zero. Bend an elbow: "
+                              "move q2(0) or q3(0) away from 0 and ±3.14."))
+    if max_u > SPEED_LIMIT:
+        lines.append(warn("Speeds blown up", f"max |u| = {max_u:.3g} rad/s, far beyond the few rad/s a real joint "
+                          "turns at. Look for the cause above (reach, a singular start); else lower η."))
+    turn = float(np.sum(result.q_final) - np.sum(q0))  # planar arm: the effector's angle is Σq
+    if objective != "translation" and abs(turn) > math.pi + 1e-3:
+        lines.append(warn("The long way round", f"the end effector turned {turn:+.2f} rad to reach γ = {gamma:.2f} rad, "
+                          "more than half a turn: a unit quaternion and its negative are the same rotation, and the "
+                          "controller drives the coefficients of r to those of r<sub>d</sub>, not to the nearest of "
+                          "±r<sub>d</sub>. With γ near ±π (±3.14) the start is nearer to −r<sub>d</sub>; choose γ "
+                          "within ±π of the start's angle, or compare the error with both signs."))
+    if not lines and result.error_norm[-1] > CONVERGED:
+        lines.append(f"Not there yet: ‖ỹ‖ = {result.error_norm[-1]:.3g} at T = {result.time[-1] + result.tau:.2f} s. "
+                     "Raise η (keeping ητ < 2) for a faster approach.")
+    return lines
+
+
+
 def _reference(objective, td, gamma):
     """``(task reference, target point or None, target angle or None)`` for the sliders' t_d, γ."""
     r = rotation_z(gamma)
@@ -200,6 +257,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
                                 title=f"{objective.capitalize()} control: arm, path, target")
     goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET, lw=2, label="target frame")
     animation.view.animate(goal)
+    _arm_legend(animation.view.ax, objective)
     plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)
     for ax in plots.axes:       # the axes follow each run: drawn as tiles, the background stays
         plots.tile(ax.xaxis, ax.yaxis)
@@ -223,8 +281,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
                "pose": f"target t_d = ({values['tx']:.2f}, {values['ty']:.2f}) m and γ = {values['gamma']:.2f} rad"}
         lines.append(f"Objective: {objective} — {aim[objective]}. ỹ = y(q) − y_d is the difference of the "
                      f"{'vec8' if objective == 'pose' else 'vec4'} coefficients.")
-        if result.gain * result.tau >= 2:
-            lines.append("ητ ≥ 2: each step overshoots by more than the error itself — the discrete loop is unstable.")
+        lines += _diagnosis(robot, objective, result, (values["tx"], values["ty"]), values["gamma"], max_u, sum(lengths))
         return Readout(lines, state={"final_t": t, "final_phi": phi, "max_u": max_u,
                                      "final_error": float(result.error_norm[-1]), "angle": angle},
                        trajectory=run)
@@ -245,7 +302,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
                 bottom.plot(result.time, result.u[:, j], color=f"C{j}", label=f"u{j + 1}")
             bottom.set_ylabel("u [rad/s]")
             bottom.set_xlabel("time [s]")
-            bottom.legend(loc="upper right", ncol=n)
+            bottom.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside the curves
             for ax in (top, bottom):
                 ax.relim()
                 ax.autoscale_view()

@@ -28,7 +28,7 @@ from ..robotics import (ControlObjective, DQ_PseudoinverseController, planar_rob
                         translation_jacobian)
 from .. import lesson_part3 as part3
 from ..drawing import serial, singular
-from .panel import LABEL_WIDTH, Panel, Readout, slider
+from .panel import Panel, Readout, label_width, slider
 
 __all__ = ["Choice", "condition_choice", "posture_panel", "damping_panel", "plot_u_panel", "one_step",
            "singular_values_over"]
@@ -62,7 +62,9 @@ def condition_choice(value=None):
     value = options[0][1] if value is None else float(value)
     if value not in [theta for _, theta in options]:
         raise ValueError(f"start = {value!r}: it is one of {[round(t, 6) for _, t in options]} (θᵢ(0) in rad)")
-    return Choice(options=options, value=value, description="start", style={"description_width": LABEL_WIDTH})
+    # buttons as wide as their labels: "θᵢ(0) = 0 (singular)" whole, not "θᵢ(0) = 0 (singula…"
+    return Choice(options=options, value=value, description="start",
+                  style={"description_width": label_width(), "button_width": "auto"})
 
 
 def _robot():
