@@ -135,6 +135,10 @@ def readable(figure, size=MIN_FONT_SIZE):
                     axis.set_tick_params(which=which, labelsize=size)
     return figure
 
+#: Where constrained layout may put a view's axes and labels (left, bottom, width, height in figure
+#: fractions): all but a strip on the right, where a time axis's last tick label ("1.0") reaches.
+RIGHT_MARGIN_RECT = (0.0, 0.0, 0.985, 1.0)
+
 #: zlib level of the panels' PNGs: 1 is several times faster than the default 6 and the
 #: files are about 10 % larger (line art compresses well at any level).
 PNG_COMPRESS_LEVEL = 1
@@ -231,6 +235,8 @@ class FigureView:
         self.figure = Figure(figsize=figsize, dpi=self.dpi, layout=None if self.margins else "constrained")
         if self.margins:
             self.figure.subplots_adjust(**self.margins)
+        else:  # a margin on the right: the last tick label of a right-hand plot is not cut at the edge
+            self.figure.get_layout_engine().set(rect=RIGHT_MARGIN_RECT)
         FigureCanvasAgg(self.figure)
         self.axes = list(self.figure.subplots(nrows, ncols, squeeze=False, **subplot_kw).ravel()) if nrows else []
         self._moving = []       # artists moved in place (animate)

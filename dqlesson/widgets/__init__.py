@@ -19,9 +19,11 @@ shown in ``panel.message`` and kept in ``panel.error``. Figures are off-screen m
 figures rendered into ``ipywidgets.Image`` views (no Output widgets, no pyplot state).
 
 **For a lecture**, ``widgets.set_scale(1.5)`` before the panels' cells (or ``DQLESSON_SCALE=1.5``
-in the environment of ``jupyter lab`` or ``voila``) makes every panel's pictures and their text
-half as large again (:func:`~dqlesson.drawing.views.set_scale`); the sliders' text follows the
-browser's zoom (Ctrl +).
+in the environment of ``jupyter lab`` or ``voila``) makes every panel half as large again on
+screen (:func:`~dqlesson.drawing.views.set_scale`): its pictures are shown at their own, larger
+size (wrapping below each other where a row is full), and its sliders, labels, buttons and
+messages grow with them (text of 14 px at scale 1, 21 px at 1.5). Rows of controls wrap
+rather than clip at a high browser zoom.
 """
 from .explorations import final_point_panel, gain_sampling_panel, redundancy_panel, singularity_panel
 from .lesson import (closed_loop_panel, closed_loop_report, dkm_panel, fkm_panel, idkm_panel, ikm_panel,

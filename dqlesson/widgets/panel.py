@@ -54,7 +54,7 @@ from .. import drawing
 from . import _compat
 from ..argcheck import check_real
 
-__all__ = ["Panel", "Readout", "slider", "RunButton"]
+__all__ = ["Panel", "Readout", "slider", "RunButton", "note"]
 
 #: Width [px at scale 1] of the sliders' labels and of a slider with its label.
 LABEL_PX, SLIDER_PX = 110, 440
@@ -108,6 +108,12 @@ def _scale_class(scale):
 #: The note added to the message when run-only sliders have moved since the last run.
 STALE = ("<i>Settings changed: press <b>Run controller</b> to run the controller with them "
          "(the figures show the last run).</i>")
+
+
+def note(title, text):
+    """One line of a panel's message that says what went wrong in a run and what to change:
+    ``title`` in bold ("Out of reach"), then ``text`` (HTML), in the panels' warning colour."""
+    return f"<span style='color:#a15c00'><b>{html.escape(title)}</b> — {text}</span>"
 
 
 def _decimals(step):
@@ -251,6 +257,12 @@ def _own(warning):
     """True for a warning of the package's own (StabilityWarning, ...): a panel shows these and
     leaves out raw ones ("overflow encountered in power"), whose cause its message explains."""
     return (getattr(warning.category, "__module__", "") or "").split(".")[0] == "dqlesson"
+
+
+def _snapped(change):
+    """True for the change of a value that :func:`_snap` has since replaced (its run is done)."""
+    new = change["new"]
+    return isinstance(new, (int, float)) and math.isfinite(new) and new != change["owner"].value
 
 
 def _accepts_progress(compute):
@@ -433,8 +445,7 @@ class Panel:
         if live:
             for s in self.sliders.values():
                 # a value snapped to the grid (see _snap) has run already: skip the unsnapped one
-                s.observe(lambda change: None if change["new"] != change["owner"].value else self._guard(self.run),
-                          names="value")
+                s.observe(lambda change: None if _snapped(change) else self._guard(self.run), names="value")
         else:
             self.run_button.on_click(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run))
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale

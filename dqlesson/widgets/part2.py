@@ -22,7 +22,7 @@ from .. import lesson_part2 as task
 from ..argcheck import check_vector
 from ..dq import DQ, E_, translation, vec4, vec8
 from ..kinematics import rotation_z
-from .panel import Panel, Readout, slider
+from .panel import Panel, Readout, note, slider
 
 __all__ = ["dh_fkm_panel", "pose_control_panel"]
 
@@ -159,10 +159,15 @@ def _arm_legend(ax, objective):
                      fontsize="small")
 
 
+def _ratio(value):
+    """A ratio for the message: 2 digits, or 0 where only rounding keeps it from 0 (the same text on every CPU)."""
+    return "0" if value < 1e-9 else f"{value:.2g}"
+
+
 def _diagnosis(robot, objective, result, td, gamma, max_u, reach):
     """Lines saying what went wrong in a run, and what to change (nothing for a good run):
     an unstable loop, a target out of reach, a singular start, speeds blown up, the long way round."""
-    lines, warn = [], "<span style='color:#a15c00'><b>{}</b> — {}</span>".format
+    lines, warn = [], note
     if result.gain * result.tau >= 2:
         lines.append(warn("Unstable loop", f"ητ = {result.gain * result.tau:.3g} ≥ 2: each step overshoots by more "
                           "than the error itself. Lower η or τ until ητ < 2."))
@@ -178,7 +183,7 @@ def _diagnosis(robot, objective, result, td, gamma, max_u, reach):
         sigma = np.linalg.svd(J, compute_uv=False)
         if sigma[1] < SINGULAR_RATIO * sigma[0]:
             lines.append(warn("Singular start", f"at q(0) the links are (nearly) aligned: σ₂/σ₁ of J<sub>t</sub> is "
-                              f"{sigma[1] / sigma[0]:.2g}, so the first steps divide by almost zero. Bend an elbow: "
+                              f"{_ratio(sigma[1] / sigma[0])}, so the first steps divide by almost zero. Bend an elbow: "
                               "move q2(0) or q3(0) away from 0 and ±3.14."))
     if max_u > SPEED_LIMIT:
         lines.append(warn("Speeds blown up", f"max |u| = {max_u:.3g} rad/s, far beyond the few rad/s a real joint "
@@ -191,7 +196,7 @@ def _diagnosis(robot, objective, result, td, gamma, max_u, reach):
                           "±r<sub>d</sub>. With γ near ±π (±3.14) the start is nearer to −r<sub>d</sub>; choose γ "
                           "within ±π of the start's angle, or compare the error with both signs."))
     if not lines and result.error_norm[-1] > CONVERGED:
-        lines.append(f"Not there yet: ‖ỹ‖ = {result.error_norm[-1]:.3g} at T = {result.time[-1] + result.tau:.2f} s. "
+        lines.append(f"Not there yet: ‖ỹ‖ = {result.error_norm[-1]:.3g} at t = {result.time[-1]:.2f} s. "
                      "Raise η (keeping ητ < 2) for a faster approach.")
     return lines
 

@@ -28,7 +28,7 @@ from ..robotics import (ControlObjective, DQ_PseudoinverseController, planar_rob
                         translation_jacobian)
 from .. import lesson_part3 as part3
 from ..drawing import serial, singular
-from .panel import Panel, Readout, label_width, slider
+from .panel import Panel, Readout, label_width, note, slider
 
 __all__ = ["Choice", "condition_choice", "posture_panel", "damping_panel", "plot_u_panel", "one_step",
            "singular_values_over"]
@@ -176,6 +176,34 @@ def _summary(run):
             f"final ‖e‖ = {run.error_norm[-1]:.2g} m")
 
 
+#: Joint speeds above this [rad/s] are called blown up (the lesson's λ = 1 from θᵢ(0) = 0 peaks at
+#: 22 rad/s, λ = 0 at 440 rad/s).
+SPEED_LIMIT = 50.0
+#: A final ‖e‖ above this [m] is called "damping costs accuracy".
+ACCURACY = 0.05
+
+
+def _damping_notes(start, plain, damped, lam):
+    """What the runs of the damping panel show, and what to change (lines of its message)."""
+    lines = []
+    plain_peak, damped_peak = float(np.max(plain.control_norm)), float(np.max(damped.control_norm))
+    rank = one_step(_robot(), start)["rank"]
+    if rank < 2:
+        lines.append(note("Singular start", f"at θᵢ(0) = {start:g} the arm is stretched along x̂: J<sub>t</sub> has rank "
+                          f"{rank}, and the plain J<sup>+</sup> divides by σ₂ ≈ 0 in the steps that follow — "
+                          f"‖u‖ up to {plain_peak:.3g} rad/s."))
+    if damped_peak > SPEED_LIMIT:
+        lines.append(note("Speeds blown up", f"with λ = {lam:.3g} the joints still reach {damped_peak:.3g} rad/s: "
+                          "raise λ (0.1 … 1) or choose the regular start θᵢ(0) = π/12."))
+    elif plain_peak > SPEED_LIMIT:
+        lines.append(f"Damping works: λ = {lam:.3g} keeps ‖u‖ below {damped_peak:.3g} rad/s, where λ = 0 needs "
+                     f"{plain_peak:.3g} rad/s.")
+    if damped.error_norm[-1] > ACCURACY:
+        lines.append(note("Damping costs accuracy", f"λ = {lam:.3g} leaves ‖e‖ = {damped.error_norm[-1]:.2g} m at "
+                          "T = 1 s (each step is shorter than J<sup>+</sup>'s): lower λ for a closer final point."))
+    return lines
+
+
 def damping_panel(damping=None, start=None):
     """The 7-DoF run toward t_d = 7ĵ (η = 10, τ = 0.01 s, T = 1 s) from a chosen start with a
     chosen damping λ (log slider on [1e-6, 1], default 1), on **Run controller**: the run as an
@@ -198,7 +226,8 @@ def damping_panel(damping=None, start=None):
         batch = _runs(values["start"], values["damping"])
         plain, damped = batch.run(0), batch.run(1)
         lam = values["damping"]
-        return Readout([f"λ = {lam:.3g}: {_summary(damped)}", f"λ = 0 (plain J<sup>+</sup>): {_summary(plain)}"],
+        lines = [f"λ = {lam:.3g}: {_summary(damped)}", f"λ = 0 (plain J<sup>+</sup>): {_summary(plain)}"]
+        return Readout(lines + _damping_notes(values["start"], plain, damped, lam),
                        trajectory=serial.arm_run(arm, damped, part3.TARGET), result=batch)
 
     def draw(readout):

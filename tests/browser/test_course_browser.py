@@ -190,12 +190,13 @@ _JS_CLIPPED = """(names) => { const problems = [];
     const box = document.querySelector(`.dq-${name}-panel`);
     if (!box) continue;
     const area = box.closest('.jp-OutputArea-output').getBoundingClientRect();
+    // a slider's track may overhang by half its handle: only text is checked for being cut
     for (const e of box.querySelectorAll('.widget-slider, .widget-readout, .widget-label, button, .widget-toggle-buttons')) {
       if (e.offsetParent === null) continue;
       const r = e.getBoundingClientRect();
       if (r.right > area.right + 1 || r.left < area.left - 1)
         problems.push(`${name}: ${e.className} "${e.textContent.trim().slice(0, 30)}" reaches ${r.left.toFixed(0)}–${r.right.toFixed(0)} px, the output ${area.left.toFixed(0)}–${area.right.toFixed(0)}`);
-      else if (e.scrollWidth > e.clientWidth + 1 && e.clientWidth > 0)
+      else if (!e.classList.contains('widget-slider') && e.scrollWidth > e.clientWidth + 1 && e.clientWidth > 0)
         problems.push(`${name}: ${e.className} "${e.textContent.trim().slice(0, 30)}" cut (${e.scrollWidth} px of text in ${e.clientWidth})`);
     }
   }
@@ -212,10 +213,10 @@ def _run_panels(page, url, scale, tmp_path):
     for name in names:
         bh.wait_for_img(page.locator(f".dq-{name}-panel .widget-image").first, timeout=120)
     measured = page.evaluate(_JS_MEASURE, names)
-    for name in names:
-        box = page.locator(f".dq-{name}-panel")
-        box.scroll_into_view_if_needed()
-        box.screenshot(path=str(tmp_path / f"panel-{name}-scale-{scale:g}.png"))
+    for name in names:  # what the screen shows with the panel's top at the top of the notebook
+        page.locator(f".dq-{name}-panel").evaluate("e => e.scrollIntoView({block: 'start'})")
+        page.wait_for_timeout(200)
+        page.screenshot(path=str(tmp_path / f"panel-{name}-scale-{scale:g}.png"))
     return measured
 
 
@@ -244,3 +245,14 @@ def test_projection_scale_text_height_and_zoom(course, page, tmp_path):
         if big["image"] < min(1.4 * one["image"], big["column"] - 2):
             problems.append(f"{name}: picture {one['image']:.0f} px at scale 1, {big['image']:.0f} px at 1.5")
     assert not problems + clipped, "\n".join(problems + clipped)
+
+
+def test_voila_app_keeps_every_heading_and_intro(voila_server, page):
+    """Part 2's app: the headings and introductions that sat in hidden answer cells are shown,
+    the exercises and answers are not."""
+    bh.open_voila(page, voila_server("notebooks/04a_dh_pose_control.ipynb"))
+    page.locator(".dq-pose-control-panel .widget-image").first.wait_for()
+    for heading in ("5.3 Translation control", "5.4", "3.2 FKM from the DH table", "A robot as a class"):
+        assert page.get_by_role("heading", name=heading).count() >= 1, heading
+    assert page.get_by_text("The lesson's FKM demo", exact=False).count() == 1
+    assert page.get_by_text("Exercise 3.1", exact=False).count() == 0
