@@ -117,7 +117,15 @@ def test_idkm_panel_splits_the_requested_velocity(ok, drive):
     assert state["discarded"][2] == pytest.approx(0.9)  # all of vz is discarded
     requested, realised, discarded = panel.views[0].ax.texts
     legend = [text.get_text() for text in panel.views[0].ax.get_legend().get_texts()]
-    assert "⊥ the plane: not drawn" in legend[0]  # v_z, which no arrow in the plane can show
+    assert "⊙ out of, ⊗ into the page" in legend[-1]  # v_z, which no arrow in the plane can show
+    (mark,) = [line for line in panel.views[0].ax.get_lines() if "page" in line.get_label()]
+    tip = panel.state["position"][:2]
+    assert mark.get_visible() and np.ravel(mark.get_data()) == pytest.approx(tip)
+    out_size = mark.get_markersize()
+    drive(panel, vz=-0.3)                  # into the page, slower: another symbol, a smaller mark
+    assert mark.get_marker() == r"$\otimes$" and mark.get_markersize() < out_size
+    drive(panel, vz=0.0)
+    assert not mark.get_visible()
     assert np.subtract(realised.xy, realised.xyann) == pytest.approx(((u @ v) * u)[:2])
     assert np.array(requested.xy) == pytest.approx(np.array(discarded.xy))  # realised + discarded = v
 

@@ -141,16 +141,23 @@ def slider(spec, description, value=None, *, log=False, continuous=True):
     return made
 
 
+def _on_grid(value, origin, step):
+    """True when ``value`` is ``origin`` plus a whole number of ``step`` (to rounding)."""
+    k = (value - origin) / step
+    return abs(k - round(k)) < 1e-6
+
+
 def _snap(control, spec):
-    """Put a value typed into the readout (13.88 for a step of 0.1) on the slider's grid (13.9),
-    so that the panel computes with the number it shows."""
-    decimals = _decimals(spec.step) + 2
+    """Put a value typed into the readout (13.88 for a step of 0.1) on the step's grid (13.9), so
+    that the panel computes with the number it shows. A value on the slider's own grid (low + k
+    step, where a drag lands) or on the step's (k step: −1.0 on a slider from −π) is left as it is."""
     value = control.value
     if not (isinstance(value, (int, float)) and math.isfinite(value)):
         return  # refused with its name by Panel.values
-    snapped = round(spec.low + round((value - spec.low) / spec.step) * spec.step, decimals)
-    snapped = min(max(snapped, spec.low), spec.high)
-    if abs(snapped - value) > 1e-9 * max(1.0, abs(value)):
+    if _on_grid(value, spec.low, spec.step) or _on_grid(value, 0.0, spec.step):
+        return
+    snapped = min(max(round(round(value / spec.step) * spec.step, _decimals(spec.step)), spec.low), spec.high)
+    if snapped != value:
         control.value = snapped
 
 

@@ -171,10 +171,10 @@ def test_saved_notebook_reopens_with_its_pictures(course, page):
 
 
 _JS_MEASURE = """(names) => { const out = {};
-  const column = document.querySelector('.jp-OutputArea-output').getBoundingClientRect().width;
   for (const name of names) {
     const box = document.querySelector(`.dq-${name}-panel`);
     if (!box) { out[name] = null; continue; }
+    const column = box.closest('.jp-OutputArea-output').getBoundingClientRect().width;
     const texts = [...box.querySelectorAll('.widget-label, .widget-readout, .widget-html-content, button, .widget-inline-hbox label')]
       .filter(e => e.offsetParent !== null && e.textContent.trim());
     const sizes = texts.map(e => parseFloat(getComputedStyle(e).fontSize));
@@ -242,6 +242,7 @@ def test_projection_scale_text_height_and_zoom(course, page, tmp_path):
         for scale, got in ((1.0, one), (1.5, big)):
             if got["smallest"] < TEXT_PX[scale]:
                 problems.append(f"{name}: text of {got['smallest']:.1f} px at scale {scale:g} (< {TEXT_PX[scale]:g})")
+        assert one["column"] > 600 and big["column"] > 600, (name, one, big)     # the notebook's column
         if big["image"] < min(1.4 * one["image"], big["column"] - 2):
             problems.append(f"{name}: picture {one['image']:.0f} px at scale 1, {big['image']:.0f} px at 1.5")
     assert not problems + clipped, "\n".join(problems + clipped)
