@@ -47,6 +47,67 @@ def plain_float_closed_loop(theta1, td, l1=lesson.L1, eta=lesson.ETA, tau=lesson
     return max_iterations
 
 
+def wheel_closed_loop(steps, theta0, td, l1=lesson.L1, eta=lesson.ETA, tau=lesson.TAU, final=False):
+    """The same loop with the DQ Robotics wheel (``steps`` steps, no stopping rule), as its lessons write it:
+    ``fkm``, ``translation``, ``pose_jacobian``, ``translation_jacobian`` and numpy's pinv each step. Returns
+    the steps (``final``: the joint value after them [rad])."""
+    from dqrobotics import DQ, translation, vec4
+    from dqrobotics.robot_modeling import DQ_Kinematics, DQ_SerialManipulatorDH
+
+    robot = _wheel_robot(l1, DQ_SerialManipulatorDH)
+    target, q = DQ([0.0, *td]), np.array([theta0])
+    for _ in range(steps):
+        x = robot.fkm(q)
+        Jt = DQ_Kinematics.translation_jacobian(robot.pose_jacobian(q), x)
+        q = q + tau * (-eta * np.linalg.pinv(Jt) @ vec4(translation(x) - target))
+    return float(q[0]) if final else steps
+
+
+@functools.lru_cache(maxsize=None)
+def _wheel_robot(l1, make):
+    return make(np.array([[0.0], [0.0], [l1], [0.0], [0.0]]))  # one revolute link of length l1 along x
+
+
+#: The issue's figures on its machine: the float loop's step [s] and the target for the fixed cost per call [s];
+#: the bench prints the fixed cost in float-loop steps too, a figure a loaded machine slows as much as the floor.
+ISSUE_FLOAT_STEP, FIXED_COST_TARGET = 0.38e-6, 20e-6
+
+
+def per_call_rows(lengths=(1, 10, 100), rounds=7, min_time=0.04):
+    """Seconds per call of the lesson's closed loop cut to runs of 1, 10 and 100 steps (``max_iterations``),
+    each measured right after the float loop of the same length (best of ``rounds``), and the fixed cost
+    per call: the one-step call less the per-step cost fitted on the 10- and 100-step calls.
+
+    Returns ``(rows, fixed, base)``: rows ``(steps, seconds per call, float loop seconds per call)``, the
+    fixed cost [s] and the float loop's step [s]."""
+    robot = OneDofPlanarRobot(lesson.L1)
+    theta0, td = LESSON_CLOSED["theta0"], LESSON_CLOSED["td"]
+    calls = {n: functools.partial(closed_loop_position_control, robot, theta0, td, threshold=1e-300, max_iterations=n)
+             for n in lengths}
+    floats = {n: functools.partial(plain_float_closed_loop, theta0, td, threshold=-1.0, max_iterations=n)
+              for n in lengths}
+    calls[lengths[0]]()  # compile before timing
+    best, base = {n: math.inf for n in lengths}, {n: math.inf for n in lengths}
+    for _ in range(rounds):
+        for n in lengths:
+            base[n] = min(base[n], _once(floats[n], lambda _: 1, min_time))
+            best[n] = min(best[n], _once(calls[n], lambda _: 1, min_time))
+    step = (best[lengths[-1]] - best[lengths[-2]]) / (lengths[-1] - lengths[-2])
+    float_step = (base[lengths[-1]] - base[lengths[-2]]) / (lengths[-1] - lengths[-2])
+    return [(n, best[n], base[n]) for n in lengths], best[lengths[0]] - lengths[0] * step, float_step
+
+
+def print_per_call(rows, fixed, float_step, out=print):
+    out("\nThe lesson's closed loop per call, cut to n steps (max_iterations = n), against the float loop of n steps")
+    out(f"{'steps':>5s} {'us/call':>9s} {'float us/call':>14s} {'ratio':>6s}")
+    for n, seconds, base in rows:
+        out(f"{n:5d} {seconds * 1e6:9.2f} {base * 1e6:14.2f} {seconds / base:6.2f}")
+    steps, target = fixed / float_step, FIXED_COST_TARGET / ISSUE_FLOAT_STEP
+    out(f"fixed cost per call {fixed * 1e6:.2f} us = {steps:.0f} float-loop steps of this run "
+        f"(target < {FIXED_COST_TARGET * 1e6:.0f} us, {target:.0f} steps of the issue's {ISSUE_FLOAT_STEP * 1e6:.2f} us: "
+        f"{'met' if steps < target else 'MISSED'})")
+
+
 def _once(function, steps_of, min_time):
     """Seconds per step of ``function()`` repeated for at least ``min_time`` seconds."""
     runs, steps, start = 0, 0, time.perf_counter()
@@ -76,12 +137,20 @@ def controller_rows(rounds=7, min_time=0.04):
         ("closed loop, 2-DoF homework, compiled (vs the 1-DoF baseline)",
          lambda: closed_loop_position_control(two, **HOMEWORK)),
     ]
+    steps = closed_loop_position_control(robot, **LESSON_CLOSED).iterations
+    try:
+        wheel_closed_loop(1, **LESSON_CLOSED)
+        cases.append(("closed loop, 1-DoF, the DQ Robotics wheel's loop (same steps)",
+                      lambda: wheel_closed_loop(steps, **LESSON_CLOSED)))
+    except ImportError:  # no wheel: no row for it
+        pass
     best = {name: math.inf for name, _ in cases}
     base = math.inf
     for _ in range(rounds):
         for name, f in cases:
             base = min(base, _once(*baseline, min_time))
-            best[name] = min(best[name], _once(f, lambda run: run.iterations, min_time))
+            best[name] = min(best[name], _once(f, lambda run: run if isinstance(run, int) else run.iterations,
+                                               min_time))
     return [("plain-float closed-form loop, 1-DoF (baseline)", base, base)] + \
         [(name, best[name], base) for name, _ in cases]
 
@@ -289,7 +358,9 @@ def main():
     print("Controller cost per step (ratio = time / baseline, same run)")
     print(f"{'case':64s} {'us/step':>9s} {'ratio':>7s}")
     for name, seconds, base in controller_rows():
-        print(f"{name:64s} {seconds * 1e6:9.2f} {seconds / base:7.2f}")
+        target = "  (target <= 5)" + ("" if seconds / base <= 5 else " MISSED") if "(default)" in name else ""
+        print(f"{name:64s} {seconds * 1e6:9.2f} {seconds / base:7.2f}{target}")
+    print_per_call(*per_call_rows())
 
     batched, single, batch = batch_row()
     print(f"\nBatched runs: {batch.size} closed-loop runs of the 1-DoF robot, eta = 200, tau = 1 ms,")

@@ -30,7 +30,6 @@ law, the step row, the stopping rule, the stability limit — is in :mod:`dqless
 """
 from __future__ import annotations
 
-import array
 import dataclasses
 import math
 
@@ -39,9 +38,9 @@ import numpy as np
 from . import argcheck, lesson
 from .control_batch import BatchTrajectory, closed_loop_position_control_batch, open_loop_velocity_control_batch
 from .steps import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
-                    Trajectory, approach_rate, check_damping, check_max_iterations, check_memory, check_vector3,
-                    error_speed, kinematics_source, out_of_reach, robot_dof, row_layout, run_bytes, sample_count,
-                    stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
+                    Trajectory, approach_rate, check_damping, check_max_iterations, check_memory, check_positive,
+                    check_vector3, error_speed, joint_values, kinematics_source, out_of_reach, robot_dof, row_layout,
+                    run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
            "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "approach_rate",
@@ -56,28 +55,6 @@ STILL = 1e-9
 #: Joint speeds more than this many times those of the first step count as blowing up: the one
 #: criterion of :func:`speed_blow_up`, for the homework check and the closed-loop panel alike.
 SPEED_GROWTH = 10.0
-
-
-# ---------------------------------------------------------------------- the loop
-def _run(evaluate, theta, tau, n_steps, dof, threshold=None):
-    """Iterate theta += tau * theta_dot; returns the rows and the thetas (flat ``array('d')``, rows
-    of :class:`~dqlesson.steps.RowLayout` width and n numbers: 8 bytes per number, where lists of
-    floats take 32) and whether the rule stopped it."""
-    rows, thetas = array.array("d"), array.array("d")
-    previous, sqrt, isfinite = None, math.sqrt, math.isfinite
-    layout = row_layout(dof)
-    speeds, at = layout.theta_dot, layout.error.start
-    for k in range(n_steps):
-        out = evaluate(theta, k)
-        rows.extend(out)
-        thetas.extend(theta)
-        theta = [a + tau * b for a, b in zip(theta, out[speeds])]
-        if threshold is not None and previous is not None and error_speed(out, previous, tau, sqrt, at) <= threshold:
-            return rows, thetas, True
-        previous = out
-        if not all(map(isfinite, theta)):
-            break
-    return rows, thetas, False
 
 
 # ---------------------------------------------------------------------- controllers
@@ -100,15 +77,14 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=lesson.TAU, t_final=le
     (251, (251, 1))
     """
     dof = robot_dof(robot, theta0)
-    theta = list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
+    theta = joint_values(theta0, dof)
     td_dot = check_vector3(td_dot, "td_dot", " in m/s")
-    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
+    tau = check_positive(tau, "tau", "sampling time in s")
     n = sample_count(t_final, tau)
     check_memory(n, dof, what="t_final / tau")
     damping = check_damping(damping)
-    evaluate = kinematics_source(robot, kinematics, dof).stepper((0.0, 0.0, 0.0), td_dot, 0.0, damping)
-    with np.errstate(all="ignore"):  # speeds that overflow near a singularity show in the run
-        rows, thetas, _ = _run(evaluate, theta, tau, n, dof)
+    source = kinematics_source(robot, kinematics, dof)
+    rows, thetas, _ = source.loop(theta, (0.0, 0.0, 0.0), td_dot, 0.0, damping, tau, n)
     cols = trajectory_columns(rows, thetas, dof)
     del cols["error"]
     n = len(cols["theta"])
@@ -154,18 +130,18 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
     (True, 73, 0.2038)
     """
     dof = robot_dof(robot, theta0)
-    theta = list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
+    theta = joint_values(theta0, dof)
     td = check_vector3(td, "td", " in m")
-    eta = argcheck.check_positive(eta, "eta", "control gain in 1/s")
-    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
-    threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
+    eta = check_positive(eta, "eta", "control gain in 1/s")
+    tau = check_positive(tau, "tau", "sampling time in s")
+    threshold = check_positive(threshold, "threshold", "stopping threshold in m/s")
     max_iterations = check_max_iterations(max_iterations)
     check_memory(max_iterations, dof)
     damping = check_damping(damping)
-    evaluate = kinematics_source(robot, kinematics, dof).stepper(td, (0.0, 0.0, 0.0), eta, damping)
+    source = kinematics_source(robot, kinematics, dof)
     warn_if_unstable(robot, td, eta, tau)
-    with np.errstate(all="ignore"):  # a diverging run overflows: it is reported as blown up, not warned about
-        rows, thetas, converged = _run(evaluate, theta, tau, max_iterations, dof, threshold)
+    # a diverging run overflows: it is reported as blown up, not warned about (the loop emits no numpy warning)
+    rows, thetas, converged = source.loop(theta, td, (0.0, 0.0, 0.0), eta, damping, tau, max_iterations, threshold)
     n = len(thetas) // dof
     return Trajectory(time=np.arange(n) * tau, **trajectory_columns(rows, thetas, dof), td=np.array(td), converged=converged,
                       iterations=n, tau=tau, eta=eta, threshold=threshold, damping=damping)

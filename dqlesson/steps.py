@@ -13,9 +13,13 @@ decided by :func:`out_of_reach` with the one tolerance :data:`REACH_TOLERANCE`.
 """
 from __future__ import annotations
 
+import array
+import ast
 import dataclasses
 import functools
+import inspect
 import math
+import textwrap
 import warnings
 
 import numpy as np
@@ -255,6 +259,121 @@ def error_speed(now, before, tau, sqrt=np.sqrt, at=0):
 
 
 # ---------------------------------------------------------------------- where the kinematics come from
+def run_steps(evaluate, theta, tau, n_steps, dof, threshold=None):
+    """The loop of a run: θ += τ θ̇ for at most ``n_steps`` steps, ``evaluate(theta, k)`` giving each step's row.
+
+    Returns the rows and the thetas (flat ``array('d')``, rows of :class:`RowLayout` width and n
+    numbers: 8 bytes per number, where lists of floats take 32) and whether the stopping rule
+    (:func:`error_speed` ≤ ``threshold``; None: no rule) stopped it. A joint value that is no
+    longer finite ends the run. The compiled path runs the same loop, generated with the step
+    written inline (:func:`_compiled_loop`).
+    """
+    rows, thetas = array.array("d"), array.array("d")
+    previous, sqrt, isfinite = None, math.sqrt, math.isfinite
+    layout = row_layout(dof)
+    speeds, at = layout.theta_dot, layout.error.start
+    for k in range(n_steps):
+        out = evaluate(theta, k)
+        rows.extend(out)
+        thetas.extend(theta)
+        theta = [a + tau * b for a, b in zip(theta, out[speeds])]
+        if threshold is not None and previous is not None and error_speed(out, previous, tau, sqrt, at) <= threshold:
+            return rows, thetas, True
+        previous = out
+        if not all(map(isfinite, theta)):
+            break
+    return rows, thetas, False
+
+
+#: The loop of :func:`run_steps` with the compiled step inline; ``{...}`` are filled per number of joints.
+_LOOP_SOURCE = """
+def _loop(_theta, _lengths, _td, _td_dot, _eta, _damping, _tau, _n_steps, _threshold, _singular, _fallback):
+    _rows, _thetas = _array("d"), _array("d")
+    _add_row, _add_theta = _rows.extend, _thetas.extend
+    {joints}, = _theta
+    {lengths}, = _lengths
+    {td}, = _td
+    {td_dot}, = _td_dot
+    {eta} = _eta
+    {damping} = _damping
+    try:
+{invariant}
+    except ZeroDivisionError:
+        return None
+    _stops, _first = _threshold is not None, True
+    _e0 = _e1 = _e2 = 0.0
+    for _k in range(_n_steps):
+        try:
+{body}
+            _closed = abs({det}) > _singular
+        except ZeroDivisionError:  # exactly singular: the closed form divides by the Gram determinant
+            _closed = False
+        if not _closed:
+            {row}, = _fallback(({joints},), _k)
+        _add_row(({row},))
+        _add_theta(({joints},))
+{update}
+        if _stops and not _first:
+            _dx, _dy, _dz = ({e0} - _e0) / _tau, ({e1} - _e1) / _tau, ({e2} - _e2) / _tau
+            if _sqrt(_dx * _dx + _dy * _dy + _dz * _dz) <= _threshold:
+                return _rows, _thetas, True
+        _first = False
+        _e0, _e1, _e2 = {e0}, {e1}, {e2}
+        if not ({finite}):
+            break
+    return _rows, _thetas, False
+"""
+
+
+def _names(node):
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled_loop(dof: int, damped: bool):
+    """:func:`run_steps` for the compiled step of ``dof`` joints, with the step's statements written
+    into the loop: the same expressions in the same order (the same numbers, bit for bit) without a
+    call, a list and a slice per step; the statements that do not depend on the joints (``1/l1``,
+    ``l1*l1``) are computed once, before the loop.
+
+    The function is ``(theta, lengths, td, td_dot, eta, damping, tau, n_steps, threshold, singular,
+    fallback) -> (rows, thetas, stopped)``, or None if a statement before the loop divides by zero
+    (then :func:`run_steps` runs it): a step whose Gram determinant is at most ``singular`` (or
+    zero) takes ``fallback(theta, k)``'s row instead.
+    """
+    step = _compiled_step(dof, "math", damped)
+    function = ast.parse(textwrap.dedent(inspect.getsource(step))).body[0]
+    *statements, result = function.body
+    if not (isinstance(result, ast.Return) and isinstance(result.value, ast.List)
+            and all(isinstance(s, ast.Assign) and len(s.targets) == 1 and isinstance(s.targets[0], ast.Name)
+                    for s in statements)):
+        raise RuntimeError("sympy's lambdify wrote the step in a form the loop cannot inline")
+    names = [a.arg for a in function.args.args]
+    joints, lengths = names[:dof], names[dof:2 * dof]
+    td, td_dot, (eta, damping) = names[2 * dof:2 * dof + 3], names[2 * dof + 3:2 * dof + 6], names[2 * dof + 6:]
+    varying, invariant, body = set(joints), [], []
+    for statement in statements:
+        if _names(statement.value) & varying:
+            varying.add(statement.targets[0].id)
+            body.append(statement)
+        else:
+            invariant.append(statement)
+    outputs = [f"_o{i}" for i in range(len(result.value.elts))]
+    body += [ast.parse(f"{o} = {ast.unparse(e)}").body[0] for o, e in zip(outputs, result.value.elts)]
+    layout = row_layout(dof)
+    e0, e1, e2 = outputs[layout.error]
+    source = _LOOP_SOURCE.format(
+        joints=", ".join(joints), lengths=", ".join(lengths), td=", ".join(td), td_dot=", ".join(td_dot),
+        eta=eta, damping=damping, det=outputs[layout.det], row=", ".join(outputs), e0=e0, e1=e1, e2=e2,
+        invariant="\n".join(" " * 8 + ast.unparse(s) for s in invariant) or " " * 8 + "pass",
+        body="\n".join(" " * 12 + ast.unparse(s) for s in body),
+        update="\n".join(f"        {q} = {q} + _tau * {outputs[layout.theta_dot][i]}" for i, q in enumerate(joints)),
+        finite=" and ".join(f"_isfinite({q})" for q in joints))
+    namespace = dict(step.__globals__, _array=array.array, _sqrt=math.sqrt, _isfinite=math.isfinite)
+    exec(compile(source, f"<dqlesson compiled loop, {dof} joints{', damped' if damped else ''}>", "exec"), namespace)
+    return namespace["_loop"]
+
+
 class _FastPath:
     """The compiled law for one of dqlesson's own robots; SVD fallback near singularities."""
 
@@ -262,6 +381,26 @@ class _FastPath:
         self.chain = robot.chain
         self.dof = robot.dof
         self.singular = SINGULAR * sum(l * l for l in self.chain.lengths) ** 2
+
+    def loop(self, theta, td, td_dot, eta, damping, tau, n_steps, threshold=None):
+        """A whole run (:func:`run_steps`) from ``theta`` (n floats) with the compiled step written inline."""
+        if damping >= _LARGEST_CLOSED_FORM_DAMPING:  # λ⁴ in the closed form would overflow: the SVD, always
+            with np.errstate(all="ignore"):
+                return run_steps(self.stepper(td, td_dot, eta, damping), theta, tau, n_steps, self.dof, threshold)
+        inputs = []
+
+        def fallback(theta, k):  # the SVD near a singularity (the speeds may overflow there: the run shows it)
+            if not inputs:
+                inputs.extend([np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])])
+            with np.errstate(all="ignore"):
+                return [*self.fallback(np.array([theta]), *inputs)[0], math.nan]
+
+        run = _compiled_loop(self.dof, damping > 0)(theta, self.chain.lengths, td, td_dot, eta, damping, tau,
+                                                     n_steps, threshold, self.singular, fallback)
+        if run is None:  # the closed form divides by zero whatever the joints: the step by step path
+            with np.errstate(all="ignore"):
+                return run_steps(self.stepper(td, td_dot, eta, damping), theta, tau, n_steps, self.dof, threshold)
+        return run
 
     def stepper(self, td, td_dot, eta, damping):
         """``(theta, k) -> row``, a list ``[t, t - td, theta_dot, t_dot, det]`` (:class:`RowLayout`) for one run."""
@@ -352,6 +491,11 @@ class _RobotMethods:
         inputs = [np.array([td]), np.array([td_dot]), np.array([eta]), np.array([damping])]
         return lambda theta, k: [*self.rows(np.array([theta]), *inputs, k)[0], math.nan]
 
+    def loop(self, theta, td, td_dot, eta, damping, tau, n_steps, threshold=None):
+        """A whole run (:func:`run_steps`) through the robot's methods."""
+        with np.errstate(all="ignore"):  # speeds that overflow show in the run
+            return run_steps(self.stepper(td, td_dot, eta, damping), theta, tau, n_steps, self.dof, threshold)
+
     batch_step = rows
 
 
@@ -368,15 +512,35 @@ def robot_dof(robot, theta0):
                     if callable(getattr(robot, "pose_jacobian", None)) else "")
             raise TypeError(f"robot must have the methods fkm(theta) and translation_jacobian(theta); "
                             f"{robot!r} has no {name}{hint}")
+    if type(robot) in _OWN_ROBOTS and robot.dof <= 64:  # one of ours: the methods are there, dof an int >= 1
+        return robot.dof
     dof = getattr(robot, "dof", None)
     if dof is None:
         dof = np.size(theta0)
     return argcheck.check_count(dof, "the robot's number of joints", 1, 64)
 
 
+#: The fast paths made so far, by robot class and lengths (a robot's lengths never change), and the
+#: stability limits found so far, by robot class, lengths and target: a run costs them once, not per call.
+_FAST_PATHS, _LIMITS = {}, {}
+#: How many of each the caches above keep before they start again (memory stays bounded).
+_CACHED = 4096
+
+
+def _remember(cache, key, make):
+    value = cache.get(key)
+    if value is None:
+        if len(cache) >= _CACHED:
+            cache.clear()
+        value = cache[key] = make()
+    return value
+
+
 def kinematics_source(robot, kinematics, dof):
     """Where a run's kinematics come from: the fast path for dqlesson's own robots, the robot's
     methods otherwise (or as ``kinematics`` asks: ``"auto"``, ``"compiled"``, ``"methods"``)."""
+    if kinematics == "auto" and type(robot) in _OWN_ROBOTS:
+        return _remember(_FAST_PATHS, (type(robot), robot.lengths), lambda: _checked_fast_path(robot))
     if isinstance(robot, PlanarRobot) and robot.is_symbolic:
         raise TypeError(f"{robot!r} has symbolic lengths; a controller needs numbers")
     if kinematics == "auto":
@@ -390,13 +554,41 @@ def kinematics_source(robot, kinematics, dof):
     raise ValueError(f"kinematics must be 'auto', 'compiled' or 'methods', got {kinematics!r}")
 
 
+def _checked_fast_path(robot):
+    if robot.is_symbolic:
+        raise TypeError(f"{robot!r} has symbolic lengths; a controller needs numbers")
+    return _FastPath(robot)
+
+
+def joint_values(theta0, dof):
+    """The start ``theta0`` of a run as a list of ``dof`` finite floats [rad] (a bare number for one
+    joint), checked by :func:`dqlesson.argcheck.check_vector`; plain floats cost no numpy."""
+    if dof == 1 and type(theta0) is float and math.isfinite(theta0):
+        return [theta0]
+    return list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
+
+
+def check_positive(value, name, meaning):
+    """:func:`dqlesson.argcheck.check_positive`, with a positive finite float let through at once."""
+    if type(value) is float and 0.0 < value < math.inf:
+        return value
+    return argcheck.check_positive(value, name, meaning)
+
+
 # ---------------------------------------------------------------------- input
+_PLAIN = (float, int)  # numbers that need no numpy to check (bool is not one of them: type(True) is bool)
+
+
 def check_vector3(value, name, unit):
     """Three finite floats from a pure quaternion (dqlesson's or DQ Robotics' ``DQ``) or three numbers.
 
     Returns the tuple (x, y, z); a TypeError for a symbolic DQ, a ValueError for a DQ that is no
     pure quaternion (:func:`dqlesson.dq.pure_quaternion_xyz`) or numbers of another shape.
     """
+    if type(value) in (tuple, list) and len(value) == 3:  # the common case: three plain numbers, no DQ
+        x, y, z = value
+        if type(x) in _PLAIN and type(y) in _PLAIN and type(z) in _PLAIN and math.isfinite(x + y + z):
+            return float(x), float(y), float(z)
     x = as_dq(value)
     if x is not None:
         if x.is_symbolic:
@@ -420,11 +612,15 @@ def sample_count(t_final, tau):
 
 def check_max_iterations(value):
     """``max_iterations`` as an int in [1, :data:`MAX_SAMPLES`]."""
+    if type(value) is int and 1 <= value <= MAX_SAMPLES:
+        return value
     return argcheck.check_count(value, "max_iterations", 1, MAX_SAMPLES)
 
 
 def check_damping(value):
     """The damping λ ≥ 0 [m] as a float."""
+    if type(value) is float and 0.0 <= value < math.inf:
+        return value
     return argcheck.check_nonnegative(value, "damping", "λ of the damped pseudo-inverse, in m")
 
 
@@ -531,6 +727,10 @@ def warn_if_unstable(robot, td, eta, tau, stacklevel=3):
     the discrete gain that applies, e.g. "ητ‖t_d‖/l1 = 2.83 > 2" for the 1-DoF robot towards
     (2, 2) with η = 1000 1/s, τ = 1 ms.
     """
+    if type(robot) in _OWN_ROBOTS and type(td) is tuple and type(eta) is float and type(tau) is float:
+        limit = _remember(_LIMITS, (type(robot), robot.lengths, td), lambda: stability_limit(robot, td))
+        if eta * tau < limit:  # one run, stable: the common case, without numpy
+            return 0
     limit = np.atleast_1d(stability_limit(robot, td))
     eta_tau = np.atleast_1d(np.asarray(eta, dtype=float) * np.asarray(tau, dtype=float))
     limit, eta_tau = np.broadcast_arrays(limit, eta_tau)
@@ -587,10 +787,17 @@ def check_memory(steps, dof, runs=1, what="max_iterations"):
 
 def trajectory_columns(rows, thetas, dof):
     """The :class:`Trajectory` arrays from rows (K, ≥ 9 + n) and thetas (K, n), or their flat buffers."""
+    width, t, error, theta_dot, t_dot = _columns(dof)
+    if isinstance(rows, array.array):  # the flat records of the single loop
+        data, theta = np.frombuffer(rows).reshape(-1, width), np.frombuffer(thetas).reshape(-1, dof)
+    else:
+        data, theta = np.asarray(rows, dtype=float), np.asarray(thetas, dtype=float)
+        if data.ndim == 1:
+            data, theta = data.reshape(-1, width), theta.reshape(-1, dof)
+    return dict(theta=theta, t=data[:, t], error=data[:, error], theta_dot=data[:, theta_dot], t_dot=data[:, t_dot])
+
+
+@functools.lru_cache(maxsize=None)
+def _columns(dof):
     layout = row_layout(dof)
-    data = np.asarray(rows, dtype=float)
-    theta = np.asarray(thetas, dtype=float)
-    if data.ndim == 1:  # the flat records of the single loop
-        data, theta = data.reshape(-1, layout.width), theta.reshape(-1, dof)
-    return dict(theta=theta, t=data[:, layout.t], error=data[:, layout.error],
-                theta_dot=data[:, layout.theta_dot], t_dot=data[:, layout.t_dot])
+    return layout.width, layout.t, layout.error, layout.theta_dot, layout.t_dot

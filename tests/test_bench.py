@@ -37,7 +37,7 @@ def test_a_timing_is_seconds_per_step():
 def test_controller_rows_time_each_case_against_the_same_baseline():
     rows = bench.controller_rows(rounds=1, min_time=0.001)
     names = [name for name, _, _ in rows]
-    assert names[0].startswith("plain-float") and len(set(names)) == 5
+    assert names[0].startswith("plain-float") and len(set(names)) == 6 and "wheel" in names[-1]
     assert {base for _, _, base in rows} == {rows[0][1]}
 
 
@@ -67,3 +67,19 @@ def test_panel_rows_measure_each_action_against_its_floor():
     bench.print_panel_rows(rows)  # the table prints
     with pytest.raises(ValueError, match="no such panel"):
         bench.panel_rows(only={"nope"})
+
+
+def test_the_wheels_loop_follows_the_same_law():
+    """Its joint value after n steps is the compiled controller's (the same run, other arithmetic)."""
+    pytest.importorskip("dqrobotics")
+    robot, (theta0, td) = OneDofPlanarRobot(lesson.L1), bench.LESSON_CLOSED.values()
+    run = closed_loop_position_control(robot, theta0, td, threshold=1e-300, max_iterations=40)
+    assert bench.wheel_closed_loop(40, theta0, td, final=True) == pytest.approx(run.final_theta[0], rel=1e-9)
+
+
+def test_per_call_rows_time_runs_of_1_10_and_100_steps(capsys):
+    rows, fixed, float_step = bench.per_call_rows(rounds=1, min_time=0.001)
+    assert [n for n, _, _ in rows] == [1, 10, 100] and all(s > 0 and b > 0 for _, s, b in rows)
+    bench.print_per_call(rows, fixed, float_step)
+    out = capsys.readouterr().out
+    assert "fixed cost per call" in out and "float-loop steps" in out
