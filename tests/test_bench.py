@@ -83,3 +83,44 @@ def test_per_call_rows_time_runs_of_1_10_and_100_steps(capsys):
     bench.print_per_call(rows, fixed, float_step)
     out = capsys.readouterr().out
     assert "fixed cost per call" in out and "float-loop steps" in out
+
+
+def _bench_click():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "bench_click.py"
+    spec = importlib.util.spec_from_file_location("bench_click", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(capsys):
+    """Without a browser: each case's slider exists under its description, every value it types is in
+    range and differs from the one before (else no new picture would come and the bench would wait),
+    and its notebook shows each panel beside its floor. The times themselves are never tested."""
+    from dqlesson import widgets as P1  # noqa: F401 - the names the cases' calls use
+    from dqlesson.widgets import part2 as P2, part3 as P3  # noqa: F401
+
+    click = _bench_click()
+    assert {c.key for c in click.CASES} == {"fkm", "ikm", "open", "closed", "p2fkm", "posture", "damping"}
+    for case in click.CASES:
+        panel = eval(case.make)
+        try:
+            s = panel.sliders[case.name]
+            assert s.description == case.slider and (panel.run_button is not None) == case.run
+            low, high = (10 ** s.min, 10 ** s.max) if type(s).__name__ == "FloatLogSlider" else (s.min, s.max)
+            values = (s.value, *case.values)
+            assert all(low <= v <= high for v in case.values), case
+            assert all(a != b for a, b in zip(values, values[1:])), case
+        finally:
+            panel.close()
+    cells = click.notebook(click.CASES)["cells"]
+    assert len(cells) == 1 + len(click.CASES)
+    assert all(f"floor({c.key!r}" in cell["source"] and f"show({c.key!r}, {c.make})" in cell["source"]
+               for c, cell in zip(click.CASES, cells[1:]))
+    click.print_rows([click.Row("01 FKM", "slider", 40.0, 20.0, 2.0, 50.0, 5),
+                      click.Row("01 closed loop", "Run controller", 150.0, 30.0, 5.0, 100.0, 5)])
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2].split()[-2:] == ["met", "5"] and out[-1].split()[-2:] == ["MISSED", "5"]

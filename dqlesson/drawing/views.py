@@ -48,6 +48,8 @@ import contextlib
 import io
 import math
 import os
+import struct
+import zlib
 
 import numpy as np
 
@@ -165,15 +167,23 @@ def grid(ax, which="major"):
 def encode_png(canvas) -> bytes:
     """The pixels of an Agg canvas as PNG bytes (RGB, no metadata: same pixels, same bytes).
 
-    The one encoder of the panels: the benchmark's floors time this same function.
+    The one encoder of the panels: the benchmark's floors time this same function. The PNG is
+    written here (rows unfiltered, zlib at :data:`PNG_COMPRESS_LEVEL`): for the panels' line art on
+    white that is as small as PIL's adaptively filtered PNG and about twice as fast to make; the
+    pixels are the same (PNG is lossless).
     """
-    from PIL import Image
-
     width, height = canvas.get_width_height(physical=True)
-    image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).convert("RGB")
-    buffer = io.BytesIO()
-    image.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
-    return buffer.getvalue()
+    rgba = np.frombuffer(canvas.buffer_rgba(), dtype=np.uint8).reshape(height, width, 4)
+    rows = np.zeros((height, 1 + 3 * width), dtype=np.uint8)  # each row: filter type 0 (none), then R G B ...
+    rows[:, 1:].reshape(height, width, 3)[...] = rgba[:, :, :3]
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits per channel, RGB, no interlace
+    return b"".join([b"\x89PNG\r\n\x1a\n", _chunk(b"IHDR", header),
+                     _chunk(b"IDAT", zlib.compress(rows, PNG_COMPRESS_LEVEL)), _chunk(b"IEND", b"")])
+
+
+def _chunk(kind, data):
+    """One PNG chunk: length, type, data and the CRC of type and data."""
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
 def _text(artist):

@@ -328,9 +328,10 @@ class Panel:
         return box
 
     def _connect(self, live):
-        if live:
+        if live:  # from the browser in a worker, which draws the latest values only (a drag's are coalesced)
             for s in self.sliders.values():
-                s.observe(lambda _: self._guard(self.run), names="value")
+                s.observe(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run),
+                          names="value")
         else:
             self.run_button.on_click(lambda _: self._browser_click() if _compat.from_browser() else self._guard(self.run))
             for s in self.sliders.values():  # run-only sliders: say that the figure is now stale
@@ -456,7 +457,9 @@ class Panel:
             self._lock.release()
 
     def _browser_click(self):
-        """A click on Run controller in the browser: run in a worker, or mark the running one stale."""
+        """A click on Run controller (or, on a live panel, a slider's move) in the browser: run in a
+        worker, or mark the running one stale — the worker then runs once more, with the latest
+        values, so the moves of a drag that arrive while it draws are drawn as one."""
         if self.closed:
             return
         with self._flags:
