@@ -87,13 +87,15 @@ def test_per_call_rows_time_runs_of_1_10_and_100_steps(capsys):
 
 def _bench_click():
     import importlib.util
+    import sys
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "tools" / "bench_click.py"
-    spec = importlib.util.spec_from_file_location("bench_click", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    if "bench_click" not in sys.modules:  # its dataclasses look their module up there
+        path = Path(__file__).resolve().parents[1] / "tools" / "bench_click.py"
+        spec = importlib.util.spec_from_file_location("bench_click", path)
+        sys.modules["bench_click"] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules["bench_click"]
 
 
 def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(capsys):
