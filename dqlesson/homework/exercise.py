@@ -29,7 +29,6 @@ import math
 
 import numpy as np
 
-from ..kinematics import wrap_angle
 from .report import FAILED, NOT_TESTED, PASSED, CheckReport, number_text
 from .values import float_array
 
@@ -105,7 +104,9 @@ def relative_off(value, expected, *, angle=False):
     value, expected = np.asarray(value, dtype=float), np.asarray(expected, dtype=float)
     if value.shape != expected.shape:
         return math.inf
-    difference = wrap_angle(value - expected) if angle else value - expected
+    difference = value - expected
+    if angle:                     # the nearest turn: kinematics (withheld in some graders' kernels) not needed
+        difference = difference - 2 * np.pi * np.round(difference / (2 * np.pi))
     scale = float(np.max(np.abs(expected))) if np.any(expected) else 1.0
     return float(np.max(np.abs(difference))) / scale
 

@@ -186,8 +186,8 @@ def reference_origin(answer, withheld):
             if module and is_withheld(module, withheld):
                 return module
     arrays = [a for a in arrays if a.size and a.dtype != object]
-    for array in {id(a): a for a in arrays if a.base is None}.values():
-        module = _held_by_reference(array, withheld)
+    if isinstance(answer, np.ndarray) and answer.base is None and arrays:   # a list's own rows: its own arrays
+        module = _held_by_reference(answer, withheld)
         if module:
             return module
     views = [a for a in arrays if a.base is not None]

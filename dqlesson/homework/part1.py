@@ -157,7 +157,7 @@ def decode(data):
         values = _unfloats(data["values"])
         if math.prod(shape) != values.size:
             raise ValueError("an array whose shape does not match its values")
-        return values.reshape(shape)
+        return values.reshape(shape).copy()          # owns its memory: no view to trace
     if kind == "symbols":
         import sympy
         symbols = [sympy.Symbol(str(n)) for n in data["names"][:8]]
