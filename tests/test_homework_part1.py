@@ -96,7 +96,7 @@ def test_dqlesson_s_own_run_is_refused_by_its_object_and_its_memory():
         assert report.status("run") == "failed", str(report)
         assert "comes from dqlesson's own code" in report.message("run") and "your own loop" in report.message("run")
     verdict = part1.HOMEWORK.check({"TwoDofPlanarRobot": Student, "theta_history": run}, 0)
-    assert verdict.review and verdict.points == dict.fromkeys(part1.PARTS, 0)
+    assert verdict.review and verdict.points["controller"] == 0
 
 
 def test_the_same_numbers_typed_out_are_judged_by_their_law_not_refused():

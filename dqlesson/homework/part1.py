@@ -661,7 +661,8 @@ def judge(answers, questions):
     Verdict
         The points of :data:`PARTS` (each part of the class check passed; the controller when the
         main run's check and every variation's passed), the reports, the names missing, and a
-        review reason when an answer came from dqlesson's own code.
+        review reason when an answer came from dqlesson's own code (the refused parts earn nothing
+        already; the grader holds the row's other points until the instructor accepts it).
 
     Raises
     ------
@@ -688,8 +689,6 @@ def judge(answers, questions):
         review.append(f"{ROBOT_NAME} is dqlesson's own class ({main['class']['origin']})")
     if (main.get("history") or {}).get("kind") == "dqlesson":
         review.append(f"{HISTORY_NAME} comes from dqlesson's own code ({main['history']['origin']})")
-    if review:
-        points = dict.fromkeys(PARTS, 0)
     return Verdict(points, shown, [str(m) for m in main["missing"]], review)
 
 
