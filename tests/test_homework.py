@@ -170,7 +170,7 @@ def test_importing_the_checks_loads_no_matplotlib():
 EXERCISE = Path(__file__).resolve().parents[1] / "notebooks" / "02_homework.ipynb"
 
 #: The skeleton's TODOs, filled as the exercise asks (in terms of the lines written for the student).
-FILLED = {"error = ...": "error = t - td",
+FILLED = {"error = ...": "error = t - t_d",
           "theta_dot = ...": "theta_dot = -eta * np.linalg.pinv(J) @ vec3(error)",
           "# TODO 3": "if previous_error is not None and np.linalg.norm(vec3(error - previous_error)) / tau <= threshold:\n"
                       "        break"}
@@ -180,9 +180,10 @@ def skeleton_filled():
     """The exercise's part 2 cell with its TODOs written and its `break` removed."""
     import nbformat
 
-    cell = next(c for c in nbformat.read(EXERCISE, as_version=4).cells
-                if c.cell_type == "code" and "theta_history = [theta]" in c.source)
-    lines = []
+    cells = nbformat.read(EXERCISE, as_version=4).cells
+    cell = next(c for c in cells if c.cell_type == "code" and "theta_history = [theta]" in c.source)
+    given = next(c for c in cells if "given" in c.metadata.get("tags", []))       # theta0, td: the task's values
+    lines = given.source.splitlines()
     for line in cell.source.splitlines():
         body = line.strip()
         if body.startswith("break"):

@@ -133,6 +133,6 @@ def test_a_wrong_fkm_is_named_and_the_run_it_drives_misses(wrong):
     assert "θ2 is used as an absolute angle" in part1
     assert "translation_jacobian  PASSED" in part1 and "plot                  NOT TESTED" in part1
     assert part1.endswith("False")
-    part2 = wrong["check_position_control"]     # one mistake costs once: the loop is right for that robot
+    part2 = wrong["check_position_control"]
     assert "robot    NOTE        your robot's fkm gives" in part2 and "fix part 1 first" in part2
-    assert "your loop is right for your robot; the robot is wrong" in part2
+    assert "reached  FAILED" in part2 and part2.endswith("False")
