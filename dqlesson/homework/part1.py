@@ -377,7 +377,7 @@ class _Asker:
 
     def robot(self, lengths):
         """The student's robot built with ``lengths`` (once), or None when building failed."""
-        lengths = tuple(float(v) for v in lengths)
+        lengths = tuple(lengths) if lengths == ("instance",) else tuple(float(v) for v in lengths)
         if lengths in self.robots:
             return self.robots[lengths]
         key = _key("new", list(lengths))
@@ -387,7 +387,7 @@ class _Asker:
             robot = None
         else:
             methods = {name: (dqlesson_origin(method) or "") for name in _METHODS
-                       for method in [getattr(robot, name, None)] if callable(method)}
+                       for ok, method in [call(getattr, robot, name, None)] if ok and callable(method)}
             self.keep(key, {"kind": "robot", "index": len(self.robots), "attributes": _attributes(robot),
                             "methods": methods, "none": robot is None})
         self.robots[lengths] = robot
@@ -396,12 +396,13 @@ class _Asker:
     def ask(self, lengths, name, theta, watch_plot=False):
         """The answer of ``robot.<name>(theta)`` recorded (its value, exception or drawing)."""
         robot = self.robot(lengths)
-        index = list(self.robots).index(tuple(float(v) for v in lengths))
+        index = list(self.robots).index(tuple(lengths) if tuple(lengths) == ("instance",)
+                                        else tuple(float(v) for v in lengths))
         key = _key("call", index, name, np.asarray(theta, dtype=float))
         if robot is None or key in self.calls:
             return
-        method = getattr(robot, name, None)
-        if not callable(method) or name in self.slow:
+        ok, method = call(getattr, robot, name, None)
+        if not ok or not callable(method) or name in self.slow:
             return
         argument = np.array(theta, dtype=float)
         if watch_plot:
@@ -482,13 +483,14 @@ def _answer(namespace, questions):
     variation = questions.get("variation")
     given = dict(questions["given"], **(variation or {}).get("given", {}))
     data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}, "given": given}
-    target = namespace.get(ROBOT_NAME)
+    target = instance = namespace.get(ROBOT_NAME)
     if target is None:
         data["missing"].append(ROBOT_NAME)
     else:
         data["class"] = _class_info(target)
         if data["class"].get("instance"):
             target = type(target)
+            data["class"]["attributes"] = _attributes(instance)
     if HISTORY_NAME not in namespace:
         data["missing"].append(HISTORY_NAME)
     else:
@@ -496,7 +498,14 @@ def _answer(namespace, questions):
     if target is None or data["class"]["origin"] or not callable(target):
         return data
     asker = _Asker(target)
+    if data["class"].get("instance"):                  # the instance itself answers for the run
+        asker.robots[("instance",)] = instance
+        asker.keep(_key("instance"), {"kind": "robot", "index": 0, "attributes": {}, "methods": {
+            name: (dqlesson_origin(method) or "") for name in _METHODS
+            for ok, method in [call(getattr, instance, name, None)] if ok and callable(method)}})
     if variation is None and questions.get("only") != "controller":
+        for lengths in questions["lengths"]:            # every robot first: a slow method spends no constructor's time
+            asker.robot(lengths)
         every = questions["configurations"] + questions["postures"] + [given["theta0"]]
         for lengths in questions["lengths"]:
             for name in ("fkm", "translation_jacobian"):
@@ -513,7 +522,7 @@ def _answer(namespace, questions):
             if not np.all(np.isfinite(theta)):
                 continue
             for name in ("fkm", "translation_jacobian"):
-                asker.ask(run_lengths, name, theta)
+                asker.ask(("instance",) if data["class"].get("instance") else run_lengths, name, theta)
     asker.robot(run_lengths)
     data["calls"] = asker.calls
     return data
@@ -578,7 +587,16 @@ def _replay_class(data):
             robot.__dict__[name] = getattr(TwoDofPlanarRobot(1.0, 1.0), name)
         return robot
 
-    return _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    replay = _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    if info.get("instance") and isinstance(replay, type):     # an instance was given: it answers as it did
+        robot = object.__new__(replay)
+        robot.__dict__.update({n: decode(v) for n, v in info.get("attributes", {}).items()})
+        own = calls.get(_key("instance"), {"methods": {}})["methods"]
+        for name in own:
+            robot.__dict__[name] = (lambda name: lambda theta: _replay_answer(
+                name, answer_for(_key("call", 0, name, np.asarray(theta, dtype=float))), theta))(name)
+        return robot
+    return replay
 
 
 def _replay_history(data):
