@@ -262,7 +262,7 @@ def test_while_a_plot_is_watched_a_kernel_displays_nothing(monkeypatch):
     assert Publisher.shown == [{"text/plain": "the student's own output"}]
 
 
-def test_a_figure_shown_then_closed_counts_and_the_students_figure_stays():
+def test_a_figure_shown_then_closed_counts_one_closed_unshown_not_and_the_students_figure_stays():
     mine = plt.figure()
     try:
         with figures.watch_drawing() as watch:
@@ -272,9 +272,10 @@ def test_a_figure_shown_then_closed_counts_and_the_students_figure_stays():
             plt.close(mine.number)                     # the student's own figure: left open
             fig, ax = plt.subplots()
             ax.plot([3], [4], "o")
-            plt.close(fig)
+            plt.close(fig)                               # closed unshown: a notebook never shows it
             drawing = watch.drawing()
-        assert drawing.has_segment((0, 0), (1, 2), 1e-9) and drawing.has_point((3, 4), 1e-9)
+        assert drawing.has_segment((0, 0), (1, 2), 1e-9) and not drawing.has_point((3, 4), 1e-9)
+        assert drawing.hidden == 1
         assert plt.get_fignums() == [mine.number]
     finally:
         plt.close(mine)
