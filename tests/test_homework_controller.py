@@ -639,7 +639,7 @@ def notebook_cells(*starts):
 def test_the_untouched_skeleton_gets_no_green_row():
     """The notebook's own cells, run as they come: imports, the class skeleton, the loop skeleton."""
     namespace = {}
-    for source in notebook_cells("import numpy", "class TwoDofPlanarRobot", "theta_history = [theta]"):
+    for source in notebook_cells("import numpy", "class TwoDofPlanarRobot", "theta0 = ", "theta_history = [theta]"):
         exec(source, namespace)                                     # noqa: S102 — the course's own cells
     assert np.asarray(namespace["theta_history"]).shape == (1, 2)
     report = position_control_report(namespace["TwoDofPlanarRobot"], namespace["theta_history"], td=2 * j_,

@@ -518,7 +518,8 @@ def _answer(namespace, questions):
     if history and history.get("kind") == "array" and history.get("shape"):
         rows = np.array([float(v) for v in history["values"]]).reshape(-1, 2) if math.prod(
             history["shape"]) % 2 == 0 else np.zeros((0, 2))
-        for theta in [given["theta0"], questions["configurations"][0], *rows[:questions.get("own_rows", OWN_ROWS)]]:
+        for theta in [given["theta0"], questions["configurations"][0], *questions["postures"],
+                      *rows[:questions.get("own_rows", OWN_ROWS)]]:
             if not np.all(np.isfinite(theta)):
                 continue
             for name in ("fkm", "translation_jacobian"):
@@ -621,7 +622,11 @@ def _controller(cls, data, questions, given, title=None):
     from .controller import position_control_report
     law = dict(questions.get("law") or _law())
     lengths = questions.get("run_lengths") or (None, None)
-    report = position_control_report(cls, _replay_history(data), td=given["td"], theta0=given["theta0"],
+    td = given["td"]
+    if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
+        from ..dq import DQ
+        td = DQ([float(v) for v in td])
+    report = position_control_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
                                      l1=lengths[0], l2=lengths[1], **law)
     if title:
         report.title = title
@@ -795,8 +800,9 @@ def _plain(value):
     """A given value (a DQ, numbers, a sympy number) as JSON numbers; anything else as it is."""
     from .values import dq_coefficients, float_array
     coefficients, _ = dq_coefficients(value)
-    if coefficients is not None:
-        return [float(v) for v in coefficients[1:4]]
+    if coefficients is not None:                    # not pure: all 8, so that the check names it
+        pure = not np.any(coefficients[[0, 4, 5, 6, 7]])
+        return [float(v) for v in (coefficients[1:4] if pure else coefficients)]
     array, problem = float_array(value)
     return [float(v) for v in np.ravel(array)] if problem is None else value
 

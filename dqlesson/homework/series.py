@@ -156,7 +156,7 @@ def read_rows(value, width, *, name="the history", attribute=None):
     transposed = False
     if array.ndim == 3 and array.shape[1:] in ((width, 1), (1, width)):
         array = array.reshape(len(array), width)
-    if array.ndim == 2 and array.shape[0] == width and array.shape[1] != width:
+    if array.ndim == 2 and array.shape[0] == width and array.shape[1] not in (width, 1):
         array, transposed = array.T, True
     if array.ndim != 2 or array.shape[1] != width or len(array) == 0:
         return Series(None, dtype, aliased, f"{name} has shape {array.shape}; expected (N, {width}), one row per step")
