@@ -157,7 +157,7 @@ def decode(data):
         values = _unfloats(data["values"])
         if math.prod(shape) != values.size:
             raise ValueError("an array whose shape does not match its values")
-        return values.reshape(shape)
+        return values.reshape(shape).copy()          # owns its memory: no view to trace
     if kind == "symbols":
         import sympy
         symbols = [sympy.Symbol(str(n)) for n in data["names"][:8]]
@@ -377,7 +377,7 @@ class _Asker:
 
     def robot(self, lengths):
         """The student's robot built with ``lengths`` (once), or None when building failed."""
-        lengths = tuple(float(v) for v in lengths)
+        lengths = tuple(lengths) if lengths == ("instance",) else tuple(float(v) for v in lengths)
         if lengths in self.robots:
             return self.robots[lengths]
         key = _key("new", list(lengths))
@@ -387,7 +387,7 @@ class _Asker:
             robot = None
         else:
             methods = {name: (dqlesson_origin(method) or "") for name in _METHODS
-                       for method in [getattr(robot, name, None)] if callable(method)}
+                       for ok, method in [call(getattr, robot, name, None)] if ok and callable(method)}
             self.keep(key, {"kind": "robot", "index": len(self.robots), "attributes": _attributes(robot),
                             "methods": methods, "none": robot is None})
         self.robots[lengths] = robot
@@ -396,12 +396,13 @@ class _Asker:
     def ask(self, lengths, name, theta, watch_plot=False):
         """The answer of ``robot.<name>(theta)`` recorded (its value, exception or drawing)."""
         robot = self.robot(lengths)
-        index = list(self.robots).index(tuple(float(v) for v in lengths))
+        index = list(self.robots).index(tuple(lengths) if tuple(lengths) == ("instance",)
+                                        else tuple(float(v) for v in lengths))
         key = _key("call", index, name, np.asarray(theta, dtype=float))
         if robot is None or key in self.calls:
             return
-        method = getattr(robot, name, None)
-        if not callable(method) or name in self.slow:
+        ok, method = call(getattr, robot, name, None)
+        if not ok or not callable(method) or name in self.slow:
             return
         argument = np.array(theta, dtype=float)
         if watch_plot:
@@ -482,13 +483,14 @@ def _answer(namespace, questions):
     variation = questions.get("variation")
     given = dict(questions["given"], **(variation or {}).get("given", {}))
     data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}, "given": given}
-    target = namespace.get(ROBOT_NAME)
+    target = instance = namespace.get(ROBOT_NAME)
     if target is None:
         data["missing"].append(ROBOT_NAME)
     else:
         data["class"] = _class_info(target)
         if data["class"].get("instance"):
             target = type(target)
+            data["class"]["attributes"] = _attributes(instance)
     if HISTORY_NAME not in namespace:
         data["missing"].append(HISTORY_NAME)
     else:
@@ -496,7 +498,14 @@ def _answer(namespace, questions):
     if target is None or data["class"]["origin"] or not callable(target):
         return data
     asker = _Asker(target)
+    if data["class"].get("instance"):                  # the instance itself answers for the run
+        asker.robots[("instance",)] = instance
+        asker.keep(_key("instance"), {"kind": "robot", "index": 0, "attributes": {}, "methods": {
+            name: (dqlesson_origin(method) or "") for name in _METHODS
+            for ok, method in [call(getattr, instance, name, None)] if ok and callable(method)}})
     if variation is None and questions.get("only") != "controller":
+        for lengths in questions["lengths"]:            # every robot first: a slow method spends no constructor's time
+            asker.robot(lengths)
         every = questions["configurations"] + questions["postures"] + [given["theta0"]]
         for lengths in questions["lengths"]:
             for name in ("fkm", "translation_jacobian"):
@@ -509,11 +518,12 @@ def _answer(namespace, questions):
     if history and history.get("kind") == "array" and history.get("shape"):
         rows = np.array([float(v) for v in history["values"]]).reshape(-1, 2) if math.prod(
             history["shape"]) % 2 == 0 else np.zeros((0, 2))
-        for theta in [given["theta0"], questions["configurations"][0], *rows[:questions.get("own_rows", OWN_ROWS)]]:
+        for theta in [given["theta0"], questions["configurations"][0], *questions["postures"],
+                      *rows[:questions.get("own_rows", OWN_ROWS)]]:
             if not np.all(np.isfinite(theta)):
                 continue
             for name in ("fkm", "translation_jacobian"):
-                asker.ask(run_lengths, name, theta)
+                asker.ask(("instance",) if data["class"].get("instance") else run_lengths, name, theta)
     asker.robot(run_lengths)
     data["calls"] = asker.calls
     return data
@@ -578,7 +588,16 @@ def _replay_class(data):
             robot.__dict__[name] = getattr(TwoDofPlanarRobot(1.0, 1.0), name)
         return robot
 
-    return _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    replay = _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    if info.get("instance") and isinstance(replay, type):     # an instance was given: it answers as it did
+        robot = object.__new__(replay)
+        robot.__dict__.update({n: decode(v) for n, v in info.get("attributes", {}).items()})
+        own = calls.get(_key("instance"), {"methods": {}})["methods"]
+        for name in own:
+            robot.__dict__[name] = (lambda name: lambda theta: _replay_answer(
+                name, answer_for(_key("call", 0, name, np.asarray(theta, dtype=float))), theta))(name)
+        return robot
+    return replay
 
 
 def _replay_history(data):
@@ -603,7 +622,11 @@ def _controller(cls, data, questions, given, title=None):
     from .controller import position_control_report
     law = dict(questions.get("law") or _law())
     lengths = questions.get("run_lengths") or (None, None)
-    report = position_control_report(cls, _replay_history(data), td=given["td"], theta0=given["theta0"],
+    td = given["td"]
+    if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
+        from ..dq import DQ
+        td = DQ([float(v) for v in td])
+    report = position_control_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
                                      l1=lengths[0], l2=lengths[1], **law)
     if title:
         report.title = title
@@ -661,7 +684,8 @@ def judge(answers, questions):
     Verdict
         The points of :data:`PARTS` (each part of the class check passed; the controller when the
         main run's check and every variation's passed), the reports, the names missing, and a
-        review reason when an answer came from dqlesson's own code.
+        review reason when an answer came from dqlesson's own code (the refused parts earn nothing
+        already; the grader holds the row's other points until the instructor accepts it).
 
     Raises
     ------
@@ -688,8 +712,6 @@ def judge(answers, questions):
         review.append(f"{ROBOT_NAME} is dqlesson's own class ({main['class']['origin']})")
     if (main.get("history") or {}).get("kind") == "dqlesson":
         review.append(f"{HISTORY_NAME} comes from dqlesson's own code ({main['history']['origin']})")
-    if review:
-        points = dict.fromkeys(PARTS, 0)
     return Verdict(points, shown, [str(m) for m in main["missing"]], review)
 
 
@@ -778,8 +800,9 @@ def _plain(value):
     """A given value (a DQ, numbers, a sympy number) as JSON numbers; anything else as it is."""
     from .values import dq_coefficients, float_array
     coefficients, _ = dq_coefficients(value)
-    if coefficients is not None:
-        return [float(v) for v in coefficients[1:4]]
+    if coefficients is not None:                    # not pure: all 8, so that the check names it
+        pure = not np.any(coefficients[[0, 4, 5, 6, 7]])
+        return [float(v) for v in (coefficients[1:4] if pure else coefficients)]
     array, problem = float_array(value)
     return [float(v) for v in np.ravel(array)] if problem is None else value
 
