@@ -29,10 +29,20 @@ the notebooks and nbgrader cells that use them.
 This package imports nbclient and jupyter_client (they come with JupyterLab); nothing below it
 imports this package, and ``import dqlesson`` does not load it.
 """
-from ..homework.part1 import PARTS, controller_passed
-from .batch import STATUSES, Grade, feedback_page, find_submissions, grade_folder, write_csv, write_feedback
-from .homeworks import HOMEWORKS, find_homework
-from .run import Limits
-
 __all__ = ["HOMEWORKS", "PARTS", "STATUSES", "Grade", "Limits", "controller_passed", "find_homework",
            "find_submissions", "grade_folder", "write_csv", "feedback_page", "write_feedback"]
+
+#: Where each public name lives. They are imported on first use (PEP 562), not here: the grader's
+#: request inside the student's kernel imports ``guard`` and ``record``, and importing this
+#: package must not then load the homeworks (and the modules a homework withholds from that kernel).
+_HOMES = {"PARTS": "..homework.part1", "controller_passed": "..homework.part1", "HOMEWORKS": ".homeworks",
+          "find_homework": ".homeworks", "Limits": ".run", **dict.fromkeys(
+              ("STATUSES", "Grade", "feedback_page", "find_submissions", "grade_folder", "write_csv",
+               "write_feedback"), ".batch")}
+
+
+def __getattr__(name):
+    if name not in _HOMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+    return getattr(importlib.import_module(_HOMES[name], __name__), name)

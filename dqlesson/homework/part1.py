@@ -47,8 +47,11 @@ ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
 #: The modules that hold answers: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its
 #: kinematics (the compiled FKM), its controllers and their runs, the batched runs and the maps.
 #: The algebra (``dqlesson.dq``), ``symbolic``, ``lesson`` and the checks stay.
-WITHHELD = ("dqlesson.robots", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
-            "dqlesson.steps", "dqlesson.explorations", "dqlesson.robotics")
+# Only what neither the notebook's own check cells nor the course's solution import: the checks
+# judge a run with dqlesson's robot and controller in the kernel too, so those stay; answers that
+# come from them are refused by origin in the judge (homework.origin) and held for review. The
+# solution imports dqlesson.widgets, which imports the explorations: they stay too.
+WITHHELD = ("dqlesson.bench", "dqlesson.homework.references")
 #: Numbers one answer may hold (a larger answer is kept as its shape only).
 MAX_VALUES = 4096
 #: Rows of the θ history kept (longer ones are kept as their shape only: the lesson's loop stops
