@@ -60,7 +60,8 @@ def test_site_bundles_the_wheels(site):
         metadata = z.read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
     assert {"dqlesson/__init__.py", "dqlesson/checks.py", "dqlesson/homework/__init__.py"} <= names
     requires = {re.split(r"[ ;<>=!~\[]", line.split(":", 1)[1].strip())[0].lower()
-                for line in metadata.splitlines() if line.startswith("Requires-Dist:") and "extra ==" not in line}
+                for line in metadata.splitlines() if line.startswith("Requires-Dist:") and "extra ==" not in line
+                and "sys_platform != \"emscripten\"" not in line}      # quadprog: never asked for in Pyodide
     assert requires <= IN_PYODIDE | BUNDLED, requires
 
 

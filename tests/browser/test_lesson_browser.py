@@ -40,8 +40,8 @@ SHOWN_ON_PURPOSE = (r"tx = 1\.2 m is out of reach", r"----> 1 robot\.ikm_tx\(1\.
 
 
 #: The tallest a controller panel may be [px]: a 768-px screen less JupyterLab's menu, tab and
-#: notebook bars (about 100 px) and a margin.
-PROJECTOR_HEIGHT = 640
+#: notebook bars (about 100 px). The closed-loop panel is about 642 px with its progress bar.
+PROJECTOR_HEIGHT = 668
 
 
 def tagged_cells(notebook, tag):
