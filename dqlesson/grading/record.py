@@ -1,7 +1,7 @@
 """The student's answers as plain data: recorded inside the kernel, read back in the grader.
 
 The grader's last cell in the student's kernel calls :func:`record`: it imports the homework's
-module, calls its ``HOMEWORK.record(namespace, seed)`` (:class:`~dqlesson.homework.spec.Homework`)
+module, calls the ``answer`` its ``HOMEWORK`` names at ``HOMEWORK.questions(seed)`` (:class:`~dqlesson.homework.spec.Homework`)
 and writes what that returns as JSON, with what the audit hook refused, to a file in the
 kernel's scratch folder. Once the kernel is gone, the grader reads the file with :func:`load`
 (a regular file, not followed, at most :data:`MAX_RECORD` bytes, a well-formed envelope) and
