@@ -973,6 +973,14 @@ def _steps(tau, horizon):
     return int(np.floor(horizon / tau + 1e-9)) + 1
 
 
+def _check_run(robot, q0, task_reference, objective):
+    """A run's robot, objective, start and reference checked: ``(objective, n, q0 array, y_d)``."""
+    _check_robot(robot)
+    objective = _check_objective(objective)
+    n = robot.get_dim_configuration_space()
+    return objective, n, np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT)), _check_reference(objective, task_reference)
+
+
 def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=lesson_part2.TAU,
                               horizon=lesson_part2.HORIZON):
     r"""The lessons' control loop: for each time 0, τ, …, T: u = −η J⁺_λ ỹ(q); q ← q + τu.
@@ -1017,11 +1025,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     >>> len(run.time), translation(planar_robot_dh([1, 1, 1]).fkm(run.q_final)).vec3().round(4)
     (101, array([1.2465, 1.2509, 0.    ]))
     """
-    _check_robot(robot)
-    objective = _check_objective(objective)
-    n = robot.get_dim_configuration_space()
-    q0 = np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT))
-    y_d = _check_reference(objective, task_reference)
+    objective, n, q0, y_d = _check_run(robot, q0, task_reference, objective)
     gain = argcheck.check_positive(gain, "gain", "the controller gain eta in 1/s")
     tau = argcheck.check_positive(tau, "tau", "the time step in s")
     horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
@@ -1173,11 +1177,7 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
     >>> len(run.time), bool(np.abs(run.q).max() < np.pi / 8)
     (401, True)
     """
-    _check_robot(robot)
-    objective = _check_objective(objective)
-    n = robot.get_dim_configuration_space()
-    q = np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT))
-    y_d = _check_reference(objective, task_reference)
+    objective, n, q, y_d = _check_run(robot, q0, task_reference, objective)
     tau = argcheck.check_positive(tau, "tau", "the time step in s")
     horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
     if constraints is not None and not callable(constraints):
