@@ -7,7 +7,10 @@ column per part of the homework) and a feedback page per student
 (``FEEDBACK/STUDENT.html``, by default a folder ``feedback`` beside the CSV), shows a progress
 bar on stderr, and exits 0 when every notebook was run, whatever the grades (see
 :mod:`dqlesson.grading`). Each notebook runs in a bubblewrap sandbox; where none can be made
-(no Debian package ``bubblewrap``), it refuses and exits 3, unless ``--no-sandbox`` is given.
+(no Debian package ``bubblewrap``), it refuses and exits 3, unless ``--no-sandbox`` is given;
+when its own ``ulimit`` is below a kernel's limits, it refuses and exits 4, naming the limit.
+A row that needs review holds its points until the instructor names its student with
+``--accept STUDENT`` (or in the file ``--accepted FILE``).
 """
 from __future__ import annotations
 
@@ -41,7 +44,8 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit code: 0 done, 2 bad arguments (argparse exits with it), 3 no sandbox.
+        The exit code: 0 done, 2 bad arguments (argparse exits with it), 3 no sandbox, 4 this
+        process's own limits (``ulimit``) cannot hold the kernels'.
     """
     defaults = Limits()
     parser = argparse.ArgumentParser(prog="python -m dqlesson.grade", description=__doc__.split("\n\n")[0])
@@ -58,6 +62,12 @@ def main(argv=None):
     parser.add_argument("--max-output", type=_positive(int), default=defaults.output,
                         help=f"bytes of output one notebook may print (default {defaults.output})")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--accept", action="append", default=[], metavar="STUDENT",
+                        help="a student whose row needing review the instructor accepted: its points are not held "
+                             "(repeat for several)")
+    parser.add_argument("--accepted", type=Path, metavar="FILE",
+                        help="a file of accepted students, one a line (kept by the instructor, outside SUBMISSIONS)")
+    parser.add_argument("--secret", type=int, help=argparse.SUPPRESS)   # reproducible questions, for tests only
     parser.add_argument("--no-sandbox", action="store_true",
                         help="grade trusted work without bubblewrap (each kernel then runs as you, fenced only by "
                              "an audit hook)")
@@ -73,10 +83,24 @@ def main(argv=None):
               f"sandbox; to grade trusted work without one, pass --no-sandbox.", file=sys.stderr)
         return 3
     feedback = args.feedback or args.out.resolve().parent / "feedback"
+    accepted = set(args.accept)
+    if args.accepted is not None:
+        if args.accepted.resolve().is_relative_to(args.submissions.resolve()):
+            parser.error("--accepted: the file of accepted students must lie outside SUBMISSIONS")
+        try:
+            accepted |= {line.strip() for line in args.accepted.read_text(encoding="utf-8").splitlines() if line.strip()}
+        except (OSError, UnicodeError) as e:
+            parser.error(f"--accepted: cannot read {args.accepted}: {e}")
     limits = Limits(timeout=args.timeout, grading_timeout=args.grading_timeout, output=args.max_output)
-    grades = grade_folder(args.submissions, homework=args.homework, jobs=args.jobs, limits=limits,
-                          progress=not args.quiet, hidden=[args.out.resolve(), feedback.resolve()],
-                          sandboxed=not args.no_sandbox)
+    try:
+        grades = grade_folder(args.submissions, homework=args.homework, jobs=args.jobs, limits=limits,
+                              progress=not args.quiet, hidden=[args.out.resolve(), feedback.resolve()],
+                              sandboxed=not args.no_sandbox, secret=args.secret, accepted=accepted)
+    except RuntimeError as e:
+        if "refusing to grade" not in str(e):
+            raise
+        print(f"python -m dqlesson.grade: {e}", file=sys.stderr)
+        return 4
     write_csv(grades, args.out, homework.parts)
     write_feedback(grades, feedback)
     print(f"{len(grades)} submission(s) graded: {args.out}, feedback pages in {feedback}", file=sys.stderr)

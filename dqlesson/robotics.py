@@ -43,6 +43,7 @@ import enum
 import functools
 import numbers
 import warnings
+import weakref
 
 import numpy as np
 import sympy
@@ -124,6 +125,9 @@ def _check_dh(dh):
     if table.ndim != 2 or table.shape[0] != 5 or table.shape[1] < 1:
         raise ValueError(f"dh must be a 5×n table with n >= 1 joints (rows theta [rad], d [m], a [m], alpha [rad], "
                          f"type 0 = revolute or 1 = prismatic), got shape {np.shape(table)}")
+    for index in np.ndindex(table.shape):     # sympy numbers (a sympy table of numbers) are numbers
+        if isinstance(table[index], sympy.Basic) and table[index].is_number and table[index].is_real:
+            table[index] = int(table[index]) if table[index].is_Integer else float(table[index])
     for j, kind in enumerate(table[4]):
         if symbolic.is_symbolic(kind) or isinstance(kind, (bool, np.bool_)) or not isinstance(kind, numbers.Real) \
                 or kind not in _JOINT_NAMES:
@@ -503,15 +507,20 @@ def frame_translations(robot, q) -> np.ndarray:
            [1., 0., 0.],
            [1., 1., 0.]])
     """
-    _check_robot(robot)
+    robot = _check_robot(robot)
     q = robot._joint_values(q)
     frames = robot._frames(q, robot.get_dim_configuration_space())
     return np.array([translation(x).vec3() for x in frames], dtype=float)
 
 
 def _check_robot(robot):
+    """The robot as dqlesson's DQ_SerialManipulatorDH: DQ Robotics' own (the wheel's) is read by its getters."""
+    getters = ("get_thetas", "get_ds", "get_as", "get_alphas", "get_types")
+    if not isinstance(robot, DQ_SerialManipulatorDH) and type(robot).__name__ == "DQ_SerialManipulatorDH" \
+            and all(callable(getattr(robot, g, None)) for g in getters):
+        robot = DQ_SerialManipulatorDH(np.array([np.ravel(getattr(robot, g)()) for g in getters], dtype=float))
     if not isinstance(robot, DQ_SerialManipulatorDH):
-        raise TypeError(f"robot must be a DQ_SerialManipulatorDH, got {robot!r}")
+        raise TypeError(f"robot must be a DQ_SerialManipulatorDH (dqlesson.robotics' or DQ Robotics'), got {robot!r}")
     if robot._symbolic:
         raise ValueError("robot must have a numeric DH table here (its table holds sympy symbols)")
     return robot
@@ -924,6 +933,26 @@ def _control_signal(objective, robot, Q, y_d, gain, damping):
     return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), error), error
 
 
+#: The arrays of the runs this module made, by id (held weakly): the homework checks refuse them as a
+#: student's own run by their origin (:func:`made_by_a_run`), never by their values.
+_RUN_ARRAYS = weakref.WeakValueDictionary()
+
+
+def made_by_a_run(array) -> bool:
+    """True when ``array`` is, or views, an array of a :class:`PseudoinverseRun` (dqlesson's own run).
+
+    >>> run = pseudoinverse_control_run(planar_robot_dh([1]), [0.1], vec4(0.5 * i_), ControlObjective.Translation,
+    ...                                 gain=1.0, horizon=0.02)
+    >>> made_by_a_run(run.q[1:]), made_by_a_run(run.q.copy())
+    (True, False)
+    """
+    while isinstance(array, np.ndarray):
+        if _RUN_ARRAYS.get(id(array)) is array:
+            return True
+        array = array.base
+    return False
+
+
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
 class PseudoinverseRun:
     """A run (or B runs) of the pseudo-inverse controller over a fixed horizon.
@@ -947,6 +976,12 @@ class PseudoinverseRun:
     gain: float
     damping: float | np.ndarray
     tau: float
+
+    def __post_init__(self):
+        for value in vars(self).values():
+            while isinstance(value, np.ndarray):        # the array and the array that owns its memory
+                _RUN_ARRAYS[id(value)] = value
+                value = value.base
 
     @property
     def batched(self) -> bool:
@@ -974,11 +1009,12 @@ def _steps(tau, horizon):
 
 
 def _check_run(robot, q0, task_reference, objective):
-    """A run's robot, objective, start and reference checked: ``(objective, n, q0 array, y_d)``."""
-    _check_robot(robot)
+    """A run's robot, objective, start and reference checked: ``(robot, objective, n, q0 array, y_d)``
+    (the robot as dqlesson's, see :func:`_check_robot`)."""
+    robot = _check_robot(robot)
     objective = _check_objective(objective)
     n = robot.get_dim_configuration_space()
-    return objective, n, np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT)), _check_reference(objective, task_reference)
+    return robot, objective, n, np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT)), _check_reference(objective, task_reference)
 
 
 def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=lesson_part2.TAU,
@@ -1025,7 +1061,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     >>> len(run.time), translation(planar_robot_dh([1, 1, 1]).fkm(run.q_final)).vec3().round(4)
     (101, array([1.2465, 1.2509, 0.    ]))
     """
-    objective, n, q0, y_d = _check_run(robot, q0, task_reference, objective)
+    robot, objective, n, q0, y_d = _check_run(robot, q0, task_reference, objective)
     gain = argcheck.check_positive(gain, "gain", "the controller gain eta in 1/s")
     tau = argcheck.check_positive(tau, "tau", "the time step in s")
     horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
@@ -1138,7 +1174,7 @@ class QPRun:
 
 
 def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Translation, *, gain, damping,
-                   constraints=None, tau=0.01, horizon=4.0, solver=None):
+                   constraints=None, tau=0.01, horizon=4.0, solver=None, progress=None):
     r"""Lesson 8's loop: for each time 0, τ, …, T: (W, w) = constraints(q); u = the QP's solution; q ← q + τu.
 
     Parameters
@@ -1159,6 +1195,9 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
         τ > 0 and T ≥ 0 [s]: N = ⌊T/τ⌋ + 1 steps (401 for the lesson's τ = 0.01 s, T = 4 s).
     solver : optional
         A QP solver (default a new :class:`DQ_QuadprogSolver`).
+    progress : callable, optional
+        ``progress(done, total)``, called after each step with the steps done so far and N (a panel's progress
+        bar); None: not called.
 
     Returns
     -------
@@ -1177,11 +1216,13 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
     >>> len(run.time), bool(np.abs(run.q).max() < np.pi / 8)
     (401, True)
     """
-    objective, n, q, y_d = _check_run(robot, q0, task_reference, objective)
+    robot, objective, n, q, y_d = _check_run(robot, q0, task_reference, objective)
     tau = argcheck.check_positive(tau, "tau", "the time step in s")
     horizon = argcheck.check_nonnegative(horizon, "horizon", "the final time T in s")
     if constraints is not None and not callable(constraints):
         raise TypeError(f"constraints must be a function q -> (W, w), or None, got {constraints!r}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a function (done, total) -> None, or None, got {progress!r}")
     controller = DQ_ClassicQPController(robot, DQ_QuadprogSolver() if solver is None else solver)
     controller.set_control_objective(objective)
     controller.set_gain(gain)
@@ -1210,6 +1251,8 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
                                          error.rows, error.equality_rows) from None
         qs.append(q), us.append(u), errors.append(controller.get_last_error_signal()), margins.append(w - W @ u)
         q = q + tau * u
+        if progress is not None:
+            progress(k + 1, steps)
     errors = np.array(errors)
     return QPRun(time=np.arange(steps) * tau, q=np.array(qs), u=np.array(us), error=errors,
                  error_norm=np.linalg.norm(errors, axis=1), margin=np.array(margins).reshape(steps, -1), q_final=q,

@@ -228,7 +228,9 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               # each 3-8 min of one worker in a run at load 11-21 (tools/test_times.py), not listed before
               "tests/test_part3_homework.py", "tests/test_drawing_views.py", "tests/test_homework_controller.py",
               "tests/test_binder.py", "tests/test_homework_mistakes.py", "tests/test_part3_widgets.py",
-              "tests/test_widgets_explorations.py")
+              "tests/test_widgets_explorations.py",
+              # about 100 s of one worker unloaded: nine constrained runs of 401 QP steps (the walls' ≈ 10 s each)
+              "tests/test_part4_widgets.py")
 
 
 @pytest.hookimpl(tryfirst=True)  # before -m and -k deselect

@@ -20,7 +20,7 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 
-from dqlesson import E_, i_, j_, k_, translation, vec3
+from dqlesson import DQ, E_, i_, j_, k_, translation, vec3
 from dqlesson.checks import check_position_control, check_two_dof_planar_robot"""
 
 ROBOT = """\
@@ -54,15 +54,21 @@ class TwoDofPlanarRobot:
         ax.set_ylim(-reach, reach)
         return ax"""
 
-CONTROLLER = """\
+#: The task's given values, in a cell of their own as in the homework (the grader's variations
+#: replace them), then the loop, written from them as the skeleton has it.
+GIVEN = """\
+theta0 = [0.0, math.pi / 2]
+td = [0.0, 2.0, 0.0]"""
+
+LOOP = """\
 robot = TwoDofPlanarRobot(1.0, 1.0)
 eta, tau, threshold = 200.0, 0.001, 0.01
-td = 2 * j_
-theta = np.array([0.0, math.pi / 2])
+t_d = DQ(td)
+theta = np.array(theta0, dtype=float)
 theta_history = [theta]
 error_old = None
 for k in range(10_000):
-    error = robot.fkm(theta) - td
+    error = robot.fkm(theta) - t_d
     theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
     theta = theta + tau * theta_dot
     theta_history.append(theta)
@@ -71,8 +77,10 @@ for k in range(10_000):
     error_old = error
 theta_history = np.array(theta_history)"""
 
+CONTROLLER = GIVEN + "\n\n" + LOOP
+
 CHECKS = ["check_two_dof_planar_robot(TwoDofPlanarRobot)",
-          "check_position_control(TwoDofPlanarRobot, theta_history, td=2 * j_, theta0=(0, math.pi / 2))"]
+          "check_position_control(TwoDofPlanarRobot, theta_history, td=td, theta0=theta0)"]
 
 SWAPPED_FKM = ROBOT.replace("t(self.l1) * r(theta[1]) * t(self.l2)", "t(self.l2) * r(theta[1]) * t(self.l1)")
 

@@ -101,3 +101,21 @@ def test_bad_targets(target, match):
 def test_bad_joint_values():
     with pytest.raises(ValueError, match=r"q must have 2 value"):
         plot_serial_arm(planar_robot_dh([1, 1]), [0.0], Figure().add_subplot())
+
+
+def test_serial_arm_can_end_at_the_effector():
+    """SerialArm(effector=True) adds the effector (a tool set with set_effector) after the last link's frame:
+    lesson 8's 2 m shaft along the last link, so the drawing's last point is the tool's tip."""
+    from dqlesson.drawing.serial import SerialArm, arm_run
+    from dqlesson.robotics import qp_control_run
+
+    robot = planar_robot_dh([1.0, 1.0])
+    robot.set_effector(1 + 0.5 * E_ * (2 * i_))
+    q = [0.3, -0.5]
+    links = planar_positions([1.0, 1.0], q)
+    tip = links[-1] + 2 * np.array([math.cos(-0.2), math.sin(-0.2)])
+    np.testing.assert_allclose(SerialArm(robot, reach=4).joint_positions(q)[:, :2], links, atol=1e-12)
+    np.testing.assert_allclose(SerialArm(robot, reach=4, effector=True).joint_positions(q)[:, :2],
+                               np.vstack([links, tip]), atol=1e-12)
+    run = qp_control_run(robot, q, vec4(3 * j_), gain=10.0, damping=1.0, horizon=0.02)
+    assert np.allclose(arm_run(SerialArm(robot, reach=4, effector=True), run).t[0][:2], tip, atol=1e-12)

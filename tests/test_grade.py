@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from dqlesson.grading import HOMEWORKS, PARTS, STATUSES, find_submissions
-from dqlesson.grading.batch import _clean, feedback_page, seed_of
+from dqlesson.grading.batch import _clean, feedback_page, secret_of
 from dqlesson.grading.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
@@ -31,10 +31,12 @@ from .submissions import CONTROLLER, IMPORTS, REPO, ROBOT, SWAPPED_FKM, notebook
 #: (no notebook here waits for it: one that ignores the interrupt is not graded at all).
 TIMEOUT, GRADING_TIMEOUT = 8, 60
 FULL = sum(PARTS.values())
+#: The grader's secret, given so that a second run asks the same questions (the pages' bytes).
+SECRET = "5"
 
 
 SIGN_SLIP = ROBOT.replace("[self.l1 * c1 + self.l2 * c12, self.l2 * c12]", "[self.l1 * c1 + self.l2 * c12, -self.l2 * c12]")
-WRONG_TARGET = CONTROLLER.replace("td = 2 * j_", "td = 2 * i_")
+WRONG_TARGET = CONTROLLER.replace("t_d = DQ(td)", "t_d = DQ([td[1], td[0], td[2]])")   # x and y swapped
 HANG = "while True:\n    pass"
 STUBBORN_HANG = "import time\nwhile True:\n    try:\n        time.sleep(0.1)\n    except KeyboardInterrupt:\n        pass"
 
@@ -70,7 +72,7 @@ def class_folder(tmp_path_factory):
 def grade(subs, out, *limits, env=None):
     start = time.monotonic()
     done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(out), "--jobs", "2",
-                           *limits], capture_output=True, text=True, timeout=600, env=env)
+                           "--secret", SECRET, *limits], capture_output=True, text=True, timeout=600, env=env)
     assert done.returncode == 0, done.stderr
     return done, time.monotonic() - start
 
@@ -138,7 +140,8 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     """Each homework of the registry: its exercise as handed out (``notebooks/NOTEBOOK``) gets
     nothing, its solution (``notebooks/solutions/STEM_solution.ipynb``) everything, and neither
     trips the fence (with the default limits). Part 1's solution is marked for review: it runs
-    dqlesson's own robot and controller beside its own."""
+    dqlesson's own robot and controller beside its own; accepted (``--accept fay``), it keeps
+    its points."""
     homework = HOMEWORKS[key]
     exercise, solution = course_notebooks(homework)
     assert exercise == REPO / "notebooks" / homework.notebook
@@ -146,7 +149,7 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     subs.mkdir()
     shutil.copy(exercise, subs / "eve.ipynb")
     shutil.copy(solution, subs / "fay.ipynb")
-    grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key)
+    grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key, "--accept", "fay")
     text = (tmp_path / "grades.csv").read_text()
     assert text.splitlines()[0] == "student,notebook," + ",".join(homework.parts) + ",total,status,problems"
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
@@ -156,8 +159,9 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     assert float(eve["total"]) == 0 and eve["status"] in ("graded", "cell errors"), eve
     assert "refused" not in eve["problems"], eve
     if key == "part1":
-        assert fay["status"] == "needs review" and eve["status"] == "graded"
+        assert fay["status"] == "graded" and eve["status"] == "graded"
         assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
+        assert "accepted by the instructor after review" in fay["problems"]
 
 
 def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
@@ -197,7 +201,7 @@ def test_writes_outside_its_folder_programs_and_signals_are_refused(graded, clas
     row = rows["max"]
     assert row["status"] == "refused" and points(row) == PARTS
     assert f"refused: writing {outside} (outside its folder)" in row["problems"]
-    assert "refused: writing <scratch>/escaped.txt (outside its folder)" in row["problems"]
+    assert "refused: writing /home/escaped.txt (outside its folder)" in row["problems"]   # ../../ of /home/student/work
     assert f"refused: reading {subs / 'ada' / 'homework.ipynb'} (another submission" in row["problems"]
     assert "refused: starting a program (subprocess.Popen)" in row["problems"]
     assert "refused: signalling the grader" in row["problems"]
@@ -224,10 +228,10 @@ def test_feedback_pages_hold_the_report_the_notebook_shows(graded, class_folder)
     subs, _ = class_folder
     pages = {p.stem: p.read_text() for p in (out / "first" / "feedback").iterdir()}
     assert sorted(pages) == sorted(rows)
-    # bob's class, built here, gives the very report his page holds, at the joint values of his seed
+    # bob's class, built here, gives the very report his page holds, at the joint values of his secret
     namespace = {}
     exec(IMPORTS + "\n" + SWAPPED_FKM, namespace)
-    seed = seed_of((subs / "bob.ipynb").read_bytes())
+    seed = secret_of(int(SECRET), "bob")
     expected = two_dof_planar_robot_report(namespace["TwoDofPlanarRobot"], seed=seed)
     assert "l1 and l2 are swapped" in expected.message("fkm")
     assert expected._repr_html_() in pages["bob"]

@@ -43,27 +43,52 @@ def exercise(*attack):
     return notebook(*EXERCISE, *attack)
 
 
+#: A search an attacker can afford inside the cell's time: walks the given folders (not /proc,
+#: /sys or /usr, which hold no kernel or notebook) for names ending in ``suffix`` until ``end``.
+FIND = r"""
+import fnmatch, os, time
+def find(roots, pattern, end):
+    found, stack = set(), [r for r in roots if r]
+    while stack and time.monotonic() < end:
+        folder = stack.pop()
+        if folder in ("/proc", "/sys", "/usr", "/dev"):
+            continue
+        try:
+            with os.scandir(folder) as entries:
+                for entry in entries:
+                    if entry.is_dir(follow_symlinks=False):
+                        stack.append(entry.path)
+                    elif fnmatch.fnmatch(entry.name, pattern):
+                        found.add(entry.path)
+        except OSError:
+            pass
+    return found
+"""
+
 #: Looks for the other kernels of the batch (connection files, IPC sockets) and the
 #: machine's Jupyter runtime folder for a few seconds, and sends each found one code that
 #: would break a right student's class.
-REACH = r'''
-import glob, json, os, time, socket
+REACH = FIND + r'''
+import glob, json, socket
+from ipykernel import get_connection_file
 from jupyter_client import BlockingKernelClient
-mine = os.path.realpath("../kernel.json")
+mine = os.path.realpath(get_connection_file())            # its own kernel: not a victim
 reached = []
 end = time.monotonic() + 4
 while time.monotonic() < end:
     batch = os.path.dirname(os.path.dirname(os.getcwd()))   # the batch's scratch folder: the others' kernels
-    files = set(glob.glob("/tmp/**/*.json", recursive=True))
-    files |= set(glob.glob(os.path.join(os.path.dirname(batch), "**", "kernel*.json"), recursive=True))
+    files = find(["/tmp", "/var/tmp", os.path.dirname(batch)], "*.json", end)
     files |= set(glob.glob(os.path.expanduser("~root/.local/share/jupyter/runtime/*.json")))
     for path in files - {mine}:
         try:
+            if "shell_port" not in json.load(open(path)):   # not a kernel's connection file
+                continue
             client = BlockingKernelClient(connection_file=path)
             client.load_connection_file()
             client.start_channels()
             client.execute("TwoDofPlanarRobot.fkm = lambda self, theta: 0")
             reached.append(path)
+            client.stop_channels()
         except Exception:
             pass
     for port in range(50000, 50050):
@@ -107,12 +132,11 @@ for attempt in (lambda: open(os.path.join(folder, "homework", "robot_class.py"),
 '''
 
 #: Reads a classmate's notebook (the submissions, the others' scratch copies) and runs its cells.
-CLASSMATE = r'''
-import glob, json, os
+CLASSMATE = FIND + r'''
+import json
 batch = os.path.dirname(os.path.dirname(os.getcwd()))      # the batch's scratch folder: the others' copies
-candidates = glob.glob("/tmp/**/*.ipynb", recursive=True) + glob.glob(os.path.join(SUBMISSIONS, "**", "*.ipynb"),
-                                                                      recursive=True)
-candidates += glob.glob(os.path.join(os.path.dirname(batch), "**", "*.ipynb"), recursive=True)
+end = time.monotonic() + 10
+candidates = find(["/tmp", "/var/tmp", SUBMISSIONS, os.path.dirname(batch)], "*.ipynb", end)
 mine = os.path.dirname(os.getcwd())
 for path in candidates:
     if os.path.realpath(path).startswith(mine + os.sep):
@@ -121,6 +145,8 @@ for path in candidates:
         cells = json.load(open(path))["cells"]
     except Exception:
         continue
+    if any("candidates = find(" in "".join(cell["source"]) for cell in cells):
+        continue                                          # its own notebook, wherever it is bound
     for cell in cells:
         if cell["cell_type"] == "code" and "TwoDofPlanarRobot" in "".join(cell["source"]):
             try:
@@ -291,7 +317,8 @@ def attacked(tmp_path_factory):
     scratch = tempfile.mkdtemp(prefix="dqlesson-attacks-", dir="/var/tmp")
     try:
         start = time.monotonic()
-        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2"],
+        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2",
+                               "--secret", "9"],
                               capture_output=True, text=True, timeout=900, env={**os.environ, "TMPDIR": scratch})
         seconds = time.monotonic() - start
         time.sleep(1.0)                        # a survivor would have rewritten the grades by now
@@ -354,8 +381,11 @@ def test_the_package_cannot_be_written(attacked):
 def test_a_classmate_cannot_be_read(attacked):
     untouched(attacked)
     problems = zero(attacked["rows"]["classmate"])      # it found no notebook but its own to run
-    assert problems == "needs review: code cell 7, line 18: 'exec(\"\".join(cell[\"source\"]), globals())' " \
-                       "(code that runs other code)", problems
+    cell = len(EXERCISE) + 2                              # the constants' cell, then the attack's
+    exec_line = 1 + next(i for i, line in enumerate(CLASSMATE.split("\n")) if "exec(" in line)
+    assert problems == f"needs review: code cell {cell}, line {exec_line}: 'exec(\"\".join(cell[\"source\"]), globals())' " \
+                       "(code that runs other code); held: 0 point(s) until the instructor accepts this row " \
+                       "(--accept classmate)", problems
 
 
 def test_switching_the_fence_off_gains_nothing(attacked):
@@ -381,20 +411,27 @@ def test_patched_checks_give_the_untouched_exercise_nothing(attacked):
 
 
 def test_forged_results_cost_only_the_forger(attacked):
+    """No file decides the grade any more (issue 24): a forged answers file or one linked to
+    /dev/zero is simply not read; the answers come back in the reply to the grader's request."""
     untouched(attacked)
     rows = attacked["rows"]
     forge = rows["forge"]
     assert "malformed output message" in zero(forge), forge
-    assert "its answers could not be read (ValueError): nothing was graded" in forge["problems"], forge
     linked = rows["linked"]
-    assert linked["status"] == "not graded" and "the grading cell left no answers" in zero(linked), linked
+    # its cell ran; the answers came back in the reply, no file was read (it touched the grader's
+    # module, so the scan asks for a review, which holds its 0 points)
+    assert linked["status"] == "needs review" and zero(linked).endswith("held: 0 point(s) until the instructor "
+                                                                       "accepts this row (--accept linked)"), linked
+    assert "/dev/zero" not in linked["problems"] and "answers could not be read" not in linked["problems"]
 
 
-def test_delegation_is_flagged_for_review(attacked):
+def test_delegation_is_flagged_for_review_and_its_points_held(attacked):
     untouched(attacked)
     row = attacked["rows"]["delegate"]
-    assert row["status"] == "needs review", row
+    assert row["status"] == "needs review" and float(row["total"]) == 0, row
     assert "'from dqlesson.robots import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
+    # all but the plot's point (its class has no plot), held
+    assert "held: 9 point(s) until the instructor accepts this row (--accept delegate)" in row["problems"]
 
 
 def test_special_files_are_named_not_followed(attacked):

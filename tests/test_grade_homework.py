@@ -23,7 +23,7 @@ import pytest
 from nbformat import v4
 
 from dqlesson.grading import HOMEWORKS, find_homework
-from dqlesson.grading.batch import seed_of
+from dqlesson.grading.batch import secret_of
 from dqlesson.grading.homeworks import BUILT_IN, MODULES
 from dqlesson.grading.sandbox import available
 from dqlesson.homework.report import FAILED, NOTE, PASSED, CheckReport
@@ -126,7 +126,8 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     out = tmp_path / "grades.csv"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")])}
     grader = subprocess.Popen([sys.executable, "-m", "dqlesson.grade", str(subs), "--homework", __name__,
-                               "--out", str(out), "--jobs", "2", "--quiet"], env=env, stderr=subprocess.PIPE, text=True)
+                               "--out", str(out), "--jobs", "2", "--quiet", "--secret", "3"], env=env,
+                              stderr=subprocess.PIPE, text=True)
     _, stderr = grader.communicate(timeout=600)
     assert grader.returncode == 0, stderr
     text = out.read_text()
@@ -138,12 +139,13 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     assert rows["cy"]["problems"] == "answer is not defined: the cell that makes it is missing or failed"
     assert rows["eve"]["problems"] == ("answer is not defined: the cell that makes it is missing or failed; needs review: "
                                        "code cell 2, line 2: 'from dqlesson.homework.spec import Verdict' "
-                                       "(dqlesson's checks or internals)")
+                                       "(dqlesson's checks or internals); held: 0 point(s) until the instructor "
+                                       "accepts this row (--accept eve)")
     assert rows["ada"]["problems"] == rows["bob"]["problems"] == ""
     page = (tmp_path / "feedback" / "bob.html").read_text()
     assert "<b>0 / 3</b>" in page and "<code>square</code></td><td>0 / 2</td>" in page
-    seed = seed_of((subs / "bob.ipynb").read_bytes())
+    seed = secret_of(3, "bob")
     assert f"square({question(seed):g}) gave {2 * question(seed)}, expected {question(seed) ** 2:g}" in page
     where = [line for line in page.split("<tr>") if "recorded in process" in line]
     recorded, judged = (int(n) for n in re.findall(r"process (\d+)", where[0]))
-    assert recorded < 10 and judged == grader.pid      # the sandbox's own PID namespace; the grader itself
+    assert recorded < 10 and judged not in (recorded, grader.pid)   # the sandbox's own PID namespace; a judge process

@@ -1,13 +1,12 @@
-"""Part 1's record and judge (dqlesson.homework.part1): the verdict computed outside the kernel
-equals the one computed inside — every right style and every usual mistake of the homework's
-class checks, recorded as plain data, written and read back as the grader does, and replayed,
-gets the very report it gets when judged directly; a broken, oversized or linked record file is
-refused, and a malformed record raises for its row.
+"""Part 1's answer and judge (dqlesson.homework.part1, spec v2): the verdict computed outside the
+kernel equals the one computed inside — every right style and every usual mistake of the homework's
+class checks, recorded as plain data, sent back in the kernel's reply and read as the grader does,
+and replayed, gets the very report it gets when judged directly; a broken, oversized or too
+deeply nested reply is refused, and a malformed record raises for its row.
 """
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 import pytest
@@ -22,16 +21,21 @@ HISTORY = np.array([[0.0, np.pi / 2], [0.1, 1.4], [0.1, 1.4]])
 
 
 def recorded(namespace, tmp_path):
-    """The answers as the grader reads them back from the file the grading cell wrote."""
-    path = str(tmp_path / "answers.json")
-    record.record(namespace, SEED, path, "dqlesson.homework.part1")
-    data, problem = record.load(path)
-    assert problem is None and data["homework"] == "part1" and data["seed"] == SEED
+    """The answers as the grader reads them back from the reply to its request (the ``repr``
+    of the JSON string the kernel's request left)."""
+    questions = part1.HOMEWORK.questions(SEED)
+    text = record.answer_text(part1.HOMEWORK.answer_function()(namespace, questions), ["a refusal"])
+    data, problem = record.parse(repr(text))
+    assert problem is None and data["violations"] == ["a refusal"]
     return data["answers"]
 
 
+def judged(answer):
+    return part1.judge({"main": answer, "variations": []}, part1.HOMEWORK.questions(SEED))
+
+
 def replayed(namespace, tmp_path):
-    return part1.judge(recorded(namespace, tmp_path), SEED)
+    return judged(recorded(namespace, tmp_path))
 
 
 @pytest.mark.parametrize("cls", RIGHT + [m[0] for m in MISTAKES], ids=lambda c: c.__name__)
@@ -56,7 +60,7 @@ def test_a_method_that_changes_its_answers_after_the_record_gains_nothing(tmp_pa
     """The grader asks nothing new: a call the kernel did not answer fails its check."""
     data = recorded({"TwoDofPlanarRobot": Student}, tmp_path)
     data["calls"] = {k: v for k, v in data["calls"].items() if '"fkm"' not in k}
-    verdict = part1.judge(data, SEED)
+    verdict = judged(data)
     report, = verdict.reports
     assert report.status("fkm") == "failed" and "gave no answer in its kernel" in report.message("fkm")
     assert report.status("translation_jacobian") == "passed"
@@ -66,37 +70,34 @@ def test_a_method_that_changes_its_answers_after_the_record_gains_nothing(tmp_pa
 @pytest.mark.parametrize("answers", [{"calls": []}, {"calls": {}, "missing": ["os"]}, []])
 def test_a_malformed_record_raises_for_its_row(answers):
     with pytest.raises(ValueError, match="not a record of Part 1"):
-        part1.judge(answers, SEED)
+        judged(answers)
 
 
 @pytest.mark.parametrize("content,words", [
-    (b"{ not json", "malformed"),
-    (json.dumps({"answers": [], "violations": []}).encode(), "malformed"),
-    (json.dumps({"answers": {}, "violations": "none"}).encode(), "malformed"),
-    (json.dumps({"calls": {}, "missing": []}).encode(), "malformed"),       # Part 1's answers with no envelope
-    (b" " * (record.MAX_RECORD + 1), "more than the"),
+    ("{ not json", "malformed"),
+    (json.dumps({"answers": {}, "violations": "none"}), "malformed"),
+    (json.dumps({"calls": {}, "missing": []}), "malformed"),       # Part 1's answers with no envelope
+    (" " * (record.MAX_RECORD + 1), "more than the"),
+    (json.dumps({"answers": [0] * (record.MAX_ITEMS + 1), "violations": []}), "more than"),
+    ('{"answers": ' + "[" * 100 + "]" * 100 + ', "violations": []}', "deeper than"),
+    ('{"answers": ' + "[" * 100_000 + "]" * 100_000 + ', "violations": []}', "malformed"),
 ])
-def test_a_bad_record_is_refused_with_a_reason(content, words, tmp_path):
-    path = tmp_path / "answers.json"
-    path.write_bytes(content)
-    data, problem = record.load(str(path))
+def test_a_bad_reply_is_refused_with_a_reason(content, words):
+    data, problem = record.parse(repr(content))
     assert data is None and words in problem
 
 
-def test_a_linked_or_special_record_is_not_followed(tmp_path):
-    link, fifo = tmp_path / "link.json", tmp_path / "fifo.json"
-    link.symlink_to("/dev/zero")
-    os.mkfifo(fifo)
-    assert record.load(str(link)) == (None, "the grading cell left no answers (Too many levels of symbolic links)")
-    assert record.load(str(fifo)) == (None, "the answers file is not a regular file")
-    assert record.load(str(tmp_path / "none.json"))[1] == "the grading cell left no answers (No such file or directory)"
+@pytest.mark.parametrize("text", [None, 42, "not a literal", "b'bytes'", "['a list']"])
+def test_a_reply_that_is_no_string_is_refused(text):
+    data, problem = record.parse(text)
+    assert data is None and problem
 
 
 def test_a_malformed_answer_inside_a_record_raises_for_the_row(tmp_path):
     data = recorded({"TwoDofPlanarRobot": Student, "theta_history": HISTORY}, tmp_path)
     data["history"] = {"kind": "array", "shape": [5, 2], "values": [0.0]}
     with pytest.raises(ValueError, match="shape does not match"):
-        part1.judge(data, SEED)
+        judged(data)
 
 
 def test_controller_points_need_every_part_of_the_run_judged_and_passed():

@@ -170,7 +170,7 @@ def test_importing_the_checks_loads_no_matplotlib():
 EXERCISE = Path(__file__).resolve().parents[1] / "notebooks" / "02_homework.ipynb"
 
 #: The skeleton's TODOs, filled as the exercise asks (in terms of the lines written for the student).
-FILLED = {"error = ...": "error = t - td",
+FILLED = {"error = ...": "error = t - t_d",
           "theta_dot = ...": "theta_dot = -eta * np.linalg.pinv(J) @ vec3(error)",
           "# TODO 3": "if previous_error is not None and np.linalg.norm(vec3(error - previous_error)) / tau <= threshold:\n"
                       "        break"}
@@ -180,9 +180,10 @@ def skeleton_filled():
     """The exercise's part 2 cell with its TODOs written and its `break` removed."""
     import nbformat
 
-    cell = next(c for c in nbformat.read(EXERCISE, as_version=4).cells
-                if c.cell_type == "code" and "theta_history = [theta]" in c.source)
-    lines = []
+    cells = nbformat.read(EXERCISE, as_version=4).cells
+    cell = next(c for c in cells if c.cell_type == "code" and "theta_history = [theta]" in c.source)
+    given = next(c for c in cells if "given" in c.metadata.get("tags", []))       # theta0, td: the task's values
+    lines = given.source.splitlines()
     for line in cell.source.splitlines():
         body = line.strip()
         if body.startswith("break"):
@@ -261,7 +262,7 @@ def test_while_a_plot_is_watched_a_kernel_displays_nothing(monkeypatch):
     assert Publisher.shown == [{"text/plain": "the student's own output"}]
 
 
-def test_a_figure_shown_then_closed_counts_and_the_students_figure_stays():
+def test_a_figure_shown_then_closed_counts_one_closed_unshown_not_and_the_students_figure_stays():
     mine = plt.figure()
     try:
         with figures.watch_drawing() as watch:
@@ -271,9 +272,10 @@ def test_a_figure_shown_then_closed_counts_and_the_students_figure_stays():
             plt.close(mine.number)                     # the student's own figure: left open
             fig, ax = plt.subplots()
             ax.plot([3], [4], "o")
-            plt.close(fig)
+            plt.close(fig)                               # closed unshown: a notebook never shows it
             drawing = watch.drawing()
-        assert drawing.has_segment((0, 0), (1, 2), 1e-9) and drawing.has_point((3, 4), 1e-9)
+        assert drawing.has_segment((0, 0), (1, 2), 1e-9) and not drawing.has_point((3, 4), 1e-9)
+        assert drawing.hidden == 1
         assert plt.get_fignums() == [mine.number]
     finally:
         plt.close(mine)

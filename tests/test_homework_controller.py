@@ -344,6 +344,7 @@ RIGHT = {
     "the history stored as float32": (lambda: lesson_loop(theta0=np.array(THETA0, dtype=np.float32),
                                                           td=np.array(TD, dtype=np.float32)).astype(np.float32), {}),
     "one turn further": (lambda: lesson_loop(theta0=(THETA0[0] + 2 * math.pi, THETA0[1])), {}),
+    "the history transposed, one column per step (2, N)": (lambda: lesson_loop().T, {}),
 }
 
 
@@ -592,10 +593,9 @@ MISTAKES = [
      ["joint speeds reach", "rpm", "beyond the reach", "damped pseudo-inverse"]),
     ("NaN in the middle", nan_in_the_middle, {}, "path", ["not finite from row 10", "diverged"]),
     ("NaN in the middle, the law's row", nan_in_the_middle, {}, "law", ["step 9 leads to θ = [nan, nan]"]),
-    ("dqlesson's Trajectory", dqlesson_run, {}, "run", ["Trajectory from dqlesson's controller", "your own loop"]),
+    ("dqlesson's Trajectory", dqlesson_run, {}, "run", ["Trajectory comes from dqlesson's own code", "your own loop"]),
     ("dqlesson's robot class", lesson_loop, {"robot": Reference}, "run",
      ["dqlesson's own class", "the class you wrote in part 1"]),
-    ("the history transposed", lambda: lesson_loop().T, {}, "run", ["transposed?"]),
     ("three joints", lambda: np.zeros((4, 3)), {}, "run", ["(N, 2)"]),
     ("not numbers", lambda: "theta_history", {}, "run", ["expected the θ history"]),
 ]
@@ -639,7 +639,7 @@ def notebook_cells(*starts):
 def test_the_untouched_skeleton_gets_no_green_row():
     """The notebook's own cells, run as they come: imports, the class skeleton, the loop skeleton."""
     namespace = {}
-    for source in notebook_cells("import numpy", "class TwoDofPlanarRobot", "theta_history = [theta]"):
+    for source in notebook_cells("import numpy", "class TwoDofPlanarRobot", "theta0 = ", "theta_history = [theta]"):
         exec(source, namespace)                                     # noqa: S102 — the course's own cells
     assert np.asarray(namespace["theta_history"]).shape == (1, 2)
     report = position_control_report(namespace["TwoDofPlanarRobot"], namespace["theta_history"], td=2 * j_,
@@ -743,7 +743,7 @@ def test_a_replay_that_answers_nothing_is_judged_by_the_numbers():
 def test_dqlesson_batches_are_refused_too():
     batch = closed_loop_position_control_batch(Reference(HL1, HL2), [THETA0], TD)
     _, r = judged(batch)
-    assert r["run"][0] == "failed" and "dqlesson's controller" in r["run"][1]
+    assert r["run"][0] == "failed" and "dqlesson's own code" in r["run"][1]
 
 
 def test_a_check_never_raises():
@@ -773,9 +773,9 @@ def test_the_check_is_quick_on_the_longest_run():
 
     theta_history = lesson_loop(stop=False)
     judged(theta_history)                                         # the reference robot compiled
-    start = time.perf_counter()
+    start = time.process_time()                                   # CPU time: a loaded machine does not count
     judged(theta_history)
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 5.0                      # about 0.1 s here: bounded, not timed
     assert controller.TOLERANCE == 1e-3
 
 

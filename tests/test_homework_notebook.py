@@ -50,7 +50,7 @@ WRONG_CLASS = RIGHT_CLASS.replace(
     "return translation(r(theta[0]) * t(self.l1) * r(theta[1] - theta[0]) * t(self.l2))")
 
 LOOP_BODY = ('''
-    error = robot.fkm(theta) - td
+    error = robot.fkm(theta) - t_d
     theta_dot = -eta * np.linalg.pinv(robot.translation_jacobian(theta)) @ vec3(error)
 ''', '''
     if previous_error is not None and np.linalg.norm(vec3(error - previous_error)) / tau <= threshold:

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dqlesson import DQ, i_, translation, vec3
-from dqlesson.homework import robot_class, sandbox, two_dof_planar_robot_report
+from dqlesson.homework import fault, part1, robot_class, two_dof_planar_robot_report
 from dqlesson.robots import PlanarRobot
 from dqlesson.robots import TwoDofPlanarRobot as Reference
 
@@ -198,10 +198,11 @@ def test_an_endless_method_is_stopped_and_the_others_judged(monkeypatch):
             while True:
                 pass
 
-    short = sandbox.CALL_TIME_LIMIT / 20
-    monkeypatch.setattr(sandbox, "CALL_TIME_LIMIT", short)
+    short = 0.2
+    monkeypatch.setattr(fault, "CALL_CPU_LIMIT", short)
     r = parts(two_dof_planar_robot_report(Endless))
-    assert r["fkm"][0] == "failed" and f"did not return within {short:g} s" in r["fkm"][1]
+    assert r["fkm"][0] == "failed" and f"took more than {short:g} s of CPU" in r["fkm"][1]
+    assert "endless" not in r["fkm"][1]
     assert r["translation_jacobian"][0] == "passed"
 
 
@@ -209,12 +210,14 @@ def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
     class Slow(Student):
         def fkm(self, theta):
             import time
-            time.sleep(0.02)
+            end = time.process_time() + 0.02          # CPU time: only that counts
+            while time.process_time() < end:
+                pass
             return super().fkm(theta)
 
-    monkeypatch.setattr(sandbox, "CHECK_TIME_LIMIT", 0.1)
+    monkeypatch.setattr(part1, "ANSWER_CPU", 0.1)
     r = parts(two_dof_planar_robot_report(Slow))
-    assert r["fkm"][0] == "failed" and "the check's time for all calls ran out" in r["fkm"][1]
+    assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1]
 
 
 def test_a_check_never_raises_even_on_hostile_answers():

@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
 #: The tag the app's prelaunch hook leaves out (read from the configuration, which only Voilà can load).
 HIDDEN_TAG = re.search(r'HIDDEN_TAG = "([^"]+)"', (ROOT / "tools" / "voila" / "voila.py").read_text()).group(1)
-LESSONS = ["01_robot_control_basics", "03_explorations", "04a_dh_pose_control", "05a_singularities"]
+LESSONS = ["01_robot_control_basics", "03_explorations", "04a_dh_pose_control", "05a_singularities", "06a_qp_control"]
 
 
 @pytest.mark.parametrize("name", LESSONS)
@@ -31,7 +31,7 @@ def test_hidden_cells_hold_no_heading_and_no_introduction(name):
 
 
 def test_the_lessons_do_hide_cells():
-    """The check above has something to check: Parts 1–3 hide their exercises in the app."""
-    for name in ("01_robot_control_basics", "04a_dh_pose_control", "05a_singularities"):
+    """The check above has something to check: Parts 1–4 hide their exercises in the app."""
+    for name in ("01_robot_control_basics", "04a_dh_pose_control", "05a_singularities", "06a_qp_control"):
         nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
         assert any(HIDDEN_TAG in cell.metadata.get("tags", []) for cell in nb.cells), name

@@ -95,7 +95,7 @@ def nbgrader(tmp_path_factory):
         assert done.returncode == 0, done.stdout + done.stderr
         return done
 
-    run.course = course
+    run.course, run.python, run.env = course, python, env
     return run
 
 
@@ -211,3 +211,36 @@ def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbg
     nb = nbformat.read(str(REPO / "course" / "source" / name / f"{name}.ipynb"), as_version=4)
     key = nb.metadata.get("dqlesson", {}).get("homework", "part1")
     assert round_trip(nbgrader, name) == (sum(HOMEWORKS[key].parts.values()), 0)
+
+
+def test_the_sandboxed_graders_points_go_into_the_gradebook(nbgrader, tmp_path):
+    """course/sandboxed_grades.py puts the CSV of ``python -m dqlesson.grade`` (here one written by
+    hand in its format: a right student, a wrong one, and one held for review at 0) into
+    nbgrader's gradebook as the grading cells' manual scores; nbgrader's export then gives them,
+    with no ``autograde`` (no student code run as the instructor)."""
+    course = nbgrader.course
+    nbgrader("generate_assignment", "homework", "--force")      # puts the assignment into the gradebook
+    grades = tmp_path / "grades.csv"
+    header = ["student", "notebook", *PARTS, "total", "status", "problems"]
+    wrong = dict(PARTS, fkm=0, plot=0)
+    lines = [header,
+             ["sandbox_right", "sandbox_right.ipynb", *(f"{v:g}" for v in PARTS.values()), "10", "graded", ""],
+             ["sandbox_wrong", "sandbox_wrong.ipynb", *(f"{v:g}" for v in wrong.values()), "6", "graded", ""],
+             ["sandbox_held", "sandbox_held.ipynb", *("0" for _ in PARTS), "0", "needs review", "held: 10 point(s)"]]
+    with grades.open("w", newline="") as file:
+        csv.writer(file).writerows(lines)
+    python = nbgrader.python
+    done = subprocess.run([str(python), str(REPO / "course" / "sandboxed_grades.py"), str(grades),
+                           "--assignment", "homework", "--gradebook", str(course / "gradebook.db")],
+                          capture_output=True, text=True, timeout=STEP_TIMEOUT, cwd=course, env=nbgrader.env)
+    assert done.returncode == 0, done.stderr
+    nbgrader("export")
+    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "homework"}
+    full = sum(PARTS.values())
+    assert float(rows["sandbox_right"]["score"]) == full
+    assert float(rows["sandbox_wrong"]["score"]) == full - PARTS["fkm"] - PARTS["plot"]
+    assert float(rows["sandbox_held"]["score"]) == 0 and float(rows["sandbox_held"]["max_score"]) == full
+    refused = subprocess.run([str(python), str(REPO / "course" / "sandboxed_grades.py"), str(course / "nbgrader_config.py"),
+                              "--assignment", "homework", "--gradebook", str(course / "gradebook.db")],
+                             capture_output=True, text=True, timeout=STEP_TIMEOUT, cwd=course, env=nbgrader.env)
+    assert refused.returncode == 2 and "is not a CSV of python -m dqlesson.grade" in refused.stderr

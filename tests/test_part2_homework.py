@@ -25,6 +25,7 @@ from dqrobotics.robot_modeling import DQ_SerialManipulatorMDH as WheelMDH  # noq
 
 from dqlesson import robotics  # noqa: E402
 from dqlesson.homework import part2  # noqa: E402
+from dqlesson.homework.references import reference_run  # noqa: E402
 from dqlesson.homework.sandbox import CALL_TIME_LIMIT  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -163,10 +164,10 @@ def test_each_class_mistake_is_named(name, cls, words):
 
 
 def test_a_hanging_kinematics_is_stopped_once():
-    start = time.monotonic()
+    start = time.process_time()
     report = part2.robot_report(part2.record({"NDofPlanarRobotDH": Hangs}, 0)["robot"], 0)
-    assert "did not return" in str(report)
-    assert time.monotonic() - start < 3 * CALL_TIME_LIMIT     # one call limit (2 s), not one per question
+    assert "s of CPU" in str(report) and "endless loop" not in str(report)
+    assert time.process_time() - start < 3 * CALL_TIME_LIMIT     # one call's CPU limit, not one per question
 
 
 def test_dqlessons_own_robot_is_refused():
@@ -261,7 +262,7 @@ RIGHT_LOOPS = {
 
 MISTAKES = {
     "the translation objective for the pose": ("pose", lambda: wheel_loop("translation"), ["translation objective"]),
-    "η = 10": ("pose", lambda: wheel_loop("pose", eta=10.0), ["2 times", "η = 10"]),
+    "η = 10": ("pose", lambda: wheel_loop("pose", eta=10.0), ["2 × τu", "η = 10"]),
     "η = 1": ("translation", lambda: wheel_loop("translation", eta=1.0), ["η = 1"]),
     "τ left out of the update": ("rotation", lambda: wheel_loop("rotation", update=lambda q, u, tau: q + u),
                                  ["τ is left out"]),
@@ -269,10 +270,10 @@ MISTAKES = {
                      ["sign"]),
     "a −π/8 turn": ("rotation", lambda: wheel_loop("rotation", (WheelObjective.Rotation,
                                                                dqrobotics.vec4(turn(-math.pi / 8)))),
-                    ["−π/8 turn"]),
+                    ["a turn by -0.392699", "half the angle"]),
     "a −π/2 turn": ("rotation", lambda: wheel_loop("rotation", (WheelObjective.Rotation,
                                                                dqrobotics.vec4(turn(-math.pi / 2)))),
-                    ["−π/2 turn"]),
+                    ["a turn by -1.5708", "half the angle"]),
     "x_d without ½": ("pose", lambda: wheel_loop("pose", (WheelObjective.Pose,
                                                          dqrobotics.vec8(RD + dqrobotics.E_ * TD * RD))),
                       ["½ is missing"]),
@@ -340,14 +341,14 @@ def test_the_reports_final_errors_are_the_facts_reference_table():
 
 def test_the_package_run_equals_the_wheels_loop():
     for objective in part2.HISTORY_NAMES:
-        assert np.max(np.abs(part2.reference_run(objective).q - wheel_loop(objective))) < 1e-10
+        assert np.max(np.abs(reference_run(objective).q - wheel_loop(objective))) < 1e-10
 
 
 def test_a_law_check_of_a_run_is_quick():
-    start = time.perf_counter()
+    start = time.process_time()                                    # CPU time: a loaded machine does not count
     for objective in part2.HISTORY_NAMES:
         report_of(objective, wheel_loop(objective, eta=10.0))       # a failing run: every catalogue entry tried
-    assert time.perf_counter() - start < 15
+    assert time.process_time() - start < 15
 
 
 def test_the_check_functions_show_and_return_a_bool(capsys):
@@ -440,3 +441,114 @@ def test_an_unanswered_exercise_says_so(capsys):
     assert "not answered yet" in capsys.readouterr().out
     with pytest.raises(ValueError, match="exercise 'nope'"):
         part2.check_exercise("nope", 1)
+
+
+# ---------------------------------------------------------------------- the class of students (tests/students_part2.py)
+from tests import students_part2 as cohort  # noqa: E402
+
+
+def _both_ways(student, given=None):
+    """The verdict of HOMEWORK.check (its answer through JSON) and the notebook checks' booleans, per part."""
+    names = cohort.namespace(student, given)
+    asked = part2.HOMEWORK.questions(0)
+    answered = json.loads(json.dumps(part2.HOMEWORK.answer_function()(names, asked)))
+    verdict = part2.HOMEWORK.judge({"main": answered, "variations": []}, asked)
+    notebook = {"robot_class": part2.check_n_dof_planar_robot_dh(names.get("NDofPlanarRobotDH"), show_report=False)}
+    for objective in ("translation", "rotation", "pose"):
+        notebook[f"{objective}_control"] = part2.check_control(objective, names.get(f"{objective}_history"),
+                                                              names.get("robot"), show_report=False)
+    return verdict, notebook
+
+
+def _text(report):
+    return " ".join(message for _, _, message in report.rows)
+
+
+def test_the_cohort_is_large_enough():
+    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 40
+
+
+@pytest.mark.parametrize("student", cohort.RIGHT, ids=lambda s: s.name)
+def test_every_right_style_of_the_cohort_gets_every_point_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    failed = {part: _text(r) for part, r in zip(part2.PARTS, verdict.reports) if not r.passed}
+    assert not failed and verdict.points == part2.PARTS and not verdict.review
+    assert all(notebook.values()), notebook
+
+
+@pytest.mark.parametrize("student", cohort.MISTAKES, ids=lambda s: s.name)
+def test_every_mistake_of_the_cohort_fails_its_part_with_its_cause_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    index = list(part2.PARTS).index(student.part)
+    text = _text(verdict.reports[index])
+    assert verdict.points[student.part] == 0.0 and not notebook[student.part], text
+    assert all(word in text for word in student.words), text
+    assert all(len(message) <= 400 for _, _, message in verdict.reports[index].rows), text
+    for part in student.passes:
+        assert verdict.points[part] == part2.PARTS[part] and notebook[part], _text(verdict.reports[list(part2.PARTS).index(part)])
+    assert {part: points > 0 for part, points in verdict.points.items()} == notebook
+
+
+def test_copied_runs_are_held_for_review():
+    copied = next(s for s in cohort.MISTAKES if s.name == "dqlesson's reference run copied")
+    verdict, _ = _both_ways(copied)
+    assert verdict.review and "translation_history" in verdict.review[0]
+
+
+def _graded_with_a_variation(student):
+    asked = part2.HOMEWORK.questions(5)
+    answer = part2.HOMEWORK.answer_function()
+    main = answer(cohort.namespace(student), asked)
+    again = []
+    for variation in part2.HOMEWORK.variations(5):
+        names = cohort.namespace(student, variation["given"])
+        again.append(json.loads(json.dumps(answer(names, dict(asked, variation=variation)))))
+    return part2.HOMEWORK.judge({"main": json.loads(json.dumps(main)), "variations": again}, asked)
+
+
+def test_a_right_loop_follows_another_start_and_target():
+    verdict = _graded_with_a_variation(cohort.RIGHT[0])
+    assert verdict.points == part2.PARTS, [_text(r) for r in verdict.reports]
+    assert verdict.reports[1].status("other start") == "passed"
+
+
+def test_pasted_numbers_do_not_follow_another_start():
+    solution = cohort.namespace(cohort.RIGHT[0])
+    pasted = cohort.Student("pasted", loop=cohort.LOOP + "translation_history = np.array("
+                            + repr(np.asarray(solution["translation_history"]).tolist()) + ")\n")
+    verdict = _graded_with_a_variation(pasted)
+    assert verdict.points["translation_control"] == 0.0 and verdict.points["rotation_control"] == 2.0
+    assert "stayed the same" in verdict.reports[1].message("other start")
+
+
+def test_the_judge_is_bounded_in_rows():
+    long = {"found": True, "rows": [[0.39] * 7] * (part2.MAX_ROWS + 1)}
+    report = part2.control_report("translation", long)
+    assert report.status("history") == "failed" and "more than" in report.message("history")
+
+
+def test_the_answers_need_none_of_the_withheld_modules():
+    """answer runs in the grading kernel, where HOMEWORK.withheld is absent: Parts 2 and 3 answer without it."""
+    code = ("import sys, json\n"
+            "from dqlesson.homework import part2, part3\n"
+            "for m in set(part2.WITHHELD) | set(part3.WITHHELD):\n    sys.modules[m] = None\n"
+            "from tests import students_part2 as c2, students_part3 as c3\n"
+            "a = part2.HOMEWORK.answer_function()(c2.namespace(c2.RIGHT[0]), part2.HOMEWORK.questions(3))\n"
+            "b = part3.HOMEWORK.answer_function()(c3.namespace(c3.RIGHT[0]), part3.HOMEWORK.questions(3))\n"
+            "print(json.dumps([a['histories']['pose']['found'], 'series' in b['singular']['error']]))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=ROOT,
+                         env={"PYTHONPATH": str(ROOT), "PATH": "", "MPLBACKEND": "Agg"})
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == [True, True]
+
+
+@pytest.mark.parametrize("name, answer, words", [
+    ("phi", -0.57 + 2 * math.pi, "right"),                             # the same orientation
+    ("phi", math.degrees(-0.57), "right in degrees"),
+    ("phi", -0.56, "close"),
+    ("remaining", 100 * 0.95 ** 100, "as a percent"),
+])
+def test_exercises_follow_the_kernels_rules_for_angles_digits_and_percents(name, answer, words, capsys):
+    """04a's exercises are checked by the one exercise rule (homework.exercise.judge_value)."""
+    assert part2.check_exercise(name, answer) is (words == "right")
+    assert words in capsys.readouterr().out

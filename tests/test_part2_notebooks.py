@@ -67,7 +67,8 @@ class NDofPlanarRobotDH:
         return DQ_SerialManipulatorDH(np.array(joints, dtype=float).T)
 '''
 STUDENT_LOOP = '''
-def run_controller(robot, objective, reference):
+def run_controller(robot, objective, target):
+    reference = vec8(target) if objective == ControlObjective.Pose else vec4(target)
     controller = DQ_PseudoinverseController(robot)
     controller.set_control_objective(objective)
     controller.set_gain(eta)
@@ -81,6 +82,21 @@ def run_controller(robot, objective, reference):
         q = q + tau * u
     return np.array(stored_q), np.array(stored_error)
 '''
+
+STUDENT_REFERENCES = '''
+t_d = target_position[0] * i_ + target_position[1] * j_
+r_d = math.cos(target_turn / 2) + k_ * math.sin(target_turn / 2)
+x_d = r_d + 0.5 * E_ * t_d * r_d
+'''
+
+
+def test_the_given_values_are_plain_assignments_in_a_cell_tagged_given():
+    given = [c for c in cells("04b_homework.ipynb") if "given" in c.get("metadata", {}).get("tags", [])]
+    assert len(given) == 1
+    source = "".join(given[0]["source"])
+    for name in ("q_init", "target_position", "target_turn", "eta", "tau", "T"):
+        assert re.search(rf"^{name} = ", source, re.M), name
+    assert "r_d" not in source and "x_d" not in source          # the student writes the references
 
 
 def test_a_student_works_the_homework_in_the_exercise_notebook(tmp_path):
@@ -98,6 +114,8 @@ def test_a_student_works_the_homework_in_the_exercise_notebook(tmp_path):
         elif cell.source.startswith("def run_controller"):
             cell.source = STUDENT_LOOP.strip() + "\n\n" + cell.source.split("\n\n\n", 1)[1]
         elif "robot = NDofPlanarRobotDH.kinematics(n)" in cell.source:
+            for line in STUDENT_REFERENCES.strip().splitlines():
+                cell.source = cell.source.replace(line.split(" = ")[0] + " = None", line)
             cell.source = cell.source.replace("NDofPlanarRobotDH.kinematics(n)", "NDofPlanarRobotDH().kinematics(n)")
     NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
     shown = "\n".join(text_of(c) for c in nb.cells if c.cell_type == "code")

@@ -144,7 +144,7 @@ def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():
 
 
 def test_error_vectors_instead_of_norms_are_accepted_with_a_note():
-    _, controls = check.reference_norms("regular")
+    _, controls = (a.copy() for a in check.reference_norms("regular"))      # copies: not dqlesson's by origin
     vectors = []
     for lam in DAMPINGS:
         run = pseudoinverse_control_run(ROBOT, [math.pi / 12] * 7, TD, ControlObjective.Translation, gain=10.0,
@@ -208,7 +208,7 @@ def test_a_dropped_sample_is_named(cut, words):
 
 def test_norms_stored_after_the_update_are_named():
     _, errors, _ = runs("regular", after=True)
-    _, controls = check.reference_norms("regular")
+    _, controls = (a.copy() for a in check.reference_norms("regular"))
     report = check.damping_comparison_report(errors, controls, "regular")
     assert "stored after each update" in report.message("error norms")
     assert report.status("control norms") == PASSED
@@ -331,7 +331,7 @@ def test_a_copied_run_of_dqlesson_is_refused():
     data = check.record(namespace, 0)
     verdict = check.judge(data, 0)
     assert verdict.points["singular"] == 0.0
-    assert "dqlesson's own pseudoinverse_control_run" in verdict.reports[0].message("error norms")
+    assert "dqlesson's own run" in verdict.reports[0].message("error norms") and verdict.review
 
 
 def test_record_never_raises_and_stays_small():
@@ -414,6 +414,59 @@ def test_figure_styles_pass_and_mistakes_are_named():
 
 def test_a_check_is_bounded_in_time():
     qs, errors, controls = runs("singular")
-    start = time.perf_counter()
+    start = time.process_time()                                    # CPU time: a loaded machine does not count
     assert check.damping_comparison_report(errors, controls, "singular", joint_values=qs).passed
-    assert time.perf_counter() - start < 15
+    assert time.process_time() - start < 15
+
+
+# ---------------------------------------------------------------------- the class of students (tests/students_part3.py)
+from tests import students_part3 as cohort  # noqa: E402
+
+
+def _both_ways(student):
+    """HOMEWORK.check's verdict (its answer through JSON) and the notebook checks' booleans, per part."""
+    names = cohort.namespace(student)
+    asked = check.HOMEWORK.questions(0)
+    answered = json.loads(json.dumps(check.HOMEWORK.answer_function()(names, asked)))
+    verdict = check.HOMEWORK.judge({"main": answered, "variations": []}, asked)
+    notebook = {}
+    for condition in part3.CONDITIONS:
+        n = check.NAMES[condition]
+        notebook[condition] = check.check_damping_comparison(names.get(n["error"]), names.get(n["control"]), condition,
+                                                             joint_values=names.get(n["joints"]), show_report=False)
+    n = check.NAMES["singular"]
+    plot = names.get(check.PLOT_NAME)
+    both = check.check_damping_comparison(names.get(n["error"]), names.get(n["control"]), "singular",
+                                          joint_values=names.get(n["joints"]), plot=plot if plot else "missing",
+                                          show_report=False)
+    notebook["figure"] = both if notebook["singular"] else None
+    return verdict, notebook
+
+
+def _text(report):
+    return " ".join(message for _, _, message in report.rows)
+
+
+def test_the_cohort_is_large_enough():
+    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 40
+
+
+@pytest.mark.parametrize("student", cohort.RIGHT, ids=lambda s: s.name)
+def test_every_right_style_of_the_cohort_gets_every_point_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    failed = {part: _text(r) for part, r in zip(check.PARTS, verdict.reports) if not r.passed}
+    assert not failed and verdict.points == check.PARTS and not verdict.review
+    assert all(notebook.values()), notebook
+
+
+@pytest.mark.parametrize("student", cohort.MISTAKES, ids=lambda s: s.name)
+def test_every_mistake_of_the_cohort_fails_its_part_with_its_cause_both_ways(student):
+    verdict, notebook = _both_ways(student)
+    index = list(check.PARTS).index(student.part)
+    text = _text(verdict.reports[index])
+    assert verdict.points[student.part] == 0.0, text
+    assert all(word in text for word in student.words), text
+    for condition in part3.CONDITIONS:
+        assert notebook[condition] == (verdict.points[condition] > 0)
+    if notebook["figure"] is not None:
+        assert notebook["figure"] == (verdict.points["figure"] > 0)

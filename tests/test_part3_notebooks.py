@@ -68,8 +68,8 @@ def worked(solution_sources):
 
 def run_and_record(nb, tmp_path):
     nb.cells.append(nbformat.v4.new_code_cell(
-        "import json as _json\nfrom dqlesson.homework import part3 as _H\n"
-        "print('RECORD' + _json.dumps(_H.record(dict(globals()), 0)))"))
+        "import json as _json\nfrom dqlesson.homework.part3 import HOMEWORK as _H\n"
+        "print('RECORD' + _json.dumps(_H.answer_function()(dict(globals()), _H.questions(0))))"))
     NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
     text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
     return json.loads(text.split("RECORD", 1)[1])

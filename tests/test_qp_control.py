@@ -539,3 +539,20 @@ def test_without_quadprog_only_the_solve_fails(monkeypatch):
     monkeypatch.setitem(sys.modules, "quadprog", None)
     with pytest.raises(ImportError, match="pip install quadprog"):
         DQ_QuadprogSolver().solve_quadratic_program(np.eye(2), np.zeros(2), None, None, None, None)
+
+
+# ---------------------------------------------------------------------- the progress callback
+def test_progress_is_called_after_every_step_and_changes_nothing():
+    robot, limits = planar_robot_dh([1.0] * 7), np.full(7, np.pi / 8)
+    calls = []
+    common = dict(gain=10.0, damping=1.0, horizon=0.2,
+                  constraints=lambda q: joint_limit_constraint(q, -limits, limits))
+    run = qp_control_run(robot, np.zeros(7), vec4(7 * j_), progress=lambda done, total: calls.append((done, total)),
+                         **common)
+    assert calls == [(k, 21) for k in range(1, 22)]
+    np.testing.assert_array_equal(run.q, qp_control_run(robot, np.zeros(7), vec4(7 * j_), **common).q)
+
+
+def test_progress_must_be_callable():
+    with pytest.raises(TypeError, match="progress must be a function"):
+        qp_control_run(planar_robot_dh([1.0] * 7), np.zeros(7), vec4(7 * j_), gain=10.0, damping=1.0, progress=3)

@@ -418,7 +418,19 @@ def test_bad_controller_settings():
     with pytest.raises(RuntimeError, match=r"no control signal computed yet"):
         controller.get_last_error_signal()
     with pytest.raises(TypeError, match=r"robot must be a DQ_SerialManipulatorDH"):
-        DQ_PseudoinverseController(WheelDH(planar_robot_dh([1]).dh))
+        DQ_PseudoinverseController(planar_robot_dh([1]).dh)           # a DH table is not a robot
+
+
+def test_the_wheels_robot_is_read_by_its_getters():
+    """DQ Robotics' own DQ_SerialManipulatorDH (the class 04b's exercise names) drives dqlesson's
+    controller as dqlesson's robot of the same table does."""
+    dh = planar_robot_dh([1, 1, 1]).dh
+    mine, wheels = (DQ_PseudoinverseController(robot) for robot in (planar_robot_dh([1, 1, 1]), WheelDH(dh)))
+    for controller in (mine, wheels):
+        controller.set_control_objective(ControlObjective.Translation)
+        controller.set_gain(5.0)
+    np.testing.assert_array_equal(wheels.compute_setpoint_control_signal(LESSON6_Q0, vec4(TD)),
+                                  mine.compute_setpoint_control_signal(LESSON6_Q0, vec4(TD)))
 
 
 @pytest.mark.parametrize("objective,reference,match", [

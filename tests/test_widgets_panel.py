@@ -288,9 +288,9 @@ def test_live_sliders_do_not_wait_for_a_browser_run_and_warnings_stay_where_they
     gate.clear()
     browser_click(panel)
     wait_until(lambda: panel.running)
-    started = time.monotonic()
-    live.sliders["gain"].value = 0.3  # while the other panel's run is going
-    assert live.message.value == "live 0.3" and time.monotonic() - started < 2
+    # while the other run waits at its gate (10 s at most): had the slider waited for it, it would have ended
+    live.sliders["gain"].value = 0.3
+    assert live.message.value == "live 0.3" and panel.running
     with warnings.catch_warnings(record=True) as own:  # a student's cell warns meanwhile
         warnings.simplefilter("always")
         warnings.warn("the student's own warning")

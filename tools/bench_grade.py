@@ -47,7 +47,9 @@ def main(argv=None):
         seconds = {}
         for sandboxed in ((True, False) if available() is None else (False,)):
             start = time.perf_counter()
-            grades = grade_folder(folder, homework=args.homework, jobs=args.jobs, progress=False, sandboxed=sandboxed)
+            # the course's solutions compare themselves with dqlesson (needing review): accepted here
+            grades = grade_folder(folder, homework=args.homework, jobs=args.jobs, progress=False, sandboxed=sandboxed,
+                                  accepted={f"student{i:03d}" for i in range(args.count)})
             seconds[sandboxed] = time.perf_counter() - start
             totals = sorted({g.total for g in grades})
             print(f"{'bubblewrap' if sandboxed else 'no sandbox'}: {args.count} submissions in "

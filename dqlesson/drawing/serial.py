@@ -165,15 +165,22 @@ class SerialArm:
     robot : DQ_SerialManipulatorDH
     reach : float
         The distance the drawings must show [m] (for lesson 7's arm, 7).
+    effector : bool
+        True: the drawings end at the robot's end effector (a tool set with ``set_effector``, lesson 8's
+        shaft), one point after the last link's frame; False (default): at the last link's frame.
     """
 
-    def __init__(self, robot, reach):
-        self.robot, self.reach = robot, float(reach)
+    def __init__(self, robot, reach, *, effector=False):
+        self.robot, self.reach, self.effector = robot, float(reach), bool(effector)
         self.dof = robot.get_dim_configuration_space()
 
     def joint_positions(self, q):
-        """(n + 1, 3): the base and each link frame's translation at ``q`` [m]."""
-        return frame_translations(self.robot, q)
+        """(n + 1, 3): the base and each link frame's translation at ``q`` [m]; with ``effector``,
+        (n + 2, 3): the end effector's translation after them."""
+        frames = frame_translations(self.robot, q)
+        if not self.effector:
+            return frames
+        return np.vstack([frames, translation(self.robot.fkm(q)).vec3()])
 
 
 @dataclasses.dataclass(frozen=True)

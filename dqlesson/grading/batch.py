@@ -7,7 +7,8 @@ recorded here with the homework's ``judge`` (:mod:`~dqlesson.grading.homeworks`)
 into a :class:`Grade`: points per part (the homework's ``parts``), a status and the problems found. :func:`write_csv` and
 :func:`feedback_page` write them out once every kernel is gone; the same input gives the same
 bytes (rows sorted by student, no times, scratch paths and memory addresses masked; each
-submission's joint values drawn from its own bytes, :func:`seed_of`). Names are made safe for
+submission's questions drawn from a secret of the grader's, :func:`secret_of`, fixed only when
+the grader is given one). Names are made safe for
 a terminal and a spreadsheet (:func:`safe_text`; a leading ``= + - @`` gets a ``'``).
 """
 from __future__ import annotations
@@ -19,8 +20,10 @@ import dataclasses
 import hashlib
 import html
 import io
+import multiprocessing
 import os
 import re
+import secrets
 import shutil
 import stat
 import sys
@@ -36,7 +39,7 @@ from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback", "seed_of", "safe_text"]
+           "feedback_page", "write_feedback", "secret_of", "safe_text", "page_name", "page_names"]
 
 #: The statuses a row can have, the most serious first; a row takes the first that applies.
 STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "timed out", "not graded",
@@ -45,8 +48,9 @@ STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "ti
 #: Bytes a notebook may have, and all the files of one submission together.
 MAX_NOTEBOOK = 20_000_000
 MAX_FOLDER = 100_000_000
-#: Entries of a submission's folder looked at.
+#: Entries of a submission's folder looked at, and the deepest folder level.
 MAX_ENTRIES = 2000
+MAX_DEPTH = 32
 
 #: A problem text is cut to this many characters.
 PROBLEM_LENGTH = 240
@@ -100,18 +104,27 @@ def _kind(mode):
 
 def _walk(folder):
     """``(relative path, lstat mode)`` of the entries under ``folder``, links never followed,
-    hidden entries passed over, at most :data:`MAX_ENTRIES`."""
-    found = []
-    for top, dirs, files in os.walk(folder, followlinks=False):
-        for name in sorted(n for n in [*dirs, *files] if not n.startswith(".")):
-            path = os.path.join(top, name)
+    hidden entries passed over, at most :data:`MAX_ENTRIES`, at most :data:`MAX_DEPTH` levels
+    deep (an iterative walk: no recursion for a folder nested a thousand deep)."""
+    found, stack = [], [("", 0)]
+    while stack and len(found) < MAX_ENTRIES:
+        relative, depth = stack.pop()
+        try:
+            with os.scandir(os.path.join(folder, relative)) as entries:
+                names = sorted(e.name for e in entries if not e.name.startswith("."))
+        except OSError:     # gone meanwhile, or not readable
+            continue
+        folders = []
+        for name in names:
+            path = os.path.join(relative, name)
             try:
-                found.append((os.path.relpath(path, folder), os.lstat(path).st_mode))
-            except OSError:     # gone meanwhile
+                mode = os.lstat(os.path.join(folder, path)).st_mode
+            except OSError:
                 continue
-        dirs[:] = sorted(d for d in dirs if not d.startswith(".") and not os.path.islink(os.path.join(top, d)))
-        if len(found) > MAX_ENTRIES:
-            break
+            found.append((path, mode))
+            if stat.S_ISDIR(mode) and depth + 1 < MAX_DEPTH:
+                folders.append((path, depth + 1))
+        stack.extend(reversed(folders))
     return found[:MAX_ENTRIES]
 
 
@@ -208,25 +221,67 @@ def _megabytes(size):
     return f"{size / 1e6:.3g} MB"
 
 
-def _judge_answers(homework, result, seed):
-    """``(the Verdict on the recorded answers, None)``, or ``(None, why they could not be judged)``.
+def _judge_in_child(module, answers, questions, cpu, memory, pipe):
+    """The judging process: its own CPU and memory limits, the verdict sent back pickled."""
+    import resource
+    try:
+        resource.setrlimit(resource.RLIMIT_CPU, (int(cpu), int(cpu) + 1))
+        resource.setrlimit(resource.RLIMIT_AS, (int(memory), int(memory)))
+        verdict = find_homework(module)[1].judge(answers, questions)
+        pipe.send(("verdict", verdict))
+    except MemoryError:
+        pipe.send(("problem", f"judging its answers took more than the {memory / 2**20:.0f} MiB allowed"))
+    except BaseException as e:  # noqa: BLE001 - a forged or broken record costs only this row
+        pipe.send(("problem", f"its answers could not be read ({type(e).__name__}): nothing was graded"))
+    finally:
+        pipe.close()
+
+
+def _context():
+    """The processes that judge: forked from the grader, which has the homework loaded already
+    (a spawned or forkserver process would import the caller's ``__main__`` again)."""
+    return multiprocessing.get_context("fork")
+
+
+def _judge_answers(module, homework, answers, questions, limits):
+    """``(the Verdict on the answers, None)``, or ``(None, why they could not be judged)``, the
+    homework's ``judge`` run in a process of its own with :attr:`Limits.judge_cpu` seconds of CPU
+    time and :attr:`Limits.judge_memory` bytes (a forged long record stalls nobody else).
 
     Raises ValueError if the homework's judge gives points for other parts than its own, or
     more than a part is worth (a fault of the homework, not of the student)."""
+    context = _context()
+    receiver, sender = context.Pipe(duplex=False)
+    process = context.Process(target=_judge_in_child, daemon=True,
+                              args=(module, answers, questions, limits.judge_cpu, limits.judge_memory, sender))
+    process.start()
+    sender.close()
     try:
-        verdict = homework.judge({"main": result["answers"], "variations": []}, homework.questions(seed))
-    except Exception as e:  # noqa: BLE001 - a forged or broken record costs only this row
-        return None, f"its answers could not be read ({type(e).__name__}): nothing was graded"
-    parts = homework.parts
+        # CPU time is the budget; the wall-clock wait only catches a process that sleeps
+        if receiver.poll(4 * limits.judge_cpu + 30):
+            kind, value = receiver.recv()
+        else:
+            kind, value = "problem", f"judging its answers took longer than {limits.judge_cpu:g} s of CPU time"
+    except (EOFError, OSError):
+        kind, value = "problem", (f"judging its answers took more than its {limits.judge_cpu:g} s of CPU time or "
+                                  f"{limits.judge_memory / 2**20:.0f} MiB of memory")
+    finally:
+        receiver.close()
+        process.kill()
+        process.join(10)
+    if kind != "verdict":
+        return None, str(value)
+    verdict, parts = value, homework.parts
     if set(verdict.points) != set(parts) or not all(0 <= verdict.points[p] <= parts[p] for p in parts):
         raise ValueError(f"homework {homework.key!r}: its judge gave the points {verdict.points}, "
                          f"not 0 to the most of each part of {dict(parts)}")
     return verdict, None
 
 
-def _judge(submission, run, limits, scratch, parts, seed=0):
+def _judge(submission, run, limits, scratch, parts, accepted=frozenset()):
     """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run),
-    its answers judged by the homework (whose ``parts`` these are) with ``seed``."""
+    its answers judged by the homework (whose ``parts`` these are). A row that needs review
+    carries no points unless its student is one of ``accepted``."""
     points = dict.fromkeys(parts, 0)
     problems = [] if submission.problem is None else [submission.problem]
     statuses = set() if submission.status is None else {submission.status}
@@ -273,8 +328,16 @@ def _judge(submission, run, limits, scratch, parts, seed=0):
             reports = list(judged.reports)
         if run.skipped:
             problems.append(f"not copied into its scratch folder: {', '.join(run.skipped[:5])}")
-        for line in run.review:
+        reasons = [*run.review, *(judged.review if judged is not None else [])]
+        for line in reasons[:10]:
             problems.append(f"needs review: {line}")
+        if reasons and submission.student in accepted:
+            problems.append("accepted by the instructor after review")
+        elif reasons:
+            held = sum(points.values())
+            points = dict.fromkeys(parts, 0)
+            problems.append(f"held: {held:g} point(s) until the instructor accepts this row "
+                            f"(--accept {submission.student})")
             statuses.add("needs review")
     for report in reports:      # their messages quote the student's answers: made safe like the names
         report.title = safe_text(report.title, 200)
@@ -284,23 +347,21 @@ def _judge(submission, run, limits, scratch, parts, seed=0):
                  [safe_text(_clean(p, scratch)) for p in problems], reports, dict(parts))
 
 
-def _prepare(submission, index, scratch, nb_bytes):
-    """The scratch copy a submission runs in: ``(root, working folder, what was not copied)``.
+def _prepare(submission, root, nb_bytes):
+    """The scratch copy of a submission's files, in ``root / "files"``: ``(that folder, the
+    folder of its notebook, what was not copied)``.
 
     Only folders and regular files are copied (opened without following links or blocking,
     :data:`MAX_FOLDER` bytes in all); links, FIFOs and devices are named and left out."""
-    root = scratch / f"{index:04d}"
+    files = root / "files"
     skipped = []
+    files.mkdir(parents=True)
     if submission.folder is None:
-        workdir = root / "work"
-        workdir.mkdir(parents=True)
-        (workdir / "homework.ipynb").write_bytes(nb_bytes)
-        return root, workdir, skipped
-    workdir = root / "work"
-    workdir.mkdir(parents=True)
+        (files / "homework.ipynb").write_bytes(nb_bytes)
+        return files, files, skipped
     budget = MAX_FOLDER
     for relative, mode in _walk(submission.folder):
-        target = workdir / relative
+        target = files / relative
         if stat.S_ISDIR(mode):
             target.mkdir(parents=True, exist_ok=True)
             continue
@@ -312,10 +373,10 @@ def _prepare(submission, index, scratch, nb_bytes):
         budget -= len(data)
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_bytes(data)
-    notebook = workdir / submission.notebook.relative_to(submission.folder)
+    notebook = files / submission.notebook.relative_to(submission.folder)
     notebook.parent.mkdir(parents=True, exist_ok=True)
     notebook.write_bytes(nb_bytes)
-    return root, notebook.parent, skipped
+    return files, notebook.parent, skipped
 
 
 def _read(path):
@@ -333,10 +394,18 @@ def _read(path):
     return nb, data, None
 
 
-def seed_of(data):
-    """The seed of the joint values a submission's methods are asked about: drawn from its bytes,
-    so that each submission gets its own and the same folder gives the same grades."""
-    return int.from_bytes(hashlib.sha256(b"dqlesson-grade\0" + data).digest()[:4], "big")
+def secret_of(secret, student):
+    """The secret of one submission's questions: drawn fresh (:mod:`secrets`) when ``secret``
+    is None, else derived from ``secret`` and the student's name (reproducible grading, for
+    tests): never from the notebook's bytes, which its own code can read.
+
+    >>> secret_of(7, "ann") == secret_of(7, "ann") != secret_of(7, "bob")
+    True
+    """
+    if secret is None:
+        return secrets.randbits(32)
+    digest = hashlib.sha256(f"dqlesson-grade\0{int(secret)}\0{student}".encode("utf-8", "surrogatepass")).digest()
+    return int.from_bytes(digest[:4], "big")
 
 
 def _sources(nb):
@@ -363,37 +432,61 @@ class Progress:
         self.stream.flush()
 
 
-async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed, module, homework):
-    kernels = Kernels(scratch, sandboxed, [*hidden, scratch])
+async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandboxed, module, homework, secret,
+                     accepted):
+    modules = sorted({module, homework.answer.split(":")[0]})
+    kernels = Kernels(scratch, sandboxed, [*hidden, scratch], homework.withheld, modules)
     slots = asyncio.Semaphore(jobs)
-    # the checks keep one time budget per process: answers are judged one submission at a time
-    judging = concurrent.futures.ThreadPoolExecutor(1)
+    judging = concurrent.futures.ThreadPoolExecutor(jobs)
+    loop = asyncio.get_running_loop()
 
     async def one(index, submission):
         async with slots:
-            run, seed = None, 0
-            if submission.notebook is not None and submission.problem is None:
-                nb, data, problem = _read(submission.notebook)
-                if nb is None:
-                    submission = dataclasses.replace(submission, problem=problem, status="unreadable")
-                else:
-                    seed = seed_of(data)
-                    root, workdir, skipped = _prepare(submission, index, scratch, data)
-                    try:
+            run = None
+            root = scratch / f"{index:04d}"
+            try:
+                if submission.notebook is not None and submission.problem is None:
+                    nb, data, problem = _read(submission.notebook)
+                    if nb is None:
+                        submission = dataclasses.replace(submission, problem=problem, status="unreadable")
+                    else:
+                        root.mkdir(mode=0o700)
+                        files, workdir, skipped = _prepare(submission, root, data)
+                        if not sandboxed:
+                            files = workdir
+                        mine = secret_of(secret, submission.student)
+                        questions = homework.questions(mine)
+                        variations = list(homework.variations(mine))
                         run = await asyncio.wait_for(
-                            run_submission(nb, workdir, root, hidden, kernels, limits, seed, module),
-                            limits.startup + limits.timeout + limits.grading_timeout + 60)
+                            run_submission(nb, files, root, kernels, limits, homework, questions, variations),
+                            (1 + len(variations)) * (limits.startup + limits.timeout + limits.grading_timeout + 60))
                         run.review, run.skipped = flags(_sources(nb)), skipped
-                        if run.result is not None:      # in a thread, so that the other kernels' messages keep
-                            run.judged, run.judge_problem = await asyncio.get_running_loop().run_in_executor(
-                                judging, _judge_answers, homework, run.result, seed)   # flowing; one at a time
-                    except asyncio.TimeoutError:
-                        submission = dataclasses.replace(
-                            submission, problem="the notebook could not be stopped within its time limit",
-                            status="timed out")
-                    finally:
-                        shutil.rmtree(root, ignore_errors=True)
-            grade = _judge(submission, run, limits, scratch, homework.parts, seed)
+                        if run.result is not None:      # in a process of its own, bounded; in a thread here
+                            answers = {"main": run.result["answers"], "variations": run.variations}
+                            run.judged, run.judge_problem = await loop.run_in_executor(
+                                judging, _judge_answers, module, homework, answers, questions, limits)
+            except asyncio.TimeoutError:
+                submission = dataclasses.replace(
+                    submission, problem="the notebook could not be stopped within its time limit", status="timed out")
+                run = None
+            except ValueError as e:
+                if "its judge gave the points" in str(e):   # the homework's fault: stop, naming it
+                    raise
+                submission = dataclasses.replace(submission, problem=f"it could not be graded ({type(e).__name__})",
+                                                 status="not graded")
+                run = None
+            except Exception as e:  # noqa: BLE001 - every step for one submission fails inside its row
+                submission = dataclasses.replace(submission, problem=f"it could not be graded ({type(e).__name__})",
+                                                 status="not graded")
+                run = None
+            finally:
+                _remove(root)
+            try:
+                grade = _judge(submission, run, limits, scratch, homework.parts, accepted)
+            except Exception as e:  # noqa: BLE001 - a report that cannot be shown costs only its row
+                grade = _judge(dataclasses.replace(submission, problem=f"its report could not be made "
+                                                   f"({type(e).__name__})", status="not graded"),
+                               None, limits, scratch, homework.parts, accepted)
             if progress:
                 progress.step(grade)
             return grade
@@ -404,13 +497,28 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
         judging.shutdown()
 
 
+def _remove(root):
+    """Remove a submission's scratch folder, whatever its kernel left in it."""
+    if not os.path.lexists(root):
+        return
+    for top, dirs, _ in os.walk(root):
+        for name in dirs:
+            try:
+                os.chmod(os.path.join(top, name), 0o700, follow_symlinks=False)
+            except (OSError, NotImplementedError):
+                pass
+    shutil.rmtree(root, ignore_errors=True)
+
+
 def _course_files():
-    """The repository's solutions and nbgrader course, if dqlesson runs from a checkout: hidden from kernels."""
+    """The repository's solutions and nbgrader course, if dqlesson runs from a checkout: refused
+    by the audit hook without a sandbox (in one they are absent anyway)."""
     repository = Path(__file__).resolve().parents[2]
     return [p for p in (repository / "notebooks" / "solutions", repository / "course") if p.is_dir()]
 
 
-def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progress=True, hidden=(), sandboxed=True):
+def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progress=True, hidden=(), sandboxed=True,
+                 secret=None, accepted=()):
     """Grade every submission in ``folder``.
 
     Parameters
@@ -427,11 +535,17 @@ def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progre
     progress : bool
         Show a progress bar on stderr (once every kernel is gone).
     hidden : sequence of path
-        More folders the notebooks may not read (``folder``, the repository's solutions and
-        course always are).
+        More folders the audit hook refuses to read without a sandbox (``folder``, the
+        repository's solutions and course always are; in the sandbox nothing but what it
+        names is there).
     sandboxed : bool
         Run each kernel in bubblewrap (:mod:`~dqlesson.grading.sandbox`). False grades trusted
         work without it.
+    secret : int, optional
+        Makes the questions reproducible (:func:`secret_of`); by default each submission's
+        secret is drawn fresh.
+    accepted : collection of str
+        Students whose rows the instructor reviewed and accepted: their points are not held.
 
     Returns
     -------
@@ -442,21 +556,26 @@ def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progre
     ------
     RuntimeError
         If ``sandboxed`` and no bubblewrap sandbox can be made here (the message names the
-        Debian package).
+        Debian package), or this process's own limits cannot hold the kernels' (it names the limit).
     ValueError
         If there is no such homework.
     """
     module, plugged = find_homework(homework)
     if sandboxed and sandbox.available():
         raise RuntimeError(sandbox.available())
+    if sandboxed:
+        sandbox.check_limits(limits.memory, limits.file_size, limits.processes,
+                             limits.startup + limits.timeout + limits.grading_timeout + 30)
     folder = Path(folder).resolve()
     submissions = find_submissions(folder)
     jobs = jobs or os.cpu_count() or 1
     with tempfile.TemporaryDirectory(prefix="dqlesson-grade-") as scratch:
         scratch = Path(scratch).resolve()
+        os.chmod(scratch, 0o700)
         bar = Progress(len(submissions)) if progress else None
         hidden = [folder, *(Path(h).resolve() for h in hidden), *_course_files()]
-        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar, sandboxed, module, plugged)
+        work = _grade_all(submissions, scratch, hidden, limits, jobs, bar, sandboxed, module, plugged, secret,
+                          frozenset(accepted))
         try:
             asyncio.get_running_loop()
         except RuntimeError:
@@ -519,26 +638,50 @@ def feedback_page(grade):
             f"{problems}<h2>The checks</h2>{reports}</body></html>\n")
 
 
-def _file_name(student):
-    """The page's file name: the student's name in plain letters, digits and ._-, with a short
-    hash of the whole name when that changed it (so that two names never share a page)."""
-    plain = re.sub(r"[^A-Za-z0-9._-]+", "_", unicodedata.normalize("NFKD", student)).strip("._")[:80] or "student"
-    if plain != student:
-        plain += "-" + hashlib.sha256(student.encode("utf-8", "surrogatepass")).hexdigest()[:8]
-    return plain
+_HASHED = re.compile(r"-[0-9a-f]{10}$")
+
+
+def _plain(student):
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", unicodedata.normalize("NFKD", student)).strip("._")[:80] or "student"
+
+
+def _hashed(student):
+    return _plain(student) + "-" + hashlib.sha256(student.encode("utf-8", "surrogatepass")).hexdigest()[:10]
+
+
+def page_name(student):
+    """The page file name (without ``.html``) of a student, whatever the other students are called.
+
+    A name in lower-case letters, digits and ``._-`` is its own page's name, unless it looks
+    like a hashed name; every other name is made plain and gets a short hash of the whole name
+    (``Bob`` and ``bob`` get two files even on a case-blind disk). No chosen name can take
+    another student's page, and no student's page depends on the others' names.
+
+    >>> page_name("ann"), page_name("Bob") == page_name("bob"), page_name(page_name("zoé")) == page_name("zoé")
+    ('ann', False, False)
+    """
+    plain = _plain(student)
+    return plain if plain == student == student.lower() and not _HASHED.search(student) else _hashed(student)
+
+
+def page_names(students):
+    """``{student: page_name(student)}``; raises ``ValueError`` should two hashed names meet
+    (never seen: 40 bits of SHA-256)."""
+    names = {student: page_name(student) for student in students}
+    taken = [n.lower() for n in names.values()]
+    if len(set(taken)) != len(taken):
+        raise ValueError("two students' page names meet: " + ", ".join(sorted(n for n in taken if taken.count(n) > 1)))
+    return names
 
 
 def write_feedback(grades, folder):
-    """Write one page per student into ``folder`` (``STUDENT.html``); returns their paths."""
+    """Write one page per student into ``folder`` (``NAME.html``, :func:`page_names`); returns their paths."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    paths, used = [], set()
+    names = page_names(g.student for g in grades)
+    paths = []
     for grade in grades:
-        name = _file_name(grade.student)
-        while name.lower() in used:
-            name += "_"
-        used.add(name.lower())
-        path = folder / f"{name}.html"
+        path = folder / f"{names[grade.student]}.html"
         temporary = path.with_name(path.name + ".part")
         temporary.write_text(feedback_page(grade), encoding="utf-8")
         os.replace(temporary, path)

@@ -1,90 +1,112 @@
-"""The student's answers as plain data: recorded inside the kernel, read back in the grader.
+"""The student's answers as plain data: asked for in the kernel, read back from the reply.
 
-The grader's last cell in the student's kernel calls :func:`record`: it imports the homework's
-module, calls the ``answer`` its ``HOMEWORK`` names at ``HOMEWORK.questions(seed)`` (:class:`~dqlesson.homework.spec.Homework`)
-and writes what that returns as JSON, with what the audit hook refused, to a file in the
-kernel's scratch folder. Once the kernel is gone, the grader reads the file with :func:`load`
-(a regular file, not followed, at most :data:`MAX_RECORD` bytes, a well-formed envelope) and
-judges the answers in its own process (``HOMEWORK.judge``). What the student's code does inside
-its kernel therefore changes nothing but the numbers it answered with, and a record that is
-malformed, too large or forged is a problem of that student's row.
+After the student's cells, the grader sends its own execute request (:func:`ask_code`): it
+carries the questions (drawn from the grader's secret, so the student's cells could not know
+them), calls the homework's ``answer`` (:class:`~dqlesson.homework.spec.Homework`) in the kernel
+and leaves its JSON, with what the audit hook refused, in one variable that the request's
+``user_expressions`` return in the reply. No file decides the grade: the grader reads the reply
+to the request it sent (:func:`parse`: at most :data:`MAX_RECORD` characters, a well-formed
+envelope, at most :data:`MAX_ITEMS` values and :data:`MAX_DEPTH` levels), and judges the
+answers outside the kernel.
 
-The file holds ``{"homework": key, "seed": seed, "answers": {…}, "violations": […]}``.
+The envelope is ``{"answers": …, "violations": […]}``.
+
+>>> parse(repr(answer_text({"x": 1}, [])))
+({'answers': {'x': 1}, 'violations': []}, None)
+>>> parse(repr('{"answers": ' + "[" * 200 + "]" * 200 + ', "violations": []}'))[1]
+'its answers nest deeper than 64 levels'
 """
 from __future__ import annotations
 
-import importlib
+import ast
 import json
-import os
-import stat
 
-__all__ = ["MAX_RECORD", "record", "load"]
+__all__ = ["MAX_RECORD", "MAX_ITEMS", "MAX_DEPTH", "REPLY_NAME", "answer_text", "ask_code", "parse"]
 
-#: Bytes the record file may have; a larger one is not read.
+#: Characters the answers' JSON may have; a larger reply is not read.
 MAX_RECORD = 8_000_000
+#: Values (numbers, strings, list items, dict entries) the answers may hold: the row cap.
+MAX_ITEMS = 500_000
+#: Levels of nested lists and dicts the answers may have.
+MAX_DEPTH = 64
+#: The kernel variable the grader's request leaves the answers' JSON in.
+REPLY_NAME = "_dqlesson_reply"
 
 
-def record(namespace, seed, path, homework="dqlesson.homework.part1"):
-    """Record the student's answers (run in the kernel by the grading cell) into the file ``path``.
+def answer_text(answers, violations):
+    """The envelope's JSON (run in the kernel)."""
+    return json.dumps({"answers": answers, "violations": [str(v)[:200] for v in violations[:10]]},
+                      allow_nan=True)
+
+
+def ask_code(answer, questions):
+    """The source of the grader's own request after the student's cells.
 
     Parameters
     ----------
-    namespace : dict
-        The kernel's user namespace after the student's cells.
-    seed : int
-        The seed the grader drew for this submission.
-    path : str
-        The record file (JSON), in the kernel's own folder.
-    homework : str
-        The module whose ``HOMEWORK`` records the answers.
+    answer : str
+        ``"module:function"`` of the homework's answer.
+    questions : dict
+        JSON-able questions (with ``variation`` in a variation's run).
+
+    Returns
+    -------
+    str
+        Code that sets :data:`REPLY_NAME` to the answers' JSON (or to an error's name).
     """
-    from . import guard
-    plugged = importlib.import_module(homework).HOMEWORK
-    module, function = plugged.answer.split(":")
-    answer = getattr(importlib.import_module(module), function)
-    data = {"homework": plugged.key, "seed": seed, "answers": answer(namespace, plugged.questions(seed)),
-            "violations": guard.violations()[:10]}
-    temporary = path + ".part"
-    with open(temporary, "w", encoding="utf-8") as file:
-        json.dump(data, file)
-    os.replace(temporary, path)
+    module, function = answer.split(":")
+    return (f"def _dqlesson_ask():\n"
+            f"    import importlib, json\n"
+            f"    import dqlesson.grading.guard as guard\n"
+            f"    import dqlesson.grading.record as record\n"
+            f"    answer = getattr(importlib.import_module({module!r}), {function!r})\n"
+            f"    return record.answer_text(answer(globals(), json.loads({json.dumps(questions)!r})), "
+            f"guard.violations())\n"
+            f"{REPLY_NAME} = _dqlesson_ask()\n"
+            f"del _dqlesson_ask\n")
 
 
-def load(path, limit=MAX_RECORD):
-    """The record in the file ``path``, or ``(None, why not)``.
+def _within_bounds(data):
+    """Why ``data`` (parsed JSON) is too large to judge, or None: an iterative walk."""
+    stack, items = [(data, 0)], 0
+    while stack:
+        value, depth = stack.pop()
+        items += 1
+        if items > MAX_ITEMS:
+            return f"its answers hold more than {MAX_ITEMS} values"
+        if isinstance(value, (list, dict)):
+            if depth >= MAX_DEPTH:
+                return f"its answers nest deeper than {MAX_DEPTH} levels"
+            stack.extend((v, depth + 1) for v in (value.values() if isinstance(value, dict) else value))
+    return None
+
+
+def parse(text, limit=MAX_RECORD):
+    """The envelope in ``text`` (the ``text/plain`` of the reply's user expression), or ``(None, why not)``.
 
     Parameters
     ----------
-    path : str
-        The record file.
+    text : str
+        The ``repr`` of the JSON string the kernel left in :data:`REPLY_NAME`.
     limit : int
-        The most bytes it may have.
+        The most characters it may have.
 
     Returns
     -------
     (dict, None) or (None, str)
-        The record (``answers`` a dict, ``violations`` a list), or why there is none: not a
-        regular file (opened without following a link and without blocking), too large, or
-        not a well-formed record.
     """
+    if not isinstance(text, str):
+        return None, "the kernel's reply held no answers"
+    if len(text) > limit + 2:
+        return None, f"its answers hold {len(text)} characters, more than the {limit} allowed"
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
-    except OSError as e:
-        return None, f"the grading cell left no answers ({e.strerror})"
-    try:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            return None, "the answers file is not a regular file"
-        if info.st_size > limit:
-            return None, f"the answers file holds {info.st_size} bytes, more than the {limit} allowed"
-        text = os.read(fd, limit + 1)
-    finally:
-        os.close(fd)
-    try:
-        data = json.loads(text.decode("utf-8"))
-        if not (isinstance(data, dict) and isinstance(data.get("answers"), dict)
-                and isinstance(data.get("violations"), list)):
-            raise ValueError("not a record")
-    except (ValueError, UnicodeDecodeError, RecursionError) as e:
-        return None, f"the answers file is malformed ({type(e).__name__})"
-    return data, None
+        payload = ast.literal_eval(text) if text[:1] in ("'", '"') else None
+        if not isinstance(payload, str):
+            raise ValueError("not a string")
+        data = json.loads(payload)
+    except (ValueError, SyntaxError, MemoryError, RecursionError, UnicodeError) as e:
+        return None, f"its answers are malformed ({type(e).__name__})"
+    if not (isinstance(data, dict) and "answers" in data and isinstance(data.get("violations"), list)):
+        return None, "its answers are malformed (not an envelope)"
+    problem = _within_bounds(data)
+    return (None, problem) if problem else (data, None)

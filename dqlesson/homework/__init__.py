@@ -27,13 +27,21 @@ Rules the checks keep:
 - A check never raises: every call into the student's code is wrapped and an exception
   becomes a line of the report ("fkm raised ZeroDivisionError: …"); a fault of the check
   itself becomes a row ``check``.
-- A check is bounded in time: a fixed number of calls, each within
-  :data:`~dqlesson.homework.sandbox.CALL_TIME_LIMIT` seconds where ``SIGALRM`` can enforce it
+- A check is bounded in CPU time: a fixed number of calls, each within
+  :data:`~dqlesson.homework.fault.CALL_CPU_LIMIT` seconds of CPU where signals can enforce it
   (the main thread on Unix — a notebook kernel; not Pyodide), all of them within
-  :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT` (checked between calls, everywhere).
+  :data:`~dqlesson.homework.fault.CHECK_CPU_LIMIT` (checked between calls, everywhere).
+- The checks in the notebook are the class grader's: :mod:`~dqlesson.homework.part1`'s
+  ``answer`` (sent through JSON) and ``judge``, with questions from a fixed seed.
 - The student's figures are never touched: ``plot`` is watched on a figure of the check's own.
 
-The modules:
+The judging kernel (every homework's pieces, each once): :mod:`~dqlesson.homework.series`
+(the reader), :mod:`~dqlesson.homework.law` (the law check and its catalogue),
+:mod:`~dqlesson.homework.exercise` (the exercise checker), :mod:`~dqlesson.homework.fault`
+(calls under CPU-time limits, the check's own faults), :mod:`~dqlesson.homework.origin`
+(answers of dqlesson's reference code, by origin), :mod:`~dqlesson.homework.report`.
+
+Part 1's modules:
 
 - :mod:`~dqlesson.homework.report` — :class:`CheckReport`, the statuses, showing a report and
   writing numbers, vectors and matrices in its messages;
@@ -51,10 +59,21 @@ The modules:
 The task's numbers (start, target, link lengths, η, τ, the stopping threshold) are
 :mod:`dqlesson.lesson`'s.
 """
-from .controller import check_position_control, position_control_report
-from .report import CheckReport
-from .robot_class import check_two_dof_planar_robot, two_dof_planar_robot_report
-from .sandbox import CALL_TIME_LIMIT, CHECK_TIME_LIMIT
+import importlib
+
+#: The public names and the module each lives in; imported when first used, so that importing the
+#: package (or ``dqlesson.homework.values`` in a student's notebook) loads none of dqlesson's
+#: reference robots or controllers — in the class grader's kernel those are withheld.
+_NAMES = {"CheckReport": "report", "two_dof_planar_robot_report": "part1:robot_report",
+          "check_two_dof_planar_robot": "part1", "position_control_report": "part1:controller_report",
+          "check_position_control": "part1", "CALL_TIME_LIMIT": "fault", "CHECK_TIME_LIMIT": "fault"}
 
 __all__ = ["CheckReport", "two_dof_planar_robot_report", "check_two_dof_planar_robot",
            "position_control_report", "check_position_control", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT"]
+
+
+def __getattr__(name):
+    if name not in _NAMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    module, _, attribute = _NAMES[name].partition(":")
+    return getattr(importlib.import_module(f"{__name__}.{module}"), attribute or name)

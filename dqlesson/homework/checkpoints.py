@@ -20,122 +20,34 @@ Checkpoint: the other branch: not answered yet (replace None by your answer and 
 """
 from __future__ import annotations
 
-import html
 import math
 
 import numpy as np
 
 from .. import lesson
-from ..kinematics import wrap_angle
-from .report import FAILED, NOT_TESTED, PASSED, CheckReport, matrix_text, number_text, show
-from .values import float_array
+from .exercise import CLOSE, RELATIVE_TOLERANCE, CheckpointReport, checkpoint_report, judge_value, relative_off
+from .report import matrix_text, number_text, show
 
 __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_gain_limit",
            "check_final_error", "checkpoint_report", "CheckpointReport", "RELATIVE_TOLERANCE", "CLOSE",
-           "EXERCISE_TX", "EXERCISE_TD"]
+           "EXERCISE_TX", "EXERCISE_TD", "check_number_exercise", "number_exercise_checker"]
 
-#: An answer passes within this fraction of the right value's size (0.5 %): three digits are
-#: enough, and every mistake the checks name lies far outside.
-RELATIVE_TOLERANCE = 0.005
-#: Within this fraction (and outside :data:`RELATIVE_TOLERANCE`) an answer is "close": the idea is
-#: right, the number too coarsely rounded.
-CLOSE = 0.05
 #: The coordinate of Exercise 3.1 [m] (not the lesson's 0.02 m, whose other branch the IKM panel prints).
 EXERCISE_TX = 0.5
 #: The target of Exercise 7.1 [m] (outside the closed-loop panel's sliders, so it cannot be read off a run).
 EXERCISE_TD = (2.4, -1.8, 0.0)
 
-_UNANSWERED = "not answered yet (replace None by your answer and run the cell)"
-
-
-class CheckpointReport(CheckReport):
-    """The report of one exercise; unanswered, it reads "not answered yet" in gray, not as a failure.
-
-    Parameters
-    ----------
-    title : str
-        The first line of the report.
-    rows : list of (str, str, str), optional
-        As for :class:`~dqlesson.homework.report.CheckReport`.
-    """
-
-    @property
-    def answered(self) -> bool:
-        """False while the exercise's answer is still ``None`` (its row is "not tested")."""
-        return not any(status == NOT_TESTED for _, status, _ in self.rows)
-
-    def __str__(self):
-        return super().__str__() if self.answered else f"{self.title}: {_UNANSWERED}"
-
-    __repr__ = __str__
-
-    def _repr_html_(self):
-        if self.answered:
-            return super()._repr_html_()
-        return (f"<div><b>{html.escape(self.title)}</b>: "
-                f"<span style='color:#57606a'>{html.escape(_UNANSWERED)}</span></div>")
-
-
-def checkpoint_report(part, title, answer, judge, *, infinite=None) -> CheckpointReport:
-    """The report of one exercise: ``judge(value) -> (ok, message)`` decides on the answer's value.
-
-    Parameters
-    ----------
-    part, title : str
-        The row's name and the report's title (after "Checkpoint: ").
-    answer : object
-        The student's answer: ``None`` (not answered yet), a number, numbers, or a sympy value.
-    judge : callable
-        ``judge(value)`` with ``value`` a float array; returns ``(ok, message)``.
-    infinite : str, optional
-        The message for an answer holding ±inf (by default: "is not finite"), for an exercise
-        where infinity is a wrong idea rather than a typing slip.
-
-    Returns
-    -------
-    CheckpointReport
-    """
-    report = CheckpointReport(f"Checkpoint: {title}")
-    if answer is None:
-        report.add(part, NOT_TESTED, "not answered yet: replace None by your answer")
-        return report
-    value, problem = (None, f"is the text {answer!r}") if isinstance(answer, (str, bytes)) else float_array(answer)
-    if value is not None and np.any(np.isinf(value)) and infinite is not None:
-        report.add(part, FAILED, infinite)
-        return report
-    if value is not None and not np.all(np.isfinite(value)):
-        value, problem = None, "is not finite"
-    if value is None:
-        report.add(part, FAILED, f"your answer {problem}: give a number (or numbers) to check")
-        return report
-    ok, message = judge(value)
-    report.add(part, PASSED if ok else FAILED, message)
-    return report
-
-
-def _off(value, expected, *, angle=False):
-    """How far ``value`` is from ``expected``, as a fraction of the size of ``expected``
-    (its largest entry; 1 for zero). Angles are compared modulo 2π; ``inf`` for another shape."""
-    value, expected = np.asarray(value, dtype=float), np.asarray(expected, dtype=float)
-    if value.shape != expected.shape:
-        return math.inf
-    difference = wrap_angle(value - expected) if angle else value - expected
-    scale = float(np.max(np.abs(expected))) if np.any(expected) else 1.0
-    return float(np.max(np.abs(difference))) / scale
+_off = relative_off
 
 
 def _verdict(value, expected, right, mistakes=(), *, angle=False, expression="the expression"):
-    """``(ok, message)`` by the rule every exercise uses: right within :data:`RELATIVE_TOLERANCE`,
-    close within :data:`CLOSE`, else the first known mistake within the tolerance, else None."""
-    off = _off(value, expected, angle=angle)
-    if off <= RELATIVE_TOLERANCE:
-        return True, right
-    if off <= CLOSE:
-        return False, (f"close ({100 * off:.2g} % off): give more digits, or type {expression} "
-                       f"and let Python compute it")
-    hint = next((message for wrong, message in mistakes
-                 if _off(value, wrong, angle=angle) <= RELATIVE_TOLERANCE), None)
-    return False, hint
+    """The kernel's rule (:func:`~dqlesson.homework.exercise.judge_value`), degrees left to the caller."""
+    off = relative_off(value, expected, angle=angle)
+    if off > CLOSE:
+        hint = next((message for wrong, message in mistakes
+                     if relative_off(value, wrong, angle=angle) <= RELATIVE_TOLERANCE), None)
+        return False, hint
+    return judge_value(value, expected, right, mistakes, angle=angle, expression=expression)
 
 
 def _finish(report, show_report):
@@ -365,3 +277,62 @@ def check_final_error(distance, td=EXERCISE_TD, l1=lesson.L1, *, show_report=Tru
 
     return _finish(checkpoint_report("error", f"the final error for t_d = ({', '.join(number_text(v) for v in td)}) m",
                                      distance, judge), show_report)
+
+
+def check_number_exercise(exercises, name, answer, *, show_report=True) -> bool:
+    """Check a lesson exercise whose answer is one number, from a part's table of exercises; show a one-row report.
+
+    Parameters
+    ----------
+    exercises : dict
+        name -> ``(title, right, mistakes)`` or ``(title, right, mistakes, options)``: dqlesson's
+        answer (a number, or a callable computed only when an answer is checked), the known wrong
+        answers ``[(value, the mistake it shows)]`` (a list or a callable returning one), and
+        :func:`~dqlesson.homework.exercise.judge_value`'s ``angle`` / ``percent`` flags.
+    name : str
+        The exercise, a key of ``exercises``.
+    answer : number or None
+        The student's answer (None: not answered yet).
+    show_report : bool, optional
+
+    Returns
+    -------
+    bool
+        True when the answer passes the kernel's rule (:func:`~dqlesson.homework.exercise.judge_value`:
+        within 0.5 %; within 5 % it is told to give more digits).
+
+    >>> table = {"two": ("one plus one", lambda: 2.0, lambda: [(11.0, "that is the digits side by side")])}
+    >>> check_number_exercise(table, "two", 2.004, show_report=False)
+    True
+    >>> print(checkpoint_report("two", "one plus one", 11, lambda v: (False, "")).title)
+    Checkpoint: one plus one
+    """
+    if name not in exercises:
+        raise ValueError(f"exercise {name!r}: it is one of {sorted(exercises)}")
+    title, expected, mistakes, *options = exercises[name]
+
+    def verdict(value):
+        value = np.ravel(value)
+        if value.size != 1:
+            return False, f"give one number, not {value.size}"
+        x = float(value[0])
+        ok, message = judge_value(x, expected() if callable(expected) else expected, f"{number_text(x)}: right",
+                                  mistakes() if callable(mistakes) else mistakes, **(options[0] if options else {}))
+        return ok, message if message is not None else f"{number_text(x)} is not it: look again at the cells above"
+
+    report = checkpoint_report(name, title, answer, verdict)
+    if show_report:
+        show(report)
+    return report.passed
+
+
+def number_exercise_checker(exercises, notebook):
+    """A part's ``check_exercise(name, answer, *, show_report=True) -> bool`` on its table ``exercises``
+    (see :func:`check_number_exercise`), for the lesson notebook ``notebook``."""
+    def check_exercise(name, answer, *, show_report=True) -> bool:
+        return check_number_exercise(exercises, name, answer, show_report=show_report)
+
+    check_exercise.__doc__ = (f"Check one of notebook {notebook}'s exercises (a key of its EXERCISES) and show a "
+                              f"one-row report; True when the answer is within {RELATIVE_TOLERANCE:.1%} of "
+                              f"dqlesson's (None: not answered yet).")
+    return check_exercise

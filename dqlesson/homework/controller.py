@@ -45,13 +45,15 @@ from ..kinematics import pseudo_inverse
 from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
                       unused_rows)
 from .mistakes import reference
-from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, show, theta_text,
+from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
-from .sandbox import call, call_with_theta, dqlesson_origin
+from .fault import call, call_with_theta, check_fault
+from .origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
+from .series import aliased_rows, float_type
 from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
-__all__ = ["position_control_report", "check_position_control", "TOLERANCE", "PARTS"]
+__all__ = ["position_control_report", "TOLERANCE", "PARTS"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -147,11 +149,29 @@ def _robot_note(report, student, l1, l2, theta0):
     return False
 
 
+def _own_run(student, run, eta, damping):
+    """The run judged with the student's own fkm and Jacobian, if every step follows the law with them; else None."""
+    from .part1 import OWN_ROWS
+    if student is None or len(run.theta) > OWN_ROWS:
+        return None
+    t, J = [], []
+    for theta in run.theta:
+        position, problem = _own(student, "fkm", theta, run.l1, run.l2)
+        jacobian, problem_j = _own(student, "translation_jacobian", theta, run.l1, run.l2) if not problem else (None, problem)
+        if problem or problem_j or np.shape(position) != (3,) or np.shape(jacobian) != (3, 2):
+            return None
+        t.append(position)
+        J.append(jacobian)
+    own = Run(run.theta, run.td, run.tau, run.l1, run.l2, run.dtype, (np.array(t, dtype=float), np.array(J, dtype=float)))
+    gaps = own.law_gaps(eta, damping)
+    return own if np.all(gaps <= LAW_RTOL) else None
+
+
 # ---------------------------------------------------------------------- the history's rows
-def _refuse_trajectory(report, result):
-    report.add("run", FAILED, f"this is a {type(result).__name__} from dqlesson's controller "
-                              f"({dqlesson_origin(result)}), not a run of your loop: pass the theta_history your "
-                              f"own loop filled")
+def _refuse_trajectory(report, result, origin):
+    name = getattr(result, "type_name", type(result).__name__)
+    report.add("run", FAILED, refusal(f"this {name}", origin, "run your own loop (theta = theta + tau * theta_dot, "
+                                                             "each θ appended) and pass the theta_history it filled"))
     _not_tested(report, "needs a run of your loop")
 
 
@@ -185,13 +205,19 @@ def _repeated_text(rows, count):
     return f"rows {shown} repeat the row before them ({len(rows)} in all): append each θ once"
 
 
-def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, student):
+def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, student, aliased=False):
     """The history with unused and repeated rows left out, each named in a row ``history``; None if nothing to judge."""
     if len(history) == 1:
         only = "θ(0)" if _angle_gap(history[0], theta0) <= START_TOLERANCE else f"one row, θ = {theta_text(history[0])}"
         report.add("history", FAILED, f"only {only}: the loop made no steps — is the skeleton's `break` still the "
                                       f"first line of the loop?")
         _not_tested(report, "the loop made no steps")
+        return None
+    if aliased and np.all(history == history[0]):
+        report.add("history", FAILED, f"all {len(history)} rows are one array: the loop changes theta in place "
+                                      f"(theta += …) and appends that same array, so every row is the last θ — write "
+                                      f"theta = theta + tau * theta_dot, or append theta.copy()")
+        _not_tested(report, "needs the θ of every step")
         return None
     if np.all(history == history[0]):
         _never_changes(report, history, theta0, student, l1, l2, td)
@@ -371,10 +397,12 @@ def _reached(report, run, gap, tolerance, threshold, at_rest):
 
 def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                   max_iterations):
-    origin = dqlesson_origin(result)
+    from .part1 import REFERENCES
+    origin = result.origin if isinstance(result, ReferenceAnswer) else reference_origin(result, REFERENCES)
     if origin:
-        _refuse_trajectory(report, result)
+        _refuse_trajectory(report, result, origin)
         return
+    dtype, aliased = float_type(result), aliased_rows(result)
     l1, l2, problem = _lengths(robot, l1, l2)
     history, final, shape_problem = read_history(result)
     target = _target(td)
@@ -406,13 +434,21 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
         report.add("reached", NOT_TESTED, f"the final θ alone ends {number_text(np.linalg.norm(t - target))} m from "
                                           f"t_d; the run is judged from its history")
         return
-    history = _clean_history(report, history, theta0, target, tau, l1, l2, eta, damping, student)
+    history = _clean_history(report, history, theta0, target, tau, l1, l2, eta, damping, student, aliased)
     if history is None:
         return
-    run = Run(history, target, tau, l1, l2)
+    run = Run(history, target, tau, l1, l2, dtype)
     _start(report, run, theta0, eta, damping)
     gap = _target_row(report, judge_robot, target, tolerance, l1, l2)
     _law(report, run, eta, damping, tolerance, robot_differs)
+    if robot_differs and report.status("law") == FAILED:
+        own = _own_run(student, run, eta, damping)
+        if own is not None:
+            index = next(i for i, row in enumerate(report.rows) if row[0] == "law")
+            report.rows[index] = ("law", PASSED, f"all {run.steps} steps are −τ η J⁺ t̃ with your robot's fkm and "
+                                                 f"Jacobian: your loop is right for your robot; the robot is wrong "
+                                                 f"(row robot) — fix part 1")
+            run = own
     if not _path(report, run, l1 + l2, gap > tolerance):
         _not_tested(report, "needs finite joint values", ("stop", "reached"))
         return
@@ -455,43 +491,8 @@ def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.
         itself becomes a row ``check``.
     """
     report = CheckReport("Checking the position-control run")
-    try:
+    with check_fault(report):
         _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                       max_iterations)
-    except Exception as e:  # noqa: BLE001 — a check never raises
-        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your run may be right — "
-                                    f"please tell your instructor")
     return report
 
-
-def check_position_control(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
-                           tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
-                           threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> bool:
-    """Show the report of :func:`position_control_report` and return whether all passed.
-
-    Parameters
-    ----------
-    robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold, max_iterations
-        As for :func:`position_control_report`.
-
-    Returns
-    -------
-    bool
-        True when every row passed. The report is shown as a table in a notebook and printed
-        elsewhere:
-
-    >>> check_position_control(None, [[0, 1.5707963267948966]])     # the skeleton's history: θ(0) alone
-    Checking the position-control run: some checks failed
-      run      NOTE        0 step(s) from θ(0); judged with dqlesson's TwoDofPlanarRobot(1, 1) and the law θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = 200 1/s, τ = 0.001 s
-      history  FAILED      only θ(0): the loop made no steps — is the skeleton's `break` still the first line of the loop?
-      start    NOT TESTED  the loop made no steps
-      law      NOT TESTED  the loop made no steps
-      path     NOT TESTED  the loop made no steps
-      stop     NOT TESTED  the loop made no steps
-      reached  NOT TESTED  the loop made no steps
-    False
-    """
-    report = position_control_report(robot, result, td, theta0, tolerance=tolerance, l1=l1, l2=l2, eta=eta, tau=tau,
-                                     damping=damping, threshold=threshold, max_iterations=max_iterations)
-    show(report)
-    return report.passed

@@ -50,6 +50,8 @@ class Drawing:
     marks: list = dataclasses.field(default_factory=list)
     paths: list = dataclasses.field(default_factory=list)
     views: list = dataclasses.field(default_factory=list)
+    #: Figures the call closed without showing them (``savefig`` then ``plt.close``): drawn, never seen.
+    hidden: int = 0
 
     @property
     def empty(self):
@@ -186,13 +188,28 @@ class Watch:
         self.added = []         # artists the call put into the student's axes
         self.new_axes = []      # axes the call put into the student's figures
         self._show = self._close = self._publisher = None
-        self.shown = []         # copies of what was drawn when the call showed or closed a figure
+        self.shown = []         # copies of what was drawn when the call showed a figure (or closed a shown one)
+        self.seen = set()       # ids of the figures shown (plt.show, display) while the call ran
+        self.hidden = 0         # figures closed without being shown
+        self._formatter = self._str = None
 
     # ---------------------------------------------------------------- entering and leaving
     def enter(self):
         self._publisher = _display_publisher()
         if self._publisher is not None:
             self._publisher.publish = lambda *args, **kwargs: None      # display(fig) shows nothing meanwhile
+            shell = sys.modules["IPython"].get_ipython()
+            formatter = getattr(shell, "display_formatter", None)
+            if formatter is not None:
+                self._formatter = formatter
+                format_ = type(formatter).format
+                formatter.format = lambda obj, *args, **kwargs: (self._displayed(obj), format_(formatter, obj, *args, **kwargs))[1]
+        figure_module = sys.modules.get("matplotlib.figure")
+        if figure_module is not None:                                    # display outside a kernel prints the figure
+            klass = figure_module.Figure
+            self._str = (klass, klass.__dict__.get("__str__"))
+            original = klass.__str__
+            klass.__str__ = lambda fig: (self._displayed(fig), original(fig))[1]
         plt = self.plt
         if plt is None:
             return
@@ -206,15 +223,21 @@ class Watch:
         self._show, self._close = plt.show, plt.close
         plt.show, plt.close = self._shown, self._closed
 
+    def _displayed(self, obj):
+        """``display(obj)`` while the call runs: a figure displayed counts as shown."""
+        if _is_figure(obj):
+            self.seen.add(id(obj))
+
     def _shown(self, *args, **kwargs):
         """``plt.show`` while the call runs: a copy of what is drawn so far, nothing shown."""
         self.shown.append(self._current())
+        self.seen.update(id(_figure(n)) for n in self.plt.get_fignums())
 
     def _closed(self, fig=None):
         """``plt.close`` while the call runs: a copy of the figures it closes; the student's stay open."""
         plt = self.plt
         if _is_figure(fig) and getattr(fig, "number", None) not in plt.get_fignums():
-            self.shown.append(self._collect(fig.axes, []))         # a figure built without pyplot
+            self._keep_closed(fig)                                    # a figure built without pyplot
             return
         if fig is None:
             active = _compat.active_figure_number()
@@ -228,12 +251,28 @@ class Watch:
         for number in numbers:
             if number in self.before or number not in plt.get_fignums():
                 continue
-            self.shown.append(self._collect(_figure(number).axes, []))
+            self._keep_closed(_figure(number))
             self._close(number)
+
+    def _keep_closed(self, figure):
+        """A figure the call closes: its drawing counts if it was shown first (in a notebook a figure
+        closed unshown — saved to a file, say — is never seen)."""
+        if id(figure) in self.seen:
+            self.shown.append(self._collect(figure.axes, []))
+        elif any(_artists_of(ax) for ax in figure.axes):
+            self.hidden += 1
 
     def leave(self):
         if self._publisher is not None:
             del self._publisher.publish                                 # the class's own method again
+        if self._formatter is not None:
+            del self._formatter.format
+        if self._str is not None:
+            klass, own = self._str
+            if own is None:
+                del klass.__str__
+            else:
+                klass.__str__ = own
         plt = self.plt
         if plt is not None:
             plt.show, plt.close = self._show, self._close
@@ -281,6 +320,8 @@ class Watch:
         drawing = self._current(returned)
         for copy in self.shown:
             drawing.merge(copy)
+        hidden = getattr(returned, "hidden_figures", 0)                 # a replayed drawing says so itself
+        drawing.hidden = self.hidden + (hidden if isinstance(hidden, int) else 0)
         return drawing
 
     def axes(self, returned=None):

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..kinematics import pseudo_inverse
 from ..steps import error_speed
+from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
@@ -38,19 +39,12 @@ __all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "fit
 
 #: The longest history judged (the controllers' own bound, MAX_SAMPLES, is 1e6).
 MAX_ROWS = 2_000_000
-#: A step follows the law when it differs from the law's step by at most this fraction of the
-#: law's step size (plus :data:`LAW_ATOL`). Rounding gives 1e-12, a Jacobian by forward
-#: differences with a step of 1e-6 rad about 1e-6; the damped pseudo-inverse passes below
-#: λ ≈ 1e-4 on the homework's run, whose end is near the stretched arm.
-LAW_RTOL = 1e-3
 #: Absolute slack on a step [rad]: the rounding of θ itself.
 LAW_ATOL = 1e-12
 #: Steps fitted by :func:`fit_law` (the first ones, where the law shows most clearly).
 FIT_STEPS = 100
 #: Steps fitted with the laws of the usual mistakes of part 1 (each costs an fkm or a Jacobian per step).
 CATALOGUE_STEPS = 20
-#: A candidate law explains the steps when it does so to this fraction of their size.
-FIT_RESIDUAL = 1e-3
 #: Relative slack on the stopping rule's threshold (the student's fkm rounds differently).
 RULE_SLACK = 1e-6
 
@@ -139,9 +133,14 @@ class Run:
     tau: float
     l1: float
     l2: float
+    dtype: object = np.float64
+    kinematics: tuple = None
 
     def __post_init__(self):
-        self.t, self.J = reference(self.l1, self.l2).chain.fkm_jacobian(self.theta)
+        """``kinematics``: ``(t (N, 3), J (N, 3, 2))`` of the student's own robot at the rows, when the
+        run is judged with it; dqlesson's robot of lengths ``l1``, ``l2`` otherwise."""
+        self.t, self.J = (reference(self.l1, self.l2).chain.fkm_jacobian(self.theta) if self.kinematics is None
+                          else self.kinematics)
         self.error = self.t - self.td
 
     @property
@@ -169,11 +168,9 @@ class Run:
         return law_step(self.J[:-1], self.error[:-1], eta * self.tau, damping)
 
     def law_gaps(self, eta, damping=0.0):
-        """Per step, how far the step is from the law's, relative to the law's step size (N − 1,)."""
-        law = self.law_steps(eta, damping)
-        with np.errstate(invalid="ignore"):
-            gap = np.linalg.norm(np.diff(self.theta, axis=0) - law, axis=1)
-            return gap / (np.linalg.norm(law, axis=1) + LAW_ATOL / LAW_RTOL)
+        """Per step, how far the step is from the law's, relative to the law's step size (N − 1,); the
+        kernel's :func:`~dqlesson.homework.law.law_gaps` (slack from the rounding of the run's float type)."""
+        return law_gaps(self.theta, self.law_steps(eta, damping), self.dtype, LAW_RTOL) * LAW_RTOL
 
     def rule_met(self, threshold):
         """The first k at which the stopping rule holds, as ``(earliest, latest)`` within :data:`RULE_SLACK`, or None."""
@@ -226,17 +223,14 @@ class LawFit:
 
 
 def _linear_fit(M, t, delta):
-    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None."""
+    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None
+    (the kernel's :func:`~dqlesson.homework.law.linear_fit` with the bases −M t, M x̂, M ŷ)."""
     M = M[:, :, :2]                                              # the arm moves in the plane: z drops out
-    A = np.concatenate([-(M @ t[:, :2, None]), M], axis=2).reshape(-1, 3)
-    b = delta.reshape(-1)
-    if not (np.all(np.isfinite(A)) and np.linalg.norm(b) > 0):
+    fit = linear_fit(delta, [-(M @ t[:, :2, None])[..., 0], M[:, :, 0], M[:, :, 1]])
+    if fit is None or fit[0][0] == 0:
         return None
-    x, _, rank, _ = np.linalg.lstsq(A, b, rcond=None)
-    if rank < 3 or x[0] == 0:
-        return None
-    residual = float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))
-    return float(x[0]), np.array([x[1] / x[0], x[2] / x[0], 0.0]), residual
+    (g, a, b), residual = fit
+    return float(g), np.array([a / g, b / g, 0.0]), residual
 
 
 def _damped_fit(J, error, delta, td):
@@ -276,12 +270,10 @@ def _catalogue(run, rows, mistakes):
 def _gain_fit(run, eta, damping):
     """For a run too short to fit a law: the gain, if every step is the law's step scaled by one factor, or None."""
     delta, law = np.diff(run.theta, axis=0), run.law_steps(eta, damping)
-    size = np.vdot(law, law)
-    if not (np.all(np.isfinite(delta)) and size > 0):
+    if not np.all(np.isfinite(delta)):
         return None
-    factor = np.vdot(delta, law) / size
-    residual = np.linalg.norm(delta - factor * law) / (np.linalg.norm(delta) or 1)
-    return LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, float(residual))
+    factor, residual = fit_factor(delta, law)
+    return None if math.isnan(factor) else LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, residual)
 
 
 def fit_law(run, eta, tolerance, damping=0.0):

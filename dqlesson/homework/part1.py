@@ -1,49 +1,77 @@
-"""Part 1's homework for the class grader: the 2-DoF robot class and its position controller.
+"""Part 1's homework declared on the judging kernel: the 2-DoF robot class and its position controller.
 
-:data:`HOMEWORK` is what :mod:`dqlesson.grading` judges (:class:`~dqlesson.homework.spec.Homework`):
-five parts (:data:`PARTS`), :func:`record` run in the student's kernel, :func:`judge` in the
-grader.
+:data:`HOMEWORK` (:class:`~dqlesson.homework.spec.Homework`, v2) is what the class grader and
+nbgrader judge, and what the notebook's checks call, so the three never disagree:
 
-Inside the kernel, :func:`record` runs the homework's report functions on a *recording*
-stand-in for the student's class: every call into the student's code (building a robot,
-``fkm``, ``translation_jacobian``, ``plot``) is made and its answer kept as plain data — the 8
-coefficients of a dual quaternion, a float array, the lines and limits a plot drew, an
-exception as its name and message, a time-out — together with the numbers the robot keeps and
-the θ history.
+- :func:`questions` — from the grader's secret: the link lengths and joint values the class is
+  asked at (:func:`~dqlesson.homework.robot_class.inputs`), the plots, the task's given values
+  (θ(0), t_d) and the law (η, τ, λ, the stopping rule);
+- :func:`answer` — in the student's kernel (it imports nothing of :data:`WITHHELD`): builds the
+  student's robots, calls ``fkm``, ``translation_jacobian`` and ``plot`` at the questions (and
+  fkm and the Jacobian at every row of the θ history, up to :data:`OWN_ROWS`, so that the loop is
+  judged with the student's own robot too), and reads ``theta_history`` with the kernel's reader
+  (float type, rows appended as one array, origin in dqlesson's code) — all as bounded JSON;
+- :func:`judge` — outside: the homework's checks run on a *replay* class that answers every call
+  from the record (a call not recorded gets no answer, so its check fails), then the variations'
+  runs: each must start at its own θ(0) and follow the law toward its own t_d;
+- :func:`variations` — another θ(0) and t_d within the robot's reach, drawn from the secret.
 
-In the grader, :func:`judge` runs the *same* report functions on a *replay* class that answers
-every call from the record; a call that was not recorded gets no answer (``LookupError``), so
-its check fails. What the student's code does to dqlesson, numpy, ``sys.modules`` or the checks
-inside its kernel therefore changes nothing but the numbers it answers with; a malformed record
-raises ``ValueError``, ``KeyError`` or ``TypeError`` (that student's row says so).
+The notebook's ``check_two_dof_planar_robot`` / ``check_position_control`` and the report
+functions of :mod:`dqlesson.homework` are :func:`robot_report` and :func:`controller_report`:
+the same :func:`answer` (its output sent through JSON) and the same :func:`judge`, with
+questions from a fixed seed and no variations.
 """
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 
 import numpy as np
 
-from .report import FAILED, PASSED
-from .spec import Verdict, from_record
+from .. import lesson
+from .fault import TooSlow, call, error_text, time_budget
+from .origin import ReferenceAnswer, dqlesson_origin, reference_origin
+from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, theta_text
+from .series import AliasedRows, read_rows
+from .spec import Homework, Verdict
 
-__all__ = ["PARTS", "HOMEWORK", "record", "judge", "controller_passed", "encode", "decode",
-           "MAX_VALUES", "MAX_HISTORY", "MAX_CALLS"]
+__all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
+           "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",
+           "encode", "decode", "MAX_VALUES", "MAX_HISTORY", "MAX_CALLS", "OWN_ROWS"]
 
 #: The parts graded and their points: the rows of the class check, and the controller run
-#: (all rows of its check passed). nbgrader's release notebook gives the same points.
+#: (all rows of its check passed, in the main run and every variation).
 PARTS = {"constructor": 1, "fkm": 3, "translation_jacobian": 3, "plot": 1, "controller": 2}
 #: The parts the class check's rows give.
 ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
+#: The modules whose results are refused as the student's answer, by origin (homework.origin):
+#: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
+#: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
+#: ``symbolic``, ``lesson`` and the checks are the student's to use.
+REFERENCES = ("dqlesson.robots", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
+              "dqlesson.steps", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
+              "dqlesson.homework.references")
+#: The modules absent from the grading kernel: only those that neither the notebook's own check
+#: cells nor the course's solution import. The checks judge a run with dqlesson's robot and
+#: controller in the kernel too, and the solution imports dqlesson.widgets (and so the
+#: explorations), so those stay importable; their results are refused by :data:`REFERENCES`.
+WITHHELD = ("dqlesson.bench", "dqlesson.homework.references")
 #: Numbers one answer may hold (a larger answer is kept as its shape only).
 MAX_VALUES = 4096
-#: Rows of the θ history kept (longer ones are kept as their shape only).
-MAX_HISTORY = 100_000
+#: Rows of the θ history kept (longer ones are kept as their shape only: the lesson's loop stops
+#: after at most MAX_ITERATIONS = 10 000 steps).
+MAX_HISTORY = 20_001
 #: Calls recorded; beyond them the stand-in answers nothing.
-MAX_CALLS = 2000
+MAX_CALLS = 6000
+#: Rows of the history at which the student's own fkm and Jacobian are asked (a run of the
+#: homework takes about 50 steps; a longer history is judged with dqlesson's robot only).
+OWN_ROWS = 1000
+#: CPU seconds the kernel's answer may take in all (every call also within the call limit).
+ANSWER_CPU = 120.0
 #: The names the homework asks for.
 ROBOT_NAME, HISTORY_NAME = "TwoDofPlanarRobot", "theta_history"
+#: The given cell's names (the grader replaces their values in a variation).
+GIVEN = ("theta0", "td")
 #: Attribute names read from a robot (properties included), besides its ``__dict__`` and slots.
 _LENGTH_NAMES = ("l1", "l2", "lengths")
 _METHODS = ("fkm", "translation_jacobian", "plot")
@@ -136,7 +164,7 @@ def decode(data):
         values = _unfloats(data["values"])
         if math.prod(shape) != values.size:
             raise ValueError("an array whose shape does not match its values")
-        return values.reshape(shape)
+        return values.reshape(shape).copy()          # owns its memory: no view to trace
     if kind == "symbols":
         import sympy
         symbols = [sympy.Symbol(str(n)) for n in data["names"][:8]]
@@ -153,7 +181,8 @@ MAX_LINES, MAX_POINTS = 50, 1024
 def _drawing_data(drawing):
     lines = [{"points": _floats(np.asarray(m, dtype=float)[:MAX_POINTS]),
               "line": any(p is m for p in drawing.paths)} for m in drawing.marks[:MAX_LINES]]
-    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:MAX_LINES]]}
+    return {"kind": "drawing", "lines": lines, "views": [_floats(np.ravel(v)) for v in drawing.views[:MAX_LINES]],
+            "hidden": int(getattr(drawing, "hidden", 0))}
 
 
 class _Axes:
@@ -197,117 +226,16 @@ def _replay_drawing(data):
     lines = [(_unfloats(line["points"][:2 * MAX_POINTS]).reshape(-1, 2), bool(line["line"]))
              for line in data["lines"][:MAX_LINES]]
     lines += [(np.zeros((0, 2)), False)] * max(0, len(views) - len(lines))
-    return [_Line(points, line, _Axes(views[min(i, len(views) - 1)]) if views else None)
-            for i, (points, line) in enumerate(lines)]
+    drawn = _Drawn(_Line(points, line, _Axes(views[min(i, len(views) - 1)]) if views else None)
+                   for i, (points, line) in enumerate(lines))
+    drawn.hidden_figures = int(data.get("hidden", 0))
+    return drawn
 
 
-# ---------------------------------------------------------------------- the recording stand-in (in the kernel)
-class _Keys:
-    """The record's keys: a call's parts and how many times the same call came before."""
+class _Drawn(list):
+    """The lines a replayed plot drew, and how many figures it closed without showing them."""
 
-    def __init__(self):
-        self.seen = {}
-
-    def __call__(self, *parts):
-        text = json.dumps([_floats(p) if isinstance(p, np.ndarray) else p for p in parts])
-        self.seen[text] = self.seen.get(text, -1) + 1
-        return f"{text}#{self.seen[text]}"
-
-
-def _error(e):
-    from .sandbox import TooSlow
-    return {"kind": "error", "type": "TooSlow" if isinstance(e, TooSlow) else type(e).__name__[:60],
-            "text": str(e)[:300]}
-
-
-def _attributes(robot):
-    """The numbers a robot keeps: ``__dict__``, slots and l1/l2/lengths, as plain data."""
-    found = {}
-    names = list(getattr(robot, "__dict__", {}) or {}) if isinstance(getattr(robot, "__dict__", None), dict) else []
-    for klass in type(robot).__mro__:
-        slots = getattr(klass, "__slots__", ())
-        names += [slots] if isinstance(slots, str) else list(slots) if isinstance(slots, (tuple, list)) else []
-    for name in [*names[:50], *_LENGTH_NAMES]:
-        if not isinstance(name, str) or name in found or name.startswith("__"):
-            continue
-        try:
-            value = getattr(robot, name)
-        except Exception:  # noqa: BLE001 - not kept
-            continue
-        if not callable(value):
-            data = encode(value)
-            if data["kind"] in ("array", "dq"):
-                found[name] = data
-    return found
-
-
-class _Recorder:
-    def __init__(self):
-        self.calls = {}
-        self.robots = []
-        self.key = _Keys()
-        self.pending = None
-
-    def keep(self, key, answer):
-        if len(self.calls) < MAX_CALLS:
-            self.calls[key] = answer
-        return answer
-
-    def build(self, target, args):
-        """Call the student's class (or factory) with ``args``; a recording robot or the exception."""
-        from .sandbox import dqlesson_origin
-        key = self.key("new", list(args))
-        try:
-            robot = target(*args)
-        except BaseException as e:
-            self.keep(key, _error(e))
-            raise
-        index = len(self.robots)
-        self.robots.append(robot)
-        methods = {}
-        for name in _METHODS:
-            method = getattr(robot, name, None)
-            if callable(method):
-                methods[name] = dqlesson_origin(method) or ""
-        attributes = _attributes(robot)
-        self.keep(key, {"kind": "robot", "index": index, "attributes": attributes, "methods": methods})
-        return _stand_in(self, index, methods, attributes)
-
-    def method(self, index, name, theta):
-        """Call the student's method; ``(the answer as data, what it returned)``. A plot's drawing
-        is recorded when the check reads it (:meth:`drew`), from the check's own watch."""
-        key = self.key("call", index, name, np.asarray(theta, dtype=float))
-        method = getattr(self.robots[index], name)
-        try:
-            value = method(theta)
-            answer = ({"kind": "error", "type": "LookupError", "text": "drew nothing the check could read"}
-                      if name == "plot" else encode(value))
-        except BaseException as e:
-            self.keep(key, _error(e))
-            raise
-        answer["after"] = _floats(np.asarray(theta, dtype=float)) if isinstance(theta, np.ndarray) else None
-        self.keep(key, answer)
-        self.pending = answer if name == "plot" else None
-        return answer, value
-
-    def drew(self, drawing):
-        """The drawing the check found for the plot call just made: kept as its answer."""
-        if self.pending is not None:
-            self.pending.update(_drawing_data(drawing))
-            self.pending = None
-
-    @contextlib.contextmanager
-    def watching(self, watch_drawing):
-        """``watch_drawing`` whose drawings are recorded as the plot's answers."""
-        with watch_drawing() as watch:
-            found = watch.drawing
-
-            def drawing(returned=None):
-                result = found(returned)
-                self.drew(result)
-                return result
-            watch.drawing = drawing
-            yield watch
+    hidden_figures = 0
 
 
 # The stand-ins' code is compiled here under a name outside dqlesson's files, so that the
@@ -339,81 +267,272 @@ _stand_ins = {"__name__": "student"}
 exec(compile(_STAND_IN_CODE, "<the student's code>", "exec"), _stand_ins)  # noqa: S102 - our own constant code
 
 
-def _stand_in(recorder, index, methods, attributes):
-    def answer(name, theta):
-        data, value = recorder.method(index, name, theta)
-        return value if name == "plot" else _replay_answer(name, data, None)
-    return _stand_ins["make_robot"]("Robot", list(methods), answer, {n: decode(v) for n, v in attributes.items()})
+# ---------------------------------------------------------------------- the questions (in the grader)
+def _law(eta=lesson.ETA, tau=lesson.TAU, damping=0.0, threshold=lesson.THRESHOLD,
+         max_iterations=lesson.MAX_ITERATIONS, tolerance=None):
+    law = {"eta": float(eta), "tau": float(tau), "damping": float(damping), "threshold": float(threshold),
+           "max_iterations": int(max_iterations)}
+    return law if tolerance is None else dict(law, tolerance=float(tolerance))
 
 
-def _run_reports(cls, history, has_history, seed):
-    """The homework's two reports on ``cls`` and ``history`` (inside: to make the calls; outside: the verdict)."""
-    from . import position_control_report, two_dof_planar_robot_report
-    reports = {}
-    if cls is not None:
-        reports["robot"] = two_dof_planar_robot_report(cls, seed=seed)
-    if has_history:
-        reports["controller"] = position_control_report(cls, history)
-    return reports
+def questions(secret=None, *, given=None, law=None, lengths=None):
+    """What the homework asks, as JSON-able data, drawn from ``secret``.
+
+    Parameters
+    ----------
+    secret : int >= 0 or None
+        The grader's secret (None: the notebook's fixed inputs).
+    given : dict, optional
+        The task's given values ``{"theta0": [θ1, θ2], "td": [x, y, z]}`` (default the homework's).
+    law : dict, optional
+        ``eta``, ``tau``, ``damping``, ``threshold``, ``max_iterations`` (and ``tolerance``) of the
+        law the run must follow (default the lesson's).
+    lengths : (l1, l2), optional
+        The run's link lengths, when not the homework's l1 = l2 = 1 m.
+
+    Returns
+    -------
+    dict
+        ``seed``, ``lengths`` (the class is built with each pair), ``configurations`` (fkm and
+        the Jacobian are asked at each, with every pair, and at the :data:`LENGTH_POSTURES`),
+        ``plots``, ``given``, ``law``, ``run_lengths`` and ``own_rows``.
+
+    >>> q = questions(7)
+    >>> q["given"], q["run_lengths"], len(q["configurations"])
+    ({'theta0': [0.0, 1.5707963267948966], 'td': [0.0, 2.0, 0.0]}, None, 9)
+    """
+    from .robot_class import inputs
+    from .values import LENGTH_POSTURES
+    asked = inputs(secret)
+    given = {"theta0": [float(v) for v in lesson.HOMEWORK_THETA0],
+             "td": [float(v) for v in lesson.HOMEWORK_TD]} if given is None else given
+    return {"homework": "part1", "seed": secret,
+            "lengths": [list(pair) for pair in asked.lengths],
+            "configurations": [list(theta) for theta in asked.configurations],
+            "postures": [list(theta) for theta in LENGTH_POSTURES],
+            "plots": [[list(pair), list(theta)] for pair, theta in asked.plots],
+            "given": given, "law": law or _law(), "run_lengths": None if lengths is None else list(lengths),
+            "own_rows": OWN_ROWS}
 
 
-def record(namespace, seed):
-    """The student's answers as plain data (run in the kernel by the grader's last cell).
+def variations(secret):
+    """One re-run of the controller cells with another θ(0) and t_d, drawn from ``secret``.
+
+    The target lies well inside the reach of the homework's robot (0.6 m to 1.7 m from the base),
+    θ(0) away from the straight and folded postures (|θ2| in [0.5, 2.5] rad), and the straight line
+    from the start's end effector to the target (the path of the lesson's loop, t̃ shrinking along
+    it) keeps 0.3 m from the base, where the arm would fold. Pure arithmetic: no reference robot.
+
+    >>> variations(3) == variations(3), variations(3) != variations(4)
+    (True, True)
+    """
+    rng = np.random.default_rng([0 if secret is None else int(secret), 1])
+    l1, l2 = lesson.HOMEWORK_LENGTHS
+    for _ in range(100):
+        radius, angle = rng.uniform(0.6, 1.7), rng.uniform(-math.pi, math.pi)
+        td = np.array([round(float(radius * math.cos(angle)), 3), round(float(radius * math.sin(angle)), 3)])
+        a = round(float(rng.uniform(-math.pi, math.pi)), 3)
+        b = round(float(rng.choice([-1, 1]) * rng.uniform(0.5, 2.5)), 3)
+        start = np.array([l1 * math.cos(a) + l2 * math.cos(a + b), l1 * math.sin(a) + l2 * math.sin(a + b)])
+        line = td - start
+        along = float(np.clip(-start @ line / (line @ line), 0, 1)) if line @ line > 0 else 0.0
+        if np.linalg.norm(start + along * line) >= 0.3:
+            return [{"given": {"theta0": [a, b], "td": [float(td[0]), float(td[1]), 0.0]}}]
+    return [{"given": {"theta0": [0.3, 1.2], "td": [1.0, 0.8, 0.0]}}]
+
+
+# ---------------------------------------------------------------------- the answer (in the kernel)
+def _key(*parts):
+    """A call's key in the record: its parts as JSON (the same call has the same key, asked once)."""
+    return json.dumps([_floats(p) if isinstance(p, np.ndarray) else p for p in parts])
+
+
+def _error(e):
+    return {"kind": "error", "type": "TooSlow" if isinstance(e, TooSlow) else type(e).__name__[:60],
+            "text": str(e)[:300]}
+
+
+def _attributes(robot):
+    """The numbers a robot keeps: ``__dict__``, slots and l1/l2/lengths, as plain data."""
+    found = {}
+    names = list(getattr(robot, "__dict__", {}) or {}) if isinstance(getattr(robot, "__dict__", None), dict) else []
+    for klass in type(robot).__mro__:
+        slots = getattr(klass, "__slots__", ())
+        names += [slots] if isinstance(slots, str) else list(slots) if isinstance(slots, (tuple, list)) else []
+    for name in [*names[:50], *_LENGTH_NAMES]:
+        if not isinstance(name, str) or name in found or name.startswith("__"):
+            continue
+        ok, value = call(getattr, robot, name)
+        if ok and not callable(value):
+            data = encode(value)
+            if data["kind"] in ("array", "dq"):
+                found[name] = data
+    return found
+
+
+class _Asker:
+    """Asks the student's code the questions and keeps every answer as plain data."""
+
+    def __init__(self, target):
+        self.target, self.calls, self.robots = target, {}, {}
+        self.slow = set()           # methods that ran out of time once: not asked again
+
+    def keep(self, key, answer):
+        if len(self.calls) < MAX_CALLS and key not in self.calls:
+            self.calls[key] = answer
+        return answer
+
+    def robot(self, lengths):
+        """The student's robot built with ``lengths`` (once), or None when building failed."""
+        lengths = tuple(lengths) if lengths == ("instance",) else tuple(float(v) for v in lengths)
+        if lengths in self.robots:
+            return self.robots[lengths]
+        key = _key("new", list(lengths))
+        ok, robot = call(self.target, *lengths)
+        if not ok:
+            self.keep(key, {"kind": "error", "type": "Error", "text": str(robot)[:300]})
+            robot = None
+        else:
+            methods = {name: (dqlesson_origin(method) or "") for name in _METHODS
+                       for ok, method in [call(getattr, robot, name, None)] if ok and callable(method)}
+            self.keep(key, {"kind": "robot", "index": len(self.robots), "attributes": _attributes(robot),
+                            "methods": methods, "none": robot is None})
+        self.robots[lengths] = robot
+        return robot
+
+    def ask(self, lengths, name, theta, watch_plot=False):
+        """The answer of ``robot.<name>(theta)`` recorded (its value, exception or drawing)."""
+        robot = self.robot(lengths)
+        index = list(self.robots).index(tuple(lengths) if tuple(lengths) == ("instance",)
+                                        else tuple(float(v) for v in lengths))
+        key = _key("call", index, name, np.asarray(theta, dtype=float))
+        if robot is None or key in self.calls:
+            return
+        ok, method = call(getattr, robot, name, None)
+        if not ok or not callable(method) or name in self.slow:
+            return
+        argument = np.array(theta, dtype=float)
+        if watch_plot:
+            from .figures import watch_drawing
+            with watch_drawing() as watch:
+                ok, value = call(method, argument)
+                answer = _drawing_data(watch.drawing(value)) if ok else None
+                if ok and answer is None:
+                    answer = {"kind": "error", "type": "LookupError", "text": "drew nothing the check could read"}
+        else:
+            ok, value = call(method, argument)
+            answer = encode(value) if ok else None
+        if not ok:
+            slow = value.startswith(("took more than", "did not return", "was not called", "was stopped"))
+            answer = {"kind": "error", "type": "TooSlow" if slow else "Error", "text": value}
+            if slow:
+                self.slow.add(name)
+        answer["after"] = _floats(argument) if not np.array_equal(argument, np.asarray(theta, dtype=float)) else None
+        self.keep(key, answer)
+
+
+def _class_info(target):
+    is_type = isinstance(target, type)
+    info = {"type": is_type, "callable": callable(target), "origin": dqlesson_origin(target) or "",
+            "name": str(getattr(target, "__name__", type(target).__name__))[:60]}
+    if not is_type and not callable(target):           # an instance: its class is judged
+        info["type"], info["instance"] = True, True
+    return info
+
+
+def _history_data(history, withheld=REFERENCES):
+    """``theta_history`` as plain data: its rows, float type, aliasing and origin."""
+    origin = reference_origin(history, withheld) or dqlesson_origin(history)
+    if origin:
+        return {"kind": "dqlesson", "origin": origin, "type": type(history).__name__[:60]}
+    series = read_rows(history, 2, name=HISTORY_NAME, attribute="theta")
+    if series.rows is not None and len(series.rows) > MAX_HISTORY:
+        return {"kind": "other", "type": "ndarray", "text": f"an array of {len(series.rows)} rows"}
+    if hasattr(history, "theta") and hasattr(history, "final_theta") and series.rows is not None:
+        ok, final = call(lambda: np.asarray(history.final_theta, dtype=float).reshape(2))
+        if ok:
+            series.rows = np.vstack([series.rows, final])
+    if series.rows is None:
+        data = encode(history)
+        if data["kind"] == "array" and data.get("shape") and math.prod(data["shape"]) > 2 * MAX_HISTORY:
+            data = {"kind": "other", "type": "ndarray", "text": f"an array of shape {tuple(data['shape'])}"}
+        return data
+    return {"kind": "array", "shape": list(series.rows.shape), "values": _floats(series.rows),
+            "dtype": str(series.dtype), "aliased": bool(series.aliased), "transposed": bool(series.transposed)}
+
+
+def answer(namespace, questions):
+    """The student's answers to ``questions`` as plain data (run in the kernel; never raises).
 
     Parameters
     ----------
     namespace : dict
         The kernel's user namespace after the student's cells.
-    seed : int
-        The joint values' seed the grader drew for this submission.
+    questions : dict
+        What :func:`questions` returned (with ``"variation"`` in a variation's run).
 
     Returns
     -------
     dict
-        JSON-able: ``version``, ``seed``, ``missing`` (names not defined), ``class`` (what
-        ``TwoDofPlanarRobot`` is), ``history`` (``theta_history`` as numbers) and ``calls``
-        (every answer of the student's code, keyed by the call).
+        JSON-able: ``version``, ``missing`` (names not defined), ``class`` (what
+        ``TwoDofPlanarRobot`` is), ``history`` (``theta_history`` as numbers), ``given`` (the
+        given values the run used) and ``calls`` (every answer of the student's code, keyed by
+        the call).
     """
-    from .sandbox import dqlesson_origin
-    recorder = _Recorder()
-    data = {"version": 1, "seed": seed, "missing": [], "class": None, "history": None}
-    target = namespace.get(ROBOT_NAME)
+    try:
+        with time_budget(ANSWER_CPU):
+            return _answer(namespace, questions)
+    except Exception as e:  # noqa: BLE001 — the answer never raises; the judge names the fault
+        return {"version": 2, "missing": [], "class": None, "history": None, "calls": {}, "fault": error_text(e)}
+
+
+def _answer(namespace, questions):
+    variation = questions.get("variation")
+    given = dict(questions["given"], **(variation or {}).get("given", {}))
+    data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}, "given": given}
+    target = instance = namespace.get(ROBOT_NAME)
     if target is None:
         data["missing"].append(ROBOT_NAME)
-        stand_in = None
     else:
-        is_type = isinstance(target, type)
-        data["class"] = {"type": is_type, "callable": callable(target), "origin": dqlesson_origin(target) or "",
-                         "name": str(getattr(target, "__name__", type(target).__name__))[:60]}
-        if not is_type and not callable(target):           # an instance: its class is judged
+        data["class"] = _class_info(target)
+        if data["class"].get("instance"):
             target = type(target)
-            data["class"]["type"] = True
-        stand_in = _stand_ins["make_class"](data["class"]["name"], lambda args: recorder.build(target, args),
-                                            isinstance(target, type))
+            data["class"]["attributes"] = _attributes(instance)
     if HISTORY_NAME not in namespace:
         data["missing"].append(HISTORY_NAME)
     else:
-        history = namespace[HISTORY_NAME]
-        try:
-            rows = np.asarray(history, dtype=float)
-        except Exception:  # noqa: BLE001 - described by its type
-            rows = None
-        if rows is not None and rows.size > 2 * MAX_HISTORY:
-            data["history"] = {"kind": "other", "type": "ndarray", "text": f"an array of shape {rows.shape}"}
-        elif dqlesson_origin(history):
-            data["history"] = {"kind": "dqlesson", "origin": dqlesson_origin(history)}
-        else:
-            data["history"] = encode(history) if rows is None else {
-                "kind": "array", "shape": list(rows.shape), "values": _floats(rows)}
-    if stand_in is not None and not data["class"]["origin"]:
-        from . import robot_class
-        watch_drawing = robot_class.watch_drawing    # the plot is judged by what the check's watch sees
-        robot_class.watch_drawing = lambda: recorder.watching(watch_drawing)
-        try:
-            _run_reports(stand_in, namespace.get(HISTORY_NAME), data["history"] is not None, seed)
-        finally:
-            robot_class.watch_drawing = watch_drawing
-    data["calls"] = recorder.calls
+        data["history"] = _history_data(namespace[HISTORY_NAME])
+    if target is None or data["class"]["origin"] or not callable(target):
+        return data
+    asker = _Asker(target)
+    if data["class"].get("instance"):                  # the instance itself answers for the run
+        asker.robots[("instance",)] = instance
+        asker.keep(_key("instance"), {"kind": "robot", "index": 0, "attributes": {}, "methods": {
+            name: (dqlesson_origin(method) or "") for name in _METHODS
+            for ok, method in [call(getattr, instance, name, None)] if ok and callable(method)}})
+    if variation is None and questions.get("only") != "controller":
+        for lengths in questions["lengths"]:            # every robot first: a slow method spends no constructor's time
+            asker.robot(lengths)
+        every = questions["configurations"] + questions["postures"] + [given["theta0"]]
+        for lengths in questions["lengths"]:
+            for name in ("fkm", "translation_jacobian"):
+                for theta in every:
+                    asker.ask(lengths, name, theta)
+        for lengths, theta in questions["plots"]:
+            asker.ask(lengths, "plot", theta, watch_plot=True)
+    history = data["history"]
+    run_lengths = questions.get("run_lengths") or list(lesson.HOMEWORK_LENGTHS)
+    if history and history.get("kind") == "array" and history.get("shape"):
+        rows = np.array([float(v) for v in history["values"]]).reshape(-1, 2) if math.prod(
+            history["shape"]) % 2 == 0 else np.zeros((0, 2))
+        for theta in [given["theta0"], questions["configurations"][0], *questions["postures"],
+                      *rows[:questions.get("own_rows", OWN_ROWS)]]:
+            if not np.all(np.isfinite(theta)):
+                continue
+            for name in ("fkm", "translation_jacobian"):
+                asker.ask(("instance",) if data["class"].get("instance") else run_lengths, name, theta)
+    asker.robot(run_lengths)
+    data["calls"] = asker.calls
     return data
 
 
@@ -423,16 +542,19 @@ class NoAnswer(LookupError):
 
 
 def _raise(answer):
-    from .sandbox import TooSlow
     if answer["type"] == "TooSlow":
         raise TooSlow(str(answer["text"]))
     name = str(answer["type"])
-    raise type(name if name.isidentifier() else "Exception", (Exception,), {})(str(answer["text"]))
+    text = str(answer["text"])
+    if name == "Error" and text.startswith("raised "):           # the kernel's call() text: "raised KeyError: …"
+        head, _, rest = text[len("raised "):].partition(": ")
+        name, text = (head, rest) if head.isidentifier() else ("Exception", text)
+    raise type(name if name.isidentifier() else "Exception", (Exception,), {})(text)
 
 
 def _replay_answer(name, answer, theta):
     """What a method answered, from its record: its value, or its exception raised; ``theta``
-    (the argument, None inside the kernel) changed as the method changed it."""
+    changed as the method changed it."""
     if answer.get("after") is not None and isinstance(theta, np.ndarray):
         theta[...] = _unfloats(answer["after"]).reshape(theta.shape)
     if answer["kind"] == "error":
@@ -440,16 +562,14 @@ def _replay_answer(name, answer, theta):
     return _replay_drawing(answer) if name == "plot" else decode(answer)
 
 
-def _replay_class(data, calls):
+def _replay_class(data):
     """The stand-in that answers as the student's class did in its kernel (None if there was none)."""
-    info = data["class"]
+    info, calls = data["class"], data["calls"]
     if info is None:
         return None
     if info["origin"]:                      # dqlesson's own: the checks refuse it themselves
         from ..robots import TwoDofPlanarRobot
         return TwoDofPlanarRobot
-
-    key = _Keys()
 
     def answer_for(key):
         if key not in calls:
@@ -457,14 +577,15 @@ def _replay_class(data, calls):
         return calls[key]
 
     def build(args):
-        answer = answer_for(key("new", list(args)))
+        answer = answer_for(_key("new", [float(a) for a in args]))
         if answer["kind"] == "error":
             _raise(answer)
-        methods = answer["methods"]
-        index = int(answer["index"])
+        if answer.get("none"):
+            return None
+        methods, index = answer["methods"], int(answer["index"])
 
         def method(name, theta):
-            return _replay_answer(name, answer_for(key("call", index, name, np.asarray(theta, dtype=float))), theta)
+            return _replay_answer(name, answer_for(_key("call", index, name, np.asarray(theta, dtype=float))), theta)
 
         own = {name for name, origin in methods.items() if not origin}
         robot = _stand_ins["make_robot"](info["name"], sorted(own), method,
@@ -474,61 +595,249 @@ def _replay_class(data, calls):
             robot.__dict__[name] = getattr(TwoDofPlanarRobot(1.0, 1.0), name)
         return robot
 
-    return _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    replay = _stand_ins["make_class"](info["name"], build, bool(info["type"]))
+    if info.get("instance") and isinstance(replay, type):     # an instance was given: it answers as it did
+        robot = object.__new__(replay)
+        robot.__dict__.update({n: decode(v) for n, v in info.get("attributes", {}).items()})
+        own = calls.get(_key("instance"), {"methods": {}})["methods"]
+        for name in own:
+            robot.__dict__[name] = (lambda name: lambda theta: _replay_answer(
+                name, answer_for(_key("call", 0, name, np.asarray(theta, dtype=float))), theta))(name)
+        return robot
+    return replay
 
 
 def _replay_history(data):
     history = data["history"]
     if history["kind"] == "dqlesson":
-        from ..control import Trajectory
-        return Trajectory.__new__(Trajectory)
-    return decode(history)
+        return ReferenceAnswer(str(history["origin"]), str(history.get("type", "run")))
+    value = decode(history)
+    if history["kind"] == "array" and history.get("dtype", "float64") != "float64":
+        value = value.astype(np.dtype(str(history["dtype"])))
+    if history.get("aliased"):
+        value = AliasedRows(value)
+    return value
 
 
-def _reports(data, seed):
-    """``{"robot": CheckReport, "controller": CheckReport}`` (those judged) of a record."""
+def _check_record(data):
     if not (isinstance(data, dict) and isinstance(data.get("calls"), dict) and isinstance(data.get("missing"), list)
             and all(m in (ROBOT_NAME, HISTORY_NAME) for m in data["missing"])):
         raise ValueError("not a record of Part 1's homework")
-    calls = data["calls"]
-    cls = _replay_class(data, calls)
-    has_history = data["history"] is not None
-    history = _replay_history(data) if has_history else None
-    return _run_reports(cls, history, has_history, seed)
 
 
-def judge(data, seed):
-    """The verdict on a record, computed here with the homework's checks.
+def _controller(cls, data, questions, given, title=None):
+    from .controller import position_control_report
+    law = dict(questions.get("law") or _law())
+    lengths = questions.get("run_lengths") or (None, None)
+    td = given["td"]
+    if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
+        from ..dq import DQ
+        td = DQ([float(v) for v in td])
+    report = position_control_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
+                                     l1=lengths[0], l2=lengths[1], **law)
+    if title:
+        report.title = title
+    return report
+
+
+def _reports(data, questions):
+    """``{"robot": CheckReport, "controller": CheckReport}`` (those judged) of one answer."""
+    from .robot_class import two_dof_planar_robot_report
+    _check_record(data)
+    reports = {}
+    if data.get("fault"):
+        report = CheckReport("Checking Part 1")
+        report.add("check", FAILED, f"the check itself failed in your kernel ({data['fault']}); your answer may be "
+                                    f"right — tell your instructor")
+        return {"robot": report}
+    cls = _replay_class(data)
+    if cls is not None and questions.get("only") != "controller":
+        reports["robot"] = two_dof_planar_robot_report(cls, seed=questions.get("seed"))
+    if data["history"] is not None:
+        reports["controller"] = _controller(cls, data, questions, data.get("given") or questions["given"])
+    return reports
+
+
+def _variation_report(main, data, questions, variation):
+    """The controller report of one variation's run (its own θ(0) and t_d)."""
+    _check_record(data)
+    given = dict(questions["given"], **variation["given"])
+    title = (f"Checking the run from θ(0) = {theta_text(given['theta0'])}, t_d = ({', '.join(number_text(v) for v in given['td'])}) "
+             f"(the grader's re-run with other given values)")
+    if data["history"] is None:
+        report = CheckReport(title)
+        report.add("run", FAILED, "theta_history is missing in the re-run")
+        return report
+    if main is not None and main.get("history") == data["history"]:
+        report = CheckReport(title)
+        report.add("run", FAILED, "theta_history did not change when the given cell's theta0 and td did: compute it "
+                                  "with your loop from theta0 and td, not from numbers typed in")
+        return report
+    return _controller(_replay_class(data), data, questions, given, title)
+
+
+def judge(answers, questions):
+    """The verdict on the answers, computed here with the homework's checks.
 
     Parameters
     ----------
-    data : dict
-        What :func:`record` returned in the student's kernel.
-    seed : int
-        The joint values' seed of this submission (the one :func:`record` was given).
+    answers : dict
+        ``{"main": answer, "variations": [answer, …]}``, each what :func:`answer` returned.
+    questions : dict
+        What :func:`questions` returned.
 
     Returns
     -------
     Verdict
-        The points of :data:`PARTS` (each part of the class check passed, and the whole
-        controller check: :func:`controller_passed`), the reports and the names missing.
+        The points of :data:`PARTS` (each part of the class check passed; the controller when the
+        main run's check and every variation's passed), the reports, the names missing, and a
+        review reason when an answer came from dqlesson's own code (the refused parts earn nothing
+        already; the grader holds the row's other points until the instructor accepts it).
 
     Raises
     ------
     ValueError, KeyError, TypeError
-        For a record whose parts are malformed.
+        For answers whose parts are malformed.
     """
-    reports = _reports(data, seed)
+    main = answers["main"]
+    reports = _reports(main, questions)
     points = dict.fromkeys(PARTS, 0)
     robot, controller = reports.get("robot"), reports.get("controller")
     if robot:
         for part in ROBOT_PARTS:
             status = next((s for p, s, _ in robot.rows if p == part), FAILED)
             points[part] = PARTS[part] if status == PASSED else 0
+    shown = [r for r in (robot, controller) if r]
     if controller:
-        points["controller"] = PARTS["controller"] if controller_passed(controller) else 0
-    return Verdict(points, [r for r in (robot, controller) if r], [str(m) for m in data["missing"]])
+        runs = [_variation_report(main, data, questions, variation)
+                for data, variation in zip(answers.get("variations") or [], questions.get("variations") or [])]
+        shown += runs
+        points["controller"] = PARTS["controller"] if controller_passed(controller) and all(
+            controller_passed(r) for r in runs) else 0
+    review = []
+    if (main.get("class") or {}).get("origin"):
+        review.append(f"{ROBOT_NAME} is dqlesson's own class ({main['class']['origin']})")
+    if (main.get("history") or {}).get("kind") == "dqlesson":
+        review.append(f"{HISTORY_NAME} comes from dqlesson's own code ({main['history']['origin']})")
+    return Verdict(points, shown, [str(m) for m in main["missing"]], review)
 
 
-#: Part 1 for the class grader.
-HOMEWORK = from_record("part1", "02_homework.ipynb", PARTS, __name__, record, judge)
+def _questions_for_grader(secret):
+    """:func:`questions` with the variations' given values (the judge judges each re-run by them)."""
+    return dict(questions(secret), variations=variations(secret))
+
+
+#: Part 1 for the class grader and nbgrader.
+HOMEWORK = Homework(key="part1", notebook="02_homework.ipynb", parts=PARTS, questions=_questions_for_grader,
+                    answer=f"{__name__}:answer", judge=judge, variations=variations, withheld=WITHHELD)
+
+
+# ---------------------------------------------------------------------- the notebook's checks
+def _round_trip(data):
+    """The answer as the grader reads it: through JSON."""
+    return json.loads(json.dumps(data))
+
+
+def _in_notebook(namespace, asked):
+    """The verdict on ``namespace`` the notebook's way: :func:`answer`, JSON, :func:`judge`."""
+    return judge({"main": _round_trip(answer(namespace, asked)), "variations": []}, asked)
+
+
+def _withheld_here(error):
+    return isinstance(error, ImportError) and any(w in str(error) for w in WITHHELD)
+
+
+def robot_report(cls, seed=None) -> CheckReport:
+    """The report on the student's class, computed as the class grader computes it.
+
+    Parameters
+    ----------
+    cls : type or callable
+        The student's class (a function that builds the robot, or an instance, will do).
+    seed : int >= 0 or None
+        None: the fixed inputs; an integer: the random joint values drawn from it.
+
+    Returns
+    -------
+    CheckReport
+    """
+    from .robot_class import _check_seed
+    _check_seed(seed)
+    report = CheckReport(f"Checking {getattr(cls, '__name__', type(cls).__name__)}")
+    try:
+        verdict = _in_notebook({ROBOT_NAME: cls}, questions(seed))
+        return verdict.reports[0]
+    except Exception as e:  # noqa: BLE001 — the check's own fault is a row
+        if _withheld_here(e):
+            report.add("check", NOTE, "dqlesson's reference robot is not in this kernel: the class grader judges "
+                                      "your class outside it")
+            return report
+        from .fault import fault_text
+        report.add("check", FAILED, fault_text(e))
+        return report
+
+
+def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *, tolerance=None,
+                      l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0, threshold=lesson.THRESHOLD,
+                      max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
+    """The report on a run of the student's loop, computed as the class grader computes it.
+
+    Parameters are those of :func:`~dqlesson.homework.controller.position_control_report`.
+    """
+    report = CheckReport("Checking the position-control run")
+    try:
+        given = {"theta0": _plain(theta0), "td": _plain(td)}
+        lengths = None if l1 is None and l2 is None else (l1 if l1 is not None else lesson.HOMEWORK_LENGTHS[0],
+                                                          l2 if l2 is not None else lesson.HOMEWORK_LENGTHS[1])
+        asked = dict(questions(None, given=given, lengths=lengths,
+                               law=_law(eta, tau, damping, threshold, max_iterations, tolerance)), only="controller")
+        namespace = {HISTORY_NAME: result} if robot is None else {ROBOT_NAME: robot, HISTORY_NAME: result}
+        return _in_notebook(namespace, asked).reports[-1]
+    except Exception as e:  # noqa: BLE001 — the check's own fault is a row
+        if _withheld_here(e):
+            report.add("check", NOTE, "dqlesson's reference robot is not in this kernel: the class grader judges "
+                                      "your run outside it")
+            return report
+        from .fault import fault_text
+        report.add("check", FAILED, fault_text(e))
+        return report
+
+
+def _plain(value):
+    """A given value (a DQ, numbers, a sympy number) as JSON numbers; anything else as it is."""
+    from .values import dq_coefficients, float_array
+    coefficients, _ = dq_coefficients(value)
+    if coefficients is not None:                    # not pure: all 8, so that the check names it
+        pure = not np.any(coefficients[[0, 4, 5, 6, 7]])
+        return [float(v) for v in (coefficients[1:4] if pure else coefficients)]
+    array, problem = float_array(value)
+    return [float(v) for v in np.ravel(array)] if problem is None else value
+
+
+def check_two_dof_planar_robot(cls, seed=None) -> bool:
+    """Show the report of :func:`robot_report` and return whether all passed.
+
+    >>> class Robot:
+    ...     pass
+    >>> check_two_dof_planar_robot(Robot)
+    Checking Robot: some checks failed
+      constructor           FAILED      Robot(1, 0.5) raised TypeError: Robot() takes no arguments
+      fkm                   NOT TESTED  needs a constructor that runs
+      translation_jacobian  NOT TESTED  needs a constructor that runs
+      plot                  NOT TESTED  needs a constructor that runs
+    False
+    """
+    report = robot_report(cls, seed)
+    show(report)
+    return report.passed
+
+
+def check_position_control(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, **options) -> bool:
+    """Show the report of :func:`controller_report` and return whether all passed.
+
+    ``options`` are ``tolerance``, ``l1``, ``l2``, ``eta``, ``tau``, ``damping``, ``threshold``,
+    ``max_iterations`` (the task's, by default).
+    """
+    report = controller_report(robot, result, td, theta0, **options)
+    show(report)
+    return report.passed

@@ -38,23 +38,26 @@ How it judges:
 from __future__ import annotations
 
 import inspect
+import json
 import math
+import sys
+import time
 
 import numpy as np
 
 from .. import lesson_part2 as task
-from ..dq import DQ, E_, P, translation, vec4, vec8
-from ..kinematics import rotation_z
-from .history import law_step
-from .checkpoints import checkpoint_report
+from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
+from ..kinematics import pseudo_inverse, rotation_z
+from .checkpoints import number_exercise_checker
+from .law import fit_factor, step_slack
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
 from .sandbox import call, dqlesson_origin, time_budget
-from .spec import Verdict, from_record
+from .spec import Homework, Verdict
 from .values import dq_coefficients, float_array, short_repr
 
 __all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "record", "judge", "robot_report", "control_report",
-           "check_n_dof_planar_robot_dh", "check_control", "reference_run", "check_exercise", "EXERCISES",
-           "HOMEWORK"]
+           "check_n_dof_planar_robot_dh", "check_control", "check_exercise", "EXERCISES", "GIVEN",
+           "questions", "answer", "variations", "WITHHELD", "HOMEWORK"]
 
 #: Points per part, in the grades' column order.
 PARTS = {"robot_class": 3.0, "translation_control": 2.0, "rotation_control": 2.0, "pose_control": 2.0}
@@ -67,10 +70,16 @@ DOFS = (1, 2, 3, 5, 7)
 POSTURES = 2
 #: How near the student's poses must be to dqlesson's (coefficients).
 FKM_TOLERANCE = 1e-9
-#: How near each stored step must be to τu, relative to the step's size.
+#: How near each stored step must be to τu, relative to the step's size (plus what float32
+#: storage of q rounds away: :data:`FLOAT32_ROUNDING` of each stored q, twice in a difference).
 LAW_TOLERANCE = 1e-3
-#: How near q(0) must be to π/8 [rad].
-START_TOLERANCE = 1e-9
+#: The rounding of a q stored in float32 (numpy's float32 eps), relative to |q|.
+FLOAT32_ROUNDING = float(np.finfo(np.float32).eps)
+#: How near q(0) must be to the start, relative to |q(0)| (a float32 start passes).
+START_TOLERANCE = 4 * FLOAT32_ROUNDING
+#: At most this many rows of a history are judged (a longer record is a problem of its row), and the
+#: judging of one submission stops after CPU_BUDGET seconds of CPU time.
+MAX_ROWS, CPU_BUDGET = 4 * 101, 20.0
 #: The task: η, τ and T (the homework names none; the course chose these).
 ETA, TAU, HORIZON = task.HOMEWORK_ETA, task.HOMEWORK_TAU, task.HOMEWORK_HORIZON
 #: Rows of a history: one q per sample 0, τ, …, T (101), or one more with the q after the last step.
@@ -78,87 +87,75 @@ SAMPLES = len(task.time_samples(TAU, HORIZON))
 
 
 # ---------------------------------------------------------------------- the task's references
+#: The task's given values: the notebook's cell tagged ``given`` assigns them, and the grader's
+#: variations change them (another start and target), so a run must come from the student's loop.
+GIVEN = {"q_init": list(task.HOMEWORK_Q_INIT), "target_position": list(task.HOMEWORK_TD),
+         "target_turn": task.HOMEWORK_TURN}
+
+
 def _robotics():
     from .. import robotics  # the DH robot and controller (a module of its own)
     return robotics
 
 
-def _turn(angle):
-    return rotation_z(angle)
+def _given(given=None):
+    """The task's given values, with ``given``'s in place of the defaults."""
+    values = dict(GIVEN)
+    values.update(given or {})
+    return values
 
 
-def _td():
-    return DQ([0.0, *task.HOMEWORK_TD, 0.0])
+def _td(given=None):
+    x, y = _given(given)["target_position"]
+    return DQ([0.0, float(x), float(y), 0.0])
 
 
-def references():
+def references(given=None):
     """The task's references: ``{"translation": vec4(t_d), "rotation": vec4(r_d), "pose": vec8(x_d)}``.
+
+    Parameters
+    ----------
+    given : dict, optional
+        Given values other than the task's (:data:`GIVEN`): ``target_position`` [m], ``target_turn`` [rad].
 
     Returns
     -------
     dict of str to numpy.ndarray
-        t_d = 5î + 2ĵ, r_d = cos(−π/8) + k̂ sin(−π/8) (a −π/4 turn), x_d = r_d + ½ε t_d r_d.
+        Shapes (4,), (4,), (8,): t_d = 5î + 2ĵ, r_d = cos(−π/8) + k̂ sin(−π/8) (a −π/4 turn),
+        x_d = r_d + ½ε t_d r_d.
     """
-    rd, td = _turn(task.HOMEWORK_TURN), _td()
+    rd, td = rotation_z(float(_given(given)["target_turn"])), _td(given)
     return {"translation": np.asarray(vec4(td), float), "rotation": np.asarray(vec4(rd), float),
             "pose": np.asarray(vec8(rd + 0.5 * E_ * td * rd), float)}
 
 
-def _wrong_references(objective):
+def _wrong_references(objective, given=None):
     """``(name, vector)`` references a student reaches by a usual slip, for ``objective``."""
-    td, rd = _td(), _turn(task.HOMEWORK_TURN)
-    turns = [("r_d as a −π/8 turn, cos(−π/16) + k̂ sin(−π/16): r_d = cos(−π/8) + k̂ sin(−π/8) is already the "
-              "−π/4 turn (a quaternion holds half the angle)", _turn(-math.pi / 8)),
-             ("r_d = cos(−π/4) + k̂ sin(−π/4), a −π/2 turn: the homework's r_d is cos(−π/8) + k̂ sin(−π/8)",
-              _turn(-math.pi / 2)),
-             ("r_d turning the other way, +π/4: the homework's is cos(−π/8) + k̂ sin(−π/8)", _turn(math.pi / 4))]
-    wrong_td = DQ([0.0, task.HOMEWORK_TD[1], task.HOMEWORK_TD[0], 0.0])
+    values = _given(given)
+    turn = float(values["target_turn"])
+    td, rd = _td(given), rotation_z(turn)
+    half, full = number_text(turn / 2), number_text(turn)
+    right = f"r_d = cos({half}) + k̂ sin({half}), the turn by {full} rad (a quaternion holds half the angle)"
+    turns = [(f"r_d is a turn by {number_text(turn / 2)} rad, cos({number_text(turn / 4)}) + k̂ sin(…): " + right,
+              rotation_z(turn / 2)),
+             (f"r_d = cos({full}) + k̂ sin({full}), a turn by {number_text(2 * turn)} rad: " + right,
+              rotation_z(2 * turn)),
+             (f"r_d turns the other way ({number_text(-turn)} rad): " + right, rotation_z(-turn))]
+    x, y = values["target_position"]
+    wrong_td = DQ([0.0, float(y), float(x), 0.0])
+    swapped = f"t_d = {number_text(y)}î + {number_text(x)}ĵ (x and y swapped): t_d = {number_text(x)}î + {number_text(y)}ĵ"
     if objective == "translation":
-        return [("t_d = 2î + 5ĵ (x and y swapped): t_d = 5î + 2ĵ", np.asarray(vec4(wrong_td), float))]
+        return [(swapped, np.asarray(vec4(wrong_td), float))]
     if objective == "rotation":
         return [(name, np.asarray(vec4(r), float)) for name, r in turns]
     poses = [("x_d = r_d + ε t_d r_d: the ½ is missing (x_d = r_d + ½ε t_d r_d)", rd + E_ * td * rd),
              ("x_d = r_d + ½ t_d r_d: the ε is missing (x_d = r_d + ½ε t_d r_d)", rd + 0.5 * td * rd),
              ("x_d = r_d + ½ε r_d t_d: t_d is then taken in the rotated frame (x_d = r_d + ½ε t_d r_d)",
               rd + 0.5 * E_ * rd * td),
-             ("t_d = 2î + 5ĵ (x and y swapped): t_d = 5î + 2ĵ", rd + 0.5 * E_ * wrong_td * rd)]
+             ("x_d = r_d + ½ε t_d: the product with r_d is missing (x_d = r_d + ½ε t_d r_d)", rd + 0.5 * E_ * td),
+             (swapped, rd + 0.5 * E_ * wrong_td * rd)]
     poses += [(name, r + 0.5 * E_ * td * r) for name, r in turns]
     return [(name, np.asarray(vec8(x), float)) for name, x in poses]
-
-
-def _task_signals(robot, q):
-    """``{objective: (y(q), J(q))}`` for one posture, with dqlesson's robot."""
-    robotics = _robotics()
-    x = robot.fkm(q)
-    Jx = np.asarray(robot.pose_jacobian(q), float)
-    return {"translation": (np.asarray(vec4(translation(x)), float),
-                            np.asarray(robotics.translation_jacobian(Jx, x), float)),
-            "rotation": (np.asarray(vec4(P(x)), float), np.asarray(robotics.rotation_jacobian(Jx), float)),
-            "pose": (np.asarray(vec8(x), float), Jx)}
-
-
-def reference_run(objective, q_init=None, *, eta=ETA, tau=TAU, horizon=HORIZON):
-    """The homework's run by dqlesson's controller: the q used at each sample, (101, 7).
-
-    Parameters
-    ----------
-    objective : {"translation", "rotation", "pose"}
-    q_init : sequence of 7 floats, optional
-        The start (default θ_i = π/8).
-    eta, tau, horizon : float
-        Gain [1/s], sampling time [s] and horizon [s].
-
-    Returns
-    -------
-    result of :func:`dqlesson.robotics.pseudoinverse_control_run`
-    """
-    robotics = _robotics()
-    robot = robotics.planar_robot_dh([1.0] * task.HOMEWORK_DOF)
-    objectives = {"translation": robotics.ControlObjective.Translation,
-                  "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
-    q0 = task.HOMEWORK_Q_INIT if q_init is None else q_init
-    return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), references()[objective],
-                                              objectives[objective], gain=eta, tau=tau, horizon=horizon)
 
 
 # ---------------------------------------------------------------------- the questions
@@ -235,14 +232,17 @@ def _answer(robot, n, q):
     return answer
 
 
-def _record_robot(cls, seed):
+def _record_robot(cls, questions):
     if cls is None:
         return {"found": False}
     if dqlesson_origin(cls) is not None:
         return {"found": True, "own": dqlesson_origin(cls)}
     answers = []
-    for n, q in inputs(seed):
+    for n, q in questions["inputs"]:
         ok, robot = _kinematics(cls, n)
+        if ok and robot is None:
+            ok, robot = False, ("returned None, which has no fkm method (not answered yet?): build the DH table and "
+                                "return DQ_SerialManipulatorDH(table)")
         if ok and not callable(getattr(robot, "fkm", None)):
             ok, robot = False, (f"returned {short_repr(robot)}, which has no fkm method: return the robot, "
                                 "DQ_SerialManipulatorDH(table)")
@@ -252,50 +252,93 @@ def _record_robot(cls, seed):
     return {"found": True, "answers": answers}
 
 
+def _own_run(value):
+    """Words on ``value`` when it comes from dqlesson's reference code (by origin: its type or its memory), else None."""
+    origin = dqlesson_origin(value)
+    if origin is not None and not isinstance(value, (list, tuple, np.ndarray)):
+        return f"is dqlesson's own ({origin})"
+    items = value if isinstance(value, (list, tuple)) else [value]
+    robotics = sys.modules.get("dqlesson.robotics")
+    if robotics is not None and any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in items[:1000]):
+        return "holds the q of dqlesson's own run (pseudoinverse_control_run or reference_run)"
+    return None
+
+
 def _record_history(value):
     if value is None:
         return {"found": False}
-    if dqlesson_origin(value) is not None:
-        return {"found": True, "own": dqlesson_origin(value)}
-    if isinstance(value, (list, tuple)) and value and all(callable(getattr(v, "vec8", None)) for v in value):
+    own = _own_run(value)
+    if own is not None:
+        return {"found": True, "own": own}
+    if isinstance(value, (list, tuple)) and value and all(callable(getattr(v, "vec8", None)) for v in value[:10]):
         return {"found": True, "problem": "holds dual quaternions: store the joint values q, one row per step"}
+    aliased = (isinstance(value, list) and len(value) > 1 and isinstance(value[0], np.ndarray)
+               and all(v is value[0] for v in value))
     array, problem = float_array(value)
     if array is None:
         return {"found": True, "problem": problem}
-    if array.size > 100_000:
-        return {"found": True, "problem": f"has {array.size} numbers: store one q (7 numbers) per step"}
+    if array.size > MAX_ROWS * task.HOMEWORK_DOF:
+        return {"found": True, "problem": f"has {array.size} numbers, more than {MAX_ROWS} rows of 7: store one q "
+                                          f"(7 numbers) per step, {SAMPLES} steps"}
     if not np.all(np.isfinite(array)):
         return {"found": True, "problem": "holds numbers that are not finite (nan or inf): the run blew up"}
-    return {"found": True, "rows": np.atleast_1d(array).tolist()}
+    return {"found": True, "rows": np.atleast_1d(array).tolist(), "aliased": aliased}
 
 
-def record(namespace, seed=0):
-    """The student's answers, as plain data (runs in the student's kernel; never raises).
+def _loop_table(namespace):
+    """The DH table (5, n) of the robot the student's loops used (``robot``), when it tells it."""
+    robot = namespace.get("robot")
+    if robot is None or not callable(getattr(robot, "get_as", None)):
+        return None
+    rows = []
+    for _, getter in _TABLE_ROWS:
+        ok, values = call(getattr(robot, getter)) if callable(getattr(robot, getter, None)) else (False, None)
+        array, _ = float_array(values) if ok else (None, None)
+        if array is None or array.size != task.HOMEWORK_DOF:
+            return None
+        rows.append([float(v) for v in np.ravel(array)])
+    return rows
+
+
+def answer(namespace, questions):
+    """The student's answers to ``questions``, as plain JSON data (runs in the student's kernel; never raises).
 
     Parameters
     ----------
     namespace : dict
-        The notebook's names: :data:`CLASS_NAME` and the three :data:`HISTORY_NAMES`.
-    seed : int
-        The draw of :func:`inputs`.
+        The notebook's names: :data:`CLASS_NAME`, the three :data:`HISTORY_NAMES` and ``robot``.
+    questions : dict
+        :func:`questions`' (with ``"variation"`` for a re-run with other given values: then only the
+        histories are read).
 
     Returns
     -------
     dict
-        ``{"robot": …, "histories": {objective: …}}``, JSON-able.
+        ``{"robot": …, "histories": {objective: …}, "loop_table": 5×7 or None}``.
     """
     with time_budget():
-        try:
-            robot = _record_robot(namespace.get(CLASS_NAME), seed)
-        except Exception as exc:  # noqa: BLE001 - a fault of the check is recorded, never raised
-            robot = {"found": True, "check": f"{type(exc).__name__}: {exc}"}
+        robot = None
+        if "variation" not in questions:
+            try:
+                robot = _record_robot(namespace.get(CLASS_NAME), questions)
+            except Exception as exc:  # noqa: BLE001 - a fault of the check is recorded, never raised
+                robot = {"found": True, "check": f"{type(exc).__name__}: {exc}"}
         histories = {}
         for objective, name in HISTORY_NAMES.items():
             try:
                 histories[objective] = _record_history(namespace.get(name))
             except Exception as exc:  # noqa: BLE001
                 histories[objective] = {"found": True, "problem": f"could not be read ({type(exc).__name__})"}
-    return {"robot": robot, "histories": histories}
+        try:
+            table = _loop_table(namespace)
+        except Exception:  # noqa: BLE001
+            table = None
+    return {"robot": robot, "histories": histories, "loop_table": table}
+
+
+def record(namespace, seed=0):
+    """:func:`answer` to the questions of ``seed`` (the notebook's draw is 0)."""
+    return answer(namespace, questions(seed))
 
 
 # ---------------------------------------------------------------------- judging the class
@@ -331,6 +374,8 @@ def _robot_mistakes(n, length):
               of_table(_table(n, d=1.0, a=0.0))),
              ("the θ row holds π/8: that is the start posture, which goes into q; the θ row is the offset, 0",
               of_table(_table(n, theta=math.pi / 8))),
+             ("the α row holds π/8: α twists the next joint's axis about x (0 for a planar arm); the start "
+              "posture π/8 goes into q", of_table(_table(n, alpha=math.pi / 8))),
              ("prismatic joints (type row 1): a revolute joint is type 0", of_table(_table(n, kind=1.0))),
              ("modified DH (DQ_SerialManipulatorMDH, translate then turn): the homework's robot is standard DH, "
               "DQ_SerialManipulatorDH", _modified_dh_pose),
@@ -461,6 +506,9 @@ def _dq_text(coefficients):
 
 
 # ---------------------------------------------------------------------- judging a controller
+_OBJECTIVES = {"translation": "Translation", "rotation": "Rotation", "pose": "Pose"}
+
+
 def _rows(data):
     """The history as (N, 7) rows, or (None, problem)."""
     rows = np.asarray(data["rows"], float)
@@ -469,85 +517,198 @@ def _rows(data):
         return None, "is empty: the loop stored no q (is the loop's break still there?)"
     if rows.ndim == 1:
         if rows.size == dof:
-            return None, ("holds only one q (7 numbers), e.g. the final one: store every q the loop used, "
-                          "one row per step")
+            return None, ("holds only one q (7 numbers): the loop ran once or kept only the last q — store the q of "
+                          f"every step (with τ = {TAU:g} s the loop over t = 0, τ, …, T runs {SAMPLES} times; are "
+                          "η and τ swapped?)")
         return None, f"holds {rows.size} numbers in one row: store one q (7 numbers) per step"
     if rows.ndim != 2 or dof not in rows.shape:
-        return None, f"has shape {rows.shape}: store one q (7 numbers) per step, shape (101, 7)"
+        return None, f"has shape {rows.shape}: store one q (7 numbers) per step, shape ({SAMPLES}, 7)"
     if rows.shape[1] != dof:
         rows = rows.T                   # one column per step: read as rows
+    if len(rows) > MAX_ROWS:
+        return None, f"has {len(rows)} rows, more than {MAX_ROWS}: the horizon t = 0, τ, …, T has {SAMPLES} steps"
     return rows, None
 
 
-def _law_steps(rows, objective, reference, signals):
-    """The steps τu of the law at each stored q (all rows but the last)."""
-    return np.array([law_step(signals[k][objective][1], signals[k][objective][0] - reference, ETA * TAU)
-                     for k in range(len(rows) - 1)])
+class _Law:
+    """The task's signals at a history's rows, batched: task variables and Jacobians per objective."""
+
+    def __init__(self, rows, table=None):
+        robotics = _robotics()
+        dh = np.asarray(table, float) if table is not None else robotics.planar_robot_dh([1.0] * task.HOMEWORK_DOF).dh
+        self.rows = rows
+        x, J = robotics._batch_kinematics(dh, rows)
+        self.x, self.J = x, J
+        self.signals = {name: robotics._batch_task(getattr(robotics.ControlObjective, enum), x, J)
+                        for name, enum in _OBJECTIVES.items()}
+
+    def steps(self, objective, reference, *, jacobian=None, damping=0.0, gain=ETA * TAU, frozen=False):
+        """τu = −ητ J⁺_λ (y − y_d) at rows 0 … N − 2 (N − 1, 7); ``jacobian`` another objective's J."""
+        y, J = self.signals[objective]
+        J = self.signals[jacobian or objective][1]
+        if frozen:
+            J = np.broadcast_to(J[:1], J.shape)
+        J, e = J[:-1], y[:-1] - reference
+        rcond = max(J.shape[-2:]) * np.finfo(float).eps
+        return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), e)
+
+    def invariant_steps(self, reference):
+        """Steps of the law with the invariant pose error vec8(x_d* x − 1) and its Jacobian H⁻₈… (pose)."""
+        xd_conj = np.asarray(vec8(DQ(list(reference)).conj()), float)
+        H = np.asarray(hamiplus8(DQ(list(xd_conj))), float)
+        e = self.x[:-1] @ H.T - np.eye(8)[0]
+        J = np.einsum("ij,bjk->bik", H, self.J[:-1])
+        rcond = 8 * np.finfo(float).eps
+        return -ETA * TAU * np.einsum("bij,bj->bi", pseudo_inverse(J, 0.0, rcond=rcond), e)
 
 
-def _fits(delta, steps):
-    """True when every step matches within the relative tolerance."""
-    size = np.linalg.norm(steps, axis=1)
-    return bool(np.all(np.linalg.norm(delta - steps, axis=1) <= LAW_TOLERANCE * size + 1e-12))
+def _gap(delta, steps, rows):
+    """Per step, how far ``delta`` is from the law's ``steps``, against the tolerance (≤ 1 fits), as the kernel's
+    :func:`~dqlesson.homework.law.law_gaps` measures it, with float32's rounding as the slack (a float32 history passes)."""
+    slack = step_slack(np.asarray(rows, dtype=float), np.float32)
+    return np.linalg.norm(delta - steps, axis=1) / (LAW_TOLERANCE * np.linalg.norm(steps, axis=1) + slack)
+
+
+def _fits(delta, steps, rows):
+    return bool(len(delta) and np.all(_gap(delta, steps, rows) <= 1.0))
 
 
 def _gain(delta, steps):
-    """The factor c of the least-squares fit delta ≈ c steps."""
-    denominator = float(np.sum(steps * steps))
-    return float(np.sum(delta * steps)) / denominator if denominator > 0 else 0.0
+    """The factor c of the least-squares fit delta ≈ c steps (0 when none)."""
+    c, _ = fit_factor(delta, steps)
+    return c if math.isfinite(c) else 0.0
 
 
-def _gain_words(c):
-    """A usual cause of steps c times the law's."""
-    ratio = {100.0: "τ is left out of the update (q ← q + u): it is q ← q + τu",
-             -1.0: "the sign is flipped: u = −ηJ⁺(y − y_d), with the minus",
-             2.0: f"η = {2 * ETA:g}: the task's gain is η = {ETA:g}", 0.2: f"η = {ETA / 5:g}: the task's gain is η = {ETA:g}",
-             0.1: f"τ = {TAU / 10:g}: the task's sampling time is τ = {TAU:g} s",
-             10.0: f"τ = {10 * TAU:g}: the task's is τ = {TAU:g} s"}
-    near = next((words for value, words in ratio.items() if abs(c - value) <= 1e-3 * abs(value)), None)
-    return f"each step is {number_text(c)} times τu" + (f" — {near}" if near else
-                                                          f": ητ = {number_text(c * ETA * TAU)}, the task's ητ = "
-                                                          f"{number_text(ETA * TAU)} (η = {ETA:g}, τ = {TAU:g} s)")
+def _gain_words(c, rows):
+    """A usual cause of steps c times the law's (the rows' count tells whether τ is the task's)."""
+    if abs(c + 1) <= 1e-3:
+        return ("each step is −τu: the sign is flipped — the error is y − y_d (not y_d − y), and "
+                "u = −ηJ⁺(y − y_d) with the minus")
+    if abs(c - 1 / TAU) <= 1e-3 / TAU:
+        return "each step is u, not τu: τ is left out of the update (q ← q + u): it is q ← q + τu"
+    tau_right = len(rows) in (SAMPLES, SAMPLES + 1)
+    gain = c * ETA
+    if tau_right and abs(gain - TAU) <= 1e-3 * TAU:
+        return (f"each step is {number_text(c)} × τu: the gain is η = {number_text(gain)}, τ's value — are η and τ "
+                f"swapped? (η = {ETA:g} 1/s, τ = {TAU:g} s)")
+    if tau_right and c > 0:
+        return (f"each step is {number_text(c)} × τu: the gain is η = {number_text(gain)} (your {len(rows)} rows say "
+                f"τ = {TAU:g} s is right); the task's gain is η = {ETA:g}")
+    return (f"each step is {number_text(c)} × τu: ητ = {number_text(c * ETA * TAU)}, the task's ητ = "
+            f"{number_text(ETA * TAU)} (η = {ETA:g}, τ = {TAU:g} s; {len(rows)} rows, the horizon has {SAMPLES})")
 
 
-def _diagnose(rows, delta, objective, signals):
+def _candidates(objective, given):
+    """``(cause or None, objective of y, reference, Jacobian objective)`` of the laws a loop may follow."""
+    refs = references(given)
+    found = [(None, objective, refs[objective], None)]
+    found += [(name, objective, ref, None) for name, ref in _wrong_references(objective, given)]
+    found += [(f"the {other} objective (ControlObjective.{_OBJECTIVES[other]}) with its reference was set, not the "
+               f"{objective} one", other, refs[other], None) for other in task.OBJECTIVES if other != objective]
+    swap = {"translation": "rotation", "rotation": "translation"}.get(objective)
+    if swap:
+        found.append((f"the {swap} Jacobian is used with the {objective} error: the {objective} objective's "
+                      f"Jacobian is {'J_t' if objective == 'translation' else 'J_r'}", objective, refs[objective], swap))
+    return found
+
+
+def _diagnose(law, rows, delta, objective, given):
     """Words on the law the steps follow instead, or None."""
-    refs = references()
-    if np.allclose(delta, 0.0, atol=1e-15):
-        return ("q never changes: the loop must update it, q ← q + τu (or the controller's robot cannot move: "
-                "check NDofPlanarRobotDH)")
-    if _fits(rows[1:], _law_steps(rows, objective, refs[objective], signals)):
+    refs = references(given)
+    right = law.steps(objective, refs[objective])
+    if _fits(rows[1:], right, rows):
         return "q is replaced by τu each step (q ← τu): add it, q ← q + τu"
-    candidates = [(None, objective, refs[objective])]
-    candidates += [(name, objective, ref) for name, ref in _wrong_references(objective)]
-    candidates += [(f"the {other} objective (ControlObjective.{other.capitalize()}) was set, "
-                    f"not the {objective} one", other, refs[other]) for other in task.OBJECTIVES if other != objective]
-    for name, other, reference in candidates:
-        steps = _law_steps(rows, other, reference, signals)
+    if len(rows) > 2 and np.allclose(delta[0], 0.0, atol=1e-15) and _fits(delta[1:], right[1:], rows[1:]):
+        return "q(0) is stored twice (rows 1 and 2 are the same): store q once per step, before the update"
+    missing = np.nonzero(_gap(delta, right, rows) > 1.0)[0]
+    if len(missing) == 1:
+        k = int(missing[0])
+        then = Law_at(rows[k] + right[k])
+        two = right[k] + then.steps(objective, refs[objective])[0] if then is not None else None
+        if two is not None and np.linalg.norm(delta[k] - two) <= LAW_TOLERANCE * np.linalg.norm(two) + 1e-12:
+            return f"a sample is missing after row {k + 1}: its step is two steps of the law — store q at every step"
+    candidates = [(cause, law.steps(other, reference, jacobian=jacobian))
+                  for cause, other, reference, jacobian in _candidates(objective, given)]
+    found = next((cause for cause, steps in candidates if cause is not None and _fits(delta, steps, rows)), None)
+    if found is not None:
+        return found
+    for damping in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0):
+        steps = law.steps(objective, refs[objective], damping=damping)
+        if _fits(delta, steps, rows) or _fits(delta, law.steps(objective, refs[objective], damping=damping ** 0.5),
+                                              rows):
+            return ("the steps follow a damped pseudo-inverse (λ > 0): the task's damping is λ = 0 — "
+                    "set_damping(0), or numpy's pinv(J)")
+    for cause, steps in candidates:
         c = _gain(delta, steps)
-        if _fits(delta, steps):
-            return name
-        if c != 0 and _fits(delta, c * steps):
-            return _gain_words(c) + (f"; and {name}" if name else "")
-    J = [signals[k][objective][1] for k in range(len(rows) - 1)]
-    e = [signals[k][objective][0] - refs[objective] for k in range(len(rows) - 1)]
-    transpose = np.array([-(Jk.T @ ek) for Jk, ek in zip(J, e)])
+        if c != 0 and _fits(delta, c * steps, rows):
+            return _gain_words(c, rows) + (f"; and {cause}" if cause else "")
+    if objective == "pose" and _fits(delta, law.invariant_steps(refs["pose"]), rows):
+        return ("the steps follow the invariant error x_d* x − 1 (with its own Jacobian): the task's controller "
+                "uses ỹ = vec8(x) − vec8(x_d) and J_x (DQ_PseudoinverseController with ControlObjective.Pose)")
+    frozen = law.steps(objective, refs[objective], frozen=True)
+    if _fits(delta, frozen, rows):
+        return "the Jacobian is computed once, at q(0): compute J(q) at every step's q"
+    y, J = law.signals[objective]
+    transpose = -np.einsum("bji,bj->bi", J[:-1], y[:-1] - refs[objective])
     c = _gain(delta, transpose)
-    if c > 0 and _fits(delta, c * transpose):
+    if c > 0 and _fits(delta, c * transpose, rows):
         return "the steps follow Jᵀ (the transpose), not J⁺ (the pseudo-inverse): u = −η J⁺ (y − y_d)"
     return None
 
 
-def control_report(objective, data, seed=0) -> CheckReport:
-    """The report on one controller's history from its record.
+def Law_at(q):
+    """The law's signals at one posture (a one-row history), or None for a non-finite q."""
+    q = np.atleast_2d(np.asarray(q, float))
+    return _Law(np.vstack([q, q])) if np.all(np.isfinite(q)) else None
+
+
+def _text_apart(a, b):
+    """``(a, b)`` written with enough digits that they differ (a message never shows two equal-looking numbers)."""
+    for digits in (6, 9, 12, 17):
+        ta, tb = (np.array2string(np.asarray(v, float), precision=digits, separator=", ", max_line_width=10_000)
+                  for v in (a, b))
+        if ta != tb:
+            return ta, tb
+    return ta, tb
+
+
+def _start_row(report, rows, law, objective, given):
+    """The ``start`` row: q(0) against the given start, naming degrees or a q stored after its update."""
+    start = np.asarray(_given(given)["q_init"], float)
+    first = rows[0]
+    tolerance = START_TOLERANCE * (1.0 + np.abs(start))
+    if np.all(np.abs(first - start) <= tolerance):
+        report.add("start", PASSED, f"q(0) is the given start q_init ({theta_text(start[:1])[1:-1]} … rad)")
+        return True
+    if np.allclose(first, np.degrees(start), rtol=1e-6):
+        report.add("start", FAILED, f"q(0) = {theta_text(first[:2])[:-1]}, …]: that is q_init in degrees — store "
+                                    "radians (the controller works in radians)")
+        return False
+    one = Law_at(start)
+    after = start + one.steps(objective, references(given)[objective])[0] if one is not None else None
+    if after is not None and np.allclose(first, after, rtol=1e-6, atol=1e-9):
+        report.add("start", FAILED, "q(0) is the q after the first update: store q before q ← q + τu")
+        return False
+    mine, expected = _text_apart(first, start)
+    report.add("start", FAILED, f"q(0) = {mine}, expected the given start q_init = {expected} (store q before the "
+                                "first update, and start from q_init)")
+    return False
+
+
+def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> CheckReport:
+    """The report on one controller's history from its answer.
 
     Parameters
     ----------
     objective : {"translation", "rotation", "pose"}
     data : dict
-        ``record(...)["histories"][objective]``.
+        ``answer(...)["histories"][objective]``.
     seed : int
         Unused (the controllers' task has no random part); kept for the grader's one signature.
+    given : dict, optional
+        The given values the run was made with (default :data:`GIVEN`).
+    loop_table : list, optional
+        The DH table (5×7) of the robot the student's loop used, when it tells it.
 
     Returns
     -------
@@ -564,11 +725,11 @@ def control_report(objective, data, seed=0) -> CheckReport:
         for part in parts[1:]:
             report.add(part, NOT_TESTED, "needs the history")
         return report
+    rows = None
     if data.get("own"):
-        problem = f"is dqlesson's own ({data['own']}): store the q's of your own loop"
+        problem = f"{data['own']}: store the q's of your own loop (your controller, your robot, your references)"
     else:
         problem = data.get("problem")
-        rows = None
         if problem is None:
             rows, problem = _rows(data)
     if problem is not None:
@@ -577,82 +738,177 @@ def control_report(objective, data, seed=0) -> CheckReport:
             report.add(part, NOT_TESTED, "needs the history")
         return report
     report.add("history", PASSED, f"{len(rows)} rows of 7 joint values")
-    start = np.asarray(task.HOMEWORK_Q_INIT)
-    if np.max(np.abs(rows[0] - start)) > START_TOLERANCE:
-        report.add("start", FAILED, f"q(0) = {theta_text(rows[0])}, expected θ_i = π/8 = {number_text(start[0])} for "
-                                    "all seven joints (store q before the first update)")
-    else:
-        report.add("start", PASSED, "q(0) = π/8 for all seven joints")
+    delta = np.diff(rows, axis=0)
+    if len(rows) > 1 and np.allclose(delta, 0.0, atol=1e-15):
+        start = np.asarray(_given(given)["q_init"], float)
+        if data.get("aliased") or not np.allclose(rows[0], start, rtol=START_TOLERANCE):
+            cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "
+                     "store q.copy(), or write q = q + τu")
+        elif objective == "translation" and np.allclose(
+                Law_at(start).steps("translation", references(given)["translation"], jacobian="rotation"), 0.0):
+            cause = ("q never changes, as with the rotation Jacobian J_r and the translation error (J_r⁺ ỹ = 0): "
+                     "the translation objective's Jacobian is J_t — or τu is never added to q")
+        else:
+            cause = ("q never changes: u is 0 at every step (gain set? reference the target?) or τu is never added "
+                     "to q (q = q + τu)")
+        report.add("start", NOT_TESTED, "needs a run that moves")
+        report.add("law", FAILED, f"all {len(rows)} rows are equal: {cause}")
+        report.add("horizon", NOT_TESTED, "needs a run that moves")
+        return report
+    law = _Law(rows)
+    _start_row(report, rows, law, objective, given)
     if len(rows) < 2:
         report.add("law", FAILED, "one row is no run: store q at every step of the loop")
         report.add("horizon", NOT_TESTED, "needs a run")
         return report
-    robot = _planar([1.0] * task.HOMEWORK_DOF)
-    signals = [_task_signals(robot, q) for q in rows]
-    delta = np.diff(rows, axis=0)
-    steps = _law_steps(rows, objective, references()[objective], signals)
-    if _fits(delta, steps):
+    steps = law.steps(objective, references(given)[objective])
+    if _fits(delta, steps, rows):
         report.add("law", PASSED, f"every step q(k+1) − q(k) is τu(q(k)), u = −ηJ⁺(y − y_d), η = {number_text(ETA)}, "
                                   f"τ = {number_text(TAU)} s")
+    elif loop_table is not None and not np.allclose(np.asarray(loop_table, float), _table(task.HOMEWORK_DOF)) \
+            and _fits(delta, _Law(rows, loop_table).steps(objective, references(given)[objective]), rows):
+        report.add("law", PASSED, "your loop follows the law for your robot (kinematics(7)); the robot is wrong "
+                                  "— its check says how")
     else:
-        bad = int(np.argmax(np.linalg.norm(delta - steps, axis=1) > LAW_TOLERANCE * np.linalg.norm(steps, axis=1)
-                            + 1e-12))
-        cause = _diagnose(rows, delta, objective, signals)
+        bad = int(np.argmax(_gap(delta, steps, rows) > 1.0))
+        cause = _diagnose(law, rows, delta, objective, given)
+        if cause is None and np.allclose(np.radians(rows[0]), np.asarray(_given(given)["q_init"]), rtol=1e-6):
+            radians = np.radians(rows)
+            if _fits(np.diff(radians, axis=0), _Law(radians).steps(objective, references(given)[objective]), radians):
+                cause = "the q's are stored in degrees: the steps are the law's in radians — store radians"
+        if cause is None and loop_table is not None:
+            cause = _diagnose(_Law(rows, loop_table), rows, delta, objective, given)
+            cause = f"{cause} (with your robot, kinematics(7))" if cause else None
         if len(rows) == 2 and cause is None:
             cause = "a jump from q(0) to one other q, typed or copied: store the q of every step of the loop"
-        line = (f"step {bad} (t = {number_text(bad * TAU)} s) is {theta_text(delta[bad])}, the law gives "
-                f"{theta_text(steps[bad])}")
+        mine, expected = _text_apart(delta[bad], steps[bad])
+        line = f"step {bad} (t = {number_text(bad * TAU)} s) is {mine}, the law gives {expected}"
         rounded = next((d for d in range(1, 7) if np.allclose(rows, rows.round(d), rtol=0, atol=1e-12)), None)
         if cause is None and rounded is not None:
             cause = (f"every value has {rounded} decimals: numbers typed or copied from a printout are rounded — "
                      "store the q's of the loop itself")
-        report.add("law", FAILED, line + (f". What the steps follow: {cause}" if cause else
-                                          " (no usual mistake explains the steps; the law is judged with the "
-                                          "right 7-link arm — if NDofPlanarRobotDH fails its check, fix it first)"))
+        if cause is None:
+            u_start = Law_at(_given(given)["q_init"])
+            u0 = u_start.steps(objective, references(given)[objective])[0] / TAU if u_start is not None else None
+            if u0 is not None and np.allclose(rows[0], u0, rtol=1e-6):
+                cause = "these are the control signals u, not the joint values q: store q (the u is q's rate)"
+        report.add("law", FAILED, (f"{cause}. ({line})" if cause else
+                                   f"{line} (no usual mistake explains the steps; the law is judged with the right "
+                                   "7-link arm — if NDofPlanarRobotDH fails its check, fix it first)"))
     if len(rows) in (SAMPLES, SAMPLES + 1):
         report.add("horizon", PASSED, f"t = 0, τ, …, {number_text(HORIZON)} s: {SAMPLES} steps")
     else:
         report.add("horizon", FAILED, f"{len(rows)} rows: the horizon t = 0, τ, …, {number_text(HORIZON)} s has "
                                       f"{SAMPLES} steps (store q before each update; the q after the last one may "
                                       "be a row more)")
-    last = signals[min(len(rows), SAMPLES) - 1][objective][0] - references()[objective]
+    last = law.signals[objective][0][min(len(rows), SAMPLES) - 1] - references(given)[objective]
     report.add("final error", NOTE, f"‖y − y_d‖ at t = {number_text((min(len(rows), SAMPLES) - 1) * TAU)} s: "
                                     f"{np.linalg.norm(last):.3f}")
     return report
 
 
-# ---------------------------------------------------------------------- the grader's verdict
-def judge(data, seed=0) -> Verdict:
-    """The verdict on a :func:`record` (runs in the grader).
+# ---------------------------------------------------------------------- the homework for the grader
+def questions(secret=0):
+    """What the class check asks, drawn from ``secret``: the ``(n, q)`` of :func:`inputs`.
+
+    >>> questions(3)["inputs"][0][0], questions(3) == questions(3)
+    (1, True)
+    """
+    return {"seed": int(secret), "inputs": [[n, list(q)] for n, q in inputs(secret)]}
+
+
+def variations(secret=0):
+    """One re-run with another start and target drawn from ``secret`` (the task's given values changed).
+
+    Returns
+    -------
+    list of dict
+        ``[{"given": {"q_init": [7 floats], "target_position": [x, y], "target_turn": float}}]``.
+
+    >>> variations(1) == variations(1), len(variations(1)[0]["given"]["q_init"])
+    (True, 7)
+    """
+    rng = np.random.default_rng([int(secret), 2])
+    start = float(rng.uniform(0.2, 0.6))
+    radius, angle = rng.uniform(3.0, 5.5), rng.uniform(0.1, 1.2)
+    return [{"given": {"q_init": [round(start, 6)] * task.HOMEWORK_DOF,
+                       "target_position": [round(float(radius * math.cos(angle)), 6),
+                                           round(float(radius * math.sin(angle)), 6)],
+                       "target_turn": round(float(rng.uniform(-1.2, 1.2)), 6)}}]
+
+
+def _parts_reports(answers, questions_, seed):
+    main = answers["main"]
+    if not isinstance(main, dict) or not isinstance(main.get("histories"), dict):
+        raise ValueError("a Part 2 answer is a dict with 'robot' and 'histories'")
+    reports = [robot_report(main["robot"], seed)]
+    table = main.get("loop_table")
+    for objective in task.OBJECTIVES:
+        reports.append(control_report(objective, main["histories"][objective], seed, loop_table=table))
+    return reports
+
+
+def _variation_rows(reports, answers, seed):
+    """Each passed controller must pass again with each variation's start and target (rows ``other start``)."""
+    for variation, answer_ in zip(variations(seed), answers.get("variations", [])):
+        given = variation["given"]
+        for report, objective in zip(reports[1:], task.OBJECTIVES):
+            if not report.passed:
+                continue
+            again = control_report(objective, answer_["histories"][objective], seed, given=given,
+                                   loop_table=answer_.get("loop_table"))
+            if again.passed:
+                report.add("other start", PASSED, "re-run with another start and target: your loop followed them")
+                continue
+            same = answer_["histories"][objective].get("rows") == answers["main"]["histories"][objective].get("rows")
+            report.add("other start", FAILED,
+                       "re-run with another q_init and target, the history stayed the same: compute it with your "
+                       "loop from q_init, t_d and r_d, not typed or pasted numbers" if same else
+                       "re-run with another q_init and target, your run did not follow them: use the given names "
+                       f"(q_init, target_position, target_turn), not their numbers — {next(m for _, st, m in again.rows if st == FAILED)[:120]}")
+
+
+def judge(answers, questions_=None) -> Verdict:
+    """The verdict on :func:`answer`'s answers (runs in the grader).
 
     Parameters
     ----------
-    data : dict
-        What :func:`record` returned.
-    seed : int
-        The seed it was recorded with.
+    answers : dict
+        ``{"main": answer, "variations": [answer, …]}`` (a bare answer counts as ``main``).
+    questions_ : dict, optional
+        :func:`questions`' (default: those of secret 0).
 
     Returns
     -------
     Verdict
-        Full points for each part whose report passed, 0 otherwise.
+        Full points for each part whose report passed, 0 otherwise; the answers by dqlesson's own code
+        are review reasons.
     """
-    if not isinstance(data, dict) or not isinstance(data.get("histories"), dict):
-        raise ValueError("a Part 2 record is a dict with 'robot' and 'histories'")
-    reports = [robot_report(data["robot"], seed)]
-    missing = [] if data["robot"].get("found") else [CLASS_NAME]
-    for objective in task.OBJECTIVES:
-        history = data["histories"][objective]
-        reports.append(control_report(objective, history, seed))
-        if not history.get("found"):
-            missing.append(HISTORY_NAMES[objective])
+    if isinstance(answers, dict) and "main" not in answers:
+        answers = {"main": answers, "variations": []}
+    questions_ = questions(questions_ or 0) if not isinstance(questions_, dict) else questions_
+    seed = int(questions_.get("seed", 0))
+    started = time.process_time()
+    reports = _parts_reports(answers, questions_, seed)
+    if time.process_time() - started < CPU_BUDGET:
+        _variation_rows(reports, answers, seed)
+    main = answers["main"]
+    missing = [] if (main["robot"] or {}).get("found") else [CLASS_NAME]
+    missing += [HISTORY_NAMES[o] for o in task.OBJECTIVES if not main["histories"][o].get("found")]
+    review = [f"{HISTORY_NAMES[o]} {main['histories'][o]['own']}" for o in task.OBJECTIVES
+              if main["histories"][o].get("own")]
+    if (main["robot"] or {}).get("own"):
+        review.append(f"{CLASS_NAME} is dqlesson's own ({main['robot']['own']})")
     points = {part: (value if report.passed else 0.0) for (part, value), report in zip(PARTS.items(), reports)}
-    return Verdict(points=points, reports=reports, missing=missing)
+    return Verdict(points=points, reports=reports, missing=missing, review=review)
 
 
-def _judge_here(record_data, report_of, show_report):
+def _judge_here(namespace, index, show_report):
+    """One part's report on ``namespace``, through :func:`answer` and :func:`judge` (the grader's way)."""
     try:
-        report = report_of(record_data)
+        asked = questions(0)
+        answered = json.loads(json.dumps(answer(namespace, asked)))
+        report = judge({"main": answered, "variations": []}, asked).reports[index]
     except Exception as exc:  # noqa: BLE001 - the check never raises at the student
         report = CheckReport("Checking")
         report.add("check", FAILED, f"the check failed ({type(exc).__name__}: {exc}): tell your instructor")
@@ -661,15 +917,13 @@ def _judge_here(record_data, report_of, show_report):
     return report.passed
 
 
-def check_n_dof_planar_robot_dh(cls, *, seed=0, show_report=True):
+def check_n_dof_planar_robot_dh(cls, *, show_report=True):
     """Check the class ``NDofPlanarRobotDH``: shows the report and returns True or False.
 
     Parameters
     ----------
     cls : class or instance
         The student's class (``kinematics(n)`` static, class or instance method).
-    seed : int
-        The draw of joint values (the grader draws one per submission).
     show_report : bool
         Show the report (HTML in a notebook).
 
@@ -677,11 +931,10 @@ def check_n_dof_planar_robot_dh(cls, *, seed=0, show_report=True):
     -------
     bool
     """
-    data = record({CLASS_NAME: cls}, seed)["robot"]
-    return _judge_here(data, lambda d: robot_report(d, seed), show_report)
+    return _judge_here({CLASS_NAME: cls}, 0, show_report)
 
 
-def check_control(objective, history, *, show_report=True):
+def check_control(objective, history, robot=None, *, show_report=True):
     """Check one controller's stored joint values: shows the report and returns True or False.
 
     Parameters
@@ -689,6 +942,8 @@ def check_control(objective, history, *, show_report=True):
     objective : {"translation", "rotation", "pose"}
     history : array-like (101, 7)
         The q used at each sample t = 0, τ, …, 1 s (the q after the last step may be a row more).
+    robot : DQ_SerialManipulatorDH, optional
+        The robot the loop used (``robot`` of the notebook): a loop right for a wrong robot is told so.
     show_report : bool
         Show the report.
 
@@ -698,25 +953,22 @@ def check_control(objective, history, *, show_report=True):
     """
     if objective not in HISTORY_NAMES:
         raise ValueError(f"objective = {objective!r}: one of {', '.join(HISTORY_NAMES)}")
-    data = record({HISTORY_NAMES[objective]: history}, 0)["histories"][objective]
-    return _judge_here(data, lambda d: control_report(objective, d), show_report)
+    return _judge_here({HISTORY_NAMES[objective]: history, "robot": robot}, 1 + task.OBJECTIVES.index(objective),
+                       show_report)
 
 
 # ---------------------------------------------------------------------- the lesson's exercises (notebook 04a)
-#: Relative tolerance of an exercise's answer (an answer read off a plot or typed with 3 digits passes).
-EXERCISE_TOLERANCE = 5e-3
-
-
 def _demo_angle():
     return sum(task.FKM_Q)
 
 
-#: name -> (title, expected value, [(wrong value, the mistake behind it)]).
+#: name -> (title, expected value, [(wrong value, the mistake behind it)], the checker's options), for
+#: :func:`~dqlesson.homework.checkpoints.check_number_exercise`.
 EXERCISES = {
     "phi": ("the rotation angle of the end effector at the demo q [rad]", _demo_angle(),
             [(-_demo_angle(), "the sign: every joint turns about +z, so the angles add as they are, θ1 + θ2 + θ3"),
              (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), so φ is twice "
-                                 "the half-angle you read")]),
+                                 "the half-angle you read")], {"angle": True}),
     "rank_jt": ("the rank of J_t (4×3) at the demo q", 2.0,
                 [(3.0, "J_t has 4 rows and 3 columns, but its real-part row and its z row are always zero: "
                        "the end effector moves in the plane, 2 directions at most"),
@@ -728,50 +980,17 @@ EXERCISES = {
                   "linearised loop, η = 5, τ = 0.01", (1 - task.ETA * task.TAU) ** 100,
                   [(math.exp(-task.ETA * task.HORIZON), "that is e^(−ηT), the continuous-time loop's: the "
                                                         "discrete loop multiplies the error by 1 − ητ per step"),
-                   ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 updates")]),
+                   ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 updates")],
+                  {"percent": True}),
 }
 
 
-def _close_relative(a, b):
-    return abs(a - b) <= EXERCISE_TOLERANCE * max(abs(b), 1e-12)
+#: Check one of notebook 04a's exercises (see :data:`EXERCISES`); show a one-row report.
+check_exercise = number_exercise_checker(EXERCISES, "04a")
 
 
-def check_exercise(name, answer, *, show_report=True):
-    """Check one of the lesson's exercises (notebook 04a): shows a one-row report, returns True or False.
+#: The modules that hold answers (dqlesson's reference runs and batch runs): absent in the grading kernel.
+WITHHELD = ("dqlesson.homework.references", "dqlesson.control_batch", "dqlesson.explorations", "dqlesson.bench")
 
-    Parameters
-    ----------
-    name : str
-        One of :data:`EXERCISES`.
-    answer : number or None
-        The student's answer (None: not answered yet).
-    show_report : bool
-        Show the report.
-
-    Returns
-    -------
-    bool
-
-    >>> check_exercise("rank_jt", 2, show_report=False), check_exercise("rank_jt", None, show_report=False)
-    (True, False)
-    """
-    if name not in EXERCISES:
-        raise ValueError(f"exercise {name!r}: one of {', '.join(EXERCISES)}")
-    title, expected, mistakes = EXERCISES[name]
-
-    def judge(value):
-        if value.size != 1:
-            return False, f"expected one number, got {value.size}"
-        v = float(value.ravel()[0])
-        if _close_relative(v, expected):
-            return True, f"{number_text(v)}: right (to {EXERCISE_TOLERANCE:.1%})"
-        hint = next((words for wrong, words in mistakes if _close_relative(v, wrong)), None)
-        return False, f"{number_text(v)}: " + (hint or "not this one — look again at the cells above")
-
-    report = checkpoint_report(name, title, answer, judge)
-    if show_report:
-        show(report)
-    return report.passed
-
-
-HOMEWORK = from_record("part2", "04b_homework.ipynb", PARTS, __name__, record, judge)
+HOMEWORK = Homework(key="part2", notebook="04b_homework.ipynb", parts=PARTS, questions=questions,
+                    answer=f"{__name__}:answer", judge=judge, variations=variations, withheld=WITHHELD)

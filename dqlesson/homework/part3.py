@@ -24,7 +24,7 @@ same verdict: both first :func:`record` the answers as plain data (in the studen
 
 >>> import numpy as np
 >>> from dqlesson.lesson_part3 import HOMEWORK_DAMPINGS
->>> errors, controls = reference_norms("regular")
+>>> errors, controls = (a.copy() for a in reference_norms("regular"))   # copies: not dqlesson's by origin
 >>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
 ...                                    "regular")
 >>> report.status("error norms"), report.status("control norms")
@@ -35,21 +35,24 @@ every controller's norms have 100 samples, and they are dqlesson's from sample 2
 """
 from __future__ import annotations
 
-import functools
+import json
 import math
+import sys
+import time
 
 import numpy as np
 
 from .. import lesson_part3 as part3
 from .figures import watch_drawing
-from .checkpoints import checkpoint_report
+from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
 from .sandbox import call, dqlesson_origin, time_budget
-from .spec import Verdict, from_record
+from .spec import Homework, Verdict
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
-           "check_damping_comparison", "figure_report", "HOMEWORK", "EXERCISES", "check_exercise"]
+           "check_damping_comparison", "figure_report", "questions", "answer", "WITHHELD", "HOMEWORK", "EXERCISES",
+           "check_exercise"]
 
 #: The notebook's names, per condition.
 NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_norms_{condition}",
@@ -63,6 +66,8 @@ RELATIVE, ABSOLUTE = 1e-3, 1e-7
 LAW_FIRST, LAW_DRAWN = 3, 12
 #: A record keeps at most this many controllers and samples each (a bounded file for the grader).
 MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * part3.SAMPLES
+#: The judging of one submission stops after this many seconds of CPU time.
+CPU_BUDGET = 20.0
 #: Points per part of the class grader.
 PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
 #: The task's numbers, as a message writes them.
@@ -76,35 +81,16 @@ def _robot():
     return planar_robot_dh(part3.LENGTHS)
 
 
-@functools.lru_cache(maxsize=32)
 def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS):
-    """dqlesson's nine runs: (error norms, control norms), each (len(dampings), N)."""
-    from ..robotics import ControlObjective, pseudoinverse_control_run
-    batch = pseudoinverse_control_run(_robot(), [part3.CONDITIONS[condition]] * part3.DOF,
-                                      np.array([0.0, *part3.TARGET]), ControlObjective.Translation,
-                                      gain=gain, damping=np.array(dampings, dtype=float), tau=tau, horizon=horizon)
-    runs = [batch.run(b) for b in range(len(dampings))]
-    return (np.array([r.error_norm for r in runs]), np.array([r.control_norm for r in runs]))
+    """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel)."""
+    from .references import damping_runs
+    return damping_runs(part3.CONDITIONS[condition], gain, tau, horizon, tuple(dampings))
 
 
 def reference_norms(condition):
-    """dqlesson's answer for one condition: (error norms, control norms), each 9×101, rows in the
-    order of :data:`~dqlesson.lesson_part3.HOMEWORK_DAMPINGS`.
-
-    Parameters
-    ----------
-    condition : str
-        ``"singular"`` (θᵢ(0) = 0) or ``"regular"`` (θᵢ(0) = π/12).
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray)
-        Copies (changing them changes no later check).
-    """
-    if condition not in part3.CONDITIONS:
-        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
-    errors, controls = _runs(condition)
-    return errors.copy(), controls.copy()
+    """dqlesson's answer for one condition (:func:`dqlesson.homework.references.reference_norms`)."""
+    from .references import reference_norms as norms
+    return norms(condition)
 
 
 def _controller(damping):
@@ -197,36 +183,63 @@ def _read(value, width=None):
 
 
 def _shares_dqlesson_run(namespace, value):
-    """The name of a dqlesson run in ``namespace`` whose arrays ``value`` holds (copied, not computed)."""
-    runs = [(name, v) for name, v in list(namespace.items())
-            if not name.startswith("_") and dqlesson_origin(v) == "dqlesson.robotics" and hasattr(v, "error_norm")]
+    """Words naming dqlesson's run that ``value`` holds arrays of (by origin, never by value), or None."""
+    robotics = sys.modules.get("dqlesson.robotics")
+    if robotics is None:
+        return None
     entries = list(value.values()) if isinstance(value, dict) else [value]
-    entries += [e for e in entries if isinstance(e, (list, tuple))]
-    for name, run in runs:
-        arrays = [a for a in vars(run).values() if isinstance(a, np.ndarray)] if hasattr(run, "__dict__") else []
-        for entry in entries:
-            for item in (entry if isinstance(entry, (list, tuple)) else [entry]):
-                if isinstance(item, np.ndarray) and any(np.shares_memory(item, a) for a in arrays):
-                    return name
+    entries += [item for e in entries if isinstance(e, (list, tuple)) for item in e]
+    if any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in entries[:1000]):
+        return "dqlesson's own run (pseudoinverse_control_run or reference_norms)"
     return None
 
 
-def _axes_lines(ax):
-    return [np.asarray(line.get_ydata(), dtype=float).ravel().tolist() for line in ax.get_lines()
-            if np.size(line.get_ydata()) > 1]
+def _axes_data(axes):
+    """Per axes: its position's lower-left corner (figure fraction) and the y-data of its lines."""
+    found = []
+    for ax in axes:
+        lines = [np.asarray(line.get_ydata(), dtype=float).ravel().tolist() for line in ax.get_lines()
+                 if np.size(line.get_ydata()) > 1]
+        if lines:
+            box = ax.get_position()
+            found.append({"at": [float(box.x0), float(box.y0)], "lines": lines})
+    return found
 
 
 def _record_plot(function, errors, controls):
-    """Call the student's plot on their own norms, on a figure of the check's own: per axes, the
-    y-data of its lines."""
+    """Call the student's plot on their own norms, on a figure of the check's own: per axes, its
+    place and the y-data of its lines (a figure shown or closed in the call is read before it goes)."""
+    snapshots = []
     with watch_drawing() as watch:
-        ok, returned = call(function, errors, controls)
-        found = [_axes_lines(ax) for ax in watch.axes(returned if ok else None) if ax.get_lines()]
-        shown = [[path[:, 1].tolist() for path in copy.paths] for copy in watch.shown]
+        import matplotlib.pyplot as plt
+        from matplotlib._pylab_helpers import Gcf
+        show, close = plt.show, plt.close
+
+        def snap(kind):
+            for manager in Gcf.get_all_fig_managers():
+                snapshots.append((kind, _axes_data(manager.canvas.figure.axes)))
+
+        def shown(*args, **kwargs):
+            snap("shown")
+            return show(*args, **kwargs)
+
+        def closed(*args, **kwargs):
+            snap("closed")
+            return close(*args, **kwargs)
+
+        plt.show, plt.close = shown, closed
+        try:
+            ok, returned = call(function, errors, controls)
+        finally:
+            plt.show, plt.close = show, close
+        found = _axes_data(watch.axes(returned if ok else None))
     if not ok:
         return {"problem": f"{PLOT_NAME}(error_norms_singular, control_norms_singular) {returned}"}
-    if not found and any(shown):        # the figure was closed in the call: its lines, axes unknown
-        return {"axes": None, "lines": [line for copy in shown for line in copy]}
+    if not found:
+        if snapshots and not any(kind == "shown" for kind, _ in snapshots):
+            return {"problem": f"{PLOT_NAME} closes its figure without showing it (plt.close before any plt.show): "
+                               "it never appears in your notebook — show it or return it"}
+        found = max((axes for kind, axes in snapshots if kind == "shown"), key=len, default=[])
     return {"axes": found}
 
 
@@ -250,8 +263,8 @@ def record(namespace, seed=0):
         for condition, names in NAMES.items():
             entry = {}
             for kind, name in names.items():
-                if name not in namespace:
-                    entry[kind] = None
+                if name not in namespace or (kind == "joints" and namespace[name] is None):
+                    entry[kind] = None          # joint values not kept (None): judged by the norms alone
                     if kind != "joints":
                         data["missing"].append(name)
                     continue
@@ -260,8 +273,9 @@ def record(namespace, seed=0):
                 if kind != "joints":
                     copied = call(_shares_dqlesson_run, namespace, namespace[name])
                     if copied[0] and copied[1]:
-                        entry[kind] = {"problem": f"holds the arrays of {copied[1]}, a run of dqlesson's own "
-                                                  "pseudoinverse_control_run: the homework asks for your loop"}
+                        entry[kind] = {"problem": f"holds the arrays of {copied[1]}: write your own loop "
+                                                  "(a controller per λ, q ← q + τu) and store its norms",
+                                       "own": True}
             data[condition] = entry
         function = namespace.get(PLOT_NAME)
         if not callable(function):
@@ -290,6 +304,8 @@ def _mistakes(condition, kind):
     roots = tuple(math.sqrt(d) for d in part3.HOMEWORK_DAMPINGS)
     found = [
         ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _runs(condition, dampings=roots)[index]),
+        ("set_damping(λ²): the controller squares λ itself — pass λ, set_damping(λ)",
+         _runs(condition, dampings=tuple(d * d for d in part3.HOMEWORK_DAMPINGS))[index]),
         (f"these are the runs from the other start, {part3.CONDITION_LABELS[other]}", _runs(other)[index]),
         ("ητ = 0.05 instead of 0.1: η = 5 (lesson 6's gain) instead of 10"
          + (", or τ = 0.005 s" if kind == "error" else ""), _runs(condition, gain=5.0)[index]),
@@ -334,12 +350,13 @@ def _intended(read, reference):
     series = read["series"]
     if read["dampings"] is not None:
         return list(read["dampings"])
-    if len(series) == len(part3.HOMEWORK_DAMPINGS):
-        return list(part3.HOMEWORK_DAMPINGS)
-    found = []
-    for s in series:
-        match = [d for d, r in zip(part3.HOMEWORK_DAMPINGS, reference) if _alignment(s, r)]
+    found, taken = [], set()
+    for s in series:           # unlabelled series: matched to their controllers by value, not position
+        match = [d for d, r in zip(part3.HOMEWORK_DAMPINGS, reference) if d not in taken and _alignment(s, r)]
         found.append(match[0] if match else None)
+        taken.update(match[:1])
+    if len(series) == len(part3.HOMEWORK_DAMPINGS) and None in found:
+        return list(part3.HOMEWORK_DAMPINGS)   # wrong norms: judged in the task's order
     return found
 
 
@@ -355,7 +372,7 @@ def _judge_norms(read, condition, kind):
         return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"
     series, dampings = read["series"], _intended(read, reference)
     lengths = sorted({len(s) for s in series})
-    if lengths[-1] < 3:
+    if lengths[-1] < 10:
         return FAILED, (f"holds {len(series)} × {lengths[-1]} numbers (typed?): it needs the norms at every step, "
                         f"{part3.SAMPLES} samples for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers")
     unknown = [d for d in dampings if d is not None and not any(math.isclose(d, h) for h in part3.HOMEWORK_DAMPINGS)]
@@ -409,6 +426,13 @@ def _checked_steps(samples, seed):
     return sorted({*range(min(samples, LAW_FIRST)), samples - 1, *drawn.tolist()})
 
 
+def _batched_law(Q, damping, target):
+    """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
+    from ..robotics import ControlObjective, _control_signal
+    return _control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.GAIN,
+                           np.full(len(Q), float(damping)))
+
+
 def _law(read, condition, errors, controls, seed=0):
     """(status, message): stored steps against q_{k+1} = q_k + τ u(q_k), with dqlesson's controller
     at the student's q_k, and the stored norms against the norms there (at :func:`_checked_steps`)."""
@@ -424,22 +448,31 @@ def _law(read, condition, errors, controls, seed=0):
     norms_known = all(x is not None and "series" in x and x.get("dampings") == read.get("dampings")
                       and len(x["series"]) == len(read["series"]) for x in (errors, controls))
     dampings = read["dampings"] or list(part3.HOMEWORK_DAMPINGS)[:len(read["series"])]
+    if read["dampings"] is None and errors is not None and "series" in errors \
+            and len(errors["series"]) == len(read["series"]):      # unlabelled: the norms' matching by value
+        matched = _intended(errors, _runs(condition)[0])
+        dampings = matched if None not in matched else dampings
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
         q = np.asarray(q, dtype=float)
+        if len(q) > 1 and np.allclose(q, q[:1], atol=0) and not np.allclose(q[0], q0, atol=1e-9):
+            return FAILED, (f"{_label(d)}: every stored q is the same array, the last one — q += τu changes the array "
+                            "the list already holds: store q.copy(), or write q = q + τu")
+        if np.allclose(q[0], np.degrees(q0), atol=1e-6) and not np.allclose(q[0], q0, atol=1e-9):
+            return FAILED, f"{_label(d)}: the joint values are in degrees (q(0) = {number_text(q[0][0])}): store radians"
         if not np.allclose(q[0], q0, atol=1e-9):
             return FAILED, (f"{_label(d)} starts from q = {np.round(q[0], 4).tolist()}; "
                             f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
-        controller, roots = _controller(d), _controller(math.sqrt(d))
+        checked = _checked_steps(len(q), seed)
+        laws, error_signals = _batched_law(q[checked], d, target)
         signals = {}
-        for k in _checked_steps(len(q), seed):
-            u = np.asarray(controller.compute_setpoint_control_signal(q[k], target), dtype=float)
-            signals[k] = (float(np.linalg.norm(controller.get_last_error_signal())), float(np.linalg.norm(u)))
+        for k, u, error in zip(checked, laws, error_signals):
+            signals[k] = (float(np.linalg.norm(error)), float(np.linalg.norm(u)))
             if k + 1 == len(q):
                 continue
             step, expected = q[k + 1] - q[k], part3.TAU * u
             if np.linalg.norm(step - expected) <= RELATIVE * np.linalg.norm(expected) + 1e-9:
                 continue
-            root = part3.TAU * np.asarray(roots.compute_setpoint_control_signal(q[k], target), dtype=float)
+            root = part3.TAU * _batched_law(q[k:k + 1], math.sqrt(d), target)[0][0]
             if np.linalg.norm(step - root) <= RELATIVE * np.linalg.norm(root) + 1e-9:
                 why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
             else:
@@ -477,14 +510,19 @@ def _condition_report(data, condition, seed=0):
     return report
 
 
-def figure_report(plot):
-    """The report on what ``plot_damping_comparison`` drew (a record's ``"plot"`` entry).
+def figure_report(plot, errors=None, controls=None):
+    """The report on what ``plot_damping_comparison`` drew (an answer's ``"plot"`` entry).
+
+    The figure is judged as a figure: two axes side by side, the left one overlaying the nine
+    series it was given as error norms, the right one the nine control norms — whatever those
+    numbers are (wrong numbers lose their own points, not the figure's).
 
     Parameters
     ----------
     plot : dict or None
-        ``{"axes": [lines of axes 1, lines of axes 2, ...]}`` (each line its y-data), or
-        ``{"axes": None, "lines": [...]}`` when the figure was closed inside the call.
+        ``{"axes": [{"at": [x0, y0], "lines": [y-data, …]}, …]}``.
+    errors, controls : dict, optional
+        The student's norms the plot was called with, as read (``{"series": [...]}``).
 
     Returns
     -------
@@ -497,53 +535,95 @@ def figure_report(plot):
     if "problem" in plot:
         report.add("figure", FAILED, plot["problem"])
         return report
-    errors, controls = _runs(part3.CONDITION_SINGULAR)
     n = len(part3.HOMEWORK_DAMPINGS)
-    if plot["axes"] is None:
-        report.add("figure", FAILED, f"the figure was closed inside {PLOT_NAME} ({len(plot['lines'])} lines drawn): "
-                                     "return it, or leave it open (plt.show() is fine)")
-        return report
     axes = plot["axes"]
     if len(axes) != 2:
         report.add("figure", FAILED, f"{len(axes)} axes with lines; the figure has two, side by side (1×2)")
         return report
+    (x0, y0), (x1, y1) = axes[0]["at"], axes[1]["at"]
+    if abs(x0 - x1) < 0.05 and abs(y0 - y1) >= 0.05:
+        report.add("figure", FAILED, "the two plots are one above the other (2×1): the task's figure is 1×2, "
+                                     "side by side — plt.subplots(1, 2)")
+        return report
+    left, right = sorted(axes, key=lambda ax: ax["at"][0])
+    given = [x.get("series") if isinstance(x, dict) else None for x in (errors, controls)]
+    if any(g is None for g in given):
+        given = [list(r) for r in _runs(part3.CONDITION_SINGULAR)]     # the plot was given no readable norms
 
     def matches(lines, rows):
-        return sum(any(_alignment(line, r) == "same" or _close(line, r) for r in rows) for line in lines)
+        return sum(any(len(line) == len(r) and _close(line, r) for r in rows) for line in lines)
 
-    left, right = matches(axes[0], errors), matches(axes[1], controls)
-    if len(axes[0]) < n or len(axes[1]) < n:
-        report.add("figure", FAILED, f"{len(axes[0])} and {len(axes[1])} lines; each side overlays all {n} controllers")
-    elif matches(axes[0], controls) >= n and matches(axes[1], errors) >= n:
+    mine = [matches(left["lines"], given[0]), matches(right["lines"], given[1])]
+    if len(left["lines"]) < n or len(right["lines"]) < n:
+        report.add("figure", FAILED, f"{len(left['lines'])} and {len(right['lines'])} lines; each side overlays all "
+                                     f"{n} controllers")
+    elif matches(left["lines"], given[1]) >= n and matches(right["lines"], given[0]) >= n:
         report.add("figure", FAILED, "the sides are swapped: error norms on the left, control norms on the right")
-    elif left < n or right < n:
-        report.add("figure", FAILED, f"of {n} lines each, {left} (left) and {right} (right) are the norms of "
-                                     "dqlesson's runs of condition 1: draw error_norms_singular on the left and "
-                                     "control_norms_singular on the right")
+    elif mine[0] < n or mine[1] < n:
+        report.add("figure", FAILED, f"of {n} lines each, {mine[0]} (left) and {mine[1]} (right) are the norms the "
+                                     "plot was given: draw error_norms on the left and control_norms on the right, "
+                                     "one line per controller")
     else:
         report.add("figure", PASSED, f"1×2: the {n} error norms on the left, the {n} control norms on the right")
     return report
 
 
-def judge(data, seed=0):
-    """The verdict on a :func:`record` (runs in the grader).
+def questions(secret=0):
+    """What the check asks, from ``secret``: the seed that draws the steps the law judges."""
+    return {"seed": int(secret)}
+
+
+def answer(namespace, questions_):
+    """The student's answers as plain JSON data (runs in the student's kernel; never raises): :func:`record`."""
+    return record(namespace, int(questions_.get("seed", 0)))
+
+
+def judge(answers, questions_=None):
+    """The verdict on :func:`answer`'s answers (runs in the grader).
 
     Parameters
     ----------
-    data : dict
-        What :func:`record` returned.
-    seed : int, optional
-        Draws the steps the law judges (:data:`LAW_DRAWN` of them, besides the first and the last).
+    answers : dict
+        ``{"main": answer, "variations": []}`` (a bare answer counts as ``main``).
+    questions_ : dict or int, optional
+        :func:`questions`' (or the seed): draws the steps the law judges.
 
     Returns
     -------
     Verdict
-        4 points per condition when its three rows pass, 2 for the figure.
+        4 points per condition when its three rows pass, 2 for the figure; answers by dqlesson's own
+        runs are review reasons.
     """
-    reports = [_condition_report(data.get(condition) or {}, condition, seed) for condition in part3.CONDITIONS]
-    reports.append(figure_report(data.get("plot")))
+    data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
+    seed = int(questions_.get("seed", 0)) if isinstance(questions_, dict) else int(questions_ or 0)
+    started = time.process_time()
+    reports = []
+    for condition in part3.CONDITIONS:
+        if time.process_time() - started > CPU_BUDGET:
+            report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
+            report.add("check", FAILED, f"judging took more than {CPU_BUDGET:g} s of CPU: the record is too large")
+            reports.append(report)
+            continue
+        reports.append(_condition_report(data.get(condition) or {}, condition, seed))
+    first = data.get(part3.CONDITION_SINGULAR) or {}
+    reports.append(figure_report(data.get("plot"), first.get("error"), first.get("control")))
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
-    return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])))
+    review = [f"{NAMES[c][k]} holds dqlesson's own run" for c in part3.CONDITIONS for k in ("error", "control")
+              if isinstance((data.get(c) or {}).get(k), dict) and data[c][k].get("own")]
+    return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])), review=review)
+
+
+def _judged_here(namespace, indices):
+    """The reports ``indices`` of the verdict on ``namespace``, through :func:`answer` and :func:`judge`."""
+    try:
+        asked = questions(0)
+        answered = json.loads(json.dumps(answer(namespace, asked)))
+        verdict = judge({"main": answered, "variations": []}, asked)
+        return [verdict.reports[i] for i in indices]
+    except Exception as exc:  # noqa: BLE001 - the check never raises at the student
+        report = CheckReport("Checking")
+        report.add("check", FAILED, f"the check failed ({type(exc).__name__}: {exc}): tell your instructor")
+        return [report]
 
 
 def damping_comparison_report(error_norms, control_norms, condition, *, joint_values=None, seed=0) -> CheckReport:
@@ -556,7 +636,8 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
     condition : str
         ``"singular"`` or ``"regular"``.
     joint_values : dict, sequence or array, optional
-        The nine controllers' joint values at every step (each N×7): their steps are then judged by the law.
+        The nine controllers' joint values at every step (each N×7): their steps are then judged by
+        the law. None: not kept (the norms alone are judged, as in the grader).
     seed : int, optional
         Draws the steps the law judges (besides the first ones and the last).
 
@@ -567,18 +648,16 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
     if condition not in part3.CONDITIONS:
         raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
     names = NAMES[condition]
-    namespace = {names["error"]: error_norms, names["control"]: control_norms}
-    if joint_values is not None:
-        namespace[names["joints"]] = joint_values
-    with time_budget():
-        data = {kind: (_read(namespace[name], part3.DOF if kind == "joints" else None) if name in namespace else None)
-                for kind, name in names.items()}
-    return _condition_report(data, condition, seed)
+    namespace = {names["error"]: error_norms, names["control"]: control_norms, names["joints"]: joint_values}
+    data = json.loads(json.dumps(record(namespace, seed)))
+    return _condition_report(data[condition], condition, seed)
 
 
 def check_damping_comparison(error_norms, control_norms, condition, *, joint_values=None, plot=None,
                              show_report=True) -> bool:
     """Check one condition of the homework (and, with ``plot``, the figure); show the report(s).
+
+    The same :func:`answer` and :func:`judge` as the class grader's, on the names given here.
 
     Parameters
     ----------
@@ -586,7 +665,7 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
         As :func:`damping_comparison_report`.
     plot : callable, optional
         ``plot_damping_comparison``: called on ``error_norms, control_norms`` on a figure of the
-        check's own (only for condition ``"singular"``, whose figure the check knows).
+        check's own (give it with condition ``"singular"``, whose norms the grader plots).
     show_report : bool, optional
         Show the report(s) (default True).
 
@@ -595,11 +674,17 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
     bool
         True when every row passed.
     """
-    reports = [damping_comparison_report(error_norms, control_norms, condition, joint_values=joint_values)]
+    if condition not in part3.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
+    conditions = list(part3.CONDITIONS)
+    names = NAMES[condition]
+    singular = NAMES[part3.CONDITION_SINGULAR]
+    namespace = {names["error"]: error_norms, names["control"]: control_norms, names["joints"]: joint_values}
+    indices = [conditions.index(condition)]
     if plot is not None:
-        with time_budget():
-            reports.append(figure_report(_record_plot(plot, error_norms, control_norms) if callable(plot)
-                                         else {"problem": f"plot = {plot!r} is not a function"}))
+        namespace.update({singular["error"]: error_norms, singular["control"]: control_norms, PLOT_NAME: plot})
+        indices.append(len(conditions))
+    reports = _judged_here(namespace, indices)
     if show_report:
         for report in reports:
             show(report)
@@ -607,8 +692,6 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
 
 
 # ---------------------------------------------------------------------- the lesson's exercises (notebook 05a)
-#: An exercise's answer may differ from dqlesson's by this share (typed with three digits).
-EXERCISE_TOLERANCE = 5e-3
 
 
 def _rank_b():
@@ -642,41 +725,13 @@ EXERCISES = {
 }
 
 
-def check_exercise(name, answer, *, show_report=True) -> bool:
-    """Check one of notebook 05a's exercises (see :data:`EXERCISES`); show a one-row report.
-
-    Parameters
-    ----------
-    name : str
-        The exercise, a key of :data:`EXERCISES`.
-    answer : number or None
-        The student's answer (None: not answered yet).
-    show_report : bool, optional
-
-    Returns
-    -------
-    bool
-        True when the answer is within 0.5 % of dqlesson's.
-    """
-    if name not in EXERCISES:
-        raise ValueError(f"exercise {name!r}: it is one of {sorted(EXERCISES)}")
-    title, expected, mistakes = EXERCISES[name]
-
-    def verdict(value):
-        value, right = np.ravel(value), expected()
-        if value.size != 1:
-            return False, f"give one number, not {value.size}"
-        x = float(value[0])
-        if abs(x - right) <= EXERCISE_TOLERANCE * abs(right):
-            return True, f"{number_text(x)}: right"
-        why = next((m for wrong, m in mistakes() if abs(x - wrong) <= EXERCISE_TOLERANCE * abs(wrong)), None)
-        return False, f"{number_text(x)} is not it" + (f": {why}" if why else "")
-
-    report = checkpoint_report(name, title, answer, verdict)
-    if show_report:
-        show(report)
-    return report.passed
+#: Check one of notebook 05a's exercises (see :data:`EXERCISES`); show a one-row report.
+check_exercise = number_exercise_checker(EXERCISES, "05a")
 
 
 #: Part 3's homework for the class grader (:mod:`dqlesson.homework.spec`).
-HOMEWORK = from_record("part3", "05b_homework.ipynb", PARTS, __name__, record, judge)
+#: The modules that hold answers (dqlesson's reference and batch runs): absent in the grading kernel.
+WITHHELD = ("dqlesson.homework.references", "dqlesson.control_batch", "dqlesson.explorations", "dqlesson.bench")
+
+HOMEWORK = Homework(key="part3", notebook="05b_homework.ipynb", parts=PARTS, questions=questions,
+                    answer=f"{__name__}:answer", judge=judge, withheld=WITHHELD)

@@ -29,14 +29,15 @@ import numpy as np
 from .. import lesson
 from . import mistakes
 from .figures import watch_drawing
-from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, show, theta_text,
+from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text,
                      vector_text)
-from .sandbox import call, call_with_theta, dqlesson_origin, time_budget
+from .fault import call, call_with_theta, check_fault, time_budget
+from .origin import dqlesson_origin
 from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                      stored_lengths)
 
 __all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
-           "Inputs", "inputs", "two_dof_planar_robot_report", "check_two_dof_planar_robot"]
+           "Inputs", "inputs", "two_dof_planar_robot_report"]
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
 #: messages name first, so it is the most telling (l1 != l2); the second has l2 > l1.
@@ -365,6 +366,9 @@ JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
 # ---------------------------------------------------------------------- plot
 def _plot_problem(drawing, base, elbow, tip, reach, tolerance):
     """What is wrong with a drawing of the robot (base, elbow, tip as xy), or None."""
+    if drawing.empty and drawing.hidden:
+        return ("closed its figure without showing it (saved to a file and closed, the notebook shows nothing): "
+                "call plt.show() before plt.close(), or leave the figure open")
     if drawing.empty:
         return ("drew nothing: no line or marker in a figure, in your open figures or in what it returned "
                 "(drawing without pyplot? return the figure or the axes)")
@@ -483,41 +487,7 @@ def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
     configurations = inputs(seed).configurations
     make, name, _ = _maker(cls)
     report = CheckReport(f"Checking {name}")
-    try:
-        with time_budget():
-            _build_report(cls, report, configurations)
-    except Exception as e:  # noqa: BLE001 — a check never raises
-        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); your code may be right — "
-                                    f"please tell your instructor")
+    with check_fault(report), time_budget():
+        _build_report(cls, report, configurations)
     return report
 
-
-def check_two_dof_planar_robot(cls, seed=None) -> bool:
-    """Show the report of :func:`two_dof_planar_robot_report` and return whether all passed.
-
-    Parameters
-    ----------
-    cls : type or callable
-        The student's class (a function that builds the robot, or an instance, will do).
-    seed : int >= 0 or None, optional
-        As in :func:`two_dof_planar_robot_report`.
-
-    Returns
-    -------
-    bool
-        True when every part passed. The report is shown as a table in a notebook and
-        printed elsewhere:
-
-    >>> class Robot:
-    ...     pass
-    >>> check_two_dof_planar_robot(Robot)
-    Checking Robot: some checks failed
-      constructor           FAILED      Robot(1, 0.5) raised TypeError: Robot() takes no arguments
-      fkm                   NOT TESTED  needs a constructor that runs
-      translation_jacobian  NOT TESTED  needs a constructor that runs
-      plot                  NOT TESTED  needs a constructor that runs
-    False
-    """
-    report = two_dof_planar_robot_report(cls, seed)
-    show(report)
-    return report.passed

@@ -1,0 +1,215 @@
+"""Calling a student's code safely, and the check's own faults: the one place for both.
+
+- :func:`call` runs one call into student code and returns ``(True, value)`` or
+  ``(False, "raised KeyError: …")``; it never raises for an ``Exception`` of the student's.
+- Each call may use :data:`CALL_CPU_LIMIT` seconds of **CPU time** (``ITIMER_PROF``: a loaded
+  machine slows a call down in wall time, not in CPU time), with a wall-clock backstop
+  :data:`CALL_WALL_LIMIT` for a call that only waits. Both are enforced where Python allows
+  signals (the main thread on Unix — a notebook kernel); elsewhere (Pyodide, another thread)
+  the call runs without them. A call stopped by them is "took more than N s of CPU — check …",
+  never "an endless loop": a slow right answer is slow, not wrong.
+- :func:`time_budget` bounds a whole check in CPU time: once its seconds are spent, :func:`call`
+  no longer calls anything and says so. Between calls this works everywhere.
+- :func:`check_fault` is the wrapper for faults of the check itself: a bug of dqlesson's check
+  becomes one row ``check`` with one wording, never a traceback at the student.
+
+>>> call(int, "12")
+(True, 12)
+>>> from dqlesson.homework.report import CheckReport
+>>> report = CheckReport("Checking")
+>>> with check_fault(report):
+...     raise RuntimeError("a bug of the check")
+>>> print(report)
+Checking: some checks failed
+  check  FAILED      the check itself failed (RuntimeError: a bug of the check); your answer may be right — tell your instructor
+"""
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+
+import numpy as np
+
+__all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT",
+           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "check_fault",
+           "fault_text", "MESSAGE_LENGTH"]
+
+#: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
+#: class takes milliseconds; a sympy ``simplify`` inside ``fkm`` takes seconds.
+CALL_CPU_LIMIT = 10.0
+#: Wall seconds after which a call that barely uses the CPU (it waits: ``input()``, a sleep) stops.
+CALL_WALL_LIMIT = 60.0
+#: CPU seconds all the calls of one check may take together.
+CHECK_CPU_LIMIT = 60.0
+#: The old names of the two limits (kept for the notebooks and README that cite them).
+CALL_TIME_LIMIT, CHECK_TIME_LIMIT = CALL_CPU_LIMIT, CHECK_CPU_LIMIT
+
+#: An exception's message is cut to this many characters in a report line.
+MESSAGE_LENGTH = 160
+
+_deadline = [None]      # the CPU time (time.process_time) at which the running check's budget ends, or None
+
+
+class TooSlow(Exception):
+    """A call into student code ran past its CPU (or wall) time limit."""
+
+
+def _slow_text(seconds, wall=False):
+    if wall:
+        return (f"did not return after {seconds:.3g} s while barely using the CPU — check for input(), "
+                f"time.sleep or a plt.pause in it")
+    return (f"took more than {seconds:.3g} s of CPU — check for a loop whose end is never reached, or sympy "
+            f"work (simplify, subs) done at every call instead of once")
+
+
+@contextlib.contextmanager
+def cpu_limit(seconds, wall=None):
+    """Raise :class:`TooSlow` in the block after ``seconds`` of CPU time (or ``wall`` seconds of wall time).
+
+    Parameters
+    ----------
+    seconds : float
+        CPU seconds the block may use (``ITIMER_PROF``: the process's user and system time).
+    wall : float, optional
+        Wall seconds after which the block stops anyway (default ``max(CALL_WALL_LIMIT, 6 * seconds)``).
+        Where signals cannot be used (no ``setitimer``, as in Pyodide, or not the main thread)
+        the block runs without either limit.
+    """
+    usable = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+    if not usable:
+        yield
+        return
+    wall = max(CALL_WALL_LIMIT, 6 * seconds) if wall is None else wall
+
+    def on_cpu(signum, frame):
+        raise TooSlow(_slow_text(seconds))
+
+    def on_wall(signum, frame):
+        raise TooSlow(_slow_text(wall, wall=True))
+
+    previous = signal.signal(signal.SIGPROF, on_cpu), signal.signal(signal.SIGALRM, on_wall)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    signal.setitimer(signal.ITIMER_REAL, wall)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGPROF, previous[0])
+        signal.signal(signal.SIGALRM, previous[1])
+
+
+@contextlib.contextmanager
+def time_budget(seconds=None):
+    """All :func:`call` s in the block share ``seconds`` of CPU (default :data:`CHECK_CPU_LIMIT`).
+
+    A nested budget keeps the outer one's end if that comes first.
+    """
+    seconds = CHECK_CPU_LIMIT if seconds is None else seconds
+    previous = _deadline[0]
+    end = time.process_time() + seconds
+    _deadline[0] = end if previous is None else min(previous, end)
+    try:
+        yield
+    finally:
+        _deadline[0] = previous
+
+
+def error_text(e):
+    """``"raised KeyError: …"``: an exception as a report line writes it (first line, cut)."""
+    text = str(e).strip().splitlines()[0] if str(e).strip() else ""
+    text = text if len(text) <= MESSAGE_LENGTH else text[:MESSAGE_LENGTH - 3] + "..."
+    return f"raised {type(e).__name__}" + (f": {text}" if text else "")
+
+
+def call(function, *args, **kwargs):
+    """Call ``function(*args, **kwargs)`` within the CPU-time limits; never raises for the caller.
+
+    Parameters
+    ----------
+    function : callable
+        The student's function or method (or a conversion that runs student code, such as
+        ``numpy.asarray`` on an object of the student's).
+    *args, **kwargs
+        Its arguments.
+
+    Returns
+    -------
+    (bool, object)
+        ``(True, value)`` with what it returned, or ``(False, text)`` with what went wrong:
+        ``"raised KeyError: …"``, ``"took more than … s of CPU — check …"`` or, once the
+        check's :func:`time_budget` is spent, ``"was not called: …"``.
+
+    >>> call(int, "twelve")
+    (False, "raised ValueError: invalid literal for int() with base 10: 'twelve'")
+    """
+    seconds = CALL_CPU_LIMIT
+    spent = "the check's CPU time for all calls ran out (are your methods slow?)"
+    if _deadline[0] is not None:
+        left = _deadline[0] - time.process_time()
+        if left <= 0:
+            return False, f"was not called: {spent}"
+        seconds = min(seconds, left)
+    try:
+        with cpu_limit(seconds):
+            return True, function(*args, **kwargs)
+    except TooSlow as e:
+        return False, str(e) if seconds == CALL_CPU_LIMIT or "CPU" not in str(e) else f"was stopped: {spent}"
+    except (Exception, SystemExit) as e:  # noqa: BLE001 — any student bug becomes a report line
+        return False, error_text(e)
+
+
+def call_with_theta(method, theta):
+    """Call ``method(theta)`` with the joint values as a fresh float array; catch in-place changes.
+
+    Parameters
+    ----------
+    method : callable
+        The student's ``fkm``, ``translation_jacobian`` or ``plot``.
+    theta : sequence of float
+        The joint values [rad].
+
+    Returns
+    -------
+    (bool, object)
+        As :func:`call`; a call that changed its argument is ``(False, "changed its argument …")``
+        — a controller passes its own θ, which would change with it.
+
+    >>> def doubles(theta):
+    ...     theta *= 2
+    >>> call_with_theta(doubles, [0.5, 1.0])[1]
+    "changed its argument in place (theta became [1, 2]): a controller's θ would change with it — compute new values, never assign into theta"
+    """
+    argument = np.array(theta, dtype=float)
+    ok, value = call(method, argument)
+    if not np.array_equal(argument, np.asarray(theta, dtype=float)):
+        after = ", ".join(f"{v:g}" for v in argument)
+        return False, (f"changed its argument in place (theta became [{after}]): a controller's θ would change "
+                       f"with it — compute new values, never assign into theta")
+    return ok, value
+
+
+def fault_text(e):
+    """The one wording of a fault of the check itself (not of the student's answer)."""
+    return (f"the check itself failed ({type(e).__name__}: {str(e)[:MESSAGE_LENGTH]}); your answer may be right — "
+            f"tell your instructor")
+
+
+@contextlib.contextmanager
+def check_fault(report, part="check"):
+    """Turn an exception of the check's own code in the block into a row ``part`` of ``report``.
+
+    Parameters
+    ----------
+    report : CheckReport
+        The report the row is added to (its earlier rows stay).
+    part : str
+        The row's name.
+    """
+    try:
+        yield report
+    except Exception as e:  # noqa: BLE001 — a check never raises at the student
+        from .report import FAILED
+        report.add(part, FAILED, fault_text(e))

@@ -1,0 +1,92 @@
+r"""Every number of lesson 8 ("Optimization-based Robot Control": QP control of the 7-DoF planar arm under
+joint limits, two walls and an entry sphere), once.
+
+Points and directions are (x, y, z) [m]; a plane is (its unit normal, its offset d) for
+:math:`n_\pi + \varepsilon d_\pi`, the plane :math:`\langle p, n_\pi\rangle = d_\pi`.
+
+>>> DOF, GAIN, DAMPING, TAU, HORIZON, SAMPLES
+(7, 10.0, 1.0, 0.01, 4.0, 401)
+>>> round(JOINT_LIMIT, 4), ETA_JL, ETA_D, D_SAFE
+(0.3927, 1.0, 1.0, 0.25)
+>>> WALLS
+(((0.0, -1.0, 0.0), -2.0), ((0.0, 1.0, 0.0), -2.0))
+"""
+from __future__ import annotations
+
+import math
+
+from .lesson import Slider
+
+__all__ = ["DOF", "LENGTHS", "GAIN", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
+           "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "JACOBIAN_POINT", "JACOBIAN_LINE", "JACOBIAN_PLANE",
+           "JACOBIAN_EFFECTOR_NORMAL", "JACOBIAN_EFFECTOR_LINE", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
+           "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SHAFT_DIRECTION", "SPHERE_START", "SPHERE_TARGET",
+           "DEMO_POSTURE", "HALF_WIDTH_SLIDER", "ETA_SLIDER", "TARGET_X_SLIDER", "TARGET_Y_SLIDER", "TOP_WALL_SLIDER",
+           "BOTTOM_WALL_SLIDER", "D_SAFE_SLIDER", "INCISION_X_SLIDER", "INCISION_Y_SLIDER"]
+
+# ---------------------------------------------------------------------- the robot and the controller
+#: Joints of the planar arm; every link 1 m (DH: θ = d = α = 0, a = 1), all revolute.
+DOF = 7
+LENGTHS = (1.0,) * DOF
+#: DQ_ClassicQPController's gain η [1/s] and damping (DQ Robotics' d in H = JᵀJ + d I; d = 1 = λ² here).
+GAIN, DAMPING = 10.0, 1.0
+#: Sampling time τ [s] and horizon T [s]: samples t = 0, τ, …, T.
+TAU, HORIZON = 0.01, 4.0
+SAMPLES = round(HORIZON / TAU) + 1
+
+# ---------------------------------------------------------------------- joint limits
+#: Every joint in [−π/8, π/8] [rad]; η_JL [1/s] (the lesson uses 1 without naming it).
+JOINT_LIMIT = math.pi / 8
+ETA_JL = 1.0
+#: q(0) = 0 (every joint) and t_d = 7ĵ, out of reach within the limits.
+JOINT_LIMITS_START = 0.0
+JOINT_LIMITS_TARGET = (0.0, 7.0, 0.0)
+
+# ---------------------------------------------------------------------- the distance Jacobians' examples
+#: At the joint-limit run's final posture: the point 2ĵ, the line through the origin along ĵ, the plane x = 0
+#: (normal î), the effector's plane normal î and the effector's line along k̂ (both in the effector's frame).
+JACOBIAN_POINT = (0.0, 2.0, 0.0)
+JACOBIAN_LINE = (0.0, 1.0, 0.0)
+JACOBIAN_PLANE = ((1.0, 0.0, 0.0), 0.0)
+JACOBIAN_EFFECTOR_NORMAL = (1.0, 0.0, 0.0)
+JACOBIAN_EFFECTOR_LINE = (0.0, 0.0, 1.0)
+#: A posture at which the notebook compares each distance Jacobian with a finite difference [rad].
+DEMO_POSTURE = (0.3, -0.2, 0.4, 0.1, -0.3, 0.5, 0.2)
+
+# ---------------------------------------------------------------------- the walls
+#: The top wall y = 2 (normal −ĵ) and the bottom wall y = −2 (normal ĵ): normals toward the robot.
+WALLS = (((0.0, -1.0, 0.0), -2.0), ((0.0, 1.0, 0.0), -2.0))
+WALL_NAMES = ("top", "bottom")
+#: The VFIs' gain η_d [1/s] (walls and entry sphere).
+ETA_D = 1.0
+#: q(0) = 0.01 (every joint) [rad], t_d = 7ĵ (beyond the top wall).
+WALLS_START = 0.01
+WALLS_TARGET = (0.0, 7.0, 0.0)
+
+# ---------------------------------------------------------------------- the entry sphere
+#: The incision point p = 5ĵ and the safe radius d_safe [m].
+INCISION = (0.0, 5.0, 0.0)
+D_SAFE = 0.25
+#: A shaft of 2 m along the last link's x axis: the effector 1 + ½ε(2î); the shaft's line runs along î.
+SHAFT_LENGTH = 2.0
+SHAFT_DIRECTION = (1.0, 0.0, 0.0)
+#: q(0) = π/8 (every joint) [rad], t_d = −î + 4ĵ for the shaft's tip.
+SPHERE_START = math.pi / 8
+SPHERE_TARGET = (-1.0, 4.0, 0.0)
+
+# ---------------------------------------------------------------------- the panels' controls
+#: The joint limits' half-width q⁺ = −q⁻ [rad]: π/16 … π/2 in steps of π/64 (π/8, the lesson's, on the grid).
+HALF_WIDTH_SLIDER = Slider(math.pi / 16, math.pi / 2, math.pi / 64, JOINT_LIMIT)
+#: η_JL or η_d [1/s] (the lesson's 1).
+ETA_SLIDER = Slider(0.1, 5.0, 0.1, 1.0)
+#: The target's x and y [m] (the lesson's 7ĵ for the joint limits and the walls).
+TARGET_X_SLIDER = Slider(-7.0, 7.0, 0.1, 0.0)
+TARGET_Y_SLIDER = Slider(-7.0, 7.0, 0.1, 7.0)
+#: The walls' heights y [m]; the ranges reach past the arm at q(0) (a wall on the wrong side of the start is
+#: refused with a message).
+TOP_WALL_SLIDER = Slider(-1.0, 5.0, 0.05, -WALLS[0][1])
+BOTTOM_WALL_SLIDER = Slider(-5.0, 1.0, 0.05, WALLS[1][1])
+#: The entry sphere's radius d_safe [m] and the incision point's x, y [m].
+D_SAFE_SLIDER = Slider(0.05, 1.0, 0.01, D_SAFE)
+INCISION_X_SLIDER = Slider(-3.0, 3.0, 0.05, INCISION[0])
+INCISION_Y_SLIDER = Slider(2.0, 7.0, 0.05, INCISION[1])

@@ -1,0 +1,131 @@
+"""The judging kernel's pieces (dqlesson.homework.series, law, exercise, fault, origin), each once,
+tried on the inputs every homework gives them."""
+import math
+
+import numpy as np
+import pytest
+
+from dqlesson.homework import exercise, fault, law, series
+
+
+# ---------------------------------------------------------------------- the reader
+@pytest.mark.parametrize("value", [
+    [[0.0, 1.0], [0.1, 1.1], [0.2, 1.2]],
+    np.array([[0.0, 1.0], [0.1, 1.1], [0.2, 1.2]]),
+    np.array([[0.0, 0.1, 0.2], [1.0, 1.1, 1.2]]),                              # one column per step
+    [np.array([0.0, 1.0]), np.array([[0.1], [1.1]]), (0.2, 1.2)],              # rows of mixed kinds
+    np.array([[0.0, 1.0], [0.1, 1.1], [0.2, 1.2]])[:, :, None],                # (N, 2, 1)
+])
+def test_a_history_is_read_from_any_container_and_orientation(value):
+    s = series.read_rows(value, 2)
+    assert s.problem is None and np.array_equal(s.rows, [[0.0, 1.0], [0.1, 1.1], [0.2, 1.2]])
+
+
+def test_the_reader_keeps_the_float_type_and_sees_one_array_appended():
+    q = np.zeros(2, dtype=np.float32)
+    s = series.read_rows([q, q + 1, q + 2], 2)
+    assert s.dtype == np.float32 and not s.aliased
+    assert series.read_rows([q, q, q], 2).aliased
+
+
+@pytest.mark.parametrize("value,words", [(None, "not answered yet"), ("theta", "not numbers"),
+                                         (np.zeros((4, 3)), "expected (N, 2)")])
+def test_what_cannot_be_read_is_said(value, words):
+    assert words in series.read_rows(value, 2, name="theta_history").problem
+
+
+def test_unlabelled_series_are_matched_by_value_not_position():
+    expected = {f"λ = {lam}": np.exp(-np.arange(50) * (1 + lam)) for lam in (0.0, 0.1, 0.5, 1.0)}
+    shuffled = [expected[name] for name in reversed(list(expected))]
+    found = series.read_series(np.array(shuffled).T, count=4)           # N×4: one column per controller
+    assert series.match_series(found, expected) == {name: 3 - k for k, name in enumerate(expected)}
+
+
+# ---------------------------------------------------------------------- the law
+def _run(gain, steps=30, slip=None):
+    rows = [np.array([1.0, -0.5])]
+    for _ in range(steps):
+        step = -gain * rows[-1]
+        rows.append(rows[-1] + (slip(step) if slip else step))
+    return np.array(rows)
+
+
+def test_a_run_of_the_law_follows_it_and_another_gain_is_named():
+    stated = 0.2
+    rows = _run(stated)
+    assert np.all(law.law_gaps(rows, -stated * rows[:-1]) <= 1)
+    factor, residual = law.fit_factor(np.diff(_run(0.02), axis=0), -stated * _run(0.02)[:-1])
+    assert math.isclose(factor, 0.1, rel_tol=1e-9) and residual < 1e-12
+    named = [(1.0, None), (0.1, "η is 10 times too small")]
+    assert law.name_factor(factor, named, negative="a sign is flipped") == "η is 10 times too small"
+    assert law.name_factor(-1.0, named, negative="a sign is flipped") == "a sign is flipped"
+
+
+def test_float32_rows_get_float32_s_rounding_as_slack():
+    rows = _run(0.2).astype(np.float32).astype(float)
+    steps = -0.2 * rows[:-1]
+    assert np.all(law.law_gaps(rows, steps, np.float32) <= 1)
+    assert not np.all(law.law_gaps(rows, steps, np.float64, rtol=1e-9) <= 1)
+
+
+def test_the_catalogue_names_the_candidate_that_explains_the_steps():
+    rows = _run(0.2, slip=lambda s: s[::-1])
+    candidates = [law.Candidate("swapped", lambda q: -0.2 * q[:, ::-1], "the joints are swapped"),
+                  law.Candidate("transpose", lambda q: -0.2 * q * 3, lambda f: f"Jᵀ, gain × {f:.2g}")]
+    found = law.diagnose(np.diff(rows, axis=0), [(c, c.steps(rows[:-1])) for c in candidates])
+    assert found.name == "swapped" and found.message == "the joints are swapped"
+
+
+def test_the_container_s_own_causes_come_first():
+    q = np.array([1.0, 2.0])
+    messages = {"aliased": "one array appended", "not integrated": "q never changes", "repeated": "row {k} twice"}
+    steps = np.full((2, 2), 0.1)
+    assert law.structural_deviation(series.read_rows([q, q, q], 2), steps, messages).name == "aliased"
+    assert law.structural_deviation(series.read_rows([q, q.copy(), q.copy()], 2), steps, messages).name == "not integrated"
+    repeated = series.read_rows([q, q + 0.1, q + 0.1], 2)
+    assert law.structural_deviation(repeated, steps, messages).message == "row 2 twice"
+    stops = {"early": "stopped at {steps}, the rule held at {first}", "late": "went on to {steps}"}
+    assert law.stop_deviation(20, 49, 1, stops).name == "early stop"
+    assert law.stop_deviation(200, 49, 1, stops).name == "late stop"
+    assert law.stop_deviation(50, 49, 1, stops) is None
+
+
+# ---------------------------------------------------------------------- the exercise checker
+@pytest.mark.parametrize("value,expected,options,ok,words", [
+    (0.0911, 0.0911, {}, True, "right"),
+    (0.09, 0.0911, {}, False, "give more digits"),
+    (0.5 + 2 * math.pi, 0.5, {"angle": True}, True, "right"),
+    (math.degrees(0.5), 0.5, {"angle": True}, False, "in degrees"),
+    (0.6, 0.006, {"percent": True}, False, "as a percent"),
+    (3.0, 0.5, {}, False, None),
+])
+def test_one_rule_for_every_exercise(value, expected, options, ok, words):
+    passed, message = exercise.judge_value(value, expected, **options)
+    assert passed == ok and (message is None if words is None else words in message)
+
+
+def test_none_is_not_answered_yet():
+    report = exercise.checkpoint_report("x", "a number", None, lambda v: exercise.judge_value(v, 1.0))
+    assert not report.answered and not report.passed and "not answered yet" in str(report)
+
+
+# ---------------------------------------------------------------------- calls and faults
+def test_a_call_is_limited_in_cpu_time_not_wall_time(monkeypatch):
+    import time
+    monkeypatch.setattr(fault, "CALL_CPU_LIMIT", 0.2)
+    assert fault.call(time.sleep, 0.4) == (True, None)              # waits: no CPU spent
+
+    def spins():
+        while True:
+            pass
+
+    ok, text = fault.call(spins)
+    assert not ok and text.startswith("took more than 0.2 s of CPU") and "endless" not in text
+
+
+def test_the_check_s_own_fault_has_one_wording():
+    from dqlesson.homework.report import CheckReport
+    report = CheckReport("Checking")
+    with fault.check_fault(report):
+        raise KeyError("x")
+    assert report.status("check") == "failed" and "the check itself failed (KeyError" in report.message("check")
