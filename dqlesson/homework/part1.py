@@ -763,18 +763,8 @@ def robot_report(cls, seed=None) -> CheckReport:
     """
     from .robot_class import _check_seed
     _check_seed(seed)
-    report = CheckReport(f"Checking {getattr(cls, '__name__', type(cls).__name__)}")
-    try:
-        verdict = _in_notebook({ROBOT_NAME: cls}, questions(seed))
-        return verdict.reports[0]
-    except Exception as e:  # noqa: BLE001 — the check's own fault is a row
-        if _withheld_here(e):
-            report.add("check", NOTE, "dqlesson's reference robot is not in this kernel: the class grader judges "
-                                      "your class outside it")
-            return report
-        from .fault import fault_text
-        report.add("check", FAILED, fault_text(e))
-        return report
+    return _judged_here(f"Checking {getattr(cls, '__name__', type(cls).__name__)}", "class",
+                        lambda: _in_notebook({ROBOT_NAME: cls}, questions(seed)).reports[0])
 
 
 def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *, tolerance=None,
@@ -784,8 +774,7 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
 
     Parameters are those of :func:`~dqlesson.homework.controller.position_control_report`.
     """
-    report = CheckReport("Checking the position-control run")
-    try:
+    def judged():
         given = {"theta0": _plain(theta0), "td": _plain(td)}
         lengths = None if l1 is None and l2 is None else (l1 if l1 is not None else lesson.HOMEWORK_LENGTHS[0],
                                                           l2 if l2 is not None else lesson.HOMEWORK_LENGTHS[1])
@@ -793,10 +782,20 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
                                law=_law(eta, tau, damping, threshold, max_iterations, tolerance)), only="controller")
         namespace = {HISTORY_NAME: result} if robot is None else {ROBOT_NAME: robot, HISTORY_NAME: result}
         return _in_notebook(namespace, asked).reports[-1]
+
+    return _judged_here("Checking the position-control run", "run", judged)
+
+
+def _judged_here(title, what, judged):
+    """``judged()``'s report; the check's own fault, or a kernel without dqlesson's reference robot
+    (the grader's), is a row of a report titled ``title`` instead."""
+    try:
+        return judged()
     except Exception as e:  # noqa: BLE001 — the check's own fault is a row
+        report = CheckReport(title)
         if _withheld_here(e):
-            report.add("check", NOTE, "dqlesson's reference robot is not in this kernel: the class grader judges "
-                                      "your run outside it")
+            report.add("check", NOTE, f"dqlesson's reference robot is not in this kernel: the class grader judges "
+                                      f"your {what} outside it")
             return report
         from .fault import fault_text
         report.add("check", FAILED, fault_text(e))
