@@ -30,9 +30,10 @@ def _point(xyz):
     return DQ([0.0, *xyz])
 
 
-def wall_planes():
-    """The lesson's two walls, top then bottom, as DQs n + E_ d (:data:`dqlesson.lesson_part4.WALLS`)."""
-    return tuple(_point(normal) + E_ * offset for normal, offset in part4.WALLS)
+def wall_planes(walls=part4.WALLS):
+    """Walls given as ``((normal xyz, offset d), …)`` (default the lesson's two, top then bottom,
+    :data:`dqlesson.lesson_part4.WALLS`) as the DQs n + E_ d."""
+    return tuple(_point(normal) + E_ * offset for normal, offset in walls)
 
 
 def lesson_robot(scenario):

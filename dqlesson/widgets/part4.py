@@ -27,10 +27,10 @@ import numpy as np
 from .. import constraints as vfi
 from .. import drawing
 from .. import lesson_part4 as part4
-from ..dq import DQ, E_, j_, translation
+from ..dq import DQ, translation
 from ..drawing import qp as qp_drawing
 from ..drawing import serial
-from ..homework.part4 import lesson_robot
+from ..homework.part4 import lesson_robot, wall_planes
 from ..optimization import InfeasibleProblemError
 from ..robotics import joint_limit_constraint, qp_control_run, vec4
 from .panel import Panel, Readout, label_width, note, slider
@@ -170,8 +170,9 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
 
 # ---------------------------------------------------------------------- the walls
 def _walls(top, bottom):
-    """The planes y = top (normal −ĵ) and y = bottom (normal ĵ), normals toward the arm."""
-    return (-j_ - E_ * float(top), j_ + E_ * float(bottom))
+    """The planes y = top (normal −ĵ) and y = bottom (normal ĵ), normals toward the arm, as
+    :data:`dqlesson.lesson_part4.WALLS` gives them: ``((normal xyz, offset d), …)``."""
+    return (((0.0, -1.0, 0.0), -float(top)), ((0.0, 1.0, 0.0), float(bottom)))
 
 
 def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, *, start=None):
@@ -197,7 +198,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
 
     def compute(values, progress):
         on, heights = bool(values["constraints"]), (values["top"], values["bottom"])
-        planes = _walls(*heights)
+        planes = wall_planes(_walls(*heights))
         target_xy = (values["target_x"], values["target_y"])
         rows = (lambda q: vfi.joint_plane_constraint(robot, q, planes, values["eta"])) if on else None
         if on and heights[0] <= heights[1]:
@@ -228,8 +229,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
     def draw(readout):
         top, bottom = readout.state["heights"]
         with animation.view.update() as (ax,):
-            for (normal, offset), name in zip((((0.0, -1.0, 0.0), -top), ((0.0, 1.0, 0.0), bottom)),
-                                              part4.WALL_NAMES):
+            for (normal, offset), name in zip(_walls(top, bottom), part4.WALL_NAMES):
                 qp_drawing.plot_plane_top_view(normal, offset, ax, limits=LIMITS, label=f"{name} wall")
         run, distances = readout.trajectory.run, readout.result
         with distance_view.update() as axes:
