@@ -165,14 +165,23 @@ def test_saved_notebook_reopens_with_its_pictures(course, page):
     page.evaluate("() => window.jupyterapp.shell.currentWidget.sessionContext.shutdown()")
     page.wait_for_timeout(500)
     _open(page, _server_url(url, path), path)
-    page.locator(".jp-OutputArea-output img").nth(1).wait_for()
-    assert page.locator(".jp-OutputArea-output img").count() == 2
+    # counted in this notebook's own tab: the workspace also restores the tabs other tests opened
+    # (lesson 01's pictures, rendered in a hidden tab, once made this count 3 on a loaded machine)
+    tab = _current_tab(page)
+    tab.locator(".jp-OutputArea-output img").nth(1).wait_for()
+    assert tab.locator(".jp-OutputArea-output img").count() == 2
     assert page.get_by_text(MODEL_NOT_FOUND, exact=False).count() == 0
 
 
-_JS_MEASURE = """(names) => { const out = {};
+def _current_tab(page):
+    """The notebook tab in front. Tests count and measure in it alone: the workspace reopens the
+    tabs earlier tests opened, and their outputs sit in the page too (hidden)."""
+    return page.locator("#" + page.evaluate("() => window.jupyterapp.shell.currentWidget.id"))
+
+
+_JS_MEASURE = """(names) => { const out = {}; const tab = window.jupyterapp.shell.currentWidget.node;
   for (const name of names) {
-    const box = document.querySelector(`.dq-${name}-panel`);
+    const box = tab.querySelector(`.dq-${name}-panel`);
     if (!box) { out[name] = null; continue; }
     const column = box.closest('.jp-OutputArea-output').getBoundingClientRect().width;
     const texts = [...box.querySelectorAll('.widget-label, .widget-readout, .widget-html-content, button, .widget-inline-hbox label')]
@@ -185,9 +194,9 @@ _JS_MEASURE = """(names) => { const out = {};
   }
   return out; }"""
 
-_JS_CLIPPED = """(names) => { const problems = [];
+_JS_CLIPPED = """(names) => { const problems = []; const tab = window.jupyterapp.shell.currentWidget.node;
   for (const name of names) {
-    const box = document.querySelector(`.dq-${name}-panel`);
+    const box = tab.querySelector(`.dq-${name}-panel`);
     if (!box) continue;
     const area = box.closest('.jp-OutputArea-output').getBoundingClientRect();
     // a slider's track may overhang by half its handle: only text is checked for being cut
@@ -209,12 +218,12 @@ def _run_panels(page, url, scale, tmp_path):
     _open(page, _server_url(url, path), path)
     page.evaluate("() => window.jupyterapp.shell.collapseLeft()")
     bh.run_all_cells(page, timeout=900)
-    names = [name for name, _ in PANELS]
+    names, tab = [name for name, _ in PANELS], _current_tab(page)
     for name in names:
-        bh.wait_for_img(page.locator(f".dq-{name}-panel .widget-image").first, timeout=120)
+        bh.wait_for_img(tab.locator(f".dq-{name}-panel .widget-image").first, timeout=120)
     measured = page.evaluate(_JS_MEASURE, names)
     for name in names:  # what the screen shows with the panel's top at the top of the notebook
-        page.locator(f".dq-{name}-panel").evaluate("e => e.scrollIntoView({block: 'start'})")
+        tab.locator(f".dq-{name}-panel").evaluate("e => e.scrollIntoView({block: 'start'})")
         page.wait_for_timeout(200)
         page.screenshot(path=str(tmp_path / f"panel-{name}-scale-{scale:g}.png"))
     return measured
