@@ -129,3 +129,28 @@ def test_the_check_s_own_fault_has_one_wording():
     with fault.check_fault(report):
         raise KeyError("x")
     assert report.status("check") == "failed" and "the check itself failed (KeyError" in report.message("check")
+
+
+def _boom(*args):
+    raise RuntimeError("a bug of the judge")
+
+
+def test_every_homework_s_check_cell_shows_the_check_s_fault_in_the_one_wording(monkeypatch):
+    """Parts 2 and 3's check cells go through Homework.reports: a bug of the judge is one row
+    ``check`` in fault_text's wording, and the check returns False (never raises at the student)."""
+    import dataclasses
+
+    from dqlesson.homework import part2, part3
+    for module in (part2, part3):
+        monkeypatch.setattr(module, "HOMEWORK", dataclasses.replace(module.HOMEWORK, judge=_boom))
+        found, = module.HOMEWORK.reports({}, [0], title="Checking")
+        assert found.status("check") == "failed"
+        assert found.message("check") == fault.fault_text(RuntimeError("a bug of the judge"))
+    assert part2.check_n_dof_planar_robot_dh(object, show_report=False) is False
+    assert part2.check_control("translation", [[0.0] * 7] * 3, show_report=False) is False
+    assert part3.check_damping_comparison([[1.0] * 101] * 9, [[1.0] * 101] * 9, "regular", show_report=False) is False
+
+
+def test_a_fault_the_student_s_kernel_recorded_reads_as_one_the_grader_met():
+    assert fault.fault_text("KeyError: 'q'") == fault.fault_text(KeyError("q"))
+    assert "tell your instructor" in fault.fault_text("KeyError: 'q'")

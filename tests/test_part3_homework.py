@@ -154,6 +154,13 @@ def test_error_vectors_instead_of_norms_are_accepted_with_a_note():
     assert report.passed and "vec3 and vec4 give the same" in report.message("error norms")
 
 
+def test_float32_joint_values_pass_by_the_law():
+    qs, errors, controls = runs("regular")
+    report = check.damping_comparison_report(errors, controls, "regular",
+                                             joint_values=[[row.astype(np.float32) for row in q] for q in qs])
+    assert report.passed, report
+
+
 # ---------------------------------------------------------------------- each usual mistake, named
 def test_lambda_for_lambda_squared_is_named_in_norms_and_in_steps():
     qs, errors, controls = runs("regular", square=False)
@@ -161,6 +168,18 @@ def test_lambda_for_lambda_squared_is_named_in_norms_and_in_steps():
     assert report.status("error norms") == FAILED and "λI, not λ²I" in report.message("error norms")
     assert "7 of 9 controllers differ" in report.message("error norms")    # λ = 0 and λ = 1 are the same either way
     assert "the damping is λ, not λ²" in report.message("steps")
+
+
+def test_joint_values_appended_without_a_copy_are_named_by_the_reader():
+    """``q += tau * u; qs.append(q)``: the list holds one array many times (the kernel's reader sees it)."""
+    qs, errors, controls = runs("regular")
+    aliased = []
+    for q in qs:
+        last = np.array(q[-1])
+        aliased.append([last] * len(q))
+    report = check.damping_comparison_report(errors, controls, "regular", joint_values=aliased)
+    assert report.status("steps") == FAILED
+    assert "every stored q is the same array" in report.message("steps") and "q.copy()" in report.message("steps")
 
 
 def test_the_other_condition_is_named():

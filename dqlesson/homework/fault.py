@@ -11,7 +11,9 @@
 - :func:`time_budget` bounds a whole check in CPU time: once its seconds are spent, :func:`call`
   no longer calls anything and says so. Between calls this works everywhere.
 - :func:`check_fault` is the wrapper for faults of the check itself: a bug of dqlesson's check
-  becomes one row ``check`` with one wording, never a traceback at the student.
+  becomes one row ``check`` with one wording, never a traceback at the student; :func:`judged`
+  is the same for a check that returns its report, and :func:`fault_text` the one wording (also
+  of a fault the student's kernel recorded).
 
 >>> call(int, "12")
 (True, 12)
@@ -34,7 +36,7 @@ import numpy as np
 
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT",
            "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "check_fault",
-           "fault_text", "MESSAGE_LENGTH"]
+           "judged", "fault_text", "MESSAGE_LENGTH"]
 
 #: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
 #: class takes milliseconds; a sympy ``simplify`` inside ``fkm`` takes seconds.
@@ -192,9 +194,16 @@ def call_with_theta(method, theta):
 
 
 def fault_text(e):
-    """The one wording of a fault of the check itself (not of the student's answer)."""
-    return (f"the check itself failed ({type(e).__name__}: {str(e)[:MESSAGE_LENGTH]}); your answer may be right — "
-            f"tell your instructor")
+    """The one wording of a fault of the check itself (not of the student's answer).
+
+    ``e`` is the exception, or the text ``"KeyError: …"`` a check in the student's kernel
+    recorded of one (the grader judges that record elsewhere).
+
+    >>> fault_text("KeyError: 'q'") == fault_text(KeyError("q"))
+    True
+    """
+    text = e if isinstance(e, str) else f"{type(e).__name__}: {e}"
+    return f"the check itself failed ({text[:MESSAGE_LENGTH]}); your answer may be right — tell your instructor"
 
 
 @contextlib.contextmanager
@@ -213,3 +222,40 @@ def check_fault(report, part="check"):
     except Exception as e:  # noqa: BLE001 — a check never raises at the student
         from .report import FAILED
         report.add(part, FAILED, fault_text(e))
+
+
+def judged(title, compute, *, withheld=(), note=None):
+    """``compute()``'s report (or list of reports); a fault of the check becomes a report ``title``
+    with one row ``check``.
+
+    Parameters
+    ----------
+    title : str
+        The title of the report that says the check failed.
+    compute : callable
+        The check: returns a CheckReport or a list of them.
+    withheld : tuple of str, optional
+        Modules the grading kernel withholds (dotted names) that ``compute`` may need.
+    note : str, optional
+        With ``withheld``: the note given instead of a fault when one of them cannot be imported
+        (in the grading kernel, where the grader judges outside the kernel).
+
+    Returns
+    -------
+    CheckReport or list of CheckReport
+        What ``compute`` returns, or the one report that says the check failed.
+
+    >>> print(judged("Checking", lambda: 1 / 0))
+    Checking: some checks failed
+      check  FAILED      the check itself failed (ZeroDivisionError: division by zero); your answer may be right — tell your instructor
+    """
+    from .report import FAILED, NOTE, CheckReport
+    try:
+        return compute()
+    except Exception as e:  # noqa: BLE001 — the check's own fault is a row, never a traceback
+        report = CheckReport(title)
+        if note and isinstance(e, ImportError) and any(module in str(e) for module in withheld):
+            report.add("check", NOTE, note)
+        else:
+            report.add("check", FAILED, fault_text(e))
+        return report

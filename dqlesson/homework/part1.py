@@ -29,9 +29,9 @@ import math
 import numpy as np
 
 from .. import lesson
-from .fault import TooSlow, call, error_text, time_budget
+from .fault import TooSlow, call, error_text, fault_text, judged, time_budget
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin
-from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, theta_text
+from .report import FAILED, PASSED, CheckReport, number_text, show, theta_text
 from .series import AliasedRows, read_rows
 from .spec import Homework, Verdict
 
@@ -647,8 +647,7 @@ def _reports(data, questions):
     reports = {}
     if data.get("fault"):
         report = CheckReport("Checking Part 1")
-        report.add("check", FAILED, f"the check itself failed in your kernel ({data['fault']}); your answer may be "
-                                    f"right — tell your instructor")
+        report.add("check", FAILED, fault_text(data["fault"]))
         return {"robot": report}
     cls = _replay_class(data)
     if cls is not None and questions.get("only") != "controller":
@@ -733,18 +732,9 @@ HOMEWORK = Homework(key="part1", notebook="02_homework.ipynb", parts=PARTS, ques
 
 
 # ---------------------------------------------------------------------- the notebook's checks
-def _round_trip(data):
-    """The answer as the grader reads it: through JSON."""
-    return json.loads(json.dumps(data))
-
-
 def _in_notebook(namespace, asked):
     """The verdict on ``namespace`` the notebook's way: :func:`answer`, JSON, :func:`judge`."""
-    return judge({"main": _round_trip(answer(namespace, asked)), "variations": []}, asked)
-
-
-def _withheld_here(error):
-    return isinstance(error, ImportError) and any(w in str(error) for w in WITHHELD)
+    return HOMEWORK.check(namespace, questions=asked)
 
 
 def robot_report(cls, seed=None) -> CheckReport:
@@ -786,20 +776,11 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
     return _judged_here("Checking the position-control run", "run", judged)
 
 
-def _judged_here(title, what, judged):
-    """``judged()``'s report; the check's own fault, or a kernel without dqlesson's reference robot
+def _judged_here(title, what, compute):
+    """``compute()``'s report; the check's own fault, or a kernel without dqlesson's reference robot
     (the grader's), is a row of a report titled ``title`` instead."""
-    try:
-        return judged()
-    except Exception as e:  # noqa: BLE001 — the check's own fault is a row
-        report = CheckReport(title)
-        if _withheld_here(e):
-            report.add("check", NOTE, f"dqlesson's reference robot is not in this kernel: the class grader judges "
-                                      f"your {what} outside it")
-            return report
-        from .fault import fault_text
-        report.add("check", FAILED, fault_text(e))
-        return report
+    return judged(title, compute, withheld=WITHHELD,
+                  note=f"dqlesson's reference robot is not in this kernel: the class grader judges your {what} outside it")
 
 
 def _plain(value):

@@ -38,7 +38,6 @@ How it judges:
 from __future__ import annotations
 
 import inspect
-import json
 import math
 import sys
 import time
@@ -50,8 +49,10 @@ from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import number_exercise_checker
 from .law import fit_factor, step_slack
+from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
-from .sandbox import call, dqlesson_origin, time_budget
+from .fault import call, fault_text, time_budget
+from .origin import dqlesson_origin
 from .spec import Homework, Verdict
 from .values import dq_coefficients, float_array, short_repr
 
@@ -84,6 +85,10 @@ MAX_ROWS, CPU_BUDGET = 4 * 101, 20.0
 ETA, TAU, HORIZON = task.HOMEWORK_ETA, task.HOMEWORK_TAU, task.HOMEWORK_HORIZON
 #: Rows of a history: one q per sample 0, τ, …, T (101), or one more with the q after the last step.
 SAMPLES = len(task.time_samples(TAU, HORIZON))
+#: What an empty history and one of a single row most likely mean (the reader's problem says it).
+EMPTY = ": the loop stored no q (is the loop's break still there?)"
+ONE_ROW = (f": only one q, so the loop ran once or kept only the last q — store the q of every step (with "
+           f"τ = {TAU:g} s the loop over t = 0, τ, …, T runs {SAMPLES} times; are η and τ swapped?)")
 
 
 # ---------------------------------------------------------------------- the task's references
@@ -264,25 +269,21 @@ def _own_run(value):
     return None
 
 
-def _record_history(value):
+def _record_history(value, name):
+    """A history as plain data, read by the judging kernel's reader (rows (N, 7), float type, aliasing)."""
     if value is None:
         return {"found": False}
     own = _own_run(value)
     if own is not None:
         return {"found": True, "own": own}
     if isinstance(value, (list, tuple)) and value and all(callable(getattr(v, "vec8", None)) for v in value[:10]):
-        return {"found": True, "problem": "holds dual quaternions: store the joint values q, one row per step"}
-    aliased = (isinstance(value, list) and len(value) > 1 and isinstance(value[0], np.ndarray)
-               and all(v is value[0] for v in value))
-    array, problem = float_array(value)
-    if array is None:
-        return {"found": True, "problem": problem}
-    if array.size > MAX_ROWS * task.HOMEWORK_DOF:
-        return {"found": True, "problem": f"has {array.size} numbers, more than {MAX_ROWS} rows of 7: store one q "
-                                          f"(7 numbers) per step, {SAMPLES} steps"}
-    if not np.all(np.isfinite(array)):
-        return {"found": True, "problem": "holds numbers that are not finite (nan or inf): the run blew up"}
-    return {"found": True, "rows": np.atleast_1d(array).tolist(), "aliased": aliased}
+        return {"found": True, "problem": f"{name} holds dual quaternions: store the joint values q, one row per step"}
+    read = read_rows(value, task.HOMEWORK_DOF, name=name, empty=EMPTY, one_row=ONE_ROW)
+    if read.problem is not None:
+        return {"found": True, "problem": read.problem}
+    if len(read.rows) > MAX_ROWS:          # kept short (the judge refuses it): the record stays small
+        return {"found": True, "rows": read.rows[:MAX_ROWS + 1].tolist(), "aliased": bool(read.aliased)}
+    return {"found": True, "rows": read.rows.tolist(), "aliased": bool(read.aliased), "dtype": str(read.dtype)}
 
 
 def _loop_table(namespace):
@@ -326,7 +327,7 @@ def answer(namespace, questions):
         histories = {}
         for objective, name in HISTORY_NAMES.items():
             try:
-                histories[objective] = _record_history(namespace.get(name))
+                histories[objective] = _record_history(namespace.get(name), name)
             except Exception as exc:  # noqa: BLE001
                 histories[objective] = {"found": True, "problem": f"could not be read ({type(exc).__name__})"}
         try:
@@ -443,7 +444,7 @@ def robot_report(data, seed=0) -> CheckReport:
         report.add("fkm", NOT_TESTED, "needs your kinematics")
         return report
     if data.get("check"):
-        report.add("check", FAILED, f"the check failed ({data['check']}): tell your instructor")
+        report.add("check", FAILED, fault_text(data["check"]))
         return report
     answers = data["answers"]
     asked = [(a["n"], tuple(a["q"])) for a in answers] + ([(data["failed"]["n"], tuple(data["failed"]["q"]))]
@@ -507,27 +508,6 @@ def _dq_text(coefficients):
 
 # ---------------------------------------------------------------------- judging a controller
 _OBJECTIVES = {"translation": "Translation", "rotation": "Rotation", "pose": "Pose"}
-
-
-def _rows(data):
-    """The history as (N, 7) rows, or (None, problem)."""
-    rows = np.asarray(data["rows"], float)
-    dof = task.HOMEWORK_DOF
-    if rows.size == 0:
-        return None, "is empty: the loop stored no q (is the loop's break still there?)"
-    if rows.ndim == 1:
-        if rows.size == dof:
-            return None, ("holds only one q (7 numbers): the loop ran once or kept only the last q — store the q of "
-                          f"every step (with τ = {TAU:g} s the loop over t = 0, τ, …, T runs {SAMPLES} times; are "
-                          "η and τ swapped?)")
-        return None, f"holds {rows.size} numbers in one row: store one q (7 numbers) per step"
-    if rows.ndim != 2 or dof not in rows.shape:
-        return None, f"has shape {rows.shape}: store one q (7 numbers) per step, shape ({SAMPLES}, 7)"
-    if rows.shape[1] != dof:
-        rows = rows.T                   # one column per step: read as rows
-    if len(rows) > MAX_ROWS:
-        return None, f"has {len(rows)} rows, more than {MAX_ROWS}: the horizon t = 0, τ, …, T has {SAMPLES} steps"
-    return rows, None
 
 
 class _Law:
@@ -725,15 +705,19 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         for part in parts[1:]:
             report.add(part, NOT_TESTED, "needs the history")
         return report
-    rows = None
+    rows, problem = None, data.get("problem")
     if data.get("own"):
-        problem = f"{data['own']}: store the q's of your own loop (your controller, your robot, your references)"
-    else:
-        problem = data.get("problem")
-        if problem is None:
-            rows, problem = _rows(data)
+        problem = f"{name} {data['own']}: store the q's of your own loop (your controller, your robot, your references)"
+    elif problem is None:             # the record comes from the student's kernel: its rows are checked again
+        ok, rows = call(np.asarray, data.get("rows"), dtype=float)
+        if not ok or rows.ndim != 2 or rows.shape[1] != task.HOMEWORK_DOF or not len(rows):
+            problem = f"{name}: the recorded rows are not rows of 7 numbers"
+        elif len(rows) > MAX_ROWS:
+            problem = f"{name} has more than {MAX_ROWS} rows: the horizon t = 0, τ, …, T has {SAMPLES} steps"
+        elif not np.all(np.isfinite(rows)):
+            problem = f"{name} holds numbers that are not finite (nan or inf): the run blew up"
     if problem is not None:
-        report.add("history", FAILED, f"{name} {problem}")
+        report.add("history", FAILED, problem)
         for part in parts[1:]:
             report.add(part, NOT_TESTED, "needs the history")
         return report
@@ -905,13 +889,7 @@ def judge(answers, questions_=None) -> Verdict:
 
 def _judge_here(namespace, index, show_report):
     """One part's report on ``namespace``, through :func:`answer` and :func:`judge` (the grader's way)."""
-    try:
-        asked = questions(0)
-        answered = json.loads(json.dumps(answer(namespace, asked)))
-        report = judge({"main": answered, "variations": []}, asked).reports[index]
-    except Exception as exc:  # noqa: BLE001 - the check never raises at the student
-        report = CheckReport("Checking")
-        report.add("check", FAILED, f"the check failed ({type(exc).__name__}: {exc}): tell your instructor")
+    report, = HOMEWORK.reports(namespace, [index])
     if show_report:
         show(report)
     return report.passed

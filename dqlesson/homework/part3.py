@@ -35,7 +35,6 @@ every controller's norms have 100 samples, and they are dqlesson's from sample 2
 """
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
@@ -46,8 +45,9 @@ from .. import lesson_part3 as part3
 from .figures import watch_drawing
 from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
-from .sandbox import call, dqlesson_origin, time_budget
+from .fault import call, check_fault, time_budget
 from .spec import Homework, Verdict
+from .series import read_rows
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
@@ -117,23 +117,17 @@ def _number(key):
     return float(value) if value is not None and value.size == 1 and np.isfinite(value).all() else None
 
 
-def _series(value, width):
-    """One controller's samples as a list: norms (width None) or rows of ``width`` numbers."""
+def _norms(value):
+    """One controller's norms as a list (error vectors become their norms), and a problem or "vectors"."""
     array, problem = float_array(value)
     if array is None:
         return None, problem
-    if width is None:
-        if array.ndim == 2 and array.shape[1] in (3, 4, 8) and array.shape[0] > 8:
-            return np.linalg.norm(array, axis=1).tolist(), "vectors"      # error vectors: their norms
-        if array.ndim == 2 and 1 in array.shape:
-            array = array.ravel()
-        if array.ndim != 1:
-            return None, f"has shape {array.shape}, not one number a sample"
-        return array.tolist(), None
-    if array.ndim == 2 and array.shape[0] == width and array.shape[1] != width:
-        array = array.T
-    if array.ndim != 2 or array.shape[1] != width:
-        return None, f"has shape {array.shape}, not one row of {width} joint values a sample"
+    if array.ndim == 2 and array.shape[1] in (3, 4, 8) and array.shape[0] > 8:
+        return np.linalg.norm(array, axis=1).tolist(), "vectors"      # error vectors: their norms
+    if array.ndim == 2 and 1 in array.shape:
+        array = array.ravel()
+    if array.ndim != 1:
+        return None, f"has shape {array.shape}, not one number a sample"
     return array.tolist(), None
 
 
@@ -170,16 +164,22 @@ def _read(value, width=None):
                 return {"problem": f"cannot be read as a sequence ({entries})"}
     if len(entries) > MAX_CONTROLLERS:
         return {"problem": f"holds {len(entries)} entries: one for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers"}
-    series, vectors = [], False
+    series, vectors, aliased = [], False, []
     for i, entry in enumerate(entries):
-        values, problem = _series(entry, width)
+        if width is None:
+            values, note = _norms(entry)
+            problem, vectors = (note if values is None else None), vectors or note == "vectors"
+        else:                                        # joint values: the judging kernel's reader of histories
+            read = read_rows(entry, width, name="")
+            values, problem = (None, read.problem.strip()) if read.problem else (read.rows.tolist(), None)
+            if read.aliased:
+                aliased.append(i)
         if values is None:
             return {"problem": f"its entry {i + 1} {problem}"}
         if len(values) > MAX_SAMPLES:
             return {"problem": f"its entry {i + 1} has {len(values)} samples; a run has {part3.SAMPLES}"}
-        vectors |= problem == "vectors"
         series.append(values)
-    return {"dampings": dampings, "series": series, "vectors": vectors}
+    return {"dampings": dampings, "series": series, "vectors": vectors, "aliased": aliased}
 
 
 def _shares_dqlesson_run(namespace, value):
@@ -454,7 +454,8 @@ def _law(read, condition, errors, controls, seed=0):
         dampings = matched if None not in matched else dampings
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
         q = np.asarray(q, dtype=float)
-        if len(q) > 1 and np.allclose(q, q[:1], atol=0) and not np.allclose(q[0], q0, atol=1e-9):
+        if i in read.get("aliased", ()) or (len(q) > 1 and np.allclose(q, q[:1], atol=0)
+                                              and not np.allclose(q[0], q0, atol=1e-9)):
             return FAILED, (f"{_label(d)}: every stored q is the same array, the last one — q += τu changes the array "
                             "the list already holds: store q.copy(), or write q = q + τu")
         if np.allclose(q[0], np.degrees(q0), atol=1e-6) and not np.allclose(q[0], q0, atol=1e-9):
@@ -501,12 +502,10 @@ def _law(read, condition, errors, controls, seed=0):
 
 def _condition_report(data, condition, seed=0):
     report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
-    try:
+    with check_fault(report):
         for kind in ("error", "control"):
             report.add(f"{kind} norms", *_judge_norms(data.get(kind), condition, kind))
         report.add("steps", *_law(data.get("joints"), condition, data.get("error"), data.get("control"), seed))
-    except Exception as e:  # noqa: BLE001 — a fault of the check is a row, never a traceback
-        report.add("check", FAILED, f"the check itself failed ({type(e).__name__}: {e}); please report this")
     return report
 
 
@@ -613,19 +612,6 @@ def judge(answers, questions_=None):
     return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])), review=review)
 
 
-def _judged_here(namespace, indices):
-    """The reports ``indices`` of the verdict on ``namespace``, through :func:`answer` and :func:`judge`."""
-    try:
-        asked = questions(0)
-        answered = json.loads(json.dumps(answer(namespace, asked)))
-        verdict = judge({"main": answered, "variations": []}, asked)
-        return [verdict.reports[i] for i in indices]
-    except Exception as exc:  # noqa: BLE001 - the check never raises at the student
-        report = CheckReport("Checking")
-        report.add("check", FAILED, f"the check failed ({type(exc).__name__}: {exc}): tell your instructor")
-        return [report]
-
-
 def damping_comparison_report(error_norms, control_norms, condition, *, joint_values=None, seed=0) -> CheckReport:
     """The report on one condition's norms (and joint values), as the grader judges them.
 
@@ -649,8 +635,7 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
         raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
     names = NAMES[condition]
     namespace = {names["error"]: error_norms, names["control"]: control_norms, names["joints"]: joint_values}
-    data = json.loads(json.dumps(record(namespace, seed)))
-    return _condition_report(data[condition], condition, seed)
+    return HOMEWORK.check(namespace, seed).reports[list(part3.CONDITIONS).index(condition)]
 
 
 def check_damping_comparison(error_norms, control_norms, condition, *, joint_values=None, plot=None,
@@ -684,7 +669,7 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
     if plot is not None:
         namespace.update({singular["error"]: error_norms, singular["control"]: control_norms, PLOT_NAME: plot})
         indices.append(len(conditions))
-    reports = _judged_here(namespace, indices)
+    reports = HOMEWORK.reports(namespace, indices)
     if show_report:
         for report in reports:
             show(report)

@@ -122,7 +122,7 @@ def _as_array(value):
     return None, float_array(value)[1] or "is not numbers"
 
 
-def read_rows(value, width, *, name="the history", attribute=None):
+def read_rows(value, width, *, name="the history", attribute=None, empty="", one_row=""):
     """Read a history of ``width``-vectors, θ(0) first.
 
     Parameters
@@ -136,6 +136,9 @@ def read_rows(value, width, *, name="the history", attribute=None):
         How a message names it (``"theta_history"``).
     attribute : str, optional
         The attribute holding the rows on an object of the student's (e.g. ``"theta"``).
+    empty, one_row : str, optional
+        What the problem says of an empty value (after "is empty") and adds to a single row's: the
+        homework's likely cause.
 
     Returns
     -------
@@ -158,7 +161,11 @@ def read_rows(value, width, *, name="the history", attribute=None):
         array = array.reshape(len(array), width)
     if array.ndim == 2 and array.shape[0] == width and array.shape[1] not in (width, 1):
         array, transposed = array.T, True
-    if array.ndim != 2 or array.shape[1] != width or len(array) == 0:
+    if array.size == 0:
+        return Series(None, dtype, aliased, f"{name} is empty{empty or ': no row was stored'}")
+    if array.ndim == 1 and array.size == width:
+        return Series(None, dtype, aliased, f"{name} holds one row of {width} numbers, not one row per step{one_row}")
+    if array.ndim != 2 or array.shape[1] != width:
         return Series(None, dtype, aliased, f"{name} has shape {array.shape}; expected (N, {width}), one row per step")
     if len(array) > MAX_ROWS:
         return Series(None, dtype, aliased, f"{name} has {len(array)} rows, more than the {MAX_ROWS} judged")

@@ -105,14 +105,25 @@ class Homework:
         module, function = self.answer.split(":")
         return getattr(importlib.import_module(module), function)
 
-    def check(self, namespace, secret=0):
+    def check(self, namespace, secret=0, questions=None):
         """The verdict on a namespace judged in this process: no sandbox, no variations.
 
-        What nbgrader's grading cell and the tests use; the class grader asks the same
-        questions in the sandboxed kernel and judges outside it.
+        What the notebook's check cells, nbgrader's grading cell and the tests use; the class
+        grader asks the same questions in the sandboxed kernel and judges outside it. The answers
+        pass through JSON as they do on the kernel channel, so both judge the same data.
+        ``questions`` replaces ``self.questions(secret)`` (a check cell that asks its own).
         """
-        questions = self.questions(secret)
-        return self.judge({"main": self.answer_function()(namespace, questions), "variations": []}, questions)
+        import json
+        questions = self.questions(secret) if questions is None else questions
+        answered = json.loads(json.dumps(self.answer_function()(namespace, questions)))
+        return self.judge({"main": answered, "variations": []}, questions)
+
+    def reports(self, namespace, indices, *, title="Checking", secret=0):
+        """The reports ``indices`` of :meth:`check`'s verdict: what a check cell shows. A fault of
+        the check is one report ``title`` that says so (:func:`~dqlesson.homework.fault.judged`)."""
+        from .fault import judged
+        found = judged(title, lambda: [self.check(namespace, secret).reports[i] for i in indices])
+        return found if isinstance(found, list) else [found]
 
 
 def from_record(key, notebook, parts, module, record, judge):
