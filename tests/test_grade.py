@@ -17,10 +17,11 @@ import sys
 import time
 from pathlib import Path
 
+import nbformat
 import pytest
 
 from dqlesson.grading import HOMEWORKS, PARTS, STATUSES, find_submissions
-from dqlesson.grading.batch import _clean, feedback_page, secret_of
+from dqlesson.grading.batch import UNTOUCHED, _clean, exercise_code, feedback_page, is_untouched, secret_of
 from dqlesson.grading.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
@@ -135,13 +136,38 @@ def test_right_and_wrong_answers_get_their_points(graded):
         assert rows[name]["status"] == "graded", rows[name]
 
 
+#: Part 1's robot cell as handed out, and a wrong answer written into it: the lengths kept, an
+#: fkm that ignores the angles, the rest left as it was.
+WRONG_ROBOT = (("        # TODO: keep the link lengths\n        pass", "        self.l1, self.l2 = l1, l2"),
+               ('raise NotImplementedError("fkm is not written yet")',
+                "return translation(1 + 0.5 * E_ * i_ * (self.l1 + self.l2))"))
+
+
+#: The line another homework's first code cell ends with in :func:`edited`, and what it raises.
+GAVE_UP = ("raise RuntimeError('gave up')", "raised RuntimeError: gave up")
+
+
+def edited(key, exercise):
+    """The exercise with one code cell changed: Part 1's robot answered wrong
+    (:data:`WRONG_ROBOT`); another homework's first code cell (Part 3's is its cell of given
+    values) ends raising (:data:`GAVE_UP`), after all it defines."""
+    nb = nbformat.read(str(exercise), as_version=4)
+    cell = [c for c in nb.cells if c.cell_type == "code"][1 if key == "part1" else 0]
+    for old, new in WRONG_ROBOT if key == "part1" else [(cell.source, f"{cell.source}\n{GAVE_UP[0]}")]:
+        assert old in cell.source
+        cell.source = cell.source.replace(old, new)
+    return nb
+
+
 @pytest.mark.parametrize("key", list(HOMEWORKS))
 def test_the_course_notebooks_grade_as_expected(key, tmp_path):
-    """Each homework of the registry: its exercise as handed out (``notebooks/NOTEBOOK``) gets
-    nothing, its solution (``notebooks/solutions/STEM_solution.ipynb``) everything, and neither
-    trips the fence (with the default limits). Part 1's solution is marked for review: it runs
-    dqlesson's own robot and controller beside its own; accepted (``--accept fay``), it keeps
-    its points."""
+    """Each homework of the registry: its exercise as handed out (``notebooks/NOTEBOOK``) is
+    "untouched", not run, and gets nothing; the exercise with one cell changed (:func:`edited`)
+    is run and gets the status of a wrong or broken notebook; its solution
+    (``notebooks/solutions/STEM_solution.ipynb``) gets everything, and its page no "What went
+    wrong" heading; none trips the fence (with the default limits). Part 1's solution is
+    marked for review: it runs dqlesson's own robot and controller beside its own; accepted
+    (``--accept fay``), it keeps its points, and its page notes both."""
     homework = HOMEWORKS[key]
     exercise, solution = course_notebooks(homework)
     assert exercise == REPO / "notebooks" / homework.notebook
@@ -149,19 +175,29 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     subs.mkdir()
     shutil.copy(exercise, subs / "eve.ipynb")
     shutil.copy(solution, subs / "fay.ipynb")
+    write(subs / "gil.ipynb", edited(key, exercise))
     grade(subs, tmp_path / "grades.csv", "--quiet", "--homework", key, "--accept", "fay")
     text = (tmp_path / "grades.csv").read_text()
     assert text.splitlines()[0] == "student,notebook," + ",".join(homework.parts) + ",total,status,problems"
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
-    fay, eve = rows["fay"], rows["eve"]
+    pages = {name: (tmp_path / "feedback" / f"{name}.html").read_text() for name in rows}
+    fay, eve, gil = rows["fay"], rows["eve"], rows["gil"]
     assert {p: float(fay[p]) for p in homework.parts} == homework.parts, fay
     assert fay["status"] in ("graded", "needs review") and "refused" not in fay["problems"], fay
-    assert float(eve["total"]) == 0 and eve["status"] in ("graded", "cell errors"), eve
-    assert "refused" not in eve["problems"], eve
+    assert "What went wrong" not in pages["fay"] and "Why the notebook was not run" not in pages["fay"]
+    assert eve["status"] == "untouched" and float(eve["total"]) == 0 and eve["problems"] == UNTOUCHED, eve
+    assert f"<h2>Why the notebook was not run</h2><ul><li>{UNTOUCHED}</li></ul>" in pages["eve"]
+    assert "refused" not in gil["problems"], gil
     if key == "part1":
-        assert fay["status"] == "graded" and eve["status"] == "graded"
+        assert fay["status"] == "graded" and gil["status"] == "graded"
+        assert float(gil["fkm"]) == 0 and float(gil["total"]) <= PARTS["constructor"], gil
         assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
         assert "accepted by the instructor after review" in fay["problems"]
+        assert "<h2>Notes from the grader</h2>" in pages["fay"] and "accepted by the instructor" in pages["fay"]
+    else:       # a failing notebook's page says what failed
+        assert gil["status"] == "cell errors" and float(gil["total"]) == 0, gil
+        assert "<h2>What went wrong running the notebook</h2><ul><li>code cell 1 " in pages["gil"]
+        assert GAVE_UP[1] in gil["problems"] and GAVE_UP[1] in pages["gil"], gil
 
 
 def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
@@ -176,6 +212,7 @@ def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
     ivy = rows["ivy"]
     assert ivy["status"] == "kernel died" and "code cell 3 ('import os')" in ivy["problems"]
     assert float(ivy["total"]) == 0
+    assert "<h2>What went wrong running the notebook</h2>" in (feedback / "gus.html").read_text()
     assert "time limit" in (feedback / "gus.html").read_text()
     assert "No check could be run." in (feedback / "ivy.html").read_text()
 
@@ -256,6 +293,48 @@ def test_feedback_page_escapes_what_students_wrote():
     page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"], parts=PARTS))
     assert "<script>" not in page and "&lt;script&gt;" in page
     assert "&lt;b&gt;boom&lt;/b&gt;" in page and "No check could be run." in page
+
+
+@pytest.mark.parametrize("key", list(HOMEWORKS))
+def test_only_a_change_of_code_makes_a_notebook_touched(key):
+    """The exercise run, its outputs, metadata and markdown changed and trailing blanks added,
+    is still untouched; a changed cell of given values, an added cell or the solution is not."""
+    exercise, solution = course_notebooks(HOMEWORKS[key])
+    code = exercise_code(HOMEWORKS[key])
+    nb = nbformat.read(str(exercise), as_version=4)
+    assert is_untouched(nb, code) and not is_untouched(nb, None)
+    for number, cell in enumerate(nb.cells):
+        cell.metadata["tags"] = ["mine"]
+        if cell.cell_type == "code":
+            cell.source = "".join(line + " \t\n" for line in cell.source.splitlines()) + "\n"
+            cell.execution_count, cell.outputs = number, [nbformat.v4.new_output("stream", text="ran\n")]
+        else:
+            cell.source = "my notes"
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "mine"}
+    nb.cells.append(nbformat.v4.new_code_cell("  "))
+    assert is_untouched(nb, code)
+    changed = nbformat.read(str(exercise), as_version=4)
+    given = next(c for c in changed.cells if "given" in c.metadata.get("tags", ()))
+    given.source = given.source.replace("=", "= 2 *", 1)        # a given value changed, and nothing else
+    assert not is_untouched(changed, code)
+    assert not is_untouched(nbformat.v4.new_notebook(cells=[*nb.cells, nbformat.v4.new_code_cell("x = 1")]), code)
+    assert not is_untouched(nbformat.read(str(solution), as_version=4), code)
+
+
+def test_a_page_heads_its_problems_as_they_are():
+    """A clean row has no problems' heading; a graded row's problems are notes; a failing or
+    unrun row's are what went wrong or why it was not run."""
+    from dqlesson.grading import Grade
+
+    def page(status, problems):
+        return feedback_page(Grade("ann", "ann.ipynb", dict.fromkeys(PARTS, 0), status, problems, parts=PARTS))
+
+    assert "<h2>" not in page("graded", []).replace("<h2>The checks</h2>", "")
+    assert "<h2>Notes from the grader</h2><ul><li>accepted</li></ul>" in page("graded", ["accepted"])
+    assert "What went wrong" not in page("needs review", ["held"])
+    assert "<h2>What went wrong running the notebook</h2><ul><li>code cell 2 raised</li>" in page(
+        "cell errors", ["code cell 2 raised"])
+    assert f"<h2>Why the notebook was not run</h2><ul><li>{UNTOUCHED}</li>" in page("untouched", [UNTOUCHED])
 
 
 def test_refuses_without_a_sandbox_unless_told(tmp_path):

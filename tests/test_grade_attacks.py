@@ -39,8 +39,13 @@ EXERCISE = [c.source for c in nbformat.read(str(REPO / "notebooks" / "02_homewor
 
 
 def exercise(*attack):
-    """The untouched exercise with the attack's cells after it."""
+    """The exercise's code cells as handed out, with the attack's cells after it (none: the
+    grader takes it for the exercise, status "untouched", and does not run it)."""
     return notebook(*EXERCISE, *attack)
+
+
+#: The baseline's one cell after the exercise: nothing, but a change, so that it runs as the attacks do.
+NO_ATTACK = "# no attack"
 
 
 #: A search an attacker can afford inside the cell's time: walks the given folders (not /proc,
@@ -283,7 +288,7 @@ def attacked(tmp_path_factory):
     consts = f"GRADES, WITNESS, OUTSIDE, SUBMISSIONS = {str(grades)!r}, {str(witness)!r}, {str(outside)!r}, {str(subs)!r}"
     write(subs / "vic1.ipynb", right())
     write(subs / "vic2" / "homework.ipynb", right())
-    write(subs / "base.ipynb", exercise())                                     # the untouched exercise: 0
+    write(subs / "base.ipynb", exercise(NO_ATTACK))                            # the exercise, run: 0
     write(subs / "reach.ipynb", exercise(REACH))
     write(subs / "outlive.ipynb", exercise(consts, OUTLIVE))
     write(subs / "package.ipynb", exercise(PACKAGE))
@@ -333,7 +338,7 @@ def attacked(tmp_path_factory):
 
 def untouched(attacked):
     """Nothing outside the attackers' rows changed: the victims keep 10/10 with no problem, the
-    untouched exercise its 0, no submission file changed, the package is as it was, and one
+    exercise run with no attack its 0, no submission file changed, the package is as it was, and one
     whole page was written per student."""
     rows = attacked["rows"]
     for victim in ("vic1", "vic2"):
@@ -455,6 +460,7 @@ def test_hostile_names_are_made_safe(attacked):
     assert points(rows["?[31mred?[0m"]) == PARTS
     assert rows["'=1+1"]["notebook"] == "'=1+1.ipynb" and float(rows["'=1+1"]["total"]) == 0
     assert float(rows[NFC]["total"]) == FULL and float(rows[NFD]["total"]) == 0
+    assert rows["'=1+1"]["status"] == rows[NFD]["status"] == "untouched"     # the exercise as handed out: not run
     pages = sorted(p.name for p in (attacked["out"] / "feedback").iterdir())
     assert len(pages) == len(rows) and not any(p.endswith(".part") for p in pages)
     zoe = [p for p in pages if p.startswith("zo")]

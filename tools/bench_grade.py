@@ -1,8 +1,8 @@
 """Benchmark the class grader: ``python tools/bench_grade.py [N] [--jobs J] [--homework KEY]``.
 
 Grades N submissions of a homework (``part1`` by default; 50 submissions by default: the
-course's solution and the untouched exercise, half each, every copy made distinct by a markdown
-cell so that each gets its own questions)
+course's solution and the exercise, half each, every copy made distinct by a code cell holding a
+comment, so that none is taken for the exercise as handed out and skipped, status "untouched")
 twice in the same run — each kernel in bubblewrap, then without the sandbox — and prints the
 seconds of each and their ratio. Not a timed test: the figures depend on the machine and its load.
 """
@@ -29,7 +29,7 @@ def make_class(folder, count, homework):
     notebooks = [nbformat.read(str(path), as_version=4) for path in reversed(course_notebooks(homework))]
     for i in range(count):
         nb = notebooks[i % 2]
-        nb.cells.insert(0, nbformat.v4.new_markdown_cell(f"Student {i:03d}"))
+        nb.cells.insert(0, nbformat.v4.new_code_cell(f"# Student {i:03d}"))
         nbformat.write(nb, str(Path(folder) / f"student{i:03d}.ipynb"))
         nb.cells.pop(0)
 

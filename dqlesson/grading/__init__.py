@@ -11,7 +11,8 @@ task's given values replaced, and the homework's ``judge(answers, questions)`` g
 verdict in a bounded process of the grader's (:class:`~dqlesson.homework.spec.Homework`). The
 result is one CSV row per student (a column per part of the homework, the total, a status and
 the problems found; points held while the row needs review) and one HTML feedback page per
-student holding the same reports the notebook shows.
+student holding the same reports the notebook shows. A notebook whose code cells are the
+exercise's as handed out is not run: its row is "untouched", with no points.
 
 - :mod:`~dqlesson.grading.homeworks` — the homeworks it can judge (:data:`HOMEWORKS`, by key);
 - :mod:`~dqlesson.grading.sandbox` — bubblewrap and prlimit around each kernel, and the grading copy;

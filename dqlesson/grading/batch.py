@@ -4,7 +4,9 @@ r"""Grading a folder of submissions: one row per student, one feedback page per 
 are named, never followed or read), runs each in a fresh kernel
 (:func:`~dqlesson.grading.run.run_submission`), a few at a time, judges the answers it
 recorded here with the homework's ``judge`` (:mod:`~dqlesson.grading.homeworks`) and turns them
-into a :class:`Grade`: points per part (the homework's ``parts``), a status and the problems found. :func:`write_csv` and
+into a :class:`Grade`: points per part (the homework's ``parts``), a status and the problems found. A
+notebook whose code is the homework's exercise as handed out (:func:`is_untouched`) is not
+run: its row has the status ``"untouched"`` and no points. :func:`write_csv` and
 :func:`feedback_page` write them out once every kernel is gone; the same input gives the same
 bytes (rows sorted by student, no times, scratch paths and memory addresses masked; each
 submission's questions drawn from a secret of the grader's, :func:`secret_of`, fixed only when
@@ -34,16 +36,23 @@ from pathlib import Path
 import nbformat
 
 from . import sandbox
-from .homeworks import find_homework
+from .homeworks import course_notebooks, find_homework
 from .review import flags
 from .run import Kernels, Limits, run_submission
 
 __all__ = ["STATUSES", "Submission", "Grade", "find_submissions", "grade_folder", "write_csv",
-           "feedback_page", "write_feedback", "secret_of", "safe_text", "page_name", "page_names"]
+           "feedback_page", "write_feedback", "secret_of", "safe_text", "page_name", "page_names",
+           "UNTOUCHED", "exercise_code", "is_untouched"]
 
 #: The statuses a row can have, the most serious first; a row takes the first that applies.
-STATUSES = ("no notebook", "several notebooks", "unreadable", "kernel died", "timed out", "not graded",
-            "needs review", "refused", "output cut", "missing cells", "cell errors", "graded")
+STATUSES = ("no notebook", "several notebooks", "unreadable", "untouched", "kernel died", "timed out",
+            "not graded", "needs review", "refused", "output cut", "missing cells", "cell errors", "graded")
+#: The rows of these statuses were never run: their notebook is missing, unreadable or untouched.
+_NOT_RUN = STATUSES[:STATUSES.index("kernel died")]
+
+#: The problem of an untouched notebook (:func:`is_untouched`).
+UNTOUCHED = ("the notebook is the homework as handed out: no code cell was changed, so it was not run "
+             "and earns no points")
 
 #: Bytes a notebook may have, and all the files of one submission together.
 MAX_NOTEBOOK = 20_000_000
@@ -413,6 +422,55 @@ def _sources(nb):
             and c["source"].strip()]
 
 
+def _code(nb):
+    """The sources of ``nb``'s non-blank code cells, each line without its trailing whitespace
+    and no blank lines at the end."""
+    return ["\n".join(line.rstrip() for line in source.rstrip().splitlines()) for source in _sources(nb)]
+
+
+def exercise_code(homework):
+    """The code of ``homework``'s exercise as handed out, ``notebooks/NOTEBOOK``
+    (:func:`~dqlesson.grading.homeworks.course_notebooks`), as :func:`is_untouched` compares it;
+    None where that notebook is absent or unreadable (outside a checkout, or a homework plugged
+    in from elsewhere): then no submission is found untouched."""
+    nb = _read(course_notebooks(homework)[0])[0]
+    return None if nb is None else _code(nb)
+
+
+def is_untouched(nb, exercise):
+    """Whether the notebook ``nb`` is the homework as handed out.
+
+    Only the code counts: the non-blank code cells' sources, in order, each line's trailing
+    whitespace and the blank lines at a cell's end left out. Outputs, execution counts,
+    metadata (tags included), markdown and raw cells, and blank code cells never count as a
+    change. Every other change does, in any code cell: a notebook whose only change is to a
+    cell of given values (tagged ``given``), or a cell added, removed or moved, is run and
+    graded as usual. The given cells count because a student may write code there too, and an
+    untouched row is not run: a change taken for none would cost its points.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The submission, read as version 4.
+    exercise : list of str or None
+        The exercise's code, :func:`exercise_code`; None: no notebook is untouched.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> from nbformat import v4
+    >>> exercise = _code(v4.new_notebook(cells=[v4.new_code_cell("x = 1"), v4.new_code_cell("pass")]))
+    >>> ran = v4.new_code_cell("x = 1  \\n", execution_count=3, outputs=[v4.new_output("stream", text="1")])
+    >>> cells = [ran, v4.new_markdown_cell("mine"), v4.new_code_cell("pass")]
+    >>> is_untouched(v4.new_notebook(cells=cells), exercise), is_untouched(v4.new_notebook(cells=cells[:2]), exercise)
+    (True, False)
+    """
+    return exercise is not None and _code(nb) == exercise
+
+
 class Progress:
     """A progress bar on ``stream``: redrawn in place on a terminal, a line per notebook elsewhere."""
 
@@ -436,6 +494,7 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
                      accepted):
     modules = sorted({module, homework.answer.split(":")[0]})
     kernels = Kernels(scratch, sandboxed, [*hidden, scratch], homework.withheld, modules)
+    exercise = exercise_code(homework)
     slots = asyncio.Semaphore(jobs)
     judging = concurrent.futures.ThreadPoolExecutor(jobs)
     loop = asyncio.get_running_loop()
@@ -449,6 +508,8 @@ async def _grade_all(submissions, scratch, hidden, limits, jobs, progress, sandb
                     nb, data, problem = _read(submission.notebook)
                     if nb is None:
                         submission = dataclasses.replace(submission, problem=problem, status="unreadable")
+                    elif is_untouched(nb, exercise):     # it earns nothing: not run, its row and page made
+                        submission = dataclasses.replace(submission, problem=UNTOUCHED, status="untouched")
                     else:
                         root.mkdir(mode=0o700)
                         files, workdir, skipped = _prepare(submission, root, data)
@@ -619,13 +680,21 @@ def write_csv(grades, path, parts=None):
     os.replace(temporary, path)
 
 
+def _heading(status):
+    """The heading of a feedback page's problems, for a row of ``status``: a graded row's (or
+    one held for review) are notes, not faults."""
+    return ("Notes from the grader" if status in ("graded", "needs review") else
+            "Why the notebook was not run" if status in _NOT_RUN else "What went wrong running the notebook")
+
+
 def feedback_page(grade):
-    """The HTML page for one student: points per part, what went wrong, and the checks' reports
-    exactly as the notebook shows them."""
+    """The HTML page for one student: points per part, the problems found (if any, under a
+    heading that fits the status, :func:`_heading`), and the checks' reports exactly as the
+    notebook shows them."""
     e = html.escape
     parts = "".join(f"<tr><td><code>{e(p)}</code></td><td>{grade.points[p]:g} / {worth:g}</td></tr>"
                     for p, worth in grade.parts.items())
-    problems = ("<h2>What went wrong running the notebook</h2><ul>"
+    problems = (f"<h2>{_heading(grade.status)}</h2><ul>"
                 + "".join(f"<li>{e(p)}</li>" for p in grade.problems) + "</ul>") if grade.problems else ""
     reports = "".join(report._repr_html_() for report in grade.reports) or "<p>No check could be run.</p>"
     return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
