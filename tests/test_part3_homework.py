@@ -489,3 +489,63 @@ def test_every_mistake_of_the_cohort_fails_its_part_with_its_cause_both_ways(stu
         assert notebook[condition] == (verdict.points[condition] > 0)
     if notebook["figure"] is not None:
         assert notebook["figure"] == (verdict.points["figure"] > 0)
+
+
+# ---------------------------------------------------------------------- the grader's re-run with other given values
+def _rerun(student, given):
+    """The student's cells as the class grader re-runs them: the given values replaced (grading.run.with_given)."""
+    import dataclasses
+
+    from dqlesson.grading.run import with_given
+    return dataclasses.replace(student, given=with_given(student.given, given, tagged=True),
+                               runs=with_given(student.runs, given), calls=with_given(student.calls, given),
+                               plot=with_given(student.plot, given))
+
+
+def _graded(student, secret=4):
+    """The grader's verdict: the main run and the re-run of :func:`check.variations`, each through JSON."""
+    asked = check.HOMEWORK.questions(secret)
+    answer = check.HOMEWORK.answer_function()
+    main = json.loads(json.dumps(answer(cohort.namespace(student), asked)))
+    again = [json.loads(json.dumps(answer(cohort.namespace(_rerun(student, v["given"])), dict(asked, variation=v))))
+             for v in check.HOMEWORK.variations(secret)]
+    assert again and all(a["plot"] is None for a in again)          # a re-run records no figure
+    return check.HOMEWORK.judge({"main": main, "variations": again}, asked)
+
+
+def _pasted(student):
+    """A calls cell that assigns ``student``'s norms as literal numbers (a pasted printout), no joint values."""
+    names = cohort.namespace(student)
+    lines = []
+    for condition in part3.CONDITIONS:
+        for kind in ("error", "control"):
+            name = check.NAMES[condition][kind]
+            lines.append(f"{name} = {{{', '.join(f'{lam!r}: {[float(v) for v in norms]!r}' for lam, norms in names[name].items())}}}")
+        lines.append(f"{check.NAMES[condition]['joints']} = None")
+    return cohort.Student("pasted norms", calls="\n".join(lines) + "\n")
+
+
+def test_the_grader_s_re_run_follows_a_right_loop_and_refuses_pasted_norms():
+    """The solution follows another η and start (every point, a passed row ``re-run``); the same norms
+    frozen as numbers (what a pasted printout is) pass the notebook's check but not the re-run."""
+    right = _graded(cohort.RIGHT[0])
+    assert right.points == check.PARTS, right.reports
+    for report in right.reports[:2]:
+        assert report.status("re-run") == PASSED and "your runs followed them" in report.message("re-run")
+    given = check.variations(4)[0]["given"]
+    assert 6.5 <= given["eta"] <= 9.0 and 0.3 <= given["theta0_regular"] <= 0.45
+
+    frozen = _graded(_pasted(cohort.RIGHT[0]))
+    assert frozen.points["singular"] == frozen.points["regular"] == 0.0
+    for report in frozen.reports[:2]:
+        assert report.status("error norms") == PASSED                      # right numbers, in the notebook too
+        assert report.status("re-run") == FAILED and "stayed the same" in report.message("re-run")
+
+
+def test_a_gain_typed_as_a_number_is_named_by_the_re_run():
+    typed = cohort.Student("set_gain(10)", runs=cohort.edit(cohort.RUNS, "controller.set_gain(eta)", "controller.set_gain(10)"))
+    verdict = _graded(typed)
+    assert verdict.points["singular"] == verdict.points["regular"] == 0.0 and verdict.points["figure"] == 2.0
+    singular, regular = (report.message("re-run") for report in verdict.reports[:2])
+    assert "stayed the same" in singular and "set_gain(10)" in singular       # the singular start is not varied
+    assert "did not follow" in regular and "(eta, theta0_regular)" in regular

@@ -20,7 +20,9 @@ is explained by the usual mistake when one fits (λ for λ² in the damping, the
 
 A direct call (:func:`check_damping_comparison`) and the class grader (:data:`HOMEWORK`) give the
 same verdict: both first :func:`record` the answers as plain data (in the student's kernel), then
-:func:`judge` them (in the grader, outside the kernel).
+:func:`judge` them (in the grader, outside the kernel). The grader also re-runs the student's cells
+once with another η and another start of condition 2 (:func:`variations`): a condition's points
+need its runs to follow them (a row ``re-run``), so typed or pasted norms earn none.
 
 >>> import numpy as np
 >>> from dqlesson.lesson_part3 import HOMEWORK_DAMPINGS
@@ -51,7 +53,7 @@ from .series import read_rows
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
-           "check_damping_comparison", "figure_report", "questions", "answer", "WITHHELD", "HOMEWORK", "EXERCISES",
+           "check_damping_comparison", "figure_report", "questions", "answer", "variations", "WITHHELD", "HOMEWORK", "EXERCISES",
            "check_exercise"]
 
 #: The notebook's names, per condition.
@@ -70,6 +72,9 @@ MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * part3.SAMPLES
 CPU_BUDGET = 20.0
 #: Points per part of the class grader.
 PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
+#: The given cell's names a re-run of the grader changes (:func:`variations`): the gain and condition 2's
+#: start (condition 1 keeps the singular start θᵢ(0) = 0, the point of the task).
+VARIED_GAIN, VARIED_START = "eta", "theta0_regular"
 #: The task's numbers, as a message writes them.
 TASK = (f"η = {part3.GAIN:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({part3.SAMPLES} samples), "
         f"t_d = {part3.TARGET[1]:g}ĵ")
@@ -81,10 +86,16 @@ def _robot():
     return planar_robot_dh(part3.LENGTHS)
 
 
-def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS):
-    """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel)."""
+def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS,
+          given=None):
+    """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel);
+    ``given``: a variation's given values (:func:`variations`), instead of the task's η and start."""
     from .references import damping_runs
-    return damping_runs(part3.CONDITIONS[condition], gain, tau, horizon, tuple(dampings))
+    start = part3.CONDITIONS[condition]
+    if given is not None:
+        gain, start = float(given["eta"]), float(given.get(VARIED_START, start) if condition == part3.CONDITION_REGULAR
+                                                 else start)
+    return damping_runs(start, gain, tau, horizon, tuple(dampings))
 
 
 def reference_norms(condition):
@@ -243,7 +254,7 @@ def _record_plot(function, errors, controls):
     return {"axes": found}
 
 
-def record(namespace, seed=0):
+def record(namespace, seed=0, plot=True):
     """The homework's answers in ``namespace`` as plain data (runs in the student's kernel).
 
     Parameters
@@ -252,6 +263,8 @@ def record(namespace, seed=0):
         The notebook's globals.
     seed : int, optional
         Unused here: the task has no drawn inputs (:func:`judge` draws the steps the law judges).
+    plot : bool, optional
+        Record the figure too (a variation's re-run records only the norms and joint values).
 
     Returns
     -------
@@ -278,7 +291,9 @@ def record(namespace, seed=0):
                                        "own": True}
             data[condition] = entry
         function = namespace.get(PLOT_NAME)
-        if not callable(function):
+        if not plot:
+            data["plot"] = None
+        elif not callable(function):
             data["plot"] = None
             data["missing"].append(PLOT_NAME)
         else:
@@ -360,14 +375,15 @@ def _intended(read, reference):
     return found
 
 
-def _judge_norms(read, condition, kind):
-    """(status, message) for one kind of norms of one condition, compared with dqlesson's runs."""
+def _judge_norms(read, condition, kind, given=None):
+    """(status, message) for one kind of norms of one condition, compared with dqlesson's runs (those of a
+    variation's ``given`` values, without the catalogue of mistakes, if given)."""
     what = "error norms ‖ỹ‖" if kind == "error" else "control norms ‖u‖"
     if read is None:
         return FAILED, f"{NAMES[condition][kind]} is not defined: store the {what} of every step of the nine controllers"
     if "problem" in read:
         return FAILED, f"{NAMES[condition][kind]} {read['problem']}"
-    reference = _runs(condition)[0 if kind == "error" else 1]
+    reference = _runs(condition, given=given)[0 if kind == "error" else 1]
     if not read["series"]:
         return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"
     series, dampings = read["series"], _intended(read, reference)
@@ -405,7 +421,7 @@ def _judge_norms(read, condition, kind):
         return FAILED, (f"{len(series)} controllers, not {len(part3.HOMEWORK_DAMPINGS)}, and some match none of "
                         f"dqlesson's runs ({TASK})")
     # which usual mistake explains every wrong controller?
-    for description, rows_of in _mistakes(condition, kind):
+    for description, rows_of in (_mistakes(condition, kind) if given is None else ()):
         if all(_alignment(s, rows_of[index[d]]) is not None for d, s in wrong.items()):
             fine = len(results) - len(wrong)
             return FAILED, (f"{len(wrong)} of {len(results)} controllers differ from dqlesson's runs, as they "
@@ -573,8 +589,52 @@ def questions(secret=0):
 
 
 def answer(namespace, questions_):
-    """The student's answers as plain JSON data (runs in the student's kernel; never raises): :func:`record`."""
-    return record(namespace, int(questions_.get("seed", 0)))
+    """The student's answers as plain JSON data (runs in the student's kernel; never raises): :func:`record`
+    (without the figure in a variation's re-run)."""
+    return record(namespace, int(questions_.get("seed", 0)), plot="variation" not in questions_)
+
+
+def variations(secret=0):
+    """One re-run with another gain and another start of condition 2, drawn from ``secret``.
+
+    Returns
+    -------
+    list of dict
+        ``[{"given": {"eta": float, "theta0_regular": float}}]``: η in [6.5, 9] (neither the task's 10
+        nor lesson 6's 5), θᵢ(0) in [0.3, 0.45] rad (not π/12 ≈ 0.26).
+
+    >>> variations(1) == variations(1), sorted(variations(1)[0]["given"])
+    (True, ['eta', 'theta0_regular'])
+    """
+    rng = np.random.default_rng([int(secret), 3])
+    return [{"given": {VARIED_GAIN: round(float(rng.uniform(6.5, 9.0)), 6),
+                       VARIED_START: round(float(rng.uniform(0.3, 0.45)), 6)}}]
+
+
+def _variation_rows(reports, answers, seed):
+    """Each passed condition must pass again in each re-run with other given values (a row ``re-run``):
+    norms computed by the student's loop follow η and the start; typed or pasted numbers do not."""
+    main = answers["main"]
+    for variation, again in zip(variations(seed), answers.get("variations", [])):
+        given = variation["given"]
+        for report, condition in zip(reports, part3.CONDITIONS):
+            if not report.passed:
+                continue
+            mine = (again or {}).get(condition) or {}
+            failed = [message for kind in ("error", "control")
+                      for status, message in [_judge_norms(mine.get(kind), condition, kind, given)] if status == FAILED]
+            values = f"η = {given[VARIED_GAIN]:g}" + (f" and θᵢ(0) = {given[VARIED_START]:g}"
+                                                      if condition == part3.CONDITION_REGULAR else "")
+            names = VARIED_GAIN + (f", {VARIED_START}" if condition == part3.CONDITION_REGULAR else "")
+            if not failed:
+                report.add("re-run", PASSED, f"re-run with {values}: your runs followed them")
+            elif mine.get("error") == (main.get(condition) or {}).get("error"):
+                report.add("re-run", FAILED, f"re-run with {values}, the norms stayed the same: your loop must use "
+                                             f"the given names ({names}); pasted norms, or a number typed for one "
+                                             f"(set_gain(10)), do not follow them")
+            else:
+                report.add("re-run", FAILED, f"re-run with {values}, your runs did not follow them: use the given "
+                                             f"names ({names}), not their numbers — {failed[0][:120]}")
 
 
 def judge(answers, questions_=None):
@@ -583,14 +643,16 @@ def judge(answers, questions_=None):
     Parameters
     ----------
     answers : dict
-        ``{"main": answer, "variations": []}`` (a bare answer counts as ``main``).
+        ``{"main": answer, "variations": [answer, …]}`` (a bare answer counts as ``main``): each
+        variation's answer is the re-run with :func:`variations`' given values.
     questions_ : dict or int, optional
         :func:`questions`' (or the seed): draws the steps the law judges.
 
     Returns
     -------
     Verdict
-        4 points per condition when its three rows pass, 2 for the figure; answers by dqlesson's own
+        4 points per condition when its rows pass (its three, and ``re-run`` for each variation), 2 for
+        the figure; answers by dqlesson's own
         runs are review reasons.
     """
     data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
@@ -604,6 +666,8 @@ def judge(answers, questions_=None):
             reports.append(report)
             continue
         reports.append(_condition_report(data.get(condition) or {}, condition, seed))
+    if time.process_time() - started < CPU_BUDGET and isinstance(answers, dict) and "main" in answers:
+        _variation_rows(reports, answers, seed)
     first = data.get(part3.CONDITION_SINGULAR) or {}
     reports.append(figure_report(data.get("plot"), first.get("error"), first.get("control")))
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
@@ -719,4 +783,4 @@ check_exercise = number_exercise_checker(EXERCISES, "05a")
 WITHHELD = ("dqlesson.homework.references", "dqlesson.control_batch", "dqlesson.explorations", "dqlesson.bench")
 
 HOMEWORK = Homework(key="part3", notebook="05b_homework.ipynb", parts=PARTS, questions=questions,
-                    answer=f"{__name__}:answer", judge=judge, withheld=WITHHELD)
+                    answer=f"{__name__}:answer", judge=judge, variations=variations, withheld=WITHHELD)
