@@ -116,7 +116,7 @@ def step_slack(rows, dtype=float):
     return ROUNDING_STEPS * rounding(dtype) * max(scale, 1.0)
 
 
-def law_gaps(rows, law_steps, dtype=float, rtol=LAW_RTOL):
+def law_gaps(rows, law_steps, dtype=float, rtol=LAW_RTOL, *, delta=None):
     """Per step, its distance to the law's step in units of the tolerance (≤ 1 follows the law).
 
     Parameters
@@ -129,13 +129,16 @@ def law_gaps(rows, law_steps, dtype=float, rtol=LAW_RTOL):
         The student's float type (:func:`step_slack`).
     rtol : float
         The relative tolerance on a step.
+    delta : (M, n) array, optional
+        The student's steps, when only some are judged (then ``law_steps`` is (M, n) too, the law
+        at the same rows); default: every step, ``np.diff(rows)``.
 
     Returns
     -------
-    (N - 1,) array
+    (N - 1,) or (M,) array
         ``‖Δq_k − law_k‖ / (rtol ‖law_k‖ + slack)``; NaN where a value is not finite.
     """
-    delta = np.diff(rows, axis=0)
+    delta = np.diff(rows, axis=0) if delta is None else np.asarray(delta, dtype=float)
     with np.errstate(invalid="ignore"):
         gap = np.linalg.norm(delta - law_steps, axis=1)
         return gap / (rtol * np.linalg.norm(law_steps, axis=1) + step_slack(rows, dtype))

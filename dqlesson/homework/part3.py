@@ -49,6 +49,7 @@ from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
 from .fault import call, check_fault, time_budget
 from .spec import Homework, Verdict
+from .law import fit_factor, law_gaps
 from .series import read_rows
 from .values import float_array
 
@@ -175,7 +176,7 @@ def _read(value, width=None):
                 return {"problem": f"cannot be read as a sequence ({entries})"}
     if len(entries) > MAX_CONTROLLERS:
         return {"problem": f"holds {len(entries)} entries: one for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers"}
-    series, vectors, aliased = [], False, []
+    series, vectors, aliased, dtype = [], False, [], np.dtype(float)
     for i, entry in enumerate(entries):
         if width is None:
             values, note = _norms(entry)
@@ -185,12 +186,13 @@ def _read(value, width=None):
             values, problem = (None, read.problem.strip()) if read.problem else (read.rows.tolist(), None)
             if read.aliased:
                 aliased.append(i)
+            dtype = read.dtype if read.dtype.itemsize < dtype.itemsize else dtype
         if values is None:
             return {"problem": f"its entry {i + 1} {problem}"}
         if len(values) > MAX_SAMPLES:
             return {"problem": f"its entry {i + 1} has {len(values)} samples; a run has {part3.SAMPLES}"}
         series.append(values)
-    return {"dampings": dampings, "series": series, "vectors": vectors, "aliased": aliased}
+    return {"dampings": dampings, "series": series, "vectors": vectors, "aliased": aliased, "dtype": str(dtype)}
 
 
 def _shares_dqlesson_run(namespace, value):
@@ -468,6 +470,7 @@ def _law(read, condition, errors, controls, seed=0):
             and len(errors["series"]) == len(read["series"]):      # unlabelled: the norms' matching by value
         matched = _intended(errors, _runs(condition)[0])
         dampings = matched if None not in matched else dampings
+    dtype = np.float32 if read.get("dtype") == "float32" else np.float64      # as the student computed
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
         q = np.asarray(q, dtype=float)
         if i in read.get("aliased", ()) or (len(q) > 1 and np.allclose(q, q[:1], atol=0)
@@ -481,26 +484,15 @@ def _law(read, condition, errors, controls, seed=0):
                             f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
         checked = _checked_steps(len(q), seed)
         laws, error_signals = _batched_law(q[checked], d, target)
-        signals = {}
-        for k, u, error in zip(checked, laws, error_signals):
-            signals[k] = (float(np.linalg.norm(error)), float(np.linalg.norm(u)))
-            if k + 1 == len(q):
-                continue
-            step, expected = q[k + 1] - q[k], part3.TAU * u
-            if np.linalg.norm(step - expected) <= RELATIVE * np.linalg.norm(expected) + 1e-9:
-                continue
-            root = part3.TAU * _batched_law(q[k:k + 1], math.sqrt(d), target)[0][0]
-            if np.linalg.norm(step - root) <= RELATIVE * np.linalg.norm(root) + 1e-9:
-                why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
-            else:
-                ratio = float(step @ expected / (expected @ expected)) if expected @ expected > 0 else float("nan")
-                why = (f"your step is {number_text(ratio)} × τu: ητ = {number_text(ratio * part3.GAIN * part3.TAU)} "
-                       f"instead of {part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = {part3.TAU:g} s)"
-                       if np.linalg.norm(step - ratio * expected) <= RELATIVE * np.linalg.norm(step) + 1e-9
-                       else "it is not q_k + τu(q_k)")
-            return FAILED, (f"{_label(d)}, step {k + 1}: q went from {np.round(q[k], 4).tolist()} to "
-                            f"{np.round(q[k + 1], 4).tolist()}; the law q + τu gives "
-                            f"{np.round(q[k] + expected, 4).tolist()}: {why}")
+        signals = {k: (float(np.linalg.norm(e)), float(np.linalg.norm(u)))
+                   for k, u, e in zip(checked, laws, error_signals)}
+        stepped = [j for j, k in enumerate(checked) if k + 1 < len(q)]
+        ks = np.array([checked[j] for j in stepped], dtype=int)
+        delta, expected = q[ks + 1] - q[ks], part3.TAU * laws[stepped]
+        off = np.nonzero(~(law_gaps(q, expected, dtype, RELATIVE, delta=delta) <= 1))[0]   # NaN is off too
+        if off.size:
+            j = off[0]
+            return FAILED, _step_text(d, q, int(ks[j]), delta[j], expected[j], target, dtype)
         if not norms_known:
             continue
         for k, (e, u) in signals.items():
@@ -514,6 +506,21 @@ def _law(read, condition, errors, controls, seed=0):
     checked = ", and the stored norms are those at your q" if norms_known else " (norms not compared: stored apart)"
     return PASSED, (f"the steps checked ({LAW_FIRST} first, the last, {LAW_DRAWN} drawn) of all "
                     f"{len(read['series'])} controllers follow q ← q + τu(q) at your q{checked}")
+
+
+def _step_text(damping, q, k, step, expected, target, dtype):
+    """Why step ``k`` is not q_k + τu(q_k): the law's kernel tries λ for λ², then a gain factor."""
+    root = part3.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0]
+    factor, residual = fit_factor(step[None], expected[None])
+    if law_gaps(q, root[None], dtype, RELATIVE, delta=step[None])[0] <= 1:
+        why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
+    elif residual <= RELATIVE:
+        why = (f"your step is {number_text(factor)} × τu: ητ = {number_text(factor * part3.GAIN * part3.TAU)} "
+               f"instead of {part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = {part3.TAU:g} s)")
+    else:
+        why = "it is not q_k + τu(q_k)"
+    return (f"{_label(damping)}, step {k + 1}: q went from {np.round(q[k], 4).tolist()} to "
+            f"{np.round(q[k + 1], 4).tolist()}; the law q + τu gives {np.round(q[k] + expected, 4).tolist()}: {why}")
 
 
 def _condition_report(data, condition, seed=0):
