@@ -5,7 +5,8 @@ Baseline: the lesson's closed-loop controller for the 1-DoF robot written as a p
 Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²). Also: batched
 runs against the same runs one at a time, the symbolic derivation for n = 1 … 7 links, and
 every panel's response to a drag or a click against its floor (the PNG encoding of what it
-shows, plus the computation for a run), measured right after each action.
+shows, plus the computation for a run), measured right after each action, and lesson 8's walls
+panel's Run against the unconstrained QP run (``python -m dqlesson.bench walls``: that one alone).
 """
 from __future__ import annotations
 
@@ -379,6 +380,7 @@ def main():
 
     print_panel_rows(panel_rows())
     robotics_bench()
+    walls_bench()
 
 
 def robotics_bench(rounds=3, out=print):
@@ -444,5 +446,41 @@ def robotics_bench(rounds=3, out=print):
     return rows
 
 
+def walls_bench(rounds=3, out=print):
+    """Lesson 8's walls panel (:func:`dqlesson.widgets.part4.walls_panel`): CPU seconds (``time.process_time``)
+    of its Run (the 401 constrained QP steps, the distances, the drawing), against the same 401 QP steps without
+    constraints (:func:`dqlesson.robotics.qp_control_run` alone) in the same session (best of ``rounds``,
+    alternated). Prints and returns ``(run s, baseline s)``."""
+    from . import lesson_part4 as part4
+    from .homework.part4 import lesson_robot
+    from .robotics import DQ, qp_control_run, vec4
+    from .widgets.part4 import walls_panel
+
+    robot, q0, td = lesson_robot("walls"), np.full(part4.DOF, part4.WALLS_START), vec4(DQ([0.0, *part4.WALLS_TARGET]))
+    panel = walls_panel()       # its first run, untimed: the figures' backgrounds drawn
+
+    def seconds(function):
+        start = time.process_time()
+        function()
+        return time.process_time() - start
+
+    best, base = math.inf, math.inf
+    try:
+        for _ in range(rounds):
+            best = min(best, seconds(panel.run))
+            base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.GAIN, damping=part4.DAMPING,
+                                                            tau=part4.TAU, horizon=part4.HORIZON)))
+    finally:
+        panel.close()
+    out(f"\nLesson 8's walls panel, Run (CPU s, best of {rounds}), against the same 401 QP steps unconstrained")
+    out(f"{'walls Run s':>12s} {'plain QP s':>11s} {'ratio':>6s}")
+    out(f"{best:12.3f} {base:11.3f} {best / base:6.2f}")
+    return best, base
+
+
 if __name__ == "__main__":
-    main()
+    import sys
+    if sys.argv[1:] == ["walls"]:       # python -m dqlesson.bench walls: that entry alone
+        walls_bench()
+    else:
+        main()
