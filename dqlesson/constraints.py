@@ -12,7 +12,8 @@ Here: :func:`joint_plane_constraint`, every link's end kept on the robot's side 
 zone, :math:`d_{safe} = 0`); :func:`entry_sphere_constraint`, a line along the effector kept within
 :math:`d_{safe}` of a point (safe zone, in squared distances, :math:`D_{safe} = d_{safe}^2`). Each returns
 ``(W, w)`` for :func:`dqlesson.robotics.qp_control_run` or ``set_inequality_constraint``. The distances
-themselves, for plots: :func:`joint_plane_distances`, :func:`line_to_point_distance`.
+themselves, for plots: :func:`joint_plane_distances` (at a run's every sample in one call),
+:func:`point_to_plane_distances`, :func:`line_to_point_distance`.
 
 >>> from dqlesson.robotics import planar_robot_dh, j_, E_
 >>> robot = planar_robot_dh([1.0, 1.0])
@@ -29,26 +30,31 @@ from __future__ import annotations
 import numpy as np
 
 from . import argcheck
-from .dq import Ad, E_, cross, i_, translation
+from .dq import Ad, E_, cross, i_, translation, vec8
 from .geometry import DQ_Geometry, DQ_Kinematics, check_direction, check_plane, check_point
-from .robotics import DQ_SerialManipulatorDH
+from .robotics import DQ_SerialManipulatorDH, link_end_translations
 
-__all__ = ["link_end_poses", "joint_plane_distances", "joint_plane_constraint", "effector_line",
-           "line_to_point_distance", "entry_sphere_constraint"]
+__all__ = ["link_end_poses", "point_to_plane_distances", "joint_plane_distances", "joint_plane_constraint",
+           "effector_line", "line_to_point_distance", "entry_sphere_constraint"]
 
 
-def _robot_and_q(robot, q):
+def _robot_and_q(robot, q, batch=False):
+    """n and q checked: an array (n,) of floats, or with ``batch`` and a q of shape (N, n), that array."""
     if not isinstance(robot, DQ_SerialManipulatorDH):
         raise TypeError(f"robot must be a DQ_SerialManipulatorDH, got {robot!r}")
     n = robot.get_dim_configuration_space()
+    if batch and np.ndim(q) == 2:
+        return n, argcheck.check_batch(q, n, "q", " (rad or m)")
     return n, np.array(argcheck.check_vector(q, n, "q", " (rad or m)"), dtype=float)
 
 
 def _planes(planes):
+    """The planes checked, as their unit normals (k, 3) and offsets (k,)."""
     planes = list(planes)
     if not planes:
         raise ValueError("planes must hold at least one plane n + E_ d (unit normal n, offset d)")
-    return [check_plane(plane, f"planes[{i}]") for i, plane in enumerate(planes)]
+    q = np.array([vec8(check_plane(plane, f"planes[{i}]")) for i, plane in enumerate(planes)], dtype=float)
+    return q[:, 1:4], q[:, 4]
 
 
 def link_end_poses(robot, q):
@@ -62,35 +68,59 @@ def link_end_poses(robot, q):
     list of n (DQ, array (4, n))
     """
     n, q = _robot_and_q(robot, q)
-    poses = []
-    for i in range(n):
-        x = robot.fkm(q, i)
-        Jt = DQ_Kinematics.translation_jacobian(robot.pose_jacobian(q, i), x)
-        poses.append((x, np.hstack([Jt, np.zeros((4, n - i - 1))])))
-    return poses
+    Jt = link_end_translations(robot, q)[1][0]
+    return [(robot.fkm(q, i), Jt[i]) for i in range(n)]
+
+
+def point_to_plane_distances(points, planes):
+    r"""The signed distance [m] of each point to each plane, :math:`\langle p, n_\pi\rangle - d_\pi`
+    (``DQ_Geometry.point_to_plane_distance`` for many points at once).
+
+    Parameters
+    ----------
+    points : array (..., 3)
+        Points (x, y, z) [m].
+    planes : sequence of k DQs
+        Planes :math:`n_\pi + \varepsilon d_\pi` (unit normal, real offset).
+
+    Returns
+    -------
+    array (..., k)
+        Positive on the side each plane's normal points to.
+
+    >>> from dqlesson.dq import j_
+    >>> point_to_plane_distances([[0.0, 1.0, 0.0], [0.0, 3.0, 0.0]], [-j_ - 2 * E_])    # the plane y = 2, normal -ĵ
+    array([[ 1.],
+           [-1.]])
+    """
+    normals, offsets = _planes(planes)
+    points = np.asarray(points, dtype=float)
+    if points.ndim < 1 or points.shape[-1] != 3:
+        raise ValueError(f"points must have shape (..., 3): (x, y, z) in m, got shape {points.shape}")
+    return points @ normals.T - offsets
 
 
 def joint_plane_distances(robot, q, planes):
-    r"""The signed distance [m] of each link's end to each plane, :math:`\langle t_i, n_\pi\rangle - d_\pi`.
+    r"""The signed distance [m] of each link's end to each plane, :math:`\langle t_i, n_\pi\rangle - d_\pi`, at
+    one q or at each of N (a run's samples, in one pass).
 
     Positive on the side the plane's normal points to (the robot's side, when the normal is chosen right).
 
     Parameters
     ----------
     robot : DQ_SerialManipulatorDH
-    q : sequence of n floats
+    q : sequence of n floats, or array (N, n)
     planes : sequence of k DQs
         Planes :math:`n_\pi + \varepsilon d_\pi` (unit normal, real offset).
 
     Returns
     -------
-    array (n, k)
+    array (n, k), or (N, n, k) for q (N, n)
         Row i: the end of link i (0-based; row n − 1 is the effector).
     """
-    n, q = _robot_and_q(robot, q)
-    planes = _planes(planes)
-    return np.array([[DQ_Geometry.point_to_plane_distance(translation(robot.fkm(q, i)), plane) for plane in planes]
-                     for i in range(n)], dtype=float)
+    _, q = _robot_and_q(robot, q, batch=True)
+    distances = point_to_plane_distances(link_end_translations(robot, q)[0][..., 1:], planes)
+    return distances if q.ndim == 2 else distances[0]
 
 
 def joint_plane_constraint(robot, q, planes, eta_d=1.0):
@@ -99,12 +129,13 @@ def joint_plane_constraint(robot, q, planes, eta_d=1.0):
     Row :math:`k i + j` (link i, plane j) is :math:`-J_{d,ij}\,u \le \eta_d\,d_{ij}` with
     :math:`J_{d,ij} = \mathrm{vec}_4(n_{\pi_j})^T J_{t_i}` (``DQ_Kinematics.point_to_plane_distance_jacobian``)
     and :math:`d_{ij}` from :func:`joint_plane_distances`: the distance may shrink at most at the rate
-    :math:`\eta_d d_{ij}`, so it never crosses zero in continuous time.
+    :math:`\eta_d d_{ij}`, so it never crosses zero in continuous time. Every link end's translation and
+    Jacobian come from one pass over the links (:func:`dqlesson.robotics.link_end_translations`).
 
     Parameters
     ----------
     robot, q, planes
-        As for :func:`joint_plane_distances`.
+        As for :func:`joint_plane_distances` (one q).
     eta_d : float
         :math:`\eta_d > 0` [1/s].
 
@@ -114,14 +145,11 @@ def joint_plane_constraint(robot, q, planes, eta_d=1.0):
     w : array (n k,)
     """
     eta_d = argcheck.check_positive(eta_d, "eta_d", "the VFI gain in 1/s")
-    planes = _planes(planes)
-    W, w = [], []
-    for x, Jt in link_end_poses(robot, q):
-        t = translation(x)
-        for plane in planes:
-            W.append(-DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane)[0])
-            w.append(eta_d * DQ_Geometry.point_to_plane_distance(t, plane))
-    return np.array(W, dtype=float), np.array(w, dtype=float)
+    normals, offsets = _planes(planes)
+    n, q = _robot_and_q(robot, q)
+    t, Jt = link_end_translations(robot, q)
+    W = -np.einsum("jr,irc->ijc", normals, Jt[0, :, 1:]).reshape(-1, n)     # (n, k, n): link i, plane j
+    return W, eta_d * (t[0, :, 1:] @ normals.T - offsets).ravel()         # as point_to_plane_distances
 
 
 def effector_line(robot, q, direction=i_):

@@ -60,8 +60,8 @@ from .dq import translation
 from .kinematics import pseudo_inverse
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
-           "translation_jacobian", "rotation_jacobian", "frame_translations", "ControlObjective",
-           "DQ_PseudoinverseController", "PseudoinverseRun", "pseudoinverse_control_run",
+           "translation_jacobian", "rotation_jacobian", "frame_translations", "link_end_translations",
+           "ControlObjective", "DQ_PseudoinverseController", "PseudoinverseRun", "pseudoinverse_control_run",
            # lesson 8
            "DQ_Kinematics", "DQ_Geometry", "DQ_QuadprogSolver", "DQ_ClassicQPController", "InfeasibleProblemError",
            "joint_limit_constraint", "QPRun", "qp_control_run"]
@@ -874,9 +874,9 @@ def _factor(shape, entries):
     return out
 
 
-def _batch_kinematics(dh, Q, jacobian=True):
-    """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only
-    (with ``jacobian=False``, the poses and None)."""
+def _batch_frames(dh, Q):
+    """vec8 of x^0_0 = 1, x^0_1, …, x^0_n (B, n + 1, 8) at joint values Q (B, n): the prefix products of the DH
+    links, each frame from the one before it."""
     theta, d, a, alpha, kind = dh
     prismatic = kind == JOINT_PRISMATIC
     theta = theta + np.where(prismatic, 0.0, Q)
@@ -889,14 +889,38 @@ def _batch_kinematics(dh, Q, jacobian=True):
     frames = [_factor(shape[:1], {0: 1.0})]
     for j in range(shape[1]):
         frames.append(_mul(frames[-1], links[:, j]))
-    before = np.stack(frames[:-1], axis=1)                      # x^0_{i-1}: (B, n, 8)
-    x = frames[-1]
+    return np.stack(frames, axis=1)
+
+
+def _joint_axes(dh, before):
+    """vec8 of the joint axes z_j = x^0_{j-1} w_j (x^0_{j-1})^* (B, n, 8) from the frames before them (B, n, 8),
+    w_j = k for a revolute joint and E k for a prismatic one."""
+    n = before.shape[1]
+    w = np.zeros((n, 8))
+    w[np.arange(n), np.where(dh[4] == JOINT_PRISMATIC, 7, 3)] = 1.0
+    return _mul(_mul(before, w), before * _CONJ8)
+
+
+def _batch_kinematics(dh, Q, jacobian=True):
+    """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only
+    (with ``jacobian=False``, the poses and None)."""
+    frames = _batch_frames(dh, Q)
+    x = frames[:, -1]
     if not jacobian:
         return x, None
-    w = np.zeros((shape[1], 8))
-    w[np.arange(shape[1]), np.where(prismatic, 7, 3)] = 1.0      # k or E k
-    columns = _mul(_mul(_mul(before, w), before * _CONJ8), x[:, None, :]) / 2
+    columns = _mul(_joint_axes(dh, frames[:, :-1]), x[:, None, :]) / 2
     return x, np.swapaxes(columns, 1, 2)
+
+
+def _batch_link_kinematics(dh, Q):
+    """vec8 of every link end's pose x^0_i (B, n, 8) and its pose Jacobian (B, n, 8, n) at joint values Q (B, n),
+    in one pass: column j of link i's is ½ z_j x^0_i for j ≤ i and zero after (as :func:`_batch_kinematics` of the
+    first i links, padded)."""
+    frames = _batch_frames(dh, Q)
+    x, n = frames[:, 1:], Q.shape[1]
+    columns = _mul(_joint_axes(dh, frames[:, :-1])[:, None, :, :], x[:, :, None, :]) / 2   # (B, i, j, 8)
+    columns = np.where(np.tri(n, dtype=bool)[:, :, None], columns, 0.0)
+    return x, np.swapaxes(columns, 2, 3)
 
 
 def _batch_task(objective, x, J):
@@ -913,16 +937,58 @@ def _batch_task(objective, x, J):
     return t, Jt
 
 
+def _with_effector(robot, x, J):
+    """Poses (..., 8) and their Jacobians (..., 8, n) of the last link with the robot's effector after it."""
+    if robot._effector is None:
+        return x, J
+    return _mul(x, np.asarray(robot._effector.vec8(), dtype=float)), haminus8(robot._effector) @ J
+
+
+def _with_reference(robot, x, J):
+    """Poses (..., 8) and their Jacobians (..., 8, n) in the robot's reference frame."""
+    if robot._reference_frame is None:
+        return x, J
+    return _mul(np.asarray(robot._reference_frame.vec8(), dtype=float), x), hamiplus8(robot._reference_frame) @ J
+
+
 def _robot_kinematics(robot, Q):
     """:func:`_batch_kinematics` with the robot's reference frame and effector: poses (B, 8), Jacobians (B, 8, n)."""
-    x, J = _batch_kinematics(robot._dh, Q)
-    if robot._effector is not None:
-        e = np.asarray(robot._effector.vec8(), dtype=float)
-        x, J = _mul(x, e), haminus8(robot._effector) @ J
-    if robot._reference_frame is not None:
-        r = np.asarray(robot._reference_frame.vec8(), dtype=float)
-        x, J = _mul(r, x), hamiplus8(robot._reference_frame) @ J
-    return x, J
+    return _with_reference(robot, *_with_effector(robot, *_batch_kinematics(robot._dh, Q)))
+
+
+def link_end_translations(robot, Q):
+    r"""The translation of every link's end, ``translation(robot.fkm(q, i))`` for i = 0 … n − 1, and its
+    translation Jacobian, for B joint vectors at once (one pass over the links per q, not one per link).
+
+    As :meth:`DQ_SerialManipulatorDH.fkm` with ``ith = i``: in the reference frame, the effector after the last
+    link only; the Jacobian of link i's end is padded with zero columns (joints after link i do not move it).
+
+    Parameters
+    ----------
+    robot : DQ_SerialManipulatorDH
+        Numeric, n joints.
+    Q : array (B, n), or (n,) for B = 1
+        Joint values [rad or m].
+
+    Returns
+    -------
+    t : array (B, n, 4)
+        vec4 of each link end's translation (its first entry 0).
+    Jt : array (B, n, 4, n)
+        Jt[b, i] = ``translation_jacobian(robot.pose_jacobian(Q[b], i), robot.fkm(Q[b], i))``, padded to n columns.
+
+    >>> t, Jt = link_end_translations(planar_robot_dh([1, 1]), [0.0, np.pi / 2])
+    >>> t[0].round(12), Jt.shape
+    (array([[0., 1., 0., 0.],
+           [0., 1., 1., 0.]]), (1, 2, 4, 2))
+    """
+    robot = _check_robot(robot)
+    Q = argcheck.check_batch(Q, robot.get_dim_configuration_space(), "Q", _Q_UNIT)
+    (B, n), (x, J) = Q.shape, _batch_link_kinematics(robot._dh, Q)
+    x[:, -1], J[:, -1] = _with_effector(robot, x[:, -1], J[:, -1])
+    x, J = _with_reference(robot, x, J)
+    t, Jt = _batch_task(ControlObjective.Translation, x.reshape(B * n, 8), J.reshape(B * n, 8, n))
+    return t.reshape(B, n, 4), Jt.reshape(B, n, 4, n)
 
 
 def _control_signal(objective, robot, Q, y_d, gain, damping):

@@ -126,3 +126,11 @@ def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(ca
                       click.Row("01 closed loop", "Run controller", 150.0, 30.0, 5.0, 100.0, 5)])
     out = capsys.readouterr().out.splitlines()
     assert out[-2].split()[-2:] == ["met", "5"] and out[-1].split()[-2:] == ["MISSED", "5"]
+
+
+def test_walls_bench_times_the_panels_run_against_the_plain_qp_run():
+    pytest.importorskip("quadprog")
+    lines = []
+    run, base = bench.walls_bench(rounds=1, out=lines.append)
+    assert run > 0 and base > 0
+    assert lines[-1].split() == [f"{run:.3f}", f"{base:.3f}", f"{run / base:.2f}"]

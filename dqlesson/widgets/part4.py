@@ -208,7 +208,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
                    "keep the arm between the walls at q(0) (top wall above y = 0.3, bottom wall below 0), "
                    "or lower η_d")
         progress(STEPS_SHARE, "distances to the walls…")
-        distances = np.array([vfi.joint_plane_distances(robot, q, planes) for q in run.q])
+        distances = vfi.joint_plane_distances(robot, run.q, planes)
         tip, line = _tip_lines(robot, run, target_xy)
         k, i, wall = np.unravel_index(int(np.argmin(distances)), distances.shape)
         smallest = float(distances[k, i, wall])
