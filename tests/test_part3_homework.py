@@ -549,3 +549,32 @@ def test_a_gain_typed_as_a_number_is_named_by_the_re_run():
     singular, regular = (report.message("re-run") for report in verdict.reports[:2])
     assert "stayed the same" in singular and "set_gain(10)" in singular       # the singular start is not varied
     assert "did not follow" in regular and "(eta, theta0_regular)" in regular
+
+
+def test_the_check_cell_shows_the_student_s_own_figure_below_its_report(monkeypatch):
+    """The check judges the plot on a figure of its own and closes it; with the report shown, it calls the
+    student's plot once more and leaves that figure open, for the notebook to show (issue 26)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    shown, drawn = [], []
+    monkeypatch.setattr(check, "show", shown.append)
+
+    def plot(error_norms, control_norms):
+        fig, (left, right) = plt.subplots(1, 2)
+        for lam in error_norms:
+            left.semilogy(error_norms[lam])
+            right.semilogy(control_norms[lam])
+        drawn.append(fig)
+        return fig
+
+    plt.close("all")
+    _, errors, controls = runs("singular")
+    passed = check.check_damping_comparison(dict(zip(DAMPINGS, errors)), dict(zip(DAMPINGS, controls)), "singular",
+                                            plot=plot)
+    assert passed and len(shown) == 2
+    assert plt.get_fignums() == [drawn[-1].number]         # the check's figures closed, the student's left open
+    plt.close("all")
+    check.check_damping_comparison(dict(zip(DAMPINGS, errors)), dict(zip(DAMPINGS, controls)), "singular",
+                                   plot=plot, show_report=False)
+    assert plt.get_fignums() == []                          # no report shown: nothing left for the notebook

@@ -723,7 +723,9 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
         ``plot_damping_comparison``: called on ``error_norms, control_norms`` on a figure of the
         check's own (give it with condition ``"singular"``, whose norms the grader plots).
     show_report : bool, optional
-        Show the report(s) (default True).
+        Show the report(s) (default True), and with ``plot`` the student's figure below them: the
+        check judged it on a figure of its own, so ``plot`` is called once more, for the notebook
+        to show what it draws.
 
     Returns
     -------
@@ -744,6 +746,8 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
     if show_report:
         for report in reports:
             show(report)
+        if callable(plot):
+            call(plot, error_norms, control_norms)    # the notebook shows the figure at the cell's end
     return all(report.passed for report in reports)
 
 
