@@ -54,8 +54,8 @@ from .series import read_rows
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
-           "check_damping_comparison", "figure_report", "questions", "answer", "variations", "WITHHELD", "HOMEWORK", "EXERCISES",
-           "check_exercise"]
+           "check_damping_comparison", "figure_report", "questions", "answer", "variations", "WITHHELD", "HOMEWORK",
+           "EXERCISES", "check_exercise"]
 
 #: The notebook's names, per condition.
 NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_norms_{condition}",
@@ -94,8 +94,8 @@ def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, damp
     from .references import damping_runs
     start = part3.CONDITIONS[condition]
     if given is not None:
-        gain, start = float(given["eta"]), float(given.get(VARIED_START, start) if condition == part3.CONDITION_REGULAR
-                                                 else start)
+        gain = float(given[VARIED_GAIN])
+        start = float(given[VARIED_START]) if condition == part3.CONDITION_REGULAR else start
     return damping_runs(start, gain, tau, horizon, tuple(dampings))
 
 
