@@ -154,3 +154,16 @@ def test_every_homework_s_check_cell_shows_the_check_s_fault_in_the_one_wording(
 def test_a_fault_the_student_s_kernel_recorded_reads_as_one_the_grader_met():
     assert fault.fault_text("KeyError: 'q'") == fault.fault_text(KeyError("q"))
     assert "tell your instructor" in fault.fault_text("KeyError: 'q'")
+
+
+def test_a_check_that_needs_a_withheld_module_notes_it_and_any_other_fault_is_one():
+    missing = "dqlesson.homework.references"
+
+    def needs_it():
+        raise ImportError(f"No module named '{missing}'")
+
+    noted = fault.judged("Checking", needs_it, withheld=(missing,), note="the grader judges it outside")
+    assert noted.status("check") == "note" and noted.message("check") == "the grader judges it outside"
+    assert fault.judged("Checking", needs_it).status("check") == "failed"
+    other = fault.judged("Checking", lambda: __import__("no_such_module"), withheld=(missing,), note="x")
+    assert other.status("check") == "failed" and "no_such_module" in other.message("check")

@@ -249,13 +249,13 @@ def judged(title, compute, *, withheld=(), note=None):
     Checking: some checks failed
       check  FAILED      the check itself failed (ZeroDivisionError: division by zero); your answer may be right — tell your instructor
     """
-    from .report import FAILED, NOTE, CheckReport
-    try:
-        return compute()
-    except Exception as e:  # noqa: BLE001 — the check's own fault is a row, never a traceback
-        report = CheckReport(title)
-        if note and isinstance(e, ImportError) and any(module in str(e) for module in withheld):
+    from .report import NOTE, CheckReport
+    report = CheckReport(title)
+    with check_fault(report):
+        try:
+            return compute()
+        except ImportError as e:
+            if not (note and any(module in str(e) for module in withheld)):
+                raise
             report.add("check", NOTE, note)
-        else:
-            report.add("check", FAILED, fault_text(e))
-        return report
+    return report
