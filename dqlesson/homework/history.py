@@ -32,6 +32,7 @@ from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
+from .series import as_array
 from .values import float_array
 
 __all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "fit_law", "describe_law",
@@ -68,9 +69,10 @@ def read_history(result):
             return None, None, "its theta must have shape (N, 2) and its final_theta (2,), for 2 joints"
         history = np.vstack([theta, final])
         return history, history[-1], None
-    array, problem = _as_rows(result)
+    array, problem = as_array(result, MAX_ROWS)
     if problem:
-        return None, None, problem
+        return None, None, (f"expected the θ history (an array of shape (N, 2), θ(0) first) or the final θ; the "
+                            f"value given {problem}")
     if array.shape in ((2,), (2, 1)):
         return None, array.reshape(2), None
     if array.ndim == 3 and array.shape[1:] in ((2, 1), (1, 2)):
@@ -82,20 +84,6 @@ def read_history(result):
     if len(array) > MAX_ROWS:
         return None, None, f"got {len(array)} rows, more than the {MAX_ROWS} a run of the homework can need"
     return array, array[-1], None
-
-
-def _as_rows(result):
-    """``result`` as a float array (no squeezing of the rows), or ``(None, problem)``."""
-    ok, array = call(np.asarray, result, dtype=float)
-    if ok:
-        return array, None
-    if isinstance(result, (list, tuple)) and result:       # rows of mixed kinds: [array (2,), array (2, 1), …]
-        rows = [float_array(row) for row in result]
-        if all(problem is None and row.size == 2 for row, problem in rows):
-            return np.array([row.reshape(2) for row, _ in rows]), None
-    problem = float_array(result)[1]
-    return None, (f"expected the θ history (an array of shape (N, 2), θ(0) first) or the final θ; the value "
-                  f"given {problem}")
 
 
 def unused_rows(history):

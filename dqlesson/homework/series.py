@@ -38,7 +38,7 @@ import numpy as np
 from .fault import call
 from .values import float_array
 
-__all__ = ["Series", "AliasedRows", "aliased_rows", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
+__all__ = ["Series", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
 
 #: The longest history or series judged; a longer one is a problem of that answer.
 MAX_ROWS = 200_000
@@ -110,12 +110,18 @@ def aliased_rows(value):
     return len(set(mutable)) < len(mutable)
 
 
-def _as_array(value):
+def as_array(value, limit=MAX_ROWS):
+    """``value`` as a float array, rows left as they are, or ``(None, problem)``: ``(array, None)``.
+
+    A list of rows of mixed kinds (``[array (2,), array (2, 1), …]``) of one size becomes (N, size);
+    at most ``limit + 1`` of its rows are read (one more than is judged, so that the caller sees it is
+    too long).
+    """
     ok, array = call(np.asarray, value, dtype=float)
     if ok:
         return array, None
-    if isinstance(value, (list, tuple)) and value:       # rows of mixed kinds: [array (2,), array (2, 1), …]
-        rows = [float_array(row) for row in value[:MAX_ROWS + 1]]
+    if isinstance(value, (list, tuple)) and value:
+        rows = [float_array(row) for row in value[:limit + 1]]
         sizes = {row.size for row, problem in rows if problem is None}
         if all(problem is None for _, problem in rows) and len(sizes) == 1:
             return np.array([row.reshape(-1) for row, _ in rows]), None
@@ -153,7 +159,7 @@ def read_rows(value, width, *, name="the history", attribute=None, empty="", one
     if isinstance(value, (list, tuple)) and len(value) > MAX_ROWS:
         return Series(None, problem=f"{name} has {len(value)} rows, more than the {MAX_ROWS} judged")
     dtype, aliased = float_type(value), aliased_rows(value)
-    array, problem = _as_array(value)
+    array, problem = as_array(value)
     if problem:
         return Series(None, dtype, aliased, f"{name} {problem}: expected rows of {width} numbers, θ(0) first")
     transposed = False
@@ -201,12 +207,12 @@ def read_series(value, *, count=None, name="the series"):
             raise ValueError(f"{name} holds {len(value)} series, more than the {MAX_SERIES} judged")
         found = {}
         for label, series in value.items():
-            array, problem = _as_array(series)
+            array, problem = as_array(series)
             if problem or array.ndim != 1 or array.size > MAX_ROWS:
                 raise ValueError(f"{name}[{label!r}] {problem or f'has shape {np.shape(array)}'}: expected one number per step")
             found[label] = array
         return found
-    array, problem = _as_array(value)
+    array, problem = as_array(value)
     if problem:
         raise ValueError(f"{name} {problem}")
     if array.ndim != 2:
