@@ -38,7 +38,31 @@ def test_unlabelled_series_are_matched_by_value_not_position():
     expected = {f"λ = {lam}": np.exp(-np.arange(50) * (1 + lam)) for lam in (0.0, 0.1, 0.5, 1.0)}
     shuffled = [expected[name] for name in reversed(list(expected))]
     found = series.read_series(np.array(shuffled).T, count=4)           # N×4: one column per controller
-    assert series.match_series(found, expected) == {name: 3 - k for k, name in enumerate(expected)}
+    assert found.labels is None and len(found.series) == 4
+    assert series.match_series(found.series, expected) == {name: 3 - k for k, name in enumerate(expected)}
+
+
+def test_a_pair_that_does_not_fit_is_never_matched():
+    expected = {"slow": np.linspace(1, 0.5, 20), "fast": np.linspace(1, 0.1, 20)}
+    found = [expected["fast"], expected["slow"] * 1.5]                  # the second fits nothing
+    fits = lambda s, r: np.allclose(s, r)
+    assert series.match_series(found, expected, fits=fits) == {"fast": 0}
+    assert series.match_series(found, expected) == {"fast": 0, "slow": 1}
+
+
+@pytest.mark.parametrize("value,words", [(None, "not answered yet"), ("0.1, 0.2", "is the text"),
+                                         ([[1.0, 2.0], [[1.0], [2.0]], np.ones((2, 2, 2))], "its entry 3"),
+                                         (np.zeros((30, 50)), "holds 30 entries: one for each of the 9 controllers")])
+def test_what_cannot_be_read_as_series_is_said(value, words):
+    with pytest.raises(ValueError, match=words):
+        series.read_series(value, count=9, each="controller", limit=20)
+
+
+def test_error_vectors_are_read_as_their_norms_and_keys_as_labels():
+    vectors = np.arange(60.0).reshape(20, 3)
+    read = series.read_series({"lambda = 0.5": vectors}, key=lambda k: float(k.split("=")[1]), vectors=(3, 4, 8))
+    assert read.labels == [0.5] and read.vectors
+    assert np.allclose(read.series[0], np.linalg.norm(vectors, axis=1))
 
 
 # ---------------------------------------------------------------------- the law

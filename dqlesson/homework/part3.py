@@ -50,7 +50,7 @@ from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
 from .fault import call, check_fault, time_budget
 from .spec import Homework, Verdict
 from .law import fit_factor, law_gaps
-from .series import read_rows
+from .series import match_series, read_series
 from .values import float_array
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
@@ -129,70 +129,17 @@ def _number(key):
     return float(value) if value is not None and value.size == 1 and np.isfinite(value).all() else None
 
 
-def _norms(value):
-    """One controller's norms as a list (error vectors become their norms), and a problem or "vectors"."""
-    array, problem = float_array(value)
-    if array is None:
-        return None, problem
-    if array.ndim == 2 and array.shape[1] in (3, 4, 8) and array.shape[0] > 8:
-        return np.linalg.norm(array, axis=1).tolist(), "vectors"      # error vectors: their norms
-    if array.ndim == 2 and 1 in array.shape:
-        array = array.ravel()
-    if array.ndim != 1:
-        return None, f"has shape {array.shape}, not one number a sample"
-    return array.tolist(), None
-
-
 def _read(value, width=None):
-    """The student's storage of nine controllers as plain data (never raises)."""
-    if value is None:
-        return {"problem": "is None"}
-    if isinstance(value, (str, bytes)):
-        return {"problem": f"is the text {value[:40]!r}"}
-    dampings = None
-    if isinstance(value, dict):
-        ok, items = call(lambda: list(value.items()))
-        if not ok:
-            return {"problem": items}
-        keys = [_number(k) for k, _ in items]
-        dampings = keys if all(k is not None for k in keys) else None
-        entries = [v for _, v in items]
-    else:
-        array, _ = float_array(value)
-        if array is not None and array.ndim == (2 if width is None else 3):
-            samples = array.shape[:2]
-            if width is None and array.shape[0] > 10 >= array.shape[1]:
-                array = array.T                                  # N×9: one column per controller
-            elif width is not None and samples[0] > 10 >= samples[1]:
-                array = array.transpose(1, 0, 2)
-            entries = list(array)
-        elif array is not None and array.ndim == (1 if width is None else 2):
-            entries = [array]                                    # one controller (or a few typed numbers)
-        elif array is not None and width is None and array.ndim == 3 and array.shape[2] in (3, 4, 8):
-            entries = list(array if array.shape[0] <= 10 else array.transpose(1, 0, 2))
-        else:
-            ok, entries = call(list, value)
-            if not ok:
-                return {"problem": f"cannot be read as a sequence ({entries})"}
-    if len(entries) > MAX_CONTROLLERS:
-        return {"problem": f"holds {len(entries)} entries: one for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers"}
-    series, vectors, aliased, dtype = [], False, [], np.dtype(float)
-    for i, entry in enumerate(entries):
-        if width is None:
-            values, note = _norms(entry)
-            problem, vectors = (note if values is None else None), vectors or note == "vectors"
-        else:                                        # joint values: the judging kernel's reader of histories
-            read = read_rows(entry, width, name="")
-            values, problem = (None, read.problem.strip()) if read.problem else (read.rows.tolist(), None)
-            if read.aliased:
-                aliased.append(i)
-            dtype = read.dtype if read.dtype.itemsize < dtype.itemsize else dtype
-        if values is None:
-            return {"problem": f"its entry {i + 1} {problem}"}
-        if len(values) > MAX_SAMPLES:
-            return {"problem": f"its entry {i + 1} has {len(values)} samples; a run has {part3.SAMPLES}"}
-        series.append(values)
-    return {"dampings": dampings, "series": series, "vectors": vectors, "aliased": aliased, "dtype": str(dtype)}
+    """The student's storage of nine controllers as plain data (never raises): the kernel's reader
+    (:func:`~dqlesson.homework.series.read_series`), keys read as dampings, error vectors as their norms."""
+    try:
+        read = read_series(value, key=_number, count=len(part3.HOMEWORK_DAMPINGS), width=width,
+                           vectors=() if width else (3, 4, 8), each="controller", limit=MAX_CONTROLLERS,
+                           rows=MAX_SAMPLES)
+    except ValueError as problem:
+        return {"problem": str(problem)}
+    return {"dampings": read.labels, "series": [s.tolist() for s in read.series], "vectors": read.vectors,
+            "aliased": read.aliased, "dtype": str(read.dtype)}
 
 
 def _shares_dqlesson_run(namespace, value):
@@ -367,11 +314,11 @@ def _intended(read, reference):
     series = read["series"]
     if read["dampings"] is not None:
         return list(read["dampings"])
-    found, taken = [], set()
-    for s in series:           # unlabelled series: matched to their controllers by value, not position
-        match = [d for d, r in zip(part3.HOMEWORK_DAMPINGS, reference) if d not in taken and _alignment(s, r)]
-        found.append(match[0] if match else None)
-        taken.update(match[:1])
+    # unlabelled series: matched to their controllers by value, not position (the kernel's matcher)
+    pairs = match_series(series, dict(zip(part3.HOMEWORK_DAMPINGS, reference)),
+                         fits=lambda s, r: _alignment(s, r) is not None)
+    of = {label: damping for damping, label in pairs.items()}
+    found = [of.get(i) for i in range(len(series))]
     if len(series) == len(part3.HOMEWORK_DAMPINGS) and None in found:
         return list(part3.HOMEWORK_DAMPINGS)   # wrong norms: judged in the task's order
     return found

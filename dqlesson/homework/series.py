@@ -6,8 +6,9 @@
   type the student computed with (float32 is judged with float32's rounding), and whether the
   list holds **the same array object** several times (``q += tau*u; history.append(q)``: every
   stored row is the last θ).
-- :func:`read_series` — several labelled or unlabelled series of scalars (norms per step): a
-  dict, a list of lists, an array in either orientation, as ``{label: (N,) array}``.
+- :func:`read_series` — several labelled or unlabelled series (norms per step, or histories): a
+  dict (its keys read as labels), a list of lists, an array in either orientation, error
+  vectors as their norms — a :class:`SeriesSet`.
 - :func:`match_series` — unlabelled series matched to the controllers they belong to **by
   value** (each to the expected series it is nearest to), not by their position.
 - :func:`rounding` — the rounding of the arithmetic a float type does, for tolerances.
@@ -22,8 +23,8 @@ Every reader is bounded (:data:`MAX_ROWS` rows; an oversized answer is a problem
 True
 >>> read_rows(np.zeros((2, 5)), 2).rows.shape            # (n, N): one column per step
 (5, 2)
->>> sorted(read_series({"b": [1, 2], "a": [3, 4]}))
-['a', 'b']
+>>> read_series({"b": [1, 2], "a": [3, 4]}).labels
+['b', 'a']
 >>> match_series({0: [1.0, 0.5], 1: [2.0, 1.0]}, {"slow": [2.0, 1.0], "fast": [1.0, 0.5]})
 {'slow': 1, 'fast': 0}
 """
@@ -38,7 +39,7 @@ import numpy as np
 from .fault import call
 from .values import float_array
 
-__all__ = ["Series", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
+__all__ = ["Series", "SeriesSet", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
 
 #: The longest history or series judged; a longer one is a problem of that answer.
 MAX_ROWS = 200_000
@@ -178,50 +179,139 @@ def read_rows(value, width, *, name="the history", attribute=None, empty="", one
     return Series(np.array(array, dtype=float), dtype, aliased, None, transposed)
 
 
-def read_series(value, *, count=None, name="the series"):
-    """Several series of scalars as ``{label: (N,) float array}``; unlabelled ones get 0, 1, ….
+@dataclasses.dataclass
+class SeriesSet:
+    """Several series read (:func:`read_series`).
+
+    Attributes
+    ----------
+    series : list of numpy.ndarray
+        One (N,) float array per series (``width`` given: (N, width), rows of a history each).
+    labels : list or None
+        The label of each series (a dict's keys, through ``key``), or None when unlabelled: then
+        :func:`match_series` tells which series is which.
+    vectors : bool
+        Some series came as vectors per step (error vectors) and were read as their norms.
+    aliased : list of int
+        The series (positions) whose rows were one array appended again and again.
+    dtype : numpy.dtype
+        The narrowest float type among the series (float32 is judged with float32's rounding).
+    """
+
+    series: list
+    labels: list | None = None
+    vectors: bool = False
+    aliased: list = dataclasses.field(default_factory=list)
+    dtype: np.dtype = np.dtype(float)
+
+
+def _scalars(value, vectors):
+    """One series of scalars as an (N,) array; vectors per step (N, m), m in ``vectors``, as their norms.
+
+    Returns ``(array, problem, normed)``."""
+    array, problem = float_array(value)
+    if array is None:
+        return None, problem, False
+    if array.ndim == 2 and array.shape[1] in vectors and array.shape[0] > max(vectors):
+        return np.linalg.norm(array, axis=1), None, True
+    if array.ndim == 2 and 1 in array.shape:
+        array = array.ravel()
+    if array.ndim != 1:
+        return None, f"has shape {array.shape}, not one number a step", False
+    return array, None, False
+
+
+def _entries(value, count, width, vectors):
+    """The student's container as a list of entries (one per series)."""
+    if isinstance(value, dict):
+        ok, items = call(lambda: list(value.items()))
+        if not ok:
+            raise ValueError(items)
+        return [k for k, _ in items], [v for _, v in items]
+    few = (count or MAX_SERIES) + 1                       # more rows than this: one column per series
+    array, _ = float_array(value)
+    depth = 1 if width is None else 2
+    if array is not None and array.ndim == depth + 1:
+        turned = array.T if width is None else array.transpose(1, 0, 2)
+        return None, list(turned if array.shape[0] > few >= array.shape[1] else array)
+    if array is not None and array.ndim == depth:
+        return None, [array]                                  # one series (or a few typed numbers)
+    if array is not None and width is None and array.ndim == 3 and array.shape[2] in vectors:
+        return None, list(array if array.shape[0] <= few else array.transpose(1, 0, 2))
+    ok, entries = call(list, value)
+    if not ok:
+        raise ValueError(f"cannot be read as a sequence ({entries})")
+    return None, entries
+
+
+def read_series(value, *, key=None, count=None, width=None, vectors=(), each="series", limit=MAX_SERIES,
+                rows=MAX_ROWS):
+    """Several series — one per controller, say — labelled (a dict) or not (a list, an array).
 
     Parameters
     ----------
-    value : dict, list of sequences or array
-        Labelled (a dict) or unlabelled (a list of lists, an array (count, N) or (N, count)).
+    value : dict, sequence or array
+        A dict ``{label: series}``, a list of series, an array (count, N) or (N, count); each
+        series a list or array of N numbers (or (N, m) vectors, m in ``vectors``: their norms),
+        or, with ``width``, N rows of ``width`` numbers (:func:`read_rows`).
+    key : callable, optional
+        A dict key to its label (e.g. the text "lambda=0.1" to 0.1), None when it is no label: then
+        the series count as unlabelled.
     count : int, optional
-        How many series are expected (tells the orientation of a square-less array).
-    name : str
-        How a message names it.
+        How many series are expected: tells an array's orientation and the words of a message.
+    width : int, optional
+        Read each series as a history of ``width``-vectors instead of scalars.
+    vectors : tuple of int
+        Row sizes of vectors per step that are read as their norms (error vectors: (3, 4, 8)).
+    each : str
+        What one series is, for a message ("controller").
+    limit, rows : int
+        The most series, and the most numbers (rows) in one, that are judged.
 
     Returns
     -------
-    dict
-        Label (the dict's key, or the position) to a float array.
+    SeriesSet
 
     Raises
     ------
     ValueError
-        With a message from the student's point of view, when it cannot be read.
+        What cannot be read, from the student's point of view, after the value's name ("is None").
+
+    >>> read = read_series({"lambda=0.1": [1, 2], "lambda=0": [3, 4]},
+    ...                    key=lambda k: float(k.split("=")[1]))
+    >>> read.labels, [s.tolist() for s in read.series]
+    ([0.1, 0.0], [[1.0, 2.0], [3.0, 4.0]])
+    >>> read_series(np.zeros((50, 3)), count=3).series[0].shape           # N×3: one column per series
+    (50,)
     """
     if value is None:
-        raise ValueError(f"{name} is None: not answered yet")
-    if isinstance(value, dict):
-        if len(value) > MAX_SERIES:
-            raise ValueError(f"{name} holds {len(value)} series, more than the {MAX_SERIES} judged")
-        found = {}
-        for label, series in value.items():
-            array, problem = as_array(series)
-            if problem or array.ndim != 1 or array.size > MAX_ROWS:
-                raise ValueError(f"{name}[{label!r}] {problem or f'has shape {np.shape(array)}'}: expected one number per step")
-            found[label] = array
-        return found
-    array, problem = as_array(value)
-    if problem:
-        raise ValueError(f"{name} {problem}")
-    if array.ndim != 2:
-        raise ValueError(f"{name} has shape {array.shape}: expected one series per controller")
-    if count is not None and array.shape[1] == count and array.shape[0] != count:
-        array = array.T
-    if len(array) > MAX_SERIES or array.shape[1] > MAX_ROWS:
-        raise ValueError(f"{name} has shape {array.shape}, more than the judge reads")
-    return {k: row for k, row in enumerate(array)}
+        raise ValueError("is None: not answered yet")
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"is the text {value[:40]!r}")
+    keys, entries = _entries(value, count, width, vectors)
+    labels = None
+    if keys is not None:
+        labels = [k if key is None else key(k) for k in keys]
+        labels = None if any(label is None for label in labels) else labels
+    if len(entries) > limit:
+        raise ValueError(f"holds {len(entries)} entries: one for each of the {count or limit} {each}s")
+    found = SeriesSet([], labels)
+    for i, entry in enumerate(entries):
+        if width is None:
+            series, problem, normed = _scalars(entry, vectors)
+            found.vectors = found.vectors or normed
+        else:
+            read = read_rows(entry, width, name="")
+            series, problem = read.rows, read.problem and read.problem.strip()
+            if read.aliased:
+                found.aliased.append(i)
+            found.dtype = read.dtype if read.dtype.itemsize < found.dtype.itemsize else found.dtype
+        if series is None:
+            raise ValueError(f"its entry {i + 1} {problem}")
+        if len(series) > rows:
+            raise ValueError(f"its entry {i + 1} has {len(series)} samples, more than the {rows} judged")
+        found.series.append(series)
+    return found
 
 
 def _distance(a, b):
@@ -233,29 +323,37 @@ def _distance(a, b):
     return float(np.max(np.abs(a[:n] - b[:n]))) / scale + abs(a.size - b.size) / max(a.size, b.size)
 
 
-def match_series(found, expected):
+def match_series(found, expected, fits=None):
     """Match each expected series to the found one it is nearest to, by value (one to one).
 
     Parameters
     ----------
-    found : dict
-        ``{label: series}`` as :func:`read_series` gives.
+    found : dict or list
+        ``{label: series}``, or a list (labels 0, 1, …) as :class:`SeriesSet`'s ``series``.
     expected : dict
         ``{name: series}`` the right series, one per controller.
+    fits : callable, optional
+        ``fits(found series, expected series)``: whether the pair may be matched at all (a pair
+        that does not fit is never matched, however near).
 
     Returns
     -------
     dict
-        ``{expected name: found label}`` for as many as can be matched (the best total fit for up
-        to 8 series, the nearest pair first beyond).
+        ``{expected name: found label}`` for as many as can be matched: the best total fit when up
+        to 8 series all find a pair that fits, the nearest pair first otherwise.
     """
+    found = dict(enumerate(found)) if isinstance(found, (list, tuple)) else found
     names, labels = list(expected), list(found)
-    cost = {(n, l): _distance(found[l], expected[n]) for n in names for l in labels}
-    if len(names) <= 8 and len(labels) <= 8:
-        k = min(len(names), len(labels))
-        best = min((sum(cost[n, l] for n, l in zip(chosen, perm)), chosen, perm)
-                   for chosen in itertools.combinations(names, k) for perm in itertools.permutations(labels, k))
-        return {n: l for n, l in zip(best[1], best[2])} if k else {}
+    cost = {(n, l): _distance(found[l], expected[n]) for n in names for l in labels
+            if fits is None or fits(found[l], expected[n])}
+    k = min(len(names), len(labels))
+    if 0 < k and len(names) <= 8 and len(labels) <= 8:
+        options = [(sum(cost[n, l] for n, l in zip(chosen, perm)), chosen, perm)
+                   for chosen in itertools.combinations(names, k) for perm in itertools.permutations(labels, k)
+                   if all((n, l) in cost for n, l in zip(chosen, perm))]
+        if options:
+            best = min(options)
+            return {n: l for n, l in zip(best[1], best[2])}
     pairs, used_n, used_l = {}, set(), set()
     for (n, l), _ in sorted(cost.items(), key=lambda item: item[1]):
         if n not in used_n and l not in used_l:
