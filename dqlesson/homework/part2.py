@@ -48,9 +48,9 @@ from .. import lesson_part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import number_exercise_checker
-from .law import fit_factor, step_slack
+from .law import fit_factor, law_gaps
 from .series import read_rows
-from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, theta_text
+from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
 from .origin import dqlesson_origin
 from .spec import Homework, Verdict
@@ -545,8 +545,7 @@ class _Law:
 def _gap(delta, steps, rows):
     """Per step, how far ``delta`` is from the law's ``steps``, against the tolerance (≤ 1 fits), as the kernel's
     :func:`~dqlesson.homework.law.law_gaps` measures it, with float32's rounding as the slack (a float32 history passes)."""
-    slack = step_slack(np.asarray(rows, dtype=float), np.float32)
-    return np.linalg.norm(delta - steps, axis=1) / (LAW_TOLERANCE * np.linalg.norm(steps, axis=1) + slack)
+    return law_gaps(np.asarray(rows, dtype=float), steps, np.float32, LAW_TOLERANCE, delta=delta)
 
 
 def _fits(delta, steps, rows):
@@ -642,16 +641,6 @@ def Law_at(q):
     return _Law(np.vstack([q, q])) if np.all(np.isfinite(q)) else None
 
 
-def _text_apart(a, b):
-    """``(a, b)`` written with enough digits that they differ (a message never shows two equal-looking numbers)."""
-    for digits in (6, 9, 12, 17):
-        ta, tb = (np.array2string(np.asarray(v, float), precision=digits, separator=", ", max_line_width=10_000)
-                  for v in (a, b))
-        if ta != tb:
-            return ta, tb
-    return ta, tb
-
-
 def _start_row(report, rows, law, objective, given):
     """The ``start`` row: q(0) against the given start, naming degrees or a q stored after its update."""
     start = np.asarray(_given(given)["q_init"], float)
@@ -669,7 +658,7 @@ def _start_row(report, rows, law, objective, given):
     if after is not None and np.allclose(first, after, rtol=1e-6, atol=1e-9):
         report.add("start", FAILED, "q(0) is the q after the first update: store q before q ← q + τu")
         return False
-    mine, expected = _text_apart(first, start)
+    mine, expected = texts_apart(first, start)
     report.add("start", FAILED, f"q(0) = {mine}, expected the given start q_init = {expected} (store q before the "
                                 "first update, and start from q_init)")
     return False
@@ -765,7 +754,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             cause = f"{cause} (with your robot, kinematics(7))" if cause else None
         if len(rows) == 2 and cause is None:
             cause = "a jump from q(0) to one other q, typed or copied: store the q of every step of the loop"
-        mine, expected = _text_apart(delta[bad], steps[bad])
+        mine, expected = texts_apart(delta[bad], steps[bad])
         line = f"step {bad} (t = {number_text(bad * TAU)} s) is {mine}, the law gives {expected}"
         rounded = next((d for d in range(1, 7) if np.allclose(rows, rows.round(d), rtol=0, atol=1e-12)), None)
         if cause is None and rounded is not None:

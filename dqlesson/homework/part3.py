@@ -46,7 +46,7 @@ import numpy as np
 from .. import lesson_part3 as part3
 from .figures import watch_drawing
 from .checkpoints import number_exercise_checker
-from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show
+from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, check_fault, time_budget
 from .spec import Homework, Verdict
 from .law import fit_factor, law_gaps
@@ -380,8 +380,9 @@ def _judge_norms(read, condition, kind, given=None):
     if len(s) != len(r):
         return FAILED, f"{_label(d)}: {len(s)} samples; a run of {TASK} has {len(r)}"
     k = int(np.argmax(np.abs(np.asarray(s) - r) - RELATIVE * np.abs(r)))
+    mine, theirs = texts_apart(s[k], r[k])
     return FAILED, (f"{_label(d)}: at sample {k + 1} (t = {k * part3.TAU:.2f} s) your {what.split()[0]} norm is "
-                    f"{number_text(s[k])}, dqlesson's run gives {number_text(r[k])} ({TASK}); "
+                    f"{mine}, dqlesson's run gives {theirs} ({TASK}); "
                     f"{len(wrong)} of {len(results)} controllers differ")
 
 

@@ -142,6 +142,39 @@ def number_text(x):
     return f"{x:.6g}" if abs(x) >= SMALL else f"{x:.2e}"
 
 
+def texts_apart(a, b):
+    """Two numbers (or arrays) as a message writes them, with the digits it takes to tell them apart:
+    a message never shows two values that print alike as different.
+
+    Parameters
+    ----------
+    a, b : float or array_like
+        What the student gave and what was expected (arrays as ``[x, y, …]``).
+
+    Returns
+    -------
+    (str, str)
+        Both at :func:`number_text`'s 6 digits when they differ there, else at 9, 12 or 17.
+
+    >>> texts_apart(0.3926990817, 0.3926990)          # equal at 6 digits: written with 9
+    ('0.392699082', '0.392699')
+    >>> texts_apart(2.5, 2.0)
+    ('2.5', '2')
+    >>> texts_apart([1.0, 2.0], [1.0, 2.5])
+    ('[1, 2]', '[1, 2.5]')
+    """
+    def text(value, digits):
+        array = np.asarray(value, dtype=float)
+        write = number_text if digits == 6 else (lambda x: f"{float(x):.{digits}g}")
+        return write(array) if array.ndim == 0 else "[" + ", ".join(write(x) for x in array.ravel()) + "]"
+
+    for digits in (6, 9, 12, 17):
+        first, second = text(a, digits), text(b, digits)
+        if first != second:
+            break
+    return first, second
+
+
 def vector_text(v):
     """A vector (any shape, flattened) as ``(x, y, z)``; :func:`number_text` for each entry."""
     return "(" + ", ".join(number_text(x) for x in np.ravel(v)) + ")"
