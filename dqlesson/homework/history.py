@@ -28,7 +28,7 @@ import numpy as np
 
 from ..kinematics import pseudo_inverse
 from ..steps import error_speed
-from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit
+from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit, name_factor
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
@@ -324,15 +324,14 @@ def _rounded(x):
 def _gain_text(gain, eta, tau):
     """What a gain per step other than ητ means, or None if it is ητ (within 1 %)."""
     lesson = eta * tau
-    if gain < 0:
-        return "the steps go along +J⁺ t̃, away from t_d: a sign is flipped (θ̇ = −η J⁺ t̃)"
-    named = ((eta * tau, None), (eta, "τ is missing: θ_(k+1) = θ_k + τ θ̇_k"),
+    named = ((eta * tau, ""), (eta, "τ is missing: θ_(k+1) = θ_k + τ θ̇_k"),
              (eta * tau * tau, "τ is applied twice"), (tau, "η is missing: θ̇ = −η J⁺ t̃"),
              (tau * tau, "τ stands where η belongs: θ̇ = −η J⁺ t̃ (η and τ swapped?)"),
              (eta * eta * tau, "η is applied twice"))
-    for value, text in named:
-        if math.isclose(gain, value, rel_tol=1e-2):
-            return text
+    found = name_factor(gain, named, negative="the steps go along +J⁺ t̃, away from t_d: a sign is flipped "
+                                              "(θ̇ = −η J⁺ t̃)")
+    if found is not None:
+        return found or None                  # "": the lesson's own gain
     text = (f"your steps use η ≈ {_rounded(gain / tau)} 1/s (ητ ≈ {_rounded(gain)}); the task asks "
             f"η = {number_text(eta)} (ητ = {number_text(lesson)})")
     return text + ": from ητ ≈ 2 on the loop cannot settle" if gain > 1.9 else text

@@ -48,7 +48,7 @@ from .. import lesson_part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import number_exercise_checker
-from .law import fit_factor, law_gaps
+from .law import fit_factor, law_gaps, name_factor
 from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
@@ -560,11 +560,12 @@ def _gain(delta, steps):
 
 def _gain_words(c, rows):
     """A usual cause of steps c times the law's (the rows' count tells whether τ is the task's)."""
-    if abs(c + 1) <= 1e-3:
-        return ("each step is −τu: the sign is flipped — the error is y − y_d (not y_d − y), and "
-                "u = −ηJ⁺(y − y_d) with the minus")
-    if abs(c - 1 / TAU) <= 1e-3 / TAU:
-        return "each step is u, not τu: τ is left out of the update (q ← q + u): it is q ← q + τu"
+    named = name_factor(c, [(-1.0, "each step is −τu: the sign is flipped — the error is y − y_d (not y_d − y), "
+                                   "and u = −ηJ⁺(y − y_d) with the minus"),
+                            (1 / TAU, "each step is u, not τu: τ is left out of the update (q ← q + u): it is "
+                                      "q ← q + τu")], rtol=1e-3)
+    if named:
+        return named
     tau_right = len(rows) in (SAMPLES, SAMPLES + 1)
     gain = c * ETA
     if tau_right and abs(gain - TAU) <= 1e-3 * TAU:
