@@ -38,6 +38,8 @@ array([[ 0., -1.]])
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import sympy
 
@@ -76,21 +78,25 @@ def _matrix(m, rows, name, what, symbolic_=None):
 
 
 def _dq_argument(x, name, what):
-    """(the DQ, its eight coefficients as a float array — None when symbolic)."""
+    """(the DQ, its eight coefficients as a tuple of floats — None when symbolic).
+
+    Checked in plain Python on the coefficients the DQ holds: a check runs at every step of a loop, where
+    numpy's reductions over eight numbers would cost more than the operation checked.
+    """
     value = as_dq(x)
     if value is None:
         raise TypeError(f"{name} must be {what} (a DQ), got {x!r}")
-    if value.is_symbolic:
+    q = value._q
+    if any(isinstance(c, sympy.Basic) for c in q):
         return value, None
-    q = value.vec8()
-    if not np.all(np.isfinite(q)):
+    if not all(math.isfinite(c) for c in q):
         raise ValueError(f"{name} must be {what} with finite coefficients (no NaN or infinity), got {value!r}")
     return value, q
 
 
 def _point(p, name):
     p, q = _dq_argument(p, name, "a point, a pure quaternion x*i_ + y*j_ + z*k_")
-    if q is not None and (abs(q[0]) >= DQ_threshold or np.any(np.abs(q[4:]) >= DQ_threshold)):
+    if q is not None and (abs(q[0]) >= DQ_threshold or any(abs(c) >= DQ_threshold for c in q[4:])):
         raise ValueError(f"{name} must be a point, a pure quaternion x*i_ + y*j_ + z*k_ (real part and dual part 0), "
                          f"got {p!r}")
     return p, q
@@ -104,9 +110,9 @@ def check_point(p, name="point") -> DQ:
 def check_direction(v, name="direction") -> DQ:
     r"""``v`` as a unit pure quaternion (a line's direction, a plane's normal), else a clear error."""
     v, q = _point(v, name)
-    if q is not None and abs(np.linalg.norm(q[1:4]) - 1) >= DQ_threshold:
+    if q is not None and abs(math.hypot(*q[1:4]) - 1) >= DQ_threshold:
         raise ValueError(f"{name} must be a unit pure quaternion (norm 1 within {DQ_threshold:g}), got {v!r} of norm "
-                         f"{np.linalg.norm(q[1:4])!r}: normalize it")
+                         f"{math.hypot(*q[1:4])!r}: normalize it")
     return v
 
 
@@ -117,7 +123,7 @@ def check_line(line, name="line") -> DQ:
         return line
     if abs(q[0]) >= DQ_threshold or abs(q[4]) >= DQ_threshold:
         raise ValueError(f"{name} must be a Plücker line l + E_*m (pure: real parts 0), got {line!r}")
-    gap_norm, gap_dot = abs(np.linalg.norm(q[:4]) - 1), abs(q[:4] @ q[4:])
+    gap_norm, gap_dot = abs(math.hypot(*q[:4]) - 1), abs(sum(a * b for a, b in zip(q[:4], q[4:])))
     if gap_norm >= DQ_threshold or gap_dot >= DQ_threshold:
         raise ValueError(f"{name} must be a Plücker line l + E_*(p x l) with a unit direction l (|l| - 1 = {gap_norm:.3g}) "
                          f"and a moment m perpendicular to it (<l, m> = {gap_dot:.3g}), both within {DQ_threshold:g}; "
@@ -129,10 +135,10 @@ def _plane(plane, name):
     plane, q = _dq_argument(plane, name, "a plane n + E_*d")
     if q is None:
         return plane, q
-    if abs(q[0]) >= DQ_threshold or np.any(np.abs(q[5:]) >= DQ_threshold):
+    if abs(q[0]) >= DQ_threshold or any(abs(c) >= DQ_threshold for c in q[5:]):
         raise ValueError(f"{name} must be a plane n + E_*d: a pure unit normal n (real part 0) and a real number d "
                          f"(dual part without i, j, k), got {plane!r}")
-    length = float(np.linalg.norm(q[1:4]))
+    length = math.hypot(*q[1:4])
     if abs(length - 1) >= DQ_threshold:
         raise ValueError(f"{name} must be a plane n + E_*d with a unit normal n; |n| = {length!r} (within "
                          f"{DQ_threshold:g} of 1 needed): divide n and d by |n|")
@@ -460,7 +466,7 @@ class DQ_Geometry:
         r"""The signed :math:`\langle p, n_\pi\rangle - d_\pi` [m]: positive on the side the normal points to."""
         (p, qp), (plane, qplane) = _point(point, "point"), _plane(plane, "plane")
         if qp is not None and qplane is not None:
-            return float(qp[1:4] @ qplane[1:4] - qplane[4])
+            return float(qp[1] * qplane[1] + qp[2] * qplane[2] + qp[3] * qplane[3] - qplane[4])
         p, plane = vec8(p), vec8(plane)
         return sympy.expand(sum(p[i] * plane[i] for i in (1, 2, 3)) - plane[4])
 
