@@ -22,7 +22,9 @@ __all__ = ["DOF", "LENGTHS", "GAIN", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JO
            "JACOBIAN_EFFECTOR_NORMAL", "JACOBIAN_EFFECTOR_LINE", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
            "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SHAFT_DIRECTION", "SPHERE_START", "SPHERE_TARGET",
            "DEMO_POSTURE", "HALF_WIDTH_SLIDER", "ETA_SLIDER", "TARGET_X_SLIDER", "TARGET_Y_SLIDER", "TOP_WALL_SLIDER",
-           "BOTTOM_WALL_SLIDER", "D_SAFE_SLIDER", "INCISION_X_SLIDER", "INCISION_Y_SLIDER"]
+           "BOTTOM_WALL_SLIDER", "D_SAFE_SLIDER", "INCISION_X_SLIDER", "INCISION_Y_SLIDER", "VS050_DH", "VS050_SHAFT",
+           "VS050_START", "HOMEWORK_TAU", "HOLD_TIME", "HOLD_STEPS", "CUBE_CENTRE", "CUBE_HALF", "CUBE_TARGETS",
+           "SPHERE_CENTRE", "SPHERE_RADIUS", "SPHERE_TARGETS"]
 
 # ---------------------------------------------------------------------- the robot and the controller
 #: Joints of the planar arm; every link 1 m (DH: θ = d = α = 0, a = 1), all revolute.
@@ -90,3 +92,24 @@ BOTTOM_WALL_SLIDER = Slider(-5.0, 1.0, 0.05, WALLS[1][1])
 D_SAFE_SLIDER = Slider(0.05, 1.0, 0.01, D_SAFE)
 INCISION_X_SLIDER = Slider(-3.0, 3.0, 0.05, INCISION[0])
 INCISION_Y_SLIDER = Slider(2.0, 7.0, 0.05, INCISION[1])
+
+# ---------------------------------------------------------------------- homework 06b (the Denso VS050)
+#: The VS050's standard DH rows θ, d [m], a [m], α (six revolute joints), one tuple per row of the table.
+VS050_DH = ((-math.pi, math.pi / 2, -math.pi / 2, 0.0, math.pi, 0.0),
+            (0.345, 0.0, 0.0, 0.255, 0.0, 0.07),
+            (0.0, 0.25, 0.01, 0.0, 0.0, 0.0),
+            (math.pi / 2, 0.0, -math.pi / 2, math.pi / 2, math.pi / 2, 0.0))
+#: The shaft [m] along the last joint's z axis: the effector 1 + ½ε(0.2k̂); the tool tip is its end.
+VS050_SHAFT = 0.2
+#: q(0) of both homework runs [rad].
+VS050_START = (0.0, math.pi / 3, math.pi / 3, 0.0, math.pi / 3, 0.0)
+#: Each target is held for HOLD_STEPS steps of τ = HOMEWORK_TAU (4 s): the q before each step is stored,
+#: 4 × 400 = 1600 rows (1601 with the q after the last step).
+HOMEWORK_TAU, HOLD_TIME = 0.01, 4.0
+HOLD_STEPS = round(HOLD_TIME / HOMEWORK_TAU)
+#: The 5 cm cube the tool tip stays in: centre p₁ and half side [m]; its four targets (x, y, z) [m].
+CUBE_CENTRE, CUBE_HALF = (0.45, 0.0, 0.08), 0.025
+CUBE_TARGETS = ((0.60, 0.0, 0.08), (0.20, 0.0, 0.15), (0.45, 0.0, 0.08), (0.45, 0.0, 0.0))
+#: The entry sphere the shaft's line stays in: centre p₂ and radius [m]; its four targets for the tip [m].
+SPHERE_CENTRE, SPHERE_RADIUS = (0.45, 0.0, 0.2), 0.005
+SPHERE_TARGETS = ((0.45, 0.0, 0.03), (0.48, 0.0, 0.03), (0.41, 0.0, 0.03), (0.40, 0.0, 0.01))

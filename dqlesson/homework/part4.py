@@ -13,14 +13,15 @@ import math
 
 import numpy as np
 
-from .. import constraints
 from .. import lesson_part4 as part4
 from ..dq import DQ, E_, i_, translation
 from ..robotics import joint_limit_constraint, planar_robot_dh, qp_control_run, vec4
 from .checkpoints import number_exercise_checker
 
-__all__ = ["SCENARIOS", "lesson_robot", "wall_planes", "lesson_run", "EXERCISES",
-           "check_exercise"]
+__all__ = ["SCENARIOS", "lesson_robot", "wall_planes", "lesson_run", "EXERCISES", "check_exercise",
+           "CLASS_NAME", "PARTS", "vs050_table", "homework_questions", "homework_answer", "homework_judge",
+           "robot_report", "constraint_report", "run_report", "WITHHELD", "HOMEWORK", "check_vs050_robot",
+           "check_cube_constraints", "check_sphere_constraint", "check_run"]
 
 #: The lesson's three runs.
 SCENARIOS = ("joint_limits", "walls", "entry_sphere")
@@ -57,6 +58,7 @@ def lesson_run(scenario, eta=None):
     """
     if scenario not in SCENARIOS:
         raise ValueError(f"scenario {scenario!r}: one of {SCENARIOS}")
+    from .. import constraints            # here: the homework's grading kernel withholds it (WITHHELD)
     robot = lesson_robot(scenario)
     common = dict(gain=part4.GAIN, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
     if scenario == "joint_limits":
@@ -126,3 +128,645 @@ EXERCISES = {
 
 #: Check one of notebook 06a's exercises (see :data:`EXERCISES`); show a one-row report.
 check_exercise = number_exercise_checker(EXERCISES, "06a")
+
+
+# ====================================================================== homework 06b: the VS050 under VFIs
+# The student's notebook (06b_homework.ipynb) defines, by these names:
+#: the robot class, the gains the student chose, the two constraint functions and the two runs' joint values.
+CLASS_NAME = "VS050RobotDH"
+GAIN_NAMES = ("eta", "damping", "eta_d")
+FUNCTION_NAMES = {"cube_constraints": "cube", "sphere_constraint": "sphere"}
+HISTORY_NAMES = {"cube": "cube_history", "sphere": "sphere_history"}
+#: Points per part of the class grader.
+PARTS = {"robot": 2.0, "cube_constraints": 2.0, "sphere_constraint": 2.0, "cube_run": 2.0, "sphere_run": 2.0}
+#: Poses, rows and steps match when they differ by at most this share of their size (plus ABSOLUTE).
+RELATIVE, ABSOLUTE = 1e-6, 1e-9
+#: The law judges these steps of each held target (the first ones, the last) and DRAWN more drawn with the seed.
+LAW_FIRST, DRAWN = 3, 3
+#: A step follows the law within this share of its size (a QP solved by another solver is ~1e-8 off).
+LAW_RTOL = 1e-4
+#: How far [m] the tip may be outside a face, or the shaft's line beyond the sphere, at a stored sample.
+CONSTRAINT_SLACK = 1e-6
+TARGETS = {"cube": part4.CUBE_TARGETS, "sphere": part4.SPHERE_TARGETS}
+ROWS = {"cube": 6, "sphere": 1}
+STEPS = len(part4.CUBE_TARGETS) * part4.HOLD_STEPS
+FACES = ("x = 0.425 (normal +î)", "x = 0.475 (normal −î)", "y = −0.025 (normal +ĵ)", "y = 0.025 (normal −ĵ)",
+         "z = 0.055 (normal +k̂)", "z = 0.105 (normal −k̂)")
+
+
+def vs050_table():
+    """The VS050's DH table (5, 6): the rows θ, d, a, α of :data:`dqlesson.lesson_part4.VS050_DH` and the
+    joint types (0, revolute) — the table the task gives; the judge's robot is built from it."""
+    return np.vstack([np.array(part4.VS050_DH, dtype=float), np.zeros(6)])
+
+
+def _task_robot(effector=True):
+    """A DQ_SerialManipulatorDH of the task's table (the shaft as effector): what the constraint functions are
+    called with, so that a mistake in the student's class does not cost twice."""
+    from ..robotics import DQ_SerialManipulatorDH, k_
+    robot = DQ_SerialManipulatorDH(vs050_table())
+    if effector:
+        robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+    return robot
+
+
+def homework_questions(secret=0):
+    """What the check asks, drawn from ``secret``: three postures for the class and the constraint functions
+    (near q(0), where the tip is near the cube and the shaft near the sphere) and two η_d (1 and a drawn one).
+
+    >>> q = homework_questions(1)
+    >>> len(q["postures"]), q["eta_ds"][0], q == homework_questions(1)
+    (3, 1.0, True)
+    """
+    rng = np.random.default_rng([int(secret), 4])
+    start = np.array(part4.VS050_START)
+    postures = [start + rng.uniform(-0.15, 0.15, 6) for _ in range(3)]
+    return {"seed": int(secret), "postures": [np.round(p, 6).tolist() for p in postures],
+            "eta_ds": [1.0, round(float(rng.uniform(1.5, 4.0)), 4)]}
+
+
+# ---------------------------------------------------------------------- answering (in the student's kernel)
+def _own(value, what, instead):
+    """A refusal when ``value`` is dqlesson's own code (by origin), else None."""
+    from .origin import dqlesson_origin, refusal
+    origin = dqlesson_origin(value)
+    return refusal(what, origin, instead) if origin else None
+
+
+def _matrix(value, name):
+    """``value`` as a float array (listed), or a problem."""
+    from .values import float_array
+    array, problem = float_array(value)
+    return ({"problem": f"{name} {problem}"} if array is None else
+            {"value": array.tolist(), "shape": list(array.shape)})
+
+
+def _student_robot(cls):
+    """The robot of the student's class, ``(robot or None, problem or None)``."""
+    from .fault import call
+    if cls is None:
+        return None, None
+    refused = _own(cls, CLASS_NAME, "write the class with the task's DH table")
+    if refused:
+        return None, refused
+    kinematics = getattr(cls, "kinematics", None)
+    if not callable(kinematics):
+        return None, (f"{CLASS_NAME} has no kinematics(): write a static method kinematics() that returns the "
+                      "DQ_SerialManipulatorDH")
+    ok, robot = call(kinematics)
+    return (robot, None) if ok else (None, f"{CLASS_NAME}.kinematics() {robot}")
+
+
+def _answer_robot(cls, robot, problem, postures):
+    from .fault import call
+    from .values import dq_coefficients
+    if cls is None:
+        return {"found": False}
+    if problem:
+        return {"found": True, "problem": problem, "own": "dqlesson's own code" in problem}
+    poses = []
+    for q in postures:
+        ok, x = call(getattr(robot, "fkm", None) or (lambda q: None), q)
+        if not ok:
+            return {"found": True, "problem": f"robot.fkm({np.round(q, 3).tolist()}) {x}"}
+        coefficients, problem = dq_coefficients(x)
+        if coefficients is None:
+            return {"found": True, "problem": f"robot.fkm(q) returned {type(x).__name__}"
+                                              f"{': ' + problem if problem else ''}, not a dual quaternion"}
+        poses.append(np.asarray(coefficients, float).tolist())
+    return {"found": True, "poses": poses}
+
+
+def _rows_at(function, name, robot, postures, eta_ds):
+    """The function's (W, w) at every posture and η_d with ``robot``, or a problem."""
+    from .fault import call
+    rows = []
+    for q in postures:
+        for eta_d in eta_ds:
+            ok, returned = call(function, robot, np.array(q), eta_d)
+            if not ok:
+                return {"problem": f"{name}(robot, q, eta_d={eta_d:g}) {returned}"}
+            if not isinstance(returned, (tuple, list)) or len(returned) != 2:
+                return {"problem": f"{name} returned {type(returned).__name__}, not the pair (W, w)"}
+            rows.append({"q": q, "eta_d": eta_d, "W": _matrix(returned[0], "W"), "w": _matrix(returned[1], "w")})
+    return {"rows": rows}
+
+
+def _answer_function(function, name, postures, eta_ds, own_robot=None):
+    """The function's rows with the task's robot and, when the class gives one, with the student's robot (a
+    function written on DQ Robotics' wheel may take only the wheel's robot)."""
+    if function is None:
+        return {"found": False}
+    refused = _own(function, name, "write the rows yourself with DQ_Kinematics and DQ_Geometry")
+    if refused:
+        return {"found": True, "problem": refused, "own": True}
+    if not callable(function):
+        return {"found": True, "problem": f"{name} is not a function: define {name}(robot, q, eta_d)"}
+    found = {"found": True, **_rows_at(function, name, _task_robot(), postures, eta_ds)}
+    if own_robot is not None:
+        own = _rows_at(function, name, own_robot, postures, eta_ds)
+        found["own_robot"] = own
+        if "problem" in found and "rows" in own:
+            found = {"found": True, "rows": own["rows"], "with_own_robot": True}
+    return found
+
+
+def _answer_history(value, name):
+    from .series import read_rows
+    if value is None:
+        return {"found": False}
+    refused = _own(value, name, "store the q of your own loop")
+    if refused:
+        return {"found": True, "problem": refused, "own": True}
+    read = read_rows(value, 6, name=name, empty=": the loop stored no q")
+    if read.problem:
+        return {"found": True, "problem": read.problem}
+    if len(read.rows) > 2 * STEPS:
+        return {"found": True, "problem": f"{name} has {len(read.rows)} rows; the four targets of 4 s make "
+                                          f"{STEPS} steps"}
+    return {"found": True, "rows": read.rows.tolist(), "aliased": read.aliased, "dtype": str(read.dtype)}
+
+
+def homework_answer(namespace, questions):
+    """The homework's answers in ``namespace`` as plain data (runs in the student's kernel; never raises)."""
+    from .fault import call, time_budget
+    from .values import float_array
+    data = {"missing": [name for name in (CLASS_NAME, *GAIN_NAMES, *FUNCTION_NAMES, *HISTORY_NAMES.values())
+                        if name not in namespace]}
+    with time_budget():
+        cls = namespace.get(CLASS_NAME)
+        robot, problem = _student_robot(cls)
+        data["robot"] = _answer_robot(cls, robot, problem, questions["postures"])
+        for name, kind in FUNCTION_NAMES.items():
+            data[kind] = _answer_function(namespace.get(name), name, questions["postures"], questions["eta_ds"], robot)
+        gains = {}
+        for name in GAIN_NAMES:
+            value, _ = float_array(namespace.get(name)) if namespace.get(name) is not None else (None, None)
+            gains[name] = float(value) if value is not None and value.size == 1 else None
+        data["gains"] = gains
+        for kind, name in HISTORY_NAMES.items():
+            ok, read = call(_answer_history, namespace.get(name), name)
+            data[f"{kind}_run"] = read if ok else {"found": True, "problem": f"{name} could not be read: it {read}"}
+    return data
+
+
+# ---------------------------------------------------------------------- judging (in the grader)
+def _close(a, b, relative=RELATIVE):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape:
+        return False
+    scale = max(float(np.max(np.abs(b), initial=0.0)), 1.0)
+    return bool(np.all(np.abs(a - b) <= relative * scale + ABSOLUTE))
+
+
+def _same_pose(a, b):
+    """Equal poses: a unit dual quaternion and its negative are the same pose."""
+    return _close(a, b) or _close(-np.asarray(a, float), b)
+
+
+def _robot_variants():
+    """(robot, the mistake it shows) of the usual slips in the class."""
+    from ..robotics import DQ_SerialManipulatorDH, i_, k_
+    table = vs050_table()
+    found = [(_task_robot(effector=False), "the pose is the flange's: set the shaft as the effector, "
+                                           "robot.set_effector(1 + 0.5*E_*(0.2*k_)) (20 cm along the last z axis)")]
+    for effector, words in ((1 + 0.5 * E_ * (part4.VS050_SHAFT * i_), "the shaft runs along î; it runs along the last "
+                                                                     "joint's z axis, 1 + 0.5*E_*(0.2*k_)"),
+                            (1 + E_ * (part4.VS050_SHAFT * k_), "the effector 1 + ε(0.2k̂) moves 40 cm: the ½ is "
+                                                               "missing, 1 + 0.5*E_*(0.2*k_)"),
+                            (1 + 0.5 * E_ * (20 * k_), "the shaft is 20 m long: 20 cm is 0.2 m")):
+        robot = DQ_SerialManipulatorDH(table)
+        robot.set_effector(effector)
+        found.append((robot, words))
+    degrees = table.copy()
+    degrees[[0, 3]] = np.degrees(degrees[[0, 3]])
+    robot = DQ_SerialManipulatorDH(degrees)
+    robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+    found.append((robot, "θ and α of the table are in degrees: DH angles are radians (−π, π/2, …)"))
+    modified = table.copy()
+    modified[[1, 2]] = modified[[2, 1]]
+    robot = DQ_SerialManipulatorDH(modified)
+    robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+    found.append((robot, "the d and a rows are swapped: the rows are θ, d, a, α (d = 0.345 m is the first joint's "
+                         "offset along z)"))
+    return found
+
+
+def robot_report(data, questions):
+    """The report on the class: its poses at the questions' postures against the task's robot."""
+    from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
+    report = CheckReport(f"Checking {CLASS_NAME}")
+    if not data.get("found"):
+        report.add("fkm", NOT_TESTED, f"not answered yet: define the class {CLASS_NAME} with kinematics()")
+        return report
+    if "problem" in data:
+        report.add("fkm", FAILED, data["problem"])
+        return report
+    right = _task_robot()
+    for q, pose in zip(questions["postures"], data["poses"]):
+        expected = right.fkm(q).vec8()
+        if _same_pose(pose, expected):
+            continue
+        cause = next((words for robot, words in _robot_variants() if _same_pose(pose, robot.fkm(q).vec8())), None)
+        mine, theirs = texts_apart(np.round(pose, 12), np.round(expected, 12))
+        report.add("fkm", FAILED, f"at q = {np.round(q, 3).tolist()}: " +
+                   (cause if cause else f"fkm(q) = {mine}, the task's robot gives {theirs}"))
+        return report
+    report.add("fkm", PASSED, f"the poses at {len(data['poses'])} postures are the task's (with the 20 cm shaft)")
+    return report
+
+
+def _reference_rows(kind, robot, q, eta_d):
+    from . import references
+    return (references.cube_constraints if kind == "cube" else references.sphere_constraint)(robot, q, eta_d)
+
+
+def _row_variants(kind, q, eta_d, W, w):
+    """(W', w', mistake) rows a usual slip gives instead of the reference rows (W, w)."""
+    found = [(-W, -w, "the normal points outward: each face's normal must point into the cube (toward the "
+                      "tip), so that the distance d is ≥ 0 inside" if kind == "cube" else
+              "this is the restricted-zone form −J u ≤ η_d (D − D_safe): it keeps the shaft out of the sphere; "
+              "the entry sphere is a safe zone, J_lp u ≤ η_d (D_safe − D)"),
+             (-W, w, "the row is J_d u ≤ η_d d, the safe-zone sign: staying on a face's inner side is a restricted "
+                     "zone, −J_d u ≤ η_d d" if kind == "cube" else
+              "W has the wrong sign: the safe zone's row is J_lp u ≤ η_d (D_safe − D)"),
+             (W, -w, "w has the wrong sign: w = η_d d (d ≥ 0 inside the cube)" if kind == "cube" else
+              "w has the wrong sign: w = η_d (D_safe − D)")]
+    if eta_d != 1.0:
+        found.append((W, w / eta_d, f"w is not multiplied by η_d (here η_d = {eta_d:g}): w = η_d d" if kind == "cube"
+                      else f"w is not multiplied by η_d (here η_d = {eta_d:g}): w = η_d (D_safe − D)"))
+    if kind == "cube":
+        flange = _task_robot(effector=False)
+        Wf, wf = _reference_rows("cube", flange, q, eta_d)
+        found.append((Wf, wf, "the rows are the flange's (raw_fkm, or a robot without the shaft), not the tool tip's: "
+                              "use robot.fkm(q) and robot.pose_jacobian(q), which hold the effector"))
+    else:
+        from ..dq import vec4
+        from ..geometry import DQ_Geometry
+        from ..constraints import effector_line
+        from ..robotics import DQ, k_, i_
+        robot = _task_robot()
+        p = DQ([0.0, *part4.SPHERE_CENTRE])
+        D = DQ_Geometry.point_to_line_squared_distance(p, effector_line(robot, q, k_))
+        r = part4.SPHERE_RADIUS
+        found += [(W, np.array([eta_d * (r - math.sqrt(D))]), "w uses distances, not squared distances: with J_lp "
+                                                               "(the squared distance's Jacobian) w = η_d (D_safe − D), "
+                                                               "D_safe = d_safe²"),
+                  (W, np.array([eta_d * (r - D)]), "w = η_d (d_safe − D) mixes a radius with a squared distance: "
+                                                   "D_safe = d_safe² = 2.5e-05 m²"),
+                  (*_reference_rows_along(robot, q, eta_d, i_), "the shaft's line runs along î: it runs along the "
+                                                                 "effector's k̂, DQ_Kinematics.line_jacobian(J, x, k_)")]
+        t = vec4(translation(robot.fkm(q)))
+        Jt = _translation_jacobian(robot, q)
+        gap = t[1:] - np.array(part4.SPHERE_CENTRE)
+        found.append((2 * gap @ Jt[1:], np.array([eta_d * (r * r - gap @ gap)]),
+                      "this bounds the tip's distance to the centre (a point-to-point VFI): the entry sphere bounds "
+                      "the shaft's line, DQ_Kinematics.line_to_point_distance_jacobian"))
+    return found
+
+
+def _reference_rows_along(robot, q, eta_d, direction):
+    from ..constraints import entry_sphere_constraint
+    from ..robotics import DQ
+    return entry_sphere_constraint(robot, q, DQ([0.0, *part4.SPHERE_CENTRE]), part4.SPHERE_RADIUS, eta_d, direction)
+
+
+def _translation_jacobian(robot, q):
+    from ..geometry import DQ_Kinematics
+    return np.asarray(DQ_Kinematics.translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)), float)
+
+
+def constraint_report(kind, data):
+    """The report on ``cube_constraints`` or ``sphere_constraint``: its rows against the task's, in any order."""
+    from .report import FAILED, NOT_TESTED, PASSED, CheckReport
+    name = next(n for n, k in FUNCTION_NAMES.items() if k == kind)
+    report = CheckReport(f"Checking {name}")
+    if not data.get("found"):
+        report.add("rows", NOT_TESTED, f"not answered yet: define {name}(robot, q, eta_d) returning (W, w)")
+        return report
+    if "problem" in data:
+        report.add("rows", FAILED, data["problem"])
+        return report
+    found = _rows_problem(kind, data["rows"])
+    own = data.get("own_robot", {}).get("rows")
+    if found is not None and own is not None and not data.get("with_own_robot") and _rows_problem(kind, own) is None:
+        found = None                   # right with the student's own robot (code on DQ Robotics' wheel)
+    if found is not None:
+        report.add("rows", FAILED, found + (" (with your VS050RobotDH: dqlesson's robot made your function raise)"
+                                            if data.get("with_own_robot") else ""))
+        return report
+    report.add("rows", PASSED, f"the rows at {len(data['rows'])} (q, η_d) are the task's"
+                               + (" (any order)" if kind == "cube" else ""))
+    return report
+
+
+def _rows_problem(kind, rows):
+    """What is wrong with the rows a constraint function gave (the first problem), or None."""
+    robot, p = _task_robot(), ROWS[kind]
+    for entry in rows:
+        q, eta_d = np.array(entry["q"]), entry["eta_d"]
+        where = f"at q = {np.round(q, 3).tolist()}, η_d = {eta_d:g}"
+        for part in ("W", "w"):
+            if "problem" in entry[part]:
+                return f"{where}: {entry[part]['problem']}"
+        W, w = np.array(entry["W"]["value"], dtype=float), np.array(entry["w"]["value"], dtype=float)
+        if W.ndim == 1 and p == 1:
+            W = W.reshape(1, -1)
+        w = w.reshape(-1)
+        if W.ndim != 2 or W.shape[1] != 6:
+            return (f"{where}: W has shape {W.shape}; each row needs one entry per joint, (p, 6) — pad a Jacobian "
+                    "of fewer columns with zeros")
+        if len(w) != len(W):
+            return f"{where}: W has {len(W)} rows and w {len(w)} entries: one w per row"
+        W_ref, w_ref = _reference_rows(kind, robot, q, eta_d)
+        mine = list(zip(W, w))
+        unmatched = [i for i in range(p) if not any(_close(Wj, W_ref[i]) and _close(wj, w_ref[i]) for Wj, wj in mine)]
+        if not unmatched and len(W) == p:
+            continue
+        if not unmatched:
+            return (f"{where}: {len(W)} rows, {p} expected — every row of the task is there, and more: one row per "
+                    "face" if kind == "cube" else f"{where}: {len(W)} rows; the entry sphere is one row")
+        for W_v, w_v, words in _row_variants(kind, q, eta_d, W_ref, w_ref):
+            W_v = np.atleast_2d(W_v)
+            hit = [i for i in unmatched if any(_close(Wj, W_v[i]) and _close(wj, w_v[i]) for Wj, wj in mine)]
+            if hit:
+                faces = "every face" if len(hit) == len(FACES) else "face " + ", ".join(FACES[i] for i in hit)
+                return f"{where}: {words}" + (f" ({faces})" if kind == "cube" else "")
+        if kind == "cube" and len(W) < p:
+            return (f"{where}: {len(W)} rows; one per face, six: the face(s) "
+                    f"{', '.join(FACES[i] for i in unmatched)} missing or wrong")
+        return (f"{where}: {len(unmatched)} of the {p} rows match no row of the task"
+                + (f" (the face {FACES[unmatched[0]]}, first)" if kind == "cube" else "")
+                + f": W row {np.round(W_ref[unmatched[0]], 5).tolist()}, w = {w_ref[unmatched[0]]:.6g}")
+    return None
+
+
+def _checked_steps(steps, seed):
+    """The steps the law judges: per held target its first LAW_FIRST and its last, DRAWN drawn with ``seed``."""
+    rng = np.random.default_rng([int(seed), 5])
+    found = set()
+    for j in range(len(part4.CUBE_TARGETS)):
+        start, end = j * part4.HOLD_STEPS, min((j + 1) * part4.HOLD_STEPS, steps)
+        if start >= steps:
+            break
+        found.update(range(start, min(start + LAW_FIRST, end)))
+        found.add(end - 1)
+        found.update(int(k) for k in rng.integers(start, end, size=DRAWN))
+    return sorted(found)
+
+
+def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=part4.HOMEWORK_TAU, unconstrained=False):
+    """τu of the task's law at ``q`` (the QP with the task's rows and the student's gains)."""
+    from . import references
+    robot = _task_robot()
+    W, w = _reference_rows(kind, robot, q, gains["eta_d"] if eta_d is None else eta_d)
+    if drop is not None:
+        W, w = np.delete(W, drop, axis=0), np.delete(w, drop)
+    if unconstrained:
+        W, w = np.zeros((0, 6)), np.zeros(0)
+    return tau * references.qp_step(robot, q, target, W, w, gains["eta"], gains["damping"])
+
+
+def _step_cause(kind, rows, k, target_index, gains):
+    """Why step k is not the law's, from the catalogue; None when no usual mistake explains it."""
+    from .law import fit_factor, law_gaps
+    from ..optimization import InfeasibleProblemError
+    q, delta = rows[k], rows[k + 1] - rows[k]
+    fits = lambda step: bool(law_gaps(rows, step[None], rtol=LAW_RTOL, delta=delta[None])[0] <= 1)
+    targets = TARGETS[kind]
+    try:
+        for j, target in enumerate(targets):
+            if j != target_index and fits(_law_step(kind, q, target, gains)):
+                return (f"step {k} aims at target {j + 1}, {target}, where the task holds target {target_index + 1}: "
+                        f"each target for {part4.HOLD_TIME:g} s ({part4.HOLD_STEPS} steps), in the task's order")
+        if gains["eta_d"] != 1.0 and fits(_law_step(kind, q, targets[target_index], gains, eta_d=1.0)):
+            return f"the rows use η_d = 1, not the η_d = {gains['eta_d']:g} you declared: pass eta_d to the rows"
+        if fits(_law_step(kind, q, targets[target_index], gains, unconstrained=True)):
+            return "the step is the QP's without constraints: set_inequality_constraint(W, w) at every step"
+        if kind == "cube":
+            for face in range(6):
+                if fits(_law_step(kind, q, targets[target_index], gains, drop=face)):
+                    return f"the face {FACES[face]} is missing from the rows: the tip must stay on every face's side"
+        for factor in (2.0, 0.5, 10.0, 0.1):
+            if fits(_law_step(kind, q, targets[target_index], dict(gains, eta=factor * gains["eta"]))):
+                return (f"the steps follow the gain η = {factor * gains['eta']:g}, not the η = {gains['eta']:g} you "
+                        "declared: set_gain(eta) with the eta you declare")
+        step = _law_step(kind, q, targets[target_index], gains)
+        factor, residual = fit_factor(delta[None], step[None])
+        if residual <= LAW_RTOL and math.isfinite(factor):
+            if math.isclose(factor, 1 / part4.HOMEWORK_TAU, rel_tol=1e-3):
+                return "each step is u, not τu: q ← q + τu"
+            return (f"your step is {factor:.4g} × τu: τ = {part4.HOMEWORK_TAU:g} s and the η you declared "
+                    f"({gains['eta']:g}) must be the ones the loop uses")
+    except (InfeasibleProblemError, ValueError):
+        return None
+    return None
+
+
+def _constraint_row(kind, rows):
+    """(status, message) of the constraint at every stored sample."""
+    from ..robotics import _robot_kinematics
+    from .report import FAILED, PASSED
+    x, J = _robot_kinematics(_task_robot(), rows)
+    if kind == "cube":
+        from . import references
+        tips = _tips(x, J)
+        planes = np.array([pl.vec8() for pl in references.cube_planes()], dtype=float)
+        distances = tips @ planes[:, 1:4].T - planes[:, 4]
+        bad = np.argwhere(distances < -CONSTRAINT_SLACK)
+        if bad.size:
+            k, face = bad[0]
+            return FAILED, (f"at sample {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) the tip is at "
+                            f"{np.round(tips[k], 4).tolist()}, {-distances[k, face] * 1000:.2f} mm outside the "
+                            f"face {FACES[face]}")
+        return PASSED, f"the tip stays in the cube at all {len(rows)} samples (closest to a face: " \
+                       f"{distances.min() * 1000:.2f} mm)"
+    d = _line_distances(x, J)
+    r = part4.SPHERE_RADIUS
+    inside = np.nonzero(d <= r + CONSTRAINT_SLACK)[0]
+    if not inside.size:
+        return FAILED, (f"the shaft's line never enters the sphere: {d.min() * 1000:.2f} mm from its centre at best "
+                        f"(radius {r * 1000:g} mm)")
+    out = np.nonzero((d > max(d[0], r) + CONSTRAINT_SLACK) | ((np.arange(len(d)) > inside[0]) & (d > r + CONSTRAINT_SLACK)))[0]
+    if out.size:
+        k = int(out[0])
+        return FAILED, (f"at sample {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) the shaft's line is "
+                        f"{d[k] * 1000:.3f} mm from the sphere's centre, outside its {r * 1000:g} mm")
+    entered = f" from sample {inside[0]} on (it starts {d[0] * 1000:.2f} mm away)" if inside[0] else ""
+    return PASSED, f"the shaft stays within {r * 1000:g} mm of the centre{entered} (at most {d[inside[0]:].max() * 1000:.3f} mm)"
+
+
+def _tips(x, J):
+    """The translations (N, 3) of poses x (N, 8) with their Jacobians J (N, 8, 6), in one batched pass."""
+    from ..robotics import ControlObjective, _batch_task
+    return _batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
+
+
+def _line_distances(x, J):
+    """The distance [m] of the shaft's line (through the tip along each pose's k̂) to the sphere's centre."""
+    w, a, b, c = x[:, :4].T                               # the rotation P = w + a î + b ĵ + c k̂ (unit)
+    l = np.stack([2 * (a * c + w * b), 2 * (b * c - w * a), 1 - 2 * (a * a + b * b)], axis=1)     # P k̂ P*
+    gap = np.array(part4.SPHERE_CENTRE) - _tips(x, J)
+    return np.linalg.norm(gap - np.sum(gap * l, axis=1)[:, None] * l, axis=1)
+
+
+def run_report(kind, data, gains, seed=0):
+    """The report on ``cube_history`` or ``sphere_history``: start, length, the law at the student's q at the
+    checked steps (with the declared η, d and η_d), and the constraint at every sample."""
+    from .law import law_gaps
+    from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, texts_apart
+    from ..optimization import InfeasibleProblemError
+    name = HISTORY_NAMES[kind]
+    report = CheckReport(f"Checking the {'cube' if kind == 'cube' else 'entry-sphere'} run ({name})")
+    parts = ("history", "start", "law", "constraint")
+    if not data.get("found"):
+        report.add("history", NOT_TESTED, f"not answered yet: store the q of each step in {name}")
+        for part in parts[1:]:
+            report.add(part, NOT_TESTED, "needs the history")
+        return report
+    missing = [g for g in GAIN_NAMES if not isinstance(gains.get(g), float) or not math.isfinite(gains[g])]
+    problem = data.get("problem") or (f"declare the gains you chose as numbers: {', '.join(missing)}"
+                                      if missing else None)
+    if problem is None and not (gains["eta"] > 0 and gains["damping"] >= 0 and gains["eta_d"] > 0):
+        problem = f"the gains must be η > 0, d ≥ 0 and η_d > 0; got {gains}"
+    if problem is None:
+        rows = np.array(data["rows"], dtype=float)
+        if not np.all(np.isfinite(rows)):
+            problem = f"{name} holds numbers that are not finite (nan or inf): the run blew up"
+    if problem:
+        report.add("history", FAILED, problem)
+        for part in parts[1:]:
+            report.add(part, NOT_TESTED, "needs the history")
+        return report
+    length_ok = len(rows) in (STEPS, STEPS + 1)
+    report.add("history", PASSED if length_ok else FAILED,
+               f"{len(rows)} rows of 6 joint values" + ("" if length_ok else
+               f": the {len(TARGETS[kind])} targets held {part4.HOLD_TIME:g} s each are {STEPS} steps of "
+               f"τ = {part4.HOMEWORK_TAU:g} s (store q before each step; the q after the last one may be a row more)"))
+    start = np.array(part4.VS050_START)
+    slack = 4 * float(np.finfo(np.float32).eps) * (1 + np.abs(start))
+    if np.all(np.abs(rows[0] - start) <= slack):
+        report.add("start", PASSED, "q(0) is the task's (0, π/3, π/3, 0, π/3, 0)")
+    elif np.allclose(rows[0], np.degrees(start), rtol=1e-6):
+        report.add("start", FAILED, "q(0) is in degrees: store radians")
+    else:
+        mine, theirs = texts_apart(rows[0], start)
+        report.add("start", FAILED, f"q(0) = {mine}, the task's start is {theirs}")
+    if len(rows) > 1 and np.all(rows[1:] == rows[:-1]):
+        report.add("law", FAILED, "every row is the same array, the last q: q += τu changes the array the list "
+                                  "holds — store q.copy(), or write q = q + τu" if data.get("aliased") or
+                   not np.allclose(rows[0], start) else
+                   "q never changes: τu is never added to q (q = q + τu), or u is 0 (gain set? target?)")
+    elif len(rows) < 2:
+        report.add("law", FAILED, "one row is no run: store q at every step")
+    else:
+        dtype = np.float32 if data.get("dtype") == "float32" else np.float64
+        steps = len(rows) - 1
+        try:
+            for k in _checked_steps(min(steps, STEPS), seed):
+                j = min(k // part4.HOLD_STEPS, len(TARGETS[kind]) - 1)
+                expected = _law_step(kind, rows[k], TARGETS[kind][j], gains)
+                delta = rows[k + 1] - rows[k]
+                if law_gaps(rows, expected[None], dtype, LAW_RTOL, delta=delta[None])[0] <= 1:
+                    continue
+                cause = _step_cause(kind, rows, k, j, gains)
+                mine, theirs = texts_apart(delta, expected)
+                line = f"step {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) is {mine}, the law gives {theirs}"
+                report.add("law", FAILED, f"{cause}. ({line})" if cause else
+                           f"{line}: not τ times the QP's u at your q with your η = {gains['eta']:g}, "
+                           f"d = {gains['damping']:g} and η_d = {gains['eta_d']:g}, and the task's rows")
+                break
+            else:
+                report.add("law", PASSED, f"the {len(_checked_steps(min(steps, STEPS), seed))} steps checked follow "
+                                          f"q ← q + τu, u the QP's at your q (η = {gains['eta']:g}, "
+                                          f"d = {gains['damping']:g}, η_d = {gains['eta_d']:g})")
+        except InfeasibleProblemError as error:
+            report.add("law", FAILED, f"at your q the task's QP has no solution ({str(error)[:120]}): the run "
+                                      "left the constraints")
+    report.add("constraint", *_constraint_row(kind, rows))
+    return report
+
+
+def homework_judge(answers, questions=None):
+    """The verdict on :func:`homework_answer`'s answers (runs in the grader)."""
+    from .spec import Verdict
+    data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
+    questions = homework_questions(questions or 0) if not isinstance(questions, dict) else questions
+    seed = int(questions.get("seed", 0))
+    reports = [robot_report(data["robot"], questions), constraint_report("cube", data["cube"]),
+               constraint_report("sphere", data["sphere"]),
+               run_report("cube", data["cube_run"], data["gains"], seed),
+               run_report("sphere", data["sphere_run"], data["gains"], seed)]
+    points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
+    review = [f"{what} is dqlesson's own code" for what, entry in
+              ((CLASS_NAME, data["robot"]), *((n, data[k]) for n, k in FUNCTION_NAMES.items()),
+               *((n, data[f"{k}_run"]) for k, n in HISTORY_NAMES.items())) if entry.get("own")]
+    return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])), review=review)
+
+
+#: Modules absent from the grading kernel: the reference answers and the package's VFI builders (the rows are
+#: the student's work), and what holds whole runs.
+WITHHELD = ("dqlesson.homework.references", "dqlesson.constraints", "dqlesson.control_batch", "dqlesson.explorations",
+            "dqlesson.bench")
+
+
+def _homework():
+    from .spec import Homework
+    return Homework(key="part4", notebook="06b_homework.ipynb", parts=PARTS, questions=homework_questions,
+                    answer="dqlesson.homework.part4:homework_answer", judge=homework_judge, withheld=WITHHELD)
+
+
+HOMEWORK = _homework()
+
+
+def _judge_here(namespace, index, show_report):
+    """One part's report on ``namespace``, through :func:`homework_answer` and :func:`homework_judge`."""
+    from .report import show
+    report, = HOMEWORK.reports(namespace, [index])
+    if show_report:
+        show(report)
+    return report.passed
+
+
+def check_vs050_robot(cls, *, show_report=True):
+    """Check the class ``VS050RobotDH`` (its ``kinematics()``, the poses at drawn q): show the report, return
+    True or False."""
+    return _judge_here({CLASS_NAME: cls}, 0, show_report)
+
+
+def check_cube_constraints(function, cls=None, *, show_report=True):
+    """Check ``cube_constraints(robot, q, eta_d) -> (W, w)`` against the task's six rows (any order).
+
+    ``cls`` (your ``VS050RobotDH``) lets a function written on DQ Robotics' wheel, which takes only the
+    wheel's robot, be called with your robot; the grader passes it too.
+    """
+    return _judge_here({"cube_constraints": function, CLASS_NAME: cls}, 1, show_report)
+
+
+def check_sphere_constraint(function, cls=None, *, show_report=True):
+    """Check ``sphere_constraint(robot, q, eta_d) -> (W, w)`` against the task's row (``cls`` as for
+    :func:`check_cube_constraints`)."""
+    return _judge_here({"sphere_constraint": function, CLASS_NAME: cls}, 2, show_report)
+
+
+def check_run(kind, history, eta, damping, eta_d, *, show_report=True):
+    """Check a run's stored joint values by the law at your own q, with the gains you chose.
+
+    Parameters
+    ----------
+    kind : {"cube", "sphere"}
+    history : array-like (1600, 6)
+        The q before each step of the four targets, 400 steps each (the q after the last may be a row more).
+    eta, damping, eta_d : float
+        The gains the loop used: ``set_gain(eta)``, ``set_damping(damping)`` and the VFIs' η_d.
+    show_report : bool
+        Show the report.
+
+    Returns
+    -------
+    bool
+    """
+    if kind not in HISTORY_NAMES:
+        raise ValueError(f"kind = {kind!r}: one of {', '.join(HISTORY_NAMES)}")
+    namespace = {HISTORY_NAMES[kind]: history, "eta": eta, "damping": damping, "eta_d": eta_d}
+    return _judge_here(namespace, 3 if kind == "cube" else 4, show_report)

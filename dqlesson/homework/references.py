@@ -1,4 +1,5 @@
-"""dqlesson's own answers to Parts 2 and 3's homeworks: the reference runs the judges compare with.
+"""dqlesson's own answers to Parts 2, 3 and 4's homeworks: the reference runs (and Part 4's robot and
+constraints) the judges compare with.
 
 The class grader withholds this module from the student's kernel (``HOMEWORK.withheld``); the
 judges import it outside the kernel. In a notebook, its results are refused as a student's work
@@ -15,10 +16,11 @@ import functools
 
 import numpy as np
 
-from .. import lesson_part2, lesson_part3
+from .. import lesson_part2, lesson_part3, lesson_part4
 from .. import robotics
 
-__all__ = ["reference_run", "damping_runs", "reference_norms"]
+__all__ = ["reference_run", "damping_runs", "reference_norms", "vs050_robot", "cube_planes", "cube_constraints",
+           "sphere_constraint", "qp_step"]
 
 
 def reference_run(objective, q_init=None, *, eta=lesson_part2.HOMEWORK_ETA, tau=lesson_part2.HOMEWORK_TAU,
@@ -81,3 +83,56 @@ def reference_norms(condition):
     for array in (errors, controls):
         robotics._RUN_ARRAYS[id(array)] = array
     return errors, controls
+
+
+# ---------------------------------------------------------------------- Part 4: the VS050 homework
+def vs050_robot():
+    """The Denso VS050 of homework 06b with its 20 cm shaft as the effector (a new object each call)."""
+    robot = robotics.DQ_SerialManipulatorDH(np.vstack([np.array(lesson_part4.VS050_DH), np.zeros(6)]))
+    robot.set_effector(1 + 0.5 * robotics.E_ * (lesson_part4.VS050_SHAFT * robotics.k_))
+    return robot
+
+
+def cube_planes(centre=lesson_part4.CUBE_CENTRE, half=lesson_part4.CUBE_HALF):
+    """The cube's six faces as planes n + ε d with inward normals (−x, +x, −y, +y, −z, +z faces)."""
+    planes = []
+    for axis in range(3):
+        for side in (-1.0, 1.0):
+            normal = np.zeros(3)
+            normal[axis] = -side                       # the face at centre + side·half looks back inward
+            point = np.array(centre, dtype=float)
+            point[axis] += side * half
+            planes.append(robotics.DQ([0.0, *normal]) + robotics.E_ * float(point @ normal))
+    return planes
+
+
+def cube_constraints(robot, q, eta_d, planes=None):
+    """The six point-to-plane VFIs that keep the tool tip in the cube: W (6, 6), w (6,), −J_d u ≤ η_d d."""
+    from ..geometry import DQ_Geometry, DQ_Kinematics
+    x, J = robot.fkm(q), robot.pose_jacobian(q)
+    t, Jt = robotics.translation(x), DQ_Kinematics.translation_jacobian(J, x)
+    planes = cube_planes() if planes is None else planes
+    W = [-np.asarray(DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane), float).ravel() for plane in planes]
+    w = [eta_d * DQ_Geometry.point_to_plane_distance(t, plane) for plane in planes]
+    return np.array(W).reshape(len(planes), -1), np.array(w, dtype=float)
+
+
+def sphere_constraint(robot, q, eta_d):
+    """The line-to-point VFI (safe zone, squared distances) that keeps the shaft's line within the entry
+    sphere: W (1, 6), w (1,), J_lp u ≤ η_d (D_safe − D); the shaft runs along the effector's k̂."""
+    from ..constraints import entry_sphere_constraint
+    return entry_sphere_constraint(robot, q, robotics.DQ([0.0, *lesson_part4.SPHERE_CENTRE]),
+                                   lesson_part4.SPHERE_RADIUS, eta_d, direction=robotics.k_)
+
+
+def qp_step(robot, q, target, W, w, eta, damping):
+    """τ-free step of the law: the QP controller's u at q for the tip's target (x, y, z) under W u ≤ w."""
+    controller = robotics.DQ_ClassicQPController(robot, _SOLVER)
+    controller.set_control_objective(robotics.ControlObjective.Translation)
+    controller.set_gain(eta)
+    controller.set_damping(damping)
+    controller.set_inequality_constraint(W, w)
+    return controller.compute_setpoint_control_signal(q, np.array([0.0, *target]))
+
+
+_SOLVER = robotics.DQ_QuadprogSolver()
