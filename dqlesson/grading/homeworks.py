@@ -1,7 +1,7 @@
 """The homeworks the class grader can judge: each a :class:`~dqlesson.homework.spec.Homework`.
 
 :data:`HOMEWORKS` holds the course's own, by key: the ``HOMEWORK`` of each module of
-:data:`BUILT_IN` (``dqlesson.homework.part1``, ``part2`` and ``part3``). :func:`find_homework` also takes the name of any importable module holding a
+:data:`BUILT_IN` (``dqlesson.homework.part1`` to ``part4``). :func:`find_homework` also takes the name of any importable module holding a
 ``HOMEWORK``, so that an instructor's own homework plugs in without changing dqlesson::
 
     python -m dqlesson.grade SUBMISSIONS --homework part2 --out grades.csv
@@ -25,7 +25,8 @@ __all__ = ["BUILT_IN", "HOMEWORKS", "MODULES", "find_homework", "course_notebook
 NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
 #: The course's homework modules, in the order of the course.
-BUILT_IN = ("dqlesson.homework.part1", "dqlesson.homework.part2", "dqlesson.homework.part3")
+BUILT_IN = ("dqlesson.homework.part1", "dqlesson.homework.part2", "dqlesson.homework.part3",
+            "dqlesson.homework.part4")
 
 
 def _homework_of(module_name):

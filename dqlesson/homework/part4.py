@@ -1,10 +1,21 @@
-r"""The lesson's exercises of Part 4 (notebook 06a, lesson 8: QP control under joint limits, walls and an
-entry sphere), checked on the spot with the course's one number checker
-(:func:`dqlesson.homework.checkpoints.check_number_exercise`), and the lesson's three runs they are
-judged against (:func:`lesson_run`).
+r"""Part 4's checks: the lesson's exercises (notebook 06a, lesson 8: QP control under joint limits, walls and
+an entry sphere), checked on the spot with the course's one number checker
+(:func:`dqlesson.homework.checkpoints.check_number_exercise`) against the lesson's three runs
+(:func:`lesson_run`); and homework 06b (:data:`HOMEWORK`), the Denso VS050 with a 20 cm shaft under VFIs.
+
+The homework's student notebook (``06b_homework.ipynb``) defines ``VS050RobotDH`` (``kinematics()``),
+the gains ``eta``, ``damping``, ``eta_d`` (the student's choice), ``cube_constraints(robot, q, eta_d)``
+and ``sphere_constraint(robot, q, eta_d)`` (each ``(W, w)``) and the runs' ``cube_history`` and
+``sphere_history`` (1600 rows). :func:`homework_answer` (in the student's kernel) calls the class and the
+functions at the questions' postures and reads the histories; :func:`homework_judge` (in the grader)
+judges the poses, the rows (matched to the task's in any order, the usual slip named), and each run by
+the law at the student's own q with the declared gains, and the constraint at every sample. The
+notebook's ``check_*`` functions are these two through JSON: one verdict.
 
 >>> check_exercise("qp_damping", 0.5, show_report=False), check_exercise("qp_damping", 0.25, show_report=False)
 (True, False)
+>>> sorted(homework_judge({"main": homework_answer({}, homework_questions(0))}).points.values())
+[0.0, 0.0, 0.0, 0.0, 0.0]
 """
 from __future__ import annotations
 
@@ -201,6 +212,10 @@ def _matrix(value, name):
             {"value": array.tolist(), "shape": list(array.shape)})
 
 
+#: What a skeleton's ``raise NotImplementedError`` stands for: not answered yet (no points, never a failure).
+_SKELETON = "not written yet"
+
+
 def _student_robot(cls):
     """The robot of the student's class, ``(robot or None, problem or None)``."""
     from .fault import call
@@ -214,13 +229,15 @@ def _student_robot(cls):
         return None, (f"{CLASS_NAME} has no kinematics(): write a static method kinematics() that returns the "
                       "DQ_SerialManipulatorDH")
     ok, robot = call(kinematics)
+    if not ok and robot.startswith("raised NotImplementedError"):
+        return None, _SKELETON
     return (robot, None) if ok else (None, f"{CLASS_NAME}.kinematics() {robot}")
 
 
 def _answer_robot(cls, robot, problem, postures):
     from .fault import call
     from .values import dq_coefficients
-    if cls is None:
+    if cls is None or problem == _SKELETON:
         return {"found": False}
     if problem:
         return {"found": True, "problem": problem, "own": "dqlesson's own code" in problem}
@@ -244,6 +261,8 @@ def _rows_at(function, name, robot, postures, eta_ds):
     for q in postures:
         for eta_d in eta_ds:
             ok, returned = call(function, robot, np.array(q), eta_d)
+            if not ok and returned.startswith("raised NotImplementedError"):
+                return {"problem": _SKELETON}
             if not ok:
                 return {"problem": f"{name}(robot, q, eta_d={eta_d:g}) {returned}"}
             if not isinstance(returned, (tuple, list)) or len(returned) != 2:
@@ -263,6 +282,8 @@ def _answer_function(function, name, postures, eta_ds, own_robot=None):
     if not callable(function):
         return {"found": True, "problem": f"{name} is not a function: define {name}(robot, q, eta_d)"}
     found = {"found": True, **_rows_at(function, name, _task_robot(), postures, eta_ds)}
+    if found.get("problem") == _SKELETON:
+        return {"found": False}
     if own_robot is not None:
         own = _rows_at(function, name, own_robot, postures, eta_ds)
         found["own_robot"] = own
@@ -593,7 +614,8 @@ def _constraint_row(kind, rows):
         return FAILED, (f"at sample {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) the shaft's line is "
                         f"{d[k] * 1000:.3f} mm from the sphere's centre, outside its {r * 1000:g} mm")
     entered = f" from sample {inside[0]} on (it starts {d[0] * 1000:.2f} mm away)" if inside[0] else ""
-    return PASSED, f"the shaft stays within {r * 1000:g} mm of the centre{entered} (at most {d[inside[0]:].max() * 1000:.3f} mm)"
+    return PASSED, (f"the shaft's line stays within {r * 1000:g} mm of the centre{entered}: at most "
+                    f"{d[inside[0]:].max() * 1000:.3f} mm")
 
 
 def _tips(x, J):
