@@ -50,7 +50,7 @@ from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import number_exercise_checker
 from .law import fit_factor, law_gaps, name_factor
 from .series import read_rows
-from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, show, texts_apart, theta_text
+from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
 from .origin import dqlesson_origin
 from .spec import Homework, Verdict
@@ -877,14 +877,6 @@ def judge(answers, questions_=None) -> Verdict:
     return Verdict(points=points, reports=reports, missing=missing, review=review)
 
 
-def _judge_here(namespace, index, show_report):
-    """One part's report on ``namespace``, through :func:`answer` and :func:`judge` (the grader's way)."""
-    report, = HOMEWORK.reports(namespace, [index])
-    if show_report:
-        show(report)
-    return report.passed
-
-
 def check_n_dof_planar_robot_dh(cls, *, show_report=True):
     """Check the class ``NDofPlanarRobotDH``: shows the report and returns True or False.
 
@@ -899,7 +891,7 @@ def check_n_dof_planar_robot_dh(cls, *, show_report=True):
     -------
     bool
     """
-    return _judge_here({CLASS_NAME: cls}, 0, show_report)
+    return HOMEWORK.check_part({CLASS_NAME: cls}, 0, show_report)
 
 
 def check_control(objective, history, robot=None, *, show_report=True):
@@ -921,8 +913,8 @@ def check_control(objective, history, robot=None, *, show_report=True):
     """
     if objective not in HISTORY_NAMES:
         raise ValueError(f"objective = {objective!r}: one of {', '.join(HISTORY_NAMES)}")
-    return _judge_here({HISTORY_NAMES[objective]: history, "robot": robot}, 1 + task.OBJECTIVES.index(objective),
-                       show_report)
+    return HOMEWORK.check_part({HISTORY_NAMES[objective]: history, "robot": robot},
+                               1 + task.OBJECTIVES.index(objective), show_report)
 
 
 # ---------------------------------------------------------------------- the lesson's exercises (notebook 04a)

@@ -373,15 +373,21 @@ def _robot_variants():
     return found
 
 
+def _unread(report, part, data, what):
+    """Add the row of an answer not given ("not answered yet: <what>") or not read (its problem); True then."""
+    from .report import FAILED, NOT_TESTED
+    if not data.get("found"):
+        report.add(part, NOT_TESTED, f"not answered yet: {what}")
+    elif "problem" in data:
+        report.add(part, FAILED, data["problem"])
+    return not data.get("found") or "problem" in data
+
+
 def robot_report(data, questions):
     """The report on the class: its poses at the questions' postures against the task's robot."""
     from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
     report = CheckReport(f"Checking {CLASS_NAME}")
-    if not data.get("found"):
-        report.add("fkm", NOT_TESTED, f"not answered yet: define the class {CLASS_NAME} with kinematics()")
-        return report
-    if "problem" in data:
-        report.add("fkm", FAILED, data["problem"])
+    if _unread(report, "fkm", data, f"define the class {CLASS_NAME} with kinematics()"):
         return report
     right = _task_robot()
     for q, pose in zip(questions["postures"], data["poses"]):
@@ -462,11 +468,7 @@ def constraint_report(kind, data):
     from .report import FAILED, NOT_TESTED, PASSED, CheckReport
     name = next(n for n, k in FUNCTION_NAMES.items() if k == kind)
     report = CheckReport(f"Checking {name}")
-    if not data.get("found"):
-        report.add("rows", NOT_TESTED, f"not answered yet: define {name}(robot, q, eta_d) returning (W, w)")
-        return report
-    if "problem" in data:
-        report.add("rows", FAILED, data["problem"])
+    if _unread(report, "rows", data, f"define {name}(robot, q, eta_d) returning (W, w)"):
         return report
     found = _rows_problem(kind, data["rows"])
     own = data.get("own_robot", {}).get("rows")
@@ -741,19 +743,10 @@ def _homework():
 HOMEWORK = _homework()
 
 
-def _judge_here(namespace, index, show_report):
-    """One part's report on ``namespace``, through :func:`homework_answer` and :func:`homework_judge`."""
-    from .report import show
-    report, = HOMEWORK.reports(namespace, [index])
-    if show_report:
-        show(report)
-    return report.passed
-
-
 def check_vs050_robot(cls, *, show_report=True):
     """Check the class ``VS050RobotDH`` (its ``kinematics()``, the poses at drawn q): show the report, return
     True or False."""
-    return _judge_here({CLASS_NAME: cls}, 0, show_report)
+    return HOMEWORK.check_part({CLASS_NAME: cls}, 0, show_report)
 
 
 def check_cube_constraints(function, cls=None, *, show_report=True):
@@ -762,13 +755,13 @@ def check_cube_constraints(function, cls=None, *, show_report=True):
     ``cls`` (your ``VS050RobotDH``) lets a function written on DQ Robotics' wheel, which takes only the
     wheel's robot, be called with your robot; the grader passes it too.
     """
-    return _judge_here({"cube_constraints": function, CLASS_NAME: cls}, 1, show_report)
+    return HOMEWORK.check_part({"cube_constraints": function, CLASS_NAME: cls}, 1, show_report)
 
 
 def check_sphere_constraint(function, cls=None, *, show_report=True):
     """Check ``sphere_constraint(robot, q, eta_d) -> (W, w)`` against the task's row (``cls`` as for
     :func:`check_cube_constraints`)."""
-    return _judge_here({"sphere_constraint": function, CLASS_NAME: cls}, 2, show_report)
+    return HOMEWORK.check_part({"sphere_constraint": function, CLASS_NAME: cls}, 2, show_report)
 
 
 def check_run(kind, history, eta, damping, eta_d, *, show_report=True):
@@ -791,4 +784,4 @@ def check_run(kind, history, eta, damping, eta_d, *, show_report=True):
     if kind not in HISTORY_NAMES:
         raise ValueError(f"kind = {kind!r}: one of {', '.join(HISTORY_NAMES)}")
     namespace = {HISTORY_NAMES[kind]: history, "eta": eta, "damping": damping, "eta_d": eta_d}
-    return _judge_here(namespace, 3 if kind == "cube" else 4, show_report)
+    return HOMEWORK.check_part(namespace, 3 if kind == "cube" else 4, show_report)

@@ -118,6 +118,15 @@ class Homework:
         answered = json.loads(json.dumps(self.answer_function()(namespace, questions)))
         return self.judge({"main": answered, "variations": []}, questions)
 
+    def check_part(self, namespace, index, show_report=True):
+        """A check cell's call: report ``index`` of :meth:`check` on ``namespace``, shown when
+        ``show_report``; True when it passed."""
+        report, = self.reports(namespace, [index])
+        if show_report:
+            from .report import show
+            show(report)
+        return report.passed
+
     def reports(self, namespace, indices, *, title="Checking", secret=0):
         """The reports ``indices`` of :meth:`check`'s verdict: what a check cell shows. A fault of
         the check is one report ``title`` that says so (:func:`~dqlesson.homework.fault.judged`)."""
