@@ -203,3 +203,48 @@ def test_the_homework_is_built_in_for_the_grader():
     module, homework = find_homework("part4")
     assert module == "dqlesson.homework.part4" and homework is check.HOMEWORK
     assert "dqlesson.constraints" in homework.withheld
+
+
+# ---------------------------------------------------------------------- the grader's re-run from another start
+def _rerun(student, given):
+    """The student's cells as the class grader re-runs them: the given values replaced (grading.run.with_given)."""
+    import dataclasses
+
+    from dqlesson.grading.run import with_given
+    return dataclasses.replace(student, given=with_given(student.given, given, tagged=True))
+
+
+def _answers(student, variation_student=None):
+    asked = check.HOMEWORK.questions(0)
+    answer = check.HOMEWORK.answer_function()
+    main = json.loads(json.dumps(answer(cohort.namespace(student), asked)))
+    if variation_student is None:
+        return {"main": main, "variations": [main]}, asked           # a pasted history: the same rows again
+    variation = check.HOMEWORK.variations(0)[0]
+    again = json.loads(json.dumps(answer(cohort.namespace(variation_student), dict(asked, variation=variation))))
+    return {"main": main, "variations": [again]}, asked
+
+
+def test_a_run_from_the_given_start_follows_the_re_run_and_earns_its_points():
+    student = cohort.RIGHT[0]
+    answers, asked = _answers(student, _rerun(student, check.HOMEWORK.variations(0)[0]["given"]))
+    verdict = check.HOMEWORK.judge(answers, asked)
+    assert verdict.points == check.PARTS
+    for report in verdict.reports[3:]:
+        assert report.status("re-run") == "passed", _text(report)
+
+
+def test_pasted_histories_do_not_follow_the_re_run_and_earn_nothing():
+    answers, asked = _answers(cohort.RIGHT[0])
+    verdict = check.HOMEWORK.judge(answers, asked)
+    assert verdict.points["cube_run"] == verdict.points["sphere_run"] == 0
+    assert "the history stayed the same" in verdict.reports[3].message("re-run")
+    assert verdict.points["robot"] == verdict.points["cube_constraints"] == 2
+
+
+def test_the_variation_starts_inside_the_cube():
+    for secret in range(5):
+        q = check.HOMEWORK.variations(secret)[0]["given"]["q_init"]
+        assert np.max(np.abs(np.array(q) - task.VS050_START)) <= 0.01
+        tip = references.vs050_robot().fkm(q).translation().vec3()
+        assert np.all(np.abs(tip - np.array(task.CUBE_CENTRE)) < task.CUBE_HALF - 0.005)

@@ -31,7 +31,7 @@ from .checkpoints import number_exercise_checker
 
 __all__ = ["SCENARIOS", "lesson_robot", "wall_planes", "lesson_run", "EXERCISES", "check_exercise",
            "CLASS_NAME", "PARTS", "vs050_table", "homework_questions", "homework_answer", "homework_judge",
-           "robot_report", "constraint_report", "run_report", "WITHHELD", "HOMEWORK", "check_vs050_robot",
+           "homework_variations", "robot_report", "constraint_report", "run_report", "WITHHELD", "HOMEWORK", "check_vs050_robot",
            "check_cube_constraints", "check_sphere_constraint", "check_run"]
 
 #: The lesson's three runs.
@@ -634,9 +634,10 @@ def _line_distances(x, J):
     return np.linalg.norm(gap - np.sum(gap * l, axis=1)[:, None] * l, axis=1)
 
 
-def run_report(kind, data, gains, seed=0):
+def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     """The report on ``cube_history`` or ``sphere_history``: start, length, the law at the student's q at the
-    checked steps (with the declared η, d and η_d), and the constraint at every sample."""
+    checked steps (with the declared η, d and η_d), and the constraint at every sample. ``start`` is the
+    given q(0) (a variation's other start)."""
     from .law import law_gaps
     from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, texts_apart
     from ..optimization import InfeasibleProblemError
@@ -667,10 +668,10 @@ def run_report(kind, data, gains, seed=0):
                f"{len(rows)} rows of 6 joint values" + ("" if length_ok else
                f": the {len(TARGETS[kind])} targets held {part4.HOLD_TIME:g} s each are {STEPS} steps of "
                f"τ = {part4.HOMEWORK_TAU:g} s (store q before each step; the q after the last one may be a row more)"))
-    start = np.array(part4.VS050_START)
+    start = np.array(start, dtype=float)
     slack = 4 * float(np.finfo(np.float32).eps) * (1 + np.abs(start))
     if np.all(np.abs(rows[0] - start) <= slack):
-        report.add("start", PASSED, "q(0) is the task's (0, π/3, π/3, 0, π/3, 0)")
+        report.add("start", PASSED, "q(0) is the given q_init")
     elif np.allclose(rows[0], np.degrees(start), rtol=1e-6):
         report.add("start", FAILED, "q(0) is in degrees: store radians")
     else:
@@ -711,8 +712,50 @@ def run_report(kind, data, gains, seed=0):
     return report
 
 
+def homework_variations(secret=0):
+    """One re-run of the notebook with another start drawn from ``secret``: each joint of ``q_init`` moved by
+    up to 0.01 rad, the tip still 5 mm or more inside the cube.
+
+    >>> homework_variations(1) == homework_variations(1), len(homework_variations(1)[0]["given"]["q_init"])
+    (True, 6)
+    """
+    from ..robotics import ControlObjective, _batch_task, _robot_kinematics
+    rng = np.random.default_rng([int(secret), 6])
+    centre = np.array(part4.CUBE_CENTRE)
+    for _ in range(100):
+        q = np.array(part4.VS050_START) + rng.uniform(-0.01, 0.01, 6)
+        x, J = _robot_kinematics(_task_robot(), q[None])
+        tip = _batch_task(ControlObjective.Translation, x, J)[0][0, 1:]
+        if np.all(np.abs(tip - centre) <= part4.CUBE_HALF - 0.005):
+            break
+    return [{"given": {"q_init": np.round(q, 6).tolist()}}]
+
+
+def _rerun_rows(reports, answers, seed):
+    """Each passed run must pass again in each re-run from another q_init (a row ``re-run``): a history
+    computed by the student's loop starts there; a pasted one does not."""
+    from .report import FAILED, PASSED
+    main = answers["main"]
+    for variation, again in zip(homework_variations(seed), answers.get("variations", [])):
+        start = variation["given"]["q_init"]
+        for report, kind in zip(reports[3:], HISTORY_NAMES):
+            if not report.passed:
+                continue
+            rerun = run_report(kind, again[f"{kind}_run"], again["gains"], seed, start=start)
+            if rerun.passed:
+                report.add("re-run", PASSED, "re-run from another q_init: your loop started there and followed the law")
+            elif again[f"{kind}_run"].get("rows") == main[f"{kind}_run"].get("rows"):
+                report.add("re-run", FAILED, "re-run from another q_init, the history stayed the same: compute it "
+                                             "with your loop from q_init, not typed or pasted numbers")
+            else:
+                failed = next(m for _, status, m in rerun.rows if status == "failed")
+                report.add("re-run", FAILED, f"re-run from another q_init, your run did not follow it: start from "
+                                             f"the given q_init, not its numbers — {failed[:120]}")
+
+
 def homework_judge(answers, questions=None):
-    """The verdict on :func:`homework_answer`'s answers (runs in the grader)."""
+    """The verdict on :func:`homework_answer`'s answers (runs in the grader): 2 points a part; a run's points
+    need its ``re-run`` rows (each variation's) to pass too."""
     from .spec import Verdict
     data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
     questions = homework_questions(questions or 0) if not isinstance(questions, dict) else questions
@@ -721,6 +764,8 @@ def homework_judge(answers, questions=None):
                constraint_report("sphere", data["sphere"]),
                run_report("cube", data["cube_run"], data["gains"], seed),
                run_report("sphere", data["sphere_run"], data["gains"], seed)]
+    if isinstance(answers, dict) and "main" in answers:
+        _rerun_rows(reports, answers, seed)
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
     review = [f"{what} is dqlesson's own code" for what, entry in
               ((CLASS_NAME, data["robot"]), *((n, data[k]) for n, k in FUNCTION_NAMES.items()),
@@ -737,7 +782,8 @@ WITHHELD = ("dqlesson.homework.references", "dqlesson.constraints", "dqlesson.co
 def _homework():
     from .spec import Homework
     return Homework(key="part4", notebook="06b_homework.ipynb", parts=PARTS, questions=homework_questions,
-                    answer="dqlesson.homework.part4:homework_answer", judge=homework_judge, withheld=WITHHELD)
+                    answer="dqlesson.homework.part4:homework_answer", judge=homework_judge,
+                    variations=homework_variations, withheld=WITHHELD)
 
 
 HOMEWORK = _homework()
