@@ -6,7 +6,8 @@ Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²). 
 runs against the same runs one at a time, the symbolic derivation for n = 1 … 7 links, and
 every panel's response to a drag or a click against its floor (the PNG encoding of what it
 shows, plus the computation for a run), measured right after each action, and lesson 8's walls
-panel's Run against the unconstrained QP run (``python -m dqlesson.bench walls``: that one alone).
+panel's Run against the unconstrained QP run (``python -m dqlesson.bench walls``: that one alone), and lesson
+8's constrained walls run against the dqrobotics wheel's loop (``python -m dqlesson.bench qp``).
 """
 from __future__ import annotations
 
@@ -381,6 +382,7 @@ def main():
     print_panel_rows(panel_rows())
     robotics_bench()
     walls_bench()
+    qp_bench()
 
 
 def robotics_bench(rounds=3, out=print):
@@ -478,9 +480,87 @@ def walls_bench(rounds=3, out=print):
     return best, base
 
 
+def _wheel_walls_run(part4):
+    """Lesson 8's walls run with the dqrobotics wheel, as its Python lesson writes it: per step, every link
+    end's point-to-plane rows (its translation Jacobian padded to n columns), the wheel's QP controller."""
+    import dqrobotics as dq
+    from dqrobotics.robot_control import ControlObjective, DQ_ClassicQPController
+    from dqrobotics.robot_modeling import DQ_Kinematics, DQ_SerialManipulatorDH
+    from dqrobotics.solvers import DQ_QuadprogSolver
+    from dqrobotics.utils import DQ_Geometry
+    n = part4.DOF
+    robot = DQ_SerialManipulatorDH(np.array([[0.0] * n, [0.0] * n, list(part4.LENGTHS), [0.0] * n, [0.0] * n]))
+    planes = [dq.DQ([0.0, *normal]) + dq.E_ * offset for normal, offset in part4.WALLS]
+    solver = DQ_QuadprogSolver()
+    controller = DQ_ClassicQPController(robot, solver)
+    controller.set_control_objective(ControlObjective.Translation)
+    controller.set_gain(part4.GAIN)
+    controller.set_damping(part4.DAMPING)
+    q, td = np.full(n, part4.WALLS_START), dq.DQ([0.0, *part4.WALLS_TARGET]).vec4()
+    for _ in range(part4.SAMPLES):
+        W, w = [], []
+        for i in range(n):
+            x, J = robot.fkm(q, i), robot.pose_jacobian(q, i)
+            Jt = np.hstack([DQ_Kinematics.translation_jacobian(J, x), np.zeros((4, n - i - 1))])
+            t = dq.translation(x)
+            for plane in planes:
+                W.append(-DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane).ravel())
+                w.append(part4.ETA_D * DQ_Geometry.point_to_plane_distance(t, plane))
+        controller.set_inequality_constraint(np.array(W), np.array(w))
+        q = q + part4.TAU * controller.compute_setpoint_control_signal(q, td)
+    return q
+
+
+def qp_bench(rounds=2, out=print):
+    """Lesson 8's 401-step walls run (:func:`dqlesson.robotics.qp_control_run` with
+    :func:`dqlesson.constraints.joint_plane_constraint`) against the dqrobotics wheel's loop for the same run, in
+    the same session (CPU seconds, best of ``rounds``, alternated), and the final q of both. Prints and returns
+    ``(dqlesson s, wheel s)``; the wheel's column is None without dqrobotics."""
+    from . import lesson_part4 as part4
+    from .homework.part4 import lesson_robot, wall_planes
+    from .constraints import joint_plane_constraint
+    from .robotics import DQ, qp_control_run, vec4
+
+    robot, planes = lesson_robot("walls"), wall_planes()
+    q0, td = np.full(part4.DOF, part4.WALLS_START), vec4(DQ([0.0, *part4.WALLS_TARGET]))
+
+    def ours():
+        return qp_control_run(robot, q0, td, gain=part4.GAIN, damping=part4.DAMPING, tau=part4.TAU,
+                              horizon=part4.HORIZON,
+                              constraints=lambda q: joint_plane_constraint(robot, q, planes, part4.ETA_D)).q_final
+
+    def timed(function):
+        start = time.process_time()
+        result = function()
+        return time.process_time() - start, result
+
+    try:
+        import dqrobotics  # noqa: F401
+        wheel = lambda: _wheel_walls_run(part4)       # noqa: E731
+    except ImportError:
+        wheel = None
+    best, best_wheel, gap = math.inf, math.inf, None
+    for _ in range(rounds):
+        seconds, q_ours = timed(ours)
+        best = min(best, seconds)
+        if wheel is not None:
+            seconds, q_wheel = timed(wheel)
+            best_wheel, gap = min(best_wheel, seconds), float(np.max(np.abs(q_ours - q_wheel)))
+    out(f"\nLesson 8's walls run, {part4.SAMPLES} QP steps with 14 VFI rows (CPU s, best of {rounds}), against the "
+        "dqrobotics wheel's loop")
+    if wheel is None:
+        out(f"{best:8.3f} s   (dqrobotics is not installed: no wheel baseline)")
+        return best, None
+    out(f"{'dqlesson s':>11s} {'wheel s':>8s} {'ratio':>6s} {'max |q_final - wheel|':>22s}")
+    out(f"{best:11.3f} {best_wheel:8.3f} {best / best_wheel:6.2f} {gap:22.2e}")
+    return best, best_wheel
+
+
 if __name__ == "__main__":
     import sys
     if sys.argv[1:] == ["walls"]:       # python -m dqlesson.bench walls: that entry alone
         walls_bench()
+    elif sys.argv[1:] == ["qp"]:        # python -m dqlesson.bench qp: lesson 8's run against the wheel alone
+        qp_bench()
     else:
         main()

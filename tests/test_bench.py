@@ -134,3 +134,12 @@ def test_walls_bench_times_the_panels_run_against_the_plain_qp_run():
     run, base = bench.walls_bench(rounds=1, out=lines.append)
     assert run > 0 and base > 0
     assert lines[-1].split() == [f"{run:.3f}", f"{base:.3f}", f"{run / base:.2f}"]
+
+
+def test_the_qp_bench_times_lesson_8s_walls_run_against_the_wheels_same_run():
+    pytest.importorskip("dqrobotics")
+    lines = []
+    ours, wheel = bench.qp_bench(rounds=1, out=lines.append)
+    assert ours > 0 and wheel > 0 and "401 QP steps with 14 VFI rows" in lines[0]
+    gap = float(lines[-1].split()[-1])
+    assert gap < 1e-9                                  # the same run: both loops end at the same q
