@@ -230,7 +230,9 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               "tests/test_binder.py", "tests/test_homework_mistakes.py", "tests/test_part3_widgets.py",
               "tests/test_widgets_explorations.py",
               # about 100 s of one worker unloaded: nine constrained runs of 401 QP steps (the walls' ≈ 10 s each)
-              "tests/test_part4_widgets.py")
+              "tests/test_part4_widgets.py",
+              # homework 06b's class of students and its notebooks: runs of 1600 QP steps, about 5 s each
+              "tests/test_part4_students.py", "notebooks/solutions/06b_homework_solution.ipynb")
 
 
 @pytest.hookimpl(tryfirst=True)  # before -m and -k deselect
