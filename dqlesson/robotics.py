@@ -1005,7 +1005,8 @@ _RUN_ARRAYS = weakref.WeakValueDictionary()
 
 
 def made_by_a_run(array) -> bool:
-    """True when ``array`` is, or views, an array of a :class:`PseudoinverseRun` (dqlesson's own run).
+    """True when ``array`` is, or views, an array of a :class:`PseudoinverseRun` or a :class:`QPRun` (dqlesson's
+    own run).
 
     >>> run = pseudoinverse_control_run(planar_robot_dh([1]), [0.1], vec4(0.5 * i_), ControlObjective.Translation,
     ...                                 gain=1.0, horizon=0.02)
@@ -1232,6 +1233,8 @@ class QPRun:
     gain: float
     damping: float
     tau: float
+
+    __post_init__ = PseudoinverseRun.__post_init__      # its arrays known by origin (made_by_a_run)
 
     def active(self, k, tolerance=1e-8):
         """The rows (0-based) active at step ``k``: margin w − W u within ``tolerance`` (scaled) of 0."""

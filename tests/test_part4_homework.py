@@ -200,3 +200,16 @@ def test_the_variation_starts_inside_the_cube():
         assert np.max(np.abs(np.array(q) - task.VS050_START)) <= 0.01
         tip = references.vs050_robot().fkm(q).translation().vec3()
         assert np.all(np.abs(tip - np.array(task.CUBE_CENTRE)) < task.CUBE_HALF - 0.005)
+
+
+def test_dqlesson_s_own_qp_run_is_refused_by_origin_not_by_value():
+    from dqlesson.robotics import qp_control_run
+    robot = references.vs050_robot()
+    run = qp_control_run(robot, task.VS050_START, np.array([0.0, *task.CUBE_TARGETS[0]]), gain=10.0, damping=0.01,
+                         constraints=lambda q: references.cube_constraints(robot, q, 1.0), horizon=0.05)
+    gains = {"eta": 10.0, "damping": 0.01, "eta_d": 1.0}
+    for value in (run.q, list(run.q)):
+        verdict = _judged({"cube_history": value, **gains})
+        assert "dqlesson's own run" in _text(verdict.reports[3]) and verdict.review == ["cube_history is dqlesson's own code"]
+    copied = _judged({"cube_history": run.q.copy(), **gains})            # a copy: judged by the law like any run
+    assert "dqlesson's own run" not in _text(copied.reports[3]) and copied.reports[3].status("law") == "passed"

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 
 import numpy as np
 
@@ -297,6 +298,11 @@ def _answer_history(value, name):
     if value is None:
         return {"found": False}
     refused = _own(value, name, "store the q of your own loop")
+    robotics = sys.modules.get("dqlesson.robotics")
+    if refused is None and robotics is not None and (robotics.made_by_a_run(value) or (
+            isinstance(value, (list, tuple)) and any(robotics.made_by_a_run(row) for row in value[:2 * STEPS]))):
+        refused = (f"{name} holds the q of dqlesson's own run (qp_control_run): store the q of your own loop "
+                   "(your controller, your rows)")
     if refused:
         return {"found": True, "problem": refused, "own": True}
     read = read_rows(value, 6, name=name, empty=": the loop stored no q")
