@@ -14,6 +14,8 @@ robot or controller, and code that runs other code, flagged for an instructor to
 >>> flags(["from dqlesson.robotics import DQ_PseudoinverseController, planar_robot_dh",   # the lessons' own tools
 ...        "runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)"])
 ["code cell 2, line 1: 'runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)' (dqlesson's own controller)"]
+>>> flags(["run = qp_control_run(robot, q_init, td, gain=eta, damping=d)"])
+["code cell 1, line 1: 'run = qp_control_run(robot, q_init, td, gain=eta, damping=d)' (dqlesson's own controller)"]
 """
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ PATTERNS = (
     (r"\b(One|Two)DofPlanarRobot\b.*\bimport\b|\bimport\b.*\b(One|Two)DofPlanarRobot\b|\bPlanarRobot\b",
      "dqlesson's own robot"),
     (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch"
-     r"|pseudoinverse_control_run)\b",
+     r"|pseudoinverse_control_run|qp_control_run)\b",
      "dqlesson's own controller"),
     (r"\bdqlesson\s*\.\s*(homework|grading|kinematics|control|control_batch|checks)\b"
      r"|\bfrom\s+dqlesson\s+import\s+[^#]*\b(homework|grading|kinematics|control|checks)\b",
