@@ -645,7 +645,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     checked steps (with the declared η, d and η_d), and the constraint at every sample. ``start`` is the
     given q(0) (a variation's other start)."""
     from .law import law_gaps
-    from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, texts_apart
+    from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
     from ..optimization import InfeasibleProblemError
     name = HISTORY_NAMES[kind]
     report = CheckReport(f"Checking the {'cube' if kind == 'cube' else 'entry-sphere'} run ({name})")
