@@ -691,9 +691,8 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
     report = CheckReport(f"Checking the {objective} controller ({name})")
     parts = ("history", "start", "law", "horizon")
     if not data.get("found"):
-        report.add("history", NOT_TESTED, f"not answered yet: store the q of each step in {name}")
-        for part in parts[1:]:
-            report.add(part, NOT_TESTED, "needs the history")
+        report.add_first(parts, NOT_TESTED, f"not answered yet: store the q of each step in {name}",
+                         "needs the history")
         return report
     rows, problem = None, data.get("problem")
     if data.get("own"):
@@ -707,9 +706,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         elif not np.all(np.isfinite(rows)):
             problem = f"{name} holds numbers that are not finite (nan or inf): the run blew up"
     if problem is not None:
-        report.add("history", FAILED, problem)
-        for part in parts[1:]:
-            report.add(part, NOT_TESTED, "needs the history")
+        report.add_first(parts, FAILED, problem, "needs the history")
         return report
     report.add("history", PASSED, f"{len(rows)} rows of 7 joint values")
     delta = np.diff(rows, axis=0)

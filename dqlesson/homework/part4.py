@@ -651,9 +651,8 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     report = CheckReport(f"Checking the {'cube' if kind == 'cube' else 'entry-sphere'} run ({name})")
     parts = ("history", "start", "law", "constraint")
     if not data.get("found"):
-        report.add("history", NOT_TESTED, f"not answered yet: store the q of each step in {name}")
-        for part in parts[1:]:
-            report.add(part, NOT_TESTED, "needs the history")
+        report.add_first(parts, NOT_TESTED, f"not answered yet: store the q of each step in {name}",
+                         "needs the history")
         return report
     missing = [g for g in GAIN_NAMES if not isinstance(gains.get(g), float) or not math.isfinite(gains[g])]
     problem = data.get("problem") or (f"declare the gains you chose as numbers: {', '.join(missing)}"
@@ -665,9 +664,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
         if not np.all(np.isfinite(rows)):
             problem = f"{name} holds numbers that are not finite (nan or inf): the run blew up"
     if problem:
-        report.add("history", FAILED, problem)
-        for part in parts[1:]:
-            report.add(part, NOT_TESTED, "needs the history")
+        report.add_first(parts, FAILED, problem, "needs the history")
         return report
     length_ok = len(rows) in (STEPS, STEPS + 1)
     report.add("history", PASSED if length_ok else FAILED,

@@ -65,6 +65,13 @@ class CheckReport:
         """
         self.rows.append((part, status, message))
 
+    def add_first(self, parts, status, message, why):
+        """Row ``parts[0]`` with ``status`` and ``message``, and each later part "not tested" with ``why``
+        (e.g. "needs the history"): a report whose first part decides that the rest cannot be judged."""
+        self.add(parts[0], status, message)
+        for part in parts[1:]:
+            self.add(part, NOT_TESTED, why)
+
     @property
     def passed(self) -> bool:
         """True when no row failed and none was left untested."""
