@@ -269,6 +269,14 @@ MISTAKES = [
                                                                                "line_jacobian(J, x, i_)")),
     Student("η_d left out of the sphere's w", "sphere_constraint", ("not multiplied by η_d",), runs=(),
             sphere=_sphere("eta_d * (sphere_radius ** 2 - D)", "(sphere_radius ** 2 - D)")),
+    Student("the tip's distance to the centre", "sphere_constraint", ("tip's distance",), runs=(), sphere="""
+def sphere_constraint(robot, q, eta_d):
+    x, J = robot.fkm(q), robot.pose_jacobian(q)
+    t, Jt = translation(x), DQ_Kinematics.translation_jacobian(J, x)
+    J_pp = DQ_Kinematics.point_to_point_distance_jacobian(Jt, t, sphere_centre)
+    D = DQ_Geometry.point_to_point_squared_distance(t, sphere_centre)
+    return np.atleast_2d(J_pp), np.array([eta_d * (sphere_radius ** 2 - D)])
+"""),
     # the runs
     Student("the targets in another order", "cube_run", ("aims at target",), runs=(),
             run_cells=("cube_history = run(cube_targets[::-1], cube_constraints)\n",)),
@@ -289,6 +297,13 @@ MISTAKES = [
             loop=edit(edit(LOOP, "history.append(q.copy())", "history.append(q)"), "q = q + tau * u", "q += tau * u")),
     Student("the sphere run's gain other than declared", "sphere_run", ("η = 5", "you declared"), runs=("sphere",),
             loop=edit(LOOP, "controller.set_gain(eta)", "controller.set_gain(eta / 2)")),
+    Student("the sphere's targets held 300 steps", "sphere_run", ("aims at target",), runs=(),
+            gains=GAINS + "steps_per_target = 300\n",
+            run_cells=("sphere_history = run(sphere_targets + [sphere_targets[-1]], sphere_constraint)[:1600]\n",)),
+    Student("the sphere run with τ = 0.001 typed", "sphere_run", ("0.1 × τu",), runs=("sphere",),
+            loop=edit(LOOP, "q = q + tau * u", "q = q + 0.001 * u")),
+    Student("the sphere run from q = 0", "sphere_run", ("the task's start",), runs=("sphere",),
+            loop=edit(LOOP, "q = q_init.copy()", "q = np.zeros(6)")),
     Student("τ = 0.001 typed in the update", "cube_run", ("0.1 × τu",), runs=("cube",),
             loop=edit(LOOP, "q = q + tau * u", "q = q + 0.001 * u")),
     Student("no constraints set", "cube_run", ("without constraints",), runs=("cube",),

@@ -576,12 +576,15 @@ def _step_cause(kind, rows, k, target_index, gains):
             for face in range(6):
                 if fits(_law_step(kind, q, targets[target_index], gains, drop=face)):
                     return f"the face {FACES[face]} is missing from the rows: the tip must stay on every face's side"
-        for factor in (2.0, 0.5, 10.0, 0.1):
-            if fits(_law_step(kind, q, targets[target_index], dict(gains, eta=factor * gains["eta"]))):
-                return (f"the steps follow the gain η = {factor * gains['eta']:g}, not the η = {gains['eta']:g} you "
-                        "declared: set_gain(eta) with the eta you declare")
         step = _law_step(kind, q, targets[target_index], gains)
         factor, residual = fit_factor(delta[None], step[None])
+        for eta_factor in (2.0, 0.5, 10.0, 0.1):
+            if fits(_law_step(kind, q, targets[target_index], dict(gains, eta=eta_factor * gains["eta"]))):
+                gain = f"the gain η = {eta_factor * gains['eta']:g}, not the η = {gains['eta']:g} you declared"
+                if residual <= LAW_RTOL and math.isclose(factor, eta_factor, rel_tol=1e-3):   # no row active here
+                    return (f"your step is {factor:.4g} × τu: τ = {factor * part4.HOMEWORK_TAU:g} s where the task's "
+                            f"τ is {part4.HOMEWORK_TAU:g} s, or {gain}")
+                return f"the steps follow {gain}: set_gain(eta) with the eta you declare"
         if residual <= LAW_RTOL and math.isfinite(factor):
             if math.isclose(factor, 1 / part4.HOMEWORK_TAU, rel_tol=1e-3):
                 return "each step is u, not τu: q ← q + τu"
