@@ -203,19 +203,10 @@ def cube_constraints(robot, q, eta_d):
             for p in planes]
     return np.array([r for r, _ in rows]), np.array([d for _, d in rows])
 """),
-    Student("the sphere's row with its own numpy", runs=(), sphere="""
-def sphere_constraint(robot, q, eta_d):
-    x = robot.fkm(q)
-    J = robot.pose_jacobian(q)
-    l = Ad(x.P(), k_)
-    line = l + E_ * cross(translation(x), l)
-    Jl = DQ_Kinematics.line_jacobian(J, x, k_)
-    Jlp = DQ_Kinematics.line_to_point_distance_jacobian(Jl, line, sphere_centre)
-    t, p, v = vec4(translation(x))[1:], vec4(sphere_centre)[1:], vec4(l)[1:]
-    gap = p - t
-    D = gap @ gap - (gap @ v) ** 2
-    return Jlp.reshape(1, 6), np.array([eta_d * (sphere_radius ** 2 - D)])
-"""),
+    Student("the sphere's row with its own numpy", runs=(), sphere=edit(
+        SPHERE, "    D = DQ_Geometry.point_to_line_squared_distance(sphere_centre, line)\n",
+        "    t, p, v = vec4(translation(x))[1:], vec4(sphere_centre)[1:], vec4(l)[1:]\n"
+        "    gap = p - t\n    D = gap @ gap - (gap @ v) ** 2\n").replace("np.atleast_2d(Jlp)", "Jlp.reshape(1, 6)")),
     Student("the cube's rows on the wheel's robot", runs=(), given=WHEEL_GIVEN),
 ]
 

@@ -434,39 +434,23 @@ def _row_variants(kind, q, eta_d, W, w):
         found.append((Wf, wf, "the rows are the flange's (raw_fkm, or a robot without the shaft), not the tool tip's: "
                               "use robot.fkm(q) and robot.pose_jacobian(q), which hold the effector"))
     else:
-        from ..dq import vec4
-        from ..geometry import DQ_Geometry
-        from ..constraints import effector_line
-        from ..robotics import DQ, k_, i_
-        robot = _task_robot()
-        p = DQ([0.0, *part4.SPHERE_CENTRE])
-        D = DQ_Geometry.point_to_line_squared_distance(p, effector_line(robot, q, k_))
-        r = part4.SPHERE_RADIUS
+        from . import references
+        from ..robotics import i_, link_end_translations
+        robot, r = _task_robot(), part4.SPHERE_RADIUS
+        D = r * r - w[0] / eta_d                     # the squared distance, from the task's own row
         found += [(W, np.array([eta_d * (r - math.sqrt(D))]), "w uses distances, not squared distances: with J_lp "
                                                                "(the squared distance's Jacobian) w = η_d (D_safe − D), "
                                                                "D_safe = d_safe²"),
                   (W, np.array([eta_d * (r - D)]), "w = η_d (d_safe − D) mixes a radius with a squared distance: "
                                                    "D_safe = d_safe² = 2.5e-05 m²"),
-                  (*_reference_rows_along(robot, q, eta_d, i_), "the shaft's line runs along î: it runs along the "
-                                                                 "effector's k̂, DQ_Kinematics.line_jacobian(J, x, k_)")]
-        t = vec4(translation(robot.fkm(q)))
-        Jt = _translation_jacobian(robot, q)
+                  (*references.sphere_constraint(robot, q, eta_d, direction=i_),
+                   "the shaft's line runs along î: it runs along the effector's k̂, DQ_Kinematics.line_jacobian(J, x, k_)")]
+        t, Jt = (a[0, -1] for a in link_end_translations(robot, q))          # the tip (the effector's end)
         gap = t[1:] - np.array(part4.SPHERE_CENTRE)
         found.append((2 * gap @ Jt[1:], np.array([eta_d * (r * r - gap @ gap)]),
                       "this bounds the tip's distance to the centre (a point-to-point VFI): the entry sphere bounds "
                       "the shaft's line, DQ_Kinematics.line_to_point_distance_jacobian"))
     return found
-
-
-def _reference_rows_along(robot, q, eta_d, direction):
-    from ..constraints import entry_sphere_constraint
-    from ..robotics import DQ
-    return entry_sphere_constraint(robot, q, DQ([0.0, *part4.SPHERE_CENTRE]), part4.SPHERE_RADIUS, eta_d, direction)
-
-
-def _translation_jacobian(robot, q):
-    from ..geometry import DQ_Kinematics
-    return np.asarray(DQ_Kinematics.translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)), float)
 
 
 def constraint_report(kind, data):
@@ -725,13 +709,12 @@ def homework_variations(secret=0):
     >>> homework_variations(1) == homework_variations(1), len(homework_variations(1)[0]["given"]["q_init"])
     (True, 6)
     """
-    from ..robotics import ControlObjective, _batch_task, _robot_kinematics
+    from ..robotics import _robot_kinematics
     rng = np.random.default_rng([int(secret), 6])
     centre = np.array(part4.CUBE_CENTRE)
     for _ in range(100):
         q = np.array(part4.VS050_START) + rng.uniform(-0.01, 0.01, 6)
-        x, J = _robot_kinematics(_task_robot(), q[None])
-        tip = _batch_task(ControlObjective.Translation, x, J)[0][0, 1:]
+        tip = _tips(*_robot_kinematics(_task_robot(), q[None]))[0]
         if np.all(np.abs(tip - centre) <= part4.CUBE_HALF - 0.005):
             break
     return [{"given": {"q_init": np.round(q, 6).tolist()}}]

@@ -117,12 +117,13 @@ def cube_constraints(robot, q, eta_d, planes=None):
     return np.array(W).reshape(len(planes), -1), np.array(w, dtype=float)
 
 
-def sphere_constraint(robot, q, eta_d):
+def sphere_constraint(robot, q, eta_d, direction=robotics.k_):
     """The line-to-point VFI (safe zone, squared distances) that keeps the shaft's line within the entry
-    sphere: W (1, 6), w (1,), J_lp u ≤ η_d (D_safe − D); the shaft runs along the effector's k̂."""
+    sphere: W (1, 6), w (1,), J_lp u ≤ η_d (D_safe − D); the shaft runs along the effector's k̂ (``direction``
+    another axis, for the judge's catalogue of slips)."""
     from ..constraints import entry_sphere_constraint
     return entry_sphere_constraint(robot, q, robotics.DQ([0.0, *lesson_part4.SPHERE_CENTRE]),
-                                   lesson_part4.SPHERE_RADIUS, eta_d, direction=robotics.k_)
+                                   lesson_part4.SPHERE_RADIUS, eta_d, direction=direction)
 
 
 def qp_step(robot, q, target, W, w, eta, damping):
