@@ -92,26 +92,52 @@ def test_float32_rows_get_float32_s_rounding_as_slack():
     assert not np.all(law.law_gaps(rows, steps, np.float64, rtol=1e-9) <= 1)
 
 
-def test_the_catalogue_names_the_candidate_that_explains_the_steps():
+def test_the_catalogue_names_the_first_candidate_that_explains_the_steps():
     rows = _run(0.2, slip=lambda s: s[::-1])
-    candidates = [law.Candidate("swapped", lambda q: -0.2 * q[:, ::-1], "the joints are swapped"),
-                  law.Candidate("transpose", lambda q: -0.2 * q * 3, lambda f: f"Jᵀ, gain × {f:.2g}")]
-    found = law.diagnose(np.diff(rows, axis=0), [(c, c.steps(rows[:-1])) for c in candidates])
-    assert found.name == "swapped" and found.message == "the joints are swapped"
+    delta, at = np.diff(rows, axis=0), rows[:-1]
+    fits = lambda steps: bool(np.all(law.law_gaps(rows, steps, delta=delta) <= 1))
+    called = []
+    catalogue = [law.Candidate("sign", 0.2 * at, "the sign is flipped"),
+                 law.Candidate("swapped", -0.2 * at[:, ::-1], "the joints are swapped"),
+                 law.Candidate("later", lambda: called.append(1), "never reached")]
+    found = law.diagnose(delta, catalogue, fits)
+    assert (found.name, found.message, found.factor) == ("swapped", "the joints are swapped", 1.0)
+    assert not called                                   # a later candidate's steps are never computed
 
 
-def test_the_container_s_own_causes_come_first():
+def test_a_scaled_candidate_names_its_factor_and_may_refuse_it():
+    rows = _run(0.02)
+    delta, law_steps = np.diff(rows, axis=0), -0.2 * rows[:-1]
+    fits = lambda steps: bool(np.all(law.law_gaps(rows, steps, delta=delta) <= 1))
+    gain = law.Candidate("gain", law_steps, lambda c: f"gain × {c:.2g}", scaled=True)
+    assert law.diagnose(delta, [gain], fits).message == "gain × 0.1"
+    assert law.diagnose(delta, [law.Candidate("gain", -law_steps, lambda c: None if c < 0 else "x", scaled=True)],
+                        fits) is None
+    assert law.diagnose(delta, [law.Candidate("gain", law_steps, "unscaled")], fits) is None
+
+
+def test_a_candidate_that_cannot_say_is_skipped():
+    def infeasible():
+        raise ValueError("no solution")
+    rows = _run(0.2)
+    delta = np.diff(rows, axis=0)
+    fits = lambda steps: bool(np.all(law.law_gaps(rows, steps, delta=delta) <= 1))
+    catalogue = [law.Candidate("qp", infeasible, "never"), law.Candidate("law", -0.2 * rows[:-1], "the law")]
+    assert law.diagnose(delta, catalogue, fits, errors=(ValueError,)).name == "law"
+    with pytest.raises(ValueError):
+        law.diagnose(delta, catalogue, fits)
+
+
+def test_rows_that_never_change_are_one_array_or_no_update():
     q = np.array([1.0, 2.0])
-    messages = {"aliased": "one array appended", "not integrated": "q never changes", "repeated": "row {k} twice"}
-    steps = np.full((2, 2), 0.1)
-    assert law.structural_deviation(series.read_rows([q, q, q], 2), steps, messages).name == "aliased"
-    assert law.structural_deviation(series.read_rows([q, q.copy(), q.copy()], 2), steps, messages).name == "not integrated"
-    repeated = series.read_rows([q, q + 0.1, q + 0.1], 2)
-    assert law.structural_deviation(repeated, steps, messages).message == "row 2 twice"
-    stops = {"early": "stopped at {steps}, the rule held at {first}", "late": "went on to {steps}"}
-    assert law.stop_deviation(20, 49, 1, stops).name == "early stop"
-    assert law.stop_deviation(200, 49, 1, stops).name == "late stop"
-    assert law.stop_deviation(50, 49, 1, stops) is None
+    at_start = lambda row: np.allclose(row, q)
+    assert law.unchanging([q, q, q], at_start) == "not integrated"
+    assert law.unchanging([q, q, q], at_start, aliased=True) == "aliased"
+    assert law.unchanging([q + 1, q + 1], at_start) == "aliased"        # all the last q, not the start
+    assert law.unchanging([q, q + 1, q + 1], at_start, aliased=True) == "aliased"     # [q.copy()], then q itself
+    assert law.unchanging([q, q + 1, q + 2], at_start, aliased=True) is None
+    assert law.unchanging([q, q + 0.1, q + 0.1], at_start) is None      # a repeated row is no frozen run
+    assert law.unchanging([q], at_start) is None
 
 
 # ---------------------------------------------------------------------- the exercise checker

@@ -50,6 +50,7 @@ from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text,
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 from .fault import call, call_with_theta, check_fault
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
+from .law import unchanging
 from .series import aliased_rows, float_type
 from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
@@ -176,12 +177,8 @@ def _refuse_trajectory(report, result, origin):
 
 
 def _never_changes(report, history, theta0, student, l1, l2, td):
-    """The history row for a history whose rows are all one θ."""
-    count, theta = len(history), history[0]
-    if _angle_gap(theta, theta0) > START_TOLERANCE:
-        report.add("history", FAILED, f"all {count} rows are the same θ = {theta_text(theta)}: one array, appended "
-                                      f"and changed in place (theta += …); write theta = theta + tau * theta_dot")
-        return
+    """The history row for a history whose rows are all θ(0)."""
+    count = len(history)
     J, _ = _own(student, "translation_jacobian", theta0, l1, l2) if student is not None else (None, None)
     error = reference(l1, l2).fkm(list(theta0)).vec3() - td
     if J is not None and np.linalg.norm(pseudo_inverse(J) @ error) <= 1e-12 * (1 + np.linalg.norm(error)):
@@ -213,14 +210,15 @@ def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, stude
                                       f"first line of the loop?")
         _not_tested(report, "the loop made no steps")
         return None
-    if aliased and np.all(history == history[0]):
-        report.add("history", FAILED, f"all {len(history)} rows are one array: the loop changes theta in place "
-                                      f"(theta += …) and appends that same array, so every row is the last θ — write "
-                                      f"theta = theta + tau * theta_dot, or append theta.copy()")
-        _not_tested(report, "needs the θ of every step")
-        return None
-    if np.all(history == history[0]):
+    frozen = unchanging(history, lambda theta: _angle_gap(theta, theta0) <= START_TOLERANCE, aliased=aliased)
+    if frozen == "aliased":
+        alike = (f"all {len(history)} rows are the same θ = {theta_text(history[-1])}"
+                 if np.all(history == history[-1]) else f"rows 1–{len(history) - 1} are the same θ")
+        report.add("history", FAILED, f"{alike}: one array, appended and changed in place (theta += …), so every "
+                                      f"row is the last θ — write theta = theta + tau * theta_dot")
+    elif frozen:
         _never_changes(report, history, theta0, student, l1, l2, td)
+    if frozen:
         _not_tested(report, "needs the θ of every step")
         return None
     unused = unused_rows(history)

@@ -11,12 +11,12 @@ The kernel then
   float32's rounding) — :func:`law_gaps`;
 - fits the steps as a linear combination of *bases* (:func:`linear_fit`): one basis (the law's
   steps) gives the gain factor the loop really used, more give e.g. a target;
-- tries a catalogue of :class:`Candidate` laws (another Jacobian, Jᵀ, a frozen J⁺, damping …)
-  and names the one that explains the steps (:func:`diagnose`), its gain named by
+- walks a catalogue of :class:`Candidate` laws (another target, Jacobian, Jᵀ, a frozen J⁺,
+  damping, a gain …) in the homework's order and names the first that explains the steps by the
+  homework's own tolerance (:func:`diagnose`), its gain named by
   :func:`name_factor` (η missing, τ twice, the sign …);
-- names what the container shows before any fit (:func:`structural_deviation`: every row the
-  same array, q never integrated, rows repeated) and the stop (:func:`stop_deviation`: early,
-  late).
+- names what the rows show before any fit (:func:`unchanging`: one array appended every step,
+  or q never integrated).
 
 Every message is built by the homework from its constants; the kernel only chooses.
 
@@ -42,7 +42,7 @@ import numpy as np
 from .series import rounding
 
 __all__ = ["LAW_RTOL", "FIT_RESIDUAL", "Deviation", "Candidate", "step_slack", "law_gaps", "linear_fit",
-           "fit_factor", "name_factor", "diagnose", "structural_deviation", "stop_deviation"]
+           "fit_factor", "name_factor", "diagnose", "unchanging"]
 
 #: A step follows the law when it differs from the law's step by at most this fraction of the
 #: law's step (plus :func:`step_slack`). A Jacobian by forward differences with h = 1e-6 rad
@@ -57,26 +57,13 @@ ROUNDING_STEPS = 64
 
 @dataclasses.dataclass(frozen=True)
 class Deviation:
-    """A named departure from the law.
-
-    Attributes
-    ----------
-    name : str
-        Its catalogue key (``"gain"``, ``"sign"``, ``"target"``, ``"transpose"``, ``"frozen"``,
-        ``"damping"``, ``"aliased"``, ``"not integrated"``, ``"repeated"``, ``"early stop"``,
-        ``"late stop"``, …).
-    message : str
-        The cause, from the student's point of view (≤ ~200 characters).
-    factor : float
-        The fitted gain factor (1 when none was fitted).
-    residual : float
-        How well the candidate fits (relative).
-    """
+    """A named departure from the law: its catalogue key (``"gain"``, ``"target"``, ``"damping"``,
+    ``"frozen"``, ``"transpose"`` …), the cause from the student's point of view (≤ ~200 characters)
+    and the gain factor fitted with it (1 when none was fitted)."""
 
     name: str
     message: str
     factor: float = 1.0
-    residual: float = 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,15 +74,20 @@ class Candidate:
     ----------
     name : str
         Its catalogue key.
-    steps : callable ``(rows (M, n)) -> (M, n)``
-        The steps this law gives at the rows (the same shapes as the task's step function).
-    message : str or callable ``(factor) -> str``
-        The cause; a callable gets the gain factor fitted with it.
+    steps : (M, n) array or callable ``() -> (M, n) array``
+        The steps this law gives at the rows judged; a callable is called only when the catalogue
+        reaches it (a QP per step is costly).
+    message : str or callable ``(factor) -> str or None``
+        The cause; a callable gets the gain factor (1 unless ``scaled``) and may return None to
+        say the fit does not count (e.g. a negative factor).
+    scaled : bool
+        The steps may be ``c ×`` these, ``c`` fitted (:func:`fit_factor`): a gain mistake.
     """
 
     name: str
-    steps: Callable
+    steps: object
     message: object
+    scaled: bool = False
 
 
 def step_slack(rows, dtype=float):
@@ -196,66 +188,82 @@ def name_factor(factor, named, *, negative=None, rtol=1e-2):
     return next((text for value, text in named if math.isclose(factor, value, rel_tol=rtol)), None)
 
 
-def diagnose(delta, candidates, *, residual=FIT_RESIDUAL):
-    """The candidate that explains ``delta`` best (with a fitted factor), as a :class:`Deviation`, or None.
+def diagnose(delta, candidates, fits, *, errors=()):
+    """The first candidate of the catalogue, in its order, whose steps ``fits`` accepts, or None.
 
     Parameters
     ----------
     delta : (M, n) array
-        The student's steps, at the rows the candidates' ``steps`` are given.
-    candidates : iterable of (Candidate, (M, n) array)
-        Each candidate with the steps it gives at those rows (a candidate that cannot say is left
-        out by the caller).
-    residual : float
-        The largest relative residual that counts as explained.
+        The student's steps, at the rows the candidates' ``steps`` are given (for ``scaled`` fits).
+    candidates : iterable of Candidate
+        The homework's catalogue, the likeliest cause first.
+    fits : callable ``((M, n) array) -> bool``
+        The homework's own test of law steps against ``delta`` (its tolerance and rounding slack,
+        e.g. every :func:`law_gaps` ≤ 1).
+    errors : tuple of exception types
+        What a candidate's ``steps`` may raise (e.g. an infeasible QP): that candidate is skipped.
+
+    Returns
+    -------
+    Deviation or None
+
+    >>> delta = np.full((3, 2), 0.2)
+    >>> fits = lambda steps: bool(np.allclose(delta, steps))
+    >>> catalogue = [Candidate("sign", -delta, "the sign is flipped"),
+    ...              Candidate("gain", lambda: delta / 4, lambda c: f"the gain is {c:g} times the law's", scaled=True)]
+    >>> found = diagnose(delta, catalogue, fits)
+    >>> found.name, found.message
+    ('gain', "the gain is 4 times the law's")
     """
-    best = None
-    for candidate, steps in candidates:
-        factor, off = fit_factor(delta, steps)
-        if off <= residual and (best is None or off < best[2]):
-            best = (candidate, factor, off)
-    if best is None:
-        return None
-    candidate, factor, off = best
-    message = candidate.message(factor) if callable(candidate.message) else candidate.message
-    return Deviation(candidate.name, message, factor, off)
+    for candidate in candidates:
+        try:
+            steps = candidate.steps() if callable(candidate.steps) else candidate.steps
+        except errors:
+            continue
+        factor = 1.0
+        if candidate.scaled:
+            factor, _ = fit_factor(delta, steps)
+            if not math.isfinite(factor) or factor == 0:
+                continue
+            steps = factor * np.asarray(steps)
+        if not fits(steps):
+            continue
+        message = candidate.message(factor) if callable(candidate.message) else candidate.message
+        if message is not None:
+            return Deviation(candidate.name, message, factor)
+    return None
 
 
-def structural_deviation(series, law_steps, messages):
-    """What the container shows before any fit, or None.
+def unchanging(rows, at_start, *, aliased=False):
+    """Why every row of a history is the same q, or None when the rows move.
 
     Parameters
     ----------
-    series : Series
-        The history read by :func:`~dqlesson.homework.series.read_rows`.
-    law_steps : (N - 1, n) array
-        The law's steps at the rows.
-    messages : dict
-        The homework's words for ``"aliased"`` (every row the same array), ``"not integrated"``
-        (q never changes while the law moves it) and ``"repeated"`` (a row stored twice; the
-        message may hold ``{k}``).
+    rows : (N, n) array
+        The history.
+    at_start : callable ``((n,) array) -> bool``
+        Whether a row is the task's start (the homework's tolerance; angles modulo 2π in Part 1).
+    aliased : bool
+        The reader saw one array object in every row (:class:`~dqlesson.homework.series.Series`).
+
+    Returns
+    -------
+    {"aliased", "not integrated"} or None
+        ``"aliased"``: one array appended and changed in place (``q += τu``), so every row is the
+        last q — the reader saw it (and rows 1 … N are alike; row 0 may be a copy of the start),
+        or the rows are all one q that is not the start;
+        ``"not integrated"``: every row is the start, the update never reaches q.
+
+    >>> q = np.array([[0.1, 0.2]] * 3)
+    >>> unchanging(q, lambda row: np.allclose(row, [0.1, 0.2])), unchanging(q, lambda row: False)
+    ('not integrated', 'aliased')
+    >>> unchanging(np.cumsum(q, axis=0), lambda row: True) is None
+    True
     """
-    rows = series.rows
-    moving = np.linalg.norm(law_steps, axis=1) > step_slack(rows, series.dtype)
-    same = np.all(rows[1:] == rows[:-1], axis=1)
-    if series.aliased and len(rows) > 1 and np.all(same):
-        return Deviation("aliased", messages["aliased"])
-    if len(rows) > 1 and np.all(same) and np.any(moving):
-        return Deviation("not integrated", messages["not integrated"])
-    repeated = np.nonzero(same & moving)[0]
-    if repeated.size:
-        return Deviation("repeated", messages["repeated"].format(k=int(repeated[0]) + 1))
-    return None
-
-
-def stop_deviation(steps, first, latest, messages):
-    """The stop judged: ``steps`` taken, the rule first met at step ``first`` (None: never), ``latest``
-    extra steps allowed after it (a loop that appends after its test). None when the stop is right.
-
-    ``messages`` holds ``"early"`` and ``"late"`` (each may use ``{steps}`` and ``{first}``).
-    """
-    if first is not None and steps > first + latest:
-        return Deviation("late stop", messages["late"].format(steps=steps, first=first))
-    if first is None or steps < first:
-        return Deviation("early stop", messages["early"].format(steps=steps, first=first))
-    return None
+    rows = np.asarray(rows)
+    same = np.all(rows[1:] == rows[:-1], axis=1) if len(rows) > 1 else np.zeros(0, bool)
+    if aliased and len(rows) > 2 and np.all(same[1:]):
+        return "aliased"                          # [q0.copy()] and then the one array: rows 1 … N alike
+    if not (len(same) and np.all(same)):
+        return None
+    return "aliased" if aliased or not at_start(rows[0]) else "not integrated"

@@ -48,7 +48,7 @@ from .. import lesson_part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import number_exercise_checker
-from .law import fit_factor, law_gaps, name_factor
+from .law import Candidate, diagnose, law_gaps, name_factor, unchanging
 from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
@@ -552,12 +552,6 @@ def _fits(delta, steps, rows):
     return bool(len(delta) and np.all(_gap(delta, steps, rows) <= 1.0))
 
 
-def _gain(delta, steps):
-    """The factor c of the least-squares fit delta ≈ c steps (0 when none)."""
-    c, _ = fit_factor(delta, steps)
-    return c if math.isfinite(c) else 0.0
-
-
 def _gain_words(c, rows):
     """A usual cause of steps c times the law's (the rows' count tells whether τ is the task's)."""
     named = name_factor(c, [(-1.0, "each step is −τu: the sign is flipped — the error is y − y_d (not y_d − y), "
@@ -607,33 +601,30 @@ def _diagnose(law, rows, delta, objective, given):
         two = right[k] + then.steps(objective, refs[objective])[0] if then is not None else None
         if two is not None and np.linalg.norm(delta[k] - two) <= LAW_TOLERANCE * np.linalg.norm(two) + 1e-12:
             return f"a sample is missing after row {k + 1}: its step is two steps of the law — store q at every step"
-    candidates = [(cause, law.steps(other, reference, jacobian=jacobian))
-                  for cause, other, reference, jacobian in _candidates(objective, given)]
-    found = next((cause for cause, steps in candidates if cause is not None and _fits(delta, steps, rows)), None)
-    if found is not None:
-        return found
-    for damping in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0):
-        steps = law.steps(objective, refs[objective], damping=damping)
-        if _fits(delta, steps, rows) or _fits(delta, law.steps(objective, refs[objective], damping=damping ** 0.5),
-                                              rows):
-            return ("the steps follow a damped pseudo-inverse (λ > 0): the task's damping is λ = 0 — "
-                    "set_damping(0), or numpy's pinv(J)")
-    for cause, steps in candidates:
-        c = _gain(delta, steps)
-        if c != 0 and _fits(delta, c * steps, rows):
-            return _gain_words(c, rows) + (f"; and {cause}" if cause else "")
-    if objective == "pose" and _fits(delta, law.invariant_steps(refs["pose"]), rows):
-        return ("the steps follow the invariant error x_d* x − 1 (with its own Jacobian): the task's controller "
-                "uses ỹ = vec8(x) − vec8(x_d) and J_x (DQ_PseudoinverseController with ControlObjective.Pose)")
-    frozen = law.steps(objective, refs[objective], frozen=True)
-    if _fits(delta, frozen, rows):
-        return "the Jacobian is computed once, at q(0): compute J(q) at every step's q"
+    ref = refs[objective]
+    laws = [(cause, law.steps(other, reference, jacobian=jacobian))
+            for cause, other, reference, jacobian in _candidates(objective, given)]
+    damped = ("the steps follow a damped pseudo-inverse (λ > 0): the task's damping is λ = 0 — set_damping(0), or "
+              "numpy's pinv(J)")
     y, J = law.signals[objective]
-    transpose = -np.einsum("bji,bj->bi", J[:-1], y[:-1] - refs[objective])
-    c = _gain(delta, transpose)
-    if c > 0 and _fits(delta, c * transpose, rows):
-        return "the steps follow Jᵀ (the transpose), not J⁺ (the pseudo-inverse): u = −η J⁺ (y − y_d)"
-    return None
+    catalogue = [Candidate("law", steps, cause) for cause, steps in laws if cause is not None]
+    catalogue += [Candidate("damping", lambda d=d: law.steps(objective, ref, damping=d), damped)
+                  for lam in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0) for d in (lam, lam ** 0.5)]
+    catalogue += [Candidate("gain", steps, lambda c, cause=cause: _gain_words(c, rows) + (f"; and {cause}" if cause
+                                                                                          else ""), scaled=True)
+                  for cause, steps in laws]
+    if objective == "pose":
+        catalogue.append(Candidate("invariant", lambda: law.invariant_steps(ref),
+                                   "the steps follow the invariant error x_d* x − 1 (with its own Jacobian): the "
+                                   "task's controller uses ỹ = vec8(x) − vec8(x_d) and J_x (DQ_PseudoinverseController "
+                                   "with ControlObjective.Pose)"))
+    catalogue += [Candidate("frozen", lambda: law.steps(objective, ref, frozen=True),
+                            "the Jacobian is computed once, at q(0): compute J(q) at every step's q"),
+                  Candidate("transpose", lambda: -np.einsum("bji,bj->bi", J[:-1], y[:-1] - ref),
+                            lambda c: "the steps follow Jᵀ (the transpose), not J⁺ (the pseudo-inverse): u = −η J⁺ "
+                                      "(y − y_d)" if c > 0 else None, scaled=True)]
+    found = diagnose(delta, catalogue, lambda steps: _fits(delta, steps, rows))
+    return found.message if found else None
 
 
 def Law_at(q):
@@ -710,9 +701,10 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         return report
     report.add("history", PASSED, f"{len(rows)} rows of 7 joint values")
     delta = np.diff(rows, axis=0)
-    if len(rows) > 1 and np.allclose(delta, 0.0, atol=1e-15):
-        start = np.asarray(_given(given)["q_init"], float)
-        if data.get("aliased") or not np.allclose(rows[0], start, rtol=START_TOLERANCE):
+    start = np.asarray(_given(given)["q_init"], float)
+    frozen = unchanging(rows, lambda q: np.allclose(q, start, rtol=START_TOLERANCE), aliased=bool(data.get("aliased")))
+    if frozen:
+        if frozen == "aliased":
             cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "
                      "store q.copy(), or write q = q + τu")
         elif objective == "translation" and np.allclose(
@@ -723,7 +715,8 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             cause = ("q never changes: u is 0 at every step (gain set? reference the target?) or τu is never added "
                      "to q (q = q + τu)")
         report.add("start", NOT_TESTED, "needs a run that moves")
-        report.add("law", FAILED, f"all {len(rows)} rows are equal: {cause}")
+        alike = f"all {len(rows)} rows" if np.all(rows == rows[-1]) else f"rows 1–{len(rows) - 1}"
+        report.add("law", FAILED, f"{alike} are equal: {cause}")
         report.add("horizon", NOT_TESTED, "needs a run that moves")
         return report
     law = _Law(rows)

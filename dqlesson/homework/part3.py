@@ -49,7 +49,7 @@ from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, check_fault, time_budget
 from .spec import Homework, Verdict
-from .law import fit_factor, law_gaps
+from .law import Candidate, diagnose, law_gaps, unchanging
 from .series import match_series, read_series
 from .values import float_array
 
@@ -421,8 +421,7 @@ def _law(read, condition, errors, controls, seed=0):
     dtype = np.float32 if read.get("dtype") == "float32" else np.float64      # as the student computed
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
         q = np.asarray(q, dtype=float)
-        if i in read.get("aliased", ()) or (len(q) > 1 and np.allclose(q, q[:1], atol=0)
-                                              and not np.allclose(q[0], q0, atol=1e-9)):
+        if unchanging(q, lambda row: np.allclose(row, q0, atol=1e-9), aliased=i in read.get("aliased", ())) == "aliased":
             return FAILED, (f"{_label(d)}: every stored q is the same array, the last one — q += τu changes the array "
                             "the list already holds: store q.copy(), or write q = q + τu")
         if np.allclose(q[0], np.degrees(q0), atol=1e-6) and not np.allclose(q[0], q0, atol=1e-9):
@@ -458,15 +457,15 @@ def _law(read, condition, errors, controls, seed=0):
 
 def _step_text(damping, q, k, step, expected, target, dtype):
     """Why step ``k`` is not q_k + τu(q_k): the law's kernel tries λ for λ², then a gain factor."""
-    root = part3.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0]
-    factor, residual = fit_factor(step[None], expected[None])
-    if law_gaps(q, root[None], dtype, RELATIVE, delta=step[None])[0] <= 1:
-        why = "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"
-    elif residual <= RELATIVE:
-        why = (f"your step is {number_text(factor)} × τu: ητ = {number_text(factor * part3.GAIN * part3.TAU)} "
-               f"instead of {part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = {part3.TAU:g} s)")
-    else:
-        why = "it is not q_k + τu(q_k)"
+    catalogue = [Candidate("damping", lambda: part3.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0],
+                           "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"),
+                 Candidate("gain", expected, lambda c: f"your step is {number_text(c)} × τu: ητ = "
+                                                       f"{number_text(c * part3.GAIN * part3.TAU)} instead of "
+                                                       f"{part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = "
+                                                       f"{part3.TAU:g} s)", scaled=True)]
+    fits = lambda law: bool(law_gaps(q, law[None], dtype, RELATIVE, delta=step[None])[0] <= 1)
+    found = diagnose(step[None], catalogue, fits)
+    why = found.message if found else "it is not q_k + τu(q_k)"
     return (f"{_label(damping)}, step {k + 1}: q went from {np.round(q[k], 4).tolist()} to "
             f"{np.round(q[k + 1], 4).tolist()}; the law q + τu gives {np.round(q[k] + expected, 4).tolist()}: {why}")
 

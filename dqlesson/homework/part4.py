@@ -540,43 +540,44 @@ def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=part4.HOMEWO
     return tau * references.qp_step(robot, q, target, W, w, gains["eta"], gains["damping"])
 
 
-def _step_cause(kind, rows, k, target_index, gains):
-    """Why step k is not the law's, from the catalogue; None when no usual mistake explains it."""
-    from .law import fit_factor, law_gaps
+def _step_cause(kind, rows, k, target_index, gains, step):
+    """Why step k is not the law's ``step``, from the catalogue; None when no usual mistake explains it."""
+    from .law import Candidate, diagnose, fit_factor, law_gaps
     from ..optimization import InfeasibleProblemError
     q, delta = rows[k], rows[k + 1] - rows[k]
-    fits = lambda step: bool(law_gaps(rows, step[None], rtol=LAW_RTOL, delta=delta[None])[0] <= 1)
-    targets = TARGETS[kind]
-    try:
-        for j, target in enumerate(targets):
-            if j != target_index and fits(_law_step(kind, q, target, gains)):
-                return (f"step {k} aims at target {j + 1}, {target}, where the task holds target {target_index + 1}: "
-                        f"each target for {part4.HOLD_TIME:g} s ({part4.HOLD_STEPS} steps), in the task's order")
-        if gains["eta_d"] != 1.0 and fits(_law_step(kind, q, targets[target_index], gains, eta_d=1.0)):
-            return f"the rows use η_d = 1, not the η_d = {gains['eta_d']:g} you declared: pass eta_d to the rows"
-        if fits(_law_step(kind, q, targets[target_index], gains, unconstrained=True)):
-            return "the step is the QP's without constraints: set_inequality_constraint(W, w) at every step"
-        if kind == "cube":
-            for face in range(6):
-                if fits(_law_step(kind, q, targets[target_index], gains, drop=face)):
-                    return f"the face {FACES[face]} is missing from the rows: the tip must stay on every face's side"
-        step = _law_step(kind, q, targets[target_index], gains)
-        factor, residual = fit_factor(delta[None], step[None])
-        for eta_factor in (2.0, 0.5, 10.0, 0.1):
-            if fits(_law_step(kind, q, targets[target_index], dict(gains, eta=eta_factor * gains["eta"]))):
-                gain = f"the gain η = {eta_factor * gains['eta']:g}, not the η = {gains['eta']:g} you declared"
-                if residual <= LAW_RTOL and math.isclose(factor, eta_factor, rel_tol=1e-3):   # no row active here
-                    return (f"your step is {factor:.4g} × τu: τ = {factor * part4.HOMEWORK_TAU:g} s where the task's "
-                            f"τ is {part4.HOMEWORK_TAU:g} s, or {gain}")
-                return f"the steps follow {gain}: set_gain(eta) with the eta you declare"
-        if residual <= LAW_RTOL and math.isfinite(factor):
-            if math.isclose(factor, 1 / part4.HOMEWORK_TAU, rel_tol=1e-3):
-                return "each step is u, not τu: q ← q + τu"
-            return (f"your step is {factor:.4g} × τu: τ = {part4.HOMEWORK_TAU:g} s and the η you declared "
-                    f"({gains['eta']:g}) must be the ones the loop uses")
-    except (InfeasibleProblemError, ValueError):
-        return None
-    return None
+    targets, target = TARGETS[kind], TARGETS[kind][target_index]
+    law = lambda aim=target, **options: lambda: _law_step(kind, q, aim, gains, **options)
+    factor, residual = fit_factor(delta[None], step[None])
+    unconstrained = residual <= LAW_RTOL          # the step is c × the law's: no row is active here
+
+    def eta_words(eta_factor):
+        gain = f"the gain η = {eta_factor * gains['eta']:g}, not the η = {gains['eta']:g} you declared"
+        if unconstrained and math.isclose(factor, eta_factor, rel_tol=1e-3):
+            return (f"your step is {factor:.4g} × τu: τ = {factor * part4.HOMEWORK_TAU:g} s where the task's "
+                    f"τ is {part4.HOMEWORK_TAU:g} s, or {gain}")
+        return f"the steps follow {gain}: set_gain(eta) with the eta you declare"
+
+    catalogue = [Candidate("target", law(other),
+                           f"step {k} aims at target {j + 1}, {other}, where the task holds target {target_index + 1}: "
+                           f"each target for {part4.HOLD_TIME:g} s ({part4.HOLD_STEPS} steps), in the task's order")
+                 for j, other in enumerate(targets) if j != target_index]
+    if gains["eta_d"] != 1.0:
+        catalogue.append(Candidate("eta_d", law(eta_d=1.0), f"the rows use η_d = 1, not the η_d = "
+                                                           f"{gains['eta_d']:g} you declared: pass eta_d to the rows"))
+    catalogue.append(Candidate("no rows", law(unconstrained=True),
+                               "the step is the QP's without constraints: set_inequality_constraint(W, w) at every step"))
+    if kind == "cube":
+        catalogue += [Candidate("face", law(drop=face), f"the face {FACES[face]} is missing from the rows: the tip must "
+                                                        "stay on every face's side") for face in range(6)]
+    catalogue += [Candidate("gain", lambda f=eta_factor: _law_step(kind, q, target, dict(gains, eta=f * gains["eta"])),
+                            eta_words(eta_factor)) for eta_factor in (2.0, 0.5, 10.0, 0.1)]
+    catalogue.append(Candidate("tau", step, lambda c: "each step is u, not τu: q ← q + τu"
+                               if math.isclose(c, 1 / part4.HOMEWORK_TAU, rel_tol=1e-3) else
+                               f"your step is {c:.4g} × τu: τ = {part4.HOMEWORK_TAU:g} s and the η you declared "
+                               f"({gains['eta']:g}) must be the ones the loop uses", scaled=True))
+    fits = lambda law_step: bool(law_gaps(rows, law_step[None], rtol=LAW_RTOL, delta=delta[None])[0] <= 1)
+    found = diagnose(delta[None], catalogue, fits, errors=(InfeasibleProblemError, ValueError))
+    return found.message if found else None
 
 
 def _constraint_row(kind, rows):
@@ -631,7 +632,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     """The report on ``cube_history`` or ``sphere_history``: start, length, the law at the student's q at the
     checked steps (with the declared η, d and η_d), and the constraint at every sample. ``start`` is the
     given q(0) (a variation's other start)."""
-    from .law import law_gaps
+    from .law import law_gaps, unchanging
     from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
     from ..optimization import InfeasibleProblemError
     name = HISTORY_NAMES[kind]
@@ -667,10 +668,10 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     else:
         mine, theirs = texts_apart(rows[0], start)
         report.add("start", FAILED, f"q(0) = {mine}, the task's start is {theirs}")
-    if len(rows) > 1 and np.all(rows[1:] == rows[:-1]):
+    frozen = unchanging(rows, lambda q: np.allclose(q, start), aliased=bool(data.get("aliased")))
+    if frozen:
         report.add("law", FAILED, "every row is the same array, the last q: q += τu changes the array the list "
-                                  "holds — store q.copy(), or write q = q + τu" if data.get("aliased") or
-                   not np.allclose(rows[0], start) else
+                                  "holds — store q.copy(), or write q = q + τu" if frozen == "aliased" else
                    "q never changes: τu is never added to q (q = q + τu), or u is 0 (gain set? target?)")
     elif len(rows) < 2:
         report.add("law", FAILED, "one row is no run: store q at every step")
@@ -684,7 +685,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
                 delta = rows[k + 1] - rows[k]
                 if law_gaps(rows, expected[None], dtype, LAW_RTOL, delta=delta[None])[0] <= 1:
                     continue
-                cause = _step_cause(kind, rows, k, j, gains)
+                cause = _step_cause(kind, rows, k, j, gains, expected)
                 mine, theirs = texts_apart(delta, expected)
                 line = f"step {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) is {mine}, the law gives {theirs}"
                 report.add("law", FAILED, f"{cause}. ({line})" if cause else
