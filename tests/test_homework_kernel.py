@@ -217,3 +217,32 @@ def test_a_check_that_needs_a_withheld_module_notes_it_and_any_other_fault_is_on
     assert fault.judged("Checking", needs_it).status("check") == "failed"
     other = fault.judged("Checking", lambda: __import__("no_such_module"), withheld=(missing,), note="x")
     assert other.status("check") == "failed" and "no_such_module" in other.message("check")
+
+
+# ---------------------------------------------------------------------- the re-runs with other given values
+def test_a_re_run_row_per_variation_for_the_passed_reports_only():
+    from dqlesson.homework.report import CheckReport
+    from dqlesson.homework.spec import rerun_rows
+    passed, failed = CheckReport("a"), CheckReport("b")
+    passed.add("law", "passed", "ok")
+    failed.add("law", "failed", "no")
+    answers = {"main": {"a": 1}, "variations": [{"a": 2}, {}, {"a": 1}]}
+    seen = []
+
+    def rerun(key, variation, again):
+        seen.append((key, variation["v"]))
+        unanswered = CheckReport("again")
+        unanswered.add_first(("law",), "not tested", "not answered yet", "")
+        problem = None if again.get(key) == 2 else unanswered.problem
+        return problem, again.get(key) == answers["main"][key]
+
+    words = lambda key, variation: (f"followed {variation['v']}", "stayed", f"differs from {variation['v']}")
+    rerun_rows([(passed, "a"), (failed, "b")], answers, [{"v": 1}, {"v": 2}, {"v": 3}], rerun, words)
+    assert seen == [("a", 1), ("a", 2)]         # a failed report is not re-run: once a re-run fails, none more
+    assert [(s, m) for p, s, m in passed.rows[1:]] == [("passed", "followed 1"),
+                                                       ("failed", "differs from 2 — not answered yet")]
+    assert len(failed.rows) == 1
+    stayed = CheckReport("c")
+    stayed.add("law", "passed", "ok")
+    rerun_rows([(stayed, "a")], {"main": {"a": 1}, "variations": [{"a": 1}]}, [{"v": 1}], rerun, words)
+    assert stayed.rows[-1][1:] == ("failed", "stayed")

@@ -53,7 +53,7 @@ from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
 from .origin import dqlesson_origin
-from .spec import Homework, Verdict
+from .spec import Homework, Verdict, rerun_rows
 from .values import dq_coefficients, float_array, short_repr
 
 __all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "record", "judge", "robot_report", "control_report",
@@ -814,22 +814,19 @@ def _parts_reports(answers, questions_, seed):
 
 def _variation_rows(reports, answers, seed):
     """Each passed controller must pass again with each variation's start and target (rows ``other start``)."""
-    for variation, answer_ in zip(variations(seed), answers.get("variations", [])):
-        given = variation["given"]
-        for report, objective in zip(reports[1:], task.OBJECTIVES):
-            if not report.passed:
-                continue
-            again = control_report(objective, answer_["histories"][objective], seed, given=given,
-                                   loop_table=answer_.get("loop_table"))
-            if again.passed:
-                report.add("other start", PASSED, "re-run with another start and target: your loop followed them")
-                continue
-            same = answer_["histories"][objective].get("rows") == answers["main"]["histories"][objective].get("rows")
-            report.add("other start", FAILED,
-                       "re-run with another q_init and target, the history stayed the same: compute it with your "
-                       "loop from q_init, t_d and r_d, not typed or pasted numbers" if same else
-                       "re-run with another q_init and target, your run did not follow them: use the given names "
-                       f"(q_init, target_position, target_turn), not their numbers — {next(m for _, st, m in again.rows if st == FAILED)[:120]}")
+    def rerun(objective, variation, again):
+        history = again["histories"][objective]
+        report = control_report(objective, history, seed, given=variation["given"],
+                                loop_table=again.get("loop_table"))
+        return report.problem, history.get("rows") == answers["main"]["histories"][objective].get("rows")
+
+    words = ("re-run with another start and target: your loop followed them",
+             "re-run with another q_init and target, the history stayed the same: compute it with your loop from "
+             "q_init, t_d and r_d, not typed or pasted numbers",
+             "re-run with another q_init and target, your run did not follow them: use the given names (q_init, "
+             "target_position, target_turn), not their numbers")
+    rerun_rows(list(zip(reports[1:], task.OBJECTIVES)), answers, variations(seed), rerun, lambda *_: words,
+               row="other start")
 
 
 def judge(answers, questions_=None) -> Verdict:

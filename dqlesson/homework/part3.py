@@ -48,7 +48,7 @@ from .figures import watch_drawing
 from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, check_fault, time_budget
-from .spec import Homework, Verdict
+from .spec import Homework, Verdict, rerun_rows
 from .law import Candidate, diagnose, law_gaps, unchanging
 from .series import match_series, read_series
 from .values import float_array
@@ -568,27 +568,23 @@ def variations(secret=0):
 def _variation_rows(reports, answers, seed):
     """Each passed condition must pass again in each re-run with other given values (a row ``re-run``):
     norms computed by the student's loop follow η and the start; typed or pasted numbers do not."""
-    main = answers["main"]
-    for variation, again in zip(variations(seed), answers.get("variations", [])):
-        given = variation["given"]
-        for report, condition in zip(reports, part3.CONDITIONS):
-            if not report.passed:
-                continue
-            mine = (again or {}).get(condition) or {}
-            failed = [message for kind in ("error", "control")
-                      for status, message in [_judge_norms(mine.get(kind), condition, kind, given)] if status == FAILED]
-            values = f"η = {given[VARIED_GAIN]:g}" + (f" and θᵢ(0) = {given[VARIED_START]:g}"
-                                                      if condition == part3.CONDITION_REGULAR else "")
-            names = VARIED_GAIN + (f", {VARIED_START}" if condition == part3.CONDITION_REGULAR else "")
-            if not failed:
-                report.add("re-run", PASSED, f"re-run with {values}: your runs followed them")
-            elif mine.get("error") == (main.get(condition) or {}).get("error"):
-                report.add("re-run", FAILED, f"re-run with {values}, the norms stayed the same: your loop must use "
-                                             f"the given names ({names}); pasted norms, or a number typed for one "
-                                             f"(set_gain(10)), do not follow them")
-            else:
-                report.add("re-run", FAILED, f"re-run with {values}, your runs did not follow them: use the given "
-                                             f"names ({names}), not their numbers — {failed[0][:120]}")
+    def rerun(condition, variation, again):
+        mine = again.get(condition) or {}
+        failed = [message for kind in ("error", "control") for status, message in
+                  [_judge_norms(mine.get(kind), condition, kind, variation["given"])] if status == FAILED]
+        return (failed[0] if failed else None), mine.get("error") == (answers["main"].get(condition) or {}).get("error")
+
+    def words(condition, variation):
+        given, regular = variation["given"], condition == part3.CONDITION_REGULAR
+        values = f"η = {given[VARIED_GAIN]:g}" + (f" and θᵢ(0) = {given[VARIED_START]:g}" if regular else "")
+        names = VARIED_GAIN + (f", {VARIED_START}" if regular else "")
+        return (f"re-run with {values}: your runs followed them",
+                f"re-run with {values}, the norms stayed the same: your loop must use the given names ({names}); "
+                f"pasted norms, or a number typed for one (set_gain(10)), do not follow them",
+                f"re-run with {values}, your runs did not follow them: use the given names ({names}), not their "
+                f"numbers")
+
+    rerun_rows(list(zip(reports, part3.CONDITIONS)), answers, variations(seed), rerun, words)
 
 
 def judge(answers, questions_=None):

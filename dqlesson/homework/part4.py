@@ -724,23 +724,18 @@ def homework_variations(secret=0):
 def _rerun_rows(reports, answers, seed):
     """Each passed run must pass again in each re-run from another q_init (a row ``re-run``): a history
     computed by the student's loop starts there; a pasted one does not."""
-    from .report import FAILED, PASSED
-    main = answers["main"]
-    for variation, again in zip(homework_variations(seed), answers.get("variations", [])):
-        start = variation["given"]["q_init"]
-        for report, kind in zip(reports[3:], HISTORY_NAMES):
-            if not report.passed:
-                continue
-            rerun = run_report(kind, again[f"{kind}_run"], again["gains"], seed, start=start)
-            if rerun.passed:
-                report.add("re-run", PASSED, "re-run from another q_init: your loop started there and followed the law")
-            elif again[f"{kind}_run"].get("rows") == main[f"{kind}_run"].get("rows"):
-                report.add("re-run", FAILED, "re-run from another q_init, the history stayed the same: compute it "
-                                             "with your loop from q_init, not typed or pasted numbers")
-            else:
-                failed = next(m for _, status, m in rerun.rows if status == "failed")
-                report.add("re-run", FAILED, f"re-run from another q_init, your run did not follow it: start from "
-                                             f"the given q_init, not its numbers — {failed[:120]}")
+    from .spec import rerun_rows
+
+    def rerun(kind, variation, again):
+        history = again[f"{kind}_run"]
+        report = run_report(kind, history, again["gains"], seed, start=variation["given"]["q_init"])
+        return report.problem, history.get("rows") == answers["main"][f"{kind}_run"].get("rows")
+
+    words = ("re-run from another q_init: your loop started there and followed the law",
+             "re-run from another q_init, the history stayed the same: compute it with your loop from q_init, not "
+             "typed or pasted numbers",
+             "re-run from another q_init, your run did not follow it: start from the given q_init, not its numbers")
+    rerun_rows(list(zip(reports[3:], HISTORY_NAMES)), answers, homework_variations(seed), rerun, lambda *_: words)
 
 
 def homework_judge(answers, questions=None):

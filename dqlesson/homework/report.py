@@ -77,6 +77,15 @@ class CheckReport:
         """True when no row failed and none was left untested."""
         return all(status in (PASSED, NOTE) for _, status, _ in self.rows)
 
+    @property
+    def problem(self):
+        """The message of the first row that failed (else of the first left untested); None when it passed."""
+        for wanted in (FAILED, NOT_TESTED):
+            found = next((m for _, status, m in self.rows if status == wanted), None)
+            if found is not None:
+                return found
+        return None
+
     def status(self, part):
         """The status of ``part`` (the first row with that name)."""
         return next(s for p, s, _ in self.rows if p == part)

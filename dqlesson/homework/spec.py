@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Callable, Mapping
 
-__all__ = ["Homework", "Verdict"]
+__all__ = ["Homework", "Verdict", "rerun_rows"]
 
 
 @dataclasses.dataclass
@@ -133,6 +133,40 @@ class Homework:
         from .fault import judged
         found = judged(title, lambda: [self.check(namespace, secret).reports[i] for i in indices])
         return found if isinstance(found, list) else [found]
+
+
+def rerun_rows(judged, answers, variations, rerun, words, *, row="re-run"):
+    """Add to each passed report a row ``row`` per re-run of the student's cells with other given values.
+
+    A run the student's loop computes follows the new values; numbers typed or pasted stay the
+    same. A report that failed already (in the main run or an earlier re-run) gets no row: its points are gone.
+
+    Parameters
+    ----------
+    judged : sequence of (CheckReport, key)
+        The reports of the main answers, each with the key ``rerun`` and ``words`` know it by.
+    answers : dict
+        ``{"main": answer, "variations": [answer, …]}``.
+    variations : list of dict
+        The homework's variations, in the order of ``answers["variations"]``.
+    rerun : callable ``(key, variation, again) -> (problem, same)``
+        Judges ``key`` in the re-run's answer ``again``: ``problem`` is the first failing message
+        (None: it passed), ``same`` whether the re-run's record is the main one's.
+    words : callable ``(key, variation) -> (passed, same, differs)``
+        The row's messages: the re-run passed; it stayed the same; it differs (``problem`` is
+        appended, cut to 120 characters).
+    """
+    from .report import FAILED, PASSED
+    for variation, again in zip(variations, answers.get("variations", [])):
+        for report, key in judged:
+            if not report.passed:
+                continue
+            problem, same = rerun(key, variation, again or {})
+            passed, stayed, differs = words(key, variation)
+            if problem is None:
+                report.add(row, PASSED, passed)
+            else:
+                report.add(row, FAILED, stayed if same else f"{differs} — {problem[:120]}")
 
 
 def from_record(key, notebook, parts, module, record, judge):
