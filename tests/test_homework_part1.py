@@ -246,10 +246,11 @@ def test_a_variation_s_run_must_follow_its_own_given_values():
     rerun = part1.answer({"TwoDofPlanarRobot": loops.Robot, "theta_history": own}, dict(asked, variation=variation))
     verdict = part1.judge({"main": main, "variations": [rerun]}, asked)
     assert verdict.points["controller"] == 2, "\n".join(map(str, verdict.reports))
+    assert verdict.reports[-1].status("re-run") == "passed"
     pasted = part1.answer({"TwoDofPlanarRobot": loops.Robot, "theta_history": HISTORY}, dict(asked, variation=variation))
     verdict = part1.judge({"main": main, "variations": [pasted]}, asked)
     assert verdict.points["controller"] == 0
-    assert "did not change when the given cell's theta0 and td did" in verdict.reports[-1].message("run")
+    assert "theta_history stayed the same" in verdict.reports[-1].message("re-run")
 
 
 def test_variations_are_within_reach_and_json():

@@ -33,7 +33,7 @@ from .fault import TooSlow, call, error_text, fault_text, judged, time_budget
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin
 from .report import FAILED, PASSED, CheckReport, number_text, show, theta_text
 from .series import AliasedRows, read_rows
-from .spec import Homework, Verdict
+from .spec import Homework, Verdict, rerun_rows
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
            "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",
@@ -657,22 +657,27 @@ def _reports(data, questions):
     return reports
 
 
-def _variation_report(main, data, questions, variation):
-    """The controller report of one variation's run (its own θ(0) and t_d)."""
-    _check_record(data)
-    given = dict(questions["given"], **variation["given"])
-    title = (f"Checking the run from θ(0) = {theta_text(given['theta0'])}, t_d = ({', '.join(number_text(v) for v in given['td'])}) "
-             f"(the grader's re-run with other given values)")
-    if data["history"] is None:
-        report = CheckReport(title)
-        report.add("run", FAILED, "theta_history is missing in the re-run")
-        return report
-    if main is not None and main.get("history") == data["history"]:
-        report = CheckReport(title)
-        report.add("run", FAILED, "theta_history did not change when the given cell's theta0 and td did: compute it "
-                                  "with your loop from theta0 and td, not from numbers typed in")
-        return report
-    return _controller(_replay_class(data), data, questions, given, title)
+def _rerun_rows(controller, answers, questions):
+    """The controller report's ``re-run`` rows: each variation's run starts at its own θ(0) and follows the law
+    toward its own t_d (the kernel's :func:`~dqlesson.homework.spec.rerun_rows`)."""
+    main = answers["main"]
+
+    def rerun(_, variation, data):
+        _check_record(data)
+        if data["history"] is None:
+            return "theta_history is missing in the re-run", False
+        report = _controller(_replay_class(data), data, questions, dict(questions["given"], **variation["given"]))
+        return report.problem, main.get("history") == data["history"]
+
+    def words(_, variation):
+        given = dict(questions["given"], **variation["given"])
+        where = f"θ(0) = {theta_text(given['theta0'])}, t_d = ({', '.join(number_text(v) for v in given['td'])})"
+        return (f"re-run from {where}: your loop started there and followed the law",
+                f"re-run from {where}, theta_history stayed the same: compute it with your loop from theta0 and td, "
+                "not from numbers typed in",
+                f"re-run from {where}, your run did not follow them: use theta0 and td, not their numbers")
+
+    rerun_rows([(controller, "controller")], answers, questions.get("variations") or [], rerun, words)
 
 
 def judge(answers, questions):
@@ -689,7 +694,7 @@ def judge(answers, questions):
     -------
     Verdict
         The points of :data:`PARTS` (each part of the class check passed; the controller when the
-        main run's check and every variation's passed), the reports, the names missing, and a
+        main run's check passed and so did its ``re-run`` row of every variation), the reports, the names missing, and a
         review reason when an answer came from dqlesson's own code (the refused parts earn nothing
         already; the grader holds the row's other points until the instructor accepts it).
 
@@ -708,11 +713,8 @@ def judge(answers, questions):
             points[part] = PARTS[part] if status == PASSED else 0
     shown = [r for r in (robot, controller) if r]
     if controller:
-        runs = [_variation_report(main, data, questions, variation)
-                for data, variation in zip(answers.get("variations") or [], questions.get("variations") or [])]
-        shown += runs
-        points["controller"] = PARTS["controller"] if controller_passed(controller) and all(
-            controller_passed(r) for r in runs) else 0
+        _rerun_rows(controller, answers, questions)
+        points["controller"] = PARTS["controller"] if controller_passed(controller) else 0
     review = []
     if (main.get("class") or {}).get("origin"):
         review.append(f"{ROBOT_NAME} is dqlesson's own class ({main['class']['origin']})")
