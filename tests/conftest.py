@@ -205,11 +205,20 @@ INTEGRATION = (
 )
 
 
-def _integration(nodeid):
-    """The entry of INTEGRATION that covers the test ``nodeid``, or None."""
+#: What no CPU's float arithmetic can change (the sandbox and its limits, what the browser lays out, the
+#: packaging): marked ``cpu_independent``. ``.ci/run`` runs the rest a second time under the stand-in CPU
+#: (``-m "not cpu_independent"``): every unit test, every judge and every notebook's committed outputs
+#: under nbval, which compute the numbers these tests only carry, grade or show.
+CPU_INDEPENDENT = ("tests/browser/", "tests/test_grade.py", "tests/test_grade_attacks.py", "tests/test_grade_fence.py",
+                   "tests/test_nbgrader.py", "tests/test_jupyterlite.py", "tests/test_binder.py",
+                   "tests/test_widgets_memory.py::test_re_executing_the_cell_in_a_real_kernel")
+
+
+def _integration(nodeid, entries=INTEGRATION):
+    """The entry of ``entries`` (INTEGRATION's form) that covers the test ``nodeid``, or None."""
     path, _, name = nodeid.partition("::")
     name = name.split("[")[0]
-    for entry in INTEGRATION:
+    for entry in entries:
         file, _, test = entry.partition("::")
         if (path.startswith(file) if file.endswith("/") else path == file) and test in ("", name):
             return entry
@@ -243,11 +252,14 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if _integration(item.nodeid) is not None:
             item.add_marker(pytest.mark.integration)
+        if _integration(item.nodeid, CPU_INDEPENDENT) is not None:
+            item.add_marker(pytest.mark.cpu_independent)
         if getattr(item, "module", None) is not None:
             modules[item.nodeid.split("::")[0]] = item.module
-    stale = [entry for entry in INTEGRATION if "::" in entry and entry.split("::")[0] in modules
+    stale = [entry for entry in INTEGRATION + CPU_INDEPENDENT if "::" in entry and entry.split("::")[0] in modules
              and not hasattr(modules[entry.split("::")[0]], entry.split("::")[1])]
     if stale:
-        raise pytest.UsageError(f"tests/conftest.py: INTEGRATION names tests that do not exist: {stale}")
+        raise pytest.UsageError(f"tests/conftest.py: INTEGRATION or CPU_INDEPENDENT names tests that do not exist: "
+                               f"{stale}")
     rank = {path: i for i, path in enumerate(SLOW_FIRST)}
     items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(SLOW_FIRST)))

@@ -97,3 +97,16 @@ def test_ci_runs_the_readmes_test_command_character_for_character():
     lines = (REPO / ".ci" / "run").read_text().splitlines()
     assert lines.count(command) == 1, f".ci/run does not run the README's test command {command!r} once"
     assert command.endswith("-m pytest"), command   # the configuration in pyproject.toml, nothing added
+
+
+def test_ci_runs_every_test_the_cpu_can_change_again_under_the_stand_in_cpu():
+    from tests.conftest import CPU_INDEPENDENT
+    lines = [line for line in (REPO / ".ci" / "run").read_text().splitlines()
+             if "OPENBLAS_CORETYPE" in line and not line.startswith("#")]
+    assert lines == ['OPENBLAS_CORETYPE=Prescott NPY_DISABLE_CPU_FEATURES=X86_V3 .venv/bin/python -m pytest '
+                     '-p no:cacheprovider -m "not cpu_independent"'], lines
+    for entry in CPU_INDEPENDENT:
+        assert (REPO / entry.split("::")[0]).exists(), entry
+    # the committed outputs, the judges and the algebra are judged on both CPUs
+    assert not any(entry.startswith(("notebooks", "tests/test_part", "tests/test_homework", "tests/test_dq"))
+                   for entry in CPU_INDEPENDENT)
