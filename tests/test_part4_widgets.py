@@ -46,7 +46,8 @@ def test_joint_limit_panel_shows_the_facts_numbers(limits):
     assert "max|q| = 0.3856 rad over the run, the limits ±0.3927 rad" in limits.message.value
     assert limits.sliders["half_width"].value == pytest.approx(math.pi / 8, abs=0)
     assert limits.frame.max == panels.FRAMES - 1
-    assert limits.frame_label.value == "frame 101 of 101: t = 4.000 s (sample 401 of 401)"
+    assert limits.frame_label.value == ("frame 101 of 101: t = 4.000 s (sample 401 of 401); held back by the upper "
+                                        "limit q1, q2, q3, q4, q5")          # as the message's last step says
     # the histories: seven joints, each with its two limits
     axes = limits.views[1].axes[:7]
     assert all(ax.get_title() == f"joint {j + 1}" for j, ax in enumerate(axes))
@@ -114,8 +115,30 @@ def test_the_frame_slider_moves_the_drawn_arm(limits):
     limits.frame.value = 50
     np.testing.assert_allclose(limits.animation.robot_artist.positions,
                                frame_translations(robot, limits.trajectory.theta[200]), atol=1e-12)
-    assert limits.frame_label.value == "frame 51 of 101: t = 2.000 s (sample 201 of 401)"
+    rows = limits.trajectory.run.active(200)              # W stacks the lower limits' rows, then the upper's
+    upper, lower = [f"q{r - 6}" for r in rows if r >= 7], [f"q{r + 1}" for r in rows if r < 7]
+    assert upper
+    assert limits.frame_label.value == ("frame 51 of 101: t = 2.000 s (sample 201 of 401); held back by the upper "
+                                        f"limit {', '.join(upper)}" + (f"; by the lower {', '.join(lower)}"
+                                                                       if lower else ""))
     assert limits.error is None
+
+
+def test_the_frame_label_names_the_rows_active_at_the_frame_shown(walls):
+    run = walls.trajectory.run
+    for frame, sample in ((0, 0), (30, 120), (100, 400)):
+        walls.frame.value = frame
+        names = [f"{'effector' if r // 2 == 6 else f'link {r // 2 + 1} end'} ({('top', 'bottom')[r % 2]})"
+                 for r in run.active(sample)]
+        assert walls.frame_label.value.endswith("; held back by a wall: " + ", ".join(names)), walls.frame_label.value
+    assert walls.frame_label.value.endswith("held back by a wall: effector (top)")   # the last step, as the message
+    walls.sliders["constraints"].value = 0.0
+    press(walls)
+    try:
+        assert walls.frame_label.value == "frame 101 of 101: t = 4.000 s (sample 401 of 401)"   # no rows: no note
+    finally:
+        walls.sliders["constraints"].value = 1.0
+        press(walls)
 
 
 def test_joint_limit_panel_start_outside_the_limits_is_shown_in_the_panel():

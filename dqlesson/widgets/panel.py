@@ -168,13 +168,16 @@ class Readout:
     ``lines``: the message, one HTML line each; ``state``: the panel's own numbers (the IK
     solutions, ṫ, the arrows' vectors, ...), becomes ``panel.state``; ``trajectory``: the run
     to animate and summarise, becomes ``panel.trajectory``; ``result``: any other result (a
-    map, a batch of runs), becomes ``panel.result``.
+    map, a batch of runs), becomes ``panel.result``; ``frame_notes``: one short text per sample
+    of the trajectory (e.g. the constraints active there), added to the frame slider's label at
+    the frame shown.
     """
 
     lines: tuple = ()
     state: dict = dataclasses.field(default_factory=dict)
     trajectory: Any = None
     result: Any = None
+    frame_notes: Any = None
 
 
 class RunButton(widgets.Button):
@@ -584,7 +587,7 @@ class Panel:
             self.images[0].value = self.views[0].png()
             for view in self.animation.cursor_views:  # the time plots mark the frame
                 self.images[self.views.index(view)].value = view.png()
-            self.frame_label.value = self.animation.frame_title()
+            self.frame_label.value = self._frame_text()
             self.timings["frame"] = time.perf_counter() - start
         finally:
             self._lock.release()
@@ -698,6 +701,11 @@ class Panel:
                 self._pending = True
         self.message.value = (self._lines + "<br>" if self._lines else "") + STALE
 
+    def _frame_text(self):
+        """The frame slider's label: "frame i of n" and its sample, and the Readout's note there."""
+        title, notes, k = self.animation.frame_title(), getattr(self._shown, "frame_notes", None), self.animation.k
+        return f"{title}; {html.escape(notes[k], quote=False)}" if title and notes is not None and k is not None else title
+
     def _set_frames(self):
         """Point the Play/frame widgets at the new run's last frame (drawn already)."""
         last = len(self.animation.frames) - 1
@@ -705,7 +713,7 @@ class Panel:
         try:
             self.play.max = self.frame.max = last
             self.play.value = self.frame.value = last
-            self.frame_label.value = self.animation.frame_title()
+            self.frame_label.value = self._frame_text()
         finally:
             self._quiet = False
 

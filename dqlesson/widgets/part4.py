@@ -8,6 +8,9 @@ r"""Lesson 8's panels (notebook 06a), built on :class:`~dqlesson.widgets.panel.P
 * :func:`entry_sphere_panel` — d_safe, the incision point, η_d, the target and the switch: the shaft's
   distance to the incision point over time against d_safe, and the arm with its shaft.
 
+With constraints on, the frame slider's label names the rows active at the frame shown: the joints,
+link ends or shaft whose speed toward a limit, wall or the sphere's edge the QP holds back there.
+
 Each runs :func:`dqlesson.robotics.qp_control_run` with the rows of :func:`~dqlesson.robotics.joint_limit_constraint`
 or :mod:`dqlesson.constraints`, reads its numbers from :mod:`dqlesson.lesson_part4` and draws with
 :mod:`dqlesson.drawing.qp`. A start outside the constraints or a step whose rows cannot all hold is shown in
@@ -92,6 +95,21 @@ def _run(robot, q0, target, rows, progress, what_to_change):
         raise ValueError(f"{text}. What to change: {what_to_change}") from None
 
 
+def _active_notes(run, describe):
+    """Per sample of ``run``, ``describe(rows)`` of the constraint rows active there (0-based, maybe none):
+    what the frame slider's label adds at the frame shown."""
+    return [describe([int(r) for r in run.active(k)]) for k in range(len(run.time))]
+
+
+def _limits_text(rows):
+    """The joints whose limit row is active (their speed held back toward it), for the frame label."""
+    upper = [f"q{r - part4.DOF + 1}" for r in rows if r >= part4.DOF]
+    lower = [f"q{r + 1}" for r in rows if r < part4.DOF]
+    said = ([f"by the upper limit {', '.join(upper)}"] if upper else []) + ([f"by the lower {', '.join(lower)}"]
+                                                                           if lower else [])
+    return "held back " + "; ".join(said) if said else "no limit row active"
+
+
 def _target_sliders(default=None):
     x, y = (part4.JOINT_LIMITS_TARGET[:2] if default is None else default)
     return {"target_x": slider(part4.TARGET_X_SLIDER, "target x [m]", x, continuous=False),
@@ -153,7 +171,8 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
             outside = [j + 1 for j in range(part4.DOF) if np.abs(run.q[:, j]).max() > half]
             lines.append(note("Constraints off", "the plain QP (Part 3's damped pseudo-inverse): joints "
                               f"{', '.join(map(str, outside)) or 'none'} leave ±{_r(half):.4f} rad"))
-        return Readout(lines, trajectory=serial.arm_run(arm, run, (*target_xy, 0.0)),
+        notes = _active_notes(run, _limits_text) if on else None
+        return Readout(lines, trajectory=serial.arm_run(arm, run, (*target_xy, 0.0)), frame_notes=notes,
                        state={"final": (_r(tip[0]), _r(tip[1])), "max_abs_q": _r(max_q), "upper_active": active,
                               "limit": half, "constraints": on})
 
@@ -222,7 +241,11 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
             lines.append(note("Constraints off", "the plain QP: " + (
                 f"the arm crosses the walls (distance down to {_r(smallest):.4f} m)" if smallest < 0
                 else "the arm stays between the walls anyway")))
+        notes = _active_notes(run, lambda rows: "held back by a wall: " + ", ".join(
+            f"{labels[r // 2]} ({part4.WALL_NAMES[r % 2]})" for r in rows) if rows else "no wall row active") \
+            if on else None
         return Readout(lines, trajectory=serial.arm_run(arm, run, (*target_xy, 0.0)), result=distances,
+                       frame_notes=notes,
                        state={"final": (_r(tip[0]), _r(tip[1])), "min_distance": _r(smallest), "active": active,
                               "heights": heights, "constraints": on})
 
@@ -288,7 +311,11 @@ def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constr
             lines.append(note("Constraints off", "the plain QP: " + (
                 f"the shaft leaves the sphere (up to {_r(largest):.4f} m from the point)" if largest > radius
                 else "the shaft stays inside the sphere anyway")))
+        notes = _active_notes(run, lambda rows: "the sphere's row active: the shaft held back" if rows else
+                                   "the sphere's row inactive") \
+            if on else None
         return Readout(lines, trajectory=serial.arm_run(arm, run, (*target_xy, 0.0)), result=distances,
+                       frame_notes=notes,
                        state={"final": (_r(tip[0]), _r(tip[1])), "first_distance": _r(distances[0]),
                               "max_distance": _r(largest), "incision": (values["incision_x"], values["incision_y"]),
                               "d_safe": radius, "constraints": on})
