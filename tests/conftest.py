@@ -232,7 +232,8 @@ SLOW_FIRST = ("tests/test_grade_attacks.py", "tests/test_grade.py", "tests/brows
               "notebooks/01_robot_control_basics.ipynb", "tests/browser/test_homework_browser.py",
               "notebooks/03_explorations.ipynb", "notebooks/solutions/02_homework_solution.ipynb",
               "tests/test_grade_record.py", "tests/test_jupyterlite.py", "tests/browser/test_jupyterlite_browser.py",
-              "tests/browser/test_part3_browser.py", "tests/browser/test_part2_browser.py", "tests/test_grade_homework.py",
+              "tests/browser/test_part3_browser.py", "tests/browser/test_part2_browser.py",
+              "tests/browser/test_part4_browser.py", "tests/test_grade_homework.py",
               "tests/test_part3_notebooks.py", "tests/test_part2_notebooks.py",
               # each 3-8 min of one worker in a run at load 11-21 (tools/test_times.py), not listed before
               "tests/test_part3_homework.py", "tests/test_drawing_views.py", "tests/test_homework_controller.py",
