@@ -500,14 +500,23 @@ def planar_robot_dh(lengths) -> DQ_SerialManipulatorDH:
 
 
 def frame_translations(robot, q) -> np.ndarray:
-    """The translations (x, y, z) [m] of the base and of each link's frame, shape (n + 1, 3), for drawing.
+    """The translations (x, y, z) [m] of the base and of each link's frame, shape (n + 1, 3), for drawing;
+    for a run's joint values Q (B, n) at once, (B, n + 1, 3).
 
     >>> frame_translations(planar_robot_dh([1, 1]), [0.0, np.pi / 2]).round(12)
     array([[0., 0., 0.],
            [1., 0., 0.],
            [1., 1., 0.]])
+    >>> frame_translations(planar_robot_dh([1, 1]), [[0.0, np.pi / 2], [0.0, 0.0]])[:, -1].round(12)
+    array([[1., 1., 0.],
+           [2., 0., 0.]])
     """
     robot = _check_robot(robot)
+    if np.ndim(q) == 2:
+        frames = _batch_frames(robot._dh, argcheck.check_batch(q, robot.get_dim_configuration_space(), "Q", _Q_UNIT))
+        primary = frames * _CONJ8                    # P*, its dual part then zeroed: x P* = 1 + ε D P*
+        primary[..., 4:] = 0.0
+        return 2 * _mul(frames, primary)[..., 5:8]   # t = 2 D P*
     q = robot._joint_values(q)
     frames = robot._frames(q, robot.get_dim_configuration_space())
     return np.array([translation(x).vec3() for x in frames], dtype=float)

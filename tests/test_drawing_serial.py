@@ -119,3 +119,25 @@ def test_serial_arm_can_end_at_the_effector():
                                np.vstack([links, tip]), atol=1e-12)
     run = qp_control_run(robot, q, vec4(3 * j_), gain=10.0, damping=1.0, horizon=0.02)
     assert np.allclose(arm_run(SerialArm(robot, reach=4, effector=True), run).t[0][:2], tip, atol=1e-12)
+
+
+@pytest.mark.parametrize("effector", [False, True])
+def test_a_run_s_end_points_are_each_sample_s_drawn_end(effector):
+    """arm_run computes the end of the drawn arm for the whole run at once: the same as the drawing's
+    joint_positions(q)[-1] sample by sample (a random 3-D robot with a prismatic joint, an effector and a
+    reference frame)."""
+    from dqlesson.drawing.serial import SerialArm, arm_run
+    from dqlesson.robotics import frame_translations, qp_control_run
+
+    rng = np.random.default_rng(8)
+    table = np.vstack([rng.uniform(-1, 1, (4, 4)), [0, 1, 0, 0]])
+    robot = DQ_SerialManipulatorDH(table)
+    robot.set_effector(1 + 0.5 * E_ * (0.3 * i_ + 0.2 * k_))
+    robot.set_reference_frame(1 + 0.5 * E_ * (0.1 * j_))
+    arm = SerialArm(robot, reach=4, effector=effector)
+    run = qp_control_run(robot, rng.uniform(-1, 1, 4), vec4(0.5 * i_ + 0.5 * j_), gain=5.0, damping=0.1,
+                         horizon=0.1)
+    each = np.array([arm.joint_positions(q)[-1] for q in run.q])
+    np.testing.assert_allclose(arm_run(arm, run).t, each, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(frame_translations(robot, run.q), [frame_translations(robot, q) for q in run.q],
+                               rtol=1e-12, atol=1e-12)

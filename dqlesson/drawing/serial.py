@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..dq import DQ, E_, Ad, i_, is_pure_quaternion, is_unit, j_, rotation, translation
-from ..robotics import frame_translations
+from ..robotics import frame_translations, link_end_translations
 from .views import grid, new_axes
 
 __all__ = ["plot_serial_arm", "SerialArmArtist", "frame_axes", "AXIS_COLORS", "SerialArm", "ArmRun", "arm_run",
@@ -207,7 +207,8 @@ def arm_run(arm, run, td=None, *, angles=False):
     """An :class:`ArmRun` of a single (not batched) run of ``arm`` (a :class:`SerialArm`) towards
     ``td`` (x, y[, z]) [m] or None; with ``angles``, the end effector's angle about z at every sample
     (a planar arm's, from its pose)."""
-    t = np.array([arm.joint_positions(q)[-1] for q in run.q])
+    Q = np.asarray(run.q, dtype=float)
+    t = (link_end_translations(arm.robot, Q)[0][:, -1, 1:] if arm.effector else frame_translations(arm.robot, Q)[:, -1])
     phi = np.array([planar_angle(arm.robot.fkm(q)) for q in run.q]) if angles else None
     return ArmRun(theta=np.asarray(run.q), t=t, time=np.asarray(run.time),
                   td=None if td is None else np.asarray(td, dtype=float), run=run, phi=phi)
