@@ -381,7 +381,7 @@ def main():
 
     print_panel_rows(panel_rows())
     robotics_bench()
-    walls_bench()
+    part4_bench()
     qp_bench()
 
 
@@ -448,36 +448,49 @@ def robotics_bench(rounds=3, out=print):
     return rows
 
 
-def walls_bench(rounds=3, out=print):
-    """Lesson 8's walls panel (:func:`dqlesson.widgets.part4.walls_panel`): CPU seconds (``time.process_time``)
-    of its Run (the 401 constrained QP steps, the distances, the drawing), against the same 401 QP steps without
-    constraints (:func:`dqlesson.robotics.qp_control_run` alone) in the same session (best of ``rounds``,
-    alternated). Prints and returns ``(run s, baseline s)``."""
+#: A Part 4 panel's Run may cost this many times the same QP steps without constraints (issue 29's floor).
+PANEL_RUN_TARGET = 3.0
+
+
+def part4_bench(rounds=3, out=print):
+    """Lesson 8's three panels (:mod:`dqlesson.widgets.part4`): CPU seconds (``time.process_time``) of each
+    one's Run (the 401 constrained QP steps, the distances, the frame notes, the drawing) against its floor,
+    the same 401 QP steps without constraints (:func:`dqlesson.robotics.qp_control_run` alone) in the same
+    session (best of ``rounds``, alternated). Prints a row per panel and returns ``{name: (run s, floor s)}``."""
     from . import lesson_part4 as part4
     from .homework.part4 import lesson_robot
     from .robotics import DQ, qp_control_run, vec4
-    from .widgets.part4 import walls_panel
+    from .widgets import part4 as panels
 
-    robot, q0, td = lesson_robot("walls"), np.full(part4.DOF, part4.WALLS_START), vec4(DQ([0.0, *part4.WALLS_TARGET]))
-    panel = walls_panel()       # its first run, untimed: the figures' backgrounds drawn
+    cases = {"joint limits": (panels.joint_limit_panel, "joint_limits", part4.JOINT_LIMITS_START,
+                              part4.JOINT_LIMITS_TARGET),
+             "walls": (panels.walls_panel, "walls", part4.WALLS_START, part4.WALLS_TARGET),
+             "entry sphere": (panels.entry_sphere_panel, "entry_sphere", part4.SPHERE_START, part4.SPHERE_TARGET)}
 
     def seconds(function):
         start = time.process_time()
         function()
         return time.process_time() - start
 
-    best, base = math.inf, math.inf
-    try:
-        for _ in range(rounds):
-            best = min(best, seconds(panel.run))
-            base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.GAIN, damping=part4.DAMPING,
-                                                            tau=part4.TAU, horizon=part4.HORIZON)))
-    finally:
-        panel.close()
-    out(f"\nLesson 8's walls panel, Run (CPU s, best of {rounds}), against the same 401 QP steps unconstrained")
-    out(f"{'walls Run s':>12s} {'plain QP s':>11s} {'ratio':>6s}")
-    out(f"{best:12.3f} {base:11.3f} {best / base:6.2f}")
-    return best, base
+    found = {}
+    out(f"\nLesson 8's panels, Run (CPU s, best of {rounds}), against the same {part4.SAMPLES} QP steps unconstrained")
+    out(f"{'panel':14s} {'Run s':>7s} {'floor s':>8s} {'ratio':>6s} {'<= ' + format(PANEL_RUN_TARGET, 'g') + 'x':>7s}")
+    for name, (make, scenario, start, target) in cases.items():
+        robot, q0, td = lesson_robot(scenario), np.full(part4.DOF, start), vec4(DQ([0.0, *target]))
+        panel = make()       # its first run, untimed: the figures' backgrounds drawn
+        best, base = math.inf, math.inf
+        try:
+            for _ in range(rounds):
+                best = min(best, seconds(panel.run))
+                base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.GAIN,
+                                                                damping=part4.DAMPING, tau=part4.TAU,
+                                                                horizon=part4.HORIZON)))
+        finally:
+            panel.close()
+        found[name] = (best, base)
+        met = "met" if best <= PANEL_RUN_TARGET * base else "MISSED"
+        out(f"{name:14s} {best:7.3f} {base:8.3f} {best / base:6.2f} {met:>7s}")
+    return found
 
 
 def _wheel_walls_run(part4):
@@ -558,8 +571,8 @@ def qp_bench(rounds=2, out=print):
 
 if __name__ == "__main__":
     import sys
-    if sys.argv[1:] == ["walls"]:       # python -m dqlesson.bench walls: that entry alone
-        walls_bench()
+    if sys.argv[1:] == ["part4"]:       # python -m dqlesson.bench part4: lesson 8's panels alone
+        part4_bench()
     elif sys.argv[1:] == ["qp"]:        # python -m dqlesson.bench qp: lesson 8's run against the wheel alone
         qp_bench()
     else:

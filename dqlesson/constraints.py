@@ -32,7 +32,7 @@ import numpy as np
 from . import argcheck
 from .dq import Ad, E_, cross, i_, translation, vec8
 from .geometry import DQ_Geometry, DQ_Kinematics, check_direction, check_plane, check_point
-from .robotics import DQ_SerialManipulatorDH, link_end_translations
+from .robotics import _CONJ8, DQ_SerialManipulatorDH, _mul, _robot_kinematics, link_end_translations
 
 __all__ = ["link_end_poses", "point_to_plane_distances", "joint_plane_distances", "joint_plane_constraint",
            "effector_line", "line_to_point_distance", "entry_sphere_constraint"]
@@ -159,16 +159,37 @@ def effector_line(robot, q, direction=i_):
     link, as lesson 8's shaft).
     """
     _robot_and_q(robot, q)
-    direction = check_direction(direction, "direction")
-    x = robot.fkm(q)
+    return _line_at(robot.fkm(q), check_direction(direction, "direction"))
+
+
+def _line_at(x, direction):
+    """The line through the pose ``x``'s translation along ``direction`` (in x's frame)."""
     t, l = translation(x), Ad(x.P(), direction)
     return l + E_ * cross(t, l)
 
 
 def line_to_point_distance(robot, q, point, direction=i_):
-    """The distance [m] from the line through the effector along ``direction`` to ``point``."""
+    """The distance [m] from the line through the effector along ``direction`` to ``point``; for a run's joint
+    values q (N, n), the N distances at once (an array).
+
+    >>> from dqlesson.robotics import planar_robot_dh, j_
+    >>> robot = planar_robot_dh([1.0, 1.0])
+    >>> line_to_point_distance(robot, [0.0, 0.0], 3 * j_), line_to_point_distance(robot, [[0.0, 0.0]] * 2, j_)
+    (3.0, array([1., 1.]))
+    """
+    point = check_point(point, "point")
+    if np.ndim(q) == 2:
+        n, Q = _robot_and_q(robot, q, batch=True)
+        x, _ = _robot_kinematics(robot, Q)                                    # (N, 8), reference and effector
+        rotation = x * np.r_[np.ones(4), np.zeros(4)]
+        lv = np.zeros(8)
+        lv[1:4] = vec8(check_direction(direction, "direction"))[1:4]
+        l = _mul(_mul(rotation, lv), rotation * _CONJ8)[:, 1:4]              # r l_v r*
+        t = 2 * _mul(x, rotation * _CONJ8)[:, 5:8]                            # 2 D r*
+        gap = np.asarray(vec8(point), dtype=float)[1:4] - t
+        return np.linalg.norm(gap - np.sum(gap * l, axis=1)[:, None] * l, axis=1)
     line = effector_line(robot, q, direction)
-    return float(np.sqrt(DQ_Geometry.point_to_line_squared_distance(check_point(point, "point"), line)))
+    return float(np.sqrt(DQ_Geometry.point_to_line_squared_distance(point, line)))
 
 
 def entry_sphere_constraint(robot, q, point, d_safe, eta_d=1.0, direction=i_):
@@ -202,8 +223,9 @@ def entry_sphere_constraint(robot, q, point, d_safe, eta_d=1.0, direction=i_):
     d_safe = argcheck.check_positive(d_safe, "d_safe", "the safe radius in m")
     eta_d = argcheck.check_positive(eta_d, "eta_d", "the VFI gain in 1/s")
     point = check_point(point, "point")
+    direction = check_direction(direction, "direction")
     x, J = robot.fkm(q), robot.pose_jacobian(q)
-    line = effector_line(robot, q, direction)
+    line = _line_at(x, direction)
     J_lp = DQ_Kinematics.line_to_point_distance_jacobian(DQ_Kinematics.line_jacobian(J, x, direction), line, point)
     D = DQ_Geometry.point_to_line_squared_distance(point, line)
     return np.asarray(J_lp, dtype=float).reshape(1, -1), np.array([eta_d * (d_safe ** 2 - D)], dtype=float)

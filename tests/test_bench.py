@@ -128,12 +128,15 @@ def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(ca
     assert out[-2].split()[-2:] == ["met", "5"] and out[-1].split()[-2:] == ["MISSED", "5"]
 
 
-def test_walls_bench_times_the_panels_run_against_the_plain_qp_run():
+def test_part4_bench_times_each_panel_s_run_against_its_plain_qp_run():
     pytest.importorskip("quadprog")
     lines = []
-    run, base = bench.walls_bench(rounds=1, out=lines.append)
-    assert run > 0 and base > 0
-    assert lines[-1].split() == [f"{run:.3f}", f"{base:.3f}", f"{run / base:.2f}"]
+    found = bench.part4_bench(rounds=1, out=lines.append)
+    assert list(found) == ["joint limits", "walls", "entry sphere"]
+    for line, (name, (run, base)) in zip(lines[-3:], found.items()):
+        assert run > 0 and base > 0
+        met = "met" if run <= bench.PANEL_RUN_TARGET * base else "MISSED"
+        assert line.split()[-4:] == [f"{run:.3f}", f"{base:.3f}", f"{run / base:.2f}", met] and line.startswith(name)
 
 
 def test_the_qp_bench_times_lesson_8s_walls_run_against_the_wheels_same_run():

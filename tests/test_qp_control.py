@@ -556,3 +556,19 @@ def test_progress_is_called_after_every_step_and_changes_nothing():
 def test_progress_must_be_callable():
     with pytest.raises(TypeError, match="progress must be a function"):
         qp_control_run(planar_robot_dh([1.0] * 7), np.zeros(7), vec4(7 * j_), gain=10.0, damping=1.0, progress=3)
+
+
+def test_a_run_s_line_to_point_distances_are_each_sample_s():
+    """line_to_point_distance for a run's q (N, n) at once equals the per-q call (a random 3-D robot with an
+    effector and a reference frame, a random direction)."""
+    from dqlesson import constraints
+    from dqlesson.robotics import DQ_SerialManipulatorDH, E_, i_, j_, k_, normalize
+    rng = np.random.default_rng(5)
+    robot = DQ_SerialManipulatorDH(np.vstack([rng.uniform(-1, 1, (4, 5)), [0, 0, 1, 0, 0]]))
+    robot.set_effector(normalize(1 + 0.3 * i_ + 0.2 * k_) + 0.5 * E_ * (0.4 * i_) * normalize(1 + 0.3 * i_ + 0.2 * k_))
+    robot.set_reference_frame(1 + 0.5 * E_ * (0.2 * j_))
+    direction = normalize(0.3 * i_ - 0.5 * j_ + 0.8 * k_)
+    Q, point = rng.uniform(-2, 2, (30, 5)), 0.4 * i_ + 0.7 * j_ - 0.2 * k_
+    np.testing.assert_allclose(constraints.line_to_point_distance(robot, Q, point, direction),
+                               [constraints.line_to_point_distance(robot, q, point, direction) for q in Q],
+                               rtol=1e-12, atol=1e-13)

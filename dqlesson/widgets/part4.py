@@ -302,7 +302,7 @@ def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constr
                    "the shaft's line must pass within d_safe of the incision point at q(0): move the point "
                    "closer to the shaft or enlarge d_safe, or move the target")
         progress(STEPS_SHARE, "the shaft's distances…")
-        distances = np.array([vfi.line_to_point_distance(robot, q, p) for q in run.q])
+        distances = vfi.line_to_point_distance(robot, run.q, p)
         tip, line = _tip_lines(robot, run, target_xy)
         largest = float(distances.max())
         lines = [line, f"the shaft's distance to the incision point: {_r(distances[0]):.4f} m at t = 0, at most "
