@@ -24,6 +24,9 @@ from PIL import Image
 from dqlesson import widgets
 from dqlesson.widgets import part2, part3
 
+pytest.importorskip("quadprog")
+from dqlesson.widgets import part4  # noqa: E402
+
 
 def _controls(panel):
     """(name, control, values to try) for every control of the panel."""
@@ -59,8 +62,9 @@ def _limits_follow_data(ax):
         return []
     values = np.concatenate([np.asarray(line.get_ydata(), float) for line in ax.get_lines()
                              if line.get_visible() and len(line.get_ydata()) > 1
-                             and line.get_transform() is ax.transData]  # not a cursor in axes units
-                            or [np.zeros(0)])
+                             and (line.get_transform() is ax.transData        # a curve,
+                                  or line.get_transform() == ax.get_yaxis_transform())]   # a bound (axhline);
+                            or [np.zeros(0)])                                  # not a cursor in axes units
     values = values[np.isfinite(values)]
     if values.size == 0:
         return []
@@ -116,6 +120,7 @@ PANELS = {
     "pose-control": lambda: part2.pose_control_panel("pose"),
     "posture": part3.posture_panel, "damping": part3.damping_panel, "plot-u": part3.plot_u_panel,
     "redundancy": widgets.redundancy_panel,
+    "joint-limits": part4.joint_limit_panel, "walls": part4.walls_panel, "entry-sphere": part4.entry_sphere_panel,
 }
 
 

@@ -85,6 +85,8 @@ def plot_distances(time, distances, ax=None, *, labels=None, bound=0.0, bound_la
     lines = [ax.plot(time, d[:, j], color=f"C{j % 10}", lw=1.4,
                      label=None if labels is None else labels[j])[0] for j in range(d.shape[1])]
     lines.append(ax.axhline(bound, color="black", ls="--", lw=1.2, label=bound_label))
+    ax.relim()                  # the y-limits from these lines, not from an earlier run's (removed) ones
+    ax.autoscale_view(scalex=False)
     ax.set(xlabel="time [s]", ylabel=ylabel, xlim=(time[0], time[-1]))
     if title is not None:
         ax.set_title(title)
