@@ -1,6 +1,6 @@
 """Every live picture equals a picture drawn from scratch for the same settings (issue 26, item 1).
 
-Each panel of Parts 1–3 is driven the way a student drives it: every control is set to its
+Each panel of Parts 1–4 is driven the way a student drives it: every control is set to its
 lowest, highest and a middle value in turn (a Run-button panel is run after each), and after
 each change every figure of the panel is checked for three things:
 
@@ -9,7 +9,7 @@ each change every figure of the panel is checked for three things:
   antialiased pixels where an axis tile meets a spine;
 * every legend entry has the colour of a curve of its axes carrying the same label (the
   legend's palette is the curves' palette: no joint drawn grey that the legend calls blue);
-* the y-limits of a time plot (x label "time …") hold every finite value drawn on it and are
+* the y-limits of a time plot (x label "time …") hold every finite value drawn on it (curves and bounds) and are
   not more than ten times wider than the values (limits from the data shown, not from a run
   before).
 """
