@@ -141,3 +141,16 @@ def test_a_run_s_end_points_are_each_sample_s_drawn_end(effector):
     np.testing.assert_allclose(arm_run(arm, run).t, each, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(frame_translations(robot, run.q), [frame_translations(robot, q) for q in run.q],
                                rtol=1e-12, atol=1e-12)
+
+
+def test_planar_angle_is_in_minus_pi_to_pi_and_is_the_rotation_s_angle():
+    from dqlesson.drawing.serial import planar_angle
+    from dqlesson.robotics import DQ
+    rng = np.random.default_rng(3)
+    robot = planar_robot_dh([1.0, 0.5, 0.25])
+    for q in rng.uniform(-2 * math.pi, 2 * math.pi, (200, 3)):
+        phi = planar_angle(robot.fkm(q))
+        assert -math.pi < phi <= math.pi
+        assert abs(math.remainder(phi - q.sum(), 2 * math.pi)) < 1e-12
+    half_turn = DQ([0.0, 0.0, 0.0, 1.0])                      # r = k̂ and r = −k̂: both φ = π
+    assert planar_angle(half_turn) == planar_angle(-half_turn) == pytest.approx(math.pi, abs=0)

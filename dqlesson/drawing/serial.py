@@ -215,6 +215,16 @@ def arm_run(arm, run, td=None, *, angles=False):
 
 
 def planar_angle(x):
-    """The rotation angle about z [rad], in (−π, π], of a planar pose ``x`` (a unit DQ whose rotation is about z)."""
-    r = rotation(x)
-    return 2 * math.atan2(float(r.q[3]), float(r.q[0]))
+    """The rotation angle about z [rad], in (−π, π], of a planar pose ``x`` (a unit DQ whose rotation is about z).
+
+    ``r = cos(φ/2) + k̂ sin(φ/2)`` and ``−r`` are the same rotation: the angle is read from the one whose real
+    part is ≥ 0, so that φ/2 is in [−π/2, π/2].
+
+    >>> from dqlesson.robotics import planar_robot_dh
+    >>> [round(planar_angle(planar_robot_dh([1, 1]).fkm([a, a])), 6) for a in (0.5, 2.0, 3.5)]
+    [1.0, -2.283185, 0.716815]
+    """
+    w, z = float(rotation(x).q[0]), float(rotation(x).q[3])
+    if w < 0 or (w == 0 and z < 0):          # −r: the same rotation, its half angle in (−π/2, π/2]
+        w, z = -w, -z
+    return 2 * math.atan2(z, w)
