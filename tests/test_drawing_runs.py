@@ -236,3 +236,14 @@ def test_joint_offset_shows_an_overshoot_that_a_norm_cannot(lesson_robot, closed
     assert ax.get_yscale() == "symlog" and "overshoot" not in ax.get_title()
     # the norm of the error never changes sign: it cannot show this
     assert np.all(run.error_norm >= 0)
+
+
+@pytest.mark.parametrize("beyond", [1e-5, 0.1])
+def test_the_error_plot_draws_the_floor_when_the_message_says_out_of_reach(beyond):
+    """One decision of "out of reach" for the plot and the run's message (steps.out_of_reach): a target
+    1e-5 m beyond the 2-link arm's reach is within its tolerance, 0.1 m is not."""
+    from dqlesson.steps import out_of_reach
+    td = [0.0, HOMEWORK_ARM.reach + beyond, 0.0]
+    run = closed_loop_position_control(HOMEWORK_ARM, [0.3, 1.2], td)
+    labels = [line.get_label() for line in drawing.plot_error(run, robot=HOMEWORK_ARM).lines]
+    assert ("distance target–workspace" in labels) == out_of_reach(HOMEWORK_ARM, td)[0] == (beyond > 1e-3)

@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from ..control import approach_rate
+from ..steps import out_of_reach
 from ..lesson import PLOT_LIMITS
 from .maps import wrapped_path
 from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
@@ -134,7 +135,8 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
     :math:`|1 - \eta'\tau|^k \approx e^{-\eta' t}` at sample k, with the rate η' of
     :func:`dqlesson.control.approach_rate`: η where :math:`JJ^+ = I` (without ``robot`` that
     is assumed, and the legend says so), :math:`\eta\|t_d\|/l_1` for the 1-DoF robot. With
-    ``robot`` given and the target out of its reach, the error cannot fall below the
+    ``robot`` given and the target out of its reach (:func:`dqlesson.steps.out_of_reach`, the decision the
+    run's messages use), the error cannot fall below the
     distance of the target from the workspace: that floor is drawn, and so is the distance to
     the nearest reachable point, the part that does shrink (the prediction then starts from
     that curve; for the centre of a circle, where every point is nearest, neither is drawn).
@@ -149,9 +151,8 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
     ax.plot(time, shown(norm), "-", color=ERROR_COLOR, lw=2, label=r"error $\|\tilde{t}\| = \|t - t_d\|$")
     start, measured, distances = norm[0], [norm], False
     if robot is not None:
-        nearest = robot.nearest_reachable_point(trajectory.td)
-        floor = float(np.linalg.norm(nearest - trajectory.td))
-        if floor > 1e-9 * max(1.0, start):
+        out, nearest, floor = out_of_reach(robot, trajectory.td)     # the messages' decision, not one of its own
+        if out:
             distances = True
             ax.axhline(floor, color=DISCARDED, ls=":", lw=1.5, label="distance target–workspace")
             measured.append([floor])
