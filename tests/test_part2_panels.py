@@ -168,3 +168,23 @@ def test_the_time_plots_mark_the_frame_shown():
         assert all(line.get_xdata()[0] == 0.0 for line in cursors)
     finally:
         panel.close()
+
+
+@pytest.mark.parametrize("lengths", [[1.0], [1.0, 1.0], [0.5, 0.5, 0.5, 0.5]])
+def test_a_control_panel_runs_an_arm_of_any_number_of_links(lengths):
+    """``lengths=`` gives the panel another planar arm: one slider per joint, the lesson's start repeated
+    or cut to the arm's joints, and a run that follows the same law (its run equals the package's)."""
+    from dqlesson import robotics
+    panel = panels.pose_control_panel("translation", lengths=lengths)
+    try:
+        assert panel.error is None, panel.error
+        n = len(lengths)
+        assert [name for name in panel.sliders if name.startswith("q")] == [f"q{i}" for i in range(1, n + 1)]
+        q0 = np.resize((-0.4, 1.71, 0.85), n)
+        np.testing.assert_allclose(panel.trajectory.run.q[0], q0)
+        run = robotics.pseudoinverse_control_run(robotics.planar_robot_dh(lengths), q0, panel.trajectory.run.task_reference,
+                                                 robotics.ControlObjective.Translation, gain=panel.trajectory.run.gain,
+                                                 damping=0.0, tau=panel.trajectory.run.tau, horizon=1.0)
+        np.testing.assert_allclose(panel.trajectory.run.q, run.q, rtol=1e-12, atol=1e-12)
+    finally:
+        panel.close()

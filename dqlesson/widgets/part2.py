@@ -178,7 +178,7 @@ def _diagnosis(robot, objective, result, td, gamma, max_u, reach):
                           "J<sup>+</sup> asks for huge speeds. Move t_x, t_y inside the circle of radius "
                           f"{reach:g} m."))
     q0 = result.q[0]
-    if objective != "rotation":
+    if objective != "rotation" and len(q0) >= 2:          # one link: J_t has one column, σ₂ does not exist
         J = np.asarray(robotics.translation_jacobian(robot.pose_jacobian(q0), robot.fkm(q0)), float)
         sigma = np.linalg.svd(J, compute_uv=False)
         if sigma[1] < SINGULAR_RATIO * sigma[0]:
@@ -228,7 +228,8 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     ----------
     objective : {"translation", "rotation", "pose"}
     q_init, td, gamma, eta, tau : optional
-        The sliders' start values (default the lesson's).
+        The sliders' start values (default the lesson's; for an arm of n ≠ 3 links the lesson's q_init
+        repeated or cut to n values).
     lengths : sequence of n floats
         The planar arm's link lengths [m].
     horizon, damping : float
@@ -248,7 +249,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
             "pose": robotics.ControlObjective.Pose}[objective]
     robot = robotics.planar_robot_dh(list(lengths))
     n = robot.get_dim_configuration_space()
-    start = task.Q_INIT if q_init is None else check_vector(q_init, n, "q_init", " in rad")
+    start = tuple(np.resize(task.Q_INIT, n)) if q_init is None else check_vector(q_init, n, "q_init", " in rad")
     target = task.TD if td is None else check_vector(td, 2, "td", " in m")
     widgets_ = {f"q{i}": slider(spec, f"q{i}(0) [rad]", v, continuous=False)
                 for i, (spec, v) in enumerate(zip(task.Q_INIT_SLIDER * (n // 3 + 1), start), 1)}
