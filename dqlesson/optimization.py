@@ -97,6 +97,7 @@ class DQ_QuadprogSolver:
                                                               "the band around each equality constraint")
 
     def get_equality_constraints_tolerance(self) -> float:
+        """The band δ :meth:`set_equality_constraints_tolerance` set."""
         return self._equality_tolerance
 
     def solve_quadratic_program(self, H, f, A, b, Aeq, beq):

@@ -209,6 +209,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         self._reference_frame = _check_frame(reference_frame, "reference_frame")
 
     def get_reference_frame(self) -> DQ:
+        """The reference frame :meth:`set_reference_frame` set (DQ(1) when none was)."""
         return DQ(1) if self._reference_frame is None else self._reference_frame
 
     def set_base_frame(self, base_frame):
@@ -217,6 +218,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         self._base_frame = _check_frame(base_frame, "base_frame")
 
     def get_base_frame(self) -> DQ:
+        """The base frame :meth:`set_base_frame` set (DQ(1) when none was)."""
         return DQ(1) if self._base_frame is None else self._base_frame
 
     # DQ Robotics' accessors
