@@ -540,6 +540,15 @@ def run_all_cells(page, timeout: float = DEFAULT_TIMEOUT, allow_errors: bool = F
     return result["errors"]
 
 
+def run_lab_notebook(page, server: Server, path: str, tmp_path: Path, timeout: float = DEFAULT_TIMEOUT) -> None:
+    """What a student does first: open ``path`` in JupyterLab, clear the saved outputs, Run All (within
+    ``timeout`` s, no cell raising), and a screenshot ``lab-0-after-run-all`` in ``tmp_path``."""
+    open_lab_notebook(page, server, path)
+    clear_all_outputs(page)
+    run_all_cells(page, timeout=timeout)
+    screenshot(page, tmp_path, "lab-0-after-run-all")
+
+
 def _page_of(scope):
     return scope.page if hasattr(scope, "page") and not hasattr(scope, "goto") else scope
 

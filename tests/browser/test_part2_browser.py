@@ -7,11 +7,9 @@ from __future__ import annotations
 
 from browser_harness import (
     assert_no_error_outputs,
-    clear_all_outputs,
     click_button,
-    open_lab_notebook,
     open_voila,
-    run_all_cells,
+    run_lab_notebook,
     screenshot,
     set_slider,
     wait_for_img,
@@ -23,10 +21,7 @@ LESSON = "notebooks/04a_dh_pose_control.ipynb"
 
 
 def test_lab_part2_sliders_run_and_frames(lab_server, page, tmp_path):
-    open_lab_notebook(page, lab_server, LESSON)
-    clear_all_outputs(page)
-    run_all_cells(page, timeout=180)
-    screenshot(page, tmp_path, "lab-0-after-run-all")
+    run_lab_notebook(page, lab_server, LESSON, tmp_path, timeout=180)
 
     # FKM: the stretched arm, x = 1 + 1.5 ε i, and J_t of rank 1
     fkm = page.locator(".dq-dh-fkm-panel")

@@ -6,12 +6,10 @@ from __future__ import annotations
 
 from browser_harness import (
     assert_no_error_outputs,
-    clear_all_outputs,
     click_button,
     click_to_image_ms,
-    open_lab_notebook,
     open_voila,
-    run_all_cells,
+    run_lab_notebook,
     screenshot,
     set_slider,
     slider_to_image_ms,
@@ -24,10 +22,7 @@ START_REGULAR = "θᵢ(0) = π/12"
 
 
 def test_lab_part3_posture_damping_and_frames(lab_server, page, tmp_path):
-    open_lab_notebook(page, lab_server, LESSON)
-    clear_all_outputs(page)
-    run_all_cells(page, timeout=180)
-    screenshot(page, tmp_path, "lab-0-after-run-all")
+    run_lab_notebook(page, lab_server, LESSON, tmp_path, timeout=180)
 
     # (a) the posture slider (log): the arm, σ plot and message follow it
     posture = page.locator(".dq-posture-panel")

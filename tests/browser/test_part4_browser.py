@@ -7,12 +7,10 @@ from __future__ import annotations
 
 from browser_harness import (
     assert_no_error_outputs,
-    clear_all_outputs,
     click_button,
     click_to_image_ms,
-    open_lab_notebook,
     open_voila,
-    run_all_cells,
+    run_lab_notebook,
     screenshot,
     set_slider,
     wait_for_img,
@@ -23,10 +21,7 @@ LESSON = "notebooks/06a_qp_control.ipynb"
 
 
 def test_lab_part4_walls_run_and_frames(lab_server, page, tmp_path):
-    open_lab_notebook(page, lab_server, LESSON)
-    clear_all_outputs(page)
-    run_all_cells(page, timeout=300)
-    screenshot(page, tmp_path, "lab-0-after-run-all")
+    run_lab_notebook(page, lab_server, LESSON, tmp_path, timeout=300)
 
     # (a) the joint limits' panel as Run All left it: the facts' run, joints 1-5 at their upper limit
     limits = page.locator(".dq-joint-limits-panel")
