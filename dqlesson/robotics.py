@@ -516,9 +516,7 @@ def frame_translations(robot, q) -> np.ndarray:
     robot = _check_robot(robot)
     if np.ndim(q) == 2:
         frames = _batch_frames(robot._dh, argcheck.check_batch(q, robot.get_dim_configuration_space(), "Q", _Q_UNIT))
-        primary = frames * _CONJ8                    # P*, its dual part then zeroed: x P* = 1 + ε D P*
-        primary[..., 4:] = 0.0
-        return 2 * _mul(frames, primary)[..., 5:8]   # t = 2 D P*
+        return _translations(frames)
     q = robot._joint_values(q)
     frames = robot._frames(q, robot.get_dim_configuration_space())
     return np.array([translation(x).vec3() for x in frames], dtype=float)
@@ -876,6 +874,13 @@ def _mul(a, b):
 
 
 _CONJ8 = np.diag(C8())             # vec8(x*) = C8 vec8(x), as a row to multiply by
+
+
+def _translations(x):
+    """The translations (..., 3) [m], t = 2 D P*, of unit poses given as coefficient arrays x (..., 8)."""
+    primary = x * _CONJ8                             # P*, its dual part then zeroed: x P* = 1 + ε D P*
+    primary[..., 4:] = 0.0
+    return 2 * _mul(x, primary)[..., 5:8]
 
 
 def _factor(shape, entries):

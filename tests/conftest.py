@@ -214,7 +214,7 @@ CPU_INDEPENDENT = ("tests/browser/", "tests/test_grade.py", "tests/test_grade_at
                    "tests/test_widgets_memory.py::test_re_executing_the_cell_in_a_real_kernel")
 
 
-def _integration(nodeid, entries=INTEGRATION):
+def _covering(nodeid, entries):
     """The entry of ``entries`` (INTEGRATION's form) that covers the test ``nodeid``, or None."""
     path, _, name = nodeid.partition("::")
     name = name.split("[")[0]
@@ -251,9 +251,9 @@ def pytest_collection_modifyitems(config, items):
     run); slow files first (a stable sort: the order inside each file, which nbval needs, stays)."""
     modules = {}
     for item in items:
-        if _integration(item.nodeid) is not None:
+        if _covering(item.nodeid, INTEGRATION) is not None:
             item.add_marker(pytest.mark.integration)
-        if _integration(item.nodeid, CPU_INDEPENDENT) is not None:
+        if _covering(item.nodeid, CPU_INDEPENDENT) is not None:
             item.add_marker(pytest.mark.cpu_independent)
         if getattr(item, "module", None) is not None:
             modules[item.nodeid.split("::")[0]] = item.module

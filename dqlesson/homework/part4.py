@@ -26,7 +26,7 @@ import sys
 import numpy as np
 
 from .. import lesson_part4 as part4
-from ..dq import DQ, E_, i_, translation
+from ..dq import DQ, E_, i_, k_, translation
 from ..robotics import joint_limit_constraint, planar_robot_dh, qp_control_run, vec4
 from .checkpoints import number_exercise_checker
 
@@ -598,7 +598,8 @@ def _constraint_row(kind, rows):
                             f"face {FACES[face]}")
         return PASSED, f"the tip stays in the cube at all {len(rows)} samples (closest to a face: " \
                        f"{distances.min() * 1000:.2f} mm)"
-    d = _line_distances(x, J)
+    from ..constraints import line_to_point_distance         # withheld in the grading kernel: the judge is outside it
+    d = line_to_point_distance(_task_robot(), rows, DQ([0.0, *part4.SPHERE_CENTRE]), k_)
     r = part4.SPHERE_RADIUS
     inside = np.nonzero(d <= r + CONSTRAINT_SLACK)[0]
     if not inside.size:
@@ -618,14 +619,6 @@ def _tips(x, J):
     """The translations (N, 3) of poses x (N, 8) with their Jacobians J (N, 8, 6), in one batched pass."""
     from ..robotics import ControlObjective, _batch_task
     return _batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
-
-
-def _line_distances(x, J):
-    """The distance [m] of the shaft's line (through the tip along each pose's k̂) to the sphere's centre."""
-    w, a, b, c = x[:, :4].T                               # the rotation P = w + a î + b ĵ + c k̂ (unit)
-    l = np.stack([2 * (a * c + w * b), 2 * (b * c - w * a), 1 - 2 * (a * a + b * b)], axis=1)     # P k̂ P*
-    gap = np.array(part4.SPHERE_CENTRE) - _tips(x, J)
-    return np.linalg.norm(gap - np.sum(gap * l, axis=1)[:, None] * l, axis=1)
 
 
 def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
