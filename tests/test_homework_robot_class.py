@@ -210,12 +210,14 @@ def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
     class Slow(Student):
         def fkm(self, theta):
             import time
-            end = time.process_time() + 0.02          # CPU time: only that counts
+            end = time.process_time() + 0.1           # CPU time: only that counts
             while time.process_time() < end:
                 pass
             return super().fkm(theta)
 
-    monkeypatch.setattr(part1, "ANSWER_CPU", 0.1)
+    # five calls' worth, and large beside CPU the process may spend elsewhere meanwhile (e.g. numpy's BLAS
+    # threads count in process_time too): 0.1 s once failed under two busy loops with xdist
+    monkeypatch.setattr(part1, "ANSWER_CPU", 0.5)
     r = parts(two_dof_planar_robot_report(Slow))
     assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1]
 
