@@ -105,6 +105,37 @@ RUNS = {"cube": "cube_history = run(cube_targets, cube_constraints)\n",
         "sphere": "sphere_history = run(sphere_targets, sphere_constraint)\n"}
 
 
+PLOT = """
+import matplotlib.pyplot as plt
+
+def plot_run(kind, history):
+    robot = VS050RobotDH.kinematics()
+    targets = cube_targets if kind == "cube" else sphere_targets
+    t = tau * np.arange(len(history))
+    poses = [robot.fkm(q) for q in history]
+    tips = np.array([vec4(translation(x))[1:] for x in poses])
+    aims = np.array([targets[min(k // steps_per_target, len(targets) - 1)] for k in range(len(history))])
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True)
+    top.plot(t, np.linalg.norm(tips - aims, axis=1))
+    top.set_ylabel("task error [m]")
+    if kind == "cube":
+        for axis, name in enumerate("xyz"):
+            bottom.plot(t, tips[:, axis] - (cube_centre[axis] - cube_half), label=f"{name} low")
+            bottom.plot(t, cube_centre[axis] + cube_half - tips[:, axis], label=f"{name} high")
+        bottom.legend()
+    else:
+        distances = []
+        for x in poses:
+            l = Ad(x.P(), k_)
+            line = l + E_ * cross(translation(x), l)
+            distances.append(math.sqrt(DQ_Geometry.point_to_line_squared_distance(sphere_centre, line)))
+        bottom.plot(t, distances)
+        bottom.axhline(sphere_radius, color="k", linestyle="--")
+    bottom.set_xlabel("t [s]")
+    plt.show()
+"""
+
+
 @dataclasses.dataclass(frozen=True)
 class Student:
     """One student's cells (the solution's where not given) and, for a mistake, what must fail and why."""
@@ -120,10 +151,11 @@ class Student:
     loop: str = LOOP
     runs: tuple = ("cube", "sphere")
     run_cells: tuple = ()
+    plot: str = PLOT
 
     def cells(self):
         runs = self.run_cells or tuple(RUNS[kind] for kind in self.runs)
-        return (self.given, self.cls, self.gains, self.cube, self.sphere, self.loop, *runs)
+        return (self.given, self.cls, self.gains, self.cube, self.sphere, self.loop, *runs, self.plot)
 
 
 def edit(text, old, new):
@@ -133,20 +165,32 @@ def edit(text, old, new):
     return text.replace(old, new)
 
 
-@functools.lru_cache(maxsize=64)
-def _namespace(cells):
-    names = {}
+def _run_cells(cells, names):
+    """Run the cells in ``names`` in order; False when one raised (a cell that raises stops the notebook's run)."""
     for i, cell in enumerate(cells):
         try:
             exec(compile(cell, f"<cell {i}>", "exec"), names)
         except Exception:  # noqa: BLE001 - a cell that raises stops the notebook's run here
-            break
-    return names
+            return False
+    return True
+
+
+@functools.lru_cache(maxsize=64)
+def _namespace(cells):
+    names = {}
+    return names, _run_cells(cells, names)
 
 
 def namespace(student):
-    """The names a student's notebook defines, its cells run in order (a copy: a test may change it)."""
-    return dict(_namespace(student.cells()))
+    """The names a student's notebook defines, its cells run in order (a copy: a test may change it). The
+    cells before the figure's are run once for every student who shares them (the runs take seconds); the
+    figure's cell, which only defines ``plot_run``, then runs in a copy."""
+    *cells, plot = student.cells()
+    names, ran = _namespace(tuple(cells))
+    names = dict(names)
+    if ran:
+        _run_cells((plot,), names)
+    return names
 
 
 WHEEL_GIVEN = edit(edit(GIVEN, "from dqlesson import DQ, E_, i_, j_, k_, translation, vec4, Ad, cross",
@@ -208,7 +252,58 @@ def cube_constraints(robot, q, eta_d):
         "    t, p, v = vec4(translation(x))[1:], vec4(sphere_centre)[1:], vec4(l)[1:]\n"
         "    gap = p - t\n    D = gap @ gap - (gap @ v) ** 2\n").replace("np.atleast_2d(Jlp)", "Jlp.reshape(1, 6)")),
     Student("the cube's rows on the wheel's robot", runs=(), given=WHEEL_GIVEN),
+    Student("figures in millimetres, a subplot per face, the figure returned", plot="""
+import matplotlib.pyplot as plt
+
+def plot_run(kind, history):
+    robot = VS050RobotDH.kinematics()
+    targets = np.repeat(np.array(cube_targets if kind == "cube" else sphere_targets), steps_per_target, axis=0)
+    tips = np.array([vec4(translation(robot.fkm(q)))[1:] for q in history])
+    fig, axes = plt.subplots(4, 2, figsize=(8, 9))
+    axes[0, 0].plot(1000 * np.linalg.norm(tips - targets[:len(tips)], axis=1))
+    axes[0, 0].set_title("task error [mm]")
+    if kind == "cube":
+        low, high = cube_centre - cube_half, cube_centre + cube_half
+        for face, ax in enumerate(axes.flat[1:7]):
+            axis = face // 2
+            ax.plot(1000 * (tips[:, axis] - low[axis] if face % 2 == 0 else high[axis] - tips[:, axis]))
+    else:
+        d = [1000 * math.sqrt(DQ_Geometry.point_to_line_squared_distance(
+                 sphere_centre, Ad(x.P(), k_) + E_ * cross(translation(x), Ad(x.P(), k_)))) for x in map(robot.fkm, history)]
+        axes[0, 1].plot(d)
+        axes[0, 1].axhline(5.0)
+    return fig
+"""),
+    Student("the sphere's squared distance against D_safe, the cube's with DQ_Geometry, from row 1 on", plot="""
+import matplotlib.pyplot as plt
+
+def plot_run(kind, history):
+    robot = VS050RobotDH.kinematics()
+    targets = cube_targets if kind == "cube" else sphere_targets
+    rows = list(enumerate(history))[1:]
+    errors, second = [], []
+    for k, q in rows:
+        x = robot.fkm(q)
+        t = translation(x)
+        errors.append(np.linalg.norm(vec4(t - DQ([0, *targets[min(k // steps_per_target, 3)]]))))
+        if kind == "cube":
+            second.append([DQ_Geometry.point_to_plane_distance(t, plane) for plane in planes])
+        else:
+            l = Ad(x.P(), k_)
+            second.append(DQ_Geometry.point_to_line_squared_distance(sphere_centre, l + E_ * cross(t, l)))
+    plt.subplot(1, 2, 1)
+    plt.plot(errors)
+    plt.subplot(1, 2, 2)
+    plt.plot(second)
+    if kind == "sphere":
+        plt.plot([0, len(second)], [sphere_radius ** 2] * 2, "k:")
+    plt.show()
+"""),
 ]
+
+
+def _plot(old, new):
+    return edit(PLOT, old, new)
 
 
 def _cube(old, new):
@@ -308,6 +403,33 @@ def sphere_constraint(robot, q, eta_d):
             loop=edit(LOOP, "controller.set_gain(eta)", "controller.set_gain(2 * eta)")),
     Student("the start q = 0", "cube_run", ("the task's start",), runs=("cube",),
             loop=edit(LOOP, "q = q_init.copy()", "q = np.zeros(6)")),
+    Student("the error's components drawn", "figures", ("x, y, z",),
+            plot=_plot("top.plot(t, np.linalg.norm(tips - aims, axis=1))", "top.plot(t, tips - aims)")),
+    Student("the squared error drawn", "figures", ("‖ỹ‖²",),
+            plot=_plot("np.linalg.norm(tips - aims, axis=1))", "np.sum((tips - aims) ** 2, axis=1))")),
+    Student("the error to the first target throughout", "figures", ("first target",),
+            plot=_plot("top.plot(t, np.linalg.norm(tips - aims, axis=1))",
+                       "top.plot(t, np.linalg.norm(tips - np.array(targets[0]), axis=1))")),
+    Student("the distances in the error's axes", "figures", ("share the task error's axes",),
+            plot=_plot("fig, (top, bottom) = plt.subplots(2, 1, sharex=True)", "fig, top = plt.subplots()\n    bottom = top")),
+    Student("the distances with outward normals", "figures", ("outward",), plot=_plot(
+        """            bottom.plot(t, tips[:, axis] - (cube_centre[axis] - cube_half), label=f"{name} low")
+            bottom.plot(t, cube_centre[axis] + cube_half - tips[:, axis], label=f"{name} high")""",
+        """            bottom.plot(t, (cube_centre[axis] - cube_half) - tips[:, axis], label=f"{name} low")
+            bottom.plot(t, tips[:, axis] - cube_centre[axis] - cube_half, label=f"{name} high")""")),
+    Student("a face left out", "figures", ("1 of the six faces", "z = 0.105"), plot=_plot(
+        """            bottom.plot(t, cube_centre[axis] + cube_half - tips[:, axis], label=f"{name} high")""",
+        """            if name != "z":
+                bottom.plot(t, cube_centre[axis] + cube_half - tips[:, axis], label=f"{name} high")""")),
+    Student("the 5 mm line left out", "figures", ("5 mm line is missing",),
+            plot=_plot('        bottom.axhline(sphere_radius, color="k", linestyle="--")\n', "")),
+    Student("the squared distance against the 5 mm line", "figures", ("squared distance D is drawn against",),
+            plot=_plot("distances.append(math.sqrt(DQ_Geometry", "distances.append((DQ_Geometry")),
+    Student("the tip's distance to p2", "figures", ("tip's distance to p2",), plot=_plot(
+        "distances.append(math.sqrt(DQ_Geometry.point_to_line_squared_distance(sphere_centre, line)))",
+        "distances.append(np.linalg.norm(vec4(translation(x) - sphere_centre)))")),
+    Student("the figure saved and closed, never shown", "figures", ("closes its figure without showing it",),
+            plot=_plot("    plt.show()", "    import io\n    fig.savefig(io.BytesIO())\n    plt.close(fig)")),
     Student("gains not declared", "cube_run", ("declare the gains",), runs=("cube",), gains="""
 eta_value, damping, eta_d = 10.0, 0.01, 1.0
 eta = eta_value

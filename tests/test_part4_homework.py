@@ -150,6 +150,38 @@ def test_a_float32_history_passes_by_the_law():
     assert verdict.reports[3].passed, _text(verdict.reports[3])
 
 
+def test_a_figure_is_judged_by_the_history_it_draws_not_by_the_run_s_points():
+    names = cohort.namespace(cohort.RIGHT[0])
+    names["cube_history"] = names["cube_history"][:800]                 # two targets of four: a wrong run
+    verdict = _judged(names)
+    assert verdict.points["cube_run"] == 0 and "800 rows" in _text(verdict.reports[3])
+    assert verdict.points["figures"] == check.PARTS["figures"], _text(verdict.reports[5])
+    assert "your 800 rows" in _text(verdict.reports[5])
+
+
+def test_no_plot_is_not_answered_and_dqlesson_s_plot_is_refused_by_origin():
+    from dqlesson.drawing.qp import plot_distances
+    names = cohort.namespace(cohort.RIGHT[0])
+    del names[check.PLOT_NAME]
+    verdict = _judged(names)
+    assert verdict.points["figures"] == 0 and check.PLOT_NAME in verdict.missing
+    assert verdict.reports[5].rows[0][1] == "not tested" and "not answered yet" in verdict.reports[5].rows[0][2]
+    names[check.PLOT_NAME] = plot_distances
+    verdict = _judged(names)
+    assert verdict.points["figures"] == 0 and "dqlesson's own code" in _text(verdict.reports[5])
+    assert verdict.review == [f"{check.PLOT_NAME} is dqlesson's own code"]
+
+
+def test_a_figure_without_its_run_is_not_tested_and_a_broken_plot_says_what_raised():
+    names = cohort.namespace(cohort.RIGHT[0])
+    del names["sphere_history"]
+    report = _judged(names).reports[5]
+    assert report.status("cube figure") == "passed" and report.status("sphere figure") == "not tested"
+    assert not report.passed and "needs sphere_history" in report.message("sphere figure")
+    names[check.PLOT_NAME] = lambda kind, history: 1 / 0
+    assert "plot_run('cube', cube_history) raised ZeroDivisionError" in _text(_judged(names).reports[5])
+
+
 def test_the_homework_is_built_in_for_the_grader():
     from dqlesson.grading.homeworks import find_homework
     module, homework = find_homework("part4")
@@ -182,8 +214,10 @@ def test_a_run_from_the_given_start_follows_the_re_run_and_earns_its_points():
     answers, asked = _answers(student, _rerun(student, check.HOMEWORK.variations(0)[0]["given"]))
     verdict = check.HOMEWORK.judge(answers, asked)
     assert verdict.points == check.PARTS
-    for report in verdict.reports[3:]:
+    for report in verdict.reports[3:5]:
         assert report.status("re-run") == "passed", _text(report)
+    assert "re-run" not in {part for part, _, _ in verdict.reports[5].rows}     # the figures are judged once
+    assert "figures" not in answers["variations"][0]
 
 
 def test_pasted_histories_do_not_follow_the_re_run_and_earn_nothing():
@@ -191,7 +225,7 @@ def test_pasted_histories_do_not_follow_the_re_run_and_earn_nothing():
     verdict = check.HOMEWORK.judge(answers, asked)
     assert verdict.points["cube_run"] == verdict.points["sphere_run"] == 0
     assert "the history stayed the same" in verdict.reports[3].message("re-run")
-    assert verdict.points["robot"] == verdict.points["cube_constraints"] == 2
+    assert all(verdict.points[part] == check.PARTS[part] for part in ("robot", "cube_constraints", "figures"))
 
 
 def test_the_variation_starts_inside_the_cube():

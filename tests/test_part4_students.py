@@ -23,12 +23,15 @@ def _both_ways(student):
     for kind, name in check.HISTORY_NAMES.items():
         notebook[f"{kind}_run"] = check.check_run(kind, names.get(name), names.get("eta"), names.get("damping"),
                                                   names.get("eta_d"), show_report=False)
+    notebook["figures"] = check.check_figures(names.get(check.PLOT_NAME), *(names.get(n) for n in check.HISTORY_NAMES.values()),
+                                              show_report=False)
     return verdict, notebook
 
 
 def _parts(student):
-    """The parts a student's cells answer (the runs it keeps)."""
-    return ("robot", "cube_constraints", "sphere_constraint", *(f"{kind}_run" for kind in student.runs))
+    """The parts a student's cells answer (the runs it keeps, and the figures of both)."""
+    figures = ("figures",) if len(student.runs) == len(check.HISTORY_NAMES) else ()
+    return ("robot", "cube_constraints", "sphere_constraint", *(f"{kind}_run" for kind in student.runs), *figures)
 
 
 def test_the_cohort_is_large_enough():

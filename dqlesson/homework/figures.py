@@ -14,9 +14,10 @@ notebook. On leaving, the
 check's figures are closed and whatever the call added to the student's figures is taken out
 again, their limits restored and their current figure current again.
 
-This module never imports matplotlib: it uses ``pyplot`` only if it is already loaded
-(``dqlesson.drawing`` is the only module that imports it); everything else is found on the
-objects themselves.
+This module uses ``pyplot`` only if it is already loaded (``dqlesson.drawing`` imports it; only
+:func:`record_axes`, which calls a student's plot, loads it itself when nothing has yet);
+everything else is found on the objects themselves. :func:`record_axes` reads what a plot drew
+per axes (where each sits, its lines' y-data): Parts 3 and 4 judge their figures by it.
 """
 from __future__ import annotations
 
@@ -28,7 +29,7 @@ import numpy as np
 
 from . import _compat
 
-__all__ = ["Drawing", "Watch", "watch_drawing"]
+__all__ = ["Drawing", "Watch", "watch_drawing", "axes_data", "record_axes"]
 
 _NO_LINE = {"None", "none", "", " "}
 
@@ -397,3 +398,82 @@ class watch_drawing:
         finally:
             self._warnings.__exit__(*exc)
         return False
+
+
+def axes_data(axes):
+    """Per axes with lines: its position's lower-left corner (figure fraction) and the y-data of its lines.
+
+    Parameters
+    ----------
+    axes : iterable of matplotlib Axes
+
+    Returns
+    -------
+    list of dict
+        ``{"at": [x0, y0], "lines": [y-data (list of float), …]}``; a line of one point (a marker) is left out.
+    """
+    found = []
+    for ax in axes:
+        lines = [np.asarray(line.get_ydata(), dtype=float).ravel().tolist() for line in ax.get_lines()
+                 if np.size(line.get_ydata()) > 1]
+        if lines:
+            box = ax.get_position()
+            found.append({"at": [float(box.x0), float(box.y0)], "lines": lines})
+    return found
+
+
+def record_axes(function, args, name, call_text):
+    """Call a student's plotting function on a figure of the check's own and read what it drew, per axes.
+
+    A figure shown or closed in the call is read before it goes; a figure closed without ever being
+    shown never appears in a notebook, and is a problem.
+
+    Parameters
+    ----------
+    function : callable
+        The student's plot.
+    args : tuple
+        What it is called with.
+    name, call_text : str
+        The function's name and the call as a message writes it (``"plot_run('cube', cube_history)"``).
+
+    Returns
+    -------
+    dict
+        ``{"axes": [...]}`` (:func:`axes_data`) or ``{"problem": str}``.
+    """
+    from .fault import call
+    snapshots = []
+    with watch_drawing() as watch:
+        plt = _pyplot()
+        if plt is None:
+            import matplotlib.pyplot as plt
+        from matplotlib._pylab_helpers import Gcf
+        show, close = plt.show, plt.close
+
+        def snap(kind):
+            for manager in Gcf.get_all_fig_managers():
+                snapshots.append((kind, axes_data(manager.canvas.figure.axes)))
+
+        def shown(*a, **k):
+            snap("shown")
+            return show(*a, **k)
+
+        def closed(*a, **k):
+            snap("closed")
+            return close(*a, **k)
+
+        plt.show, plt.close = shown, closed
+        try:
+            ok, returned = call(function, *args)
+        finally:
+            plt.show, plt.close = show, close
+        found = axes_data(watch.axes(returned if ok else None))
+    if not ok:
+        return {"problem": f"{call_text} {returned}"}
+    if not found:
+        if snapshots and not any(kind == "shown" for kind, _ in snapshots):
+            return {"problem": f"{name} closes its figure without showing it (plt.close before any plt.show): "
+                               "it never appears in your notebook — show it or return it"}
+        found = max((axes for kind, axes in snapshots if kind == "shown"), key=len, default=[])
+    return {"axes": found}

@@ -44,7 +44,7 @@ import time
 import numpy as np
 
 from .. import lesson_part3 as part3
-from .figures import watch_drawing
+from .figures import record_axes
 from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, check_fault, time_budget
@@ -154,53 +154,9 @@ def _shares_dqlesson_run(namespace, value):
     return None
 
 
-def _axes_data(axes):
-    """Per axes: its position's lower-left corner (figure fraction) and the y-data of its lines."""
-    found = []
-    for ax in axes:
-        lines = [np.asarray(line.get_ydata(), dtype=float).ravel().tolist() for line in ax.get_lines()
-                 if np.size(line.get_ydata()) > 1]
-        if lines:
-            box = ax.get_position()
-            found.append({"at": [float(box.x0), float(box.y0)], "lines": lines})
-    return found
-
-
 def _record_plot(function, errors, controls):
-    """Call the student's plot on their own norms, on a figure of the check's own: per axes, its
-    place and the y-data of its lines (a figure shown or closed in the call is read before it goes)."""
-    snapshots = []
-    with watch_drawing() as watch:
-        import matplotlib.pyplot as plt
-        from matplotlib._pylab_helpers import Gcf
-        show, close = plt.show, plt.close
-
-        def snap(kind):
-            for manager in Gcf.get_all_fig_managers():
-                snapshots.append((kind, _axes_data(manager.canvas.figure.axes)))
-
-        def shown(*args, **kwargs):
-            snap("shown")
-            return show(*args, **kwargs)
-
-        def closed(*args, **kwargs):
-            snap("closed")
-            return close(*args, **kwargs)
-
-        plt.show, plt.close = shown, closed
-        try:
-            ok, returned = call(function, errors, controls)
-        finally:
-            plt.show, plt.close = show, close
-        found = _axes_data(watch.axes(returned if ok else None))
-    if not ok:
-        return {"problem": f"{PLOT_NAME}(error_norms_singular, control_norms_singular) {returned}"}
-    if not found:
-        if snapshots and not any(kind == "shown" for kind, _ in snapshots):
-            return {"problem": f"{PLOT_NAME} closes its figure without showing it (plt.close before any plt.show): "
-                               "it never appears in your notebook — show it or return it"}
-        found = max((axes for kind, axes in snapshots if kind == "shown"), key=len, default=[])
-    return {"axes": found}
+    """What the student's plot draws on their own norms (:func:`~dqlesson.homework.figures.record_axes`)."""
+    return record_axes(function, (errors, controls), PLOT_NAME, f"{PLOT_NAME}(error_norms_singular, control_norms_singular)")
 
 
 def record(namespace, seed=0, plot=True):

@@ -6,16 +6,17 @@ an entry sphere), checked on the spot with the course's one number checker
 The homework's student notebook (``06b_homework.ipynb``) defines ``VS050RobotDH`` (``kinematics()``),
 the gains ``eta``, ``damping``, ``eta_d`` (the student's choice), ``cube_constraints(robot, q, eta_d)``
 and ``sphere_constraint(robot, q, eta_d)`` (each ``(W, w)``) and the runs' ``cube_history`` and
-``sphere_history`` (1600 rows). :func:`homework_answer` (in the student's kernel) calls the class and the
+``sphere_history`` (1600 rows), and ``plot_run(kind, history)``, the figures. :func:`homework_answer` (in the student's kernel) calls the class and the
 functions at the questions' postures and reads the histories; :func:`homework_judge` (in the grader)
 judges the poses, the rows (matched to the task's in any order, the usual slip named), and each run by
-the law at the student's own q with the declared gains, and the constraint at every sample. The
+the law at the student's own q with the declared gains, and the constraint at every sample, and each figure
+against the curves of the history it was drawn from. The
 notebook's ``check_*`` functions are these two through JSON: one verdict.
 
 >>> check_exercise("qp_damping", 0.5, show_report=False), check_exercise("qp_damping", 0.25, show_report=False)
 (True, False)
 >>> sorted(homework_judge({"main": homework_answer({}, homework_questions(0))}).points.values())
-[0.0, 0.0, 0.0, 0.0, 0.0]
+[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 """
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ from .checkpoints import number_exercise_checker
 __all__ = ["SCENARIOS", "lesson_robot", "wall_planes", "lesson_run", "EXERCISES", "check_exercise",
            "CLASS_NAME", "PARTS", "vs050_table", "homework_questions", "homework_answer", "homework_judge",
            "homework_variations", "robot_report", "constraint_report", "run_report", "WITHHELD", "HOMEWORK", "check_vs050_robot",
-           "check_cube_constraints", "check_sphere_constraint", "check_run"]
+           "check_cube_constraints", "check_sphere_constraint", "check_run", "check_figures", "figures_report", "PLOT_NAME"]
 
 #: The lesson's three runs.
 SCENARIOS = ("joint_limits", "walls", "entry_sphere")
@@ -149,8 +150,13 @@ CLASS_NAME = "VS050RobotDH"
 GAIN_NAMES = ("eta", "damping", "eta_d")
 FUNCTION_NAMES = {"cube_constraints": "cube", "sphere_constraint": "sphere"}
 HISTORY_NAMES = {"cube": "cube_history", "sphere": "sphere_history"}
+#: The student's figure: ``plot_run(kind, history)`` draws one run's task error and distances.
+PLOT_NAME = "plot_run"
+#: A figure's record keeps at most this many axes, lines per axes and points per line (a bounded answer).
+MAX_AXES, MAX_LINES = 12, 12
 #: Points per part of the class grader.
-PARTS = {"robot": 2.0, "cube_constraints": 2.0, "sphere_constraint": 2.0, "cube_run": 2.0, "sphere_run": 2.0}
+PARTS = {"robot": 2.0, "cube_constraints": 1.5, "sphere_constraint": 1.5, "cube_run": 2.0, "sphere_run": 2.0,
+         "figures": 1.0}
 #: Poses, rows and steps match when they differ by at most this share of their size (plus ABSOLUTE).
 RELATIVE, ABSOLUTE = 1e-6, 1e-9
 #: The law judges these steps of each held target (the first ones, the last) and DRAWN more drawn with the seed.
@@ -314,12 +320,36 @@ def _answer_history(value, name):
     return {"found": True, "rows": read.rows.tolist(), "aliased": read.aliased, "dtype": str(read.dtype)}
 
 
+def _answer_figures(function, histories):
+    """What ``plot_run`` draws for each run whose history is there, per axes (the y-data of its lines)."""
+    from .figures import record_axes
+    if function is None:
+        return {"found": False}
+    refused = _own(function, PLOT_NAME, "draw the figures yourself with matplotlib")
+    if refused:
+        return {"found": True, "problem": refused, "own": True}
+    if not callable(function):
+        return {"found": True, "problem": f"{PLOT_NAME} is not a function: define {PLOT_NAME}(kind, history)"}
+    found = {"found": True}
+    for kind, name in HISTORY_NAMES.items():
+        if histories.get(kind) is None:
+            continue
+        drawn = record_axes(function, (kind, histories[kind]), PLOT_NAME, f"{PLOT_NAME}({kind!r}, {name})")
+        if "raised NotImplementedError" in drawn.get("problem", ""):
+            return {"found": False}
+        if "axes" in drawn:
+            drawn["axes"] = [dict(ax, lines=[line[:2 * STEPS + 2] for line in ax["lines"][:MAX_LINES]])
+                             for ax in drawn["axes"][:MAX_AXES]]
+        found[kind] = drawn
+    return found
+
+
 def homework_answer(namespace, questions):
     """The homework's answers in ``namespace`` as plain data (runs in the student's kernel; never raises)."""
     from .fault import call, time_budget
     from .values import float_array
-    data = {"missing": [name for name in (CLASS_NAME, *GAIN_NAMES, *FUNCTION_NAMES, *HISTORY_NAMES.values())
-                        if name not in namespace]}
+    data = {"missing": [name for name in (CLASS_NAME, *GAIN_NAMES, *FUNCTION_NAMES, *HISTORY_NAMES.values(),
+                                          PLOT_NAME) if name not in namespace]}
     with time_budget():
         cls = namespace.get(CLASS_NAME)
         robot, problem = _student_robot(cls)
@@ -334,6 +364,9 @@ def homework_answer(namespace, questions):
         for kind, name in HISTORY_NAMES.items():
             ok, read = call(_answer_history, namespace.get(name), name)
             data[f"{kind}_run"] = read if ok else {"found": True, "problem": f"{name} could not be read: it {read}"}
+        if "variation" not in questions:          # a re-run judges the runs; the figures are judged once
+            data["figures"] = _answer_figures(namespace.get(PLOT_NAME),
+                                              {kind: namespace.get(name) for kind, name in HISTORY_NAMES.items()})
     return data
 
 
@@ -580,16 +613,25 @@ def _step_cause(kind, rows, k, target_index, gains, step):
     return found.message if found else None
 
 
-def _constraint_row(kind, rows):
-    """(status, message) of the constraint at every stored sample."""
+def _distances(kind, rows):
+    """The tip (N, 3) at every row and what the task bounds there: the signed distances (N, 6) to the cube's
+    faces (inward normals, ≥ 0 inside), or the shaft line's distance (N, 1) to the sphere's centre [m]."""
     from ..robotics import _robot_kinematics
-    from .report import FAILED, PASSED
     x, J = _robot_kinematics(_task_robot(), rows)
+    tips = _tips(x, J)
     if kind == "cube":
         from . import references
-        tips = _tips(x, J)
         planes = np.array([pl.vec8() for pl in references.cube_planes()], dtype=float)
-        distances = tips @ planes[:, 1:4].T - planes[:, 4]
+        return tips, tips @ planes[:, 1:4].T - planes[:, 4]
+    from ..constraints import line_to_point_distance         # withheld in the grading kernel: the judge is outside it
+    return tips, line_to_point_distance(_task_robot(), rows, DQ([0.0, *part4.SPHERE_CENTRE]), k_)[:, None]
+
+
+def _constraint_row(kind, rows):
+    """(status, message) of the constraint at every stored sample."""
+    from .report import FAILED, PASSED
+    tips, distances = _distances(kind, rows)
+    if kind == "cube":
         bad = np.argwhere(distances < -CONSTRAINT_SLACK)
         if bad.size:
             k, face = bad[0]
@@ -598,8 +640,7 @@ def _constraint_row(kind, rows):
                             f"face {FACES[face]}")
         return PASSED, f"the tip stays in the cube at all {len(rows)} samples (closest to a face: " \
                        f"{distances.min() * 1000:.2f} mm)"
-    from ..constraints import line_to_point_distance         # withheld in the grading kernel: the judge is outside it
-    d = line_to_point_distance(_task_robot(), rows, DQ([0.0, *part4.SPHERE_CENTRE]), k_)
+    d = distances[:, 0]
     r = part4.SPHERE_RADIUS
     inside = np.nonzero(d <= r + CONSTRAINT_SLACK)[0]
     if not inside.size:
@@ -696,6 +737,125 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     return report
 
 
+#: A drawn line is a curve when every point is within this share of the curve's largest value (a figure is
+#: read by eye; float32 rows and another order of the sums stay far inside it).
+FIGURE_RTOL = 1e-4
+#: The units a figure may draw lengths in: metres or millimetres.
+FIGURE_SCALES = (1.0, 1e3)
+
+
+def _draws(line, curve):
+    """Whether a drawn line's y-data is ``curve`` (N,), in metres or millimetres, a sample per row (from row 0,
+    or from row 1: the values after each step)."""
+    y = np.asarray(line, dtype=float)
+    n = len(curve)
+    if not n - 1 <= len(y) <= n or not np.all(np.isfinite(y)):
+        return False
+    tolerance = FIGURE_RTOL * float(np.max(np.abs(curve))) + 1e-12
+    return any(np.all(np.abs(y / scale - curve[o:o + len(y)]) <= tolerance)
+               for scale in FIGURE_SCALES for o in range(n - len(y) + 1))
+
+
+def _level(line, value):
+    """Whether a drawn line is the constant ``value`` (a bound such as d_safe, in m or mm)."""
+    y = np.asarray(line, dtype=float)
+    return bool(np.all(np.isfinite(y))) and any(np.allclose(y / scale, value, rtol=1e-6, atol=0) for scale in FIGURE_SCALES)
+
+
+def _axes_with(axes, curve):
+    """The indices of the axes holding a line that draws ``curve``."""
+    return [i for i, ax in enumerate(axes) if any(_draws(line, curve) for line in ax["lines"])]
+
+
+def _error_missing(axes, kind, tips, error, targets):
+    """Why no line is the task error ‖ỹ‖, from what the figure does draw."""
+    name = HISTORY_NAMES[kind]
+    mistakes = [(error ** 2, "a line is ‖ỹ‖², the squared norm: draw ‖ỹ‖ = ‖t − t_d‖ (np.linalg.norm)"),
+                *((tips[:, j] - targets[:, j], "the error's x, y, z are drawn: draw its norm ‖ỹ‖ = ‖t − t_d‖, one line")
+                  for j in range(3) if np.ptp(tips[:, j] - targets[:, j]) > 0),
+                *((tips[:, j], "a line is the tip's position: the task error is ‖t − t_d‖, with the target held at "
+                               "that step") for j in range(3) if np.ptp(tips[:, j]) > 0),
+                (np.linalg.norm(tips - targets[:1], axis=1), "the error is measured to the first target throughout: "
+                                                             "each step's error uses the target held then")]
+    found = next((words for curve, words in mistakes if _axes_with(axes, curve)), None)
+    return found or (f"no line is the task error ‖ỹ‖ = ‖t − t_d‖ at every row of {name} (the target held at each "
+                     "step): compute it from robot.fkm(q), one value per row")
+
+
+def _figure_row(kind, drawn, rows):
+    """(status, message) of one run's figure, judged against the curves of the student's own history."""
+    from .report import FAILED, PASSED
+    axes = drawn["axes"]
+    call_text = f"{PLOT_NAME}({kind!r}, {HISTORY_NAMES[kind]})"
+    if not axes:
+        return FAILED, (f"{call_text} drew no line: draw the task error ‖ỹ‖ over time and, in subplots, "
+                        + ("the tip's distance to each face" if kind == "cube" else "the line's distance to p2"))
+    tips, distances = _distances(kind, rows)
+    targets = np.array(TARGETS[kind], dtype=float)[np.minimum(np.arange(len(rows)) // part4.HOLD_STEPS,
+                                                              len(TARGETS[kind]) - 1)]
+    error = np.linalg.norm(tips - targets, axis=1)
+    with_error = _axes_with(axes, error)
+    if not with_error:
+        return FAILED, _error_missing(axes, kind, tips, error, targets)
+    where = [_axes_with(axes, d) for d in distances.T]
+    if kind == "cube":
+        missing = [face for face, found in enumerate(where) if not found]
+        if missing and all(_axes_with(axes, -distances[:, face]) for face in missing):
+            return FAILED, ("the distances drawn are negative inside the cube: with inward normals d = ⟨t, n⟩ − d_π "
+                            "is ≥ 0 inside (the normals point outward)")
+        if missing:
+            return FAILED, (f"the tip's distance to {len(missing)} of the six faces is not drawn "
+                            f"({', '.join(FACES[face] for face in missing[:3])}{' …' if len(missing) > 3 else ''}): "
+                            "one line per face, d = ⟨t, n⟩ − d_π")
+        if not any(set(found) - set(with_error) for found in where):
+            return FAILED, "the distances share the task error's axes: draw them in subplots of their own"
+        return PASSED, f"the task error and the six faces' distances of your {len(rows)} rows, in subplots"
+    r = part4.SPHERE_RADIUS
+    squared = _axes_with(axes, distances[:, 0] ** 2)
+    if where[0] or squared:
+        own, bound = (where[0], r) if where[0] else (squared, r * r)
+        if not set(own) - set(with_error):
+            return FAILED, "the distance shares the task error's axes: draw it in a subplot of its own"
+        if not any(_level(line, bound) for i in own for line in axes[i]["lines"]):
+            if any(_level(line, r) for i in own for line in axes[i]["lines"]):
+                return FAILED, ("the squared distance D is drawn against the 5 mm line: draw d = √D against "
+                                "d_safe, or D against D_safe = d_safe²")
+            return FAILED, (f"the {r * 1000:g} mm line is missing beside the distance: plt.axhline(sphere_radius) "
+                            "in its subplot" if where[0] else
+                            "the squared distance D is drawn without D_safe = d_safe² beside it")
+        return PASSED, f"the task error and the shaft line's distance to p2 with the {r * 1000:g} mm line, in subplots"
+    centre = np.linalg.norm(tips - np.array(part4.SPHERE_CENTRE), axis=1)
+    if _axes_with(axes, centre):
+        return FAILED, ("a line is the tip's distance to p2: the sphere bounds the shaft's line, "
+                        "DQ_Geometry.point_to_line_squared_distance(p2, line), its square root")
+    return FAILED, ("no line is the shaft line's distance to p2 at every row of sphere_history: "
+                    "√DQ_Geometry.point_to_line_squared_distance(p2, line)")
+
+
+def figures_report(data, runs):
+    """The report on ``plot_run``: per run, what it drew for the student's own history (task error, distances,
+    the bound), judged as a figure whatever the run's numbers are (a wrong run loses its own points)."""
+    from .report import FAILED, NOT_TESTED, CheckReport
+    report = CheckReport(f"Checking the figures ({PLOT_NAME})")
+    rows = [f"{kind} figure" for kind in HISTORY_NAMES]
+    if not data or not data.get("found"):
+        report.add_first(rows, NOT_TESTED, f"not answered yet: write {PLOT_NAME}(kind, history) and draw both runs",
+                         "needs plot_run")
+        return report
+    if "problem" in data:
+        report.add_first(rows, FAILED, data["problem"], "needs plot_run")
+        return report
+    for kind, name in HISTORY_NAMES.items():
+        run, drawn = runs.get(f"{kind}_run", {}), data.get(kind)
+        if not run.get("rows") or drawn is None:
+            report.add(f"{kind} figure", NOT_TESTED, f"needs {name}: the figure is drawn from the run")
+        elif "problem" in drawn:
+            report.add(f"{kind} figure", FAILED, drawn["problem"])
+        else:
+            report.add(f"{kind} figure", *_figure_row(kind, drawn, np.array(run["rows"], dtype=float)))
+    return report
+
+
 def homework_variations(secret=0):
     """One re-run of the notebook with another start drawn from ``secret``: each joint of ``q_init`` moved by
     up to 0.01 rad, the tip still 5 mm or more inside the cube.
@@ -732,7 +892,7 @@ def _rerun_rows(reports, answers, seed):
 
 
 def homework_judge(answers, questions=None):
-    """The verdict on :func:`homework_answer`'s answers (runs in the grader): 2 points a part; a run's points
+    """The verdict on :func:`homework_answer`'s answers (runs in the grader): :data:`PARTS`' points; a run's points
     need its ``re-run`` rows (each variation's) to pass too."""
     from .spec import Verdict
     data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
@@ -741,12 +901,14 @@ def homework_judge(answers, questions=None):
     reports = [robot_report(data["robot"], questions), constraint_report("cube", data["cube"]),
                constraint_report("sphere", data["sphere"]),
                run_report("cube", data["cube_run"], data["gains"], seed),
-               run_report("sphere", data["sphere_run"], data["gains"], seed)]
+               run_report("sphere", data["sphere_run"], data["gains"], seed),
+               figures_report(data.get("figures"), data)]
     if isinstance(answers, dict) and "main" in answers:
         _rerun_rows(reports, answers, seed)
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
     review = [f"{what} is dqlesson's own code" for what, entry in
               ((CLASS_NAME, data["robot"]), *((n, data[k]) for n, k in FUNCTION_NAMES.items()),
+               (PLOT_NAME, data.get("figures") or {}),
                *((n, data[f"{k}_run"]) for k, n in HISTORY_NAMES.items())) if entry.get("own")]
     return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])), review=review)
 
@@ -786,6 +948,27 @@ def check_sphere_constraint(function, cls=None, *, show_report=True):
     """Check ``sphere_constraint(robot, q, eta_d) -> (W, w)`` against the task's row (``cls`` as for
     :func:`check_cube_constraints`)."""
     return HOMEWORK.check_part({"sphere_constraint": function, CLASS_NAME: cls}, 2, show_report)
+
+
+def check_figures(plot_run, cube_history, sphere_history, *, show_report=True):
+    """Check ``plot_run(kind, history)``: it is called on each history on a figure of the check's own, and what it
+    draws is judged against the task error and the distances of that very history (in m or mm, from row 0 or 1).
+    With ``show_report``, the report is shown and ``plot_run`` called once more on each history, for the notebook
+    to show the figures.
+
+    Returns
+    -------
+    bool
+    """
+    histories = dict(zip(HISTORY_NAMES, (cube_history, sphere_history)))
+    namespace = {PLOT_NAME: plot_run, **{HISTORY_NAMES[kind]: history for kind, history in histories.items()}}
+    passed = HOMEWORK.check_part(namespace, 5, show_report)
+    if show_report and callable(plot_run):
+        from .fault import call
+        for kind, history in histories.items():       # the check drew on figures of its own: now the notebook's
+            if history is not None:
+                call(plot_run, kind, history)
+    return passed
 
 
 def check_run(kind, history, eta, damping, eta_d, *, show_report=True):
