@@ -248,7 +248,10 @@ class DQ:
     @property
     def is_symbolic(self) -> bool:
         """True if any coefficient is a sympy expression."""
-        return any(_is_symbolic(c) for c in self._q)
+        for c in self._q:                       # plain numbers first: the common case, before isinstance
+            if type(c) is not float and type(c) is not int and _is_symbolic(c):
+                return True
+        return False
 
     @property
     def free_symbols(self):
@@ -733,7 +736,10 @@ def is_unit(dq) -> bool:
         n0 = sympy.trigsimp(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
         n4 = sympy.trigsimp(q[0] * q[4] + q[1] * q[5] + q[2] * q[6] + q[3] * q[7])
         return _is_zero(n0 - 1) and _is_zero(n4)
-    return norm(x) == 1
+    if all(_is_zero(c) for c in x._q[:4]):
+        return False                                  # norm 0
+    primary, dual = _norm_parts(x)                    # norm(x) == 1, without building the dual number
+    return abs(primary - 1) < DQ_threshold and abs(dual) < DQ_threshold
 
 
 def known_unit(dq) -> DQ:

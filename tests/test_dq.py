@@ -533,3 +533,18 @@ def test_a_dq_robotics_dq_is_read_wherever_a_dq_is():
     assert dl.pure_quaternion_xyz([0, 1, 2, 3, 0, 0, 0, 0]).tolist() == [1, 2, 3]
     with pytest.raises(TypeError, match="needs numbers"):
         dl.pure_quaternion_xyz(DQ([0, sympy.Symbol("x"), 0, 0]))
+
+
+def test_is_unit_is_the_norm_equal_to_one_at_the_tolerance_s_edge():
+    """is_unit reads the norm's two parts without building the dual number: the same answer as norm(x) == 1,
+    on random dual quaternions and on unit ones moved just inside and just outside DQ_threshold."""
+    rng = np.random.default_rng(3)
+    cases = [DQ(list(v)) for v in rng.normal(size=(300, 8))]
+    for v in rng.normal(size=(300, 8)):
+        p = v[:4] / np.linalg.norm(v[:4])
+        d = v[4:] - (v[4:] @ p) * p
+        for eps in (0.0, 0.5 * DQ_threshold, 0.99 * DQ_threshold, 1.01 * DQ_threshold, 2 * DQ_threshold):
+            cases += [DQ(list(p * (1 + eps)) + list(d)), DQ(list(p) + list(d + eps * p))]
+    cases += [DQ([math.nan] * 8), DQ([math.inf] + [0] * 7), DQ([1e-13] * 8), DQ([1, 0, 0, 0, math.inf, 0, 0, 0])]
+    assert [dl.is_unit(x) for x in cases] == [dl.norm(x) == 1 for x in cases]
+    assert sum(dl.is_unit(x) for x in cases) > 600                 # the edge is met from both sides
