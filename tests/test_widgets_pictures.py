@@ -159,3 +159,29 @@ def test_plot_u_colours_and_limits_after_damping_and_start():
         assert not picture_problems(panel)
     finally:
         panel.close()
+
+
+#: ipywidgets' label font (13 px; DejaVu Sans here, as in headless Chromium) and its margins (4 px each side).
+_LABEL_FONT_PX, _LABEL_PADDING_PX = 13, 8
+
+
+@pytest.mark.parametrize("name", sorted(PANELS))
+def test_every_control_s_label_fits_its_width(name):
+    """A label wider than its box is cut with an ellipsis ("bottom wall y…" was): every slider's and switch's
+    description, measured in the label font, fits the description width the panel gives it."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextPath
+    font = FontProperties(family="DejaVu Sans", size=_LABEL_FONT_PX)
+    panel = PANELS[name]()
+    try:
+        cut = []
+        for control_name, control, _ in _controls(panel):
+            width = control.style.description_width
+            if not control.description or not width.endswith("px"):
+                continue
+            text = TextPath((0, 0), control.description, prop=font).get_extents().width
+            if text + _LABEL_PADDING_PX > float(width[:-2]):
+                cut.append(f"{control_name}: {control.description!r} is {text:.0f} px + padding, the label {width}")
+        assert not cut, "\n".join(cut)
+    finally:
+        panel.close()

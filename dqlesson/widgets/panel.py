@@ -57,7 +57,7 @@ from ..argcheck import check_real
 __all__ = ["Panel", "Readout", "slider", "RunButton", "note"]
 
 #: Width [px at scale 1] of the sliders' labels and of a slider with its label.
-LABEL_PX, SLIDER_PX = 110, 440
+LABEL_PX, SLIDER_PX = 125, 440
 #: Width [px at scale 1] of the frame slider, which shares a row with Run controller, ▶ and its label.
 FRAME_PX = 260
 #: The panels' text [px at scale 1]: JupyterLab's own 14 px (its widgets' default is 13 px).
