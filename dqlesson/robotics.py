@@ -917,15 +917,29 @@ def _joint_axes(dh, before):
     return _mul(_mul(before, w), before * _CONJ8)
 
 
+#: The last few :func:`_batch_kinematics` results of a single q, by the bytes of the table and of q: a control
+#: step asks for the pose and Jacobian at one q twice (its constraint rows, then the controller).
+_LAST_KINEMATICS = {}
+
+
 def _batch_kinematics(dh, Q, jacobian=True):
     """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only
-    (with ``jacobian=False``, the poses and None)."""
-    frames = _batch_frames(dh, Q)
-    x = frames[:, -1]
-    if not jacobian:
-        return x, None
-    columns = _mul(_joint_axes(dh, frames[:, :-1]), x[:, None, :]) / 2
-    return x, np.swapaxes(columns, 1, 2)
+    (with ``jacobian=False``, the poses and None). Read-only arrays for a single q (they may be shared)."""
+    key = (dh.tobytes(), dh.shape, Q.tobytes(), Q.dtype.str, Q.shape) if len(Q) == 1 else None
+    x, J = _LAST_KINEMATICS.get(key, (None, None))
+    if x is None or (jacobian and J is None):
+        frames = _batch_frames(dh, Q)
+        x = frames[:, -1]
+        J = np.swapaxes(_mul(_joint_axes(dh, frames[:, :-1]), x[:, None, :]) / 2, 1, 2) if jacobian else None
+        if key is not None:
+            for array in (x, J):
+                if array is not None:
+                    array.flags.writeable = False
+            _LAST_KINEMATICS.pop(key, None)
+            if len(_LAST_KINEMATICS) >= 4:
+                _LAST_KINEMATICS.pop(next(iter(_LAST_KINEMATICS)))
+            _LAST_KINEMATICS[key] = (x, J)
+    return x, (J if jacobian else None)
 
 
 def _batch_link_kinematics(dh, Q):
