@@ -26,7 +26,7 @@ import numbers
 import numpy as np
 
 __all__ = ["check_real", "check_positive", "check_nonnegative", "check_count", "check_vector",
-           "check_batch"]
+           "check_batch", "missing_name"]
 
 
 def _real(value, name, meaning):
@@ -144,3 +144,31 @@ def check_batch(value, width, name, unit="", *, low=None, allow_equal=False):
         bound = f"{low:g} <=" if allow_equal else f"{low:g} <"
         raise ValueError(f"{name} must be finite numbers with {bound} {name}{unit}, got {value!r}")
     return array
+
+
+def missing_name(class_name, name, implemented, wheel_names, wheel_import, *, kind="object"):
+    """The AttributeError for a name a DQ Robotics class of dqlesson lacks: whether DQ Robotics has it (then
+    where the wheel has it) or not, and the subset dqlesson implements.
+
+    Parameters
+    ----------
+    class_name, name : str
+    implemented, wheel_names : set of str
+        dqlesson's public names of the class and the wheel's.
+    wheel_import : str
+        The import that gives the wheel's class.
+    kind : str
+        "object" for an instance's attribute, "class" for a class's (static methods).
+
+    >>> str(missing_name("DQ_Geometry", "is_line_segment", {"point_to_plane_distance"},
+    ...                  {"is_line_segment", "point_to_plane_distance"}, "from dqrobotics.utils import DQ_Geometry"))
+    "DQ_Geometry.is_line_segment is DQ Robotics' but not in dqlesson's subset of it (point_to_plane_distance); the dqrobotics wheel has it: from dqrobotics.utils import DQ_Geometry"
+    """
+    if name.startswith("_"):
+        return AttributeError(f"{class_name!r} {kind} has no attribute {name!r}")
+    subset = ", ".join(sorted(set(implemented) & set(wheel_names)))
+    if name in wheel_names:
+        return AttributeError(f"{class_name}.{name} is DQ Robotics' but not in dqlesson's subset of it ({subset}); "
+                              f"the dqrobotics wheel has it: {wheel_import}")
+    return AttributeError(f"{class_name!r} {kind} has no attribute {name!r} (DQ Robotics has no such name either; "
+                          f"dqlesson implements {subset})")

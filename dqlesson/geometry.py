@@ -225,7 +225,37 @@ def _rotated_direction_jacobian(Jr, r, v, sym):
 
 
 # ---------------------------------------------------------------------- DQ_Kinematics
-class DQ_Kinematics:
+#: The wheel's static names of DQ_Kinematics and DQ_Geometry (dqrobotics 23.4), for the error a missing one gets.
+_WHEEL_KINEMATICS_NAMES = frozenset(
+    "distance_jacobian distance_jacobian_derivative line_jacobian line_jacobian_derivative "
+    "line_segment_to_line_segment_distance_jacobian line_to_line_angle_jacobian line_to_line_angle_residual "
+    "line_to_line_distance_jacobian line_to_line_residual line_to_point_distance_jacobian line_to_point_residual "
+    "plane_jacobian plane_jacobian_derivative plane_to_point_distance_jacobian plane_to_point_residual "
+    "point_to_line_distance_jacobian point_to_line_residual point_to_plane_distance_jacobian point_to_plane_residual "
+    "point_to_point_distance_jacobian point_to_point_residual rotation_jacobian rotation_jacobian_derivative "
+    "translation_jacobian translation_jacobian_derivative".split())
+_WHEEL_GEOMETRY_NAMES = frozenset(
+    "closest_points_between_line_segments closest_points_between_lines is_line_segment "
+    "line_segment_to_line_segment_squared_distance line_to_line_angle line_to_line_squared_distance "
+    "point_projected_in_line point_to_line_squared_distance point_to_plane_distance "
+    "point_to_point_squared_distance".split())
+
+
+class _StaticSubset(type):
+    """The metaclass of DQ_Kinematics and DQ_Geometry: a static name they lack says whether DQ Robotics has it
+    (and where) and which subset dqlesson implements, instead of a bare AttributeError."""
+
+    def __getattr__(cls, name):
+        wheel, module = {"DQ_Kinematics": (_WHEEL_KINEMATICS_NAMES, "dqrobotics.robot_modeling"),
+                         "DQ_Geometry": (_WHEEL_GEOMETRY_NAMES, "dqrobotics.utils")}.get(cls.__name__, (None, None))
+        if wheel is None:                     # a subclass (the robot): its instances say it themselves
+            raise AttributeError(f"type object {cls.__name__!r} has no attribute {name!r}")
+        implemented = {n for n in dir(cls) if not n.startswith("_")}
+        raise argcheck.missing_name(cls.__name__, name, implemented, wheel, f"from {module} import {cls.__name__}",
+                                    kind="class")
+
+
+class DQ_Kinematics(metaclass=_StaticSubset):
     r"""DQ Robotics' static Jacobians (``DQ_Kinematics.translation_jacobian(J, x)`` and the rest).
 
     Every method is static and takes matrices and DQs: floats give numpy arrays, sympy
@@ -435,7 +465,7 @@ def _squared_norm(x):
     return float(v @ v)
 
 
-class DQ_Geometry:
+class DQ_Geometry(metaclass=_StaticSubset):
     r"""DQ Robotics' distances between points, lines and planes (static methods; floats or sympy).
 
     Implemented: ``point_to_point_squared_distance``, ``point_to_line_squared_distance``,

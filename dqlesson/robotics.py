@@ -191,7 +191,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         self._effector = self._reference_frame = self._base_frame = None   # None: the identity 1
 
     def __getattr__(self, name):
-        raise _missing_name(type(self).__name__, name, _ROBOT_NAMES, _WHEEL_ROBOT_NAMES,
+        raise argcheck.missing_name(type(self).__name__, name, _ROBOT_NAMES, _WHEEL_ROBOT_NAMES,
                             "from dqrobotics.robot_modeling import DQ_SerialManipulatorDH")
 
     # ------------------------------------------------------------------ frames
@@ -462,18 +462,6 @@ def _public(cls):
     return frozenset(n for n in dir(cls) if not n.startswith("_"))
 
 
-def _missing_name(class_name, name, implemented, wheel_names, wheel_import):
-    """The AttributeError for a name the class lacks: DQ Robotics' name or not, and the subset dqlesson has."""
-    if name.startswith("_"):
-        return AttributeError(f"{class_name!r} object has no attribute {name!r}")
-    subset = ", ".join(sorted(implemented & wheel_names))
-    if name in wheel_names:
-        return AttributeError(f"{class_name}.{name} is DQ Robotics' but not in dqlesson's subset of it ({subset}); "
-                              f"the dqrobotics wheel has it: {wheel_import}")
-    return AttributeError(f"{class_name!r} object has no attribute {name!r} (DQ Robotics has no such name either; "
-                          f"dqlesson implements {subset})")
-
-
 _ROBOT_NAMES = _public(DQ_SerialManipulatorDH)
 
 
@@ -601,7 +589,7 @@ class _KinematicController:
         self._stability_counter_max = 10
 
     def __getattr__(self, name):
-        raise _missing_name(type(self).__name__, name, _public(type(self)), _WHEEL_CONTROLLER_NAMES,
+        raise argcheck.missing_name(type(self).__name__, name, _public(type(self)), _WHEEL_CONTROLLER_NAMES,
                             f"from dqrobotics.robot_control import {type(self).__name__}")
 
     def set_control_objective(self, objective):

@@ -527,6 +527,27 @@ def test_missing_names_say_what_dqlesson_has():
         DQ_ClassicQPController(robot, None)
 
 
+def test_missing_static_names_say_what_dqlesson_has():
+    """DQ_Kinematics and DQ_Geometry, used as classes (DQ_Kinematics.translation_jacobian(J, x)), name a missing
+    static method as the robot and the controllers name a missing method; the lists match the wheel's classes."""
+    from dqrobotics.robot_modeling import DQ_Kinematics as WheelKinematics
+    from dqrobotics.utils import DQ_Geometry as WheelGeometry
+
+    from dqlesson import geometry
+    from dqlesson.robotics import DQ_Geometry, DQ_Kinematics
+    assert geometry._WHEEL_KINEMATICS_NAMES <= set(dir(WheelKinematics))
+    assert geometry._WHEEL_GEOMETRY_NAMES == {n for n in dir(WheelGeometry) if not n.startswith("_")}
+    with pytest.raises(AttributeError, match="DQ_Kinematics.translation_jacobian_derivative is DQ Robotics' but not "
+                                             r"in dqlesson's subset .*line_jacobian.*from dqrobotics.robot_modeling"):
+        DQ_Kinematics.translation_jacobian_derivative
+    with pytest.raises(AttributeError, match=r"DQ_Geometry.is_line_segment .*from dqrobotics.utils import DQ_Geometry"):
+        DQ_Geometry.is_line_segment
+    with pytest.raises(AttributeError, match="'DQ_Geometry' class has no attribute 'point_to_plane_distanc' .DQ "
+                                             "Robotics has no such name either"):
+        DQ_Geometry.point_to_plane_distanc
+    assert not hasattr(DQ_Kinematics, "__wrapped__")
+
+
 def test_star_import_gives_the_lesson8_names():
     namespace = {}
     exec("from dqlesson.robotics import *", namespace)
