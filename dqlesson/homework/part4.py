@@ -278,16 +278,25 @@ def _rows_at(function, name, robot, postures, eta_ds):
     return {"rows": rows}
 
 
-def _answer_function(function, name, postures, eta_ds, own_robot=None):
-    """The function's rows with the task's robot and, when the class gives one, with the student's robot (a
-    function written on DQ Robotics' wheel may take only the wheel's robot)."""
+def _unusable(function, name, instead, arguments):
+    """The answer for a student's function that cannot be called — not defined, dqlesson's own (by origin), not a
+    function — or None when it can."""
     if function is None:
         return {"found": False}
-    refused = _own(function, name, "write the rows yourself with DQ_Kinematics and DQ_Geometry")
+    refused = _own(function, name, instead)
     if refused:
         return {"found": True, "problem": refused, "own": True}
     if not callable(function):
-        return {"found": True, "problem": f"{name} is not a function: define {name}(robot, q, eta_d)"}
+        return {"found": True, "problem": f"{name} is not a function: define {name}({arguments})"}
+    return None
+
+
+def _answer_function(function, name, postures, eta_ds, own_robot=None):
+    """The function's rows with the task's robot and, when the class gives one, with the student's robot (a
+    function written on DQ Robotics' wheel may take only the wheel's robot)."""
+    unusable = _unusable(function, name, "write the rows yourself with DQ_Kinematics and DQ_Geometry", "robot, q, eta_d")
+    if unusable:
+        return unusable
     found = {"found": True, **_rows_at(function, name, _task_robot(), postures, eta_ds)}
     if found.get("problem") == _SKELETON:
         return {"found": False}
@@ -323,13 +332,9 @@ def _answer_history(value, name):
 def _answer_figures(function, histories):
     """What ``plot_run`` draws for each run whose history is there, per axes (the y-data of its lines)."""
     from .figures import record_axes
-    if function is None:
-        return {"found": False}
-    refused = _own(function, PLOT_NAME, "draw the figures yourself with matplotlib")
-    if refused:
-        return {"found": True, "problem": refused, "own": True}
-    if not callable(function):
-        return {"found": True, "problem": f"{PLOT_NAME} is not a function: define {PLOT_NAME}(kind, history)"}
+    unusable = _unusable(function, PLOT_NAME, "draw the figures yourself with matplotlib", "kind, history")
+    if unusable:
+        return unusable
     found = {"found": True}
     for kind, name in HISTORY_NAMES.items():
         if histories.get(kind) is None:
