@@ -116,6 +116,21 @@ def test_a_scaled_candidate_names_its_factor_and_may_refuse_it():
     assert law.diagnose(delta, [law.Candidate("gain", law_steps, "unscaled")], fits) is None
 
 
+def test_a_candidate_of_several_bases_fits_each_coefficient_and_skips_what_is_not_judged():
+    """Part 1's form: Δθ_k = −g (θ_k − θ') with g and g θ' fitted; NaN rows of a basis are left out of the fit."""
+    rows = _run(0.2)
+    delta, at = np.diff(rows, axis=0), rows[:-1]
+    aimed = delta + 0.2 * np.array([0.3, -0.1])               # the loop aims at θ' = (0.3, −0.1) instead of 0
+    bases = [-at, np.tile([1.0, 0.0], (len(at), 1)), np.tile([0.0, 1.0], (len(at), 1))]
+    fits = lambda steps: bool(np.allclose(steps[np.isfinite(steps[:, 0])], aimed[np.isfinite(steps[:, 0])]))
+    found = law.diagnose(aimed, [law.Candidate("target", bases, lambda c: f"aims at {c[1] / c[0]:.2f}, {c[2] / c[0]:.2f}",
+                                               scaled=True)], fits)
+    assert found.message == "aims at 0.30, -0.10" and np.allclose(found.factor, [0.2, 0.06, -0.02])
+    partial = [np.where(np.arange(len(at))[:, None] < 3, b, np.nan) for b in bases]     # only the first 3 steps judged
+    assert law.diagnose(aimed, [law.Candidate("target", partial, "aims elsewhere", scaled=True)], fits).message \
+        == "aims elsewhere"
+
+
 def test_a_candidate_that_cannot_say_is_skipped():
     def infeasible():
         raise ValueError("no solution")

@@ -13,7 +13,7 @@ was given, and the numbers it is judged with):
 - ``target`` (a note): the task's t_d is reachable, or what the best run can do;
 - ``law``: every step is :math:`\boldsymbol\theta_{k+1} - \boldsymbol\theta_k = -\tau\eta J_t^{+}(\boldsymbol\theta_k)\tilde{\boldsymbol t}_k`
   with the task's η and τ, to :data:`~dqlesson.homework.history.LAW_RTOL` of the step's size;
-  when it is not, the law the steps do follow (:func:`~dqlesson.homework.history.fit_law`)
+  when it is not, the law the steps do follow (:func:`~dqlesson.homework.history.law_cause`)
   names what differs: η, τ, the sign, the target, Jᵀ, J⁺ of θ(0) reused, damping, one θ̇
   for both joints, a usual mistake of fkm or the Jacobian;
 - ``path``: θ stays finite, the error never grows far above its start, the joint speeds do
@@ -42,7 +42,7 @@ import numpy as np
 from .. import lesson
 from ..control import speed_blow_up
 from ..kinematics import pseudo_inverse
-from .history import (LAW_RTOL, RULE_SLACK, Run, describe_law, fit_law, law_step, read_history, repeated_rows,
+from .history import (LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows,
                       unused_rows)
 from .mistakes import reference
 from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
@@ -286,7 +286,7 @@ def _law(report, run, eta, damping, tolerance, robot_differs):
     if not np.all(np.isfinite(step)):
         report.add("law", FAILED, f"step {k} leads to θ = {theta_text(run.theta[k + 1])}, which is not finite")
         return
-    said = describe_law(fit_law(run, eta, tolerance, damping), run.td, eta, run.tau, tolerance)
+    said = law_cause(run, eta, tolerance, damping)
     if said:
         message = f"from step {k}: {said}"
     elif robot_differs:

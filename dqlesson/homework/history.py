@@ -10,14 +10,16 @@ row, the error, the step the lesson's law gives at every row,
     \Delta\boldsymbol\theta_k = \boldsymbol\theta_{k+1} - \boldsymbol\theta_k
     = -\eta\tau\, J_t^{+}(\boldsymbol\theta_k)\,(\boldsymbol t_k - \boldsymbol t_d),
 
-and the lesson's stopping rule. :func:`fit_law` finds out which other law the steps follow when
-they do not follow this one: written as :math:`\Delta\boldsymbol\theta_k = -g\,M_k(\boldsymbol t_k - \boldsymbol t_d')`
+and the lesson's stopping rule. :func:`law_cause` finds out which other law the steps follow when
+they do not follow this one, by the kernel's catalogue walk
+(:func:`~dqlesson.homework.law.diagnose`): written as :math:`\Delta\boldsymbol\theta_k = -g\,M_k(\boldsymbol t_k - \boldsymbol t_d')`
 the unknowns :math:`g` and :math:`g\boldsymbol t_d'` enter linearly, so one least-squares fit over
 the first steps gives the gain per step :math:`g` (ητ in the lesson), the target
 :math:`\boldsymbol t_d'` the loop aims at and the residual, for each candidate :math:`M_k`: J⁺ at
 θ_k, Jᵀ, J⁺ of θ(0) reused, J⁺ of a usual Jacobian mistake, J⁺ with the error of a usual fkm
-mistake; the damped pseudo-inverse gets its λ from the same steps. :func:`describe_law` says in
-words what differs from the lesson's loop.
+mistake; the damped pseudo-inverse gets its λ from the same steps. The walk takes the candidates
+that change fewest things from the lesson's loop first; :func:`describe_law` says in words what
+differs.
 """
 from __future__ import annotations
 
@@ -28,21 +30,21 @@ import numpy as np
 
 from ..kinematics import pseudo_inverse
 from ..steps import error_speed
-from .law import FIT_RESIDUAL, LAW_RTOL, fit_factor, law_gaps, linear_fit, name_factor
+from .law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text
 from .sandbox import call
 from .series import as_array
 from .values import float_array
 
-__all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "fit_law", "describe_law",
+__all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "law_cause", "describe_law",
            "MAX_ROWS", "LAW_RTOL", "LAW_ATOL"]
 
 #: The longest history judged (the controllers' own bound, MAX_SAMPLES, is 1e6).
 MAX_ROWS = 2_000_000
 #: Absolute slack on a step [rad]: the rounding of θ itself.
 LAW_ATOL = 1e-12
-#: Steps fitted by :func:`fit_law` (the first ones, where the law shows most clearly).
+#: Steps fitted by :func:`law_cause` (the first ones, where the law shows most clearly).
 FIT_STEPS = 100
 #: Steps fitted with the laws of the usual mistakes of part 1 (each costs an fkm or a Jacobian per step).
 CATALOGUE_STEPS = 20
@@ -210,15 +212,10 @@ class LawFit:
     detail: object = None
 
 
-def _linear_fit(M, t, delta):
-    """``(g, t', residual)`` of the least-squares fit Δθ_k = −g M_k (t_k − t') in the plane, or None
-    (the kernel's :func:`~dqlesson.homework.law.linear_fit` with the bases −M t, M x̂, M ŷ)."""
+def _bases(M, t):
+    """The bases of Δθ_k = −g M_k (t_k − t') in the plane, with the unknowns g, g t'_x, g t'_y: −M t, M x̂, M ŷ."""
     M = M[:, :, :2]                                              # the arm moves in the plane: z drops out
-    fit = linear_fit(delta, [-(M @ t[:, :2, None])[..., 0], M[:, :, 0], M[:, :, 1]])
-    if fit is None or fit[0][0] == 0:
-        return None
-    (g, a, b), residual = fit
-    return float(g), np.array([a / g, b / g, 0.0]), residual
+    return [-(M @ t[:, :2, None])[..., 0], M[:, :, 0], M[:, :, 1]]
 
 
 def _damped_fit(J, error, delta, td):
@@ -246,36 +243,62 @@ def _damped_fit(J, error, delta, td):
     return LawFit("damped", gain, np.asarray(td, dtype=float), float(residual), damping)
 
 
-def _catalogue(run, rows, mistakes):
-    """Per mistake ``(name, values at rows)``; a model that fails on these rows is left out."""
-    for name, model in mistakes:
-        try:
-            yield name.split(":")[0], np.array([model(run.l1, run.l2, a, b) for a, b in run.theta[rows]], dtype=float)
-        except Exception:  # noqa: BLE001 — a model that cannot say is no candidate
-            continue
+class _NoFit(Exception):
+    """A candidate law that cannot be fitted to these steps (the damped one without three usable directions)."""
 
 
-def _gain_fit(run, eta, damping):
-    """For a run too short to fit a law: the gain, if every step is the law's step scaled by one factor, or None."""
-    delta, law = np.diff(run.theta, axis=0), run.law_steps(eta, damping)
-    if not np.all(np.isfinite(delta)):
-        return None
-    factor, residual = fit_factor(delta, law)
-    return None if math.isnan(factor) else LawFit("pseudo-inverse", float(factor * eta * run.tau), run.td, residual)
+def _padded(values, rows, count):
+    """``values`` at ``rows`` of ``count`` steps, NaN at the others (steps a candidate does not judge)."""
+    full = np.full((count, *values.shape[1:]), np.nan)
+    full[rows] = values
+    return full
 
 
-def fit_law(run, eta, tolerance, damping=0.0):
-    """The candidate law (see :mod:`this module <dqlesson.homework.history>`) that explains the first steps, or None.
+def _candidates(run, rows, J, t, delta, damping, fitted):
+    """Part 1's catalogue of laws, the likeliest first: J⁺ with its own gain and target, Jᵀ, J⁺ of θ(0) reused,
+    the damped J⁺ (its gain and λ fitted), then J⁺ of each usual Jacobian mistake and J⁺ with each usual fkm
+    mistake's error (those on the first :data:`CATALOGUE_STEPS` steps only). Each yields ``(kind, detail,
+    Candidate)``; ``fitted`` receives the damped fit when the walk reaches it."""
+    linear = (("pseudo-inverse", lambda: pseudo_inverse(J, damping)), ("transpose", lambda: np.swapaxes(J, 1, 2)),
+              ("frozen", lambda: np.broadcast_to(pseudo_inverse(run.J[0], damping), (len(J), 2, 3))))
+    for kind, M in linear:
+        yield kind, None, (lambda M=M: _bases(M(), t)), True
 
-    Of the candidates that fit (to :data:`FIT_RESIDUAL`), the one that differs from the
-    lesson's law ``eta``, ``damping`` (and the run's τ and target, within ``tolerance`` [m]) in
-    the fewest ways. Steps with a non-finite value or a near-singular Jacobian are left out; at
-    least three steps must remain.
+    def damped():
+        found = _damped_fit(J, t - run.td, delta, run.td)
+        if found is None:
+            raise _NoFit
+        fitted["damped"] = found
+        return law_step(J, t - run.td, found.gain, found.detail)
+
+    yield "damped", None, damped, False
+    few = np.arange(min(CATALOGUE_STEPS, len(rows)))
+    for kind, mistakes in (("jacobian", JACOBIAN_MISTAKES), ("fkm", FKM_MISTAKES)):
+        for name, model in mistakes:
+            def bases(model=model, kind=kind):
+                try:
+                    wrong = np.array([model(run.l1, run.l2, a, b) for a, b in run.theta[rows[few]]], dtype=float)
+                except Exception as error:  # noqa: BLE001 — a model that cannot say is no candidate
+                    raise _NoFit from error
+                M, error = (pseudo_inverse(wrong, damping), t[few]) if kind == "jacobian" else \
+                    (pseudo_inverse(J[few], damping), wrong)
+                return [_padded(b, few, len(rows)) for b in _bases(M, error)]
+            yield kind, name.split(":")[0], bases, True
+
+
+def law_cause(run, eta, tolerance, damping=0.0):
+    """What in the loop's first steps differs from the lesson's law ``eta``, ``damping`` (and the run's τ and
+    target, within ``tolerance`` [m]), in words, or None (no candidate explains the steps, or nothing differs).
+
+    The kernel's catalogue walk (:func:`~dqlesson.homework.law.diagnose`) over :func:`_candidates`: a
+    candidate explains the steps when it fits them to :data:`FIT_RESIDUAL`; the walk takes the candidates that
+    change one thing from the lesson's loop (the kind of law, the gain or the target) first, then two, then three
+    (a usual mistake of part 1 is one change: its kind). Steps with a non-finite value or a near-singular
+    Jacobian are left out; at least three steps must remain (a shorter run is fitted by its gain alone).
     """
     count = min(run.steps, FIT_STEPS)
     if count < 3:
-        fit = _gain_fit(run, eta, damping)
-        return fit if fit and fit.residual <= FIT_RESIDUAL else None
+        return _short_run_cause(run, eta, damping, tolerance)
     delta = np.diff(run.theta[:count + 1], axis=0)
     J, t = run.J[:count], run.t[:count]
     usable = np.all(np.isfinite(delta), axis=1) & np.all(np.isfinite(J), axis=(1, 2))
@@ -287,26 +310,53 @@ def fit_law(run, eta, tolerance, damping=0.0):
     rows = np.nonzero(usable)[0]
     J, t, delta = J[rows], t[rows], delta[rows]
     if np.allclose(delta[:, 0], delta[:, 1], rtol=1e-9, atol=LAW_ATOL):
-        return LawFit("same joints", math.nan, run.td, 0.0)
-    fits = [LawFit(kind, *fit, None) for kind, M in
-            (("pseudo-inverse", pseudo_inverse(J, damping)), ("transpose", np.swapaxes(J, 1, 2)),
-             ("frozen", np.broadcast_to(pseudo_inverse(run.J[0], damping), (len(J), 2, 3))))
-            for fit in [_linear_fit(M, t, delta)] if fit]
-    fits.append(_damped_fit(J, t - run.td, delta, run.td))
+        return describe_law(LawFit("same joints", math.nan, run.td, 0.0), run.td, eta, run.tau, tolerance)
 
-    def best():
-        fitting = [fit for fit in fits if fit is not None and fit.residual <= FIT_RESIDUAL]
-        return min(fitting, key=lambda fit: _differences(fit, run.td, eta, run.tau, tolerance), default=None)
+    def fits(steps):
+        judged = np.all(np.isfinite(steps), axis=1)
+        return bool(np.linalg.norm(delta[judged] - steps[judged]) <= FIT_RESIDUAL * np.linalg.norm(delta[judged]))
 
-    found = best()
-    if found and _differences(found, run.td, eta, run.tau, tolerance) <= 1:
-        return found                          # a mistake of part 1 is one difference too: it cannot do better
-    few = slice(0, CATALOGUE_STEPS)
-    fits += [LawFit("jacobian", *fit, name) for name, wrong in _catalogue(run, rows[few], JACOBIAN_MISTAKES)
-             for fit in [_linear_fit(pseudo_inverse(wrong, damping), t[few], delta[few])] if fit]
-    fits += [LawFit("fkm", *fit, name) for name, wrong in _catalogue(run, rows[few], FKM_MISTAKES)
-             for fit in [_linear_fit(pseudo_inverse(J[few], damping), wrong, delta[few])] if fit]
-    return best()
+    fitted, steps_of = {}, {}
+
+    def once(key, steps):
+        """A candidate's steps (or bases), computed the first time a walk reaches it."""
+        def cached():
+            if key not in steps_of:
+                try:
+                    steps_of[key] = steps()
+                except _NoFit:
+                    steps_of[key] = None
+            if steps_of[key] is None:
+                raise _NoFit
+            return steps_of[key]
+        return cached
+
+    def catalogue(changes):
+        for index, (kind, detail, steps, scaled) in enumerate(_candidates(run, rows, J, t, delta, damping, fitted)):
+            def words(c, kind=kind, detail=detail):
+                fit = fitted["damped"] if kind == "damped" else LawFit(kind, float(c[0]), np.array(
+                    [c[1] / c[0], c[2] / c[0], 0.0]), 0.0, detail)
+                if _differences(fit, run.td, eta, run.tau, tolerance) != changes:
+                    return None
+                return describe_law(fit, run.td, eta, run.tau, tolerance) or ""
+            yield Candidate(kind, once(index, steps), words, scaled=scaled)
+
+    for changes in range(4):
+        found = diagnose(delta, catalogue(changes), fits, errors=(_NoFit,))
+        if found is not None:
+            return found.message or None
+    return None
+
+
+def _short_run_cause(run, eta, damping, tolerance):
+    """For a run too short to fit a law: the gain's cause, if every step is the law's step scaled by one factor."""
+    delta, law = np.diff(run.theta, axis=0), run.law_steps(eta, damping)
+    if not np.all(np.isfinite(delta)):
+        return None
+    found = diagnose(delta, [Candidate("gain", law, lambda c: describe_law(
+        LawFit("pseudo-inverse", c * eta * run.tau, run.td, 0.0), run.td, eta, run.tau, tolerance) or "", scaled=True)],
+        lambda steps: bool(np.linalg.norm(delta - steps) <= FIT_RESIDUAL * np.linalg.norm(delta)))
+    return found.message or None if found else None
 
 
 def _differences(fit, td, eta, tau, tolerance):

@@ -59,7 +59,8 @@ ROUNDING_STEPS = 64
 class Deviation:
     """A named departure from the law: its catalogue key (``"gain"``, ``"target"``, ``"damping"``,
     ``"frozen"``, ``"transpose"`` …), the cause from the student's point of view (≤ ~200 characters)
-    and the gain factor fitted with it (1 when none was fitted)."""
+    and the gain factor fitted with it (1 when none was fitted; the array of coefficients for a fit of several
+    bases)."""
 
     name: str
     message: str
@@ -81,7 +82,9 @@ class Candidate:
         The cause; a callable gets the gain factor (1 unless ``scaled``) and may return None to
         say the fit does not count (e.g. a negative factor).
     scaled : bool
-        The steps may be ``c ×`` these, ``c`` fitted (:func:`fit_factor`): a gain mistake.
+        The steps may be ``c ×`` these, ``c`` fitted (:func:`fit_factor`): a gain mistake. When ``steps``
+        gives a list of bases (each (M, n)), the steps are ``Σ c_j bases[j]`` with every ``c_j`` fitted
+        (:func:`linear_fit`; e.g. a gain and a target) and ``message`` gets the array ``c``.
     """
 
     name: str
@@ -222,10 +225,12 @@ def diagnose(delta, candidates, fits, *, errors=()):
             continue
         factor = 1.0
         if candidate.scaled:
-            factor, _ = fit_factor(delta, steps)
-            if not math.isfinite(factor) or factor == 0:
+            bases = steps if isinstance(steps, (list, tuple)) else [steps]
+            fit = linear_fit(delta, bases)
+            if fit is None or not np.all(np.isfinite(fit[0])) or fit[0][0] == 0:
                 continue
-            steps = factor * np.asarray(steps)
+            steps = sum(c * np.asarray(b, dtype=float) for c, b in zip(fit[0], bases))
+            factor = fit[0] if len(bases) > 1 else float(fit[0][0])
         if not fits(steps):
             continue
         message = candidate.message(factor) if callable(candidate.message) else candidate.message
