@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import argcheck
-from .dq import DQ, Ad, E_, cross, i_, translation, vec8
+from .dq import Ad, E_, cross, i_, translation, vec8
 from .geometry import DQ_Geometry, DQ_Kinematics, check_direction, check_plane, check_point
 from .robotics import _CONJ8, DQ_SerialManipulatorDH, _mul, _robot_kinematics, _translations, link_end_translations
 
@@ -162,14 +162,6 @@ def effector_line(robot, q, direction=i_):
     return _line_at(robot.fkm(q), check_direction(direction, "direction"))
 
 
-def _pose_and_jacobian(robot, q):
-    """``robot.fkm(q)`` and ``robot.pose_jacobian(q)``, from one pass over the links for a numeric robot."""
-    if robot._symbolic:
-        return robot.fkm(q), robot.pose_jacobian(q)
-    x, J = _robot_kinematics(robot, np.asarray(q, dtype=float)[None])
-    return DQ(x[0]), J[0]
-
-
 def _line_at(x, direction):
     """The line through the pose ``x``'s translation along ``direction`` (in x's frame)."""
     t, l = translation(x), Ad(x.P(), direction)
@@ -232,7 +224,7 @@ def entry_sphere_constraint(robot, q, point, d_safe, eta_d=1.0, direction=i_):
     eta_d = argcheck.check_positive(eta_d, "eta_d", "the VFI gain in 1/s")
     point = check_point(point, "point")
     direction = check_direction(direction, "direction")
-    x, J = _pose_and_jacobian(robot, q)
+    J, x = robot.pose_jacobian(q), robot.fkm(q)     # this order: fkm reuses the pass over the links J made
     line = _line_at(x, direction)
     J_lp = DQ_Kinematics.line_to_point_distance_jacobian(DQ_Kinematics.line_jacobian(J, x, direction), line, point)
     D = DQ_Geometry.point_to_line_squared_distance(point, line)

@@ -190,6 +190,7 @@ class Watch:
         self.new_axes = []      # axes the call put into the student's figures
         self._show = self._close = self._publisher = None
         self.shown = []         # copies of what was drawn when the call showed a figure (or closed a shown one)
+        self.shown_axes = []    # the same moments as axes_data (where each axes sits, its lines' y-data)
         self.seen = set()       # ids of the figures shown (plt.show, display) while the call ran
         self.hidden = 0         # figures closed without being shown
         self._formatter = self._str = None
@@ -232,6 +233,7 @@ class Watch:
     def _shown(self, *args, **kwargs):
         """``plt.show`` while the call runs: a copy of what is drawn so far, nothing shown."""
         self.shown.append(self._current())
+        self.shown_axes.append(axes_data(self._drawn(None)[0]))
         self.seen.update(id(_figure(n)) for n in self.plt.get_fignums())
 
     def _closed(self, fig=None):
@@ -260,6 +262,7 @@ class Watch:
         closed unshown — saved to a file, say — is never seen)."""
         if id(figure) in self.seen:
             self.shown.append(self._collect(figure.axes, []))
+            self.shown_axes.append(axes_data(figure.axes))
         elif any(_artists_of(ax) for ax in figure.axes):
             self.hidden += 1
 
@@ -425,8 +428,8 @@ def axes_data(axes):
 def record_axes(function, args, name, call_text):
     """Call a student's plotting function on a figure of the check's own and read what it drew, per axes.
 
-    A figure shown or closed in the call is read before it goes; a figure closed without ever being
-    shown never appears in a notebook, and is a problem.
+    A figure shown, or shown and closed, in the call is read by the :class:`Watch` as it goes; a figure
+    closed without ever being shown never appears in a notebook, and is a problem.
 
     Parameters
     ----------
@@ -443,37 +446,16 @@ def record_axes(function, args, name, call_text):
         ``{"axes": [...]}`` (:func:`axes_data`) or ``{"problem": str}``.
     """
     from .fault import call
-    snapshots = []
+    if _pyplot() is None:
+        import matplotlib.pyplot  # noqa: F401 — loaded before the watch, which then catches show and close
     with watch_drawing() as watch:
-        plt = _pyplot()
-        if plt is None:
-            import matplotlib.pyplot as plt
-        from matplotlib._pylab_helpers import Gcf
-        show, close = plt.show, plt.close
-
-        def snap(kind):
-            for manager in Gcf.get_all_fig_managers():
-                snapshots.append((kind, axes_data(manager.canvas.figure.axes)))
-
-        def shown(*a, **k):
-            snap("shown")
-            return show(*a, **k)
-
-        def closed(*a, **k):
-            snap("closed")
-            return close(*a, **k)
-
-        plt.show, plt.close = shown, closed
-        try:
-            ok, returned = call(function, *args)
-        finally:
-            plt.show, plt.close = show, close
+        ok, returned = call(function, *args)
         found = axes_data(watch.axes(returned if ok else None))
     if not ok:
         return {"problem": f"{call_text} {returned}"}
     if not found:
-        if snapshots and not any(kind == "shown" for kind, _ in snapshots):
+        if watch.hidden and not watch.shown_axes:
             return {"problem": f"{name} closes its figure without showing it (plt.close before any plt.show): "
                                "it never appears in your notebook — show it or return it"}
-        found = max((axes for kind, axes in snapshots if kind == "shown"), key=len, default=[])
+        found = max(watch.shown_axes, key=len, default=[])
     return {"axes": found}

@@ -24,6 +24,7 @@ differs.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -254,24 +255,30 @@ def _padded(values, rows, count):
     return full
 
 
-def _candidates(run, rows, J, t, delta, damping, fitted):
+def _linear(kind, detail, bases):
+    """A candidate of the form Δθ_k = −g M_k (t_k − t'): ``(kind, bases, scaled, law)``, ``law(c)`` its LawFit."""
+    return kind, functools.cache(bases), True, lambda c: LawFit(kind, float(c[0]), np.array([c[1] / c[0], c[2] / c[0],
+                                                                                          0.0]), 0.0, detail)
+
+
+def _candidates(run, rows, J, t, delta, damping):
     """Part 1's catalogue of laws, the likeliest first: J⁺ with its own gain and target, Jᵀ, J⁺ of θ(0) reused,
     the damped J⁺ (its gain and λ fitted), then J⁺ of each usual Jacobian mistake and J⁺ with each usual fkm
-    mistake's error (those on the first :data:`CATALOGUE_STEPS` steps only). Each yields ``(kind, detail,
-    Candidate)``; ``fitted`` receives the damped fit when the walk reaches it."""
-    linear = (("pseudo-inverse", lambda: pseudo_inverse(J, damping)), ("transpose", lambda: np.swapaxes(J, 1, 2)),
-              ("frozen", lambda: np.broadcast_to(pseudo_inverse(run.J[0], damping), (len(J), 2, 3))))
-    for kind, M in linear:
-        yield kind, None, (lambda M=M: _bases(M(), t)), True
+    mistake's error (those on the first :data:`CATALOGUE_STEPS` steps only). Each is ``(kind, steps, scaled,
+    law)``: ``steps`` computes (once) the steps or bases, ``law(c)`` the LawFit for the fitted coefficients."""
+    found = [_linear("pseudo-inverse", None, lambda: _bases(pseudo_inverse(J, damping), t)),
+             _linear("transpose", None, lambda: _bases(np.swapaxes(J, 1, 2), t)),
+             _linear("frozen", None, lambda: _bases(np.broadcast_to(pseudo_inverse(run.J[0], damping),
+                                                                    (len(J), 2, 3)), t))]
+    damped_fit = functools.cache(lambda: _damped_fit(J, t - run.td, delta, run.td))
 
     def damped():
-        found = _damped_fit(J, t - run.td, delta, run.td)
-        if found is None:
+        fit = damped_fit()
+        if fit is None:
             raise _NoFit
-        fitted["damped"] = found
-        return law_step(J, t - run.td, found.gain, found.detail)
+        return law_step(J, t - run.td, fit.gain, fit.detail)
 
-    yield "damped", None, damped, False
+    found.append(("damped", damped, False, lambda c: damped_fit()))
     few = np.arange(min(CATALOGUE_STEPS, len(rows)))
     for kind, mistakes in (("jacobian", JACOBIAN_MISTAKES), ("fkm", FKM_MISTAKES)):
         for name, model in mistakes:
@@ -283,7 +290,17 @@ def _candidates(run, rows, J, t, delta, damping, fitted):
                 M, error = (pseudo_inverse(wrong, damping), t[few]) if kind == "jacobian" else \
                     (pseudo_inverse(J[few], damping), wrong)
                 return [_padded(b, few, len(rows)) for b in _bases(M, error)]
-            yield kind, name.split(":")[0], bases, True
+            found.append(_linear(kind, name.split(":")[0], bases))
+    return found
+
+
+def _explains(delta):
+    """The catalogue's test: steps explain ``delta`` when they fit it to :data:`FIT_RESIDUAL` on the steps they
+    judge (their finite rows)."""
+    def fits(steps):
+        judged = np.all(np.isfinite(steps), axis=1)
+        return bool(np.linalg.norm(delta[judged] - steps[judged]) <= FIT_RESIDUAL * np.linalg.norm(delta[judged]))
+    return fits
 
 
 def law_cause(run, eta, tolerance, damping=0.0):
@@ -311,38 +328,19 @@ def law_cause(run, eta, tolerance, damping=0.0):
     J, t, delta = J[rows], t[rows], delta[rows]
     if np.allclose(delta[:, 0], delta[:, 1], rtol=1e-9, atol=LAW_ATOL):
         return describe_law(LawFit("same joints", math.nan, run.td, 0.0), run.td, eta, run.tau, tolerance)
-
-    def fits(steps):
-        judged = np.all(np.isfinite(steps), axis=1)
-        return bool(np.linalg.norm(delta[judged] - steps[judged]) <= FIT_RESIDUAL * np.linalg.norm(delta[judged]))
-
-    fitted, steps_of = {}, {}
-
-    def once(key, steps):
-        """A candidate's steps (or bases), computed the first time a walk reaches it."""
-        def cached():
-            if key not in steps_of:
-                try:
-                    steps_of[key] = steps()
-                except _NoFit:
-                    steps_of[key] = None
-            if steps_of[key] is None:
-                raise _NoFit
-            return steps_of[key]
-        return cached
+    candidates = _candidates(run, rows, J, t, delta, damping)
 
     def catalogue(changes):
-        for index, (kind, detail, steps, scaled) in enumerate(_candidates(run, rows, J, t, delta, damping, fitted)):
-            def words(c, kind=kind, detail=detail):
-                fit = fitted["damped"] if kind == "damped" else LawFit(kind, float(c[0]), np.array(
-                    [c[1] / c[0], c[2] / c[0], 0.0]), 0.0, detail)
+        for kind, steps, scaled, law in candidates:
+            def words(c, law=law):
+                fit = law(c)
                 if _differences(fit, run.td, eta, run.tau, tolerance) != changes:
                     return None
                 return describe_law(fit, run.td, eta, run.tau, tolerance) or ""
-            yield Candidate(kind, once(index, steps), words, scaled=scaled)
+            yield Candidate(kind, steps, words, scaled=scaled)
 
     for changes in range(4):
-        found = diagnose(delta, catalogue(changes), fits, errors=(_NoFit,))
+        found = diagnose(delta, catalogue(changes), _explains(delta), errors=(_NoFit,))
         if found is not None:
             return found.message or None
     return None
@@ -355,7 +353,7 @@ def _short_run_cause(run, eta, damping, tolerance):
         return None
     found = diagnose(delta, [Candidate("gain", law, lambda c: describe_law(
         LawFit("pseudo-inverse", c * eta * run.tau, run.td, 0.0), run.td, eta, run.tau, tolerance) or "", scaled=True)],
-        lambda steps: bool(np.linalg.norm(delta - steps) <= FIT_RESIDUAL * np.linalg.norm(delta)))
+        _explains(delta))
     return found.message or None if found else None
 
 

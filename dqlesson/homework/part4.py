@@ -661,6 +661,12 @@ def _constraint_row(kind, rows):
                     f"{d[inside[0]:].max() * 1000:.3f} mm")
 
 
+def _held(kind, k):
+    """The index of the target held at step (or row) ``k``, an int or an array of them (the q after the last
+    step still belongs to the last target)."""
+    return np.minimum(np.asarray(k) // part4.HOLD_STEPS, len(TARGETS[kind]) - 1)
+
+
 def _tips(x, J):
     """The translations (N, 3) of poses x (N, 8) with their Jacobians J (N, 8, 6), in one batched pass."""
     from ..robotics import ControlObjective, _batch_task
@@ -719,7 +725,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
         steps = len(rows) - 1
         try:
             for k in _checked_steps(min(steps, STEPS), seed):
-                j = min(k // part4.HOLD_STEPS, len(TARGETS[kind]) - 1)
+                j = int(_held(kind, k))
                 expected = _law_step(kind, rows[k], TARGETS[kind][j], gains)
                 delta = rows[k + 1] - rows[k]
                 if law_gaps(rows, expected[None], dtype, LAW_RTOL, delta=delta[None])[0] <= 1:
@@ -796,8 +802,7 @@ def _figure_row(kind, drawn, rows):
         return FAILED, (f"{call_text} drew no line: draw the task error ‖ỹ‖ over time and, in subplots, "
                         + ("the tip's distance to each face" if kind == "cube" else "the line's distance to p2"))
     tips, distances = _distances(kind, rows)
-    targets = np.array(TARGETS[kind], dtype=float)[np.minimum(np.arange(len(rows)) // part4.HOLD_STEPS,
-                                                              len(TARGETS[kind]) - 1)]
+    targets = np.array(TARGETS[kind], dtype=float)[_held(kind, np.arange(len(rows)))]
     error = np.linalg.norm(tips - targets, axis=1)
     with_error = _axes_with(axes, error)
     if not with_error:
