@@ -216,7 +216,10 @@ def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
             return super().fkm(theta)
 
     # five calls' worth, and large beside CPU the process may spend elsewhere meanwhile (e.g. numpy's BLAS
-    # threads count in process_time too): 0.1 s once failed under two busy loops with xdist
+    # threads count in process_time too): 0.1 s once failed under two busy loops with xdist. The check's own
+    # first use (the reference robot's kinematics, built and cached once per process) is made before the budget:
+    # in a fresh worker under the stand-in CPU it alone could take the 0.5 s
+    two_dof_planar_robot_report(Student)
     monkeypatch.setattr(part1, "ANSWER_CPU", 0.5)
     r = parts(two_dof_planar_robot_report(Slow))
     assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1]
