@@ -7,6 +7,10 @@ angles, so that the translation of the lesson's pose reads
 """
 from __future__ import annotations
 
+import functools
+import math
+
+import numpy as np
 import sympy
 from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.precedence import precedence
@@ -32,8 +36,6 @@ def functions_for(*values):
     >>> functions_for(0.3).__name__, functions_for(0.3, sympy.Symbol('l1')).__name__
     ('math', 'sympy')
     """
-    import math
-
     return sympy if any(is_symbolic(v) for v in values) else math
 
 
@@ -75,8 +77,6 @@ def jacobian(vector, variables):
 
 def finite_difference_jacobian(f, theta, h=1e-6):
     """Central finite differences of ``f`` (R^n -> R^m, numpy) at ``theta``: shape (m, n)."""
-    import numpy as np
-
     theta = np.asarray(theta, dtype=float).ravel()
     columns = []
     for i in range(theta.size):
@@ -90,13 +90,58 @@ def lambdify(arguments, expressions, module="math"):
     """Compile a list of expressions once into a fast function (sympy's ``lambdify`` with cse).
 
     ``module="math"`` gives a function of Python floats returning a list of floats;
-    ``module="numpy"`` one that works elementwise on arrays.
+    ``module="numpy"`` one that works elementwise on arrays, with the same numbers bit for bit:
+    its powers are printed as the math function's (:class:`_SameRounding`) and its sines and
+    cosines are the C library's, as ``math``'s are (:func:`trigonometry`).
     """
     printer = {"numpy": _NumPyPrinter, "math": _MathPrinter}.get(module)
     if printer is not None:  # the settings lambdify gives its own printers
         printer = printer({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True,
                            "user_functions": {}})
-    return sympy.lambdify(arguments, list(expressions), modules=module, cse=True, printer=printer)
+    modules = [trigonometry(), module] if module == "numpy" else module
+    return sympy.lambdify(arguments, list(expressions), modules=modules, cse=True, printer=printer)
+
+
+def _elementwise(function):
+    """``function`` of the C library (``math.sin``) applied to every element of an array, the
+    non-finite ones giving NaN as numpy's does (``math.sin(inf)`` raises)."""
+    def on_arrays(x):
+        x = np.asarray(x, dtype=float)
+        try:
+            values = np.fromiter(map(function, x.ravel().tolist()), dtype=float, count=x.size)
+        except ValueError:  # an infinite element: NaN there, as numpy gives
+            values = np.fromiter(map(function, np.where(np.isfinite(x), x, np.nan).ravel().tolist()), dtype=float,
+                                 count=x.size)
+        return values.reshape(x.shape)
+
+    on_arrays.__name__ = on_arrays.__qualname__ = function.__name__
+    return on_arrays
+
+
+#: The trigonometric functions that :func:`trigonometry` may take from the C library.
+TRIGONOMETRY = ("sin", "cos", "tan")
+
+
+@functools.cache
+def trigonometry() -> dict:
+    """The functions the ``numpy`` :func:`lambdify` uses instead of numpy's: ``{}`` where numpy's
+    sin, cos and tan give ``math``'s numbers, else the C library's applied elementwise.
+
+    Where numpy has no vector loop of its own for float64 sines (x86 without AVX-512), its loop
+    calls the C library's ``sin``, the function ``math.sin`` calls, so both are the same numbers
+    by construction and the fast loop is kept. Where it has one (AVX-512 on Intel servers, some
+    Arm builds), its sines differ from ``math.sin`` in the last bit for a good share of
+    arguments (numpy issue 23523) and a batched run would leave the one-at-a-time run: the
+    probe below (3 × 4096 arguments, contiguous and strided as the batched kinematics pass them)
+    sees that, and the C library's functions are used, about five times slower.
+    """
+    probe = np.linspace(-20.0, 20.0, 4096 * 3)
+    for name in TRIGONOMETRY:
+        own = getattr(np, name)
+        for x in (probe, probe[::3]):
+            if not np.array_equal(own(x), np.fromiter(map(getattr(math, name), x.tolist()), float, x.size)):
+                return {name: _elementwise(getattr(math, name)) for name in TRIGONOMETRY}
+    return {}
 
 
 class _SameRounding:

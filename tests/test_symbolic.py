@@ -97,3 +97,38 @@ def test_lambdify_math_and_numpy_round_alike_bit_for_bit():
     columns = batch(xs, ys)
     for k in range(len(xs)):
         assert single(xs[k], ys[k]) == [float(c[k]) for c in columns]
+
+
+def test_lambdify_sines_are_maths_bit_for_bit_on_this_machine():
+    # numpy's own vector sin/cos (AVX-512, some Arm builds) may differ from math.sin in the last bit;
+    # the numpy function takes them from the C library there, so this holds on every machine
+    expressions = [sympy.sin(x) * sympy.cos(x + y), sympy.tan(y / 3) + sympy.cos(2 * x)]
+    single, batch = lambdify([x, y], expressions, "math"), lambdify([x, y], expressions, "numpy")
+    xs, ys = RNG.uniform(-30, 30, (2, 4000))
+    columns = batch(xs, ys)
+    assert [single(xs[k], ys[k]) for k in range(len(xs))] == np.transpose(columns).tolist()
+
+
+def test_a_numpy_whose_sines_differ_from_maths_is_not_used(monkeypatch):
+    """A numpy whose vector sine is one ulp off (as AVX-512's is for a share of arguments) is probed and
+    replaced by the C library's sine, elementwise, so the batched function still gives math's numbers."""
+    from dqlesson import symbolic
+
+    def one_ulp_off(x, *args, **kwargs):
+        return np.nextafter(ufunc_sin(x, *args, **kwargs), np.inf)
+
+    ufunc_sin = np.sin
+    monkeypatch.setattr(np, "sin", one_ulp_off)
+    symbolic.trigonometry.cache_clear()
+    try:
+        functions = symbolic.trigonometry()
+        assert sorted(functions) == ["cos", "sin", "tan"]
+        batch = lambdify([x], [sympy.sin(x), sympy.cos(x)], "numpy")
+        xs = RNG.uniform(-10, 10, 500)
+        np.testing.assert_array_equal(batch(xs), [[math.sin(v) for v in xs], [math.cos(v) for v in xs]])
+        assert np.any(one_ulp_off(xs) != batch(xs)[0])  # the patched numpy was not used
+        # non-finite arguments give NaN as numpy's do (math.sin(inf) raises); shapes are kept
+        out = functions["sin"](np.array([[0.0, np.inf], [-np.inf, np.nan]]))
+        assert out.shape == (2, 2) and out[0, 0] == 0.0 and np.isnan(out.ravel()[1:]).all()
+    finally:
+        symbolic.trigonometry.cache_clear()
