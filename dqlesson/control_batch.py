@@ -92,11 +92,9 @@ class BatchTrajectory(RunSettings):
         """A ValueError before building a history (K, B, width) without steps or beyond the memory limit."""
         self._needs_history(what)
         K = int(self.iterations.max())
-        needed = 8 * K * self.size * (width + 2)  # the array and the index arrays that freeze it
-        if needed > steps.MEMORY_LIMIT:
-            raise ValueError(f"{what} of {self.size} runs over {K} samples would need {needed / 2 ** 20:.0f} MB, more "
-                             f"than dqlesson.steps.MEMORY_LIMIT = {steps.MEMORY_LIMIT / 2 ** 20:.0f} MB: "
-                             "take the runs you need with .run(b)")
+        # the array and the index arrays that freeze it
+        steps.check_record(8 * K * self.size * (width + 2), f"{what} of {self.size} runs over {K} samples",
+                           "take the runs you need with .run(b)")
 
     def _history(self, columns, what):
         """A history (K, B, width) of the rows' ``columns`` (a slice of :class:`~dqlesson.steps.RowLayout`), or of θ for None."""

@@ -1155,11 +1155,10 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
                                     allow_equal=True)
     steps = _steps(tau, horizon)
     B = len(dampings)
-    needed = 8 * steps * B * (2 * n + y_d.size + 2)
-    if needed > step_rules.MEMORY_LIMIT:
-        raise ValueError(f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps; recording them for {B} run(s) of "
-                         f"a {n}-joint robot needs {needed / 2 ** 20:.0f} MB, more than dqlesson.steps.MEMORY_LIMIT "
-                         f"= {step_rules.MEMORY_LIMIT / 2 ** 20:.0f} MB: use a shorter horizon, a longer tau or fewer runs")
+    runs = f"{B} runs" if B > 1 else "a run"
+    step_rules.check_record(8 * steps * B * (2 * n + y_d.size + 2),  # q, u, the error, its norm and ‖u‖
+                            f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps: {runs} of a {n}-joint robot "
+                            "over them", "use a shorter horizon, a longer tau or fewer runs")
     if gain * tau >= 2:
         warnings.warn(f"gain * tau = {gain * tau:g} >= 2: the discrete loop e <- (I - gain tau J J+) e may be unstable "
                       f"(J J+ has eigenvalues in [0, 1], so gain * tau < 2 keeps every error component shrinking)",
@@ -1315,10 +1314,9 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
     controller.set_gain(gain)
     controller.set_damping(argcheck.check_positive(damping, "damping", "d > 0 in H = J^T J + d I"))
     steps = _steps(tau, horizon)
-    needed = 8 * steps * (3 * n + y_d.size + 2 * n + 1)
-    if needed > step_rules.MEMORY_LIMIT:
-        raise ValueError(f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps, more than "
-                         f"dqlesson.steps.MEMORY_LIMIT allows to record: use a shorter horizon or a longer tau")
+    step_rules.check_record(8 * steps * (3 * n + y_d.size + 2 * n + 1),
+                            f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps: a QP run of a {n}-joint robot "
+                            "over them", "use a shorter horizon or a longer tau")
     qs, us, errors, margins = [], [], [], []
     for k in range(steps):
         W, w = (np.zeros((0, n)), np.zeros(0)) if constraints is None else \

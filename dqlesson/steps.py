@@ -33,7 +33,7 @@ from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWarning", "RobotMethodError",
            "task_velocity", "error_speed", "approach_rate", "stability_limit", "warn_if_unstable", "out_of_reach",
            "REACH_TOLERANCE", "robot_dof", "kinematics_source", "check_vector3", "sample_count",
-           "check_max_iterations", "check_damping", "run_bytes", "check_memory", "trajectory_columns",
+           "check_max_iterations", "check_damping", "run_bytes", "check_record", "check_memory", "trajectory_columns",
            "MAX_SAMPLES", "MEMORY_LIMIT"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
@@ -772,16 +772,25 @@ def run_bytes(steps, dof, runs=1):
     return 2 * 8 * (row_layout(dof).width + dof) * steps * runs
 
 
+def check_record(needed, what, advice):
+    """``needed`` [bytes], checked against :data:`MEMORY_LIMIT` before anything is allocated: a
+    ValueError "{what} could need N MB to record, more than dqlesson.steps.MEMORY_LIMIT = 512 MB:
+    {advice}". The one memory rule of the package: the planar loops (:func:`check_memory`), the
+    batches' histories and the DH robots' runs (:mod:`dqlesson.robotics`) all call it with their own
+    count of the numbers they record (8 bytes each)."""
+    if needed > MEMORY_LIMIT:
+        raise ValueError(f"{what} could need {needed / 2 ** 20:.0f} MB to record, more than "
+                         f"dqlesson.steps.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: {advice}")
+    return needed
+
+
 def check_memory(steps, dof, runs=1, what="max_iterations"):
     """``steps``, checked: a ValueError naming ``what`` if :func:`run_bytes` exceeds :data:`MEMORY_LIMIT`
-    (nothing is allocated). Like every ``check_*`` of the package, it returns the value it checked or raises."""
-    needed = run_bytes(steps, dof, runs)
-    if needed > MEMORY_LIMIT:
-        most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
-        runs_text = f" for each of {runs} runs" if runs > 1 else ""
-        raise ValueError(f"{what} = {steps} steps{runs_text} of a {dof}-joint robot could need {needed / 2 ** 20:.0f} MB "
-                         f"to record, more than dqlesson.steps.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: "
-                         f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
+    (:func:`check_record`). Like every ``check_*`` of the package, it returns the value it checked or raises."""
+    most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
+    runs_text = f" for each of {runs} runs" if runs > 1 else ""
+    check_record(run_bytes(steps, dof, runs), f"{what} = {steps} steps{runs_text} of a {dof}-joint robot",
+                 f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
     return steps
 
 

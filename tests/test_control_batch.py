@@ -275,6 +275,6 @@ def test_histories_are_refused_before_they_would_pass_the_memory_limit(monkeypat
     run = batch.run(3)  # one run at a time is always possible
     monkeypatch.setattr(steps, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
     assert batch.theta.shape == (batch.iterations.max(), 50, 1)  # (K, B, 1): fits
-    with pytest.raises(ValueError, match=r"t of 50 runs over \d+ samples would need .* \.run\(b\)"):
+    with pytest.raises(ValueError, match=r"t of 50 runs over \d+ samples could need .* \.run\(b\)"):
         batch.t
     np.testing.assert_array_equal(batch.run(3).theta, run.theta)
