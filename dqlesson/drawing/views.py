@@ -201,7 +201,7 @@ def _still(parent):
 
 def _legend(legend):
     """A legend as far as its picture goes: its texts, its handles' colours and where it is anchored."""
-    if legend is None:
+    if legend is None or legend.get_animated():
         return None
     colours = tuple(str(getattr(handle, "get_color", lambda: None)()) for handle in legend_handles(legend))
     return (tuple(t.get_text() for t in legend.get_texts()), colours, legend_location(legend),
@@ -282,9 +282,10 @@ class FigureView:
     def update(self):
         """Replace the artists of the previous update by those made inside the ``with`` block.
 
-        Anything drawn in the block is drawn on top of the background at each render; axes
-        settings made in it (limits, title, labels) and legends become part of the background
-        and of its key. Yields the axes.
+        Anything drawn in the block is drawn on top of the background at each render, legends
+        included (a legend that names the run's λ would otherwise cost a full draw per run); axes
+        settings made in it (limits, title, labels) become part of the background and of its key.
+        Yields the axes.
         """
         for artist in self._updated:
             artist.remove()
@@ -293,11 +294,9 @@ class FigureView:
         try:
             yield self.axes
         finally:
-            from matplotlib.legend import Legend
-
             made = [artist for artist in self._children() if id(artist) not in before]
             for artist in made:
-                artist.set_animated(not isinstance(artist, Legend))
+                artist.set_animated(True)
             self._updated = made
             readable(self.figure)
 
