@@ -185,3 +185,27 @@ def test_every_control_s_label_fits_its_width(name):
         assert not cut, "\n".join(cut)
     finally:
         panel.close()
+
+
+@pytest.mark.parametrize("name,control,values", [
+    ("damping", "damping", (0.5, 0.1, 0.01, 0.2)),        # the legend names λ: drawn on the background
+    ("plot-u", "percentage", (40.0, 50.0, 60.0, 80.0)),   # limits and title follow the samples: tiles
+])
+def test_a_new_setting_draws_no_new_background(name, control, values):
+    """A Run (or a move) that changes only what the background need not show draws none: the figures'
+    full draws (a log axis's ticks cost 200 ms) stay where they were, and the pictures stay true."""
+    panel = PANELS[name]()
+    try:
+        panel.sliders[control].value = values[0]
+        if panel.run_button is not None:
+            panel.run_button.click()
+        drawn = [view.backgrounds_drawn for view in panel.views]
+        for value in values[1:]:
+            panel.sliders[control].value = value
+            if panel.run_button is not None:
+                panel.run_button.click()
+            assert panel.error is None, panel.error
+        assert [view.backgrounds_drawn for view in panel.views] == drawn
+        assert not picture_problems(panel)  # (it draws each picture anew to compare)
+    finally:
+        panel.close()

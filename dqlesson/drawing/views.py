@@ -121,12 +121,14 @@ def min_text_pixels(dpi=None):
     return MIN_FONT_SIZE * (panel_dpi() if dpi is None else dpi) / 72
 
 
-def readable(figure, size=MIN_FONT_SIZE):
+def readable(figure, size=MIN_FONT_SIZE, artists=None):
     """Raise every text of ``figure`` smaller than ``size`` [pt] to ``size`` — titles, labels,
-    legends, tick labels (these also for ticks made later) and texts. Returns the figure."""
+    legends, tick labels (these also for ticks made later) and texts; with ``artists``, the texts
+    in those (e.g. an update's new artists) and the tick labels. Returns the figure."""
     from matplotlib.text import Text
 
-    for text in figure.findobj(Text):
+    texts = figure.findobj(Text) if artists is None else [t for a in artists for t in a.findobj(Text)]
+    for text in texts:
         if text.get_fontsize() < size:
             text.set_fontsize(size)
     for ax in figure.axes:
@@ -200,11 +202,14 @@ def _still(parent):
 
 
 def _legend(legend):
-    """A legend as far as its picture goes: its texts, its handles' colours and where it is anchored."""
+    """A legend as far as its picture goes: its texts, its handles' colours, markers and line
+    styles, and where it is anchored."""
     if legend is None or legend.get_animated():
         return None
-    colours = tuple(str(getattr(handle, "get_color", lambda: None)()) for handle in legend_handles(legend))
-    return (tuple(t.get_text() for t in legend.get_texts()), colours, legend_location(legend),
+    handles = tuple(tuple(str(getattr(handle, f"get_{what}", lambda: None)()) for what in ("color", "marker",
+                                                                                            "linestyle"))
+                    for handle in legend_handles(legend))
+    return (tuple(t.get_text() for t in legend.get_texts()), handles, legend_location(legend),
             str(legend.get_bbox_to_anchor()))
 
 
@@ -279,13 +284,14 @@ class FigureView:
         return artists
 
     @contextlib.contextmanager
-    def update(self):
+    def update(self, legends_change=False):
         """Replace the artists of the previous update by those made inside the ``with`` block.
 
-        Anything drawn in the block is drawn on top of the background at each render, legends
-        included (a legend that names the run's λ would otherwise cost a full draw per run); axes
-        settings made in it (limits, title, labels) become part of the background and of its key.
-        Yields the axes.
+        Anything drawn in the block is drawn on top of the background at each render; axes
+        settings made in it (limits, title, labels) and legends become part of the background
+        and of its key. ``legends_change=True`` for legends whose text changes from run to run
+        (one that names the run's λ): they are drawn on the background at each render too, which
+        costs a legend's drawing per render instead of a full draw per run. Yields the axes.
         """
         for artist in self._updated:
             artist.remove()
@@ -294,11 +300,13 @@ class FigureView:
         try:
             yield self.axes
         finally:
+            from matplotlib.legend import Legend
+
             made = [artist for artist in self._children() if id(artist) not in before]
             for artist in made:
-                artist.set_animated(True)
+                artist.set_animated(legends_change or not isinstance(artist, Legend))
             self._updated = made
-            readable(self.figure)
+            readable(self.figure, artists=made)
 
     def tile(self, *axes):
         """Draw these axes' axes (``ax.xaxis``, ``ax.yaxis``) into tiles of their own, cached by

@@ -232,13 +232,18 @@ def damping_panel(damping=None, start=None):
 
     def draw(readout):
         batch = readout.result
-        with norms_view.update() as axes:
+        with norms_view.update(legends_change=True) as axes:  # the legend names λ
             singular.plot_norms(batch.time, batch.error_norm, batch.control_norm, axes,
                                 labels=[r"$\lambda$ = 0", rf"$\lambda$ = {batch.damping[1]:.3g}"],
                                 ylims=(ERROR_RANGE, CONTROL_RANGE))
 
     return Panel("damping", "Damping against the singularity: the 7-DoF run", sliders, [animation.view, norms_view],
                  compute=compute, draw=draw, animation=animation)
+
+
+#: The plot_u panel's figure margins (subplots_adjust): room for the tick labels on the left and the
+#: legend on the right.
+PLOT_U_MARGINS = dict(left=0.13, right=0.84, top=0.9, bottom=0.14)
 
 
 def plot_u_panel(percentage=None, damping=0.0, start=None):
@@ -250,7 +255,12 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
     sliders = {"percentage": slider(part3.PERCENTAGE_SLIDER, "shown [%]", percentage),
                "damping": slider(part3.PLOT_U_DAMPING_SLIDER, "damping λ", damping, continuous=False),
                "start": condition_choice(start)}
-    view = drawing.FigureView(figsize=(6.0, 3.8), max_backgrounds=8)
+    # the limits and the title follow the samples shown: the axes are drawn as tiles and the title on
+    # the background at each render, so a move of the slider draws no new background (fixed margins:
+    # a wider tick label cannot move the layout)
+    view = drawing.FigureView(figsize=(6.0, 3.8), max_backgrounds=8, margins=PLOT_U_MARGINS)
+    view.tile(view.ax.xaxis, view.ax.yaxis)
+    view.animate(view.ax.title)
 
     def compute(values):
         run = _runs(values["start"], values["damping"]).run(1)
