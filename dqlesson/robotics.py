@@ -42,7 +42,6 @@ import dataclasses
 import enum
 import functools
 import numbers
-import warnings
 import weakref
 
 import numpy as np
@@ -1139,7 +1138,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     Warns
     -----
     dqlesson.steps.StabilityWarning
-        For gain · τ ≥ 2.
+        For gain · τ ≥ 2 (:func:`dqlesson.steps.warn_unstable`).
 
     >>> run = pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), [-0.4, 1.71, 0.85],
     ...                                 vec4(1.25 * i_ + 1.25 * j_), ControlObjective.Translation, gain=5.0)
@@ -1159,10 +1158,8 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     step_rules.check_record(8 * steps * B * (2 * n + y_d.size + 2),  # q, u, the error, its norm and ‖u‖
                             f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps: {runs} of a {n}-joint robot "
                             "over them", "use a shorter horizon, a longer tau or fewer runs")
-    if gain * tau >= 2:
-        warnings.warn(f"gain * tau = {gain * tau:g} >= 2: the discrete loop e <- (I - gain tau J J+) e may be unstable "
-                      f"(J J+ has eigenvalues in [0, 1], so gain * tau < 2 keeps every error component shrinking)",
-                      step_rules.StabilityWarning, stacklevel=2)
+    if gain * tau >= 2:  # e <- (I - η τ J J⁺) e, and J J⁺ has eigenvalues in [0, 1]
+        step_rules.warn_unstable("ητ", gain * tau, "where J J⁺ has eigenvalues in [0, 1] (e ← (I − ητ J J⁺) e)", 2.0)
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):

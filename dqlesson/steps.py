@@ -31,7 +31,8 @@ from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWarning", "RobotMethodError",
-           "task_velocity", "error_speed", "approach_rate", "stability_limit", "warn_if_unstable", "out_of_reach",
+           "task_velocity", "error_speed", "approach_rate", "stability_limit", "warn_if_unstable", "warn_unstable",
+           "out_of_reach",
            "REACH_TOLERANCE", "robot_dof", "kinematics_source", "check_vector3", "sample_count",
            "check_max_iterations", "check_damping", "run_bytes", "check_record", "check_memory", "trajectory_columns",
            "MAX_SAMPLES", "MEMORY_LIMIT"]
@@ -751,12 +752,20 @@ def warn_if_unstable(robot, td, eta, tau, stacklevel=3):
     else:
         name, where = "ητ‖t_d‖/r", (f"for a chain stretched towards a target beyond its reach "
                                     f"(‖t_d‖ = {distance:.3g} m, r = {radius:.3g} m)")
-    which = f"{name} = {gain:.3g} {'>' if gain > 2 else '='} 2"
-    if eta_tau.size > 1:
-        which = f"{unstable.size} of {eta_tau.size} runs are at or beyond the limit (the first: {which})"
-    warnings.warn(f"{which}: the discrete closed loop is unstable to first order. The discrete gain must stay "
-                  f"below 2, {where}; here that is ητ < {limit[first]:.3g}", StabilityWarning, stacklevel=stacklevel)
+    warn_unstable(name, gain, where, limit[first], (unstable.size, eta_tau.size), stacklevel=stacklevel)
     return int(unstable.size)
+
+
+def warn_unstable(name, gain, where, limit, runs=(1, 1), stacklevel=2):
+    """The package's one :class:`StabilityWarning`: "{name} = {gain} > 2: the discrete closed loop is
+    unstable to first order. The discrete gain must stay below 2, {where}; here that is ητ < {limit}",
+    for ``runs`` = (unstable, all) runs. The planar loops (:func:`warn_if_unstable`) and the DH
+    robots' runs (:func:`dqlesson.robotics.pseudoinverse_control_run`) both call it."""
+    which = f"{name} = {gain:.3g} {'>' if gain > 2 else '='} 2"
+    if runs[1] > 1:
+        which = f"{runs[0]} of {runs[1]} runs are at or beyond the limit (the first: {which})"
+    warnings.warn(f"{which}: the discrete closed loop is unstable to first order. The discrete gain must stay "
+                  f"below 2, {where}; here that is ητ < {limit:.3g}", StabilityWarning, stacklevel=stacklevel + 1)
 
 
 # ---------------------------------------------------------------------- memory and the record
