@@ -246,9 +246,9 @@ class _StaticSubset(type):
     (and where) and which subset dqlesson implements, instead of a bare AttributeError."""
 
     def __getattr__(cls, name):
-        wheel, module = {"DQ_Kinematics": (_WHEEL_KINEMATICS_NAMES, "dqrobotics.robot_modeling"),
-                         "DQ_Geometry": (_WHEEL_GEOMETRY_NAMES, "dqrobotics.utils")}.get(cls.__name__, (None, None))
-        if wheel is None:                     # a subclass (the robot): its instances say it themselves
+        # the class's own _wheel (names, module); a subclass (the robot) has none: its instances say it themselves
+        wheel, module = cls.__dict__.get("_wheel", (None, None))
+        if wheel is None:
             raise AttributeError(f"type object {cls.__name__!r} has no attribute {name!r}")
         implemented = {n for n in dir(cls) if not n.startswith("_")}
         raise argcheck.missing_name(cls.__name__, name, implemented, wheel, f"from {module} import {cls.__name__}",
@@ -270,6 +270,7 @@ class DQ_Kinematics(metaclass=_StaticSubset):
     entities), ``line_to_line_angle_jacobian``, ``line_segment_to_line_segment_distance_jacobian``.
     """
 
+    _wheel = (_WHEEL_KINEMATICS_NAMES, "dqrobotics.robot_modeling")
     translation_jacobian = staticmethod(translation_jacobian)
     rotation_jacobian = staticmethod(rotation_jacobian)
 
@@ -474,6 +475,8 @@ class DQ_Geometry(metaclass=_StaticSubset):
     ``line_to_line_angle``, ``is_line_segment``, ``closest_points_between_line_segments``,
     ``line_segment_to_line_segment_squared_distance``.
     """
+
+    _wheel = (_WHEEL_GEOMETRY_NAMES, "dqrobotics.utils")
 
     @staticmethod
     def point_to_point_squared_distance(point1, point2):
