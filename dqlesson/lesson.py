@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-__all__ = ["Slider", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD", "MAX_ITERATIONS", "PLOT_LIMITS",
+__all__ = ["Slider", "sample_count", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD", "MAX_ITERATIONS", "PLOT_LIMITS",
            "FKM_THETA", "IKM_TX", "IKM_TY", "DKM_THETA", "DKM_THETA_DOT", "IDKM_THETA", "IDKM_VELOCITY",
            "OPEN_LOOP_THETA0", "OPEN_LOOP_TD_DOT", "CLOSED_LOOP_THETA0", "CLOSED_LOOP_TD", "CLOSED_LOOP_ETA",
            "CLOSED_LOOP_TARGET", "OPEN_LOOP_VELOCITY",
@@ -22,6 +22,18 @@ __all__ = ["Slider", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD", "MAX_ITERATIONS
            "GAIN_GRID", "SAMPLING_GRID", "GAIN_SLIDER", "SAMPLING_SLIDER", "ANGLE_GRID_POINTS",
            "FINAL_POINT_DISTANCE", "DAMPING_SLIDER", "SINGULAR_TARGET_Y", "REDUNDANT_LENGTHS",
            "REDUNDANT_TD", "REDUNDANT_REFERENCE", "REDUNDANT_START"]
+
+
+def sample_count(horizon, tau) -> int:
+    """How many samples 0, τ, 2τ, … a run over [0, T] has: ``floor(T/τ) + 1``, the lessons' ``0:tau:T``
+    (a T that is not a multiple of τ ends at the last sample before it; 1e-9 absorbs T/τ's rounding,
+    so that 1/0.01 gives 101). The one count of every part: the planar controllers, the DH robots'
+    runs and each lesson's ``SAMPLES``.
+
+    >>> sample_count(1.0, 0.01), sample_count(1.0, 0.3), sample_count(0.0, 0.1)
+    (101, 4, 1)
+    """
+    return math.floor(horizon / tau + 1e-9) + 1
 
 
 @dataclasses.dataclass(frozen=True)

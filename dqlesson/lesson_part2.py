@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider
+from .lesson import Slider, sample_count
 
 __all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
            "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER",
@@ -79,7 +79,7 @@ def time_samples(tau, horizon):
     Returns
     -------
     list of float
-        ``round(T/τ) + 1`` times (101 for τ = 0.01 s, T = 1 s).
+        :func:`~dqlesson.lesson.sample_count` times (101 for τ = 0.01 s, T = 1 s).
 
     >>> time_samples(0.25, 1.0)
     [0.0, 0.25, 0.5, 0.75, 1.0]
@@ -88,5 +88,4 @@ def time_samples(tau, horizon):
         raise ValueError(f"tau = {tau!r}: the sampling time must be a positive number of seconds")
     if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon >= 0):
         raise ValueError(f"horizon = {horizon!r}: the horizon must be a number of seconds ≥ 0")
-    steps = int(math.floor(horizon / tau + 1e-9))
-    return [k * tau for k in range(steps + 1)]
+    return [k * tau for k in range(sample_count(horizon, tau))]

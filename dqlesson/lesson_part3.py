@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider
+from .lesson import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "GAIN", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",
@@ -30,7 +30,7 @@ LENGTHS = (1.0,) * DOF
 #: Gain η [1/s], sampling time τ [s] and horizon T [s]: samples t = 0, τ, …, T.
 GAIN, TAU, HORIZON = 10.0, 0.01, 1.0
 #: Samples of a run: 0, τ, …, T.
-SAMPLES = round(HORIZON / TAU) + 1
+SAMPLES = sample_count(HORIZON, TAU)
 #: The target t_d = 7ĵ [m]: at full reach, so the posture that reaches it is itself singular.
 TARGET = (0.0, 7.0, 0.0)
 

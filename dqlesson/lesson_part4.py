@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider
+from .lesson import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "GAIN", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
            "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "JACOBIAN_POINT", "JACOBIAN_LINE", "JACOBIAN_PLANE",
@@ -34,7 +34,7 @@ LENGTHS = (1.0,) * DOF
 GAIN, DAMPING = 10.0, 1.0
 #: Sampling time τ [s] and horizon T [s]: samples t = 0, τ, …, T.
 TAU, HORIZON = 0.01, 4.0
-SAMPLES = round(HORIZON / TAU) + 1
+SAMPLES = sample_count(HORIZON, TAU)
 
 # ---------------------------------------------------------------------- joint limits
 #: Every joint in [−π/8, π/8] [rad]; η_JL [1/s] (the lesson uses 1 without naming it).

@@ -47,7 +47,7 @@ import weakref
 import numpy as np
 import sympy
 
-from . import argcheck, lesson_part2, symbolic
+from . import argcheck, lesson, lesson_part2, symbolic
 from . import steps as step_rules
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
@@ -1089,7 +1089,7 @@ class PseudoinverseRun:
 
 def _steps(tau, horizon):
     """The number of steps of the lessons' loop ``for time in 0, tau, ..., horizon``."""
-    return int(np.floor(horizon / tau + 1e-9)) + 1
+    return lesson.sample_count(horizon, tau)
 
 
 def _check_run(robot, q0, task_reference, objective):

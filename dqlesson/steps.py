@@ -608,7 +608,7 @@ def sample_count(t_final, tau):
     if not steps < MAX_SAMPLES:
         raise ValueError(f"t_final / tau = {steps:.6g} steps; at most {MAX_SAMPLES} are allowed "
                          f"(t_final <= {MAX_SAMPLES * tau:g} s for tau = {tau:g} s)")
-    return math.floor(steps + 1e-9) + 1
+    return lesson.sample_count(t_final, tau)
 
 
 def check_max_iterations(value):
