@@ -25,7 +25,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["check_real", "check_positive", "check_nonnegative", "check_count", "check_vector",
+__all__ = ["check_real", "check_positive", "check_nonnegative", "check_count", "check_real_array", "check_vector",
            "check_batch", "missing_name"]
 
 
@@ -81,8 +81,9 @@ def check_count(value, name, low, high):
     return int(value)
 
 
-def _array(value, name, unit):
-    """A float array from numbers (strings, bools and non-numbers refused)."""
+def check_real_array(value, name, unit=""):
+    """A float array of any shape from real numbers (text and other non-numbers refused; an object array's
+    entries must be finite reals)."""
     if isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be real number(s){unit}, got the text {value!r}")
     try:
@@ -111,7 +112,7 @@ def check_vector(value, size, name, unit=""):
     if type(value) in (list, tuple) and len(value) == size and all(type(v) is float for v in value) \
             and all(map(math.isfinite, value)):
         return tuple(value)  # the common case of a controller's step, without numpy
-    array = _array(value, name, unit)
+    array = check_real_array(value, name, unit)
     if array.size != size:
         raise ValueError(f"{name} must have {size} value(s){unit}, got {array.size}: {value!r}")
     if not np.all(np.isfinite(array)):
@@ -124,7 +125,7 @@ def check_batch(value, width, name, unit="", *, low=None, allow_equal=False):
 
     ``low`` (optional) is a lower bound every entry must exceed (or reach, with ``allow_equal``).
     """
-    array = _array(value, name, unit)
+    array = check_real_array(value, name, unit)
     if width is None:
         if array.ndim > 1:
             raise ValueError(f"{name} must be one number or one per run (shape (B,)){unit}, got shape {array.shape}")

@@ -32,7 +32,8 @@ import numpy as np
 from . import argcheck
 from .dq import Ad, E_, cross, i_, translation, vec8
 from .geometry import DQ_Geometry, DQ_Kinematics, check_direction, check_plane, check_point
-from .robotics import _CONJ8, DQ_SerialManipulatorDH, _mul, _robot_kinematics, _translations, link_end_translations
+from .robotics import (CONJ8, DQ_SerialManipulatorDH, batch_product, robot_kinematics, batch_translations,
+                       link_end_translations)
 
 __all__ = ["link_end_poses", "point_to_plane_distances", "joint_plane_distances", "joint_plane_constraint",
            "effector_line", "line_to_point_distance", "entry_sphere_constraint"]
@@ -180,12 +181,12 @@ def line_to_point_distance(robot, q, point, direction=i_):
     point = check_point(point, "point")
     if np.ndim(q) == 2:
         n, Q = _robot_and_q(robot, q, batch=True)
-        x, _ = _robot_kinematics(robot, Q)                                    # (N, 8), reference and effector
+        x, _ = robot_kinematics(robot, Q)                                    # (N, 8), reference and effector
         rotation = x * np.r_[np.ones(4), np.zeros(4)]
         lv = np.zeros(8)
         lv[1:4] = vec8(check_direction(direction, "direction"))[1:4]
-        l = _mul(_mul(rotation, lv), rotation * _CONJ8)[:, 1:4]              # r l_v r*
-        t = _translations(x)
+        l = batch_product(batch_product(rotation, lv), rotation * CONJ8)[:, 1:4]              # r l_v r*
+        t = batch_translations(x)
         gap = np.asarray(vec8(point), dtype=float)[1:4] - t
         return np.linalg.norm(gap - np.sum(gap * l, axis=1)[:, None] * l, axis=1)
     line = effector_line(robot, q, direction)

@@ -66,7 +66,7 @@ def _matrix(m, rows, name, what, symbolic_=None):
         matrix = sympy.Matrix(m)
         shape = matrix.shape
     else:
-        matrix = argcheck._array(m, name, "")
+        matrix = argcheck.check_real_array(m, name, "")
         shape = matrix.shape
     if len(shape) != 2 or shape[0] != rows or shape[1] < 1:
         raise ValueError(f"{name} must be {what}, shape ({rows}, n) with n >= 1 joints, got shape {shape}")

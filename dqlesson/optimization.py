@@ -62,13 +62,13 @@ def check_constraints(A, b, n, names=("A", "b")):
                          f"{'empty' if empty_A else 'with rows'} and {name_b} {'empty' if empty_b else 'with values'}")
     if empty_A:
         return np.zeros((0, n)), np.zeros(0)
-    A = argcheck._array(A, name_A, "")
+    A = argcheck.check_real_array(A, name_A, "")
     if A.ndim == 1 and n == A.size:
         A = A[None, :]
     if A.ndim != 2 or A.shape[1] != n:
         raise ValueError(f"{name_A} must have shape (p, {n}) (one row per constraint, one column per decision "
                          f"variable), got shape {A.shape}")
-    b = argcheck._array(b, name_b, "").reshape(-1)
+    b = argcheck.check_real_array(b, name_b, "").reshape(-1)
     if b.size != A.shape[0]:
         raise ValueError(f"{name_b} must have one value per row of {name_A} ({A.shape[0]}), got {b.size}")
     for array, name in ((A, name_A), (b, name_b)):
@@ -120,7 +120,7 @@ class DQ_QuadprogSolver:
         ValueError, TypeError
             For shapes that do not fit, NaN, or an H that is not symmetric positive definite.
         """
-        H = argcheck._array(H, "H", "")
+        H = argcheck.check_real_array(H, "H", "")
         if H.ndim != 2 or H.shape[0] != H.shape[1] or H.shape[0] < 1:
             raise ValueError(f"H must be a square matrix (n, n) with n >= 1, got shape {H.shape}")
         n = H.shape[0]
@@ -132,7 +132,7 @@ class DQ_QuadprogSolver:
         if not smallest > 0:
             raise ValueError(f"H must be positive definite; its smallest eigenvalue is {smallest:.3g} (for the QP "
                              "controller, H = J^T J + damping^2 I: set a damping > 0)")
-        f = argcheck._array(f, "f", "").reshape(-1)
+        f = argcheck.check_real_array(f, "f", "").reshape(-1)
         if f.size != n:
             raise ValueError(f"f must have {n} values (one per decision variable, as H is {n}×{n}), got {f.size}")
         if not np.all(np.isfinite(f)):

@@ -306,7 +306,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         q = self._joint_values(q)
         count = self._check_ith(ith) + 1
         if self._numeric(q):
-            return DQ(_batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :], jacobian=False)[0][0])
+            return DQ(batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :], jacobian=False)[0][0])
         return self._frames(q, count)[-1]
 
     def _numeric(self, q):
@@ -351,7 +351,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         q = self._joint_values(q)
         count = self._check_ith(ith) + 1
         if self._numeric(q):
-            return _batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :])[1][0]
+            return batch_kinematics(self._dh[:, :count], np.array(q[:count])[None, :])[1][0]
         frames = self._frames(q, count)
         x = frames[-1]
         columns = []
@@ -503,7 +503,7 @@ def frame_translations(robot, q) -> np.ndarray:
     robot = _check_robot(robot)
     if np.ndim(q) == 2:
         frames = _batch_frames(robot._dh, argcheck.check_batch(q, robot.get_dim_configuration_space(), "Q", _Q_UNIT))
-        return _translations(frames)
+        return batch_translations(frames)
     q = robot._joint_values(q)
     frames = robot._frames(q, robot.get_dim_configuration_space())
     return np.array([translation(x).vec3() for x in frames], dtype=float)
@@ -551,7 +551,7 @@ def _check_reference(objective, reference):
     size = _REFERENCE_SIZE[objective]
     if isinstance(reference, DQ):
         reference = reference.vec8() if size == 8 else reference.vec4()
-    array = argcheck._array(reference, "task_reference", "")
+    array = argcheck.check_real_array(reference, "task_reference", "")
     if array.size != size:
         raise ValueError(f"task_reference for ControlObjective.{objective.name} must be "
                          f"{_REFERENCE_FORM[objective]}, {size} numbers; got {array.size}: {reference!r}")
@@ -632,12 +632,12 @@ class _KinematicController:
     def get_task_variable(self, q):
         """y(q): vec4(t), vec4(r) or vec8(x), as the objective asks, shape (4,) or (8,)."""
         self._require_set()
-        return _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))[0][0]
+        return batch_task(self._objective, *robot_kinematics(self._robot, self._q(q)))[0][0]
 
     def get_jacobian(self, q):
         """The objective's Jacobian at ``q``: J_t (4, n), J_r (4, n) or the pose Jacobian (8, n)."""
         self._require_set()
-        return _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))[1][0]
+        return batch_task(self._objective, *robot_kinematics(self._robot, self._q(q)))[1][0]
 
     def get_last_error_signal(self):
         """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
@@ -727,7 +727,7 @@ class DQ_PseudoinverseController(_KinematicController):
         """
         self._require_set()
         y_d = _check_reference(self._objective, task_reference)
-        u, error = _control_signal(self._objective, self._robot, self._q(q), y_d, self._gain, self._damping)
+        u, error = control_signal(self._objective, self._robot, self._q(q), y_d, self._gain, self._damping)
         self._record(error[0])
         return u[0]
 
@@ -831,7 +831,7 @@ class DQ_ClassicQPController(_KinematicController):
         """
         self._require_set()
         y_d = _check_reference(self._objective, task_reference)
-        y, J = _batch_task(self._objective, *_robot_kinematics(self._robot, self._q(q)))
+        y, J = batch_task(self._objective, *robot_kinematics(self._robot, self._q(q)))
         error = y[0] - y_d
         H = self.compute_objective_function_symmetric_matrix(J[0], error)
         f = self.compute_objective_function_linear_component(J[0], error)
@@ -854,20 +854,20 @@ def _product_tensors():
     return T8, T4p, T4m
 
 
-def _mul(a, b):
+def batch_product(a, b):
     """The product of dual quaternions given as coefficient arrays (..., 8)."""
     H = (a @ _product_tensors()[0].reshape(8, 64)).reshape(*a.shape[:-1], 8, 8)   # H+8(a)
     return (H @ b[..., None])[..., 0]
 
 
-_CONJ8 = np.diag(C8())             # vec8(x*) = C8 vec8(x), as a row to multiply by
+CONJ8 = np.diag(C8())             # vec8(x*) = C8 vec8(x), as a row to multiply by
 
 
-def _translations(x):
+def batch_translations(x):
     """The translations (..., 3) [m], t = 2 D P*, of unit poses given as coefficient arrays x (..., 8)."""
-    primary = x * _CONJ8                             # P*, its dual part then zeroed: x P* = 1 + ε D P*
+    primary = x * CONJ8                             # P*, its dual part then zeroed: x P* = 1 + ε D P*
     primary[..., 4:] = 0.0
-    return 2 * _mul(x, primary)[..., 5:8]
+    return 2 * batch_product(x, primary)[..., 5:8]
 
 
 def _factor(shape, entries):
@@ -885,13 +885,13 @@ def _batch_frames(dh, Q):
     theta = theta + np.where(prismatic, 0.0, Q)
     d = d + np.where(prismatic, Q, 0.0)
     shape = Q.shape
-    links = _mul(_mul(_mul(_factor(shape, {0: np.cos(theta / 2), 3: np.sin(theta / 2)}),
+    links = batch_product(batch_product(batch_product(_factor(shape, {0: np.cos(theta / 2), 3: np.sin(theta / 2)}),
                            _factor(shape, {0: 1.0, 7: d / 2})),
                       _factor(shape, {0: 1.0, 5: a / 2})),
                  _factor(shape, {0: np.cos(alpha / 2), 1: np.sin(alpha / 2)}))
     frames = [_factor(shape[:1], {0: 1.0})]
     for j in range(shape[1]):
-        frames.append(_mul(frames[-1], links[:, j]))
+        frames.append(batch_product(frames[-1], links[:, j]))
     return np.stack(frames, axis=1)
 
 
@@ -901,15 +901,15 @@ def _joint_axes(dh, before):
     n = before.shape[1]
     w = np.zeros((n, 8))
     w[np.arange(n), np.where(dh[4] == JOINT_PRISMATIC, 7, 3)] = 1.0
-    return _mul(_mul(before, w), before * _CONJ8)
+    return batch_product(batch_product(before, w), before * CONJ8)
 
 
-#: The last few :func:`_batch_kinematics` results of a single q, by the bytes of the table and of q: a control
+#: The last few :func:`batch_kinematics` results of a single q, by the bytes of the table and of q: a control
 #: step asks for the pose and Jacobian at one q twice (its constraint rows, then the controller).
 _LAST_KINEMATICS = {}
 
 
-def _batch_kinematics(dh, Q, jacobian=True):
+def batch_kinematics(dh, Q, jacobian=True):
     """vec8 of the poses (B, 8) and the pose Jacobians (B, 8, n) at joint values Q (B, n), floats only
     (with ``jacobian=False``, the poses and None). Read-only arrays for a single q (they may be shared)."""
     key = (dh.tobytes(), dh.shape, Q.tobytes(), Q.dtype.str, Q.shape) if len(Q) == 1 else None
@@ -917,7 +917,7 @@ def _batch_kinematics(dh, Q, jacobian=True):
     if x is None or (jacobian and J is None):
         frames = _batch_frames(dh, Q)
         x = frames[:, -1]
-        J = np.swapaxes(_mul(_joint_axes(dh, frames[:, :-1]), x[:, None, :]) / 2, 1, 2) if jacobian else None
+        J = np.swapaxes(batch_product(_joint_axes(dh, frames[:, :-1]), x[:, None, :]) / 2, 1, 2) if jacobian else None
         if key is not None:
             for array in (x, J):
                 if array is not None:
@@ -931,26 +931,26 @@ def _batch_kinematics(dh, Q, jacobian=True):
 
 def _batch_link_kinematics(dh, Q):
     """vec8 of every link end's pose x^0_i (B, n, 8) and its pose Jacobian (B, n, 8, n) at joint values Q (B, n),
-    in one pass: column j of link i's is ½ z_j x^0_i for j ≤ i and zero after (as :func:`_batch_kinematics` of the
+    in one pass: column j of link i's is ½ z_j x^0_i for j ≤ i and zero after (as :func:`batch_kinematics` of the
     first i links, padded)."""
     frames = _batch_frames(dh, Q)
     x, n = frames[:, 1:], Q.shape[1]
-    columns = _mul(_joint_axes(dh, frames[:, :-1])[:, None, :, :], x[:, :, None, :]) / 2   # (B, i, j, 8)
+    columns = batch_product(_joint_axes(dh, frames[:, :-1])[:, None, :, :], x[:, :, None, :]) / 2   # (B, i, j, 8)
     columns = np.where(np.tri(n, dtype=bool)[:, :, None], columns, 0.0)
     return x, np.swapaxes(columns, 2, 3)
 
 
-def _batch_task(objective, x, J):
+def batch_task(objective, x, J):
     """Task variables (B, m) and their Jacobians (B, m, n) from poses (B, 8) and pose Jacobians (B, 8, n)."""
     if objective is ControlObjective.Pose:
         return x, J
     if objective is ControlObjective.Rotation:
         return x[:, :4], J[:, :4, :]
     _, T4p, T4m = _product_tensors()
-    H_minus = np.einsum("...k,kij->...ij", x[:, :4] * _CONJ8[:4], T4m)   # H-4(P*)
+    H_minus = np.einsum("...k,kij->...ij", x[:, :4] * CONJ8[:4], T4m)   # H-4(P*)
     H_plus = np.einsum("...k,kij->...ij", x[:, 4:], T4p)                 # H+4(D)
     t = 2 * np.einsum("...ij,...j->...i", H_minus, x[:, 4:])           # vec4(2 D P*)
-    Jt = 2 * (H_minus @ J[:, 4:, :] + H_plus @ (_CONJ8[:4, None] * J[:, :4, :]))
+    Jt = 2 * (H_minus @ J[:, 4:, :] + H_plus @ (CONJ8[:4, None] * J[:, :4, :]))
     return t, Jt
 
 
@@ -958,19 +958,19 @@ def _with_effector(robot, x, J):
     """Poses (..., 8) and their Jacobians (..., 8, n) of the last link with the robot's effector after it."""
     if robot._effector is None:
         return x, J
-    return _mul(x, np.asarray(robot._effector.vec8(), dtype=float)), haminus8(robot._effector) @ J
+    return batch_product(x, np.asarray(robot._effector.vec8(), dtype=float)), haminus8(robot._effector) @ J
 
 
 def _with_reference(robot, x, J):
     """Poses (..., 8) and their Jacobians (..., 8, n) in the robot's reference frame."""
     if robot._reference_frame is None:
         return x, J
-    return _mul(np.asarray(robot._reference_frame.vec8(), dtype=float), x), hamiplus8(robot._reference_frame) @ J
+    return batch_product(np.asarray(robot._reference_frame.vec8(), dtype=float), x), hamiplus8(robot._reference_frame) @ J
 
 
-def _robot_kinematics(robot, Q):
-    """:func:`_batch_kinematics` with the robot's reference frame and effector: poses (B, 8), Jacobians (B, 8, n)."""
-    return _with_reference(robot, *_with_effector(robot, *_batch_kinematics(robot._dh, Q)))
+def robot_kinematics(robot, Q):
+    """:func:`batch_kinematics` with the robot's reference frame and effector: poses (B, 8), Jacobians (B, 8, n)."""
+    return _with_reference(robot, *_with_effector(robot, *batch_kinematics(robot._dh, Q)))
 
 
 def link_end_translations(robot, Q):
@@ -1004,13 +1004,13 @@ def link_end_translations(robot, Q):
     (B, n), (x, J) = Q.shape, _batch_link_kinematics(robot._dh, Q)
     x[:, -1], J[:, -1] = _with_effector(robot, x[:, -1], J[:, -1])
     x, J = _with_reference(robot, x, J)
-    t, Jt = _batch_task(ControlObjective.Translation, x.reshape(B * n, 8), J.reshape(B * n, 8, n))
+    t, Jt = batch_task(ControlObjective.Translation, x.reshape(B * n, 8), J.reshape(B * n, 8, n))
     return t.reshape(B, n, 4), Jt.reshape(B, n, 4, n)
 
 
-def _control_signal(objective, robot, Q, y_d, gain, damping):
+def control_signal(objective, robot, Q, y_d, gain, damping):
     """The law at joint values Q (B, n): u = -gain J⁺_λ (y - y_d), (B, n), and the errors y - y_d, (B, m)."""
-    y, J = _batch_task(objective, *_robot_kinematics(robot, Q))
+    y, J = batch_task(objective, *robot_kinematics(robot, Q))
     error = y - y_d
     rcond = max(J.shape[-2:]) * np.finfo(float).eps          # DQ Robotics' pinv cut-off, not numpy's 1e-15
     return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), error), error
@@ -1163,7 +1163,7 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
-        u, error = _control_signal(objective, robot, q, y_d, gain, dampings)
+        u, error = control_signal(objective, robot, q, y_d, gain, dampings)
         qs[:, k], us[:, k], errors[:, k] = q, u, error
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging run is reported below
             q = q + tau * u

@@ -615,16 +615,16 @@ def test_the_last_kinematics_are_reused_only_for_the_same_table_and_q():
     rng = np.random.default_rng(7)
     q = rng.uniform(-1, 1, 3)
     first, second = robotics.planar_robot_dh([1.0, 1.0, 1.0]), robotics.planar_robot_dh([1.0, 2.0, 1.0])
-    x1, J1 = robotics._batch_kinematics(first._dh, q[None])
-    x2, J2 = robotics._batch_kinematics(first._dh, q[None])
+    x1, J1 = robotics.batch_kinematics(first._dh, q[None])
+    x2, J2 = robotics.batch_kinematics(first._dh, q[None])
     assert x1 is x2 and J1 is J2 and not x1.flags.writeable and not J1.flags.writeable
     frames = robotics._batch_frames(first._dh, q[None])
     np.testing.assert_array_equal(x1, frames[:, -1])
-    other, _ = robotics._batch_kinematics(second._dh, q[None])
+    other, _ = robotics.batch_kinematics(second._dh, q[None])
     assert not np.allclose(other, x1)                                  # the same q, another table
-    moved, _ = robotics._batch_kinematics(first._dh, (q + 1e-9)[None])
+    moved, _ = robotics.batch_kinematics(first._dh, (q + 1e-9)[None])
     assert moved is not x1 and not np.array_equal(moved, x1)
-    fkm_only, none = robotics._batch_kinematics(first._dh, (q + 2e-9)[None], jacobian=False)
+    fkm_only, none = robotics.batch_kinematics(first._dh, (q + 2e-9)[None], jacobian=False)
     assert none is None
-    _, J3 = robotics._batch_kinematics(first._dh, (q + 2e-9)[None])    # a pose alone cached: the Jacobian made
+    _, J3 = robotics.batch_kinematics(first._dh, (q + 2e-9)[None])    # a pose alone cached: the Jacobian made
     assert J3 is not None and J3.shape == (1, 8, 3)

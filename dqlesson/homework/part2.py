@@ -517,9 +517,9 @@ class _Law:
         robotics = _robotics()
         dh = np.asarray(table, float) if table is not None else robotics.planar_robot_dh([1.0] * task.HOMEWORK_DOF).dh
         self.rows = rows
-        x, J = robotics._batch_kinematics(dh, rows)
+        x, J = robotics.batch_kinematics(dh, rows)
         self.x, self.J = x, J
-        self.signals = {name: robotics._batch_task(getattr(robotics.ControlObjective, enum), x, J)
+        self.signals = {name: robotics.batch_task(getattr(robotics.ControlObjective, enum), x, J)
                         for name, enum in _OBJECTIVES.items()}
 
     def steps(self, objective, reference, *, jacobian=None, damping=0.0, gain=ETA * TAU, frozen=False):

@@ -350,8 +350,8 @@ def _checked_steps(samples, seed):
 
 def _batched_law(Q, damping, target):
     """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
-    from ..robotics import ControlObjective, _control_signal
-    return _control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.GAIN,
+    from ..robotics import ControlObjective, control_signal
+    return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.GAIN,
                            np.full(len(Q), float(damping)))
 
 

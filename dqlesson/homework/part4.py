@@ -621,8 +621,8 @@ def _step_cause(kind, rows, k, target_index, gains, step):
 def _distances(kind, rows):
     """The tip (N, 3) at every row and what the task bounds there: the signed distances (N, 6) to the cube's
     faces (inward normals, ≥ 0 inside), or the shaft line's distance (N, 1) to the sphere's centre [m]."""
-    from ..robotics import _robot_kinematics
-    x, J = _robot_kinematics(_task_robot(), rows)
+    from ..robotics import robot_kinematics
+    x, J = robot_kinematics(_task_robot(), rows)
     tips = _tips(x, J)
     if kind == "cube":
         from . import references
@@ -669,8 +669,8 @@ def _held(kind, k):
 
 def _tips(x, J):
     """The translations (N, 3) of poses x (N, 8) with their Jacobians J (N, 8, 6), in one batched pass."""
-    from ..robotics import ControlObjective, _batch_task
-    return _batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
+    from ..robotics import ControlObjective, batch_task
+    return batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
 
 
 def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
@@ -873,12 +873,12 @@ def homework_variations(secret=0):
     >>> homework_variations(1) == homework_variations(1), len(homework_variations(1)[0]["given"]["q_init"])
     (True, 6)
     """
-    from ..robotics import _robot_kinematics
+    from ..robotics import robot_kinematics
     rng = np.random.default_rng([int(secret), 6])
     centre = np.array(part4.CUBE_CENTRE)
     for _ in range(100):
         q = np.array(part4.VS050_START) + rng.uniform(-0.01, 0.01, 6)
-        tip = _tips(*_robot_kinematics(_task_robot(), q[None]))[0]
+        tip = _tips(*robot_kinematics(_task_robot(), q[None]))[0]
         if np.all(np.abs(tip - centre) <= part4.CUBE_HALF - 0.005):
             break
     return [{"given": {"q_init": np.round(q, 6).tolist()}}]

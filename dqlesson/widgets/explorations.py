@@ -22,7 +22,7 @@ from ..lesson import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FI
                       HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD,
                       SAMPLING_SLIDER, SINGULAR_TARGET_Y)
 from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
-from .lesson import SLOW_STEP, _vector
+from .lesson import SLOW_STEP, numbers_text
 from .panel import Panel, Readout, slider
 
 __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "redundancy_panel"]
@@ -189,8 +189,8 @@ def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFEREN
     def compute(values):
         chosen = [values[f"theta{i}"] for i in range(1, robot.dof + 1)]
         batch = closed_loop_position_control_batch(robot, np.stack([reference, chosen]), td)
-        finals = [_vector(theta, 3) for theta in batch.final_theta]
-        null = [_vector(explorations.null_space(robot, theta)[0], 3) for theta in batch.final_theta]
+        finals = [numbers_text(theta, 3) for theta in batch.final_theta]
+        null = [numbers_text(explorations.null_space(robot, theta)[0], 3) for theta in batch.final_theta]
         return Readout([f"final postures: reference {finals[0]} rad, yours {finals[1]} rad; "
                         f"null-space directions there {null[0]} and {null[1]}"], result=batch)
 

@@ -123,7 +123,7 @@ def _number(value, decimals=4):
     return text[1:] if text.startswith("-") and float(text) == 0 else text
 
 
-def _vector(values, decimals=4):
+def numbers_text(values, decimals=4):
     """Numbers as a tuple, ``(0.1600, -0.7800)`` (plain text: also what closed_loop_report prints)."""
     return "(" + ", ".join(_number(v, decimals) for v in values) + ")"
 
@@ -163,7 +163,7 @@ def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIM
         t = robot.fkm(theta_)
         position = robot.joint_positions(theta_)[-1]
         return Readout([f"t = fkm(θ) = {html.escape(str(t)) if t != 0 else '0'} m"
-                        f" &nbsp; (x, y, z) = {_vector(position)} m"], state={"theta": theta_, "position": position})
+                        f" &nbsp; (x, y, z) = {numbers_text(position)} m"], state={"theta": theta_, "position": position})
 
     def draw(readout):
         artist.set_theta(readout.state["theta"])
@@ -194,7 +194,7 @@ def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_T
                           f"{html.escape(str(exc))}</span>")
         t = robot.joint_positions(theta)[-1]
         solution = (f"by {name} = {value:g} m: θ1 = {drawing.IKM_FORMULA[name]} = {_number(theta)} rad → "
-                    f"t = {_vector(t)} m; ")
+                    f"t = {numbers_text(t)} m; ")
         if _number(theta) == _number(other):  # at the reach the two solutions are one
             return (theta, other), solution + "the two solutions coincide here (the arm along that axis)"
         return (theta, other), solution + f"the other solution, θ1 = {_number(other)} rad, gives the same {name}"
@@ -240,9 +240,9 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
         J = np.asarray(robot.translation_jacobian(theta_), dtype=float)
         t_dot = J @ theta_dot_  # the lesson's ṫ = J θ̇, shown as it is written
         return Readout(
-            ["J<sub>t</sub>(θ) = " + " ".join(f"{_vector(column)}<sup>T</sup>" for column in J.T)
+            ["J<sub>t</sub>(θ) = " + " ".join(f"{numbers_text(column)}<sup>T</sup>" for column in J.T)
              + (" (one column per joint)" if J.shape[1] > 1 else "") + " m/rad",
-             f"ṫ = J<sub>t</sub> θ̇ = {_vector(t_dot)} m/s, ‖ṫ‖ = {np.linalg.norm(t_dot):.4f} m/s"],
+             f"ṫ = J<sub>t</sub> θ̇ = {numbers_text(t_dot)} m/s, ‖ṫ‖ = {np.linalg.norm(t_dot):.4f} m/s"],
             state={"theta": theta_, "theta_dot": theta_dot_, "jacobian": J, "t_dot": t_dot,
                    "position": robot.joint_positions(theta_)[-1]})
 
@@ -291,9 +291,9 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
         J = np.asarray(robot.translation_jacobian(theta_), dtype=float)
         theta_dot, realised, discarded = resolve_velocity(J, v)
         return Readout(
-            [f"θ̇ = J<sub>t</sub><sup>+</sup> v = {_vector(theta_dot)} rad/s",
-             f"realised J<sub>t</sub> θ̇ = {_vector(realised)} m/s (along the circle the end effector can move on)",
-             f"discarded (I − J<sub>t</sub>J<sub>t</sub><sup>+</sup>) v = {_vector(discarded)} m/s: its xy part"
+            [f"θ̇ = J<sub>t</sub><sup>+</sup> v = {numbers_text(theta_dot)} rad/s",
+             f"realised J<sub>t</sub> θ̇ = {numbers_text(realised)} m/s (along the circle the end effector can move on)",
+             f"discarded (I − J<sub>t</sub>J<sub>t</sub><sup>+</sup>) v = {numbers_text(discarded)} m/s: its xy part"
              f" points along the link, and v<sub>z</sub> = {v[2]:g} m/s is perpendicular to the plane the robot"
              " moves in — no joint motion makes either"],
             state={"theta": theta_, "v": v, "theta_dot": theta_dot, "realised": realised, "discarded": discarded,
@@ -460,10 +460,10 @@ def _slow_step(robot, run, outcome):
 def _report(outcome, td, slow=None):
     """Sentences on a :class:`~dqlesson.control.RunOutcome` of a run towards ``td`` (``slow``:
     the ητ' of :func:`_slow_step`, for a run that was only too slow)."""
-    at = f"end effector at {_vector(outcome.final_t[:2])} m"
+    at = f"end effector at {numbers_text(outcome.final_t[:2])} m"
     steps = f"{outcome.iterations} steps (t = 0 … {outcome.last_time:.3f} s)"
     error = f"error ‖t̃‖ = {outcome.distance:.4g} m"
-    nearest = f"{_vector(outcome.nearest[:2])} m"
+    nearest = f"{numbers_text(outcome.nearest[:2])} m"
     why_still = ("J<sup>+</sup>t̃ = 0 here: the error is perpendicular to every direction the end effector can "
                  "move, so the controller commands no motion")
     if outcome.started_on_target:
@@ -471,7 +471,7 @@ def _report(outcome, td, slow=None):
                 f"(the stopping rule ended the run after {outcome.iterations} steps)."]
     if outcome.equidistant:
         lines = [f"{'Did not move in' if not outcome.moved else 'Stopped after'} {steps}: {at}, {error}. "
-                 f"The target {_vector(td[:2])} m is the centre of the circle the end effector can reach: "
+                 f"The target {numbers_text(td[:2])} m is the centre of the circle the end effector can reach: "
                  f"every point of the circle is {outcome.gap:.4f} m from it, so no motion brings it nearer "
                  "and the controller commands none."]
         return lines
@@ -503,10 +503,10 @@ def _report(outcome, td, slow=None):
         where = ("settled at the nearest reachable point" if outcome.at_nearest
                  else "where this run ended says nothing about the nearest reachable point" if outcome.blew_up
                  else "it is not at the nearest reachable point")
-        lines.append(f"Target {_vector(td[:2])} m is out of this robot's reach: {where} "
+        lines.append(f"Target {numbers_text(td[:2])} m is out of this robot's reach: {where} "
                      f"{nearest}, distance {outcome.gap:.4f} m from the target.")
     elif not outcome.at_nearest and (outcome.equilibrium or not outcome.moved):
-        lines.append(f"The target {_vector(td[:2])} m is within reach.")
+        lines.append(f"The target {numbers_text(td[:2])} m is within reach.")
     return lines
 
 
