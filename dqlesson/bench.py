@@ -23,7 +23,7 @@ from sympy.core.cache import clear_cache
 
 from . import kinematics, lesson
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
-from .kinematics import derive
+from .kinematics import derive_from_scratch
 from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
@@ -201,7 +201,7 @@ def _derivation_rows(max_dof):
         fkm_jacobian = time.perf_counter() - start
         clear_cache()
         start = time.perf_counter()
-        derive.__wrapped__(n)  # bypass the lru_cache
+        derive_from_scratch(n)  # not the stored expressions
         rows.append((n, fkm_jacobian, time.perf_counter() - start))
     return rows
 

@@ -32,7 +32,7 @@ import warnings
 import numpy as np
 import sympy
 
-from . import argcheck, symbolic
+from . import _derivations, argcheck, symbolic
 from .dq import DQ, E_, i_, k_, known_unit, translation, vec3
 
 __all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", "SlowDerivationWarning",
@@ -146,7 +146,25 @@ class Derivation:
 
 @functools.lru_cache(maxsize=None)
 def derive(dof: int) -> Derivation:
-    r"""FKM, Jacobian and damped pseudo-inverse of an n-link planar chain, derived by sympy once.
+    r"""FKM, Jacobian and damped pseudo-inverse of an n-link planar chain (:func:`derive_from_scratch`), once.
+
+    For the chains the course uses (n ≤ 3) the expressions are read from
+    :mod:`dqlesson._derivations`, which ``tools/write_derivations.py`` writes from
+    :func:`derive_from_scratch` and the tests hold equal to it: the same expressions, without the
+    2 s sympy spends simplifying the 2-link pseudo-inverse at a student's (and each graded
+    kernel's) first call, and the same compiled functions whatever sympy version is installed.
+    """
+    argcheck.check_count(dof, "dof", 1, 64)
+    stored = _derivations.SREPR.get(dof)
+    if stored is None:
+        return derive_from_scratch(dof)
+    t, J, J_pinv, gram_det = (eval(text, {"__builtins__": {}}, vars(sympy)) for text in stored)  # noqa: S307
+    return Derivation(symbolic.joint_symbols(dof), symbolic.length_symbols(dof), sympy.Symbol("lambda", nonnegative=True),
+                      t, J, J_pinv, gram_det)
+
+
+def derive_from_scratch(dof: int) -> Derivation:
+    r"""FKM, Jacobian and damped pseudo-inverse of an n-link planar chain, derived by sympy.
 
     The z row of a planar Jacobian is zero, so its pseudo-inverse is that of the xy rows
     :math:`A` padded with a zero column. The damped pseudo-inverse

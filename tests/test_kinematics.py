@@ -8,8 +8,8 @@ import pytest
 import sympy
 
 from dqlesson import DQ, E_, i_, k_, translation, vec3
-from dqlesson.kinematics import (RCOND, Chain, Derivation, derive, link_poses, manipulability, pseudo_inverse,
-                                 resolve_velocity, rotation_z, translation_x, wrap_angle)
+from dqlesson.kinematics import (RCOND, Chain, Derivation, derive, derive_from_scratch, link_poses, manipulability,
+                                 pseudo_inverse, resolve_velocity, rotation_z, translation_x, wrap_angle)
 from dqlesson.symbolic import finite_difference_jacobian
 
 RNG = np.random.default_rng(7)
@@ -73,6 +73,20 @@ def test_derive_gives_the_translation_as_sums_of_angles_and_its_jacobian(dof):
     assert d.t == expected
     assert d.J == expected.jacobian(sympy.Matrix(d.theta))
     assert d.J_pinv.shape == (dof, 3) and d.J_pinv[:, 2] == sympy.zeros(dof, 1)
+
+
+@pytest.mark.parametrize("dof", [1, 2, 3, 4])
+def test_the_stored_derivations_are_a_fresh_derivation(dof):
+    """derive reads n <= 3 from dqlesson._derivations: each of its expressions is the one sympy derives now, the
+    same tree (so the compiled functions are the same); n = 4 is derived. After a change of the derivation,
+    ``python tools/write_derivations.py`` writes them anew."""
+    from dqlesson import _derivations
+
+    stored, fresh = derive(dof), derive_from_scratch(dof)
+    assert (dof in _derivations.SREPR) == (dof <= 3)
+    for field in ("theta", "lengths", "damping", "t", "J", "J_pinv", "gram_det"):
+        assert getattr(stored, field) == getattr(fresh, field), (
+            f"{field} of the {dof}-link chain differs from a fresh derivation: run python tools/write_derivations.py")
 
 
 def test_derive_is_cached_and_frozen():
@@ -240,7 +254,7 @@ def test_a_derivation_for_many_links_warns_with_its_time_and_shows_progress(monk
     assert kinematics.expected_derivation_seconds(9) == pytest.approx(1.9 * kinematics.expected_derivation_seconds(8))
     monkeypatch.setattr(kinematics, "SLOW_DERIVATION_DOF", 2)
     with pytest.warns(kinematics.SlowDerivationWarning, match=r"2-link chain symbolically takes roughly \d+ s"):
-        d = derive.__wrapped__(2)  # the cache left out: a derivation from scratch
+        d = derive_from_scratch(2)  # the cache left out: a derivation from scratch
     assert d.J.shape == (3, 2)
     progress = capsys.readouterr().err
     assert "pose product, link 1 of 2" in progress and "link 2 of 2" in progress and "done" in progress
@@ -249,5 +263,5 @@ def test_a_derivation_for_many_links_warns_with_its_time_and_shows_progress(monk
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        derive.__wrapped__(1)  # few links: quiet
+        derive_from_scratch(1)  # few links: quiet
     assert capsys.readouterr().err == ""
