@@ -5,9 +5,12 @@ Baseline: the lesson's closed-loop controller for the 1-DoF robot written as a p
 Python-float loop with the closed-form kinematics (cos, sin, J⁺ = Jᵀ/l1²). Also: batched
 runs against the same runs one at a time, the symbolic derivation for n = 1 … 7 links, and
 every panel's response to a drag or a click against its floor (the PNG encoding of what it
-shows, plus the computation for a run), measured right after each action, and lesson 8's walls
-panel's Run against the unconstrained QP run (``python -m dqlesson.bench walls``: that one alone), and lesson
+shows, plus the computation for a run), measured right after each action, and lesson 8's three
+panels' Run against the unconstrained QP run (``python -m dqlesson.bench part4``: those alone), and lesson
 8's constrained walls run against the dqrobotics wheel's loop (``python -m dqlesson.bench qp``).
+
+Each bench imports what it times inside its function: the ``dqrobotics`` wheel (a test dependency,
+absent from a student's environment), the panels and Part 4's QP runs load only when their rows run.
 """
 from __future__ import annotations
 

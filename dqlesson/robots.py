@@ -176,7 +176,7 @@ class PlanarRobot:
 
     def plot(self, theta, ax=None, **style):
         """Draw the robot in the xy-plane (see :func:`dqlesson.drawing.plot_robot`); returns the axes."""
-        from . import drawing
+        from . import drawing  # on call: matplotlib loads when a robot is drawn, not with the robot
 
         return drawing.plot_robot(self, theta, ax=ax, **style)
 

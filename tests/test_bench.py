@@ -106,7 +106,7 @@ def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(ca
     from dqlesson.widgets import part2 as P2, part3 as P3  # noqa: F401
 
     click = _bench_click()
-    assert {c.key for c in click.CASES} == {"fkm", "ikm", "open", "closed", "p2fkm", "posture", "damping"}
+    assert {c.key for c in click.CASES} == {"fkm", "ikm", "open", "closed", "p2fkm", "posture", "damping", "plotu"}
     for case in click.CASES:
         panel = eval(case.make)
         try:

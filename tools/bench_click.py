@@ -2,8 +2,8 @@
 
 ``python tools/bench_click.py`` (from the repository's root; ``--repeat N``, ``--panels fkm ikm ...``)
 starts JupyterLab on a throwaway notebook that shows the lesson's panels (the calls of the notebooks:
-notebook 01's FKM, IKM, open- and closed-loop panels, Part 2's FKM, Part 3's posture and damping
-panels) and, beside each, its *floor*: Image widgets of the same sizes that receive PNGs encoded
+notebook 01's FKM, IKM, open- and closed-loop panels, Part 2's FKM, Part 3's posture, damping and
+plot_u panels) and, beside each, its *floor*: Image widgets of the same sizes that receive PNGs encoded
 beforehand (the panel's own pictures at two settings), driven by the same kind of input. For each
 panel action it times, in the page (``performance.now()``), from the input event (the Enter that
 commits a slider's new value, or the click on Run controller) until every image of the panel shows
@@ -66,6 +66,8 @@ CASES = [
          (0.5, 0.1, 0.02, 0.3, 0.05, 0.8, 0.2, 0.01, 1.0), False),
     Case("damping", "Part 3 damping", "P3.damping_panel()", "damping λ", "damping",
          (0.5, 0.2, 0.1, 0.05, 0.3, 0.02, 0.4, 0.15, 0.25), True),
+    Case("plotu", "Part 3 plot_u", "P3.plot_u_panel()", "shown [%]", "percentage",
+         (40, 50, 60, 70, 80, 90, 45, 55, 65), False),
 ]
 
 SETUP = '''\

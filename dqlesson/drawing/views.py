@@ -49,6 +49,7 @@ import io
 import math
 import os
 import struct
+import textwrap
 import zlib
 
 import numpy as np
@@ -152,8 +153,6 @@ def new_axes(axes, nrows=1, ncols=1, figsize=(4.5, 4.5), **subplot_kw):
     """``axes`` as a list, or the ``nrows`` × ``ncols`` axes (flattened) of a new pyplot figure of
     ``figsize`` [in] when ``axes`` is None (what ``ax=None`` means for every ``plot_*``)."""
     if axes is not None:
-        import numpy as np
-
         return list(np.atleast_1d(axes))
     import matplotlib.pyplot as plt
 
@@ -412,8 +411,6 @@ def with_caption(png, lines, *, dpi=None, fontsize=MIN_FONT_SIZE, width=640) -> 
 
     What a page without a kernel shows of a panel: its figure and the readouts beside it.
     """
-    import textwrap
-
     dpi = panel_dpi() if dpi is None else dpi
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure

@@ -45,5 +45,5 @@ _HOMES = {"PARTS": "..homework.part1", "controller_passed": "..homework.part1", 
 def __getattr__(name):
     if name not in _HOMES:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
+    import importlib  # the lazy attribute access of the package's old names
     return getattr(importlib.import_module(_HOMES[name], __name__), name)

@@ -51,7 +51,7 @@ def check():
         ``process_message`` still routes an output message to it, and every name of
         :data:`OPTIONS` is still an option of :class:`NotebookClient`.
     """
-    import nbclient
+    import nbclient  # for its version in the message
     where = f"nbclient {nbclient.__version__}"
     missing = [name for name in OPTIONS if not NotebookClient.class_traits().get(name)]
     if missing:
@@ -66,7 +66,7 @@ def check():
         def count(self, msg, cell_index):
             seen.append((msg["msg_type"], cell_index))
 
-    from nbformat import v4
+    from nbformat import v4  # only for this self-test of nbclient's routing
     cell = v4.new_code_cell("print('x')")
     message = {"msg_type": "stream", "content": {"name": "stdout", "text": "x"}, "parent_header": {"msg_id": "1"},
                "header": {"msg_type": "stream"}, "metadata": {}}

@@ -232,7 +232,7 @@ def _megabytes(size):
 
 def _judge_in_child(module, answers, questions, cpu, memory, pipe):
     """The judging process: its own CPU and memory limits, the verdict sent back pickled."""
-    import resource
+    import resource  # POSIX only, as the sandbox the judge runs beside
     try:
         resource.setrlimit(resource.RLIMIT_CPU, (int(cpu), int(cpu) + 1))
         resource.setrlimit(resource.RLIMIT_AS, (int(memory), int(memory)))

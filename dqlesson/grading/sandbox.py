@@ -161,7 +161,7 @@ def grading_copy(target, withheld=(), extra=()):
     ValueError
         If a withheld name is not a module of dqlesson.
     """
-    import dqlesson
+    import dqlesson  # the package's folder: the grader runs from the same install
     source = Path(dqlesson.__file__).resolve().parent
     target = Path(target)
     left_out = set()
@@ -183,7 +183,7 @@ def grading_copy(target, withheld=(), extra=()):
     for name in extra:
         if name.split(".")[0] == "dqlesson":
             continue
-        import importlib.util
+        import importlib.util  # find_spec of a withheld module outside dqlesson
         spec = importlib.util.find_spec(name)
         if spec is None or not spec.origin or not os.path.isfile(spec.origin):
             raise ValueError(f"no module {name!r} to copy for grading")
@@ -203,7 +203,7 @@ def grading_copy(target, withheld=(), extra=()):
 def _installed_elsewhere(bound):
     """dqlesson's installed folder when it lies inside one of the ``bound`` trees (a regular,
     not editable, install in the venv): it is then covered by an empty folder."""
-    import dqlesson
+    import dqlesson  # the installed folder of the package the grader runs from
     installed = os.path.dirname(os.path.realpath(dqlesson.__file__))
     return [installed] if any(_within(installed, b) for b in bound) else []
 

@@ -152,7 +152,7 @@ def _robot_note(report, student, l1, l2, theta0):
 
 def _own_run(student, run, eta, damping):
     """The run judged with the student's own fkm and Jacobian, if every step follows the law with them; else None."""
-    from .part1 import OWN_ROWS
+    from .part1 import OWN_ROWS  # here: part1 imports this module
     if student is None or len(run.theta) > OWN_ROWS:
         return None
     t, J = [], []
@@ -395,7 +395,7 @@ def _reached(report, run, gap, tolerance, threshold, at_rest):
 
 def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                   max_iterations):
-    from .part1 import REFERENCES
+    from .part1 import REFERENCES  # here: part1 imports this module
     origin = result.origin if isinstance(result, ReferenceAnswer) else reference_origin(result, REFERENCES)
     if origin:
         _refuse_trajectory(report, result, origin)

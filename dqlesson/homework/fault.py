@@ -34,6 +34,8 @@ import time
 
 import numpy as np
 
+from .report import FAILED, NOTE, CheckReport
+
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT",
            "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "check_fault",
            "judged", "fault_text", "MESSAGE_LENGTH"]
@@ -220,7 +222,6 @@ def check_fault(report, part="check"):
     try:
         yield report
     except Exception as e:  # noqa: BLE001 — a check never raises at the student
-        from .report import FAILED
         report.add(part, FAILED, fault_text(e))
 
 
@@ -249,7 +250,6 @@ def judged(title, compute, *, withheld=(), note=None):
     Checking: some checks failed
       check  FAILED      the check itself failed (ZeroDivisionError: division by zero); your answer may be right — tell your instructor
     """
-    from .report import NOTE, CheckReport
     report = CheckReport(title)
     with check_fault(report):
         try:

@@ -28,6 +28,7 @@ import warnings
 import numpy as np
 
 from . import _compat
+from .fault import call
 
 __all__ = ["Drawing", "Watch", "watch_drawing", "axes_data", "record_axes"]
 
@@ -445,7 +446,6 @@ def record_axes(function, args, name, call_text):
     dict
         ``{"axes": [...]}`` (:func:`axes_data`) or ``{"problem": str}``.
     """
-    from .fault import call
     if _pyplot() is None:
         import matplotlib.pyplot  # noqa: F401 — loaded before the watch, which then catches show and close
     with watch_drawing() as watch:

@@ -29,11 +29,17 @@ import math
 import numpy as np
 
 from .. import lesson
+from ..dq import DQ
+from ..robots import TwoDofPlanarRobot
+from .controller import position_control_report
 from .fault import TooSlow, call, error_text, fault_text, judged, time_budget
+from .figures import watch_drawing
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin
 from .report import FAILED, PASSED, CheckReport, number_text, show, theta_text
+from .robot_class import _check_seed, inputs, two_dof_planar_robot_report
 from .series import AliasedRows, read_rows
 from .spec import Homework, Verdict, rerun_rows
+from .values import LENGTH_POSTURES, dq_coefficients, float_array
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
            "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",
@@ -111,7 +117,6 @@ def _unfloats(values):
 
 def encode(value):
     """A student's answer as JSON-able plain data (runs inside the kernel; never raises)."""
-    from ..dq import DQ
     try:
         if value is None:
             return {"kind": "none"}
@@ -153,7 +158,6 @@ class _Opaque:
 
 def decode(data):
     """The value a recorded answer stands for (in the grader)."""
-    from ..dq import DQ
     kind = data["kind"]
     if kind == "none":
         return None
@@ -166,7 +170,7 @@ def decode(data):
             raise ValueError("an array whose shape does not match its values")
         return values.reshape(shape).copy()          # owns its memory: no view to trace
     if kind == "symbols":
-        import sympy
+        import sympy  # only for an answer recorded as symbols
         symbols = [sympy.Symbol(str(n)) for n in data["names"][:8]]
         if data.get("dq"):
             return DQ(symbols + [0] * (8 - len(symbols)))
@@ -301,8 +305,6 @@ def questions(secret=None, *, given=None, law=None, lengths=None):
     >>> q["given"], q["run_lengths"], len(q["configurations"])
     ({'theta0': [0.0, 1.5707963267948966], 'td': [0.0, 2.0, 0.0]}, None, 9)
     """
-    from .robot_class import inputs
-    from .values import LENGTH_POSTURES
     asked = inputs(secret)
     given = {"theta0": [float(v) for v in lesson.HOMEWORK_THETA0],
              "td": [float(v) for v in lesson.HOMEWORK_TD]} if given is None else given
@@ -413,7 +415,6 @@ class _Asker:
             return
         argument = np.array(theta, dtype=float)
         if watch_plot:
-            from .figures import watch_drawing
             with watch_drawing() as watch:
                 ok, value = call(method, argument)
                 answer = _drawing_data(watch.drawing(value)) if ok else None
@@ -568,7 +569,6 @@ def _replay_class(data):
     if info is None:
         return None
     if info["origin"]:                      # dqlesson's own: the checks refuse it themselves
-        from ..robots import TwoDofPlanarRobot
         return TwoDofPlanarRobot
 
     def answer_for(key):
@@ -591,7 +591,6 @@ def _replay_class(data):
         robot = _stand_ins["make_robot"](info["name"], sorted(own), method,
                                          {n: decode(v) for n, v in answer["attributes"].items()})
         for name in set(methods) - own:     # dqlesson's own method: the checks refuse it
-            from ..robots import TwoDofPlanarRobot
             robot.__dict__[name] = getattr(TwoDofPlanarRobot(1.0, 1.0), name)
         return robot
 
@@ -626,12 +625,10 @@ def _check_record(data):
 
 
 def _controller(cls, data, questions, given, title=None):
-    from .controller import position_control_report
     law = dict(questions.get("law") or _law())
     lengths = questions.get("run_lengths") or (None, None)
     td = given["td"]
     if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
-        from ..dq import DQ
         td = DQ([float(v) for v in td])
     report = position_control_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
                                      l1=lengths[0], l2=lengths[1], **law)
@@ -642,7 +639,6 @@ def _controller(cls, data, questions, given, title=None):
 
 def _reports(data, questions):
     """``{"robot": CheckReport, "controller": CheckReport}`` (those judged) of one answer."""
-    from .robot_class import two_dof_planar_robot_report
     _check_record(data)
     reports = {}
     if data.get("fault"):
@@ -753,7 +749,6 @@ def robot_report(cls, seed=None) -> CheckReport:
     -------
     CheckReport
     """
-    from .robot_class import _check_seed
     _check_seed(seed)
     return _judged_here(f"Checking {getattr(cls, '__name__', type(cls).__name__)}", "class",
                         lambda: _in_notebook({ROBOT_NAME: cls}, questions(seed)).reports[0])
@@ -787,7 +782,6 @@ def _judged_here(title, what, compute):
 
 def _plain(value):
     """A given value (a DQ, numbers, a sympy number) as JSON numbers; anything else as it is."""
-    from .values import dq_coefficients, float_array
     coefficients, _ = dq_coefficients(value)
     if coefficients is not None:                    # not pure: all 8, so that the check names it
         pure = not np.any(coefficients[[0, 4, 5, 6, 7]])

@@ -52,6 +52,8 @@ from .spec import Homework, Verdict, rerun_rows
 from .law import Candidate, diagnose, law_gaps, unchanging
 from .series import match_series, read_series
 from .values import float_array
+from ..robotics import (ControlObjective, DQ_PseudoinverseController, control_signal, planar_robot_dh,
+                        translation_jacobian)
 
 __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
            "check_damping_comparison", "figure_report", "questions", "answer", "variations", "WITHHELD", "HOMEWORK",
@@ -83,7 +85,6 @@ TASK = (f"η = {part3.GAIN:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({p
 
 # ---------------------------------------------------------------------- dqlesson's own runs
 def _robot():
-    from ..robotics import planar_robot_dh
     return planar_robot_dh(part3.LENGTHS)
 
 
@@ -91,7 +92,7 @@ def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, damp
           given=None):
     """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel);
     ``given``: a variation's given values (:func:`variations`), instead of the task's η and start."""
-    from .references import damping_runs
+    from .references import damping_runs  # here: withheld from the grading kernel (WITHHELD)
     start = part3.CONDITIONS[condition]
     if given is not None:
         gain = float(given[VARIED_GAIN])
@@ -101,12 +102,11 @@ def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, damp
 
 def reference_norms(condition):
     """dqlesson's answer for one condition (:func:`dqlesson.homework.references.reference_norms`)."""
-    from .references import reference_norms as norms
+    from .references import reference_norms as norms  # here: withheld from the grading kernel (WITHHELD)
     return norms(condition)
 
 
 def _controller(damping):
-    from ..robotics import ControlObjective, DQ_PseudoinverseController
     controller = DQ_PseudoinverseController(_robot())
     controller.set_control_objective(ControlObjective.Translation)
     controller.set_gain(part3.GAIN)
@@ -350,7 +350,6 @@ def _checked_steps(samples, seed):
 
 def _batched_law(Q, damping, target):
     """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
-    from ..robotics import ControlObjective, control_signal
     return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.GAIN,
                            np.full(len(Q), float(damping)))
 
@@ -658,7 +657,6 @@ def _rank_b():
 
 
 def _rank_at_zero():
-    from ..robotics import translation_jacobian
     robot, q = _robot(), np.zeros(part3.DOF)
     return float(np.linalg.matrix_rank(np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)))))
 

@@ -28,8 +28,18 @@ import numpy as np
 
 from .. import lesson_part4 as part4
 from ..dq import DQ, E_, i_, k_, translation
-from ..robotics import joint_limit_constraint, planar_robot_dh, qp_control_run, vec4
+from ..optimization import InfeasibleProblemError
+from ..robotics import (ControlObjective, DQ_SerialManipulatorDH, batch_task, joint_limit_constraint,
+                        link_end_translations, planar_robot_dh, qp_control_run, robot_kinematics, vec4)
 from .checkpoints import number_exercise_checker
+from .fault import call, time_budget
+from .figures import record_axes
+from .law import Candidate, diagnose, fit_factor, law_gaps, unchanging
+from .origin import dqlesson_origin, refusal
+from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
+from .series import read_rows
+from .spec import Homework, Verdict, rerun_rows
+from .values import dq_coefficients, float_array
 
 __all__ = ["SCENARIOS", "lesson_robot", "wall_planes", "lesson_run", "EXERCISES", "check_exercise",
            "CLASS_NAME", "PARTS", "vs050_table", "homework_questions", "homework_answer", "homework_judge",
@@ -181,7 +191,6 @@ def vs050_table():
 def _task_robot(effector=True):
     """A DQ_SerialManipulatorDH of the task's table (the shaft as effector): what the constraint functions are
     called with, so that a mistake in the student's class does not cost twice."""
-    from ..robotics import DQ_SerialManipulatorDH, k_
     robot = DQ_SerialManipulatorDH(vs050_table())
     if effector:
         robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
@@ -206,14 +215,12 @@ def homework_questions(secret=0):
 # ---------------------------------------------------------------------- answering (in the student's kernel)
 def _own(value, what, instead):
     """A refusal when ``value`` is dqlesson's own code (by origin), else None."""
-    from .origin import dqlesson_origin, refusal
     origin = dqlesson_origin(value)
     return refusal(what, origin, instead) if origin else None
 
 
 def _matrix(value, name):
     """``value`` as a float array (listed), or a problem."""
-    from .values import float_array
     array, problem = float_array(value)
     return ({"problem": f"{name} {problem}"} if array is None else
             {"value": array.tolist(), "shape": list(array.shape)})
@@ -225,7 +232,6 @@ _SKELETON = "not written yet"
 
 def _student_robot(cls):
     """The robot of the student's class, ``(robot or None, problem or None)``."""
-    from .fault import call
     if cls is None:
         return None, None
     refused = _own(cls, CLASS_NAME, "write the class with the task's DH table")
@@ -242,8 +248,6 @@ def _student_robot(cls):
 
 
 def _answer_robot(cls, robot, problem, postures):
-    from .fault import call
-    from .values import dq_coefficients
     if cls is None or problem == _SKELETON:
         return {"found": False}
     if problem:
@@ -263,7 +267,6 @@ def _answer_robot(cls, robot, problem, postures):
 
 def _rows_at(function, name, robot, postures, eta_ds):
     """The function's (W, w) at every posture and η_d with ``robot``, or a problem."""
-    from .fault import call
     rows = []
     for q in postures:
         for eta_d in eta_ds:
@@ -309,7 +312,6 @@ def _answer_function(function, name, postures, eta_ds, own_robot=None):
 
 
 def _answer_history(value, name):
-    from .series import read_rows
     if value is None:
         return {"found": False}
     refused = _own(value, name, "store the q of your own loop")
@@ -331,7 +333,6 @@ def _answer_history(value, name):
 
 def _answer_figures(function, histories):
     """What ``plot_run`` draws for each run whose history is there, per axes (the y-data of its lines)."""
-    from .figures import record_axes
     unusable = _unusable(function, PLOT_NAME, "draw the figures yourself with matplotlib", "kind, history")
     if unusable:
         return unusable
@@ -351,8 +352,6 @@ def _answer_figures(function, histories):
 
 def homework_answer(namespace, questions):
     """The homework's answers in ``namespace`` as plain data (runs in the student's kernel; never raises)."""
-    from .fault import call, time_budget
-    from .values import float_array
     data = {"missing": [name for name in (CLASS_NAME, *GAIN_NAMES, *FUNCTION_NAMES, *HISTORY_NAMES.values(),
                                           PLOT_NAME) if name not in namespace]}
     with time_budget():
@@ -391,7 +390,6 @@ def _same_pose(a, b):
 
 def _robot_variants():
     """(robot, the mistake it shows) of the usual slips in the class."""
-    from ..robotics import DQ_SerialManipulatorDH, i_, k_
     table = vs050_table()
     found = [(_task_robot(effector=False), "the pose is the flange's: set the shaft as the effector, "
                                            "robot.set_effector(1 + 0.5*E_*(0.2*k_)) (20 cm along the last z axis)")]
@@ -419,7 +417,6 @@ def _robot_variants():
 
 def _unread(report, part, data, what):
     """Add the row of an answer not given ("not answered yet: <what>") or not read (its problem); True then."""
-    from .report import FAILED, NOT_TESTED
     if not data.get("found"):
         report.add(part, NOT_TESTED, f"not answered yet: {what}")
     elif "problem" in data:
@@ -429,7 +426,6 @@ def _unread(report, part, data, what):
 
 def robot_report(data, questions):
     """The report on the class: its poses at the questions' postures against the task's robot."""
-    from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
     report = CheckReport(f"Checking {CLASS_NAME}")
     if _unread(report, "fkm", data, f"define the class {CLASS_NAME} with kinematics()"):
         return report
@@ -448,7 +444,7 @@ def robot_report(data, questions):
 
 
 def _reference_rows(kind, robot, q, eta_d):
-    from . import references
+    from . import references  # here: withheld from the grading kernel (WITHHELD)
     return (references.cube_constraints if kind == "cube" else references.sphere_constraint)(robot, q, eta_d)
 
 
@@ -472,8 +468,7 @@ def _row_variants(kind, q, eta_d, W, w):
         found.append((Wf, wf, "the rows are the flange's (raw_fkm, or a robot without the shaft), not the tool tip's: "
                               "use robot.fkm(q) and robot.pose_jacobian(q), which hold the effector"))
     else:
-        from . import references
-        from ..robotics import i_, link_end_translations
+        from . import references  # here: withheld from the grading kernel (WITHHELD)
         robot, r = _task_robot(), part4.SPHERE_RADIUS
         D = r * r - w[0] / eta_d                     # the squared distance, from the task's own row
         found += [(W, np.array([eta_d * (r - math.sqrt(D))]), "w uses distances, not squared distances: with J_lp "
@@ -493,7 +488,6 @@ def _row_variants(kind, q, eta_d, W, w):
 
 def constraint_report(kind, data):
     """The report on ``cube_constraints`` or ``sphere_constraint``: its rows against the task's, in any order."""
-    from .report import FAILED, NOT_TESTED, PASSED, CheckReport
     name = next(n for n, k in FUNCTION_NAMES.items() if k == kind)
     report = CheckReport(f"Checking {name}")
     if _unread(report, "rows", data, f"define {name}(robot, q, eta_d) returning (W, w)"):
@@ -568,7 +562,7 @@ def _checked_steps(steps, seed):
 
 def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=part4.HOMEWORK_TAU, unconstrained=False):
     """τu of the task's law at ``q`` (the QP with the task's rows and the student's gains)."""
-    from . import references
+    from . import references  # here: withheld from the grading kernel (WITHHELD)
     robot = _task_robot()
     W, w = _reference_rows(kind, robot, q, gains["eta_d"] if eta_d is None else eta_d)
     if drop is not None:
@@ -580,8 +574,6 @@ def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=part4.HOMEWO
 
 def _step_cause(kind, rows, k, target_index, gains, step):
     """Why step k is not the law's ``step``, from the catalogue; None when no usual mistake explains it."""
-    from .law import Candidate, diagnose, fit_factor, law_gaps
-    from ..optimization import InfeasibleProblemError
     q, delta = rows[k], rows[k + 1] - rows[k]
     targets, target = TARGETS[kind], TARGETS[kind][target_index]
     law = lambda aim=target, **options: lambda: _law_step(kind, q, aim, gains, **options)
@@ -621,11 +613,10 @@ def _step_cause(kind, rows, k, target_index, gains, step):
 def _distances(kind, rows):
     """The tip (N, 3) at every row and what the task bounds there: the signed distances (N, 6) to the cube's
     faces (inward normals, ≥ 0 inside), or the shaft line's distance (N, 1) to the sphere's centre [m]."""
-    from ..robotics import robot_kinematics
     x, J = robot_kinematics(_task_robot(), rows)
     tips = _tips(x, J)
     if kind == "cube":
-        from . import references
+        from . import references  # here: withheld from the grading kernel (WITHHELD)
         planes = np.array([pl.vec8() for pl in references.cube_planes()], dtype=float)
         return tips, tips @ planes[:, 1:4].T - planes[:, 4]
     from ..constraints import line_to_point_distance         # withheld in the grading kernel: the judge is outside it
@@ -634,7 +625,6 @@ def _distances(kind, rows):
 
 def _constraint_row(kind, rows):
     """(status, message) of the constraint at every stored sample."""
-    from .report import FAILED, PASSED
     tips, distances = _distances(kind, rows)
     if kind == "cube":
         bad = np.argwhere(distances < -CONSTRAINT_SLACK)
@@ -669,7 +659,6 @@ def _held(kind, k):
 
 def _tips(x, J):
     """The translations (N, 3) of poses x (N, 8) with their Jacobians J (N, 8, 6), in one batched pass."""
-    from ..robotics import ControlObjective, batch_task
     return batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
 
 
@@ -677,9 +666,6 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     """The report on ``cube_history`` or ``sphere_history``: start, length, the law at the student's q at the
     checked steps (with the declared η, d and η_d), and the constraint at every sample. ``start`` is the
     given q(0) (a variation's other start)."""
-    from .law import law_gaps, unchanging
-    from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
-    from ..optimization import InfeasibleProblemError
     name = HISTORY_NAMES[kind]
     report = CheckReport(f"Checking the {'cube' if kind == 'cube' else 'entry-sphere'} run ({name})")
     parts = ("history", "start", "law", "constraint")
@@ -795,7 +781,6 @@ def _error_missing(axes, kind, tips, error, targets):
 
 def _figure_row(kind, drawn, rows):
     """(status, message) of one run's figure, judged against the curves of the student's own history."""
-    from .report import FAILED, PASSED
     axes = drawn["axes"]
     call_text = f"{PLOT_NAME}({kind!r}, {HISTORY_NAMES[kind]})"
     if not axes:
@@ -845,7 +830,6 @@ def _figure_row(kind, drawn, rows):
 def figures_report(data, runs):
     """The report on ``plot_run``: per run, what it drew for the student's own history (task error, distances,
     the bound), judged as a figure whatever the run's numbers are (a wrong run loses its own points)."""
-    from .report import FAILED, NOT_TESTED, CheckReport
     report = CheckReport(f"Checking the figures ({PLOT_NAME})")
     rows = [f"{kind} figure" for kind in HISTORY_NAMES]
     if not data or not data.get("found"):
@@ -873,7 +857,6 @@ def homework_variations(secret=0):
     >>> homework_variations(1) == homework_variations(1), len(homework_variations(1)[0]["given"]["q_init"])
     (True, 6)
     """
-    from ..robotics import robot_kinematics
     rng = np.random.default_rng([int(secret), 6])
     centre = np.array(part4.CUBE_CENTRE)
     for _ in range(100):
@@ -887,7 +870,6 @@ def homework_variations(secret=0):
 def _rerun_rows(reports, answers, seed):
     """Each passed run must pass again in each re-run from another q_init (a row ``re-run``): a history
     computed by the student's loop starts there; a pasted one does not."""
-    from .spec import rerun_rows
 
     def rerun(kind, variation, again):
         history = again[f"{kind}_run"]
@@ -904,7 +886,6 @@ def _rerun_rows(reports, answers, seed):
 def homework_judge(answers, questions=None):
     """The verdict on :func:`homework_answer`'s answers (runs in the grader): :data:`PARTS`' points; a run's points
     need its ``re-run`` rows (each variation's) to pass too."""
-    from .spec import Verdict
     data = answers["main"] if isinstance(answers, dict) and "main" in answers else answers
     questions = homework_questions(questions or 0) if not isinstance(questions, dict) else questions
     seed = int(questions.get("seed", 0))
@@ -930,7 +911,6 @@ WITHHELD = ("dqlesson.homework.references", "dqlesson.constraints", "dqlesson.co
 
 
 def _homework():
-    from .spec import Homework
     return Homework(key="part4", notebook="06b_homework.ipynb", parts=PARTS, questions=homework_questions,
                     answer="dqlesson.homework.part4:homework_answer", judge=homework_judge,
                     variations=homework_variations, withheld=WITHHELD)
@@ -974,7 +954,6 @@ def check_figures(plot_run, cube_history, sphere_history, *, show_report=True):
     namespace = {PLOT_NAME: plot_run, **{HISTORY_NAMES[kind]: history for kind, history in histories.items()}}
     passed = HOMEWORK.check_part(namespace, 5, show_report)
     if show_report and callable(plot_run):
-        from .fault import call
         for kind, history in histories.items():       # the check drew on figures of its own: now the notebook's
             if history is not None:
                 call(plot_run, kind, history)

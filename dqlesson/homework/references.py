@@ -41,7 +41,7 @@ def reference_run(objective, q_init=None, *, eta=lesson_part2.HOMEWORK_ETA, tau=
     -------
     dqlesson.robotics.PseudoinverseRun
     """
-    from .part2 import references
+    from .part2 import references  # here: part2 imports this module
     robot = robotics.planar_robot_dh([1.0] * lesson_part2.HOMEWORK_DOF)
     objectives = {"translation": robotics.ControlObjective.Translation,
                   "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
@@ -108,7 +108,7 @@ def cube_planes(centre=lesson_part4.CUBE_CENTRE, half=lesson_part4.CUBE_HALF):
 
 def cube_constraints(robot, q, eta_d, planes=None):
     """The six point-to-plane VFIs that keep the tool tip in the cube: W (6, 6), w (6,), −J_d u ≤ η_d d."""
-    from ..geometry import DQ_Geometry, DQ_Kinematics
+    from ..geometry import DQ_Geometry, DQ_Kinematics  # with the constraints below: Part 4's judge only
     x, J = robot.fkm(q), robot.pose_jacobian(q)
     t, Jt = robotics.translation(x), DQ_Kinematics.translation_jacobian(J, x)
     planes = cube_planes() if planes is None else planes
@@ -121,7 +121,7 @@ def sphere_constraint(robot, q, eta_d, direction=robotics.k_):
     """The line-to-point VFI (safe zone, squared distances) that keeps the shaft's line within the entry
     sphere: W (1, 6), w (1,), J_lp u ≤ η_d (D_safe − D); the shaft runs along the effector's k̂ (``direction``
     another axis, for the judge's catalogue of slips)."""
-    from ..constraints import entry_sphere_constraint
+    from ..constraints import entry_sphere_constraint  # here: withheld from Part 4's grading kernel
     return entry_sphere_constraint(robot, q, robotics.DQ([0.0, *lesson_part4.SPHERE_CENTRE]),
                                    lesson_part4.SPHERE_RADIUS, eta_d, direction=direction)
 

@@ -28,7 +28,12 @@ disagree on the same notebook.
 from __future__ import annotations
 
 import dataclasses
+import importlib
+import json
 from typing import Callable, Mapping
+
+from .fault import judged
+from .report import FAILED, PASSED, show
 
 __all__ = ["Homework", "Verdict", "rerun_rows"]
 
@@ -101,7 +106,6 @@ class Homework:
 
     def answer_function(self):
         """The callable that :attr:`answer` names (imported here)."""
-        import importlib
         module, function = self.answer.split(":")
         return getattr(importlib.import_module(module), function)
 
@@ -113,7 +117,6 @@ class Homework:
         pass through JSON as they do on the kernel channel, so both judge the same data.
         ``questions`` replaces ``self.questions(secret)`` (a check cell that asks its own).
         """
-        import json
         questions = self.questions(secret) if questions is None else questions
         answered = json.loads(json.dumps(self.answer_function()(namespace, questions)))
         return self.judge({"main": answered, "variations": []}, questions)
@@ -123,14 +126,12 @@ class Homework:
         ``show_report``; True when it passed."""
         report, = self.reports(namespace, [index])
         if show_report:
-            from .report import show
             show(report)
         return report.passed
 
     def reports(self, namespace, indices, *, title="Checking", secret=0):
         """The reports ``indices`` of :meth:`check`'s verdict: what a check cell shows. A fault of
         the check is one report ``title`` that says so (:func:`~dqlesson.homework.fault.judged`)."""
-        from .fault import judged
         found = judged(title, lambda: [self.check(namespace, secret).reports[i] for i in indices])
         return found if isinstance(found, list) else [found]
 
@@ -156,7 +157,6 @@ def rerun_rows(judged, answers, variations, rerun, words, *, row="re-run"):
         The row's messages: the re-run passed; it stayed the same; it differs (``problem`` is
         appended, cut to 120 characters).
     """
-    from .report import FAILED, PASSED
     for variation, again in zip(variations, answers.get("variations", [])):
         for report, key in judged:
             if not report.passed:
@@ -183,5 +183,4 @@ def from_record(key, notebook, parts, module, record, judge):
 
 def recorded_answer(namespace, questions):
     """The answer of a :func:`from_record` homework: its module's ``record`` at the seed."""
-    import importlib
     return importlib.import_module(questions["module"]).record(namespace, questions["seed"])

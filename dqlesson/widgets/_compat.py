@@ -21,7 +21,7 @@ def current_request():
     """The header, metadata and type of the message the kernel is handling now (a dict: the
     parent message), or None outside a kernel."""
     try:
-        from IPython import get_ipython
+        from IPython import get_ipython  # here: None outside IPython
     except ImportError:  # pragma: no cover - IPython comes with ipywidgets
         return None
     kernel = getattr(get_ipython(), "kernel", None)

@@ -40,6 +40,7 @@ import base64
 import contextlib
 import dataclasses
 import html
+import inspect
 import math
 import re
 import threading
@@ -277,8 +278,6 @@ def _snapped(change):
 
 def _accepts_progress(compute):
     """True when ``compute`` takes a second argument (the panel's :meth:`Panel.report_progress`)."""
-    import inspect
-
     try:
         parameters = list(inspect.signature(compute).parameters.values())
     except (TypeError, ValueError):
