@@ -392,7 +392,7 @@ def robotics_bench(rounds=3, out=print):
     """Lessons 6–7 (:mod:`dqlesson.robotics`): the 7-DoF run of 101 steps, the student's loop over the controller
     and the nine-controller comparison (both conditions), each against the dqrobotics wheel's loop for the same
     runs in the same session (best of ``rounds``, alternated). Prints and returns rows (case, seconds, wheel s)."""
-    from .lesson_part3 import CONDITIONS, DOF, GAIN, HOMEWORK_DAMPINGS, LENGTHS, SAMPLES, TARGET, TAU
+    from .lesson_part3 import CONDITIONS, DOF, ETA, HOMEWORK_DAMPINGS, LENGTHS, SAMPLES, TARGET, TAU
     from .robotics import DQ, ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run, vec4
     robot, td, dampings = planar_robot_dh(LENGTHS), vec4(DQ([0.0, *TARGET])), list(HOMEWORK_DAMPINGS)
     try:
@@ -404,7 +404,7 @@ def robotics_bench(rounds=3, out=print):
 
     def loop(controller, objective, theta0, damping):  # the lessons' loop, 101 steps
         controller.set_control_objective(objective)
-        controller.set_gain(GAIN)
+        controller.set_gain(ETA)
         controller.set_damping(damping)
         q = np.full(DOF, theta0)
         for _ in range(SAMPLES):
@@ -417,14 +417,14 @@ def robotics_bench(rounds=3, out=print):
     nine = [(theta0, d) for theta0 in CONDITIONS.values() for d in dampings]
     cases = [
         ("7-DoF, 101 steps, lambda = 1: pseudoinverse_control_run", [(0.0, 1.0)],
-         lambda: pseudoinverse_control_run(robot, [0.0] * DOF, td, ControlObjective.Translation, gain=GAIN, damping=1.0)),
+         lambda: pseudoinverse_control_run(robot, [0.0] * DOF, td, ControlObjective.Translation, gain=ETA, damping=1.0)),
         ("7-DoF, 101 steps, lambda = 1: the loop over DQ_PseudoinverseController", [(0.0, 1.0)],
          lambda: loop(DQ_PseudoinverseController(robot), ControlObjective.Translation, 0.0, 1.0)),
         ("9 dampings x 2 conditions, batched (2 calls)", nine,
-         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=GAIN,
+         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=ETA,
                                             damping=dampings) for theta0 in CONDITIONS.values()]),
         ("9 dampings x 2 conditions, one run at a time (18 calls; no target)", nine,
-         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=GAIN,
+         lambda: [pseudoinverse_control_run(robot, [theta0] * DOF, td, ControlObjective.Translation, gain=ETA,
                                             damping=d) for theta0, d in nine]),
     ]
     cases[0][2]()  # warm up
@@ -485,7 +485,7 @@ def part4_bench(rounds=3, out=print):
         try:
             for _ in range(rounds):
                 best = min(best, seconds(panel.run))
-                base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.GAIN,
+                base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.ETA,
                                                                 damping=part4.DAMPING, tau=part4.TAU,
                                                                 horizon=part4.HORIZON)))
         finally:
@@ -510,7 +510,7 @@ def _wheel_walls_run(part4):
     solver = DQ_QuadprogSolver()
     controller = DQ_ClassicQPController(robot, solver)
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part4.GAIN)
+    controller.set_gain(part4.ETA)
     controller.set_damping(part4.DAMPING)
     q, td = np.full(n, part4.WALLS_START), dq.DQ([0.0, *part4.WALLS_TARGET]).vec4()
     for _ in range(part4.SAMPLES):
@@ -541,7 +541,7 @@ def qp_bench(rounds=2, out=print):
     q0, td = np.full(part4.DOF, part4.WALLS_START), vec4(DQ([0.0, *part4.WALLS_TARGET]))
 
     def ours():
-        return qp_control_run(robot, q0, td, gain=part4.GAIN, damping=part4.DAMPING, tau=part4.TAU,
+        return qp_control_run(robot, q0, td, gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU,
                               horizon=part4.HORIZON,
                               constraints=lambda q: joint_plane_constraint(robot, q, planes, part4.ETA_D)).q_final
 

@@ -5,7 +5,7 @@ matrices, the postures it tries, the controls of its panels.
 The panels, the notebooks and the homework check read them from here (``dqlesson.lesson``
 holds Part 1's).
 
->>> DOF, GAIN, TAU, HORIZON, TARGET
+>>> DOF, ETA, TAU, HORIZON, TARGET
 (7, 10.0, 0.01, 1.0, (0.0, 7.0, 0.0))
 >>> len(HOMEWORK_DAMPINGS), HOMEWORK_DAMPINGS[0], HOMEWORK_DAMPINGS[-1]
 (9, 0.0, 1.0)
@@ -18,7 +18,7 @@ import math
 
 from .lesson import Slider, sample_count
 
-__all__ = ["DOF", "LENGTHS", "GAIN", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
+__all__ = ["DOF", "LENGTHS", "ETA", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",
            "DAMPINGS", "HOMEWORK_DAMPINGS", "CONDITIONS", "CONDITION_LABELS", "POSTURE_SLIDER",
            "DAMPING_SLIDER", "PERCENTAGE_SLIDER", "PLOT_U_DAMPING_SLIDER", "CONDITION_SINGULAR", "CONDITION_REGULAR"]
@@ -28,7 +28,7 @@ __all__ = ["DOF", "LENGTHS", "GAIN", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDE
 DOF = 7
 LENGTHS = (1.0,) * DOF
 #: Gain η [1/s], sampling time τ [s] and horizon T [s]: samples t = 0, τ, …, T.
-GAIN, TAU, HORIZON = 10.0, 0.01, 1.0
+ETA, TAU, HORIZON = 10.0, 0.01, 1.0
 #: Samples of a run: 0, τ, …, T.
 SAMPLES = sample_count(HORIZON, TAU)
 #: The target t_d = 7ĵ [m]: at full reach, so the posture that reaches it is itself singular.

@@ -4,7 +4,7 @@ joint limits, two walls and an entry sphere), once.
 Points and directions are (x, y, z) [m]; a plane is (its unit normal, its offset d) for
 :math:`n_\pi + \varepsilon d_\pi`, the plane :math:`\langle p, n_\pi\rangle = d_\pi`.
 
->>> DOF, GAIN, DAMPING, TAU, HORIZON, SAMPLES
+>>> DOF, ETA, DAMPING, TAU, HORIZON, SAMPLES
 (7, 10.0, 1.0, 0.01, 4.0, 401)
 >>> round(JOINT_LIMIT, 4), ETA_JL, ETA_D, D_SAFE
 (0.3927, 1.0, 1.0, 0.25)
@@ -17,7 +17,7 @@ import math
 
 from .lesson import Slider, sample_count
 
-__all__ = ["DOF", "LENGTHS", "GAIN", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
+__all__ = ["DOF", "LENGTHS", "ETA", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
            "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "JACOBIAN_POINT", "JACOBIAN_LINE", "JACOBIAN_PLANE",
            "JACOBIAN_EFFECTOR_NORMAL", "JACOBIAN_EFFECTOR_LINE", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
            "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SHAFT_DIRECTION", "SPHERE_START", "SPHERE_TARGET",
@@ -31,7 +31,7 @@ __all__ = ["DOF", "LENGTHS", "GAIN", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JO
 DOF = 7
 LENGTHS = (1.0,) * DOF
 #: DQ_ClassicQPController's gain η [1/s] and damping (DQ Robotics' d in H = JᵀJ + d I; d = 1 = λ² here).
-GAIN, DAMPING = 10.0, 1.0
+ETA, DAMPING = 10.0, 1.0
 #: Sampling time τ [s] and horizon T [s]: samples t = 0, τ, …, T.
 TAU, HORIZON = 0.01, 4.0
 SAMPLES = sample_count(HORIZON, TAU)

@@ -34,15 +34,15 @@ def runs():
     shaft = planar_robot_dh([1.0] * 7)
     shaft.set_effector(1 + 0.5 * E_ * (part4.SHAFT_LENGTH * i_))
     return {
-        "joint_limits": (robot, qp_control_run(robot, np.zeros(7), vec4(7 * j_), gain=part4.GAIN, damping=part4.DAMPING,
+        "joint_limits": (robot, qp_control_run(robot, np.zeros(7), vec4(7 * j_), gain=part4.ETA, damping=part4.DAMPING,
                                                constraints=lambda q: joint_limit_constraint(q, -limit, limit,
                                                                                             part4.ETA_JL))),
-        "walls": (robot, qp_control_run(robot, part4.WALLS_START * np.ones(7), vec4(7 * j_), gain=part4.GAIN,
+        "walls": (robot, qp_control_run(robot, part4.WALLS_START * np.ones(7), vec4(7 * j_), gain=part4.ETA,
                                         damping=part4.DAMPING,
                                         constraints=lambda q: constraints.joint_plane_constraint(robot, q, WALLS,
                                                                                                  part4.ETA_D))),
         "entry_sphere": (shaft, qp_control_run(shaft, part4.SPHERE_START * np.ones(7), vec4(-i_ + 4 * j_),
-                                               gain=part4.GAIN, damping=part4.DAMPING,
+                                               gain=part4.ETA, damping=part4.DAMPING,
                                                constraints=lambda q: constraints.entry_sphere_constraint(
                                                    shaft, q, 5 * j_, part4.D_SAFE, part4.ETA_D))),
     }

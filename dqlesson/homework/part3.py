@@ -79,7 +79,7 @@ PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
 #: start (condition 1 keeps the singular start θᵢ(0) = 0, the point of the task).
 VARIED_GAIN, VARIED_START = "eta", "theta0_regular"
 #: The task's numbers, as a message writes them.
-TASK = (f"η = {part3.GAIN:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({part3.SAMPLES} samples), "
+TASK = (f"η = {part3.ETA:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({part3.SAMPLES} samples), "
         f"t_d = {part3.TARGET[1]:g}ĵ")
 
 
@@ -88,7 +88,7 @@ def _robot():
     return planar_robot_dh(part3.LENGTHS)
 
 
-def _runs(condition, gain=part3.GAIN, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS,
+def _runs(condition, gain=part3.ETA, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS,
           given=None):
     """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel);
     ``given``: a variation's given values (:func:`variations`), instead of the task's η and start."""
@@ -109,7 +109,7 @@ def reference_norms(condition):
 def _controller(damping):
     controller = DQ_PseudoinverseController(_robot())
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part3.GAIN)
+    controller.set_gain(part3.ETA)
     controller.set_damping(float(damping))
     return controller
 
@@ -350,7 +350,7 @@ def _checked_steps(samples, seed):
 
 def _batched_law(Q, damping, target):
     """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
-    return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.GAIN,
+    return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.ETA,
                            np.full(len(Q), float(damping)))
 
 
@@ -415,8 +415,8 @@ def _step_text(damping, q, k, step, expected, target, dtype):
     catalogue = [Candidate("damping", lambda: part3.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0],
                            "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"),
                  Candidate("gain", expected, lambda c: f"your step is {number_text(c)} × τu: ητ = "
-                                                       f"{number_text(c * part3.GAIN * part3.TAU)} instead of "
-                                                       f"{part3.GAIN * part3.TAU:g} (η = {part3.GAIN:g}, τ = "
+                                                       f"{number_text(c * part3.ETA * part3.TAU)} instead of "
+                                                       f"{part3.ETA * part3.TAU:g} (η = {part3.ETA:g}, τ = "
                                                        f"{part3.TAU:g} s)", scaled=True)]
     fits = lambda law: bool(law_gaps(q, law[None], dtype, RELATIVE, delta=step[None])[0] <= 1)
     found = diagnose(step[None], catalogue, fits)

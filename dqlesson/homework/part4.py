@@ -83,7 +83,7 @@ def lesson_run(scenario, eta=None):
         raise ValueError(f"scenario {scenario!r}: one of {SCENARIOS}")
     from .. import constraints            # here: the homework's grading kernel withholds it (WITHHELD)
     robot = lesson_robot(scenario)
-    common = dict(gain=part4.GAIN, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
+    common = dict(gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
     if scenario == "joint_limits":
         limit = np.full(part4.DOF, part4.JOINT_LIMIT)
         eta = part4.ETA_JL if eta is None else eta

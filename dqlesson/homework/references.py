@@ -51,7 +51,7 @@ def reference_run(objective, q_init=None, *, eta=lesson_part2.HOMEWORK_ETA, tau=
 
 
 @functools.lru_cache(maxsize=32)
-def damping_runs(start, gain=lesson_part3.GAIN, tau=lesson_part3.TAU, horizon=lesson_part3.HORIZON,
+def damping_runs(start, gain=lesson_part3.ETA, tau=lesson_part3.TAU, horizon=lesson_part3.HORIZON,
                  dampings=lesson_part3.HOMEWORK_DAMPINGS):
     """Part 3's nine runs from θᵢ(0) = ``start``: (error norms, control norms), each (len(dampings), N)."""
     batch = robotics.pseudoinverse_control_run(robotics.planar_robot_dh(lesson_part3.LENGTHS),

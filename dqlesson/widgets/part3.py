@@ -98,7 +98,7 @@ def one_step(robot, theta, damping=0.0):
     J = np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)), dtype=float)
     controller = DQ_PseudoinverseController(robot)
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part3.GAIN)
+    controller.set_gain(part3.ETA)
     controller.set_damping(float(damping))
     u = np.asarray(controller.compute_setpoint_control_signal(q, _target()), dtype=float)
     return {"q": q, "jacobian": J, "sigma": np.linalg.svd(J, compute_uv=False), "rank": int(np.linalg.matrix_rank(J)),
@@ -166,7 +166,7 @@ def _runs(start, damping):
     """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched; the last few kept, so that a
     percentage or a frame costs no run)."""
     return pseudoinverse_control_run(_robot(), [start] * part3.DOF, _target(), ControlObjective.Translation,
-                                     gain=part3.GAIN, damping=np.array([0.0, damping]), tau=part3.TAU,
+                                     gain=part3.ETA, damping=np.array([0.0, damping]), tau=part3.TAU,
                                      horizon=part3.HORIZON)
 
 

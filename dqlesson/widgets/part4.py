@@ -49,7 +49,7 @@ FRAMES = 101
 STEPS_SHARE = 0.8
 #: How often [steps] a run reports its progress.
 REPORT_EVERY = 20
-COMMON = dict(gain=part4.GAIN, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
+COMMON = dict(gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
 
 
 def constraints_switch(on=True):
