@@ -2,8 +2,8 @@ r"""Lesson 8's figures: the joint histories with their limits, distances over ti
 workspace entities (points, lines, planes, a sphere) seen from above, beside the arm of
 :func:`dqlesson.drawing.serial.plot_serial_arm`.
 
-Every ``plot_*`` takes its data first, ``ax=None``/``axes=None`` (a new pyplot figure then) and returns what it
-drew. Nothing here computes a distance or runs a controller: runs come from
+Every ``plot_*`` takes its data first, ``ax=None`` (one axes or a sequence of them; a new pyplot figure when
+None) and returns what it drew. Nothing here computes a distance or runs a controller: runs come from
 :func:`dqlesson.robotics.qp_control_run`, distances from :mod:`dqlesson.constraints`.
 
 >>> from matplotlib.figure import Figure
@@ -22,7 +22,7 @@ __all__ = ["plot_joint_histories", "plot_distances", "plot_point_top_view", "plo
            "plot_plane_top_view", "plot_circle_top_view"]
 
 
-def plot_joint_histories(time, q, lower, upper, axes=None, *, ylim=(-1.0, 1.0)):
+def plot_joint_histories(time, q, lower, upper, ax=None, *, ylim=(-1.0, 1.0)):
     """Each joint's value over time in its own axes (a 3 × 3 grid for up to nine joints), its limits as black lines.
 
     Parameters
@@ -33,7 +33,8 @@ def plot_joint_histories(time, q, lower, upper, axes=None, *, ylim=(-1.0, 1.0)):
         The joint values [rad], n ≤ 9 for the default grid.
     lower, upper : array (n,)
         The limits [rad].
-    axes : sequence of at least n Axes, optional
+    ax : sequence of at least n Axes, optional
+        Where to draw (a new 3 × 3 pyplot grid when None).
     ylim : (low, high)
 
     Returns
@@ -43,8 +44,8 @@ def plot_joint_histories(time, q, lower, upper, axes=None, *, ylim=(-1.0, 1.0)):
     """
     q = np.asarray(q, dtype=float)
     n = q.shape[1]
-    made = axes is None
-    axes = new_axes(axes, 3, 3, figsize=(9.0, 6.5))
+    made = ax is None
+    axes = new_axes(ax, 3, 3, figsize=(9.0, 6.5))
     for j, ax in enumerate(axes[:n]):
         ax.plot(time, q[:, j], color=f"C{j % 10}", lw=1.6)
         for bound in (lower[j], upper[j]):

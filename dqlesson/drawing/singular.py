@@ -3,8 +3,8 @@ uniform posture, and the joint velocities of the first part of a run (the lesson
 (The adapters that let :class:`~dqlesson.drawing.TrajectoryAnimation` play a run of a
 :class:`~dqlesson.robotics.DQ_SerialManipulatorDH` are :mod:`dqlesson.drawing.serial`'s.)
 
-Every ``plot_*`` takes its data first, ``ax=None``/``axes=None`` (a new pyplot figure then),
-and returns what it drew. Nothing here computes kinematics or runs a controller: positions come
+Every ``plot_*`` takes its data first, ``ax=None`` (one axes or a sequence of them; a new pyplot figure
+when None), and returns what it drew. Nothing here computes kinematics or runs a controller: positions come
 from :func:`dqlesson.robotics.frame_translations`, runs from
 :func:`dqlesson.robotics.pseudoinverse_control_run`.
 
@@ -22,7 +22,7 @@ from .views import grid, new_axes
 __all__ = ["plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
 
 
-def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylims=(None, None), title=None):
+def plot_norms(time, error_norms, control_norms, ax=None, *, labels=None, ylims=(None, None), title=None):
     """Error norms (left) and control-signal norms (right) of several controllers, overlaid on log axes.
 
     Parameters
@@ -31,7 +31,7 @@ def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylim
         The samples' times [s].
     error_norms, control_norms : array (B, N)
         ‖ỹ_k‖ [m] and ‖u_k‖ [rad/s] of B controllers (or (N,) for one).
-    axes : two matplotlib Axes, optional
+    ax : two matplotlib Axes, optional
         Where to draw (a new 1×2 pyplot figure when None).
     labels : sequence of B str, optional
         The legend's entries (e.g. "λ = 0.1").
@@ -44,7 +44,7 @@ def plot_norms(time, error_norms, control_norms, axes=None, *, labels=None, ylim
     -------
     list of two Axes
     """
-    axes = new_axes(axes, ncols=2, figsize=(10, 3.6))
+    axes = new_axes(ax, ncols=2, figsize=(10, 3.6))
     errors, controls = np.atleast_2d(error_norms), np.atleast_2d(control_norms)
     labels = [None] * len(errors) if labels is None else list(labels)
     colors = [f"C{i % 10}" for i in range(len(errors))]
