@@ -18,7 +18,7 @@ import math
 
 from .lesson import Slider, sample_count
 
-__all__ = ["DOF", "LENGTHS", "ETA", "TAU", "HORIZON", "SAMPLES", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
+__all__ = ["DOF", "LENGTHS", "ETA", "TAU", "HORIZON", "SAMPLES", "shown_samples", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",
            "DAMPINGS", "HOMEWORK_DAMPINGS", "CONDITIONS", "CONDITION_LABELS", "POSTURE_SLIDER",
            "DAMPING_SLIDER", "PERCENTAGE_SLIDER", "PLOT_U_DAMPING_SLIDER", "CONDITION_SINGULAR", "CONDITION_REGULAR"]
@@ -31,6 +31,20 @@ LENGTHS = (1.0,) * DOF
 ETA, TAU, HORIZON = 10.0, 0.01, 1.0
 #: Samples of a run: 0, τ, …, T.
 SAMPLES = sample_count(HORIZON, TAU)
+
+
+def shown_samples(samples, percentage) -> int:
+    """How many of ``samples`` the first ``percentage`` % of a run are: the lesson's ``plot_u`` rule
+    ``round(p/100 · N)``, at least 1.
+
+    >>> shown_samples(101, 10), shown_samples(101, 100), shown_samples(101, 0.5)
+    (10, 101, 1)
+    """
+    if not 0 < percentage <= 100:
+        raise ValueError(f"percentage = {percentage!r}: it is a share of the run in (0, 100] %")
+    return max(1, min(samples, round(percentage / 100 * samples)))
+
+
 #: The target t_d = 7ĵ [m]: at full reach, so the posture that reaches it is itself singular.
 TARGET = (0.0, 7.0, 0.0)
 

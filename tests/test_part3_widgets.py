@@ -166,7 +166,7 @@ def test_plots_return_what_they_drew():
     ax = singular.plot_singular_values(np.array([1e-3, 1.0]), np.array([[11.8, 1e-2], [2.4, 1.4]]), mark=(1.0, 2.4, 1.4))
     assert len(ax.get_lines()) == 3
     with pytest.raises(ValueError, match="percentage = 0"):
-        singular.plot_u_samples(101, 0)
+        singular.plot_u(time, np.arange(35.0).reshape(5, 7), percentage=0)
     plt.close("all")
 
 

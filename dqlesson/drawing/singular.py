@@ -8,18 +8,17 @@ when None), and returns what it drew. Nothing here computes kinematics or runs a
 from :func:`dqlesson.robotics.frame_translations`, runs from
 :func:`dqlesson.robotics.pseudoinverse_control_run`.
 
->>> plot_u_samples(101, 10), plot_u_samples(101, 100), plot_u_samples(101, 0.5)
-(10, 101, 1)
 """
 from __future__ import annotations
 
 
 import numpy as np
 
+from ..lesson_part3 import shown_samples
 from .runs import on_log_axis, decades
 from .views import grid, new_axes
 
-__all__ = ["plot_norms", "plot_singular_values", "plot_u", "plot_u_samples"]
+__all__ = ["plot_norms", "plot_singular_values", "plot_u"]
 
 
 def plot_norms(time, error_norms, control_norms, ax=None, *, labels=None, ylims=(None, None), title=None):
@@ -91,13 +90,6 @@ def plot_singular_values(thetas, sigmas, ax=None, *, mark=None):
     return ax
 
 
-def plot_u_samples(samples, percentage):
-    """How many of ``samples`` the first ``percentage`` % are (the lesson's ``round(p/100 · N)``, at least 1)."""
-    if not 0 < percentage <= 100:
-        raise ValueError(f"percentage = {percentage!r}: it is a share of the run in (0, 100] %")
-    return max(1, min(samples, round(percentage / 100 * samples)))
-
-
 def plot_u(time, u, ax=None, *, percentage=10.0, ylim=None):
     """The joint velocities u_i(t) of the first ``percentage`` % of a run, one line per joint
     (the lesson's ``plot_u``, for any number of joints).
@@ -119,7 +111,7 @@ def plot_u(time, u, ax=None, *, percentage=10.0, ylim=None):
     """
     (ax,) = new_axes(ax, figsize=(5.5, 3.6))
     u = np.asarray(u, dtype=float)
-    k = plot_u_samples(len(time), percentage)
+    k = shown_samples(len(time), percentage)
     for j in range(u.shape[1]):  # joint j in colour Cj at every redraw: the legend's palette
         ax.plot(time[:k], u[:k, j], "o-" if k < 30 else "-", color=f"C{j % 10}", ms=3, lw=1.2,
                 label=f"$u_{j + 1}$")

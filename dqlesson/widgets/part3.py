@@ -264,7 +264,7 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
 
     def compute(values):
         run = _runs(values["start"], values["damping"]).run(1)
-        k = singular.plot_u_samples(len(run.time), values["percentage"])
+        k = part3.shown_samples(len(run.time), values["percentage"])
         fastest = np.abs(run.u[:k]).max()
         return Readout([f"{k} samples (t = 0 … {run.time[k - 1]:.2f} s): the fastest joint reaches "
                         f"{fastest:.3g} rad/s; u(0) = {html.escape(str(np.round(run.u[0], 2).tolist()))} rad/s"],
