@@ -54,6 +54,8 @@ def check_real(value, name, meaning=""):
 
 def check_positive(value, name, meaning=""):
     """A float in (0, inf), else an error naming ``name``, the value and the range."""
+    if type(value) is float and 0.0 < value < math.inf:  # the controllers' every call: no further work
+        return value
     x = _real(value, name, meaning)
     if not (math.isfinite(x) and x > 0):
         what = f" ({meaning})" if meaning else ""

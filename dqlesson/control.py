@@ -38,7 +38,7 @@ import numpy as np
 from . import argcheck, lesson
 from .control_batch import BatchTrajectory, closed_loop_position_control_batch, open_loop_velocity_control_batch
 from .steps import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
-                    Trajectory, approach_rate, check_damping, check_max_iterations, check_memory, check_positive,
+                    Trajectory, approach_rate, check_damping, check_max_iterations, check_memory,
                     check_vector3, error_speed, joint_values, kinematics_source, out_of_reach, robot_dof, row_layout,
                     run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
 
@@ -79,7 +79,7 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=lesson.TAU, t_final=le
     dof = robot_dof(robot, theta0)
     theta = joint_values(theta0, dof)
     td_dot = check_vector3(td_dot, "td_dot", " in m/s")
-    tau = check_positive(tau, "tau", "sampling time in s")
+    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
     n = sample_count(t_final, tau)
     check_memory(n, dof, what="t_final / tau")
     damping = check_damping(damping)
@@ -132,9 +132,9 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
     dof = robot_dof(robot, theta0)
     theta = joint_values(theta0, dof)
     td = check_vector3(td, "td", " in m")
-    eta = check_positive(eta, "eta", "control gain in 1/s")
-    tau = check_positive(tau, "tau", "sampling time in s")
-    threshold = check_positive(threshold, "threshold", "stopping threshold in m/s")
+    eta = argcheck.check_positive(eta, "eta", "control gain in 1/s")
+    tau = argcheck.check_positive(tau, "tau", "sampling time in s")
+    threshold = argcheck.check_positive(threshold, "threshold", "stopping threshold in m/s")
     max_iterations = check_max_iterations(max_iterations)
     check_memory(max_iterations, dof)
     damping = check_damping(damping)

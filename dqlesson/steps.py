@@ -569,13 +569,6 @@ def joint_values(theta0, dof):
     return list(argcheck.check_vector(theta0, dof, "theta0", " in radians"))
 
 
-def check_positive(value, name, meaning):
-    """:func:`dqlesson.argcheck.check_positive`, with a positive finite float let through at once."""
-    if type(value) is float and 0.0 < value < math.inf:
-        return value
-    return argcheck.check_positive(value, name, meaning)
-
-
 # ---------------------------------------------------------------------- input
 _PLAIN = (float, int)  # numbers that need no numpy to check (bool is not one of them: type(True) is bool)
 

@@ -191,7 +191,7 @@ def test_a_call_is_limited_in_cpu_time_not_wall_time(monkeypatch):
 def test_the_check_s_own_fault_has_one_wording():
     from dqlesson.homework.report import CheckReport
     report = CheckReport("Checking")
-    with fault.check_fault(report):
+    with fault.fault_row(report):
         raise KeyError("x")
     assert report.status("check") == "failed" and "the check itself failed (KeyError" in report.message("check")
 

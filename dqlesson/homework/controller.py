@@ -48,7 +48,7 @@ from .mistakes import reference
 from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
-from .fault import call, call_with_theta, check_fault
+from .fault import call, call_with_theta, fault_row
 from .origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
 from .law import unchanging
 from .series import aliased_rows, float_type
@@ -489,7 +489,7 @@ def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.
         itself becomes a row ``check``.
     """
     report = CheckReport("Checking the position-control run")
-    with check_fault(report):
+    with fault_row(report):
         _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                       max_iterations)
     return report

@@ -10,7 +10,7 @@
   never "an endless loop": a slow right answer is slow, not wrong.
 - :func:`time_budget` bounds a whole check in CPU time: once its seconds are spent, :func:`call`
   no longer calls anything and says so. Between calls this works everywhere.
-- :func:`check_fault` is the wrapper for faults of the check itself: a bug of dqlesson's check
+- :func:`fault_row` is the wrapper for faults of the check itself: a bug of dqlesson's check
   becomes one row ``check`` with one wording, never a traceback at the student; :func:`judged`
   is the same for a check that returns its report, and :func:`fault_text` the one wording (also
   of a fault the student's kernel recorded).
@@ -19,7 +19,7 @@
 (True, 12)
 >>> from dqlesson.homework.report import CheckReport
 >>> report = CheckReport("Checking")
->>> with check_fault(report):
+>>> with fault_row(report):
 ...     raise RuntimeError("a bug of the check")
 >>> print(report)
 Checking: some checks failed
@@ -37,7 +37,7 @@ import numpy as np
 from .report import FAILED, NOTE, CheckReport
 
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT",
-           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "check_fault",
+           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "fault_row",
            "judged", "fault_text", "MESSAGE_LENGTH"]
 
 #: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
@@ -209,7 +209,7 @@ def fault_text(e):
 
 
 @contextlib.contextmanager
-def check_fault(report, part="check"):
+def fault_row(report, part="check"):
     """Turn an exception of the check's own code in the block into a row ``part`` of ``report``.
 
     Parameters
@@ -251,7 +251,7 @@ def judged(title, compute, *, withheld=(), note=None):
       check  FAILED      the check itself failed (ZeroDivisionError: division by zero); your answer may be right — tell your instructor
     """
     report = CheckReport(title)
-    with check_fault(report):
+    with fault_row(report):
         try:
             return compute()
         except ImportError as e:

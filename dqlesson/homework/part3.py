@@ -47,7 +47,7 @@ from .. import lesson_part3 as part3
 from .figures import record_axes
 from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
-from .fault import call, check_fault, time_budget
+from .fault import call, fault_row, time_budget
 from .spec import Homework, Verdict, rerun_rows
 from .law import Candidate, diagnose, law_gaps, unchanging
 from .series import match_series, read_series
@@ -427,7 +427,7 @@ def _step_text(damping, q, k, step, expected, target, dtype):
 
 def _condition_report(data, condition, seed=0):
     report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
-    with check_fault(report):
+    with fault_row(report):
         for kind in ("error", "control"):
             report.add(f"{kind} norms", *_judge_norms(data.get(kind), condition, kind))
         report.add("steps", *_law(data.get("joints"), condition, data.get("error"), data.get("control"), seed))

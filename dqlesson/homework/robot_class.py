@@ -31,7 +31,7 @@ from . import mistakes
 from .figures import watch_drawing
 from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text,
                      vector_text)
-from .fault import call, call_with_theta, check_fault, time_budget
+from .fault import call, call_with_theta, fault_row, time_budget
 from .origin import dqlesson_origin
 from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                      stored_lengths)
@@ -487,7 +487,7 @@ def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
     configurations = inputs(seed).configurations
     make, name, _ = _maker(cls)
     report = CheckReport(f"Checking {name}")
-    with check_fault(report), time_budget():
+    with fault_row(report), time_budget():
         _build_report(cls, report, configurations)
     return report
 

@@ -7,10 +7,10 @@
 from __future__ import annotations
 
 from .fault import (CALL_CPU_LIMIT, CALL_TIME_LIMIT, CALL_WALL_LIMIT, CHECK_CPU_LIMIT, CHECK_TIME_LIMIT,
-                    MESSAGE_LENGTH, TooSlow, _deadline, call, call_with_theta, check_fault, cpu_limit, error_text,
+                    MESSAGE_LENGTH, TooSlow, _deadline, call, call_with_theta, fault_row, cpu_limit, error_text,
                     time_budget)
 from .origin import dqlesson_origin
 
 __all__ = ["CALL_TIME_LIMIT", "CHECK_TIME_LIMIT", "CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT",
-           "MESSAGE_LENGTH", "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "check_fault",
+           "MESSAGE_LENGTH", "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "fault_row",
            "error_text", "dqlesson_origin", "_deadline"]
