@@ -448,3 +448,18 @@ def test_the_grader_refuses_when_its_own_limits_cannot_hold_the_kernels(tmp_path
                           env={**os.environ, "PYTHONPATH": str(REPO)})
     assert done.returncode == 4, done.stderr
     assert "address space (ulimit -v)" in done.stderr and not (tmp_path / "g.csv").exists()
+
+
+def test_a_python_under_tmp_is_bound_into_the_fresh_tmp_not_hidden_by_it(monkeypatch):
+    """A venv under /tmp (a CI clone's, a throwaway class folder's) stays visible in the sandbox: its read-only
+    bind comes after the size-capped tmpfs /tmp, which hid it before ("prlimit: failed to execute
+    /tmp/…/.venv/bin/python", every kernel "did not start")."""
+    from dqlesson.grading import sandbox
+
+    prefix = os.path.realpath(tempfile.gettempdir()) + "/a-clone/.venv"
+    monkeypatch.setattr(sys, "prefix", prefix)
+    argv = sandbox.command(["python", "-m", "ipykernel_launcher"], "/run/k.json", {}, package="/opt/pkg",
+                           submission=None, cpu=10, memory=2 ** 30, file_size=2 ** 20, processes=64, disk=2 ** 20,
+                           tmp=2 ** 20)
+    pairs = list(zip(argv, argv[1:]))
+    assert pairs.index(("--tmpfs", "/tmp")) < pairs.index(("--ro-bind", prefix)) < argv.index("prlimit")

@@ -243,11 +243,6 @@ def command(argv, connection, environment, *, package, submission, cpu, memory, 
     python = [os.path.realpath(p) for p in {sys.prefix, sys.base_prefix}]
     wrapped = ["bwrap", "--unshare-all", "--unshare-user", "--disable-userns", "--uid", "1000", "--gid", "1000",
                "--cap-drop", "ALL", "--die-with-parent", "--new-session", "--clearenv", *_system_binds()]
-    for p in sorted(python):
-        if not _within(p, "/usr"):
-            wrapped += ["--ro-bind", p, p]
-    for installed in _installed_elsewhere(["/usr", *python]):
-        wrapped += ["--tmpfs", installed, "--remount-ro", installed]
     for path in ETC:
         wrapped += ["--ro-bind-try", path, path]
     wrapped += ["--proc", "/proc", "--dir", "/dev"]
@@ -255,8 +250,14 @@ def command(argv, connection, environment, *, package, submission, cpu, memory, 
         wrapped += ["--dev-bind", f"/dev/{device}", f"/dev/{device}"]
     wrapped += ["--size", str(SHM_SIZE), "--tmpfs", "/dev/shm",
                 "--size", str(int(tmp)), "--tmpfs", "/tmp",
-                "--size", str(int(disk)), "--tmpfs", HOME, "--dir", f"{HOME}/work",
-                "--ro-bind", os.path.realpath(package), PACKAGE_DIR]
+                "--size", str(int(disk)), "--tmpfs", HOME, "--dir", f"{HOME}/work"]
+    # Python after the tmpfs folders: a venv under /tmp (a CI clone's) is bound into the fresh /tmp, not hidden by it
+    for p in sorted(python):
+        if not _within(p, "/usr"):
+            wrapped += ["--ro-bind", p, p]
+    for installed in _installed_elsewhere(["/usr", *python]):
+        wrapped += ["--tmpfs", installed, "--remount-ro", installed]
+    wrapped += ["--ro-bind", os.path.realpath(package), PACKAGE_DIR]
     if submission is not None:
         wrapped += ["--ro-bind", os.path.realpath(submission), SUBMISSION_DIR]
     wrapped += ["--bind", connection, connection, "--remount-ro", "/", "--chdir", f"{HOME}/work"]
