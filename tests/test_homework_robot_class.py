@@ -444,3 +444,29 @@ def test_a_dq_robotics_fkm_is_judged_as_the_controller_runs_it(user_robot):
     assert r["fkm"][0] == "failed" and "not the translation" in r["fkm"][1], r["fkm"]
     with pytest.raises(RobotMethodError, match="expected a pure quaternion"):
         closed_loop_position_control(PoseFkm(*lesson.HOMEWORK_LENGTHS), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD)
+
+
+def test_calls_after_a_method_ran_out_of_time_say_so_not_never_asked():
+    """Once a method ran out of the check's CPU time it is not asked again, and each later call of it is
+    recorded with that same answer: the judge then says the time ran out whichever call it checks first,
+    never "gave no answer in its kernel (it stopped, or was never asked)" (which it said now and then
+    under load, when the first call it checked was one of the skipped ones)."""
+    from dqlesson.homework.fault import time_budget
+
+    class Slow(Student):
+        def fkm(self, theta):
+            import time
+            end = time.process_time() + 0.2
+            while time.process_time() < end:
+                pass
+            return super().fkm(theta)
+
+    asker = part1._Asker(Slow)
+    with time_budget(0.05):
+        for theta in ([0.1, 0.2], [0.3, 0.4], [0.5, 0.6]):
+            asker.ask((1.0, 0.5), "fkm", theta)
+    import json
+
+    answers = [answer for key, answer in asker.calls.items() if json.loads(key)[:3] == ["call", 0, "fkm"]]
+    assert len(answers) == 3 and all(a["kind"] == "error" and a["type"] == "TooSlow" for a in answers)
+    assert all("the check's CPU time for all calls ran out" in a["text"] for a in answers)

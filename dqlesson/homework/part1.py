@@ -377,7 +377,7 @@ class _Asker:
 
     def __init__(self, target):
         self.target, self.calls, self.robots = target, {}, {}
-        self.slow = set()           # methods that ran out of time once: not asked again
+        self.slow = {}              # method -> the answer that ran out of time: not asked again, answered so
 
     def keep(self, key, answer):
         if len(self.calls) < MAX_CALLS and key not in self.calls:
@@ -410,8 +410,11 @@ class _Asker:
         key = _key("call", index, name, np.asarray(theta, dtype=float))
         if robot is None or key in self.calls:
             return
+        if name in self.slow:       # its later calls get the same answer: the time ran out, not "never asked"
+            self.keep(key, dict(self.slow[name], after=None))
+            return
         ok, method = call(getattr, robot, name, None)
-        if not ok or not callable(method) or name in self.slow:
+        if not ok or not callable(method):
             return
         argument = np.array(theta, dtype=float)
         if watch_plot:
@@ -427,7 +430,7 @@ class _Asker:
             slow = value.startswith(("took more than", "did not return", "was not called", "was stopped"))
             answer = {"kind": "error", "type": "TooSlow" if slow else "Error", "text": value}
             if slow:
-                self.slow.add(name)
+                self.slow[name] = answer
         answer["after"] = _floats(argument) if not np.array_equal(argument, np.asarray(theta, dtype=float)) else None
         self.keep(key, answer)
 
