@@ -144,6 +144,10 @@ class Derivation:
     gram_det: sympy.Expr
 
 
+#: The damping symbol λ of every derivation (stored or derived).
+DAMPING = sympy.Symbol("lambda", nonnegative=True)
+
+
 @functools.lru_cache(maxsize=None)
 def derive(dof: int) -> Derivation:
     r"""FKM, Jacobian and damped pseudo-inverse of an n-link planar chain (:func:`derive_from_scratch`), once.
@@ -159,8 +163,7 @@ def derive(dof: int) -> Derivation:
     if stored is None:
         return derive_from_scratch(dof)
     t, J, J_pinv, gram_det = (eval(text, {"__builtins__": {}}, vars(sympy)) for text in stored)  # noqa: S307
-    return Derivation(symbolic.joint_symbols(dof), symbolic.length_symbols(dof), sympy.Symbol("lambda", nonnegative=True),
-                      t, J, J_pinv, gram_det)
+    return Derivation(symbolic.joint_symbols(dof), symbolic.length_symbols(dof), DAMPING, t, J, J_pinv, gram_det)
 
 
 def derive_from_scratch(dof: int) -> Derivation:
@@ -181,7 +184,7 @@ def derive_from_scratch(dof: int) -> Derivation:
                       "done once per number of links and then kept", SlowDerivationWarning, stacklevel=2)
         progress = _progress_line(dof)
     theta, lengths = symbolic.joint_symbols(dof), symbolic.length_symbols(dof)
-    damping = sympy.Symbol("lambda", nonnegative=True)
+    damping = DAMPING
     t = vec3(translation_of(theta, lengths, progress and (lambda i, n: progress(f"pose product, link {i} of {n}"))))
     if progress:
         progress("Jacobian and pseudo-inverse")

@@ -789,10 +789,12 @@ def check_record(needed, what, advice):
 def check_memory(steps, dof, runs=1, what="max_iterations"):
     """``steps``, checked: a ValueError naming ``what`` if :func:`run_bytes` exceeds :data:`MEMORY_LIMIT`
     (:func:`check_record`). Like every ``check_*`` of the package, it returns the value it checked or raises."""
-    most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
-    runs_text = f" for each of {runs} runs" if runs > 1 else ""
-    check_record(run_bytes(steps, dof, runs), f"{what} = {steps} steps{runs_text} of a {dof}-joint robot",
-                 f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
+    needed = run_bytes(steps, dof, runs)
+    if needed > MEMORY_LIMIT:  # the message only then: every controller call passes here
+        most = max(1, MEMORY_LIMIT // run_bytes(1, dof, runs))
+        runs_text = f" for each of {runs} runs" if runs > 1 else ""
+        check_record(needed, f"{what} = {steps} steps{runs_text} of a {dof}-joint robot",
+                     f"use at most {most} steps" + (" or fewer runs at once" if runs > 1 else ""))
     return steps
 
 
