@@ -102,6 +102,8 @@ def broken_runs(tmp_path_factory):
     write(subs / "gus.ipynb", notebook(IMPORTS, ROBOT, HANG, CONTROLLER))       # hangs after part 1
     write(subs / "hal.ipynb", notebook(IMPORTS, ROBOT, STUBBORN_HANG, CONTROLLER))  # hangs, ignores interrupts
     write(subs / "ivy.ipynb", notebook(IMPORTS, ROBOT, "import os\nos._exit(3)", CONTROLLER))  # kills its kernel
+    write(subs / "fay" / "homework.ipynb", right())     # a file of hers shadows the module that starts a kernel
+    (subs / "fay" / "ipykernel_launcher.py").write_text('import sys\nsys.exit("my launcher: not a kernel")\n')
     out = subs.parent / "grades.csv"
     grade(subs, out, "--timeout", str(TIMEOUT), "--grading-timeout", str(GRADING_TIMEOUT), "--quiet")
     return read_rows(out), subs.parent / "feedback"
@@ -215,6 +217,17 @@ def test_hanging_and_crashing_notebooks_cost_only_their_row(broken_runs):
     assert "<h2>What went wrong running the notebook</h2>" in (feedback / "gus.html").read_text()
     assert "time limit" in (feedback / "gus.html").read_text()
     assert "No check could be run." in (feedback / "ivy.html").read_text()
+
+
+def test_a_kernel_that_did_not_start_says_what_it_wrote_to_stderr(broken_runs):
+    """The grader keeps the first bytes of a kernel's stderr: when a kernel does not start, its
+    row quotes the last line (here a student's ipykernel_launcher.py; the sandbox's or prlimit's
+    own complaints arrive the same way)."""
+    rows, feedback = broken_runs
+    fay = rows["fay"]
+    assert "the kernel did not start: RuntimeError" in fay["problems"], fay
+    assert "'my launcher: not a kernel'" in fay["problems"], fay
+    assert float(fay["total"]) == 0 and "my launcher: not a kernel" in (feedback / "fay.html").read_text()
 
 
 def test_broken_notebooks_get_a_row_that_says_so(graded):

@@ -28,6 +28,7 @@ import os
 import shutil
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -53,6 +54,40 @@ QUEUED = 64
 ERROR_NAME, ERROR_MESSAGE = 60, 80
 #: The exception name of the reply nbclient gives for a cell interrupted at its time limit.
 TIMED_OUT = "dqlesson-grader: past its time limit"
+#: Bytes kept of what a kernel writes to its standard error (the rest is read and dropped).
+STDERR_KEPT = 4096
+
+
+class _StderrHead:
+    """A pipe for a kernel's standard error, drained by a thread that keeps its first
+    :data:`STDERR_KEPT` bytes: what the sandbox, prlimit or Python said when a kernel did not start
+    (the kernel's own output goes to the notebook's messages; this is what comes before them)."""
+
+    def __init__(self):
+        self.fd, write = os.pipe()
+        self.write = write
+        self.kept = bytearray()
+        self.thread = threading.Thread(target=self._drain, daemon=True)
+        self.thread.start()
+
+    def _drain(self):
+        with open(self.fd, "rb", buffering=0) as pipe:
+            while chunk := pipe.read(65536):
+                if len(self.kept) < STDERR_KEPT:
+                    self.kept += chunk[:STDERR_KEPT - len(self.kept)]
+
+    def started(self):
+        """Close the grader's copy of the write end (the kernel holds its own)."""
+        if self.write is not None:
+            os.close(self.write)
+            self.write = None
+
+    def last_line(self, wait=1.0):
+        """The last non-empty line written so far (after up to ``wait`` s for the pipe to close), or ''."""
+        self.started()
+        self.thread.join(wait)
+        lines = [line.strip() for line in bytes(self.kept).decode("utf-8", "replace").splitlines() if line.strip()]
+        return lines[-1][:200] if lines else ""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -448,9 +483,10 @@ async def _run_kernel(cells, connection, submission, kernels, limits, record, qu
             return True          # its last output came late: it ended, its output count may be short
         return index not in client.interrupted
 
+    stderr = _StderrHead()
     try:
-        await client.async_start_new_kernel(cwd=str(cwd), env=env, stdout=subprocess.DEVNULL,
-                                            stderr=subprocess.DEVNULL)
+        await client.async_start_new_kernel(cwd=str(cwd), env=env, stdout=subprocess.DEVNULL, stderr=stderr.write)
+        stderr.started()
         client.kc = manager.client(context=context)      # a context of our own: its sockets' limits
         client.kc.start_channels()
         await client.kc.wait_for_ready(timeout=limits.startup)
@@ -495,7 +531,9 @@ async def _run_kernel(cells, connection, submission, kernels, limits, record, qu
                 record.died = -1
         return answers
     except (RuntimeError, TimeoutError, asyncio.TimeoutError) as e:   # the kernel did not start
-        record.grading_problem = f"the kernel did not start: {type(e).__name__}"
+        said = stderr.last_line()
+        record.grading_problem = f"the kernel did not start: {type(e).__name__}" + (
+            f" (the last line on its stderr: {said!r})" if said else "")
         return None
     except Exception as e:  # noqa: BLE001 - whatever the kernel sent, it costs only this row
         record.grading_problem = f"the kernel's messages could not be read ({type(e).__name__})"
@@ -506,6 +544,7 @@ async def _run_kernel(cells, connection, submission, kernels, limits, record, qu
         except Exception:  # noqa: BLE001 - the kernel is gone already
             pass
         context.destroy(linger=0)
+        stderr.started()
         _unlock(Path(connection))
 
 
