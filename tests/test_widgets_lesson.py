@@ -217,10 +217,13 @@ def test_closed_loop_panel_for_the_homework_robot(ok):
     assert run.converged and "rule held), at the target" in panel.message.value and "reach" not in panel.message.value
     # the arm drawing has two links and ends at the final sample
     assert panel.animation.robot_artist.links.get_xydata()[-1] == pytest.approx(run.t[-1, :2])
-    # without a kernel: the run summary (robot beside the error plot, 10 in at the panels' dpi) and the sliders as text
+    # without a kernel: what the panel shows (the robot at the last sample beside the error plot) and the sliders as text
     bundle = panel._repr_mimebundle_()
-    summary = base64.b64decode(bundle["image/png"])
-    assert summary.startswith(b"\x89PNG") and int.from_bytes(summary[16:20], "big") == 10 * drawing.views.BASE_DPI
+    summary = np.asarray(PIL.Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))).convert("RGB"))
+    robot, error = (np.asarray(PIL.Image.open(io.BytesIO(view.png())).convert("RGB")) for view in panel.views)
+    assert summary.shape[1] == robot.shape[1] + error.shape[1] and summary.shape[0] > robot.shape[0] == error.shape[0]
+    np.testing.assert_array_equal(summary[:robot.shape[0], :robot.shape[1]], robot)
+    np.testing.assert_array_equal(summary[:error.shape[0], robot.shape[1]:], error)
     assert "theta2 = 1.5708 in [-3.14159, 3.14159]" in bundle["text/plain"]
 
 

@@ -28,13 +28,13 @@ from .robot import (DISCARDED, IKM_FORMULA, REALISED, REQUESTED, RUN_COLORS, TAR
 from .runs import (TrajectoryAnimation, decades, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
                    plot_joint_motion, plot_joint_offset, plot_posture_runs, plot_run_summary, plot_trajectory_frame,
                    plot_velocities, sample_title, time_limit)
-from .views import FigureView, encode_png, get_scale, new_axes, panel_dpi, set_scale, with_caption
+from .views import FigureView, encode_png, get_scale, new_axes, panel_dpi, set_scale, side_by_side, with_caption
 
 __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
            "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
            "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
            "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
            "plot_damping_comparison", "plot_joint_motion", "plot_joint_paths", "plot_joint_offset", "plot_posture_runs",
-           "move_arrow", "new_axes", "encode_png", "with_caption", "sample_title", "decades", "time_limit",
+           "move_arrow", "new_axes", "encode_png", "side_by_side", "with_caption", "sample_title", "decades", "time_limit",
            "REQUESTED", "REALISED", "DISCARDED", "TARGET", "IKM_FORMULA", "RUN_COLORS", "run_color",
            "set_scale", "get_scale", "panel_dpi"]

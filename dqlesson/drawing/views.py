@@ -56,7 +56,7 @@ import numpy as np
 
 from ._compat import legend_handles, legend_location
 
-__all__ = ["FigureView", "new_axes", "encode_png", "with_caption", "grid", "set_scale", "get_scale", "panel_dpi",
+__all__ = ["FigureView", "new_axes", "encode_png", "side_by_side", "with_caption", "grid", "set_scale", "get_scale", "panel_dpi",
            "min_text_pixels", "readable"]
 
 #: Pixels per inch of the panels' figures at scale 1.
@@ -403,6 +403,31 @@ class FigureView:
                 artist.draw(renderer)
         self.renders += 1
         return encode_png(canvas)
+
+
+def side_by_side(pngs) -> bytes | None:
+    """PNG bytes: the pictures ``pngs`` (PNG bytes each) in one row, left to right, each centred in
+    the row's height on white, as a panel shows its figures; the one picture itself when there is
+    one, None when there is none.
+
+    What a page without a kernel shows of a panel with several figures: the figures as they are
+    (their cached backgrounds, their current artists), at no cost of a new figure's layout.
+    """
+    pngs = [png for png in pngs if png]
+    if len(pngs) <= 1:
+        return pngs[0] if pngs else None
+    from PIL import Image
+
+    pictures = [Image.open(io.BytesIO(png)).convert("RGB") for png in pngs]
+    height = max(picture.height for picture in pictures)
+    row = Image.new("RGB", (sum(picture.width for picture in pictures), height), "white")
+    left = 0
+    for picture in pictures:
+        row.paste(picture, (left, (height - picture.height) // 2))
+        left += picture.width
+    buffer = io.BytesIO()
+    row.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
+    return buffer.getvalue()
 
 
 def with_caption(png, lines, *, dpi=None, fontsize=MIN_FONT_SIZE, width=640) -> bytes:

@@ -128,21 +128,6 @@ def numbers_text(values, decimals=4):
     return "(" + ", ".join(_number(v, decimals) for v in values) + ")"
 
 
-def _run_summary(robot, limits, velocity_scale=None):
-    """``static`` for the controller panels: the last run as one picture (the robot with its
-    path, and the open loop's velocity arrows, beside its plots), or the main figure before a run."""
-    def static(panel):
-        if panel.trajectory is None:
-            return panel.views[0].png()
-        view = drawing.plot_run_summary(robot, panel.trajectory, limits=limits, velocity_scale=velocity_scale)
-        try:
-            return view.png()
-        finally:
-            view.close()
-
-    return static
-
-
 # ---------------------------------------------------------------------- live panels
 def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIMITS):
     r"""Forward kinematics: a θ slider per joint (lesson: θ1 ∈ [−8, 8], −2.28 rad) redrawing
@@ -347,8 +332,7 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
             drawing.plot_velocities(readout.trajectory, axes)
 
     return Panel("open-loop", "Open-loop task-space velocity control", sliders, [animation.view, velocity_view],
-                 compute=compute, draw=draw, static=_run_summary(robot, limits, VELOCITY_ARROW_SCALE),
-                 animation=animation)
+                 compute=compute, draw=draw, animation=animation)
 
 
 def _missing_for_closed_loop(robot):
@@ -437,7 +421,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
             drawing.plot_error(readout.trajectory, ax, robot=robot, ylim=ylim)
 
     return Panel("closed-loop", "Closed-loop task-space position control", sliders, [animation.view, error_view],
-                 compute=compute, draw=draw, static=_run_summary(robot, limits), animation=animation)
+                 compute=compute, draw=draw, animation=animation)
 
 
 #: A run that did not settle is "still approaching" (too few steps, not unstable) when its

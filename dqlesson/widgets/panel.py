@@ -319,7 +319,8 @@ class Panel:
     live : True: every slider change computes and draws (no button); False: the sliders take
         effect on **Run controller**
     static : ``static(panel) -> bytes``, the PNG for pages without a kernel (default: the
-        main figure); the message is added below it as text
+        figures side by side, :func:`~dqlesson.drawing.side_by_side`); the message is added below
+        it as text
     animation : a :class:`~dqlesson.drawing.TrajectoryAnimation` whose ``view`` is
         ``views[0]``; each run is shown in it, with Play/frame widgets to scrub through it
     message_beside : True: the message sits to the right of the pictures (a read-out of
@@ -501,13 +502,14 @@ class Panel:
         return "\n".join(lines)
 
     def static_png(self) -> bytes:
-        """PNG of the current state for pages without a kernel: the main figure (or ``static``'s
-        picture) with the message below it as text."""
+        """PNG of the current state for pages without a kernel: the figures side by side as the
+        panel shows them (or ``static``'s picture), with the message below them as text."""
         lines = _lines(self.message.value)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # what a picture of a failed run warns is in the message
-                picture = self._static(self) if self._static is not None else self.views[0].png()
+                picture = self._static(self) if self._static is not None else drawing.side_by_side(
+                    [view.png() for view in self.views])
         except Exception:  # noqa: BLE001 - e.g. a robot too long to draw: the message still shows
             picture = None
         return drawing.with_caption(picture, lines)
