@@ -6,6 +6,7 @@ The numbers the messages quote are derived from the check's own inputs
 (``robot_class.LENGTHS``, ``robot_class.CONFIGURATIONS``).
 """
 import functools
+import time
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -223,6 +224,22 @@ def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
     monkeypatch.setattr(part1, "ANSWER_CPU", 0.5)
     r = parts(two_dof_planar_robot_report(Slow))
     assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1]
+
+
+def test_a_budget_spent_between_two_calls_is_said_not_never_asked():
+    """The budget can end between two calls (the last one returned just in time): the next call is then not made,
+    and the record says so. Before, that call was left out of the record and read 'never asked' (the flaky
+    failure of the test above under load, deterministic here)."""
+    from dqlesson.homework import fault
+
+    class SpendsTheRest(Student):
+        def fkm(self, theta):
+            fault._deadline[0] = time.process_time()     # the check's budget ends as this call returns
+            return super().fkm(theta)
+
+    r = parts(two_dof_planar_robot_report(SpendsTheRest))
+    assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1], r["fkm"]
+    assert "never asked" not in r["fkm"][1]
 
 
 def test_a_check_never_raises_even_on_hostile_answers():

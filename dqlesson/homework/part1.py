@@ -414,10 +414,12 @@ class _Asker:
             self.keep(key, dict(self.slow[name], after=None))
             return
         ok, method = call(getattr, robot, name, None)
-        if not ok or not callable(method):
+        if ok and not callable(method):      # no such method: the robot's record says which it has
             return
         argument = np.array(theta, dtype=float)
-        if watch_plot:
+        if not ok:                           # e.g. the budget ran out just before: recorded like the call's own fault
+            value = method
+        elif watch_plot:
             with watch_drawing() as watch:
                 ok, value = call(method, argument)
                 answer = _drawing_data(watch.drawing(value)) if ok else None
