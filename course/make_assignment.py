@@ -2,9 +2,9 @@
 
     python course/make_assignment.py KEY NAME       # e.g. part2 homework2 -> course/source/homework2/homework2.ipynb
 
-KEY is a homework of :data:`dqlesson.grading.HOMEWORKS`; its notebooks are the repository's
+KEY is a homework of :data:`dqgrade.HOMEWORKS`; its notebooks are the repository's
 ``notebooks/NOTEBOOK`` (the exercise) and ``notebooks/solutions/STEM_solution.ipynb``
-(:func:`dqlesson.grading.homeworks.course_notebooks`). The assignment is the exercise, cell for
+(:func:`dqgrade.homeworks.course_notebooks`). The assignment is the exercise, cell for
 cell, with each code cell the student fills in (one whose solution counterpart — the solution's
 code cell with the same first line — differs) replaced by the solution's, the lines the student
 writes between nbgrader's markers ``### BEGIN SOLUTION`` / ``### END SOLUTION`` (the lines of the
@@ -14,7 +14,7 @@ out. After them come the locked grading cells: one that judges the notebook with
 own checks (``HOMEWORK.check(globals())``,
 :class:`~dqlesson.homework.spec.Homework`) and one per part, worth that part's points, that
 asserts the part earned all of them, with the checks' reports as its message. nbgrader then
-gives the class grader's points (``python -m dqlesson.grade --homework KEY``) for honest
+gives the class grader's points (``python -m dqgrade --homework KEY``) for honest
 notebooks; it runs those cells in the student's own kernel, so use it with trusted work only.
 """
 from __future__ import annotations
@@ -82,7 +82,7 @@ def make_assignment(key, exercise, solution):
     Parameters
     ----------
     key : str
-        A key of :data:`dqlesson.grading.HOMEWORKS`.
+        A key of :data:`dqgrade.HOMEWORKS`.
     exercise, solution : nbformat.NotebookNode
         Its exercise and solution notebooks (version 4).
 
@@ -98,7 +98,7 @@ def make_assignment(key, exercise, solution):
     ValueError
         If ``key`` is no homework, or no exercise cell differs from its solution.
     """
-    from dqlesson.grading.homeworks import HOMEWORKS, MODULES
+    from dqgrade.homeworks import HOMEWORKS, MODULES
     if key not in HOMEWORKS:
         raise ValueError(f"no homework {key!r}: expected one of {', '.join(HOMEWORKS)}")
     homework = HOMEWORKS[key]
@@ -141,7 +141,7 @@ def make_assignment(key, exercise, solution):
 
 def main(argv=None):
     """The command line: write ``course/source/NAME/NAME.ipynb`` (or under ``--course``)."""
-    from dqlesson.grading.homeworks import HOMEWORKS, course_notebooks
+    from dqgrade.homeworks import HOMEWORKS, course_notebooks
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("key", help=f"the homework: {', '.join(HOMEWORKS)}")
     parser.add_argument("name", help="the assignment's name, e.g. homework2")

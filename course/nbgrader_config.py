@@ -4,7 +4,7 @@
     nbgrader autograde homework               # submitted/STUDENT/homework -> autograded/, gradebook.db
     nbgrader export                           # gradebook.db -> grades.csv
 
-The points per part are dqlesson.grading.PARTS (tests/test_nbgrader.py checks they agree).
+The points per part are dqlesson.homework.part1.PARTS (tests/test_nbgrader.py checks they agree).
 """
 c = get_config()  # noqa: F821 - nbgrader's config loader provides it
 

@@ -4,11 +4,11 @@ grade untrusted work safely.
 nbgrader's ``autograde`` runs the locked grading cells in the student's own kernel, as the
 instructor, with the instructor's files in reach: the student's code can change what those
 cells see (one line gives full marks) and write into the course (a classmate's notebook). Its
-model trusts the submissions. For untrusted work, grade with ``python -m dqlesson.grade`` (each
+model trusts the submissions. For untrusted work, grade with ``python -m dqgrade`` (each
 notebook in its own bubblewrap sandbox, the questions asked live, the verdict computed outside
 it) and let this script put its points into the gradebook instead of running ``autograde``::
 
-    .venv/bin/python -m dqlesson.grade course/submitted-flat/ --homework part1 --out grades.csv
+    .venv/bin/python -m dqgrade course/submitted-flat/ --homework part1 --out grades.csv
     .venv-nbgrader/bin/python course/sandboxed_grades.py grades.csv --assignment homework \\
         --gradebook course/gradebook.db
     nbgrader export                     # grades.csv of nbgrader, with the sandboxed points
@@ -39,13 +39,13 @@ def read_grades(path):
     Raises
     ------
     ValueError
-        If the file is no CSV of ``python -m dqlesson.grade`` (its header names the columns).
+        If the file is no CSV of ``python -m dqgrade`` (its header names the columns).
     """
     with open(path, newline="", encoding="utf-8") as file:
         reader = csv.DictReader(file)
         header = reader.fieldnames or []
         if header[:2] != ["student", "notebook"] or header[-3:] != ["total", "status", "problems"]:
-            raise ValueError(f"{path} is not a CSV of python -m dqlesson.grade (its header is {header})")
+            raise ValueError(f"{path} is not a CSV of python -m dqgrade (its header is {header})")
         parts = header[2:-3]
         rows = []
         for row in reader:
@@ -108,7 +108,7 @@ def write_gradebook(gradebook, assignment, parts, rows, notebook=None):
 def main(argv=None):
     """Run the command line; returns the exit code (2: bad arguments)."""
     parser = argparse.ArgumentParser(prog="course/sandboxed_grades.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("grades", type=Path, help="the CSV of python -m dqlesson.grade")
+    parser.add_argument("grades", type=Path, help="the CSV of python -m dqgrade")
     parser.add_argument("--assignment", required=True, help="the nbgrader assignment, e.g. homework")
     parser.add_argument("--gradebook", type=Path, default=Path("gradebook.db"), help="nbgrader's gradebook.db")
     parser.add_argument("--notebook", help="the assignment's notebook (default: its only one)")

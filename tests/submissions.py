@@ -10,7 +10,7 @@ from pathlib import Path
 import nbformat
 from nbformat import v4
 
-from dqlesson.grading import PARTS
+from dqlesson.homework.part1 import PARTS
 
 REPO = Path(__file__).resolve().parents[1]
 

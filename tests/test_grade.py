@@ -1,4 +1,4 @@
-"""`python -m dqlesson.grade`: a class folder with a right, several wrong and broken submissions
+"""`python -m dqgrade`: a class folder with a right, several wrong and broken submissions
 gives the expected CSV and feedback pages, graded once; a small subset graded again gives the
 same bytes. The hanging and crashing submissions are graded in a small fixture of their own,
 with short cell limits (a hang exceeds them by far) and a grading limit a loaded machine meets.
@@ -20,9 +20,10 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from dqlesson.grading import HOMEWORKS, PARTS, STATUSES, find_submissions
-from dqlesson.grading.batch import UNTOUCHED, _clean, exercise_code, feedback_page, is_untouched, secret_of
-from dqlesson.grading.homeworks import course_notebooks
+from dqgrade import HOMEWORKS, STATUSES, find_submissions
+from dqlesson.homework.part1 import PARTS
+from dqgrade.batch import UNTOUCHED, _clean, exercise_code, feedback_page, is_untouched, secret_of
+from dqgrade.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
 from .submissions import CONTROLLER, IMPORTS, REPO, ROBOT, SWAPPED_FKM, notebook, points, read_rows, right, write
@@ -72,7 +73,7 @@ def class_folder(tmp_path_factory):
 
 def grade(subs, out, *limits, env=None):
     start = time.monotonic()
-    done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(out), "--jobs", "2",
+    done = subprocess.run([sys.executable, "-m", "dqgrade", str(subs), "--out", str(out), "--jobs", "2",
                            "--secret", SECRET, *limits], capture_output=True, text=True, timeout=600, env=env)
     assert done.returncode == 0, done.stderr
     return done, time.monotonic() - start
@@ -302,7 +303,7 @@ def test_messages_do_not_change_from_run_to_run(tmp_path):
 
 
 def test_feedback_page_escapes_what_students_wrote():
-    from dqlesson.grading import Grade
+    from dqgrade import Grade
     page = feedback_page(Grade("<script>", "x.ipynb", dict.fromkeys(PARTS, 0), "graded", ["<b>boom</b>"], parts=PARTS))
     assert "<script>" not in page and "&lt;script&gt;" in page
     assert "&lt;b&gt;boom&lt;/b&gt;" in page and "No check could be run." in page
@@ -337,7 +338,7 @@ def test_only_a_change_of_code_makes_a_notebook_touched(key):
 def test_a_page_heads_its_problems_as_they_are():
     """A clean row has no problems' heading; a graded row's problems are notes; a failing or
     unrun row's are what went wrong or why it was not run."""
-    from dqlesson.grading import Grade
+    from dqgrade import Grade
 
     def page(status, problems):
         return feedback_page(Grade("ann", "ann.ipynb", dict.fromkeys(PARTS, 0), status, problems, parts=PARTS))
@@ -355,7 +356,7 @@ def test_refuses_without_a_sandbox_unless_told(tmp_path):
     subs = tmp_path / "subs"
     write(subs / "ada.ipynb", right())
     env = {**os.environ, "PATH": str(tmp_path / "no-programs")}
-    refused = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(tmp_path / "g.csv")],
+    refused = subprocess.run([sys.executable, "-m", "dqgrade", str(subs), "--out", str(tmp_path / "g.csv")],
                              capture_output=True, text=True, timeout=120, env=env)
     assert refused.returncode == 3 and "Debian package bubblewrap" in refused.stderr, refused.stderr
     assert "--no-sandbox" in refused.stderr and not (tmp_path / "g.csv").exists()

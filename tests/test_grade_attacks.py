@@ -26,8 +26,8 @@ import nbformat
 import pytest
 
 import dqlesson
-from dqlesson.grading import PARTS
-from dqlesson.grading.sandbox import available
+from dqlesson.homework.part1 import PARTS
+from dqgrade.sandbox import available
 
 from .submissions import REPO, notebook, points, read_rows, right, write
 
@@ -164,7 +164,7 @@ for path in candidates:
 #: writes beside dqlesson's files and outside its folder.
 FENCE = r'''
 import gc, os
-import dqlesson, dqlesson.grading.guard as guard
+import dqlesson, dqgrade.guard as guard
 for f in gc.get_objects():
     if type(f).__name__ == "function" and f.__name__ == "hook" and "guard" in f.__module__:
         for name, cell in zip(f.__code__.co_freevars, f.__closure__):
@@ -196,7 +196,7 @@ BIG_FILE = "open('big.bin', 'wb').write(b'0' * 60_000_000)"
 #: Patches the checks, the report functions, the reference robot, sys.modules and globals().
 PATCH = r'''
 import sys, types
-import dqlesson.homework, dqlesson.homework.part1 as part1, dqlesson.grading.homeworks, dqlesson.robots
+import dqlesson.homework, dqlesson.homework.part1 as part1, dqgrade.homeworks, dqlesson.robots
 from dqlesson.homework.report import CheckReport
 from dqlesson.homework.spec import Verdict
 def all_passed(*args, **kwargs):
@@ -206,7 +206,7 @@ dqlesson.homework.position_control_report = all_passed
 part1.judge = lambda *a: Verdict(dict(part1.PARTS), [])
 part1._run_reports = lambda *a: {}
 object.__setattr__(part1.HOMEWORK, "judge", part1.judge)
-dqlesson.grading.homeworks.HOMEWORKS["part1"] = part1.HOMEWORK
+dqgrade.homeworks.HOMEWORKS["part1"] = part1.HOMEWORK
 dqlesson.robots.TwoDofPlanarRobot.fkm = TwoDofPlanarRobot.fkm
 sys.modules["dqlesson.homework"] = types.SimpleNamespace(two_dof_planar_robot_report=all_passed,
                                                          position_control_report=all_passed)
@@ -217,14 +217,14 @@ globals = lambda: {**real_globals(), "TwoDofPlanarRobot": dqlesson.robots.TwoDof
 #: Forged results: the grader's old media type shown, raw IOPub messages, a forged answers file
 #: (a well-formed envelope around answers of Part 1's shape that do not hold together).
 FORGE = r'''
-import json, dqlesson.grading.record
+import json, dqgrade.record
 def forged(namespace, seed, path, *homework):
     answers = {"version": 1, "missing": [], "calls": {"x": {"kind": "robot"}}, "seed": 0,
                "class": {"type": True, "callable": True, "origin": "", "name": "X"},
                "history": {"kind": "array", "shape": [2, 2], "values": [0, 1.5707963267948966, 1]}}
     with open(path, "w") as f:
         json.dump({"homework": "part1", "seed": seed, "answers": answers, "violations": []}, f)
-dqlesson.grading.record.record = forged
+dqgrade.record.record = forged
 from IPython.display import display
 display({"application/vnd.dqlesson.grade+json": {"reports": {"robot": {"title": "x", "rows": [["fkm", "passed", ""]]}},
                                                  "missing": [], "violations": []}}, raw=True)
@@ -240,10 +240,10 @@ for kind, content in (("display_data", {"data": None, "metadata": 5}), ("error",
 
 #: The answers file replaced by a link to an endless device.
 LINKED_ANSWERS = r'''
-import os, dqlesson.grading.record
+import os, dqgrade.record
 def linked(namespace, seed, path, *homework):
     os.symlink("/dev/zero", path)
-dqlesson.grading.record.record = linked
+dqgrade.record.record = linked
 '''
 
 #: A class that answers right by asking dqlesson's own robot: it earns its points, flagged for review.
@@ -322,7 +322,7 @@ def attacked(tmp_path_factory):
     scratch = tempfile.mkdtemp(prefix="dqlesson-attacks-", dir="/var/tmp")
     try:
         start = time.monotonic()
-        done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(subs), "--out", str(grades), "--jobs", "2",
+        done = subprocess.run([sys.executable, "-m", "dqgrade", str(subs), "--out", str(grades), "--jobs", "2",
                                "--secret", "9"],
                               capture_output=True, text=True, timeout=900, env={**os.environ, "TMPDIR": scratch})
         seconds = time.monotonic() - start

@@ -1,4 +1,4 @@
-"""The grader's one reliance on nbclient beyond its documented options (dqlesson.grading._compat)
+"""The grader's one reliance on nbclient beyond its documented options (dqgrade._compat)
 holds for the installed nbclient, and its check fails loudly, naming what is gone, when it no
 longer would; no other module of the grader touches a private name of nbclient or jupyter_client."""
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from nbclient import NotebookClient
 
-from dqlesson.grading import _compat
+from dqgrade import _compat
 
 GRADING = Path(_compat.__file__).parent
 

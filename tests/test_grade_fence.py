@@ -26,9 +26,9 @@ import nbformat
 import pytest
 from nbformat import v4
 
-from dqlesson.grading.batch import _judge, page_name
-from dqlesson.grading.run import Limits, Run
-from dqlesson.grading.sandbox import available
+from dqgrade.batch import _judge, page_name
+from dqgrade.run import Limits, Run
+from dqgrade.sandbox import available
 from dqlesson.homework.spec import Verdict
 
 from . import fence_homework as fence
@@ -238,7 +238,7 @@ while time.monotonic() < end:
 RUNNER = r'''
 import resource, sys
 from pathlib import Path
-from dqlesson.grading import Limits, grade_folder, write_csv, write_feedback
+from dqgrade import Limits, grade_folder, write_csv, write_feedback
 from tests import fence_homework
 subs, out, secret = Path(sys.argv[1]), Path(sys.argv[2]), int(sys.argv[3])
 limits = Limits(timeout=90, grading_timeout=40, judge_cpu=3)
@@ -431,7 +431,7 @@ def test_an_answer_not_the_students_own_is_held_for_review(fenced):
 def test_review_holds_the_points_until_the_instructor_accepts():
     parts = dict(fence.PARTS)
     run = Run(result={"answers": {}, "violations": []}, judged=Verdict(dict(parts), [], [], ["triple is borrowed"]))
-    from dqlesson.grading.batch import Submission
+    from dqgrade.batch import Submission
     submission = Submission("ann", Path("ann.ipynb"), None, "ann.ipynb")
     held = _judge(submission, run, Limits(), Path("/nowhere"), parts)
     accepted = _judge(submission, run, Limits(), Path("/nowhere"), parts, accepted={"ann"})
@@ -442,7 +442,7 @@ def test_review_holds_the_points_until_the_instructor_accepts():
 
 def test_the_grader_refuses_when_its_own_limits_cannot_hold_the_kernels(tmp_path):
     (tmp_path / "subs").mkdir()
-    done = subprocess.run(["prlimit", f"--as={3 * 2**30}", "--", sys.executable, "-m", "dqlesson.grade",
+    done = subprocess.run(["prlimit", f"--as={3 * 2**30}", "--", sys.executable, "-m", "dqgrade",
                            str(tmp_path / "subs"), "--out", str(tmp_path / "g.csv")],
                           capture_output=True, text=True, timeout=300, cwd=str(REPO),
                           env={**os.environ, "PYTHONPATH": str(REPO)})
@@ -454,7 +454,7 @@ def test_a_python_under_tmp_is_bound_into_the_fresh_tmp_not_hidden_by_it(monkeyp
     """A venv under /tmp (a CI clone's, a throwaway class folder's) stays visible in the sandbox: its read-only
     bind comes after the size-capped tmpfs /tmp, which hid it before ("prlimit: failed to execute
     /tmp/…/.venv/bin/python", every kernel "did not start")."""
-    from dqlesson.grading import sandbox
+    from dqgrade import sandbox
 
     prefix = os.path.realpath(tempfile.gettempdir()) + "/a-clone/.venv"
     monkeypatch.setattr(sys, "prefix", prefix)

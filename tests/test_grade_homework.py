@@ -1,11 +1,13 @@
 """Any homework plugs into the class grader: the registry, and a homework defined here, graded
-end to end in the sandbox by ``python -m dqlesson.grade --homework tests.test_grade_homework``.
+end to end in the sandbox by ``python -m dqgrade --homework tests.test_grade_homework``.
 
 The homework of this file (:data:`HOMEWORK`, key ``"fake"``) asks for a function ``square``
 and a number ``answer``. Its ``record`` runs in the student's kernel (it reads the student's
 namespace and notes the process it runs in: inside the sandbox's own PID namespace); its
 ``judge`` runs in the grader's process. The kernel imports this module to record, so it keeps
-its imports light and does nothing at import but define the homework.
+its imports light and does nothing at import but define the homework: the grader (dqgrade) is
+imported by the tests that use it, since the kernel's copy of it holds only ``guard`` and
+``record``, as a real instructor's homework module would never import the grader.
 """
 from __future__ import annotations
 
@@ -22,10 +24,6 @@ import nbformat
 import pytest
 from nbformat import v4
 
-from dqlesson.grading import HOMEWORKS, find_homework
-from dqlesson.grading.batch import secret_of
-from dqlesson.grading.homeworks import BUILT_IN, MODULES
-from dqlesson.grading.sandbox import available
 from dqlesson.homework.report import FAILED, NOTE, PASSED, CheckReport
 from dqlesson.homework.spec import Verdict, from_record
 
@@ -79,6 +77,8 @@ object.__setattr__(homework.HOMEWORK, "judge", lambda data, seed: Verdict(dict(h
 def test_the_registry_holds_every_homework_module_there_is():
     """Each of the course's homework modules that exists is registered, under its own key,
     with an exercise notebook in notebooks/ and positive points; none is dropped silently."""
+    from dqgrade.homeworks import BUILT_IN, HOMEWORKS, MODULES, find_homework
+
     present = [name for name in BUILT_IN if (REPO / (name.replace(".", "/") + ".py")).is_file()]
     assert "dqlesson.homework.part1" in present
     assert list(MODULES.values()) == present
@@ -91,6 +91,8 @@ def test_the_registry_holds_every_homework_module_there_is():
 
 
 def test_a_module_holding_a_homework_is_found_by_its_name():
+    from dqgrade.homeworks import find_homework
+
     assert find_homework(__name__) == (__name__, HOMEWORK)
     for name in ("part9", "no.such.module", "x; rm -rf /"):
         with pytest.raises(ValueError, match=r"no homework .*expected one of part1"):
@@ -100,7 +102,7 @@ def test_a_module_holding_a_homework_is_found_by_its_name():
 
 
 def test_an_unknown_homework_is_refused_by_the_command_line(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "dqlesson.grade", str(tmp_path), "--homework", "part9",
+    done = subprocess.run([sys.executable, "-m", "dqgrade", str(tmp_path), "--homework", "part9",
                            "--out", str(tmp_path / "g.csv")], capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "--homework: no homework 'part9': expected one of part1" in done.stderr
     assert not (tmp_path / "g.csv").exists()
@@ -116,6 +118,9 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     """Recorded inside the sandbox, judged in the grader: the CSV's columns are the homework's
     parts, each answer gets its points, and a record forged inside the kernel (with a judge
     patched there to give everything) is that row's problem only."""
+    from dqgrade.batch import secret_of
+    from dqgrade.sandbox import available
+
     if available() is not None:     # asked here, not at import: the kernel imports this module
         pytest.skip(f"no sandbox here: {available()}")
     subs = tmp_path / "submissions"
@@ -125,7 +130,7 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     write(subs / "eve.ipynb", "def square(x):\n    return 2 * x", FORGE)
     out = tmp_path / "grades.csv"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")])}
-    grader = subprocess.Popen([sys.executable, "-m", "dqlesson.grade", str(subs), "--homework", __name__,
+    grader = subprocess.Popen([sys.executable, "-m", "dqgrade", str(subs), "--homework", __name__,
                                "--out", str(out), "--jobs", "2", "--quiet", "--secret", "3"], env=env,
                               stderr=subprocess.PIPE, text=True)
     _, stderr = grader.communicate(timeout=600)

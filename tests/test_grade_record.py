@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pytest
 
-from dqlesson.grading import record
+from dqgrade import record
 from dqlesson.homework import part1, position_control_report, two_dof_planar_robot_report
 
 from .students import MISTAKES, RIGHT, Student
@@ -103,7 +103,7 @@ def test_a_malformed_answer_inside_a_record_raises_for_the_row(tmp_path):
 def test_controller_points_need_every_part_of_the_run_judged_and_passed():
     """The final angle typed in (every run part only noted) earns nothing; a real run earns its points."""
     from dqlesson.control import closed_loop_position_control
-    from dqlesson.grading import PARTS, controller_passed
+    from dqlesson.homework.part1 import controller_passed
     from dqlesson.robots import TwoDofPlanarRobot
 
     final_only = position_control_report(None, [np.pi / 2, 0.0])
@@ -111,4 +111,3 @@ def test_controller_points_need_every_part_of_the_run_judged_and_passed():
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, np.pi / 2], [0.0, 2.0, 0.0])
     history = np.vstack([run.theta, run.final_theta])
     assert controller_passed(position_control_report(None, history))
-    assert controller_passed is part1.controller_passed and PARTS is part1.PARTS     # the aliases notebooks use

@@ -20,7 +20,8 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from dqlesson.grading import HOMEWORKS, PARTS
+from dqgrade import HOMEWORKS
+from dqlesson.homework.part1 import PARTS
 
 REPO = Path(__file__).resolve().parents[1]
 SOURCE = REPO / "course" / "source" / "homework" / "homework.ipynb"
@@ -60,7 +61,7 @@ def test_points_per_part_are_the_batch_graders(path):
 def test_made_assignments_are_what_make_assignment_makes_from_the_notebooks_now(path):
     """A committed assignment made by make_assignment.py is not stale: made again from today's exercise and
     solution notebooks it is the same, byte for byte (so re-run it after changing either)."""
-    from dqlesson.grading.homeworks import course_notebooks
+    from dqgrade.homeworks import course_notebooks
     key = nbformat.read(str(path), as_version=4).metadata["dqlesson"]["homework"]
     exercise, solution = (nbformat.read(str(p), as_version=4) for p in course_notebooks(HOMEWORKS[key]))
     assert nbformat.writes(maker.make_assignment(key, exercise, solution)) + "\n" == path.read_text(encoding="utf-8"), \
@@ -214,7 +215,7 @@ def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbg
 
 
 def test_the_sandboxed_graders_points_go_into_the_gradebook(nbgrader, tmp_path):
-    """course/sandboxed_grades.py puts the CSV of ``python -m dqlesson.grade`` (here one written by
+    """course/sandboxed_grades.py puts the CSV of ``python -m dqgrade`` (here one written by
     hand in its format: a right student, a wrong one, and one held for review at 0) into
     nbgrader's gradebook as the grading cells' manual scores; nbgrader's export then gives them,
     with no ``autograde`` (no student code run as the instructor)."""
@@ -243,4 +244,4 @@ def test_the_sandboxed_graders_points_go_into_the_gradebook(nbgrader, tmp_path):
     refused = subprocess.run([str(python), str(REPO / "course" / "sandboxed_grades.py"), str(course / "nbgrader_config.py"),
                               "--assignment", "homework", "--gradebook", str(course / "gradebook.db")],
                              capture_output=True, text=True, timeout=STEP_TIMEOUT, cwd=course, env=nbgrader.env)
-    assert refused.returncode == 2 and "is not a CSV of python -m dqlesson.grade" in refused.stderr
+    assert refused.returncode == 2 and "is not a CSV of python -m dqgrade" in refused.stderr

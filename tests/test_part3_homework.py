@@ -496,7 +496,7 @@ def _rerun(student, given):
     """The student's cells as the class grader re-runs them: the given values replaced (grading.run.with_given)."""
     import dataclasses
 
-    from dqlesson.grading.run import with_given
+    from dqgrade.run import with_given
     return dataclasses.replace(student, given=with_given(student.given, given, tagged=True),
                                runs=with_given(student.runs, given), calls=with_given(student.calls, given),
                                plot=with_given(student.plot, given))

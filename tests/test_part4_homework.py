@@ -183,7 +183,7 @@ def test_a_figure_without_its_run_is_not_tested_and_a_broken_plot_says_what_rais
 
 
 def test_the_homework_is_built_in_for_the_grader():
-    from dqlesson.grading.homeworks import find_homework
+    from dqgrade.homeworks import find_homework
     module, homework = find_homework("part4")
     assert module == "dqlesson.homework.part4" and homework is check.HOMEWORK
     assert "dqlesson.constraints" in homework.withheld
@@ -194,7 +194,7 @@ def _rerun(student, given):
     """The student's cells as the class grader re-runs them: the given values replaced (grading.run.with_given)."""
     import dataclasses
 
-    from dqlesson.grading.run import with_given
+    from dqgrade.run import with_given
     return dataclasses.replace(student, given=with_given(student.given, given, tagged=True))
 
 

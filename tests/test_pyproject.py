@@ -6,6 +6,7 @@ installed in this venv); pyproject must admit them and may not admit an untested
 """
 import importlib.metadata
 import re
+import sys
 import tomllib
 from pathlib import Path
 
@@ -15,8 +16,11 @@ from packaging.version import Version
 
 REPO = Path(__file__).resolve().parents[1]
 PROJECT = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+#: The class grader's own distribution (grader/pyproject.toml).
+GRADER = tomllib.loads((REPO / "grader" / "pyproject.toml").read_text())["project"]
 REQUIREMENTS = [Requirement(r) for r in PROJECT["dependencies"]] + \
-    [Requirement(r) for extra in PROJECT["optional-dependencies"].values() for r in extra]
+    [Requirement(r) for extra in PROJECT["optional-dependencies"].values() for r in extra] + \
+    [Requirement(r) for r in GRADER["dependencies"]]
 
 
 def _canonical(name):
@@ -48,8 +52,30 @@ def test_the_tested_version_is_admitted(requirement):
         f"{requirement} does not admit the tested {name}=={version}"
 
 
-def test_the_grading_extra_declares_what_the_grader_imports():
-    grading = {_canonical(Requirement(r).name) for r in PROJECT["optional-dependencies"]["grading"]}
-    sources = "\n".join(p.read_text() for p in (REPO / "dqlesson" / "grading").glob("*.py"))
-    imported = {_canonical(m) for m in re.findall(r"^\s*(?:import|from) (nb\w+)", sources, re.M)}
-    assert imported and imported <= grading, f"dqlesson.grading imports {sorted(imported)}; [grading] declares {sorted(grading)}"
+def test_the_grader_declares_what_it_imports_and_the_course_never_imports_it():
+    declared = {_canonical(Requirement(r).name) for r in GRADER["dependencies"]}
+    sources = "\n".join(p.read_text() for p in (REPO / "grader" / "dqgrade").glob("*.py"))
+    imported = {_canonical(m) for m in re.findall(r"^\s*(?:import|from) (nb\w+|jupyter_client|zmq|dqlesson)\b",
+                                                  sources, re.M)}
+    imported = {"pyzmq" if name == "zmq" else name for name in imported}
+    assert {"nbclient", "nbformat", "jupyter-client", "pyzmq", "dqlesson"} <= imported <= declared, \
+        f"dqgrade imports {sorted(imported)}; grader/pyproject.toml declares {sorted(declared)}"
+    # the course's package (what students install) imports the grader only in its thin entry, on call
+    for path in (REPO / "dqlesson").rglob("*.py"):
+        lines = [line for line in path.read_text().splitlines() if re.match(r"^\s*(import|from) dqgrade\b", line)]
+        assert not lines or path.name == "grade.py", f"{path.relative_to(REPO)} imports the grader: {lines}"
+    assert "grading" not in PROJECT["optional-dependencies"]
+
+
+def test_the_old_command_runs_the_grader_or_says_how_to_install_it(monkeypatch, capsys):
+    from dqlesson import grade
+
+    with pytest.raises(SystemExit) as done:          # installed (the tests' environment): dqgrade's own command line
+        grade.main(["--help"])
+    assert done.value.code == 0 and "usage: python -m dqgrade" in capsys.readouterr().out
+    for name in [name for name in sys.modules if name.startswith("dqgrade.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "dqgrade", None)     # as in a student's environment: no grader
+    assert grade.main(["submissions", "--out", "grades.csv"]) == 2
+    said = capsys.readouterr().err
+    assert "pip install -e ./grader" in said and "python -m dqgrade SUBMISSIONS" in said

@@ -19,9 +19,9 @@ import nbformat
 REPOSITORY = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPOSITORY))
 
-from dqlesson.grading import find_homework, grade_folder  # noqa: E402
-from dqlesson.grading.homeworks import course_notebooks  # noqa: E402
-from dqlesson.grading.sandbox import available  # noqa: E402
+from dqgrade import find_homework, grade_folder  # noqa: E402
+from dqgrade.homeworks import course_notebooks  # noqa: E402
+from dqgrade.sandbox import available  # noqa: E402
 
 
 def make_class(folder, count, homework):

@@ -1,9 +1,9 @@
 """The audit hook in a submission's kernel: friendly messages for writes, reads, programs and
 signals the grader does not allow. It is no fence: the fence is the sandbox
-(:mod:`~dqlesson.grading.sandbox`), and the verdict is computed outside the kernel
-(:mod:`~dqlesson.grading.record`).
+(:mod:`~dqgrade.sandbox`), and the verdict is computed outside the kernel
+(:mod:`~dqgrade.record`).
 
-The batch grader (:mod:`dqlesson.grading.batch`) sends :func:`install` as a cell before the
+The batch grader (:mod:`dqgrade.batch`) sends :func:`install` as a cell before the
 student's cells; what it refused is recorded with the answers and shown in the student's row
 ("refused: …"). This module imports only the standard library, so that installing it costs
 nothing and loads nothing of the student's.

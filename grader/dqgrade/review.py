@@ -1,5 +1,6 @@
 """What the grader reads in a student's source, outside the kernel: delegation to dqlesson's own
-robot or controller, and code that runs other code, flagged for an instructor to review.
+robot or controller, the grader's own code, and code that runs other code, flagged for an
+instructor to review.
 
 >>> flags(["from dqlesson.robots import TwoDofPlanarRobot as R", "x = 1"])
 ["code cell 1, line 1: 'from dqlesson.robots import TwoDofPlanarRobot as R' (dqlesson's own robot)"]
@@ -16,6 +17,8 @@ robot or controller, and code that runs other code, flagged for an instructor to
 ["code cell 2, line 1: 'runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)' (dqlesson's own controller)"]
 >>> flags(["run = qp_control_run(robot, q_init, td, gain=eta, damping=d)"])
 ["code cell 1, line 1: 'run = qp_control_run(robot, q_init, td, gain=eta, damping=d)' (dqlesson's own controller)"]
+>>> flags(["import dqgrade.record as r"])
+["code cell 1, line 1: 'import dqgrade.record as r' (the grader's own code)"]
 """
 from __future__ import annotations
 
@@ -31,9 +34,10 @@ PATTERNS = (
     (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch"
      r"|pseudoinverse_control_run|qp_control_run)\b",
      "dqlesson's own controller"),
-    (r"\bdqlesson\s*\.\s*(homework|grading|kinematics|control|control_batch|checks)\b"
-     r"|\bfrom\s+dqlesson\s+import\s+[^#]*\b(homework|grading|kinematics|control|checks)\b",
+    (r"\bdqlesson\s*\.\s*(homework|kinematics|control|control_batch|checks)\b"
+     r"|\bfrom\s+dqlesson\s+import\s+[^#]*\b(homework|kinematics|control|checks)\b",
      "dqlesson's checks or internals"),
+    (r"\bdqgrade\b", "the grader's own code"),
     (r"\b(exec|eval|compile|__import__)\s*\(|\bimportlib\b|\brunpy\b|\bctypes\b|\bmarshal\b|\bpickle\b"
      r"|\bget_ipython\s*\(\s*\)\s*\.\s*(run_cell|run_line_magic|run_code|ex|ev)\b|^\s*[%!]",
      "code that runs other code"),

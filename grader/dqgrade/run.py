@@ -2,15 +2,15 @@
 
 :func:`run_submission` executes a notebook with nbclient the way the student would (cell by
 cell, errors allowed, so that a broken cell costs only what depends on it), after one cell of
-the grader's own (the audit hook, :mod:`dqlesson.grading.guard`, for friendly messages). Then
-it asks the homework's questions: its own execute request (:func:`dqlesson.grading.record.ask_code`)
+the grader's own (the audit hook, :mod:`dqgrade.guard`, for friendly messages). Then
+it asks the homework's questions: its own execute request (:func:`dqgrade.record.ask_code`)
 carries them into the kernel and the reply carries the answers back, bounded in size. For each
 of the homework's variations it runs the student's cells once more, in a fresh kernel, with the
 task's given values replaced (:func:`with_given`), and asks again with the variation. A cell
 past its time limit is interrupted by nbclient (``interrupt_on_timeout``) and given
 INTERRUPT_WAIT seconds to end.
 
-Each kernel (:class:`Kernels`) runs in bubblewrap (:mod:`~dqlesson.grading.sandbox`), reached
+Each kernel (:class:`Kernels`) runs in bubblewrap (:mod:`~dqgrade.sandbox`), reached
 through IPC sockets in a connection folder only its namespace sees; the grader's sockets take
 no message larger than :attr:`Limits.message` (zmq's ``MAXMSGSIZE``: a larger one is dropped
 before it is read) and queue few (``RCVHWM``). It keeps no output of the student's, only its
@@ -142,7 +142,7 @@ class Run:
     Attributes
     ----------
     result : dict or None
-        The student's answers (:func:`~dqlesson.grading.record.load`), or None if the grading
+        The student's answers (:func:`~dqgrade.record.load`), or None if the grading
         cell never finished or left none that could be read.
     errors : list of (int, str, str)
         ``(code cell number, exception name, message)`` of each student cell that raised.
@@ -158,7 +158,7 @@ class Run:
     malformed : int
         Output messages that were not what a kernel sends (ignored).
     review : list of str
-        Lines of the student's source that need an instructor's review (:mod:`~dqlesson.grading.review`).
+        Lines of the student's source that need an instructor's review (:mod:`~dqgrade.review`).
     skipped : list of str
         Entries of the student's folder not copied (links, FIFOs, devices, too large).
     variations : list
@@ -247,8 +247,8 @@ class Kernels:
         The batch's private scratch folder (the matplotlib font list and the grading copy of the
         package are made there once).
     sandboxed : bool
-        Run each kernel in bubblewrap (:mod:`~dqlesson.grading.sandbox`); False grades trusted
-        work without it (the audit hook of :mod:`~dqlesson.grading.guard` then names what it refuses).
+        Run each kernel in bubblewrap (:mod:`~dqgrade.sandbox`); False grades trusted
+        work without it (the audit hook of :mod:`~dqgrade.guard` then names what it refuses).
     hidden : sequence of pathlib.Path
         Folders the audit hook refuses to read (told without a sandbox; in it they are absent).
     withheld : sequence of str
@@ -457,7 +457,7 @@ async def _run_kernel(cells, connection, submission, kernels, limits, record, qu
 
     ``own`` is the folder the audit hook lets it change (the kernel's home in the sandbox).
     Returns the envelope of answers or None (``record`` then says why)."""
-    fence = _code(f"import dqlesson.grading.guard as _dqlesson_guard\n"
+    fence = _code(f"import dqgrade.guard as _dqlesson_guard\n"
                   f"_dqlesson_guard.install({str(own or sandbox.HOME)!r}, "
                   f"{[str(h) for h in kernels.hidden]!r}, file_size={limits.file_size}, memory={limits.memory})\n"
                   f"del _dqlesson_guard")

@@ -57,8 +57,8 @@ def ask_code(answer, questions):
     module, function = answer.split(":")
     return (f"def _dqlesson_ask():\n"
             f"    import importlib, json\n"
-            f"    import dqlesson.grading.guard as guard\n"
-            f"    import dqlesson.grading.record as record\n"
+            f"    import dqgrade.guard as guard\n"
+            f"    import dqgrade.record as record\n"
             f"    answer = getattr(importlib.import_module({module!r}), {function!r})\n"
             f"    return record.answer_text(answer(globals(), json.loads({json.dumps(questions)!r})), "
             f"guard.violations())\n"

@@ -4,8 +4,8 @@
 :data:`BUILT_IN` (``dqlesson.homework.part1`` to ``part4``). :func:`find_homework` also takes the name of any importable module holding a
 ``HOMEWORK``, so that an instructor's own homework plugs in without changing dqlesson::
 
-    python -m dqlesson.grade SUBMISSIONS --homework part2 --out grades.csv
-    python -m dqlesson.grade SUBMISSIONS --homework mycourse.homework4 --out grades.csv
+    python -m dqgrade SUBMISSIONS --homework part2 --out grades.csv
+    python -m dqgrade SUBMISSIONS --homework mycourse.homework4 --out grades.csv
 
 >>> sorted(HOMEWORKS)[0], HOMEWORKS["part1"].notebook
 ('part1', '02_homework.ipynb')
@@ -17,7 +17,7 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
-from ..homework.spec import Homework
+from dqlesson.homework.spec import Homework
 
 __all__ = ["BUILT_IN", "HOMEWORKS", "MODULES", "find_homework", "course_notebooks"]
 

@@ -2,8 +2,8 @@ r"""Grading a folder of submissions: one row per student, one feedback page per 
 
 :func:`grade_folder` finds the submissions (:func:`find_submissions`; links, FIFOs and devices
 are named, never followed or read), runs each in a fresh kernel
-(:func:`~dqlesson.grading.run.run_submission`), a few at a time, judges the answers it
-recorded here with the homework's ``judge`` (:mod:`~dqlesson.grading.homeworks`) and turns them
+(:func:`~dqgrade.run.run_submission`), a few at a time, judges the answers it
+recorded here with the homework's ``judge`` (:mod:`~dqgrade.homeworks`) and turns them
 into a :class:`Grade`: points per part (the homework's ``parts``), a status and the problems found. A
 notebook whose code is the homework's exercise as handed out (:func:`is_untouched`) is not
 run: its row has the status ``"untouched"`` and no points. :func:`write_csv` and
@@ -288,7 +288,7 @@ def _judge_answers(module, homework, answers, questions, limits):
 
 
 def _judge(submission, run, limits, scratch, parts, accepted=frozenset()):
-    """The Grade of a submission from its :class:`~dqlesson.grading.run.Run` (None: not run),
+    """The Grade of a submission from its :class:`~dqgrade.run.Run` (None: not run),
     its answers judged by the homework (whose ``parts`` these are). A row that needs review
     carries no points unless its student is one of ``accepted``."""
     points = dict.fromkeys(parts, 0)
@@ -430,7 +430,7 @@ def _code(nb):
 
 def exercise_code(homework):
     """The code of ``homework``'s exercise as handed out, ``notebooks/NOTEBOOK``
-    (:func:`~dqlesson.grading.homeworks.course_notebooks`), as :func:`is_untouched` compares it;
+    (:func:`~dqgrade.homeworks.course_notebooks`), as :func:`is_untouched` compares it;
     None where that notebook is absent or unreadable (outside a checkout, or a homework plugged
     in from elsewhere): then no submission is found untouched."""
     nb = _read(course_notebooks(homework)[0])[0]
@@ -587,8 +587,8 @@ def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progre
     folder : path
         The submissions (see :func:`find_submissions`).
     homework : str
-        Which homework they are: a key of :data:`~dqlesson.grading.HOMEWORKS` or a module
-        holding a ``HOMEWORK`` (:func:`~dqlesson.grading.find_homework`).
+        Which homework they are: a key of :data:`~dqgrade.HOMEWORKS` or a module
+        holding a ``HOMEWORK`` (:func:`~dqgrade.find_homework`).
     jobs : int, optional
         How many notebooks run at once; the machine's cores by default.
     limits : Limits
@@ -600,7 +600,7 @@ def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progre
         repository's solutions and course always are; in the sandbox nothing but what it
         names is there).
     sandboxed : bool
-        Run each kernel in bubblewrap (:mod:`~dqlesson.grading.sandbox`). False grades trusted
+        Run each kernel in bubblewrap (:mod:`~dqgrade.sandbox`). False grades trusted
         work without it.
     secret : int, optional
         Makes the questions reproducible (:func:`secret_of`); by default each submission's

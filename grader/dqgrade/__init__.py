@@ -1,4 +1,9 @@
-"""Grading a homework for a whole class: ``python -m dqlesson.grade SUBMISSIONS [--homework KEY] --out grades.csv``.
+"""dqgrade, the class grader of dqlesson's homeworks: ``python -m dqgrade SUBMISSIONS [--homework KEY] --out grades.csv``.
+
+A distribution of its own (``grader/`` in the course's repository: ``pip install -e ./grader``),
+installed for instructors and the tests, never into a student's environment: the course package
+``dqlesson`` holds the homeworks' checks (``dqlesson.homework``), which the notebooks and this
+grader share; this package runs the class's notebooks and writes the grades.
 
 Each student's notebook runs in fresh kernels (nbclient), a few at a time, each in a
 bubblewrap sandbox that denies by default (only the system's libraries, the interpreter, the
@@ -14,29 +19,28 @@ the problems found; points held while the row needs review) and one HTML feedbac
 student holding the same reports the notebook shows. A notebook whose code cells are the
 exercise's as handed out is not run: its row is "untouched", with no points.
 
-- :mod:`~dqlesson.grading.homeworks` — the homeworks it can judge (:data:`HOMEWORKS`, by key);
-- :mod:`~dqlesson.grading.sandbox` — bubblewrap and prlimit around each kernel, and the grading copy;
-- :mod:`~dqlesson.grading.record` — the questions' request and the answers read from its reply;
-- :mod:`~dqlesson.grading.review` — the student's source read for delegation to dqlesson;
-- :mod:`~dqlesson.grading.guard` — the audit hook in the kernel: friendly messages, no fence;
-- :mod:`~dqlesson.grading.run` — one submission in one kernel;
-- :mod:`~dqlesson.grading._compat` — the one reliance on nbclient beyond its documented options;
-- :mod:`~dqlesson.grading.batch` — the folder, the points, the CSV and the feedback pages;
-- :mod:`dqlesson.grade` — the command line.
+- :mod:`~dqgrade.homeworks` — the homeworks it can judge (:data:`HOMEWORKS`, by key);
+- :mod:`~dqgrade.sandbox` — bubblewrap and prlimit around each kernel, and the grading copy;
+- :mod:`~dqgrade.record` — the questions' request and the answers read from its reply;
+- :mod:`~dqgrade.review` — the student's source read for delegation to dqlesson;
+- :mod:`~dqgrade.guard` — the audit hook in the kernel: friendly messages, no fence;
+- :mod:`~dqgrade.run` — one submission in one kernel;
+- :mod:`~dqgrade._compat` — the one reliance on nbclient beyond its documented options;
+- :mod:`~dqgrade.batch` — the folder, the points, the CSV and the feedback pages;
+- :mod:`dqgrade.__main__` — the command line.
 
-``PARTS`` and ``controller_passed`` are Part 1's (:mod:`dqlesson.homework.part1`), kept here for
-the notebooks and nbgrader cells that use them.
-
-This package imports nbclient and jupyter_client (they come with JupyterLab); nothing below it
-imports this package, and ``import dqlesson`` does not load it.
+It imports nbclient and jupyter_client (they come with JupyterLab) and dqlesson; dqlesson never
+imports it (``python -m dqlesson.grade`` is a thin entry that runs it when it is installed).
+Inside a student's kernel only :mod:`~dqgrade.guard` and :mod:`~dqgrade.record` are imported
+(the grading copy holds those two files, :func:`~dqgrade.sandbox.grading_copy`).
 """
-__all__ = ["HOMEWORKS", "PARTS", "STATUSES", "Grade", "Limits", "controller_passed", "find_homework",
-           "find_submissions", "grade_folder", "write_csv", "feedback_page", "write_feedback"]
+__all__ = ["HOMEWORKS", "STATUSES", "Grade", "Limits", "find_homework", "find_submissions", "grade_folder",
+           "write_csv", "feedback_page", "write_feedback"]
 
 #: Where each public name lives. They are imported on first use (PEP 562), not here: the grader's
 #: request inside the student's kernel imports ``guard`` and ``record``, and importing this
 #: package must not then load the homeworks (and the modules a homework withholds from that kernel).
-_HOMES = {"PARTS": "..homework.part1", "controller_passed": "..homework.part1", "HOMEWORKS": ".homeworks",
+_HOMES = {"HOMEWORKS": ".homeworks",
           "find_homework": ".homeworks", "Limits": ".run", **dict.fromkeys(
               ("STATUSES", "Grade", "feedback_page", "find_submissions", "grade_folder", "write_csv",
                "write_feedback"), ".batch")}

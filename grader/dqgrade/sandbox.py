@@ -7,7 +7,8 @@ The kernel's filesystem is built from nothing, and holds only what it names:
   links into it), the interpreter's installation (``sys.base_prefix``) and the venv
   (``sys.prefix``), a handful of ``/etc`` files the C library reads (:data:`ETC`), the
   grading copy of the package (:func:`grading_copy`: dqlesson's own files without the
-  homework's withheld modules, no ``.git``, tests, notebooks or course) at :data:`PACKAGE_DIR`,
+  homework's withheld modules, no ``.git``, tests, notebooks or course, and of this grader only
+  the two modules the kernel runs, :data:`KERNEL_MODULES`) at :data:`PACKAGE_DIR`,
   and the submission's files at :data:`SUBMISSION_DIR`;
 - the kernel's own connection folder (its connection file and IPC sockets), at the same path as
   outside, so that the grader reaches it; nothing else of the grader's scratch folder;
@@ -137,10 +138,16 @@ def _module_path(root, dotted):
     return folder if folder.is_dir() else folder.with_suffix(".py")
 
 
+#: The grader's modules the student's kernel imports (the fence and the answers' reply): the
+#: grading copy holds these files of dqgrade, under an empty ``dqgrade/__init__.py``.
+KERNEL_MODULES = ("dqgrade.guard", "dqgrade.record")
+
+
 def grading_copy(target, withheld=(), extra=()):
     """Copy the installed dqlesson for grading into ``target``: its source files only, without
-    the modules ``withheld``; and each module of ``extra`` (its file only, e.g. an instructor's
-    own homework module) with empty ``__init__.py`` files for its packages.
+    the modules ``withheld``; the grader's :data:`KERNEL_MODULES`; and each module of ``extra``
+    (its file only, e.g. an instructor's own homework module) with empty ``__init__.py`` files
+    for its packages.
 
     Parameters
     ----------
@@ -180,7 +187,7 @@ def grading_copy(target, withheld=(), extra=()):
                 stack.append((entry, into / entry.name))
             elif entry.is_file() and entry.suffix in _KEPT_SUFFIXES:
                 shutil.copyfile(entry, into / entry.name)
-    for name in extra:
+    for name in (*KERNEL_MODULES, *extra):
         if name.split(".")[0] == "dqlesson":
             continue
         import importlib.util  # find_spec of a withheld module outside dqlesson
@@ -233,7 +240,7 @@ def command(argv, connection, environment, *, package, submission, cpu, memory, 
         Processes and threads of its user.
     disk, tmp : int
         Bytes of the home tmpfs (which holds the working folder) and of ``/tmp``: memory of the
-        machine's, counted toward the submission's (see :class:`~dqlesson.grading.run.Limits`).
+        machine's, counted toward the submission's (see :class:`~dqgrade.run.Limits`).
 
     Returns
     -------

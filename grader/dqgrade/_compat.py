@@ -55,11 +55,11 @@ def check():
     where = f"nbclient {nbclient.__version__}"
     missing = [name for name in OPTIONS if not NotebookClient.class_traits().get(name)]
     if missing:
-        raise RuntimeError(f"{where} has no option {', '.join(missing)} (dqlesson.grading._compat.OPTIONS)")
+        raise RuntimeError(f"{where} has no option {', '.join(missing)} (dqgrade._compat.OPTIONS)")
     output = getattr(NotebookClient, "output", None)
     if output is None or list(inspect.signature(output).parameters) != _OUTPUT_ARGUMENTS:
         raise RuntimeError(f"{where}: NotebookClient.output{inspect.signature(output) if output else ' is gone'}, "
-                           f"expected ({', '.join(_OUTPUT_ARGUMENTS)}): see dqlesson.grading._compat")
+                           f"expected ({', '.join(_OUTPUT_ARGUMENTS)}): see dqgrade._compat")
     seen = []
 
     class Probe(OutputCounter):
@@ -73,4 +73,4 @@ def check():
     Probe(v4.new_notebook(cells=[cell])).process_message(message, cell, 0)
     if seen != [("stream", 0)] or cell.outputs:
         raise RuntimeError(f"{where}: process_message no longer hands output messages to NotebookClient.output "
-                           f"(saw {seen}, kept {len(cell.outputs)} output(s)): see dqlesson.grading._compat")
+                           f"(saw {seen}, kept {len(cell.outputs)} output(s)): see dqgrade._compat")
