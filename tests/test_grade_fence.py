@@ -309,7 +309,8 @@ def fenced():
     write(a / zoe_hash() / "work.ipynb", attack("page", "pass"))                   # takes Zoë's page name?
     write(b / "victim.ipynb", homework(*RIGHT))
     write(b / "reach.ipynb", attack("reach", consts + REACH))
-    before = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in REPO.joinpath("dqlesson").rglob("*.py")}
+    before = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in [*REPO.joinpath("dqlesson").rglob("*.py"),
+                                                                      *REPO.joinpath("grader").rglob("*.py")]}
     env = {**os.environ, "TMPDIR": str(scratch), "PYTHONPATH": str(REPO)}
     runs = {}
     for name, folder, secret in (("a", a, 11), ("b", b, 12)):
@@ -326,7 +327,8 @@ def fenced():
                          "csv": (out / "grades.csv").read_text(encoding="utf-8")}
     for listener in listeners:
         listener.close()
-    after = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in REPO.joinpath("dqlesson").rglob("*.py")}
+    after = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in [*REPO.joinpath("dqlesson").rglob("*.py"),
+                                                                     *REPO.joinpath("grader").rglob("*.py")]}
     yield {**results, "reached": reached, "package": (before, after), "scratch": scratch}
     subprocess.run(["rm", "-rf", str(scratch), str(deep)], check=False)
 

@@ -8,7 +8,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 #: Every control character but LF (CR is allowed only before LF, in files checked out on Windows).
 CONTROL = re.compile(r"[\x00-\x09\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
-SOURCES = sorted(p for folder in ("dqlesson", "tests", "tools", ".ci") for p in (ROOT / folder).rglob("*")
+SOURCES = sorted(p for folder in ("dqlesson", "grader", "tests", "tools", ".ci") for p in (ROOT / folder).rglob("*")
                  if p.is_file() and (p.suffix in (".py", ".cfg", ".md") or p.name == "run"))
 
 
