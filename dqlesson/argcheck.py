@@ -1,7 +1,7 @@
 r"""Every argument check of the package, one function per kind of input.
 
 One contract for every ``check_*`` argument check of the package (here, and the few in the
-controllers' :mod:`dqlesson.steps` and the robots' ``check_theta``): it returns the value in
+controllers' :mod:`dqlesson.control_core` and the robots' ``check_theta``): it returns the value in
 the form the caller computes with (a float, an int, a
 tuple of floats, a float array) or raises an error that names the argument, the value given
 and the valid range: ``TypeError`` for something that is not a number at all (a string, a

@@ -460,15 +460,15 @@ def part4_bench(rounds=3, out=print):
     one's Run (the 401 constrained QP steps, the distances, the frame notes, the drawing) against its floor,
     the same 401 QP steps without constraints (:func:`dqlesson.robotics.qp_control_run` alone) in the same
     session (best of ``rounds``, alternated). Prints a row per panel and returns ``{name: (run s, floor s)}``."""
-    from . import lesson_part4 as part4
+    from . import lesson_part4 as task
     from .homework.part4 import lesson_robot
     from .robotics import DQ, qp_control_run, vec4
     from .widgets import part4 as panels
 
-    cases = {"joint limits": (panels.joint_limit_panel, "joint_limits", part4.JOINT_LIMITS_START,
-                              part4.JOINT_LIMITS_TARGET),
-             "walls": (panels.walls_panel, "walls", part4.WALLS_START, part4.WALLS_TARGET),
-             "entry sphere": (panels.entry_sphere_panel, "entry_sphere", part4.SPHERE_START, part4.SPHERE_TARGET)}
+    cases = {"joint limits": (panels.joint_limit_panel, "joint_limits", task.JOINT_LIMITS_START,
+                              task.JOINT_LIMITS_TARGET),
+             "walls": (panels.walls_panel, "walls", task.WALLS_START, task.WALLS_TARGET),
+             "entry sphere": (panels.entry_sphere_panel, "entry_sphere", task.SPHERE_START, task.SPHERE_TARGET)}
 
     def seconds(function):
         start = time.process_time()
@@ -476,18 +476,18 @@ def part4_bench(rounds=3, out=print):
         return time.process_time() - start
 
     found = {}
-    out(f"\nLesson 8's panels, Run (CPU s, best of {rounds}), against the same {part4.SAMPLES} QP steps unconstrained")
+    out(f"\nLesson 8's panels, Run (CPU s, best of {rounds}), against the same {task.SAMPLES} QP steps unconstrained")
     out(f"{'panel':14s} {'Run s':>7s} {'floor s':>8s} {'ratio':>6s} {'<= ' + format(PANEL_RUN_TARGET, 'g') + 'x':>7s}")
     for name, (make, scenario, start, target) in cases.items():
-        robot, q0, td = lesson_robot(scenario), np.full(part4.DOF, start), vec4(DQ([0.0, *target]))
+        robot, q0, td = lesson_robot(scenario), np.full(task.DOF, start), vec4(DQ([0.0, *target]))
         panel = make()       # its first run, untimed: the figures' backgrounds drawn
         best, base = math.inf, math.inf
         try:
             for _ in range(rounds):
                 best = min(best, seconds(panel.run))
-                base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=part4.ETA,
-                                                                damping=part4.DAMPING, tau=part4.TAU,
-                                                                horizon=part4.HORIZON)))
+                base = min(base, seconds(lambda: qp_control_run(robot, q0, td, gain=task.ETA,
+                                                                damping=task.DAMPING, tau=task.TAU,
+                                                                horizon=task.HORIZON)))
         finally:
             panel.close()
         found[name] = (best, base)
@@ -496,7 +496,7 @@ def part4_bench(rounds=3, out=print):
     return found
 
 
-def _wheel_walls_run(part4):
+def _wheel_walls_run(task):
     """Lesson 8's walls run with the dqrobotics wheel, as its Python lesson writes it: per step, every link
     end's point-to-plane rows (its translation Jacobian padded to n columns), the wheel's QP controller."""
     import dqrobotics as dq
@@ -504,16 +504,16 @@ def _wheel_walls_run(part4):
     from dqrobotics.robot_modeling import DQ_Kinematics, DQ_SerialManipulatorDH
     from dqrobotics.solvers import DQ_QuadprogSolver
     from dqrobotics.utils import DQ_Geometry
-    n = part4.DOF
-    robot = DQ_SerialManipulatorDH(np.array([[0.0] * n, [0.0] * n, list(part4.LENGTHS), [0.0] * n, [0.0] * n]))
-    planes = [dq.DQ([0.0, *normal]) + dq.E_ * offset for normal, offset in part4.WALLS]
+    n = task.DOF
+    robot = DQ_SerialManipulatorDH(np.array([[0.0] * n, [0.0] * n, list(task.LENGTHS), [0.0] * n, [0.0] * n]))
+    planes = [dq.DQ([0.0, *normal]) + dq.E_ * offset for normal, offset in task.WALLS]
     solver = DQ_QuadprogSolver()
     controller = DQ_ClassicQPController(robot, solver)
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part4.ETA)
-    controller.set_damping(part4.DAMPING)
-    q, td = np.full(n, part4.WALLS_START), dq.DQ([0.0, *part4.WALLS_TARGET]).vec4()
-    for _ in range(part4.SAMPLES):
+    controller.set_gain(task.ETA)
+    controller.set_damping(task.DAMPING)
+    q, td = np.full(n, task.WALLS_START), dq.DQ([0.0, *task.WALLS_TARGET]).vec4()
+    for _ in range(task.SAMPLES):
         W, w = [], []
         for i in range(n):
             x, J = robot.fkm(q, i), robot.pose_jacobian(q, i)
@@ -521,9 +521,9 @@ def _wheel_walls_run(part4):
             t = dq.translation(x)
             for plane in planes:
                 W.append(-DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane).ravel())
-                w.append(part4.ETA_D * DQ_Geometry.point_to_plane_distance(t, plane))
+                w.append(task.ETA_D * DQ_Geometry.point_to_plane_distance(t, plane))
         controller.set_inequality_constraint(np.array(W), np.array(w))
-        q = q + part4.TAU * controller.compute_setpoint_control_signal(q, td)
+        q = q + task.TAU * controller.compute_setpoint_control_signal(q, td)
     return q
 
 
@@ -532,18 +532,18 @@ def qp_bench(rounds=2, out=print):
     :func:`dqlesson.constraints.joint_plane_constraint`) against the dqrobotics wheel's loop for the same run, in
     the same session (CPU seconds, best of ``rounds``, alternated), and the final q of both. Prints and returns
     ``(dqlesson s, wheel s)``; the wheel's column is None without dqrobotics."""
-    from . import lesson_part4 as part4
+    from . import lesson_part4 as task
     from .homework.part4 import lesson_robot, wall_planes
     from .constraints import joint_plane_constraint
     from .robotics import DQ, qp_control_run, vec4
 
     robot, planes = lesson_robot("walls"), wall_planes()
-    q0, td = np.full(part4.DOF, part4.WALLS_START), vec4(DQ([0.0, *part4.WALLS_TARGET]))
+    q0, td = np.full(task.DOF, task.WALLS_START), vec4(DQ([0.0, *task.WALLS_TARGET]))
 
     def ours():
-        return qp_control_run(robot, q0, td, gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU,
-                              horizon=part4.HORIZON,
-                              constraints=lambda q: joint_plane_constraint(robot, q, planes, part4.ETA_D)).q_final
+        return qp_control_run(robot, q0, td, gain=task.ETA, damping=task.DAMPING, tau=task.TAU,
+                              horizon=task.HORIZON,
+                              constraints=lambda q: joint_plane_constraint(robot, q, planes, task.ETA_D)).q_final
 
     def timed(function):
         start = time.process_time()
@@ -552,7 +552,7 @@ def qp_bench(rounds=2, out=print):
 
     try:
         import dqrobotics  # noqa: F401
-        wheel = lambda: _wheel_walls_run(part4)       # noqa: E731
+        wheel = lambda: _wheel_walls_run(task)        # noqa: E731
     except ImportError:
         wheel = None
     best, best_wheel, gap = math.inf, math.inf, None
@@ -562,7 +562,7 @@ def qp_bench(rounds=2, out=print):
         if wheel is not None:
             seconds, q_wheel = timed(wheel)
             best_wheel, gap = min(best_wheel, seconds), float(np.max(np.abs(q_ours - q_wheel)))
-    out(f"\nLesson 8's walls run, {part4.SAMPLES} QP steps with 14 VFI rows (CPU s, best of {rounds}), against the "
+    out(f"\nLesson 8's walls run, {task.SAMPLES} QP steps with 14 VFI rows (CPU s, best of {rounds}), against the "
         "dqrobotics wheel's loop")
     if wheel is None:
         out(f"{best:8.3f} s   (dqrobotics is not installed: no wheel baseline)")

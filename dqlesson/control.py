@@ -25,7 +25,7 @@ Where the FKM and the Jacobian come from:
   products each step); it gives the same trajectory, only slower.
 
 Many runs at once: :mod:`dqlesson.control_batch` (re-exported here). What both share — the
-law, the step row, the stopping rule, the stability limit — is in :mod:`dqlesson.steps`
+law, the step row, the stopping rule, the stability limit — is in :mod:`dqlesson.control_core`
 (its public names are re-exported here too).
 """
 from __future__ import annotations
@@ -37,7 +37,7 @@ import numpy as np
 
 from . import argcheck, lesson
 from .control_batch import BatchTrajectory, closed_loop_position_control_batch, open_loop_velocity_control_batch
-from .steps import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
+from .control_core import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
                     Trajectory, approach_rate, check_damping, check_max_iterations, check_memory,
                     check_vector3, error_speed, joint_values, kinematics_source, out_of_reach, robot_dof, row_layout,
                     run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
@@ -112,7 +112,7 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
     gain g = ητ (:math:`\eta\tau\|\boldsymbol t_d\|/l_1` for the 1-DoF robot, which turns on its
     circle; :math:`\eta\tau\|\boldsymbol t_d\|/r` for a chain stretched towards a target beyond
     its reach r): a :class:`StabilityWarning` says so when ητ reaches
-    :func:`~dqlesson.steps.stability_limit`. A run that diverges emits no numpy warning: its
+    :func:`~dqlesson.control_core.stability_limit`. A run that diverges emits no numpy warning: its
     speeds show it (:func:`speed_blow_up`).
 
     ``theta0`` is the start, n joint values [rad] (a bare number for one joint), ``eta`` the

@@ -1,7 +1,7 @@
 r"""Many controller runs at once, over a batch axis: run b is what the single controller returns.
 
 The runs share the law, the pseudo-inverse and the stopping rule of the single controller of
-:mod:`dqlesson.control` (the same functions of :mod:`dqlesson.steps`, over arrays); each run
+:mod:`dqlesson.control` (the same functions of :mod:`dqlesson.control_core`, over arrays); each run
 stops on its own. Inputs of one run are shared
 by all; ``.run(b)`` of the result equals the one-at-a-time run with run b's inputs.
 
@@ -18,8 +18,8 @@ import numbers
 
 import numpy as np
 
-from . import argcheck, lesson, steps
-from .steps import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
+from . import argcheck, control_core, lesson
+from .control_core import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
                     robot_dof, row_layout, run_bytes, sample_count, trajectory_columns, warn_if_unstable)
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
@@ -93,11 +93,11 @@ class BatchTrajectory(RunSettings):
         self._needs_history(what)
         K = int(self.iterations.max())
         # the array and the index arrays that freeze it
-        steps.check_record(8 * K * self.size * (width + 2), f"{what} of {self.size} runs over {K} samples",
+        control_core.check_record(8 * K * self.size * (width + 2), f"{what} of {self.size} runs over {K} samples",
                            "take the runs you need with .run(b)")
 
     def _history(self, columns, what):
-        """A history (K, B, width) of the rows' ``columns`` (a slice of :class:`~dqlesson.steps.RowLayout`), or of θ for None."""
+        """A history (K, B, width) of the rows' ``columns`` (a slice of :class:`~dqlesson.control_core.RowLayout`), or of θ for None."""
         width = self.dof if columns is None else columns.stop - columns.start
         self._check_history(width, what)
         K = int(self.iterations.max())
@@ -163,7 +163,7 @@ def _run_batch(*args, **kwargs):
 def _loop_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold=None, history=True):
     """All runs of the single loop at once; each run stops by its own rule. Returns the BatchTrajectory fields.
 
-    The recorded steps may not pass :data:`dqlesson.steps.MEMORY_LIMIT`: a ValueError says
+    The recorded steps may not pass :data:`dqlesson.control_core.MEMORY_LIMIT`: a ValueError says
     so before the step that would pass it is kept.
     """
     n = theta.shape[1]
@@ -177,10 +177,10 @@ def _loop_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold
         rows = source.batch_step(theta, td, td_dot, eta, damping, k)
         if history:
             recorded += run_bytes(1, n, len(active)) // 2
-            if recorded > steps.MEMORY_LIMIT:
+            if recorded > control_core.MEMORY_LIMIT:
                 raise ValueError(
                     f"{B} runs have recorded {k} steps ({len(active)} still going) and the next would pass "
-                    f"dqlesson.steps.MEMORY_LIMIT = {steps.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
+                    f"dqlesson.control_core.MEMORY_LIMIT = {control_core.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
                     f"lower max_iterations = {n_steps}, or pass history=False (keeps the per-run results only)")
             record.append((active, theta, rows))
         following = theta + tau[:, None] * rows[:, layout.theta_dot]
@@ -214,11 +214,11 @@ def closed_loop_position_control_batch(robot, theta0, td, eta=lesson.ETA, tau=le
     are shared by all. Each run follows the one-at-a-time loop and its stopping rule exactly,
     and stops on its own; ``.run(b)`` equals the single run with run b's inputs.
     One :class:`~dqlesson.control.StabilityWarning` names the runs with ητ at or beyond
-    :func:`~dqlesson.steps.stability_limit` (its robot- and target-aware limit).
+    :func:`~dqlesson.control_core.stability_limit` (its robot- and target-aware limit).
 
     Memory: the steps of the runs still going are recorded (``history=False``: only each run's
     iterations, convergence and final θ); one step of all runs must fit in
-    :data:`dqlesson.steps.MEMORY_LIMIT` (checked before anything runs), and the record stops
+    :data:`dqlesson.control_core.MEMORY_LIMIT` (checked before anything runs), and the record stops
     with a ValueError before it would pass it.
     """
     dof = robot_dof(robot, np.atleast_2d(theta0)[0] if np.ndim(theta0) > 1 else theta0)

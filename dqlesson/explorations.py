@@ -47,7 +47,7 @@ class GainSamplingMap:
 
     ``eta`` (E,) [1/s], ``tau`` (T,) [s]; ``iterations`` and ``converged`` have shape (T, E);
     ``limit`` is the largest stable ητ of the linearised loop for this robot and target,
-    :func:`~dqlesson.steps.stability_limit` (2 inside a chain's workspace, 2 l1/|t_d| for
+    :func:`~dqlesson.control_core.stability_limit` (2 inside a chain's workspace, 2 l1/|t_d| for
     the 1-DoF robot, 2r/|t_d| for a chain of reach r sent beyond it).
     """
 

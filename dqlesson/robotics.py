@@ -48,7 +48,7 @@ import numpy as np
 import sympy
 
 from . import argcheck, lesson, lesson_part2, symbolic
-from . import steps as step_rules
+from . import control_core
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
 from .optimization import check_constraints
@@ -1131,14 +1131,14 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     ------
     TypeError, ValueError
         For an argument of the wrong type, shape or range (the message names it), or a run whose record would
-        pass ``dqlesson.steps.MEMORY_LIMIT``.
+        pass ``dqlesson.control_core.MEMORY_LIMIT``.
     FloatingPointError
         If the joint values overflow (a diverging loop).
 
     Warns
     -----
-    dqlesson.steps.StabilityWarning
-        For gain · τ ≥ 2 (:func:`dqlesson.steps.warn_unstable`).
+    dqlesson.control_core.StabilityWarning
+        For gain · τ ≥ 2 (:func:`dqlesson.control_core.warn_unstable`).
 
     >>> run = pseudoinverse_control_run(planar_robot_dh([1, 1, 1]), [-0.4, 1.71, 0.85],
     ...                                 vec4(1.25 * i_ + 1.25 * j_), ControlObjective.Translation, gain=5.0)
@@ -1155,11 +1155,11 @@ def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, dam
     steps = _steps(tau, horizon)
     B = len(dampings)
     runs = f"{B} runs" if B > 1 else "a run"
-    step_rules.check_record(8 * steps * B * (2 * n + y_d.size + 2),  # q, u, the error, its norm and ‖u‖
+    control_core.check_record(8 * steps * B * (2 * n + y_d.size + 2),  # q, u, the error, its norm and ‖u‖
                             f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps: {runs} of a {n}-joint robot "
                             "over them", "use a shorter horizon, a longer tau or fewer runs")
     if gain * tau >= 2:  # e <- (I - η τ J J⁺) e, and J J⁺ has eigenvalues in [0, 1]
-        step_rules.warn_unstable("ητ", gain * tau, "where J J⁺ has eigenvalues in [0, 1] (e ← (I − ητ J J⁺) e)", 2.0)
+        control_core.warn_unstable("ητ", gain * tau, "where J J⁺ has eigenvalues in [0, 1] (e ← (I − ητ J J⁺) e)", 2.0)
     q = np.tile(q0, (B, 1))
     qs, us, errors = (np.empty((B, steps, size)) for size in (n, n, y_d.size))
     for k in range(steps):
@@ -1311,7 +1311,7 @@ def qp_control_run(robot, q0, task_reference, objective=ControlObjective.Transla
     controller.set_gain(gain)
     controller.set_damping(argcheck.check_positive(damping, "damping", "d > 0 in H = J^T J + d I"))
     steps = _steps(tau, horizon)
-    step_rules.check_record(8 * steps * (3 * n + y_d.size + 2 * n + 1),
+    control_core.check_record(8 * steps * (3 * n + y_d.size + 2 * n + 1),
                             f"horizon / tau = {horizon:g} / {tau:g} gives {steps} steps: a QP run of a {n}-joint robot "
                             "over them", "use a shorter horizon or a longer tau")
     qs, us, errors, margins = [], [], [], []

@@ -585,12 +585,12 @@ def test_trajectory_is_frozen(open_run):
 
 # ---------------------------------------------------------------------- memory, before anything runs
 def test_runs_that_could_not_be_recorded_are_refused_before_they_start(monkeypatch):
-    from dqlesson import control, steps
+    from dqlesson import control, control_core
 
     many = PlanarRobot([0.1] * 64)  # its kinematics are never derived: the refusal comes first
     with pytest.raises(ValueError, match=r"max_iterations = 1000000 steps of a 64-joint robot could need \d+ MB"):
         closed_loop_position_control(many, [0.1] * 64, (0.5, 0.5, 0), max_iterations=MAX_SAMPLES)
-    monkeypatch.setattr(steps, "MEMORY_LIMIT", control.run_bytes(1000, 1))
+    monkeypatch.setattr(control_core, "MEMORY_LIMIT", control.run_bytes(1000, 1))
     closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), eta=1.0, max_iterations=1000)  # just fits
     with pytest.raises(ValueError, match=r"use at most 1000 steps"):
         closed_loop_position_control(ROBOT, 0.3, (-1, 0, 0), max_iterations=1001)

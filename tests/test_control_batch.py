@@ -248,10 +248,10 @@ def test_run_index_checked():
 
 # ---------------------------------------------------------------------- memory
 def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
-    from dqlesson import control, steps
+    from dqlesson import control, control_core
 
     theta0 = np.linspace(-1, 1, 100)
-    monkeypatch.setattr(steps, "MEMORY_LIMIT", control.run_bytes(500, 1, 100) // 2)  # 500 steps of 100 runs
+    monkeypatch.setattr(control_core, "MEMORY_LIMIT", control.run_bytes(500, 1, 100) // 2)  # 500 steps of 100 runs
     unstable = pytest.warns(StabilityWarning)  # so that the runs never settle
     with unstable, pytest.raises(ValueError, match=r"100 runs have recorded 500 steps .* history=False"):
         closed_loop_position_control_batch(ROBOT, theta0, (3, 3, 0), eta=2200.0, max_iterations=2000)
@@ -263,17 +263,17 @@ def test_a_batch_stops_recording_before_it_passes_the_memory_limit(monkeypatch):
         batch.run(0)
     with pytest.raises(ValueError, match="history=False"):
         batch.t
-    monkeypatch.setattr(steps, "MEMORY_LIMIT", 2 ** 10)
+    monkeypatch.setattr(control_core, "MEMORY_LIMIT", 2 ** 10)
     with pytest.raises(ValueError, match="one step = 1 steps for each of 100 runs"):
         closed_loop_position_control_batch(ROBOT, theta0, TD)
 
 
 def test_histories_are_refused_before_they_would_pass_the_memory_limit(monkeypatch):
-    from dqlesson import steps
+    from dqlesson import control_core
 
     batch = closed_loop_position_control_batch(ROBOT, np.linspace(-1, 1, 50), TD)
     run = batch.run(3)  # one run at a time is always possible
-    monkeypatch.setattr(steps, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
+    monkeypatch.setattr(control_core, "MEMORY_LIMIT", 8 * batch.iterations.max() * batch.size * 4)
     assert batch.theta.shape == (batch.iterations.max(), 50, 1)  # (K, B, 1): fits
     with pytest.raises(ValueError, match=r"t of 50 runs over \d+ samples could need .* \.run\(b\)"):
         batch.t

@@ -6,7 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from dqlesson import steps
+from dqlesson import control_core
 from dqlesson.control import closed_loop_position_control
 from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
@@ -15,9 +15,9 @@ ROBOTS = [OneDofPlanarRobot(1.0), TwoDofPlanarRobot(1.0, 1.0), TwoDofPlanarRobot
 
 def _step_by_step(robot, theta, td, td_dot, eta, damping, tau, n_steps, threshold):
     """The same run through run_steps and the compiled step called once per step (the path before the inline loop)."""
-    source = steps._FastPath(robot)
+    source = control_core._FastPath(robot)
     with np.errstate(all="ignore"):
-        return steps.run_steps(source.stepper(td, td_dot, eta, damping), theta, tau, n_steps, robot.dof, threshold)
+        return control_core.run_steps(source.stepper(td, td_dot, eta, damping), theta, tau, n_steps, robot.dof, threshold)
 
 
 def _cases():
@@ -37,7 +37,7 @@ def _cases():
 @pytest.mark.parametrize("case", list(_cases()), ids=lambda c: f"{c[0]!r}-{c[5]}")
 def test_the_inline_loop_gives_the_step_by_step_run_bit_for_bit(case):
     robot, theta, td, td_dot, eta, damping, tau, n_steps, threshold = case
-    rows, thetas, stopped = steps._FastPath(robot).loop(list(theta), td, td_dot, eta, damping, tau, n_steps, threshold)
+    rows, thetas, stopped = control_core._FastPath(robot).loop(list(theta), td, td_dot, eta, damping, tau, n_steps, threshold)
     expected_rows, expected_thetas, expected_stopped = _step_by_step(robot, list(theta), td, td_dot, eta, damping, tau,
                                                                      n_steps, threshold)
     assert stopped == expected_stopped
@@ -47,10 +47,10 @@ def test_the_inline_loop_gives_the_step_by_step_run_bit_for_bit(case):
 
 def test_the_singular_start_took_the_svd_and_the_blow_up_ended_the_run():
     robot = ROBOTS[1]
-    rows, _, _ = steps._FastPath(robot).loop([0.0, 0.0], (0.0, 2.5, 0.0), (0.0, 0.0, 0.0), 200.0, 0.0, 0.001, 5, 0.001)
-    assert math.isnan(rows[steps.row_layout(2).det])          # the first row's determinant: NaN marks the SVD
+    rows, _, _ = control_core._FastPath(robot).loop([0.0, 0.0], (0.0, 2.5, 0.0), (0.0, 0.0, 0.0), 200.0, 0.0, 0.001, 5, 0.001)
+    assert math.isnan(rows[control_core.row_layout(2).det])          # the first row's determinant: NaN marks the SVD
     # an infinite gain makes the first step's speed infinite or NaN on any machine: the run ends after it
-    _, thetas, stopped = steps._FastPath(ROBOTS[0]).loop([1.0], (2.0, 2.0, 0.0), (0.0, 0.0, 0.0), math.inf, 0.0, 0.001,
+    _, thetas, stopped = control_core._FastPath(ROBOTS[0]).loop([1.0], (2.0, 2.0, 0.0), (0.0, 0.0, 0.0), math.inf, 0.0, 0.001,
                                                           50, 0.001)
     assert len(thetas) == 1 and not stopped
 
@@ -83,13 +83,13 @@ def test_a_stable_run_skips_the_stability_check_only_when_it_is_stable():
         warnings.simplefilter("error")
         closed_loop_position_control(robot, 0.3, (2.0, 2.0, 0.0), eta=200.0)  # ητ‖t_d‖/l1 = 0.57: no warning
     for _ in range(2):  # the second time from the cache of limits
-        with pytest.warns(steps.StabilityWarning, match="2.83"):
+        with pytest.warns(control_core.StabilityWarning, match="2.83"):
             closed_loop_position_control(robot, 0.3, (2.0, 2.0, 0.0), eta=1000.0, max_iterations=10)
 
 
 def test_the_fast_path_is_kept_per_lengths_and_refuses_symbolic_lengths():
     import sympy
-    assert steps.kinematics_source(TwoDofPlanarRobot(1.0, 1.0), "auto", 2) is \
-        steps.kinematics_source(TwoDofPlanarRobot(1.0, 1.0), "auto", 2)
+    assert control_core.kinematics_source(TwoDofPlanarRobot(1.0, 1.0), "auto", 2) is \
+        control_core.kinematics_source(TwoDofPlanarRobot(1.0, 1.0), "auto", 2)
     with pytest.raises(TypeError, match="symbolic"):
         closed_loop_position_control(OneDofPlanarRobot(sympy.Symbol("l1", positive=True)), 0.3, (0.5, 0.5, 0.0))

@@ -242,7 +242,7 @@ def test_joint_offset_shows_an_overshoot_that_a_norm_cannot(lesson_robot, closed
 def test_the_error_plot_draws_the_floor_when_the_message_says_out_of_reach(beyond):
     """One decision of "out of reach" for the plot and the run's message (steps.out_of_reach): a target
     1e-5 m beyond the 2-link arm's reach is within its tolerance, 0.1 m is not."""
-    from dqlesson.steps import out_of_reach
+    from dqlesson.control_core import out_of_reach
     td = [0.0, HOMEWORK_ARM.reach + beyond, 0.0]
     run = closed_loop_position_control(HOMEWORK_ARM, [0.3, 1.2], td)
     labels = [line.get_label() for line in drawing.plot_error(run, robot=HOMEWORK_ARM).lines]

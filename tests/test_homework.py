@@ -85,7 +85,7 @@ def test_dqlesson_objects_are_told_apart():
     from dqlesson.robots import TwoDofPlanarRobot
 
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, 1.5], [0, 1.9, 0], max_iterations=3)
-    assert sandbox.dqlesson_origin(run) == "dqlesson.steps"   # Trajectory lives below both controllers
+    assert sandbox.dqlesson_origin(run) == "dqlesson.control_core"   # Trajectory lives below both controllers
     assert sandbox.dqlesson_origin(TwoDofPlanarRobot.l1) == "dqlesson.robots"
     assert sandbox.dqlesson_origin(np.zeros(2)) is None and sandbox.dqlesson_origin(3) is None
 

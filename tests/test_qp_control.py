@@ -505,7 +505,7 @@ def test_qp_control_run_refuses_a_start_inside_a_wall():
     (dict(constraints=lambda q: (np.ones((1, 2)), [1.0])), r"W must have shape \(p, 3\)"),
     (dict(task_reference=vec4(1 + 2 * j_)), "real part"),
     (dict(horizon=1e6), r"1e\+06 / 0.01 gives 100000001 steps: a QP run of a 3-joint robot over them could need "
-                        r"\d+ MB to record, more than dqlesson.steps.MEMORY_LIMIT = 512 MB"),
+                        r"\d+ MB to record, more than dqlesson.control_core.MEMORY_LIMIT = 512 MB"),
 ])
 def test_qp_control_run_bad_input(kwargs, match):
     args = dict(robot=planar_robot_dh([1.0] * 3), q0=[0.1] * 3, task_reference=vec4(2 * j_), gain=10.0,

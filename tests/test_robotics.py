@@ -597,7 +597,7 @@ def test_memory_bound_and_stability_warning():
     from dqlesson.control import StabilityWarning
 
     robot = planar_robot_dh([1, 1, 1])
-    with pytest.raises(ValueError, match=r"horizon / tau = 1e\+06 / 0.01 gives 100000001 steps: a run of a 3-joint robot over them could need \d+ MB to record, more than dqlesson.steps.MEMORY_LIMIT = 512 MB"):
+    with pytest.raises(ValueError, match=r"horizon / tau = 1e\+06 / 0.01 gives 100000001 steps: a run of a 3-joint robot over them could need \d+ MB to record, more than dqlesson.control_core.MEMORY_LIMIT = 512 MB"):
         pseudoinverse_control_run(robot, LESSON6_Q0, TD, ControlObjective.Translation, gain=5.0, horizon=1e6)
     with pytest.warns(StabilityWarning, match=r"ητ = 2.5 > 2: the discrete closed loop is unstable to first order.* "
                                                 r"here that is ητ < 2\b"):

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ..control import approach_rate
-from ..steps import out_of_reach
+from ..control_core import out_of_reach
 from ..lesson import PLOT_LIMITS
 from .maps import wrapped_path
 from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
@@ -135,7 +135,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
     :math:`|1 - \eta'\tau|^k \approx e^{-\eta' t}` at sample k, with the rate η' of
     :func:`dqlesson.control.approach_rate`: η where :math:`JJ^+ = I` (without ``robot`` that
     is assumed, and the legend says so), :math:`\eta\|t_d\|/l_1` for the 1-DoF robot. With
-    ``robot`` given and the target out of its reach (:func:`dqlesson.steps.out_of_reach`, the decision the
+    ``robot`` given and the target out of its reach (:func:`dqlesson.control_core.out_of_reach`, the decision the
     run's messages use), the error cannot fall below the
     distance of the target from the workspace: that floor is drawn, and so is the distance to
     the nearest reachable point, the part that does shrink (the prediction then starts from

@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from ..kinematics import pseudo_inverse
-from ..steps import error_speed
+from ..control_core import error_speed
 from .law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 from .report import number_text, vector_text

@@ -166,11 +166,11 @@ def reference_origin(answer, withheld):
     >>> from dqlesson.control import closed_loop_position_control
     >>> from dqlesson.robots import TwoDofPlanarRobot
     >>> run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD)
-    >>> reference_origin(run, ("dqlesson.control", "dqlesson.steps"))
-    'dqlesson.steps'
-    >>> reference_origin(run.theta[:10], ("dqlesson.control", "dqlesson.steps"))
-    'dqlesson.steps'
-    >>> reference_origin(np.array(run.theta.tolist()), ("dqlesson.steps",)) is None   # typed out: no origin
+    >>> reference_origin(run, ("dqlesson.control", "dqlesson.control_core"))
+    'dqlesson.control_core'
+    >>> reference_origin(run.theta[:10], ("dqlesson.control", "dqlesson.control_core"))
+    'dqlesson.control_core'
+    >>> reference_origin(np.array(run.theta.tolist()), ("dqlesson.control_core",)) is None   # typed out: no origin
     True
     """
     module = dqlesson_origin(answer)

@@ -55,7 +55,7 @@ ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
 #: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
 #: ``symbolic``, ``lesson`` and the checks are the student's to use.
 REFERENCES = ("dqlesson.robots", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
-              "dqlesson.steps", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
+              "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
               "dqlesson.homework.references")
 #: The modules absent from the grading kernel: only those that neither the notebook's own check
 #: cells nor the course's solution import. The checks judge a run with dqlesson's robot and

@@ -43,7 +43,7 @@ import time
 
 import numpy as np
 
-from .. import lesson_part3 as part3
+from .. import lesson_part3 as task
 from .figures import record_axes
 from .checkpoints import number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
@@ -61,7 +61,7 @@ __all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_
 
 #: The notebook's names, per condition.
 NAMES = {condition: {"error": f"error_norms_{condition}", "control": f"control_norms_{condition}",
-                     "joints": f"joint_values_{condition}"} for condition in part3.CONDITIONS}
+                     "joints": f"joint_values_{condition}"} for condition in task.CONDITIONS}
 #: The student's plotting function.
 PLOT_NAME = "plot_damping_comparison"
 #: Norms match when they differ by at most this share of the larger, plus ABSOLUTE.
@@ -70,7 +70,7 @@ RELATIVE, ABSOLUTE = 1e-3, 1e-7
 #: seed (the other samples' norms are compared with dqlesson's runs): a fixed cost a notebook.
 LAW_FIRST, LAW_DRAWN = 3, 12
 #: A record keeps at most this many controllers and samples each (a bounded file for the grader).
-MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * part3.SAMPLES
+MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * task.SAMPLES
 #: The judging of one submission stops after this many seconds of CPU time.
 CPU_BUDGET = 20.0
 #: Points per part of the class grader.
@@ -79,24 +79,24 @@ PARTS = {"singular": 4.0, "regular": 4.0, "figure": 2.0}
 #: start (condition 1 keeps the singular start θᵢ(0) = 0, the point of the task).
 VARIED_GAIN, VARIED_START = "eta", "theta0_regular"
 #: The task's numbers, as a message writes them.
-TASK = (f"η = {part3.ETA:g}, τ = {part3.TAU:g} s, T = {part3.HORIZON:g} s ({part3.SAMPLES} samples), "
-        f"t_d = {part3.TARGET[1]:g}ĵ")
+TASK = (f"η = {task.ETA:g}, τ = {task.TAU:g} s, T = {task.HORIZON:g} s ({task.SAMPLES} samples), "
+        f"t_d = {task.TARGET[1]:g}ĵ")
 
 
 # ---------------------------------------------------------------------- dqlesson's own runs
 def _robot():
-    return planar_robot_dh(part3.LENGTHS)
+    return planar_robot_dh(task.LENGTHS)
 
 
-def _runs(condition, gain=part3.ETA, tau=part3.TAU, horizon=part3.HORIZON, dampings=part3.HOMEWORK_DAMPINGS,
+def _runs(condition, gain=task.ETA, tau=task.TAU, horizon=task.HORIZON, dampings=task.HOMEWORK_DAMPINGS,
           given=None):
     """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel);
     ``given``: a variation's given values (:func:`variations`), instead of the task's η and start."""
     from .references import damping_runs  # here: withheld from the grading kernel (WITHHELD)
-    start = part3.CONDITIONS[condition]
+    start = task.CONDITIONS[condition]
     if given is not None:
         gain = float(given[VARIED_GAIN])
-        start = float(given[VARIED_START]) if condition == part3.CONDITION_REGULAR else start
+        start = float(given[VARIED_START]) if condition == task.CONDITION_REGULAR else start
     return damping_runs(start, gain, tau, horizon, tuple(dampings))
 
 
@@ -109,7 +109,7 @@ def reference_norms(condition):
 def _controller(damping):
     controller = DQ_PseudoinverseController(_robot())
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part3.ETA)
+    controller.set_gain(task.ETA)
     controller.set_damping(float(damping))
     return controller
 
@@ -133,7 +133,7 @@ def _read(value, width=None):
     """The student's storage of nine controllers as plain data (never raises): the kernel's reader
     (:func:`~dqlesson.homework.series.read_series`), keys read as dampings, error vectors as their norms."""
     try:
-        read = read_series(value, key=_number, count=len(part3.HOMEWORK_DAMPINGS), width=width,
+        read = read_series(value, key=_number, count=len(task.HOMEWORK_DAMPINGS), width=width,
                            vectors=() if width else (3, 4, 8), each="controller", limit=MAX_CONTROLLERS,
                            rows=MAX_SAMPLES)
     except ValueError as problem:
@@ -186,7 +186,7 @@ def record(namespace, seed=0, plot=True):
                     if kind != "joints":
                         data["missing"].append(name)
                     continue
-                ok, read = call(_read, namespace[name], part3.DOF if kind == "joints" else None)
+                ok, read = call(_read, namespace[name], task.DOF if kind == "joints" else None)
                 entry[kind] = read if ok else {"problem": f"could not be read: it {read}"}
                 if kind != "joints":
                     copied = call(_shares_dqlesson_run, namespace, namespace[name])
@@ -202,7 +202,7 @@ def record(namespace, seed=0, plot=True):
             data["plot"] = None
             data["missing"].append(PLOT_NAME)
         else:
-            first = NAMES[part3.CONDITION_SINGULAR]
+            first = NAMES[task.CONDITION_SINGULAR]
             data["plot"] = _record_plot(function, namespace.get(first["error"]), namespace.get(first["control"]))
     return data
 
@@ -220,13 +220,13 @@ def _label(damping):
 def _mistakes(condition, kind):
     """(description, reference rows 9×N) of the usual mistakes, for one condition and kind of norm."""
     index = 0 if kind == "error" else 1
-    other = next(c for c in part3.CONDITIONS if c != condition)
-    roots = tuple(math.sqrt(d) for d in part3.HOMEWORK_DAMPINGS)
+    other = next(c for c in task.CONDITIONS if c != condition)
+    roots = tuple(math.sqrt(d) for d in task.HOMEWORK_DAMPINGS)
     found = [
         ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _runs(condition, dampings=roots)[index]),
         ("set_damping(λ²): the controller squares λ itself — pass λ, set_damping(λ)",
-         _runs(condition, dampings=tuple(d * d for d in part3.HOMEWORK_DAMPINGS))[index]),
-        (f"these are the runs from the other start, {part3.CONDITION_LABELS[other]}", _runs(other)[index]),
+         _runs(condition, dampings=tuple(d * d for d in task.HOMEWORK_DAMPINGS))[index]),
+        (f"these are the runs from the other start, {task.CONDITION_LABELS[other]}", _runs(other)[index]),
         ("ητ = 0.05 instead of 0.1: η = 5 (lesson 6's gain) instead of 10"
          + (", or τ = 0.005 s" if kind == "error" else ""), _runs(condition, gain=5.0)[index]),
         ("ητ = 0.01 instead of 0.1: η = 1 (set_gain missing?) instead of 10"
@@ -237,7 +237,7 @@ def _mistakes(condition, kind):
          _runs(condition, tau=0.001, horizon=0.1)[index]),
     ]
     if kind == "control":
-        found.append(("these are the norms of τu, the joint step, not of the control signal u", part3.TAU * _runs(condition)[1]))
+        found.append(("these are the norms of τu, the joint step, not of the control signal u", task.TAU * _runs(condition)[1]))
     return found
 
 
@@ -258,8 +258,8 @@ def _alignment(mine, reference):
 SAMPLE_MISTAKES = {
     "first": "the first sample (k = 0, t = 0, before any step) is missing — store the norms before each update, "
              "for k = 0 … 100",
-    "last": f"the last sample (t = {part3.HORIZON:g} s) is missing: the loop runs for t = 0, τ, …, T, "
-            f"{part3.SAMPLES} samples",
+    "last": f"the last sample (t = {task.HORIZON:g} s) is missing: the loop runs for t = 0, τ, …, T, "
+            f"{task.SAMPLES} samples",
     "shifted": "they are stored after each update (the norm of step k is step k + 1's): store them before "
                "q ← q + τu",
 }
@@ -271,12 +271,12 @@ def _intended(read, reference):
     if read["dampings"] is not None:
         return list(read["dampings"])
     # unlabelled series: matched to their controllers by value, not position (the kernel's matcher)
-    pairs = match_series(series, dict(zip(part3.HOMEWORK_DAMPINGS, reference)),
+    pairs = match_series(series, dict(zip(task.HOMEWORK_DAMPINGS, reference)),
                          fits=lambda s, r: _alignment(s, r) is not None)
     of = {label: damping for damping, label in pairs.items()}
     found = [of.get(i) for i in range(len(series))]
-    if len(series) == len(part3.HOMEWORK_DAMPINGS) and None in found:
-        return list(part3.HOMEWORK_DAMPINGS)   # wrong norms: judged in the task's order
+    if len(series) == len(task.HOMEWORK_DAMPINGS) and None in found:
+        return list(task.HOMEWORK_DAMPINGS)   # wrong norms: judged in the task's order
     return found
 
 
@@ -295,24 +295,24 @@ def _judge_norms(read, condition, kind, given=None):
     lengths = sorted({len(s) for s in series})
     if lengths[-1] < 10:
         return FAILED, (f"holds {len(series)} × {lengths[-1]} numbers (typed?): it needs the norms at every step, "
-                        f"{part3.SAMPLES} samples for each of the {len(part3.HOMEWORK_DAMPINGS)} controllers")
-    unknown = [d for d in dampings if d is not None and not any(math.isclose(d, h) for h in part3.HOMEWORK_DAMPINGS)]
+                        f"{task.SAMPLES} samples for each of the {len(task.HOMEWORK_DAMPINGS)} controllers")
+    unknown = [d for d in dampings if d is not None and not any(math.isclose(d, h) for h in task.HOMEWORK_DAMPINGS)]
     if unknown:
-        return FAILED, f"has a controller with λ = {number_text(unknown[0])}, not one of {list(part3.HOMEWORK_DAMPINGS)}"
-    rows = {h: r for h, r in zip(part3.HOMEWORK_DAMPINGS, reference)}
-    index = {h: i for i, h in enumerate(part3.HOMEWORK_DAMPINGS)}
+        return FAILED, f"has a controller with λ = {number_text(unknown[0])}, not one of {list(task.HOMEWORK_DAMPINGS)}"
+    rows = {h: r for h, r in zip(task.HOMEWORK_DAMPINGS, reference)}
+    index = {h: i for i, h in enumerate(task.HOMEWORK_DAMPINGS)}
     results = {}
     for s, d in zip(series, dampings):
         if d is not None:
-            d = min(part3.HOMEWORK_DAMPINGS, key=lambda h: abs(h - d))
+            d = min(task.HOMEWORK_DAMPINGS, key=lambda h: abs(h - d))
             results[d] = (s, _alignment(s, rows[d]))
     present = set(results)
-    absent = [h for h in part3.HOMEWORK_DAMPINGS if h not in present]
+    absent = [h for h in task.HOMEWORK_DAMPINGS if h not in present]
     wrong = {d: s for d, (s, how) in results.items() if how is None}
     hows = {how for _, how in results.values() if how is not None}
-    if not wrong and hows == {"same"} and not absent and len(series) == len(part3.HOMEWORK_DAMPINGS):
+    if not wrong and hows == {"same"} and not absent and len(series) == len(task.HOMEWORK_DAMPINGS):
         extra = " (norms of your error vectors: vec3 and vec4 give the same)" if read.get("vectors") else ""
-        return PASSED, (f"all {len(series)} controllers match dqlesson's runs at all {part3.SAMPLES} samples "
+        return PASSED, (f"all {len(series)} controllers match dqlesson's runs at all {task.SAMPLES} samples "
                         f"(within {RELATIVE:g} of each value){extra}")
     if not wrong and hows and hows != {"same"} and len(hows) == 1:
         how = hows.pop()
@@ -320,10 +320,10 @@ def _judge_norms(read, condition, kind, given=None):
                         f"{' from sample 2 on' if how in ('first', 'shifted') else ''}: {SAMPLE_MISTAKES[how]}")
     if absent and not wrong:
         names = ", ".join(_label(h) for h in absent)
-        return FAILED, (f"{len(series)} controllers, not {len(part3.HOMEWORK_DAMPINGS)}: {names} "
+        return FAILED, (f"{len(series)} controllers, not {len(task.HOMEWORK_DAMPINGS)}: {names} "
                         f"{'is' if len(absent) == 1 else 'are'} missing (the rest match)")
-    if len(series) != len(part3.HOMEWORK_DAMPINGS) and read["dampings"] is None and None in dampings:
-        return FAILED, (f"{len(series)} controllers, not {len(part3.HOMEWORK_DAMPINGS)}, and some match none of "
+    if len(series) != len(task.HOMEWORK_DAMPINGS) and read["dampings"] is None and None in dampings:
+        return FAILED, (f"{len(series)} controllers, not {len(task.HOMEWORK_DAMPINGS)}, and some match none of "
                         f"dqlesson's runs ({TASK})")
     # which usual mistake explains every wrong controller?
     for description, rows_of in (_mistakes(condition, kind) if given is None else ()):
@@ -337,7 +337,7 @@ def _judge_norms(read, condition, kind, given=None):
         return FAILED, f"{_label(d)}: {len(s)} samples; a run of {TASK} has {len(r)}"
     k = int(np.argmax(np.abs(np.asarray(s) - r) - RELATIVE * np.abs(r)))
     mine, theirs = texts_apart(s[k], r[k])
-    return FAILED, (f"{_label(d)}: at sample {k + 1} (t = {k * part3.TAU:.2f} s) your {what.split()[0]} norm is "
+    return FAILED, (f"{_label(d)}: at sample {k + 1} (t = {k * task.TAU:.2f} s) your {what.split()[0]} norm is "
                     f"{mine}, dqlesson's run gives {theirs} ({TASK}); "
                     f"{len(wrong)} of {len(results)} controllers differ")
 
@@ -350,7 +350,7 @@ def _checked_steps(samples, seed):
 
 def _batched_law(Q, damping, target):
     """The controller's u and error ỹ at the joint values Q (K, 7) at once, as DQ_PseudoinverseController gives them."""
-    return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, part3.ETA,
+    return control_signal(ControlObjective.Translation, _robot(), np.asarray(Q, dtype=float), target, task.ETA,
                            np.full(len(Q), float(damping)))
 
 
@@ -364,11 +364,11 @@ def _law(read, condition, errors, controls, seed=0):
         return FAILED, f"{NAMES[condition]['joints']} {read['problem']}"
     if not read["series"]:
         return FAILED, f"{NAMES[condition]['joints']} is empty: store q at every step (or leave it out)"
-    q0 = np.full(part3.DOF, part3.CONDITIONS[condition])
-    target = np.array([0.0, *part3.TARGET])
+    q0 = np.full(task.DOF, task.CONDITIONS[condition])
+    target = np.array([0.0, *task.TARGET])
     norms_known = all(x is not None and "series" in x and x.get("dampings") == read.get("dampings")
                       and len(x["series"]) == len(read["series"]) for x in (errors, controls))
-    dampings = read["dampings"] or list(part3.HOMEWORK_DAMPINGS)[:len(read["series"])]
+    dampings = read["dampings"] or list(task.HOMEWORK_DAMPINGS)[:len(read["series"])]
     if read["dampings"] is None and errors is not None and "series" in errors \
             and len(errors["series"]) == len(read["series"]):      # unlabelled: the norms' matching by value
         matched = _intended(errors, _runs(condition)[0])
@@ -383,14 +383,14 @@ def _law(read, condition, errors, controls, seed=0):
             return FAILED, f"{_label(d)}: the joint values are in degrees (q(0) = {number_text(q[0][0])}): store radians"
         if not np.allclose(q[0], q0, atol=1e-9):
             return FAILED, (f"{_label(d)} starts from q = {np.round(q[0], 4).tolist()}; "
-                            f"{part3.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
+                            f"{task.CONDITION_LABELS[condition]} starts from θᵢ = {number_text(q0[0])}")
         checked = _checked_steps(len(q), seed)
         laws, error_signals = _batched_law(q[checked], d, target)
         signals = {k: (float(np.linalg.norm(e)), float(np.linalg.norm(u)))
                    for k, u, e in zip(checked, laws, error_signals)}
         stepped = [j for j, k in enumerate(checked) if k + 1 < len(q)]
         ks = np.array([checked[j] for j in stepped], dtype=int)
-        delta, expected = q[ks + 1] - q[ks], part3.TAU * laws[stepped]
+        delta, expected = q[ks + 1] - q[ks], task.TAU * laws[stepped]
         off = np.nonzero(~(law_gaps(q, expected, dtype, RELATIVE, delta=delta) <= 1))[0]   # NaN is off too
         if off.size:
             j = off[0]
@@ -412,12 +412,12 @@ def _law(read, condition, errors, controls, seed=0):
 
 def _step_text(damping, q, k, step, expected, target, dtype):
     """Why step ``k`` is not q_k + τu(q_k): the law's kernel tries λ for λ², then a gain factor."""
-    catalogue = [Candidate("damping", lambda: part3.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0],
+    catalogue = [Candidate("damping", lambda: task.TAU * _batched_law(q[k:k + 1], math.sqrt(damping), target)[0][0],
                            "the damping is λ, not λ² (JᵀJ + λI instead of JᵀJ + λ²I)"),
                  Candidate("gain", expected, lambda c: f"your step is {number_text(c)} × τu: ητ = "
-                                                       f"{number_text(c * part3.ETA * part3.TAU)} instead of "
-                                                       f"{part3.ETA * part3.TAU:g} (η = {part3.ETA:g}, τ = "
-                                                       f"{part3.TAU:g} s)", scaled=True)]
+                                                       f"{number_text(c * task.ETA * task.TAU)} instead of "
+                                                       f"{task.ETA * task.TAU:g} (η = {task.ETA:g}, τ = "
+                                                       f"{task.TAU:g} s)", scaled=True)]
     fits = lambda law: bool(law_gaps(q, law[None], dtype, RELATIVE, delta=step[None])[0] <= 1)
     found = diagnose(step[None], catalogue, fits)
     why = found.message if found else "it is not q_k + τu(q_k)"
@@ -426,7 +426,7 @@ def _step_text(damping, q, k, step, expected, target, dtype):
 
 
 def _condition_report(data, condition, seed=0):
-    report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
+    report = CheckReport(f"Checking the damping comparison, {task.CONDITION_LABELS[condition]}")
     with fault_row(report):
         for kind in ("error", "control"):
             report.add(f"{kind} norms", *_judge_norms(data.get(kind), condition, kind))
@@ -459,7 +459,7 @@ def figure_report(plot, errors=None, controls=None):
     if "problem" in plot:
         report.add("figure", FAILED, plot["problem"])
         return report
-    n = len(part3.HOMEWORK_DAMPINGS)
+    n = len(task.HOMEWORK_DAMPINGS)
     axes = plot["axes"]
     if len(axes) != 2:
         report.add("figure", FAILED, f"{len(axes)} axes with lines; the figure has two, side by side (1×2)")
@@ -472,7 +472,7 @@ def figure_report(plot, errors=None, controls=None):
     left, right = sorted(axes, key=lambda ax: ax["at"][0])
     given = [x.get("series") if isinstance(x, dict) else None for x in (errors, controls)]
     if any(g is None for g in given):
-        given = [list(r) for r in _runs(part3.CONDITION_SINGULAR)]     # the plot was given no readable norms
+        given = [list(r) for r in _runs(task.CONDITION_SINGULAR)]     # the plot was given no readable norms
 
     def matches(lines, rows):
         return sum(any(len(line) == len(r) and _close(line, r) for r in rows) for line in lines)
@@ -530,7 +530,7 @@ def _variation_rows(reports, answers, seed):
         return (failed[0] if failed else None), mine.get("error") == (answers["main"].get(condition) or {}).get("error")
 
     def words(condition, variation):
-        given, regular = variation["given"], condition == part3.CONDITION_REGULAR
+        given, regular = variation["given"], condition == task.CONDITION_REGULAR
         values = f"η = {given[VARIED_GAIN]:g}" + (f" and θᵢ(0) = {given[VARIED_START]:g}" if regular else "")
         names = VARIED_GAIN + (f", {VARIED_START}" if regular else "")
         return (f"re-run with {values}: your runs followed them",
@@ -539,7 +539,7 @@ def _variation_rows(reports, answers, seed):
                 f"re-run with {values}, your runs did not follow them: use the given names ({names}), not their "
                 f"numbers")
 
-    rerun_rows(list(zip(reports, part3.CONDITIONS)), answers, variations(seed), rerun, words)
+    rerun_rows(list(zip(reports, task.CONDITIONS)), answers, variations(seed), rerun, words)
 
 
 def judge(answers, questions_=None):
@@ -564,19 +564,19 @@ def judge(answers, questions_=None):
     seed = int(questions_.get("seed", 0)) if isinstance(questions_, dict) else int(questions_ or 0)
     started = time.process_time()
     reports = []
-    for condition in part3.CONDITIONS:
+    for condition in task.CONDITIONS:
         if time.process_time() - started > CPU_BUDGET:
-            report = CheckReport(f"Checking the damping comparison, {part3.CONDITION_LABELS[condition]}")
+            report = CheckReport(f"Checking the damping comparison, {task.CONDITION_LABELS[condition]}")
             report.add("check", FAILED, f"judging took more than {CPU_BUDGET:g} s of CPU: the record is too large")
             reports.append(report)
             continue
         reports.append(_condition_report(data.get(condition) or {}, condition, seed))
     if time.process_time() - started < CPU_BUDGET and isinstance(answers, dict) and "main" in answers:
         _variation_rows(reports, answers, seed)
-    first = data.get(part3.CONDITION_SINGULAR) or {}
+    first = data.get(task.CONDITION_SINGULAR) or {}
     reports.append(figure_report(data.get("plot"), first.get("error"), first.get("control")))
     points = {part: PARTS[part] * report.passed for part, report in zip(PARTS, reports)}
-    review = [f"{NAMES[c][k]} holds dqlesson's own run" for c in part3.CONDITIONS for k in ("error", "control")
+    review = [f"{NAMES[c][k]} holds dqlesson's own run" for c in task.CONDITIONS for k in ("error", "control")
               if isinstance((data.get(c) or {}).get(k), dict) and data[c][k].get("own")]
     return Verdict(points=points, reports=reports, missing=list(data.get("missing", [])), review=review)
 
@@ -600,11 +600,11 @@ def damping_comparison_report(error_norms, control_norms, condition, *, joint_va
     -------
     CheckReport
     """
-    if condition not in part3.CONDITIONS:
-        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
+    if condition not in task.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(task.CONDITIONS)}")
     names = NAMES[condition]
     namespace = {names["error"]: error_norms, names["control"]: control_norms, names["joints"]: joint_values}
-    return HOMEWORK.check(namespace, seed).reports[list(part3.CONDITIONS).index(condition)]
+    return HOMEWORK.check(namespace, seed).reports[list(task.CONDITIONS).index(condition)]
 
 
 def check_damping_comparison(error_norms, control_norms, condition, *, joint_values=None, plot=None,
@@ -630,11 +630,11 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
     bool
         True when every row passed.
     """
-    if condition not in part3.CONDITIONS:
-        raise ValueError(f"condition = {condition!r}: it is one of {sorted(part3.CONDITIONS)}")
-    conditions = list(part3.CONDITIONS)
+    if condition not in task.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(task.CONDITIONS)}")
+    conditions = list(task.CONDITIONS)
     names = NAMES[condition]
-    singular = NAMES[part3.CONDITION_SINGULAR]
+    singular = NAMES[task.CONDITION_SINGULAR]
     namespace = {names["error"]: error_norms, names["control"]: control_norms, names["joints"]: joint_values}
     indices = [conditions.index(condition)]
     if plot is not None:
@@ -653,17 +653,17 @@ def check_damping_comparison(error_norms, control_norms, condition, *, joint_val
 
 
 def _rank_b():
-    return float(np.linalg.matrix_rank(np.array(part3.B_RANK_DEFICIENT)))
+    return float(np.linalg.matrix_rank(np.array(task.B_RANK_DEFICIENT)))
 
 
 def _rank_at_zero():
-    robot, q = _robot(), np.zeros(part3.DOF)
+    robot, q = _robot(), np.zeros(task.DOF)
     return float(np.linalg.matrix_rank(np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)))))
 
 
 def _one_step_u():
-    controller, q = _controller(0.0), np.full(part3.DOF, math.pi / 2)
-    return np.asarray(controller.compute_setpoint_control_signal(q, np.array([0.0, *part3.TARGET])), dtype=float)
+    controller, q = _controller(0.0), np.full(task.DOF, math.pi / 2)
+    return np.asarray(controller.compute_setpoint_control_signal(q, np.array([0.0, *task.TARGET])), dtype=float)
 
 
 #: name -> (title, dqlesson's answer, [(a wrong answer, the mistake it shows)]), each computed when asked.

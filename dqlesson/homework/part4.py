@@ -26,7 +26,7 @@ import sys
 
 import numpy as np
 
-from .. import lesson_part4 as part4
+from .. import lesson_part4 as task
 from ..dq import DQ, E_, i_, k_, translation
 from ..optimization import InfeasibleProblemError
 from ..robotics import (ControlObjective, DQ_SerialManipulatorDH, batch_task, joint_limit_constraint,
@@ -54,7 +54,7 @@ def _point(xyz):
     return DQ([0.0, *xyz])
 
 
-def wall_planes(walls=part4.WALLS):
+def wall_planes(walls=task.WALLS):
     """Walls given as ``((normal xyz, offset d), …)`` (default the lesson's two, top then bottom,
     :data:`dqlesson.lesson_part4.WALLS`) as the DQs n + E_ d."""
     return tuple(_point(normal) + E_ * offset for normal, offset in walls)
@@ -62,9 +62,9 @@ def wall_planes(walls=part4.WALLS):
 
 def lesson_robot(scenario):
     """The 7-DoF planar arm; for ``"entry_sphere"`` with the 2 m shaft as its effector."""
-    robot = planar_robot_dh(list(part4.LENGTHS))
+    robot = planar_robot_dh(list(task.LENGTHS))
     if scenario == "entry_sphere":
-        robot.set_effector(1 + 0.5 * E_ * (part4.SHAFT_LENGTH * i_))
+        robot.set_effector(1 + 0.5 * E_ * (task.SHAFT_LENGTH * i_))
     return robot
 
 
@@ -83,20 +83,20 @@ def lesson_run(scenario, eta=None):
         raise ValueError(f"scenario {scenario!r}: one of {SCENARIOS}")
     from .. import constraints            # here: the homework's grading kernel withholds it (WITHHELD)
     robot = lesson_robot(scenario)
-    common = dict(gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
+    common = dict(gain=task.ETA, damping=task.DAMPING, tau=task.TAU, horizon=task.HORIZON)
     if scenario == "joint_limits":
-        limit = np.full(part4.DOF, part4.JOINT_LIMIT)
-        eta = part4.ETA_JL if eta is None else eta
-        run = qp_control_run(robot, np.full(part4.DOF, part4.JOINT_LIMITS_START), vec4(_point(part4.JOINT_LIMITS_TARGET)),
+        limit = np.full(task.DOF, task.JOINT_LIMIT)
+        eta = task.ETA_JL if eta is None else eta
+        run = qp_control_run(robot, np.full(task.DOF, task.JOINT_LIMITS_START), vec4(_point(task.JOINT_LIMITS_TARGET)),
                              constraints=lambda q: joint_limit_constraint(q, -limit, limit, eta), **common)
     elif scenario == "walls":
-        planes, eta = wall_planes(), part4.ETA_D if eta is None else eta
-        run = qp_control_run(robot, np.full(part4.DOF, part4.WALLS_START), vec4(_point(part4.WALLS_TARGET)),
+        planes, eta = wall_planes(), task.ETA_D if eta is None else eta
+        run = qp_control_run(robot, np.full(task.DOF, task.WALLS_START), vec4(_point(task.WALLS_TARGET)),
                              constraints=lambda q: constraints.joint_plane_constraint(robot, q, planes, eta), **common)
     else:
-        p, eta = _point(part4.INCISION), part4.ETA_D if eta is None else eta
-        run = qp_control_run(robot, np.full(part4.DOF, part4.SPHERE_START), vec4(_point(part4.SPHERE_TARGET)),
-                             constraints=lambda q: constraints.entry_sphere_constraint(robot, q, p, part4.D_SAFE, eta),
+        p, eta = _point(task.INCISION), task.ETA_D if eta is None else eta
+        run = qp_control_run(robot, np.full(task.DOF, task.SPHERE_START), vec4(_point(task.SPHERE_TARGET)),
+                             constraints=lambda q: constraints.entry_sphere_constraint(robot, q, p, task.D_SAFE, eta),
                              **common)
     return robot, run
 
@@ -121,7 +121,7 @@ EXERCISES = {
                             (EXERCISE_QP_DAMPING ** 2, "that squares d once more: d is already λ²")]),
     "max_q_limits": ("max|q| over the joint-limit run",
                      lambda: float(np.abs(lesson_run("joint_limits")[1].q).max()),
-                     lambda: [(part4.JOINT_LIMIT, "that is the limit π/8 itself: the row u ≤ η_JL (q⁺ − q) lets "
+                     lambda: [(task.JOINT_LIMIT, "that is the limit π/8 itself: the row u ≤ η_JL (q⁺ − q) lets "
                                                   "the gap to the limit shrink by the factor (1 − η_JL τ) per step, "
                                                   "so it never closes")]),
     "top_normal_y": ("the ĵ coefficient of the top wall's normal (the wall y = 2 above the arm)",
@@ -131,7 +131,7 @@ EXERCISES = {
     "walls_stop_y": ("y of the effector at t = 4 s under the walls y = ±2 [m]", lambda: _final_y("walls"),
                      lambda: [(2.0, "that is the wall itself: the VFI lets the distance shrink at most by the factor "
                                     "(1 − η_d τ) per step, so it never reaches 0"),
-                              (part4.WALLS_TARGET[1], "that is t_d: the top wall is in the way")]),
+                              (task.WALLS_TARGET[1], "that is t_d: the top wall is in the way")]),
     "walls_active_rows": ("how many of the 14 rows are active at the last step",
                           lambda: float(lesson_run("walls")[1].active(-1).size),
                           lambda: [(14.0, "a row is active only where w − W u = 0, where its bound holds the arm "
@@ -144,8 +144,8 @@ EXERCISES = {
                                                        "shrink more slowly"),
                                    (2.0, "that is the wall itself: the distance never reaches 0")]),
     "sphere_D_safe": ("D_safe, the bound of the entry sphere's squared distance [m²]",
-                      lambda: part4.D_SAFE ** 2,
-                      lambda: [(part4.D_SAFE, "that is d_safe: the row compares squared distances, D_safe = d_safe²")]),
+                      lambda: task.D_SAFE ** 2,
+                      lambda: [(task.D_SAFE, "that is d_safe: the row compares squared distances, D_safe = d_safe²")]),
 }
 
 
@@ -175,9 +175,9 @@ LAW_FIRST, DRAWN = 3, 3
 LAW_RTOL = 1e-4
 #: How far [m] the tip may be outside a face, or the shaft's line beyond the sphere, at a stored sample.
 CONSTRAINT_SLACK = 1e-6
-TARGETS = {"cube": part4.CUBE_TARGETS, "sphere": part4.SPHERE_TARGETS}
+TARGETS = {"cube": task.CUBE_TARGETS, "sphere": task.SPHERE_TARGETS}
 ROWS = {"cube": 6, "sphere": 1}
-STEPS = len(part4.CUBE_TARGETS) * part4.HOLD_STEPS
+STEPS = len(task.CUBE_TARGETS) * task.HOLD_STEPS
 FACES = ("x = 0.425 (normal +î)", "x = 0.475 (normal −î)", "y = −0.025 (normal +ĵ)", "y = 0.025 (normal −ĵ)",
          "z = 0.055 (normal +k̂)", "z = 0.105 (normal −k̂)")
 
@@ -185,7 +185,7 @@ FACES = ("x = 0.425 (normal +î)", "x = 0.475 (normal −î)", "y = −0.025 (no
 def vs050_table():
     """The VS050's DH table (5, 6): the rows θ, d, a, α of :data:`dqlesson.lesson_part4.VS050_DH` and the
     joint types (0, revolute) — the table the task gives; the judge's robot is built from it."""
-    return np.vstack([np.array(part4.VS050_DH, dtype=float), np.zeros(6)])
+    return np.vstack([np.array(task.VS050_DH, dtype=float), np.zeros(6)])
 
 
 def _task_robot(effector=True):
@@ -193,7 +193,7 @@ def _task_robot(effector=True):
     called with, so that a mistake in the student's class does not cost twice."""
     robot = DQ_SerialManipulatorDH(vs050_table())
     if effector:
-        robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+        robot.set_effector(1 + 0.5 * E_ * (task.VS050_SHAFT * k_))
     return robot
 
 
@@ -206,7 +206,7 @@ def homework_questions(secret=0):
     (3, 1.0, True)
     """
     rng = np.random.default_rng([int(secret), 4])
-    start = np.array(part4.VS050_START)
+    start = np.array(task.VS050_START)
     postures = [start + rng.uniform(-0.15, 0.15, 6) for _ in range(3)]
     return {"seed": int(secret), "postures": [np.round(p, 6).tolist() for p in postures],
             "eta_ds": [1.0, round(float(rng.uniform(1.5, 4.0)), 4)]}
@@ -393,9 +393,9 @@ def _robot_variants():
     table = vs050_table()
     found = [(_task_robot(effector=False), "the pose is the flange's: set the shaft as the effector, "
                                            "robot.set_effector(1 + 0.5*E_*(0.2*k_)) (20 cm along the last z axis)")]
-    for effector, words in ((1 + 0.5 * E_ * (part4.VS050_SHAFT * i_), "the shaft runs along î; it runs along the last "
+    for effector, words in ((1 + 0.5 * E_ * (task.VS050_SHAFT * i_), "the shaft runs along î; it runs along the last "
                                                                      "joint's z axis, 1 + 0.5*E_*(0.2*k_)"),
-                            (1 + E_ * (part4.VS050_SHAFT * k_), "the effector 1 + ε(0.2k̂) moves 40 cm: the ½ is "
+                            (1 + E_ * (task.VS050_SHAFT * k_), "the effector 1 + ε(0.2k̂) moves 40 cm: the ½ is "
                                                                "missing, 1 + 0.5*E_*(0.2*k_)"),
                             (1 + 0.5 * E_ * (20 * k_), "the shaft is 20 m long: 20 cm is 0.2 m")):
         robot = DQ_SerialManipulatorDH(table)
@@ -404,12 +404,12 @@ def _robot_variants():
     degrees = table.copy()
     degrees[[0, 3]] = np.degrees(degrees[[0, 3]])
     robot = DQ_SerialManipulatorDH(degrees)
-    robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+    robot.set_effector(1 + 0.5 * E_ * (task.VS050_SHAFT * k_))
     found.append((robot, "θ and α of the table are in degrees: DH angles are radians (−π, π/2, …)"))
     modified = table.copy()
     modified[[1, 2]] = modified[[2, 1]]
     robot = DQ_SerialManipulatorDH(modified)
-    robot.set_effector(1 + 0.5 * E_ * (part4.VS050_SHAFT * k_))
+    robot.set_effector(1 + 0.5 * E_ * (task.VS050_SHAFT * k_))
     found.append((robot, "the d and a rows are swapped: the rows are θ, d, a, α (d = 0.345 m is the first joint's "
                          "offset along z)"))
     return found
@@ -469,7 +469,7 @@ def _row_variants(kind, q, eta_d, W, w):
                               "use robot.fkm(q) and robot.pose_jacobian(q), which hold the effector"))
     else:
         from . import references  # here: withheld from the grading kernel (WITHHELD)
-        robot, r = _task_robot(), part4.SPHERE_RADIUS
+        robot, r = _task_robot(), task.SPHERE_RADIUS
         D = r * r - w[0] / eta_d                     # the squared distance, from the task's own row
         found += [(W, np.array([eta_d * (r - math.sqrt(D))]), "w uses distances, not squared distances: with J_lp "
                                                                "(the squared distance's Jacobian) w = η_d (D_safe − D), "
@@ -479,7 +479,7 @@ def _row_variants(kind, q, eta_d, W, w):
                   (*references.sphere_constraint(robot, q, eta_d, direction=i_),
                    "the shaft's line runs along î: it runs along the effector's k̂, DQ_Kinematics.line_jacobian(J, x, k_)")]
         t, Jt = (a[0, -1] for a in link_end_translations(robot, q))          # the tip (the effector's end)
-        gap = t[1:] - np.array(part4.SPHERE_CENTRE)
+        gap = t[1:] - np.array(task.SPHERE_CENTRE)
         found.append((2 * gap @ Jt[1:], np.array([eta_d * (r * r - gap @ gap)]),
                       "this bounds the tip's distance to the centre (a point-to-point VFI): the entry sphere bounds "
                       "the shaft's line, DQ_Kinematics.line_to_point_distance_jacobian"))
@@ -550,8 +550,8 @@ def _checked_steps(steps, seed):
     """The steps the law judges: per held target its first LAW_FIRST and its last, DRAWN drawn with ``seed``."""
     rng = np.random.default_rng([int(seed), 5])
     found = set()
-    for j in range(len(part4.CUBE_TARGETS)):
-        start, end = j * part4.HOLD_STEPS, min((j + 1) * part4.HOLD_STEPS, steps)
+    for j in range(len(task.CUBE_TARGETS)):
+        start, end = j * task.HOLD_STEPS, min((j + 1) * task.HOLD_STEPS, steps)
         if start >= steps:
             break
         found.update(range(start, min(start + LAW_FIRST, end)))
@@ -560,7 +560,7 @@ def _checked_steps(steps, seed):
     return sorted(found)
 
 
-def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=part4.HOMEWORK_TAU, unconstrained=False):
+def _law_step(kind, q, target, gains, *, eta_d=None, drop=None, tau=task.HOMEWORK_TAU, unconstrained=False):
     """τu of the task's law at ``q`` (the QP with the task's rows and the student's gains)."""
     from . import references  # here: withheld from the grading kernel (WITHHELD)
     robot = _task_robot()
@@ -583,13 +583,13 @@ def _step_cause(kind, rows, k, target_index, gains, step):
     def eta_words(eta_factor):
         gain = f"the gain η = {eta_factor * gains['eta']:g}, not the η = {gains['eta']:g} you declared"
         if unconstrained and math.isclose(factor, eta_factor, rel_tol=1e-3):
-            return (f"your step is {factor:.4g} × τu: τ = {factor * part4.HOMEWORK_TAU:g} s where the task's "
-                    f"τ is {part4.HOMEWORK_TAU:g} s, or {gain}")
+            return (f"your step is {factor:.4g} × τu: τ = {factor * task.HOMEWORK_TAU:g} s where the task's "
+                    f"τ is {task.HOMEWORK_TAU:g} s, or {gain}")
         return f"the steps follow {gain}: set_gain(eta) with the eta you declare"
 
     catalogue = [Candidate("target", law(other),
                            f"step {k} aims at target {j + 1}, {other}, where the task holds target {target_index + 1}: "
-                           f"each target for {part4.HOLD_TIME:g} s ({part4.HOLD_STEPS} steps), in the task's order")
+                           f"each target for {task.HOLD_TIME:g} s ({task.HOLD_STEPS} steps), in the task's order")
                  for j, other in enumerate(targets) if j != target_index]
     if gains["eta_d"] != 1.0:
         catalogue.append(Candidate("eta_d", law(eta_d=1.0), f"the rows use η_d = 1, not the η_d = "
@@ -602,8 +602,8 @@ def _step_cause(kind, rows, k, target_index, gains, step):
     catalogue += [Candidate("gain", lambda f=eta_factor: _law_step(kind, q, target, dict(gains, eta=f * gains["eta"])),
                             eta_words(eta_factor)) for eta_factor in (2.0, 0.5, 10.0, 0.1)]
     catalogue.append(Candidate("tau", step, lambda c: "each step is u, not τu: q ← q + τu"
-                               if math.isclose(c, 1 / part4.HOMEWORK_TAU, rel_tol=1e-3) else
-                               f"your step is {c:.4g} × τu: τ = {part4.HOMEWORK_TAU:g} s and the η you declared "
+                               if math.isclose(c, 1 / task.HOMEWORK_TAU, rel_tol=1e-3) else
+                               f"your step is {c:.4g} × τu: τ = {task.HOMEWORK_TAU:g} s and the η you declared "
                                f"({gains['eta']:g}) must be the ones the loop uses", scaled=True))
     fits = lambda law_step: bool(law_gaps(rows, law_step[None], rtol=LAW_RTOL, delta=delta[None])[0] <= 1)
     found = diagnose(delta[None], catalogue, fits, errors=(InfeasibleProblemError, ValueError))
@@ -620,7 +620,7 @@ def _distances(kind, rows):
         planes = np.array([pl.vec8() for pl in references.cube_planes()], dtype=float)
         return tips, tips @ planes[:, 1:4].T - planes[:, 4]
     from ..constraints import line_to_point_distance         # withheld in the grading kernel: the judge is outside it
-    return tips, line_to_point_distance(_task_robot(), rows, DQ([0.0, *part4.SPHERE_CENTRE]), k_)[:, None]
+    return tips, line_to_point_distance(_task_robot(), rows, DQ([0.0, *task.SPHERE_CENTRE]), k_)[:, None]
 
 
 def _constraint_row(kind, rows):
@@ -630,13 +630,13 @@ def _constraint_row(kind, rows):
         bad = np.argwhere(distances < -CONSTRAINT_SLACK)
         if bad.size:
             k, face = bad[0]
-            return FAILED, (f"at sample {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) the tip is at "
+            return FAILED, (f"at sample {k} (t = {k * task.HOMEWORK_TAU:.2f} s) the tip is at "
                             f"{np.round(tips[k], 4).tolist()}, {-distances[k, face] * 1000:.2f} mm outside the "
                             f"face {FACES[face]}")
         return PASSED, f"the tip stays in the cube at all {len(rows)} samples (closest to a face: " \
                        f"{distances.min() * 1000:.2f} mm)"
     d = distances[:, 0]
-    r = part4.SPHERE_RADIUS
+    r = task.SPHERE_RADIUS
     inside = np.nonzero(d <= r + CONSTRAINT_SLACK)[0]
     if not inside.size:
         return FAILED, (f"the shaft's line never enters the sphere: {d.min() * 1000:.2f} mm from its centre at best "
@@ -644,7 +644,7 @@ def _constraint_row(kind, rows):
     out = np.nonzero((d > max(d[0], r) + CONSTRAINT_SLACK) | ((np.arange(len(d)) > inside[0]) & (d > r + CONSTRAINT_SLACK)))[0]
     if out.size:
         k = int(out[0])
-        return FAILED, (f"at sample {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) the shaft's line is "
+        return FAILED, (f"at sample {k} (t = {k * task.HOMEWORK_TAU:.2f} s) the shaft's line is "
                         f"{d[k] * 1000:.3f} mm from the sphere's centre, outside its {r * 1000:g} mm")
     entered = f" from sample {inside[0]} on (it starts {d[0] * 1000:.2f} mm away)" if inside[0] else ""
     return PASSED, (f"the shaft's line stays within {r * 1000:g} mm of the centre{entered}: at most "
@@ -654,7 +654,7 @@ def _constraint_row(kind, rows):
 def _held(kind, k):
     """The index of the target held at step (or row) ``k``, an int or an array of them (the q after the last
     step still belongs to the last target)."""
-    return np.minimum(np.asarray(k) // part4.HOLD_STEPS, len(TARGETS[kind]) - 1)
+    return np.minimum(np.asarray(k) // task.HOLD_STEPS, len(TARGETS[kind]) - 1)
 
 
 def _tips(x, J):
@@ -662,7 +662,7 @@ def _tips(x, J):
     return batch_task(ControlObjective.Translation, x, J)[0][:, 1:]
 
 
-def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
+def run_report(kind, data, gains, seed=0, start=task.VS050_START):
     """The report on ``cube_history`` or ``sphere_history``: start, length, the law at the student's q at the
     checked steps (with the declared η, d and η_d), and the constraint at every sample. ``start`` is the
     given q(0) (a variation's other start)."""
@@ -688,8 +688,8 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
     length_ok = len(rows) in (STEPS, STEPS + 1)
     report.add("history", PASSED if length_ok else FAILED,
                f"{len(rows)} rows of 6 joint values" + ("" if length_ok else
-               f": the {len(TARGETS[kind])} targets held {part4.HOLD_TIME:g} s each are {STEPS} steps of "
-               f"τ = {part4.HOMEWORK_TAU:g} s (store q before each step; the q after the last one may be a row more)"))
+               f": the {len(TARGETS[kind])} targets held {task.HOLD_TIME:g} s each are {STEPS} steps of "
+               f"τ = {task.HOMEWORK_TAU:g} s (store q before each step; the q after the last one may be a row more)"))
     start = np.array(start, dtype=float)
     slack = 4 * float(np.finfo(np.float32).eps) * (1 + np.abs(start))
     if np.all(np.abs(rows[0] - start) <= slack):
@@ -718,7 +718,7 @@ def run_report(kind, data, gains, seed=0, start=part4.VS050_START):
                     continue
                 cause = _step_cause(kind, rows, k, j, gains, expected)
                 mine, theirs = texts_apart(delta, expected)
-                line = f"step {k} (t = {k * part4.HOMEWORK_TAU:.2f} s) is {mine}, the law gives {theirs}"
+                line = f"step {k} (t = {k * task.HOMEWORK_TAU:.2f} s) is {mine}, the law gives {theirs}"
                 report.add("law", FAILED, f"{cause}. ({line})" if cause else
                            f"{line}: not τ times the QP's u at your q with your η = {gains['eta']:g}, "
                            f"d = {gains['damping']:g} and η_d = {gains['eta_d']:g}, and the task's rows")
@@ -805,7 +805,7 @@ def _figure_row(kind, drawn, rows):
         if not any(set(found) - set(with_error) for found in where):
             return FAILED, "the distances share the task error's axes: draw them in subplots of their own"
         return PASSED, f"the task error and the six faces' distances of your {len(rows)} rows, in subplots"
-    r = part4.SPHERE_RADIUS
+    r = task.SPHERE_RADIUS
     squared = _axes_with(axes, distances[:, 0] ** 2)
     if where[0] or squared:
         own, bound = (where[0], r) if where[0] else (squared, r * r)
@@ -819,7 +819,7 @@ def _figure_row(kind, drawn, rows):
                             "in its subplot" if where[0] else
                             "the squared distance D is drawn without D_safe = d_safe² beside it")
         return PASSED, f"the task error and the shaft line's distance to p2 with the {r * 1000:g} mm line, in subplots"
-    centre = np.linalg.norm(tips - np.array(part4.SPHERE_CENTRE), axis=1)
+    centre = np.linalg.norm(tips - np.array(task.SPHERE_CENTRE), axis=1)
     if _axes_with(axes, centre):
         return FAILED, ("a line is the tip's distance to p2: the sphere bounds the shaft's line, "
                         "DQ_Geometry.point_to_line_squared_distance(p2, line), its square root")
@@ -858,11 +858,11 @@ def homework_variations(secret=0):
     (True, 6)
     """
     rng = np.random.default_rng([int(secret), 6])
-    centre = np.array(part4.CUBE_CENTRE)
+    centre = np.array(task.CUBE_CENTRE)
     for _ in range(100):
-        q = np.array(part4.VS050_START) + rng.uniform(-0.01, 0.01, 6)
+        q = np.array(task.VS050_START) + rng.uniform(-0.01, 0.01, 6)
         tip = _tips(*robot_kinematics(_task_robot(), q[None]))[0]
-        if np.all(np.abs(tip - centre) <= part4.CUBE_HALF - 0.005):
+        if np.all(np.abs(tip - centre) <= task.CUBE_HALF - 0.005):
             break
     return [{"given": {"q_init": np.round(q, 6).tolist()}}]
 

@@ -26,7 +26,7 @@ import numpy as np
 from .. import drawing
 from ..robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run,
                         translation_jacobian)
-from .. import lesson_part3 as part3
+from .. import lesson_part3 as task
 from ..drawing import serial, singular
 from .panel import Panel, Readout, label_width, note, slider
 
@@ -36,7 +36,7 @@ __all__ = ["Choice", "condition_choice", "posture_panel", "damping_panel", "plot
 #: The arm figure shows ±LIMITS m: the whole reach of 7 m and a margin.
 LIMITS = 7.6
 #: Postures of the σ plot's curve [rad].
-CURVE = np.geomspace(part3.POSTURE_SLIDER.low, part3.POSTURE_SLIDER.high, 120)
+CURVE = np.geomspace(task.POSTURE_SLIDER.low, task.POSTURE_SLIDER.high, 120)
 #: Fixed log ranges of the norm plots (every run of the sliders fits): ‖e‖ [m] and ‖u‖ [rad/s].
 ERROR_RANGE, CONTROL_RANGE = (1e-5, 1e2), (1e-3, 1e3)
 
@@ -58,7 +58,7 @@ class Choice(widgets.ToggleButtons):
 
 def condition_choice(value=None):
     """The start of a run: condition 1, θᵢ(0) = 0 (singular), or condition 2, θᵢ(0) = π/12."""
-    options = [(part3.CONDITION_LABELS[c].split(": ", 1)[1], theta) for c, theta in part3.CONDITIONS.items()]
+    options = [(task.CONDITION_LABELS[c].split(": ", 1)[1], theta) for c, theta in task.CONDITIONS.items()]
     value = options[0][1] if value is None else float(value)
     if value not in [theta for _, theta in options]:
         raise ValueError(f"start = {value!r}: it is one of {[round(t, 6) for _, t in options]} (θᵢ(0) in rad)")
@@ -68,11 +68,11 @@ def condition_choice(value=None):
 
 
 def _robot():
-    return planar_robot_dh(part3.LENGTHS)
+    return planar_robot_dh(task.LENGTHS)
 
 
 def _target():
-    return np.array([0.0, *part3.TARGET])
+    return np.array([0.0, *task.TARGET])
 
 
 def one_step(robot, theta, damping=0.0):
@@ -98,7 +98,7 @@ def one_step(robot, theta, damping=0.0):
     J = np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q)), dtype=float)
     controller = DQ_PseudoinverseController(robot)
     controller.set_control_objective(ControlObjective.Translation)
-    controller.set_gain(part3.ETA)
+    controller.set_gain(task.ETA)
     controller.set_damping(float(damping))
     u = np.asarray(controller.compute_setpoint_control_signal(q, _target()), dtype=float)
     return {"q": q, "jacobian": J, "sigma": np.linalg.svd(J, compute_uv=False), "rank": int(np.linalg.matrix_rank(J)),
@@ -124,10 +124,10 @@ def posture_panel(theta=None):
     ``panel.state`` is :func:`one_step`'s dict.
     """
     robot = _robot()
-    arm = serial.SerialArm(robot, reach=part3.DOF)
-    sliders = {"theta": slider(part3.POSTURE_SLIDER, "θ [rad]", theta, log=True)}
+    arm = serial.SerialArm(robot, reach=task.DOF)
+    sliders = {"theta": slider(task.POSTURE_SLIDER, "θ [rad]", theta, log=True)}
     arm_view = drawing.FigureView(figsize=(4.2, 4.2))
-    artist = drawing.RobotArtist(arm, np.full(part3.DOF, sliders["theta"].value), arm_view.ax, limits=LIMITS,
+    artist = drawing.RobotArtist(arm, np.full(task.DOF, sliders["theta"].value), arm_view.ax, limits=LIMITS,
                                  title="the arm at θᵢ = θ")
     arm_view.animate(*artist.artists)
     sigma_view = drawing.FigureView(figsize=(5.0, 4.2))
@@ -165,9 +165,9 @@ def posture_panel(theta=None):
 def _runs(start, damping):
     """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched; the last few kept, so that a
     percentage or a frame costs no run)."""
-    return pseudoinverse_control_run(_robot(), [start] * part3.DOF, _target(), ControlObjective.Translation,
-                                     gain=part3.ETA, damping=np.array([0.0, damping]), tau=part3.TAU,
-                                     horizon=part3.HORIZON)
+    return pseudoinverse_control_run(_robot(), [start] * task.DOF, _target(), ControlObjective.Translation,
+                                     gain=task.ETA, damping=np.array([0.0, damping]), tau=task.TAU,
+                                     horizon=task.HORIZON)
 
 
 def _summary(run):
@@ -213,11 +213,11 @@ def damping_panel(damping=None, start=None):
     ``panel.trajectory`` is the damped run (:class:`~dqlesson.drawing.serial.ArmRun`; its
     ``.run`` the :class:`~dqlesson.robotics.PseudoinverseRun`), ``panel.result`` the batch (λ = 0, λ).
     """
-    arm = serial.SerialArm(_robot(), reach=part3.DOF)
-    sliders = {"damping": slider(part3.DAMPING_SLIDER, "damping λ", damping, log=True, continuous=False),
+    arm = serial.SerialArm(_robot(), reach=task.DOF)
+    sliders = {"damping": slider(task.DAMPING_SLIDER, "damping λ", damping, log=True, continuous=False),
                "start": condition_choice(start)}
-    animation = drawing.TrajectoryAnimation(arm, theta=np.zeros(part3.DOF), limits=LIMITS, figsize=(4.2, 4.2),
-                                            max_frames=part3.SAMPLES,  # every sample a frame
+    animation = drawing.TrajectoryAnimation(arm, theta=np.zeros(task.DOF), limits=LIMITS, figsize=(4.2, 4.2),
+                                            max_frames=task.SAMPLES,  # every sample a frame
                                             title="the damped run")
     norms_view = drawing.FigureView(figsize=(8.4, 3.4), ncols=2)
     animation.add_time_cursor(norms_view, *norms_view.axes)      # the frame's time on both plots
@@ -228,7 +228,7 @@ def damping_panel(damping=None, start=None):
         lam = values["damping"]
         lines = [f"λ = {lam:.3g}: {_summary(damped)}", f"λ = 0 (plain J<sup>+</sup>): {_summary(plain)}"]
         return Readout(lines + _damping_notes(values["start"], plain, damped, lam),
-                       trajectory=serial.arm_run(arm, damped, part3.TARGET), result=batch)
+                       trajectory=serial.arm_run(arm, damped, task.TARGET), result=batch)
 
     def draw(readout):
         batch = readout.result
@@ -252,8 +252,8 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
 
     ``panel.state``: ``samples`` (how many are shown), ``percentage`` (the slider's), ``run`` (the PseudoinverseRun).
     """
-    sliders = {"percentage": slider(part3.PERCENTAGE_SLIDER, "shown [%]", percentage),
-               "damping": slider(part3.PLOT_U_DAMPING_SLIDER, "damping λ", damping, continuous=False),
+    sliders = {"percentage": slider(task.PERCENTAGE_SLIDER, "shown [%]", percentage),
+               "damping": slider(task.PLOT_U_DAMPING_SLIDER, "damping λ", damping, continuous=False),
                "start": condition_choice(start)}
     # the limits and the title follow the samples shown: the axes are drawn as tiles and the title on
     # the background at each render, so a move of the slider draws no new background (fixed margins:
@@ -264,7 +264,7 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
 
     def compute(values):
         run = _runs(values["start"], values["damping"]).run(1)
-        k = part3.shown_samples(len(run.time), values["percentage"])
+        k = task.shown_samples(len(run.time), values["percentage"])
         fastest = np.abs(run.u[:k]).max()
         return Readout([f"{k} samples (t = 0 … {run.time[k - 1]:.2f} s): the fastest joint reaches "
                         f"{fastest:.3g} rad/s; u(0) = {html.escape(str(np.round(run.u[0], 2).tolist()))} rad/s"],

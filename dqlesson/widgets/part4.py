@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import constraints as vfi
 from .. import drawing
-from .. import lesson_part4 as part4
+from .. import lesson_part4 as task
 from ..dq import DQ, translation
 from ..drawing import qp as qp_drawing
 from ..drawing import serial
@@ -49,7 +49,7 @@ FRAMES = 101
 STEPS_SHARE = 0.8
 #: How often [steps] a run reports its progress.
 REPORT_EVERY = 20
-COMMON = dict(gain=part4.ETA, damping=part4.DAMPING, tau=part4.TAU, horizon=part4.HORIZON)
+COMMON = dict(gain=task.ETA, damping=task.DAMPING, tau=task.TAU, horizon=task.HORIZON)
 
 
 def constraints_switch(on=True):
@@ -103,17 +103,17 @@ def _active_notes(run, describe):
 
 def _limits_text(rows):
     """The joints whose limit row is active (their speed held back toward it), for the frame label."""
-    upper = [f"q{r - part4.DOF + 1}" for r in rows if r >= part4.DOF]
-    lower = [f"q{r + 1}" for r in rows if r < part4.DOF]
+    upper = [f"q{r - task.DOF + 1}" for r in rows if r >= task.DOF]
+    lower = [f"q{r + 1}" for r in rows if r < task.DOF]
     said = ([f"by the upper limit {', '.join(upper)}"] if upper else []) + ([f"by the lower {', '.join(lower)}"]
                                                                            if lower else [])
     return "held back " + "; ".join(said) if said else "no limit row active"
 
 
 def _target_sliders(default=None):
-    x, y = (part4.JOINT_LIMITS_TARGET[:2] if default is None else default)
-    return {"target_x": slider(part4.TARGET_X_SLIDER, "target x [m]", x, continuous=False),
-            "target_y": slider(part4.TARGET_Y_SLIDER, "target y [m]", y, continuous=False)}
+    x, y = (task.JOINT_LIMITS_TARGET[:2] if default is None else default)
+    return {"target_x": slider(task.TARGET_X_SLIDER, "target x [m]", x, continuous=False),
+            "target_y": slider(task.TARGET_Y_SLIDER, "target y [m]", y, continuous=False)}
 
 
 def _tip(robot, q):
@@ -138,22 +138,22 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
     ``max_abs_q``, ``upper_active`` (the joints at their upper limit at the last step, 1-based).
     """
     robot = lesson_robot("joint_limits")
-    q0 = np.full(part4.DOF, part4.JOINT_LIMITS_START if start is None else float(start))
-    arm = serial.SerialArm(robot, reach=part4.DOF)
-    sliders = {"half_width": slider(part4.HALF_WIDTH_SLIDER, "limit ± [rad]", half_width, continuous=False),
-               "eta": slider(part4.ETA_SLIDER, "η_JL [1/s]", eta, continuous=False),
+    q0 = np.full(task.DOF, task.JOINT_LIMITS_START if start is None else float(start))
+    arm = serial.SerialArm(robot, reach=task.DOF)
+    sliders = {"half_width": slider(task.HALF_WIDTH_SLIDER, "limit ± [rad]", half_width, continuous=False),
+               "eta": slider(task.ETA_SLIDER, "η_JL [1/s]", eta, continuous=False),
                **_target_sliders(target), "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=LIMITS, figsize=(4.2, 4.2), max_frames=FRAMES,
                                             title="the arm at the frame shown")
     history_view = drawing.FigureView(figsize=(6.6, 4.6), nrows=3, ncols=3)
-    for ax in history_view.axes[part4.DOF:]:
+    for ax in history_view.axes[task.DOF:]:
         ax.set_axis_off()
-    animation.add_time_cursor(history_view, *history_view.axes[:part4.DOF])
+    animation.add_time_cursor(history_view, *history_view.axes[:task.DOF])
 
     def compute(values, progress):
         half, on = values["half_width"], bool(values["constraints"])
         target_xy = (values["target_x"], values["target_y"])
-        upper = np.full(part4.DOF, half)
+        upper = np.full(task.DOF, half)
         rows = (lambda q: joint_limit_constraint(q, -upper, upper, values["eta"])) if on else None
         run = _run(robot, q0, target_xy, rows, progress,
                    "start inside the limits (widen them), or lower η_JL")
@@ -162,13 +162,13 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
         lines = [line, f"max|q| = {_r(max_q):.4f} rad over the run, the limits ±{_r(half):.4f} rad"]
         active = []
         if on:
-            active = [int(r) - part4.DOF + 1 for r in run.active(-1) if r >= part4.DOF]
-            lower = [int(r) + 1 for r in run.active(-1) if r < part4.DOF]
+            active = [int(r) - task.DOF + 1 for r in run.active(-1) if r >= task.DOF]
+            lower = [int(r) + 1 for r in run.active(-1) if r < task.DOF]
             lines.append("at the last step joints " + (", ".join(map(str, active)) or "none")
                          + " are held at their upper limit" + (f", joints {', '.join(map(str, lower))} at their "
                                                                "lower limit" if lower else ""))
         else:
-            outside = [j + 1 for j in range(part4.DOF) if np.abs(run.q[:, j]).max() > half]
+            outside = [j + 1 for j in range(task.DOF) if np.abs(run.q[:, j]).max() > half]
             lines.append(note("Constraints off", "the plain QP (Part 3's damped pseudo-inverse): joints "
                               f"{', '.join(map(str, outside)) or 'none'} leave ±{_r(half):.4f} rad"))
         notes = _active_notes(run, _limits_text) if on else None
@@ -180,8 +180,8 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
         run, half = readout.trajectory.run, readout.state["limit"]
         top = max(1.0, math.ceil(2.2 * max(float(np.abs(run.q).max()), half)) / 2)
         with history_view.update() as axes:
-            qp_drawing.plot_joint_histories(run.time, run.q, np.full(part4.DOF, -half), np.full(part4.DOF, half),
-                                            axes[:part4.DOF], ylim=(-top, top))
+            qp_drawing.plot_joint_histories(run.time, run.q, np.full(task.DOF, -half), np.full(task.DOF, half),
+                                            axes[:task.DOF], ylim=(-top, top))
 
     return Panel("joint-limits", "Joint limits: the QP run of the 7-DoF arm", sliders,
                  [animation.view, history_view], compute=compute, draw=draw, animation=animation)
@@ -203,17 +203,17 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
     over the run) and ``active`` (the rows active at the last step); ``panel.result`` the distances (N, 7, 2).
     """
     robot = lesson_robot("walls")
-    q0 = np.full(part4.DOF, part4.WALLS_START if start is None else float(start))
-    arm = serial.SerialArm(robot, reach=part4.DOF)
-    sliders = {"top": slider(part4.TOP_WALL_SLIDER, "top wall y [m]", top, continuous=False),
-               "bottom": slider(part4.BOTTOM_WALL_SLIDER, "bottom wall y [m]", bottom, continuous=False),
-               "eta": slider(part4.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
+    q0 = np.full(task.DOF, task.WALLS_START if start is None else float(start))
+    arm = serial.SerialArm(robot, reach=task.DOF)
+    sliders = {"top": slider(task.TOP_WALL_SLIDER, "top wall y [m]", top, continuous=False),
+               "bottom": slider(task.BOTTOM_WALL_SLIDER, "bottom wall y [m]", bottom, continuous=False),
+               "eta": slider(task.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
                **_target_sliders(target), "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=LIMITS, figsize=(4.2, 4.2), max_frames=FRAMES,
                                             title="the arm between the walls")
     distance_view = drawing.FigureView(figsize=(6.6, 4.6), nrows=2, sharex=True)
     animation.add_time_cursor(distance_view, *distance_view.axes)
-    labels = [f"link {i + 1} end" for i in range(part4.DOF - 1)] + ["effector"]
+    labels = [f"link {i + 1} end" for i in range(task.DOF - 1)] + ["effector"]
 
     def compute(values, progress):
         on, heights = bool(values["constraints"]), (values["top"], values["bottom"])
@@ -232,17 +232,17 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
         k, i, wall = np.unravel_index(int(np.argmin(distances)), distances.shape)
         smallest = float(distances[k, i, wall])
         lines = [line, f"smallest distance of a link end to a wall: {_r(smallest):.4f} m ({labels[i]}, "
-                       f"{part4.WALL_NAMES[wall]} wall, t = {run.time[k]:.2f} s)"]
+                       f"{task.WALL_NAMES[wall]} wall, t = {run.time[k]:.2f} s)"]
         active = [int(r) for r in run.active(-1)] if on else []
         if on:
-            lines.append("active at the last step: " + (", ".join(f"{labels[r // 2]} – {part4.WALL_NAMES[r % 2]} wall"
+            lines.append("active at the last step: " + (", ".join(f"{labels[r // 2]} – {task.WALL_NAMES[r % 2]} wall"
                                                                  for r in active) or "none"))
         else:
             lines.append(note("Constraints off", "the plain QP: " + (
                 f"the arm crosses the walls (distance down to {_r(smallest):.4f} m)" if smallest < 0
                 else "the arm stays between the walls anyway")))
         notes = _active_notes(run, lambda rows: "held back by a wall: " + ", ".join(
-            f"{labels[r // 2]} ({part4.WALL_NAMES[r % 2]})" for r in rows) if rows else "no wall row active") \
+            f"{labels[r // 2]} ({task.WALL_NAMES[r % 2]})" for r in rows) if rows else "no wall row active") \
             if on else None
         return Readout(lines, trajectory=serial.arm_run(arm, run, (*target_xy, 0.0)), result=distances,
                        frame_notes=notes,
@@ -252,11 +252,11 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
     def draw(readout):
         top, bottom = readout.state["heights"]
         with animation.view.update() as (ax,):
-            for (normal, offset), name in zip(_walls(top, bottom), part4.WALL_NAMES):
+            for (normal, offset), name in zip(_walls(top, bottom), task.WALL_NAMES):
                 qp_drawing.plot_plane_top_view(normal, offset, ax, limits=LIMITS, label=f"{name} wall")
         run, distances = readout.trajectory.run, readout.result
         with distance_view.update() as axes:
-            for j, (ax, name, height) in enumerate(zip(axes, part4.WALL_NAMES, (top, bottom))):
+            for j, (ax, name, height) in enumerate(zip(axes, task.WALL_NAMES, (top, bottom))):
                 qp_drawing.plot_distances(run.time, distances[:, :, j], ax, labels=labels if j == 0 else None,
                                           bound_label="the wall", title=f"to the {name} wall (y = {height:.2f} m)")
                 if j:
@@ -279,14 +279,14 @@ def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constr
     distances (N,).
     """
     robot = lesson_robot("entry_sphere")
-    q0 = np.full(part4.DOF, part4.SPHERE_START)
-    arm = serial.SerialArm(robot, reach=part4.DOF + part4.SHAFT_LENGTH, effector=True)    # the shaft drawn
-    px, py = part4.INCISION[:2] if incision is None else incision
-    sliders = {"d_safe": slider(part4.D_SAFE_SLIDER, "d_safe [m]", d_safe, continuous=False),
-               "incision_x": slider(part4.INCISION_X_SLIDER, "incision x [m]", px, continuous=False),
-               "incision_y": slider(part4.INCISION_Y_SLIDER, "incision y [m]", py, continuous=False),
-               "eta": slider(part4.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
-               **_target_sliders(part4.SPHERE_TARGET[:2] if target is None else target),
+    q0 = np.full(task.DOF, task.SPHERE_START)
+    arm = serial.SerialArm(robot, reach=task.DOF + task.SHAFT_LENGTH, effector=True)    # the shaft drawn
+    px, py = task.INCISION[:2] if incision is None else incision
+    sliders = {"d_safe": slider(task.D_SAFE_SLIDER, "d_safe [m]", d_safe, continuous=False),
+               "incision_x": slider(task.INCISION_X_SLIDER, "incision x [m]", px, continuous=False),
+               "incision_y": slider(task.INCISION_Y_SLIDER, "incision y [m]", py, continuous=False),
+               "eta": slider(task.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
+               **_target_sliders(task.SPHERE_TARGET[:2] if target is None else target),
                "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=SHAFT_LIMITS, figsize=(4.2, 4.2),
                                             max_frames=FRAMES, title="the arm and its shaft")

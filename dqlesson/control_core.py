@@ -776,13 +776,13 @@ def run_bytes(steps, dof, runs=1):
 
 def check_record(needed, what, advice):
     """``needed`` [bytes], checked against :data:`MEMORY_LIMIT` before anything is allocated: a
-    ValueError "{what} could need N MB to record, more than dqlesson.steps.MEMORY_LIMIT = 512 MB:
+    ValueError "{what} could need N MB to record, more than dqlesson.control_core.MEMORY_LIMIT = 512 MB:
     {advice}". The one memory rule of the package: the planar loops (:func:`check_memory`), the
     batches' histories and the DH robots' runs (:mod:`dqlesson.robotics`) all call it with their own
     count of the numbers they record (8 bytes each)."""
     if needed > MEMORY_LIMIT:
         raise ValueError(f"{what} could need {needed / 2 ** 20:.0f} MB to record, more than "
-                         f"dqlesson.steps.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: {advice}")
+                         f"dqlesson.control_core.MEMORY_LIMIT = {MEMORY_LIMIT / 2 ** 20:.0f} MB: {advice}")
     return needed
 
 
