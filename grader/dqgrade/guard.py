@@ -97,7 +97,7 @@ def install(root, hidden=(), file_size=None, memory=None):
     def refuse(what):
         if what not in record:
             record.append(what)
-        raise PermissionError(f"dqlesson.grade: {what} is not allowed while grading")
+        raise PermissionError(f"dqgrade: {what} is not allowed while grading")
 
     def check_change(path, verb):
         resolved = _resolve(path)
