@@ -30,9 +30,9 @@ def test_exercises_take_right_answers_and_name_the_slip(name, right, wrong, word
     assert check.check_exercise(name, np.float64(right) * 1.004, show_report=False)      # within 0.5 %
     assert not check.check_exercise(name, right * 1.01, show_report=False)
     assert not check.check_exercise(name, wrong, show_report=False)
-    title, expected, mistakes = check.EXERCISES[name]
-    assert any(words in message for _, message in mistakes())
-    assert expected() == pytest.approx(right, rel=5e-3)
+    exercise = check.EXERCISES[name]
+    assert any(words in message for _, message in exercise.mistakes())
+    assert exercise.right() == pytest.approx(right, rel=5e-3)
 
 
 def test_exercises_unanswered_and_typed_text():

@@ -151,9 +151,9 @@ def test_exercises_take_right_answers_and_name_the_slip(name, right, wrong, word
     assert check.check_exercise(name, right, show_report=False)
     assert not check.check_exercise(name, right * 1.02, show_report=False)
     assert not check.check_exercise(name, wrong, show_report=False)
-    title, expected, mistakes = check.EXERCISES[name]
-    assert any(words in message for _, message in mistakes())
-    assert expected() == pytest.approx(right, rel=5e-4)
+    exercise = check.EXERCISES[name]
+    assert any(words in message for _, message in exercise.mistakes())
+    assert exercise.right() == pytest.approx(right, rel=5e-4)
 
 
 def test_exercises_unanswered_and_unknown():

@@ -21,6 +21,7 @@ Checkpoint: the other branch: not answered yet (replace None by your answer and 
 from __future__ import annotations
 
 import math
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -30,7 +31,7 @@ from .report import matrix_text, number_text, show
 
 __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_gain_limit",
            "check_final_error", "checkpoint_report", "CheckpointReport", "RELATIVE_TOLERANCE", "CLOSE",
-           "EXERCISE_TX", "EXERCISE_TD", "check_number_exercise", "number_exercise_checker"]
+           "EXERCISE_TX", "EXERCISE_TD", "Exercise", "check_number_exercise", "number_exercise_checker"]
 
 #: The coordinate of Exercise 3.1 [m] (not the lesson's 0.02 m, whose other branch the IKM panel prints).
 EXERCISE_TX = 0.5
@@ -279,16 +280,29 @@ def check_final_error(distance, td=EXERCISE_TD, l1=lesson.L1, *, show_report=Tru
                                      distance, judge), show_report)
 
 
+class Exercise(NamedTuple):
+    """One lesson exercise whose answer is one number: the row of a part's ``EXERCISES`` table.
+
+    ``right()`` is dqlesson's answer and ``mistakes()`` the known wrong answers ``[(value, the
+    mistake it shows)]``, both computed only when an answer is checked (some run the lesson's
+    controllers); ``angle`` and ``percent`` are :func:`~dqlesson.homework.exercise.judge_value`'s
+    flags (the same angle modulo 2π; 0.6 written for 0.006 as a percentage).
+    """
+
+    title: str
+    right: Callable[[], float]
+    mistakes: Callable[[], list]
+    angle: bool = False
+    percent: bool = False
+
+
 def check_number_exercise(exercises, name, answer, *, show_report=True) -> bool:
     """Check a lesson exercise whose answer is one number, from a part's table of exercises; show a one-row report.
 
     Parameters
     ----------
     exercises : dict
-        name -> ``(title, right, mistakes)`` or ``(title, right, mistakes, options)``: dqlesson's
-        answer (a number, or a callable computed only when an answer is checked), the known wrong
-        answers ``[(value, the mistake it shows)]`` (a list or a callable returning one), and
-        :func:`~dqlesson.homework.exercise.judge_value`'s ``angle`` / ``percent`` flags.
+        name -> :class:`Exercise`.
     name : str
         The exercise, a key of ``exercises``.
     answer : number or None
@@ -301,7 +315,7 @@ def check_number_exercise(exercises, name, answer, *, show_report=True) -> bool:
         True when the answer passes the kernel's rule (:func:`~dqlesson.homework.exercise.judge_value`:
         within 0.5 %; within 5 % it is told to give more digits).
 
-    >>> table = {"two": ("one plus one", lambda: 2.0, lambda: [(11.0, "that is the digits side by side")])}
+    >>> table = {"two": Exercise("one plus one", lambda: 2.0, lambda: [(11.0, "that is the digits side by side")])}
     >>> check_number_exercise(table, "two", 2.004, show_report=False)
     True
     >>> print(checkpoint_report("two", "one plus one", 11, lambda v: (False, "")).title)
@@ -309,18 +323,18 @@ def check_number_exercise(exercises, name, answer, *, show_report=True) -> bool:
     """
     if name not in exercises:
         raise ValueError(f"exercise {name!r}: it is one of {sorted(exercises)}")
-    title, expected, mistakes, *options = exercises[name]
+    exercise = exercises[name]
 
     def verdict(value):
         value = np.ravel(value)
         if value.size != 1:
             return False, f"give one number, not {value.size}"
         x = float(value[0])
-        ok, message = judge_value(x, expected() if callable(expected) else expected, f"{number_text(x)}: right",
-                                  mistakes() if callable(mistakes) else mistakes, **(options[0] if options else {}))
+        ok, message = judge_value(x, exercise.right(), f"{number_text(x)}: right", exercise.mistakes(),
+                                  angle=exercise.angle, percent=exercise.percent)
         return ok, message if message is not None else f"{number_text(x)} is not it: look again at the cells above"
 
-    report = checkpoint_report(name, title, answer, verdict)
+    report = checkpoint_report(name, exercise.title, answer, verdict)
     if show_report:
         show(report)
     return report.passed

@@ -47,7 +47,7 @@ import numpy as np
 from .. import lesson_part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
-from .checkpoints import number_exercise_checker
+from .checkpoints import Exercise, number_exercise_checker
 from .law import Candidate, diagnose, law_gaps, name_factor, unchanging
 from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
@@ -909,26 +909,27 @@ def _demo_angle():
     return sum(task.FKM_Q)
 
 
-#: name -> (title, expected value, [(wrong value, the mistake behind it)], the checker's options), for
-#: :func:`~dqlesson.homework.checkpoints.check_number_exercise`.
+#: name -> its :class:`~dqlesson.homework.checkpoints.Exercise` (answers computed when asked).
 EXERCISES = {
-    "phi": ("the rotation angle of the end effector at the demo q [rad]", _demo_angle(),
-            [(-_demo_angle(), "the sign: every joint turns about +z, so the angles add as they are, θ1 + θ2 + θ3"),
-             (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), so φ is twice "
-                                 "the half-angle you read")], {"angle": True}),
-    "rank_jt": ("the rank of J_t (4×3) at the demo q", 2.0,
-                [(3.0, "J_t has 4 rows and 3 columns, but its real-part row and its z row are always zero: "
-                       "the end effector moves in the plane, 2 directions at most"),
-                 (4.0, "a 4×3 matrix has rank 3 at most, and two of J_t's rows are zero")]),
-    "rank_jr": ("the rank of J_r (4×3) at the demo q", 1.0,
-                [(3.0, "every joint turns about the same axis z: the three columns of J_r are equal"),
-                 (2.0, "all three columns of J_r are equal: one direction (the turn about z)")]),
-    "remaining": ("the fraction (1 − ητ)^100 of the initial error left after the 100 updates of the "
-                  "linearised loop, η = 5, τ = 0.01", (1 - task.ETA * task.TAU) ** 100,
-                  [(math.exp(-task.ETA * task.HORIZON), "that is e^(−ηT), the continuous-time loop's: the "
-                                                        "discrete loop multiplies the error by 1 − ητ per step"),
-                   ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 updates")],
-                  {"percent": True}),
+    "phi": Exercise("the rotation angle of the end effector at the demo q [rad]", _demo_angle,
+                    lambda: [(-_demo_angle(), "the sign: every joint turns about +z, so the angles add as they are, "
+                                              "θ1 + θ2 + θ3"),
+                             (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), so φ "
+                                                 "is twice the half-angle you read")], angle=True),
+    "rank_jt": Exercise("the rank of J_t (4×3) at the demo q", lambda: 2.0,
+                        lambda: [(3.0, "J_t has 4 rows and 3 columns, but its real-part row and its z row are always "
+                                       "zero: the end effector moves in the plane, 2 directions at most"),
+                                 (4.0, "a 4×3 matrix has rank 3 at most, and two of J_t's rows are zero")]),
+    "rank_jr": Exercise("the rank of J_r (4×3) at the demo q", lambda: 1.0,
+                        lambda: [(3.0, "every joint turns about the same axis z: the three columns of J_r are equal"),
+                                 (2.0, "all three columns of J_r are equal: one direction (the turn about z)")]),
+    "remaining": Exercise("the fraction (1 − ητ)^100 of the initial error left after the 100 updates of the "
+                          "linearised loop, η = 5, τ = 0.01", lambda: (1 - task.ETA * task.TAU) ** 100,
+                          lambda: [(math.exp(-task.ETA * task.HORIZON), "that is e^(−ηT), the continuous-time loop's: "
+                                                                        "the discrete loop multiplies the error by "
+                                                                        "1 − ητ per step"),
+                                   ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 "
+                                                                      "updates")], percent=True),
 }
 
 

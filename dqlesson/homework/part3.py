@@ -45,7 +45,7 @@ import numpy as np
 
 from .. import lesson_part3 as task
 from .figures import record_axes
-from .checkpoints import number_exercise_checker
+from .checkpoints import Exercise, number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, fault_row, time_budget
 from .spec import Homework, Verdict, rerun_rows
@@ -666,17 +666,17 @@ def _one_step_u():
     return np.asarray(controller.compute_setpoint_control_signal(q, np.array([0.0, *task.TARGET])), dtype=float)
 
 
-#: name -> (title, dqlesson's answer, [(a wrong answer, the mistake it shows)]), each computed when asked.
+#: name -> its :class:`~dqlesson.homework.checkpoints.Exercise` (answers computed when asked).
 EXERCISES = {
-    "rank_B": ("the rank of B", _rank_b,
+    "rank_B": Exercise("the rank of B", _rank_b,
                lambda: [(1.0, "1 is the rank of the Python port's B, typed as one 1×12 row; B is 3×4"),
                         (3.0, "rows 1 and 3 of B are equal: only two are independent")]),
-    "rank_at_zero": ("the rank of J_t at q = 0", _rank_at_zero,
+    "rank_at_zero": Exercise("the rank of J_t at q = 0", _rank_at_zero,
                      lambda: [(2.0, "at q = 0 every column of J_t points along ĵ: they span one direction")]),
-    "max_abs_u": ("max|u| of one step at θᵢ = π/2", lambda: float(np.abs(_one_step_u()).max()),
+    "max_abs_u": Exercise("max|u| of one step at θᵢ = π/2", lambda: float(np.abs(_one_step_u()).max()),
                   lambda: [(float(_one_step_u().max()), "that is max(u), the largest signed entry: the question "
                                                          "asks for the largest magnitude, max|u|")]),
-    "final_error_damped": ("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_runs("singular")[0][-1, -1]),
+    "final_error_damped": Exercise("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_runs("singular")[0][-1, -1]),
                            lambda: [(float(_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
                                     (float(_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
 }

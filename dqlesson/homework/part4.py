@@ -31,7 +31,7 @@ from ..dq import DQ, E_, i_, k_, translation
 from ..optimization import InfeasibleProblemError
 from ..robotics import (ControlObjective, DQ_SerialManipulatorDH, batch_task, joint_limit_constraint,
                         link_end_translations, planar_robot_dh, qp_control_run, robot_kinematics, vec4)
-from .checkpoints import number_exercise_checker
+from .checkpoints import Exercise, number_exercise_checker
 from .fault import call, time_budget
 from .figures import record_axes
 from .law import Candidate, diagnose, fit_factor, law_gaps, unchanging
@@ -112,38 +112,38 @@ EXERCISE_QP_DAMPING = 0.25
 #: η_d of the walls run in the "what η_d changes" exercise [1/s].
 EXERCISE_ETA_D = 0.5
 
-#: name -> (title, dqlesson's answer, [(a wrong answer, the mistake it shows)]), each computed when asked.
+#: name -> its :class:`~dqlesson.homework.checkpoints.Exercise` (answers computed when asked).
 EXERCISES = {
-    "qp_damping": (f"the pseudo-inverse's λ that gives the QP's u with set_damping({EXERCISE_QP_DAMPING:g})",
+    "qp_damping": Exercise(f"the pseudo-inverse's λ that gives the QP's u with set_damping({EXERCISE_QP_DAMPING:g})",
                    lambda: math.sqrt(EXERCISE_QP_DAMPING),
                    lambda: [(EXERCISE_QP_DAMPING, "that is d itself: the QP's H is JᵀJ + d I, so d plays λ², and "
                                                   "λ = √d"),
                             (EXERCISE_QP_DAMPING ** 2, "that squares d once more: d is already λ²")]),
-    "max_q_limits": ("max|q| over the joint-limit run",
+    "max_q_limits": Exercise("max|q| over the joint-limit run",
                      lambda: float(np.abs(lesson_run("joint_limits")[1].q).max()),
                      lambda: [(task.JOINT_LIMIT, "that is the limit π/8 itself: the row u ≤ η_JL (q⁺ − q) lets "
                                                   "the gap to the limit shrink by the factor (1 − η_JL τ) per step, "
                                                   "so it never closes")]),
-    "top_normal_y": ("the ĵ coefficient of the top wall's normal (the wall y = 2 above the arm)",
+    "top_normal_y": Exercise("the ĵ coefficient of the top wall's normal (the wall y = 2 above the arm)",
                      lambda: float(wall_planes()[0].vec8()[2]),
                      lambda: [(1.0, "that normal points up, away from the arm: every distance on the arm's side would "
                                     "be negative, and q(0) would already break the rows")]),
-    "walls_stop_y": ("y of the effector at t = 4 s under the walls y = ±2 [m]", lambda: _final_y("walls"),
+    "walls_stop_y": Exercise("y of the effector at t = 4 s under the walls y = ±2 [m]", lambda: _final_y("walls"),
                      lambda: [(2.0, "that is the wall itself: the VFI lets the distance shrink at most by the factor "
                                     "(1 − η_d τ) per step, so it never reaches 0"),
                               (task.WALLS_TARGET[1], "that is t_d: the top wall is in the way")]),
-    "walls_active_rows": ("how many of the 14 rows are active at the last step",
+    "walls_active_rows": Exercise("how many of the 14 rows are active at the last step",
                           lambda: float(lesson_run("walls")[1].active(-1).size),
                           lambda: [(14.0, "a row is active only where w − W u = 0, where its bound holds the arm "
                                           "back"),
                                    (7.0, "not every link end's top row: only the one at its bound"),
                                    (2.0, "the bottom wall holds nothing back at the end: the arm is far above it")]),
-    "walls_stop_y_slow": (f"y of the effector at t = 4 s with η_d = {EXERCISE_ETA_D:g} [m]",
+    "walls_stop_y_slow": Exercise(f"y of the effector at t = 4 s with η_d = {EXERCISE_ETA_D:g} [m]",
                           lambda: _final_y("walls", EXERCISE_ETA_D),
                           lambda: [(_final_y("walls"), "that is η_d = 1's run: a smaller η_d lets the distance "
                                                        "shrink more slowly"),
                                    (2.0, "that is the wall itself: the distance never reaches 0")]),
-    "sphere_D_safe": ("D_safe, the bound of the entry sphere's squared distance [m²]",
+    "sphere_D_safe": Exercise("D_safe, the bound of the entry sphere's squared distance [m²]",
                       lambda: task.D_SAFE ** 2,
                       lambda: [(task.D_SAFE, "that is d_safe: the row compares squared distances, D_safe = d_safe²")]),
 }
