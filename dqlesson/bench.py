@@ -260,7 +260,7 @@ def _slide(panel, name, values):
     return [functools.partial(setattr, slider, "value", float(v)) for v in values]
 
 
-def _runs(panel, settings):
+def _run_clicks(panel, settings):
     def step(values):
         for name, value in values.items():
             panel.sliders[name].value = value
@@ -297,7 +297,7 @@ def panel_rows(repeat=20, only=None):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # e.g. the gain map's own runs beyond the stability limit
             panel = make()
-        yield _measure(name, "Run controller", panel, _runs(panel, session), run=True, target=3)
+        yield _measure(name, "Run controller", panel, _run_clicks(panel, session), run=True, target=3)
         if frames:
             shown = np.linspace(0, panel.frame.max, repeat).round().astype(int)[::-1]
             yield _measure(name, "frame slider", panel, [functools.partial(setattr, panel.frame, "value", int(i))

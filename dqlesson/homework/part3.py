@@ -88,7 +88,7 @@ def _robot():
     return planar_robot_dh(task.LENGTHS)
 
 
-def _runs(condition, gain=task.ETA, tau=task.TAU, horizon=task.HORIZON, dampings=task.HOMEWORK_DAMPINGS,
+def _reference_runs(condition, gain=task.ETA, tau=task.TAU, horizon=task.HORIZON, dampings=task.HOMEWORK_DAMPINGS,
           given=None):
     """dqlesson's nine runs (judges only: :mod:`~dqlesson.homework.references` is withheld from the kernel);
     ``given``: a variation's given values (:func:`variations`), instead of the task's η and start."""
@@ -223,21 +223,21 @@ def _mistakes(condition, kind):
     other = next(c for c in task.CONDITIONS if c != condition)
     roots = tuple(math.sqrt(d) for d in task.HOMEWORK_DAMPINGS)
     found = [
-        ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _runs(condition, dampings=roots)[index]),
+        ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _reference_runs(condition, dampings=roots)[index]),
         ("set_damping(λ²): the controller squares λ itself — pass λ, set_damping(λ)",
-         _runs(condition, dampings=tuple(d * d for d in task.HOMEWORK_DAMPINGS))[index]),
-        (f"these are the runs from the other start, {task.CONDITION_LABELS[other]}", _runs(other)[index]),
+         _reference_runs(condition, dampings=tuple(d * d for d in task.HOMEWORK_DAMPINGS))[index]),
+        (f"these are the runs from the other start, {task.CONDITION_LABELS[other]}", _reference_runs(other)[index]),
         ("ητ = 0.05 instead of 0.1: η = 5 (lesson 6's gain) instead of 10"
-         + (", or τ = 0.005 s" if kind == "error" else ""), _runs(condition, gain=5.0)[index]),
+         + (", or τ = 0.005 s" if kind == "error" else ""), _reference_runs(condition, gain=5.0)[index]),
         ("ητ = 0.01 instead of 0.1: η = 1 (set_gain missing?) instead of 10"
          + (", or τ = 0.001 s instead of 0.01 s (101 samples cover only 0.1 s)" if kind == "error" else ""),
-         _runs(condition, gain=1.0)[index]),
-        ("τ = 0.001 s instead of 0.01 s (and T = 1 s)", _runs(condition, tau=0.001)[index]),
+         _reference_runs(condition, gain=1.0)[index]),
+        ("τ = 0.001 s instead of 0.01 s (and T = 1 s)", _reference_runs(condition, tau=0.001)[index]),
         ("τ = 0.001 s instead of 0.01 s (101 samples cover only 0.1 s)",
-         _runs(condition, tau=0.001, horizon=0.1)[index]),
+         _reference_runs(condition, tau=0.001, horizon=0.1)[index]),
     ]
     if kind == "control":
-        found.append(("these are the norms of τu, the joint step, not of the control signal u", task.TAU * _runs(condition)[1]))
+        found.append(("these are the norms of τu, the joint step, not of the control signal u", task.TAU * _reference_runs(condition)[1]))
     return found
 
 
@@ -288,7 +288,7 @@ def _judge_norms(read, condition, kind, given=None):
         return FAILED, f"{NAMES[condition][kind]} is not defined: store the {what} of every step of the nine controllers"
     if "problem" in read:
         return FAILED, f"{NAMES[condition][kind]} {read['problem']}"
-    reference = _runs(condition, given=given)[0 if kind == "error" else 1]
+    reference = _reference_runs(condition, given=given)[0 if kind == "error" else 1]
     if not read["series"]:
         return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"
     series, dampings = read["series"], _intended(read, reference)
@@ -371,7 +371,7 @@ def _law(read, condition, errors, controls, seed=0):
     dampings = read["dampings"] or list(task.HOMEWORK_DAMPINGS)[:len(read["series"])]
     if read["dampings"] is None and errors is not None and "series" in errors \
             and len(errors["series"]) == len(read["series"]):      # unlabelled: the norms' matching by value
-        matched = _intended(errors, _runs(condition)[0])
+        matched = _intended(errors, _reference_runs(condition)[0])
         dampings = matched if None not in matched else dampings
     dtype = np.float32 if read.get("dtype") == "float32" else np.float64      # as the student computed
     for i, (d, q) in enumerate(zip(dampings, read["series"])):
@@ -472,7 +472,7 @@ def figure_report(plot, errors=None, controls=None):
     left, right = sorted(axes, key=lambda ax: ax["at"][0])
     given = [x.get("series") if isinstance(x, dict) else None for x in (errors, controls)]
     if any(g is None for g in given):
-        given = [list(r) for r in _runs(task.CONDITION_SINGULAR)]     # the plot was given no readable norms
+        given = [list(r) for r in _reference_runs(task.CONDITION_SINGULAR)]     # the plot was given no readable norms
 
     def matches(lines, rows):
         return sum(any(len(line) == len(r) and _close(line, r) for r in rows) for line in lines)
@@ -676,9 +676,9 @@ EXERCISES = {
     "max_abs_u": Exercise("max|u| of one step at θᵢ = π/2", lambda: float(np.abs(_one_step_u()).max()),
                   lambda: [(float(_one_step_u().max()), "that is max(u), the largest signed entry: the question "
                                                          "asks for the largest magnitude, max|u|")]),
-    "final_error_damped": Exercise("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_runs("singular")[0][-1, -1]),
-                           lambda: [(float(_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
-                                    (float(_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
+    "final_error_damped": Exercise("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_reference_runs("singular")[0][-1, -1]),
+                           lambda: [(float(_reference_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
+                                    (float(_reference_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
 }
 
 

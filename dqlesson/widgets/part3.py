@@ -162,7 +162,7 @@ def posture_panel(theta=None):
 
 
 @functools.lru_cache(maxsize=8)
-def _runs(start, damping):
+def _damped_and_plain_runs(start, damping):
     """Runs from θᵢ(0) = start with λ = 0 and λ = damping (batched; the last few kept, so that a
     percentage or a frame costs no run)."""
     return pseudoinverse_control_run(_robot(), [start] * task.DOF, _target(), ControlObjective.Translation,
@@ -223,7 +223,7 @@ def damping_panel(damping=None, start=None):
     animation.add_time_cursor(norms_view, *norms_view.axes)      # the frame's time on both plots
 
     def compute(values):
-        batch = _runs(values["start"], values["damping"])
+        batch = _damped_and_plain_runs(values["start"], values["damping"])
         plain, damped = batch.run(0), batch.run(1)
         lam = values["damping"]
         lines = [f"λ = {lam:.3g}: {_summary(damped)}", f"λ = 0 (plain J<sup>+</sup>): {_summary(plain)}"]
@@ -263,7 +263,7 @@ def plot_u_panel(percentage=None, damping=0.0, start=None):
     view.animate(view.ax.title)
 
     def compute(values):
-        run = _runs(values["start"], values["damping"]).run(1)
+        run = _damped_and_plain_runs(values["start"], values["damping"]).run(1)
         k = task.shown_samples(len(run.time), values["percentage"])
         fastest = np.abs(run.u[:k]).max()
         return Readout([f"{k} samples (t = 0 … {run.time[k - 1]:.2f} s): the fastest joint reaches "
