@@ -97,7 +97,8 @@ class BatchTrajectory(RunSettings):
                            "take the runs you need with .run(b)")
 
     def _history(self, columns, what):
-        """A history (K, B, width) of the rows' ``columns`` (a slice of :class:`~dqlesson.control_core.RowLayout`), or of θ for None."""
+        """A history (K, B, width) of the rows' ``columns`` (a slice of
+        :class:`~dqlesson.control_core.RowLayout`), or of θ for None."""
         width = self.dof if columns is None else columns.stop - columns.start
         self._check_history(width, what)
         K = int(self.iterations.max())
@@ -180,8 +181,9 @@ def _loop_batch(source, theta, td, td_dot, eta, tau, damping, n_steps, threshold
             if recorded > control_core.MEMORY_LIMIT:
                 raise ValueError(
                     f"{B} runs have recorded {k} steps ({len(active)} still going) and the next would pass "
-                    f"dqlesson.control_core.MEMORY_LIMIT = {control_core.MEMORY_LIMIT / 2 ** 20:.0f} MB: run fewer at once, "
-                    f"lower max_iterations = {n_steps}, or pass history=False (keeps the per-run results only)")
+                    f"dqlesson.control_core.MEMORY_LIMIT = {control_core.MEMORY_LIMIT / 2 ** 20:.0f} MB: "
+                    f"run fewer at once, lower max_iterations = {n_steps}, or pass history=False (keeps the "
+                    f"per-run results only)")
             record.append((active, theta, rows))
         following = theta + tau[:, None] * rows[:, layout.theta_dot]
         stop = np.zeros(len(active), dtype=bool)

@@ -56,8 +56,8 @@ import numpy as np
 
 from ._compat import legend_handles, legend_location
 
-__all__ = ["FigureView", "new_axes", "encode_png", "side_by_side", "with_caption", "grid", "set_scale", "get_scale", "panel_dpi",
-           "min_text_pixels", "readable"]
+__all__ = ["FigureView", "new_axes", "encode_png", "side_by_side", "with_caption", "grid", "set_scale", "get_scale",
+           "panel_dpi", "min_text_pixels", "readable"]
 
 #: Pixels per inch of the panels' figures at scale 1.
 BASE_DPI = 100

@@ -914,8 +914,8 @@ EXERCISES = {
     "phi": Exercise("the rotation angle of the end effector at the demo q [rad]", _demo_angle,
                     lambda: [(-_demo_angle(), "the sign: every joint turns about +z, so the angles add as they are, "
                                               "θ1 + θ2 + θ3"),
-                             (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), so φ "
-                                                 "is twice the half-angle you read")], angle=True),
+                             (_demo_angle() / 2, "that is half the angle: x's rotation is cos(φ/2) + k̂ sin(φ/2), "
+                                                 "so φ is twice the half-angle you read")], angle=True),
     "rank_jt": Exercise("the rank of J_t (4×3) at the demo q", lambda: 2.0,
                         lambda: [(3.0, "J_t has 4 rows and 3 columns, but its real-part row and its z row are always "
                                        "zero: the end effector moves in the plane, 2 directions at most"),
@@ -925,9 +925,9 @@ EXERCISES = {
                                  (2.0, "all three columns of J_r are equal: one direction (the turn about z)")]),
     "remaining": Exercise("the fraction (1 − ητ)^100 of the initial error left after the 100 updates of the "
                           "linearised loop, η = 5, τ = 0.01", lambda: (1 - task.ETA * task.TAU) ** 100,
-                          lambda: [(math.exp(-task.ETA * task.HORIZON), "that is e^(−ηT), the continuous-time loop's: "
-                                                                        "the discrete loop multiplies the error by "
-                                                                        "1 − ητ per step"),
+                          lambda: [(math.exp(-task.ETA * task.HORIZON),
+                                    "that is e^(−ηT), the continuous-time loop's: the discrete loop multiplies the "
+                                    "error by 1 − ητ per step"),
                                    ((1 - task.ETA * task.TAU) ** 101, "101 factors: the error at t = 1 s has had 100 "
                                                                       "updates")], percent=True),
 }

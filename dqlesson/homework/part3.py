@@ -223,7 +223,8 @@ def _mistakes(condition, kind):
     other = next(c for c in task.CONDITIONS if c != condition)
     roots = tuple(math.sqrt(d) for d in task.HOMEWORK_DAMPINGS)
     found = [
-        ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)", _reference_runs(condition, dampings=roots)[index]),
+        ("the damping term is λI, not λ²I: u = −η(JᵀJ + λ²I)⁻¹Jᵀỹ (set_damping(λ) squares λ itself)",
+         _reference_runs(condition, dampings=roots)[index]),
         ("set_damping(λ²): the controller squares λ itself — pass λ, set_damping(λ)",
          _reference_runs(condition, dampings=tuple(d * d for d in task.HOMEWORK_DAMPINGS))[index]),
         (f"these are the runs from the other start, {task.CONDITION_LABELS[other]}", _reference_runs(other)[index]),
@@ -237,7 +238,8 @@ def _mistakes(condition, kind):
          _reference_runs(condition, tau=0.001, horizon=0.1)[index]),
     ]
     if kind == "control":
-        found.append(("these are the norms of τu, the joint step, not of the control signal u", task.TAU * _reference_runs(condition)[1]))
+        found.append(("these are the norms of τu, the joint step, not of the control signal u",
+                      task.TAU * _reference_runs(condition)[1]))
     return found
 
 
@@ -669,16 +671,17 @@ def _one_step_u():
 #: name -> its :class:`~dqlesson.homework.checkpoints.Exercise` (answers computed when asked).
 EXERCISES = {
     "rank_B": Exercise("the rank of B", _rank_b,
-               lambda: [(1.0, "1 is the rank of the Python port's B, typed as one 1×12 row; B is 3×4"),
-                        (3.0, "rows 1 and 3 of B are equal: only two are independent")]),
+                       lambda: [(1.0, "1 is the rank of the Python port's B, typed as one 1×12 row; B is 3×4"),
+                                (3.0, "rows 1 and 3 of B are equal: only two are independent")]),
     "rank_at_zero": Exercise("the rank of J_t at q = 0", _rank_at_zero,
-                     lambda: [(2.0, "at q = 0 every column of J_t points along ĵ: they span one direction")]),
+                             lambda: [(2.0, "at q = 0 every column of J_t points along ĵ: they span one direction")]),
     "max_abs_u": Exercise("max|u| of one step at θᵢ = π/2", lambda: float(np.abs(_one_step_u()).max()),
-                  lambda: [(float(_one_step_u().max()), "that is max(u), the largest signed entry: the question "
-                                                         "asks for the largest magnitude, max|u|")]),
-    "final_error_damped": Exercise("the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_reference_runs("singular")[0][-1, -1]),
-                           lambda: [(float(_reference_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
-                                    (float(_reference_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
+                          lambda: [(float(_one_step_u().max()), "that is max(u), the largest signed entry: the "
+                                                                 "question asks for the largest magnitude, max|u|")]),
+    "final_error_damped": Exercise(
+        "the final ‖e‖ of the λ = 1 run from q = 0", lambda: float(_reference_runs("singular")[0][-1, -1]),
+        lambda: [(float(_reference_runs("singular")[0][0, -1]), "that is the plain pseudo-inverse's (λ = 0)"),
+                 (float(_reference_runs("singular")[0][-1, 0]), "that is ‖e(0)‖, before the first step")]),
 }
 
 
