@@ -17,7 +17,7 @@ from pathlib import Path
 import nbformat
 
 REPOSITORY = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPOSITORY))
+sys.path[:0] = [str(REPOSITORY), str(REPOSITORY / "grader")]   # dqlesson and dqgrade from this checkout
 
 from dqgrade import find_homework, grade_folder  # noqa: E402
 from dqgrade.homeworks import course_notebooks  # noqa: E402
