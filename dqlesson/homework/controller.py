@@ -54,7 +54,7 @@ from .law import unchanging
 from .series import aliased_rows, float_type
 from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
-__all__ = ["position_control_report", "TOLERANCE", "PARTS"]
+__all__ = ["position_control_report", "TOLERANCE", "ROWS"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -63,9 +63,10 @@ START_TOLERANCE = 1e-6
 #: How far [m] the error may rise above its start before the run counts as moving away
 #: (a fraction of the reach l1 + l2).
 GROWTH = 0.1
-#: The rows after ``run`` (and the optional ``robot`` and ``history``), in order: all of them
-#: must pass for the controller's points.
-PARTS = ("start", "target", "law", "path", "stop", "reached")
+#: The report's rows after ``run`` (and the optional ``robot`` and ``history``), in order: all of
+#: them must pass for the controller's points (the homework's parts and their points are
+#: :data:`dqlesson.homework.part1.PARTS`).
+ROWS = ("start", "target", "law", "path", "stop", "reached")
 
 
 def _angle_gap(a, b):
@@ -102,10 +103,10 @@ def _lengths(robot, l1, l2):
     return stored[0], stored[1], None
 
 
-def _not_tested(report, why, parts=PARTS):
-    for part in parts:
-        if part != "target":                  # a note on the task, not on the run: left out
-            report.add(part, NOT_TESTED, why)
+def _not_tested(report, why, rows=ROWS):
+    for row in rows:
+        if row != "target":                   # a note on the task, not on the run: left out
+            report.add(row, NOT_TESTED, why)
 
 
 # ---------------------------------------------------------------------- the student's robot, for the why only
@@ -428,7 +429,7 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
         report.add("history", FAILED, "only the final θ was given: pass theta_history, every θ the loop visited with "
                                       "θ(0) first, so that the run can be judged")
         t = judge_robot.fkm(list(final)).vec3() if np.all(np.isfinite(final)) else final
-        _not_tested(report, "needs the θ history", PARTS[:-1])
+        _not_tested(report, "needs the θ history", ROWS[:-1])
         report.add("reached", NOT_TESTED, f"the final θ alone ends {number_text(np.linalg.norm(t - target))} m from "
                                           f"t_d; the run is judged from its history")
         return
