@@ -405,6 +405,22 @@ class FigureView:
         return encode_png(canvas)
 
 
+def _joined(pictures, across):
+    """One PIL image of ``pictures`` (PIL images) on white: left to right, each centred in the
+    row's height (``across``), or top to bottom, each at the left; the one picture itself."""
+    from PIL import Image
+
+    if len(pictures) == 1:
+        return pictures[0]
+    widths, heights = [p.width for p in pictures], [p.height for p in pictures]
+    size = (sum(widths), max(heights)) if across else (max(widths), sum(heights))
+    joined, offset = Image.new("RGB", size, "white"), 0
+    for picture in pictures:
+        joined.paste(picture, (offset, (size[1] - picture.height) // 2) if across else (0, offset))
+        offset += picture.width if across else picture.height
+    return joined
+
+
 def side_by_side(pngs) -> bytes | None:
     """PNG bytes: the pictures ``pngs`` (PNG bytes each) in one row, left to right, each centred in
     the row's height on white, as a panel shows its figures; the one picture itself when there is
@@ -418,15 +434,9 @@ def side_by_side(pngs) -> bytes | None:
         return pngs[0] if pngs else None
     from PIL import Image
 
-    pictures = [Image.open(io.BytesIO(png)).convert("RGB") for png in pngs]
-    height = max(picture.height for picture in pictures)
-    row = Image.new("RGB", (sum(picture.width for picture in pictures), height), "white")
-    left = 0
-    for picture in pictures:
-        row.paste(picture, (left, (height - picture.height) // 2))
-        left += picture.width
     buffer = io.BytesIO()
-    row.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
+    _joined([Image.open(io.BytesIO(png)).convert("RGB") for png in pngs], across=True).save(
+        buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
     return buffer.getvalue()
 
 
@@ -457,12 +467,6 @@ def with_caption(png, lines, *, dpi=None, fontsize=MIN_FONT_SIZE, width=640) -> 
                 linespacing=1.3, parse_math=False)
     canvas.draw()
     caption = Image.open(io.BytesIO(encode_png(canvas)))
-    if picture is None:
-        combined = caption
-    else:
-        combined = Image.new("RGB", (width, picture.height + caption.height), "white")
-        combined.paste(picture, (0, 0))
-        combined.paste(caption, (0, picture.height))
     buffer = io.BytesIO()
-    combined.save(buffer, format="png")
+    _joined([caption] if picture is None else [picture, caption], across=False).save(buffer, format="png")
     return buffer.getvalue()
