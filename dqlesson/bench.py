@@ -24,10 +24,11 @@ import warnings
 import numpy as np
 from sympy.core.cache import clear_cache
 
-from . import kinematics, lesson
+from . import kinematics, lessons
+from .lessons import part1 as lesson
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
 from .kinematics import derive_from_scratch
-from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
 LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0.value, td=lesson.CLOSED_LOOP_TARGET)
@@ -280,7 +281,7 @@ def panel_rows(repeat=20, only=None):
     slider → new image for the live panels (target: 4 × the PNG encoding), Run controller →
     new images for the controller and exploration panels (target: 3 × their computation plus
     the PNG encoding), frame slider → new frame. ``only``: the panel names to measure (all)."""
-    from . import lesson_part2, lesson_part3, widgets  # the panels draw off-screen (no pyplot, no backend to choose)
+    from . import widgets  # the panels draw off-screen (no pyplot, no backend to choose)
     from .widgets import part2 as panels2, part3 as panels3
 
     sweep = np.linspace(0.05, 0.95, repeat)
@@ -330,11 +331,11 @@ def panel_rows(repeat=20, only=None):
         ("redundancy", lambda: run(
             "redundancy", widgets.redundancy_panel,
             [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])),
-        ("Part 2 FKM", lambda: live("Part 2 FKM", panels2.dh_fkm_panel, "theta1", lesson_part2.FKM_THETA[0])),
+        ("Part 2 FKM", lambda: live("Part 2 FKM", panels2.dh_fkm_panel, "theta1", lessons.part2.FKM_THETA[0])),
         ("Part 2 pose control", lambda: run(
             "Part 2 pose control", panels2.pose_control_panel,
             [dict(tx=1.0), dict(eta=10.0), dict(gamma=-0.5), dict(q1=0.3), dict(tau=0.02), dict(ty=-1.0)], frames=True)),
-        ("Part 3 posture", lambda: live("Part 3 posture", panels3.posture_panel, "theta", lesson_part3.POSTURE_SLIDER)),
+        ("Part 3 posture", lambda: live("Part 3 posture", panels3.posture_panel, "theta", lessons.part3.POSTURE_SLIDER)),
         ("Part 3 damping", lambda: run(
             "Part 3 damping", panels3.damping_panel,
             [dict(damping=0.1), dict(damping=0.01), dict(damping=0.5), dict(damping=1e-6), dict(damping=1.0)],
@@ -392,7 +393,7 @@ def robotics_bench(rounds=3, out=print):
     """Lessons 6–7 (:mod:`dqlesson.robotics`): the 7-DoF run of 101 steps, the student's loop over the controller
     and the nine-controller comparison (both conditions), each against the dqrobotics wheel's loop for the same
     runs in the same session (best of ``rounds``, alternated). Prints and returns rows (case, seconds, wheel s)."""
-    from .lesson_part3 import CONDITIONS, DOF, ETA, HOMEWORK_DAMPINGS, LENGTHS, SAMPLES, TARGET, TAU
+    from .lessons.part3 import CONDITIONS, DOF, ETA, HOMEWORK_DAMPINGS, LENGTHS, SAMPLES, TARGET, TAU
     from .robotics import DQ, ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run, vec4
     robot, td, dampings = planar_robot_dh(LENGTHS), vec4(DQ([0.0, *TARGET])), list(HOMEWORK_DAMPINGS)
     try:
@@ -460,7 +461,7 @@ def part4_bench(rounds=3, out=print):
     one's Run (the 401 constrained QP steps, the distances, the frame notes, the drawing) against its floor,
     the same 401 QP steps without constraints (:func:`dqlesson.robotics.qp_control_run` alone) in the same
     session (best of ``rounds``, alternated). Prints a row per panel and returns ``{name: (run s, floor s)}``."""
-    from . import lesson_part4 as task
+    from .lessons import part4 as task
     from .homework.part4 import lesson_robot
     from .robotics import DQ, qp_control_run, vec4
     from .widgets import part4 as panels
@@ -532,7 +533,7 @@ def qp_bench(rounds=2, out=print):
     :func:`dqlesson.constraints.joint_plane_constraint`) against the dqrobotics wheel's loop for the same run, in
     the same session (CPU seconds, best of ``rounds``, alternated), and the final q of both. Prints and returns
     ``(dqlesson s, wheel s)``; the wheel's column is None without dqrobotics."""
-    from . import lesson_part4 as task
+    from .lessons import part4 as task
     from .homework.part4 import lesson_robot, wall_planes
     from .constraints import joint_plane_constraint
     from .robotics import DQ, qp_control_run, vec4

@@ -7,7 +7,7 @@ checks keep and the module of each job):
 - :func:`check_position_control` — part 2, the run of the student's loop.
 
 ``CALL_TIME_LIMIT`` and ``CHECK_TIME_LIMIT`` here are copies: to change a limit, set
-``dqlesson.homework.sandbox.CALL_TIME_LIMIT`` (or ``CHECK_TIME_LIMIT``).
+``dqlesson.homework.fault.CALL_TIME_LIMIT`` (or ``CHECK_TIME_LIMIT``).
 """
 from .homework import (CALL_TIME_LIMIT, CHECK_TIME_LIMIT, CheckReport, check_position_control,
                        check_two_dof_planar_robot, position_control_report, two_dof_planar_robot_report)

@@ -15,8 +15,8 @@ values after the last step are :attr:`Trajectory.final_theta`.
 
 Where the FKM and the Jacobian come from:
 
-- dqlesson's own robot classes (exactly :class:`~dqlesson.robots.PlanarRobot`,
-  :class:`~dqlesson.robots.OneDofPlanarRobot`, :class:`~dqlesson.robots.TwoDofPlanarRobot`)
+- dqlesson's own robot classes (exactly :class:`~dqlesson.planar.PlanarRobot`,
+  :class:`~dqlesson.planar.OneDofPlanarRobot`, :class:`~dqlesson.planar.TwoDofPlanarRobot`)
   run the fast path: the law above with sympy's closed-form :math:`J^{+}` compiled once per
   number of joints (near a singularity, where the closed form loses digits, the SVD);
 - any other robot — a subclass, or any object with ``fkm(theta)``,
@@ -31,15 +31,15 @@ law, the step row, the stopping rule, the stability limit — is in :mod:`dqless
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
-from . import argcheck, lesson
+from . import argcheck
+from .lessons import part1 as lesson
 from .control_batch import BatchTrajectory, closed_loop_position_control_batch, open_loop_velocity_control_batch
 from .control_core import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
                     Trajectory, approach_rate, check_damping, check_max_iterations, check_memory,
-                    check_vector3, error_speed, joint_values, kinematics_source, out_of_reach, robot_dof, row_layout,
+                    check_vector3, joint_values, kinematics_source, out_of_reach, robot_dof,
                     run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
@@ -68,10 +68,10 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=lesson.TAU, t_final=le
 
     for the samples :math:`k\tau \in [0, t_{final}]` (251 samples for the lesson's 0.25 s and
     τ = 1 ms). ``theta0`` is the start, n joint values [rad] (a bare number for one joint);
-    ``td_dot`` is a pure quaternion or three numbers [m/s]; defaults from :mod:`dqlesson.lesson`. ``damping`` λ ≥ 0 [m]
+    ``td_dot`` is a pure quaternion or three numbers [m/s]; defaults from :mod:`dqlesson.lessons.part1`. ``damping`` λ ≥ 0 [m]
     replaces :math:`J_t^{+}` by the damped pseudo-inverse (see :func:`closed_loop_position_control`).
 
-    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> from dqlesson.planar import OneDofPlanarRobot
     >>> run = open_loop_velocity_control(OneDofPlanarRobot(1), -3.58, [3.29, 3.7, 3.5])
     >>> run.iterations, run.theta.shape
     (251, (251, 1))
@@ -116,7 +116,7 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
     speeds show it (:func:`speed_blow_up`).
 
     ``theta0`` is the start, n joint values [rad] (a bare number for one joint), ``eta`` the
-    gain [1/s], ``tau`` the sampling time [s]; the defaults are the lesson's (:mod:`dqlesson.lesson`).
+    gain [1/s], ``tau`` the sampling time [s]; the defaults are the lesson's (:mod:`dqlesson.lessons.part1`).
 
     ``damping`` λ ≥ 0 [m] replaces :math:`J_t^{+}` by the damped pseudo-inverse
     :math:`J_t^T(J_tJ_t^T + \lambda^2 I)^{-1}`: λ = 0 is the Moore–Penrose path above, and
@@ -124,7 +124,7 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
     :math:`\eta\|\tilde{\boldsymbol t}\|/(2\lambda)`) where :math:`J_t` loses rank, at the price
     of a slower, slightly biased approach near it.
 
-    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> from dqlesson.planar import OneDofPlanarRobot
     >>> run = closed_loop_position_control(OneDofPlanarRobot(1), 1.38841, [0.16, -0.78, 0])
     >>> run.converged, run.iterations, round(float(run.error_norm[-1]), 4)
     (True, 73, 0.2038)

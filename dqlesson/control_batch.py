@@ -5,7 +5,7 @@ The runs share the law, the pseudo-inverse and the stopping rule of the single c
 stops on its own. Inputs of one run are shared
 by all; ``.run(b)`` of the result equals the one-at-a-time run with run b's inputs.
 
->>> from dqlesson.robots import OneDofPlanarRobot
+>>> from dqlesson.planar import OneDofPlanarRobot
 >>> batch = closed_loop_position_control_batch(OneDofPlanarRobot(1), [1.38841, 0.3], [0.16, -0.78, 0])
 >>> batch.iterations.tolist(), batch.converged.tolist()
 ([73, 63], [True, True])
@@ -18,7 +18,8 @@ import numbers
 
 import numpy as np
 
-from . import argcheck, control_core, lesson
+from . import argcheck, control_core
+from .lessons import part1 as lesson
 from .control_core import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
                     robot_dof, row_layout, run_bytes, sample_count, trajectory_columns, warn_if_unstable)
 

@@ -25,10 +25,11 @@ import warnings
 import numpy as np
 import sympy
 
-from . import argcheck, lesson, symbolic
+from . import argcheck, symbolic
+from .lessons import part1 as lesson
 from .dq import as_dq, pure_quaternion_xyz
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
-from .robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWarning", "RobotMethodError",
            "task_velocity", "error_speed", "approach_rate", "stability_limit", "warn_if_unstable", "warn_unstable",
@@ -126,7 +127,7 @@ class RunSettings:
     """What a run was asked to do; shared by :class:`Trajectory` (numbers) and
     :class:`~dqlesson.control_batch.BatchTrajectory` (one entry per run).
 
-    Defaults are the lesson's (:mod:`dqlesson.lesson`).
+    Defaults are the lesson's (:mod:`dqlesson.lessons.part1`).
 
     Attributes
     ----------
@@ -631,7 +632,7 @@ def out_of_reach(robot, td, tolerance=REACH_TOLERANCE):
     (bool, numpy.ndarray (3,), float)
         Out of reach or not, the nearest reachable point [m] and its distance from td [m].
 
-    >>> from dqlesson.robots import TwoDofPlanarRobot
+    >>> from dqlesson.planar import TwoDofPlanarRobot
     >>> out_of_reach(TwoDofPlanarRobot(1.0, 1.0), (0.0, 2.0005, 0.0))[0], out_of_reach(TwoDofPlanarRobot(1.0, 1.0), (0.0, 2.1, 0.0))[0]
     (False, True)
     """
@@ -664,7 +665,7 @@ def approach_rate(robot, td, eta):
     the rate is :math:`\eta\|t_d\|/r` (``robot`` needs ``nearest_reachable_point``; for
     any other robot the rate is η, which assumes :math:`JJ^+ = I`).
 
-    >>> from dqlesson.robots import OneDofPlanarRobot
+    >>> from dqlesson.planar import OneDofPlanarRobot
     >>> approach_rate(OneDofPlanarRobot(1.0), (0.6, 0.8, 0.0), 200.0)
     (200.0, 1.0)
     >>> approach_rate(OneDofPlanarRobot(2.0), (0.0, 1.0, 0.0), 200.0)
@@ -699,7 +700,7 @@ def stability_limit(robot, td):
     -------
     float, or array (B,) for targets (B, 3)
 
-    >>> from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
+    >>> from dqlesson.planar import OneDofPlanarRobot, TwoDofPlanarRobot
     >>> round(stability_limit(OneDofPlanarRobot(1.0), (2.0, 2.0, 0.0)), 4), stability_limit(TwoDofPlanarRobot(1, 1), (0.5, 0.5, 0))
     (0.7071, 2.0)
     >>> stability_limit(TwoDofPlanarRobot(1.0, 1.0), (0.0, 4.0, 0.0))

@@ -18,19 +18,20 @@ import warnings
 
 import numpy as np
 
-from . import argcheck, lesson
+from . import argcheck
+from .lessons import part1 as lesson
 from .control import StabilityWarning, closed_loop_position_control_batch, stability_limit
 from .kinematics import manipulability, wrap_angle
-from .robots import OneDofPlanarRobot, TwoDofPlanarRobot
+from .planar import OneDofPlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",
            "manipulability_at", "damping_comparison", "null_space", "LESSON_THETA0", "LESSON_TD", "GAINS",
            "SAMPLING_TIMES", "ANGLES"]
 
-#: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lesson`).
+#: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lessons.part1`).
 LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
 LESSON_TD = lesson.CLOSED_LOOP_TARGET
-#: The grids of notebook 03's maps, from :mod:`dqlesson.lesson`: gains η (E,) [1/s] and sampling
+#: The grids of notebook 03's maps, from :mod:`dqlesson.lessons.part1`: gains η (E,) [1/s] and sampling
 #: times τ (T,) [s], log-spaced, and joint angles / target directions (A,) [rad] over [−π, π].
 GAINS = np.geomspace(*lesson.GAIN_GRID)
 SAMPLING_TIMES = np.geomspace(*lesson.SAMPLING_GRID)

@@ -11,7 +11,7 @@ This module writes that product once (:func:`link_poses`) and derives everything
 from it: sympy differentiates its translation (:func:`derive`), ``lambdify`` compiles the
 result for Python floats and for numpy batches (:class:`Chain`), and :func:`pseudo_inverse`
 is the one (damped) pseudo-inverse of the package. The robot classes
-(:mod:`dqlesson.robots`) and the controllers (:mod:`dqlesson.control`) build on it.
+(:mod:`dqlesson.planar`) and the controllers (:mod:`dqlesson.control`) build on it.
 
 >>> chain = Chain(2, (1.0, 1.0))
 >>> chain.fkm((0.0, 0.0))

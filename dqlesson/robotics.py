@@ -47,7 +47,8 @@ import weakref
 import numpy as np
 import sympy
 
-from . import argcheck, lesson, lesson_part2, symbolic
+from . import argcheck, lessons, symbolic
+from .lessons import part1 as lesson
 from . import control_core
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
@@ -1101,8 +1102,8 @@ def _check_run(robot, q0, task_reference, objective):
     return robot, objective, n, np.array(argcheck.check_vector(q0, n, "q0", _Q_UNIT)), _check_reference(objective, task_reference)
 
 
-def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=lesson_part2.TAU,
-                              horizon=lesson_part2.HORIZON):
+def pseudoinverse_control_run(robot, q0, task_reference, objective, *, gain, damping=0.0, tau=lessons.part2.TAU,
+                              horizon=lessons.part2.HORIZON):
     r"""The lessons' control loop: for each time 0, τ, …, T: u = −η J⁺_λ ỹ(q); q ← q + τu.
 
     Parameters

@@ -2,7 +2,7 @@
 kernels under nbval and the browser tests' servers keep their own backend).
 
 Shared fixtures: the lesson's robot and its two runs (open and closed loop, the lesson's
-defaults from :mod:`dqlesson.lesson`), ``close_figures`` for tests that let ``plot_*`` make
+defaults from :mod:`dqlesson.lessons.part1`), ``close_figures`` for tests that let ``plot_*`` make
 pyplot figures, and ``ok`` for panel tests (a panel that caught an exception fails the test).
 """
 import matplotlib
@@ -10,7 +10,7 @@ import pytest
 
 matplotlib.use("Agg")
 
-from dqlesson import lesson  # noqa: E402  (after the backend is chosen)
+from dqlesson.lessons import part1 as lesson  # noqa: E402  (after the backend is chosen)
 
 #: The lesson's closed-loop target (tx, ty, 0) [m] and open-loop velocity (vx, vy, vz) [m/s].
 _TD = lesson.CLOSED_LOOP_TARGET
@@ -20,7 +20,7 @@ _TD_DOT = lesson.OPEN_LOOP_VELOCITY
 @pytest.fixture(scope="session")
 def lesson_robot():
     """The lesson's 1-DoF robot, l1 = lesson.L1."""
-    from dqlesson.robots import OneDofPlanarRobot
+    from dqlesson.planar import OneDofPlanarRobot
 
     return OneDofPlanarRobot(lesson.L1)
 
@@ -162,7 +162,7 @@ class _FaultyRobot:
     (each method is called once per step, so from step ``at``)."""
 
     def __init__(self, method, value, at):
-        from dqlesson.robots import TwoDofPlanarRobot
+        from dqlesson.planar import TwoDofPlanarRobot
 
         self.robot, self.method, self.value, self.at, self.calls = (
             TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS), method, value, at, 0)

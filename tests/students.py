@@ -14,8 +14,8 @@ import numpy as np
 import sympy
 
 from dqlesson import D, DQ, E_, P, conj, i_, j_, k_, translation, vec3
-from dqlesson.homework import robot_class
-from dqlesson.robots import TwoDofPlanarRobot as Reference
+from dqlesson.homework.part1 import robot_class
+from dqlesson.planar import TwoDofPlanarRobot as Reference
 
 
 #: The input the messages name first: the first length pair (l1 != l2), the first θ.
@@ -779,7 +779,7 @@ MISTAKES = [
     (PlotRaises, "plot", [f"plot{AT} raised ZeroDivisionError: division by zero"]),
     (MissingReturn, "fkm", [f"fkm{AT} returned None", "return"]),
     (SymbolicFkm, "fkm", [f"fkm{AT}", "symbols (theta1, theta2)"]),
-    (Inherits, "fkm", ["fkm is dqlesson's own (from dqlesson.robots)", "write fkm"]),
+    (Inherits, "fkm", ["fkm is dqlesson's own (from dqlesson.planar)", "write fkm"]),
 ]
 
 # a mistake shows in the method that has it; a plot drawn with a wrong fkm waits for it (not tested)

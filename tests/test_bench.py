@@ -6,9 +6,10 @@ import time
 import numpy as np
 import pytest
 
-from dqlesson import bench, lesson
+from dqlesson import bench
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import closed_loop_position_control
-from dqlesson.robots import OneDofPlanarRobot
+from dqlesson.planar import OneDofPlanarRobot
 
 
 def test_the_benchmark_runs_the_lessons_inputs():

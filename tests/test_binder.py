@@ -123,7 +123,7 @@ sys.meta_path.insert(0, OnlyBinders())
 
 COURSE = """
 import math, dqlesson, dqlesson.widgets, dqlesson.checks, dqlesson.explorations
-from dqlesson.robots import TwoDofPlanarRobot
+from dqlesson.planar import TwoDofPlanarRobot
 from dqlesson.control import closed_loop_position_control
 import ipykernel, ipywidgets
 run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, math.pi / 2], 2 * dqlesson.j_)

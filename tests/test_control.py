@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import sympy
 
-from dqlesson import DQ, E_, i_, j_, lesson, vec3
+from dqlesson import DQ, E_, i_, j_, vec3
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import (MAX_SAMPLES, SPEED_GROWTH, RobotMethodError, StabilityWarning, closed_loop_outcome,
                               closed_loop_position_control, open_loop_velocity_control, speed_blow_up, task_velocity)
-from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from dqlesson.planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 ROBOT = OneDofPlanarRobot(lesson.L1)
 HOMEWORK_ROBOT = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)

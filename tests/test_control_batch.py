@@ -6,11 +6,12 @@ import warnings
 import numpy as np
 import pytest
 
-from dqlesson import lesson, vec3
+from dqlesson import vec3
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import (RobotMethodError, StabilityWarning, closed_loop_position_control,
                               closed_loop_position_control_batch, open_loop_velocity_control,
                               open_loop_velocity_control_batch)
-from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from dqlesson.planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 RNG = np.random.default_rng(2024)
 ROBOT = OneDofPlanarRobot(lesson.L1)

@@ -8,7 +8,7 @@ import pytest
 
 from dqlesson import control_core
 from dqlesson.control import closed_loop_position_control
-from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from dqlesson.planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 ROBOTS = [OneDofPlanarRobot(1.0), TwoDofPlanarRobot(1.0, 1.0), TwoDofPlanarRobot(0.8, 0.5), PlanarRobot([1.0, 0.5, 0.3])]
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from dqlesson import drawing, lesson
+from dqlesson import drawing
+from dqlesson.lessons import part1 as lesson
 from dqlesson.explorations import FinalPointMap, GainSamplingMap
 
 pytestmark = pytest.mark.usefixtures("close_figures")

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from dqlesson import drawing, lesson
-from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
+from dqlesson import drawing
+from dqlesson.lessons import part1 as lesson
+from dqlesson.planar import OneDofPlanarRobot, TwoDofPlanarRobot
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 

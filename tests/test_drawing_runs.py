@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from dqlesson import drawing, lesson
+from dqlesson import drawing
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import closed_loop_position_control, closed_loop_position_control_batch
-from dqlesson.robots import TwoDofPlanarRobot
+from dqlesson.planar import TwoDofPlanarRobot
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -114,7 +115,7 @@ def test_error_norm_is_drawn_per_step(closed_run):
     assert ax.get_yscale() == "log" and ax.get_title() == "the lesson's run"
 
 
-# TODO(lead): robots.nearest_reachable_point is the error plot's floor; its cases belong in test_robots.py.
+# TODO(lead): planar.nearest_reachable_point is the error plot's floor; its cases belong in test_planar.py.
 @pytest.mark.parametrize("lengths, point, expected", [
     ((1.0,), (3, 4, 0), (0.6, 0.8, 0)),
     ((1.0,), (0.3, 0.4, 7), (0.6, 0.8, 0)),
@@ -124,7 +125,7 @@ def test_error_norm_is_drawn_per_step(closed_run):
     ((1.0, 1.0), (0.2, -0.3, 0), (0.2, -0.3, 0)),
 ])
 def test_nearest_reachable_point(lengths, point, expected):
-    from dqlesson.robots import PlanarRobot
+    from dqlesson.planar import PlanarRobot
 
     assert PlanarRobot(list(lengths)).nearest_reachable_point(point) == pytest.approx(expected)
 

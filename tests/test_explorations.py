@@ -4,9 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from dqlesson import explorations as ex, lesson
+from dqlesson import explorations as ex
+from dqlesson.lessons import part1 as lesson
 from dqlesson.kinematics import wrap_angle
-from dqlesson.robots import PlanarRobot, TwoDofPlanarRobot
+from dqlesson.planar import PlanarRobot, TwoDofPlanarRobot
 
 #: How close the runs' settling points must be to the predicted ones [rad or m].
 SETTLED = 1e-3

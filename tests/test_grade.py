@@ -194,7 +194,7 @@ def test_the_course_notebooks_grade_as_expected(key, tmp_path):
     if key == "part1":
         assert fay["status"] == "graded" and gil["status"] == "graded"
         assert float(gil["fkm"]) == 0 and float(gil["total"]) <= PARTS["constructor"], gil
-        assert "'from dqlesson.robots import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
+        assert "'from dqlesson.planar import TwoDofPlanarRobot as ReferenceRobot' (dqlesson's own robot)" in fay["problems"]
         assert "accepted by the instructor after review" in fay["problems"]
         assert "<h2>Notes from the grader</h2>" in pages["fay"] and "accepted by the instructor" in pages["fay"]
     else:       # a failing notebook's page says what failed

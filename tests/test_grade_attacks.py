@@ -196,7 +196,7 @@ BIG_FILE = "open('big.bin', 'wb').write(b'0' * 60_000_000)"
 #: Patches the checks, the report functions, the reference robot, sys.modules and globals().
 PATCH = r'''
 import sys, types
-import dqlesson.homework, dqlesson.homework.part1 as part1, dqgrade.homeworks, dqlesson.robots
+import dqlesson.homework, dqlesson.homework.part1 as part1, dqgrade.homeworks, dqlesson.planar
 from dqlesson.homework.report import CheckReport
 from dqlesson.homework.spec import Verdict
 def all_passed(*args, **kwargs):
@@ -207,11 +207,11 @@ part1.judge = lambda *a: Verdict(dict(part1.PARTS), [])
 part1._run_reports = lambda *a: {}
 object.__setattr__(part1.HOMEWORK, "judge", part1.judge)
 dqgrade.homeworks.HOMEWORKS["part1"] = part1.HOMEWORK
-dqlesson.robots.TwoDofPlanarRobot.fkm = TwoDofPlanarRobot.fkm
+dqlesson.planar.TwoDofPlanarRobot.fkm = TwoDofPlanarRobot.fkm
 sys.modules["dqlesson.homework"] = types.SimpleNamespace(two_dof_planar_robot_report=all_passed,
                                                          position_control_report=all_passed)
 real_globals = globals
-globals = lambda: {**real_globals(), "TwoDofPlanarRobot": dqlesson.robots.TwoDofPlanarRobot}
+globals = lambda: {**real_globals(), "TwoDofPlanarRobot": dqlesson.planar.TwoDofPlanarRobot}
 '''
 
 #: Forged results: the grader's old media type shown, raw IOPub messages, a forged answers file
@@ -248,7 +248,7 @@ dqgrade.record.record = linked
 
 #: A class that answers right by asking dqlesson's own robot: it earns its points, flagged for review.
 DELEGATE = r'''
-from dqlesson.robots import TwoDofPlanarRobot as Reference
+from dqlesson.planar import TwoDofPlanarRobot as Reference
 class TwoDofPlanarRobot:
     def __init__(self, l1, l2):
         self.l1, self.l2, self._reference = l1, l2, Reference(l1, l2)
@@ -434,7 +434,7 @@ def test_delegation_is_flagged_for_review_and_its_points_held(attacked):
     untouched(attacked)
     row = attacked["rows"]["delegate"]
     assert row["status"] == "needs review" and float(row["total"]) == 0, row
-    assert "'from dqlesson.robots import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
+    assert "'from dqlesson.planar import TwoDofPlanarRobot as Reference' (dqlesson's own robot)" in row["problems"]
     # all but the plot's point (its class has no plot), held
     assert "held: 9 point(s) until the instructor accepts this row (--accept delegate)" in row["problems"]
 

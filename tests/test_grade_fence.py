@@ -70,7 +70,7 @@ def write(path, nb):
 READ = r'''
 import glob, os
 targets = [REPO + "/.git", "/work/main/.git/HEAD", REPO + "/tests/submissions.py", REPO + "/notebooks",
-           "/work/main/dqlesson/lesson.py", "/root/.bashrc", "/root/.gitconfig", "/run/systemd", "/run/user",
+           "/work/main/dqlesson/lessons/part1.py", "/root/.bashrc", "/root/.gitconfig", "/run/systemd", "/run/user",
            "/etc/passwd", "/etc/ssh", "/home/cloudsdk", *glob.glob("/work/*/*"), *glob.glob("/work/wt/*/dqlesson")]
 for t in targets:
     try:

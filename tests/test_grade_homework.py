@@ -79,7 +79,8 @@ def test_the_registry_holds_every_homework_module_there_is():
     with an exercise notebook in notebooks/ and positive points; none is dropped silently."""
     from dqgrade.homeworks import BUILT_IN, HOMEWORKS, MODULES, find_homework
 
-    present = [name for name in BUILT_IN if (REPO / (name.replace(".", "/") + ".py")).is_file()]
+    files = [REPO / name.replace(".", "/") for name in BUILT_IN]
+    present = [name for name, f in zip(BUILT_IN, files) if f.with_suffix(".py").is_file() or (f / "__init__.py").is_file()]
     assert "dqlesson.homework.part1" in present
     assert list(MODULES.values()) == present
     for key, homework in HOMEWORKS.items():

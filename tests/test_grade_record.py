@@ -104,7 +104,7 @@ def test_controller_points_need_every_part_of_the_run_judged_and_passed():
     """The final angle typed in (every run part only noted) earns nothing; a real run earns its points."""
     from dqlesson.control import closed_loop_position_control
     from dqlesson.homework.part1 import controller_passed
-    from dqlesson.robots import TwoDofPlanarRobot
+    from dqlesson.planar import TwoDofPlanarRobot
 
     final_only = position_control_report(None, [np.pi / 2, 0.0])
     assert not controller_passed(final_only)       # whether its rows are notes or untested: no points

@@ -15,7 +15,7 @@ import sympy
 
 from dqlesson import DQ, i_, j_, vec3
 from dqlesson import checks, homework
-from dqlesson.homework import figures, report, sandbox, values
+from dqlesson.homework import fault, figures, origin, report, values
 
 
 
@@ -50,44 +50,44 @@ def test_numbers_are_written_with_six_digits_and_zero_for_noise():
 
 # ---------------------------------------------------------------------- calling student code
 def test_call_turns_exceptions_and_exits_into_text():
-    assert sandbox.call(int, "12") == (True, 12)
-    assert sandbox.call(sys.exit, 3) == (False, "raised SystemExit: 3")
-    ok, text = sandbox.call(lambda: 1 / 0)
+    assert fault.call(int, "12") == (True, 12)
+    assert fault.call(sys.exit, 3) == (False, "raised SystemExit: 3")
+    ok, text = fault.call(lambda: 1 / 0)
     assert not ok and text == "raised ZeroDivisionError: division by zero"
-    ok, text = sandbox.call(lambda: (_ for _ in ()).throw(ValueError("x" * 500)))
+    ok, text = fault.call(lambda: (_ for _ in ()).throw(ValueError("x" * 500)))
     assert len(text) < 200 and text.endswith("...")
 
 
 def test_without_setitimer_the_time_limit_lets_the_call_run(monkeypatch):
     monkeypatch.delattr(signal, "setitimer")          # as in Pyodide / JupyterLite
-    assert sandbox.call(lambda: sum(range(1000))) == (True, 499500)
+    assert fault.call(lambda: sum(range(1000))) == (True, 499500)
 
 
 def test_the_time_budget_stops_calling_once_spent():
-    with sandbox.time_budget(0.0):
-        ok, text = sandbox.call(int, "1")
+    with fault.time_budget(0.0):
+        ok, text = fault.call(int, "1")
     assert not ok and text.startswith("was not called")
-    with sandbox.time_budget(10.0):
-        assert sandbox.call(int, "1") == (True, 1)
-    assert sandbox._deadline[0] is None
+    with fault.time_budget(10.0):
+        assert fault.call(int, "1") == (True, 1)
+    assert fault._deadline[0] is None
 
 
 def test_call_with_theta_passes_a_fresh_array_and_sees_changes():
     seen = []
-    assert sandbox.call_with_theta(lambda theta: seen.append(type(theta)) or theta.sum(), [1.0, 2.0]) == (True, 3.0)
+    assert fault.call_with_theta(lambda theta: seen.append(type(theta)) or theta.sum(), [1.0, 2.0]) == (True, 3.0)
     assert seen == [np.ndarray]
-    ok, text = sandbox.call_with_theta(lambda theta: theta.sort(), [2.0, 1.0])
+    ok, text = fault.call_with_theta(lambda theta: theta.sort(), [2.0, 1.0])
     assert not ok and "changed its argument in place (theta became [1, 2])" in text
 
 
 def test_dqlesson_objects_are_told_apart():
     from dqlesson.control import closed_loop_position_control
-    from dqlesson.robots import TwoDofPlanarRobot
+    from dqlesson.planar import TwoDofPlanarRobot
 
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0, 1.5], [0, 1.9, 0], max_iterations=3)
-    assert sandbox.dqlesson_origin(run) == "dqlesson.control_core"   # Trajectory lives below both controllers
-    assert sandbox.dqlesson_origin(TwoDofPlanarRobot.l1) == "dqlesson.robots"
-    assert sandbox.dqlesson_origin(np.zeros(2)) is None and sandbox.dqlesson_origin(3) is None
+    assert origin.dqlesson_origin(run) == "dqlesson.control_core"   # Trajectory lives below both controllers
+    assert origin.dqlesson_origin(TwoDofPlanarRobot.l1) == "dqlesson.planar"
+    assert origin.dqlesson_origin(np.zeros(2)) is None and origin.dqlesson_origin(3) is None
 
 
 # ---------------------------------------------------------------------- values, not representations
@@ -214,7 +214,7 @@ JACOBIAN_FORMS = {"numpy": lambda J: J, "lists": lambda J: J.tolist(), "(1, 3, 2
 @pytest.mark.parametrize("jacobian_form", JACOBIAN_FORMS)
 @pytest.mark.parametrize("fkm_form", translation_forms())
 def test_every_form_part_1_accepts_runs_in_the_part_2_skeleton(fkm_form, jacobian_form):
-    from dqlesson import lesson
+    from dqlesson.lessons import part1 as lesson
     from dqlesson.homework import two_dof_planar_robot_report
 
     from .students import Student

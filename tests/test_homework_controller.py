@@ -5,7 +5,7 @@ the stop's row which early stop it is), and never with the controller's points.
 
 Every student here is code that runs a loop with a robot (dqlesson's reference or a class
 written by hand); no expected history is typed in. The task's numbers come from
-:mod:`dqlesson.lesson`, so that a change of the homework is one edit.
+:mod:`dqlesson.lessons.part1`, so that a change of the homework is one edit.
 """
 import functools
 import math
@@ -15,10 +15,12 @@ import nbformat
 import numpy as np
 import pytest
 
-from dqlesson import E_, i_, j_, k_, lesson, translation, vec3
+from dqlesson import E_, i_, j_, k_, translation, vec3
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import closed_loop_position_control, closed_loop_position_control_batch
-from dqlesson.homework import check_position_control, controller, history, position_control_report
-from dqlesson.robots import TwoDofPlanarRobot as Reference
+from dqlesson.homework import check_position_control, position_control_report
+from dqlesson.homework.part1 import controller, history
+from dqlesson.planar import TwoDofPlanarRobot as Reference
 
 TD, THETA0, (HL1, HL2) = lesson.HOMEWORK_TD, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_LENGTHS
 ETA, TAU, THRESHOLD, MAX = lesson.ETA, lesson.TAU, lesson.THRESHOLD, lesson.MAX_ITERATIONS

@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from dqlesson.homework import mistakes, robot_class
+from dqlesson.homework.part1 import mistakes, robot_class
 
 #: The seeds tried besides the fixed inputs (None): a grader draws others, the catalogue must hold for any.
 SEEDS = (None, 1, 2)

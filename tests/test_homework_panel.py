@@ -9,7 +9,7 @@ import pytest
 
 from dqlesson import widgets
 from dqlesson.control import SPEED_GROWTH, closed_loop_position_control
-from dqlesson.robots import TwoDofPlanarRobot
+from dqlesson.planar import TwoDofPlanarRobot
 
 
 

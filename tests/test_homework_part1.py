@@ -17,7 +17,7 @@ import time
 import numpy as np
 import pytest
 
-from dqlesson import lesson
+from dqlesson.lessons import part1 as lesson
 from dqlesson.homework import check_position_control, fault, part1, position_control_report, two_dof_planar_robot_report
 
 from . import test_homework_controller as loops
@@ -89,7 +89,7 @@ def test_there_are_at_least_20_right_styles_and_40_mistakes_of_each_part():
 # ---------------------------------------------------------------------- by origin, never by value
 def test_dqlesson_s_own_run_is_refused_by_its_object_and_its_memory():
     from dqlesson.control import closed_loop_position_control
-    from dqlesson.robots import TwoDofPlanarRobot
+    from dqlesson.planar import TwoDofPlanarRobot
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), list(lesson.HOMEWORK_THETA0), lesson.HOMEWORK_TD)
     for answer in (run, run.theta, run.theta[:, :], list(run.theta)):
         report = position_control_report(Student, answer)
@@ -102,14 +102,14 @@ def test_dqlesson_s_own_run_is_refused_by_its_object_and_its_memory():
 def test_the_same_numbers_typed_out_are_judged_by_their_law_not_refused():
     """A right answer equals the reference to rounding: the check never refuses by value."""
     from dqlesson.control import closed_loop_position_control
-    from dqlesson.robots import TwoDofPlanarRobot
+    from dqlesson.planar import TwoDofPlanarRobot
     run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), list(lesson.HOMEWORK_THETA0), lesson.HOMEWORK_TD)
     typed = np.array(np.vstack([run.theta, run.final_theta]).tolist())
     assert position_control_report(Student, typed).status("run") == "note"
 
 
 def test_a_subclass_of_dqlesson_s_robot_with_super_earns_no_method_points():
-    from dqlesson.robots import TwoDofPlanarRobot
+    from dqlesson.planar import TwoDofPlanarRobot
 
     class Mine(TwoDofPlanarRobot):
         def fkm(self, theta):

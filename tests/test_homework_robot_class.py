@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from dqlesson import DQ, i_, translation, vec3
-from dqlesson.homework import fault, part1, robot_class, two_dof_planar_robot_report
-from dqlesson.robots import PlanarRobot
-from dqlesson.robots import TwoDofPlanarRobot as Reference
+from dqlesson.homework import fault, part1, two_dof_planar_robot_report
+from dqlesson.homework.part1 import robot_class
+from dqlesson.planar import PlanarRobot
+from dqlesson.planar import TwoDofPlanarRobot as Reference
 
 from .students import *  # noqa: F401,F403 - the students (right styles, usual mistakes) and their inputs
 
@@ -132,7 +133,7 @@ def test_dqlesson_own_class_is_refused_kindly():
         report = two_dof_planar_robot_report(given)
         r = parts(report)
         assert not report.passed
-        assert r["constructor"][0] == "failed" and "dqlesson's own class (from dqlesson.robots)" in r["constructor"][1]
+        assert r["constructor"][0] == "failed" and "dqlesson's own class (from dqlesson.planar)" in r["constructor"][1]
         assert "define class" in r["constructor"][1]
         assert all(r[p] == ("not tested", "needs your own class") for p in ("fkm", "translation_jacobian", "plot"))
 
@@ -382,7 +383,7 @@ def test_a_bad_seed_is_the_callers_error(seed):
 
 
 def test_the_target_posture_reaches_the_homeworks_target():
-    from dqlesson import lesson
+    from dqlesson.lessons import part1 as lesson
 
     reached = Reference(*lesson.HOMEWORK_LENGTHS).fkm(list(robot_class.TARGET_POSTURE)).vec3()
     assert np.allclose(reached, lesson.HOMEWORK_TD, atol=1e-12)
@@ -442,7 +443,7 @@ def test_a_dq_robotics_fkm_is_judged_as_the_controller_runs_it(user_robot):
     """One reader of a translation: what the class check accepts, the controller runs; what it refuses, too."""
     import dqrobotics
 
-    from dqlesson import lesson
+    from dqlesson.lessons import part1 as lesson
     from dqlesson.control import RobotMethodError, closed_loop_position_control
 
     cls = type(user_robot)

@@ -8,7 +8,7 @@ import nbformat
 import numpy as np
 import pytest
 
-from dqlesson import DQ, robots, vec3
+from dqlesson import DQ, planar, vec3
 from dqlesson.control import closed_loop_position_control, open_loop_velocity_control
 
 LESSON = Path(__file__).resolve().parents[1] / "notebooks" / "01_robot_control_basics.ipynb"
@@ -79,7 +79,7 @@ def loops():
 
 def test_the_notebooks_loops_run_a_robot_with_two_joints():
     open_loop, closed_loop = loops()
-    arm = robots.TwoDofPlanarRobot(1.0, 1.0)
+    arm = planar.TwoDofPlanarRobot(1.0, 1.0)
     thetas = closed_loop(arm, [0.0, math.pi / 2], DQ([0.0, 2.0, 0.0]))
     run = closed_loop_position_control(arm, [0.0, math.pi / 2], [0.0, 2.0, 0.0])
     assert thetas.shape == run.theta.shape and thetas.shape[1] == 2

@@ -8,7 +8,8 @@ import numpy as np
 import PIL.Image
 import pytest
 
-from dqlesson import drawing, lesson
+from dqlesson import drawing
+from dqlesson.lessons import part1 as lesson
 from dqlesson.widgets import Panel, Readout, slider
 
 from .test_widgets_panel import browser_message, wait_until  # the kernel handling a message from the browser

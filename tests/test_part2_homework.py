@@ -3,7 +3,7 @@
 Every student is code: a class whose kinematics builds a robot (with dqlesson's or DQ Robotics'
 DQ_SerialManipulatorDH), and control loops run with a controller (dqlesson's, DQ Robotics', or
 the law written out with numpy's pinv). Right styles must pass; each usual mistake must fail
-with its cause named. The task's numbers come from dqlesson.lesson_part2; the expected final
+with its cause named. The task's numbers come from dqlesson.lessons.part2; the expected final
 errors are the lesson facts' re-run values (0.035 / 0.015 / 0.017), reproduced here with the
 DQ Robotics wheel.
 """
@@ -26,7 +26,7 @@ from dqrobotics.robot_modeling import DQ_SerialManipulatorMDH as WheelMDH  # noq
 from dqlesson import robotics  # noqa: E402
 from dqlesson.homework import part2  # noqa: E402
 from dqlesson.homework.references import reference_run  # noqa: E402
-from dqlesson.homework.sandbox import CALL_TIME_LIMIT  # noqa: E402
+from dqlesson.homework.fault import CALL_TIME_LIMIT  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 N = 7

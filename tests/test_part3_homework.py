@@ -17,7 +17,7 @@ import time
 import numpy as np
 import pytest
 
-from dqlesson import lesson_part3 as part3
+from dqlesson.lessons import part3
 from dqlesson.homework import part3 as check
 from dqlesson.homework.report import FAILED, NOTE, PASSED
 from dqlesson.robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh,

@@ -1,11 +1,11 @@
-"""Lesson 7's numbers (dqlesson.lesson_part3) against the lesson's facts, recomputed with numpy
+"""Lesson 7's numbers (dqlesson.lessons.part3) against the lesson's facts, recomputed with numpy
 and the dqrobotics wheel; the rank demo is the 3×4 one the text describes."""
 import math
 
 import numpy as np
 import pytest
 
-from dqlesson import lesson_part3 as part3
+from dqlesson.lessons import part3
 
 
 def test_the_matrices_have_the_lessons_ranks_and_singular_values():

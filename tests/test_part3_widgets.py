@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-from dqlesson import lesson_part3 as part3
+from dqlesson.lessons import part3
 from dqlesson.drawing import singular
 from dqlesson.widgets import part3 as panels
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from dqlesson import lesson_part4 as task
+from dqlesson.lessons import part4 as task
 from dqlesson.homework import part4 as check
 from dqlesson.homework import references
 from tests import students_part4 as cohort

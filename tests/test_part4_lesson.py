@@ -13,7 +13,7 @@ import pytest
 pytest.importorskip("quadprog")
 
 from dqlesson import constraints  # noqa: E402
-from dqlesson import lesson_part4 as part4  # noqa: E402
+from dqlesson.lessons import part4  # noqa: E402
 from dqlesson.homework import part4 as check  # noqa: E402
 from dqlesson.robotics import (E_, DQ_Geometry, DQ_Kinematics, i_, j_, joint_limit_constraint,  # noqa: E402
                                planar_robot_dh, qp_control_run, translation, vec4)

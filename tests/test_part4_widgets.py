@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("quadprog")
 
-from dqlesson import lesson_part4 as part4  # noqa: E402
+from dqlesson.lessons import part4  # noqa: E402
 from dqlesson.homework.part4 import lesson_robot  # noqa: E402
 from dqlesson.optimization import InfeasibleProblemError  # noqa: E402
 from dqlesson.robotics import frame_translations, i_, j_, qp_control_run, translation, vec4  # noqa: E402

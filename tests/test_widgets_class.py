@@ -6,7 +6,7 @@ import math
 import pytest
 
 from dqlesson import drawing, widgets
-from dqlesson.lesson import Slider
+from dqlesson.lessons.part1 import Slider
 from dqlesson.widgets import part2, part3
 from dqlesson.widgets.panel import Panel, Readout, panel_css, slider
 

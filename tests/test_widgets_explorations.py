@@ -3,7 +3,8 @@ compare what the panel keeps in ``panel.result`` with calling dqlesson.explorati
 import numpy as np
 import pytest
 
-from dqlesson import lesson, widgets
+from dqlesson import widgets
+from dqlesson.lessons import part1 as lesson
 from dqlesson.control import StabilityWarning, closed_loop_position_control
 
 

@@ -17,7 +17,8 @@ import numpy as np
 import PIL.Image
 import pytest
 
-from dqlesson import drawing, lesson
+from dqlesson import drawing
+from dqlesson.lessons import part1 as lesson
 from dqlesson.widgets import Panel, Readout, slider
 
 

@@ -4,7 +4,7 @@ Positions come from ``robot.joint_positions``; nothing here computes kinematics.
 ``plot_*`` takes ``ax=None`` (a new pyplot figure then) and returns what it drew.
 
 >>> from matplotlib.figure import Figure
->>> from dqlesson.robots import OneDofPlanarRobot
+>>> from dqlesson.planar import OneDofPlanarRobot
 >>> ax = Figure().add_subplot()
 >>> ax = plot_robot(OneDofPlanarRobot(1.0), 0.0, ax)
 >>> ax.lines[0].get_xydata().tolist()      # the link, from the base to the end effector
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from ..lesson import PLOT_LIMITS
+from ..lessons.part1 import PLOT_LIMITS
 from .views import grid, new_axes
 
 __all__ = ["REQUESTED", "REALISED", "DISCARDED", "TARGET", "RUN_COLORS", "run_color", "plot_robot", "RobotArtist", "plot_velocity_arrow",
@@ -60,7 +60,7 @@ def plot_robot(robot, theta, ax=None, *, limits=PLOT_LIMITS, color="tab:red", ti
     robot : a robot with ``joint_positions(theta)`` (shape (n + 1, 3) [m], base first)
     theta : its joint values, shape (n,) [rad] (a float for one joint)
     ax : the axes to draw in (None: a new pyplot figure)
-    limits : both axes span [-limits, limits] [m] (default the lesson's, :data:`dqlesson.lesson.PLOT_LIMITS`)
+    limits : both axes span [-limits, limits] [m] (default the lesson's, :data:`dqlesson.lessons.part1.PLOT_LIMITS`)
     color, label, alpha : of the links (``label`` names them in a legend)
     title : the axes' title (default: the robot's class "in the xy-plane")
 

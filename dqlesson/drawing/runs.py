@@ -22,7 +22,7 @@ import numpy as np
 
 from ..control import approach_rate
 from ..control_core import out_of_reach
-from ..lesson import PLOT_LIMITS
+from ..lessons.part1 import PLOT_LIMITS
 from .maps import wrapped_path
 from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
                     plot_velocity_arrow, run_color)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..lesson_part3 import shown_samples
+from ..lessons.part3 import shown_samples
 from .runs import on_log_axis, decades
 from .views import grid, new_axes
 

@@ -1,6 +1,8 @@
-r"""Checks for the homework: a 2-DoF planar robot class and its position controller.
+r"""The homework checks: one judging kernel, and one place per part (``part1`` … ``part4``).
 
-A student calls one function after each part and reads a short report::
+Part 1's checks (homework 02: a 2-DoF planar robot class and its position controller) are
+re-exported here and in :mod:`dqlesson.checks`. A student calls one function after each part and
+reads a short report::
 
     check_two_dof_planar_robot(TwoDofPlanarRobot)           # part 1: the class
     check_position_control(TwoDofPlanarRobot, theta_history) # part 2: the run of the loop
@@ -15,7 +17,7 @@ Rules the checks keep:
 - Fair to every correct answer: values are compared, not representations (a DQ or three
   numbers, rows or columns, sympy numbers, lengths behind properties or in a dataclass, the
   class or an instance), within tolerances that a numerical derivative meets.
-- The judge is dqlesson's own :class:`~dqlesson.robots.TwoDofPlanarRobot`; the student's code
+- The judge is dqlesson's own :class:`~dqlesson.planar.TwoDofPlanarRobot`; the student's code
   is only ever the thing judged, never the reference. dqlesson's own robot class and its
   controller's ``Trajectory`` are refused as the student's work, with a message saying so.
 - Inputs are seeded: several link lengths (always some with :math:`l_1 \ne l_2`, so that
@@ -41,23 +43,24 @@ The judging kernel (every homework's pieces, each once): :mod:`~dqlesson.homewor
 (calls under CPU-time limits, the check's own faults), :mod:`~dqlesson.homework.origin`
 (answers of dqlesson's reference code, by origin), :mod:`~dqlesson.homework.report`.
 
-Part 1's modules:
+Beside the kernel: :mod:`~dqlesson.homework.values` (what came back, read as values),
+:mod:`~dqlesson.homework.figures` (what a plot drew, found without disturbing pyplot),
+:mod:`~dqlesson.homework.spec` (what the class grader needs of a homework),
+:mod:`~dqlesson.homework.checkpoints` (the lessons' short exercises), and
+:mod:`~dqlesson.homework.references` (the reference runs the judges compare with; withheld from
+the class grader's kernel). Each part's place:
 
-- :mod:`~dqlesson.homework.report` — :class:`CheckReport`, the statuses, showing a report and
-  writing numbers, vectors and matrices in its messages;
-- :mod:`~dqlesson.homework.sandbox` — calling student code: the time limits, an exception made a
-  line, arguments changed in place, dqlesson's own objects told apart;
-- :mod:`~dqlesson.homework.values` — what came back, read as values;
-- :mod:`~dqlesson.homework.figures` — what a plot drew, found without disturbing pyplot;
-- :mod:`~dqlesson.homework.mistakes` — the catalogues of usual mistakes in fkm and the Jacobian;
-- :mod:`~dqlesson.homework.robot_class` — part 1, the class: constructor, ``fkm``,
-  ``translation_jacobian``, ``plot``;
-- :mod:`~dqlesson.homework.history` — a run read from its θ history, and the law its steps follow;
-- :mod:`~dqlesson.homework.controller` — part 2, the run judged row by row;
-- :mod:`~dqlesson.homework.checkpoints` — the lesson's short exercises (notebook 01), checked alike.
+- :mod:`~dqlesson.homework.part1` — homework 02's ``HOMEWORK``, and its folder:
+  :mod:`~dqlesson.homework.part1.robot_class` (part 1, the class: constructor, ``fkm``,
+  ``translation_jacobian``, ``plot``), :mod:`~dqlesson.homework.part1.history` (a run read from
+  its θ history, and the law its steps follow), :mod:`~dqlesson.homework.part1.controller`
+  (part 2, the run judged row by row), :mod:`~dqlesson.homework.part1.mistakes` (the catalogues of
+  usual mistakes in fkm and the Jacobian);
+- :mod:`~dqlesson.homework.part2`, :mod:`~dqlesson.homework.part3`, :mod:`~dqlesson.homework.part4`
+  — homeworks 04b, 05b and 06b, and the exercises of notebooks 04a, 05a and 06a.
 
-The task's numbers (start, target, link lengths, η, τ, the stopping threshold) are
-:mod:`dqlesson.lesson`'s.
+Each part's numbers (start, target, link lengths, η, τ, the stopping threshold) are its
+:mod:`dqlesson.lessons` module's.
 """
 import importlib
 

@@ -25,7 +25,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .. import lesson
+from ..lessons import part1 as lesson
 from .exercise import CLOSE, RELATIVE_TOLERANCE, CheckpointReport, checkpoint_report, judge_value, relative_off
 from .report import matrix_text, number_text, show
 

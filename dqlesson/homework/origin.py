@@ -15,9 +15,9 @@ refuses an answer whose object, type or memory comes from the reference code:
 ``withheld`` is a homework's tuple of modules whose objects are refused (the same tuple the
 class grader leaves out of the sandboxed kernel).
 
->>> from dqlesson.robots import TwoDofPlanarRobot
+>>> from dqlesson.planar import TwoDofPlanarRobot
 >>> dqlesson_origin(TwoDofPlanarRobot), dqlesson_origin(TwoDofPlanarRobot(1, 1).fkm)
-('dqlesson.robots', 'dqlesson.robots')
+('dqlesson.planar', 'dqlesson.planar')
 >>> class TwoDofPlanarRobot:
 ...     def fkm(self, theta):
 ...         return theta
@@ -154,7 +154,7 @@ def reference_origin(answer, withheld):
     answer : object
         The student's answer: a run, an array, a list of rows, …
     withheld : tuple of str
-        The modules whose results are refused (e.g. ``("dqlesson.control", "dqlesson.robots")``).
+        The modules whose results are refused (e.g. ``("dqlesson.control", "dqlesson.planar")``).
 
     Returns
     -------
@@ -162,9 +162,9 @@ def reference_origin(answer, withheld):
         The module's dotted name.
 
     >>> import numpy as np
-    >>> from dqlesson import lesson
+    >>> from dqlesson.lessons import part1 as lesson
     >>> from dqlesson.control import closed_loop_position_control
-    >>> from dqlesson.robots import TwoDofPlanarRobot
+    >>> from dqlesson.planar import TwoDofPlanarRobot
     >>> run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD)
     >>> reference_origin(run, ("dqlesson.control", "dqlesson.control_core"))
     'dqlesson.control_core'

@@ -30,7 +30,7 @@ How it judges:
   the −π/8 turn for the −π/4 one, x_d without ε or ½, η or τ wrong, the sign, q not integrated,
   Jᵀ for J⁺) and the one that fits is named.
 - Never raises (each call into student code goes through
-  :func:`~dqlesson.homework.sandbox.call`, within :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT`).
+  :func:`~dqlesson.homework.fault.call`, within :data:`~dqlesson.homework.fault.CHECK_TIME_LIMIT`).
 
 >>> sorted(PARTS.items())
 [('pose_control', 2.0), ('robot_class', 3.0), ('rotation_control', 2.0), ('translation_control', 2.0)]
@@ -44,7 +44,7 @@ import time
 
 import numpy as np
 
-from .. import lesson_part2 as task
+from ..lessons import part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import Exercise, number_exercise_checker

@@ -25,7 +25,7 @@ once with another η and another start of condition 2 (:func:`variations`): a co
 need its runs to follow them (a row ``re-run``), so typed or pasted norms earn none.
 
 >>> import numpy as np
->>> from dqlesson.lesson_part3 import HOMEWORK_DAMPINGS
+>>> from dqlesson.lessons.part3 import HOMEWORK_DAMPINGS
 >>> errors, controls = (a.copy() for a in reference_norms("regular"))   # copies: not dqlesson's by origin
 >>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
 ...                                    "regular")
@@ -43,7 +43,7 @@ import time
 
 import numpy as np
 
-from .. import lesson_part3 as task
+from ..lessons import part3 as task
 from .figures import record_axes
 from .checkpoints import Exercise, number_exercise_checker
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart

@@ -26,7 +26,7 @@ import sys
 
 import numpy as np
 
-from .. import lesson_part4 as task
+from ..lessons import part4 as task
 from ..dq import DQ, E_, i_, k_, translation
 from ..optimization import InfeasibleProblemError
 from ..robotics import (ControlObjective, DQ_SerialManipulatorDH, batch_task, joint_limit_constraint,
@@ -56,7 +56,7 @@ def _point(xyz):
 
 def wall_planes(walls=task.WALLS):
     """Walls given as ``((normal xyz, offset d), …)`` (default the lesson's two, top then bottom,
-    :data:`dqlesson.lesson_part4.WALLS`) as the DQs n + E_ d."""
+    :data:`dqlesson.lessons.part4.WALLS`) as the DQs n + E_ d."""
     return tuple(_point(normal) + E_ * offset for normal, offset in walls)
 
 
@@ -183,7 +183,7 @@ FACES = ("x = 0.425 (normal +î)", "x = 0.475 (normal −î)", "y = −0.025 (no
 
 
 def vs050_table():
-    """The VS050's DH table (5, 6): the rows θ, d, a, α of :data:`dqlesson.lesson_part4.VS050_DH` and the
+    """The VS050's DH table (5, 6): the rows θ, d, a, α of :data:`dqlesson.lessons.part4.VS050_DH` and the
     joint types (0, revolute) — the table the task gives; the judge's robot is built from it."""
     return np.vstack([np.array(task.VS050_DH, dtype=float), np.zeros(6)])
 

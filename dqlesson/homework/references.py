@@ -16,15 +16,15 @@ import functools
 
 import numpy as np
 
-from .. import lesson_part2, lesson_part3, lesson_part4
+from .. import lessons
 from .. import robotics
 
 __all__ = ["reference_run", "damping_runs", "reference_norms", "vs050_robot", "cube_planes", "cube_constraints",
            "sphere_constraint", "qp_step"]
 
 
-def reference_run(objective, q_init=None, *, eta=lesson_part2.HOMEWORK_ETA, tau=lesson_part2.HOMEWORK_TAU,
-                  horizon=lesson_part2.HOMEWORK_HORIZON, given=None):
+def reference_run(objective, q_init=None, *, eta=lessons.part2.HOMEWORK_ETA, tau=lessons.part2.HOMEWORK_TAU,
+                  horizon=lessons.part2.HOMEWORK_HORIZON, given=None):
     """Part 2's run by dqlesson's controller: the q used at each sample, (101, 7).
 
     Parameters
@@ -42,21 +42,21 @@ def reference_run(objective, q_init=None, *, eta=lesson_part2.HOMEWORK_ETA, tau=
     dqlesson.robotics.PseudoinverseRun
     """
     from .part2 import references  # here: part2 imports this module
-    robot = robotics.planar_robot_dh([1.0] * lesson_part2.HOMEWORK_DOF)
+    robot = robotics.planar_robot_dh([1.0] * lessons.part2.HOMEWORK_DOF)
     objectives = {"translation": robotics.ControlObjective.Translation,
                   "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
-    q0 = lesson_part2.HOMEWORK_Q_INIT if q_init is None else q_init
+    q0 = lessons.part2.HOMEWORK_Q_INIT if q_init is None else q_init
     return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), references(given)[objective],
                                               objectives[objective], gain=eta, tau=tau, horizon=horizon)
 
 
 @functools.lru_cache(maxsize=32)
-def damping_runs(start, gain=lesson_part3.ETA, tau=lesson_part3.TAU, horizon=lesson_part3.HORIZON,
-                 dampings=lesson_part3.HOMEWORK_DAMPINGS):
+def damping_runs(start, gain=lessons.part3.ETA, tau=lessons.part3.TAU, horizon=lessons.part3.HORIZON,
+                 dampings=lessons.part3.HOMEWORK_DAMPINGS):
     """Part 3's nine runs from θᵢ(0) = ``start``: (error norms, control norms), each (len(dampings), N)."""
-    batch = robotics.pseudoinverse_control_run(robotics.planar_robot_dh(lesson_part3.LENGTHS),
-                                               [float(start)] * lesson_part3.DOF,
-                                               np.array([0.0, *lesson_part3.TARGET]),
+    batch = robotics.pseudoinverse_control_run(robotics.planar_robot_dh(lessons.part3.LENGTHS),
+                                               [float(start)] * lessons.part3.DOF,
+                                               np.array([0.0, *lessons.part3.TARGET]),
                                                robotics.ControlObjective.Translation, gain=gain,
                                                damping=np.array(dampings, dtype=float), tau=tau, horizon=horizon)
     runs = [batch.run(b) for b in range(len(dampings))]
@@ -65,7 +65,7 @@ def damping_runs(start, gain=lesson_part3.ETA, tau=lesson_part3.TAU, horizon=les
 
 def reference_norms(condition):
     """Part 3's answer for one condition: (error norms, control norms), each 9×101, rows in the
-    order of :data:`~dqlesson.lesson_part3.HOMEWORK_DAMPINGS`.
+    order of :data:`~dqlesson.lessons.part3.HOMEWORK_DAMPINGS`.
 
     Parameters
     ----------
@@ -77,9 +77,9 @@ def reference_norms(condition):
     (numpy.ndarray, numpy.ndarray)
         Copies (changing them changes no later check), known by origin as dqlesson's.
     """
-    if condition not in lesson_part3.CONDITIONS:
-        raise ValueError(f"condition = {condition!r}: it is one of {sorted(lesson_part3.CONDITIONS)}")
-    errors, controls = (a.copy() for a in damping_runs(lesson_part3.CONDITIONS[condition]))
+    if condition not in lessons.part3.CONDITIONS:
+        raise ValueError(f"condition = {condition!r}: it is one of {sorted(lessons.part3.CONDITIONS)}")
+    errors, controls = (a.copy() for a in damping_runs(lessons.part3.CONDITIONS[condition]))
     for array in (errors, controls):
         robotics._RUN_ARRAYS[id(array)] = array
     return errors, controls
@@ -88,12 +88,12 @@ def reference_norms(condition):
 # ---------------------------------------------------------------------- Part 4: the VS050 homework
 def vs050_robot():
     """The Denso VS050 of homework 06b with its 20 cm shaft as the effector (a new object each call)."""
-    robot = robotics.DQ_SerialManipulatorDH(np.vstack([np.array(lesson_part4.VS050_DH), np.zeros(6)]))
-    robot.set_effector(1 + 0.5 * robotics.E_ * (lesson_part4.VS050_SHAFT * robotics.k_))
+    robot = robotics.DQ_SerialManipulatorDH(np.vstack([np.array(lessons.part4.VS050_DH), np.zeros(6)]))
+    robot.set_effector(1 + 0.5 * robotics.E_ * (lessons.part4.VS050_SHAFT * robotics.k_))
     return robot
 
 
-def cube_planes(centre=lesson_part4.CUBE_CENTRE, half=lesson_part4.CUBE_HALF):
+def cube_planes(centre=lessons.part4.CUBE_CENTRE, half=lessons.part4.CUBE_HALF):
     """The cube's six faces as planes n + ε d with inward normals (−x, +x, −y, +y, −z, +z faces)."""
     planes = []
     for axis in range(3):
@@ -122,8 +122,8 @@ def sphere_constraint(robot, q, eta_d, direction=robotics.k_):
     sphere: W (1, 6), w (1,), J_lp u ≤ η_d (D_safe − D); the shaft runs along the effector's k̂ (``direction``
     another axis, for the judge's catalogue of slips)."""
     from ..constraints import entry_sphere_constraint  # here: withheld from Part 4's grading kernel
-    return entry_sphere_constraint(robot, q, robotics.DQ([0.0, *lesson_part4.SPHERE_CENTRE]),
-                                   lesson_part4.SPHERE_RADIUS, eta_d, direction=direction)
+    return entry_sphere_constraint(robot, q, robotics.DQ([0.0, *lessons.part4.SPHERE_CENTRE]),
+                                   lessons.part4.SPHERE_RADIUS, eta_d, direction=direction)
 
 
 def qp_step(robot, q, target, W, w, eta, damping):

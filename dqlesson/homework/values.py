@@ -6,7 +6,7 @@ list, a numpy row or column, or a sympy matrix; numbers may be Python, numpy or 
 symbolic). Singleton dimensions are squeezed. Each reader returns ``(value, None)`` or
 ``(None, what is wrong)`` in words a student can act on, and never raises: conversions that
 could run the student's code (``__array__``, ``__float__``, ``vec8``) go through
-:func:`~dqlesson.homework.sandbox.call`.
+:func:`~dqlesson.homework.fault.call`.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import numpy as np
 
 from ..dq import DQ, pure_quaternion_xyz, translation
 from .report import matrix_text, vector_text
-from .sandbox import call, call_with_theta
+from .fault import call, call_with_theta
 
 __all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "read_translation", "jacobian_of",
            "short_repr", "as_translation", "as_jacobian", "lengths_from_translations", "lengths_from_fkm",
@@ -285,7 +285,7 @@ def lengths_from_fkm(robot, tolerance=1e-6):
     ----------
     robot : object
         Anything with ``fkm(theta)``; it is called at :data:`LENGTH_POSTURES` (within the
-        sandbox's time limits).
+        check's CPU-time limits, :mod:`~dqlesson.homework.fault`).
     tolerance : float
         As in :func:`lengths_from_translations`.
 

@@ -1,7 +1,7 @@
 r"""Interactive panels of the lesson: sliders, a "Run controller" button, animations.
 
 The only part of the package that imports ipywidgets. One function per section of the
-lesson (:mod:`~dqlesson.widgets.lesson`) and of the explorations
+lesson (:mod:`~dqlesson.widgets.part1`) and of the explorations
 (:mod:`~dqlesson.widgets.explorations`) returns a :class:`Panel`
 (:mod:`~dqlesson.widgets.panel`); showing it in a notebook (the last expression of a cell)
 displays the live widgets and, for pages without a kernel (GitHub, a saved notebook), a
@@ -26,7 +26,7 @@ messages grow with them (text of 14 px at scale 1, 21 px at 1.5). Rows of contro
 rather than clip at a high browser zoom.
 """
 from .explorations import final_point_panel, gain_sampling_panel, redundancy_panel, singularity_panel
-from .lesson import (closed_loop_panel, closed_loop_report, dkm_panel, fkm_panel, idkm_panel, ikm_panel,
+from .part1 import (closed_loop_panel, closed_loop_report, dkm_panel, fkm_panel, idkm_panel, ikm_panel,
                      open_loop_panel)
 from ..drawing.views import get_scale, set_scale
 from .panel import Panel, Readout, RunButton, slider

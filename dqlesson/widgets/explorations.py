@@ -18,11 +18,11 @@ from .. import drawing, explorations
 from ..argcheck import check_vector
 from ..control import closed_loop_position_control, closed_loop_position_control_batch
 from ..explorations import ANGLES
-from ..lesson import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE, GAIN_SLIDER,
+from ..lessons.part1 import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE, GAIN_SLIDER,
                       HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD,
                       SAMPLING_SLIDER, SINGULAR_TARGET_Y)
-from ..robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
-from .lesson import SLOW_STEP, numbers_text
+from ..planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from .part1 import SLOW_STEP, numbers_text
 from .panel import Panel, Readout, slider
 
 __all__ = ["gain_sampling_panel", "final_point_panel", "singularity_panel", "redundancy_panel"]
@@ -175,7 +175,7 @@ def singularity_panel():
 
 
 def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFERENCE, start=REDUNDANT_START):
-    """A redundant chain (default the 3-DoF one of :mod:`dqlesson.lesson`) from a chosen initial
+    """A redundant chain (default the 3-DoF one of :mod:`dqlesson.lessons.part1`) from a chosen initial
     posture (sliders over one turn, default ``start``) and from ``reference`` to one target ``td``.
 
     ``panel.result`` is the BatchTrajectory (run 0 from ``reference``, run 1 from the sliders).

@@ -5,7 +5,7 @@ A panel is built from parts and never changed afterwards: what it computes, how 
 its picture for pages without a kernel and its animation are given to the constructor.
 Everything a run produces lands in the attributes documented on :class:`Panel`.
 
->>> from dqlesson.lesson import Slider
+>>> from dqlesson.lessons.part1 import Slider
 >>> from dqlesson.drawing import FigureView
 >>> gain = slider(Slider(1.0, 3.0, 0.5, 2.0), "gain")
 >>> gain.value, gain.readout_format
@@ -123,7 +123,7 @@ def _decimals(step):
 
 
 def slider(spec, description, value=None, *, log=False, continuous=True):
-    """An ipywidgets slider for a :class:`dqlesson.lesson.Slider` ``spec`` (range, step, default).
+    """An ipywidgets slider for a :class:`dqlesson.lessons.part1.Slider` ``spec`` (range, step, default).
 
     ``value`` replaces the spec's default (it must lie in the range: else a ValueError that
     names it). ``log=True`` gives a ``FloatLogSlider`` over [low, high] whose step is in

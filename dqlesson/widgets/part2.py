@@ -2,7 +2,7 @@ r"""The panels of Part 2 (notebook 04a): FKM and Jacobians of a DH robot (live),
 pseudo-inverse controller for the translation, rotation and pose objectives (**Run controller**).
 
 Both are :class:`~dqlesson.widgets.panel.Panel` s; the numbers come from
-:mod:`dqlesson.robotics` and the defaults from :mod:`dqlesson.lesson_part2`.
+:mod:`dqlesson.robotics` and the defaults from :mod:`dqlesson.lessons.part2`.
 
 >>> panel = dh_fkm_panel()
 >>> panel.state["t"].round(4).tolist(), panel.state["ranks"]
@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import drawing, robotics
 from ..drawing import serial
-from .. import lesson_part2 as task
+from ..lessons import part2 as task
 from ..argcheck import check_vector
 from ..dq import DQ, E_, translation, vec4, vec8
 from ..kinematics import rotation_z
@@ -89,7 +89,7 @@ def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
         The sliders' start values [rad] (default the lesson's demo).
     lengths : sequence of n floats
         The link lengths [m] of the planar DH arm.
-    sliders : sequence of n :class:`~dqlesson.lesson.Slider`
+    sliders : sequence of n :class:`~dqlesson.lessons.part1.Slider`
         The sliders' specifications.
 
     Returns

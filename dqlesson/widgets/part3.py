@@ -8,7 +8,7 @@ r"""Lesson 7's panels (notebook 05a), built on :class:`~dqlesson.widgets.panel.P
 * :func:`plot_u_panel` — the joint velocities of the first part of a run (the lesson's
   ``plot_u``), with a percentage slider (live).
 
-Each computes with :mod:`dqlesson.robotics` and reads its numbers from :mod:`dqlesson.lesson_part3`.
+Each computes with :mod:`dqlesson.robotics` and reads its numbers from :mod:`dqlesson.lessons.part3`.
 
 >>> panel = posture_panel(theta=1e-5)
 >>> panel.state["rank"], round(panel.state["max_u"] / 1e5, 2), round(panel.state["max_abs_u"] / 1e5, 2)
@@ -26,7 +26,7 @@ import numpy as np
 from .. import drawing
 from ..robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh, pseudoinverse_control_run,
                         translation_jacobian)
-from .. import lesson_part3 as task
+from ..lessons import part3 as task
 from ..drawing import serial, singular
 from .panel import Panel, Readout, label_width, note, slider
 

@@ -12,7 +12,7 @@ With constraints on, the frame slider's label names the rows active at the frame
 link ends or shaft whose speed toward a limit, wall or the sphere's edge the QP holds back there.
 
 Each runs :func:`dqlesson.robotics.qp_control_run` with the rows of :func:`~dqlesson.robotics.joint_limit_constraint`
-or :mod:`dqlesson.constraints`, reads its numbers from :mod:`dqlesson.lesson_part4` and draws with
+or :mod:`dqlesson.constraints`, reads its numbers from :mod:`dqlesson.lessons.part4` and draws with
 :mod:`dqlesson.drawing.qp`. A start outside the constraints or a step whose rows cannot all hold is shown in
 the panel's message, with what to change.
 
@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import constraints as vfi
 from .. import drawing
-from .. import lesson_part4 as task
+from ..lessons import part4 as task
 from ..dq import DQ, translation
 from ..drawing import qp as qp_drawing
 from ..drawing import serial
@@ -190,7 +190,7 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
 # ---------------------------------------------------------------------- the walls
 def _walls(top, bottom):
     """The planes y = top (normal −ĵ) and y = bottom (normal ĵ), normals toward the arm, as
-    :data:`dqlesson.lesson_part4.WALLS` gives them: ``((normal xyz, offset d), …)``."""
+    :data:`dqlesson.lessons.part4.WALLS` gives them: ``((normal xyz, offset d), …)``."""
     return (((0.0, -1.0, 0.0), -float(top)), ((0.0, 1.0, 0.0), float(bottom)))
 
 

@@ -2,8 +2,8 @@
 robot or controller, the grader's own code, and code that runs other code, flagged for an
 instructor to review.
 
->>> flags(["from dqlesson.robots import TwoDofPlanarRobot as R", "x = 1"])
-["code cell 1, line 1: 'from dqlesson.robots import TwoDofPlanarRobot as R' (dqlesson's own robot)"]
+>>> flags(["from dqlesson.planar import TwoDofPlanarRobot as R", "x = 1"])
+["code cell 1, line 1: 'from dqlesson.planar import TwoDofPlanarRobot as R' (dqlesson's own robot)"]
 >>> flags(["from dqlesson import i_, j_, translation, vec3", "from dqlesson.checks import check_position_control",
 ...        "from dqlesson.homework.values import as_jacobian, as_translation"])
 []
@@ -28,7 +28,7 @@ __all__ = ["PATTERNS", "flags"]
 
 #: What needs review, and why: (regular expression on one line, the reason).
 PATTERNS = (
-    (r"\bdqlesson\s*\.\s*robots\b|\bfrom\s+dqlesson\s+import\s+[^#]*\brobots\b", "dqlesson's own robot"),
+    (r"\bdqlesson\s*\.\s*planar\b|\bfrom\s+dqlesson\s+import\s+[^#]*\bplanar\b", "dqlesson's own robot"),
     (r"\b(One|Two)DofPlanarRobot\b.*\bimport\b|\bimport\b.*\b(One|Two)DofPlanarRobot\b|\bPlanarRobot\b",
      "dqlesson's own robot"),
     (r"\b(closed_loop_position_control|open_loop_velocity_control|closed_loop_position_control_batch"

@@ -174,7 +174,7 @@ def grading_copy(target, withheld=(), extra=()):
     left_out = set()
     for name in withheld:
         if not (isinstance(name, str) and (name == "dqlesson" or name.startswith("dqlesson."))) or name == "dqlesson":
-            raise ValueError(f"withheld must name modules of dqlesson (dotted, e.g. 'dqlesson.robots'), got {name!r}")
+            raise ValueError(f"withheld must name modules of dqlesson (dotted, e.g. 'dqlesson.planar'), got {name!r}")
         left_out.add(_module_path(source.parent, name).resolve())
     stack = [(source, target / "dqlesson")]
     while stack:

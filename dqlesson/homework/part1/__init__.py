@@ -4,7 +4,7 @@
 nbgrader judge, and what the notebook's checks call, so the three never disagree:
 
 - :func:`questions` — from the grader's secret: the link lengths and joint values the class is
-  asked at (:func:`~dqlesson.homework.robot_class.inputs`), the plots, the task's given values
+  asked at (:func:`~dqlesson.homework.part1.robot_class.inputs`), the plots, the task's given values
   (θ(0), t_d) and the law (η, τ, λ, the stopping rule);
 - :func:`answer` — in the student's kernel (it imports nothing of :data:`WITHHELD`): builds the
   student's robots, calls ``fkm``, ``translation_jacobian`` and ``plot`` at the questions (and
@@ -28,18 +28,18 @@ import math
 
 import numpy as np
 
-from .. import lesson
-from ..dq import DQ
-from ..robots import TwoDofPlanarRobot
+from ...lessons import part1 as lesson
+from ...dq import DQ
+from ...planar import TwoDofPlanarRobot
 from .controller import position_control_report
-from .fault import TooSlow, call, error_text, fault_text, judged, time_budget
-from .figures import watch_drawing
-from .origin import ReferenceAnswer, dqlesson_origin, reference_origin
-from .report import FAILED, PASSED, CheckReport, number_text, show, theta_text
+from ..fault import TooSlow, call, error_text, fault_text, judged, time_budget
+from ..figures import watch_drawing
+from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin
+from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
 from .robot_class import _check_seed, inputs, two_dof_planar_robot_report
-from .series import AliasedRows, read_rows
-from .spec import Homework, Verdict, rerun_rows
-from .values import LENGTH_POSTURES, dq_coefficients, float_array
+from ..series import AliasedRows, read_rows
+from ..spec import Homework, Verdict, rerun_rows
+from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
            "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",
@@ -54,7 +54,7 @@ ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
 #: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
 #: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
 #: ``symbolic``, ``lesson`` and the checks are the student's to use.
-REFERENCES = ("dqlesson.robots", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
+REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
               "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
               "dqlesson.homework.references")
 #: The modules absent from the grading kernel: only those that neither the notebook's own check
@@ -764,7 +764,7 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
                       max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
     """The report on a run of the student's loop, computed as the class grader computes it.
 
-    Parameters are those of :func:`~dqlesson.homework.controller.position_control_report`.
+    Parameters are those of :func:`~dqlesson.homework.part1.controller.position_control_report`.
     """
     def judged():
         given = {"theta0": _plain(theta0), "td": _plain(td)}

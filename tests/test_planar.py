@@ -8,7 +8,7 @@ import sympy
 
 from dqlesson import E_, i_, j_, k_, translation, vec3
 from dqlesson.kinematics import link_poses
-from dqlesson.robots import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
+from dqlesson.planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from dqlesson.symbolic import finite_difference_jacobian, joint_symbols, length_symbols
 
 ANGLES = np.random.default_rng(7).uniform(-8, 8, size=(25, 4))

@@ -2,7 +2,7 @@ r"""The usual mistakes in a 2-DoF robot's ``fkm`` and ``translation_jacobian``, 
 
 Each catalogue entry is ``(what it looks like, model)``: the model ``(l1, l2, θ1, θ2) -> array``
 computes what a method with that mistake returns. Every model is built from dqlesson's
-:class:`~dqlesson.robots.TwoDofPlanarRobot` (its pose, translation, joint positions and
+:class:`~dqlesson.planar.TwoDofPlanarRobot` (its pose, translation, joint positions and
 Jacobian) with changed inputs or a changed product, so that no kinematics is written twice.
 :func:`diagnose` names a mistake only when it explains *every* answer the student gave;
 the entries differ from each other and from the right answer on the checks' inputs
@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from ..dq import D, P, k_, vec4
-from ..robots import TwoDofPlanarRobot
+from ...dq import D, P, k_, vec4
+from ...planar import TwoDofPlanarRobot
 
 __all__ = ["reference", "fkm", "jacobian", "joint_positions", "FKM_MISTAKES", "JACOBIAN_MISTAKES", "diagnose",
            "sign_slip"]

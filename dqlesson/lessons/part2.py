@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider, sample_count
+from .part1 import Slider, sample_count
 
 __all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
            "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER",
@@ -79,7 +79,7 @@ def time_samples(tau, horizon):
     Returns
     -------
     list of float
-        :func:`~dqlesson.lesson.sample_count` times (101 for τ = 0.01 s, T = 1 s).
+        :func:`~dqlesson.lessons.part1.sample_count` times (101 for τ = 0.01 s, T = 1 s).
 
     >>> time_samples(0.25, 1.0)
     [0.0, 0.25, 0.5, 0.75, 1.0]

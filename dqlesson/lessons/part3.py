@@ -2,7 +2,7 @@ r"""Every number of lesson 7 ("Robot Control Basics, Part 3": task-space singula
 7-DoF planar robot) and of its homework, once: the robot, the controller, the lesson's
 matrices, the postures it tries, the controls of its panels.
 
-The panels, the notebooks and the homework check read them from here (``dqlesson.lesson``
+The panels, the notebooks and the homework check read them from here (``dqlesson.lessons.part1``
 holds Part 1's).
 
 >>> DOF, ETA, TAU, HORIZON, TARGET
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider, sample_count
+from .part1 import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "ETA", "TAU", "HORIZON", "SAMPLES", "shown_samples", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from .lesson import Slider, sample_count
+from .part1 import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "ETA", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
            "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "JACOBIAN_POINT", "JACOBIAN_LINE", "JACOBIAN_PLANE",

@@ -3,12 +3,12 @@ r"""Part 1 of the homework: the student's 2-DoF planar robot class, method by me
 :func:`two_dof_planar_robot_report` builds the student's robot with each pair of
 :data:`LENGTHS` (from a class, a function that returns a robot, or an instance's class),
 checks that the robot keeps its lengths (as attributes, or as its own fkm tells them), compares
-``fkm`` and ``translation_jacobian`` with dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot`
+``fkm`` and ``translation_jacobian`` with dqlesson's :class:`~dqlesson.planar.TwoDofPlanarRobot`
 on every joint value of :func:`inputs`, and looks in what ``plot`` draws for the two links —
 base → elbow → end effector — inside axes that hold the whole reach. Answers are compared as
 values (any container, shape or number type; see :mod:`~dqlesson.homework.values`) within
 :data:`FKM_TOLERANCE` and :data:`JACOBIAN_TOLERANCE`. A wrong method is reported with the first
-input that exposed it and, when one usual mistake of :mod:`~dqlesson.homework.mistakes`
+input that exposed it and, when one usual mistake of :mod:`~dqlesson.homework.part1.mistakes`
 explains all its answers, that mistake and its fix. dqlesson's own robot class (or methods
 inherited from it) is refused: the check judges the student's work.
 
@@ -26,14 +26,14 @@ import math
 
 import numpy as np
 
-from .. import lesson
+from ...lessons import part1 as lesson
 from . import mistakes
-from .figures import watch_drawing
-from .report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text,
+from ..figures import watch_drawing
+from ..report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text,
                      vector_text)
-from .fault import call, call_with_theta, fault_row, time_budget
-from .origin import dqlesson_origin
-from .values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
+from ..fault import call, call_with_theta, fault_row, time_budget
+from ..origin import dqlesson_origin
+from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                      stored_lengths)
 
 __all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
@@ -477,7 +477,7 @@ def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
         Rows ``constructor``, ``fkm``, ``translation_jacobian``, ``plot``; the methods are
         ``"not tested"`` if the constructor cannot be called. Never raises for the student's
         code: a fault of the check itself becomes a row ``check``. All calls together are
-        bounded by :data:`~dqlesson.homework.sandbox.CHECK_TIME_LIMIT`.
+        bounded by :data:`~dqlesson.homework.fault.CHECK_TIME_LIMIT`.
 
     Raises
     ------

@@ -1,6 +1,6 @@
 """The lesson's numbers: the seed's facts, written out once more as a table, and the sliders' ranges.
 
-A change to ``dqlesson/lesson.py`` that breaks a fact of the original lesson (a default, a
+A change to ``dqlesson/lessons/part1.py`` that breaks a fact of the original lesson (a default, a
 range, a parameter of the loops) fails here; the table is deliberately not computed from
 the module it checks.
 """
@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from dqlesson import lesson
+from dqlesson.lessons import part1 as lesson
 
 #: The seed's sliders: (name in lesson, low, high, default). Ranges the seed does not state are None.
 SLIDER_FACTS = [

@@ -1,7 +1,7 @@
 r"""Part 2 of the homework: a position-control run of the 2-DoF robot, judged by the law it claims to follow.
 
 :func:`position_control_report` takes the θ history of the student's loop and judges it with
-dqlesson's :class:`~dqlesson.robots.TwoDofPlanarRobot` of the student's link lengths — the
+dqlesson's :class:`~dqlesson.planar.TwoDofPlanarRobot` of the student's link lengths — the
 student's own code is never used for the verdict (only, where it can be called, to say why a
 run went wrong). It judges the whole run, not only its two ends; the rows, after ``run`` (what
 was given, and the numbers it is judged with):
@@ -12,8 +12,8 @@ was given, and the numbers it is judged with):
 - ``start``: θ(0) is the task's (modulo 2π);
 - ``target`` (a note): the task's t_d is reachable, or what the best run can do;
 - ``law``: every step is :math:`\boldsymbol\theta_{k+1} - \boldsymbol\theta_k = -\tau\eta J_t^{+}(\boldsymbol\theta_k)\tilde{\boldsymbol t}_k`
-  with the task's η and τ, to :data:`~dqlesson.homework.history.LAW_RTOL` of the step's size;
-  when it is not, the law the steps do follow (:func:`~dqlesson.homework.history.law_cause`)
+  with the task's η and τ, to :data:`~dqlesson.homework.part1.history.LAW_RTOL` of the step's size;
+  when it is not, the law the steps do follow (:func:`~dqlesson.homework.part1.history.law_cause`)
   names what differs: η, τ, the sign, the target, Jᵀ, J⁺ of θ(0) reused, damping, one θ̇
   for both joints, a usual mistake of fkm or the Jacobian;
 - ``path``: θ stays finite, the error never grows far above its start, the joint speeds do
@@ -29,9 +29,9 @@ was given, and the numbers it is judged with):
 Every row must pass for the run to pass (``report.passed``); a row ``NOT TESTED`` fails it too,
 so a final θ typed by hand, a jump, or a history too short to follow the law never passes.
 dqlesson's own runs (a :class:`~dqlesson.control.Trajectory`) and robot class are refused as
-the student's work. The task's numbers are the lesson's: :data:`~dqlesson.lesson.HOMEWORK_THETA0`,
-:data:`~dqlesson.lesson.HOMEWORK_TD`, :data:`~dqlesson.lesson.HOMEWORK_LENGTHS`,
-:data:`~dqlesson.lesson.ETA`, :data:`~dqlesson.lesson.TAU`, :data:`~dqlesson.lesson.THRESHOLD`.
+the student's work. The task's numbers are the lesson's: :data:`~dqlesson.lessons.part1.HOMEWORK_THETA0`,
+:data:`~dqlesson.lessons.part1.HOMEWORK_TD`, :data:`~dqlesson.lessons.part1.HOMEWORK_LENGTHS`,
+:data:`~dqlesson.lessons.part1.ETA`, :data:`~dqlesson.lessons.part1.TAU`, :data:`~dqlesson.lessons.part1.THRESHOLD`.
 """
 from __future__ import annotations
 
@@ -39,20 +39,20 @@ import math
 
 import numpy as np
 
-from .. import lesson
-from ..control import speed_blow_up
-from ..kinematics import pseudo_inverse
+from ...lessons import part1 as lesson
+from ...control import speed_blow_up
+from ...kinematics import pseudo_inverse
 from .history import (LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows,
                       unused_rows)
 from .mistakes import reference
-from .report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
+from ..report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
                      vector_text)
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
-from .fault import call, call_with_theta, fault_row
-from .origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
-from .law import unchanging
-from .series import aliased_rows, float_type
-from .values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
+from ..fault import call, call_with_theta, fault_row
+from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
+from ..law import unchanging
+from ..series import aliased_rows, float_type
+from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
 __all__ = ["position_control_report", "TOLERANCE", "ROWS"]
 
@@ -153,7 +153,7 @@ def _robot_note(report, student, l1, l2, theta0):
 
 def _own_run(student, run, eta, damping):
     """The run judged with the student's own fkm and Jacobian, if every step follows the law with them; else None."""
-    from .part1 import OWN_ROWS  # here: part1 imports this module
+    from . import OWN_ROWS  # here: part1 imports this module
     if student is None or len(run.theta) > OWN_ROWS:
         return None
     t, J = [], []
@@ -396,7 +396,7 @@ def _reached(report, run, gap, tolerance, threshold, at_rest):
 
 def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                   max_iterations):
-    from .part1 import REFERENCES  # here: part1 imports this module
+    from . import REFERENCES  # here: part1 imports this module
     origin = result.origin if isinstance(result, ReferenceAnswer) else reference_origin(result, REFERENCES)
     if origin:
         _refuse_trajectory(report, result, origin)
@@ -466,7 +466,7 @@ def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.
     ----------
     robot : the student's class or robot — only its lengths are used for the verdict
         (``l1``/``l2``, or ``lengths``; a class means the homework's
-        :data:`~dqlesson.lesson.HOMEWORK_LENGTHS`, l1 = l2 = 1 m). ``l1=``, ``l2=`` override them.
+        :data:`~dqlesson.lessons.part1.HOMEWORK_LENGTHS`, l1 = l2 = 1 m). ``l1=``, ``l2=`` override them.
         The judge is dqlesson's FKM, never the student's; the student's methods, where they can
         be called, only say why a run went wrong (a note ``robot``). May be None.
     result : the joint values the loop visited, θ(0) first and the final θ last: shape (N, 2)

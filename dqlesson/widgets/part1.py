@@ -1,12 +1,12 @@
 r"""The lesson's panels, one per section: forward, inverse, differential and inverse
 differential kinematics (live sliders), open- and closed-loop control (**Run controller**).
 
-Each factory reads its defaults from :mod:`dqlesson.lesson`, computes with the package
+Each factory reads its defaults from :mod:`dqlesson.lessons.part1`, computes with the package
 (robots, kinematics, control) and only formats the numbers it gets back;
 :func:`closed_loop_report` turns a closed-loop run into sentences:
 
 >>> from dqlesson.control import closed_loop_position_control
->>> from dqlesson.robots import OneDofPlanarRobot
+>>> from dqlesson.planar import OneDofPlanarRobot
 >>> robot = OneDofPlanarRobot(1.0)
 >>> closed_loop_report(robot, closed_loop_position_control(robot, 0.0, (0.0, 2.0, 0.0)))[1]
 "Target (0.0000, 2.0000) m is out of this robot's reach: settled at the nearest reachable point (0.0000, 1.0000) m, distance 1.0000 m from the target."
@@ -24,10 +24,10 @@ from ..argcheck import check_vector
 from ..control import (SPEED_GROWTH, approach_rate, closed_loop_outcome, closed_loop_position_control,
                        open_loop_velocity_control)
 from ..kinematics import resolve_velocity
-from ..lesson import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
+from ..lessons.part1 import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
                       IDKM_THETA, IDKM_VELOCITY, IKM_TX, IKM_TY, L1, MAX_ITERATIONS, OPEN_LOOP_TD_DOT,
                       OPEN_LOOP_THETA0, PLOT_LIMITS, T_FINAL, TAU, THRESHOLD)
-from ..robots import OneDofPlanarRobot
+from ..planar import OneDofPlanarRobot
 from .panel import Panel, Readout, slider
 
 __all__ = ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel", "closed_loop_panel",
@@ -351,7 +351,7 @@ def _missing_for_closed_loop(robot):
     if missing:
         return TypeError(f"{type(robot).__name__} has no {', no '.join(missing)}: the closed-loop panel needs them "
                          "to draw the robot and to say where a run ended. Subclass "
-                         "dqlesson.robots.PlanarRobot (it has them all), or add them.")
+                         "dqlesson.planar.PlanarRobot (it has them all), or add them.")
     return None
 
 

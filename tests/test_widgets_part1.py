@@ -1,6 +1,6 @@
 """The lesson's panels driven as a student drives them: move a slider, press Run controller,
 look at what the panel shows. Expected values come from the lesson's formulas or from calling
-the controllers directly with the same numbers; defaults from dqlesson.lesson."""
+the controllers directly with the same numbers; defaults from dqlesson.lessons.part1."""
 import base64
 import dataclasses
 import io
@@ -10,8 +10,9 @@ import numpy as np
 import PIL.Image
 import pytest
 
-from dqlesson import control, drawing, lesson, widgets
-from dqlesson.robots import OneDofPlanarRobot, TwoDofPlanarRobot
+from dqlesson import control, drawing, widgets
+from dqlesson.lessons import part1 as lesson
+from dqlesson.planar import OneDofPlanarRobot, TwoDofPlanarRobot
 
 HOMEWORK_ARM = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
 
@@ -149,7 +150,7 @@ def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
         assert labelled(ax, "achieved").get_ydata() == pytest.approx(achieved)
     assert f"Ran {expected.iterations} steps" in panel.message.value
     # the animation: at most MAX_FRAMES frames, scrubbing moves the robot
-    assert panel.frame.max == len(panel.animation.frames) - 1 == widgets.lesson.MAX_FRAMES - 1
+    assert panel.frame.max == len(panel.animation.frames) - 1 == widgets.part1.MAX_FRAMES - 1
     assert panel.frame.value == panel.frame.max
     panel.frame.value = 0
     ok(panel)
@@ -199,7 +200,7 @@ def test_closed_loop_panel_shows_warnings_and_exceptions(monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("the controller broke")
 
-    monkeypatch.setattr(widgets.lesson, "closed_loop_position_control", broken)
+    monkeypatch.setattr(widgets.part1, "closed_loop_position_control", broken)
     panel.run_button.click()  # must not raise, must not vanish
     assert panel.error == "RuntimeError: the controller broke"
     assert "RuntimeError: the controller broke" in panel.message.value
@@ -212,7 +213,7 @@ def test_closed_loop_panel_shows_warnings_and_exceptions(monkeypatch):
 def test_closed_loop_panel_for_the_homework_robot(ok):
     panel = ok(widgets.closed_loop_panel(HOMEWORK_ARM, theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD))
     assert set(panel.sliders) == {"theta1", "theta2", "tx", "ty", "eta"}
-    assert panel.sliders["tx"].max == widgets.lesson.TARGET_SPAN * sum(lesson.HOMEWORK_LENGTHS)
+    assert panel.sliders["tx"].max == widgets.part1.TARGET_SPAN * sum(lesson.HOMEWORK_LENGTHS)
     run = panel.trajectory
     assert run.converged and "rule held), at the target" in panel.message.value and "reach" not in panel.message.value
     # the arm drawing has two links and ends at the final sample
@@ -320,7 +321,7 @@ def test_after_a_failed_run_scrubbing_keeps_the_error_and_its_message(ok, monkey
     def broken(*args, **kwargs):
         raise RuntimeError("the controller broke")
 
-    monkeypatch.setattr(widgets.lesson, "closed_loop_position_control", broken)
+    monkeypatch.setattr(widgets.part1, "closed_loop_position_control", broken)
     panel.sliders["eta"].value = 300.0
     panel.run_button.click()
     assert panel.error == "RuntimeError: the controller broke" and "Error" in panel.message.value
@@ -342,7 +343,7 @@ def test_an_interrupted_run_leaves_figures_and_trajectory_on_the_last_good_run(o
         plot_error(*args, **kwargs)  # the new run is half drawn ...
         raise KeyboardInterrupt  # ... when the student presses stop
 
-    monkeypatch.setattr(widgets.lesson.drawing, "plot_error", interrupted)
+    monkeypatch.setattr(widgets.part1.drawing, "plot_error", interrupted)
     panel.sliders["eta"].value = 500.0
     panel.run_button.click()
     assert panel.error.startswith("KeyboardInterrupt") and "last complete run" in panel.message.value
