@@ -25,9 +25,9 @@ import numpy as np
 from sympy.core.cache import clear_cache
 
 from . import kinematics, lessons
-from .lessons import part1 as lesson
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
 from .kinematics import derive_from_scratch
+from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 

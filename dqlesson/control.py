@@ -35,12 +35,12 @@ import dataclasses
 import numpy as np
 
 from . import argcheck
-from .lessons import part1 as lesson
 from .control_batch import BatchTrajectory, closed_loop_position_control_batch, open_loop_velocity_control_batch
 from .control_core import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
                     Trajectory, approach_rate, check_damping, check_max_iterations, check_memory,
                     check_vector3, joint_values, kinematics_source, out_of_reach, robot_dof,
                     run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
+from .lessons import part1 as lesson
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
            "open_loop_velocity_control", "closed_loop_position_control", "closed_loop_outcome", "approach_rate",

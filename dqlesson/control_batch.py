@@ -19,9 +19,9 @@ import numbers
 import numpy as np
 
 from . import argcheck, control_core
-from .lessons import part1 as lesson
 from .control_core import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
                     robot_dof, row_layout, run_bytes, sample_count, trajectory_columns, warn_if_unstable)
+from .lessons import part1 as lesson
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
 

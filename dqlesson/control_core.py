@@ -26,9 +26,9 @@ import numpy as np
 import sympy
 
 from . import argcheck, symbolic
-from .lessons import part1 as lesson
 from .dq import as_dq, pure_quaternion_xyz
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
+from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWarning", "RobotMethodError",

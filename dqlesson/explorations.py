@@ -19,9 +19,9 @@ import warnings
 import numpy as np
 
 from . import argcheck
-from .lessons import part1 as lesson
 from .control import StabilityWarning, closed_loop_position_control_batch, stability_limit
 from .kinematics import manipulability, wrap_angle
+from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, TwoDofPlanarRobot
 
 __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point_map", "stuck_half_width",

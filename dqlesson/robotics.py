@@ -48,7 +48,6 @@ import numpy as np
 import sympy
 
 from . import argcheck, lessons, symbolic
-from .lessons import part1 as lesson
 from . import control_core
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
@@ -58,6 +57,7 @@ from .dq import __all__ as _dq_all
 from .dq import DQ, C8, E_, as_dq, conj, haminus4, haminus8, hamiplus4, hamiplus8, i_, is_unit, k_, known_unit
 from .dq import translation
 from .kinematics import pseudo_inverse
+from .lessons import part1 as lesson
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
            "translation_jacobian", "rotation_jacobian", "frame_translations", "link_end_translations",

@@ -52,7 +52,7 @@ def lookup(name):
 
 
 def all_sliders():
-    """Every Slider of the lesson module, alone or in a tuple, with its name."""
+    """Every Slider of Part 1's numbers (lessons.part1), alone or in a tuple, with its name."""
     for name in lesson.__all__:
         value = getattr(lesson, name)
         items = value if isinstance(value, tuple) else (value,)

@@ -18,9 +18,8 @@ import math
 from .part1 import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "ETA", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
-           "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "JACOBIAN_POINT", "JACOBIAN_LINE", "JACOBIAN_PLANE",
-           "JACOBIAN_EFFECTOR_NORMAL", "JACOBIAN_EFFECTOR_LINE", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
-           "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SHAFT_DIRECTION", "SPHERE_START", "SPHERE_TARGET",
+           "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
+           "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SPHERE_START", "SPHERE_TARGET",
            "DEMO_POSTURE", "HALF_WIDTH_SLIDER", "ETA_SLIDER", "TARGET_X_SLIDER", "TARGET_Y_SLIDER", "TOP_WALL_SLIDER",
            "BOTTOM_WALL_SLIDER", "D_SAFE_SLIDER", "INCISION_X_SLIDER", "INCISION_Y_SLIDER", "VS050_DH", "VS050_SHAFT",
            "VS050_START", "HOMEWORK_TAU", "HOLD_TIME", "HOLD_STEPS", "CUBE_CENTRE", "CUBE_HALF", "CUBE_TARGETS",
@@ -44,14 +43,7 @@ ETA_JL = 1.0
 JOINT_LIMITS_START = 0.0
 JOINT_LIMITS_TARGET = (0.0, 7.0, 0.0)
 
-# ---------------------------------------------------------------------- the distance Jacobians' examples
-#: At the joint-limit run's final posture: the point 2ĵ, the line through the origin along ĵ, the plane x = 0
-#: (normal î), the effector's plane normal î and the effector's line along k̂ (both in the effector's frame).
-JACOBIAN_POINT = (0.0, 2.0, 0.0)
-JACOBIAN_LINE = (0.0, 1.0, 0.0)
-JACOBIAN_PLANE = ((1.0, 0.0, 0.0), 0.0)
-JACOBIAN_EFFECTOR_NORMAL = (1.0, 0.0, 0.0)
-JACOBIAN_EFFECTOR_LINE = (0.0, 0.0, 1.0)
+# ---------------------------------------------------------------------- the distance Jacobians
 #: A posture at which the notebook compares each distance Jacobian with a finite difference [rad].
 DEMO_POSTURE = (0.3, -0.2, 0.4, 0.1, -0.3, 0.5, 0.2)
 
@@ -71,7 +63,6 @@ INCISION = (0.0, 5.0, 0.0)
 D_SAFE = 0.25
 #: A shaft of 2 m along the last link's x axis: the effector 1 + ½ε(2î); the shaft's line runs along î.
 SHAFT_LENGTH = 2.0
-SHAFT_DIRECTION = (1.0, 0.0, 0.0)
 #: q(0) = π/8 (every joint) [rad], t_d = −î + 4ĵ for the shaft's tip.
 SPHERE_START = math.pi / 8
 SPHERE_TARGET = (-1.0, 4.0, 0.0)

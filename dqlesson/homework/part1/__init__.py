@@ -53,7 +53,7 @@ ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
 #: The modules whose results are refused as the student's answer, by origin (homework.origin):
 #: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
 #: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
-#: ``symbolic``, ``lesson`` and the checks are the student's to use.
+#: ``symbolic``, ``lessons`` and the checks are the student's to use.
 REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
               "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
               "dqlesson.homework.references")
