@@ -1,6 +1,7 @@
 """dqlesson: dual quaternions for numbers and symbols, planar robots and their controllers.
 
-The package behind the course "Robot Control Basics, Part 1". The algebra keeps DQ Robotics'
+The package behind the course "Robot Control Basics", Parts 1–3, and "Optimization-based Robot
+Control" (Part 4). The algebra keeps DQ Robotics'
 names, so ``from dqlesson import *`` gives ``DQ``, ``i_``, ``j_``, ``k_``, ``E_``,
 ``translation``, ``vec3``, ... as in the lesson.
 """

@@ -25,8 +25,9 @@ Where the FKM and the Jacobian come from:
   products each step); it gives the same trajectory, only slower.
 
 Many runs at once: :mod:`dqlesson.control_batch` (re-exported here). What both share — the
-law, the step row, the stopping rule, the stability limit — is in :mod:`dqlesson.control_core`
-(its public names are re-exported here too).
+law, the step row, the stopping rule, the stability limit — is in :mod:`dqlesson.control_core`;
+the names of it a user calls (``Trajectory``, ``stability_limit``, ``out_of_reach``, the limits, …:
+this module's ``__all__``) are re-exported here, the loop's own internals are not.
 """
 from __future__ import annotations
 

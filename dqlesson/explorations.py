@@ -1,7 +1,8 @@
 r"""Explorations beyond the lesson: maps and runs computed with the batched controllers.
 
-Every function returns numbers (numpy arrays, frozen dataclasses, :class:`BatchTrajectory`);
-the plots are in :mod:`dqlesson.drawing`, the panels in the widgets module. Each map is one
+Every function returns numbers (numpy arrays, frozen dataclasses,
+:class:`~dqlesson.control_batch.BatchTrajectory`); the plots are in :mod:`dqlesson.drawing`, the
+panels in :mod:`dqlesson.widgets.explorations`. Each map is one
 call of a batched controller over all its grid points.
 
 * :func:`gain_sampling_map` — iterations to converge over the gain η and sampling time τ.

@@ -26,7 +26,7 @@ from dqrobotics.robot_modeling import DQ_SerialManipulatorMDH as WheelMDH  # noq
 from dqlesson import robotics  # noqa: E402
 from dqlesson.homework import part2  # noqa: E402
 from dqlesson.homework.references import reference_run  # noqa: E402
-from dqlesson.homework.fault import CALL_TIME_LIMIT  # noqa: E402
+from dqlesson.homework.fault import CALL_CPU_LIMIT  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 N = 7
@@ -167,7 +167,7 @@ def test_a_hanging_kinematics_is_stopped_once():
     start = time.process_time()
     report = part2.robot_report(part2.record({"NDofPlanarRobotDH": Hangs}, 0)["robot"], 0)
     assert "s of CPU" in str(report) and "endless loop" not in str(report)
-    assert time.process_time() - start < 3 * CALL_TIME_LIMIT     # one call's CPU limit, not one per question
+    assert time.process_time() - start < 3 * CALL_CPU_LIMIT     # one call's CPU limit, not one per question
 
 
 def test_dqlessons_own_robot_is_refused():
@@ -219,7 +219,7 @@ def dqlesson_loop(objective):
     controller.set_damping(0.0)
     q, history = np.full(N, math.pi / 8), []
     for _ in range(101):
-        u = controller.compute_setpoint_control_signal(q, part2.references()[objective])
+        u = controller.compute_setpoint_control_signal(q, part2.task_references()[objective])
         history.append(q)
         q = q + TAU * u
     return history

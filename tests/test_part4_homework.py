@@ -48,7 +48,7 @@ def test_the_reference_rows_and_qp_step_equal_the_wheel(seed):
     rng = np.random.default_rng(seed)
     q = np.array(task.VS050_START) + rng.uniform(-0.3, 0.3, 6)
     eta_d = float(rng.uniform(0.5, 3.0))
-    robot, wheel = references.vs050_robot(), _wheel_robot()
+    robot, wheel = check._task_robot(), _wheel_robot()
     (W, w), (Ws, ws) = _wheel_rows(wheel, q, eta_d)
     np.testing.assert_allclose(references.cube_constraints(robot, q, eta_d)[0], W, atol=1e-12)
     np.testing.assert_allclose(references.cube_constraints(robot, q, eta_d)[1], w, atol=1e-12)
@@ -74,10 +74,10 @@ def test_the_cube_planes_point_inward_and_bound_the_task_cube():
 
 
 def test_the_start_is_inside_the_cube_and_the_shaft_near_the_sphere():
-    x = references.vs050_robot().fkm(task.VS050_START)
+    x = check._task_robot().fkm(task.VS050_START)
     tip = x.translation().vec3()
     assert np.all(np.abs(tip - np.array(task.CUBE_CENTRE)) < task.CUBE_HALF)
-    robot = references.vs050_robot()
+    robot = check._task_robot()
     _, w = references.sphere_constraint(robot, task.VS050_START, 1.0)
     assert w[0] < 0 < w[0] + 1e-4          # the line starts 7.7 mm from the centre: the VFI pulls it in
 
@@ -232,13 +232,13 @@ def test_the_variation_starts_inside_the_cube():
     for secret in range(5):
         q = check.HOMEWORK.variations(secret)[0]["given"]["q_init"]
         assert np.max(np.abs(np.array(q) - task.VS050_START)) <= 0.01
-        tip = references.vs050_robot().fkm(q).translation().vec3()
+        tip = check._task_robot().fkm(q).translation().vec3()
         assert np.all(np.abs(tip - np.array(task.CUBE_CENTRE)) < task.CUBE_HALF - 0.005)
 
 
 def test_dqlesson_s_own_qp_run_is_refused_by_origin_not_by_value():
     from dqlesson.robotics import qp_control_run
-    robot = references.vs050_robot()
+    robot = check._task_robot()
     run = qp_control_run(robot, task.VS050_START, np.array([0.0, *task.CUBE_TARGETS[0]]), gain=10.0, damping=0.01,
                          constraints=lambda q: references.cube_constraints(robot, q, 1.0), horizon=0.05)
     gains = {"eta": 10.0, "damping": 0.01, "eta_d": 1.0}

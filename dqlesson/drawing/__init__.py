@@ -1,7 +1,8 @@
 r"""Drawing: robots, velocity arrows, runs, the explorations' maps, off-screen figure views.
 
-The only part of the package that imports matplotlib, and only when something is drawn
-(importing :mod:`dqlesson.drawing` imports no matplotlib). Every ``plot_*`` function is
+The only part of the package that draws with matplotlib, and it imports matplotlib only when
+something is drawn (importing :mod:`dqlesson.drawing` imports no matplotlib; the one other importer
+is :mod:`dqlesson.homework.figures`, which loads pyplot to watch what a student's ``plot`` draws). Every ``plot_*`` function is
 ``plot_*(data, ax=None, *, options)`` — ``ax`` one axes or, for a figure of several plots, a
 sequence of them (None: a new pyplot figure) — and returns what it drew in (the axes). Positions come from
 ``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
@@ -10,7 +11,10 @@ kinematics.
 * :mod:`~dqlesson.drawing.robot` — the robot, its velocity arrows, the problem definition, IK solutions;
 * :mod:`~dqlesson.drawing.runs` — a run's velocities, error, frames, animation, joint motion, batches;
 * :mod:`~dqlesson.drawing.maps` — the gain–sampling, final-point and manipulability maps;
-* :mod:`~dqlesson.drawing.views` — :class:`FigureView`, one off-screen figure rendered to PNG bytes.
+* :mod:`~dqlesson.drawing.views` — :class:`FigureView`, one off-screen figure rendered to PNG bytes;
+* :mod:`~dqlesson.drawing.serial` — a DH arm from above, and the arm an animation plays;
+* :mod:`~dqlesson.drawing.singular` — Part 3's norms, singular values and joint velocities;
+* :mod:`~dqlesson.drawing.qp` — Part 4's joint histories, distances, points, lines, planes and spheres.
 
 Colours: one palette, :data:`RUN_COLORS` (run b of a figure in ``run_color(b)``) beside the
 meanings ``REQUESTED``, ``REALISED``, ``DISCARDED`` and ``TARGET``. Size: the panels' figures

@@ -69,10 +69,10 @@ import importlib
 #: reference robots or controllers — in the class grader's kernel those are withheld.
 _NAMES = {"CheckReport": "report", "two_dof_planar_robot_report": "part1:robot_report",
           "check_two_dof_planar_robot": "part1", "position_control_report": "part1:controller_report",
-          "check_position_control": "part1", "CALL_TIME_LIMIT": "fault", "CHECK_TIME_LIMIT": "fault"}
+          "check_position_control": "part1"}
 
 __all__ = ["CheckReport", "two_dof_planar_robot_report", "check_two_dof_planar_robot",
-           "position_control_report", "check_position_control", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT"]
+           "position_control_report", "check_position_control"]
 
 
 def __getattr__(name):

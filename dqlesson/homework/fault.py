@@ -36,7 +36,7 @@ import numpy as np
 
 from .report import FAILED, NOTE, CheckReport
 
-__all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT", "CALL_TIME_LIMIT", "CHECK_TIME_LIMIT",
+__all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT",
            "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "fault_row",
            "judged", "fault_text", "MESSAGE_LENGTH"]
 
@@ -47,8 +47,6 @@ CALL_CPU_LIMIT = 10.0
 CALL_WALL_LIMIT = 60.0
 #: CPU seconds all the calls of one check may take together.
 CHECK_CPU_LIMIT = 60.0
-#: The old names of the two limits (kept for the notebooks and README that cite them).
-CALL_TIME_LIMIT, CHECK_TIME_LIMIT = CALL_CPU_LIMIT, CHECK_CPU_LIMIT
 
 #: An exception's message is cut to this many characters in a report line.
 MESSAGE_LENGTH = 160

@@ -30,7 +30,7 @@ How it judges:
   the −π/8 turn for the −π/4 one, x_d without ε or ½, η or τ wrong, the sign, q not integrated,
   Jᵀ for J⁺) and the one that fits is named.
 - Never raises (each call into student code goes through
-  :func:`~dqlesson.homework.fault.call`, within :data:`~dqlesson.homework.fault.CHECK_TIME_LIMIT`).
+  :func:`~dqlesson.homework.fault.call`, within :data:`~dqlesson.homework.fault.CHECK_CPU_LIMIT`).
 
 >>> sorted(PARTS.items())
 [('pose_control', 2.0), ('robot_class', 3.0), ('rotation_control', 2.0), ('translation_control', 2.0)]
@@ -115,7 +115,7 @@ def _td(given=None):
     return DQ([0.0, float(x), float(y), 0.0])
 
 
-def references(given=None):
+def task_references(given=None):
     """The task's references: ``{"translation": vec4(t_d), "rotation": vec4(r_d), "pose": vec8(x_d)}``.
 
     Parameters
@@ -574,7 +574,7 @@ def _gain_words(c, rows):
 
 def _candidates(objective, given):
     """``(cause or None, objective of y, reference, Jacobian objective)`` of the laws a loop may follow."""
-    refs = references(given)
+    refs = task_references(given)
     found = [(None, objective, refs[objective], None)]
     found += [(name, objective, ref, None) for name, ref in _wrong_references(objective, given)]
     found += [(f"the {other} objective (ControlObjective.{_OBJECTIVES[other]}) with its reference was set, not the "
@@ -588,7 +588,7 @@ def _candidates(objective, given):
 
 def _diagnose(law, rows, delta, objective, given):
     """Words on the law the steps follow instead, or None."""
-    refs = references(given)
+    refs = task_references(given)
     right = law.steps(objective, refs[objective])
     if _fits(rows[1:], right, rows):
         return "q is replaced by τu each step (q ← τu): add it, q ← q + τu"
@@ -646,7 +646,7 @@ def _start_row(report, rows, law, objective, given):
                                     "radians (the controller works in radians)")
         return False
     one = Law_at(start)
-    after = start + one.steps(objective, references(given)[objective])[0] if one is not None else None
+    after = start + one.steps(objective, task_references(given)[objective])[0] if one is not None else None
     if after is not None and np.allclose(first, after, rtol=1e-6, atol=1e-9):
         report.add("start", FAILED, "q(0) is the q after the first update: store q before q ← q + τu")
         return False
@@ -708,7 +708,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "
                      "store q.copy(), or write q = q + τu")
         elif objective == "translation" and np.allclose(
-                Law_at(start).steps("translation", references(given)["translation"], jacobian="rotation"), 0.0):
+                Law_at(start).steps("translation", task_references(given)["translation"], jacobian="rotation"), 0.0):
             cause = ("q never changes, as with the rotation Jacobian J_r and the translation error (J_r⁺ ỹ = 0): "
                      "the translation objective's Jacobian is J_t — or τu is never added to q")
         else:
@@ -725,12 +725,12 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         report.add("law", FAILED, "one row is no run: store q at every step of the loop")
         report.add("horizon", NOT_TESTED, "needs a run")
         return report
-    steps = law.steps(objective, references(given)[objective])
+    steps = law.steps(objective, task_references(given)[objective])
     if _fits(delta, steps, rows):
         report.add("law", PASSED, f"every step q(k+1) − q(k) is τu(q(k)), u = −ηJ⁺(y − y_d), η = {number_text(ETA)}, "
                                   f"τ = {number_text(TAU)} s")
     elif loop_table is not None and not np.allclose(np.asarray(loop_table, float), _table(task.HOMEWORK_DOF)) \
-            and _fits(delta, _Law(rows, loop_table).steps(objective, references(given)[objective]), rows):
+            and _fits(delta, _Law(rows, loop_table).steps(objective, task_references(given)[objective]), rows):
         report.add("law", PASSED, "your loop follows the law for your robot (kinematics(7)); the robot is wrong "
                                   "— its check says how")
     else:
@@ -738,7 +738,8 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         cause = _diagnose(law, rows, delta, objective, given)
         if cause is None and np.allclose(np.radians(rows[0]), np.asarray(_given(given)["q_init"]), rtol=1e-6):
             radians = np.radians(rows)
-            if _fits(np.diff(radians, axis=0), _Law(radians).steps(objective, references(given)[objective]), radians):
+            in_radians = _Law(radians).steps(objective, task_references(given)[objective])
+            if _fits(np.diff(radians, axis=0), in_radians, radians):
                 cause = "the q's are stored in degrees: the steps are the law's in radians — store radians"
         if cause is None and loop_table is not None:
             cause = _diagnose(_Law(rows, loop_table), rows, delta, objective, given)
@@ -753,7 +754,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
                      "store the q's of the loop itself")
         if cause is None:
             u_start = Law_at(_given(given)["q_init"])
-            u0 = u_start.steps(objective, references(given)[objective])[0] / TAU if u_start is not None else None
+            u0 = u_start.steps(objective, task_references(given)[objective])[0] / TAU if u_start is not None else None
             if u0 is not None and np.allclose(rows[0], u0, rtol=1e-6):
                 cause = "these are the control signals u, not the joint values q: store q (the u is q's rate)"
         report.add("law", FAILED, (f"{cause}. ({line})" if cause else
@@ -765,7 +766,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         report.add("horizon", FAILED, f"{len(rows)} rows: the horizon t = 0, τ, …, {number_text(HORIZON)} s has "
                                       f"{SAMPLES} steps (store q before each update; the q after the last one may "
                                       "be a row more)")
-    last = law.signals[objective][0][min(len(rows), SAMPLES) - 1] - references(given)[objective]
+    last = law.signals[objective][0][min(len(rows), SAMPLES) - 1] - task_references(given)[objective]
     report.add("final error", NOTE, f"‖y − y_d‖ at t = {number_text((min(len(rows), SAMPLES) - 1) * TAU)} s: "
                                     f"{np.linalg.norm(last):.3f}")
     return report

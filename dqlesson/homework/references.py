@@ -1,5 +1,5 @@
-"""dqlesson's own answers to Parts 2, 3 and 4's homeworks: the reference runs (and Part 4's robot and
-constraints) the judges compare with.
+"""dqlesson's own answers to Parts 2, 3 and 4's homeworks: the reference runs (and Part 4's constraints
+and QP step, for the judge's robot) the judges compare with.
 
 The class grader withholds this module from the student's kernel (``HOMEWORK.withheld``); the
 judges import it outside the kernel. In a notebook, its results are refused as a student's work
@@ -19,7 +19,7 @@ import numpy as np
 from .. import lessons
 from .. import robotics
 
-__all__ = ["reference_run", "damping_runs", "reference_norms", "vs050_robot", "cube_planes", "cube_constraints",
+__all__ = ["reference_run", "damping_runs", "reference_norms", "cube_planes", "cube_constraints",
            "sphere_constraint", "qp_step"]
 
 
@@ -41,12 +41,12 @@ def reference_run(objective, q_init=None, *, eta=lessons.part2.HOMEWORK_ETA, tau
     -------
     dqlesson.robotics.PseudoinverseRun
     """
-    from .part2 import references  # here: part2 imports this module
+    from .part2 import task_references  # here: part2 imports this module
     robot = robotics.planar_robot_dh([1.0] * lessons.part2.HOMEWORK_DOF)
     objectives = {"translation": robotics.ControlObjective.Translation,
                   "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
     q0 = lessons.part2.HOMEWORK_Q_INIT if q_init is None else q_init
-    return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), references(given)[objective],
+    return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), task_references(given)[objective],
                                               objectives[objective], gain=eta, tau=tau, horizon=horizon)
 
 
@@ -86,13 +86,6 @@ def reference_norms(condition):
 
 
 # ---------------------------------------------------------------------- Part 4: the VS050 homework
-def vs050_robot():
-    """The Denso VS050 of homework 06b with its 20 cm shaft as the effector (a new object each call)."""
-    robot = robotics.DQ_SerialManipulatorDH(np.vstack([np.array(lessons.part4.VS050_DH), np.zeros(6)]))
-    robot.set_effector(1 + 0.5 * robotics.E_ * (lessons.part4.VS050_SHAFT * robotics.k_))
-    return robot
-
-
 def cube_planes(centre=lessons.part4.CUBE_CENTRE, half=lessons.part4.CUBE_HALF):
     """The cube's six faces as planes n + ε d with inward normals (−x, +x, −y, +y, −z, +z faces)."""
     planes = []

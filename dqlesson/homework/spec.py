@@ -6,7 +6,7 @@ Each homework module exposes one :class:`Homework`. Grading one notebook goes:
 1. The grader draws ``questions = homework.questions(secret)`` from a secret of its own (never
    derivable from the notebook): joint values to ask fkm and Jacobians at, and so on.
 2. It runs the student's cells in a sandboxed kernel; the modules in ``homework.withheld`` (the
-   ones that hold answers: reference robots, controllers, reference runs) are absent there.
+   ones that hold answers the homework's own checks do not need, e.g. the reference runs) are absent there.
 3. After the student's cells it sends the questions over the kernel channel and calls
    ``homework.answer`` (a ``"module:function"`` path, imported in the kernel; it must import
    nothing of ``withheld``): ``answer(namespace, questions)`` reads the student's answers,

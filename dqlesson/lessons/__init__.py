@@ -3,7 +3,7 @@
 
 Defaults, targets and slider ranges live here once; the robots, controllers, panels, checks and
 the benchmark read them, so that a change of the course is one edit. ``from dqlesson import lessons``
-loads all four (they import nothing of dqlesson's but ``part1``'s ``Slider``).
+loads all four (they import nothing of dqlesson's but ``part1``'s ``Slider`` and ``sample_count``).
 """
 from . import part1, part2, part3, part4
 

@@ -1,7 +1,8 @@
 r"""Interactive panels of the lesson: sliders, a "Run controller" button, animations.
 
 The only part of the package that imports ipywidgets. One function per section of the
-lesson (:mod:`~dqlesson.widgets.part1`) and of the explorations
+lesson (:mod:`~dqlesson.widgets.part1`; Parts 2–4: :mod:`~dqlesson.widgets.part2`,
+:mod:`~dqlesson.widgets.part3`, :mod:`~dqlesson.widgets.part4`) and of the explorations
 (:mod:`~dqlesson.widgets.explorations`) returns a :class:`Panel`
 (:mod:`~dqlesson.widgets.panel`); showing it in a notebook (the last expression of a cell)
 displays the live widgets and, for pages without a kernel (GitHub, a saved notebook), a

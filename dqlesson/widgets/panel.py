@@ -75,8 +75,6 @@ def label_width():
     return _px(LABEL_PX)
 
 
-#: The label width at scale 1 (what :func:`label_width` gives then).
-LABEL_WIDTH = f"{LABEL_PX}px"
 #: A panel with more sliders than this sets them in two columns (so that a closed-loop panel
 #: with its figures fits a 768-px-tall projector).
 ONE_COLUMN = 3

@@ -100,7 +100,7 @@ class Limits:
         Seconds for all of the student's cells together.
     grading_timeout : float
         Seconds for the grading cell (the checks bound each call into the student's code by
-        themselves, :data:`~dqlesson.homework.CALL_TIME_LIMIT`).
+        themselves, :data:`~dqlesson.homework.fault.CALL_CPU_LIMIT`).
     output : int
         Bytes of output (text, images, errors) the student's cells may print; beyond it the
         output is dropped and the row says so.
@@ -142,7 +142,7 @@ class Run:
     Attributes
     ----------
     result : dict or None
-        The student's answers (:func:`~dqgrade.record.load`), or None if the grading
+        The student's answers (read by :func:`~dqgrade.record.parse`), or None if the grading
         cell never finished or left none that could be read.
     errors : list of (int, str, str)
         ``(code cell number, exception name, message)`` of each student cell that raised.

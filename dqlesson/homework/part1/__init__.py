@@ -31,12 +31,12 @@ import numpy as np
 from ...lessons import part1 as lesson
 from ...dq import DQ
 from ...planar import TwoDofPlanarRobot
-from .controller import position_control_report
+from .controller import run_report
 from ..fault import TooSlow, call, error_text, fault_text, judged, time_budget
 from ..figures import watch_drawing
 from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin
 from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
-from .robot_class import _check_seed, inputs, two_dof_planar_robot_report
+from .robot_class import _check_seed, inputs, class_report
 from ..series import AliasedRows, read_rows
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
@@ -635,7 +635,7 @@ def _controller(cls, data, questions, given, title=None):
     td = given["td"]
     if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
         td = DQ([float(v) for v in td])
-    report = position_control_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
+    report = run_report(cls, _replay_history(data), td=td, theta0=given["theta0"],
                                      l1=lengths[0], l2=lengths[1], **law)
     if title:
         report.title = title
@@ -652,7 +652,7 @@ def _reports(data, questions):
         return {"robot": report}
     cls = _replay_class(data)
     if cls is not None and questions.get("only") != "controller":
-        reports["robot"] = two_dof_planar_robot_report(cls, seed=questions.get("seed"))
+        reports["robot"] = class_report(cls, seed=questions.get("seed"))
     if data["history"] is not None:
         reports["controller"] = _controller(cls, data, questions, data.get("given") or questions["given"])
     return reports
@@ -764,7 +764,8 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
                       max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
     """The report on a run of the student's loop, computed as the class grader computes it.
 
-    Parameters are those of :func:`~dqlesson.homework.part1.controller.position_control_report`.
+    Parameters are those of :func:`~dqlesson.homework.part1.controller.run_report`; ``tolerance=None`` stands
+    for its default, :data:`~dqlesson.homework.part1.controller.TOLERANCE`.
     """
     def judged():
         given = {"theta0": _plain(theta0), "td": _plain(td)}

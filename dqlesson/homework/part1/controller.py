@@ -1,6 +1,6 @@
 r"""Part 2 of the homework: a position-control run of the 2-DoF robot, judged by the law it claims to follow.
 
-:func:`position_control_report` takes the θ history of the student's loop and judges it with
+:func:`run_report` takes the θ history of the student's loop and judges it with
 dqlesson's :class:`~dqlesson.planar.TwoDofPlanarRobot` of the student's link lengths — the
 student's own code is never used for the verdict (only, where it can be called, to say why a
 run went wrong). It judges the whole run, not only its two ends; the rows, after ``run`` (what
@@ -54,7 +54,7 @@ from ..law import unchanging
 from ..series import aliased_rows, float_type
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 
-__all__ = ["position_control_report", "TOLERANCE", "ROWS"]
+__all__ = ["run_report", "TOLERANCE", "ROWS"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -90,7 +90,7 @@ def _target(td):
 
 
 def _lengths(robot, l1, l2):
-    """``(l1, l2, None)`` to judge with, or ``(None, None, what is wrong)`` (see :func:`position_control_report`)."""
+    """``(l1, l2, None)`` to judge with, or ``(None, None, what is wrong)`` (see :func:`run_report`)."""
     homework_l1, homework_l2 = lesson.HOMEWORK_LENGTHS
     if l1 is not None or l2 is not None:
         return (l1 if l1 is not None else homework_l1), (l2 if l2 is not None else homework_l2), None
@@ -457,9 +457,9 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     _reached(report, run, gap, tolerance, threshold, at_rest)
 
 
-def position_control_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
-                            tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
-                            threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
+def run_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THETA0, *,
+               tolerance=TOLERANCE, l1=None, l2=None, eta=lesson.ETA, tau=lesson.TAU, damping=0.0,
+               threshold=lesson.THRESHOLD, max_iterations=lesson.MAX_ITERATIONS) -> CheckReport:
     r"""Check a position-control run of the 2-DoF robot from the joint values the student's loop visited.
 
     Parameters

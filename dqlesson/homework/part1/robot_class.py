@@ -1,6 +1,6 @@
 r"""Part 1 of the homework: the student's 2-DoF planar robot class, method by method.
 
-:func:`two_dof_planar_robot_report` builds the student's robot with each pair of
+:func:`class_report` builds the student's robot with each pair of
 :data:`LENGTHS` (from a class, a function that returns a robot, or an instance's class),
 checks that the robot keeps its lengths (as attributes, or as its own fkm tells them), compares
 ``fkm`` and ``translation_jacobian`` with dqlesson's :class:`~dqlesson.planar.TwoDofPlanarRobot`
@@ -37,7 +37,7 @@ from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, n
                      stored_lengths)
 
 __all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
-           "Inputs", "inputs", "two_dof_planar_robot_report"]
+           "Inputs", "inputs", "class_report"]
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
 #: messages name first, so it is the most telling (l1 != l2); the second has l2 > l1.
@@ -117,7 +117,7 @@ def _check_seed(seed):
 
 
 def inputs(seed=None) -> Inputs:
-    """The questions :func:`two_dof_planar_robot_report` asks for ``seed``.
+    """The questions :func:`class_report` asks for ``seed``.
 
     Parameters
     ----------
@@ -459,7 +459,7 @@ def _build_report(given, report, configurations):
     _settle_constructor(report, built)
 
 
-def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
+def class_report(cls, seed=None) -> CheckReport:
     """Check a student's 2-DoF planar robot class against dqlesson's.
 
     Parameters
@@ -477,7 +477,7 @@ def two_dof_planar_robot_report(cls, seed=None) -> CheckReport:
         Rows ``constructor``, ``fkm``, ``translation_jacobian``, ``plot``; the methods are
         ``"not tested"`` if the constructor cannot be called. Never raises for the student's
         code: a fault of the check itself becomes a row ``check``. All calls together are
-        bounded by :data:`~dqlesson.homework.fault.CHECK_TIME_LIMIT`.
+        bounded by :data:`~dqlesson.homework.fault.CHECK_CPU_LIMIT`.
 
     Raises
     ------
