@@ -75,7 +75,7 @@ def test_joint_limit_panel_switch_off_gives_the_unconstrained_run(limits):
 
 def test_joint_limit_panel_half_width_and_eta(limits):
     limits.sliders["half_width"].value = part4.HALF_WIDTH_SLIDER.low + 2 * part4.HALF_WIDTH_SLIDER.step   # 3π/32
-    limits.sliders["eta"].value = 2.0
+    limits.sliders["eta_jl"].value = 2.0
     press(limits)
     try:
         assert limits.error is None
@@ -84,7 +84,7 @@ def test_joint_limit_panel_half_width_and_eta(limits):
         assert limits.state["max_abs_q"] == round(float(np.abs(limits.trajectory.run.q).max()), 4)
     finally:
         limits.sliders["half_width"].value = part4.JOINT_LIMIT
-        limits.sliders["eta"].value = 1.0
+        limits.sliders["eta_jl"].value = 1.0
 
 
 def test_joint_limit_panel_shows_its_progress(limits):
@@ -160,13 +160,13 @@ def test_an_infeasible_step_is_named_in_the_panel(limits, monkeypatch):
 
     shown = limits.state
     monkeypatch.setattr(panels, "qp_control_run", infeasible)
-    limits.sliders["eta"].value = 3.0
+    limits.sliders["eta_jl"].value = 3.0
     press(limits)
     assert limits.error.startswith("InfeasibleProblemError: step 7 (t = 0.07 s")
     assert "cannot all hold at this step" in limits.message.value and "lower η_JL" in limits.message.value
     assert limits.state is shown                              # the last good run is still shown
     monkeypatch.undo()
-    limits.sliders["eta"].value = 1.0
+    limits.sliders["eta_jl"].value = 1.0
     press(limits)
     assert limits.error is None
 

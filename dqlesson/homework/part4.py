@@ -69,10 +69,11 @@ def lesson_robot(scenario):
 
 
 @functools.lru_cache(maxsize=8)
-def lesson_run(scenario, eta=None):
+def lesson_run(scenario, constraint_eta=None):
     """The lesson's run ``scenario`` (one of :data:`SCENARIOS`) by :func:`dqlesson.robotics.qp_control_run`.
 
-    ``eta`` replaces the constraints' gain (η_JL for the joint limits, η_d otherwise; None: the lesson's 1).
+    ``constraint_eta`` replaces the constraints' gain (η_JL for the joint limits, η_d otherwise; None: the
+    lesson's 1); the controller's own η is the lesson's.
     The same call the notebook makes; kept (cached) for the exercises' answers.
 
     Returns
@@ -86,23 +87,23 @@ def lesson_run(scenario, eta=None):
     common = dict(gain=task.ETA, damping=task.DAMPING, tau=task.TAU, horizon=task.HORIZON)
     if scenario == "joint_limits":
         limit = np.full(task.DOF, task.JOINT_LIMIT)
-        eta = task.ETA_JL if eta is None else eta
+        eta_jl = task.ETA_JL if constraint_eta is None else constraint_eta
         run = qp_control_run(robot, np.full(task.DOF, task.JOINT_LIMITS_START), vec4(_point(task.JOINT_LIMITS_TARGET)),
-                             constraints=lambda q: joint_limit_constraint(q, -limit, limit, eta), **common)
+                             constraints=lambda q: joint_limit_constraint(q, -limit, limit, eta_jl), **common)
     elif scenario == "walls":
-        planes, eta = wall_planes(), task.ETA_D if eta is None else eta
+        planes, eta_d = wall_planes(), task.ETA_D if constraint_eta is None else constraint_eta
         run = qp_control_run(robot, np.full(task.DOF, task.WALLS_START), vec4(_point(task.WALLS_TARGET)),
-                             constraints=lambda q: constraints.joint_plane_constraint(robot, q, planes, eta), **common)
+                             constraints=lambda q: constraints.joint_plane_constraint(robot, q, planes, eta_d), **common)
     else:
-        p, eta = _point(task.INCISION), task.ETA_D if eta is None else eta
+        p, eta_d = _point(task.INCISION), task.ETA_D if constraint_eta is None else constraint_eta
         run = qp_control_run(robot, np.full(task.DOF, task.SPHERE_START), vec4(_point(task.SPHERE_TARGET)),
-                             constraints=lambda q: constraints.entry_sphere_constraint(robot, q, p, task.D_SAFE, eta),
+                             constraints=lambda q: constraints.entry_sphere_constraint(robot, q, p, task.D_SAFE, eta_d),
                              **common)
     return robot, run
 
 
-def _final_y(scenario, eta=None):
-    robot, run = lesson_run(scenario, eta)
+def _final_y(scenario, constraint_eta=None):
+    robot, run = lesson_run(scenario, constraint_eta)
     return float(translation(robot.fkm(run.q_final)).vec3()[1])
 
 

@@ -20,7 +20,7 @@ from .part1 import Slider, sample_count
 __all__ = ["DOF", "LENGTHS", "ETA", "DAMPING", "TAU", "HORIZON", "SAMPLES", "JOINT_LIMIT", "ETA_JL",
            "JOINT_LIMITS_START", "JOINT_LIMITS_TARGET", "WALLS", "WALL_NAMES", "ETA_D", "WALLS_START",
            "WALLS_TARGET", "INCISION", "D_SAFE", "SHAFT_LENGTH", "SPHERE_START", "SPHERE_TARGET",
-           "DEMO_POSTURE", "HALF_WIDTH_SLIDER", "ETA_SLIDER", "TARGET_X_SLIDER", "TARGET_Y_SLIDER", "TOP_WALL_SLIDER",
+           "DEMO_POSTURE", "HALF_WIDTH_SLIDER", "CONSTRAINT_ETA_SLIDER", "TARGET_X_SLIDER", "TARGET_Y_SLIDER", "TOP_WALL_SLIDER",
            "BOTTOM_WALL_SLIDER", "D_SAFE_SLIDER", "INCISION_X_SLIDER", "INCISION_Y_SLIDER", "VS050_DH", "VS050_SHAFT",
            "VS050_START", "HOMEWORK_TAU", "HOLD_TIME", "HOLD_STEPS", "CUBE_CENTRE", "CUBE_HALF", "CUBE_TARGETS",
            "SPHERE_CENTRE", "SPHERE_RADIUS", "SPHERE_TARGETS"]
@@ -70,8 +70,8 @@ SPHERE_TARGET = (-1.0, 4.0, 0.0)
 # ---------------------------------------------------------------------- the panels' controls
 #: The joint limits' half-width q⁺ = −q⁻ [rad]: π/16 … π/2 in steps of π/64 (π/8, the lesson's, on the grid).
 HALF_WIDTH_SLIDER = Slider(math.pi / 16, math.pi / 2, math.pi / 64, JOINT_LIMIT)
-#: η_JL or η_d [1/s] (the lesson's 1).
-ETA_SLIDER = Slider(0.1, 5.0, 0.1, 1.0)
+#: The constraints' gain, η_JL (joint limits) or η_d (VFIs) [1/s] (the lesson's 1 for both).
+CONSTRAINT_ETA_SLIDER = Slider(0.1, 5.0, 0.1, 1.0)
 #: The target's x and y [m] (the lesson's 7ĵ for the joint limits and the walls).
 TARGET_X_SLIDER = Slider(-7.0, 7.0, 0.1, 0.0)
 TARGET_Y_SLIDER = Slider(-7.0, 7.0, 0.1, 7.0)

@@ -127,7 +127,7 @@ def _tip_lines(robot, run, target):
 
 
 # ---------------------------------------------------------------------- joint limits
-def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, *, start=None):
+def joint_limit_panel(half_width=None, eta_jl=None, target=None, constraints=True, *, start=None):
     """The joint-limit run (q(0) = 0, t_d = 7ĵ, η = 10, d = 1, τ = 0.01 s, T = 4 s) with the limits'
     half-width (π/16 … π/2, default π/8), η_JL (default 1) and the target, constraints on or off, on
     **Run controller**: the joint histories with their limits (a cursor at the frame shown) and the arm
@@ -141,7 +141,7 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
     q0 = np.full(task.DOF, task.JOINT_LIMITS_START if start is None else float(start))
     arm = serial.SerialArm(robot, reach=task.DOF)
     sliders = {"half_width": slider(task.HALF_WIDTH_SLIDER, "limit ± [rad]", half_width, continuous=False),
-               "eta": slider(task.ETA_SLIDER, "η_JL [1/s]", eta, continuous=False),
+               "eta_jl": slider(task.CONSTRAINT_ETA_SLIDER, "η_JL [1/s]", eta_jl, continuous=False),
                **_target_sliders(target), "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=LIMITS, figsize=(4.2, 4.2), max_frames=FRAMES,
                                             title="the arm at the frame shown")
@@ -154,7 +154,7 @@ def joint_limit_panel(half_width=None, eta=None, target=None, constraints=True, 
         half, on = values["half_width"], bool(values["constraints"])
         target_xy = (values["target_x"], values["target_y"])
         upper = np.full(task.DOF, half)
-        rows = (lambda q: joint_limit_constraint(q, -upper, upper, values["eta"])) if on else None
+        rows = (lambda q: joint_limit_constraint(q, -upper, upper, values["eta_jl"])) if on else None
         run = _run(robot, q0, target_xy, rows, progress,
                    "start inside the limits (widen them), or lower η_JL")
         tip, line = _tip_lines(robot, run, target_xy)
@@ -194,7 +194,7 @@ def _walls(top, bottom):
     return (((0.0, -1.0, 0.0), -float(top)), ((0.0, 1.0, 0.0), float(bottom)))
 
 
-def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, *, start=None):
+def walls_panel(top=None, bottom=None, eta_d=None, target=None, constraints=True, *, start=None):
     """The walls run (q(0) = 0.01, t_d = 7ĵ) with the walls' heights (default y = 2 and y = −2), η_d
     (default 1) and the target, constraints on or off, on **Run controller**: every link end's distance to
     each wall over time with the zero line (a cursor at the frame shown) and the arm between the walls.
@@ -207,7 +207,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
     arm = serial.SerialArm(robot, reach=task.DOF)
     sliders = {"top": slider(task.TOP_WALL_SLIDER, "top wall y [m]", top, continuous=False),
                "bottom": slider(task.BOTTOM_WALL_SLIDER, "bottom wall y [m]", bottom, continuous=False),
-               "eta": slider(task.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
+               "eta_d": slider(task.CONSTRAINT_ETA_SLIDER, "η_d [1/s]", eta_d, continuous=False),
                **_target_sliders(target), "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=LIMITS, figsize=(4.2, 4.2), max_frames=FRAMES,
                                             title="the arm between the walls")
@@ -219,7 +219,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
         on, heights = bool(values["constraints"]), (values["top"], values["bottom"])
         planes = wall_planes(_walls(*heights))
         target_xy = (values["target_x"], values["target_y"])
-        rows = (lambda q: vfi.joint_plane_constraint(robot, q, planes, values["eta"])) if on else None
+        rows = (lambda q: vfi.joint_plane_constraint(robot, q, planes, values["eta_d"])) if on else None
         if on and heights[0] <= heights[1]:
             raise ValueError(f"the top wall (y = {heights[0]:g}) must lie above the bottom wall "
                              f"(y = {heights[1]:g}): move them apart")
@@ -270,7 +270,7 @@ def walls_panel(top=None, bottom=None, eta=None, target=None, constraints=True, 
 
 
 # ---------------------------------------------------------------------- the entry sphere
-def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constraints=True):
+def entry_sphere_panel(d_safe=None, incision=None, eta_d=None, target=None, constraints=True):
     """The entry-sphere run (the 2 m shaft, q(0) = π/8, t_d = −î + 4ĵ) with d_safe (default 0.25 m), the
     incision point (default 5ĵ), η_d and the target, constraints on or off, on **Run controller**: the
     shaft line's distance to the incision point over time against d_safe, and the arm with its shaft.
@@ -285,7 +285,7 @@ def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constr
     sliders = {"d_safe": slider(task.D_SAFE_SLIDER, "d_safe [m]", d_safe, continuous=False),
                "incision_x": slider(task.INCISION_X_SLIDER, "incision x [m]", px, continuous=False),
                "incision_y": slider(task.INCISION_Y_SLIDER, "incision y [m]", py, continuous=False),
-               "eta": slider(task.ETA_SLIDER, "η_d [1/s]", eta, continuous=False),
+               "eta_d": slider(task.CONSTRAINT_ETA_SLIDER, "η_d [1/s]", eta_d, continuous=False),
                **_target_sliders(task.SPHERE_TARGET[:2] if target is None else target),
                "constraints": constraints_switch(constraints)}
     animation = drawing.TrajectoryAnimation(arm, theta=q0, limits=SHAFT_LIMITS, figsize=(4.2, 4.2),
@@ -297,7 +297,7 @@ def entry_sphere_panel(d_safe=None, incision=None, eta=None, target=None, constr
         on, radius = bool(values["constraints"]), values["d_safe"]
         p = _point(values["incision_x"], values["incision_y"])
         target_xy = (values["target_x"], values["target_y"])
-        rows = (lambda q: vfi.entry_sphere_constraint(robot, q, p, radius, values["eta"])) if on else None
+        rows = (lambda q: vfi.entry_sphere_constraint(robot, q, p, radius, values["eta_d"])) if on else None
         run = _run(robot, q0, target_xy, rows, progress,
                    "the shaft's line must pass within d_safe of the incision point at q(0): move the point "
                    "closer to the shaft or enlarge d_safe, or move the target")
