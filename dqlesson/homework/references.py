@@ -23,7 +23,7 @@ __all__ = ["reference_run", "damping_runs", "reference_norms", "cube_planes", "c
            "sphere_constraint", "qp_step"]
 
 
-def reference_run(objective, q_init=None, *, eta=lessons.part2.HOMEWORK_ETA, tau=lessons.part2.HOMEWORK_TAU,
+def reference_run(objective, q_init=None, *, gain=lessons.part2.HOMEWORK_ETA, tau=lessons.part2.HOMEWORK_TAU,
                   horizon=lessons.part2.HOMEWORK_HORIZON, given=None):
     """Part 2's run by dqlesson's controller: the q used at each sample, (101, 7).
 
@@ -32,8 +32,9 @@ def reference_run(objective, q_init=None, *, eta=lessons.part2.HOMEWORK_ETA, tau
     objective : {"translation", "rotation", "pose"}
     q_init : sequence of 7 floats, optional
         The start (default θ_i = π/8).
-    eta, tau, horizon : float
-        Gain [1/s], sampling time [s] and horizon [s].
+    gain, tau, horizon : float
+        The gain η [1/s] (``gain``, as :func:`~dqlesson.robotics.pseudoinverse_control_run` names it),
+        the sampling time [s] and the horizon [s].
     given : dict, optional
         Other given values (``target_position``, ``target_turn``), as the grader's variations change them.
 
@@ -47,7 +48,7 @@ def reference_run(objective, q_init=None, *, eta=lessons.part2.HOMEWORK_ETA, tau
                   "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
     q0 = lessons.part2.HOMEWORK_Q_INIT if q_init is None else q_init
     return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), task_references(given)[objective],
-                                              objectives[objective], gain=eta, tau=tau, horizon=horizon)
+                                              objectives[objective], gain=gain, tau=tau, horizon=horizon)
 
 
 @functools.lru_cache(maxsize=32)
