@@ -40,7 +40,7 @@ from .control_batch import BatchTrajectory, closed_loop_position_control_batch, 
 from .control_core import (MAX_SAMPLES, MEMORY_LIMIT, REACH_TOLERANCE, RobotMethodError, RunSettings, StabilityWarning,
                     Trajectory, approach_rate, check_damping, check_max_iterations, check_memory,
                     check_vector3, joint_values, kinematics_source, out_of_reach, robot_dof,
-                    run_bytes, sample_count, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
+                    run_bytes, run_samples, stability_limit, task_velocity, trajectory_columns, warn_if_unstable)
 from .lessons import part1 as lesson
 
 __all__ = ["Trajectory", "RunSettings", "RunOutcome", "StabilityWarning", "RobotMethodError", "task_velocity",
@@ -81,7 +81,7 @@ def open_loop_velocity_control(robot, theta0, td_dot, tau=lesson.TAU, t_final=le
     theta = joint_values(theta0, dof)
     td_dot = check_vector3(td_dot, "td_dot", " in m/s")
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
-    n = sample_count(t_final, tau)
+    n = run_samples(t_final, tau)
     check_memory(n, dof, what="t_final / tau")
     damping = check_damping(damping)
     source = kinematics_source(robot, kinematics, dof)

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import argcheck, control_core
 from .control_core import (RunSettings, Trajectory, check_max_iterations, check_memory, error_speed, kinematics_source,
-                    robot_dof, row_layout, run_bytes, sample_count, trajectory_columns, warn_if_unstable)
+                    robot_dof, row_layout, run_bytes, run_samples, trajectory_columns, warn_if_unstable)
 from .lessons import part1 as lesson
 
 __all__ = ["BatchTrajectory", "closed_loop_position_control_batch", "open_loop_velocity_control_batch"]
@@ -255,7 +255,7 @@ def open_loop_velocity_control_batch(robot, theta0, td_dot, tau=lesson.TAU, t_fi
     damping = argcheck.check_batch(damping, None, "damping", " (λ of the damped pseudo-inverse, in m)", low=0,
                                    allow_equal=True)
     tau = argcheck.check_positive(tau, "tau", "sampling time in s")
-    n = sample_count(t_final, tau)
+    n = run_samples(t_final, tau)
     B, a = _broadcast_runs(theta=theta, td_dot=td_dot, damping=damping)
     check_memory(1, dof, B, what="one step")
     fields = _run_batch(kinematics_source(robot, kinematics, dof), a["theta"], np.zeros((B, 3)), a["td_dot"], np.zeros(B),

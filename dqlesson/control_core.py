@@ -34,7 +34,7 @@ from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWarning", "RobotMethodError",
            "task_velocity", "error_speed", "approach_rate", "stability_limit", "warn_if_unstable", "warn_unstable",
            "out_of_reach",
-           "REACH_TOLERANCE", "robot_dof", "kinematics_source", "check_vector3", "sample_count",
+           "REACH_TOLERANCE", "robot_dof", "kinematics_source", "check_vector3", "run_samples",
            "check_max_iterations", "check_damping", "run_bytes", "check_record", "check_memory", "trajectory_columns",
            "MAX_SAMPLES", "MEMORY_LIMIT"]
 
@@ -595,8 +595,9 @@ def check_vector3(value, name, unit):
     return argcheck.check_vector(value, 3, name, unit)
 
 
-def sample_count(t_final, tau):
-    """Samples k tau in [0, t_final] (the lesson's 0:tau:t_final), bounded by MAX_SAMPLES."""
+def run_samples(t_final, tau):
+    """How many samples k tau in [0, t_final] a run has (the lesson's 0:tau:t_final, counted by
+    :func:`dqlesson.lessons.part1.sample_count`), with t_final checked and the count bounded by MAX_SAMPLES."""
     t_final = argcheck.check_nonnegative(t_final, "t_final", "final time in s")
     steps = t_final / tau
     if not steps < MAX_SAMPLES:
