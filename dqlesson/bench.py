@@ -31,8 +31,8 @@ from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
-LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0.value, td=lesson.CLOSED_LOOP_TARGET)
-LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0.value, td_dot=lesson.OPEN_LOOP_VELOCITY)
+LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value, td=lesson.CLOSED_LOOP_TARGET)
+LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0_SLIDER.value, td_dot=lesson.OPEN_LOOP_VELOCITY)
 HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 
 
@@ -306,10 +306,10 @@ def panel_rows(repeat=20, only=None):
         panel.close()
 
     cases = [
-        ("FKM", lambda: live("FKM", widgets.fkm_panel, "theta1", lesson.FKM_THETA)),
-        ("IKM", lambda: live("IKM", widgets.ikm_panel, "tx", lesson.IKM_TX)),
-        ("DKM", lambda: live("DKM", widgets.dkm_panel, "theta1", lesson.DKM_THETA)),
-        ("IDKM", lambda: live("IDKM", widgets.idkm_panel, "theta1", lesson.IDKM_THETA)),
+        ("FKM", lambda: live("FKM", widgets.fkm_panel, "theta1", lesson.FKM_THETA_SLIDER)),
+        ("IKM", lambda: live("IKM", widgets.ikm_panel, "tx", lesson.IKM_TX_SLIDER)),
+        ("DKM", lambda: live("DKM", widgets.dkm_panel, "theta1", lesson.DKM_THETA_SLIDER)),
+        ("IDKM", lambda: live("IDKM", widgets.idkm_panel, "theta1", lesson.IDKM_THETA_SLIDER)),
         ("open loop", lambda: run("open loop", widgets.open_loop_panel,
                                   [dict(theta1=0.5), dict(vx=-2.0), dict(vz=0.0), dict(theta1=-3.58, vx=3.29, vz=3.5),
                                    dict(vy=-4.0), dict(theta1=2.0), dict(vy=3.7), dict(theta1=-3.58)], frames=True)),
@@ -331,7 +331,7 @@ def panel_rows(repeat=20, only=None):
         ("redundancy", lambda: run(
             "redundancy", widgets.redundancy_panel,
             [dict(theta1=-0.5), dict(theta2=2.0), dict(theta3=1.0), dict(theta1=1.5, theta2=-1.0, theta3=-1.0)])),
-        ("Part 2 FKM", lambda: live("Part 2 FKM", panels2.dh_fkm_panel, "theta1", lessons.part2.FKM_THETA[0])),
+        ("Part 2 FKM", lambda: live("Part 2 FKM", panels2.dh_fkm_panel, "theta1", lessons.part2.FKM_Q_SLIDER[0])),
         ("Part 2 pose control", lambda: run(
             "Part 2 pose control", panels2.pose_control_panel,
             [dict(tx=1.0), dict(eta=10.0), dict(gamma=-0.5), dict(q1=0.3), dict(tau=0.02), dict(ty=-1.0)], frames=True)),

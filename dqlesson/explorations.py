@@ -30,7 +30,7 @@ __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point
            "SAMPLING_TIMES", "ANGLES"]
 
 #: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lessons.part1`).
-LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0.value
+LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0_SLIDER.value
 LESSON_TD = lesson.CLOSED_LOOP_TARGET
 #: The grids of notebook 03's maps, from :mod:`dqlesson.lessons.part1`: gains η (E,) [1/s] and sampling
 #: times τ (T,) [s], log-spaced, and joint angles / target directions (A,) [rad] over [−π, π].
@@ -106,7 +106,7 @@ class FinalPointMap:
         return np.abs(self.offset) > math.pi / 2
 
 
-def final_point_map(theta0s, phis, distance=lesson.FINAL_POINT_DISTANCE.value, l1=lesson.L1, eta=lesson.ETA,
+def final_point_map(theta0s, phis, distance=lesson.FINAL_POINT_DISTANCE_SLIDER.value, l1=lesson.L1, eta=lesson.ETA,
                     tau=lesson.TAU, max_iterations=5000):
     r"""Run the 1-DoF closed loop from every angle in ``theta0s`` to every target
     :math:`|t_d|(\cos\varphi, \sin\varphi, 0)` with φ in ``phis``; one batch.
@@ -141,7 +141,7 @@ def manipulability_at(robot, theta):
     return manipulability(robot.chain.fkm_jacobian(theta)[1])
 
 
-def damping_comparison(damping=lesson.DAMPING_SLIDER.value, target_y=lesson.SINGULAR_TARGET_Y.value, robot=None,
+def damping_comparison(damping=lesson.DAMPING_SLIDER.value, target_y=lesson.SINGULAR_TARGET_Y_SLIDER.value, robot=None,
                        theta0=lesson.HOMEWORK_THETA0, eta=lesson.ETA, tau=lesson.TAU, max_iterations=1000):
     r"""The homework task with the pseudo-inverse (run 0) and the damped one :math:`J^T(JJ^T+\lambda^2I)^{-1}` (run 1).
 

@@ -30,7 +30,7 @@ def closed_run(lesson_robot):
     """The lesson's closed-loop run: θ(0) = 1.38841 rad to t_d = (0.16, −0.78, 0) m, η = 200 1/s."""
     from dqlesson.control import closed_loop_position_control
 
-    return closed_loop_position_control(lesson_robot, lesson.CLOSED_LOOP_THETA0.value, _TD)
+    return closed_loop_position_control(lesson_robot, lesson.CLOSED_LOOP_THETA0_SLIDER.value, _TD)
 
 
 @pytest.fixture(scope="session")
@@ -38,7 +38,7 @@ def open_run(lesson_robot):
     """The lesson's open-loop run: θ(0) = −3.58 rad, ṫ_d = (3.29, 3.7, 3.5) m/s for 0.25 s."""
     from dqlesson.control import open_loop_velocity_control
 
-    return open_loop_velocity_control(lesson_robot, lesson.OPEN_LOOP_THETA0.value, _TD_DOT)
+    return open_loop_velocity_control(lesson_robot, lesson.OPEN_LOOP_THETA0_SLIDER.value, _TD_DOT)
 
 
 @pytest.fixture

@@ -13,9 +13,9 @@ from dqlesson.planar import OneDofPlanarRobot
 
 
 def test_the_benchmark_runs_the_lessons_inputs():
-    assert bench.LESSON_CLOSED == dict(theta0=lesson.CLOSED_LOOP_THETA0.value,
+    assert bench.LESSON_CLOSED == dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value,
                                        td=lesson.CLOSED_LOOP_TARGET)
-    assert bench.LESSON_OPEN == dict(theta0=lesson.OPEN_LOOP_THETA0.value,
+    assert bench.LESSON_OPEN == dict(theta0=lesson.OPEN_LOOP_THETA0_SLIDER.value,
                                      td_dot=lesson.OPEN_LOOP_VELOCITY)
     assert bench.HOMEWORK == dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 

@@ -32,7 +32,7 @@ def test_robot_artist_moves_the_drawing(lesson_robot):
 
 
 def test_velocity_arrow_is_jacobian_times_theta_dot_and_moves():
-    robot, theta1, theta1_dot = OneDofPlanarRobot(1.5), lesson.DKM_THETA.value, lesson.DKM_THETA_DOT.value
+    robot, theta1, theta1_dot = OneDofPlanarRobot(1.5), lesson.DKM_THETA_SLIDER.value, lesson.DKM_THETA_DOT_SLIDER.value
     arrow = drawing.plot_velocity_arrow(robot, theta1, robot.translation_jacobian(theta1) @ [theta1_dot])
     start, tip = np.array(arrow.xyann), np.array(arrow.xy)
     assert start == pytest.approx([1.5 * math.cos(theta1), 1.5 * math.sin(theta1)])

@@ -26,9 +26,9 @@ def test_velocities_plot_desired_and_achieved_per_axis(open_run, closed_run):
         desired, achieved = ax.lines[:2]
         assert desired.get_ydata() == pytest.approx(desired_velocity)
         assert achieved.get_ydata() == pytest.approx(achieved_velocity)
-        assert ax.get_ylim() == lesson.OPEN_LOOP_TD_DOT[0].range
+        assert ax.get_ylim() == lesson.OPEN_LOOP_TD_DOT_SLIDER[0].range
     assert len(axes[0].lines[0].get_ydata()) == OPEN_SAMPLES
-    assert axes[0].lines[0].get_ydata() == pytest.approx(lesson.OPEN_LOOP_TD_DOT[0].value)
+    assert axes[0].lines[0].get_ydata() == pytest.approx(lesson.OPEN_LOOP_TD_DOT_SLIDER[0].value)
     assert axes[2].lines[1].get_ydata() == pytest.approx(np.zeros(OPEN_SAMPLES))  # no motion along z
     with pytest.raises(ValueError, match="open-loop"):
         drawing.plot_velocities(closed_run)

@@ -13,22 +13,22 @@ from dqlesson.lessons import part1 as lesson
 
 #: The seed's sliders: (name in lesson, low, high, default). Ranges the seed does not state are None.
 SLIDER_FACTS = [
-    ("FKM_THETA", -8, 8, -2.28),
-    ("IKM_TX", -1, 1, 0.02),
-    ("IKM_TY", -1, 1, -0.16),
-    ("DKM_THETA", None, None, -3.15),
-    ("DKM_THETA_DOT", None, None, 0.36),
-    ("IDKM_THETA", None, None, -1.06),
-    ("IDKM_VELOCITY[0]", None, None, -0.19),
-    ("IDKM_VELOCITY[1]", None, None, 0.74),
-    ("IDKM_VELOCITY[2]", None, None, -0.71),
-    ("OPEN_LOOP_THETA0", -8, 8, -3.58),
-    ("OPEN_LOOP_TD_DOT[0]", -5, 5, 3.29),
-    ("OPEN_LOOP_TD_DOT[1]", -5, 5, 3.7),
-    ("OPEN_LOOP_TD_DOT[2]", -5, 5, 3.5),
-    ("CLOSED_LOOP_THETA0", -math.pi, math.pi, 1.38841),
-    ("CLOSED_LOOP_TD[0]", -2, 2, 0.16),
-    ("CLOSED_LOOP_TD[1]", -2, 2, -0.78),
+    ("FKM_THETA_SLIDER", -8, 8, -2.28),
+    ("IKM_TX_SLIDER", -1, 1, 0.02),
+    ("IKM_TY_SLIDER", -1, 1, -0.16),
+    ("DKM_THETA_SLIDER", None, None, -3.15),
+    ("DKM_THETA_DOT_SLIDER", None, None, 0.36),
+    ("IDKM_THETA_SLIDER", None, None, -1.06),
+    ("IDKM_VELOCITY_SLIDER[0]", None, None, -0.19),
+    ("IDKM_VELOCITY_SLIDER[1]", None, None, 0.74),
+    ("IDKM_VELOCITY_SLIDER[2]", None, None, -0.71),
+    ("OPEN_LOOP_THETA0_SLIDER", -8, 8, -3.58),
+    ("OPEN_LOOP_TD_DOT_SLIDER[0]", -5, 5, 3.29),
+    ("OPEN_LOOP_TD_DOT_SLIDER[1]", -5, 5, 3.7),
+    ("OPEN_LOOP_TD_DOT_SLIDER[2]", -5, 5, 3.5),
+    ("CLOSED_LOOP_THETA0_SLIDER", -math.pi, math.pi, 1.38841),
+    ("CLOSED_LOOP_TD_SLIDER[0]", -2, 2, 0.16),
+    ("CLOSED_LOOP_TD_SLIDER[1]", -2, 2, -0.78),
 ]
 
 #: The seed's fixed parameters: (name in lesson, value).
@@ -90,4 +90,4 @@ def test_a_slider_refuses_a_default_outside_its_range_or_a_step_that_is_not_posi
 
 def test_sliders_are_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
-        lesson.CLOSED_LOOP_THETA0.value = 0.0
+        lesson.CLOSED_LOOP_THETA0_SLIDER.value = 0.0

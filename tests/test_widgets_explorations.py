@@ -39,7 +39,7 @@ def test_gain_panel_shows_its_log_ranges_without_a_kernel(gain_panel):
 
 def test_final_point_panel_follows_the_distance_and_keeps_the_last_map_on_an_error(ok, drive):
     panel = ok(widgets.final_point_panel())
-    assert panel.result.distance == lesson.FINAL_POINT_DISTANCE.value
+    assert panel.result.distance == lesson.FINAL_POINT_DISTANCE_SLIDER.value
     assert panel.result.offset.shape == (lesson.ANGLE_GRID_POINTS,) * 2
     drive(panel, distance=1.5)
     assert panel.result.distance == 1.5 and "farthest point" in panel.message.value

@@ -23,15 +23,15 @@ from dqlesson.widgets import Panel, Readout, slider
 
 
 def test_slider_from_a_lesson_spec():
-    theta = slider(lesson.FKM_THETA, "θ1 [rad]")
-    assert (theta.min, theta.max, theta.step, theta.value) == (*lesson.FKM_THETA.range, lesson.FKM_THETA.step,
-                                                               lesson.FKM_THETA.value)
+    theta = slider(lesson.FKM_THETA_SLIDER, "θ1 [rad]")
+    assert (theta.min, theta.max, theta.step, theta.value) == (*lesson.FKM_THETA_SLIDER.range, lesson.FKM_THETA_SLIDER.step,
+                                                               lesson.FKM_THETA_SLIDER.value)
     assert theta.readout_format == ".2f" and theta.continuous_update
-    assert slider(lesson.CLOSED_LOOP_ETA, "η [1/s]", 50.0, continuous=False).value == 50.0
+    assert slider(lesson.CLOSED_LOOP_ETA_SLIDER, "η [1/s]", 50.0, continuous=False).value == 50.0
     with pytest.raises(ValueError, match=r"θ1 \[rad\] = 9.0 is outside its slider's range \[-8, 8\]"):
-        slider(lesson.FKM_THETA, "θ1 [rad]", 9.0)
+        slider(lesson.FKM_THETA_SLIDER, "θ1 [rad]", 9.0)
     with pytest.raises(TypeError, match="real number"):
-        slider(lesson.FKM_THETA, "θ1 [rad]", "1")
+        slider(lesson.FKM_THETA_SLIDER, "θ1 [rad]", "1")
 
 
 def test_log_slider_spans_the_spec_in_decades():

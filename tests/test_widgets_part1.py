@@ -46,8 +46,8 @@ def slider_values(panel, *names):
 
 def test_fkm_panel_redraws_live(ok, drive):
     panel = ok(widgets.fkm_panel())
-    assert panel.sliders["theta1"].value == lesson.FKM_THETA.value
-    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == lesson.FKM_THETA.range
+    assert panel.sliders["theta1"].value == lesson.FKM_THETA_SLIDER.value
+    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == lesson.FKM_THETA_SLIDER.range
     assert panel.run_button is None and panel.play is None
     before = png(panel.output)
     drive(panel, theta1=0.5)
@@ -62,14 +62,14 @@ def test_fkm_panel_works_for_two_joints_and_rejects_bad_defaults(drive):
     panel = drive(widgets.fkm_panel(HOMEWORK_ARM, theta=lesson.HOMEWORK_THETA0), theta2=0.0)
     assert link_end(panel) == pytest.approx([sum(lesson.HOMEWORK_LENGTHS), 0.0])
     with pytest.raises(ValueError, match="outside its slider's range"):
-        widgets.fkm_panel(theta=lesson.FKM_THETA.high + 1)
+        widgets.fkm_panel(theta=lesson.FKM_THETA_SLIDER.high + 1)
     with pytest.raises(ValueError, match="theta must have 2 value"):
         widgets.fkm_panel(HOMEWORK_ARM, theta=0.0)
 
 
 def test_ikm_panel_both_branches(ok, drive):
     panel = ok(widgets.ikm_panel())
-    assert slider_values(panel, "tx", "ty") == [lesson.IKM_TX.value, lesson.IKM_TY.value]
+    assert slider_values(panel, "tx", "ty") == [lesson.IKM_TX_SLIDER.value, lesson.IKM_TY_SLIDER.value]
     drive(panel, tx=0.5, ty=-0.5)
     solutions = panel.state["solutions"]
     assert solutions["tx"] == pytest.approx((math.pi / 3, -math.pi / 3))
@@ -93,7 +93,7 @@ def test_ikm_panel_beyond_the_reach_says_so(drive):
 
 def test_dkm_panel_arrow_is_the_end_effector_velocity(ok, drive):
     panel = ok(widgets.dkm_panel())
-    assert slider_values(panel, "theta1", "theta1_dot") == [lesson.DKM_THETA.value, lesson.DKM_THETA_DOT.value]
+    assert slider_values(panel, "theta1", "theta1_dot") == [lesson.DKM_THETA_SLIDER.value, lesson.DKM_THETA_DOT_SLIDER.value]
     drive(panel, theta1=0.3, theta1_dot=-0.7)
     expected = [-math.sin(0.3) * -0.7, math.cos(0.3) * -0.7, 0.0]
     assert panel.state["t_dot"] == pytest.approx(expected)
@@ -106,8 +106,8 @@ def test_dkm_panel_arrow_is_the_end_effector_velocity(ok, drive):
 
 def test_idkm_panel_splits_the_requested_velocity(ok, drive):
     panel = ok(widgets.idkm_panel())
-    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.IDKM_THETA.value,
-                                                                 *(s.value for s in lesson.IDKM_VELOCITY)]
+    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.IDKM_THETA_SLIDER.value,
+                                                                 *(s.value for s in lesson.IDKM_VELOCITY_SLIDER)]
     drive(panel, theta1=0.4, vx=0.5, vy=-0.2, vz=0.9)
     v = np.array([0.5, -0.2, 0.9])
     u = np.array([-math.sin(0.4), math.cos(0.4), 0.0])  # the tangent of the circle
@@ -133,9 +133,9 @@ def test_idkm_panel_splits_the_requested_velocity(ok, drive):
 
 def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
     panel = ok(widgets.open_loop_panel())
-    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.OPEN_LOOP_THETA0.value,
-                                                                 *(s.value for s in lesson.OPEN_LOOP_TD_DOT)]
-    assert (panel.sliders["vx"].min, panel.sliders["vx"].max) == lesson.OPEN_LOOP_TD_DOT[0].range
+    assert slider_values(panel, "theta1", "vx", "vy", "vz") == [lesson.OPEN_LOOP_THETA0_SLIDER.value,
+                                                                 *(s.value for s in lesson.OPEN_LOOP_TD_DOT_SLIDER)]
+    assert (panel.sliders["vx"].min, panel.sliders["vx"].max) == lesson.OPEN_LOOP_TD_DOT_SLIDER[0].range
     first = panel.trajectory
     np.testing.assert_array_equal(first.theta, open_run.theta)
     panel.sliders["theta1"].value = 1.0
@@ -144,7 +144,7 @@ def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
     assert panel.trajectory is first and "press <b>Run controller</b>" in panel.message.value
     panel.run_button.click()
     ok(panel)
-    expected = control.open_loop_velocity_control(lesson_robot, 1.0, [-2.0, lesson.OPEN_LOOP_TD_DOT[1].value, 0.0])
+    expected = control.open_loop_velocity_control(lesson_robot, 1.0, [-2.0, lesson.OPEN_LOOP_TD_DOT_SLIDER[1].value, 0.0])
     assert panel.trajectory.theta == pytest.approx(expected.theta)
     for ax, achieved in zip(panel.views[1].axes, expected.t_dot.T):
         assert labelled(ax, "achieved").get_ydata() == pytest.approx(achieved)
@@ -162,9 +162,9 @@ def test_open_loop_panel_runs_only_on_the_button(ok, lesson_robot, open_run):
 def test_closed_loop_panel_defaults_and_a_new_target(ok, drive, lesson_robot, closed_run):
     panel = ok(widgets.closed_loop_panel())
     assert slider_values(panel, "theta1", "tx", "ty", "eta") == [
-        lesson.CLOSED_LOOP_THETA0.value, *(s.value for s in lesson.CLOSED_LOOP_TD), lesson.CLOSED_LOOP_ETA.value]
-    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == pytest.approx(lesson.CLOSED_LOOP_THETA0.range)
-    assert (panel.sliders["tx"].min, panel.sliders["tx"].max) == lesson.CLOSED_LOOP_TD[0].range
+        lesson.CLOSED_LOOP_THETA0_SLIDER.value, *(s.value for s in lesson.CLOSED_LOOP_TD_SLIDER), lesson.CLOSED_LOOP_ETA_SLIDER.value]
+    assert (panel.sliders["theta1"].min, panel.sliders["theta1"].max) == pytest.approx(lesson.CLOSED_LOOP_THETA0_SLIDER.range)
+    assert (panel.sliders["tx"].min, panel.sliders["tx"].max) == lesson.CLOSED_LOOP_TD_SLIDER[0].range
     np.testing.assert_array_equal(panel.trajectory.theta, closed_run.theta)
     assert panel.state["outcome"].converged and "Stopped after 73 steps" in panel.message.value
     assert "(the stopping rule held), not at the target" in panel.message.value  # (0.16, -0.78) is inside l1
@@ -185,7 +185,7 @@ def test_closed_loop_panel_target_outside_the_reach_and_a_run_that_does_not_sett
     assert "out of this robot's reach" in panel.message.value
     assert "settled at the nearest reachable point (0.7071, 0.7071)" in panel.message.value
     assert f"distance {math.hypot(2, 2) - 1:.4f} m" in panel.message.value
-    drive(panel, eta=lesson.CLOSED_LOOP_ETA.high)  # the joint sees eta*|td|/l1*tau = 2.8 > 2: unstable
+    drive(panel, eta=lesson.CLOSED_LOOP_ETA_SLIDER.high)  # the joint sees eta*|td|/l1*tau = 2.8 > 2: unstable
     assert not panel.trajectory.converged and panel.trajectory.iterations == lesson.MAX_ITERATIONS
     assert f"Did not settle within {lesson.MAX_ITERATIONS} steps" in panel.message.value
     assert "not at the nearest reachable point" in panel.message.value
@@ -243,7 +243,7 @@ CENTRE, AWAY = "centre of the circle", "Did not move"
 
 
 @pytest.mark.parametrize("robot, theta0, td, words", [
-    (OneDofPlanarRobot(lesson.L1), lesson.CLOSED_LOOP_THETA0.value, (0.0, 0.0), CENTRE),  # every point is nearest
+    (OneDofPlanarRobot(lesson.L1), lesson.CLOSED_LOOP_THETA0_SLIDER.value, (0.0, 0.0), CENTRE),  # every point is nearest
     (OneDofPlanarRobot(lesson.L1), math.pi, (1.0, 0.0), AWAY),  # the arm points away from the target
     (HOMEWORK_ARM, (0.0, 0.0), (-2.0, 0.0), AWAY),  # stretched, pointing away
     (HOMEWORK_ARM, (0.0, math.pi), (1.0, 0.0), AWAY),  # folded onto itself

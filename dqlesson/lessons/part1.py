@@ -4,7 +4,7 @@ The lesson's controls (``seed/live-script-facts.md``) are :class:`Slider` specif
 range, step and default. The panels, the explorations, the benchmark and the homework checks
 read them from here, so that a change of the course is one edit.
 
->>> CLOSED_LOOP_THETA0
+>>> CLOSED_LOOP_THETA0_SLIDER
 Slider(low=-3.141592653589793, high=3.141592653589793, step=0.01, value=1.38841)
 >>> HOMEWORK_TD
 (0.0, 2.0, 0.0)
@@ -15,12 +15,13 @@ import dataclasses
 import math
 
 __all__ = ["Slider", "sample_count", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD", "MAX_ITERATIONS", "PLOT_LIMITS",
-           "FKM_THETA", "IKM_TX", "IKM_TY", "DKM_THETA", "DKM_THETA_DOT", "IDKM_THETA", "IDKM_VELOCITY",
-           "OPEN_LOOP_THETA0", "OPEN_LOOP_TD_DOT", "CLOSED_LOOP_THETA0", "CLOSED_LOOP_TD", "CLOSED_LOOP_ETA",
+           "FKM_THETA_SLIDER", "IKM_TX_SLIDER", "IKM_TY_SLIDER", "DKM_THETA_SLIDER", "DKM_THETA_DOT_SLIDER",
+           "IDKM_THETA_SLIDER", "IDKM_VELOCITY_SLIDER", "OPEN_LOOP_THETA0_SLIDER", "OPEN_LOOP_TD_DOT_SLIDER",
+           "CLOSED_LOOP_THETA0_SLIDER", "CLOSED_LOOP_TD_SLIDER", "CLOSED_LOOP_ETA_SLIDER",
            "CLOSED_LOOP_TARGET", "OPEN_LOOP_VELOCITY",
            "HOMEWORK_LENGTHS", "HOMEWORK_THETA0", "HOMEWORK_TD",
            "GAIN_GRID", "SAMPLING_GRID", "GAIN_SLIDER", "SAMPLING_SLIDER", "ANGLE_GRID_POINTS",
-           "FINAL_POINT_DISTANCE", "DAMPING_SLIDER", "SINGULAR_TARGET_Y", "REDUNDANT_LENGTHS",
+           "FINAL_POINT_DISTANCE_SLIDER", "DAMPING_SLIDER", "SINGULAR_TARGET_Y_SLIDER", "REDUNDANT_LENGTHS",
            "REDUNDANT_TD", "REDUNDANT_REFERENCE", "REDUNDANT_START"]
 
 
@@ -71,23 +72,23 @@ MAX_ITERATIONS = 10_000
 #: The robot plots show the plane [-2, 2] × [-2, 2] m (reach 1 m plus a margin).
 PLOT_LIMITS = 2.0
 
-FKM_THETA = Slider(-8.0, 8.0, 0.01, -2.28)                     # [rad], live
-IKM_TX = Slider(-1.0, 1.0, 0.01, 0.02)                         # [m], live
-IKM_TY = Slider(-1.0, 1.0, 0.01, -0.16)                        # [m], live
-DKM_THETA = Slider(-8.0, 8.0, 0.01, -3.15)                     # [rad], live
-DKM_THETA_DOT = Slider(-1.0, 1.0, 0.01, 0.36)                  # [rad/s], live
-IDKM_THETA = Slider(-8.0, 8.0, 0.01, -1.06)                    # [rad], live
-IDKM_VELOCITY = tuple(Slider(-1.0, 1.0, 0.01, v) for v in (-0.19, 0.74, -0.71))     # vx, vy, vz [m/s]
-OPEN_LOOP_THETA0 = Slider(-8.0, 8.0, 0.01, -3.58)              # [rad], on "Run controller"
-OPEN_LOOP_TD_DOT = tuple(Slider(-5.0, 5.0, 0.01, v) for v in (3.29, 3.7, 3.5))     # [m/s]
-CLOSED_LOOP_THETA0 = Slider(-math.pi, math.pi, 0.01, 1.38841)  # [rad], on "Run controller"
-CLOSED_LOOP_TD = tuple(Slider(-2.0, 2.0, 0.01, v) for v in (0.16, -0.78))          # tx, ty [m]
+FKM_THETA_SLIDER = Slider(-8.0, 8.0, 0.01, -2.28)                      # [rad], live
+IKM_TX_SLIDER = Slider(-1.0, 1.0, 0.01, 0.02)                          # [m], live
+IKM_TY_SLIDER = Slider(-1.0, 1.0, 0.01, -0.16)                         # [m], live
+DKM_THETA_SLIDER = Slider(-8.0, 8.0, 0.01, -3.15)                      # [rad], live
+DKM_THETA_DOT_SLIDER = Slider(-1.0, 1.0, 0.01, 0.36)                   # [rad/s], live
+IDKM_THETA_SLIDER = Slider(-8.0, 8.0, 0.01, -1.06)                     # [rad], live
+IDKM_VELOCITY_SLIDER = tuple(Slider(-1.0, 1.0, 0.01, v) for v in (-0.19, 0.74, -0.71))   # vx, vy, vz [m/s]
+OPEN_LOOP_THETA0_SLIDER = Slider(-8.0, 8.0, 0.01, -3.58)               # [rad], on "Run controller"
+OPEN_LOOP_TD_DOT_SLIDER = tuple(Slider(-5.0, 5.0, 0.01, v) for v in (3.29, 3.7, 3.5))    # [m/s]
+CLOSED_LOOP_THETA0_SLIDER = Slider(-math.pi, math.pi, 0.01, 1.38841)   # [rad], on "Run controller"
+CLOSED_LOOP_TD_SLIDER = tuple(Slider(-2.0, 2.0, 0.01, v) for v in (0.16, -0.78))         # tx, ty [m]
 #: The defaults above as the controllers take them: the closed loop's target (tx, ty, 0) [m]
 #: and the open loop's desired velocity (vx, vy, vz) [m/s].
-CLOSED_LOOP_TARGET = (*(s.value for s in CLOSED_LOOP_TD), 0.0)
-OPEN_LOOP_VELOCITY = tuple(s.value for s in OPEN_LOOP_TD_DOT)
+CLOSED_LOOP_TARGET = (*(s.value for s in CLOSED_LOOP_TD_SLIDER), 0.0)
+OPEN_LOOP_VELOCITY = tuple(s.value for s in OPEN_LOOP_TD_DOT_SLIDER)
 #: The gain as a slider (not in the original lesson, which fixed η = 200 1/s).
-CLOSED_LOOP_ETA = Slider(10.0, 1000.0, 1.0, ETA)
+CLOSED_LOOP_ETA_SLIDER = Slider(10.0, 1000.0, 1.0, ETA)
 
 # ---------------------------------------------------------------------- the homework
 #: The 2-DoF robot of the homework: l1 = l2 = 1 m.
@@ -105,10 +106,10 @@ SAMPLING_SLIDER = Slider(1e-4, 1e-2, 0.01, TAU)
 #: Points per axis of the maps over joint angles in [-π, π].
 ANGLE_GRID_POINTS = 121
 #: The distance |t_d| of the final-point map [m].
-FINAL_POINT_DISTANCE = Slider(0.05, 2.5, 0.05, 0.8)
+FINAL_POINT_DISTANCE_SLIDER = Slider(0.05, 2.5, 0.05, 0.8)
 #: Damping λ [m] and target height y [m] of the singularity comparison (t_d = y ĵ).
 DAMPING_SLIDER = Slider(0.01, 0.5, 0.01, 0.1)
-SINGULAR_TARGET_Y = Slider(1.5, 2.5, 0.01, 2.0)
+SINGULAR_TARGET_Y_SLIDER = Slider(1.5, 2.5, 0.01, 2.0)
 #: The redundant 3-DoF chain: lengths [m], target [m], a bent reference posture and the
 #: default start of the second run [rad] (stretched would start on a singularity).
 REDUNDANT_LENGTHS = (1.0, 0.7, 0.5)

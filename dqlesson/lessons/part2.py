@@ -16,7 +16,7 @@ import math
 
 from .part1 import Slider, sample_count
 
-__all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_THETA", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
+__all__ = ["ANGLE", "LENGTHS", "FKM_Q", "FKM_Q_SLIDER", "TAU", "HORIZON", "Q_INIT", "TD", "GAMMA", "ETA", "DAMPING",
            "Q_INIT_SLIDER", "TARGET_SLIDER", "GAMMA_SLIDER", "ETA_SLIDER", "TAU_SLIDER",
            "HOMEWORK_DOF", "HOMEWORK_Q_INIT", "HOMEWORK_TD", "HOMEWORK_TURN", "HOMEWORK_ETA",
            "HOMEWORK_TAU", "HOMEWORK_HORIZON", "OBJECTIVES", "time_samples"]
@@ -29,7 +29,7 @@ LENGTHS = (1.0, 1.0, 1.0)
 ANGLE = 3.14
 #: The FKM demo's joint values [rad] and their live sliders (step 0.01).
 FKM_Q = (-0.1, 0.55, -1.02)
-FKM_THETA = tuple(Slider(-ANGLE, ANGLE, 0.01, v) for v in FKM_Q)
+FKM_Q_SLIDER = tuple(Slider(-ANGLE, ANGLE, 0.01, v) for v in FKM_Q)
 
 #: The controllers: sampling time τ [s] and the fixed horizon T [s] (samples 0, τ, ..., T: 101).
 TAU = 0.01

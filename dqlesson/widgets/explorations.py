@@ -18,9 +18,10 @@ from .. import drawing, explorations
 from ..argcheck import check_vector
 from ..control import closed_loop_position_control, closed_loop_position_control_batch
 from ..explorations import ANGLES
-from ..lessons.part1 import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0, DAMPING_SLIDER, FINAL_POINT_DISTANCE, GAIN_SLIDER,
-                      HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS, REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD,
-                      SAMPLING_SLIDER, SINGULAR_TARGET_Y)
+from ..lessons.part1 import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0_SLIDER, DAMPING_SLIDER,
+                             FINAL_POINT_DISTANCE_SLIDER, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS,
+                             REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD, SAMPLING_SLIDER,
+                             SINGULAR_TARGET_Y_SLIDER)
 from ..planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .part1 import SLOW_STEP, numbers_text
 from .panel import Panel, Readout, slider
@@ -55,7 +56,7 @@ def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=
     return Panel(name, title, sliders, [view], compute=compute, draw=draw_run)
 
 
-def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0.value, td=CLOSED_LOOP_TARGET):
+def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0_SLIDER.value, td=CLOSED_LOOP_TARGET):
     """The η–τ map of the lesson's closed loop (computed once) and the run at the chosen (η, τ).
 
     ``panel.result`` is the run (a Trajectory), ``panel.state["gain_map"]`` the map.
@@ -126,7 +127,7 @@ def final_point_panel():
 
     ``panel.result`` is the :class:`~dqlesson.explorations.FinalPointMap`.
     """
-    sliders = {"distance": slider(FINAL_POINT_DISTANCE, "target |t_d| [m]", continuous=False)}
+    sliders = {"distance": slider(FINAL_POINT_DISTANCE_SLIDER, "target |t_d| [m]", continuous=False)}
 
     def compute(values, progress):
         final_map = _final_point_map(values["distance"], progress)
@@ -154,7 +155,7 @@ def singularity_panel():
     robot = TwoDofPlanarRobot(*HOMEWORK_LENGTHS)
     w = explorations.manipulability_at(robot, np.stack(np.meshgrid(ANGLES, ANGLES), axis=-1))
     sliders = {"damping": slider(DAMPING_SLIDER, "damping λ [m]", continuous=False),
-               "target_y": slider(SINGULAR_TARGET_Y, "target y [m]", continuous=False)}
+               "target_y": slider(SINGULAR_TARGET_Y_SLIDER, "target y [m]", continuous=False)}
 
     def compute(values):
         batch = explorations.damping_comparison(values["damping"], values["target_y"], robot=robot)
@@ -183,7 +184,7 @@ def redundancy_panel(robot=None, td=REDUNDANT_TD, *, reference=REDUNDANT_REFEREN
     robot = PlanarRobot(REDUNDANT_LENGTHS) if robot is None else robot
     reference = np.array(check_vector(reference, robot.dof, "reference", " in rad"))
     start = check_vector(start, robot.dof, "start", " in rad")
-    sliders = {f"theta{i}": slider(CLOSED_LOOP_THETA0, f"θ{i}(0) [rad]", value, continuous=False)
+    sliders = {f"theta{i}": slider(CLOSED_LOOP_THETA0_SLIDER, f"θ{i}(0) [rad]", value, continuous=False)
                for i, value in enumerate(start, start=1)}
 
     def compute(values):

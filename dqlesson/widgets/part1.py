@@ -24,9 +24,10 @@ from ..argcheck import check_vector
 from ..control import (SPEED_GROWTH, approach_rate, closed_loop_outcome, closed_loop_position_control,
                        open_loop_velocity_control)
 from ..kinematics import resolve_velocity
-from ..lessons.part1 import (CLOSED_LOOP_ETA, CLOSED_LOOP_TD, CLOSED_LOOP_THETA0, DKM_THETA, DKM_THETA_DOT, FKM_THETA,
-                      IDKM_THETA, IDKM_VELOCITY, IKM_TX, IKM_TY, L1, MAX_ITERATIONS, OPEN_LOOP_TD_DOT,
-                      OPEN_LOOP_THETA0, PLOT_LIMITS, T_FINAL, TAU, THRESHOLD)
+from ..lessons.part1 import (CLOSED_LOOP_ETA_SLIDER, CLOSED_LOOP_TD_SLIDER, CLOSED_LOOP_THETA0_SLIDER,
+                             DKM_THETA_DOT_SLIDER, DKM_THETA_SLIDER, FKM_THETA_SLIDER, IDKM_THETA_SLIDER,
+                             IDKM_VELOCITY_SLIDER, IKM_TX_SLIDER, IKM_TY_SLIDER, L1, MAX_ITERATIONS,
+                             OPEN_LOOP_TD_DOT_SLIDER, OPEN_LOOP_THETA0_SLIDER, PLOT_LIMITS, T_FINAL, TAU, THRESHOLD)
 from ..planar import OneDofPlanarRobot
 from .panel import Panel, Readout, slider
 
@@ -129,7 +130,7 @@ def numbers_text(values, decimals=4):
 
 
 # ---------------------------------------------------------------------- live panels
-def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIMITS):
+def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA_SLIDER, limits=PLOT_LIMITS):
     r"""Forward kinematics: a θ slider per joint (lesson: θ1 ∈ [−8, 8], −2.28 rad) redrawing
     the robot live, and the translation :math:`t = \operatorname{translation}(\underline{x})`.
 
@@ -156,7 +157,7 @@ def fkm_panel(robot=None, theta=None, *, theta_slider=FKM_THETA, limits=PLOT_LIM
     return Panel("fkm", "Forward kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 
 
-def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_TY, limits=PLOT_LIMITS):
+def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX_SLIDER, ty_slider=IKM_TY_SLIDER, limits=PLOT_LIMITS):
     r"""Inverse kinematics of the 1-DoF robot: a tx slider (θ1 = arccos(tx/l1)) and a ty
     slider (θ1 = arcsin(ty/l1)), each drawing the robot at its solution (solid) and at the
     other solution (faint), with the chosen coordinate as a dotted line. Lesson: both in
@@ -199,8 +200,8 @@ def ikm_panel(robot=None, tx=None, ty=None, *, tx_slider=IKM_TX, ty_slider=IKM_T
     return Panel("ikm", "Inverse kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 
 
-def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA, theta_dot_slider=DKM_THETA_DOT,
-              limits=PLOT_LIMITS):
+def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA_SLIDER,
+              theta_dot_slider=DKM_THETA_DOT_SLIDER, limits=PLOT_LIMITS):
     r"""Differential kinematics: θ and θ̇ sliders per joint (lesson: θ1 = −3.15 rad in [−8, 8],
     θ̇1 = 0.36 rad/s in [−1, 1]); shows :math:`\dot t = J_t(\theta)\dot\theta` as numbers and
     as an arrow at the end effector (1 m per m/s).
@@ -238,8 +239,8 @@ def dkm_panel(robot=None, theta=None, theta_dot=None, *, theta_slider=DKM_THETA,
     return Panel("dkm", "Differential kinematics", sliders, [view], compute=compute, draw=draw, live=True)
 
 
-def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA, velocity_sliders=IDKM_VELOCITY,
-               limits=None):
+def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA_SLIDER,
+               velocity_sliders=IDKM_VELOCITY_SLIDER, limits=None):
     r"""Inverse differential kinematics: θ and requested task velocity (vx, vy, vz) sliders
     (lesson: θ1 = −1.06 rad, v = (−0.19, 0.74, −0.71) m/s in [−1, 1]); shows
     :math:`\dot\theta = J_t^+ v`, the part the robot realises, :math:`J_t J_t^+ v`, and the
@@ -302,8 +303,8 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
 
 # ---------------------------------------------------------------------- controller panels
 def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_FINAL,
-                    theta_slider=OPEN_LOOP_THETA0, velocity_sliders=OPEN_LOOP_TD_DOT, max_frames=MAX_FRAMES,
-                    limits=PLOT_LIMITS):
+                    theta_slider=OPEN_LOOP_THETA0_SLIDER, velocity_sliders=OPEN_LOOP_TD_DOT_SLIDER,
+                    max_frames=MAX_FRAMES, limits=PLOT_LIMITS):
     r"""Open-loop task-space velocity control. Sliders θ (lesson: θ1 = −3.58 rad in [−8, 8])
     and the desired velocity (vx, vy, vz) = (3.29, 3.7, 3.5) m/s in [−5, 5] take effect on
     **Run controller**; shows the run as a scrub-able animation (≤ ``max_frames`` frames,
@@ -365,14 +366,14 @@ def _failed_panel(name, title, error):
 
 def _target_slider(robot):
     """The lesson's target slider (±2 m), widened to ±TARGET_SPAN·reach for a longer robot."""
-    spec = CLOSED_LOOP_TD[0]
+    spec = CLOSED_LOOP_TD_SLIDER[0]
     span = max(spec.high, TARGET_SPAN * float(robot.reach))
     return dataclasses.replace(spec, low=-span, high=span)
 
 
 def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, threshold=THRESHOLD,
-                      max_iterations=MAX_ITERATIONS, *, theta_slider=CLOSED_LOOP_THETA0, target_slider=None,
-                      eta_slider=CLOSED_LOOP_ETA, max_frames=MAX_FRAMES, limits=None):
+                      max_iterations=MAX_ITERATIONS, *, theta_slider=CLOSED_LOOP_THETA0_SLIDER, target_slider=None,
+                      eta_slider=CLOSED_LOOP_ETA_SLIDER, max_frames=MAX_FRAMES, limits=None):
     r"""Closed-loop task-space position control for any planar robot.
 
     Sliders: one θ per joint (lesson: θ1 = 1.38841 rad in [−π, π]), the target tx, ty
@@ -396,7 +397,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
         return _failed_panel("closed-loop", "Closed-loop task-space position control", problem)
     target_slider = _target_slider(robot) if target_slider is None else target_slider
     limits = TARGET_MARGIN * target_slider.high if limits is None else limits  # a target at the edge stays in view
-    target = [s.value for s in CLOSED_LOOP_TD] if td is None else check_vector(tuple(td)[:2], 2, "td", " in m")
+    target = [s.value for s in CLOSED_LOOP_TD_SLIDER] if td is None else check_vector(tuple(td)[:2], 2, "td", " in m")
     sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)

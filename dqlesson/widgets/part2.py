@@ -78,7 +78,7 @@ def _rank(M):
 
 
 # ---------------------------------------------------------------------- FKM and Jacobians
-def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_THETA):
+def dh_fkm_panel(q=None, *, lengths=task.LENGTHS, sliders=task.FKM_Q_SLIDER):
     r"""FKM from DH, live: a θ slider per joint (the lesson's [−π, π] as [−3.14, 3.14], so that 0 lies
     on the step-0.01 grid; demo q = (−0.1, 0.55, −1.02)) redrawing the arm with its end-effector frame, and the read-outs of x, t, J_x (8×n), J_r and
     J_t (4×n) with their ranks.
