@@ -1022,6 +1022,16 @@ def control_signal(objective, robot, Q, y_d, gain, damping):
 _RUN_ARRAYS = weakref.WeakValueDictionary()
 
 
+def mark_as_run(*arrays):
+    """Make :func:`made_by_a_run` know ``arrays`` (and the arrays that own their memory) as dqlesson's
+    own: what a run's fields are, and the copies the homework's references hand out. Other values are
+    skipped."""
+    for value in arrays:
+        while isinstance(value, np.ndarray):
+            _RUN_ARRAYS[id(value)] = value
+            value = value.base
+
+
 def made_by_a_run(array) -> bool:
     """True when ``array`` is, or views, an array of a :class:`PseudoinverseRun` or a :class:`QPRun` (dqlesson's
     own run).
@@ -1063,10 +1073,7 @@ class PseudoinverseRun:
     tau: float
 
     def __post_init__(self):
-        for value in vars(self).values():
-            while isinstance(value, np.ndarray):        # the array and the array that owns its memory
-                _RUN_ARRAYS[id(value)] = value
-                value = value.base
+        mark_as_run(*vars(self).values())
 
     @property
     def batched(self) -> bool:

@@ -81,8 +81,7 @@ def reference_norms(condition):
     if condition not in lessons.part3.CONDITIONS:
         raise ValueError(f"condition = {condition!r}: it is one of {sorted(lessons.part3.CONDITIONS)}")
     errors, controls = (a.copy() for a in damping_runs(lessons.part3.CONDITIONS[condition]))
-    for array in (errors, controls):
-        robotics._RUN_ARRAYS[id(array)] = array
+    robotics.mark_as_run(errors, controls)
     return errors, controls
 
 
