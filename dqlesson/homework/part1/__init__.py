@@ -28,18 +28,18 @@ import math
 
 import numpy as np
 
-from ...lessons import part1 as lesson
 from ...dq import DQ
+from ...lessons import part1 as lesson
 from ...planar import TwoDofPlanarRobot
-from .controller import run_report
 from ..fault import TooSlow, call, error_text, fault_text, judged, time_budget
 from ..figures import watch_drawing
 from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin
 from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
-from .robot_class import _check_seed, inputs, class_report
 from ..series import AliasedRows, read_rows
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
+from .controller import run_report
+from .robot_class import _check_seed, inputs, class_report
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
            "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",

@@ -39,20 +39,18 @@ import math
 
 import numpy as np
 
-from ...lessons import part1 as lesson
 from ...control import speed_blow_up
 from ...kinematics import pseudo_inverse
-from .history import (LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows,
-                      unused_rows)
-from .mistakes import reference
-from ..report import (FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text,
-                     vector_text)
-from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
+from ...lessons import part1 as lesson
 from ..fault import call, call_with_theta, fault_row
-from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
 from ..law import unchanging
+from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
+from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
 from ..series import aliased_rows, float_type
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
+from .history import LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows, unused_rows
+from .mistakes import reference
+from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 
 __all__ = ["run_report", "TOLERANCE", "ROWS"]
 

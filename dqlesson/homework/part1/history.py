@@ -29,14 +29,14 @@ import math
 
 import numpy as np
 
-from ...kinematics import pseudo_inverse
 from ...control_core import error_speed
-from ..law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
-from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
-from ..report import number_text, vector_text
+from ...kinematics import pseudo_inverse
 from ..fault import call
+from ..law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
+from ..report import number_text, vector_text
 from ..series import as_array
 from ..values import float_array
+from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 
 __all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "law_cause", "describe_law",
            "MAX_ROWS", "LAW_RTOL", "LAW_ATOL"]

@@ -27,14 +27,13 @@ import math
 import numpy as np
 
 from ...lessons import part1 as lesson
-from . import mistakes
-from ..figures import watch_drawing
-from ..report import (FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text,
-                     vector_text)
 from ..fault import call, call_with_theta, fault_row, time_budget
+from ..figures import watch_drawing
 from ..origin import dqlesson_origin
+from ..report import FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text, vector_text
 from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
-                     stored_lengths)
+                      stored_lengths)
+from . import mistakes
 
 __all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
            "Inputs", "inputs", "class_report"]
