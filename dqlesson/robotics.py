@@ -57,7 +57,6 @@ from .dq import __all__ as _dq_all
 from .dq import DQ, C8, E_, as_dq, conj, haminus4, haminus8, hamiplus4, hamiplus8, i_, is_unit, k_, known_unit
 from .dq import translation
 from .kinematics import pseudo_inverse
-from .lessons import part1 as lesson
 
 __all__ = [*_dq_all, "JOINT_ROTATIONAL", "JOINT_PRISMATIC", "dh_link", "DQ_SerialManipulatorDH", "planar_robot_dh",
            "translation_jacobian", "rotation_jacobian", "frame_translations", "link_end_translations",
@@ -1097,7 +1096,7 @@ class PseudoinverseRun:
 
 def _steps(tau, horizon):
     """The number of steps of the lessons' loop ``for time in 0, tau, ..., horizon``."""
-    return lesson.sample_count(horizon, tau)
+    return lessons.part1.sample_count(horizon, tau)
 
 
 def _check_run(robot, q0, task_reference, objective):

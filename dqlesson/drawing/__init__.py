@@ -2,10 +2,10 @@ r"""Drawing: robots, velocity arrows, runs, the explorations' maps, off-screen f
 
 The only part of the package that draws with matplotlib, and it imports matplotlib only when
 something is drawn (importing :mod:`dqlesson.drawing` imports no matplotlib; the one other importer
-is :mod:`dqlesson.homework.figures`, which loads pyplot to watch what a student's ``plot`` draws). Every ``plot_*`` function is
-``plot_*(data, ax=None, *, options)`` — ``ax`` one axes or, for a figure of several plots, a
-sequence of them (None: a new pyplot figure) — and returns what it drew in (the axes). Positions come from
-``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
+is :mod:`dqlesson.homework.figures`, which loads pyplot to watch what a student's ``plot`` draws).
+Every ``plot_*`` function is ``plot_*(data, ax=None, *, options)`` — ``ax`` one axes or, for a
+figure of several plots, a sequence of them (None: a new pyplot figure) — and returns what it drew
+in (the axes). Positions come from ``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
 kinematics.
 
 * :mod:`~dqlesson.drawing.robot` — the robot, its velocity arrows, the problem definition, IK solutions;
