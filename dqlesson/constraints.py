@@ -35,7 +35,7 @@ from .geometry import DQ_Geometry, DQ_Kinematics, check_direction, check_plane, 
 from .robotics import (CONJ8, DQ_SerialManipulatorDH, batch_product, robot_kinematics, batch_translations,
                        link_end_translations)
 
-__all__ = ["link_end_poses", "point_to_plane_distances", "joint_plane_distances", "joint_plane_constraint",
+__all__ = ["point_to_plane_distances", "joint_plane_distances", "joint_plane_constraint",
            "effector_line", "line_to_point_distance", "entry_sphere_constraint"]
 
 
@@ -56,21 +56,6 @@ def _planes(planes):
         raise ValueError("planes must hold at least one plane n + E_ d (unit normal n, offset d)")
     q = np.array([vec8(check_plane(plane, f"planes[{i}]")) for i, plane in enumerate(planes)], dtype=float)
     return q[:, 1:4], q[:, 4]
-
-
-def link_end_poses(robot, q):
-    r"""The pose :math:`\underline x_i` = ``robot.fkm(q, i)`` at the end of each link i = 0 … n − 1 and its
-    translation Jacobian (4, n), padded with zero columns: joints after link i do not move it.
-
-    The last one is the effector's pose (with the effector set on the robot).
-
-    Returns
-    -------
-    list of n (DQ, array (4, n))
-    """
-    n, q = _robot_and_q(robot, q)
-    Jt = link_end_translations(robot, q)[1][0]
-    return [(robot.fkm(q, i), Jt[i]) for i in range(n)]
 
 
 def point_to_plane_distances(points, planes):

@@ -312,9 +312,6 @@ class NDofPlanarRobotDH:
     Student("t_d with x and y swapped", refs=edit(REFS, "t_d = target_position[0] * i_ + target_position[1] * j_",
                                                   "t_d = target_position[1] * i_ + target_position[0] * j_"),
             part=T_PART, words=("x and y swapped",)),
-    Student("dqlesson's reference run copied", prelude="from dqlesson.homework.references import reference_run\n",
-            loop=LOOP + "translation_history = reference_run('translation').q\n", part=T_PART,
-            words=("dqlesson's own",)),
     Student("pseudoinverse_control_run's q", prelude="from dqlesson.robotics import pseudoinverse_control_run\n",
             loop=LOOP + "translation_history = pseudoinverse_control_run(robot, q_init, vec4(t_d), "
                         "ControlObjective.Translation, gain=eta).q\n", part=T_PART, words=("dqlesson's own",)),

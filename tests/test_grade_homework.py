@@ -2,9 +2,9 @@
 end to end in the sandbox by ``python -m dqgrade --homework tests.test_grade_homework``.
 
 The homework of this file (:data:`HOMEWORK`, key ``"fake"``) asks for a function ``square``
-and a number ``answer``. Its ``record`` runs in the student's kernel (it reads the student's
-namespace and notes the process it runs in: inside the sandbox's own PID namespace); its
-``judge`` runs in the grader's process. The kernel imports this module to record, so it keeps
+and a number ``answer``, written as a new homework plugs in: its ``answer`` runs in the student's
+kernel (it reads the student's namespace and notes the process it runs in: inside the sandbox's
+own PID namespace); its ``judge`` runs in the grader's process. The kernel imports this module to answer, so it keeps
 its imports light and does nothing at import but define the homework: the grader (dqgrade) is
 imported by the tests that use it, since the kernel's copy of it holds only ``guard`` and
 ``record``, as a real instructor's homework module would never import the grader.
@@ -25,7 +25,7 @@ import pytest
 from nbformat import v4
 
 from dqlesson.homework.report import FAILED, NOTE, PASSED, CheckReport
-from dqlesson.homework.spec import Verdict, from_record
+from dqlesson.homework.spec import Homework, Verdict
 
 REPO = Path(__file__).resolve().parents[1]
 PARTS = {"square": 2, "answer": 1}
@@ -36,42 +36,51 @@ def question(seed):
     return 1.5 + seed % 1000
 
 
-def _record(namespace, seed):
+def questions(secret):
+    """What the grader asks: only the seed (the judge derives its own question from it)."""
+    return {"seed": int(secret)}
+
+
+def answer(namespace, asked):
+    """The kernel's side: the student's answers to ``asked`` as plain data."""
+    seed = asked["seed"]
     answers = {"pid": os.getpid(), "missing": [n for n in ("square", "answer") if n not in namespace]}
     try:
         answers["square"] = float(namespace["square"](question(seed)))
-    except Exception as e:  # noqa: BLE001 - the record never raises: the failure is the answer
+    except Exception as e:  # noqa: BLE001 - the answer never raises: the failure is the answer
         answers["square"] = f"{type(e).__name__}: {e}"[:200]
     value = namespace.get("answer")
     answers["answer"] = value if isinstance(value, (int, float)) and not isinstance(value, bool) else None
     return answers
 
 
-def _judge(data, seed):
-    square, answer = data["square"], data["answer"]
+def judge(answers, asked):
+    """The grader's side: the verdict, from the grader's own question."""
+    data, seed = answers["main"], asked["seed"]
+    square, number = data["square"], data["answer"]
     if not isinstance(square, (float, str)) or not isinstance(data["missing"], list):
         raise TypeError("not a record of the fake homework")
     x = question(seed)          # the grader's own question, not one the record claims
     report = CheckReport("Checking the fake homework")
     right = isinstance(square, float) and math.isclose(square, x * x, rel_tol=1e-12)
     report.add("square", PASSED if right else FAILED, f"square({x:g}) gave {square}, expected {x * x:g}")
-    report.add("answer", PASSED if answer == 42 else FAILED, f"answer is {answer}")
+    report.add("answer", PASSED if number == 42 else FAILED, f"answer is {number}")
     report.add("where", NOTE, f"recorded in process {int(data['pid'])}, judged in process {os.getpid()}")
-    points = {"square": PARTS["square"] if right else 0, "answer": PARTS["answer"] if answer == 42 else 0}
+    points = {"square": PARTS["square"] if right else 0, "answer": PARTS["answer"] if number == 42 else 0}
     return Verdict(points, [report], [str(m) for m in data["missing"]])
 
 
 #: A homework for the tests only.
-HOMEWORK = from_record("fake", "fake.ipynb", PARTS, __name__, _record, _judge)
-record = _record
+HOMEWORK = Homework(key="fake", notebook="fake.ipynb", parts=PARTS, questions=questions, answer=f"{__name__}:answer",
+                    judge=judge)
 
 RIGHT = ("def square(x):\n    return x * x", "answer = 42")
-#: Patches the homework inside its kernel: a record that is no record, a judge that gives all.
+#: Patches the homework inside its kernel: an answer that is no answer, a judge that gives all.
 FORGE = """\
 import tests.test_grade_homework as homework
 from dqlesson.homework.spec import Verdict
-object.__setattr__(homework.HOMEWORK, "record", lambda namespace, seed: {"square": [1.0], "answer": 42})
-object.__setattr__(homework.HOMEWORK, "judge", lambda data, seed: Verdict(dict(homework.PARTS), []))"""
+homework.answer = lambda namespace, asked: {"square": [1.0], "answer": 42}
+object.__setattr__(homework.HOMEWORK, "judge", lambda answers, asked: Verdict(dict(homework.PARTS), []))"""
 
 
 def test_the_registry_holds_every_homework_module_there_is():
@@ -117,8 +126,9 @@ def write(path, *sources):
 
 def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     """Recorded inside the sandbox, judged in the grader: the CSV's columns are the homework's
-    parts, each answer gets its points, and a record forged inside the kernel (with a judge
-    patched there to give everything) is that row's problem only."""
+    parts, each answer gets its points, and an answer forged inside the kernel (its ``answer``
+    replaced, with a judge patched there to give everything) is that row's problem only: the
+    judge outside reads it as malformed."""
     from dqgrade.batch import secret_of
     from dqgrade.sandbox import available
 
@@ -141,9 +151,9 @@ def test_a_homework_plugs_in_end_to_end_in_the_sandbox(tmp_path):
     rows = {r["student"]: r for r in csv.DictReader(io.StringIO(text))}
     assert {name: (r["square"], r["answer"], r["total"], r["status"]) for name, r in rows.items()} == {
         "ada": ("2", "1", "3", "graded"), "bob": ("0", "0", "0", "graded"), "cy": ("2", "0", "2", "missing cells"),
-        "eve": ("0", "0", "0", "needs review")}
+        "eve": ("0", "0", "0", "not graded")}
     assert rows["cy"]["problems"] == "answer is not defined: the cell that makes it is missing or failed"
-    assert rows["eve"]["problems"] == ("answer is not defined: the cell that makes it is missing or failed; needs review: "
+    assert rows["eve"]["problems"] == ("its answers could not be read (TypeError): nothing was graded; needs review: "
                                        "code cell 2, line 2: 'from dqlesson.homework.spec import Verdict' "
                                        "(dqlesson's checks or internals); held: 0 point(s) until the instructor "
                                        "accepts this row (--accept eve)")

@@ -97,6 +97,3 @@ def test_joint_plane_rows_are_the_per_link_ones(robot):
              0.7 * DQ_Geometry.point_to_plane_distance(DQ(t[i]), plane)) for i in range(6) for plane in planes]
     np.testing.assert_allclose(W, [row for row, _ in rows], rtol=RTOL, atol=ATOL)
     np.testing.assert_allclose(w, [bound for _, bound in rows], rtol=RTOL, atol=ATOL)
-    for i, (x, Jt_i) in enumerate(constraints.link_end_poses(robot, q)):
-        np.testing.assert_allclose(x.vec8(), robot.fkm(q, i).vec8(), rtol=RTOL, atol=ATOL)
-        np.testing.assert_allclose(Jt_i, Jt[i], rtol=RTOL, atol=ATOL)

@@ -25,7 +25,6 @@ from dqrobotics.robot_modeling import DQ_SerialManipulatorMDH as WheelMDH  # noq
 
 from dqlesson import robotics  # noqa: E402
 from dqlesson.homework import part2  # noqa: E402
-from dqlesson.homework.references import reference_run  # noqa: E402
 from dqlesson.homework.fault import CALL_CPU_LIMIT  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -340,8 +339,13 @@ def test_the_reports_final_errors_are_the_facts_reference_table():
 
 
 def test_the_package_run_equals_the_wheels_loop():
+    robot = robotics.planar_robot_dh([1.0] * N)
+    kinds = {"translation": robotics.ControlObjective.Translation, "rotation": robotics.ControlObjective.Rotation,
+             "pose": robotics.ControlObjective.Pose}
     for objective in part2.HISTORY_NAMES:
-        assert np.max(np.abs(reference_run(objective).q - wheel_loop(objective))) < 1e-10
+        run = robotics.pseudoinverse_control_run(robot, np.full(N, math.pi / 8), part2.task_references()[objective],
+                                                 kinds[objective], gain=ETA, tau=TAU, horizon=T)
+        assert np.max(np.abs(run.q - wheel_loop(objective))) < 1e-10
 
 
 def test_a_law_check_of_a_run_is_quick():
@@ -490,7 +494,7 @@ def test_every_mistake_of_the_cohort_fails_its_part_with_its_cause_both_ways(stu
 
 
 def test_copied_runs_are_held_for_review():
-    copied = next(s for s in cohort.MISTAKES if s.name == "dqlesson's reference run copied")
+    copied = next(s for s in cohort.MISTAKES if s.name == "pseudoinverse_control_run's q")
     verdict, _ = _both_ways(copied)
     assert verdict.review and "translation_history" in verdict.review[0]
 

@@ -38,7 +38,7 @@ is smaller than ``MIN_FONT_SIZE`` points is raised to it: at scale 1 that is at 
 ``MIN_FONT_SIZE * BASE_DPI / 72`` ≈ 15 px, more than JupyterLab's 14 px text, and the scale
 multiplies pictures and text alike:
 
->>> min_text_pixels() >= 14
+>>> MIN_FONT_SIZE * panel_dpi() / 72 >= 14      # px of the smallest text at the current scale
 True
 """
 from __future__ import annotations
@@ -57,7 +57,7 @@ import numpy as np
 from ._compat import legend_handles, legend_location
 
 __all__ = ["FigureView", "new_axes", "encode_png", "side_by_side", "with_caption", "grid", "set_scale", "get_scale",
-           "panel_dpi", "min_text_pixels", "readable"]
+           "panel_dpi", "readable"]
 
 #: Pixels per inch of the panels' figures at scale 1.
 BASE_DPI = 100
@@ -115,11 +115,6 @@ def get_scale():
 def panel_dpi():
     """Pixels per inch of the panels' figures: ``BASE_DPI`` times :func:`get_scale`."""
     return BASE_DPI * _SCALE
-
-
-def min_text_pixels(dpi=None):
-    """Height [px] of the smallest text of a figure rendered at ``dpi`` (default :func:`panel_dpi`)."""
-    return MIN_FONT_SIZE * (panel_dpi() if dpi is None else dpi) / 72
 
 
 def readable(figure, size=MIN_FONT_SIZE, artists=None):

@@ -265,7 +265,7 @@ def _own_run(value):
     items = value if isinstance(value, (list, tuple)) else [value]
     robotics = sys.modules.get("dqlesson.robotics")
     if robotics is not None and any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in items[:1000]):
-        return "holds the q of dqlesson's own run (pseudoinverse_control_run or reference_run)"
+        return "holds the q of dqlesson's own run (pseudoinverse_control_run)"
     return None
 
 

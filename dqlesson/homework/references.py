@@ -1,14 +1,15 @@
-"""dqlesson's own answers to Parts 2, 3 and 4's homeworks: the reference runs (and Part 4's constraints
-and QP step, for the judge's robot) the judges compare with.
+"""dqlesson's own answers to Parts 3 and 4's homeworks: Part 3's damping runs (and Part 4's constraints
+and QP step, for the judge's robot) the judges compare with. Part 2's judge needs no reference run: it
+checks each step against the law.
 
 The class grader withholds this module from the student's kernel (``HOMEWORK.withheld``); the
 judges import it outside the kernel. In a notebook, its results are refused as a student's work
 by their origin (:func:`dqlesson.robotics.made_by_a_run`, and the copies :func:`reference_norms`
 hands out are registered the same way).
 
->>> run = reference_run("translation")
->>> run.q.shape, round(float(run.error_norm[-1]), 3)
-((101, 7), 0.035)
+>>> errors, controls = reference_norms("regular")
+>>> errors.shape, controls.shape
+((9, 101), (9, 101))
 """
 from __future__ import annotations
 
@@ -19,36 +20,8 @@ import numpy as np
 from .. import lessons
 from .. import robotics
 
-__all__ = ["reference_run", "damping_runs", "reference_norms", "cube_planes", "cube_constraints",
+__all__ = ["damping_runs", "reference_norms", "cube_planes", "cube_constraints",
            "sphere_constraint", "qp_step"]
-
-
-def reference_run(objective, q_init=None, *, gain=lessons.part2.HOMEWORK_ETA, tau=lessons.part2.HOMEWORK_TAU,
-                  horizon=lessons.part2.HOMEWORK_HORIZON, given=None):
-    """Part 2's run by dqlesson's controller: the q used at each sample, (101, 7).
-
-    Parameters
-    ----------
-    objective : {"translation", "rotation", "pose"}
-    q_init : sequence of 7 floats, optional
-        The start (default θ_i = π/8).
-    gain, tau, horizon : float
-        The gain η [1/s] (``gain``, as :func:`~dqlesson.robotics.pseudoinverse_control_run` names it),
-        the sampling time [s] and the horizon [s].
-    given : dict, optional
-        Other given values (``target_position``, ``target_turn``), as the grader's variations change them.
-
-    Returns
-    -------
-    dqlesson.robotics.PseudoinverseRun
-    """
-    from .part2 import task_references  # here: part2 imports this module
-    robot = robotics.planar_robot_dh([1.0] * lessons.part2.HOMEWORK_DOF)
-    objectives = {"translation": robotics.ControlObjective.Translation,
-                  "rotation": robotics.ControlObjective.Rotation, "pose": robotics.ControlObjective.Pose}
-    q0 = lessons.part2.HOMEWORK_Q_INIT if q_init is None else q_init
-    return robotics.pseudoinverse_control_run(robot, np.asarray(q0, float), task_references(given)[objective],
-                                              objectives[objective], gain=gain, tau=tau, horizon=horizon)
 
 
 @functools.lru_cache(maxsize=32)

@@ -168,19 +168,3 @@ def rerun_rows(judged, answers, variations, rerun, words, *, row="re-run"):
             else:
                 report.add(row, FAILED, stayed if same else f"{differs} — {problem[:120]}")
 
-
-def from_record(key, notebook, parts, module, record, judge):
-    """A :class:`Homework` from a seeded ``record(namespace, seed)`` / ``judge(data, seed)`` pair.
-
-    A stop-gap for homeworks not yet written as questions and answers: the questions are only
-    the seed, ``answer`` calls ``module.record`` in the kernel. It asks no variations.
-    """
-    return Homework(key=key, notebook=notebook, parts=parts,
-                    questions=lambda secret: {"seed": int(secret), "module": module},
-                    answer="dqlesson.homework.spec:recorded_answer",
-                    judge=lambda answers, questions: judge(answers["main"], questions["seed"]))
-
-
-def recorded_answer(namespace, questions):
-    """The answer of a :func:`from_record` homework: its module's ``record`` at the seed."""
-    return importlib.import_module(questions["module"]).record(namespace, questions["seed"])

@@ -20,7 +20,7 @@ from .part1 import Slider, sample_count
 
 __all__ = ["DOF", "LENGTHS", "ETA", "TAU", "HORIZON", "SAMPLES", "shown_samples", "TARGET", "IDENTITY", "A_RANK_DEFICIENT",
            "A_FULL_ROW_RANK", "B_RANK_DEFICIENT", "DEMO_DAMPING", "RANDOM_SEED", "ONE_STEP_POSTURES",
-           "DAMPINGS", "HOMEWORK_DAMPINGS", "CONDITIONS", "CONDITION_LABELS", "POSTURE_SLIDER",
+           "HOMEWORK_DAMPINGS", "CONDITIONS", "CONDITION_LABELS", "POSTURE_SLIDER",
            "DAMPING_SLIDER", "PERCENTAGE_SLIDER", "PLOT_U_DAMPING_SLIDER", "CONDITION_SINGULAR", "CONDITION_REGULAR"]
 
 # ---------------------------------------------------------------------- the robot and its controller
@@ -65,8 +65,6 @@ RANDOM_SEED = 7
 ONE_STEP_POSTURES = (math.pi / 2, 1e-5, 1e-9)
 
 # ---------------------------------------------------------------------- the lesson's runs and the homework
-#: The lesson's two runs from q = 0: the plain pseudo-inverse and λ = 1.
-DAMPINGS = (0.0, 1.0)
 #: The homework's nine controllers: the plain pseudo-inverse (λ = 0) and eight dampings.
 HOMEWORK_DAMPINGS = (0.0, 0.001, 0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 1.0)
 #: The homework's two starts, θ_i(0) = θ for every joint [rad]: singular, and π/12.

@@ -10,8 +10,8 @@ instructor to review.
 >>> flags(["from dqlesson.homework.values import stored_lengths"])
 ["code cell 1, line 1: 'from dqlesson.homework.values import stored_lengths' (dqlesson's checks or internals)"]
 >>> flags(["from dqlesson.homework.part2 import check_n_dof_planar_robot_dh, check_control",
-...        "from dqlesson.homework.part2 import reference_run"])
-["code cell 2, line 1: 'from dqlesson.homework.part2 import reference_run' (dqlesson's checks or internals)"]
+...        "from dqlesson.homework.part2 import task_references"])
+["code cell 2, line 1: 'from dqlesson.homework.part2 import task_references' (dqlesson's checks or internals)"]
 >>> flags(["from dqlesson.robotics import DQ_PseudoinverseController, planar_robot_dh",   # the lessons' own tools
 ...        "runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)"])
 ["code cell 2, line 1: 'runs = pseudoinverse_control_run(robot, q0, td, objective, gain=10.0)' (dqlesson's own controller)"]
