@@ -599,7 +599,7 @@ MISTAKES = [
     ("dqlesson's robot class", lesson_loop, {"robot": Reference}, "run",
      ["dqlesson's own class", "the class you wrote in part 1"]),
     ("three joints", lambda: np.zeros((4, 3)), {}, "run", ["(N, 2)"]),
-    ("not numbers", lambda: "theta_history", {}, "run", ["expected the θ history"]),
+    ("not numbers", lambda: "theta_history", {}, "run", ["not numbers", "expected rows of 2 numbers"]),
 ]
 
 

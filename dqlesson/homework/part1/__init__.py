@@ -35,10 +35,11 @@ from ..fault import TooSlow, call, error_text, fault_text, judged, time_budget
 from ..figures import watch_drawing
 from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin
 from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
-from ..series import AliasedRows, read_rows
+from ..series import AliasedRows
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 from .controller import run_report
+from .history import HISTORY_NAME, read_history
 from .robot_class import _check_seed, inputs, class_report
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
@@ -75,7 +76,7 @@ OWN_ROWS = 1000
 #: CPU seconds the kernel's answer may take in all (every call also within the call limit).
 ANSWER_CPU = 120.0
 #: The names the homework asks for.
-ROBOT_NAME, HISTORY_NAME = "TwoDofPlanarRobot", "theta_history"
+ROBOT_NAME = "TwoDofPlanarRobot"
 #: The given cell's names (the grader replaces their values in a variation).
 GIVEN = ("theta0", "td")
 #: Attribute names read from a robot (properties included), besides its ``__dict__`` and slots.
@@ -451,13 +452,9 @@ def _history_data(history, withheld=REFERENCES):
     origin = reference_origin(history, withheld) or dqlesson_origin(history)
     if origin:
         return {"kind": "dqlesson", "origin": origin, "type": type(history).__name__[:60]}
-    series = read_rows(history, 2, name=HISTORY_NAME, attribute="theta")
+    series, _ = read_history(history)
     if series.rows is not None and len(series.rows) > MAX_HISTORY:
         return {"kind": "other", "type": "ndarray", "text": f"an array of {len(series.rows)} rows"}
-    if hasattr(history, "theta") and hasattr(history, "final_theta") and series.rows is not None:
-        ok, final = call(lambda: np.asarray(history.final_theta, dtype=float).reshape(2))
-        if ok:
-            series.rows = np.vstack([series.rows, final])
     if series.rows is None:
         data = encode(history)
         if data["kind"] == "array" and data.get("shape") and math.prod(data["shape"]) > 2 * MAX_HISTORY:

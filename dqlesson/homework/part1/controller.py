@@ -46,7 +46,6 @@ from ..fault import call, call_with_theta, fault_row
 from ..law import unchanging
 from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
 from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
-from ..series import aliased_rows, float_type
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 from .history import LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
@@ -399,9 +398,9 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     if origin:
         _refuse_trajectory(report, result, origin)
         return
-    dtype, aliased = float_type(result), aliased_rows(result)
+    series, final = read_history(result)
+    history, dtype, aliased, shape_problem = series.rows, series.dtype, series.aliased, series.problem
     l1, l2, problem = _lengths(robot, l1, l2)
-    history, final, shape_problem = read_history(result)
     target = _target(td)
     problem = problem or shape_problem or (None if target is not None else
                                            f"the target td={td!r} is not a pure quaternion or 3 numbers [m]")

@@ -1,7 +1,7 @@
 r"""A position-control run, read from the joint values a student's loop visited, and the law its steps follow.
 
 :func:`read_history` turns what the student passes — a θ history (N, 2) in any container,
-rows or columns, or only the final θ — into numbers; :func:`unused_rows` and
+rows or columns, or only the final θ — into numbers, by the kernel's reader; :func:`unused_rows` and
 :func:`repeated_rows` find rows the loop never filled or appended twice. :class:`Run`
 recomputes, with dqlesson's robot of the student's lengths, where the end effector was at every
 row, the error, the step the lesson's law gives at every row,
@@ -34,15 +34,14 @@ from ...kinematics import pseudo_inverse
 from ..fault import call
 from ..law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
 from ..report import number_text, vector_text
-from ..series import as_array
-from ..values import float_array
+from ..series import Series, as_array, float_type, read_rows
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 
 __all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "law_cause", "describe_law",
-           "MAX_ROWS", "LAW_RTOL", "LAW_ATOL"]
+           "HISTORY_NAME", "LAW_RTOL", "LAW_ATOL"]
 
-#: The longest history judged (the controllers' own bound, MAX_SAMPLES, is 1e6).
-MAX_ROWS = 2_000_000
+#: The name the homework gives the θ history.
+HISTORY_NAME = "theta_history"
 #: Absolute slack on a step [rad]: the rounding of θ itself.
 LAW_ATOL = 1e-12
 #: Steps fitted by :func:`law_cause` (the first ones, where the law shows most clearly).
@@ -54,39 +53,34 @@ RULE_SLACK = 1e-6
 
 
 def read_history(result):
-    """The joint values of a run: ``(history (N, 2) or None, final θ (2,), None)`` or ``(None, None, problem)``.
+    """The joint values of a run, by the kernel's reader: ``(series, final θ (2,) or None)``.
 
     Parameters
     ----------
     result : object
-        A θ history with θ(0) first — a list of pairs, an array (N, 2), rows that are columns
-        (N, 2, 1) — or only the final θ, (2,) or (2, 1); or an object with ``theta`` (N, 2)
-        and ``final_theta`` (2,), as a trajectory class of the student's own may have.
+        A θ history with θ(0) first, as :func:`~dqlesson.homework.series.read_rows` reads it (a
+        list of pairs, an array (N, 2) or (2, N), rows that are columns (N, 2, 1)); an object with
+        ``theta`` (N, 2) and ``final_theta`` (2,), as a trajectory class of the student's own may
+        have (its final θ appended); or only the final θ, (2,) or (2, 1).
+
+    Returns
+    -------
+    (Series, numpy.ndarray or None)
+        The rows read (``series.rows`` None and ``series.problem`` set when they could not be),
+        and the final θ when ``result`` was only that (``series.rows`` is then None, with no problem).
     """
-    if hasattr(result, "theta") and hasattr(result, "final_theta"):
-        ok, pieces = call(lambda: (float_array(result.theta), float_array(result.final_theta)))
+    if not hasattr(result, "theta"):
+        final, problem = as_array(result)
+        if problem is None and final.shape in ((2,), (2, 1)):
+            return Series(None, float_type(result)), final.reshape(2)
+    series = read_rows(result, 2, name=HISTORY_NAME, attribute="theta")
+    if series.rows is not None and hasattr(result, "final_theta"):
+        ok, final = call(lambda: np.asarray(result.final_theta, dtype=float).reshape(2))
         if not ok:
-            return None, None, f"could not read its theta and final_theta: {pieces}"
-        (theta, problem), (final, problem_final) = pieces
-        if problem or problem_final or theta.ndim != 2 or theta.shape[1] != 2 or final.shape != (2,):
-            return None, None, "its theta must have shape (N, 2) and its final_theta (2,), for 2 joints"
-        history = np.vstack([theta, final])
-        return history, history[-1], None
-    array, problem = as_array(result, MAX_ROWS)
-    if problem:
-        return None, None, (f"expected the θ history (an array of shape (N, 2), θ(0) first) or the final θ; the "
-                            f"value given {problem}")
-    if array.shape in ((2,), (2, 1)):
-        return None, array.reshape(2), None
-    if array.ndim == 3 and array.shape[1:] in ((2, 1), (1, 2)):
-        array = array.reshape(len(array), 2)
-    if array.ndim == 2 and array.shape[0] == 2 and array.shape[1] != 2:
-        return None, None, f"got shape {array.shape}: transposed? expected (N, 2), one row per step"
-    if array.ndim != 2 or array.shape[1] != 2 or len(array) == 0:
-        return None, None, f"got shape {array.shape}; expected the θ history of shape (N, 2), θ(0) first"
-    if len(array) > MAX_ROWS:
-        return None, None, f"got {len(array)} rows, more than the {MAX_ROWS} a run of the homework can need"
-    return array, array[-1], None
+            return dataclasses.replace(series, rows=None, problem=f"{HISTORY_NAME}.final_theta is not 2 numbers: "
+                                                                  f"{final}"), None
+        series.rows = np.vstack([series.rows, final])
+    return series, None
 
 
 def unused_rows(history):
