@@ -33,7 +33,7 @@ from .symbolic import joint_symbols, length_symbols
 
 LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value, td=lesson.CLOSED_LOOP_TARGET)
 LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0_SLIDER.value, td_dot=lesson.OPEN_LOOP_VELOCITY)
-HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
+HOMEWORK_TASK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 
 
 def plain_float_closed_loop(theta1, td, l1=lesson.L1, eta=lesson.ETA, tau=lesson.TAU, threshold=lesson.THRESHOLD,
@@ -79,7 +79,7 @@ def _wheel_robot(l1, make):
 ISSUE_FLOAT_STEP, FIXED_COST_TARGET = 0.38e-6, 20e-6
 
 
-def per_call_rows(lengths=(1, 10, 100), rounds=7, min_time=0.04):
+def per_call_rows(step_counts=(1, 10, 100), rounds=7, min_time=0.04):
     """Seconds per call of the lesson's closed loop cut to runs of 1, 10 and 100 steps (``max_iterations``),
     each measured right after the float loop of the same length (best of ``rounds``), and the fixed cost
     per call: the one-step call less the per-step cost fitted on the 10- and 100-step calls.
@@ -89,18 +89,18 @@ def per_call_rows(lengths=(1, 10, 100), rounds=7, min_time=0.04):
     robot = OneDofPlanarRobot(lesson.L1)
     theta0, td = LESSON_CLOSED["theta0"], LESSON_CLOSED["td"]
     calls = {n: functools.partial(closed_loop_position_control, robot, theta0, td, threshold=1e-300, max_iterations=n)
-             for n in lengths}
+             for n in step_counts}
     floats = {n: functools.partial(plain_float_closed_loop, theta0, td, threshold=-1.0, max_iterations=n)
-              for n in lengths}
-    calls[lengths[0]]()  # compile before timing
-    best, base = {n: math.inf for n in lengths}, {n: math.inf for n in lengths}
+              for n in step_counts}
+    calls[step_counts[0]]()  # compile before timing
+    best, base = {n: math.inf for n in step_counts}, {n: math.inf for n in step_counts}
     for _ in range(rounds):
-        for n in lengths:
+        for n in step_counts:
             base[n] = min(base[n], _once(floats[n], lambda _: 1, min_time))
             best[n] = min(best[n], _once(calls[n], lambda _: 1, min_time))
-    step = (best[lengths[-1]] - best[lengths[-2]]) / (lengths[-1] - lengths[-2])
-    float_step = (base[lengths[-1]] - base[lengths[-2]]) / (lengths[-1] - lengths[-2])
-    return [(n, best[n], base[n]) for n in lengths], best[lengths[0]] - lengths[0] * step, float_step
+    step = (best[step_counts[-1]] - best[step_counts[-2]]) / (step_counts[-1] - step_counts[-2])
+    float_step = (base[step_counts[-1]] - base[step_counts[-2]]) / (step_counts[-1] - step_counts[-2])
+    return [(n, best[n], base[n]) for n in step_counts], best[step_counts[0]] - step_counts[0] * step, float_step
 
 
 def print_per_call(rows, fixed, float_step, out=print):
@@ -141,7 +141,7 @@ def controller_rows(rounds=7, min_time=0.04):
         ("closed loop, 1-DoF, DQ products + numpy pinv per step",
          lambda: closed_loop_position_control(robot, **LESSON_CLOSED, kinematics="methods")),
         ("closed loop, 2-DoF homework, compiled (vs the 1-DoF baseline)",
-         lambda: closed_loop_position_control(two, **HOMEWORK)),
+         lambda: closed_loop_position_control(two, **HOMEWORK_TASK)),
     ]
     steps = closed_loop_position_control(robot, **LESSON_CLOSED).iterations
     try:

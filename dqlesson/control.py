@@ -150,7 +150,7 @@ def closed_loop_position_control(robot, theta0, td, eta=lesson.ETA, tau=lesson.T
 
 @dataclasses.dataclass(frozen=True)
 class RunOutcome:
-    """How a closed-loop run ended, in numbers (the panels turn it into sentences).
+    r"""How a closed-loop run ended, in numbers (the panels turn it into sentences).
 
     ``converged`` and ``iterations`` as in the run; ``duration`` = iterations·τ [s] (the run's
     steps) and ``last_time`` the time of its last sample, (iterations − 1)·τ [s];

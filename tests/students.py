@@ -19,7 +19,7 @@ from dqlesson.planar import TwoDofPlanarRobot as Reference
 
 
 #: The input the messages name first: the first length pair (l1 != l2), the first θ.
-L1, L2 = robot_class.LENGTHS[0]
+L1, L2 = robot_class.LENGTH_PAIRS[0]
 THETA = robot_class.CONFIGURATIONS[0]
 WITH = f"with l1={L1:g}, l2={L2:g}"
 THETA0 = "[0, 1.5708]"              # the homework's start (0, π/2), as a message writes it

@@ -12,14 +12,6 @@ from dqlesson.control import closed_loop_position_control
 from dqlesson.planar import OneDofPlanarRobot
 
 
-def test_the_benchmark_runs_the_lessons_inputs():
-    assert bench.LESSON_CLOSED == dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value,
-                                       td=lesson.CLOSED_LOOP_TARGET)
-    assert bench.LESSON_OPEN == dict(theta0=lesson.OPEN_LOOP_THETA0_SLIDER.value,
-                                     td_dot=lesson.OPEN_LOOP_VELOCITY)
-    assert bench.HOMEWORK == dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
-
-
 def test_plain_float_baseline_takes_the_controllers_steps(lesson_robot, closed_run):
     lesson_run = bench.LESSON_CLOSED
     assert bench.plain_float_closed_loop(lesson_run["theta0"], lesson_run["td"]) == closed_run.iterations

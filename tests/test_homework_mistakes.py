@@ -11,13 +11,13 @@ from dqlesson.homework.part1 import mistakes, robot_class
 
 #: The seeds tried besides the fixed inputs (None): a grader draws others, the catalogue must hold for any.
 SEEDS = (None, 1, 2)
-INPUTS = [(l1, l2, *theta) for l1, l2 in robot_class.LENGTHS for theta in robot_class.CONFIGURATIONS]
-CATALOGUES = {"fkm": (mistakes.FKM_MISTAKES, mistakes.fkm, robot_class.FKM_TOLERANCE),
-              "translation_jacobian": (mistakes.JACOBIAN_MISTAKES, mistakes.jacobian, robot_class.JACOBIAN_TOLERANCE)}
+INPUTS = [(l1, l2, *theta) for l1, l2 in robot_class.LENGTH_PAIRS for theta in robot_class.CONFIGURATIONS]
+CATALOGUES = {"fkm": (mistakes.FKM_MISTAKES, mistakes.right_fkm, robot_class.FKM_TOLERANCE),
+              "translation_jacobian": (mistakes.JACOBIAN_MISTAKES, mistakes.right_jacobian, robot_class.JACOBIAN_TOLERANCE)}
 
 
 def inputs_of(seed):
-    return [(l1, l2, *theta) for l1, l2 in robot_class.LENGTHS for theta in robot_class.inputs(seed).configurations]
+    return [(l1, l2, *theta) for l1, l2 in robot_class.LENGTH_PAIRS for theta in robot_class.inputs(seed).configurations]
 
 
 def largest_gap(f, g, inputs=INPUTS):
@@ -47,5 +47,5 @@ def test_a_diagnosis_needs_every_answer_explained():
         return 1e-9 * (l1 + l2)
 
     assert mistakes.diagnose(mistakes.FKM_MISTAKES, answers, within) == name
-    answers[0] = (INPUTS[0], mistakes.fkm(*INPUTS[0]))          # one answer right (l1 != l2): no longer the swap
+    answers[0] = (INPUTS[0], mistakes.right_fkm(*INPUTS[0]))          # one answer right (l1 != l2): no longer the swap
     assert mistakes.diagnose(mistakes.FKM_MISTAKES, answers, within) is None

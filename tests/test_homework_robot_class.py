@@ -3,7 +3,7 @@ accepted; many usual mistakes, each rejected in the method that has it and, wher
 mistake explains it, named.
 
 The numbers the messages quote are derived from the check's own inputs
-(``robot_class.LENGTHS``, ``robot_class.CONFIGURATIONS``).
+(``robot_class.LENGTH_PAIRS``, ``robot_class.CONFIGURATIONS``).
 """
 import functools
 import time

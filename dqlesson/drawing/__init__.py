@@ -17,8 +17,9 @@ kinematics.
 * :mod:`~dqlesson.drawing.qp` — Part 4's joint histories, distances, points, lines, planes and spheres.
 
 Colours: one palette, :data:`RUN_COLORS` (run b of a figure in ``run_color(b)``) beside the
-meanings ``REQUESTED``, ``REALISED``, ``DISCARDED`` and ``TARGET``. Size: the panels' figures
-render at :func:`panel_dpi`, which :func:`set_scale` (or ``DQLESSON_SCALE``) raises for a lecture.
+meanings ``REQUESTED_COLOR``, ``REALISED_COLOR``, ``DISCARDED_COLOR`` and ``TARGET_COLOR``. Size: the
+panels' figures render at :func:`panel_dpi`, which :func:`set_scale` (or ``DQLESSON_SCALE``) raises
+for a lecture.
 
 For the interactive panels, :class:`RobotArtist` and :class:`TrajectoryAnimation` move the
 artists of an existing drawing instead of drawing it again, and a :class:`FigureView` draws
@@ -27,8 +28,9 @@ a new frame or a new run costs little more than encoding its PNG (:func:`encode_
 """
 from .maps import (plot_final_point_map, plot_gain_sampling_map, plot_joint_paths, plot_manipulability_map,
                    update_final_point_map)
-from .robot import (DISCARDED, IKM_FORMULA, REALISED, REQUESTED, RUN_COLORS, TARGET, RobotArtist, move_arrow, plot_ikm,
-                    plot_problem_definition, plot_robot, plot_velocity_arrow, run_color)
+from .robot import (DISCARDED_COLOR, IKM_FORMULA, REALISED_COLOR, REQUESTED_COLOR, RUN_COLORS, TARGET_COLOR,
+                    RobotArtist, move_arrow, plot_ikm, plot_problem_definition, plot_robot, plot_velocity_arrow,
+                    run_color)
 from .runs import (TrajectoryAnimation, decades, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
                    plot_joint_motion, plot_joint_offset, plot_posture_runs, plot_run_summary, plot_trajectory_frame,
                    plot_velocities, sample_title, time_limit)
@@ -40,5 +42,6 @@ __all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
            "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
            "plot_damping_comparison", "plot_joint_motion", "plot_joint_paths", "plot_joint_offset", "plot_posture_runs",
            "move_arrow", "new_axes", "encode_png", "side_by_side", "with_caption", "sample_title", "decades", "time_limit",
-           "REQUESTED", "REALISED", "DISCARDED", "TARGET", "IKM_FORMULA", "RUN_COLORS", "run_color",
+           "REQUESTED_COLOR", "REALISED_COLOR", "DISCARDED_COLOR", "TARGET_COLOR", "IKM_FORMULA", "RUN_COLORS",
+           "run_color",
            "set_scale", "get_scale", "panel_dpi"]

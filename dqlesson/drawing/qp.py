@@ -127,6 +127,12 @@ def plot_plane_top_view(normal, offset, ax=None, *, limits=7.0, label=None, colo
     ax : Axes, optional
     limits : float
         The half-width of the view the trace spans [m].
+    label : str, optional
+        The trace's legend label.
+    color : matplotlib colour
+        Of the trace and the arrow.
+    arrow_length : float
+        The normal arrow's length [m].
 
     Returns
     -------

@@ -19,12 +19,12 @@ import numpy as np
 from ..lessons.part1 import PLOT_LIMITS
 from .views import grid, new_axes
 
-__all__ = ["REQUESTED", "REALISED", "DISCARDED", "TARGET", "RUN_COLORS", "run_color", "plot_robot", "RobotArtist", "plot_velocity_arrow",
-           "move_arrow", "plot_problem_definition", "plot_ikm", "IKM_FORMULA"]
+__all__ = ["REQUESTED_COLOR", "REALISED_COLOR", "DISCARDED_COLOR", "TARGET_COLOR", "RUN_COLORS", "run_color",
+           "plot_robot", "RobotArtist", "plot_velocity_arrow", "move_arrow", "plot_problem_definition", "plot_ikm", "IKM_FORMULA"]
 
 #: Colours used throughout the course: a requested velocity, what the robot realises, what
 #: the pseudo-inverse discards, a target.
-REQUESTED, REALISED, DISCARDED, TARGET = "tab:gray", "tab:green", "tab:orange", "tab:blue"
+REQUESTED_COLOR, REALISED_COLOR, DISCARDED_COLOR, TARGET_COLOR = "tab:gray", "tab:green", "tab:orange", "tab:blue"
 #: The colours of the runs of one figure, in order (run 0, run 1, ...): every figure and panel
 #: gives run b the colour ``RUN_COLORS[b]``, whatever it drew before (no colour cycle), so the
 #: same settings give the same picture and a legend's colours are its lines' colours.
@@ -149,7 +149,7 @@ def move_arrow(arrow, start, vector):
     return arrow
 
 
-def plot_velocity_arrow(robot, theta, velocity, ax=None, *, scale=1.0, color=REALISED, label=None, ls="-",
+def plot_velocity_arrow(robot, theta, velocity, ax=None, *, scale=1.0, color=REALISED_COLOR, label=None, ls="-",
                         lw=ARROW_WIDTH, zorder=4):
     r"""Draw the xy part of a task velocity [m/s] as an arrow from the end effector.
 
@@ -211,7 +211,7 @@ def plot_ikm(robot, coordinate, value, theta, other, ax=None, *, limits=PLOT_LIM
     (``"tx"`` or ``"ty"`` = ``value`` [m]) as a dotted line; ``theta=None`` means out of reach
     (a note instead of a robot). Returns the axes."""
     (ax,) = new_axes(ax)
-    (ax.axvline if coordinate == "tx" else ax.axhline)(value, color=TARGET, ls=":", lw=1.5,
+    (ax.axvline if coordinate == "tx" else ax.axhline)(value, color=TARGET_COLOR, ls=":", lw=1.5,
                                                        label=f"{coordinate} = {value:g} m")
     if theta is None:
         ax.plot([0], [0], "o", color="black", ms=8)

@@ -24,8 +24,8 @@ from ..control import approach_rate
 from ..control_core import out_of_reach
 from ..lessons.part1 import PLOT_LIMITS
 from .maps import wrapped_path
-from .robot import (ARROW_WIDTH, DISCARDED, REALISED, REQUESTED, TARGET, RobotArtist, move_arrow, plot_robot,
-                    plot_velocity_arrow, run_color)
+from .robot import (ARROW_WIDTH, DISCARDED_COLOR, REALISED_COLOR, REQUESTED_COLOR, TARGET_COLOR, RobotArtist,
+                    move_arrow, plot_robot, plot_velocity_arrow, run_color)
 from .views import FigureView, grid, new_axes
 
 __all__ = ["plot_velocities", "plot_error", "plot_error_norm", "plot_joint_offset", "frame_indices",
@@ -37,9 +37,9 @@ LOG_FLOOR = 1e-16
 #: The end effector's path: a thin purple line.
 PATH_STYLE = dict(color="tab:purple", lw=1, alpha=0.8, label="end-effector path")
 #: The error of a run, in every figure and panel that draws one run's error.
-ERROR_COLOR = TARGET
+ERROR_COLOR = TARGET_COLOR
 #: The target: a blue 'x'.
-TARGET_STYLE = dict(color=TARGET, ms=11, mew=2.5, label="target")
+TARGET_STYLE = dict(color=TARGET_COLOR, ms=11, mew=2.5, label="target")
 
 
 def on_log_axis(values):
@@ -105,8 +105,8 @@ def plot_velocities(trajectory, ax=None, *, limits=5.0):
         raise ValueError("plot_velocities needs an open-loop run (a trajectory with td_dot)")
     axes = new_axes(ax, nrows=3, figsize=(5.5, 5.0), sharex=True)
     for i, (ax, name) in enumerate(zip(axes, "xyz")):
-        ax.plot(trajectory.time, trajectory.td_dot[:, i], "--", color=REQUESTED, lw=2, label="desired")
-        ax.plot(trajectory.time, trajectory.t_dot[:, i], "-", color=REALISED, lw=2, label="achieved")
+        ax.plot(trajectory.time, trajectory.td_dot[:, i], "--", color=REQUESTED_COLOR, lw=2, label="desired")
+        ax.plot(trajectory.time, trajectory.t_dot[:, i], "-", color=REALISED_COLOR, lw=2, label="achieved")
         ax.set_ylim(-limits, limits)
         ax.set_ylabel(f"$\\dot t_{name}$ [m/s]")
         grid(ax)
@@ -154,11 +154,12 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
         out, nearest, floor = out_of_reach(robot, trajectory.td)     # the messages' decision, not one of its own
         if out:
             distances = True
-            ax.axhline(floor, color=DISCARDED, ls=":", lw=1.5, label="distance target–workspace")
+            ax.axhline(floor, color=DISCARDED_COLOR, ls=":", lw=1.5, label="distance target–workspace")
             measured.append([floor])
             if np.hypot(*trajectory.td[:2]) > 0:
                 approach = np.linalg.norm(trajectory.t - nearest, axis=1)
-                ax.plot(time, shown(approach), "-", color=REALISED, lw=1.5, label="distance to the nearest reachable point")
+                ax.plot(time, shown(approach), "-", color=REALISED_COLOR, lw=1.5,
+                        label="distance to the nearest reachable point")
                 start = approach[0]
                 measured.append(approach)
             else:  # every point of the circle is nearest: there is nothing to approach
@@ -173,7 +174,7 @@ def plot_error(trajectory, ax=None, *, log=True, predicted=True, robot=None, yli
                 label=_prediction_label(robot, radius))
     if norm.max() == 0:
         ax.text(0.5, 0.5, "started on the target: the error is 0", transform=ax.transAxes, ha="center",
-                color=TARGET)
+                color=TARGET_COLOR)
     if log:
         ax.set_yscale("log")
         # whole decades around the measured curves: a long run's prediction would otherwise
@@ -276,7 +277,8 @@ def _velocity_arrows(robot, theta, ax, scale):
     :func:`_move_velocity_arrows`), ``scale`` m per m/s, with their legend below the axes. The
     desired arrow is wide and below, the achieved one narrow on top: both stay visible."""
     arrows = {}
-    for name, color, lw, z in (("desired", REQUESTED, 2.2 * ARROW_WIDTH, 4), ("achieved", REALISED, ARROW_WIDTH, 5)):
+    for name, color, lw, z in (("desired", REQUESTED_COLOR, 2.2 * ARROW_WIDTH, 4),
+                               ("achieved", REALISED_COLOR, ARROW_WIDTH, 5)):
         arrows[name] = plot_velocity_arrow(robot, theta, np.zeros(3), ax, color=color, lw=lw, zorder=z,
                                            label=f"{name} velocity ({scale:g} m per m/s)")
     ax.legend(handles=[line for line in ax.lines if "velocity" in line.get_label()], loc="upper center",

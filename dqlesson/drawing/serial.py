@@ -128,6 +128,8 @@ def plot_serial_arm(robot, q, ax=None, *, target=None, limits=None, color="tab:g
         The view [m]: [−limits, limits] on both axes, or the two ranges (default: 1.1 times the reach).
     color : matplotlib colour
         Of the links.
+    title : str, optional
+        The axes' title (default "n-joint arm, top view").
 
     Returns
     -------

@@ -1,7 +1,7 @@
 """What a student's ``plot`` drew, found without depending on pyplot's state or disturbing it.
 
-:func:`watch_drawing` runs a plotting call on a fresh current figure of its own, so that the
-``plt.plot(...)`` style lands there and never in a figure the student has open. Afterwards
+Inside ``with watch_drawing()`` (:class:`watch_drawing`, a context manager) a plotting call runs on
+a fresh current figure of the watch's own, so that the ``plt.plot(...)`` style lands there and never in a figure the student has open. Afterwards
 :meth:`Watch.drawing` gathers everything the call added, wherever it went: the fresh figure,
 figures the call opened, a ``Figure``/``Axes``/artist (or a list or tuple of them) it returned
 — pyplot-managed or built without pyplot — and artists it added to the student's own open
@@ -180,7 +180,7 @@ def _figure(number):
 
 
 class Watch:
-    """The state of one watched plotting call; made by :func:`watch_drawing`."""
+    """The state of one watched plotting call; made by :class:`watch_drawing`."""
 
     def __init__(self):
         self.plt = _pyplot()

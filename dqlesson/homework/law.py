@@ -3,7 +3,8 @@ the deviation named from a catalogue.
 
 A homework states its law as a **step function**: given the rows :math:`q_0 … q_{N-2}` of the
 student's history, the steps :math:`\Delta q_k = q_{k+1} - q_k` the law gives there (for Part 1
-:math:`-\eta\tau J^+(\theta_k)\tilde t_k`; for Parts 2–3 the pseudo-inverse controller's τu).
+:math:`-\eta\tau J^+(\theta_k)\tilde t_k`; for Parts 2–3 the pseudo-inverse controller's τu; for
+Part 4 the QP controller's τu).
 The kernel then
 
 - measures each step's gap to the law's, relative to the law's step, with a slack from the

@@ -195,7 +195,8 @@ def reference_origin(answer, withheld):
 
 
 def refusal(what, module, instead):
-    """The message for an answer of dqlesson's own: ``"<what> comes from dqlesson's <module>: <instead>"``.
+    """The message for an answer of dqlesson's own: ``"<what> comes from dqlesson's own code (<module>), not
+    yours: <instead>"``.
 
     >>> refusal("theta_history", "dqlesson.control", "store θ in your own loop")
     "theta_history comes from dqlesson's own code (dqlesson.control), not yours: store θ in your own loop"

@@ -8,7 +8,7 @@ A student calls one function per part and reads a short report::
     check_control("pose", pose_history)
 
 The class grader uses :data:`HOMEWORK` (:class:`~dqlesson.homework.spec.Homework`):
-:func:`record` runs in the student's kernel and returns plain numbers — the pose that the
+:func:`answer` runs in the student's kernel and returns plain numbers — the pose that the
 student's ``kinematics(n).fkm(q)`` gives for the seeded ``(n, q)`` of :func:`inputs`, the DH
 table the robot keeps when it tells it, and each stored history — and :func:`judge` turns them
 into a :class:`~dqlesson.homework.spec.Verdict` in the grader's own process.
@@ -522,15 +522,16 @@ class _Law:
         self.signals = {name: robotics.batch_task(getattr(robotics.ControlObjective, enum), x, J)
                         for name, enum in _OBJECTIVES.items()}
 
-    def steps(self, objective, reference, *, jacobian=None, damping=0.0, gain=ETA * TAU, frozen=False):
-        """τu = −ητ J⁺_λ (y − y_d) at rows 0 … N − 2 (N − 1, 7); ``jacobian`` another objective's J."""
+    def steps(self, objective, reference, *, jacobian=None, damping=0.0, step_gain=ETA * TAU, frozen=False):
+        """τu = −ητ J⁺_λ (y − y_d) at rows 0 … N − 2 (N − 1, 7), with ``step_gain`` = ητ; ``jacobian``
+        another objective's J."""
         y, J = self.signals[objective]
         J = self.signals[jacobian or objective][1]
         if frozen:
             J = np.broadcast_to(J[:1], J.shape)
         J, e = J[:-1], y[:-1] - reference
         rcond = max(J.shape[-2:]) * np.finfo(float).eps
-        return -gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), e)
+        return -step_gain * np.einsum("bij,bj->bi", pseudo_inverse(J, damping, rcond=rcond), e)
 
     def invariant_steps(self, reference):
         """Steps of the law with the invariant pose error vec8(x_d* x − 1) and its Jacobian H⁻₈… (pose)."""

@@ -177,7 +177,7 @@ LAW_RTOL = 1e-4
 #: How far [m] the tip may be outside a face, or the shaft's line beyond the sphere, at a stored sample.
 CONSTRAINT_SLACK = 1e-6
 TARGETS = {"cube": task.CUBE_TARGETS, "sphere": task.SPHERE_TARGETS}
-ROWS = {"cube": 6, "sphere": 1}
+CONSTRAINT_ROWS = {"cube": 6, "sphere": 1}
 STEPS = len(task.CUBE_TARGETS) * task.HOLD_STEPS
 FACES = ("x = 0.425 (normal +î)", "x = 0.475 (normal −î)", "y = −0.025 (normal +ĵ)", "y = 0.025 (normal −ĵ)",
          "z = 0.055 (normal +k̂)", "z = 0.105 (normal −k̂)")
@@ -508,7 +508,7 @@ def constraint_report(kind, data):
 
 def _rows_problem(kind, rows):
     """What is wrong with the rows a constraint function gave (the first problem), or None."""
-    robot, p = _task_robot(), ROWS[kind]
+    robot, p = _task_robot(), CONSTRAINT_ROWS[kind]
     for entry in rows:
         q, eta_d = np.array(entry["q"]), entry["eta_d"]
         where = f"at q = {np.round(q, 3).tolist()}, η_d = {eta_d:g}"

@@ -1,6 +1,6 @@
 r"""Every number of the lesson and of its homework, once: defaults, targets, slider ranges.
 
-The lesson's controls (``seed/live-script-facts.md``) are :class:`Slider` specifications:
+The controls of the DQ Robotics lesson's live script are :class:`Slider` specifications:
 range, step and default. The panels, the explorations, the benchmark and the homework checks
 read them from here, so that a change of the course is one edit.
 

@@ -258,15 +258,15 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="What J⁺ makes of a requested v")
     zero = np.zeros(3)
     arrows = {
-        "v": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REQUESTED,
+        "v": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REQUESTED_COLOR,
                                          label="requested v (its xy part)"),
-        "realised": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REALISED,
+        "realised": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.REALISED_COLOR,
                                                 label="realised J J⁺ v"),
-        "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED,
+        "discarded": drawing.plot_velocity_arrow(robot, start, zero, view.ax, color=drawing.DISCARDED_COLOR,
                                                  label="discarded (I − J J⁺) v", ls="--"),
     }
     # v_z, perpendicular to the drawing: a mark at the tip, ⊙ out of the page or ⊗ into it, sized by |v_z|
-    vz_mark, = view.ax.plot([np.nan], [np.nan], linestyle="none", marker=OUT_OF_PAGE, color=drawing.REQUESTED,
+    vz_mark, = view.ax.plot([np.nan], [np.nan], linestyle="none", marker=OUT_OF_PAGE, color=drawing.REQUESTED_COLOR,
                             markersize=12, label="requested v$_z$: ⊙ out of, ⊗ into the page")
     _legend_below(view.ax, below=0.2)
     view.animate(*artist.artists, *arrows.values(), vz_mark)

@@ -261,7 +261,7 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     drawable = serial.SerialArm(robot, reach=sum(lengths))
     animation = _FrameAnimation(drawable, theta=np.asarray(start, float), limits=PLOT_LIMITS, max_frames=max_frames,
                                 title=f"{objective.capitalize()} control: arm, path, target")
-    goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET, lw=2, label="target frame")
+    goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET_COLOR, lw=2, label="target frame")
     animation.view.animate(goal)
     _arm_legend(animation.view.ax, objective)
     plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)

@@ -71,8 +71,8 @@ def main(argv=None):
                         help="a file of accepted students, one a line (kept by the instructor, outside SUBMISSIONS)")
     parser.add_argument("--secret", type=int, help=argparse.SUPPRESS)   # reproducible questions, for tests only
     parser.add_argument("--no-sandbox", action="store_true",
-                        help="grade trusted work without bubblewrap (each kernel then runs as you, fenced only by "
-                             "an audit hook)")
+                        help="grade trusted work without bubblewrap (each kernel then runs as you, with no fence: "
+                             "only the audit hook's friendly refusals)")
     args = parser.parse_args(argv)
     if not args.submissions.is_dir():
         parser.error(f"SUBMISSIONS must be a folder, got {args.submissions}")

@@ -59,7 +59,7 @@ MAX_NOTEBOOK = 20_000_000
 MAX_FOLDER = 100_000_000
 #: Entries of a submission's folder looked at, and the deepest folder level.
 MAX_ENTRIES = 2000
-MAX_DEPTH = 32
+MAX_FOLDER_DEPTH = 32
 
 #: A problem text is cut to this many characters.
 PROBLEM_LENGTH = 240
@@ -113,7 +113,7 @@ def _kind(mode):
 
 def _walk(folder):
     """``(relative path, lstat mode)`` of the entries under ``folder``, links never followed,
-    hidden entries passed over, at most :data:`MAX_ENTRIES`, at most :data:`MAX_DEPTH` levels
+    hidden entries passed over, at most :data:`MAX_ENTRIES`, at most :data:`MAX_FOLDER_DEPTH` levels
     deep (an iterative walk: no recursion for a folder nested a thousand deep)."""
     found, stack = [], [("", 0)]
     while stack and len(found) < MAX_ENTRIES:
@@ -131,7 +131,7 @@ def _walk(folder):
             except OSError:
                 continue
             found.append((path, mode))
-            if stat.S_ISDIR(mode) and depth + 1 < MAX_DEPTH:
+            if stat.S_ISDIR(mode) and depth + 1 < MAX_FOLDER_DEPTH:
                 folders.append((path, depth + 1))
         stack.extend(reversed(folders))
     return found[:MAX_ENTRIES]

@@ -3,12 +3,12 @@ signals the grader does not allow. It is no fence: the fence is the sandbox
 (:mod:`~dqgrade.sandbox`), and the verdict is computed outside the kernel
 (:mod:`~dqgrade.record`).
 
-The batch grader (:mod:`dqgrade.batch`) sends :func:`install` as a cell before the
+The grader's kernel run (:mod:`dqgrade.run`) sends :func:`install` as a cell before the
 student's cells; what it refused is recorded with the answers and shown in the student's row
 ("refused: …"). This module imports only the standard library, so that installing it costs
 nothing and loads nothing of the student's.
 
-The fence (:func:`install`) is an audit hook (:func:`sys.addaudithook`, which code cannot
+The guard (:func:`install`) is an audit hook (:func:`sys.addaudithook`, which code cannot
 remove once it is added) and resource limits:
 
 - writing, creating, renaming, removing or changing a file outside the submission's own
@@ -55,7 +55,7 @@ _state = {"violations": [], "installed": False}
 
 
 def violations():
-    """What the fence refused so far, in order: a list of short texts."""
+    """What the guard refused so far, in order: a list of short texts."""
     return list(_state["violations"])
 
 

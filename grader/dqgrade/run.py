@@ -226,9 +226,9 @@ class _Client(OutputCounter):
             if kind == "error":
                 self.record.grading_problem = f"the grading cell raised {text('ename')}: {text('evalue')}"
             return
-        if cell_index == 0:   # the fence
+        if cell_index == 0:   # the guard
             if kind == "error":
-                self.record.grading_problem = f"the fence failed: {text('ename')}: {text('evalue')}"
+                self.record.grading_problem = f"the guard cell failed: {text('ename')}: {text('evalue')}"
             return
         self.record.output_bytes += _size(content)
         if kind == "error" and len(self.record.errors) < 50:
@@ -453,15 +453,15 @@ async def _ask(client, code, limits):
 
 async def _run_kernel(cells, connection, submission, kernels, limits, record, question_code, home=None,
                       own=None):
-    """Run the grader's fence and the student's ``cells`` in a fresh kernel, then ask.
+    """Run the grader's guard and the student's ``cells`` in a fresh kernel, then ask.
 
     ``own`` is the folder the audit hook lets it change (the kernel's home in the sandbox).
     Returns the envelope of answers or None (``record`` then says why)."""
-    fence = _code(f"import dqgrade.guard as _dqlesson_guard\n"
+    guard = _code(f"import dqgrade.guard as _dqlesson_guard\n"
                   f"_dqlesson_guard.install({str(own or sandbox.HOME)!r}, "
                   f"{[str(h) for h in kernels.hidden]!r}, file_size={limits.file_size}, memory={limits.memory})\n"
                   f"del _dqlesson_guard")
-    cells = [fence, *cells]
+    cells = [guard, *cells]
     manager, env, cwd = kernels.manager(connection, submission, limits, home=home)
     context = zmq.asyncio.Context()
     context.setsockopt(zmq.MAXMSGSIZE, int(limits.message))
@@ -495,10 +495,10 @@ async def _run_kernel(cells, connection, submission, kernels, limits, record, qu
             _lock(Path(connection))
         try:
             if not await execute(0, limits.startup):
-                record.grading_problem = f"the fence did not run within {limits.startup:g} s"
+                record.grading_problem = f"the guard cell did not run within {limits.startup:g} s"
                 return None
         except CellTimeoutError:
-            record.grading_problem = f"the fence did not run within {limits.startup:g} s"
+            record.grading_problem = f"the guard cell did not run within {limits.startup:g} s"
             return None
         except DeadKernelError:
             record.died = 0

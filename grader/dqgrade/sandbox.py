@@ -138,7 +138,7 @@ def _module_path(root, dotted):
     return folder if folder.is_dir() else folder.with_suffix(".py")
 
 
-#: The grader's modules the student's kernel imports (the fence and the answers' reply): the
+#: The grader's modules the student's kernel imports (the guard and the answers' reply): the
 #: grading copy holds these files of dqgrade, under an empty ``dqgrade/__init__.py``.
 KERNEL_MODULES = ("dqgrade.guard", "dqgrade.record")
 

@@ -77,8 +77,6 @@ OWN_ROWS = 1000
 ANSWER_CPU = 120.0
 #: The names the homework asks for.
 ROBOT_NAME = "TwoDofPlanarRobot"
-#: The given cell's names (the grader replaces their values in a variation).
-GIVEN = ("theta0", "td")
 #: Attribute names read from a robot (properties included), besides its ``__dict__`` and slots.
 _LENGTH_NAMES = ("l1", "l2", "lengths")
 _METHODS = ("fkm", "translation_jacobian", "plot")

@@ -47,7 +47,7 @@ from ..law import unchanging
 from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
 from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
-from .history import LAW_RTOL, RULE_SLACK, Run, law_cause, law_step, read_history, repeated_rows, unused_rows
+from .history import LAW_RTOL, RULE_SLACK, JudgedRun, law_cause, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
 
@@ -161,7 +161,7 @@ def _own_run(student, run, eta, damping):
             return None
         t.append(position)
         J.append(jacobian)
-    own = Run(run.theta, run.td, run.tau, run.l1, run.l2, run.dtype, (np.array(t, dtype=float), np.array(J, dtype=float)))
+    own = JudgedRun(run.theta, run.td, run.tau, run.l1, run.l2, run.dtype, (np.array(t, dtype=float), np.array(J, dtype=float)))
     gaps = own.law_gaps(eta, damping)
     return own if np.all(gaps <= LAW_RTOL) else None
 
@@ -226,7 +226,7 @@ def _clean_history(report, history, theta0, td, tau, l1, l2, eta, damping, stude
         problems.append(f"rows {first}–{len(history) - 1} are all {kind}, never filled: trim the history to the steps "
                         f"the loop ran")
         history = history[:first]
-    repeated = repeated_rows(history, Run(history, td, tau, l1, l2).law_steps(eta, damping))
+    repeated = repeated_rows(history, JudgedRun(history, td, tau, l1, l2).law_steps(eta, damping))
     if repeated.size:
         problems.append(_repeated_text(repeated, len(history)))
         history = np.delete(history, repeated, axis=0)
@@ -433,7 +433,7 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     history = _clean_history(report, history, theta0, target, tau, l1, l2, eta, damping, student, aliased)
     if history is None:
         return
-    run = Run(history, target, tau, l1, l2, dtype)
+    run = JudgedRun(history, target, tau, l1, l2, dtype)
     _start(report, run, theta0, eta, damping)
     gap = _target_row(report, judge_robot, target, tolerance, l1, l2)
     _law(report, run, eta, damping, tolerance, robot_differs)

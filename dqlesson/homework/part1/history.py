@@ -2,7 +2,7 @@ r"""A position-control run, read from the joint values a student's loop visited,
 
 :func:`read_history` turns what the student passes — a θ history (N, 2) in any container,
 rows or columns, or only the final θ — into numbers, by the kernel's reader; :func:`unused_rows` and
-:func:`repeated_rows` find rows the loop never filled or appended twice. :class:`Run`
+:func:`repeated_rows` find rows the loop never filled or appended twice. :class:`JudgedRun`
 recomputes, with dqlesson's robot of the student's lengths, where the end effector was at every
 row, the error, the step the lesson's law gives at every row,
 
@@ -37,7 +37,7 @@ from ..report import number_text, vector_text
 from ..series import Series, as_array, float_type, read_rows
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
 
-__all__ = ["read_history", "unused_rows", "repeated_rows", "Run", "LawFit", "law_cause", "describe_law",
+__all__ = ["read_history", "unused_rows", "repeated_rows", "JudgedRun", "LawFit", "law_cause", "describe_law",
            "HISTORY_NAME", "LAW_RTOL", "LAW_ATOL"]
 
 #: The name the homework gives the θ history.
@@ -104,7 +104,7 @@ def repeated_rows(history, law_steps):
 
 
 @dataclasses.dataclass
-class Run:
+class JudgedRun:
     """A θ history judged with dqlesson's robot of lengths ``l1``, ``l2``.
 
     Attributes
@@ -183,10 +183,10 @@ class Run:
         return None
 
 
-def law_step(J, error, gain, damping=0.0):
-    """−gain · J⁺_λ · error for one Jacobian (3, 2) or a stack (…, 3, 2), errors (…, 3)."""
+def law_step(J, error, step_gain, damping=0.0):
+    """−step_gain · J⁺_λ · error for one Jacobian (3, 2) or a stack (…, 3, 2), errors (…, 3)."""
     with np.errstate(invalid="ignore"):
-        return -gain * (pseudo_inverse(np.nan_to_num(J), damping) @ error[..., None])[..., 0]
+        return -step_gain * (pseudo_inverse(np.nan_to_num(J), damping) @ error[..., None])[..., 0]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -195,13 +195,13 @@ class LawFit:
 
     ``kind`` is "pseudo-inverse", "transpose" (Jᵀ for J⁺), "frozen" (J⁺ of θ(0) at every step),
     "damped", "same joints" (θ̇ one number, both joints alike), "jacobian" or "fkm" (the law with
-    a usual mistake of part 1, named in ``detail``); ``gain`` is the gain per step (ητ in the
+    a usual mistake of part 1, named in ``detail``); ``step_gain`` is the gain per step (ητ in the
     lesson), ``target`` (3,) the target it aims at [m], ``residual`` how well it fits (relative),
     ``detail`` λ for "damped", the mistake's description for "jacobian" and "fkm".
     """
 
     kind: str
-    gain: float
+    step_gain: float
     target: np.ndarray
     residual: float
     detail: object = None
@@ -233,9 +233,9 @@ def _damped_fit(J, error, delta, td):
     slope, intercept = np.polyfit(x[keep], y[keep], 1)
     if not (intercept > 0 and slope > 0):
         return None
-    gain, damping = 1 / intercept, math.sqrt(slope / intercept)
-    residual = np.linalg.norm(delta - law_step(J, error, gain, damping)) / np.linalg.norm(delta)
-    return LawFit("damped", gain, np.asarray(td, dtype=float), float(residual), damping)
+    step_gain, damping = 1 / intercept, math.sqrt(slope / intercept)
+    residual = np.linalg.norm(delta - law_step(J, error, step_gain, damping)) / np.linalg.norm(delta)
+    return LawFit("damped", step_gain, np.asarray(td, dtype=float), float(residual), damping)
 
 
 class _NoFit(Exception):
@@ -270,7 +270,7 @@ def _candidates(run, rows, J, t, delta, damping):
         fit = damped_fit()
         if fit is None:
             raise _NoFit
-        return law_step(J, t - run.td, fit.gain, fit.detail)
+        return law_step(J, t - run.td, fit.step_gain, fit.detail)
 
     found.append(("damped", damped, False, lambda c: damped_fit()))
     few = np.arange(min(CATALOGUE_STEPS, len(rows)))
@@ -353,7 +353,7 @@ def _short_run_cause(run, eta, damping, tolerance):
 
 def _differences(fit, td, eta, tau, tolerance):
     """How many things a fitted law changes from the lesson's (the kind, the gain, the target): the fewest explain best."""
-    gain_off = fit.kind != "transpose" and not math.isclose(fit.gain, eta * tau, rel_tol=1e-2)
+    gain_off = fit.kind != "transpose" and not math.isclose(fit.step_gain, eta * tau, rel_tol=1e-2)
     target_off = np.linalg.norm(fit.target[:2] - np.asarray(td, dtype=float)[:2]) > tolerance
     return (fit.kind != "pseudo-inverse") + gain_off + target_off
 
@@ -363,20 +363,20 @@ def _rounded(x):
     return number_text(float(f"{x:.3g}"))
 
 
-def _gain_text(gain, eta, tau):
+def _gain_text(step_gain, eta, tau):
     """What a gain per step other than ητ means, or None if it is ητ (within 1 %)."""
     lesson = eta * tau
     named = ((eta * tau, ""), (eta, "τ is missing: θ_(k+1) = θ_k + τ θ̇_k"),
              (eta * tau * tau, "τ is applied twice"), (tau, "η is missing: θ̇ = −η J⁺ t̃"),
              (tau * tau, "τ stands where η belongs: θ̇ = −η J⁺ t̃ (η and τ swapped?)"),
              (eta * eta * tau, "η is applied twice"))
-    found = name_factor(gain, named, negative="the steps go along +J⁺ t̃, away from t_d: a sign is flipped "
+    found = name_factor(step_gain, named, negative="the steps go along +J⁺ t̃, away from t_d: a sign is flipped "
                                               "(θ̇ = −η J⁺ t̃)")
     if found is not None:
         return found or None                  # "": the lesson's own gain
-    text = (f"your steps use η ≈ {_rounded(gain / tau)} 1/s (ητ ≈ {_rounded(gain)}); the task asks "
+    text = (f"your steps use η ≈ {_rounded(step_gain / tau)} 1/s (ητ ≈ {_rounded(step_gain)}); the task asks "
             f"η = {number_text(eta)} (ητ = {number_text(lesson)})")
-    return text + ": from ητ ≈ 2 on the loop cannot settle" if gain > 1.9 else text
+    return text + ": from ητ ≈ 2 on the loop cannot settle" if step_gain > 1.9 else text
 
 
 def describe_law(fit, td, eta, tau, tolerance):
@@ -402,8 +402,8 @@ def describe_law(fit, td, eta, tau, tolerance):
             "fkm": lambda: f"the error uses a wrong fkm ({fit.detail}): fix fkm"}
     said = [said[fit.kind]()] if fit.kind in said else []
     if fit.kind != "transpose":
-        gain = _gain_text(fit.gain, eta, tau)
-        said += [gain] if gain else []
+        gain_words = _gain_text(fit.step_gain, eta, tau)
+        said += [gain_words] if gain_words else []
     if fit.kind != "damped" and np.linalg.norm(fit.target[:2] - np.asarray(td, dtype=float)[:2]) > tolerance:
         said.append(f"the loop aims at t_d = {vector_text(fit.target)}, not {vector_text(td)}")
     return "; ".join(said) or None

@@ -1,7 +1,7 @@
 r"""Part 1 of the homework: the student's 2-DoF planar robot class, method by method.
 
 :func:`class_report` builds the student's robot with each pair of
-:data:`LENGTHS` (from a class, a function that returns a robot, or an instance's class),
+:data:`LENGTH_PAIRS` (from a class, a function that returns a robot, or an instance's class),
 checks that the robot keeps its lengths (as attributes, or as its own fkm tells them), compares
 ``fkm`` and ``translation_jacobian`` with dqlesson's :class:`~dqlesson.planar.TwoDofPlanarRobot`
 on every joint value of :func:`inputs`, and looks in what ``plot`` draws for the two links —
@@ -35,12 +35,12 @@ from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, n
                       stored_lengths)
 from . import mistakes
 
-__all__ = ["LENGTHS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
+__all__ = ["LENGTH_PAIRS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
            "Inputs", "inputs", "class_report"]
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
 #: messages name first, so it is the most telling (l1 != l2); the second has l2 > l1.
-LENGTHS = ((1.0, 0.5), (0.7, 1.3), (1.0, 1.0))
+LENGTH_PAIRS = ((1.0, 0.5), (0.7, 1.3), (1.0, 1.0))
 
 #: The posture that reaches the homework's target 2ĵ: at full stretch (l1 + l2 = 2), so straight
 #: (θ2 = 0), pointing along ĵ.
@@ -83,7 +83,8 @@ def _configurations(seed):
 CONFIGURATIONS = _configurations(None)
 #: Where ``plot`` is tried: ((l1, l2), θ) — the lesson's example, then the homework's start and its
 #: target posture with l2 > l1, so that limits taken from l1 alone cut the arm off.
-PLOTS = ((LENGTHS[0], CONFIGURATIONS[0]), (LENGTHS[1], lesson.HOMEWORK_THETA0), (LENGTHS[1], TARGET_POSTURE))
+PLOTS = ((LENGTH_PAIRS[0], CONFIGURATIONS[0]), (LENGTH_PAIRS[1], lesson.HOMEWORK_THETA0),
+         (LENGTH_PAIRS[1], TARGET_POSTURE))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -134,7 +135,7 @@ def inputs(seed=None) -> Inputs:
     (True, False)
     """
     _check_seed(seed)
-    return Inputs(LENGTHS, _configurations(seed), PLOTS)
+    return Inputs(LENGTH_PAIRS, _configurations(seed), PLOTS)
 
 
 def _name(given):
@@ -195,9 +196,9 @@ class _Built:
 
 
 def _build(make, name, report, instance):
-    """``{(l1, l2): robot}`` for every pair of :data:`LENGTHS`, or None after a failed row ``constructor``."""
+    """``{(l1, l2): robot}`` for every pair of :data:`LENGTH_PAIRS`, or None after a failed row ``constructor``."""
     robots = {}
-    for l1, l2 in LENGTHS:
+    for l1, l2 in LENGTH_PAIRS:
         ok, robot = call(make, l1, l2)
         made = f"{name}({number_text(l1)}, {number_text(l2)})"
         if ok and robot is None and _is_factory(make):
@@ -258,7 +259,7 @@ def _construct(make, name, report, instance):
                 pending = (f"{made} keeps no attribute equal to {label} = {number_text(value)}: store the lengths, "
                            f"e.g. self.{label} = {label}")
     how = "as your fkm tells" if sources == {"fkm"} else "as its attributes"
-    report.add("constructor", PASSED, f"{name}(l1, l2) keeps the lengths ({how}) for {len(LENGTHS)} pairs (l1, l2)")
+    report.add("constructor", PASSED, f"{name}(l1, l2) keeps the lengths ({how}) for {len(LENGTH_PAIRS)} pairs (l1, l2)")
     return _Built(robots, pending), answers
 
 
@@ -337,7 +338,7 @@ def _check_method(built, answers, report, spec, configurations):
             if first is None and gap > spec.tolerance * (l1 + l2):
                 first = f"{where} {_gave(answer, expected, gap, entry, index, l1 + l2)}"
     if first is None:
-        report.add(spec.name, PASSED, f"right for {len(seen)} inputs ({len(LENGTHS)} length pairs × "
+        report.add(spec.name, PASSED, f"right for {len(seen)} inputs ({len(LENGTH_PAIRS)} length pairs × "
                                       f"{len(configurations)} joint values)")
         return
 
@@ -353,9 +354,9 @@ def _check_method(built, answers, report, spec, configurations):
     report.add(spec.name, FAILED, first)
 
 
-FKM = _MethodSpec("fkm", mistakes.fkm, lambda value, tolerance, expected: read_translation(value),
+FKM = _MethodSpec("fkm", mistakes.right_fkm, lambda value, tolerance, expected: read_translation(value),
                   mistakes.FKM_MISTAKES, FKM_TOLERANCE, "π as 3.14? rounded lengths?")
-JACOBIAN = _MethodSpec("translation_jacobian", mistakes.jacobian,
+JACOBIAN = _MethodSpec("translation_jacobian", mistakes.right_jacobian,
                        lambda value, tolerance, expected: jacobian_of(value, expected),
                        mistakes.JACOBIAN_MISTAKES, JACOBIAN_TOLERANCE,
                        "a numerical derivative? take h = 1e-6 rad or central differences",
@@ -406,7 +407,7 @@ def _check_plot(built, answers, report):
             ok, value = call_with_theta(plot, theta)
             if ok:
                 ok, value = call(watch.drawing, value)
-        base, elbow, tip = (p[:2] for p in mistakes.joint_positions(l1, l2, *theta))
+        base, elbow, tip = (p[:2] for p in mistakes.right_joint_positions(l1, l2, *theta))
         problem = _plot_problem(value, base, elbow, tip, l1 + l2, tolerance) if ok else value
         if problem is None:
             continue
