@@ -315,7 +315,7 @@ control_norms_regular = {lam: v[1:] for lam, v in control_norms_regular.items()}
     Student("a damping typed 0.02", given=edit(GIVEN, "0.01, 0.1, 0.2, 0.3", "0.01, 0.1, 0.02, 0.3"), part=SINGULAR,
             words=("λ = 0.02",)),
     Student("reference_norms copied", calls=after("""
-from dqlesson.homework.part3 import reference_norms
+from dqlesson.homework.references import reference_norms
 error_norms_singular, control_norms_singular = reference_norms("singular")
 joint_values_singular = None
 """), part=SINGULAR, words=("dqlesson's own run",)),

@@ -20,6 +20,7 @@ import pytest
 from dqlesson.lessons import part3
 from dqlesson.homework import part3 as check
 from dqlesson.homework.report import FAILED, NOTE, PASSED
+from dqlesson.homework.references import reference_norms
 from dqlesson.robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh,
                                pseudoinverse_control_run)
 
@@ -91,12 +92,12 @@ def rows(report):
 
 # ---------------------------------------------------------------------- the reference table
 def test_reference_reproduces_the_lessons_table():
-    errors, controls = check.reference_norms("singular")
+    errors, controls = reference_norms("singular")
     assert errors.shape == controls.shape == (9, 101)
     assert errors[:, 0] == pytest.approx(9.8995, abs=1e-4)
     assert np.round(controls.max(axis=1)).tolist() == [440, 440, 438, 293, 146, 80, 49, 35, 22]
     assert errors[0, -1] == pytest.approx(4e-4, rel=0.02) and errors[-1, -1] == pytest.approx(0.091, rel=0.01)
-    errors, controls = check.reference_norms("regular")
+    errors, controls = reference_norms("regular")
     assert errors[:, 0] == pytest.approx(3.5, abs=1e-4)
     assert controls.max(axis=1)[[0, -1]] == pytest.approx([5.04, 4.33], abs=0.005)
     assert errors[0, -1] == pytest.approx(1.0e-4, rel=0.02) and errors[-1, -1] == pytest.approx(0.076, rel=0.01)
@@ -109,7 +110,7 @@ def test_reference_agrees_with_the_dqrobotics_wheel():
     from dqrobotics.robot_modeling import DQ_SerialManipulatorDH
 
     robot = DQ_SerialManipulatorDH(np.array([[0.0] * 7, [0.0] * 7, [1.0] * 7, [0.0] * 7, [0.0] * 7]))
-    errors, controls = check.reference_norms("regular")
+    errors, controls = reference_norms("regular")
     for i, lam in enumerate(DAMPINGS):
         c = Controller(robot)
         c.set_control_objective(Objective.Translation)
@@ -144,7 +145,7 @@ def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():
 
 
 def test_error_vectors_instead_of_norms_are_accepted_with_a_note():
-    _, controls = (a.copy() for a in check.reference_norms("regular"))      # copies: not dqlesson's by origin
+    _, controls = (a.copy() for a in reference_norms("regular"))      # copies: not dqlesson's by origin
     vectors = []
     for lam in DAMPINGS:
         run = pseudoinverse_control_run(ROBOT, [math.pi / 12] * 7, TD, ControlObjective.Translation, gain=10.0,
@@ -227,7 +228,7 @@ def test_a_dropped_sample_is_named(cut, words):
 
 def test_norms_stored_after_the_update_are_named():
     _, errors, _ = runs("regular", after=True)
-    _, controls = (a.copy() for a in check.reference_norms("regular"))
+    _, controls = (a.copy() for a in reference_norms("regular"))
     report = check.damping_comparison_report(errors, controls, "regular")
     assert "stored after each update" in report.message("error norms")
     assert report.status("control norms") == PASSED

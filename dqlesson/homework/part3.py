@@ -19,13 +19,14 @@ is explained by the usual mistake when one fits (λ for λ² in the damping, the
 τ, norms of τu, a sample dropped or shifted, a controller missing).
 
 A direct call (:func:`check_damping_comparison`) and the class grader (:data:`HOMEWORK`) give the
-same verdict: both first :func:`record` the answers as plain data (in the student's kernel), then
+same verdict: both first :func:`answer` the questions with plain data (in the student's kernel), then
 :func:`judge` them (in the grader, outside the kernel). The grader also re-runs the student's cells
 once with another η and another start of condition 2 (:func:`variations`): a condition's points
 need its runs to follow them (a row ``re-run``), so typed or pasted norms earn none.
 
 >>> import numpy as np
 >>> from dqlesson.lessons.part3 import HOMEWORK_DAMPINGS
+>>> from dqlesson.homework.references import reference_norms
 >>> errors, controls = (a.copy() for a in reference_norms("regular"))   # copies: not dqlesson's by origin
 >>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
 ...                                    "regular")
@@ -55,7 +56,7 @@ from .values import float_array
 from ..robotics import (ControlObjective, DQ_PseudoinverseController, control_signal, planar_robot_dh,
                         translation_jacobian)
 
-__all__ = ["NAMES", "PLOT_NAME", "reference_norms", "record", "judge", "damping_comparison_report",
+__all__ = ["NAMES", "PLOT_NAME", "record", "judge", "damping_comparison_report",
            "check_damping_comparison", "figure_report", "questions", "answer", "variations", "WITHHELD", "HOMEWORK",
            "EXERCISES", "check_exercise"]
 
@@ -98,12 +99,6 @@ def _reference_runs(condition, gain=task.ETA, tau=task.TAU, horizon=task.HORIZON
         gain = float(given[VARIED_GAIN])
         start = float(given[VARIED_START]) if condition == task.CONDITION_REGULAR else start
     return damping_runs(start, gain, tau, horizon, tuple(dampings))
-
-
-def reference_norms(condition):
-    """dqlesson's answer for one condition (:func:`dqlesson.homework.references.reference_norms`)."""
-    from .references import reference_norms as norms  # here: withheld from the grading kernel (WITHHELD)
-    return norms(condition)
 
 
 def _controller(damping):

@@ -414,8 +414,7 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
                                            eta=values["eta"], tau=tau, threshold=threshold,
                                            max_iterations=max_iterations)
         outcome = closed_loop_outcome(robot, run)
-        return Readout(_report(outcome, run.td, _slow_step(robot, run, outcome)), state={"outcome": outcome},
-                       trajectory=run)
+        return Readout(closed_loop_report(robot, run, outcome), state={"outcome": outcome}, trajectory=run)
 
     def draw(readout):
         with error_view.update() as (ax,):
@@ -495,8 +494,9 @@ def _report(outcome, td, slow=None):
     return lines
 
 
-def closed_loop_report(robot, run, tolerance=1e-3):
+def closed_loop_report(robot, run, outcome=None):
     """Sentences on a closed-loop run of ``robot``: converged or not, and where for a target out
-    of reach (:func:`dqlesson.control.closed_loop_outcome` with ``tolerance`` [m], in words)."""
-    outcome = closed_loop_outcome(robot, run, tolerance)
+    of reach (``outcome``, :func:`dqlesson.control.closed_loop_outcome` of the run, in words; computed
+    here when None). What the closed-loop panel prints."""
+    outcome = closed_loop_outcome(robot, run) if outcome is None else outcome
     return _report(outcome, run.td, _slow_step(robot, run, outcome))
