@@ -598,7 +598,7 @@ def _diagnose(law, rows, delta, objective, given):
     missing = np.nonzero(_gap(delta, right, rows) > 1.0)[0]
     if len(missing) == 1:
         k = int(missing[0])
-        then = Law_at(rows[k] + right[k])
+        then = _law_at(rows[k] + right[k])
         two = right[k] + then.steps(objective, refs[objective])[0] if then is not None else None
         if two is not None and np.linalg.norm(delta[k] - two) <= LAW_TOLERANCE * np.linalg.norm(two) + 1e-12:
             return f"a sample is missing after row {k + 1}: its step is two steps of the law — store q at every step"
@@ -628,7 +628,7 @@ def _diagnose(law, rows, delta, objective, given):
     return found.message if found else None
 
 
-def Law_at(q):
+def _law_at(q):
     """The law's signals at one posture (a one-row history), or None for a non-finite q."""
     q = np.atleast_2d(np.asarray(q, float))
     return _Law(np.vstack([q, q])) if np.all(np.isfinite(q)) else None
@@ -646,7 +646,7 @@ def _start_row(report, rows, law, objective, given):
         report.add("start", FAILED, f"q(0) = {theta_text(first[:2])[:-1]}, …]: that is q_init in degrees — store "
                                     "radians (the controller works in radians)")
         return False
-    one = Law_at(start)
+    one = _law_at(start)
     after = start + one.steps(objective, task_references(given)[objective])[0] if one is not None else None
     if after is not None and np.allclose(first, after, rtol=1e-6, atol=1e-9):
         report.add("start", FAILED, "q(0) is the q after the first update: store q before q ← q + τu")
@@ -709,7 +709,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "
                      "store q.copy(), or write q = q + τu")
         elif objective == "translation" and np.allclose(
-                Law_at(start).steps("translation", task_references(given)["translation"], jacobian="rotation"), 0.0):
+                _law_at(start).steps("translation", task_references(given)["translation"], jacobian="rotation"), 0.0):
             cause = ("q never changes, as with the rotation Jacobian J_r and the translation error (J_r⁺ ỹ = 0): "
                      "the translation objective's Jacobian is J_t — or τu is never added to q")
         else:
@@ -754,7 +754,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
             cause = (f"every value has {rounded} decimals: numbers typed or copied from a printout are rounded — "
                      "store the q's of the loop itself")
         if cause is None:
-            u_start = Law_at(_given(given)["q_init"])
+            u_start = _law_at(_given(given)["q_init"])
             u0 = u_start.steps(objective, task_references(given)[objective])[0] / TAU if u_start is not None else None
             if u0 is not None and np.allclose(rows[0], u0, rtol=1e-6):
                 cause = "these are the control signals u, not the joint values q: store q (the u is q's rate)"

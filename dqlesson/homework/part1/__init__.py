@@ -38,7 +38,7 @@ from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
 from ..series import AliasedRows
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
-from .controller import run_report
+from .controller import OWN_ROWS, REFERENCES, run_report
 from .history import HISTORY_NAME, read_history
 from .robot_class import _check_seed, inputs, class_report
 
@@ -51,13 +51,6 @@ __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer",
 PARTS = {"constructor": 1, "fkm": 3, "translation_jacobian": 3, "plot": 1, "controller": 2}
 #: The parts the class check's rows give.
 ROBOT_PARTS = ("constructor", "fkm", "translation_jacobian", "plot")
-#: The modules whose results are refused as the student's answer, by origin (homework.origin):
-#: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
-#: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
-#: ``symbolic``, ``lessons`` and the checks are the student's to use.
-REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
-              "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
-              "dqlesson.homework.references")
 #: The modules absent from the grading kernel: only those that neither the notebook's own check
 #: cells nor the course's solution import. The checks judge a run with dqlesson's robot and
 #: controller in the kernel too, and the solution imports dqlesson.widgets (and so the
@@ -70,9 +63,6 @@ MAX_VALUES = 4096
 MAX_HISTORY = 20_001
 #: Calls recorded; beyond them the stand-in answers nothing.
 MAX_CALLS = 6000
-#: Rows of the history at which the student's own fkm and Jacobian are asked (a run of the
-#: homework takes about 50 steps; a longer history is judged with dqlesson's robot only).
-OWN_ROWS = 1000
 #: CPU seconds the kernel's answer may take in all (every call also within the call limit).
 ANSWER_CPU = 120.0
 #: The names the homework asks for.

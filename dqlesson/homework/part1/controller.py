@@ -64,6 +64,16 @@ GROWTH = 0.1
 #: them must pass for the controller's points (the homework's parts and their points are
 #: :data:`dqlesson.homework.part1.PARTS`).
 ROWS = ("start", "target", "law", "path", "stop", "reached")
+#: The modules whose results are refused as the student's answer, by origin (homework.origin):
+#: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
+#: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
+#: ``symbolic``, ``lessons`` and the checks are the student's to use.
+REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
+              "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
+              "dqlesson.homework.references")
+#: Rows of the history at which the student's own fkm and Jacobian are asked (a run of the
+#: homework takes about 50 steps; a longer history is judged with dqlesson's robot only).
+OWN_ROWS = 1000
 
 
 def _angle_gap(a, b):
@@ -150,7 +160,6 @@ def _robot_note(report, student, l1, l2, theta0):
 
 def _own_run(student, run, eta, damping):
     """The run judged with the student's own fkm and Jacobian, if every step follows the law with them; else None."""
-    from . import OWN_ROWS  # here: part1 imports this module
     if student is None or len(run.theta) > OWN_ROWS:
         return None
     t, J = [], []
@@ -393,7 +402,6 @@ def _reached(report, run, gap, tolerance, threshold, at_rest):
 
 def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau, damping, threshold,
                   max_iterations):
-    from . import REFERENCES  # here: part1 imports this module
     origin = result.origin if isinstance(result, ReferenceAnswer) else reference_origin(result, REFERENCES)
     if origin:
         _refuse_trajectory(report, result, origin)
