@@ -14,7 +14,7 @@ import pytest
 
 from dqlesson import DQ, i_, translation, vec3
 from dqlesson.homework import fault, part1, two_dof_planar_robot_report
-from dqlesson.homework.part1 import robot_class
+from dqlesson.homework.part1 import answers as kernel_answers, robot_class
 from dqlesson.planar import PlanarRobot
 from dqlesson.planar import TwoDofPlanarRobot as Reference
 
@@ -222,7 +222,7 @@ def test_a_slow_class_runs_out_of_the_checks_time_not_forever(monkeypatch):
     # first use (the reference robot's kinematics, built and cached once per process) is made before the budget:
     # in a fresh worker under the stand-in CPU it alone could take the 0.5 s
     two_dof_planar_robot_report(Student)
-    monkeypatch.setattr(part1, "ANSWER_CPU", 0.5)
+    monkeypatch.setattr(kernel_answers, "ANSWER_CPU", 0.5)
     r = parts(two_dof_planar_robot_report(Slow))
     assert r["fkm"][0] == "failed" and "the check's CPU time for all calls ran out" in r["fkm"][1]
 
@@ -479,7 +479,7 @@ def test_calls_after_a_method_ran_out_of_time_say_so_not_never_asked():
                 pass
             return super().fkm(theta)
 
-    asker = part1._Asker(Slow)
+    asker = kernel_answers._Asker(Slow)
     with time_budget(0.05):
         for theta in ([0.1, 0.2], [0.3, 0.4], [0.5, 0.6]):
             asker.ask((1.0, 0.5), "fkm", theta)
