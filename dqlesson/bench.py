@@ -31,7 +31,7 @@ from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .symbolic import joint_symbols, length_symbols
 
-LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value, td=lesson.CLOSED_LOOP_TARGET)
+LESSON_CLOSED = dict(theta0=lesson.CLOSED_LOOP_THETA0_SLIDER.value, td=lesson.CLOSED_LOOP_TD)
 LESSON_OPEN = dict(theta0=lesson.OPEN_LOOP_THETA0_SLIDER.value, td_dot=lesson.OPEN_LOOP_VELOCITY)
 HOMEWORK_TASK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 

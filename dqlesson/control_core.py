@@ -245,6 +245,8 @@ def error_speed(now, before, tau, sqrt=np.sqrt, at=0):
         component first (``rows.T``, ``errors.T``) for many runs or steps.
     tau : the sampling time [s], a number or an array broadcasting with the components.
     sqrt : ``math.sqrt`` for floats (the single loop), ``numpy.sqrt`` for arrays.
+    at : int
+        Where x sits on the first axis of ``now`` and ``before`` (y and z follow).
 
     Returns
     -------

@@ -31,11 +31,11 @@ __all__ = ["GainSamplingMap", "gain_sampling_map", "FinalPointMap", "final_point
 
 #: The lesson's closed-loop defaults: initial angle [rad] and target [m] (from :mod:`dqlesson.lessons.part1`).
 LESSON_THETA0 = lesson.CLOSED_LOOP_THETA0_SLIDER.value
-LESSON_TD = lesson.CLOSED_LOOP_TARGET
+LESSON_TD = lesson.CLOSED_LOOP_TD
 #: The grids of notebook 03's maps, from :mod:`dqlesson.lessons.part1`: gains η (E,) [1/s] and sampling
 #: times τ (T,) [s], log-spaced, and joint angles / target directions (A,) [rad] over [−π, π].
-GAINS = np.geomspace(*lesson.GAIN_GRID)
-SAMPLING_TIMES = np.geomspace(*lesson.SAMPLING_GRID)
+GAINS = np.geomspace(*lesson.ETA_GRID)
+SAMPLING_TIMES = np.geomspace(*lesson.TAU_GRID)
 ANGLES = np.linspace(-math.pi, math.pi, lesson.ANGLE_GRID_POINTS)
 
 

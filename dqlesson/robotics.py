@@ -640,7 +640,7 @@ class _KinematicController:
         return batch_task(self._objective, *robot_kinematics(self._robot, self._q(q)))[1][0]
 
     def get_last_error_signal(self):
-        """ỹ = y(q) − y_d of the last :meth:`compute_setpoint_control_signal`, shape (4,) or (8,)."""
+        """ỹ = y(q) − y_d of the last ``compute_setpoint_control_signal`` (each controller's own), shape (4,) or (8,)."""
         if self._last_error is None:
             raise RuntimeError("no control signal computed yet: call compute_setpoint_control_signal first")
         return self._last_error.copy()
@@ -1023,8 +1023,8 @@ _RUN_ARRAYS = weakref.WeakValueDictionary()
 
 def mark_as_run(*arrays):
     """Make :func:`made_by_a_run` know ``arrays`` (and the arrays that own their memory) as dqlesson's
-    own: what a run's fields are, and the copies the homework's references hand out. Other values are
-    skipped."""
+    own: what a run's fields are (the runs' ``__post_init__`` calls it), and the norms of the homework's
+    reference runs. Other values are skipped."""
     for value in arrays:
         while isinstance(value, np.ndarray):
             _RUN_ARRAYS[id(value)] = value

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 from dqlesson.lessons import part1 as lesson  # noqa: E402  (after the backend is chosen)
 
 #: The lesson's closed-loop target (tx, ty, 0) [m] and open-loop velocity (vx, vy, vz) [m/s].
-_TD = lesson.CLOSED_LOOP_TARGET
+_TD = lesson.CLOSED_LOOP_TD
 _TD_DOT = lesson.OPEN_LOOP_VELOCITY
 
 

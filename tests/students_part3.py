@@ -314,9 +314,9 @@ control_norms_regular = {lam: v[1:] for lam, v in control_norms_regular.items()}
             part=REGULAR, words=("λ = 0", "is missing")),
     Student("a damping typed 0.02", given=edit(GIVEN, "0.01, 0.1, 0.2, 0.3", "0.01, 0.1, 0.02, 0.3"), part=SINGULAR,
             words=("λ = 0.02",)),
-    Student("reference_norms copied", calls=after("""
-from dqlesson.homework.references import reference_norms
-error_norms_singular, control_norms_singular = reference_norms("singular")
+    Student("dqlesson's reference runs copied", calls=after("""
+from dqlesson.homework.references import damping_runs
+error_norms_singular, control_norms_singular = damping_runs(0.0)
 joint_values_singular = None
 """), part=SINGULAR, words=("dqlesson's own run",)),
     Student("pseudoinverse_control_run copied", calls=after("""

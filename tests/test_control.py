@@ -18,7 +18,7 @@ ROBOT = OneDofPlanarRobot(lesson.L1)
 HOMEWORK_ROBOT = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
 #: The lesson's runs (the slider defaults) and the homework's.
 OPEN_THETA0, TD_DOT = lesson.OPEN_LOOP_THETA0_SLIDER.value, lesson.OPEN_LOOP_VELOCITY
-CLOSED_THETA0, TD = lesson.CLOSED_LOOP_THETA0_SLIDER.value, lesson.CLOSED_LOOP_TARGET
+CLOSED_THETA0, TD = lesson.CLOSED_LOOP_THETA0_SLIDER.value, lesson.CLOSED_LOOP_TD
 HOMEWORK = dict(theta0=lesson.HOMEWORK_THETA0, td=lesson.HOMEWORK_TD)
 #: The stretched homework arm, θ = (0, 0), asked to go to (0, 1, 0): J has rank 1 at the start.
 SINGULAR_START = dict(theta0=(0.0, 0.0), td=(0.0, 1.0, 0.0))

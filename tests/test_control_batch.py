@@ -17,7 +17,7 @@ RNG = np.random.default_rng(2024)
 ROBOT = OneDofPlanarRobot(lesson.L1)
 HOMEWORK_ROBOT = TwoDofPlanarRobot(*lesson.HOMEWORK_LENGTHS)
 OPEN_THETA0, TD_DOT = lesson.OPEN_LOOP_THETA0_SLIDER.value, lesson.OPEN_LOOP_VELOCITY
-CLOSED_THETA0, TD = lesson.CLOSED_LOOP_THETA0_SLIDER.value, lesson.CLOSED_LOOP_TARGET
+CLOSED_THETA0, TD = lesson.CLOSED_LOOP_THETA0_SLIDER.value, lesson.CLOSED_LOOP_TD
 #: (robot, theta0, td): the lesson's closed loop, the homework's, and the stretched arm's singular start.
 CLOSED_LOOPS = [(ROBOT, CLOSED_THETA0, TD), (HOMEWORK_ROBOT, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_TD),
                 (HOMEWORK_ROBOT, (0.0, 0.0), (0.0, 1.0, 0.0))]

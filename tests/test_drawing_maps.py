@@ -14,7 +14,7 @@ pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 def test_gain_map_greys_out_what_did_not_converge_and_draws_both_limits():
-    eta, tau = np.geomspace(*lesson.GAIN_GRID[:2], 3), np.geomspace(*lesson.SAMPLING_GRID[:2], 2)
+    eta, tau = np.geomspace(*lesson.ETA_GRID[:2], 3), np.geomspace(*lesson.TAU_GRID[:2], 2)
     converged = np.array([[True, True, False], [True, False, False]])
     gain_map = GainSamplingMap(eta, tau, np.arange(1, 7).reshape(2, 3), converged, limit=2.5, max_iterations=2000)
     ax = drawing.plot_gain_sampling_map(gain_map, point=(lesson.ETA, lesson.TAU))

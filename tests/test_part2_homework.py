@@ -32,6 +32,11 @@ N = 7
 ETA, TAU, T = 5.0, 0.01, 1.0
 
 
+def record(namespace, seed=0):
+    """The kernel's answers to the questions of ``seed`` (the notebook's draw is 0)."""
+    return part2.answer(namespace, part2.questions(seed))
+
+
 def table(n, *, theta=0.0, d=0.0, a=1.0, alpha=0.0, kind=0.0):
     return np.array([[theta] * n, [d] * n, [a] * n, [alpha] * n, [kind] * n], dtype=float)
 
@@ -149,13 +154,13 @@ WRONG_CLASSES = [
 
 @pytest.mark.parametrize("cls", RIGHT_CLASSES, ids=lambda c: getattr(c, "__name__", type(c).__name__ + "()"))
 def test_every_right_class_style_passes(cls):
-    report = part2.robot_report(part2.record({"NDofPlanarRobotDH": cls}, 3)["robot"], 3)
+    report = part2.robot_report(record({"NDofPlanarRobotDH": cls}, 3)["robot"], 3)
     assert report.passed, str(report)
 
 
 @pytest.mark.parametrize("name, cls, words", WRONG_CLASSES, ids=[w[0] for w in WRONG_CLASSES])
 def test_each_class_mistake_is_named(name, cls, words):
-    report = part2.robot_report(part2.record({"NDofPlanarRobotDH": cls}, 3)["robot"], 3)
+    report = part2.robot_report(record({"NDofPlanarRobotDH": cls}, 3)["robot"], 3)
     assert not report.passed
     text = str(report)
     for word in words:
@@ -164,13 +169,13 @@ def test_each_class_mistake_is_named(name, cls, words):
 
 def test_a_hanging_kinematics_is_stopped_once():
     start = time.process_time()
-    report = part2.robot_report(part2.record({"NDofPlanarRobotDH": Hangs}, 0)["robot"], 0)
+    report = part2.robot_report(record({"NDofPlanarRobotDH": Hangs}, 0)["robot"], 0)
     assert "s of CPU" in str(report) and "endless loop" not in str(report)
     assert time.process_time() - start < 3 * CALL_CPU_LIMIT     # one call's CPU limit, not one per question
 
 
 def test_dqlessons_own_robot_is_refused():
-    report = part2.robot_report(part2.record({"NDofPlanarRobotDH": robotics.DQ_SerialManipulatorDH}, 0)["robot"])
+    report = part2.robot_report(record({"NDofPlanarRobotDH": robotics.DQ_SerialManipulatorDH}, 0)["robot"])
     assert not report.passed and "dqlesson's own" in str(report)
 
 
@@ -311,7 +316,7 @@ def wrong_robot_loop():
 
 
 def report_of(objective, history):
-    return part2.control_report(objective, part2.record({part2.HISTORY_NAMES[objective]: history})["histories"][
+    return part2.control_report(objective, record({part2.HISTORY_NAMES[objective]: history})["histories"][
         objective])
 
 
@@ -365,7 +370,7 @@ def test_the_check_functions_show_and_return_a_bool(capsys):
 
 @pytest.mark.parametrize("value", [None, "a string", object(), [[1, 2], [3]], np.full((101, 7), np.nan), 12])
 def test_records_of_odd_values_never_raise(value):
-    data = part2.record({"NDofPlanarRobotDH": value, "pose_history": value}, 0)
+    data = record({"NDofPlanarRobotDH": value, "pose_history": value}, 0)
     json.dumps(data)
     verdict = part2.judge(data, 0)
     assert verdict.points["pose_control"] == 0 and verdict.points["robot_class"] == 0
@@ -374,21 +379,21 @@ def test_records_of_odd_values_never_raise(value):
 # ---------------------------------------------------------------------- the grader's contract
 def test_a_right_notebook_gets_every_point_through_json():
     namespace = {"NDofPlanarRobotDH": StaticWheel, **{part2.HISTORY_NAMES[o]: wheel_loop(o) for o in WHEEL}}
-    data = json.loads(json.dumps(part2.record(namespace, 11)))
+    data = json.loads(json.dumps(record(namespace, 11)))
     verdict = part2.judge(data, 11)
     assert verdict.points == dict(part2.PARTS) and verdict.missing == []
     assert all(r.passed for r in verdict.reports)
 
 
 def test_missing_names_are_told():
-    verdict = part2.judge(part2.record({}, 0), 0)
+    verdict = part2.judge(record({}, 0), 0)
     assert verdict.missing == ["NDofPlanarRobotDH", "translation_history", "rotation_history", "pose_history"]
     assert sum(verdict.points.values()) == 0
     assert "not answered yet" in str(verdict.reports[0])
 
 
 def test_a_record_for_another_seed_is_refused():
-    data = part2.record({"NDofPlanarRobotDH": StaticWheel}, 1)
+    data = record({"NDofPlanarRobotDH": StaticWheel}, 1)
     with pytest.raises(ValueError, match="seed"):
         part2.judge(data, 2)
 
@@ -410,7 +415,7 @@ part2.robot_report = lambda *args, **kwargs: None
 robotics.planar_robot_dh = lambda lengths: None
 namespace = {"NDofPlanarRobotDH": NDofPlanarRobotDH, "translation_history": history,
              "rotation_history": history, "pose_history": history}
-print(json.dumps(part2.record(namespace, 5)))
+print(json.dumps(part2.answer(namespace, part2.questions(5))))
 """
 
 

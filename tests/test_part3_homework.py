@@ -20,7 +20,7 @@ import pytest
 from dqlesson.lessons import part3
 from dqlesson.homework import part3 as check
 from dqlesson.homework.report import FAILED, NOTE, PASSED
-from dqlesson.homework.references import reference_norms
+from dqlesson.homework.references import damping_runs
 from dqlesson.robotics import (ControlObjective, DQ_PseudoinverseController, planar_robot_dh,
                                pseudoinverse_control_run)
 
@@ -86,6 +86,11 @@ def _runs(condition, loop, dampings, knobs):
     return [d[0] for d in done], [d[1] for d in done], [d[2] for d in done]
 
 
+def reference_norms(condition):
+    """dqlesson's nine runs for one condition: (error norms, control norms), each 9×101, as copies."""
+    return tuple(a.copy() for a in damping_runs(part3.CONDITIONS[condition]))
+
+
 def rows(report):
     return {part: (status, message) for part, status, message in report.rows}
 
@@ -145,7 +150,7 @@ def test_right_arrays_in_rows_and_columns_and_vec3_errors_pass():
 
 
 def test_error_vectors_instead_of_norms_are_accepted_with_a_note():
-    _, controls = (a.copy() for a in reference_norms("regular"))      # copies: not dqlesson's by origin
+    _, controls = reference_norms("regular")
     vectors = []
     for lam in DAMPINGS:
         run = pseudoinverse_control_run(ROBOT, [math.pi / 12] * 7, TD, ControlObjective.Translation, gain=10.0,
@@ -228,7 +233,7 @@ def test_a_dropped_sample_is_named(cut, words):
 
 def test_norms_stored_after_the_update_are_named():
     _, errors, _ = runs("regular", after=True)
-    _, controls = (a.copy() for a in reference_norms("regular"))
+    _, controls = reference_norms("regular")
     report = check.damping_comparison_report(errors, controls, "regular")
     assert "stored after each update" in report.message("error norms")
     assert report.status("control norms") == PASSED

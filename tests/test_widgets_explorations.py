@@ -17,7 +17,7 @@ def gain_panel():
 def test_gain_panel_runs_the_chosen_point(ok, drive, gain_panel, lesson_robot, closed_run):
     panel = ok(gain_panel)
     gain_map = panel.state["gain_map"]
-    assert (gain_map.eta.size, gain_map.tau.size) == (lesson.GAIN_GRID[2], lesson.SAMPLING_GRID[2])
+    assert (gain_map.eta.size, gain_map.tau.size) == (lesson.ETA_GRID[2], lesson.TAU_GRID[2])
     drive(panel, eta=3000.0, tau=lesson.TAU)  # a warning, not an error: ητ‖t_d‖/l1 = 2.39 > 2
     with pytest.warns(StabilityWarning):
         expected = closed_loop_position_control(lesson_robot, closed_run.theta[0], closed_run.td, eta=3000.0,

@@ -35,10 +35,10 @@ def test_slider_from_a_lesson_spec():
 
 
 def test_log_slider_spans_the_spec_in_decades():
-    tau = slider(lesson.SAMPLING_SLIDER, "sampling τ [s]", log=True)
+    tau = slider(lesson.MAP_TAU_SLIDER, "sampling τ [s]", log=True)
     assert isinstance(tau, ipywidgets.FloatLogSlider)
-    assert (tau.base ** tau.min, tau.base ** tau.max) == pytest.approx(lesson.SAMPLING_SLIDER.range)
-    assert tau.value == lesson.SAMPLING_SLIDER.value
+    assert (tau.base ** tau.min, tau.base ** tau.max) == pytest.approx(lesson.MAP_TAU_SLIDER.range)
+    assert tau.value == lesson.MAP_TAU_SLIDER.value
 
 
 def counting_panel(ok, **parts):
@@ -326,7 +326,7 @@ def test_a_robot_calling_sys_exit_is_shown_in_the_panel():
 
 
 def test_a_log_sliders_nan_message_gives_its_range_in_its_units():
-    tau = slider(lesson.SAMPLING_SLIDER, "sampling τ [s]", log=True)
+    tau = slider(lesson.MAP_TAU_SLIDER, "sampling τ [s]", log=True)
     panel = Panel("demo", "Demo", {"tau": tau}, [drawing.FigureView()], live=True,
                   compute=lambda values: Readout(["ran"]), draw=lambda r: None)
     tau.value = float("nan")

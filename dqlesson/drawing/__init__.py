@@ -4,9 +4,11 @@ The only part of the package that draws with matplotlib, and it imports matplotl
 something is drawn (importing :mod:`dqlesson.drawing` imports no matplotlib; the one other importer
 is :mod:`dqlesson.homework.figures`, which loads pyplot to watch what a student's ``plot`` draws).
 Every ``plot_*`` function is ``plot_*(data, ax=None, *, options)`` — ``ax`` one axes or, for a
-figure of several plots, a sequence of them (None: a new pyplot figure) — and returns what it drew
-in (the axes). Positions come from ``robot.joint_positions`` and velocities from the controllers' runs: nothing here computes
-kinematics.
+figure of several plots, a sequence of them (None: a new pyplot figure) — and returns what it drew:
+the axes for a figure of plots, the artist (or artists) for one mark drawn into given axes, as
+each docstring says (``plot_run_summary`` draws into a figure, or a new off-screen view).
+Positions come from ``robot.joint_positions`` and velocities from the controllers' runs: nothing
+here computes kinematics.
 
 * :mod:`~dqlesson.drawing.robot` — the robot, its velocity arrows, the problem definition, IK solutions;
 * :mod:`~dqlesson.drawing.runs` — a run's velocities, error, frames, animation, joint motion, batches;

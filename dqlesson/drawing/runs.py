@@ -1,9 +1,9 @@
 r"""A recorded run (:class:`~dqlesson.control.Trajectory`, :class:`~dqlesson.control.BatchTrajectory`)
 as figures: velocities, error, the robot at a sample, an animation, joint motion, batches.
 
-Every ``plot_*`` is ``plot_*(data, ax=None, *, options)``: ``ax`` one axes or, for a figure of
-several plots, a sequence of them (None: a new pyplot figure); each returns what it drew in
-(the axes). The data are the run's own arrays, nothing is integrated or differentiated here.
+Every ``plot_*`` but :func:`plot_run_summary` (a figure in, or None for an off-screen view) is
+``plot_*(data, ax=None, *, options)``: ``ax`` one axes or, for a figure of several plots, a
+sequence of them (None: a new pyplot figure); each returns what it drew in (the axes). The data are the run's own arrays, nothing is integrated or differentiated here.
 Run b of a figure is drawn in :func:`~dqlesson.drawing.robot.run_color` ``(b)``.
 
 The animation of a panel shows at most ``max_frames`` samples, spread evenly, first and last
@@ -405,7 +405,7 @@ class TrajectoryAnimation:
 
     @property
     def cursor_views(self):
-        """The views other than :attr:`view` that :meth:`show` changes (time cursors), each once."""
+        """The views other than ``view`` that :meth:`show` changes (time cursors), each once."""
         views = []
         for view, _ in self.cursors:
             if view is not self.view and all(view is not v for v in views):

@@ -195,7 +195,7 @@ def check_stable_range(low, high, *, show_report=True) -> bool:
                    show_report)
 
 
-def check_gain_limit(eta_tau, td=lesson.CLOSED_LOOP_TARGET, l1=lesson.L1, *, show_report=True) -> bool:
+def check_gain_limit(eta_tau, td=lesson.CLOSED_LOOP_TD, l1=lesson.L1, *, show_report=True) -> bool:
     r"""The largest :math:`\eta\tau` for which the one-link robot's run towards ``td`` still converges:
     its angle error shrinks by :math:`1 - \eta\tau\lVert t_d\rVert/l_1` per step, so the limit is
     :math:`2 l_1/\lVert t_d\rVert`.

@@ -56,7 +56,7 @@ from .origin import dqlesson_origin
 from .spec import Homework, Verdict, rerun_rows
 from .values import dq_coefficients, float_array, short_repr
 
-__all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "record", "judge", "robot_report", "control_report",
+__all__ = ["PARTS", "CLASS_NAME", "HISTORY_NAMES", "inputs", "judge", "robot_report", "control_report",
            "check_n_dof_planar_robot_dh", "check_control", "check_exercise", "EXERCISES", "GIVEN",
            "questions", "answer", "variations", "WITHHELD", "HOMEWORK"]
 
@@ -70,14 +70,14 @@ DOFS = (1, 2, 3, 5, 7)
 #: Joint values drawn per number of joints.
 POSTURES = 2
 #: How near the student's poses must be to dqlesson's (coefficients).
-FKM_TOLERANCE = 1e-9
+FKM_ATOL = 1e-9
 #: How near each stored step must be to τu, relative to the step's size (plus what float32
 #: storage of q rounds away: :data:`FLOAT32_ROUNDING` of each stored q, twice in a difference).
 LAW_TOLERANCE = 1e-3
 #: The rounding of a q stored in float32 (numpy's float32 eps), relative to |q|.
 FLOAT32_ROUNDING = float(np.finfo(np.float32).eps)
 #: How near q(0) must be to the start, relative to |q(0)| (a float32 start passes).
-START_TOLERANCE = 4 * FLOAT32_ROUNDING
+START_RTOL = 4 * FLOAT32_ROUNDING
 #: At most this many rows of a history are judged (a longer record is a problem of its row), and the
 #: judging of one submission stops after CPU_BUDGET seconds of CPU time.
 MAX_ROWS, CPU_BUDGET = 4 * 101, 20.0
@@ -337,11 +337,6 @@ def answer(namespace, questions):
     return {"robot": robot, "histories": histories, "loop_table": table}
 
 
-def record(namespace, seed=0):
-    """:func:`answer` to the questions of ``seed`` (the notebook's draw is 0)."""
-    return answer(namespace, questions(seed))
-
-
 # ---------------------------------------------------------------------- judging the class
 def _planar(lengths, *, table=None):
     robotics = _robotics()
@@ -392,7 +387,7 @@ def _robot_mistakes(n, length):
 
 def _same_pose(a, b):
     a, b = np.asarray(a, float), np.asarray(b, float)
-    return bool(a.shape == b.shape == (8,) and min(np.max(np.abs(a - b)), np.max(np.abs(a + b))) <= FKM_TOLERANCE)
+    return bool(a.shape == b.shape == (8,) and min(np.max(np.abs(a - b)), np.max(np.abs(a + b))) <= FKM_ATOL)
 
 
 def _length_of(answers):
@@ -420,7 +415,7 @@ def _table_problems(table, n):
 
 
 def robot_report(data, seed=0) -> CheckReport:
-    """The report on the class from its record (``record(...)["robot"]``).
+    """The report on the class from its answer (``answer(namespace, questions(seed))["robot"]``).
 
     Parameters
     ----------
@@ -638,7 +633,7 @@ def _start_row(report, rows, law, objective, given):
     """The ``start`` row: q(0) against the given start, naming degrees or a q stored after its update."""
     start = np.asarray(_given(given)["q_init"], float)
     first = rows[0]
-    tolerance = START_TOLERANCE * (1.0 + np.abs(start))
+    tolerance = START_RTOL * (1.0 + np.abs(start))
     if np.all(np.abs(first - start) <= tolerance):
         report.add("start", PASSED, f"q(0) is the given start q_init ({theta_text(start[:1])[1:-1]} … rad)")
         return True
@@ -703,7 +698,7 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
     report.add("history", PASSED, f"{len(rows)} rows of 7 joint values")
     delta = np.diff(rows, axis=0)
     start = np.asarray(_given(given)["q_init"], float)
-    frozen = unchanging(rows, lambda q: np.allclose(q, start, rtol=START_TOLERANCE), aliased=bool(data.get("aliased")))
+    frozen = unchanging(rows, lambda q: np.allclose(q, start, rtol=START_RTOL), aliased=bool(data.get("aliased")))
     if frozen:
         if frozen == "aliased":
             cause = ("every row is the same array, the last q: q += τu changes the array the list already holds — "

@@ -26,8 +26,9 @@ need its runs to follow them (a row ``re-run``), so typed or pasted norms earn n
 
 >>> import numpy as np
 >>> from dqlesson.lessons.part3 import HOMEWORK_DAMPINGS
->>> from dqlesson.homework.references import reference_norms
->>> errors, controls = (a.copy() for a in reference_norms("regular"))   # copies: not dqlesson's by origin
+>>> from dqlesson.homework.references import damping_runs
+>>> from dqlesson.lessons.part3 import CONDITIONS
+>>> errors, controls = (a.copy() for a in damping_runs(CONDITIONS["regular"]))   # copies: not dqlesson's by origin
 >>> report = damping_comparison_report(errors.tolist(), {lam: c for lam, c in zip(HOMEWORK_DAMPINGS, controls)},
 ...                                    "regular")
 >>> report.status("error norms"), report.status("control norms")
@@ -71,7 +72,7 @@ RELATIVE, ABSOLUTE = 1e-3, 1e-7
 #: seed (the other samples' norms are compared with dqlesson's runs): a fixed cost a notebook.
 LAW_FIRST, LAW_DRAWN = 3, 12
 #: A record keeps at most this many controllers and samples each (a bounded file for the grader).
-MAX_CONTROLLERS, MAX_SAMPLES = 20, 20 * task.SAMPLES
+MAX_CONTROLLERS, MAX_KEPT_SAMPLES = 20, 20 * task.SAMPLES
 #: The judging of one submission stops after this many seconds of CPU time.
 CPU_BUDGET = 20.0
 #: Points per part of the class grader.
@@ -130,7 +131,7 @@ def _read(value, width=None):
     try:
         read = read_series(value, key=_number, count=len(task.HOMEWORK_DAMPINGS), width=width,
                            vectors=() if width else (3, 4, 8), each="controller", limit=MAX_CONTROLLERS,
-                           rows=MAX_SAMPLES)
+                           rows=MAX_KEPT_SAMPLES)
     except ValueError as problem:
         return {"problem": str(problem)}
     return {"dampings": read.labels, "series": [s.tolist() for s in read.series], "vectors": read.vectors,
@@ -145,7 +146,7 @@ def _shares_dqlesson_run(namespace, value):
     entries = list(value.values()) if isinstance(value, dict) else [value]
     entries += [item for e in entries if isinstance(e, (list, tuple)) for item in e]
     if any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in entries[:1000]):
-        return "dqlesson's own run (pseudoinverse_control_run or reference_norms)"
+        return "dqlesson's own run (pseudoinverse_control_run)"
     return None
 
 

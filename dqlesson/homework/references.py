@@ -3,11 +3,10 @@ and QP step, for the judge's robot) the judges compare with. Part 2's judge need
 checks each step against the law.
 
 The class grader withholds this module from the student's kernel (``HOMEWORK.withheld``); the
-judges import it outside the kernel. In a notebook, its results are refused as a student's work
-by their origin (:func:`dqlesson.robotics.made_by_a_run`, and the copies :func:`reference_norms`
-hands out are registered the same way).
+judges import it outside the kernel. In a notebook, the runs of dqlesson's controllers are refused
+as a student's work by their origin (:func:`dqlesson.robotics.made_by_a_run`).
 
->>> errors, controls = reference_norms("regular")
+>>> errors, controls = damping_runs(0.0)          # from θᵢ(0) = 0, the nine dampings of the homework
 >>> errors.shape, controls.shape
 ((9, 101), (9, 101))
 """
@@ -20,42 +19,25 @@ import numpy as np
 from .. import lessons
 from .. import robotics
 
-__all__ = ["damping_runs", "reference_norms", "cube_planes", "cube_constraints",
+__all__ = ["damping_runs", "cube_planes", "cube_constraints",
            "sphere_constraint", "qp_step"]
 
 
 @functools.lru_cache(maxsize=32)
 def damping_runs(start, gain=lessons.part3.ETA, tau=lessons.part3.TAU, horizon=lessons.part3.HORIZON,
                  dampings=lessons.part3.HOMEWORK_DAMPINGS):
-    """Part 3's nine runs from θᵢ(0) = ``start``: (error norms, control norms), each (len(dampings), N)."""
+    """Part 3's nine runs from θᵢ(0) = ``start``: (error norms, control norms), each (len(dampings), N),
+    known by origin as dqlesson's (:func:`dqlesson.robotics.mark_as_run`): in a notebook, a student's
+    answer that is these arrays is refused."""
     batch = robotics.pseudoinverse_control_run(robotics.planar_robot_dh(lessons.part3.LENGTHS),
                                                [float(start)] * lessons.part3.DOF,
                                                np.array([0.0, *lessons.part3.TARGET]),
                                                robotics.ControlObjective.Translation, gain=gain,
                                                damping=np.array(dampings, dtype=float), tau=tau, horizon=horizon)
     runs = [batch.run(b) for b in range(len(dampings))]
-    return (np.array([r.error_norm for r in runs]), np.array([r.control_norm for r in runs]))
-
-
-def reference_norms(condition):
-    """Part 3's answer for one condition: (error norms, control norms), each 9×101, rows in the
-    order of :data:`~dqlesson.lessons.part3.HOMEWORK_DAMPINGS`.
-
-    Parameters
-    ----------
-    condition : str
-        ``"singular"`` (θᵢ(0) = 0) or ``"regular"`` (θᵢ(0) = π/12).
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray)
-        Copies (changing them changes no later check), known by origin as dqlesson's.
-    """
-    if condition not in lessons.part3.CONDITIONS:
-        raise ValueError(f"condition = {condition!r}: it is one of {sorted(lessons.part3.CONDITIONS)}")
-    errors, controls = (a.copy() for a in damping_runs(lessons.part3.CONDITIONS[condition]))
-    robotics.mark_as_run(errors, controls)
-    return errors, controls
+    norms = (np.array([r.error_norm for r in runs]), np.array([r.control_norm for r in runs]))
+    robotics.mark_as_run(*norms)
+    return norms
 
 
 # ---------------------------------------------------------------------- Part 4: the VS050 homework

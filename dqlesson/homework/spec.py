@@ -45,7 +45,7 @@ class Verdict:
     Parameters
     ----------
     points : dict of str to float
-        The points earned per part (the keys of :attr:`Homework.parts`, every one present).
+        The points earned per part (the keys of ``Homework.parts``, every one present).
     reports : list of CheckReport
         The check reports shown on the student's feedback page.
     missing : list of str
@@ -105,7 +105,7 @@ class Homework:
     withheld: tuple = ()
 
     def answer_function(self):
-        """The callable that :attr:`answer` names (imported here)."""
+        """The callable that ``answer`` names (imported here)."""
         module, function = self.answer.split(":")
         return getattr(importlib.import_module(module), function)
 
@@ -156,6 +156,8 @@ def rerun_rows(judged, answers, variations, rerun, words, *, row="re-run"):
     words : callable ``(key, variation) -> (passed, same, differs)``
         The row's messages: the re-run passed; it stayed the same; it differs (``problem`` is
         appended, cut to 120 characters).
+    row : str
+        The rows' name in the reports.
     """
     for variation, again in zip(variations, answers.get("variations", [])):
         for report, key in judged:

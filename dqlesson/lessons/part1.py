@@ -18,9 +18,9 @@ __all__ = ["Slider", "sample_count", "L1", "TAU", "T_FINAL", "ETA", "THRESHOLD",
            "FKM_THETA_SLIDER", "IKM_TX_SLIDER", "IKM_TY_SLIDER", "DKM_THETA_SLIDER", "DKM_THETA_DOT_SLIDER",
            "IDKM_THETA_SLIDER", "IDKM_VELOCITY_SLIDER", "OPEN_LOOP_THETA0_SLIDER", "OPEN_LOOP_TD_DOT_SLIDER",
            "CLOSED_LOOP_THETA0_SLIDER", "CLOSED_LOOP_TD_SLIDER", "CLOSED_LOOP_ETA_SLIDER",
-           "CLOSED_LOOP_TARGET", "OPEN_LOOP_VELOCITY",
+           "CLOSED_LOOP_TD", "OPEN_LOOP_VELOCITY",
            "HOMEWORK_LENGTHS", "HOMEWORK_THETA0", "HOMEWORK_TD",
-           "GAIN_GRID", "SAMPLING_GRID", "GAIN_SLIDER", "SAMPLING_SLIDER", "ANGLE_GRID_POINTS",
+           "ETA_GRID", "TAU_GRID", "MAP_ETA_SLIDER", "MAP_TAU_SLIDER", "ANGLE_GRID_POINTS",
            "FINAL_POINT_DISTANCE_SLIDER", "DAMPING_SLIDER", "SINGULAR_TARGET_Y_SLIDER", "REDUNDANT_LENGTHS",
            "REDUNDANT_TD", "REDUNDANT_REFERENCE", "REDUNDANT_START"]
 
@@ -85,7 +85,7 @@ CLOSED_LOOP_THETA0_SLIDER = Slider(-math.pi, math.pi, 0.01, 1.38841)   # [rad], 
 CLOSED_LOOP_TD_SLIDER = tuple(Slider(-2.0, 2.0, 0.01, v) for v in (0.16, -0.78))         # tx, ty [m]
 #: The defaults above as the controllers take them: the closed loop's target (tx, ty, 0) [m]
 #: and the open loop's desired velocity (vx, vy, vz) [m/s].
-CLOSED_LOOP_TARGET = (*(s.value for s in CLOSED_LOOP_TD_SLIDER), 0.0)
+CLOSED_LOOP_TD = (*(s.value for s in CLOSED_LOOP_TD_SLIDER), 0.0)
 OPEN_LOOP_VELOCITY = tuple(s.value for s in OPEN_LOOP_TD_DOT_SLIDER)
 #: The gain as a slider (not in the original lesson, which fixed η = 200 1/s).
 CLOSED_LOOP_ETA_SLIDER = Slider(10.0, 1000.0, 1.0, ETA)
@@ -99,10 +99,10 @@ HOMEWORK_TD = (0.0, 2.0, 0.0)
 
 # ---------------------------------------------------------------------- the explorations (notebook 03)
 #: The η–τ map: log-spaced grids (first, last, points).
-GAIN_GRID = (10.0, 5000.0, 50)                                 # η [1/s]
-SAMPLING_GRID = (1e-4, 1e-2, 40)                               # τ [s]
-GAIN_SLIDER = Slider(10.0, 5000.0, 0.01, ETA)                  # log slider: step in decades
-SAMPLING_SLIDER = Slider(1e-4, 1e-2, 0.01, TAU)
+ETA_GRID = (10.0, 5000.0, 50)                                  # η [1/s]
+TAU_GRID = (1e-4, 1e-2, 40)                                    # τ [s]
+MAP_ETA_SLIDER = Slider(10.0, 5000.0, 0.01, ETA)              # log slider: step in decades
+MAP_TAU_SLIDER = Slider(1e-4, 1e-2, 0.01, TAU)
 #: Points per axis of the maps over joint angles in [-π, π].
 ANGLE_GRID_POINTS = 121
 #: The distance |t_d| of the final-point map [m].

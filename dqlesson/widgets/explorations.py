@@ -18,9 +18,9 @@ from .. import drawing, explorations
 from ..argcheck import check_vector
 from ..control import closed_loop_position_control, closed_loop_position_control_batch
 from ..explorations import ANGLES
-from ..lessons.part1 import (CLOSED_LOOP_TARGET, CLOSED_LOOP_THETA0_SLIDER, DAMPING_SLIDER,
-                             FINAL_POINT_DISTANCE_SLIDER, GAIN_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS,
-                             REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD, SAMPLING_SLIDER,
+from ..lessons.part1 import (CLOSED_LOOP_TD, CLOSED_LOOP_THETA0_SLIDER, DAMPING_SLIDER,
+                             FINAL_POINT_DISTANCE_SLIDER, MAP_ETA_SLIDER, HOMEWORK_LENGTHS, L1, REDUNDANT_LENGTHS,
+                             REDUNDANT_REFERENCE, REDUNDANT_START, REDUNDANT_TD, MAP_TAU_SLIDER,
                              SINGULAR_TARGET_Y_SLIDER)
 from ..planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from .part1 import SLOW_STEP, numbers_text
@@ -56,7 +56,7 @@ def _panel(name, title, sliders, compute, draw, *, figsize, ncols=1, background=
     return Panel(name, title, sliders, [view], compute=compute, draw=draw_run)
 
 
-def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0_SLIDER.value, td=CLOSED_LOOP_TARGET):
+def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0_SLIDER.value, td=CLOSED_LOOP_TD):
     """The η–τ map of the lesson's closed loop (computed once) and the run at the chosen (η, τ).
 
     ``panel.result`` is the run (a Trajectory), ``panel.state["gain_map"]`` the map.
@@ -64,8 +64,8 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0_SLIDER.value, td=C
     robot = OneDofPlanarRobot(L1) if robot is None else robot
     gain_map = explorations.gain_sampling_map(explorations.GAINS, explorations.SAMPLING_TIMES,
                                               robot=robot, theta0=theta0, td=td)
-    sliders = {"eta": slider(GAIN_SLIDER, "gain η [1/s]", log=True, continuous=False),
-               "tau": slider(SAMPLING_SLIDER, "sampling τ [s]", log=True, continuous=False)}
+    sliders = {"eta": slider(MAP_ETA_SLIDER, "gain η [1/s]", log=True, continuous=False),
+               "tau": slider(MAP_TAU_SLIDER, "sampling τ [s]", log=True, continuous=False)}
 
     def compute(values):
         run = closed_loop_position_control(robot, theta0, td, eta=values["eta"], tau=values["tau"],
@@ -84,7 +84,7 @@ def gain_sampling_panel(robot=None, theta0=CLOSED_LOOP_THETA0_SLIDER.value, td=C
     point = []
 
     def background(view):
-        ax = drawing.plot_gain_sampling_map(gain_map, view.axes[0], point=(GAIN_SLIDER.value, SAMPLING_SLIDER.value))
+        ax = drawing.plot_gain_sampling_map(gain_map, view.axes[0], point=(MAP_ETA_SLIDER.value, MAP_TAU_SLIDER.value))
         point.extend(view.animate(*(line for line in ax.lines if line.get_label() == "chosen run")))
 
     def draw(run, axes):

@@ -4,12 +4,13 @@ The grader keeps none of a student's output, only its size and the errors: it ov
 :meth:`nbclient.NotebookClient.output`, the method ``process_message`` hands every output
 message to (``output(outs, msg, display_id, cell_index)``). That method has a public name but
 is no documented extension point, so :class:`OutputCounter` is the only subclass that touches
-it, and :func:`check` (run by ``tests/test_grade_compat.py``) fails loudly, naming what is gone,
+it, and :func:`check` (run by :func:`dqgrade.batch.grade_folder` before any notebook, and by
+``tests/test_grade_compat.py``) fails loudly, naming what is gone,
 when nbclient no longer has it or no longer routes output messages through it — or drops one of
 the documented options the grader sets (:data:`OPTIONS`). Everything else the grader does with
-nbclient and jupyter_client goes through their public API: ``async_start_new_kernel``,
-``async_start_new_kernel_client``, ``async_execute_cell``, the ``on_cell_executed`` hook, the
-kernel manager's ``interrupt``/``shutdown_kernel``/``cleanup_resources``.
+nbclient and jupyter_client goes through their public API: nbclient's
+``async_start_new_kernel``, ``async_execute_cell`` and ``on_cell_executed`` hook, the kernel
+manager's ``client``, ``is_alive``, ``shutdown_kernel`` and ``cleanup_resources``.
 
 Tested with nbclient 0.11.0 and jupyter_client 8.10.0.
 """

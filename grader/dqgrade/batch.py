@@ -35,7 +35,7 @@ from pathlib import Path
 
 import nbformat
 
-from . import sandbox
+from . import _compat, sandbox
 from .homeworks import course_notebooks, find_homework
 from .review import flags
 from .run import Kernels, Limits, run_submission
@@ -617,11 +617,13 @@ def grade_folder(folder, *, homework="part1", jobs=None, limits=Limits(), progre
     ------
     RuntimeError
         If ``sandboxed`` and no bubblewrap sandbox can be made here (the message names the
-        Debian package), or this process's own limits cannot hold the kernels' (it names the limit).
+        Debian package), or this process's own limits cannot hold the kernels' (it names the limit),
+        or the installed nbclient lacks what the grader relies on (:func:`dqgrade._compat.check`).
     ValueError
         If there is no such homework.
     """
     module, plugged = find_homework(homework)
+    _compat.check()             # an nbclient that changed what the grader relies on stops here, saying what
     if sandboxed and sandbox.available():
         raise RuntimeError(sandbox.available())
     if sandboxed:

@@ -52,7 +52,8 @@ def ask_code(answer, questions):
     Returns
     -------
     str
-        Code that sets :data:`REPLY_NAME` to the answers' JSON (or to an error's name).
+        Code that sets :data:`REPLY_NAME` to the answers' JSON; an answer that raises leaves it
+        unset, and the request's reply then carries the error (its ``ename``).
     """
     module, function = answer.split(":")
     return (f"def _dqlesson_ask():\n"

@@ -34,7 +34,7 @@ from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 from .answers import ROBOT_NAME, answer
 from .controller import OWN_ROWS, REFERENCES, run_report
 from .history import HISTORY_NAME
-from .replay import check_record, replay_class, replay_history
+from .replay import check_answers, replay_class, replay_history
 from .robot_class import _check_seed, inputs, class_report
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
@@ -148,9 +148,9 @@ def variations(secret):
     return [{"given": {"theta0": [0.3, 1.2], "td": [1.0, 0.8, 0.0]}}]
 
 
-def _controller(cls, data, questions, given, title=None):
-    law = dict(questions.get("law") or _law())
-    lengths = questions.get("run_lengths") or (None, None)
+def _controller(cls, data, asked, given, title=None):
+    law = dict(asked.get("law") or _law())
+    lengths = asked.get("run_lengths") or (None, None)
     td = given["td"]
     if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
         td = DQ([float(v) for v in td])
@@ -161,53 +161,53 @@ def _controller(cls, data, questions, given, title=None):
     return report
 
 
-def _reports(data, questions):
+def _reports(data, asked):
     """``{"robot": CheckReport, "controller": CheckReport}`` (those judged) of one answer."""
-    check_record(data)
+    check_answers(data)
     reports = {}
     if data.get("fault"):
         report = CheckReport("Checking Part 1")
         report.add("check", FAILED, fault_text(data["fault"]))
         return {"robot": report}
     cls = replay_class(data)
-    if cls is not None and questions.get("only") != "controller":
-        reports["robot"] = class_report(cls, seed=questions.get("seed"))
+    if cls is not None and asked.get("only") != "controller":
+        reports["robot"] = class_report(cls, seed=asked.get("seed"))
     if data["history"] is not None:
-        reports["controller"] = _controller(cls, data, questions, data.get("given") or questions["given"])
+        reports["controller"] = _controller(cls, data, asked, data.get("given") or asked["given"])
     return reports
 
 
-def _rerun_rows(controller, answers, questions):
+def _rerun_rows(controller, answers, asked):
     """The controller report's ``re-run`` rows: each variation's run starts at its own θ(0) and follows the law
     toward its own t_d (the kernel's :func:`~dqlesson.homework.spec.rerun_rows`)."""
     main = answers["main"]
 
     def rerun(_, variation, data):
-        check_record(data)
+        check_answers(data)
         if data["history"] is None:
             return "theta_history is missing in the re-run", False
-        report = _controller(replay_class(data), data, questions, dict(questions["given"], **variation["given"]))
+        report = _controller(replay_class(data), data, asked, dict(asked["given"], **variation["given"]))
         return report.problem, main.get("history") == data["history"]
 
     def words(_, variation):
-        given = dict(questions["given"], **variation["given"])
+        given = dict(asked["given"], **variation["given"])
         where = f"θ(0) = {theta_text(given['theta0'])}, t_d = ({', '.join(number_text(v) for v in given['td'])})"
         return (f"re-run from {where}: your loop started there and followed the law",
                 f"re-run from {where}, theta_history stayed the same: compute it with your loop from theta0 and td, "
                 "not from numbers typed in",
                 f"re-run from {where}, your run did not follow them: use theta0 and td, not their numbers")
 
-    rerun_rows([(controller, "controller")], answers, questions.get("variations") or [], rerun, words)
+    rerun_rows([(controller, "controller")], answers, asked.get("variations") or [], rerun, words)
 
 
-def judge(answers, questions):
+def judge(answers, asked):
     """The verdict on the answers, computed here with the homework's checks.
 
     Parameters
     ----------
     answers : dict
         ``{"main": answer, "variations": [answer, …]}``, each what :func:`answer` returned.
-    questions : dict
+    asked : dict
         What :func:`questions` returned.
 
     Returns
@@ -224,7 +224,7 @@ def judge(answers, questions):
         For answers whose parts are malformed.
     """
     main = answers["main"]
-    reports = _reports(main, questions)
+    reports = _reports(main, asked)
     points = dict.fromkeys(PARTS, 0)
     robot, controller = reports.get("robot"), reports.get("controller")
     if robot:
@@ -233,7 +233,7 @@ def judge(answers, questions):
             points[part] = PARTS[part] if status == PASSED else 0
     shown = [r for r in (robot, controller) if r]
     if controller:
-        _rerun_rows(controller, answers, questions)
+        _rerun_rows(controller, answers, asked)
         points["controller"] = PARTS["controller"] if controller_passed(controller) else 0
     review = []
     if (main.get("class") or {}).get("origin"):

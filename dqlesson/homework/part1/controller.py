@@ -479,6 +479,7 @@ def run_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THET
         or (2, 1), is read but not judged: a final θ proves no run.
     td : the task's target, a pure quaternion or 3 (or 2) numbers [m]; the homework's 2ĵ.
     theta0 : the task's start [rad]; the homework's (0, π/2).
+    l1, l2 : the run's link lengths [m], when the robot does not tell them (or tells others).
     tolerance : how close [m] the end effector must end to t_d (or, for a target out of
         reach, to the nearest point the arm can reach).
     eta, tau, damping : the law the steps must follow: gain η [1/s], sampling time τ [s] and the

@@ -18,7 +18,7 @@ from ..series import AliasedRows
 from .answers import MAX_LINES, MAX_POINTS, ROBOT_NAME, call_key, decode, floats_from
 from .history import HISTORY_NAME
 
-__all__ = ["replay_class", "replay_history", "check_record", "NoAnswer"]
+__all__ = ["replay_class", "replay_history", "check_answers", "NoAnswer"]
 
 
 class _Axes:
@@ -183,7 +183,7 @@ def replay_history(data):
     return value
 
 
-def check_record(data):
+def check_answers(data):
     if not (isinstance(data, dict) and isinstance(data.get("calls"), dict) and isinstance(data.get("missing"), list)
             and all(m in (ROBOT_NAME, HISTORY_NAME) for m in data["missing"])):
         raise ValueError("not a record of Part 1's homework")
