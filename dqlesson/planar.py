@@ -176,9 +176,9 @@ class PlanarRobot:
 
     def plot(self, theta, ax=None, **style):
         """Draw the robot in the xy-plane (see :func:`dqlesson.drawing.plot_robot`); returns the axes."""
-        from . import drawing  # on call: matplotlib loads when a robot is drawn, not with the robot
+        from .drawing.robot import plot_robot  # on call: matplotlib loads when a robot is drawn, not with the robot
 
-        return drawing.plot_robot(self, theta, ax=ax, **style)
+        return plot_robot(self, theta, ax=ax, **style)
 
 
 class OneDofPlanarRobot(PlanarRobot):

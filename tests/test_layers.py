@@ -4,13 +4,16 @@ The rule is the table under "| module | what it holds |" in README.md: its first
 modules (a package stands for all its modules), the top row is the highest layer, a row may
 use its own row and the rows below it. The imports are read with ``ast`` at module level (class
 bodies included, function bodies not: those run later, when called), so a lazy import inside a
-function — as ``PlanarRobot.plot`` does for drawing — is allowed. The package's ``__init__``
+function — as ``PlanarRobot.plot`` does for ``drawing.robot`` — may point up; but no import,
+not even one inside a function, closes a circle. The package's ``__init__``
 loads before any of its modules (importing ``dqlesson.dq`` runs it too), so it sits in the row
 of ``dqlesson.dq``, whose names it re-exports: it may import nothing above the algebra.
 """
 import ast
 import pathlib
 import re
+
+import pytest
 
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -60,13 +63,14 @@ def _resolve(importer, node):
     return found
 
 
-def import_time_imports(name):
-    """The dqlesson modules ``name`` imports when it is imported (not inside functions)."""
+def import_time_imports(name, *, in_functions=False):
+    """The dqlesson modules ``name`` imports when it is imported (not inside functions, unless
+    ``in_functions``: then also those its functions import when called)."""
     tree = ast.parse(MODULES[name].read_text(encoding="utf-8"))
     found, stack = set(), list(tree.body)
     while stack:
         node = stack.pop()
-        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)) and not in_functions:
             continue
         if isinstance(node, (ast.Import, ast.ImportFrom)):
             found.update(m for m in _resolve(name, node) if m != name)
@@ -104,9 +108,11 @@ def test_every_import_points_down_the_table():
     assert not upward, "imports up the README's layer table:\n" + "\n".join(upward)
 
 
-def test_no_import_cycle():
-    graph = {name: {m for m in import_time_imports(name) if m in MODULES and not name.startswith(m + ".")}
-             for name in MODULES}
+@pytest.mark.parametrize("in_functions", [False, True], ids=["at import", "inside functions too"])
+def test_no_import_cycle(in_functions):
+    """No circle, not even through an import a function makes when called (a robot's ``plot``)."""
+    graph = {name: {m for m in import_time_imports(name, in_functions=in_functions)
+                    if m in MODULES and not name.startswith(m + ".")} for name in MODULES}
     state, cycles = {}, []
 
     def visit(node, path):
@@ -121,7 +127,7 @@ def test_no_import_cycle():
     for name in sorted(graph):
         if name not in state:
             visit(name, [name])
-    assert not cycles, "import cycles at import time:\n" + "\n".join(cycles)
+    assert not cycles, "import cycles:\n" + "\n".join(cycles)
 
 
 def test_the_checker_sees_an_upward_and_a_circular_import(tmp_path, monkeypatch):
