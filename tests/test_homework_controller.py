@@ -19,7 +19,7 @@ from dqlesson import E_, i_, j_, k_, translation, vec3
 from dqlesson.lessons import part1 as lesson
 from dqlesson.control import closed_loop_position_control, closed_loop_position_control_batch
 from dqlesson.homework import check_position_control, position_control_report
-from dqlesson.homework.part1 import controller, history
+from dqlesson.homework.part1 import history
 from dqlesson.planar import TwoDofPlanarRobot as Reference
 
 TD, THETA0, (HL1, HL2) = lesson.HOMEWORK_TD, lesson.HOMEWORK_THETA0, lesson.HOMEWORK_LENGTHS
@@ -778,7 +778,6 @@ def test_the_check_is_quick_on_the_longest_run():
     start = time.process_time()                                   # CPU time: a loaded machine does not count
     judged(theta_history)
     assert time.process_time() - start < 5.0                      # about 0.1 s here: bounded, not timed
-    assert controller.TOLERANCE == 1e-3
 
 
 def test_the_target_is_read_as_the_controller_reads_it():

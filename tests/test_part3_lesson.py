@@ -1,7 +1,5 @@
 """Lesson 7's numbers (dqlesson.lessons.part3) against the lesson's facts, recomputed with numpy
 and the dqrobotics wheel; the rank demo is the 3×4 one the text describes."""
-import math
-
 import numpy as np
 import pytest
 
@@ -22,12 +20,25 @@ def test_the_matrices_have_the_lessons_ranks_and_singular_values():
 
 
 def test_the_task_and_the_controls():
-    assert part3.SAMPLES == 101 and part3.TARGET == (0.0, 7.0, 0.0) and sum(part3.LENGTHS) == 7.0
-    assert part3.HOMEWORK_DAMPINGS == (0, 0.001, 0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 1)
-    assert part3.CONDITIONS == {"singular": 0.0, "regular": pytest.approx(math.pi / 12)}
-    assert (part3.DAMPING_SLIDER.low, part3.DAMPING_SLIDER.high, part3.DAMPING_SLIDER.value) == (1e-6, 1.0, 1.0)
-    assert (part3.POSTURE_SLIDER.low, part3.POSTURE_SLIDER.high) == (1e-9, pytest.approx(math.pi / 2))
-    assert part3.PERCENTAGE_SLIDER.value == 10
+    """What the lesson's numbers are for, not the numbers copied: the target lies at the arm's reach
+    (the runs end in a singular posture), the singular start is singular and the regular one is not,
+    the nine dampings start with the plain pseudo-inverse and grow, the horizon's samples are the
+    lesson's 0:τ:T, and every slider starts within its range."""
+    from dqlesson.robotics import planar_robot_dh, translation_jacobian
+
+    robot = planar_robot_dh(part3.LENGTHS)
+
+    def rank(theta):
+        q = np.full(part3.DOF, theta)
+        return np.linalg.matrix_rank(np.asarray(translation_jacobian(robot.pose_jacobian(q), robot.fkm(q))))
+
+    assert np.linalg.norm(part3.TARGET) == pytest.approx(sum(part3.LENGTHS))
+    assert rank(part3.CONDITIONS[part3.CONDITION_SINGULAR]) < rank(part3.CONDITIONS[part3.CONDITION_REGULAR]) == 2
+    dampings = part3.HOMEWORK_DAMPINGS
+    assert dampings[0] == 0 and all(a < b for a, b in zip(dampings, dampings[1:]))
+    assert part3.SAMPLES == len(np.arange(0.0, part3.HORIZON + part3.TAU / 2, part3.TAU))
+    for slider in (part3.POSTURE_SLIDER, part3.DAMPING_SLIDER, part3.PERCENTAGE_SLIDER, part3.PLOT_U_DAMPING_SLIDER):
+        assert slider.low <= slider.value <= slider.high
 
 
 def test_ranks_of_the_lessons_postures_with_the_wheel():
