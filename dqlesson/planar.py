@@ -3,7 +3,9 @@ r"""Planar robots: a chain of revolute joints about z, each followed by a link a
 The pose of the end effector is the lesson's product of unit dual quaternions
 (:func:`dqlesson.kinematics.link_poses`); a robot class adds its link lengths, checks its
 inputs and names its operations as the lesson does: ``fkm`` (the translation),
-``translation_jacobian``, ``ikm_tx``/``ikm_ty`` where an inverse exists, ``plot``.
+``translation_jacobian``, ``ikm_tx``/``ikm_ty`` where an inverse exists. A robot is drawn by
+:func:`dqlesson.drawing.plot_robot`: the models import no drawing (and the ``plot`` the homework asks
+for is the student's own, not inherited).
 ``OneDofPlanarRobot`` and ``TwoDofPlanarRobot`` are the n = 1, 2 cases of ``PlanarRobot``.
 
 ``fkm`` and ``translation_jacobian`` are the *lesson's* names: ``fkm`` is the end-effector
@@ -173,12 +175,6 @@ class PlanarRobot:
     def chain(self) -> Chain:
         """The numeric fast path: FKM and Jacobian compiled once per dof (see :class:`~dqlesson.kinematics.Chain`)."""
         return Chain(self.dof, self.numeric_lengths)
-
-    def plot(self, theta, ax=None, **style):
-        """Draw the robot in the xy-plane (see :func:`dqlesson.drawing.plot_robot`); returns the axes."""
-        from .drawing.robot import plot_robot  # on call: matplotlib loads when a robot is drawn, not with the robot
-
-        return plot_robot(self, theta, ax=ax, **style)
 
 
 class OneDofPlanarRobot(PlanarRobot):

@@ -4,9 +4,9 @@ The rule is the table under "| module | what it holds |" in README.md: its first
 modules (a package stands for all its modules), the top row is the highest layer, a row may
 use its own row and the rows below it. The imports are read with ``ast`` at module level (class
 bodies included, function bodies not: those run later, when called), so a lazy import inside a
-function — as ``PlanarRobot.plot`` does for ``drawing.robot`` — may point up; but no import,
-not even one inside a function, closes a circle. The package's ``__init__``
-loads before any of its modules (importing ``dqlesson.dq`` runs it too), so it sits in the row
+function may point up; but no import, not even one inside a function, closes a circle (importing
+``a.b.c`` imports ``a.b`` first, so that counts too). The package's ``__init__`` loads before any
+of its modules (importing ``dqlesson.dq`` runs it too), so it sits in the row
 of ``dqlesson.dq``, whose names it re-exports: it may import nothing above the algebra.
 """
 import ast
@@ -111,8 +111,13 @@ def test_every_import_points_down_the_table():
 @pytest.mark.parametrize("in_functions", [False, True], ids=["at import", "inside functions too"])
 def test_no_import_cycle(in_functions):
     """No circle, not even through an import a function makes when called (a robot's ``plot``)."""
-    graph = {name: {m for m in import_time_imports(name, in_functions=in_functions)
-                    if m in MODULES and not name.startswith(m + ".")} for name in MODULES}
+    def with_parents(module):
+        parts = module.split(".")
+        return {".".join(parts[:i]) for i in range(2, len(parts) + 1)}
+
+    graph = {name: {m for imported in import_time_imports(name, in_functions=in_functions)
+                    for m in with_parents(imported) if m in MODULES and m != name and not name.startswith(m + ".")}
+             for name in MODULES}
     state, cycles = {}, []
 
     def visit(node, path):

@@ -531,7 +531,7 @@ def test_pasted_numbers_do_not_follow_another_start():
 
 
 def test_the_judge_is_bounded_in_rows():
-    long = {"found": True, "rows": [[0.39] * 7] * (part2.MAX_ROWS + 1)}
+    long = {"found": True, "rows": [[0.39] * 7] * (part2.MAX_HISTORY + 1)}
     report = part2.control_report("translation", long)
     assert report.status("history") == "failed" and "more than" in report.message("history")
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy
 
-from dqlesson import E_, i_, j_, k_, translation, vec3
+from dqlesson import E_, drawing, i_, j_, k_, translation, vec3
 from dqlesson.kinematics import link_poses
 from dqlesson.planar import OneDofPlanarRobot, PlanarRobot, TwoDofPlanarRobot
 from dqlesson.symbolic import finite_difference_jacobian, joint_symbols, length_symbols
@@ -269,7 +269,7 @@ def test_joint_values_that_are_not_numbers_are_a_type_error(method, theta):
 def test_plot_draws_every_joint_of_longer_chains(dof, close_figures):
     robot = PlanarRobot([1.5 / dof] * dof)
     theta = np.linspace(0.2, 0.8, dof)
-    ax = robot.plot(theta)
+    ax = drawing.plot_robot(robot, theta)
     links = ax.lines[0]
     np.testing.assert_allclose(np.c_[links.get_xdata(), links.get_ydata()], robot.joint_positions(theta)[:, :2])
     assert len(ax.lines[1].get_xdata()) == dof - 1  # the joints between base and end effector

@@ -28,38 +28,22 @@ artists of an existing drawing instead of drawing it again, and a :class:`Figure
 only what moves over a cached background (axis tiles for a time axis that follows each run):
 a new frame or a new run costs little more than encoding its PNG (:func:`encode_png`).
 """
-import importlib
+from .maps import (plot_final_point_map, plot_gain_sampling_map, plot_joint_paths, plot_manipulability_map,
+                   update_final_point_map)
+from .robot import (DISCARDED_COLOR, IKM_FORMULA, REALISED_COLOR, REQUESTED_COLOR, RUN_COLORS, TARGET_COLOR,
+                    RobotArtist, move_arrow, plot_ikm, plot_problem_definition, plot_robot, plot_velocity_arrow,
+                    run_color)
+from .runs import (TrajectoryAnimation, decades, frame_indices, plot_damping_comparison, plot_error, plot_error_norm,
+                   plot_joint_motion, plot_joint_offset, plot_posture_runs, plot_run_summary, plot_trajectory_frame,
+                   plot_velocities, sample_title, time_limit)
+from .views import FigureView, encode_png, get_scale, new_axes, panel_dpi, set_scale, side_by_side, with_caption
 
-#: The submodules, and the names of :data:`__all__` each holds. A submodule loads when it or one of
-#: its names is first used (PEP 562), so that ``import dqlesson.drawing.robot`` — as a robot's
-#: ``plot`` does — loads only the robot's drawing, not the runs' (which import the controllers,
-#: which import the robots): no import circle.
-_NAMES = {
-    "robot": ("plot_robot", "plot_velocity_arrow", "plot_problem_definition", "plot_ikm", "RobotArtist",
-              "move_arrow", "REQUESTED_COLOR", "REALISED_COLOR", "DISCARDED_COLOR", "TARGET_COLOR", "IKM_FORMULA",
-              "RUN_COLORS", "run_color"),
-    "runs": ("plot_velocities", "plot_error", "plot_trajectory_frame", "plot_run_summary", "frame_indices",
-             "TrajectoryAnimation", "plot_error_norm", "plot_damping_comparison", "plot_joint_motion",
-             "plot_joint_offset", "plot_posture_runs", "sample_title", "decades", "time_limit"),
-    "maps": ("plot_gain_sampling_map", "plot_final_point_map", "update_final_point_map",
-             "plot_manipulability_map", "plot_joint_paths"),
-    "views": ("FigureView", "new_axes", "encode_png", "side_by_side", "with_caption", "set_scale", "get_scale",
-              "panel_dpi"),
-}
-_SUBMODULES = ("robot", "runs", "maps", "views", "serial", "singular", "qp")
-_WHERE = {name: module for module, names in _NAMES.items() for name in names}
-__all__ = list(_WHERE)
-
-
-def __getattr__(name):
-    if name in _SUBMODULES:
-        return importlib.import_module(f".{name}", __name__)
-    if name in _WHERE:
-        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted({*globals(), *_WHERE, *_SUBMODULES})
+__all__ = ["plot_robot", "plot_velocity_arrow", "plot_velocities", "plot_error",
+           "plot_trajectory_frame", "plot_problem_definition", "plot_ikm", "plot_run_summary",
+           "frame_indices", "FigureView", "RobotArtist", "TrajectoryAnimation",
+           "plot_gain_sampling_map", "plot_error_norm", "plot_final_point_map", "update_final_point_map", "plot_manipulability_map",
+           "plot_damping_comparison", "plot_joint_motion", "plot_joint_paths", "plot_joint_offset", "plot_posture_runs",
+           "move_arrow", "new_axes", "encode_png", "side_by_side", "with_caption", "sample_title", "decades", "time_limit",
+           "REQUESTED_COLOR", "REALISED_COLOR", "DISCARDED_COLOR", "TARGET_COLOR", "IKM_FORMULA", "RUN_COLORS",
+           "run_color",
+           "set_scale", "get_scale", "panel_dpi"]

@@ -76,7 +76,7 @@ class RobotArtist:
 
     ``links`` (the chain), ``joints`` (the joints between links, None for one link), ``base`` and
     ``end_effector`` are its :class:`~matplotlib.lines.Line2D`; ``artists`` all of them, for
-    :meth:`FigureView.animate`; ``positions`` the joint positions drawn, shape (n + 1, 3) [m].
+    :meth:`~dqlesson.drawing.views.FigureView.animate`; ``positions`` the joint positions drawn, shape (n + 1, 3) [m].
     ``set_theta(theta)`` moves them in place, about twice as fast as drawing the robot again.
     """
 

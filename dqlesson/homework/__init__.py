@@ -67,8 +67,8 @@ Each part's numbers (start, target, link lengths, η, τ, the stopping threshold
 import importlib
 
 #: The public names and the module each lives in; imported when first used, so that importing the
-#: package (or ``dqlesson.homework.values`` in a student's notebook) loads none of dqlesson's
-#: reference robots or controllers — in the class grader's kernel those are withheld.
+#: package (or ``dqlesson.homework.values`` in a student's notebook) loads none of the homeworks'
+#: checks, nor through them dqlesson's reference robots and controllers.
 _NAMES = {"CheckReport": "report", "two_dof_planar_robot_report": "part1:robot_report",
           "check_two_dof_planar_robot": "part1", "position_control_report": "part1:controller_report",
           "check_position_control": "part1"}

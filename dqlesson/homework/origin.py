@@ -12,8 +12,8 @@ refuses an answer whose object, type or memory comes from the reference code:
   or ``run.theta[:, :]``), or a list's rows are;
 - :func:`refusal` — the message: what was found and what to write instead.
 
-``withheld`` is a homework's tuple of modules whose objects are refused (the same tuple the
-class grader leaves out of the sandboxed kernel).
+``references`` is a homework's tuple of modules whose objects are refused as a student's answer
+(Part 1's ``REFERENCES``); the class grader leaves only some of them out of its kernel.
 
 >>> from dqlesson.planar import TwoDofPlanarRobot
 >>> dqlesson_origin(TwoDofPlanarRobot), dqlesson_origin(TwoDofPlanarRobot(1, 1).fkm)
@@ -33,7 +33,7 @@ import types
 
 import numpy as np
 
-__all__ = ["ReferenceAnswer", "dqlesson_origin", "is_withheld", "reference_origin", "refusal", "MAX_SCANNED"]
+__all__ = ["ReferenceAnswer", "dqlesson_origin", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
 
 #: dqlesson's folder: code in it is dqlesson's own.
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -91,13 +91,13 @@ def dqlesson_origin(obj):
     return name if found is klass else None
 
 
-def is_withheld(module, withheld):
-    """Whether the dotted ``module`` is one of ``withheld`` or inside one of them.
+def in_modules(module, references):
+    """Whether the dotted ``module`` is one of ``references`` or inside one of them.
 
-    >>> is_withheld("dqlesson.control", ("dqlesson.control",)), is_withheld("dqlesson.dq", ("dqlesson.control",))
+    >>> in_modules("dqlesson.control", ("dqlesson.control",)), in_modules("dqlesson.dq", ("dqlesson.control",))
     (True, False)
     """
-    return bool(module) and any(module == w or module.startswith(w + ".") for w in withheld)
+    return bool(module) and any(module == w or module.startswith(w + ".") for w in references)
 
 
 def _holders(array):
@@ -109,11 +109,11 @@ def _holders(array):
             yield referrer
 
 
-def _held_by_reference(array, withheld):
-    """The withheld module whose live object holds ``array`` itself (as an attribute), or None."""
+def _held_by_reference(array, references):
+    """The reference module whose live object holds ``array`` itself (as an attribute), or None."""
     for holder in _holders(array):
         module = dqlesson_origin(holder) if not isinstance(holder, types.FrameType) else None
-        if module and is_withheld(module, withheld):
+        if module and in_modules(module, references):
             return module
     return None
 
@@ -126,8 +126,8 @@ def _span(array):
     return start + low, start + high + array.itemsize
 
 
-def _viewed_reference(views, withheld):
-    """The withheld module whose live object holds an array that ``views`` share memory with, or None.
+def _viewed_reference(views, references):
+    """The reference module whose live object holds an array that ``views`` share memory with, or None.
 
     Looks through every live object (numpy views do not tell the collector what they view), so
     it is asked only for arrays that are views.
@@ -136,7 +136,7 @@ def _viewed_reference(views, withheld):
     for obj in gc.get_objects():
         klass = type(obj)
         module = klass.__dict__.get("__module__") if isinstance(klass.__dict__, types.MappingProxyType) else None
-        if not (isinstance(module, str) and module.startswith("dqlesson.") and is_withheld(module, withheld)):
+        if not (isinstance(module, str) and module.startswith("dqlesson.") and in_modules(module, references)):
             continue
         held = [v for v in (vars(obj).values() if hasattr(obj, "__dict__") else ()) if isinstance(v, np.ndarray)]
         for array in held:
@@ -146,14 +146,14 @@ def _viewed_reference(views, withheld):
     return None
 
 
-def reference_origin(answer, withheld):
-    """The withheld module ``answer`` comes from, by its object, its type or its memory; None if none does.
+def reference_origin(answer, references):
+    """The reference module ``answer`` comes from, by its object, its type or its memory; None if none does.
 
     Parameters
     ----------
     answer : object
         The student's answer: a run, an array, a list of rows, …
-    withheld : tuple of str
+    references : tuple of str
         The modules whose results are refused (e.g. ``("dqlesson.control", "dqlesson.planar")``).
 
     Returns
@@ -174,7 +174,7 @@ def reference_origin(answer, withheld):
     True
     """
     module = dqlesson_origin(answer)
-    if module and is_withheld(module, withheld):
+    if module and in_modules(module, references):
         return module
     arrays = []
     if isinstance(answer, np.ndarray):
@@ -183,15 +183,15 @@ def reference_origin(answer, withheld):
         arrays = [row for row in answer[:MAX_SCANNED] if isinstance(row, np.ndarray)]
         for row in answer[:MAX_SCANNED]:
             module = dqlesson_origin(row) if not isinstance(row, (np.ndarray, float, int)) else None
-            if module and is_withheld(module, withheld):
+            if module and in_modules(module, references):
                 return module
     arrays = [a for a in arrays if a.size and a.dtype != object]
     if isinstance(answer, np.ndarray) and answer.base is None and arrays:   # a list's own rows: its own arrays
-        module = _held_by_reference(answer, withheld)
+        module = _held_by_reference(answer, references)
         if module:
             return module
     views = [a for a in arrays if a.base is not None]
-    return _viewed_reference(views, withheld) if views else None
+    return _viewed_reference(views, references) if views else None
 
 
 def refusal(what, module, instead):

@@ -80,7 +80,7 @@ FLOAT32_ROUNDING = float(np.finfo(np.float32).eps)
 START_RTOL = 4 * FLOAT32_ROUNDING
 #: At most this many rows of a history are judged (a longer record is a problem of its row), and the
 #: judging of one submission stops after CPU_BUDGET seconds of CPU time.
-MAX_ROWS, CPU_BUDGET = 4 * 101, 20.0
+MAX_HISTORY, CPU_BUDGET = 4 * 101, 20.0
 #: The task: η, τ and T (the homework names none; the course chose these).
 ETA, TAU, HORIZON = task.HOMEWORK_ETA, task.HOMEWORK_TAU, task.HOMEWORK_HORIZON
 #: Rows of a history: one q per sample 0, τ, …, T (101), or one more with the q after the last step.
@@ -281,8 +281,8 @@ def _record_history(value, name):
     read = read_rows(value, task.HOMEWORK_DOF, name=name, empty=EMPTY, one_row=ONE_ROW)
     if read.problem is not None:
         return {"found": True, "problem": read.problem}
-    if len(read.rows) > MAX_ROWS:          # kept short (the judge refuses it): the record stays small
-        return {"found": True, "rows": read.rows[:MAX_ROWS + 1].tolist(), "aliased": bool(read.aliased)}
+    if len(read.rows) > MAX_HISTORY:          # kept short (the judge refuses it): the record stays small
+        return {"found": True, "rows": read.rows[:MAX_HISTORY + 1].tolist(), "aliased": bool(read.aliased)}
     return {"found": True, "rows": read.rows.tolist(), "aliased": bool(read.aliased), "dtype": str(read.dtype)}
 
 
@@ -688,8 +688,8 @@ def control_report(objective, data, seed=0, *, given=None, loop_table=None) -> C
         ok, rows = call(np.asarray, data.get("rows"), dtype=float)
         if not ok or rows.ndim != 2 or rows.shape[1] != task.HOMEWORK_DOF or not len(rows):
             problem = f"{name}: the recorded rows are not rows of 7 numbers"
-        elif len(rows) > MAX_ROWS:
-            problem = f"{name} has more than {MAX_ROWS} rows: the horizon t = 0, τ, …, T has {SAMPLES} steps"
+        elif len(rows) > MAX_HISTORY:
+            problem = f"{name} has more than {MAX_HISTORY} rows: the horizon t = 0, τ, …, T has {SAMPLES} steps"
         elif not np.all(np.isfinite(rows)):
             problem = f"{name} holds numbers that are not finite (nan or inf): the run blew up"
     if problem is not None:

@@ -286,7 +286,7 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
     Parameters are those of :func:`~dqlesson.homework.part1.controller.run_report`; ``tolerance=None`` stands
     for its default, :data:`~dqlesson.homework.part1.controller.TOLERANCE`.
     """
-    def judged():
+    def compute():
         given = {"theta0": _plain(theta0), "td": _plain(td)}
         lengths = None if l1 is None and l2 is None else (l1 if l1 is not None else lesson.HOMEWORK_LENGTHS[0],
                                                           l2 if l2 is not None else lesson.HOMEWORK_LENGTHS[1])
@@ -295,7 +295,7 @@ def controller_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWO
         namespace = {HISTORY_NAME: result} if robot is None else {ROBOT_NAME: robot, HISTORY_NAME: result}
         return _in_notebook(namespace, asked).reports[-1]
 
-    return _judged_here("Checking the position-control run", "run", judged)
+    return _judged_here("Checking the position-control run", "run", compute)
 
 
 def _judged_here(title, what, compute):

@@ -228,9 +228,9 @@ def _class_info(target):
     return info
 
 
-def _history_data(history, withheld=REFERENCES):
+def _history_data(history, references=REFERENCES):
     """``theta_history`` as plain data: its rows, float type, aliasing and origin."""
-    origin = reference_origin(history, withheld) or dqlesson_origin(history)
+    origin = reference_origin(history, references) or dqlesson_origin(history)
     if origin:
         return {"kind": "dqlesson", "origin": origin, "type": type(history).__name__[:60]}
     series, _ = read_history(history)
@@ -253,7 +253,7 @@ def answer(namespace, questions):
     namespace : dict
         The kernel's user namespace after the student's cells.
     questions : dict
-        What :func:`questions` returned (with ``"variation"`` in a variation's run).
+        What :func:`~dqlesson.homework.part1.questions` returned (with ``"variation"`` in a variation's run).
 
     Returns
     -------
