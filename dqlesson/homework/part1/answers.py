@@ -229,20 +229,26 @@ def _class_info(target):
 
 
 def _history_data(history, references=REFERENCES):
-    """``theta_history`` as plain data: its rows, float type, aliasing and origin."""
+    """``(data, rows)``: ``theta_history`` as plain data (its rows, float type, aliasing and origin),
+    and the rows (n, 2) at which the student's own fkm and Jacobian are asked (none for dqlesson's run)."""
+    none = np.zeros((0, 2))
     origin = reference_origin(history, references) or dqlesson_origin(history)
     if origin:
-        return {"kind": "dqlesson", "origin": origin, "type": type(history).__name__[:60]}
+        return {"kind": "dqlesson", "origin": origin, "type": type(history).__name__[:60]}, none
     series, _ = read_history(history)
     if series.rows is not None and len(series.rows) > MAX_HISTORY:
-        return {"kind": "other", "type": "ndarray", "text": f"an array of {len(series.rows)} rows"}
+        return {"kind": "other", "type": "ndarray", "text": f"an array of {len(series.rows)} rows"}, none
     if series.rows is None:
         data = encode(history)
-        if data["kind"] == "array" and data.get("shape") and math.prod(data["shape"]) > 2 * MAX_HISTORY:
-            data = {"kind": "other", "type": "ndarray", "text": f"an array of shape {tuple(data['shape'])}"}
-        return data
-    return {"kind": "array", "shape": list(series.rows.shape), "values": _floats(series.rows),
+        if data["kind"] != "array" or not data.get("shape"):
+            return data, none
+        if math.prod(data["shape"]) > 2 * MAX_HISTORY:
+            return {"kind": "other", "type": "ndarray", "text": f"an array of shape {tuple(data['shape'])}"}, none
+        values = floats_from(data["values"])
+        return data, (values.reshape(-1, 2) if values.size % 2 == 0 else none)
+    data = {"kind": "array", "shape": list(series.rows.shape), "values": _floats(series.rows),
             "dtype": str(series.dtype), "aliased": bool(series.aliased), "transposed": bool(series.transposed)}
+    return data, np.asarray(series.rows, dtype=float).reshape(-1, 2)
 
 
 def answer(namespace, questions):
@@ -282,10 +288,11 @@ def _answer(namespace, questions):
         if data["class"].get("instance"):
             target = type(target)
             data["class"]["attributes"] = _attributes(instance)
+    rows = np.zeros((0, 2))
     if HISTORY_NAME not in namespace:
         data["missing"].append(HISTORY_NAME)
     else:
-        data["history"] = _history_data(namespace[HISTORY_NAME])
+        data["history"], rows = _history_data(namespace[HISTORY_NAME])
     if target is None or data["class"]["origin"] or not callable(target):
         return data
     asker = _Asker(target)
@@ -304,11 +311,9 @@ def _answer(namespace, questions):
                     asker.ask(lengths, name, theta)
         for lengths, theta in questions["plots"]:
             asker.ask(lengths, "plot", theta, watch_plot=True)
-    history = data["history"]
     run_lengths = questions.get("run_lengths") or list(lesson.HOMEWORK_LENGTHS)
+    history = data["history"]
     if history and history.get("kind") == "array" and history.get("shape"):
-        rows = np.array([float(v) for v in history["values"]]).reshape(-1, 2) if math.prod(
-            history["shape"]) % 2 == 0 else np.zeros((0, 2))
         for theta in [given["theta0"], questions["configurations"][0], *questions["postures"],
                       *rows[:questions.get("own_rows", OWN_ROWS)]]:
             if not np.all(np.isfinite(theta)):
