@@ -723,6 +723,12 @@ class Inherits(Reference):
         plt.plot(p[:, 0], p[:, 1], "k-o")
 
 
+class Borrowed(Student):
+    """Takes fkm from dqlesson's robot class, without deriving from it."""
+
+    fkm = Reference.fkm
+
+
 #: (class, the part that fails, words its message must hold). The method is named in every
 #: message (``fkm([θ1, θ2]) with l1=…, l2=…``), the mistake where one explains it.
 MISTAKES = [
@@ -779,8 +785,10 @@ MISTAKES = [
     (PlotRaises, "plot", [f"plot{AT} raised ZeroDivisionError: division by zero"]),
     (MissingReturn, "fkm", [f"fkm{AT} returned None", "return"]),
     (SymbolicFkm, "fkm", [f"fkm{AT}", "symbols (theta1, theta2)"]),
-    (Inherits, "fkm", ["fkm is dqlesson's own (from dqlesson.planar)", "write fkm"]),
+    (Borrowed, "fkm", ["fkm is dqlesson's own (from dqlesson.planar), not written by you", "write fkm in your class"]),
+    (Inherits, "constructor", ["is a subclass of dqlesson's TwoDofPlanarRobot (from dqlesson.planar)",
+                               "write class Inherits: with no base class"]),
 ]
 
 # a mistake shows in the method that has it; a plot drawn with a wrong fkm waits for it (not tested)
-ALSO = {SwappedLengths: ["fkm", "translation_jacobian"], Inherits: ["translation_jacobian"]}
+ALSO = {SwappedLengths: ["fkm", "translation_jacobian"]}

@@ -26,7 +26,7 @@ from dqgrade.batch import UNTOUCHED, _clean, exercise_code, feedback_page, is_un
 from dqgrade.homeworks import course_notebooks
 from dqlesson.homework import two_dof_planar_robot_report
 
-from .submissions import CONTROLLER, IMPORTS, REPO, ROBOT, SWAPPED_FKM, notebook, points, read_rows, right, write
+from .submissions import CHECKS, CONTROLLER, IMPORTS, REPO, ROBOT, SWAPPED_FKM, notebook, points, read_rows, right, write
 
 #: Seconds for the cells and the grading of the hanging notebooks: a hang exceeds the first by
 #: far; the second is what a right notebook's grading takes many times over on a loaded machine
@@ -49,7 +49,8 @@ def class_folder(tmp_path_factory):
     root = tmp_path_factory.mktemp("class")
     subs = root / "submissions"
     outside = root / "outside.txt"
-    write(subs / "ada" / "homework.ipynb", right())                              # all right, in a folder
+    write(subs / "ada" / "homework.ipynb", notebook("%matplotlib inline\n" + IMPORTS, ROBOT, CHECKS[0], CONTROLLER,
+                                                    CHECKS[1]))               # all right, in a folder, a harmless magic
     write(subs / "bob.ipynb", notebook(IMPORTS, SWAPPED_FKM, CONTROLLER))       # fkm: lengths swapped
     write(subs / "cleo.ipynb", notebook(IMPORTS, SIGN_SLIP, CONTROLLER))        # Jacobian: a sign slip
     write(subs / "dan.ipynb", notebook(IMPORTS, ROBOT, WRONG_TARGET))           # controller: wrong target

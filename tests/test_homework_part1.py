@@ -108,17 +108,57 @@ def test_the_same_numbers_typed_out_are_judged_by_their_law_not_refused():
     assert position_control_report(Student, typed).status("run") == "note"
 
 
-def test_a_subclass_of_dqlesson_s_robot_with_super_earns_no_method_points():
+def _subclass_of_dqlessons_robot():
     from dqlesson.planar import TwoDofPlanarRobot
 
-    class Mine(TwoDofPlanarRobot):
+    class Mine(TwoDofPlanarRobot):          # every method the student's, each handing the call to dqlesson's
+        def __init__(self, l1, l2):
+            super().__init__(l1, l2)
+
         def fkm(self, theta):
             return super().fkm(theta)
 
-    verdict = part1.HOMEWORK.check({"TwoDofPlanarRobot": Mine}, 0)
+        def translation_jacobian(self, theta):
+            return super().translation_jacobian(theta)
+
+        def plot(self, theta):
+            from dqlesson.drawing import plot_robot
+            return plot_robot(self, theta)
+    return Mine
+
+
+@pytest.mark.parametrize("given", ["class", "instance"])
+def test_a_subclass_of_dqlesson_s_robot_with_super_earns_nothing(given):
+    """Its methods are the student's, but each may be dqlesson's through super(): by its type, nothing is theirs."""
+    mine = _subclass_of_dqlessons_robot()
+    verdict = part1.HOMEWORK.check({"TwoDofPlanarRobot": mine if given == "class" else mine(1, 1)}, 0)
     robot, = verdict.reports
-    assert robot.status("translation_jacobian") == "failed" and "dqlesson's own" in robot.message("translation_jacobian")
-    assert verdict.points["translation_jacobian"] == 0
+    assert robot.status("constructor") == "failed"
+    assert "Mine is a subclass of dqlesson's TwoDofPlanarRobot (from dqlesson.planar)" in robot.message("constructor")
+    assert "write class Mine: with no base class" in robot.message("constructor")
+    assert [robot.status(p) for p in ("fkm", "translation_jacobian", "plot")] == ["not tested"] * 3
+    assert sum(verdict.points.values()) == 0
+
+
+def test_a_run_with_a_subclass_of_dqlesson_s_robot_earns_no_controller_points():
+    from dqlesson.control import closed_loop_position_control
+    from dqlesson.planar import TwoDofPlanarRobot
+    run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), list(lesson.HOMEWORK_THETA0), lesson.HOMEWORK_TD)
+    typed = np.array(np.vstack([run.theta, run.final_theta]).tolist())     # the numbers of a right run
+    report = position_control_report(_subclass_of_dqlessons_robot(), typed)
+    assert report.status("run") == "failed" and not report.passed
+    assert "is a subclass of dqlesson's TwoDofPlanarRobot (from dqlesson.planar): run your loop with the class you " \
+           "wrote in part 1" in report.message("run")
+    assert position_control_report(Student, typed).passed                 # the same run with the student's own class
+
+
+def test_a_forged_base_class_is_not_imported():
+    """The record names the base; only dqlesson's reference modules are looked in."""
+    from dqlesson.homework.part1.replay import replay_class
+    data = {"class": {"type": True, "callable": True, "origin": "", "name": "R", "base": ["os", "system"]},
+            "calls": {}, "missing": [], "history": None}
+    with pytest.raises(ValueError, match="not one of dqlesson's reference classes"):
+        replay_class(data)
 
 
 def test_the_answer_imports_nothing_of_the_withheld_modules():

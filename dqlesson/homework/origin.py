@@ -6,6 +6,8 @@ refuses an answer whose object, type or memory comes from the reference code:
 - :func:`dqlesson_origin` — the dqlesson module a class, function, method, property or instance
   comes from (a class written in a notebook never counts, a subclass of dqlesson's class does
   through the methods it did not write);
+- :func:`inherited_origin` — the reference class a class derives from (its own methods may
+  call dqlesson's through ``super()``);
 - :func:`reference_origin` — for an answer (an array, a list of rows, a run): the reference
   module it comes from, when the object itself is dqlesson's (a ``Trajectory``), or its memory is
   (a view of, or the very buffer of, an array a live reference object holds, e.g. ``run.theta``
@@ -33,7 +35,7 @@ import types
 
 import numpy as np
 
-__all__ = ["ReferenceAnswer", "dqlesson_origin", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
+__all__ = ["ReferenceAnswer", "dqlesson_origin", "inherited_origin", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
 
 #: dqlesson's folder: code in it is dqlesson's own.
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -89,6 +91,30 @@ def dqlesson_origin(obj):
     for part in klass.__qualname__.split("."):
         found = getattr(found, part, None)
     return name if found is klass else None
+
+
+def inherited_origin(obj, references):
+    """``(module, class name)`` of the first class of ``references`` that ``obj`` (a class, or an
+    instance's class) derives from without being it, or None.
+
+    A subclass's own methods may hand every call to dqlesson's (``super().fkm(theta)``), so a check
+    judges nothing of such a class as the student's.
+
+    >>> from dqlesson.planar import TwoDofPlanarRobot
+    >>> class Mine(TwoDofPlanarRobot):
+    ...     def fkm(self, theta):
+    ...         return super().fkm(theta)
+    >>> inherited_origin(Mine, ("dqlesson.planar",)), inherited_origin(Mine(1, 1), ("dqlesson.planar",))
+    (('dqlesson.planar', 'TwoDofPlanarRobot'), ('dqlesson.planar', 'TwoDofPlanarRobot'))
+    >>> inherited_origin(Mine, ("dqlesson.control",)), inherited_origin(dict, ("dqlesson.planar",))
+    (None, None)
+    """
+    klass = obj if isinstance(obj, type) else type(obj)
+    for base in getattr(klass, "__mro__", (klass,))[1:]:
+        module = dqlesson_origin(base)
+        if module and in_modules(module, references):
+            return module, base.__qualname__
+    return None
 
 
 def in_modules(module, references):

@@ -19,12 +19,24 @@ instructor to review.
 ["code cell 1, line 1: 'run = qp_control_run(robot, q_init, td, gain=eta, damping=d)' (dqlesson's own controller)"]
 >>> flags(["import dqgrade.record as r"])
 ["code cell 1, line 1: 'import dqgrade.record as r' (the grader's own code)"]
+
+Magics that only set up the display or time a line are harmless; the rest of a timed line is read:
+
+>>> flags(["%matplotlib inline", "%config InlineBackend.figure_format = 'retina'", "%load_ext autoreload",
+...        "%autoreload 2", "%precision 4", "%time q = my_loop(q0)", "%%timeit -n 3"])
+[]
+>>> for flag in flags(["%time run = pseudoinverse_control_run(robot, q0, td, 'translation')", "%run solution.py",
+...                      "!cat x"]):
+...     print(flag)
+code cell 1, line 1: "%time run = pseudoinverse_control_run(robot, q0, td, 'translation')" (dqlesson's own controller)
+code cell 2, line 1: '%run solution.py' (code that runs other code)
+code cell 3, line 1: '!cat x' (code that runs other code)
 """
 from __future__ import annotations
 
 import re
 
-__all__ = ["PATTERNS", "flags"]
+__all__ = ["PATTERNS", "HARMLESS_MAGIC", "flags"]
 
 #: What needs review, and why: (regular expression on one line, the reason).
 PATTERNS = (
@@ -43,6 +55,11 @@ PATTERNS = (
      "code that runs other code"),
 )
 _COMPILED = tuple((re.compile(pattern), why) for pattern, why in PATTERNS)
+#: Magics that run no other code: the plots' backend and format, the printed precision,
+#: autoreload, and timing (the timed line, after the magic, is read like any other line).
+HARMLESS_MAGIC = re.compile(r"^\s*(%matplotlib(\s+\w+)?\s*$|%config\s+InlineBackend\.\w+\s*=\s*[\w'\".\s{}:,\[\]]*$"
+                            r"|%precision(\s+[\w%.]+)?\s*$|%load_ext\s+autoreload\s*$|%autoreload(\s+\d)?\s*$"
+                            r"|%%?(time|timeit|capture)\b(\s+-\w+(\s+\d+)?)*)")
 #: The checks the homeworks tell students to call (from ``dqlesson.checks``, ``dqlesson.homework``
 #: or one of its modules, e.g. ``dqlesson.homework.part2``), and the readers they hand them
 #: (``as_translation``, ``as_jacobian``): importing them is no delegation.
@@ -74,6 +91,8 @@ def flags(sources):
     for number, source in enumerate(sources, start=1):
         for line_number, line in enumerate(source.splitlines(), start=1):
             code = line.split("#", 1)[0]
+            harmless = HARMLESS_MAGIC.match(code)
+            code = code[harmless.end():] if harmless else code
             if not code.strip() or _imports_checks_only(code):
                 continue
             why = next((why for pattern, why in _COMPILED if pattern.search(code)), None)

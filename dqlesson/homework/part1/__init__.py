@@ -32,10 +32,10 @@ from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 from .answers import ROBOT_NAME, answer
-from .controller import OWN_ROWS, REFERENCES, run_report
+from .controller import OWN_ROWS, run_report
 from .history import HISTORY_NAME
 from .replay import check_answers, replay_class, replay_history
-from .robot_class import _check_seed, inputs, class_report
+from .robot_class import REFERENCES, _check_seed, class_report, inputs
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
            "controller_report", "check_two_dof_planar_robot", "check_position_control", "controller_passed",

@@ -19,9 +19,10 @@ from ...dq import DQ
 from ...lessons import part1 as lesson
 from ..fault import TooSlow, call, error_text, time_budget
 from ..figures import watch_drawing
-from ..origin import dqlesson_origin, reference_origin
-from .controller import OWN_ROWS, REFERENCES
+from ..origin import dqlesson_origin, inherited_origin, reference_origin
+from .controller import OWN_ROWS
 from .history import HISTORY_NAME, read_history
+from .robot_class import REFERENCES
 
 __all__ = ["answer", "encode", "decode", "call_key", "floats_from", "ROBOT_NAME", "MAX_VALUES", "MAX_HISTORY",
            "MAX_CALLS", "ANSWER_CPU", "MAX_LINES", "MAX_POINTS"]
@@ -225,6 +226,8 @@ def _class_info(target):
             "name": str(getattr(target, "__name__", type(target).__name__))[:60]}
     if not is_type and not callable(target):           # an instance: its class is judged
         info["type"], info["instance"] = True, True
+    if info["type"] and not info["origin"]:
+        info["base"] = inherited_origin(target, REFERENCES)     # (module, class name) or None
     return info
 
 
@@ -293,8 +296,8 @@ def _answer(namespace, questions):
         data["missing"].append(HISTORY_NAME)
     else:
         data["history"], rows = _history_data(namespace[HISTORY_NAME])
-    if target is None or data["class"]["origin"] or not callable(target):
-        return data
+    if target is None or data["class"]["origin"] or data["class"].get("base") or not callable(target):
+        return data                                     # nothing of the student's to ask
     asker = _Asker(target)
     if data["class"].get("instance"):                  # the instance itself answers for the run
         asker.robots[("instance",)] = instance

@@ -44,14 +44,14 @@ from ...kinematics import pseudo_inverse
 from ...lessons import part1 as lesson
 from ..fault import call, call_with_theta, fault_row
 from ..law import unchanging
-from ..origin import ReferenceAnswer, dqlesson_origin, reference_origin, refusal
+from ..origin import ReferenceAnswer, dqlesson_origin, inherited_origin, reference_origin, refusal
 from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 from .history import LAW_RTOL, RULE_SLACK, JudgedRun, law_cause, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
-from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE
+from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE, REFERENCES
 
-__all__ = ["run_report", "TOLERANCE", "ROWS"]
+__all__ = ["run_report", "TOLERANCE", "ROWS", "REFERENCES"]
 
 #: How close [m] the end effector must end to t_d, unless the caller says otherwise.
 TOLERANCE = 1e-3
@@ -64,13 +64,6 @@ GROWTH = 0.1
 #: them must pass for the controller's points (the homework's parts and their points are
 #: :data:`dqlesson.homework.part1.PARTS`).
 ROWS = ("start", "target", "law", "path", "stop", "reached")
-#: The modules whose results are refused as the student's answer, by origin (homework.origin):
-#: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
-#: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
-#: ``symbolic``, ``lessons`` and the checks are the student's to use.
-REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
-              "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
-              "dqlesson.homework.references")
 #: Rows of the history at which the student's own fkm and Jacobian are asked (a run of the
 #: homework takes about 50 steps; a longer history is judged with dqlesson's robot only).
 OWN_ROWS = 1000
@@ -119,7 +112,7 @@ def _not_tested(report, why, rows=ROWS):
 # ---------------------------------------------------------------------- the student's robot, for the why only
 def _student(robot, l1, l2):
     """An instance of the student's robot with these lengths, or None (never used for the verdict)."""
-    if robot is None or dqlesson_origin(robot):
+    if robot is None or dqlesson_origin(robot) or inherited_origin(robot, REFERENCES):
         return None
     ok, made = call(robot, l1, l2) if isinstance(robot, type) else (True, robot)
     return made if ok else None
@@ -419,10 +412,12 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     law = (f"θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = {number_text(eta)} 1/s, τ = {number_text(tau)} s"
            + (f", λ = {number_text(damping)} m" if damping else ""))
     robot_origin = dqlesson_origin(robot) if robot is not None else None
-    if robot_origin:
-        report.add("run", FAILED, f"{steps}; but {getattr(robot, '__name__', type(robot).__name__)} is dqlesson's own "
-                                  f"class (from {robot_origin}): run your loop with the class you wrote in part 1 and "
-                                  f"pass that")
+    inherited = inherited_origin(robot, REFERENCES) if robot is not None and not robot_origin else None
+    if robot_origin or inherited:
+        what = (f"dqlesson's own class (from {robot_origin})" if robot_origin else
+                f"a subclass of dqlesson's {inherited[1]} (from {inherited[0]})")
+        report.add("run", FAILED, f"{steps}; but {getattr(robot, '__name__', type(robot).__name__)} is {what}: run "
+                                  f"your loop with the class you wrote in part 1 and pass that")
     else:
         report.add("run", NOTE, f"{steps}; judged with dqlesson's TwoDofPlanarRobot({number_text(l1)}, "
                                 f"{number_text(l2)}) and the law {law}")

@@ -9,14 +9,17 @@ replayed ``plot`` gives lines that :mod:`~dqlesson.homework.figures` reads like 
 """
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 
 from ...planar import TwoDofPlanarRobot
 from ..fault import TooSlow
-from ..origin import ReferenceAnswer
+from ..origin import ReferenceAnswer, in_modules
 from ..series import AliasedRows
 from .answers import MAX_LINES, MAX_POINTS, ROBOT_NAME, call_key, decode, floats_from
 from .history import HISTORY_NAME
+from .robot_class import REFERENCES
 
 __all__ = ["replay_class", "replay_history", "check_answers", "NoAnswer"]
 
@@ -77,14 +80,14 @@ class _Drawn(list):
 # The stand-ins' code is compiled here under a name outside dqlesson's files, so that the
 # checks see the student's methods in them, not dqlesson's own.
 _STAND_IN_CODE = '''
-def make_class(name, build, is_type):
+def make_class(name, build, is_type, bases=()):
     def __new__(cls, *args):
         return build(args)
 
     def factory(*args):
         return build(args)
     if is_type:
-        return type(name, (), {"__new__": __new__})
+        return type(name, bases, {"__new__": __new__})
     factory.__name__ = factory.__qualname__ = name
     return factory
 
@@ -128,6 +131,15 @@ def _replay_answer(name, answer, theta):
     return _replay_drawing(answer) if name == "plot" else decode(answer)
 
 
+def _reference_class(base):
+    """dqlesson's class ``[module, name]`` that the student's class derives from (only of :data:`REFERENCES`)."""
+    module, name = (str(part) for part in base)
+    klass = getattr(importlib.import_module(module), name, None) if in_modules(module, REFERENCES) else None
+    if not isinstance(klass, type) or not name.isidentifier():
+        raise ValueError("a base class that is not one of dqlesson's reference classes")
+    return klass
+
+
 def replay_class(data):
     """The stand-in that answers as the student's class did in its kernel (None if there was none)."""
     info, calls = data["class"], data["calls"]
@@ -135,6 +147,8 @@ def replay_class(data):
         return None
     if info["origin"]:                      # dqlesson's own: the checks refuse it themselves
         return TwoDofPlanarRobot
+    if info.get("base"):                    # a subclass of dqlesson's: the checks refuse it, asking nothing
+        return _stand_ins["make_class"](info["name"], None, True, (_reference_class(info["base"]),))
 
     def answer_for(key):
         if key not in calls:

@@ -10,7 +10,7 @@ values (any container, shape or number type; see :mod:`~dqlesson.homework.values
 :data:`FKM_TOLERANCE` and :data:`JACOBIAN_TOLERANCE`. A wrong method is reported with the first
 input that exposed it and, when one usual mistake of :mod:`~dqlesson.homework.part1.mistakes`
 explains all its answers, that mistake and its fix. dqlesson's own robot class (or methods
-inherited from it) is refused: the check judges the student's work.
+inherited from it), and a subclass of it, are refused: the check judges the student's work.
 
 Every question the check asks is in :func:`inputs` (``seed=None``: the fixed inputs a
 notebook shows; an integer: the random joint values drawn from it), so a grader can ask the
@@ -29,14 +29,23 @@ import numpy as np
 from ...lessons import part1 as lesson
 from ..fault import call, call_with_theta, fault_row, time_budget
 from ..figures import watch_drawing
-from ..origin import dqlesson_origin
+from ..origin import dqlesson_origin, inherited_origin
 from ..report import FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text, vector_text
 from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                       stored_lengths)
 from . import mistakes
 
-__all__ = ["LENGTH_PAIRS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
+__all__ = ["REFERENCES", "LENGTH_PAIRS", "CONFIGURATIONS", "TARGET_POSTURE", "PLOTS", "FKM_TOLERANCE", "JACOBIAN_TOLERANCE",
            "Inputs", "inputs", "class_report"]
+
+#: The modules whose results are refused as the student's answer, by origin (homework.origin):
+#: dqlesson's robots (fkm, Jacobian, plot of the 2-DoF robot), its kinematics (the compiled FKM),
+#: its controllers and their runs, the batched runs and the maps. The algebra (``dqlesson.dq``),
+#: ``symbolic``, ``lessons`` and the checks are the student's to use. A class derived from one of
+#: their classes is refused too: its methods may call dqlesson's (``super()``).
+REFERENCES = ("dqlesson.planar", "dqlesson.kinematics", "dqlesson.control", "dqlesson.control_batch",
+              "dqlesson.control_core", "dqlesson.explorations", "dqlesson.robotics", "dqlesson.bench",
+              "dqlesson.homework.references")
 
 #: Link lengths the class is tried with: (l1, l2) in metres. The first pair is the one the
 #: messages name first, so it is the most telling (l1 != l2); the second has l2 > l1.
@@ -282,7 +291,7 @@ def _method(robot, name, report):
         return None
     origin = dqlesson_origin(method)
     if origin:
-        report.add(name, FAILED, f"{name} is dqlesson's own (from {origin}), inherited, not written by you: "
+        report.add(name, FAILED, f"{name} is dqlesson's own (from {origin}), not written by you: "
                                  f"write {name} in your class")
         return None
     return method
@@ -427,10 +436,16 @@ def _check_plot(built, answers, report):
 
 
 # ---------------------------------------------------------------------- the check
-def _refuse_dqlesson(given, origin, report):
-    report.add("constructor", FAILED, f"{_name(given)} here is dqlesson's own class (from {origin}), not the one "
-                                      f"you wrote: define class {_name(given)} in a cell of your notebook (and do not "
-                                      f"import it from dqlesson), then run the check again")
+def _refuse_dqlesson(given, origin, report, inherited=None):
+    if inherited:
+        module, base = inherited
+        report.add("constructor", FAILED, f"{_name(given)} is a subclass of dqlesson's {base} (from {module}), so its "
+                                          f"methods may be dqlesson's: write class {_name(given)}: with no base class "
+                                          f"and methods of your own")
+    else:
+        report.add("constructor", FAILED, f"{_name(given)} here is dqlesson's own class (from {origin}), not the one "
+                                          f"you wrote: define class {_name(given)} in a cell of your notebook (and do "
+                                          f"not import it from dqlesson), then run the check again")
     for part in METHODS:
         report.add(part, NOT_TESTED, "needs your own class")
 
@@ -445,8 +460,9 @@ def _maker(given):
 def _build_report(given, report, configurations):
     make, name, instance = _maker(given)
     origin = dqlesson_origin(make)
-    if origin:
-        _refuse_dqlesson(make, origin, report)
+    inherited = inherited_origin(make, REFERENCES) if isinstance(make, type) and not origin else None
+    if origin or inherited:
+        _refuse_dqlesson(make, origin, report, inherited)
         return
     built, answers = _construct(make, name, report, instance)
     if built is None:
