@@ -26,7 +26,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from ..lessons import part1 as lesson
-from .exercise import CLOSE, RELATIVE_TOLERANCE, CheckpointReport, checkpoint_report, judge_value, relative_off
+from .exercise import CLOSE, RELATIVE_TOLERANCE, CheckpointReport, checkpoint_report, in_degrees, judge_value
 from .report import matrix_text, number_text, show
 
 __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range", "check_gain_limit",
@@ -37,19 +37,6 @@ __all__ = ["check_other_ikm_branch", "check_pinv_by_hand", "check_stable_range",
 EXERCISE_TX = 0.5
 #: The target of Exercise 7.1 [m] (outside the closed-loop panel's sliders, so it cannot be read off a run).
 EXERCISE_TD = (2.4, -1.8, 0.0)
-
-_off = relative_off
-
-
-def _verdict(value, expected, right, mistakes=(), *, angle=False, expression="the expression"):
-    """The kernel's rule (:func:`~dqlesson.homework.exercise.judge_value`), degrees left to the caller."""
-    off = relative_off(value, expected, angle=angle)
-    if off > CLOSE:
-        hint = next((message for wrong, message in mistakes
-                     if relative_off(value, wrong, angle=angle) <= RELATIVE_TOLERANCE), None)
-        return False, hint
-    return judge_value(value, expected, right, mistakes, angle=angle, expression=expression)
-
 
 def _finish(report, show_report):
     if show_report:
@@ -74,13 +61,12 @@ def _other_branch_judge(tx, l1):
                                 "is its mirror image across the x axis"),
                     (mirror, "that is the mirror across the y axis: it keeps t_y and flips t_x"),
                     (-mirror, "that is the mirror across the y axis, turned: it flips t_x (and t_y)")]
-        ok, hint = _verdict(theta, other, f"{text}: l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, "
-                                          f"the other branch", mistakes, angle=True,
-                            expression="the expression (e.g. with math.acos)")
+        ok, hint = judge_value(theta, other, f"{text}: l1 cos θ1 = {number_text(l1 * math.cos(theta))} m, "
+                                             f"the other branch", mistakes, angle=True, degrees=False,
+                               expression="the expression (e.g. with math.acos)")
         if ok or hint is not None:
             return ok, hint if ok else f"{text}: {hint}"
-        degrees = next((name for angle, name in radians
-                        if _off(math.radians(theta), angle, angle=True) <= RELATIVE_TOLERANCE), None)
+        degrees = next((name for angle, name in radians if in_degrees(theta, angle)), None)
         if degrees is not None:
             return False, (f"θ1 = {number_text(theta)}: read in degrees, that is {degrees}; the robot "
                            f"works in radians (math.radians converts)")
@@ -145,9 +131,9 @@ def check_pinv_by_hand(J_pinv, theta1=math.pi / 2, l1=2.0, *, show_report=True) 
         mistakes = [(J.ravel(), "that is Jᵀ itself: divide it by JᵀJ = l1²"),
                     (J.ravel() / l1, "divided by l1 once: JᵀJ = l1², so divide by l1²"),
                     (-expected, "the sign is flipped: J⁺ = Jᵀ / l1², and Jᵀ = l1(−sin θ1, cos θ1, 0)")]
-        ok, hint = _verdict(flat, expected, f"J⁺ = {matrix_text(expected[None, :])}: Jᵀ divided by JᵀJ = l1² = "
-                                            f"{number_text(l1 ** 2)}", mistakes,
-                            expression="the entries as fractions")
+        ok, hint = judge_value(flat, expected, f"J⁺ = {matrix_text(expected[None, :])}: Jᵀ divided by JᵀJ = l1² = "
+                                               f"{number_text(l1 ** 2)}", mistakes,
+                               expression="the entries as fractions")
         if ok:
             return True, hint
         return False, f"gave {matrix_text(flat[None, :])}: {hint or 'J⁺ = Jᵀ/(JᵀJ): compute Jᵀ at this θ1 first'}"
@@ -179,8 +165,8 @@ def check_stable_range(low, high, *, show_report=True) -> bool:
         lo, hi = (float(v) for v in value.ravel())
         mistakes = [((0.0, 1.0), "(0, 1) is where the error shrinks without changing sign; for 1 < ητ < 2 it "
                                  "still shrinks, alternating its sign: |1 − ητ| < 1 is the condition")]
-        ok, hint = _verdict([lo, hi], [0.0, 2.0], "0 < ητ < 2: then |1 − ητ| < 1 and the error shrinks every step",
-                            mistakes, expression="the bounds exactly")
+        ok, hint = judge_value([lo, hi], [0.0, 2.0], "0 < ητ < 2: then |1 − ητ| < 1 and the error shrinks every step",
+                               mistakes, expression="the bounds exactly")
         if ok or hint is not None:
             return ok, hint
         if lo < 0:
@@ -228,9 +214,9 @@ def check_gain_limit(eta_tau, td=lesson.CLOSED_LOOP_TD, l1=lesson.L1, *, show_re
                     (2 * rho / l1, "the ratio is upside down: the factor is 1 − ητ‖t_d‖/l1"),
                     (l1 / rho, "that is where the factor 1 − ητ‖t_d‖/l1 is 0 (the fastest run); it still "
                                "converges up to where the factor reaches −1")]
-        ok, hint = _verdict(x, expected, f"ητ < 2 l1/‖t_d‖ = {number_text(expected)}: with τ = 1 ms, η up to "
-                                         f"{number_text(expected / lesson.TAU)} 1/s", mistakes,
-                            expression="the expression (e.g. 2 * l1 / math.hypot(tx, ty))")
+        ok, hint = judge_value(x, expected, f"ητ < 2 l1/‖t_d‖ = {number_text(expected)}: with τ = 1 ms, η up to "
+                                            f"{number_text(expected / lesson.TAU)} 1/s", mistakes,
+                               expression="the expression (e.g. 2 * l1 / math.hypot(tx, ty))")
         return ok, hint if ok else f"ητ = {number_text(x)}: {hint or 'where is |1 − ητ‖t_d‖/l1| < 1?'}"
 
     report = checkpoint_report("eta_tau", f"the largest ητ for t_d = ({', '.join(number_text(v) for v in td)}) m",
@@ -268,12 +254,11 @@ def check_final_error(distance, td=EXERCISE_TD, l1=lesson.L1, *, show_report=Tru
             return False, f"expected one distance in m, got {value.size} numbers"
         d = float(value.ravel()[0])
         mistakes = [(rho, "that is the target's distance from the base; the tip is on the circle of radius l1"),
-                    (rho + l1, "that is the farthest point of the circle; the loop settles at the nearest")]
-        if abs(d) <= RELATIVE_TOLERANCE * expected:
-            return False, f"{number_text(d)} m: the target is off the circle, so the error cannot reach 0"
-        ok, hint = _verdict(d, expected, f"‖t̃‖ = {number_text(expected)} m: the tip stops at the point of its "
-                                         f"circle nearest to t_d", mistakes,
-                            expression="the expression (e.g. with math.hypot)")
+                    (rho + l1, "that is the farthest point of the circle; the loop settles at the nearest"),
+                    (0.0, "the target is off the circle, so the error cannot reach 0")]
+        ok, hint = judge_value(d, expected, f"‖t̃‖ = {number_text(expected)} m: the tip stops at the point of its "
+                                            f"circle nearest to t_d", mistakes,
+                               expression="the expression (e.g. with math.hypot)")
         return ok, hint if ok else f"{number_text(d)} m: {hint or 'where on its circle does the tip stop?'}"
 
     return _finish(checkpoint_report("error", f"the final error for t_d = ({', '.join(number_text(v) for v in td)}) m",

@@ -32,7 +32,8 @@ import numpy as np
 from .report import FAILED, NOT_TESTED, PASSED, CheckReport, number_text
 from .values import float_array
 
-__all__ = ["RELATIVE_TOLERANCE", "CLOSE", "CheckpointReport", "checkpoint_report", "relative_off", "judge_value"]
+__all__ = ["RELATIVE_TOLERANCE", "CLOSE", "CheckpointReport", "checkpoint_report", "relative_off", "in_degrees",
+           "judge_value"]
 
 #: An answer passes within this fraction of the right value's size (0.5 %).
 RELATIVE_TOLERANCE = 0.005
@@ -111,8 +112,17 @@ def relative_off(value, expected, *, angle=False):
     return float(np.max(np.abs(difference))) / scale
 
 
+def in_degrees(value, angle):
+    """Whether ``value``, read in degrees, is ``angle`` [rad] (modulo 2π, within :data:`RELATIVE_TOLERANCE`).
+
+    >>> in_degrees(-60.0, -math.pi / 3), in_degrees(-60.0, math.pi / 3), in_degrees(300.0, -math.pi / 3)
+    (True, False, True)
+    """
+    return relative_off(np.radians(np.asarray(value, dtype=float)), angle, angle=True) <= RELATIVE_TOLERANCE
+
+
 def judge_value(value, expected, right="right", mistakes=(), *, angle=False, percent=False,
-                expression="the expression"):
+                expression="the expression", degrees=True):
     """``(ok, message)`` by the rule every exercise uses; ``message`` None for a wrong answer no rule names.
 
     Parameters
@@ -129,6 +139,9 @@ def judge_value(value, expected, right="right", mistakes=(), *, angle=False, per
         The quantity is a fraction: the same number written as a percent is recognised.
     expression : str
         What to type instead of a coarsely rounded number.
+    degrees : bool
+        For an angle: name an answer that is right in degrees (False: the caller names which
+        answer a value in degrees is, with :func:`in_degrees`).
     """
     off = relative_off(value, expected, angle=angle)
     if off <= RELATIVE_TOLERANCE:
@@ -141,7 +154,7 @@ def judge_value(value, expected, right="right", mistakes=(), *, angle=False, per
     if hint is not None:
         return False, hint
     shown = ", ".join(number_text(v) for v in np.ravel(value))
-    if angle and relative_off(np.radians(value), expected, angle=True) <= RELATIVE_TOLERANCE:
+    if angle and degrees and in_degrees(value, expected):
         return False, f"{shown} is right in degrees; the answer is in radians (math.radians converts)"
     if percent and relative_off(np.asarray(value, dtype=float) / 100, expected) <= RELATIVE_TOLERANCE:
         return False, (f"{shown} is the answer as a percent; give the fraction "
