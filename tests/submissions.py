@@ -1,6 +1,7 @@
 """Homework notebooks for the class grader's tests: Part 1's right answer in cells, the ways to
-assemble a notebook from cells, and reading the grades' CSV (shared by test_grade.py,
-test_grade_attacks.py and test_jupyterlite.py)."""
+assemble a notebook from cells, reading the grades' CSV (shared by test_grade.py,
+test_grade_attacks.py and test_jupyterlite.py), and an answer as the grader reads it back from the
+kernel's reply (the homeworks' both-ways tests)."""
 from __future__ import annotations
 
 import csv
@@ -10,6 +11,7 @@ from pathlib import Path
 import nbformat
 from nbformat import v4
 
+from dqgrade import record
 from dqlesson.homework.part1 import PARTS
 
 REPO = Path(__file__).resolve().parents[1]
@@ -99,3 +101,12 @@ def read_rows(csv_path):
 
 def points(row):
     return {p: float(row[p]) for p in PARTS}
+
+
+def as_the_grader_reads(answer):
+    """A homework's answer (what its ``answer`` returned in the kernel) as the class grader reads it:
+    put in the kernel's reply envelope (:func:`dqgrade.record.answer_text`) and parsed back by
+    :func:`dqgrade.record.parse` from the reply's ``repr``, the grader's own code on both sides."""
+    data, problem = record.parse(repr(record.answer_text(answer, [])))
+    assert problem is None, problem
+    return data["answers"]

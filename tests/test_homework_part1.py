@@ -22,6 +22,7 @@ from dqlesson.homework import check_position_control, fault, part1, position_con
 
 from . import test_homework_controller as loops
 from .students import MISTAKES as CLASS_MISTAKES, RIGHT as CLASS_RIGHT, Student
+from .submissions import as_the_grader_reads
 
 HISTORY = loops.lesson_loop()
 
@@ -38,7 +39,7 @@ def points_of(robot_report, controller_report):
 def both_ways(namespace, asked):
     """``(verdict in the notebook's way, verdict in the grader's way)`` on the same questions."""
     notebook = part1.judge({"main": json.loads(json.dumps(part1.answer(namespace, asked))), "variations": []}, asked)
-    grader = part1.judge({"main": part1.answer(namespace, asked), "variations": []}, asked)
+    grader = part1.judge({"main": as_the_grader_reads(part1.answer(namespace, asked)), "variations": []}, asked)
     return notebook, grader
 
 

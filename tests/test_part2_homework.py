@@ -454,13 +454,15 @@ def test_an_unanswered_exercise_says_so(capsys):
 
 # ---------------------------------------------------------------------- the class of students (tests/students_part2.py)
 from tests import students_part2 as cohort  # noqa: E402
+from tests.submissions import as_the_grader_reads  # noqa: E402
 
 
 def _both_ways(student, given=None):
-    """The verdict of HOMEWORK.check (its answer through JSON) and the notebook checks' booleans, per part."""
+    """The judge's verdict on the answer as the class grader reads it back (its reply envelope), and the
+    notebook checks' booleans, per part."""
     names = cohort.namespace(student, given)
     asked = part2.HOMEWORK.questions(0)
-    answered = json.loads(json.dumps(part2.HOMEWORK.answer_function()(names, asked)))
+    answered = as_the_grader_reads(part2.HOMEWORK.answer_function()(names, asked))
     verdict = part2.HOMEWORK.judge({"main": answered, "variations": []}, asked)
     notebook = {"robot_class": part2.check_n_dof_planar_robot_dh(names.get("NDofPlanarRobotDH"), show_report=False)}
     for objective in ("translation", "rotation", "pose"):

@@ -446,13 +446,15 @@ def test_a_check_is_bounded_in_time():
 
 # ---------------------------------------------------------------------- the class of students (tests/students_part3.py)
 from tests import students_part3 as cohort  # noqa: E402
+from tests.submissions import as_the_grader_reads  # noqa: E402
 
 
 def _both_ways(student):
-    """HOMEWORK.check's verdict (its answer through JSON) and the notebook checks' booleans, per part."""
+    """The judge's verdict on the answer as the class grader reads it back (its reply envelope), and the
+    notebook checks' booleans, per part."""
     names = cohort.namespace(student)
     asked = check.HOMEWORK.questions(0)
-    answered = json.loads(json.dumps(check.HOMEWORK.answer_function()(names, asked)))
+    answered = as_the_grader_reads(check.HOMEWORK.answer_function()(names, asked))
     verdict = check.HOMEWORK.judge({"main": answered, "variations": []}, asked)
     notebook = {}
     for condition in part3.CONDITIONS:

@@ -11,6 +11,7 @@ from dqlesson.lessons import part4 as task
 from dqlesson.homework import part4 as check
 from dqlesson.homework import references
 from tests import students_part4 as cohort
+from tests.submissions import as_the_grader_reads
 
 dqrobotics = pytest.importorskip("dqrobotics")
 from dqrobotics.robot_control import ControlObjective as WheelObjective  # noqa: E402
@@ -85,7 +86,7 @@ def test_the_start_is_inside_the_cube_and_the_shaft_near_the_sphere():
 # ---------------------------------------------------------------------- the class of students (tests/students_part4.py)
 def _judged(names):
     asked = check.HOMEWORK.questions(0)
-    answered = json.loads(json.dumps(check.HOMEWORK.answer_function()(names, asked)))
+    answered = as_the_grader_reads(check.HOMEWORK.answer_function()(names, asked))
     return check.HOMEWORK.judge({"main": answered, "variations": []}, asked)
 
 
