@@ -753,9 +753,11 @@ def test_a_check_never_raises():
         def __array__(self, *args, **kwargs):
             raise RuntimeError("no")
 
-    for result, td in ((Hostile(), TD), (lesson_loop(), "two j"), (None, TD), ([[1, 2], [3]], TD)):
+    for result, td in ((Hostile(), TD), (lesson_loop(), "two j"), ([[1, 2], [3]], TD)):
         report = position_control_report(Robot, result, td=td)
         assert not report.passed and report.rows[0][1] == "failed"
+    report = position_control_report(Robot, None)              # the skeleton's None: not answered, not failed
+    assert not report.passed and report.rows[0][1:] == ("not tested", "theta_history is None: not answered yet")
 
 
 def test_the_law_tolerance_is_relative_to_the_step():

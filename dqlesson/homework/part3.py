@@ -52,7 +52,7 @@ from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_
 from .fault import call, fault_row, time_budget
 from .spec import Homework, Verdict, rerun_rows
 from .law import Candidate, diagnose, law_gaps, unchanging
-from .series import match_series, read_series
+from .series import match_series, problem_status, read_series
 from .values import float_array
 from ..robotics import (ControlObjective, DQ_PseudoinverseController, control_signal, planar_robot_dh,
                         translation_jacobian)
@@ -285,7 +285,7 @@ def _judge_norms(read, condition, kind, given=None):
     if read is None:
         return FAILED, f"{NAMES[condition][kind]} is not defined: store the {what} of every step of the nine controllers"
     if "problem" in read:
-        return FAILED, f"{NAMES[condition][kind]} {read['problem']}"
+        return problem_status(read["problem"]), f"{NAMES[condition][kind]} {read['problem']}"
     reference = _reference_runs(condition, given=given)[0 if kind == "error" else 1]
     if not read["series"]:
         return FAILED, f"{NAMES[condition][kind]} is empty: store the {what} of every step of the nine controllers"

@@ -37,14 +37,29 @@ import math
 import numpy as np
 
 from .fault import call
+from .report import FAILED, NOT_TESTED
 from .values import float_array
 
-__all__ = ["Series", "SeriesSet", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
+__all__ = ["UNANSWERED", "problem_status", "Series", "SeriesSet", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
 
 #: The longest history or series judged; a longer one is a problem of that answer.
 MAX_ROWS = 200_000
 #: The most series in one answer.
 MAX_SERIES = 64
+
+
+#: What a reader says of ``None``, the skeleton's placeholder, after the value's name.
+UNANSWERED = "is None: not answered yet"
+
+
+def problem_status(problem):
+    """The row status of a reader's ``problem``: "not tested" for an answer still ``None`` (no points,
+    never a pass, and no failure either), "failed" for any other.
+
+    >>> problem_status(read_rows(None, 2, name="q").problem), problem_status("is the text 'q'")
+    ('not tested', 'failed')
+    """
+    return NOT_TESTED if problem.endswith(UNANSWERED) else FAILED
 
 
 @dataclasses.dataclass
@@ -156,7 +171,7 @@ def read_rows(value, width, *, name="the history", attribute=None, empty="", one
         if not ok:
             return Series(None, problem=f"{name}.{attribute} {value}")
     if value is None:
-        return Series(None, problem=f"{name} is None: not answered yet")
+        return Series(None, problem=f"{name} {UNANSWERED}")
     if isinstance(value, (list, tuple)) and len(value) > MAX_ROWS:
         return Series(None, problem=f"{name} has {len(value)} rows, more than the {MAX_ROWS} judged")
     dtype, aliased = float_type(value), aliased_rows(value)
@@ -285,7 +300,7 @@ def read_series(value, *, key=None, count=None, width=None, vectors=(), each="se
     (50,)
     """
     if value is None:
-        raise ValueError("is None: not answered yet")
+        raise ValueError(UNANSWERED)
     if isinstance(value, (str, bytes)):
         raise ValueError(f"is the text {value[:40]!r}")
     keys, entries = _entries(value, count, width, vectors)

@@ -46,6 +46,7 @@ from ..fault import call, call_with_theta, fault_row
 from ..law import unchanging
 from ..origin import ReferenceAnswer, dqlesson_origin, inherited_origin, reference_origin, refusal
 from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
+from ..series import problem_status
 from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
 from .history import LAW_RTOL, RULE_SLACK, JudgedRun, law_cause, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
@@ -406,7 +407,7 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     problem = problem or shape_problem or (None if target is not None else
                                            f"the target td={td!r} is not a pure quaternion or 3 numbers [m]")
     if problem:
-        report.add("run", FAILED, problem)
+        report.add("run", problem_status(problem), problem)
         return
     steps = f"{len(history) - 1} step(s) from θ(0)" if history is not None else "only the final θ"
     law = (f"θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = {number_text(eta)} 1/s, τ = {number_text(tau)} s"
