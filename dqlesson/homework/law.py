@@ -11,7 +11,8 @@ The kernel then
   rounding of the student's arithmetic (:func:`step_slack`: float32 rows are judged with
   float32's rounding) — :func:`law_gaps`;
 - fits the steps as a linear combination of *bases* (:func:`linear_fit`): one basis (the law's
-  steps) gives the gain factor the loop really used, more give e.g. a target;
+  steps) gives the gain factor the loop really used, more give e.g. a target; a damped
+  pseudo-inverse's gain and λ are read from the steps the same way (:func:`damped_fit`);
 - walks a catalogue of :class:`Candidate` laws (another target, Jacobian, Jᵀ, a frozen J⁺,
   damping, a gain …) in the homework's order and names the first that explains the steps by the
   homework's own tolerance (:func:`diagnose`), its gain named by
@@ -42,7 +43,7 @@ import numpy as np
 from .series import rounding
 
 __all__ = ["LAW_RTOL", "FIT_RESIDUAL", "Deviation", "Candidate", "step_slack", "law_gaps", "linear_fit",
-           "fit_factor", "name_factor", "diagnose", "unchanging"]
+           "fit_factor", "damped_fit", "name_factor", "diagnose", "unchanging"]
 
 #: A step follows the law when it differs from the law's step by at most this fraction of the
 #: law's step (plus :func:`step_slack`). A Jacobian by forward differences with h = 1e-6 rad
@@ -170,6 +171,58 @@ def fit_factor(delta, law_steps):
     """The one factor ``c`` with ``delta ≈ c · law_steps``, and the residual: ``(nan, inf)`` if none."""
     fit = linear_fit(delta, [law_steps])
     return (float(fit[0][0]), fit[1]) if fit else (math.nan, math.inf)
+
+
+def damped_fit(J, error, delta, rcond=1e-10):
+    r"""The gain and damping of a damped pseudo-inverse law :math:`\Delta q_k = -g J^+_\lambda(q_k) e_k` that
+    steps ``delta`` follow: ``(g, λ)``, or None when they follow none (λ = 0 included: no damping).
+
+    Along each singular direction of :math:`J_k` the law scales the plain pseudo-inverse's
+    component by :math:`g\sigma^2/(\sigma^2 + \lambda^2)`, so the ratio of the plain component to
+    the step's is :math:`1/g + (\lambda^2/g)\,\sigma^{-2}`: a straight line in :math:`\sigma^{-2}`,
+    fitted with :func:`linear_fit` over every step's usable directions.
+
+    Parameters
+    ----------
+    J : (M, m, n) array
+        The Jacobian at each row the steps start from.
+    error : (M, m) array
+        The task error :math:`e_k` at those rows.
+    delta : (M, n) array
+        The student's steps.
+    rcond : float
+        Directions with :math:`\sigma < ` rcond · σ_max carry no information and are left out.
+
+    Returns
+    -------
+    (float, float) or None
+
+    >>> from dqlesson.kinematics import pseudo_inverse
+    >>> rng = np.random.default_rng(1)
+    >>> J, e = rng.normal(size=(20, 2, 2)), rng.normal(size=(20, 2))
+    >>> delta = -0.2 * np.einsum("kij,kj->ki", pseudo_inverse(J, 0.3), e)
+    >>> [round(v, 9) for v in damped_fit(J, e, delta)]
+    [0.2, 0.3]
+    >>> damped_fit(J, e, -0.2 * np.einsum("kij,kj->ki", pseudo_inverse(J), e)) is None     # not damped
+    True
+    """
+    U, s, Vt = np.linalg.svd(np.asarray(J, dtype=float), full_matrices=False)
+    along = -np.einsum("kij,kj->ki", Vt, np.asarray(delta, dtype=float))           # V^T Δq, per direction
+    kept = s > rcond * s.max(axis=-1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        plain = np.where(kept, np.einsum("kji,kj->ki", U, np.asarray(error, dtype=float)) / s, 0.0)  # V^T J⁺ e
+        usable = kept & (np.abs(plain) > 1e-9 * np.abs(plain).max())
+        y, x = plain[usable] / along[usable], 1 / s[usable] ** 2
+    keep = np.isfinite(y)
+    if keep.sum() < 3 or np.ptp(x[keep]) == 0:
+        return None
+    fit = linear_fit(y[keep], [np.ones(int(keep.sum())), x[keep]])
+    if fit is None:
+        return None
+    intercept, slope = fit[0]
+    if not (intercept > 0 and slope > 0):
+        return None
+    return float(1 / intercept), float(math.sqrt(slope / intercept))
 
 
 def name_factor(factor, named, *, negative=None, rtol=1e-2):

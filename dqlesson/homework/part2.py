@@ -48,7 +48,7 @@ from ..lessons import part2 as task
 from ..dq import DQ, E_, hamiplus8, translation, vec4, vec8
 from ..kinematics import pseudo_inverse, rotation_z
 from .checkpoints import Exercise, number_exercise_checker
-from .law import Candidate, diagnose, law_gaps, name_factor, unchanging
+from .law import Candidate, damped_fit, diagnose, law_gaps, name_factor, unchanging
 from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
@@ -604,8 +604,9 @@ def _diagnose(law, rows, delta, objective, given):
               "numpy's pinv(J)")
     y, J = law.signals[objective]
     catalogue = [Candidate("law", steps, cause) for cause, steps in laws if cause is not None]
-    catalogue += [Candidate("damping", lambda d=d: law.steps(objective, ref, damping=d), damped)
-                  for lam in (1e-3, 1e-2, 0.1, 0.2, 0.5, 1.0) for d in (lam, lam ** 0.5)]
+    fitted = damped_fit(J[:-1], y[:-1] - ref, delta)
+    if fitted is not None:              # the task's gain, with the λ the steps show
+        catalogue.append(Candidate("damping", lambda: law.steps(objective, ref, damping=fitted[1]), damped))
     catalogue += [Candidate("gain", steps, lambda c, cause=cause: _gain_words(c, rows) + (f"; and {cause}" if cause
                                                                                           else ""), scaled=True)
                   for cause, steps in laws]

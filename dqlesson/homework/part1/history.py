@@ -32,7 +32,7 @@ import numpy as np
 from ...control_core import error_speed
 from ...kinematics import pseudo_inverse
 from ..fault import call
-from ..law import FIT_RESIDUAL, LAW_RTOL, Candidate, diagnose, law_gaps, name_factor
+from ..law import FIT_RESIDUAL, LAW_RTOL, Candidate, damped_fit, diagnose, law_gaps, name_factor
 from ..report import number_text, vector_text
 from ..series import Series, as_array, float_type, read_rows
 from .mistakes import FKM_MISTAKES, JACOBIAN_MISTAKES, reference
@@ -214,26 +214,12 @@ def _bases(M, t):
 
 
 def _damped_fit(J, error, delta, td):
-    """The damped pseudo-inverse's LawFit, its gain and λ read from the steps, or None.
-
-    In J's singular directions the damped law scales each component by g σ²/(σ² + λ²), so
-    1/ratio = 1/g + (λ²/g)/σ² is a straight line in 1/σ².
-    """
-    U, s, Vt = np.linalg.svd(J[:, :2], full_matrices=False)
-    along = -np.einsum("kij,kj->ki", Vt, delta)                  # V^T Δθ, per direction
-    law = np.einsum("kji,kj->ki", U, error[:, :2]) / s           # V^T J⁺ t̃, per direction
-    usable = np.abs(law) > 1e-9 * np.abs(law).max()
-    if usable.sum() < 3:
+    """The damped pseudo-inverse's LawFit, its gain and λ read from the steps (the kernel's
+    :func:`~dqlesson.homework.law.damped_fit` in the plane, where the arm moves), or None."""
+    fit = damped_fit(J[:, :2], error[:, :2], delta)
+    if fit is None:
         return None
-    with np.errstate(divide="ignore", invalid="ignore"):
-        y, x = law[usable] / along[usable], 1 / s[usable] ** 2
-    keep = np.isfinite(y)
-    if keep.sum() < 3 or np.ptp(x[keep]) == 0:
-        return None
-    slope, intercept = np.polyfit(x[keep], y[keep], 1)
-    if not (intercept > 0 and slope > 0):
-        return None
-    step_gain, damping = 1 / intercept, math.sqrt(slope / intercept)
+    step_gain, damping = fit
     residual = np.linalg.norm(delta - law_step(J, error, step_gain, damping)) / np.linalg.norm(delta)
     return LawFit("damped", step_gain, np.asarray(td, dtype=float), float(residual), damping)
 
