@@ -12,6 +12,8 @@ refuses an answer whose object, type or memory comes from the reference code:
   module it comes from, when the object itself is dqlesson's (a ``Trajectory``), or its memory is
   (a view of, or the very buffer of, an array a live reference object holds, e.g. ``run.theta``
   or ``run.theta[:, :]``), or a list's rows are;
+- :func:`holds_a_run` — for Parts 2–4's histories and norms: arrays of a run of
+  :mod:`dqlesson.robotics` (its registry of the runs' arrays), in the answer or its entries;
 - :func:`refusal` — the message: what was found and what to write instead.
 
 ``references`` is a homework's tuple of modules whose objects are refused as a student's answer
@@ -35,7 +37,7 @@ import types
 
 import numpy as np
 
-__all__ = ["ReferenceAnswer", "dqlesson_origin", "inherited_origin", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
+__all__ = ["ReferenceAnswer", "dqlesson_origin", "inherited_origin", "holds_a_run", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
 
 #: dqlesson's folder: code in it is dqlesson's own.
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -218,6 +220,32 @@ def reference_origin(answer, references):
             return module
     views = [a for a in arrays if a.base is not None]
     return _viewed_reference(views, references) if views else None
+
+
+def holds_a_run(value):
+    """Whether ``value`` is, views or holds (as a list's, tuple's or dict's entry, one level deep, the first
+    :data:`MAX_SCANNED`) an array of one of dqlesson's runs of :mod:`dqlesson.robotics` (its registry,
+    :func:`dqlesson.robotics.made_by_a_run`: by memory, never by value). False where no such run was
+    made (robotics not even loaded, as in a grading kernel that withholds it).
+
+    >>> from dqlesson.robotics import ControlObjective, pseudoinverse_control_run, planar_robot_dh
+    >>> from dqlesson import i_, vec4
+    >>> run = pseudoinverse_control_run(planar_robot_dh([1]), [0.1], vec4(0.5 * i_), ControlObjective.Translation,
+    ...                                 gain=1.0, horizon=0.02)
+    >>> holds_a_run(run.q[1:]), holds_a_run({"lambda=0": list(run.q)}), holds_a_run(run.q.tolist())
+    (True, True, False)
+    """
+    robotics = sys.modules.get("dqlesson.robotics")
+    if robotics is None:
+        return False
+    entries = [value]
+    for entry in [value, *(value.values() if isinstance(value, dict) else ())][:MAX_SCANNED]:
+        if isinstance(entry, dict):
+            entries += list(entry.values())[:MAX_SCANNED]
+        elif isinstance(entry, (list, tuple)):
+            entries += list(entry[:MAX_SCANNED])
+            entries += [item for row in entry[:MAX_SCANNED] if isinstance(row, (list, tuple)) for item in row[:MAX_SCANNED]]
+    return any(isinstance(entry, np.ndarray) and robotics.made_by_a_run(entry) for entry in entries)
 
 
 def refusal(what, module, instead):

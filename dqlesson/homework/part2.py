@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import sys
 import time
 
 import numpy as np
@@ -52,7 +51,7 @@ from .law import Candidate, damped_fit, diagnose, law_gaps, name_factor, unchang
 from .series import read_rows
 from .report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, number_text, texts_apart, theta_text
 from .fault import call, fault_text, time_budget
-from .origin import dqlesson_origin
+from .origin import dqlesson_origin, holds_a_run
 from .spec import Homework, Verdict, rerun_rows
 from .values import dq_coefficients, float_array, short_repr
 
@@ -262,9 +261,7 @@ def _own_run(value):
     origin = dqlesson_origin(value)
     if origin is not None and not isinstance(value, (list, tuple, np.ndarray)):
         return f"is dqlesson's own ({origin})"
-    items = value if isinstance(value, (list, tuple)) else [value]
-    robotics = sys.modules.get("dqlesson.robotics")
-    if robotics is not None and any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in items[:1000]):
+    if holds_a_run(value):
         return "holds the q of dqlesson's own run (pseudoinverse_control_run)"
     return None
 

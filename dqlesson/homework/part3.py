@@ -40,7 +40,6 @@ every controller's norms have 100 samples, and they are dqlesson's from sample 2
 from __future__ import annotations
 
 import math
-import sys
 import time
 
 import numpy as np
@@ -48,6 +47,7 @@ import numpy as np
 from ..lessons import part3 as task
 from .figures import record_axes
 from .checkpoints import Exercise, number_exercise_checker
+from .origin import holds_a_run
 from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_apart
 from .fault import call, fault_row, time_budget
 from .spec import Homework, Verdict, rerun_rows
@@ -140,14 +140,7 @@ def _read(value, width=None):
 
 def _shares_dqlesson_run(namespace, value):
     """Words naming dqlesson's run that ``value`` holds arrays of (by origin, never by value), or None."""
-    robotics = sys.modules.get("dqlesson.robotics")
-    if robotics is None:
-        return None
-    entries = list(value.values()) if isinstance(value, dict) else [value]
-    entries += [item for e in entries if isinstance(e, (list, tuple)) for item in e]
-    if any(isinstance(item, np.ndarray) and robotics.made_by_a_run(item) for item in entries[:1000]):
-        return "dqlesson's own run (pseudoinverse_control_run)"
-    return None
+    return "dqlesson's own run (pseudoinverse_control_run)" if holds_a_run(value) else None
 
 
 def _record_plot(function, errors, controls):

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import functools
 import math
-import sys
 
 import numpy as np
 
@@ -35,7 +34,7 @@ from .checkpoints import Exercise, number_exercise_checker
 from .fault import call, time_budget
 from .figures import record_axes
 from .law import Candidate, diagnose, fit_factor, law_gaps, unchanging
-from .origin import dqlesson_origin, refusal
+from .origin import dqlesson_origin, holds_a_run, refusal
 from .report import FAILED, NOT_TESTED, PASSED, CheckReport, texts_apart
 from .series import read_rows
 from .spec import Homework, Verdict, rerun_rows
@@ -316,9 +315,7 @@ def _answer_history(value, name):
     if value is None:
         return {"found": False}
     refused = _own(value, name, "store the q of your own loop")
-    robotics = sys.modules.get("dqlesson.robotics")
-    if refused is None and robotics is not None and (robotics.made_by_a_run(value) or (
-            isinstance(value, (list, tuple)) and any(robotics.made_by_a_run(row) for row in value[:2 * STEPS]))):
+    if refused is None and holds_a_run(value):
         refused = (f"{name} holds the q of dqlesson's own run (qp_control_run): store the q of your own loop "
                    "(your controller, your rows)")
     if refused:
