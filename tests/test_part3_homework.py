@@ -444,6 +444,20 @@ def test_a_check_is_bounded_in_time():
     assert time.process_time() - start < 15
 
 
+def test_the_judge_stops_at_its_cpu_budget_with_a_row_that_says_so(monkeypatch):
+    """A record that takes too long to judge costs its own row, never the class's time: past the budget, each
+    condition left is a failed row ``check`` and no re-run is judged."""
+    right = cohort.RIGHT[0]
+    asked = check.HOMEWORK.questions(0)
+    answered = as_the_grader_reads(check.HOMEWORK.answer_function()(cohort.namespace(right), asked))
+    assert check.HOMEWORK.judge({"main": answered, "variations": []}, asked).points == check.PARTS
+    monkeypatch.setattr(check, "CPU_BUDGET", -1.0)
+    verdict = check.HOMEWORK.judge({"main": answered, "variations": []}, asked)
+    for report in verdict.reports[:len(part3.CONDITIONS)]:
+        assert report.rows == [("check", FAILED, "judging took more than -1 s of CPU: the record is too large")]
+    assert verdict.points == dict(check.PARTS, **dict.fromkeys(part3.CONDITIONS, 0))
+
+
 # ---------------------------------------------------------------------- the class of students (tests/students_part3.py)
 from tests import students_part3 as cohort  # noqa: E402
 from tests.submissions import as_the_grader_reads  # noqa: E402
