@@ -1,7 +1,7 @@
 """Part 1's answer and judge (dqlesson.homework.part1, spec v2): the verdict computed outside the
 kernel equals the one computed inside — every right style and every usual mistake of the homework's
 class checks, recorded as plain data, sent back in the kernel's reply and read as the grader does,
-and replayed, gets the very report it gets when judged directly; a broken, oversized or too
+and judged from that record, gets the very report the notebook's check gives; a broken, oversized or too
 deeply nested reply is refused, and a malformed record raises for its row.
 """
 from __future__ import annotations
@@ -34,13 +34,13 @@ def judged(answer):
     return part1.judge({"main": answer, "variations": []}, part1.HOMEWORK.questions(SEED))
 
 
-def replayed(namespace, tmp_path):
+def judged_as_graded(namespace, tmp_path):
     return judged(recorded(namespace, tmp_path))
 
 
 @pytest.mark.parametrize("cls", RIGHT + [m[0] for m in MISTAKES], ids=lambda c: c.__name__)
-def test_the_replayed_class_gets_the_report_of_the_class_itself(cls, tmp_path):
-    verdict = replayed({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, tmp_path)
+def test_the_class_judged_from_its_record_gets_the_notebook_s_report(cls, tmp_path):
+    verdict = judged_as_graded({"TwoDofPlanarRobot": cls, "theta_history": HISTORY}, tmp_path)
     robot, controller = verdict.reports
     direct = two_dof_planar_robot_report(cls, seed=SEED)
     assert robot.rows == direct.rows
@@ -51,7 +51,7 @@ def test_the_replayed_class_gets_the_report_of_the_class_itself(cls, tmp_path):
 
 
 def test_missing_names_are_told_and_nothing_is_judged(tmp_path):
-    verdict = replayed({}, tmp_path)
+    verdict = judged_as_graded({}, tmp_path)
     assert verdict.reports == [] and verdict.missing == ["TwoDofPlanarRobot", "theta_history"]
     assert verdict.points == dict.fromkeys(part1.PARTS, 0)
 

@@ -153,13 +153,23 @@ def test_a_run_with_a_subclass_of_dqlesson_s_robot_earns_no_controller_points():
     assert position_control_report(Student, typed).passed                 # the same run with the student's own class
 
 
-def test_a_forged_base_class_is_not_imported():
-    """The record names the base; only dqlesson's reference modules are looked in."""
-    from dqlesson.homework.part1.replay import replay_class
+def test_a_right_loop_passes_with_a_function_that_builds_the_robot():
+    """A function that builds the robot is a right style of the class check, so of the run's robot too: it means
+    the homework's lengths, as a class does (it was "cannot tell the link lengths of function")."""
+    from .students import make_robot
+    history = loops.lesson_loop()
+    assert two_dof_planar_robot_report(make_robot).passed
+    report = position_control_report(make_robot, history)
+    assert report.passed, str(report)
+    assert "judged with dqlesson's TwoDofPlanarRobot(1, 1)" in report.message("run")
+
+
+def test_a_forged_base_class_makes_the_record_malformed():
+    """The record names the base; one outside dqlesson's reference modules is no answer of the kernel's."""
     data = {"class": {"type": True, "callable": True, "origin": "", "name": "R", "base": ["os", "system"]},
             "calls": {}, "missing": [], "history": None}
-    with pytest.raises(ValueError, match="not one of dqlesson's reference classes"):
-        replay_class(data)
+    with pytest.raises(ValueError, match="a base class outside dqlesson's reference modules"):
+        part1.judge({"main": data, "variations": []}, part1.questions(0))
 
 
 def test_the_answer_imports_nothing_of_the_withheld_modules():

@@ -57,7 +57,7 @@ the class grader's kernel). Each part's place:
   (part 2, the run judged row by row), :mod:`~dqlesson.homework.part1.mistakes` (the catalogues of
   usual mistakes in fkm and the Jacobian), :mod:`~dqlesson.homework.part1.answers` (what the
   student's code answers, asked in the kernel, as plain data) and
-  :mod:`~dqlesson.homework.part1.replay` (those answers replayed to the checks in the grader);
+  :mod:`~dqlesson.homework.part1.recorded` (those answers read by the checks, in the notebook and the grader);
 - :mod:`~dqlesson.homework.part2`, :mod:`~dqlesson.homework.part3`, :mod:`~dqlesson.homework.part4`
   — homeworks 04b, 05b and 06b, and the exercises of notebooks 04a, 05a and 06a.
 

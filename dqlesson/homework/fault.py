@@ -37,7 +37,7 @@ import numpy as np
 from .report import FAILED, NOTE, CheckReport
 
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT",
-           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "error_text", "fault_row",
+           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "changed_argument", "error_text", "fault_row",
            "judged", "fault_text", "MESSAGE_LENGTH"]
 
 #: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
@@ -187,10 +187,15 @@ def call_with_theta(method, theta):
     argument = np.array(theta, dtype=float)
     ok, value = call(method, argument)
     if not np.array_equal(argument, np.asarray(theta, dtype=float)):
-        after = ", ".join(f"{v:g}" for v in argument)
-        return False, (f"changed its argument in place (theta became [{after}]): a controller's θ would change "
-                       f"with it — compute new values, never assign into theta")
+        return False, changed_argument(argument)
     return ok, value
+
+
+def changed_argument(after):
+    """The problem of a method that changed its joint values in place (``after``: what they became)."""
+    shown = ", ".join(f"{v:g}" for v in np.ravel(after))
+    return (f"changed its argument in place (theta became [{shown}]): a controller's θ would change with it — "
+            f"compute new values, never assign into theta")
 
 
 def fault_text(e):

@@ -325,8 +325,7 @@ class Watch:
         drawing = self._current(returned)
         for copy in self.shown:
             drawing.merge(copy)
-        hidden = getattr(returned, "hidden_figures", 0)                 # a replayed drawing says so itself
-        drawing.hidden = self.hidden + (hidden if isinstance(hidden, int) else 0)
+        drawing.hidden = self.hidden
         return drawing
 
     def axes(self, returned=None):

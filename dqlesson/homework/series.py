@@ -110,7 +110,7 @@ def float_type(value):
 
 
 class AliasedRows(np.ndarray):
-    """A history known to have been one array appended again and again (as a replayed record says)."""
+    """A history known to have been one array appended again and again (as a recorded answer says)."""
 
     def __new__(cls, value):
         return np.asarray(value).view(cls)

@@ -8,10 +8,9 @@ nbgrader judge, and what the notebook's checks call, so the three never disagree
   (θ(0), t_d) and the law (η, τ, λ, the stopping rule);
 - :func:`answer` — in the student's kernel (:mod:`.answers`; it imports nothing of
   :data:`WITHHELD`): what the student's class and loop give at the questions, as bounded JSON;
-- :func:`judge` — outside: the homework's checks (:mod:`.robot_class`, :mod:`.controller`) run on
-  a *replay* (:mod:`.replay`) that answers every call from that record (a call not recorded gets
-  no answer, so its check fails), then the variations' runs: each must start at its own θ(0) and
-  follow the law toward its own t_d;
+- :func:`judge` — outside: the homework's checks (:mod:`.robot_class`, :mod:`.controller`) judge
+  that record directly (:mod:`.recorded` reads it; a question not answered there fails its check),
+  then the variations' runs: each must start at its own θ(0) and follow the law toward its own t_d;
 - :func:`variations` — another θ(0) and t_d within the robot's reach, drawn from the secret.
 
 The notebook's ``check_two_dof_planar_robot`` / ``check_position_control`` and the report
@@ -34,7 +33,7 @@ from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 from .answers import ROBOT_NAME, answer
 from .controller import OWN_ROWS, run_report
 from .history import HISTORY_NAME
-from .replay import check_answers, replay_class, replay_history
+from .recorded import Recorded, check_answers, recorded_history
 from .robot_class import REFERENCES, _check_seed, class_report, inputs
 
 __all__ = ["PARTS", "HOMEWORK", "REFERENCES", "WITHHELD", "questions", "answer", "judge", "variations", "robot_report",
@@ -148,14 +147,14 @@ def variations(secret):
     return [{"given": {"theta0": [0.3, 1.2], "td": [1.0, 0.8, 0.0]}}]
 
 
-def _controller(cls, data, asked, given, title=None):
+def _controller(recorded, data, asked, given, title=None):
     law = dict(asked.get("law") or _law())
     lengths = asked.get("run_lengths") or (None, None)
     td = given["td"]
     if isinstance(td, list) and len(td) == 8:       # a dual quaternion that is no pure quaternion
         td = DQ([float(v) for v in td])
-    report = run_report(cls, replay_history(data), td=td, theta0=given["theta0"],
-                                     l1=lengths[0], l2=lengths[1], **law)
+    report = run_report(recorded, recorded_history(data), td=td, theta0=given["theta0"], l1=lengths[0],
+                        l2=lengths[1], **law)
     if title:
         report.title = title
     return report
@@ -169,11 +168,11 @@ def _reports(data, asked):
         report = CheckReport("Checking Part 1")
         report.add("check", FAILED, fault_text(data["fault"]))
         return {"robot": report}
-    cls = replay_class(data)
-    if cls is not None and asked.get("only") != "controller":
-        reports["robot"] = class_report(cls, seed=asked.get("seed"))
+    recorded = Recorded(data) if data["class"] is not None else None
+    if recorded is not None and asked.get("only") != "controller":
+        reports["robot"] = class_report(recorded, seed=asked.get("seed"))
     if data["history"] is not None:
-        reports["controller"] = _controller(cls, data, asked, data.get("given") or asked["given"])
+        reports["controller"] = _controller(recorded, data, asked, data.get("given") or asked["given"])
     return reports
 
 
@@ -186,7 +185,8 @@ def _rerun_rows(controller, answers, asked):
         check_answers(data)
         if data["history"] is None:
             return "theta_history is missing in the re-run", False
-        report = _controller(replay_class(data), data, asked, dict(asked["given"], **variation["given"]))
+        recorded = Recorded(data) if data["class"] is not None else None
+        report = _controller(recorded, data, asked, dict(asked["given"], **variation["given"]))
         return report.problem, main.get("history") == data["history"]
 
     def words(_, variation):

@@ -83,7 +83,7 @@ def encode(value):
 
 
 class _Opaque:
-    """A value that is no number (the replay of an answer that was not numbers)."""
+    """A value that is no number (the judge's copy of an answer that was not numbers)."""
 
     def __init__(self, type_name, text):
         self._text = text
@@ -130,11 +130,6 @@ def _drawing_data(drawing):
 def call_key(*parts):
     """A call's key in the record: its parts as JSON (the same call has the same key, asked once)."""
     return json.dumps([_floats(p) if isinstance(p, np.ndarray) else p for p in parts])
-
-
-def _error(e):
-    return {"kind": "error", "type": "TooSlow" if isinstance(e, TooSlow) else type(e).__name__[:60],
-            "text": str(e)[:300]}
 
 
 def _attributes(robot):

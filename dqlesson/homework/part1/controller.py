@@ -42,12 +42,13 @@ import numpy as np
 from ...control import speed_blow_up
 from ...kinematics import pseudo_inverse
 from ...lessons import part1 as lesson
-from ..fault import call, call_with_theta, fault_row
+from ..fault import fault_row
 from ..law import unchanging
-from ..origin import ReferenceAnswer, dqlesson_origin, inherited_origin, reference_origin, refusal
+from ..origin import ReferenceAnswer, reference_origin, refusal
 from ..report import FAILED, NOT_TESTED, NOTE, PASSED, CheckReport, matrix_text, number_text, theta_text, vector_text
 from ..series import problem_status
-from ..values import dq_coefficients, float_array, jacobian_of, lengths_from_fkm, read_translation, stored_lengths
+from ..values import (LENGTH_POSTURES, dq_coefficients, float_array, jacobian_of, lengths_from_translations,
+                      read_translation, stored_lengths)
 from .history import LAW_RTOL, RULE_SLACK, JudgedRun, law_cause, law_step, read_history, repeated_rows, unused_rows
 from .mistakes import reference
 from .robot_class import CONFIGURATIONS, FKM_TOLERANCE, JACOBIAN_TOLERANCE, REFERENCES
@@ -90,17 +91,31 @@ def _target(td):
     return np.append(array, 0.0) if array.size == 2 else array
 
 
-def _lengths(robot, l1, l2):
-    """``(l1, l2, None)`` to judge with, or ``(None, None, what is wrong)`` (see :func:`run_report`)."""
+def _fkm_lengths(robot):
+    """The lengths ``(l1, l2)`` the robot's own fkm told at :data:`~dqlesson.homework.values.LENGTH_POSTURES`, or None."""
+    told = []
+    for theta in LENGTH_POSTURES:
+        ok, value = robot.answer("fkm", theta)
+        t, problem = read_translation(value) if ok else (None, value)
+        if problem:
+            return None
+        told.append(t)
+    return lengths_from_translations(*told, tolerance=FKM_TOLERANCE)
+
+
+def _lengths(recorded, l1, l2):
+    """``(l1, l2, None)`` to judge with, or ``(None, None, what is wrong)`` (see :func:`run_report`): those
+    given, else an instance's (its attributes, or as its fkm tells), else the homework's."""
     homework_l1, homework_l2 = lesson.HOMEWORK_LENGTHS
     if l1 is not None or l2 is not None:
         return (l1 if l1 is not None else homework_l1), (l2 if l2 is not None else homework_l2), None
-    if isinstance(robot, type) or robot is None:
+    robot = recorded.given() if recorded is not None and not (recorded.origin or recorded.base) else None
+    if robot is None:                               # a class or a function: built with the homework's lengths
         return homework_l1, homework_l2, None
-    stored = stored_lengths(robot) or lengths_from_fkm(robot)
+    stored = stored_lengths(robot.attributes) or _fkm_lengths(robot)
     if stored is None:
-        return None, None, (f"cannot tell the link lengths of {type(robot).__name__}: no numeric l1 and l2, and its fkm does not tell them; "
-                            f"pass them, e.g. check_position_control(robot, theta_history, l1=1, l2=1)")
+        return None, None, (f"cannot tell the link lengths of {recorded.name}: no numeric l1 and l2, and its fkm does "
+                            f"not tell them; pass them, e.g. check_position_control(robot, theta_history, l1=1, l2=1)")
     return stored[0], stored[1], None
 
 
@@ -111,20 +126,20 @@ def _not_tested(report, why, rows=ROWS):
 
 
 # ---------------------------------------------------------------------- the student's robot, for the why only
-def _student(robot, l1, l2):
-    """An instance of the student's robot with these lengths, or None (never used for the verdict)."""
-    if robot is None or dqlesson_origin(robot) or inherited_origin(robot, REFERENCES):
+def _student(recorded, l1, l2):
+    """The student's robot with these lengths, as recorded (the instance given, or the one built), or None
+    (never used for the verdict)."""
+    if recorded is None or recorded.origin or recorded.base:
         return None
-    ok, made = call(robot, l1, l2) if isinstance(robot, type) else (True, robot)
-    return made if ok else None
+    robot = recorded.given()
+    return robot if robot is not None else recorded.built((l1, l2))[0]
 
 
 def _own(student, name, theta, l1, l2):
     """The student's ``fkm`` (3,) or ``translation_jacobian`` (3, 2) at θ as numbers, or ``(None, problem)``."""
-    method = getattr(student, name, None)
-    if not callable(method):
+    if name not in student.methods:
         return None, f"has no method {name}"
-    ok, value = call_with_theta(method, theta)
+    ok, value = student.answer(name, theta)
     if not ok:
         return None, value
     if name == "fkm":
@@ -412,13 +427,11 @@ def _build_report(report, robot, result, td, theta0, tolerance, l1, l2, eta, tau
     steps = f"{len(history) - 1} step(s) from θ(0)" if history is not None else "only the final θ"
     law = (f"θ_(k+1) = θ_k − τ η J⁺ t̃_k, η = {number_text(eta)} 1/s, τ = {number_text(tau)} s"
            + (f", λ = {number_text(damping)} m" if damping else ""))
-    robot_origin = dqlesson_origin(robot) if robot is not None else None
-    inherited = inherited_origin(robot, REFERENCES) if robot is not None and not robot_origin else None
-    if robot_origin or inherited:
-        what = (f"dqlesson's own class (from {robot_origin})" if robot_origin else
-                f"a subclass of dqlesson's {inherited[1]} (from {inherited[0]})")
-        report.add("run", FAILED, f"{steps}; but {getattr(robot, '__name__', type(robot).__name__)} is {what}: run "
-                                  f"your loop with the class you wrote in part 1 and pass that")
+    if robot is not None and (robot.origin or robot.base):
+        what = (f"dqlesson's own class (from {robot.origin})" if robot.origin else
+                f"a subclass of dqlesson's {robot.base[1]} (from {robot.base[0]})")
+        report.add("run", FAILED, f"{steps}; but {robot.name} is {what}: run your loop with the class you wrote in "
+                                  f"part 1 and pass that")
     else:
         report.add("run", NOTE, f"{steps}; judged with dqlesson's TwoDofPlanarRobot({number_text(l1)}, "
                                 f"{number_text(l2)}) and the law {law}")
@@ -465,11 +478,12 @@ def run_report(robot, result, td=lesson.HOMEWORK_TD, theta0=lesson.HOMEWORK_THET
 
     Parameters
     ----------
-    robot : the student's class or robot — only its lengths are used for the verdict
-        (``l1``/``l2``, or ``lengths``; a class means the homework's
-        :data:`~dqlesson.lessons.part1.HOMEWORK_LENGTHS`, l1 = l2 = 1 m). ``l1=``, ``l2=`` override them.
-        The judge is dqlesson's FKM, never the student's; the student's methods, where they can
-        be called, only say why a run went wrong (a note ``robot``). May be None.
+    robot : ~dqlesson.homework.part1.recorded.Recorded or None
+        The student's class or robot as the record keeps it — only its lengths are used for the
+        verdict (an instance's ``l1``/``l2``, or ``lengths``, or as its fkm tells; a class or a function
+        means the homework's :data:`~dqlesson.lessons.part1.HOMEWORK_LENGTHS`, l1 = l2 = 1 m).
+        ``l1=``, ``l2=`` override them. The judge is dqlesson's FKM, never the student's; the
+        student's recorded answers only say why a run went wrong (a note ``robot``).
     result : the joint values the loop visited, θ(0) first and the final θ last: shape (N, 2)
         in any container (a list of arrays, rows as columns (N, 2, 1)). Only the final θ, (2,)
         or (2, 1), is read but not judged: a final θ proves no run.

@@ -20,16 +20,12 @@ and of the answers alone.
 from __future__ import annotations
 
 import dataclasses
-import functools
-import inspect
 import math
 
 import numpy as np
 
 from ...lessons import part1 as lesson
-from ..fault import call, call_with_theta, fault_row, time_budget
-from ..figures import watch_drawing
-from ..origin import dqlesson_origin, inherited_origin
+from ..fault import fault_row
 from ..report import FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text, vector_text
 from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                       stored_lengths)
@@ -147,18 +143,9 @@ def inputs(seed=None) -> Inputs:
     return Inputs(LENGTH_PAIRS, _configurations(seed), PLOTS)
 
 
-def _name(given):
-    name = getattr(given, "__name__", None)
-    return name if isinstance(name, str) else type(given).__name__
-
-
-def _is_factory(given):
-    return inspect.isfunction(given) or inspect.ismethod(given) or isinstance(given, functools.partial)
-
-
 # ---------------------------------------------------------------------- calling the robot
 class _Answers:
-    """Each method's answer at each input, asked once and read at once (``(answer, problem)``)."""
+    """Each method's recorded answer at each input, read once (``(answer, problem)``)."""
 
     def __init__(self, robots):
         self.robots, self._memo = robots, {}
@@ -166,8 +153,7 @@ class _Answers:
     def get(self, spec, lengths, theta):
         key = (spec.name, lengths, theta)
         if key not in self._memo:
-            ok, method = call(getattr, self.robots[lengths], spec.name, None)
-            ok, value = call_with_theta(method, theta) if ok and callable(method) else (False, "is missing")
+            ok, value = self.robots[lengths].answer(spec.name, theta)
             expected = spec.reference(*lengths, *theta)
             answer, problem = spec.read(value, spec.tolerance * sum(lengths), expected) if ok else (None, value)
             self._memo[key] = (None if answer is None else np.array(answer, dtype=float), problem)   # a copy: a
@@ -176,15 +162,9 @@ class _Answers:
 
 # ---------------------------------------------------------------------- the constructor
 def _numbers_in(robot):
-    """The real numbers kept by a robot anywhere a user would put them (one level into containers)."""
-    values = list(getattr(robot, "__dict__", {}).values()) if isinstance(getattr(robot, "__dict__", None), dict) else []
-    for klass in type(robot).__mro__:
-        for slot in getattr(klass, "__slots__", ()) if isinstance(getattr(klass, "__slots__", ()), (tuple, list)) else ():
-            ok, value = call(getattr, robot, slot)
-            if ok:
-                values.append(value)
-    if isinstance(robot, tuple):
-        values.extend(robot)
+    """The real numbers a recorded robot keeps anywhere a user would put them (its ``__dict__``, slots
+    and lengths, one level into containers)."""
+    values = list(vars(robot.attributes).values())
     found = []
     for value in values:
         items = value.values() if isinstance(value, dict) else value if isinstance(value, (list, tuple, np.ndarray)) else [value]
@@ -204,19 +184,17 @@ class _Built:
     pending: str | None     # the constructor's fault if the methods do not show that the lengths are kept
 
 
-def _build(make, name, report, instance):
+def _build(recorded, report):
     """``{(l1, l2): robot}`` for every pair of :data:`LENGTH_PAIRS`, or None after a failed row ``constructor``."""
-    robots = {}
+    robots, name, instance = {}, recorded.name, recorded.instance
     for l1, l2 in LENGTH_PAIRS:
-        ok, robot = call(make, l1, l2)
+        robot, problem = recorded.built((l1, l2))
         made = f"{name}({number_text(l1)}, {number_text(l2)})"
-        if ok and robot is None and _is_factory(make):
-            ok, robot = False, "returned None: return the robot it builds"
-        if not ok:
+        if problem:
             hint = (": pass the class (or the function) that builds your robot, e.g. "
                     "check_two_dof_planar_robot(TwoDofPlanarRobot)") if instance else ""
             report.add("constructor", FAILED, f"{'your robot is a ' + name + ' and ' if instance else ''}"
-                                              f"{made} {robot}{hint}")
+                                              f"{made} {problem}{hint}")
             return None
         robots[l1, l2] = robot
     return robots
@@ -224,7 +202,7 @@ def _build(make, name, report, instance):
 
 def _lengths_of(robot, lengths, answers):
     """``(a, b, how)``: the lengths a robot keeps as attributes, or that its own fkm tells; or None."""
-    stored = stored_lengths(robot)
+    stored = stored_lengths(robot.attributes)
     if stored is not None:
         return stored
     told = [answers.get(FKM, lengths, theta)[0] for theta in LENGTH_POSTURES]
@@ -234,9 +212,10 @@ def _lengths_of(robot, lengths, answers):
     return None if found is None else (*found, "(as your fkm tells)")
 
 
-def _construct(make, name, report, instance):
-    """Build the robots and judge the lengths they keep (the row ``constructor``)."""
-    robots = _build(make, name, report, instance)
+def _construct(recorded, report):
+    """The robots built and the lengths they keep (the row ``constructor``)."""
+    name = recorded.name
+    robots = _build(recorded, report)
     if robots is None:
         return None, None
     answers = _Answers(robots)
@@ -284,17 +263,17 @@ def _settle_constructor(report, built):
 
 # ---------------------------------------------------------------------- fkm and the Jacobian
 def _method(robot, name, report):
-    """``robot.<name>``, or None after a failed row ``name`` (missing, or dqlesson's own)."""
-    ok, method = call(getattr, robot, name, None)
-    if not ok or not callable(method):
+    """Whether the robot has a method ``name`` of the student's; else False after a failed row ``name``
+    (missing, or dqlesson's own)."""
+    if name not in robot.methods:
         report.add(name, FAILED, f"the class has no method {name}(theta)")
-        return None
-    origin = dqlesson_origin(method)
+        return False
+    origin = robot.methods[name]
     if origin:
         report.add(name, FAILED, f"{name} is dqlesson's own (from {origin}), not written by you: "
                                  f"write {name} in your class")
-        return None
-    return method
+        return False
+    return True
 
 
 def _worst_entry(answer, expected):
@@ -332,7 +311,7 @@ def _check_method(built, answers, report, spec, configurations):
     """Compare ``robot.<name>(theta)`` with the reference on every input (the row ``spec.name``)."""
     seen, first, worst = [], None, 0.0
     for (l1, l2), robot in built.robots.items():
-        if _method(robot, spec.name, report) is None:
+        if not _method(robot, spec.name, report):
             return
         for theta in configurations:
             where = f"{spec.name}({theta_text(theta)}) with {lengths_text(l1, l2)}"
@@ -407,15 +386,11 @@ def _check_plot(built, answers, report):
     """Look for link 1 (base → elbow) and link 2 (elbow → end effector), inside the reach, at :data:`PLOTS`."""
     for (l1, l2), theta in PLOTS:
         robot = built.robots[l1, l2]
-        plot = _method(robot, "plot", report)
-        if plot is None:
+        if not _method(robot, "plot", report):
             return
         where = f"plot({theta_text(theta)}) with {lengths_text(l1, l2)}"
         tolerance = PLOT_TOLERANCE * (l1 + l2)
-        with watch_drawing() as watch:
-            ok, value = call_with_theta(plot, theta)
-            if ok:
-                ok, value = call(watch.drawing, value)
+        ok, value = robot.answer("plot", theta)
         base, elbow, tip = (p[:2] for p in mistakes.right_joint_positions(l1, l2, *theta))
         problem = _plot_problem(value, base, elbow, tip, l1 + l2, tolerance) if ok else value
         if problem is None:
@@ -436,35 +411,26 @@ def _check_plot(built, answers, report):
 
 
 # ---------------------------------------------------------------------- the check
-def _refuse_dqlesson(given, origin, report, inherited=None):
-    if inherited:
-        module, base = inherited
-        report.add("constructor", FAILED, f"{_name(given)} is a subclass of dqlesson's {base} (from {module}), so its "
-                                          f"methods may be dqlesson's: write class {_name(given)}: with no base class "
+def _refuse_dqlesson(recorded, report):
+    name = recorded.name
+    if recorded.base:
+        module, base = recorded.base
+        report.add("constructor", FAILED, f"{name} is a subclass of dqlesson's {base} (from {module}), so its "
+                                          f"methods may be dqlesson's: write class {name}: with no base class "
                                           f"and methods of your own")
     else:
-        report.add("constructor", FAILED, f"{_name(given)} here is dqlesson's own class (from {origin}), not the one "
-                                          f"you wrote: define class {_name(given)} in a cell of your notebook (and do "
+        report.add("constructor", FAILED, f"{name} here is dqlesson's own class (from {recorded.origin}), not the "
+                                          f"one you wrote: define class {name} in a cell of your notebook (and do "
                                           f"not import it from dqlesson), then run the check again")
     for part in METHODS:
         report.add(part, NOT_TESTED, "needs your own class")
 
 
-def _maker(given):
-    """``(make, name, instance)``: what builds a robot from (l1, l2), its name, and whether an instance was given."""
-    if isinstance(given, type) or _is_factory(given):
-        return given, _name(given), False
-    return type(given), type(given).__name__, True
-
-
-def _build_report(given, report, configurations):
-    make, name, instance = _maker(given)
-    origin = dqlesson_origin(make)
-    inherited = inherited_origin(make, REFERENCES) if isinstance(make, type) and not origin else None
-    if origin or inherited:
-        _refuse_dqlesson(make, origin, report, inherited)
+def _build_report(recorded, report, configurations):
+    if recorded.origin or recorded.base:
+        _refuse_dqlesson(recorded, report)
         return
-    built, answers = _construct(make, name, report, instance)
+    built, answers = _construct(recorded, report)
     if built is None:
         for part in METHODS:
             report.add(part, NOT_TESTED, "needs a constructor that runs")
@@ -475,14 +441,14 @@ def _build_report(given, report, configurations):
     _settle_constructor(report, built)
 
 
-def class_report(cls, seed=None) -> CheckReport:
-    """Check a student's 2-DoF planar robot class against dqlesson's.
+def class_report(recorded, seed=None) -> CheckReport:
+    """Check a student's 2-DoF planar robot class against dqlesson's, from what it answered in its kernel.
 
     Parameters
     ----------
-    cls : type or callable
-        The student's class, built as ``cls(l1, l2)``; a function that returns a robot
-        (``make_robot(l1, l2)``) is judged alike, and an instance stands for its class.
+    recorded : ~dqlesson.homework.part1.recorded.Recorded
+        The student's class as the record keeps it (built as ``cls(l1, l2)``; a function that
+        returns a robot, ``make_robot(l1, l2)``, is judged alike, and an instance stands for its class).
     seed : int >= 0 or None, optional
         None (the default): the fixed inputs. An integer: the random joint values are drawn
         from ``numpy.random.default_rng(seed)`` (see :func:`inputs`) — a grader's fresh draw.
@@ -492,8 +458,7 @@ def class_report(cls, seed=None) -> CheckReport:
     CheckReport
         Rows ``constructor``, ``fkm``, ``translation_jacobian``, ``plot``; the methods are
         ``"not tested"`` if the constructor cannot be called. Never raises for the student's
-        code: a fault of the check itself becomes a row ``check``. All calls together are
-        bounded by :data:`~dqlesson.homework.fault.CHECK_CPU_LIMIT`.
+        answers: a fault of the check itself becomes a row ``check``.
 
     Raises
     ------
@@ -501,9 +466,8 @@ def class_report(cls, seed=None) -> CheckReport:
         If ``seed`` is neither None nor an integer >= 0 (the caller's mistake, not the student's).
     """
     configurations = inputs(seed).configurations
-    make, name, _ = _maker(cls)
-    report = CheckReport(f"Checking {name}")
-    with fault_row(report), time_budget():
-        _build_report(cls, report, configurations)
+    report = CheckReport(f"Checking {recorded.name}")
+    with fault_row(report):
+        _build_report(recorded, report, configurations)
     return report
 
