@@ -261,3 +261,29 @@ def test_a_re_run_row_per_variation_for_the_passed_reports_only():
     stayed.add("law", "passed", "ok")
     rerun_rows([(stayed, "a")], {"main": {"a": 1}, "variations": [{"a": 1}]}, [{"v": 1}], rerun, words)
     assert stayed.rows[-1][1:] == ("failed", "stayed")
+
+
+def no_answers(namespace, questions):
+    """A homework's kernel side that records nothing."""
+    return {}
+
+
+def test_a_fault_of_the_check_holds_the_row_for_review():
+    """A part the check could not judge is never silently lost: the fault is a review reason, so the grader
+    holds the row's points until the instructor has looked (and the student's page says to tell them)."""
+    from dqlesson.homework.report import CheckReport
+    from dqlesson.homework.spec import Homework, Verdict
+
+    def judge(answers, asked):
+        report = CheckReport("Checking the run")
+        report.add("start", "passed", "q(0) is the start")
+        with fault.fault_row(report):
+            raise KeyError("q")
+        return Verdict({"run": 0}, [report], [], ["copied from dqlesson"])
+
+    homework = Homework(key="k", notebook="k.ipynb", parts={"run": 1}, questions=lambda secret: {},
+                        answer=f"{__name__}:no_answers", judge=judge)
+    verdict = homework.verdict({"main": {}, "variations": []}, {})
+    assert verdict.review == ["copied from dqlesson", "Checking the run: the check itself failed (KeyError: 'q'); "
+                                                      "your answer may be right — tell your instructor"]
+    assert homework.check({}, questions={}).review == verdict.review          # the notebook's way alike

@@ -38,7 +38,7 @@ from .report import FAILED, NOTE, CheckReport
 
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT",
            "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "changed_argument", "error_text", "fault_row",
-           "judged", "fault_text", "MESSAGE_LENGTH"]
+           "judged", "fault_text", "faults_in", "FAULT_HEAD", "MESSAGE_LENGTH"]
 
 #: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
 #: class takes milliseconds; a sympy ``simplify`` inside ``fkm`` takes seconds.
@@ -198,6 +198,10 @@ def changed_argument(after):
             f"compute new values, never assign into theta")
 
 
+#: How every fault of the check itself begins.
+FAULT_HEAD = "the check itself failed"
+
+
 def fault_text(e):
     """The one wording of a fault of the check itself (not of the student's answer).
 
@@ -208,7 +212,21 @@ def fault_text(e):
     True
     """
     text = e if isinstance(e, str) else f"{type(e).__name__}: {e}"
-    return f"the check itself failed ({text[:MESSAGE_LENGTH]}); your answer may be right — tell your instructor"
+    return f"{FAULT_HEAD} ({text[:MESSAGE_LENGTH]}); your answer may be right — tell your instructor"
+
+
+def faults_in(reports):
+    """The faults of the check itself among the rows of ``reports``, as ``"<title>: <message>"``.
+
+    >>> from dqlesson.homework.report import CheckReport
+    >>> report = CheckReport("Checking the run")
+    >>> with fault_row(report):
+    ...     1 / 0
+    >>> faults_in([report])
+    ['Checking the run: the check itself failed (ZeroDivisionError: division by zero); your answer may be right — tell your instructor']
+    """
+    return [f"{report.title}: {message}" for report in reports for _, status, message in report.rows
+            if status == "failed" and message.startswith(FAULT_HEAD)]
 
 
 @contextlib.contextmanager

@@ -17,9 +17,10 @@ Each homework module exposes one :class:`Homework`. Grading one notebook goes:
    values the homework's given cell assigns), and asks ``answer(namespace, dict(questions,
    variation=variation))``: a run the student's own cells produce follows the new start toward
    the new target; pasted numbers do not change.
-5. Once the kernels are gone, it calls ``homework.judge(answers, questions)`` in a bounded
-   process of its own, with ``answers = {"main": …, "variations": [… one per variation …]}``,
-   and gets a :class:`Verdict`.
+5. Once the kernels are gone, it calls ``homework.verdict(answers, questions)`` (the homework's
+   ``judge``) in a bounded process of its own, with ``answers = {"main": …, "variations": [… one
+   per variation …]}``, and gets a :class:`Verdict`. A fault of the check itself in a report is a
+   review reason: the row's points are held until the instructor has looked.
 
 In the notebook, the homework's ``check_*`` functions compute the same report from the same
 answers (questions drawn from a seed, no variations), so the notebook and the grader never
@@ -32,7 +33,7 @@ import importlib
 import json
 from typing import Callable, Mapping
 
-from .fault import judged
+from .fault import faults_in, judged
 from .report import FAILED, PASSED, show
 
 __all__ = ["Homework", "Verdict", "rerun_rows"]
@@ -109,6 +110,14 @@ class Homework:
         module, function = self.answer.split(":")
         return getattr(importlib.import_module(module), function)
 
+    def verdict(self, answers, questions):
+        """``judge(answers, questions)``, with every fault of the check itself in its reports
+        (:func:`~dqlesson.homework.fault.faults_in`) added to the review reasons: a student never
+        silently loses the points of a part the check could not judge."""
+        verdict = self.judge(answers, questions)
+        verdict.review = [*verdict.review, *faults_in(verdict.reports)]
+        return verdict
+
     def check(self, namespace, secret=0, questions=None):
         """The verdict on a namespace judged in this process: no sandbox, no variations.
 
@@ -119,7 +128,7 @@ class Homework:
         """
         questions = self.questions(secret) if questions is None else questions
         answered = json.loads(json.dumps(self.answer_function()(namespace, questions)))
-        return self.judge({"main": answered, "variations": []}, questions)
+        return self.verdict({"main": answered, "variations": []}, questions)
 
     def check_part(self, namespace, index, show_report=True):
         """A check cell's call: report ``index`` of :meth:`check` on ``namespace``, shown when

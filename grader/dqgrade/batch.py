@@ -236,12 +236,15 @@ def _judge_in_child(module, answers, questions, cpu, memory, pipe):
     try:
         resource.setrlimit(resource.RLIMIT_CPU, (int(cpu), int(cpu) + 1))
         resource.setrlimit(resource.RLIMIT_AS, (int(memory), int(memory)))
-        verdict = find_homework(module)[1].judge(answers, questions)
+        verdict = find_homework(module)[1].verdict(answers, questions)
         pipe.send(("verdict", verdict))
     except MemoryError:
         pipe.send(("problem", f"judging its answers took more than the {memory / 2**20:.0f} MiB allowed"))
-    except BaseException as e:  # noqa: BLE001 - a forged or broken record costs only this row
+    except (ValueError, KeyError, TypeError) as e:      # the homework's word for a malformed record
         pipe.send(("problem", f"its answers could not be read ({type(e).__name__}): nothing was graded"))
+    except BaseException as e:  # noqa: BLE001 - a fault of the judge, or a record it did not foresee: this row only
+        pipe.send(("problem", f"the judge failed on its answers ({type(e).__name__}): nothing was graded — a fault "
+                              f"of the check or a forged record; look at the notebook"))
     finally:
         pipe.close()
 

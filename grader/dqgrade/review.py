@@ -7,6 +7,8 @@ instructor to review.
 >>> flags(["from dqlesson import i_, j_, translation, vec3", "from dqlesson.checks import check_position_control",
 ...        "from dqlesson.homework.values import as_jacobian, as_translation"])
 []
+>>> flags(["from dqlesson.checks import check_position_control as cpc, check_two_dof_planar_robot as check"])
+[]
 >>> flags(["from dqlesson.homework.values import stored_lengths"])
 ["code cell 1, line 1: 'from dqlesson.homework.values import stored_lengths' (dqlesson's checks or internals)"]
 >>> flags(["from dqlesson.homework.part2 import check_n_dof_planar_robot_dh, check_control",
@@ -68,8 +70,9 @@ _CHECK_IMPORT = re.compile(r"^\s*from\s+dqlesson\.(checks|homework|homework\.\w+
 
 def _imports_checks_only(code):
     match = _CHECK_IMPORT.match(code)
-    names = match and match.group(2).replace("(", " ").replace(")", " ").replace(",", " ").split()
-    return bool(names) and all(n.startswith(("check_", "as_")) or n.endswith("_report") for n in names)
+    imported = match and [part.split()[0] for part in match.group(2).replace("(", " ").replace(")", " ").split(",")
+                          if part.split()]                            # "check_x as c": the name imported is check_x
+    return bool(imported) and all(n.startswith(("check_", "as_")) or n.endswith("_report") for n in imported)
 #: At most this many lines are quoted.
 MAX_FLAGS = 5
 
