@@ -72,14 +72,6 @@ def test_the_time_budget_stops_calling_once_spent():
     assert fault._deadline[0] is None
 
 
-def test_call_with_theta_passes_a_fresh_array_and_sees_changes():
-    seen = []
-    assert fault.call_with_theta(lambda theta: seen.append(type(theta)) or theta.sum(), [1.0, 2.0]) == (True, 3.0)
-    assert seen == [np.ndarray]
-    ok, text = fault.call_with_theta(lambda theta: theta.sort(), [2.0, 1.0])
-    assert not ok and "changed its argument in place (theta became [1, 2])" in text
-
-
 def test_dqlesson_objects_are_told_apart():
     from dqlesson.control import closed_loop_position_control
     from dqlesson.planar import TwoDofPlanarRobot

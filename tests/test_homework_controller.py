@@ -726,7 +726,7 @@ def test_lengths_with_other_names_are_read_from_the_robots_fkm():
 
 
 def test_a_replay_that_answers_nothing_is_judged_by_the_numbers():
-    """The grader judges outside the student's process with a stand-in robot whose methods cannot be called."""
+    """A robot that keeps its lengths and answers no call is judged by the numbers of its run alone."""
     class Replay:
         l1, l2 = HL1, HL2
 

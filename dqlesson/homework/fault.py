@@ -37,7 +37,7 @@ import numpy as np
 from .report import FAILED, NOTE, CheckReport
 
 __all__ = ["CALL_CPU_LIMIT", "CALL_WALL_LIMIT", "CHECK_CPU_LIMIT",
-           "TooSlow", "cpu_limit", "time_budget", "call", "call_with_theta", "changed_argument", "error_text", "fault_row",
+           "TooSlow", "cpu_limit", "time_budget", "call", "changed_argument", "error_text", "fault_row",
            "judged", "fault_text", "faults_in", "FAULT_HEAD", "MESSAGE_LENGTH"]
 
 #: CPU seconds one call into the student's code may take. Generous: a right sympy-lambdified
@@ -161,34 +161,6 @@ def call(function, *args, **kwargs):
         return False, str(e) if seconds == CALL_CPU_LIMIT or "CPU" not in str(e) else f"was stopped: {spent}"
     except (Exception, SystemExit) as e:  # noqa: BLE001 — any student bug becomes a report line
         return False, error_text(e)
-
-
-def call_with_theta(method, theta):
-    """Call ``method(theta)`` with the joint values as a fresh float array; catch in-place changes.
-
-    Parameters
-    ----------
-    method : callable
-        The student's ``fkm``, ``translation_jacobian`` or ``plot``.
-    theta : sequence of float
-        The joint values [rad].
-
-    Returns
-    -------
-    (bool, object)
-        As :func:`call`; a call that changed its argument is ``(False, "changed its argument …")``
-        — a controller passes its own θ, which would change with it.
-
-    >>> def doubles(theta):
-    ...     theta *= 2
-    >>> call_with_theta(doubles, [0.5, 1.0])[1]
-    "changed its argument in place (theta became [1, 2]): a controller's θ would change with it — compute new values, never assign into theta"
-    """
-    argument = np.array(theta, dtype=float)
-    ok, value = call(method, argument)
-    if not np.array_equal(argument, np.asarray(theta, dtype=float)):
-        return False, changed_argument(argument)
-    return ok, value
 
 
 def changed_argument(after):

@@ -16,10 +16,10 @@ import numpy as np
 
 from ..dq import DQ, pure_quaternion_xyz, translation
 from .report import matrix_text, vector_text
-from .fault import call, call_with_theta
+from .fault import call
 
 __all__ = ["float_array", "number_of", "stored_lengths", "dq_coefficients", "read_translation", "jacobian_of",
-           "short_repr", "as_translation", "as_jacobian", "lengths_from_translations", "lengths_from_fkm",
+           "short_repr", "as_translation", "as_jacobian", "lengths_from_translations",
            "UNIT_TOLERANCE", "LENGTH_POSTURES"]
 
 #: How near a unit dual quaternion's norm and its real product must be to 1 and 0.
@@ -277,31 +277,3 @@ def lengths_from_translations(elbow_up, straight, folded, tolerance=1e-6):
                for answer, expected in ((elbow_up, (l1, l2, 0)), (straight, (l1 + l2, 0, 0)), (folded, (l1 - l2, 0, 0))))
     return (l1, l2) if fits else None
 
-
-def lengths_from_fkm(robot, tolerance=1e-6):
-    """The lengths ``(l1, l2)`` a robot's own fkm tells, whatever its attributes are called, or None.
-
-    Parameters
-    ----------
-    robot : object
-        Anything with ``fkm(theta)``; it is called at :data:`LENGTH_POSTURES` (within the
-        check's CPU-time limits, :mod:`~dqlesson.homework.fault`).
-    tolerance : float
-        As in :func:`lengths_from_translations`.
-
-    Returns
-    -------
-    (float, float) or None
-        See :func:`lengths_from_translations`; None too if fkm is missing, raises or returns no translation.
-    """
-    ok, method = call(getattr, robot, "fkm", None)
-    if not ok or not callable(method):
-        return None
-    answers = []
-    for theta in LENGTH_POSTURES:
-        ok, value = call_with_theta(method, theta)
-        t, problem = read_translation(value) if ok else (None, value)
-        if problem:
-            return None
-        answers.append(t)
-    return lengths_from_translations(*answers, tolerance=tolerance)

@@ -27,7 +27,8 @@ import numpy as np
 from ...dq import DQ
 from ...lessons import part1 as lesson
 from ..fault import fault_text, judged
-from ..report import FAILED, PASSED, CheckReport, number_text, show, theta_text
+from ..report import FAILED, NOT_TESTED, PASSED, CheckReport, number_text, show, theta_text
+from ..series import UNANSWERED
 from ..spec import Homework, Verdict, rerun_rows
 from ..values import LENGTH_POSTURES, dq_coefficients, float_array
 from .answers import ROBOT_NAME, answer
@@ -171,8 +172,8 @@ def _reports(data, asked):
     recorded = Recorded(data) if data["class"] is not None else None
     if recorded is not None and asked.get("only") != "controller":
         reports["robot"] = class_report(recorded, seed=asked.get("seed"))
-    if data["history"] is not None:
-        reports["controller"] = _controller(recorded, data, asked, data.get("given") or asked["given"])
+    if data["history"] is not None:                 # judged by the task's given values, never the record's
+        reports["controller"] = _controller(recorded, data, asked, asked["given"])
     return reports
 
 
@@ -274,6 +275,11 @@ def robot_report(cls, seed=None) -> CheckReport:
     CheckReport
     """
     _check_seed(seed)
+    if cls is None:                                 # the skeleton's placeholder
+        report = CheckReport(f"Checking {ROBOT_NAME}")
+        report.add_first(ROBOT_PARTS, NOT_TESTED, f"{ROBOT_NAME} {UNANSWERED} — define your class and run its cell",
+                         "needs your class")
+        return report
     return _judged_here(f"Checking {getattr(cls, '__name__', type(cls).__name__)}", "class",
                         lambda: _in_notebook({ROBOT_NAME: cls}, questions(seed)).reports[0])
 

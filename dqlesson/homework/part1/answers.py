@@ -32,7 +32,7 @@ MAX_VALUES = 4096
 #: Rows of the θ history kept (longer ones are kept as their shape only: the lesson's loop stops
 #: after at most MAX_ITERATIONS = 10 000 steps).
 MAX_HISTORY = 20_001
-#: Calls recorded; beyond them the stand-in answers nothing.
+#: Calls recorded; a question beyond them has no answer in the record, so its check fails.
 MAX_CALLS = 6000
 #: CPU seconds the kernel's answer may take in all (every call also within the call limit).
 ANSWER_CPU = 120.0
@@ -217,7 +217,7 @@ class _Asker:
 
 def _class_info(target):
     is_type = isinstance(target, type)
-    info = {"type": is_type, "callable": callable(target), "origin": dqlesson_origin(target) or "",
+    info = {"type": is_type, "origin": dqlesson_origin(target) or "",
             "name": str(getattr(target, "__name__", type(target).__name__))[:60]}
     if not is_type and not callable(target):           # an instance: its class is judged
         info["type"], info["instance"] = True, True
@@ -245,7 +245,7 @@ def _history_data(history, references=REFERENCES):
         values = floats_from(data["values"])
         return data, (values.reshape(-1, 2) if values.size % 2 == 0 else none)
     data = {"kind": "array", "shape": list(series.rows.shape), "values": _floats(series.rows),
-            "dtype": str(series.dtype), "aliased": bool(series.aliased), "transposed": bool(series.transposed)}
+            "dtype": str(series.dtype), "aliased": bool(series.aliased)}
     return data, np.asarray(series.rows, dtype=float).reshape(-1, 2)
 
 
@@ -263,9 +263,9 @@ def answer(namespace, questions):
     -------
     dict
         JSON-able: ``version``, ``missing`` (names not defined), ``class`` (what
-        ``TwoDofPlanarRobot`` is), ``history`` (``theta_history`` as numbers), ``given`` (the
-        given values the run used) and ``calls`` (every answer of the student's code, keyed by
-        the call).
+        ``TwoDofPlanarRobot`` is), ``history`` (``theta_history`` as numbers) and ``calls``
+        (every answer of the student's code, keyed by the call). The judge takes the task's given
+        values from its own questions, never from the record.
     """
     try:
         with time_budget(ANSWER_CPU):
@@ -277,7 +277,7 @@ def answer(namespace, questions):
 def _answer(namespace, questions):
     variation = questions.get("variation")
     given = dict(questions["given"], **(variation or {}).get("given", {}))
-    data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}, "given": given}
+    data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}}
     target = instance = namespace.get(ROBOT_NAME)
     if target is None:
         data["missing"].append(ROBOT_NAME)

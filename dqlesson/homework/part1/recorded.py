@@ -7,8 +7,8 @@ notebook and in the class grader alike — and never call the student's objects:
 - :class:`Recorded` — what ``TwoDofPlanarRobot`` was: its name, whether a class, a function or an
   instance, its origin, and the robot it built with each pair of lengths (:meth:`Recorded.built`);
 - :class:`RecordedRobot` — one robot: the numbers it keeps, where each of its methods comes from, and
-  what a method answered at θ (:meth:`RecordedRobot.answer`), as
-  :func:`~dqlesson.homework.fault.call_with_theta` writes it;
+  what a method answered at θ (:meth:`RecordedRobot.answer`: a value, a drawing, or what went
+  wrong, in :func:`~dqlesson.homework.fault.call`'s words);
 - :func:`recorded_history` — ``theta_history``'s rows, float type and aliasing, or dqlesson's own run.
 
 A question the kernel did not answer gets no answer here either, so its check fails.
@@ -147,19 +147,33 @@ def recorded_history(data):
     if history["kind"] == "dqlesson":
         return ReferenceAnswer(str(history["origin"]), str(history.get("type", "run")))
     value = decode(history)
-    if history["kind"] == "array" and history.get("dtype", "float64") != "float64":
-        value = value.astype(np.dtype(str(history["dtype"])))
+    dtype = str(history.get("dtype", "float64"))
+    if history["kind"] == "array" and dtype not in _FLOATS:
+        raise ValueError(f"not a record of Part 1's homework: rows of {dtype[:20]!r}")
+    if history["kind"] == "array" and dtype != "float64":
+        value = value.astype(np.dtype(dtype))
     if history.get("aliased"):
         value = AliasedRows(value)
     return value
+
+
+#: The float types a history may have been computed in.
+_FLOATS = ("float16", "float32", "float64")
+#: The class record's fields and their types.
+_CLASS_FIELDS = {"name": str, "origin": str, "type": bool}
 
 
 def check_answers(data):
     """Refuse what is no record of Part 1's answers (a malformed reply, or a base class that is none of
     dqlesson's reference classes)."""
     if not (isinstance(data, dict) and isinstance(data.get("calls"), dict) and isinstance(data.get("missing"), list)
-            and all(m in (ROBOT_NAME, HISTORY_NAME) for m in data["missing"])):
+            and all(m in (ROBOT_NAME, HISTORY_NAME) for m in data["missing"])
+            and isinstance(data.get("history"), (dict, type(None)))):
         raise ValueError("not a record of Part 1's homework")
+    info = data.get("class")
+    if info is not None and not (isinstance(info, dict) and all(isinstance(info.get(k), t) for k, t in _CLASS_FIELDS.items())
+                                 and isinstance(info.get("attributes", {}), dict)):
+        raise ValueError("not a record of Part 1's homework: a class record without its name, origin and kind")
     base = (data.get("class") or {}).get("base")
     if base and not (isinstance(base, list) and len(base) == 2 and in_modules(str(base[0]), REFERENCES)):
         raise ValueError("not a record of Part 1's homework: a base class outside dqlesson's reference modules")
