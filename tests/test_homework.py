@@ -271,3 +271,28 @@ def test_a_figure_shown_then_closed_counts_one_closed_unshown_not_and_the_studen
         assert plt.get_fignums() == [mine.number]
     finally:
         plt.close(mine)
+
+
+def _names(module):
+    """The names a homework reads in the student's namespace (those that count as missing when undefined)."""
+    from dqlesson.homework import part1, part2, part3, part4
+    return {part1: [part1.ROBOT_NAME, part1.HISTORY_NAME],
+            part2: [part2.CLASS_NAME, *part2.HISTORY_NAMES.values()],
+            part3: [n[k] for n in part3.NAMES.values() for k in ("error", "control")] + [part3.PLOT_NAME],
+            part4: [part4.CLASS_NAME, *part4.GAIN_NAMES, *part4.FUNCTION_NAMES, *part4.HISTORY_NAMES.values(),
+                    part4.PLOT_NAME]}[module]
+
+
+@pytest.mark.parametrize("key", ["part1", "part2", "part3", "part4"])
+def test_none_is_not_answered_and_a_name_left_out_is_missing_in_every_homework(key):
+    """The same skeleton reads alike in every homework: a name the skeleton sets to None is "not answered yet"
+    (not tested: no points, never a failure, not "missing cells"); a name not defined at all is missing."""
+    import importlib
+    module = importlib.import_module(f"dqlesson.homework.{key}")
+    names = _names(module)
+    unanswered = module.HOMEWORK.check(dict.fromkeys(names), 0)
+    assert unanswered.missing == [] and sum(unanswered.points.values()) == 0
+    statuses = {status for r in unanswered.reports for _, status, _ in r.rows}
+    assert report.FAILED not in statuses and report.NOT_TESTED in statuses, [str(r) for r in unanswered.reports]
+    left_out = module.HOMEWORK.check({}, 0)
+    assert sorted(left_out.missing) == sorted(names) and sum(left_out.points.values()) == 0

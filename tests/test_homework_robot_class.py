@@ -142,8 +142,8 @@ def test_unfilled_skeleton_says_what_is_missing():
     report, r = rows(Skeleton)
     assert not report.passed
     assert r["constructor"][0] == "failed" and f"keeps no attribute equal to l1 = {L1:g}" in r["constructor"][1]
-    for part in ("fkm", "translation_jacobian", "plot"):
-        assert r[part][0] == "failed"
+    for part in ("fkm", "translation_jacobian", "plot"):    # the skeleton's methods: not answered yet, not wrong
+        assert r[part][0] == "not tested"
         assert f"raised NotImplementedError: {part} is not written yet" in r[part][1]
 
 

@@ -373,7 +373,9 @@ def test_record_never_raises_and_stays_small():
     assert "could not be read" in data["singular"]["error"]["problem"] or "cannot be read" in data["singular"]["error"]["problem"]
     assert "100000 samples" in data["singular"]["control"]["problem"]
     verdict = check.judge(data, 0)
-    assert sum(verdict.points.values()) == 0 and "plot_damping_comparison" in verdict.missing
+    assert sum(verdict.points.values()) == 0 and "plot_damping_comparison" not in verdict.missing   # defined
+    assert verdict.reports[2].rows == [("figure", FAILED, "plot_damping_comparison = 1 is no function: define it "
+                                                          "with def plot_damping_comparison(error_norms, control_norms)")]
 
 
 def test_missing_names_are_listed():

@@ -312,7 +312,8 @@ def answer(namespace, questions):
     Returns
     -------
     dict
-        ``{"robot": …, "histories": {objective: …}, "loop_table": 5×7 or None}``.
+        ``{"robot": …, "histories": {objective: …}, "loop_table": 5×7 or None, "missing": [names not
+        defined]}`` (a name set to None is defined: its part is "not answered yet").
     """
     with time_budget():
         robot = None
@@ -331,7 +332,9 @@ def answer(namespace, questions):
             table = _loop_table(namespace)
         except Exception:  # noqa: BLE001
             table = None
-    return {"robot": robot, "histories": histories, "loop_table": table}
+    names = ([] if "variation" in questions else [CLASS_NAME]) + list(HISTORY_NAMES.values())
+    return {"robot": robot, "histories": histories, "loop_table": table,
+            "missing": [name for name in names if name not in namespace]}     # None is "not answered yet"
 
 
 # ---------------------------------------------------------------------- judging the class
@@ -849,8 +852,9 @@ def judge(answers, questions_=None) -> Verdict:
     if time.process_time() - started < CPU_BUDGET:
         _variation_rows(reports, answers, seed)
     main = answers["main"]
-    missing = [] if (main["robot"] or {}).get("found") else [CLASS_NAME]
-    missing += [HISTORY_NAMES[o] for o in task.OBJECTIVES if not main["histories"][o].get("found")]
+    missing = main.get("missing")
+    if not (isinstance(missing, list) and all(m in (CLASS_NAME, *HISTORY_NAMES.values()) for m in missing)):
+        raise ValueError("not a record of Part 2's homework: its missing names")
     review = [f"{HISTORY_NAMES[o]} {main['histories'][o]['own']}" for o in task.OBJECTIVES
               if main["histories"][o].get("own")]
     if (main["robot"] or {}).get("own"):

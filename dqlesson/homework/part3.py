@@ -52,8 +52,8 @@ from .report import FAILED, NOTE, PASSED, CheckReport, number_text, show, texts_
 from .fault import call, fault_row, time_budget
 from .spec import Homework, Verdict, rerun_rows
 from .law import Candidate, diagnose, law_gaps, unchanging
-from .series import match_series, problem_status, read_series
-from .values import float_array
+from .series import UNANSWERED, match_series, problem_status, read_series
+from .values import float_array, short_repr
 from ..robotics import (ControlObjective, DQ_PseudoinverseController, control_signal, planar_robot_dh,
                         translation_jacobian)
 
@@ -175,6 +175,9 @@ def record(namespace, seed=0, plot=True):
                     if kind != "joints":
                         data["missing"].append(name)
                     continue
+                if namespace[name] is None:      # defined, not answered yet
+                    entry[kind] = {"problem": UNANSWERED}
+                    continue
                 ok, read = call(_read, namespace[name], task.DOF if kind == "joints" else None)
                 entry[kind] = read if ok else {"problem": f"could not be read: it {read}"}
                 if kind != "joints":
@@ -187,9 +190,13 @@ def record(namespace, seed=0, plot=True):
         function = namespace.get(PLOT_NAME)
         if not plot:
             data["plot"] = None
-        elif not callable(function):
+        elif PLOT_NAME not in namespace:
             data["plot"] = None
             data["missing"].append(PLOT_NAME)
+        elif not callable(function):
+            data["plot"] = {"problem": f"{PLOT_NAME} {UNANSWERED}" if function is None else
+                            f"{PLOT_NAME} = {short_repr(function)} is no function: define it with def {PLOT_NAME}"
+                            f"(error_norms, control_norms)"}
         else:
             first = NAMES[task.CONDITION_SINGULAR]
             data["plot"] = _record_plot(function, namespace.get(first["error"]), namespace.get(first["control"]))
@@ -448,7 +455,7 @@ def figure_report(plot, errors=None, controls=None):
         report.add("figure", FAILED, f"{PLOT_NAME} is not defined: write it, drawing a 1×2 figure")
         return report
     if "problem" in plot:
-        report.add("figure", FAILED, plot["problem"])
+        report.add("figure", problem_status(plot["problem"]), plot["problem"])
         return report
     n = len(task.HOMEWORK_DAMPINGS)
     axes = plot["axes"]

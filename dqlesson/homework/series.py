@@ -40,7 +40,7 @@ from .fault import call
 from .report import FAILED, NOT_TESTED
 from .values import float_array
 
-__all__ = ["UNANSWERED", "problem_status", "Series", "SeriesSet", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
+__all__ = ["UNANSWERED", "SKELETON", "problem_status", "Series", "SeriesSet", "AliasedRows", "aliased_rows", "as_array", "float_type", "read_rows", "read_series", "match_series", "rounding", "MAX_ROWS", "MAX_SERIES"]
 
 #: The longest history or series judged; a longer one is a problem of that answer.
 MAX_ROWS = 200_000
@@ -52,14 +52,21 @@ MAX_SERIES = 64
 UNANSWERED = "is None: not answered yet"
 
 
+#: How a call into a skeleton's ``raise NotImplementedError("… is not written yet")`` reads.
+SKELETON = "raised NotImplementedError"
+
+
 def problem_status(problem):
-    """The row status of a reader's ``problem``: "not tested" for an answer still ``None`` (no points,
-    never a pass, and no failure either), "failed" for any other.
+    """The row status of a ``problem``: "not tested" for an answer still the skeleton's — ``None``, or a
+    function that raises NotImplementedError — (no points, never a pass, and no failure either),
+    "failed" for any other.
 
     >>> problem_status(read_rows(None, 2, name="q").problem), problem_status("is the text 'q'")
     ('not tested', 'failed')
+    >>> problem_status("fkm([0.3, -1.2]) raised NotImplementedError: fkm is not written yet")
+    'not tested'
     """
-    return NOT_TESTED if problem.endswith(UNANSWERED) else FAILED
+    return NOT_TESTED if problem.endswith(UNANSWERED) or SKELETON in problem else FAILED
 
 
 @dataclasses.dataclass

@@ -161,6 +161,14 @@ def _controller(recorded, data, asked, given, title=None):
     return report
 
 
+def _unanswered_class():
+    """The class report of ``TwoDofPlanarRobot = None``: not answered yet."""
+    report = CheckReport(f"Checking {ROBOT_NAME}")
+    report.add_first(ROBOT_PARTS, NOT_TESTED, f"{ROBOT_NAME} {UNANSWERED} — define your class and run its cell",
+                     "needs your class")
+    return report
+
+
 def _reports(data, asked):
     """``{"robot": CheckReport, "controller": CheckReport}`` (those judged) of one answer."""
     check_answers(data)
@@ -172,6 +180,8 @@ def _reports(data, asked):
     recorded = Recorded(data) if data["class"] is not None else None
     if recorded is not None and asked.get("only") != "controller":
         reports["robot"] = class_report(recorded, seed=asked.get("seed"))
+    elif ROBOT_NAME not in data["missing"] and asked.get("only") != "controller":
+        reports["robot"] = _unanswered_class()
     if data["history"] is not None:                 # judged by the task's given values, never the record's
         reports["controller"] = _controller(recorded, data, asked, asked["given"])
     return reports
@@ -276,10 +286,7 @@ def robot_report(cls, seed=None) -> CheckReport:
     """
     _check_seed(seed)
     if cls is None:                                 # the skeleton's placeholder
-        report = CheckReport(f"Checking {ROBOT_NAME}")
-        report.add_first(ROBOT_PARTS, NOT_TESTED, f"{ROBOT_NAME} {UNANSWERED} — define your class and run its cell",
-                         "needs your class")
-        return report
+        return _unanswered_class()
     return _judged_here(f"Checking {getattr(cls, '__name__', type(cls).__name__)}", "class",
                         lambda: _in_notebook({ROBOT_NAME: cls}, questions(seed)).reports[0])
 

@@ -279,9 +279,9 @@ def _answer(namespace, questions):
     given = dict(questions["given"], **(variation or {}).get("given", {}))
     data = {"version": 2, "missing": [], "class": None, "history": None, "calls": {}}
     target = instance = namespace.get(ROBOT_NAME)
-    if target is None:
+    if ROBOT_NAME not in namespace:
         data["missing"].append(ROBOT_NAME)
-    else:
+    elif target is not None:                        # None: defined, not answered yet (the judge says so)
         data["class"] = _class_info(target)
         if data["class"].get("instance"):
             target = type(target)

@@ -26,6 +26,7 @@ import numpy as np
 
 from ...lessons import part1 as lesson
 from ..fault import fault_row
+from ..series import problem_status
 from ..report import FAILED, NOT_TESTED, PASSED, CheckReport, lengths_text, number_text, theta_text, vector_text
 from ..values import (LENGTH_POSTURES, jacobian_of, lengths_from_translations, number_of, read_translation,
                       stored_lengths)
@@ -316,8 +317,8 @@ def _check_method(built, answers, report, spec, configurations):
         for theta in configurations:
             where = f"{spec.name}({theta_text(theta)}) with {lengths_text(l1, l2)}"
             answer, problem = answers.get(spec, (l1, l2), theta)
-            if problem:
-                report.add(spec.name, FAILED, f"{where} {problem}")
+            if problem:                         # a skeleton's NotImplementedError: not answered yet
+                report.add(spec.name, problem_status(problem), f"{where} {problem}")
                 return
             expected = spec.reference(l1, l2, *theta)
             seen.append(((l1, l2, *theta), answer))
@@ -395,8 +396,8 @@ def _check_plot(built, answers, report):
         problem = _plot_problem(value, base, elbow, tip, l1 + l2, tolerance) if ok else value
         if problem is None:
             continue
-        if report.status("fkm") != FAILED or problem.startswith("raised NotImplementedError"):
-            report.add("plot", FAILED, f"{where} {problem}")
+        if report.status("fkm") != FAILED or problem_status(problem) == NOT_TESTED:
+            report.add("plot", problem_status(problem), f"{where} {problem}")
         else:
             own, _ = answers.get(FKM, (l1, l2), theta)
             own = None if own is None else own[:2]
