@@ -62,8 +62,9 @@ def _slow_text(seconds, wall=False):
     if wall:
         return (f"did not return after {seconds:.3g} s while barely using the CPU — check for input(), "
                 f"time.sleep or a plt.pause in it")
-    return (f"took more than {seconds:.3g} s of CPU — check for a loop whose end is never reached, or sympy "
-            f"work (simplify, subs) done at every call instead of once")
+    return (f"took more than {seconds:.3g} s of CPU, where a right answer takes milliseconds — check for sympy "
+            f"work (simplify, subs) done at every call instead of once, or a loop that runs far more often than "
+            f"needed")
 
 
 @contextlib.contextmanager
