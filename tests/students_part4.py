@@ -301,6 +301,51 @@ def plot_run(kind, history):
 """),
 ]
 
+#: Right styles of the class, the gains and the two constraint functions (one run at most: they cost little).
+RIGHT += [
+    Student("the table built from each joint's column and transposed", runs=(), cls="""
+class VS050RobotDH:
+    @staticmethod
+    def kinematics():
+        joints = [(-pi, 0.345, 0, pi / 2, 0), (pi / 2, 0, 0.25, 0, 0), (-pi / 2, 0, 0.01, -pi / 2, 0),
+                  (0, 0.255, 0, pi / 2, 0), (pi, 0, 0, pi / 2, 0), (0, 0.07, 0, 0, 0)]
+        robot = DQ_SerialManipulatorDH(np.array(joints, dtype=float).T)
+        robot.set_effector(1 + 0.5 * E_ * (0.2 * k_))
+        return robot
+"""),
+    Student("the effector as its eight coefficients", runs=(),
+            cls=edit(CLASS, "robot.set_effector(1 + 0.5 * E_ * (0.2 * k_))", "robot.set_effector(DQ([1, 0, 0, 0, 0, 0, 0, 0.1]))")),
+    Student("np.pi, and the effector's ½ written after ε", runs=(),
+            cls=edit(CLASS.replace("pi", "np.pi"), "1 + 0.5 * E_ * (0.2 * k_)", "1 + E_ * 0.5 * 0.2 * k_")),
+    Student("kinematics handing the work to a function of the notebook", runs=(), cls="""
+def build_vs050():
+    dh = [[-pi, pi / 2, -pi / 2, 0, pi, 0], [0.345, 0, 0, 0.255, 0, 0.07], [0, 0.25, 0.01, 0, 0, 0],
+          [pi / 2, 0, -pi / 2, pi / 2, pi / 2, 0], [0, 0, 0, 0, 0, 0]]
+    robot = DQ_SerialManipulatorDH(np.array(dh))
+    robot.set_effector(1 + 0.5 * E_ * (0.2 * k_))
+    return robot
+
+
+class VS050RobotDH:
+    kinematics = staticmethod(build_vs050)
+"""),
+    Student("gains written as integers where they are whole, judged in the cube's run", runs=("cube",),
+            gains="eta, damping, eta_d = 10, 0.01, 1\n"),
+    Student("the cube's rows concatenated, w a list", runs=(), cube=edit(CUBE, 
+        """    W = np.vstack([-DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane) for plane in planes])
+    w = np.array([eta_d * DQ_Geometry.point_to_plane_distance(t, plane) for plane in planes])""",
+        """    W = np.concatenate([-DQ_Kinematics.point_to_plane_distance_jacobian(Jt, t, plane) for plane in planes], axis=0)
+    w = [eta_d * DQ_Geometry.point_to_plane_distance(t, plane) for plane in planes]""")),
+    Student("the shaft's direction rotated by hand, r k r*", runs=(),
+            sphere=edit(SPHERE, "    l = Ad(x.P(), k_)\n", "    r = x.P()\n    l = r * k_ * r.conj()\n")),
+    Student("the sphere's row and w as plain lists", runs=(),
+            sphere=edit(SPHERE, "    return np.atleast_2d(Jlp), np.array([eta_d * (sphere_radius ** 2 - D)])",
+                           "    return np.atleast_2d(Jlp).tolist(), [eta_d * (sphere_radius ** 2 - D)]")),
+    Student("the sphere's distance Jacobian of the line taken from the pose's own line Jacobian", runs=(),
+            sphere=edit(SPHERE, "    Jl = DQ_Kinematics.line_jacobian(J, x, k_)\n",
+                           "    Jl = DQ_Kinematics.line_jacobian(robot.pose_jacobian(q), robot.fkm(q), k_)\n")),
+]
+
 
 def _plot(old, new):
     return edit(PLOT, old, new)

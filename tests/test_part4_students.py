@@ -35,7 +35,7 @@ def _parts(student):
 
 
 def test_the_cohort_is_large_enough():
-    assert len(cohort.RIGHT) >= 8 and len(cohort.MISTAKES) >= 15
+    assert len(cohort.RIGHT) >= 20 and len(cohort.MISTAKES) >= 40
     assert {s.part for s in cohort.MISTAKES} == set(check.PARTS)
 
 
