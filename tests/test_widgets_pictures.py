@@ -85,7 +85,7 @@ def _limits_follow_data(ax):
 STRAY_PIXELS = 16
 
 
-def _changed_pixels(first, second):
+def changed_pixels(first, second):
     """How many pixels of two PNGs of one size differ visibly (by more than 30 over R, G and B)."""
     a, b = (np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int) for png in (first, second))
     if a.shape != b.shape:
@@ -101,7 +101,7 @@ def picture_problems(panel):
         live = view.png()
         view.invalidate()
         fresh = view.png()
-        changed = _changed_pixels(live, fresh)
+        changed = changed_pixels(live, fresh)
         if changed > STRAY_PIXELS:
             problems.append(f"view {i}: the picture drawn on a cached background differs from one drawn anew "
                             f"in {changed} pixels")

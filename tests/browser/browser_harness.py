@@ -620,6 +620,23 @@ def wait_for_img(locator, timeout: float = DEFAULT_TIMEOUT) -> str:
     return locator.last.get_attribute("src", timeout=_ms(timeout))
 
 
+#: The bytes behind an <img>'s src (a blob: or data: URL), as base64: what the page shows.
+_JS_IMG_BYTES = """async img => {
+  const bytes = new Uint8Array(await (await fetch(img.src)).arrayBuffer());
+  let text = "";
+  for (const b of bytes) text += String.fromCharCode(b);
+  return btoa(text);
+}"""
+
+
+def img_bytes(locator, timeout: float = DEFAULT_TIMEOUT) -> bytes:
+    """The image file (a PNG) the <img> at `locator` shows in the page: the last one, as in `wait_for_img`."""
+    import base64
+
+    locator.last.wait_for(state="visible", timeout=_ms(timeout))
+    return base64.b64decode(locator.last.evaluate(_JS_IMG_BYTES, timeout=_ms(timeout)))
+
+
 def wait_for_img_change(locator, old_src: str, timeout: float = DEFAULT_TIMEOUT) -> str:
     """Wait until every <img> at `locator` shows a src other than old_src (at least one is
     there); return the new src.

@@ -4,10 +4,13 @@ drag the posture, pick a damping and a start, press Run controller, scrub the fr
 
 from __future__ import annotations
 
+import math
+
 from browser_harness import (
     assert_no_error_outputs,
     click_button,
     click_to_image_ms,
+    img_bytes,
     open_voila,
     run_lab_notebook,
     screenshot,
@@ -19,6 +22,24 @@ from browser_harness import (
 
 LESSON = "notebooks/05a_singularities.ipynb"
 START_REGULAR = "θᵢ(0) = π/12"
+
+
+def assert_shows_a_true_picture(img, panel, view=0):
+    """The picture the page shows at `img` is the one a panel built anew in this process draws for
+    the same settings (up to a few antialiased pixels), and that picture passes the kernel-side
+    checks of tests/test_widgets_pictures.py: every legend entry has its curve's colour, the
+    y-limits hold the data shown and no more. `panel` is closed."""
+    from dqlesson.widgets import part3  # noqa: F401  (the panels' module, imported as in the kernel)
+
+    from ..test_widgets_pictures import STRAY_PIXELS, changed_pixels, picture_problems
+
+    try:
+        assert panel.error is None, panel.error
+        changed = changed_pixels(img_bytes(img), panel.images[view].value)
+        assert changed <= STRAY_PIXELS, f"the page's picture differs from one drawn anew in {changed} pixels"
+        assert not picture_problems(panel)
+    finally:
+        panel.close()
 
 
 def test_lab_part3_posture_damping_and_frames(lab_server, page, tmp_path):
@@ -58,6 +79,20 @@ def test_lab_part3_posture_damping_and_frames(lab_server, page, tmp_path):
     wait_for_img(img)
     slider_to_image_ms(plot_u, "shown [%]", 50, img)
     plot_u.get_by_text("50 samples", exact=False).wait_for()
+    from dqlesson.widgets.part3 import plot_u_panel
+
+    assert_shows_a_true_picture(img, plot_u_panel(50))
+
+    # (d) the issue's case: a new damping, then a new start; after each the page's picture is the
+    # true one (legend colours = curve colours, limits from the data shown)
+    before = wait_for_img(img)
+    set_slider(plot_u, "damping λ", 1.0)
+    before = wait_for_img_change(img, before)
+    assert_shows_a_true_picture(img, plot_u_panel(50, damping=1.0))
+    plot_u.get_by_role("button", name=START_REGULAR, exact=True).click()
+    wait_for_img_change(img, before)
+    assert_shows_a_true_picture(img, plot_u_panel(50, damping=1.0, start=math.pi / 12))
+    screenshot(page, tmp_path, "lab-3-plot-u", show=plot_u)
     assert_no_error_outputs(page)
 
 
@@ -71,6 +106,11 @@ def test_voila_part3_app(voila_server, page, tmp_path):
     click_button(damping, "Run controller")
     wait_for_img_change(norms_img, before)
     damping.get_by_text("λ = 1: max‖u‖ = 4.33 rad/s", exact=False).wait_for()
+    from dqlesson.widgets.part3 import damping_panel
+
+    fresh = damping_panel(start=math.pi / 12)
+    fresh.run_button.click()
+    assert_shows_a_true_picture(norms_img, fresh, view=1)
     screenshot(page, tmp_path, "voila-2-run", show=damping)
     assert_no_error_outputs(page)
     text = page.locator("body").inner_text()       # the app shows no exercise to type into (voila-hide)
