@@ -1,6 +1,7 @@
-"""nbgrader 0.9 round trip of the homework's release version (course/): generate_assignment ->
-two submitted notebooks, one right, one wrong -> autograde -> export; and an assignment made by
-course/make_assignment.py from a homework's solution notebook (any Homework: here Part 1's)
+"""nbgrader 0.9 round trip of the course's assignments (course/): generate_assignment ->
+submitted notebooks (each assignment's solution and its release as handed out; a wrong Part 1)
+-> autograde -> export, one round for all of them; every assignment, and one made by
+course/make_assignment.py from a homework's solution notebook (any Homework: here Part 1's),
 gives the homework's points: all for the solution, none for the release as handed out.
 
 nbgrader runs from an overlay of this venv (tools/overlay_venv.py, environment-nbgrader.txt):
@@ -100,43 +101,68 @@ def nbgrader(tmp_path_factory):
     return run
 
 
-def test_release_autograde_export(nbgrader):
+#: The link lengths swapped in Part 1's fkm: its plot draws the end effector where fkm puts it, so
+#: plot fails too; l1 = l2 = 1 in part 2, so the controller keeps its points.
+SWAP = ("link(self.l1) * rotation(theta[1]) * link(self.l2)", "link(self.l2) * rotation(theta[1]) * link(self.l1)")
+
+
+def submit(course, name, student, sources=None, change=None):
+    """Hand in assignment ``name``'s release as ``student``, its solution cells replaced by
+    ``sources`` (by grade_id; with ``change`` replaced in them), or untouched without."""
+    nb = nbformat.read(str(course / "release" / name / f"{name}.ipynb"), as_version=4)
+    for grade_id, cell in nbgrader_cells(nb, solution=True).items():
+        if sources is not None:
+            cell.source = sources[grade_id].replace(*change) if change else sources[grade_id]
+    folder = course / "submitted" / student / name
+    folder.mkdir(parents=True)
+    nbformat.write(nb, str(folder / f"{name}.ipynb"))
+
+
+@pytest.fixture(scope="module")
+def autograded(nbgrader):
+    """One nbgrader round for every assignment at once (generate_assignment, autograde and export
+    each run once, on the glob ``*``: an nbgrader command costs about 5 s before it does anything).
+
+    The assignments: those of course/source, and ``made``, made by make_assignment.py from Part 1's
+    exercise and solution. Handed in for each: ``NAME_solution`` (the source's solution cells)
+    and ``NAME_release`` (the release as handed out); for ``homework`` also ``wrong`` (fkm's link
+    lengths swapped). Returns the export's rows by (assignment, student)."""
     course = nbgrader.course
-    nbgrader("generate_assignment", "homework", "--force")
+    (course / "source" / "made").mkdir()
+    nbformat.write(maker.make_assignment("part1", *part1_pair()), str(course / "source" / "made" / "made.ipynb"))
+    nbgrader("generate_assignment", "*", "--force")
+    for source in sorted((course / "source").glob("*/*.ipynb")):
+        name = source.parent.name
+        solutions = {k: without_markers(c.source) for k, c in
+                     nbgrader_cells(nbformat.read(str(source), as_version=4), solution=True).items()}
+        submit(course, name, f"{name}_solution", solutions)
+        submit(course, name, f"{name}_release")
+        if name == "homework":
+            assert SWAP[0] in solutions["robot_class"]
+            submit(course, name, "wrong", solutions, SWAP)
+    nbgrader("autograde", "*", "--create", "--force")
+    nbgrader("export")
+    return {(r["assignment"], r["student_id"]): r for r in csv.DictReader((course / "grades.csv").open())}
+
+
+def test_release_autograde_export(nbgrader, autograded):
+    course = nbgrader.course
     release = nbformat.read(str(course / "release" / "homework" / "homework.ipynb"), as_version=4)
     released = "\n".join(c.source for c in release.cells)
     assert "BEGIN SOLUTION" not in released and "pinv" not in released and "YOUR CODE HERE" in released
     assert nbgrader_cells(release, grade=True).keys() == {f"test_{p}" for p in PARTS}
 
-    # The students fill in the released notebook: one with the instructor's answers, one with
-    # the link lengths swapped in fkm (its plot draws the end effector where fkm puts it, so
-    # plot fails too; l1 = l2 = 1 in part 2, so the controller keeps its points).
-    source_solutions = {k: without_markers(c.source) for k, c in
-                        nbgrader_cells(nbformat.read(str(SOURCE), as_version=4), solution=True).items()}
-    swap = ("link(self.l1) * rotation(theta[1]) * link(self.l2)", "link(self.l2) * rotation(theta[1]) * link(self.l1)")
-    assert swap[0] in source_solutions["robot_class"]
-    for student, change in (("right", None), ("wrong", swap)):
-        nb = nbformat.read(str(course / "release" / "homework" / "homework.ipynb"), as_version=4)
-        for grade_id, cell in nbgrader_cells(nb, solution=True).items():
-            cell.source = source_solutions[grade_id].replace(*change) if change else source_solutions[grade_id]
-        folder = course / "submitted" / student / "homework"
-        folder.mkdir(parents=True)
-        nbformat.write(nb, str(folder / "homework.ipynb"))
-
-    nbgrader("autograde", "homework", "--create", "--force")
-    nbgrader("export")
-    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == "homework"}
+    # a student with the instructor's answers, one with the link lengths swapped in fkm
     full = sum(PARTS.values())
-    assert set(rows) == {"right", "wrong"}
-    assert float(rows["right"]["score"]) == full and float(rows["right"]["max_score"]) == full
-    assert float(rows["wrong"]["score"]) == full - PARTS["fkm"] - PARTS["plot"]
+    right, wrong = autograded["homework", "homework_solution"], autograded["homework", "wrong"]
+    assert float(right["score"]) == full and float(right["max_score"]) == full
+    assert float(wrong["score"]) == full - PARTS["fkm"] - PARTS["plot"]
 
     # The wrong fkm's cell shows the check's diagnosis.
     graded = nbformat.read(str(course / "autograded" / "wrong" / "homework" / "homework.ipynb"), as_version=4)
     fkm = nbgrader_cells(graded, grade_id="test_fkm")["test_fkm"]
     error = next(o for o in fkm.outputs if o.output_type == "error")
     assert error.ename == "AssertionError" and re.search(r"l1 and l2 are swapped", error.evalue)
-
 
 
 def part1_pair():
@@ -170,57 +196,40 @@ def test_an_assignment_needs_a_homework_and_something_to_write():
         maker.make_assignment("part1", solution, solution)
 
 
-def test_an_assignment_made_from_a_homework_gives_its_points(nbgrader):
+def test_an_assignment_made_from_a_homework_gives_its_points(autograded):
     """Made by make_assignment.py from an exercise and its solution (Part 1's): the solution
     gets every point of the homework, the release as handed out none."""
-    course = nbgrader.course
     made = maker.make_assignment("part1", *part1_pair())
     assert made.metadata["dqlesson"] == {"homework": "part1"}
     assert [c.metadata["nbgrader"]["grade_id"] for c in made.cells if c.metadata["nbgrader"]["solution"]] == \
         ["solution_03", "solution_07"]          # the class and the controller loop
-    (course / "source" / "made").mkdir()
-    nbformat.write(made, str(course / "source" / "made" / "made.ipynb"))
-    assert round_trip(nbgrader, "made") == (sum(PARTS.values()), 0)
+    assert scores(autograded, "made") == (sum(PARTS.values()), 0)
 
 
-def round_trip(nbgrader, name):
+def scores(autograded, name):
     """``(score of the source's solution, score of the release as handed out)`` of assignment ``name``."""
-    course = nbgrader.course
-    nbgrader("generate_assignment", name, "--force")
-    source = nbformat.read(str(course / "source" / name / f"{name}.ipynb"), as_version=4)
-    release = course / "release" / name / f"{name}.ipynb"
-    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in nbformat.read(str(release), as_version=4).cells)
-    solutions = {k: without_markers(c.source) for k, c in nbgrader_cells(source, solution=True).items()}
-    for student in ("solution", "release"):
-        nb = nbformat.read(str(release), as_version=4)
-        for grade_id, cell in nbgrader_cells(nb, solution=True).items():
-            cell.source = solutions[grade_id] if student == "solution" else cell.source
-        folder = course / "submitted" / f"{name}_{student}" / name
-        folder.mkdir(parents=True)
-        nbformat.write(nb, str(folder / f"{name}.ipynb"))
-    nbgrader("autograde", name, "--create", "--force")
-    nbgrader("export")
-    rows = {r["student_id"]: r for r in csv.DictReader((course / "grades.csv").open()) if r["assignment"] == name}
-    assert float(rows[f"{name}_solution"]["max_score"]) == float(rows[f"{name}_release"]["max_score"])
-    return float(rows[f"{name}_solution"]["score"]), float(rows[f"{name}_release"]["score"])
+    solution, release = autograded[name, f"{name}_solution"], autograded[name, f"{name}_release"]
+    assert float(solution["max_score"]) == float(release["max_score"])
+    return float(solution["score"]), float(release["score"])
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "course" / "source").iterdir() if p.is_dir()))
-def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbgrader, name):
+def test_every_assignment_gives_its_solution_all_points_and_the_release_none(nbgrader, autograded, name):
     """Each assignment of course/source (Part 1's hand-made one, and those made by
     make_assignment.py): the source's solution gets the homework's points, the release none."""
     nb = nbformat.read(str(REPO / "course" / "source" / name / f"{name}.ipynb"), as_version=4)
     key = nb.metadata.get("dqlesson", {}).get("homework", "part1")
-    assert round_trip(nbgrader, name) == (sum(HOMEWORKS[key].parts.values()), 0)
+    release = nbformat.read(str(nbgrader.course / "release" / name / f"{name}.ipynb"), as_version=4)
+    assert "BEGIN SOLUTION" not in "\n".join(c.source for c in release.cells)
+    assert scores(autograded, name) == (sum(HOMEWORKS[key].parts.values()), 0)
 
 
-def test_the_sandboxed_graders_points_go_into_the_gradebook(nbgrader, tmp_path):
+def test_the_sandboxed_graders_points_go_into_the_gradebook(nbgrader, autograded, tmp_path):
     """course/sandboxed_grades.py puts the CSV of ``python -m dqgrade`` (here one written by
     hand in its format: a right student, a wrong one, and one held for review at 0) into
     nbgrader's gradebook as the grading cells' manual scores; nbgrader's export then gives them,
     with no ``autograde`` (no student code run as the instructor)."""
-    course = nbgrader.course
-    nbgrader("generate_assignment", "homework", "--force")      # puts the assignment into the gradebook
+    course = nbgrader.course                                    # `autograded` put the assignment into the gradebook
     grades = tmp_path / "grades.csv"
     header = ["student", "notebook", *PARTS, "total", "status", "problems"]
     wrong = dict(PARTS, fkm=0, plot=0)
