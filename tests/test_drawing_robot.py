@@ -74,6 +74,9 @@ def test_a_short_arrow_keeps_a_head_shorter_than_itself():
     short = drawing.plot_velocity_arrow(robot, 0.0, [0.0, 0.05, 0.0], ax)
     start, tip = ax.transData.transform([short.xyann, short.xy])
     length_pt = np.hypot(*(tip - start)) * 72 / ax.figure.dpi
+    # each draw sets the patch's scale anew (as every panel's render does): a head as long as the arrow
+    # drawn with it turned inside out, pointing back (the IDKM panel's realised J J⁺ v was so)
+    ax.figure.draw_without_rendering()
     assert short.arrow_patch.get_mutation_scale() <= length_pt / 1.5 + 1e-9  # the head a third of it at most
     assert long_arrow.arrow_patch.get_mutation_scale() == drawing.robot.ARROW_HEAD  # a long one keeps its head
     drawing.move_arrow(short, (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))

@@ -111,11 +111,13 @@ def plot_manipulability_map(theta1, theta2, w, ax=None, *, paths=(), labels=()):
 def plot_joint_paths(paths, ax=None, *, labels=()):
     """Joint paths (each (K, 2) [rad], wrapped to (−π, π] and broken where they wrap; start ■,
     end ○) over a map of the joint space, path b in ``run_color(b)``, with a legend if labelled.
-    Returns the axes."""
+    Path 0 is solid and wide, the others dashed on top of it (as in :func:`plot_damping_comparison`):
+    a path that runs along another leaves it visible between its dashes. Returns the axes."""
     (ax,) = new_axes(ax, figsize=(5.0, 4.0))
     for b, (path, label) in enumerate(zip(paths, list(labels) + [None] * len(paths))):
         path = wrapped_path(path)
-        line, = ax.plot(path[:, 0], path[:, 1], "-", lw=2, color=run_color(b), label=label)
+        line, = ax.plot(path[:, 0], path[:, 1], "-" if b == 0 else "--", lw=3.5 if b == 0 else 2,
+                        color=run_color(b), label=label)
         ax.plot(path[0, 0], path[0, 1], "s", ms=7, color=line.get_color())
         ax.plot(path[-1, 0], path[-1, 1], "o", ms=8, mfc="white", color=line.get_color())
     if len(paths) and any(labels):  # below the map, which it would otherwise hide part of

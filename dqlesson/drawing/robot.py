@@ -137,7 +137,9 @@ def _fit_head(arrow):
     points = float(np.hypot(*(tip - start))) * 72.0 / ax.figure.dpi
     usual = getattr(arrow, "head_size", None)
     if usual is not None:
-        arrow.arrow_patch.set_mutation_scale(max(min(usual, points / 1.5), 1.0))
+        # kept in arrowprops too: each draw sets the patch's scale from there (Annotation.update_positions)
+        arrow.arrowprops["mutation_scale"] = max(min(usual, points / 1.5), 1.0)
+        arrow.arrow_patch.set_mutation_scale(arrow.arrowprops["mutation_scale"])
 
 
 def move_arrow(arrow, start, vector):

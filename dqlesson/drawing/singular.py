@@ -82,7 +82,8 @@ def plot_singular_values(thetas, sigmas, ax=None, *, mark=None):
     ax.loglog(thetas, sigmas[:, 0], color="C0", label=r"$\sigma_1$")
     ax.loglog(thetas, on_log_axis(sigmas[:, 1]), color="C3", label=r"$\sigma_2$")
     if mark is not None:
-        ax.loglog([mark[0], mark[0]], on_log_axis(np.array(mark[1:])), "o", color="black", ms=6, label="chosen θ")
+        ax.loglog([mark[0], mark[0]], on_log_axis(np.array(mark[1:])), "o", color="black", ms=6, label="chosen θ",
+                  clip_on=False)                  # whole at the ends of the θ range too
     ax.set(xlabel=r"uniform posture $\theta_i = \theta$ [rad]", ylabel="singular values of $J_t$",
            xlim=(thetas[0], thetas[-1]), ylim=(1e-9, 1e2))
     grid(ax, "major")

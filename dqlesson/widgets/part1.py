@@ -37,7 +37,7 @@ __all__ = ["fkm_panel", "ikm_panel", "dkm_panel", "idkm_panel", "open_loop_panel
 #: Frames of a run's animation at the most (each is one PNG sent to the browser).
 MAX_FRAMES = 100
 #: Length of the open loop's velocity arrows [m per m/s].
-VELOCITY_ARROW_SCALE = 0.1
+VELOCITY_ARROW_SCALE = 0.2
 #: The controller panels' robot figures: their titles stay, the sample shown is named beside
 #: the frame slider (and in the picture for pages without a kernel).
 OPEN_LOOP_TITLE, CLOSED_LOOP_TITLE = "The run: robot, path, velocities", "The run: robot, path, target"
@@ -253,7 +253,7 @@ def idkm_panel(robot=None, theta=None, velocity=None, *, theta_slider=IDKM_THETA
     limits = IDKM_ZOOM * float(robot.reach) if limits is None else limits
     sliders = _joint_sliders(robot, theta_slider, theta)
     sliders.update(_vector_sliders("v", velocity_sliders, velocity, "m/s"))
-    view = drawing.FigureView(figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 1.3))
+    view = drawing.FigureView(figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 0.9))
     start = _joints(_values(sliders), robot)
     artist = drawing.RobotArtist(robot, start, view.ax, limits=limits, title="What J⁺ makes of a requested v")
     zero = np.zeros(3)

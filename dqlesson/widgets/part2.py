@@ -35,6 +35,9 @@ MAX_FRAMES = 101
 #: The plots' fixed layout (legends change from run to run): room on the right for the u legend
 #: beside the curves, and for the last tick label.
 PLOT_MARGINS = dict(left=0.15, right=0.84, top=0.93, bottom=0.11, hspace=0.38)
+#: The u plot's line style of joint j (j mod 4): joints that move alike (all of them, for the
+#: rotation objective) are drawn on one another, and each stays visible.
+JOINT_DASHES = ("-", "--", ":", "-.")
 #: Joint speeds above this [rad/s] are called blown up in the message (a real arm's joints turn
 #: at a few rad/s; the lesson's run peaks below 3 rad/s).
 SPEED_LIMIT = 20.0
@@ -304,8 +307,9 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
             top.plot(result.time, result.error_norm, color="tab:red")
             top.set_ylabel("‖ỹ‖")
             top.set_title("error norm")
-            for j in range(n):
-                bottom.plot(result.time, result.u[:, j], color=f"C{j}", label=f"u{j + 1}")
+            for j in range(n):   # a dash per joint: joints that move alike (rotation) stay visible on each other
+                bottom.plot(result.time, result.u[:, j], color=f"C{j}", ls=JOINT_DASHES[j % len(JOINT_DASHES)],
+                            lw=2, label=f"u{j + 1}")
             bottom.set_ylabel("u [rad/s]")
             bottom.set_xlabel("time [s]")
             bottom.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside the curves

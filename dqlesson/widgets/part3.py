@@ -136,6 +136,7 @@ def posture_panel(theta=None):
     (dots,) = [line for line in sigma_view.ax.lines if line.get_label() == "chosen θ"] or [None]
     dots = dots or sigma_view.ax.loglog([np.nan, np.nan], [np.nan, np.nan], "o", color="black", ms=6,
                                         label="chosen θ")[0]
+    dots.set_clip_on(False)             # whole at the ends of the θ range too
     sigma_view.ax.legend(loc="lower right")
     sigma_view.animate(dots)
 
