@@ -47,3 +47,13 @@ def test_manipulability_map_draws_paths_wrapped_and_broken_where_they_wrap():
     assert drawn[[0, 2, 3]] == pytest.approx(np.c_[[3.0, 3.3 - 2 * math.pi, 3.5 - 2 * math.pi], [0, 0.1, 0.2]])
     assert ax.lines[1].get_xydata()[0] == pytest.approx(path[0])  # the start ■
     assert ax.get_legend().get_texts()[0].get_text() == "run"
+
+
+def test_a_path_along_another_stays_visible():
+    """Two runs that take the same joint path (Part 3's singularity panel, away from the
+    singularity): path 0 solid and wider below, path 1 dashed on top, so both show."""
+    path = np.array([[0.0, 1.6], [0.8, 1.0], [1.6, 0.0]])
+    ax = drawing.plot_joint_paths([path, path], Figure().add_subplot(), labels=["pseudo-inverse", "damped"])
+    first, second = (line for line in ax.lines if line.get_label() in ("pseudo-inverse", "damped"))
+    assert (first.get_linestyle(), second.get_linestyle()) == ("-", "--")
+    assert first.get_linewidth() > second.get_linewidth() and first.get_zorder() <= second.get_zorder()

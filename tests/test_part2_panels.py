@@ -188,3 +188,17 @@ def test_a_control_panel_runs_an_arm_of_any_number_of_links(lengths):
         np.testing.assert_allclose(panel.trajectory.run.q, run.q, rtol=1e-12, atol=1e-12)
     finally:
         panel.close()
+
+
+def test_joints_that_move_alike_stay_visible_on_each_other():
+    """The rotation objective turns the three joints alike: their u curves coincide, and each
+    has its own dash so that all three show (one showed before), as the legend says."""
+    panel = controller("rotation")
+    try:
+        lines = [line for line in panel.views[1].figure.axes[1].get_lines() if line.get_label().startswith("u")]
+        assert [line.get_label() for line in lines] == ["u1", "u2", "u3"]
+        assert np.allclose(lines[0].get_ydata(), lines[1].get_ydata()) and np.allclose(lines[0].get_ydata(),
+                                                                                      lines[2].get_ydata())
+        assert len({line.get_linestyle() for line in lines}) == 3
+    finally:
+        panel.close()

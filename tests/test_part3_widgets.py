@@ -78,6 +78,8 @@ def test_posture_slider_shows_sigma_and_rank(posture):
     assert dots.get_xdata()[0] == pytest.approx(1e-6) and dots.get_ydata()[1] == pytest.approx(sigma[1])
     posture.sliders["theta"].value = math.pi / 2
     assert posture.state["rank"] == 2 and posture.state["sigma"][1] == pytest.approx(1.41, abs=0.01)
+    # at the end of the θ range (the slider's default, π/2) the dots sit on the right spine: drawn whole
+    assert dots.get_xdata()[0] == pytest.approx(posture.views[1].ax.get_xlim()[1]) and not dots.get_clip_on()
 
 
 def test_damping_panel_reproduces_the_lessons_runs(damping):
