@@ -222,9 +222,12 @@ def test_closed_loop_panel_for_the_homework_robot(ok):
     bundle = panel._repr_mimebundle_()
     summary = np.asarray(PIL.Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))).convert("RGB"))
     robot, error = (np.asarray(PIL.Image.open(io.BytesIO(view.png())).convert("RGB")) for view in panel.views)
-    assert summary.shape[1] == robot.shape[1] + error.shape[1] and summary.shape[0] > robot.shape[0] == error.shape[0]
-    np.testing.assert_array_equal(summary[:robot.shape[0], :robot.shape[1]], robot)
-    np.testing.assert_array_equal(summary[:error.shape[0], robot.shape[1]:], error)
+    row = max(robot.shape[0], error.shape[0])       # each picture centred in the row's height
+    assert summary.shape[1] == robot.shape[1] + error.shape[1] and summary.shape[0] > row
+    top = (row - robot.shape[0]) // 2
+    np.testing.assert_array_equal(summary[top:top + robot.shape[0], :robot.shape[1]], robot)
+    top = (row - error.shape[0]) // 2
+    np.testing.assert_array_equal(summary[top:top + error.shape[0], robot.shape[1]:], error)
     assert "theta2 = 1.5708 in [-3.14159, 3.14159]" in bundle["text/plain"]
 
 

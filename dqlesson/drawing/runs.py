@@ -487,7 +487,7 @@ def plot_posture_runs(robot, batch, ax=None, *, limits=2.2, labels=None):
         ax.plot(run.t[:, 0], run.t[:, 1], ":", color=color, lw=1)
         plot_robot(robot, batch.final_theta[b], ax=ax, limits=limits, color=color, label=f"{labels[b]}: final")
     ax.plot(*batch.td[0, :2], "x", color=TARGET_STYLE["color"], ms=12, mew=3, label="target")
-    ax.set_title(f"{robot.dof} joints, one target: different final postures")
+    ax.set_title(f"{robot.dof} joints, one target (blue ×): different final postures")
     keys = [Line2D([], [], color="0.3", lw=1.5, alpha=0.35, label="faint: initial posture"),
             Line2D([], [], color="0.3", ls=":", lw=1, label="dotted: end-effector path")]
     ax.legend(handles=[*(line for line in ax.lines if line.get_label().endswith(": final")), *keys],

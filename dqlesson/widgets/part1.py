@@ -308,7 +308,7 @@ def open_loop_panel(robot=None, theta0=None, td_dot=None, *, tau=TAU, t_final=T_
     r"""Open-loop task-space velocity control. Sliders θ (lesson: θ1 = −3.58 rad in [−8, 8])
     and the desired velocity (vx, vy, vz) = (3.29, 3.7, 3.5) m/s in [−5, 5] take effect on
     **Run controller**; shows the run as a scrub-able animation (≤ ``max_frames`` frames,
-    desired velocity gray and achieved green, 0.1 m per m/s) and the desired against the
+    desired velocity gray and achieved green, 0.2 m per m/s) and the desired against the
     achieved velocity for x, y and z. ``panel.trajectory`` is the last run."""
     robot = _robot(robot)
     sliders = _joint_sliders(robot, theta_slider, theta0, continuous=False)
@@ -402,7 +402,16 @@ def closed_loop_panel(robot=None, theta0=None, td=None, eta=None, tau=TAU, thres
     sliders.update(_vector_sliders("t", (target_slider, target_slider), target, "m", continuous=False))
     sliders["eta"] = slider(eta_slider, "η [1/s]", eta, continuous=False)
     animation = drawing.TrajectoryAnimation(robot, theta=_joints(_values(sliders), robot), limits=limits,
-                                            max_frames=max_frames, title=CLOSED_LOOP_TITLE, figsize=ROBOT_FIGSIZE)
+                                            max_frames=max_frames, title=CLOSED_LOOP_TITLE,
+                                            figsize=(ROBOT_FIGSIZE[0], ROBOT_FIGSIZE[1] + 0.25))
+    # which × is which: the target (blue) and the end effector (black), and the path; in one row
+    # (the panel with its controls stays within a 768-px projector under JupyterLab's bars)
+    from matplotlib.lines import Line2D
+
+    effector = Line2D([], [], marker="x", ls="none", color="black", ms=9, mew=2, label="end effector")
+    path = Line2D([], [], **{**drawing.runs.PATH_STYLE, "label": "path"})
+    _legend_below(animation.view.ax, handles=[animation.target, effector, path], ncols=3, fontsize="small",
+                  handlelength=1.2, columnspacing=1.0)
     error_view = drawing.FigureView(figsize=PLOT_FIGSIZE, margins=ERROR_MARGINS, max_backgrounds=PLOT_BACKGROUNDS)
     error_view.tile(error_view.ax.xaxis)  # the time axis follows each run
     animation.add_time_cursor(error_view, error_view.ax)

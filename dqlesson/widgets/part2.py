@@ -32,6 +32,9 @@ PLOT_LIMITS = 3.2
 FRAME_LENGTH = 0.5
 #: Frames of a run's animation at the most.
 MAX_FRAMES = 101
+#: The control panels' figures [in]: 400 px tall, so that the panel with its eight sliders, its
+#: buttons and its message fits JupyterLab's notebook area at 1280×800 (about 680 px).
+FIGSIZE = {"arm": (4.5, 4.0), "plots": (5.5, 4.0)}
 #: The plots' fixed layout (legends change from run to run): room on the right for the u legend
 #: beside the curves, and for the last tick label.
 PLOT_MARGINS = dict(left=0.15, right=0.84, top=0.93, bottom=0.11, hspace=0.38)
@@ -263,11 +266,11 @@ def pose_control_panel(objective="pose", q_init=None, td=None, gamma=None, eta=N
     widgets_["tau"] = slider(task.TAU_SLIDER, "τ [s]", tau, continuous=False)
     drawable = serial.SerialArm(robot, reach=sum(lengths))
     animation = _FrameAnimation(drawable, theta=np.asarray(start, float), limits=PLOT_LIMITS, max_frames=max_frames,
-                                title=f"{objective.capitalize()} control: arm, path, target")
+                                title=f"{objective.capitalize()} control: arm, path, target", figsize=FIGSIZE["arm"])
     goal, = animation.view.ax.plot([], [], "--", color=drawing.TARGET_COLOR, lw=2, label="target frame")
     animation.view.animate(goal)
     _arm_legend(animation.view.ax, objective)
-    plots = drawing.FigureView(figsize=(5.5, 4.5), nrows=2, sharex=True, margins=PLOT_MARGINS)
+    plots = drawing.FigureView(figsize=FIGSIZE["plots"], nrows=2, sharex=True, margins=PLOT_MARGINS)
     for ax in plots.axes:       # the axes follow each run: drawn as tiles, the background stays
         plots.tile(ax.xaxis, ax.yaxis)
     animation.add_time_cursor(plots, *plots.axes)      # the frame's time on both plots
