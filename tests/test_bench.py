@@ -106,7 +106,7 @@ def test_the_click_bench_drives_sliders_the_panels_have_with_values_they_take(ca
             s = panel.sliders[case.name]
             assert s.description == case.slider and (panel.run_button is not None) == case.run
             low, high = (10 ** s.min, 10 ** s.max) if type(s).__name__ == "FloatLogSlider" else (s.min, s.max)
-            values = (s.value, *case.values)
+            values = (s.value, *case.values, case.values[0])  # given round and round
             assert all(low <= v <= high for v in case.values), case
             assert all(a != b for a, b in zip(values, values[1:])), case
         finally:

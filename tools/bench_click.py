@@ -14,6 +14,9 @@ work (a comm round trip, the image's transfer and decoding).
 It prints, per action, the medians over the repeats (the first action of each panel, which draws
 new backgrounds, is left out), the ratio to the floor measured in alternation in the same run (a
 loaded machine slows both), and the targets of issue 27 (slider ≤ 50 ms, Run controller ≤ 100 ms).
+The server runs with the course's configuration (``tools/jupyter``, as the README's command starts
+it; ``--server default`` leaves it out, to compare with jupyter_server's defaults: its kernel
+websocket then holds small messages back for Nagle's algorithm, about 30 ms per action here).
 It asserts no time: a benchmark, never a test. The JupyterLab + Playwright helpers are those of the
 browser tests (``tests/browser/browser_harness.py``).
 """
@@ -35,6 +38,8 @@ from dqlesson.widgets.panel import RUN  # noqa: E402
 
 #: Targets [ms] from the input event to the new pixels.
 TARGETS = {"slider": 50.0, "Run controller": 100.0}
+#: The most actions timed per panel (its values given round and round).
+MAX_REPEAT = 40
 
 
 @dataclasses.dataclass(frozen=True)
@@ -198,7 +203,7 @@ def measure(page, case, repeat) -> Row:
     box.scroll_into_view_if_needed()
     panel_images, floor_images = box.locator(".widget-hbox").last, floor.locator(".widget-hbox").last
     times, floors = [], []
-    values = case.values[:repeat + 1]
+    values = [case.values[i % len(case.values)] for i in range(repeat + 1)]  # round and round
     for i, value in enumerate(values):
         if case.run:
             floor_ms = timed_click(page, floor, floor_images, "floor run")
@@ -215,8 +220,8 @@ def measure(page, case, repeat) -> Row:
                statistics.median(t / f for t, f in zip(times, floors)), TARGETS[action], len(times))
 
 
-def print_rows(rows, out=print):
-    out("Click -> new pixels in JupyterLab in Chromium (input event until every image of the panel shows its new")
+def print_rows(rows, out=print, server="course"):
+    out(f"Click -> new pixels in JupyterLab ({server} configuration) in Chromium (input event until every image of the panel shows its new")
     out("picture, decoded), medians; floor: Image widgets of the same sizes receiving PNGs encoded beforehand,")
     out("by the same input, measured in alternation in the same run; ratio: median of time / floor.")
     out(f"{'panel':16s} {'action':15s} {'ms':>7s} {'floor ms':>9s} {'ratio':>6s} {'target ms':>10s} {'n':>3s}")
@@ -228,15 +233,19 @@ def print_rows(rows, out=print):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=7,
-                        help="timed actions per panel (after one untimed; at most 8)")
+    parser.add_argument("--repeat", type=int, default=MAX_REPEAT // 2,
+                        help=f"timed actions per panel (after one untimed; at most {MAX_REPEAT}): the times of a "
+                             "run scatter by ±10 ms")
     parser.add_argument("--panels", nargs="*", choices=[c.key for c in CASES], help="the panels to time (all)")
     parser.add_argument("--package", type=Path, default=REPO,
                         help="the folder whose dqlesson the kernel imports (this repository; another checkout "
                              "to compare with)")
+    parser.add_argument("--server", choices=("course", "default"), default="course",
+                        help="JupyterLab with the course's configuration (tools/jupyter, as the README starts it) "
+                             "or with jupyter_server's defaults")
     args = parser.parse_args(argv)
-    if not 1 <= args.repeat <= len(CASES[0].values) - 1:
-        parser.error(f"--repeat must be in [1, {len(CASES[0].values) - 1}], got {args.repeat}")
+    if not 1 <= args.repeat <= MAX_REPEAT:
+        parser.error(f"--repeat must be in [1, {MAX_REPEAT}], got {args.repeat}")
     cases = [c for c in CASES if not args.panels or c.key in args.panels]
     problem = bh.browser_problem()
     if problem:
@@ -246,6 +255,9 @@ def main(argv=None):
 
     path = [str(args.package.resolve()), os.environ.get("PYTHONPATH")]
     os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, path))
+    if args.server == "course":
+        config = [str(REPO / "tools" / "jupyter"), os.environ.get("JUPYTER_CONFIG_PATH")]
+        os.environ["JUPYTER_CONFIG_PATH"] = os.pathsep.join(filter(None, config))
     with tempfile.TemporaryDirectory(prefix="dqlesson-bench-click-") as tmp:
         root, base = Path(tmp) / "root", Path(tmp) / "server"
         root.mkdir()
@@ -264,7 +276,7 @@ def main(argv=None):
                 browser.close()
         finally:
             server.stop()
-    print_rows(rows)
+    print_rows(rows, server=args.server)
     return rows
 
 

@@ -8,10 +8,13 @@
   (Ctrl+S and autosave alike), so a saved notebook reopened without a kernel shows each panel's
   static picture and text (as the committed notebooks do), never "Error displaying widget: model
   not found". What the student typed and ran is saved as usual.
+* **A slider's picture comes without a wait**: the kernel's websocket sends each message at once
+  (``prompt_messages.py`` beside this file: Nagle's algorithm off), not 40 ms later.
 * ``labconfig/page_config.json`` beside this file turns JupyterLab's news announcements off (the
   "Would you like to get notified about official Jupyter news?" toast over the panels).
 """
 import os
+import sys
 
 #: The repository's folder (this file is tools/jupyter/jupyter_server_config.py).
 COURSE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -35,7 +38,11 @@ def save_without_widgets(model, **kwargs):
                 data["text/plain"] = "(an interactive panel: press Run All to show it again)"
 
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from prompt_messages import PromptKernelConnection  # noqa: E402 - found beside this file
+
 c = get_config()  # noqa: F821 - defined by traitlets when it loads this file
 c.ServerApp.root_dir = COURSE
 c.LabApp.default_url = f"/lab/tree/{FIRST_LESSON}"
 c.ContentsManager.pre_save_hook = save_without_widgets
+c.ServerApp.kernel_websocket_connection_class = PromptKernelConnection
