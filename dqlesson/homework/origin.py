@@ -129,10 +129,20 @@ def in_modules(module, references):
 
 
 def _holders(array):
-    """The objects that hold ``array`` as an attribute (through their ``__dict__``) or in a container."""
-    for referrer in gc.get_referrers(array):
+    """The objects that hold ``array`` as an attribute (through their ``__dict__``) or in a container.
+
+    Two passes over the collector's objects, however many dicts hold ``array``: the holders of all
+    those dicts are looked up at once (each pass costs as much as the process's heap)."""
+    referrers = gc.get_referrers(array)
+    dicts = {id(r): [] for r in referrers if isinstance(r, dict)}
+    if dicts:
+        for holder in gc.get_referrers(*(r for r in referrers if isinstance(r, dict))):
+            own = getattr(holder, "__dict__", None)
+            if isinstance(own, dict) and id(own) in dicts:  # the referrers keep those dicts alive: ids are theirs
+                dicts[id(own)].append(holder)
+    for referrer in referrers:
         if isinstance(referrer, dict):
-            yield from (o for o in gc.get_referrers(referrer) if getattr(o, "__dict__", None) is referrer)
+            yield from dicts[id(referrer)]
         elif not isinstance(referrer, (list, tuple)) or len(referrer) < 64:
             yield referrer
 
