@@ -74,11 +74,25 @@ def test_repo2docker_reads_binder_folder(dockerfile):
     assert "ENV KERNEL_PYTHON_PREFIX=${NB_PYTHON_PREFIX}" in dockerfile
 
 
+def test_binder_starts_the_server_with_the_course_configuration(dockerfile, repository):
+    """repo2docker's entrypoint runs binder/start before the server; the script hands it the course's
+    Jupyter configuration (tools/jupyter of the repository's copy), as the README's command does."""
+    assert 'ENV R2D_ENTRYPOINT="${REPO_DIR}/binder/start"' in dockerfile
+    env = {k: v for k, v in CLEAN_ENV.items() if k != "JUPYTER_CONFIG_PATH"} | {"REPO_DIR": str(repository)}
+    done = subprocess.run([str(repository / "binder" / "start"), sys.executable, "-m", "jupyter", "--paths", "--json"],
+                          env=env, capture_output=True, text=True, timeout=HANG)
+    assert done.returncode == 0, done.stderr[-3000:]
+    course = str(repository / "tools" / "jupyter")
+    assert course in json.loads(done.stdout)["config"]
+    assert (Path(course) / "jupyter_server_config.py").is_file() and (Path(course) / "prompt_messages.py").is_file()
+
+
 def test_binder_requirements_are_environment_txt():
     lines = [line for line in (REPO / "binder" / "requirements.txt").read_text().splitlines()
              if line.strip() and not line.startswith("#")]
     assert lines == ["-r ../environment.txt"]
     assert not (REPO / "binder" / "environment.yml").exists() and not (REPO / "binder" / "postBuild").exists()
+    assert os.access(REPO / "binder" / "start", os.X_OK)
 
 
 def binder_distributions():
