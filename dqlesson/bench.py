@@ -22,9 +22,9 @@ import time
 import warnings
 
 import numpy as np
-from sympy.core.cache import clear_cache
+from sympy.core.cache import clear_cache as _clear_sympy_cache
 
-from . import kinematics, lessons
+from . import dq, kinematics, lessons
 from .control import closed_loop_position_control, closed_loop_position_control_batch, open_loop_velocity_control
 from .kinematics import derive_from_scratch
 from .lessons import part1 as lesson
@@ -194,16 +194,22 @@ def derivation_rows(max_dof=7):
         kinematics.SLOW_DERIVATION_DOF = slow
 
 
+def _clear_caches():
+    """Forget what earlier work left to reuse: sympy's expression cache and dqlesson's unit proofs."""
+    _clear_sympy_cache()
+    dq._proved_unit.cache_clear()
+
+
 def _derivation_rows(max_dof):
     rows = []
     for n in range(1, max_dof + 1):
-        clear_cache()  # sympy's expression cache would carry work over from n - 1 and from the first timing
+        _clear_caches()  # sympy's expression cache would carry work over from n - 1 and from the first timing
         start = time.perf_counter()
         robot, q = PlanarRobot(length_symbols(n)), joint_symbols(n)
         robot.fkm(q)
         robot.translation_jacobian(q)
         fkm_jacobian = time.perf_counter() - start
-        clear_cache()
+        _clear_caches()
         start = time.perf_counter()
         derive_from_scratch(n)  # not the stored expressions
         rows.append((n, fkm_jacobian, time.perf_counter() - start))

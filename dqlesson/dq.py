@@ -41,6 +41,7 @@ reader of "a pure quaternion" in the package (the controllers and the homework c
 """
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 
@@ -730,16 +731,22 @@ def is_unit(dq) -> bool:
     """
     x = _dq(dq)
     if x.is_symbolic:
-        if x._unit:
-            return True
-        q = x._q
-        n0 = sympy.trigsimp(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
-        n4 = sympy.trigsimp(q[0] * q[4] + q[1] * q[5] + q[2] * q[6] + q[3] * q[7])
-        return _is_zero(n0 - 1) and _is_zero(n4)
+        return x._unit or _proved_unit(x._q)     # coefficients are numbers and sympy expressions: hashable
     if all(_is_zero(c) for c in x._q[:4]):
         return False                                  # norm 0
     primary, dual = _norm_parts(x)                    # norm(x) == 1, without building the dual number
     return abs(primary - 1) < DQ_threshold and abs(dual) < DQ_threshold
+
+
+@functools.lru_cache(maxsize=256)
+def _proved_unit(q) -> bool:
+    """Whether the symbolic coefficients ``q`` (8) have norm 1, proved by simplification.
+
+    Remembered: a loop that builds the same pose again (a robot's ``fkm`` called with the same
+    symbols, as a check does many times) pays for the proof once, not every call."""
+    n0 = sympy.trigsimp(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+    n4 = sympy.trigsimp(q[0] * q[4] + q[1] * q[5] + q[2] * q[6] + q[3] * q[7])
+    return _is_zero(n0 - 1) and _is_zero(n4)
 
 
 def known_unit(dq) -> DQ:

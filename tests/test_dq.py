@@ -523,6 +523,23 @@ def test_known_unit_skips_the_symbolic_proof_only():
     assert not dl.is_unit(dl.known_unit(DQ([2.0])))                     # numbers are measured
 
 
+def test_a_symbolic_proof_of_unit_norm_is_made_once_per_pose(monkeypatch):
+    """A pose built again from the same symbols (a robot's fkm called many times with symbols, as a check
+    does for a student who forgot to substitute) is proved unit once: trigsimp runs for the first call only."""
+    simplified = []
+    trigsimp = sympy.trigsimp
+    monkeypatch.setattr(sympy, "trigsimp", lambda e: simplified.append(e) or trigsimp(e))
+    phi = sympy.Symbol("phi_proved_once", real=True)        # a name no other test proves anything with
+
+    def pose(length):
+        rotation = sympy.cos(phi / 2) + k_ * sympy.sin(phi / 2)
+        return rotation * (1 + E_ * 0.5 * length * i_)
+
+    assert dl.is_unit(pose(1)) and len(simplified) == 2      # the primary part's norm and the dual part's
+    assert dl.is_unit(pose(1)) and dl.translation(pose(1)).is_symbolic and len(simplified) == 2
+    assert not dl.is_unit(2 * pose(1)) and len(simplified) == 4   # another pose: proved (here: refuted) anew
+    assert not dl.is_unit(2 * pose(1)) and len(simplified) == 4
+
 def test_a_dq_robotics_dq_is_read_wherever_a_dq_is():
     x = R.DQ([0.0, 1.0, 2.0, 3.0])
     assert dl.as_dq(x) == DQ([0, 1, 2, 3]) and dl.is_pure_quaternion(x) and dl.vec3(x).tolist() == [1, 2, 3]
