@@ -21,6 +21,7 @@ import inspect
 import math
 import textwrap
 import warnings
+import weakref
 
 import numpy as np
 import sympy
@@ -36,7 +37,7 @@ __all__ = ["RowLayout", "row_layout", "RunSettings", "Trajectory", "StabilityWar
            "out_of_reach",
            "REACH_TOLERANCE", "robot_dof", "kinematics_source", "check_vector3", "run_samples",
            "check_max_iterations", "check_damping", "run_bytes", "check_record", "check_memory", "trajectory_columns",
-           "MAX_SAMPLES", "MEMORY_LIMIT"]
+           "MAX_SAMPLES", "MEMORY_LIMIT", "remember_run", "live_runs"]
 
 #: Longest run a controller accepts, so that no input can make it loop for minutes.
 MAX_SAMPLES = 1_000_000
@@ -122,6 +123,31 @@ class RobotMethodError(ValueError):
     """A robot's own ``fkm`` or ``translation_jacobian`` raised or gave an unusable answer during a run."""
 
 
+#: The runs of dqlesson's controllers that are still alive, held weakly: the homework checks refuse an
+#: answer made of their arrays by its origin (:func:`dqlesson.homework.origin.reference_origin`), never by
+#: its values. A registry, not a search of the collector's objects: nothing a notebook does to the
+#: collector (``gc.freeze()``) hides a run from it, and asking costs nothing like a pass over the heap.
+#: Keyed by ``id``: a run compares (and hashes) by its fields, arrays among them.
+_LIVE_RUNS = weakref.WeakValueDictionary()
+
+
+def remember_run(run):
+    """Make :func:`live_runs` know ``run`` (a run's or a map's ``__post_init__`` calls it) while it lives."""
+    _LIVE_RUNS[id(run)] = run
+
+
+def live_runs():
+    """The runs dqlesson's controllers made that are still alive (:class:`Trajectory`,
+    :class:`~dqlesson.control_batch.BatchTrajectory`, notebook 03's maps, the runs of :mod:`dqlesson.robotics`).
+
+    >>> from dqlesson.control import closed_loop_position_control
+    >>> run = closed_loop_position_control(TwoDofPlanarRobot(1, 1), [0.1, 0.2], [1.0, 1.0, 0.0])
+    >>> any(r is run for r in live_runs())
+    True
+    """
+    return list(_LIVE_RUNS.values())
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class RunSettings:
     """What a run was asked to do; shared by :class:`Trajectory` (numbers) and
@@ -145,6 +171,9 @@ class RunSettings:
     td_dot: np.ndarray | None = None
     eta: float | None = None
     threshold: float | None = None
+
+    def __post_init__(self):
+        remember_run(self)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

@@ -21,6 +21,7 @@ import numpy as np
 
 from . import argcheck
 from .control import StabilityWarning, closed_loop_position_control_batch, stability_limit
+from .control_core import remember_run
 from .kinematics import manipulability, wrap_angle
 from .lessons import part1 as lesson
 from .planar import OneDofPlanarRobot, TwoDofPlanarRobot
@@ -59,6 +60,9 @@ class GainSamplingMap:
     converged: np.ndarray
     limit: float
     max_iterations: int
+
+    def __post_init__(self):
+        remember_run(self)           # its arrays refused as a student's answer by their origin
 
 
 def gain_sampling_map(etas, taus, robot=None, theta0=LESSON_THETA0, td=LESSON_TD, max_iterations=2000):
@@ -99,6 +103,9 @@ class FinalPointMap:
     offset: np.ndarray
     iterations: np.ndarray
     converged: np.ndarray
+
+    def __post_init__(self):
+        remember_run(self)
 
     @property
     def stuck(self) -> np.ndarray:

@@ -1073,6 +1073,7 @@ class PseudoinverseRun:
 
     def __post_init__(self):
         mark_as_run(*vars(self).values())
+        control_core.remember_run(self)
 
     @property
     def batched(self) -> bool:

@@ -100,6 +100,32 @@ def test_dqlesson_s_own_run_is_refused_by_its_object_and_its_memory():
     assert verdict.review and verdict.points["controller"] == 0
 
 
+def test_dqlesson_s_own_run_is_refused_whatever_the_notebook_does_to_the_collector():
+    """``gc.freeze()`` hides every object made so far from the collector's searches (``gc.get_referrers``,
+    ``gc.get_objects``): a check that looked for the run there let its arrays through. The runs are known
+    from dqlesson's own registry, so frozen, re-read from their buffer or strided anew they are still refused."""
+    import gc
+
+    from dqlesson.control import closed_loop_position_control, closed_loop_position_control_batch
+    from dqlesson.planar import TwoDofPlanarRobot
+    from dqlesson.robotics import ControlObjective, planar_robot_dh, pseudoinverse_control_run
+    robot = TwoDofPlanarRobot(1, 1)
+    run = closed_loop_position_control(robot, list(lesson.HOMEWORK_THETA0), lesson.HOMEWORK_TD)
+    batch = closed_loop_position_control_batch(robot, [list(lesson.HOMEWORK_THETA0)], lesson.HOMEWORK_TD)
+    dh = pseudoinverse_control_run(planar_robot_dh([1, 1]), list(lesson.HOMEWORK_THETA0),
+                                   np.r_[0, lesson.HOMEWORK_TD], ControlObjective.Translation, gain=1.0, horizon=0.5)
+    gc.freeze()
+    try:
+        for answer in (run.theta, run.theta[:, :], list(run.theta), np.frombuffer(run.theta).reshape(-1, 2),
+                       np.lib.stride_tricks.as_strided(run.theta), batch.theta[0], dh.q):
+            report = position_control_report(Student, answer)
+            assert report.status("run") == "failed", str(report)
+            assert "comes from dqlesson's own code" in report.message("run"), str(report)
+    finally:
+        gc.unfreeze()
+    assert position_control_report(Student, run.theta.copy()).status("run") != "failed"    # a copy: judged by its law
+
+
 def test_the_same_numbers_typed_out_are_judged_by_their_law_not_refused():
     """A right answer equals the reference to rounding: the check never refuses by value."""
     from dqlesson.control import closed_loop_position_control

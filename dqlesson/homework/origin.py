@@ -10,8 +10,9 @@ refuses an answer whose object, type or memory comes from the reference code:
   call dqlesson's through ``super()``);
 - :func:`reference_origin` — for an answer (an array, a list of rows, a run): the reference
   module it comes from, when the object itself is dqlesson's (a ``Trajectory``), or its memory is
-  (a view of, or the very buffer of, an array a live reference object holds, e.g. ``run.theta``
-  or ``run.theta[:, :]``), or a list's rows are;
+  (a view of, or the very buffer of, an array a live run holds, e.g. ``run.theta`` or
+  ``run.theta[:, :]``; the runs are dqlesson's registry, :func:`dqlesson.control_core.live_runs`,
+  not a search of the collector's objects, which ``gc.freeze()`` would blind), or a list's rows are;
 - :func:`holds_a_run` — for Parts 2–4's histories and norms: arrays of a run of
   :mod:`dqlesson.robotics` (its registry of the runs' arrays), in the answer or its entries;
 - :func:`refusal` — the message: what was found and what to write instead.
@@ -30,12 +31,13 @@ refuses an answer whose object, type or memory comes from the reference code:
 """
 from __future__ import annotations
 
-import gc
 import os
 import sys
 import types
 
 import numpy as np
+
+from ..control_core import live_runs
 
 __all__ = ["ReferenceAnswer", "dqlesson_origin", "inherited_origin", "holds_a_run", "in_modules", "reference_origin", "refusal", "MAX_SCANNED"]
 
@@ -128,34 +130,6 @@ def in_modules(module, references):
     return bool(module) and any(module == w or module.startswith(w + ".") for w in references)
 
 
-def _holders(array):
-    """The objects that hold ``array`` as an attribute (through their ``__dict__``) or in a container.
-
-    Two passes over the collector's objects, however many dicts hold ``array``: the holders of all
-    those dicts are looked up at once (each pass costs as much as the process's heap)."""
-    referrers = gc.get_referrers(array)
-    dicts = {id(r): [] for r in referrers if isinstance(r, dict)}
-    if dicts:
-        for holder in gc.get_referrers(*(r for r in referrers if isinstance(r, dict))):
-            own = getattr(holder, "__dict__", None)
-            if isinstance(own, dict) and id(own) in dicts:  # the referrers keep those dicts alive: ids are theirs
-                dicts[id(own)].append(holder)
-    for referrer in referrers:
-        if isinstance(referrer, dict):
-            yield from dicts[id(referrer)]
-        elif not isinstance(referrer, (list, tuple)) or len(referrer) < 64:
-            yield referrer
-
-
-def _held_by_reference(array, references):
-    """The reference module whose live object holds ``array`` itself (as an attribute), or None."""
-    for holder in _holders(array):
-        module = dqlesson_origin(holder) if not isinstance(holder, types.FrameType) else None
-        if module and in_modules(module, references):
-            return module
-    return None
-
-
 def _span(array):
     """``(start, end)`` of the memory an array's elements span."""
     start = array.__array_interface__["data"][0]
@@ -164,23 +138,21 @@ def _span(array):
     return start + low, start + high + array.itemsize
 
 
-def _viewed_reference(views, references):
-    """The reference module whose live object holds an array that ``views`` share memory with, or None.
-
-    Looks through every live object (numpy views do not tell the collector what they view), so
-    it is asked only for arrays that are views.
-    """
-    spans = [_span(v) for v in views]
-    for obj in gc.get_objects():
-        klass = type(obj)
-        module = klass.__dict__.get("__module__") if isinstance(klass.__dict__, types.MappingProxyType) else None
-        if not (isinstance(module, str) and module.startswith("dqlesson.") and in_modules(module, references)):
+def _run_holding(arrays, references):
+    """The reference module of a live run (:func:`dqlesson.control_core.live_runs`) that holds one of
+    ``arrays`` as a field, or an array they share memory with (a view, a row, the same buffer read
+    anew: numpy views need not say what they view), or None."""
+    spans = [_span(a) for a in arrays]
+    low, high = min(s for s, _ in spans), max(e for _, e in spans)
+    for run in live_runs():
+        module = dqlesson_origin(run)
+        if not (module and in_modules(module, references)):
             continue
-        held = [v for v in (vars(obj).values() if hasattr(obj, "__dict__") else ()) if isinstance(v, np.ndarray)]
-        for array in held:
-            start, end = _span(array) if array.size else (0, 0)
-            if any(s < end and start < e for s, e in spans) and dqlesson_origin(obj):
-                return module
+        for held in vars(run).values():
+            if isinstance(held, np.ndarray) and held.size:
+                start, end = _span(held)
+                if low < end and start < high and any(s < end and start < e for s, e in spans):
+                    return module
     return None
 
 
@@ -224,12 +196,7 @@ def reference_origin(answer, references):
             if module and in_modules(module, references):
                 return module
     arrays = [a for a in arrays if a.size and a.dtype != object]
-    if isinstance(answer, np.ndarray) and answer.base is None and arrays:   # a list's own rows: its own arrays
-        module = _held_by_reference(answer, references)
-        if module:
-            return module
-    views = [a for a in arrays if a.base is not None]
-    return _viewed_reference(views, references) if views else None
+    return _run_holding(arrays, references) if arrays else None
 
 
 def holds_a_run(value):
