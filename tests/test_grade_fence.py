@@ -465,3 +465,22 @@ def test_a_python_under_tmp_is_bound_into_the_fresh_tmp_not_hidden_by_it(monkeyp
                            tmp=2 ** 20)
     pairs = list(zip(argv, argv[1:]))
     assert pairs.index(("--tmpfs", "/tmp")) < pairs.index(("--ro-bind", prefix)) < argv.index("prlimit")
+
+
+def test_the_grading_copy_is_compiled_once_and_holds_nothing_withheld(tmp_path):
+    """Each kernel imports the copy read-only and writes no bytecode: compiled beforehand, so that a
+    kernel does not compile dqlesson anew. A withheld module leaves neither its source nor its bytecode."""
+    import importlib.util
+
+    from dqgrade import sandbox
+
+    copy = sandbox.grading_copy(tmp_path / "package", withheld=("dqlesson.bench",))
+    sources = sorted(copy.rglob("*.py"))
+    assert copy / "dqlesson" / "homework" / "origin.py" in sources and not (copy / "dqlesson" / "bench.py").exists()
+    for source in sources:
+        compiled = Path(importlib.util.cache_from_source(str(source)))
+        assert compiled.is_file(), source
+        header = compiled.read_bytes()[:16]
+        if header[4:8] == bytes(4):            # checked by the source's time stamp (hash-based with SOURCE_DATE_EPOCH)
+            assert header[8:12] == int(source.stat().st_mtime).to_bytes(4, "little"), source
+    assert not [p for p in copy.rglob("*.pyc") if p.name.startswith("bench.")]

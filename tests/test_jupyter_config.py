@@ -3,6 +3,7 @@ them: both send kernel messages without Nagle's delay."""
 import pathlib
 
 import pytest
+from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebsocketConnection
 from traitlets.config.loader import PyFileConfigLoader
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -16,16 +17,12 @@ def load(path):
 
 @pytest.mark.parametrize("app", CONFIGS)
 def test_both_servers_use_the_prompt_kernel_connection(app):
-    from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebsocketConnection
-
     connection = load(CONFIGS[app])[app].kernel_websocket_connection_class
     assert connection.__name__ == "PromptKernelConnection"
     assert issubclass(connection, ZMQChannelsWebsocketConnection) and connection is not ZMQChannelsWebsocketConnection
 
 
 def test_the_connection_turns_nagle_off_before_it_connects(monkeypatch):
-    from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebsocketConnection
-
     connection = load(CONFIGS["ServerApp"]).ServerApp.kernel_websocket_connection_class
     calls = []
 

@@ -29,6 +29,7 @@ its parent's hard limit).
 """
 from __future__ import annotations
 
+import compileall
 import functools
 import os
 import resource
@@ -147,7 +148,8 @@ def grading_copy(target, withheld=(), extra=()):
     """Copy the installed dqlesson for grading into ``target``: its source files only, without
     the modules ``withheld``; the grader's :data:`KERNEL_MODULES`; and each module of ``extra``
     (its file only, e.g. an instructor's own homework module) with empty ``__init__.py`` files
-    for its packages.
+    for its packages. The copy is then compiled once, here: its kernels read it read-only and
+    write no bytecode, so each would otherwise compile every module it imports anew.
 
     Parameters
     ----------
@@ -204,6 +206,7 @@ def grading_copy(target, withheld=(), extra=()):
             destination = target.joinpath(*parts, "__init__.py")
             destination.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(spec.origin, destination)
+    compileall.compile_dir(str(target), quiet=2)
     return target
 
 
