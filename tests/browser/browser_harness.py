@@ -442,8 +442,13 @@ def open_notebook7(page, server: Server, path: str, timeout: float = KERNEL_TIME
 #: Seconds Voilà may show no cell before its page is loaded once more: here Voilà 0.5.13 was seen,
 #: about one page load in five under load, to start the kernel and then run no cell at all (the
 #: page blank, the log ending at "Kernel started", for 150 s), as in voila-dashboards/voila#1395
-#: and #1428; a student reloads the page, and so does open_voila, once.
+#: and #1428; a student reloads the page, and so does open_voila, up to twice: a clean clone's
+#: `.ci/run` beside two busy loops once saw two loads in a row hang at "Executing 1 of 2" (a cell
+#: that prints), each with a kernel of its own.
 VOILA_HANG = 90.0
+#: Page loads open_voila tries before it fails: each hang is a new kernel's, so one more load is the
+#: student's remedy again, not a longer wait.
+VOILA_LOADS = 3
 
 
 def open_voila(page, server: Server, timeout: float = 150.0) -> None:
@@ -451,12 +456,13 @@ def open_voila(page, server: Server, timeout: float = 150.0) -> None:
 
     The bound is longer than the others: the first Voilà page of a fresh environment was seen
     to stay at "Running ..." for over 60 s on a busy two-core machine. A page that shows no cell
-    within VOILA_HANG s is loaded once more (a new kernel), and then gets `timeout` s."""
+    within VOILA_HANG s is loaded once more (a new kernel), up to VOILA_LOADS loads in all; the last
+    gets `timeout` s."""
     from playwright.sync_api import TimeoutError as PWTimeout
 
     _watch_kernel(page, server)
     cells = page.locator("#rendered_cells")
-    for wait in (VOILA_HANG, timeout):
+    for wait in (VOILA_HANG,) * (VOILA_LOADS - 1) + (timeout,):
         # Voila streams the page while the kernel runs the cells, so "load" can come late (or,
         # with a slow sub-resource, not at all); the rendered cells are what a student waits for.
         page.goto(server.url_for(""), timeout=_ms(timeout), wait_until="commit")
@@ -465,8 +471,8 @@ def open_voila(page, server: Server, timeout: float = 150.0) -> None:
             return
         except PWTimeout:
             print(f"\nVoilà showed no cell within {bound(wait):.0f} s; server log tail:\n{server.log_tail(10)}")
-    raise AssertionError(f"Voilà showed no cell within {bound(VOILA_HANG):.0f} s, nor after a reload within "
-                         f"{bound(timeout):.0f} s; server log tail:\n{server.log_tail()}")
+    raise AssertionError(f"Voilà showed no cell in {VOILA_LOADS} page loads (within {bound(VOILA_HANG):.0f} s, the "
+                         f"last within {bound(timeout):.0f} s); server log tail:\n{server.log_tail()}")
 
 
 _JS_MAX_COUNT = """() => {
