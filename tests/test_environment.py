@@ -36,6 +36,7 @@ OLDEST_PYTHON = {
     "nbval==0.11.0": (3, 10), "hypothesis==6.170.40": (3, 11), "playwright==1.65.3": (3, 10),
     "dqrobotics==26.4.0a7": (3, 10), "jupyter-repo2docker==2026.4.0": (3, 10),
     "quadprog==0.1.14": (3, 11),  # looked up 2026-12-23: no build for 3.10; wheels for 3.11 to 3.14
+    "jsonschema==4.24.1": (3, 10),  # looked up 2026-12-25: one wheel for all, Requires-Python >=3.9
 }
 
 
@@ -66,6 +67,19 @@ def test_the_installed_pins_say_the_same():
         assert f"{major}.{minor}.0" in declared, (pin, str(declared))
         if (major, minor) > (3, 10):
             assert f"{major}.{minor - 1}.99" not in declared, (pin, str(declared))
+
+
+def test_jupyter_and_nbformat_import_no_grammar_builder():
+    """Why jsonschema is pinned (environment.txt): its format checkers, imported by Jupyter's server
+    and by nbformat, leave rfc3987-syntax out (from jsonschema 4.25 on they import it, and it builds
+    a grammar with lark at import: 1.2 s of CPU in every Jupyter process)."""
+    import sys
+
+    import jsonschema._format  # noqa: F401 - what jupyter_events and nbformat.validator import
+    import jupyter_server.serverapp  # noqa: F401
+    import nbformat.validator  # noqa: F401
+
+    assert not {"rfc3987_syntax", "lark"} & set(sys.modules), "a jsonschema that imports rfc3987-syntax"
 
 
 def test_requires_python_starts_where_the_pins_do():
