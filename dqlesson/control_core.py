@@ -24,9 +24,9 @@ import warnings
 import weakref
 
 import numpy as np
-import sympy
 
 from . import argcheck, symbolic
+from .symbolic import sympy
 from .dq import as_dq, pure_quaternion_xyz
 from .kinematics import SINGULAR, derive, pseudo_inverse, stack
 from .lessons import part1 as lesson

@@ -46,9 +46,8 @@ import math
 import numbers
 
 import numpy as np
-import sympy
 
-from .symbolic import functions_for
+from .symbolic import functions_for, is_sympy, sympy
 
 __all__ = [
     "DQ", "DQ_threshold", "i_", "j_", "k_", "E_",
@@ -70,14 +69,14 @@ _COEFFICIENT_NAMES = ("q0", "q1", "q2", "q3", "e0", "e1", "e2", "e3")
 
 
 def _is_symbolic(c) -> bool:
-    return isinstance(c, sympy.Basic)
+    return is_sympy(c)
 
 
 def _coerce(c):
     """One coefficient: a sympy expression, or a plain Python int/float."""
     if type(c) is float or type(c) is int:  # the common case, before the slower ABC checks
         return c
-    if isinstance(c, sympy.Expr):
+    if is_sympy(c, "Expr"):
         return c
     if isinstance(c, (bool, np.bool_)):
         raise TypeError(f"a dual quaternion coefficient must be a real number or a sympy "
@@ -86,7 +85,7 @@ def _coerce(c):
         return int(c)
     if isinstance(c, numbers.Real):
         return float(c)
-    if isinstance(c, (list, tuple, np.ndarray, sympy.MatrixBase)):
+    if isinstance(c, (list, tuple, np.ndarray)) or is_sympy(c, "MatrixBase"):
         raise ValueError(f"a dual quaternion coefficient must be one number, not the nested {c!r}")
     raise TypeError(
         f"a dual quaternion coefficient must be a real number or a sympy expression, "
@@ -95,9 +94,10 @@ def _coerce(c):
 
 def _coefficients(v) -> list:
     """The coefficients of a scalar or of a vector of shape (n,) or (n, 1), coerced."""
-    if isinstance(v, (numbers.Number, sympy.Basic)) and not isinstance(v, sympy.MatrixBase):
+    matrix = is_sympy(v, "MatrixBase")
+    if (isinstance(v, numbers.Number) or is_sympy(v)) and not matrix:
         values, shape = [v], ()
-    elif isinstance(v, sympy.MatrixBase):
+    elif matrix:
         values, shape = list(v), v.shape
     else:
         array = np.asarray(v, dtype=object)
@@ -122,7 +122,7 @@ def _from_keywords(args, kwargs) -> tuple:
 
 def _from_sympy_number(c):
     """After substitution, turn sympy numbers back into Python numbers."""
-    if isinstance(c, sympy.Basic) and c.is_number:
+    if is_sympy(c) and c.is_number:
         if c.is_Integer:
             return int(c)
         value = complex(c)
@@ -200,7 +200,7 @@ class DQ:
             values = _coefficients(args[0] if args else 0)
         else:
             hint = (f"; for a vector of coefficients write DQ({list(args)!r})"
-                    if all(isinstance(c, (numbers.Number, sympy.Expr)) for c in args) else "")
+                    if all(isinstance(c, numbers.Number) or is_sympy(c, "Expr") for c in args) else "")
             raise TypeError(f"DQ() takes no coefficient, one vector, or eight coefficients, but "
                             f"{len(args)} were given: {args!r}{hint}")
         indices = _VEC_INDICES.get(len(values))
@@ -318,7 +318,7 @@ class DQ:
             return other
         if type(other) is float or type(other) is int:  # the common case, before the slower ABC checks
             return DQ._make((other, 0, 0, 0, 0, 0, 0, 0))
-        if isinstance(other, (numbers.Real, sympy.Expr)) and not isinstance(other, (bool, np.bool_)):
+        if (isinstance(other, numbers.Real) or is_sympy(other, "Expr")) and not isinstance(other, (bool, np.bool_)):
             return DQ._make((_coerce(other), 0, 0, 0, 0, 0, 0, 0))
         return None
 
@@ -462,7 +462,7 @@ def _format_part(coefs, fmt, units):
             continue
         text = fmt(c)
         symbolic = _is_symbolic(c)
-        if unit and symbolic and isinstance(c, sympy.Add):
+        if unit and symbolic and is_sympy(c, "Add"):
             text = (r"\left(" + text + r"\right)") if fmt is _latex_coefficient else f"({text})"
         if unit and text in ("1", "-1"):
             text = text[:-1]
@@ -992,7 +992,7 @@ def pow(dq, a) -> DQ:
     (1.5707963267948966, True)
     """
     x = _dq(dq)
-    if not isinstance(a, (numbers.Real, sympy.Expr)) or isinstance(a, (bool, np.bool_)):
+    if not (isinstance(a, numbers.Real) or is_sympy(a, "Expr")) or isinstance(a, (bool, np.bool_)):
         raise TypeError(f"pow() takes a real exponent (a number or a sympy expression), not {a!r}")
     return exp(a * log(x))
 

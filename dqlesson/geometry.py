@@ -41,9 +41,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import sympy
 
 from . import argcheck, symbolic
+from .symbolic import is_sympy, sympy
 from .dq import DQ, DQ_threshold, C4, as_dq, conj, cross, crossmatrix4, dot, haminus4, hamiplus4
 from .dq import translation, vec4, vec8
 
@@ -53,7 +53,7 @@ __all__ = ["DQ_Kinematics", "DQ_Geometry", "translation_jacobian", "rotation_jac
 
 # ---------------------------------------------------------------------- reading the arguments
 def _is_symbolic_matrix(m) -> bool:
-    if isinstance(m, sympy.MatrixBase):
+    if is_sympy(m, "MatrixBase"):
         return any(isinstance(v, sympy.Basic) and v.free_symbols for v in m)
     array = np.asarray(m, dtype=object) if not isinstance(m, np.ndarray) else m
     return array.dtype == object and any(symbolic.is_symbolic(v) for v in array.ravel())
@@ -62,7 +62,7 @@ def _is_symbolic_matrix(m) -> bool:
 def _matrix(m, rows, name, what, symbolic_=None):
     """``m`` as a float array (rows, n), or a sympy Matrix when it (or ``symbolic_``) is symbolic."""
     sym = _is_symbolic_matrix(m) if symbolic_ is None else (symbolic_ or _is_symbolic_matrix(m))
-    if sym or isinstance(m, sympy.MatrixBase):
+    if sym or is_sympy(m, "MatrixBase"):
         matrix = sympy.Matrix(m)
         shape = matrix.shape
     else:
@@ -70,7 +70,7 @@ def _matrix(m, rows, name, what, symbolic_=None):
         shape = matrix.shape
     if len(shape) != 2 or shape[0] != rows or shape[1] < 1:
         raise ValueError(f"{name} must be {what}, shape ({rows}, n) with n >= 1 joints, got shape {shape}")
-    if not isinstance(matrix, sympy.MatrixBase):
+    if not is_sympy(matrix, "MatrixBase"):
         if not np.all(np.isfinite(matrix)):
             raise ValueError(f"{name} must be finite (no NaN or infinity), got {m!r}")
         return (sympy.Matrix(matrix) if sym else matrix), sym
@@ -87,7 +87,7 @@ def _dq_argument(x, name, what):
     if value is None:
         raise TypeError(f"{name} must be {what} (a DQ), got {x!r}")
     q = value._q
-    if any(isinstance(c, sympy.Basic) for c in q):
+    if value.is_symbolic:
         return value, None
     if not all(math.isfinite(c) for c in q):
         raise ValueError(f"{name} must be {what} with finite coefficients (no NaN or infinity), got {value!r}")
@@ -455,13 +455,13 @@ class DQ_Kinematics(metaclass=_StaticSubset):
 def _scalar(x):
     """A real number from a DQ's first coefficient: a float, or a sympy expression."""
     value = x.q[0]
-    return value if isinstance(value, sympy.Basic) and value.free_symbols else float(value)
+    return value if is_sympy(value) and value.free_symbols else float(value)
 
 
 def _squared_norm(x):
     """‖vec4(x)‖² (of a quaternion): a float, or a sympy expression."""
     v = vec4(x)
-    if isinstance(v, sympy.MatrixBase):
+    if is_sympy(v, "MatrixBase"):
         return sympy.expand(sum(c ** 2 for c in v))
     return float(v @ v)
 
@@ -525,5 +525,5 @@ class DQ_Geometry(metaclass=_StaticSubset):
             sign = 1.0 if _scalar(dot(a.P(), b.P())) > 0 else -1.0
             return _squared_norm(a.D() - sign * b.D())
         result = s ** 2 / c2
-        return result if isinstance(result, sympy.Basic) and result.free_symbols else float(result)
+        return result if is_sympy(result) and result.free_symbols else float(result)
 

@@ -30,9 +30,9 @@ import time
 import warnings
 
 import numpy as np
-import sympy
 
 from . import _derivations, argcheck, symbolic
+from .symbolic import sympy
 from .dq import DQ, E_, i_, k_, known_unit, translation, vec3
 
 __all__ = ["rotation_z", "translation_x", "link_poses", "derive", "Derivation", "SlowDerivationWarning",
@@ -144,8 +144,9 @@ class Derivation:
     gram_det: sympy.Expr
 
 
-#: The damping symbol λ of every derivation (stored or derived).
-DAMPING = sympy.Symbol("lambda", nonnegative=True)
+def _damping():
+    """The damping symbol λ of every derivation (stored or derived): sympy keeps one per name and assumptions."""
+    return sympy.Symbol("lambda", nonnegative=True)
 
 
 @functools.lru_cache(maxsize=None)
@@ -162,8 +163,9 @@ def derive(dof: int) -> Derivation:
     stored = _derivations.SREPR.get(dof)
     if stored is None:
         return derive_from_scratch(dof)
-    t, J, J_pinv, gram_det = (eval(text, {"__builtins__": {}}, vars(sympy)) for text in stored)  # noqa: S307
-    return Derivation(symbolic.joint_symbols(dof), symbolic.length_symbols(dof), DAMPING, t, J, J_pinv, gram_det)
+    import sympy as module     # the names srepr writes
+    t, J, J_pinv, gram_det = (eval(text, {"__builtins__": {}}, vars(module)) for text in stored)  # noqa: S307
+    return Derivation(symbolic.joint_symbols(dof), symbolic.length_symbols(dof), _damping(), t, J, J_pinv, gram_det)
 
 
 def derive_from_scratch(dof: int) -> Derivation:
@@ -184,7 +186,7 @@ def derive_from_scratch(dof: int) -> Derivation:
                       "done once per number of links and then kept", SlowDerivationWarning, stacklevel=2)
         progress = _progress_line(dof)
     theta, lengths = symbolic.joint_symbols(dof), symbolic.length_symbols(dof)
-    damping = DAMPING
+    damping = _damping()
     t = vec3(translation_of(theta, lengths, progress and (lambda i, n: progress(f"pose product, link {i} of {n}"))))
     if progress:
         progress("Jacobian and pseudo-inverse")

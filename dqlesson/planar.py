@@ -29,9 +29,9 @@ import math
 import numbers
 
 import numpy as np
-import sympy
 
 from . import argcheck, symbolic
+from .symbolic import is_sympy, sympy
 from .dq import i_, j_, translation, vec3
 from .kinematics import Chain, link_poses, manipulability, rotation_z, translation_of, translation_x
 
@@ -61,7 +61,7 @@ class PlanarRobot:
     """
 
     def __init__(self, lengths):
-        lengths = [lengths] if isinstance(lengths, (numbers.Real, sympy.Basic)) else list(lengths)
+        lengths = [lengths] if isinstance(lengths, numbers.Real) or is_sympy(lengths) else list(lengths)
         if not lengths:
             raise ValueError("a planar robot needs at least one link length")
         self._lengths = tuple(_check_length(l, f"l{i + 1}") for i, l in enumerate(lengths))
@@ -123,9 +123,9 @@ class PlanarRobot:
         A bare number counts as one joint value; a string, a bool, a NaN or a wrong number
         of values is refused with an error naming ``name``.
         """
-        if isinstance(theta, sympy.MatrixBase):
+        if is_sympy(theta, "MatrixBase"):
             theta = list(theta)
-        values = [theta] if isinstance(theta, (numbers.Number, sympy.Basic)) else theta
+        values = [theta] if isinstance(theta, numbers.Number) or is_sympy(theta) else theta
         if isinstance(values, (list, tuple)) and any(symbolic.is_symbolic(v) for v in values):
             if len(values) != self.dof:
                 raise ValueError(f"{name} must have {self.dof} joint value(s) in radians for {self!r}, "
@@ -249,7 +249,7 @@ class OneDofPlanarRobot(PlanarRobot):
         (theta1,) = self.check_theta(theta)
         f = symbolic.functions_for(theta1, self.l1)
         v = vec3(self.l1 * (-i_ * f.sin(theta1) + j_ * f.cos(theta1)))
-        return v if isinstance(v, sympy.MatrixBase) else v.reshape(3, 1)
+        return v if is_sympy(v, "MatrixBase") else v.reshape(3, 1)
 
 
 class TwoDofPlanarRobot(PlanarRobot):

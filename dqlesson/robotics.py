@@ -45,9 +45,9 @@ import numbers
 import weakref
 
 import numpy as np
-import sympy
 
 from . import argcheck, lessons, symbolic
+from .symbolic import is_sympy, sympy
 from . import control_core
 from .geometry import DQ_Geometry, DQ_Kinematics, rotation_jacobian, translation_jacobian
 from .optimization import DQ_QuadprogSolver, InfeasibleProblemError
@@ -76,7 +76,7 @@ _Q_UNIT = " (rad for a revolute joint, m for a prismatic one)"
 # ---------------------------------------------------------------------- one DH link
 def _exact(value):
     """A number as sympy sees it best: whole floats become Integers (1.0 -> 1), the rest stays."""
-    if isinstance(value, sympy.Basic):
+    if is_sympy(value):
         return value
     value = float(value)
     return sympy.Integer(int(value)) if value.is_integer() else sympy.Float(value)
@@ -120,12 +120,12 @@ def _check_dh(dh):
     """The DH table as an array (5, n): float, or object (sympy entries) when any entry is symbolic."""
     if isinstance(dh, (str, bytes)) or dh is None:
         raise TypeError(f"dh must be a 5×n table (rows theta, d, a, alpha, type), got {dh!r}")
-    table = np.array(sympy.Matrix(dh).tolist() if isinstance(dh, sympy.MatrixBase) else dh, dtype=object)
+    table = np.array(sympy.Matrix(dh).tolist() if is_sympy(dh, "MatrixBase") else dh, dtype=object)
     if table.ndim != 2 or table.shape[0] != 5 or table.shape[1] < 1:
         raise ValueError(f"dh must be a 5×n table with n >= 1 joints (rows theta [rad], d [m], a [m], alpha [rad], "
                          f"type 0 = revolute or 1 = prismatic), got shape {np.shape(table)}")
     for index in np.ndindex(table.shape):     # sympy numbers (a sympy table of numbers) are numbers
-        if isinstance(table[index], sympy.Basic) and table[index].is_number and table[index].is_real:
+        if is_sympy(table[index]) and table[index].is_number and table[index].is_real:
             table[index] = int(table[index]) if table[index].is_Integer else float(table[index])
     for j, kind in enumerate(table[4]):
         if symbolic.is_symbolic(kind) or isinstance(kind, (bool, np.bool_)) or not isinstance(kind, numbers.Real) \
@@ -257,9 +257,9 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
     # ------------------------------------------------------------------ kinematics
     def _joint_values(self, q):
         n = self.get_dim_configuration_space()
-        if isinstance(q, sympy.MatrixBase) or (np.ndim(q) > 0 and any(symbolic.is_symbolic(v) for v in
+        if is_sympy(q, "MatrixBase") or (np.ndim(q) > 0 and any(symbolic.is_symbolic(v) for v in
                                                                         np.asarray(q, dtype=object).ravel())):
-            values = list(sympy.Matrix(q)) if isinstance(q, sympy.MatrixBase) else list(np.asarray(q, dtype=object).ravel())
+            values = list(sympy.Matrix(q)) if is_sympy(q, "MatrixBase") else list(np.asarray(q, dtype=object).ravel())
             if len(values) != n:
                 raise ValueError(f"q must have {n} value(s){_Q_UNIT}, got {len(values)}: {q!r}")
             return values
@@ -359,7 +359,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
             w = E_ * k_ if self._dh[4, j] == JOINT_PRISMATIC else k_
             column = frames[j] * w * conj(frames[j]) * x / 2
             columns.append(symbolic.simplify_dq(column).vec8() if column.is_symbolic else column.vec8())
-        if any(isinstance(c, sympy.MatrixBase) for c in columns):
+        if any(is_sympy(c, "MatrixBase") for c in columns):
             return sympy.Matrix.hstack(*(sympy.Matrix(c) for c in columns))
         return np.column_stack(columns)
 
@@ -415,7 +415,7 @@ class DQ_SerialManipulatorDH(DQ_Kinematics):
         if self._reference_frame is not None:
             factors.append(hamiplus8(self._reference_frame))
         for H in factors:
-            if isinstance(J, sympy.MatrixBase) or isinstance(H, sympy.MatrixBase):
+            if is_sympy(J, "MatrixBase") or is_sympy(H, "MatrixBase"):
                 J = (sympy.Matrix(H) * sympy.Matrix(J)).applyfunc(symbolic.combine_angles)
             else:
                 J = H @ J
@@ -805,7 +805,7 @@ class DQ_ClassicQPController(_KinematicController):
 
         ``J`` (m, n) a float array, or a sympy Matrix (then H is one too).
         """
-        if isinstance(J, sympy.MatrixBase):
+        if is_sympy(J, "MatrixBase"):
             return J.T * J + _exact(self._damping) * sympy.eye(J.shape[1])
         J = np.asarray(J, dtype=float)
         return J.T @ J + self._damping * np.eye(J.shape[1])
@@ -813,7 +813,7 @@ class DQ_ClassicQPController(_KinematicController):
     def compute_objective_function_linear_component(self, J, task_error):
         r""":math:`f = \eta J^T\tilde y` (n,); a sympy Matrix (n, 1) when J or ỹ is one."""
         self._require_set()
-        if isinstance(J, sympy.MatrixBase) or isinstance(task_error, sympy.MatrixBase):
+        if is_sympy(J, "MatrixBase") or is_sympy(task_error, "MatrixBase"):
             return _exact(self._gain) * sympy.Matrix(J).T * sympy.Matrix(task_error)
         return self._gain * np.asarray(J, dtype=float).T @ np.asarray(task_error, dtype=float)
 

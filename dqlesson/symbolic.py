@@ -8,17 +8,42 @@ angles, so that the translation of the lesson's pose reads
 from __future__ import annotations
 
 import functools
+import importlib
 import math
+import sys
 
 import numpy as np
-import sympy
-from sympy.printing.numpy import NumPyPrinter
-from sympy.printing.precedence import precedence
-from sympy.printing.pycode import PythonCodePrinter
-from sympy.simplify.fu import TR8, TR10i
 
-__all__ = ["is_symbolic", "functions_for", "joint_symbols", "length_symbols", "combine_angles", "simplify_dq", "jacobian",
-           "finite_difference_jacobian", "lambdify"]
+__all__ = ["sympy", "is_sympy", "is_symbolic", "functions_for", "joint_symbols", "length_symbols", "combine_angles",
+           "simplify_dq", "jacobian", "finite_difference_jacobian", "lambdify"]
+
+
+class _Sympy:
+    """sympy, imported when a name of it is first read: numbers never pay its import (half a
+    second of a kernel's start), symbols do once. The package's modules write ``sympy.Matrix``
+    with this as ``sympy``; what asks whether a value is sympy's asks :func:`is_sympy`."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name):
+        return getattr(importlib.import_module("sympy"), name)
+
+    def __repr__(self):
+        return "<sympy, imported on first use>"
+
+
+sympy = _Sympy()
+
+
+def is_sympy(value, kind="Basic") -> bool:
+    """``isinstance(value, sympy.<kind>)``, without importing sympy: before sympy is imported no
+    value can be one of its objects.
+
+    >>> is_sympy(0.3), is_sympy(sympy.Symbol('x')), is_sympy(sympy.Matrix([1]), "MatrixBase")
+    (False, True, True)
+    """
+    module = sys.modules.get("sympy")
+    return module is not None and isinstance(value, getattr(module, kind))
 
 
 def is_symbolic(value) -> bool:
@@ -27,7 +52,7 @@ def is_symbolic(value) -> bool:
     >>> is_symbolic(sympy.Symbol('theta1')), is_symbolic(0.3)
     (True, False)
     """
-    return isinstance(value, sympy.Basic) or getattr(value, "is_symbolic", False) is True
+    return is_sympy(value) or getattr(value, "is_symbolic", False) is True
 
 
 def functions_for(*values):
@@ -36,7 +61,7 @@ def functions_for(*values):
     >>> functions_for(0.3).__name__, functions_for(0.3, sympy.Symbol('l1')).__name__
     ('math', 'sympy')
     """
-    return sympy if any(is_symbolic(v) for v in values) else math
+    return importlib.import_module("sympy") if any(is_symbolic(v) for v in values) else math
 
 
 def joint_symbols(n: int):
@@ -59,8 +84,9 @@ def combine_angles(expr):
     >>> combine_angles(sympy.cos(a/2)**2 - sympy.sin(a/2)**2)
     cos(a)
     """
-    if not isinstance(expr, sympy.Basic):
+    if not is_sympy(expr):
         return expr
+    from sympy.simplify.fu import TR8, TR10i
     expr = TR10i(TR8(sympy.expand(expr)))
     return sympy.expand(expr)
 
@@ -94,7 +120,7 @@ def lambdify(arguments, expressions, module="math"):
     its powers are printed as the math function's (:class:`_SameRounding`) and its sines and
     cosines are the C library's, as ``math``'s are (:func:`trigonometry`).
     """
-    printer = {"numpy": _NumPyPrinter, "math": _MathPrinter}.get(module)
+    printer = _printers().get(module)
     if printer is not None:  # the settings lambdify gives its own printers
         printer = printer({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True,
                            "user_functions": {}})
@@ -144,28 +170,35 @@ def trigonometry() -> dict:
     return {}
 
 
-class _SameRounding:
-    """Powers printed so that the math and the numpy function round alike, bit for bit.
+@functools.cache
+def _printers() -> dict:
+    """The printers :func:`lambdify` gives sympy, by module (made on first use: sympy's classes)."""
+    from sympy.printing.numpy import NumPyPrinter
+    from sympy.printing.precedence import precedence
+    from sympy.printing.pycode import PythonCodePrinter
 
-    Python's ``x**2`` goes through the C library's ``pow``, which now and then differs from
-    the correctly rounded ``x*x`` numpy computes; numpy's ``x**(-1.0)`` can differ from ``1/x``.
-    A batched run amplifies such a last bit until it leaves the one-at-a-time run, so both
-    printers write ``x*x`` and ``1/x``.
-    """
+    class _SameRounding:
+        """Powers printed so that the math and the numpy function round alike, bit for bit.
 
-    def _print_Pow(self, expr, rational=False):
-        if expr.is_commutative and not rational:
-            if expr.exp == 2:
-                base = self.parenthesize(expr.base, precedence(expr), strict=False)
-                return f"{base}*{base}"
-            if expr.exp == -1:
-                return f"1/{self.parenthesize(expr.base, precedence(expr), strict=False)}"
-        return super()._print_Pow(expr, rational=rational)
+        Python's ``x**2`` goes through the C library's ``pow``, which now and then differs from
+        the correctly rounded ``x*x`` numpy computes; numpy's ``x**(-1.0)`` can differ from ``1/x``.
+        A batched run amplifies such a last bit until it leaves the one-at-a-time run, so both
+        printers write ``x*x`` and ``1/x``.
+        """
 
+        def _print_Pow(self, expr, rational=False):
+            if expr.is_commutative and not rational:
+                if expr.exp == 2:
+                    base = self.parenthesize(expr.base, precedence(expr), strict=False)
+                    return f"{base}*{base}"
+                if expr.exp == -1:
+                    return f"1/{self.parenthesize(expr.base, precedence(expr), strict=False)}"
+            return super()._print_Pow(expr, rational=rational)
 
-class _MathPrinter(_SameRounding, PythonCodePrinter):
-    pass
+    class _MathPrinter(_SameRounding, PythonCodePrinter):
+        pass
 
+    class _NumPyPrinter(_SameRounding, NumPyPrinter):
+        pass
 
-class _NumPyPrinter(_SameRounding, NumPyPrinter):
-    pass
+    return {"numpy": _NumPyPrinter, "math": _MathPrinter}

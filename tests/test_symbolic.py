@@ -132,3 +132,49 @@ def test_a_numpy_whose_sines_differ_from_maths_is_not_used(monkeypatch):
         assert out.shape == (2, 2) and out[0, 0] == 0.0 and np.isnan(out.ravel()[1:]).all()
     finally:
         symbolic.trigonometry.cache_clear()
+
+
+
+#: Numbers only, as Parts 2-4's homeworks and their checks compute: a DQ pose, a DH robot's
+#: pose control, Part 4's three QP runs (joint limits, walls, the sphere).
+NUMBERS_ONLY = """
+import sys
+import numpy as np
+from dqlesson import E_, i_, k_, log, translation, vec8
+from dqlesson.homework import part4
+from dqlesson.robotics import ControlObjective, planar_robot_dh, pseudoinverse_control_run
+x = (k_ * (1 + E_ * 0.5 * i_)).normalize()
+robot = planar_robot_dh([1.0, 1.0, 1.0])
+run = pseudoinverse_control_run(robot, np.full(3, 0.3), vec8(robot.fkm(np.full(3, 0.6))), ControlObjective.Pose,
+                                gain=5.0)
+for scenario in part4.SCENARIOS:
+    part4.lesson_run(scenario)
+print(sorted({name.split(".")[0] for name in sys.modules} & {"sympy", "mpmath"}), log(x), translation(x))
+"""
+#: What needs sympy imports it: the planar chains' stored derivations, then symbols the package makes.
+SYMBOLS = """
+import sys
+from dqlesson.kinematics import derive
+from dqlesson.planar import TwoDofPlanarRobot
+from dqlesson.symbolic import joint_symbols
+t = derive(2).t
+print(sorted({name.split(".")[0] for name in sys.modules} & {"sympy", "mpmath"}),
+      TwoDofPlanarRobot(1, 1).fkm(joint_symbols(2)))
+"""
+
+
+def run_python(code):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip()
+
+
+def test_numbers_never_import_sympy_and_symbols_do():
+    """sympy is imported where it is first used (:class:`dqlesson.symbolic._Sympy`): a kernel
+    that computes with numbers only, as Parts 2-4's homeworks do, never pays its half second."""
+    assert run_python(NUMBERS_ONLY) == "[] 1.5708k + E*(-0.5i) -i"     # DQ Robotics: 1.570796k + E*( - 0.5i)  - 1i
+    assert run_python(SYMBOLS) == ("['mpmath', 'sympy'] (1.0*cos(theta1) + 1.0*cos(theta1 + theta2))*i + "
+                                   "(1.0*sin(theta1) + 1.0*sin(theta1 + theta2))*j")   # l1 c1 + l2 c12, l1 s1 + l2 s12
